@@ -1,0 +1,98 @@
+#include <math.h>
+
+#include "rhs.h"
+
+void rg_wrench(const rg_params *p, uint32_t mask, double F[3], double M[3])
+{
+    F[0] = F[1] = F[2] = 0;
+    M[0] = M[1] = M[2] = 0;
+    for (int i = 0; i < p->n_engines; i++) {
+        if (!((mask >> i) & 1u))
+            continue;
+        const double *f = p->force[i], *r = p->position[i];
+        F[0] += f[0];
+        F[1] += f[1];
+        F[2] += f[2];
+        M[0] += r[1] * f[2] - r[2] * f[1];
+        M[1] += r[2] * f[0] - r[0] * f[2];
+        M[2] += r[0] * f[1] - r[1] * f[0];
+    }
+}
+
+void rg_derivative(const rg_params *p, const double F[3], const double M[3], const double s[RG_NSTATE],
+                   double ds[RG_NSTATE])
+{
+    rg_coef c;
+    rg_coef_init(&c, p);
+    rg_rhs(&c, F, M, s, ds);
+}
+
+void rg_integrate(const rg_params *p, int integrator, const double F[3], const double M[3], double h,
+                  double s[RG_NSTATE])
+{
+    rg_coef c;
+    rg_coef_init(&c, p);
+    if (integrator == RG_EULER)
+        rg_euler_step(&c, F, M, h, s);
+    else
+        rg_rk4_step(&c, F, M, h, s);
+}
+
+void rg_rotation(double psi, double theta, double phi, double R[3][3])
+{
+    double sps, cps, sth, cth, sph, cph;
+    rg_sincos(psi, &sps, &cps);
+    rg_sincos(theta, &sth, &cth);
+    rg_sincos(phi, &sph, &cph);
+    R[0][0] = cps * cth;
+    R[0][1] = cps * sth * sph - sps * cph;
+    R[0][2] = cps * sth * cph + sps * sph;
+    R[1][0] = sps * cth;
+    R[1][1] = sps * sth * sph + cps * cph;
+    R[1][2] = sps * sth * cph - cps * sph;
+    R[2][0] = -sth;
+    R[2][1] = cth * sph;
+    R[2][2] = cth * cph;
+}
+
+double rg_tilt(const double s[RG_NSTATE])
+{
+    double c = cos(s[RG_PSI]) * cos(s[RG_THETA]);
+    return acos(fmax(-1.0, fmin(1.0, c)));
+}
+
+void rg_body_rates(const double s[RG_NSTATE], double pqr[3])
+{
+    double sth = sin(s[RG_THETA]), cth = cos(s[RG_THETA]), sph = sin(s[RG_PHI]), cph = cos(s[RG_PHI]);
+    double dps = s[RG_DPSI], dth = s[RG_DTHETA], dph = s[RG_DPHI];
+    pqr[0] = dph - dps * sth;
+    pqr[1] = dth * cph + dps * cth * sph;
+    pqr[2] = -dth * sph + dps * cth * cph;
+}
+
+void rg_angular_momentum(const rg_params *p, const double s[RG_NSTATE], double L[3])
+{
+    double pqr[3], R[3][3];
+    rg_body_rates(s, pqr);
+    rg_rotation(s[RG_PSI], s[RG_THETA], s[RG_PHI], R);
+    double hb[3] = {p->inertia_a * pqr[0], p->inertia_t * pqr[1], p->inertia_t * pqr[2]};
+    for (int i = 0; i < 3; i++)
+        L[i] = R[i][0] * hb[0] + R[i][1] * hb[1] + R[i][2] * hb[2];
+}
+
+double rg_rotational_energy(const rg_params *p, const double s[RG_NSTATE])
+{
+    double pqr[3];
+    rg_body_rates(s, pqr);
+    return 0.5 * (p->inertia_a * pqr[0] * pqr[0] + p->inertia_t * (pqr[1] * pqr[1] + pqr[2] * pqr[2]));
+}
+
+double rg_vertical_bound(const rg_params *p, double T)
+{
+    double fx = 0;
+    for (int i = 0; i < p->n_engines; i++)
+        if ((p->always_on >> i) & 1u)
+            fx += p->force[i][0];
+    double a = fx / p->mass - p->gravity;
+    return a > 0 ? 0.5 * a * T * T : 0.0;
+}

@@ -1,0 +1,319 @@
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "jsonutil.h"
+#include "rocketgym/error.h"
+
+int rg_jfail(const rg_jctx *ctx, int code, const char *path, const char *fmt, ...)
+{
+    if (ctx->err && ctx->errlen) {
+        int n = snprintf(ctx->err, ctx->errlen, "%s: %s%s", ctx->file ? ctx->file : "<config>",
+                         path && *path ? path : "", path && *path ? ": " : "");
+        if (n >= 0 && (size_t)n < ctx->errlen) {
+            va_list ap;
+            va_start(ap, fmt);
+            vsnprintf(ctx->err + n, ctx->errlen - (size_t)n, fmt, ap);
+            va_end(ap);
+        }
+    }
+    return code;
+}
+
+int rg_read_file(const char *path, size_t limit, char **text, size_t *len, char *err, size_t errlen)
+{
+    rg_jctx ctx = {path, err, errlen};
+    struct stat st;
+    *text = NULL;
+    if (stat(path, &st) != 0)
+        return rg_jfail(&ctx, RG_EIO, NULL, "cannot open: %s", strerror(errno));
+    if (S_ISDIR(st.st_mode))
+        return rg_jfail(&ctx, RG_EIO, NULL, "is a directory, not a file");
+    if (!S_ISREG(st.st_mode))
+        return rg_jfail(&ctx, RG_EIO, NULL, "is not a regular file");
+    if ((unsigned long long)st.st_size > limit)
+        return rg_jfail(&ctx, RG_ELIMIT, NULL, "file is %lld bytes, over the limit of %zu",
+                        (long long)st.st_size, limit);
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return rg_jfail(&ctx, RG_EIO, NULL, "cannot open: %s", strerror(errno));
+    char *buf = malloc((size_t)st.st_size + 1);
+    if (!buf) {
+        fclose(f);
+        return rg_jfail(&ctx, RG_ENOMEM, NULL, "out of memory");
+    }
+    size_t n = fread(buf, 1, (size_t)st.st_size + 1, f);
+    int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        free(buf);
+        return rg_jfail(&ctx, RG_EIO, NULL, "read error");
+    }
+    if (n > (size_t)st.st_size) { // grew while we read it
+        free(buf);
+        return rg_jfail(&ctx, RG_ELIMIT, NULL, "file changed while being read");
+    }
+    buf[n] = '\0';
+    *text = buf;
+    *len = n;
+    return RG_OK;
+}
+
+/* Returns the byte offset of the first invalid UTF-8 sequence, or len when all is valid. */
+static size_t utf8_check(const unsigned char *s, size_t len)
+{
+    size_t i = 0;
+    while (i < len) {
+        unsigned char c = s[i];
+        size_t n;
+        unsigned int cp;
+        if (c < 0x80) {
+            if (c == 0)
+                return i;
+            i++;
+            continue;
+        } else if ((c & 0xE0) == 0xC0) {
+            n = 1, cp = c & 0x1Fu;
+        } else if ((c & 0xF0) == 0xE0) {
+            n = 2, cp = c & 0x0Fu;
+        } else if ((c & 0xF8) == 0xF0) {
+            n = 3, cp = c & 0x07u;
+        } else {
+            return i;
+        }
+        for (size_t k = 1; k <= n; k++) {
+            if (i + k >= len || (s[i + k] & 0xC0) != 0x80)
+                return i;
+            cp = (cp << 6) | (s[i + k] & 0x3Fu);
+        }
+        if ((n == 1 && cp < 0x80) || (n == 2 && cp < 0x800) || (n == 3 && cp < 0x10000) || cp > 0x10FFFF ||
+            (cp >= 0xD800 && cp <= 0xDFFF))
+            return i;
+        i += n + 1;
+    }
+    return len;
+}
+
+static void line_col(const char *text, size_t off, int *line, int *col)
+{
+    *line = 1;
+    *col = 1;
+    for (size_t i = 0; i < off; i++) {
+        if (text[i] == '\n') {
+            (*line)++;
+            *col = 1;
+        } else {
+            (*col)++;
+        }
+    }
+}
+
+static int cmp_names(const void *a, const void *b)
+{
+    return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+/* Refuses an object with two members of one name, at any depth. */
+static int check_duplicates(const rg_jctx *ctx, const cJSON *node, const char *path)
+{
+    char sub[256];
+    int count = 0;
+    for (const cJSON *c = node->child; c; c = c->next)
+        count++;
+    if (cJSON_IsObject(node) && count > 1) {
+        const char **names = malloc((size_t)count * sizeof *names);
+        if (!names)
+            return rg_jfail(ctx, RG_ENOMEM, path, "out of memory");
+        int k = 0;
+        for (const cJSON *c = node->child; c; c = c->next)
+            names[k++] = c->string ? c->string : "";
+        qsort(names, (size_t)count, sizeof *names, cmp_names);
+        for (int i = 1; i < count; i++) {
+            if (strcmp(names[i - 1], names[i]) == 0) {
+                int rc = rg_jfail(ctx, RG_EPARSE, rg_jpath(sub, sizeof sub, path, names[i]),
+                                  "duplicate key");
+                free(names);
+                return rc;
+            }
+        }
+        free(names);
+    }
+    int i = 0;
+    for (const cJSON *c = node->child; c; c = c->next, i++) {
+        if (!c->child)
+            continue;
+        const char *p = cJSON_IsObject(node) ? rg_jpath(sub, sizeof sub, path, c->string)
+                                             : rg_jpath_index(sub, sizeof sub, path, i);
+        int rc = check_duplicates(ctx, c, p);
+        if (rc)
+            return rc;
+    }
+    return RG_OK;
+}
+
+int rg_jparse(const rg_jctx *ctx, const char *text, size_t len, cJSON **out)
+{
+    *out = NULL;
+    size_t bad = utf8_check((const unsigned char *)text, len);
+    if (bad < len) {
+        int line, col;
+        line_col(text, bad, &line, &col);
+        if (text[bad] == '\0')
+            return rg_jfail(ctx, RG_EPARSE, NULL, "line %d column %d: NUL byte in file", line, col);
+        return rg_jfail(ctx, RG_EPARSE, NULL, "line %d column %d: not valid UTF-8", line, col);
+    }
+    size_t ws = 0;
+    while (ws < len && (text[ws] == ' ' || text[ws] == '\t' || text[ws] == '\n' || text[ws] == '\r'))
+        ws++;
+    if (ws == len)
+        return rg_jfail(ctx, RG_EPARSE, NULL, "empty file, expected a JSON object");
+    const char *end = NULL;
+    cJSON *root = cJSON_ParseWithLengthOpts(text, len, &end, 0);
+    if (root) { // only white space may follow the value
+        size_t off = (size_t)(end - text);
+        while (off < len && (text[off] == ' ' || text[off] == '\t' || text[off] == '\n' || text[off] == '\r'))
+            off++;
+        if (off < len) {
+            cJSON_Delete(root);
+            root = NULL;
+            end = text + off;
+        }
+    }
+    if (!root) {
+        size_t off = end && end >= text && end <= text + len ? (size_t)(end - text) : 0;
+        int line, col;
+        line_col(text, off, &line, &col);
+        if (off >= len)
+            return rg_jfail(ctx, RG_EPARSE, NULL, "line %d column %d: malformed JSON: unexpected end of file (truncated?)",
+                            line, col);
+        char near[24];
+        size_t k = 0;
+        for (; k < sizeof near - 1 && off + k < len && text[off + k] != '\n'; k++)
+            near[k] = text[off + k];
+        near[k] = '\0';
+        return rg_jfail(ctx, RG_EPARSE, NULL, "line %d column %d: malformed JSON near '%s'", line, col, near);
+    }
+    int rc = check_duplicates(ctx, root, "");
+    if (rc) {
+        cJSON_Delete(root);
+        return rc;
+    }
+    *out = root;
+    return RG_OK;
+}
+
+const char *rg_jpath(char *buf, size_t len, const char *parent, const char *key)
+{
+    if (parent && *parent)
+        snprintf(buf, len, "%s.%s", parent, key);
+    else
+        snprintf(buf, len, "%s", key);
+    return buf;
+}
+
+const char *rg_jpath_index(char *buf, size_t len, const char *parent, int index)
+{
+    snprintf(buf, len, "%s[%d]", parent ? parent : "", index);
+    return buf;
+}
+
+int rg_jkeys(const rg_jctx *ctx, const cJSON *obj, const char *path, const char *const *allowed)
+{
+    char sub[256];
+    for (const cJSON *c = obj->child; c; c = c->next) {
+        int ok = 0;
+        for (const char *const *a = allowed; *a; a++)
+            if (strcmp(*a, c->string) == 0) {
+                ok = 1;
+                break;
+            }
+        if (!ok)
+            return rg_jfail(ctx, RG_ECONFIG, rg_jpath(sub, sizeof sub, path, c->string), "unknown key");
+    }
+    return RG_OK;
+}
+
+int rg_jobject(const rg_jctx *ctx, const cJSON *obj, const char *path)
+{
+    if (!cJSON_IsObject(obj))
+        return rg_jfail(ctx, RG_ECONFIG, path && *path ? path : "(top level)", "expected an object");
+    return RG_OK;
+}
+
+static const cJSON *member(const cJSON *obj, const char *key)
+{
+    return cJSON_GetObjectItemCaseSensitive(obj, key);
+}
+
+int rg_jnumber(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
+               double def, double *out)
+{
+    char sub[256];
+    const cJSON *v = member(obj, key);
+    rg_jpath(sub, sizeof sub, path, key);
+    if (!v) {
+        if (required)
+            return rg_jfail(ctx, RG_ECONFIG, sub, "missing required key");
+        *out = def;
+        return RG_OK;
+    }
+    if (!cJSON_IsNumber(v))
+        return rg_jfail(ctx, RG_ECONFIG, sub, "expected a number");
+    if (!isfinite(v->valuedouble))
+        return rg_jfail(ctx, RG_ECONFIG, sub, "number out of range (not finite)");
+    *out = v->valuedouble;
+    return RG_OK;
+}
+
+int rg_jint(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
+            long def, long lo, long hi, long *out)
+{
+    double d = 0;
+    char sub[256];
+    int rc = rg_jnumber(ctx, obj, key, path, required, (double)def, &d);
+    if (rc)
+        return rc;
+    rg_jpath(sub, sizeof sub, path, key);
+    if (d != floor(d))
+        return rg_jfail(ctx, RG_ECONFIG, sub, "expected a whole number, got %g", d);
+    if (d < (double)lo || d > (double)hi)
+        return rg_jfail(ctx, RG_ECONFIG, sub, "must be between %ld and %ld, got %g", lo, hi, d);
+    *out = (long)d;
+    return RG_OK;
+}
+
+int rg_jbool(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int def, int *out)
+{
+    char sub[256];
+    const cJSON *v = member(obj, key);
+    if (!v) {
+        *out = def;
+        return RG_OK;
+    }
+    if (!cJSON_IsBool(v))
+        return rg_jfail(ctx, RG_ECONFIG, rg_jpath(sub, sizeof sub, path, key), "expected true or false");
+    *out = cJSON_IsTrue(v);
+    return RG_OK;
+}
+
+int rg_jstring(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
+               const char *def, const char **out)
+{
+    char sub[256];
+    const cJSON *v = member(obj, key);
+    rg_jpath(sub, sizeof sub, path, key);
+    if (!v) {
+        if (required)
+            return rg_jfail(ctx, RG_ECONFIG, sub, "missing required key");
+        *out = def;
+        return RG_OK;
+    }
+    if (!cJSON_IsString(v))
+        return rg_jfail(ctx, RG_ECONFIG, sub, "expected a string");
+    *out = v->valuestring;
+    return RG_OK;
+}

@@ -1,0 +1,52 @@
+/* Internal: reading JSON files with limits, and validating values with path-named errors. */
+#ifndef RG_JSONUTIL_H
+#define RG_JSONUTIL_H
+
+#include <stddef.h>
+
+#include <cjson/cJSON.h>
+
+/* Where messages go: "FILE: path: what is wrong". */
+typedef struct rg_jctx {
+    const char *file; // label used in messages
+    char *err;        // may be NULL
+    size_t errlen;
+} rg_jctx;
+
+/* Writes "file: path: message" into ctx->err and returns code. */
+int rg_jfail(const rg_jctx *ctx, int code, const char *path, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+
+/* Reads a whole regular file of at most limit bytes into a NUL-terminated malloc'd buffer. */
+int rg_read_file(const char *path, size_t limit, char **text, size_t *len, char *err, size_t errlen);
+
+/* Parses JSON text: checks UTF-8, reports the line and column of a syntax error, and refuses
+ * duplicate keys. On success *out is a tree the caller frees with cJSON_Delete. */
+int rg_jparse(const rg_jctx *ctx, const char *text, size_t len, cJSON **out);
+
+/* Fails with an "unknown key" error for any member of obj not in allowed (NULL-terminated). */
+int rg_jkeys(const rg_jctx *ctx, const cJSON *obj, const char *path, const char *const *allowed);
+
+/* Joins a parent path and a key ("a.b") or an index ("a[3]") into buf. */
+const char *rg_jpath(char *buf, size_t len, const char *parent, const char *key);
+const char *rg_jpath_index(char *buf, size_t len, const char *parent, int index);
+
+/* Requires obj to be an object (what names the expected content in the message). */
+int rg_jobject(const rg_jctx *ctx, const cJSON *obj, const char *path);
+
+/* Reads a finite number; missing: required -> error, else *out = def. */
+int rg_jnumber(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
+               double def, double *out);
+
+/* Reads an integer in [lo, hi]; missing: required -> error, else *out = def. */
+int rg_jint(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
+            long def, long lo, long hi, long *out);
+
+/* Reads a boolean; missing -> def. */
+int rg_jbool(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int def, int *out);
+
+/* Reads a string (pointer into the tree); missing: required -> error, else *out = def. */
+int rg_jstring(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
+               const char *def, const char **out);
+
+#endif

@@ -1,0 +1,415 @@
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model_internal.h"
+#include "rocketgym/error.h"
+
+/* Most steps a flight may have: duration / dt. */
+#define RG_MAX_STEPS 10000000
+/* Tilt limit (rad) when the config has no task.tilt_limit: well short of gimbal lock at 90 deg. */
+#define RG_DEFAULT_TILT_LIMIT 1.4
+
+static const char *const state_keys[RG_NSTATE] = {"x", "y", "z", "vx", "vy", "vz",
+                                                  "psi", "theta", "phi", "dpsi", "dtheta", "dphi"};
+
+const char *rg_state_name(int index) { return index >= 0 && index < RG_NSTATE ? state_keys[index] : NULL; }
+
+typedef struct builder {
+    rg_jctx ctx;
+    rg_model *m;
+    int cap;
+} builder;
+
+/* Records that parameter p fills the double at offset in rg_params. */
+static int add_slot(builder *b, size_t offset, const rg_param *p)
+{
+    if (b->m->n_slots == b->cap) {
+        int cap = b->cap ? 2 * b->cap : 64;
+        rg_slot *s = realloc(b->m->slots, (size_t)cap * sizeof *s);
+        if (!s)
+            return rg_jfail(&b->ctx, RG_ENOMEM, NULL, "out of memory");
+        b->m->slots = s;
+        b->cap = cap;
+    }
+    b->m->slots[b->m->n_slots].offset = offset;
+    b->m->slots[b->m->n_slots].p = *p;
+    b->m->n_slots++;
+    if (p->kind != RG_PFIXED)
+        b->m->random = 1;
+    return RG_OK;
+}
+
+/* Parses obj[key] as a parameter that fills the double at offset. */
+static int slot(builder *b, const cJSON *obj, const char *key, const char *path, int required, double def,
+                int positive, size_t offset)
+{
+    rg_param p;
+    int rc = rg_param_parse(&b->ctx, obj, key, path, required, def, positive, &p);
+    if (rc)
+        return rc;
+    if ((rc = add_slot(b, offset, &p)))
+        rg_param_free(&p);
+    return rc;
+}
+
+/* Records a fixed value for the double at offset. */
+static int fixed(builder *b, double value, size_t offset)
+{
+    rg_param p = {RG_PFIXED, value, 0, 0, 0, NULL};
+    return add_slot(b, offset, &p);
+}
+
+/* Parses a three-vector of parameters at obj[key]. */
+static int vec3(builder *b, const cJSON *obj, const char *key, const char *path, size_t offset)
+{
+    char sub[256], el[256];
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
+    rg_jpath(sub, sizeof sub, path, key);
+    if (!v)
+        return rg_jfail(&b->ctx, RG_ECONFIG, sub, "missing required key");
+    if (!cJSON_IsArray(v) || cJSON_GetArraySize(v) != 3)
+        return rg_jfail(&b->ctx, RG_ECONFIG, sub, "expected an array of 3 numbers [x, y, z] (body frame)");
+    int i = 0;
+    for (const cJSON *c = v->child; c; c = c->next, i++) {
+        rg_param p;
+        int rc = rg_param_parse_value(&b->ctx, c, rg_jpath_index(el, sizeof el, sub, i), 0, &p);
+        if (rc)
+            return rc;
+        if ((rc = add_slot(b, offset + (size_t)i * sizeof(double), &p))) {
+            rg_param_free(&p);
+            return rc;
+        }
+    }
+    return RG_OK;
+}
+
+static int valid_name(const char *s)
+{
+    size_t n = strlen(s);
+    if (n == 0 || n > RG_MAX_NAME)
+        return 0;
+    for (size_t i = 0; i < n; i++) {
+        char c = s[i];
+        if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+              c == '-' || c == '.'))
+            return 0;
+    }
+    return 1;
+}
+
+static int parse_engines(builder *b, const cJSON *root)
+{
+    static const char *const keys[] = {"name", "force", "position", "always_on", "budget", "note", NULL};
+    char path[256], sub[256];
+    const cJSON *arr = cJSON_GetObjectItemCaseSensitive(root, "engines");
+    rg_model *m = b->m;
+    if (!arr)
+        return rg_jfail(&b->ctx, RG_ECONFIG, "engines", "missing required key");
+    if (!cJSON_IsArray(arr))
+        return rg_jfail(&b->ctx, RG_ECONFIG, "engines", "expected an array of engines");
+    int n = cJSON_GetArraySize(arr);
+    if (n == 0)
+        return rg_jfail(&b->ctx, RG_ECONFIG, "engines", "at least one engine is needed");
+    if (n > RG_MAX_ENGINES)
+        return rg_jfail(&b->ctx, RG_ELIMIT, "engines", "%d engines, over the limit of %d", n, RG_MAX_ENGINES);
+    int i = 0;
+    for (const cJSON *e = arr->child; e; e = e->next, i++) {
+        int rc, on;
+        const char *name;
+        rg_jpath_index(path, sizeof path, "engines", i);
+        if ((rc = rg_jobject(&b->ctx, e, path)) || (rc = rg_jkeys(&b->ctx, e, path, keys)))
+            return rc;
+        if ((rc = rg_jstring(&b->ctx, e, "name", path, 1, NULL, &name)))
+            return rc;
+        if (!valid_name(name))
+            return rg_jfail(&b->ctx, RG_ECONFIG, rg_jpath(sub, sizeof sub, path, "name"),
+                            "'%s' is not a valid name (1-%d characters of A-Z a-z 0-9 _ - .)", name, RG_MAX_NAME);
+        for (int j = 0; j < i; j++)
+            if (strcmp(m->names[j], name) == 0)
+                return rg_jfail(&b->ctx, RG_ECONFIG, rg_jpath(sub, sizeof sub, path, "name"),
+                                "duplicate engine name '%s' (also engines[%d])", name, j);
+        strcpy(m->names[i], name);
+        if ((rc = vec3(b, e, "force", path, offsetof(rg_params, force) + (size_t)i * 3 * sizeof(double))))
+            return rc;
+        if ((rc = vec3(b, e, "position", path, offsetof(rg_params, position) + (size_t)i * 3 * sizeof(double))))
+            return rc;
+        if ((rc = rg_jbool(&b->ctx, e, "always_on", path, 0, &on)))
+            return rc;
+        if (on)
+            m->always_on |= 1u << i;
+        if (cJSON_GetObjectItemCaseSensitive(e, "budget"))
+            m->has_budget |= 1u << i;
+        if ((rc = slot(b, e, "budget", path, 0, INFINITY, 1,
+                       offsetof(rg_params, budget) + (size_t)i * sizeof(double))))
+            return rc;
+    }
+    m->n_engines = n;
+    return RG_OK;
+}
+
+static int parse_sim(builder *b, const cJSON *root)
+{
+    static const char *const keys[] = {"dt", "duration", "integrator", "substeps", "note", NULL};
+    const cJSON *sim = cJSON_GetObjectItemCaseSensitive(root, "sim");
+    rg_model *m = b->m;
+    int rc;
+    long substeps;
+    const char *integ;
+    if (!sim)
+        return rg_jfail(&b->ctx, RG_ECONFIG, "sim", "missing required key");
+    if ((rc = rg_jobject(&b->ctx, sim, "sim")) || (rc = rg_jkeys(&b->ctx, sim, "sim", keys)))
+        return rc;
+    const cJSON *dt = cJSON_GetObjectItemCaseSensitive(sim, "dt");
+    if (dt && cJSON_IsObject(dt))
+        return rg_jfail(&b->ctx, RG_ECONFIG, "sim.dt", "must be a plain number, not a distribution");
+    if ((rc = rg_jnumber(&b->ctx, sim, "dt", "sim", 1, 0, &m->dt)))
+        return rc;
+    if (!(m->dt > 0))
+        return rg_jfail(&b->ctx, RG_ECONFIG, "sim.dt", "must be positive, got %g", m->dt);
+    rg_param dur;
+    if ((rc = rg_param_parse(&b->ctx, sim, "duration", "sim", 1, 0, 1, &dur)))
+        return rc;
+    double longest = dur.kind == RG_PUNIFORM ? dur.b : dur.kind == RG_PTRIANGULAR ? dur.c : dur.a;
+    if (dur.kind == RG_PCHOICE)
+        for (int i = 0; i < dur.n; i++)
+            longest = fmax(longest, dur.choices[i]);
+    if (dur.kind == RG_PNORMAL)
+        longest = dur.a; // only a zero-std normal passes the positive check
+    if (longest / m->dt > RG_MAX_STEPS) {
+        rg_param_free(&dur);
+        return rg_jfail(&b->ctx, RG_ELIMIT, "sim.duration", "%g s at dt %g is over the limit of %d steps", longest,
+                        m->dt, RG_MAX_STEPS);
+    }
+    if ((rc = add_slot(b, offsetof(rg_params, duration), &dur))) {
+        rg_param_free(&dur);
+        return rc;
+    }
+    if ((rc = rg_jstring(&b->ctx, sim, "integrator", "sim", 0, "rk4", &integ)))
+        return rc;
+    if (strcmp(integ, "euler") == 0)
+        m->integrator = RG_EULER;
+    else if (strcmp(integ, "rk4") == 0)
+        m->integrator = RG_RK4;
+    else
+        return rg_jfail(&b->ctx, RG_ECONFIG, "sim.integrator", "'%s' is not \"euler\" or \"rk4\"", integ);
+    if ((rc = rg_jint(&b->ctx, sim, "substeps", "sim", 0, 1, 1, 1000, &substeps)))
+        return rc;
+    m->substeps = (int)substeps;
+    return RG_OK;
+}
+
+static int parse_task(builder *b, const cJSON *root)
+{
+    static const char *const keys[] = {"tilt_limit", "failure", "failure_penalty", "thruster_cost", "note", NULL};
+    const cJSON *task = cJSON_GetObjectItemCaseSensitive(root, "task");
+    rg_model *m = b->m;
+    int rc;
+    const char *mode;
+    if (!task)
+        return fixed(b, RG_DEFAULT_TILT_LIMIT, offsetof(rg_params, tilt_limit));
+    if ((rc = rg_jobject(&b->ctx, task, "task")) || (rc = rg_jkeys(&b->ctx, task, "task", keys)))
+        return rc;
+    if ((rc = slot(b, task, "tilt_limit", "task", 0, RG_DEFAULT_TILT_LIMIT, 1, offsetof(rg_params, tilt_limit))))
+        return rc;
+    if ((rc = rg_jstring(&b->ctx, task, "failure", "task", 0, "forfeit", &mode)))
+        return rc;
+    if (strcmp(mode, "forfeit") == 0)
+        m->fail_mode = RG_FAIL_FORFEIT;
+    else if (strcmp(mode, "penalty") == 0)
+        m->fail_mode = RG_FAIL_PENALTY;
+    else
+        return rg_jfail(&b->ctx, RG_ECONFIG, "task.failure", "'%s' is not \"forfeit\" or \"penalty\"", mode);
+    if ((rc = rg_jnumber(&b->ctx, task, "failure_penalty", "task", 0, 0, &m->penalty)))
+        return rc;
+    if (m->penalty < 0)
+        return rg_jfail(&b->ctx, RG_ECONFIG, "task.failure_penalty", "must not be negative, got %g", m->penalty);
+    if (m->fail_mode == RG_FAIL_FORFEIT && cJSON_GetObjectItemCaseSensitive(task, "failure_penalty"))
+        return rg_jfail(&b->ctx, RG_ECONFIG, "task.failure_penalty", "needs \"failure\": \"penalty\"");
+    if ((rc = rg_jnumber(&b->ctx, task, "thruster_cost", "task", 0, 0, &m->thruster_cost)))
+        return rc;
+    if (m->thruster_cost < 0)
+        return rg_jfail(&b->ctx, RG_ECONFIG, "task.thruster_cost", "must not be negative, got %g", m->thruster_cost);
+    return RG_OK;
+}
+
+static int parse_root(builder *b, const cJSON *root)
+{
+    static const char *const keys[] = {"description", "rocket", "gravity", "engines", "initial_state",
+                                       "sim", "ground", "task", "sensitivity", NULL};
+    static const char *const rocket_keys[] = {"mass", "height", "inertia_transverse", "inertia_axial", "note", NULL};
+    static const char *const init_keys[] = {"x", "y", "z", "vx", "vy", "vz", "psi", "theta", "phi",
+                                            "dpsi", "dtheta", "dphi", "note", NULL};
+    int rc;
+    const char *desc;
+    if ((rc = rg_jobject(&b->ctx, root, NULL)) || (rc = rg_jkeys(&b->ctx, root, "", keys)))
+        return rc;
+    if ((rc = rg_jstring(&b->ctx, root, "description", "", 0, NULL, &desc)))
+        return rc;
+    const cJSON *rocket = cJSON_GetObjectItemCaseSensitive(root, "rocket");
+    if (!rocket)
+        return rg_jfail(&b->ctx, RG_ECONFIG, "rocket", "missing required key");
+    if ((rc = rg_jobject(&b->ctx, rocket, "rocket")) || (rc = rg_jkeys(&b->ctx, rocket, "rocket", rocket_keys)))
+        return rc;
+    if ((rc = slot(b, rocket, "mass", "rocket", 1, 0, 1, offsetof(rg_params, mass))) ||
+        (rc = slot(b, rocket, "height", "rocket", 0, 10.0, 1, offsetof(rg_params, height))) ||
+        (rc = slot(b, rocket, "inertia_transverse", "rocket", 1, 0, 1, offsetof(rg_params, inertia_t))) ||
+        (rc = slot(b, rocket, "inertia_axial", "rocket", 1, 0, 1, offsetof(rg_params, inertia_a))))
+        return rc;
+    if ((rc = slot(b, root, "gravity", "", 1, 0, 0, offsetof(rg_params, gravity))))
+        return rc;
+    if ((rc = parse_engines(b, root)))
+        return rc;
+    const cJSON *init = cJSON_GetObjectItemCaseSensitive(root, "initial_state");
+    if (init) {
+        if ((rc = rg_jobject(&b->ctx, init, "initial_state")) ||
+            (rc = rg_jkeys(&b->ctx, init, "initial_state", init_keys)))
+            return rc;
+    }
+    for (int i = 0; i < RG_NSTATE; i++) {
+        size_t off = offsetof(rg_params, initial) + (size_t)i * sizeof(double);
+        if ((rc = init ? slot(b, init, state_keys[i], "initial_state", 0, 0, 0, off) : fixed(b, 0, off)))
+            return rc;
+    }
+    if ((rc = parse_sim(b, root)) || (rc = rg_jbool(&b->ctx, root, "ground", "", 0, &b->m->ground)) ||
+        (rc = parse_task(b, root)))
+        return rc;
+    const cJSON *sens = cJSON_GetObjectItemCaseSensitive(root, "sensitivity");
+    if (sens && (rc = rg_jobject(&b->ctx, sens, "sensitivity")))
+        return rc;
+    return RG_OK;
+}
+
+static char *dup_str(const char *s, size_t n)
+{
+    char *d = malloc(n + 1);
+    if (d) {
+        memcpy(d, s, n);
+        d[n] = '\0';
+    }
+    return d;
+}
+
+int rg_model_parse(const char *json, size_t len, const char *name, rg_model **out, char *err, size_t errlen)
+{
+    builder b = {{name ? name : "<config>", err, errlen}, NULL, 0};
+    cJSON *root = NULL;
+    int rc;
+    if (!out || !json)
+        return rg_jfail(&b.ctx, RG_EINVAL, NULL, "no config given");
+    *out = NULL;
+    if (len > RG_MAX_CONFIG_BYTES)
+        return rg_jfail(&b.ctx, RG_ELIMIT, NULL, "config is %zu bytes, over the limit of %u", len,
+                        RG_MAX_CONFIG_BYTES);
+    if ((rc = rg_jparse(&b.ctx, json, len, &root)))
+        return rc;
+    b.m = calloc(1, sizeof *b.m);
+    if (!b.m) {
+        cJSON_Delete(root);
+        return rg_jfail(&b.ctx, RG_ENOMEM, NULL, "out of memory");
+    }
+    b.m->label = dup_str(b.ctx.file, strlen(b.ctx.file));
+    b.m->source = dup_str(json, len);
+    if (!b.m->label || !b.m->source)
+        rc = rg_jfail(&b.ctx, RG_ENOMEM, NULL, "out of memory");
+    else
+        rc = parse_root(&b, root);
+    cJSON_Delete(root);
+    if (rc) {
+        rg_model_free(b.m);
+        return rc;
+    }
+    *out = b.m;
+    return RG_OK;
+}
+
+int rg_model_load(const char *spec, rg_model **out, char *err, size_t errlen)
+{
+    if (!spec || !out) {
+        rg_jctx ctx = {"<config>", err, errlen};
+        return rg_jfail(&ctx, RG_EINVAL, NULL, "no config given");
+    }
+    if (strncmp(spec, "builtin:", 8) == 0) {
+        const char *text = rg_builtin_config(spec + 8);
+        if (!text) {
+            rg_jctx ctx = {spec, err, errlen};
+            return rg_jfail(&ctx, RG_EIO, NULL, "no such embedded config (try builtin:paper, builtin:takeoff)");
+        }
+        return rg_model_parse(text, strlen(text), spec, out, err, errlen);
+    }
+    char *text;
+    size_t len;
+    int rc = rg_read_file(spec, RG_MAX_CONFIG_BYTES, &text, &len, err, errlen);
+    if (rc)
+        return rc;
+    rc = rg_model_parse(text, len, spec, out, err, errlen);
+    free(text);
+    return rc;
+}
+
+void rg_model_free(rg_model *m)
+{
+    if (!m)
+        return;
+    for (int i = 0; i < m->n_slots; i++)
+        rg_param_free(&m->slots[i].p);
+    free(m->slots);
+    free(m->label);
+    free(m->source);
+    free(m);
+}
+
+static void base_params(const rg_model *m, rg_params *out)
+{
+    memset(out, 0, sizeof *out);
+    out->n_engines = m->n_engines;
+    out->always_on = m->always_on;
+}
+
+void rg_model_nominal(const rg_model *m, rg_params *out)
+{
+    base_params(m, out);
+    for (int i = 0; i < m->n_slots; i++)
+        *(double *)((char *)out + m->slots[i].offset) = rg_param_nominal(&m->slots[i].p);
+}
+
+void rg_model_sample(const rg_model *m, rg_rng *rng, rg_params *out)
+{
+    base_params(m, out);
+    for (int i = 0; i < m->n_slots; i++)
+        *(double *)((char *)out + m->slots[i].offset) = rg_param_sample(&m->slots[i].p, rng);
+}
+
+const char *rg_model_label(const rg_model *m) { return m->label; }
+const char *rg_model_source(const rg_model *m) { return m->source; }
+int rg_model_engine_count(const rg_model *m) { return m->n_engines; }
+const char *rg_model_engine_name(const rg_model *m, int i) { return i >= 0 && i < m->n_engines ? m->names[i] : NULL; }
+int rg_model_engine_always_on(const rg_model *m, int i)
+{
+    return i >= 0 && i < m->n_engines ? (int)((m->always_on >> i) & 1u) : -1;
+}
+int rg_model_engine_has_budget(const rg_model *m, int i)
+{
+    return i >= 0 && i < m->n_engines ? (int)((m->has_budget >> i) & 1u) : 0;
+}
+int rg_model_engine_index(const rg_model *m, const char *name)
+{
+    for (int i = 0; name && i < m->n_engines; i++)
+        if (strcmp(m->names[i], name) == 0)
+            return i;
+    return -1;
+}
+uint32_t rg_model_always_on_mask(const rg_model *m) { return m->always_on; }
+double rg_model_dt(const rg_model *m) { return m->dt; }
+int rg_model_substeps(const rg_model *m) { return m->substeps; }
+int rg_model_integrator(const rg_model *m) { return m->integrator; }
+int rg_model_ground(const rg_model *m) { return m->ground; }
+int rg_model_is_random(const rg_model *m) { return m->random; }
+int rg_model_failure(const rg_model *m, double *penalty, double *thruster_cost)
+{
+    if (penalty)
+        *penalty = m->penalty;
+    if (thruster_cost)
+        *thruster_cost = m->thruster_cost;
+    return m->fail_mode;
+}

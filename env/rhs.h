@@ -1,0 +1,153 @@
+/* Internal: the equations of motion as inline code shared by the scalar API and the batch kernel.
+ * Everything here is plain IEEE arithmetic (no libm calls, no contractions), so a lane of a
+ * vectorized loop computes bit for bit what the scalar code computes. */
+#ifndef RG_RHS_H
+#define RG_RHS_H
+
+#include <stdint.h>
+#include <string.h>
+
+#include "rocketgym/physics.h"
+
+/* sin and cos of x, within 2 ulp for |x| < 2^20 pi/2; NaN gives NaN. Branch-free. */
+static inline void rg_sincos(double x, double *s, double *c)
+{
+    const double shifter = 0x1.8p52;
+    double t = x * 0.63661977236758134308 + shifter; // 2/pi, round to nearest integer
+    double k = t - shifter;
+    uint64_t bits;
+    memcpy(&bits, &t, sizeof bits);
+    uint64_t q = bits & 3u;
+    // Cody-Waite: pi/2 in three parts (fdlibm's pio2_1, pio2_2, pio2_3).
+    double r = x - k * 1.57079632673412561417e+00;
+    r = r - k * 6.07710050630396597660e-11;
+    r = r - k * 2.02226624871116645580e-21;
+    double z = r * r;
+    double sp = 1.58969099521155010221e-10;
+    sp = -2.50507602534068634195e-08 + z * sp;
+    sp = 2.75573137070700676789e-06 + z * sp;
+    sp = -1.98412698298579493134e-04 + z * sp;
+    sp = 8.33333333332248946124e-03 + z * sp;
+    sp = -1.66666666666666324348e-01 + z * sp;
+    double sr = r + r * z * sp;
+    double cp = -1.13596475577881948265e-11;
+    cp = 2.08757232129817482790e-09 + z * cp;
+    cp = -2.75573143513906633035e-07 + z * cp;
+    cp = 2.48015872894767294178e-05 + z * cp;
+    cp = -1.38888888888741095749e-03 + z * cp;
+    cp = 4.16666666666666019037e-02 + z * cp;
+    double cr = (1.0 - 0.5 * z) + z * z * cp;
+    double s0 = (q & 1u) ? cr : sr;
+    double c0 = (q & 1u) ? sr : cr;
+    *s = (q & 2u) ? -s0 : s0;
+    *c = ((q + 1u) & 2u) ? -c0 : c0;
+}
+
+/* Per-flight constants of the right-hand side. */
+typedef struct rg_coef {
+    double inv_m;  // 1/kg
+    double g;      // m/s^2
+    double it;     // kg m^2
+    double ia;     // kg m^2
+    double inv_it; // 1/(kg m^2)
+    double inv_ia; // 1/(kg m^2)
+} rg_coef;
+
+static inline void rg_coef_init(rg_coef *c, const rg_params *p)
+{
+    c->inv_m = 1.0 / p->mass;
+    c->g = p->gravity;
+    c->it = p->inertia_t;
+    c->ia = p->inertia_a;
+    c->inv_it = 1.0 / p->inertia_t;
+    c->inv_ia = 1.0 / p->inertia_a;
+}
+
+/* ds = f(s) under body force F and moment M. One division (1/cos theta). */
+static inline void rg_rhs(const rg_coef *c, const double F[3], const double M[3], const double *s, double *ds)
+{
+    double sps, cps, sth, cth, sph, cph;
+    rg_sincos(s[RG_PSI], &sps, &cps);
+    rg_sincos(s[RG_THETA], &sth, &cth);
+    rg_sincos(s[RG_PHI], &sph, &cph);
+    double dps = s[RG_DPSI], dth = s[RG_DTHETA], dph = s[RG_DPHI];
+    // Translational (2a-2c): R * F / m - g e_x, with R = Rz(psi) Ry(theta) Rx(phi).
+    double r00 = cps * cth, r01 = cps * sth * sph - sps * cph, r02 = cps * sth * cph + sps * sph;
+    double r10 = sps * cth, r11 = sps * sth * sph + cps * cph, r12 = sps * sth * cph - cps * sph;
+    double r20 = -sth, r21 = cth * sph, r22 = cth * cph;
+    ds[RG_X] = s[RG_VX];
+    ds[RG_Y] = s[RG_VY];
+    ds[RG_Z] = s[RG_VZ];
+    ds[RG_VX] = (r00 * F[0] + r01 * F[1] + r02 * F[2]) * c->inv_m - c->g;
+    ds[RG_VY] = (r10 * F[0] + r11 * F[1] + r12 * F[2]) * c->inv_m;
+    ds[RG_VZ] = (r20 * F[0] + r21 * F[1] + r22 * F[2]) * c->inv_m;
+    // Rotational (2d-2f), as printed.
+    double inv_cth = 1.0 / cth;
+    double n = M[2] * cph + M[1] * sph + c->ia * (dph * dth - dps * dth * sth) + 2.0 * c->it * dps * dth * sth;
+    double psidd = n * c->inv_it * inv_cth;
+    double thetadd = (0.5 * (c->ia - c->it) * dps * dps * (2.0 * sth * cth) - c->ia * dph * dps * cth + M[1] * cph -
+                      M[2] * sph) * c->inv_it;
+    double phidd = M[0] * c->inv_ia + dps * dth * cth + sth * psidd;
+    ds[RG_PSI] = dps;
+    ds[RG_THETA] = dth;
+    ds[RG_PHI] = dph;
+    ds[RG_DPSI] = psidd;
+    ds[RG_DTHETA] = thetadd;
+    ds[RG_DPHI] = phidd;
+}
+
+/* One explicit Euler step of h seconds, in place. */
+static inline void rg_euler_step(const rg_coef *c, const double F[3], const double M[3], double h, double *s)
+{
+    double k[RG_NSTATE];
+    rg_rhs(c, F, M, s, k);
+    for (int j = 0; j < RG_NSTATE; j++)
+        s[j] = s[j] + h * k[j];
+}
+
+/* One classical Runge-Kutta step of h seconds, in place. */
+static inline void rg_rk4_step(const rg_coef *c, const double F[3], const double M[3], double h, double *s)
+{
+    double k[RG_NSTATE], acc[RG_NSTATE], tmp[RG_NSTATE];
+    double h2 = 0.5 * h, h6 = h / 6.0;
+    rg_rhs(c, F, M, s, k);
+    for (int j = 0; j < RG_NSTATE; j++) {
+        acc[j] = k[j];
+        tmp[j] = s[j] + h2 * k[j];
+    }
+    rg_rhs(c, F, M, tmp, k);
+    for (int j = 0; j < RG_NSTATE; j++) {
+        acc[j] = acc[j] + 2.0 * k[j];
+        tmp[j] = s[j] + h2 * k[j];
+    }
+    rg_rhs(c, F, M, tmp, k);
+    for (int j = 0; j < RG_NSTATE; j++) {
+        acc[j] = acc[j] + 2.0 * k[j];
+        tmp[j] = s[j] + h * k[j];
+    }
+    rg_rhs(c, F, M, tmp, k);
+    for (int j = 0; j < RG_NSTATE; j++)
+        s[j] = s[j] + h6 * (acc[j] + k[j]);
+}
+
+/* Applies the launch pad after an integration step from prev to s. Before lift-off the pad holds
+ * the rocket (X = 0, no translation) while X would go below it. Returns 1 when the rocket, once
+ * lifted off, is back at X <= 0: a crash. */
+static inline int rg_pad_apply(double *s, const double *prev, int *lifted)
+{
+    if (*lifted)
+        return s[RG_X] <= 0.0;
+    if (s[RG_X] > 0.0) {
+        *lifted = 1;
+        return 0;
+    }
+    s[RG_X] = 0.0;
+    s[RG_Y] = prev[RG_Y];
+    s[RG_Z] = prev[RG_Z];
+    s[RG_VX] = 0.0;
+    s[RG_VY] = 0.0;
+    s[RG_VZ] = 0.0;
+    return 0;
+}
+
+#endif

@@ -1,0 +1,165 @@
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "jsonutil.h"
+#include "rocketgym/error.h"
+#include "rocketgym/schedule.h"
+#include "schedule_internal.h"
+
+/* Largest schedule file accepted, in bytes. */
+#define RG_MAX_SCHEDULE_BYTES (64u << 20)
+
+void rg_schedule_free(rg_schedule *s)
+{
+    if (!s)
+        return;
+    free(s->t);
+    free(s->mask);
+    s->t = NULL;
+    s->mask = NULL;
+    s->n = 0;
+}
+
+int rg_schedule_append(rg_schedule *s, double t, uint32_t mask)
+{
+    if (!(t >= 0) || !isfinite(t) || (s->n > 0 && !(t > s->t[s->n - 1])) || s->n >= RG_MAX_SEGMENTS)
+        return RG_EINVAL;
+    // Grow by doubling: capacity is the next power of two at or above n.
+    int n = s->n;
+    if ((n & (n - 1)) == 0) {
+        size_t cap = n ? 2 * (size_t)n : 1;
+        double *t2 = realloc(s->t, cap * sizeof *t2);
+        if (!t2)
+            return RG_ENOMEM;
+        s->t = t2;
+        uint32_t *m2 = realloc(s->mask, cap * sizeof *m2);
+        if (!m2)
+            return RG_ENOMEM;
+        s->mask = m2;
+    }
+    s->t[n] = t;
+    s->mask[n] = mask;
+    s->n = n + 1;
+    return RG_OK;
+}
+
+int rg_schedule_constant(rg_schedule *out, uint32_t mask)
+{
+    memset(out, 0, sizeof *out);
+    return rg_schedule_append(out, 0.0, mask);
+}
+
+uint32_t rg_schedule_mask_at(const rg_schedule *s, long k, double dt)
+{
+    // Segment i is in force from the first step at or after t[i] (to within 1e-9 of a step).
+    double pos = (double)k + 1e-9;
+    int lo = 0, hi = s->n - 1, found = -1;
+    while (lo <= hi) {
+        int mid = lo + (hi - lo) / 2;
+        if (s->t[mid] / dt <= pos) {
+            found = mid;
+            lo = mid + 1;
+        } else {
+            hi = mid - 1;
+        }
+    }
+    return found < 0 ? 0u : s->mask[found];
+}
+
+int rg_schedule_from_json(const rg_jctx *ctx, const cJSON *segments, const char *path, const rg_model *m,
+                          rg_schedule *out)
+{
+    static const char *const keys[] = {"t", "engines", NULL};
+    char sp[256], sub[256], el[256];
+    memset(out, 0, sizeof *out);
+    if (!segments)
+        return rg_jfail(ctx, RG_ECONFIG, path, "missing required key");
+    if (!cJSON_IsArray(segments))
+        return rg_jfail(ctx, RG_ECONFIG, path, "expected an array of segments");
+    int count = cJSON_GetArraySize(segments);
+    if (count == 0)
+        return rg_jfail(ctx, RG_ECONFIG, path, "needs at least one segment");
+    if (count > RG_MAX_SEGMENTS)
+        return rg_jfail(ctx, RG_ELIMIT, path, "%d segments, over the limit of %d", count, RG_MAX_SEGMENTS);
+    int i = 0, rc = RG_OK;
+    for (const cJSON *seg = segments->child; seg; seg = seg->next, i++) {
+        double t;
+        rg_jpath_index(sp, sizeof sp, path, i);
+        if ((rc = rg_jobject(ctx, seg, sp)) || (rc = rg_jkeys(ctx, seg, sp, keys)) ||
+            (rc = rg_jnumber(ctx, seg, "t", sp, 1, 0, &t)))
+            break;
+        rg_jpath(sub, sizeof sub, sp, "t");
+        if (t < 0) {
+            rc = rg_jfail(ctx, RG_ECONFIG, sub, "must not be negative, got %g", t);
+            break;
+        }
+        if (out->n > 0 && !(t > out->t[out->n - 1])) {
+            rc = rg_jfail(ctx, RG_ECONFIG, sub, "times must increase: %g follows %g", t, out->t[out->n - 1]);
+            break;
+        }
+        const cJSON *eng = cJSON_GetObjectItemCaseSensitive(seg, "engines");
+        rg_jpath(sub, sizeof sub, sp, "engines");
+        if (!eng) {
+            rc = rg_jfail(ctx, RG_ECONFIG, sub, "missing required key");
+            break;
+        }
+        if (!cJSON_IsArray(eng)) {
+            rc = rg_jfail(ctx, RG_ECONFIG, sub, "expected an array of engine names");
+            break;
+        }
+        uint32_t mask = 0;
+        int j = 0;
+        for (const cJSON *e = eng->child; e; e = e->next, j++) {
+            rg_jpath_index(el, sizeof el, sub, j);
+            if (!cJSON_IsString(e)) {
+                rc = rg_jfail(ctx, RG_ECONFIG, el, "expected an engine name");
+                break;
+            }
+            int idx = rg_model_engine_index(m, e->valuestring);
+            if (idx < 0) {
+                rc = rg_jfail(ctx, RG_ECONFIG, el, "unknown engine '%.40s'", e->valuestring);
+                break;
+            }
+            mask |= 1u << idx;
+        }
+        if (rc)
+            break;
+        if ((rc = rg_schedule_append(out, t, mask))) {
+            rc = rg_jfail(ctx, rc, sp, "out of memory");
+            break;
+        }
+    }
+    if (rc)
+        rg_schedule_free(out);
+    return rc;
+}
+
+int rg_schedule_parse(const char *json, size_t len, const char *name, const rg_model *m, rg_schedule *out,
+                      char *err, size_t errlen)
+{
+    static const char *const keys[] = {"segments", "seed", "altitude", "dt", "config", "description", NULL};
+    rg_jctx ctx = {name ? name : "<schedule>", err, errlen};
+    cJSON *root;
+    memset(out, 0, sizeof *out);
+    int rc = rg_jparse(&ctx, json, len, &root);
+    if (rc)
+        return rc;
+    if (!(rc = rg_jobject(&ctx, root, NULL)) && !(rc = rg_jkeys(&ctx, root, "", keys)))
+        rc = rg_schedule_from_json(&ctx, cJSON_GetObjectItemCaseSensitive(root, "segments"), "segments", m, out);
+    cJSON_Delete(root);
+    return rc;
+}
+
+int rg_schedule_load(const char *path, const rg_model *m, rg_schedule *out, char *err, size_t errlen)
+{
+    char *text;
+    size_t len;
+    memset(out, 0, sizeof *out);
+    int rc = rg_read_file(path, RG_MAX_SCHEDULE_BYTES, &text, &len, err, errlen);
+    if (rc)
+        return rc;
+    rc = rg_schedule_parse(text, len, path, m, out, err, errlen);
+    free(text);
+    return rc;
+}

@@ -1,0 +1,115 @@
+/* The gym-like environment: reset/step over randomized take-offs. One environment's state is
+ * separate from the (shared, immutable) model; distinct environments may be used from distinct
+ * threads at once. Single environments and the vector API share one step kernel, so the same
+ * seed gives bit-identical episodes through either. */
+#ifndef RG_ENV_H
+#define RG_ENV_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "rocketgym/export.h"
+#include "rocketgym/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Why an episode failed (terminated). */
+enum {
+    RG_FAILURE_NONE = 0,      // not failed (running, or truncated at the horizon)
+    RG_FAILURE_TILT = 1,      // tilt beyond task.tilt_limit
+    RG_FAILURE_CRASH = 2,     // fell back onto the pad after lift-off
+    RG_FAILURE_NONFINITE = 3  // the state stopped being finite
+};
+
+/* Returns a static name for a failure reason ("none", "tilt", "crash", "nonfinite"). */
+RG_API const char *rg_failure_name(int failure);
+
+/* What a step or reset reports beside the observation. */
+typedef struct rg_info {
+    double altitude;       // m, X after the step
+    double max_altitude;   // m, largest X so far this episode
+    double time;           // s since reset
+    double tilt;           // rad, angle between the body axis and the vertical
+    double bound;          // m, 1/2 (F/m - g) T^2 for this episode's rocket and horizon (0 if F/m <= g)
+    double horizon;        // s, this episode's truncation time T
+    double episode_return; // sum of this episode's rewards so far (double precision)
+    uint32_t fired;        // engines that fired during the step, always-on included (config bits)
+    int32_t steps;         // steps since reset
+    int32_t failure;       // RG_FAILURE_*
+    int32_t episodes;      // episodes this environment has started (resets, autoresets included)
+} rg_info;
+
+/* Returns sizeof(rg_info), so bindings can check their layout. */
+RG_API size_t rg_info_size(void);
+
+/* Returns the number of fields of the flat info record (see rg_env_step_flat). */
+RG_API int rg_info_field_count(void);
+
+/* Returns the name of flat info field i ("altitude", ...), or NULL; static. */
+RG_API const char *rg_info_field_name(int i);
+
+/* Returns the observation length of environments of m. */
+RG_API int rg_obs_size(const rg_model *m);
+
+/* Returns the name of observation element i, or NULL; owned by the model (static text). */
+RG_API const char *rg_obs_name(const rg_model *m, int i);
+
+/* Writes the bounds that observation element i always lies within (+-INFINITY when unbounded). */
+RG_API int rg_obs_bounds(const rg_model *m, int i, double *lo, double *hi);
+
+/* Returns k, the number of controllable (not always-on) engines. */
+RG_API int rg_action_bits(const rg_model *m);
+
+/* Returns 2^k, the size of the Discrete action space. */
+RG_API int rg_action_count(const rg_model *m);
+
+/* Returns the engine index (config order) that action bit b fires, or -1. */
+RG_API int rg_action_engine(const rg_model *m, int bit);
+
+typedef struct rg_env rg_env;
+
+/* Creates an environment of model m (which must outlive it). The caller frees *out with
+ * rg_env_free. On failure returns a negative code and writes a message into err (may be NULL). */
+RG_API int rg_env_create(const rg_model *m, rg_env **out, char *err, size_t errlen);
+
+/* Frees an environment; NULL is allowed. */
+RG_API void rg_env_free(rg_env *env);
+
+/* Returns the environment's model. */
+RG_API const rg_model *rg_env_model(const rg_env *env);
+
+/* Seeds the environment's PRNG with seed, samples a new episode, and writes the first
+ * observation (rg_obs_size floats). info may be NULL. */
+RG_API int rg_env_reset(rg_env *env, uint64_t seed, float *obs, rg_info *info);
+
+/* Samples a new episode from the PRNG's current stream (no reseed). info may be NULL. */
+RG_API int rg_env_reset_next(rg_env *env, float *obs, rg_info *info);
+
+/* Advances one step under action (a bitmask over the controllable engines, 0..2^k-1).
+ * Writes the observation, the reward (m of altitude gained, less costs; minus the return so far
+ * on a forfeited failure), and the flags. Any output pointer but obs may be NULL. Returns
+ * RG_ERANGE for an action outside the space (state untouched), RG_ESTATE before the first reset
+ * or after the episode ended. */
+RG_API int rg_env_step(rg_env *env, int32_t action, float *obs, float *reward, uint8_t *terminated,
+                       uint8_t *truncated, rg_info *info);
+
+/* Bindings' step: out receives 3 + rg_info_field_count() doubles: reward, terminated,
+ * truncated, then the info fields in rg_info_field_name order. */
+RG_API int rg_env_step_flat(rg_env *env, int32_t action, float *obs, double *out);
+
+/* Bindings' reset: reseed != 0 seeds with seed first (rg_env_reset), else rg_env_reset_next.
+ * out receives rg_info_field_count() doubles. */
+RG_API int rg_env_reset_flat(rg_env *env, int reseed, uint64_t seed, float *obs, double *out);
+
+/* Writes the current state (12 doubles) and, if params is non-NULL, this episode's parameters. */
+RG_API int rg_env_state(const rg_env *env, double state[12], rg_params *params);
+
+/* Writes the info of the last step or reset. */
+RG_API int rg_env_info(const rg_env *env, rg_info *info);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

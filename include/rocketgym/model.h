@@ -1,0 +1,100 @@
+/* The model: a parsed, validated config. Immutable once built; one model may serve many
+ * environments and threads at once, and must outlive every object made from it. */
+#ifndef RG_MODEL_H
+#define RG_MODEL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "rocketgym/export.h"
+#include "rocketgym/physics.h"
+#include "rocketgym/rng.h"
+
+/* Size of an error buffer that holds any message the library writes. */
+#define RG_ERRLEN 512
+/* Largest config file accepted, in bytes. */
+#define RG_MAX_CONFIG_BYTES (1u << 20)
+/* Longest engine name, in bytes, without the terminating NUL. */
+#define RG_MAX_NAME 31
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct rg_model rg_model;
+
+/* Failure handling of the environment (config "task.failure"). */
+enum { RG_FAIL_FORFEIT = 0, RG_FAIL_PENALTY = 1 };
+
+/* Loads a config: a file path, or "builtin:NAME" for an embedded one. On success *out is a new
+ * model the caller frees with rg_model_free. On failure returns a negative code and writes a
+ * one-line message "FILE: path.to.key: what is wrong" into err (err may be NULL). */
+RG_API int rg_model_load(const char *spec, rg_model **out, char *err, size_t errlen);
+
+/* Like rg_model_load, from JSON text of len bytes; name labels messages (may be NULL). */
+RG_API int rg_model_parse(const char *json, size_t len, const char *name, rg_model **out,
+                          char *err, size_t errlen);
+
+/* Returns the embedded config text named name ("paper", "takeoff", "takeoff-hard",
+ * "sensitivity"), or NULL; static, never freed. */
+RG_API const char *rg_builtin_config(const char *name);
+
+/* Returns the name of the index-th embedded config, or NULL past the end; static. */
+RG_API const char *rg_builtin_name(int index);
+
+/* Frees a model; NULL is allowed. */
+RG_API void rg_model_free(rg_model *m);
+
+/* Returns the config's label (file path or "builtin:NAME"); owned by the model. */
+RG_API const char *rg_model_label(const rg_model *m);
+
+/* Returns the config's JSON text exactly as loaded; owned by the model. */
+RG_API const char *rg_model_source(const rg_model *m);
+
+/* Returns the number of engines. */
+RG_API int rg_model_engine_count(const rg_model *m);
+
+/* Returns engine i's name, or NULL when i is out of range; owned by the model. */
+RG_API const char *rg_model_engine_name(const rg_model *m, int i);
+
+/* Returns 1 when engine i is always on, 0 when it is controllable, -1 when i is out of range. */
+RG_API int rg_model_engine_always_on(const rg_model *m, int i);
+
+/* Returns the index of the engine called name, or -1. */
+RG_API int rg_model_engine_index(const rg_model *m, const char *name);
+
+/* Returns the bitmask of always-on engines. */
+RG_API uint32_t rg_model_always_on_mask(const rg_model *m);
+
+/* Returns the integration step dt (s). */
+RG_API double rg_model_dt(const rg_model *m);
+
+/* Returns the number of integrator substeps per step (>= 1). */
+RG_API int rg_model_substeps(const rg_model *m);
+
+/* Returns RG_EULER or RG_RK4. */
+RG_API int rg_model_integrator(const rg_model *m);
+
+/* Returns 1 when the launch pad is on. */
+RG_API int rg_model_ground(const rg_model *m);
+
+/* Returns 1 when engine i has a finite cold-gas budget, else 0. */
+RG_API int rg_model_engine_has_budget(const rg_model *m, int i);
+
+/* Returns RG_FAIL_FORFEIT or RG_FAIL_PENALTY, and writes the penalty and the per-firing cost. */
+RG_API int rg_model_failure(const rg_model *m, double *penalty, double *thruster_cost);
+
+/* Returns 1 when any value of the config is a distribution. */
+RG_API int rg_model_is_random(const rg_model *m);
+
+/* Writes the nominal parameters: each distribution's mode (triangular), mean (uniform, normal)
+ * or first choice. */
+RG_API void rg_model_nominal(const rg_model *m, rg_params *out);
+
+/* Writes parameters with every distribution sampled from rng, in config order. */
+RG_API void rg_model_sample(const rg_model *m, rg_rng *rng, rg_params *out);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

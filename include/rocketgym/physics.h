@@ -1,0 +1,80 @@
+/* The paper's 6-DOF rigid-body model: state, parameters, equations of motion and integrators.
+ * Frames: inertial X is altitude (up), Y and Z horizontal; body x is the rocket's axis.
+ * Euler angles ZYX: R = Rz(psi) Ry(theta) Rx(phi) maps body vectors to inertial ones. */
+#ifndef RG_PHYSICS_H
+#define RG_PHYSICS_H
+
+#include <stdint.h>
+
+#include "rocketgym/export.h"
+
+#define RG_NSTATE 12
+#define RG_MAX_ENGINES 16
+
+/* Indices into a state vector, as in the paper's eq. (1). */
+enum {
+    RG_X = 0, RG_Y, RG_Z, RG_VX, RG_VY, RG_VZ,
+    RG_PSI, RG_THETA, RG_PHI, RG_DPSI, RG_DTHETA, RG_DPHI
+};
+
+/* Integrators. */
+enum { RG_EULER = 0, RG_RK4 = 1 };
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The concrete parameters of one flight: a config with every distribution resolved to a number. */
+typedef struct rg_params {
+    double mass;                          // kg
+    double height;                        // m (documentation and the sensitivity study's lever arm)
+    double inertia_t;                     // kg m^2, transverse moment of inertia I_t
+    double inertia_a;                     // kg m^2, axial moment of inertia I_a
+    double gravity;                       // m/s^2, along -X
+    int n_engines;                        // engines in config order
+    uint32_t always_on;                   // bit i set: engine i always fires
+    double force[RG_MAX_ENGINES][3];      // N, body frame
+    double position[RG_MAX_ENGINES][3];   // m, from the centre of mass, body frame
+    double budget[RG_MAX_ENGINES];        // s of firing allowed; INFINITY when unlimited
+    double initial[RG_NSTATE];            // initial state (m, m/s, rad, rad/s)
+    double duration;                      // s, flight length (the environment's horizon)
+    double tilt_limit;                    // rad, environment failure threshold
+} rg_params;
+
+/* Returns the state names used in CSV and JSON ("x", "y", ..., "dphi"); static, index 0..11. */
+RG_API const char *rg_state_name(int index);
+
+/* Writes the total body force F (N) and moment M = sum r x F (N m) of the engines in mask. */
+RG_API void rg_wrench(const rg_params *p, uint32_t mask, double F[3], double M[3]);
+
+/* Writes ds/dt for state s under body force F and moment M (eqs. 2a-2f, eq. 2b corrected). */
+RG_API void rg_derivative(const rg_params *p, const double F[3], const double M[3],
+                          const double s[RG_NSTATE], double ds[RG_NSTATE]);
+
+/* Advances s in place by h seconds with a fixed wrench, with RG_EULER or RG_RK4. */
+RG_API void rg_integrate(const rg_params *p, int integrator, const double F[3], const double M[3],
+                         double h, double s[RG_NSTATE]);
+
+/* Returns the tilt (rad): the angle between the body axis and the vertical. */
+RG_API double rg_tilt(const double s[RG_NSTATE]);
+
+/* Writes the body rates p, q, r (rad/s) of state s. */
+RG_API void rg_body_rates(const double s[RG_NSTATE], double pqr[3]);
+
+/* Writes the inertial angular momentum R diag(I_a, I_t, I_t) [p q r] (kg m^2/s). */
+RG_API void rg_angular_momentum(const rg_params *p, const double s[RG_NSTATE], double L[3]);
+
+/* Returns the rotational kinetic energy (J). */
+RG_API double rg_rotational_energy(const rg_params *p, const double s[RG_NSTATE]);
+
+/* Writes the rotation matrix R(psi, theta, phi), row-major, body to inertial. */
+RG_API void rg_rotation(double psi, double theta, double phi, double R[3][3]);
+
+/* Returns the vertical-flight altitude 1/2 (F/m - g) T^2 of the always-on engines' axial
+ * force over T seconds, or 0 when thrust does not exceed weight. */
+RG_API double rg_vertical_bound(const rg_params *p, double T);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,71 @@
+/* Deterministic flights of one rocket under a firing schedule (the simulate tool's engine). */
+#ifndef RG_SIM_H
+#define RG_SIM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "rocketgym/export.h"
+#include "rocketgym/model.h"
+#include "rocketgym/schedule.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* How a flight ended. */
+enum {
+    RG_EVENT_NONE = 0,      // ran for its whole duration
+    RG_EVENT_CRASH = 1,     // fell back onto the pad after lift-off
+    RG_EVENT_NONFINITE = 2, // the state stopped being finite
+    RG_EVENT_GIMBAL = 3     // pitch reached +-90 degrees, where Euler angles are singular
+};
+
+/* Returns a static name for an event ("none", "crash", "nonfinite", "gimbal_lock"). */
+RG_API const char *rg_event_name(int event);
+
+/* How to integrate. */
+typedef struct rg_sim_opts {
+    double dt;       // s, step (rows are one step apart)
+    double duration; // s
+    int integrator;  // RG_EULER or RG_RK4
+    int substeps;    // integrator steps per step, >= 1
+    int ground;      // 1: the launch pad holds the rocket until lift-off
+} rg_sim_opts;
+
+/* Fills opts from the model's sim section, with duration = p->duration. */
+RG_API void rg_sim_opts_from_model(const rg_model *m, const rg_params *p, rg_sim_opts *opts);
+
+/* Called once per row: time, state, its derivative under the engines firing during the next
+ * step, and their mask. A non-zero return stops the flight and is returned by rg_simulate. */
+typedef int (*rg_row_fn)(void *user, double t, const double s[RG_NSTATE], const double ds[RG_NSTATE],
+                         uint32_t mask);
+
+typedef struct rg_sim_result {
+    long steps;                 // steps integrated
+    double max_altitude;        // m, largest X over the rows
+    double final_state[RG_NSTATE];
+    int event;                  // RG_EVENT_*
+    double event_time;          // s, when the event happened (the end time otherwise)
+} rg_sim_result;
+
+/* Flies p from p->initial under schedule (always-on engines are added). row may be NULL.
+ * Returns 0, RG_EINVAL for bad options, or row's non-zero return. */
+RG_API int rg_simulate(const rg_params *p, const rg_sim_opts *opts, const rg_schedule *schedule, rg_row_fn row,
+                       void *user, rg_sim_result *out);
+
+/* Writes the engine mask of the paper's situation n (Table I: 1 = M1D+T1+T2, 2 = M1D, 3 = M1D+T1,
+ * 4 = M1D+T2), found by engine name in m. Returns 0, or RG_EINVAL with a message in err. */
+RG_API int rg_situation_mask(const rg_model *m, int n, uint32_t *mask, char *err, size_t errlen);
+
+/* Parses a comma-separated list of engine names into a mask. Returns 0, or RG_EINVAL naming the
+ * unknown engine in err. */
+RG_API int rg_engine_list_mask(const rg_model *m, const char *list, uint32_t *mask, char *err, size_t errlen);
+
+/* Writes the firing engines of mask as "M1D+T1" into buf ("none" when empty). */
+RG_API void rg_mask_names(const rg_model *m, uint32_t mask, char *buf, size_t len);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

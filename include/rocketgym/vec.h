@@ -1,0 +1,73 @@
+/* The vector API: N environments stepped in one call over caller-owned contiguous buffers,
+ * optionally on persistent worker threads. Environment i of rg_vec_reset(seed) is seeded with
+ * seed + i (Gymnasium's convention), so it equals a single environment reset with seed + i, step
+ * for step, whatever the thread count. No allocation and no copies per step. */
+#ifndef RG_VEC_H
+#define RG_VEC_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "rocketgym/env.h"
+#include "rocketgym/export.h"
+#include "rocketgym/model.h"
+
+/* Most environments in one vector, and most worker threads. */
+#define RG_MAX_VEC_ENVS (1 << 24)
+#define RG_MAX_THREADS 256
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* What happens to an environment whose episode ended. */
+enum {
+    /* Gymnasium's default, next-step: the step after the one that returned terminated or
+     * truncated ignores that environment's action, resets it (its PRNG stream continues), and
+     * returns the first observation of the new episode with reward 0 and both flags 0. */
+    RG_AUTORESET_NEXT_STEP = 0,
+    /* An ended environment is held: later steps leave it unchanged and return its final
+     * observation, reward 0, and the flags it ended with. rg_vec_reset starts it again. */
+    RG_AUTORESET_DISABLED = 1
+};
+
+typedef struct rg_vec rg_vec;
+
+/* Creates n environments of m (which must outlive them) stepped by threads workers (1 means the
+ * calling thread only; workers persist until rg_vec_free). Frees with rg_vec_free. */
+RG_API int rg_vec_create(const rg_model *m, int n, int threads, rg_vec **out, char *err, size_t errlen);
+
+/* Frees the vector and joins its workers; NULL is allowed. */
+RG_API void rg_vec_free(rg_vec *v);
+
+/* Returns the number of environments. */
+RG_API int rg_vec_size(const rg_vec *v);
+
+/* Returns the number of threads stepping (>= 1). */
+RG_API int rg_vec_threads(const rg_vec *v);
+
+/* Sets RG_AUTORESET_NEXT_STEP (default) or RG_AUTORESET_DISABLED. */
+RG_API int rg_vec_set_autoreset(rg_vec *v, int mode);
+
+/* Resets every environment, i with seed + i; writes n x rg_obs_size observations. */
+RG_API int rg_vec_reset(rg_vec *v, uint64_t seed, float *obs);
+
+/* Resets every environment i with seeds[i]. */
+RG_API int rg_vec_reset_seeds(rg_vec *v, const uint64_t *seeds, float *obs);
+
+/* Steps all n environments: actions[n] in, obs[n x obs_size], rewards[n], terminated[n],
+ * truncated[n] out (rewards, terminated, truncated may be NULL). Returns RG_ERANGE, stepping
+ * nothing, if any action is outside the space; RG_ESTATE before the first reset. */
+RG_API int rg_vec_step(rg_vec *v, const int32_t *actions, float *obs, float *rewards, uint8_t *terminated,
+                       uint8_t *truncated);
+
+/* Writes environment i's info as of the last step (for an ended one: its final step). */
+RG_API int rg_vec_info(const rg_vec *v, int i, rg_info *info);
+
+/* Writes environment i's state (12 doubles) and, if non-NULL, its episode parameters. */
+RG_API int rg_vec_state(const rg_vec *v, int i, double state[12], rg_params *params);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,4 @@
+rg_cmocka(test_smoke SOURCES test_smoke.c TESTS
+  version_matches_header
+  every_builtin_config_loads
+)

@@ -1,0 +1,33 @@
+/* The library links and reports its version. */
+#include "runner.h"
+#include "rocketgym/rocketgym.h"
+
+static void version_matches_header(void **state)
+{
+    (void)state;
+    assert_string_equal(rg_version(), RG_VERSION_STRING);
+    assert_int_equal(rg_version_number(), RG_VERSION_MAJOR * 10000 + RG_VERSION_MINOR * 100 + RG_VERSION_PATCH);
+}
+
+static void every_builtin_config_loads(void **state)
+{
+    (void)state;
+    int count = 0;
+    for (int i = 0; rg_builtin_name(i); i++, count++) {
+        char spec[64], err[RG_ERRLEN];
+        rg_model *m = NULL;
+        snprintf(spec, sizeof spec, "builtin:%s", rg_builtin_name(i));
+        int rc = rg_model_load(spec, &m, err, sizeof err);
+        if (rc)
+            fail_msg("%s", err);
+        rg_model_free(m);
+    }
+    assert_true(count >= 3);
+}
+
+static const struct CMUnitTest tests[] = {
+    cmocka_unit_test(version_matches_header),
+    cmocka_unit_test(every_builtin_config_loads),
+};
+
+RG_TEST_MAIN(tests)
