@@ -1,4 +1,5 @@
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -130,6 +131,7 @@ static int parse_engines(builder *b, const cJSON *root)
                 return rg_jfail(&b->ctx, RG_ECONFIG, rg_jpath(sub, sizeof sub, path, "name"),
                                 "duplicate engine name '%s' (also engines[%d])", name, j);
         strcpy(m->names[i], name);
+        snprintf(m->budget_names[i], sizeof m->budget_names[i], "budget_%s", name);
         if ((rc = vec3(b, e, "force", path, offsetof(rg_params, force) + (size_t)i * 3 * sizeof(double))))
             return rc;
         if ((rc = vec3(b, e, "position", path, offsetof(rg_params, position) + (size_t)i * 3 * sizeof(double))))

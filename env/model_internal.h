@@ -41,6 +41,7 @@ struct rg_model {
     double penalty;
     double thruster_cost;
     int random;
+    char budget_names[RG_MAX_ENGINES][RG_MAX_NAME + 8]; // "budget_NAME" observation names
     int n_slots;
     rg_slot *slots;
 };

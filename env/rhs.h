@@ -10,7 +10,7 @@
 #include "rocketgym/physics.h"
 
 /* sin and cos of x, within 2 ulp for |x| < 2^20 pi/2; NaN gives NaN. Branch-free. */
-static inline void rg_sincos(double x, double *s, double *c)
+static inline __attribute__((always_inline)) void rg_sincos(double x, double *s, double *c)
 {
     const double shifter = 0x1.8p52;
     double t = x * 0.63661977236758134308 + shifter; // 2/pi, round to nearest integer
@@ -37,10 +37,15 @@ static inline void rg_sincos(double x, double *s, double *c)
     cp = -1.38888888888741095749e-03 + z * cp;
     cp = 4.16666666666666019037e-02 + z * cp;
     double cr = (1.0 - 0.5 * z) + z * z * cp;
-    double s0 = (q & 1u) ? cr : sr;
-    double c0 = (q & 1u) ? sr : cr;
-    *s = (q & 2u) ? -s0 : s0;
-    *c = ((q + 1u) & 2u) ? -c0 : c0;
+    // Quadrant selection with bit operations (swap on odd q, negate), so loops vectorize.
+    uint64_t sb, cb;
+    memcpy(&sb, &sr, sizeof sb);
+    memcpy(&cb, &cr, sizeof cb);
+    uint64_t swap = 0u - (q & 1u);
+    uint64_t s0 = ((sb & ~swap) | (cb & swap)) ^ ((q & 2u) << 62);
+    uint64_t c0 = ((cb & ~swap) | (sb & swap)) ^ (((q + 1u) & 2u) << 62);
+    memcpy(s, &s0, sizeof s0);
+    memcpy(c, &c0, sizeof c0);
 }
 
 /* Per-flight constants of the right-hand side. */
@@ -64,7 +69,7 @@ static inline void rg_coef_init(rg_coef *c, const rg_params *p)
 }
 
 /* ds = f(s) under body force F and moment M. One division (1/cos theta). */
-static inline void rg_rhs(const rg_coef *c, const double F[3], const double M[3], const double *s, double *ds)
+static inline __attribute__((always_inline)) void rg_rhs(const rg_coef *c, const double F[3], const double M[3], const double *s, double *ds)
 {
     double sps, cps, sth, cth, sph, cph;
     rg_sincos(s[RG_PSI], &sps, &cps);
@@ -97,7 +102,7 @@ static inline void rg_rhs(const rg_coef *c, const double F[3], const double M[3]
 }
 
 /* One explicit Euler step of h seconds, in place. */
-static inline void rg_euler_step(const rg_coef *c, const double F[3], const double M[3], double h, double *s)
+static inline __attribute__((always_inline)) void rg_euler_step(const rg_coef *c, const double F[3], const double M[3], double h, double *s)
 {
     double k[RG_NSTATE];
     rg_rhs(c, F, M, s, k);
@@ -106,7 +111,7 @@ static inline void rg_euler_step(const rg_coef *c, const double F[3], const doub
 }
 
 /* One classical Runge-Kutta step of h seconds, in place. */
-static inline void rg_rk4_step(const rg_coef *c, const double F[3], const double M[3], double h, double *s)
+static inline __attribute__((always_inline)) void rg_rk4_step(const rg_coef *c, const double F[3], const double M[3], double h, double *s)
 {
     double k[RG_NSTATE], acc[RG_NSTATE], tmp[RG_NSTATE];
     double h2 = 0.5 * h, h6 = h / 6.0;

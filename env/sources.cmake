@@ -9,3 +9,10 @@ list(APPEND RG_SOURCES
   env/sim.c
   env/io.c
 )
+list(APPEND RG_SOURCES
+  env/spaces.c
+  env/batch.c
+  env/pool.c
+  env/env.c
+  env/vec.c
+)

@@ -1,0 +1,387 @@
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "batch.h"
+#include "rhs.h"
+#include "rocketgym/error.h"
+
+/* Arrays are blocked, [block][rows][RG_LANES]: element (row k, environment i). */
+#define AT(arr, rows, k, i) ((arr)[((size_t)((i) / RG_LANES) * (rows) + (size_t)(k)) * RG_LANES + (size_t)((i) % RG_LANES)])
+#define S_(k, i) AT(b->s, RG_NSTATE, k, i)
+#define CO_(k, i) AT(b->co, CO_N, k, i)
+#define FM_(k, i) AT(b->fm, 6, k, i)
+#define AUX_(k, i) AT(b->aux, AUX_N, k, i)
+
+int rg_batch_init(rg_batch *b, const rg_model *m, int n)
+{
+    memset(b, 0, sizeof *b);
+    if (!m || n < 1)
+        return RG_EINVAL;
+    b->m = m;
+    b->n = n;
+    b->stride = (n + RG_LANES - 1) / RG_LANES * RG_LANES;
+    b->obs_size = rg_obs_size(m);
+    b->bits = rg_action_bits(m);
+    for (int k = 0; k < b->bits; k++) {
+        b->engine_of_bit[k] = rg_action_engine(m, k);
+        if (rg_model_engine_has_budget(m, b->engine_of_bit[k]))
+            b->budget_bit[b->n_budget++] = k;
+    }
+    b->dt = rg_model_dt(m);
+    b->substeps = rg_model_substeps(m);
+    b->h = b->dt / b->substeps;
+    b->integrator = rg_model_integrator(m);
+    b->ground = rg_model_ground(m);
+    b->fail_mode = rg_model_failure(m, &b->penalty, &b->thruster_cost);
+    size_t row = (size_t)b->stride;
+    size_t doubles = row * (RG_NSTATE + CO_N + 6 + 2 + AUX_N);
+    double *all = calloc(doubles, sizeof(double));
+    b->lanes = calloc((size_t)n, sizeof *b->lanes);
+    if (!all || !b->lanes) {
+        free(all);
+        free(b->lanes);
+        b->lanes = NULL;
+        return RG_ENOMEM;
+    }
+    b->s = all;
+    b->co = b->s + RG_NSTATE * row;
+    b->fm = b->co + CO_N * row;
+    b->lifted = b->fm + 6 * row;
+    b->crash = b->lifted + row;
+    b->aux = b->crash + row;
+    // Padding lanes hold a harmless rocket so the vector loops never see 0/0.
+    for (int k = 0; k < CO_N; k++)
+        for (int i = 0; i < b->stride; i++)
+            CO_(k, i) = 1.0;
+    return RG_OK;
+}
+
+void rg_batch_free(rg_batch *b)
+{
+    free(b->s);
+    free(b->lanes);
+    memset(b, 0, sizeof *b);
+}
+
+/* Observation-side values of a state: cos(tilt), the inertial up vector's body y and z
+ * components, and the body rates. */
+static inline void aux_of(const double *st, double *a)
+{
+    double sps, cps, sth, cth, sph, cph;
+    rg_sincos(st[RG_PSI], &sps, &cps);
+    rg_sincos(st[RG_THETA], &sth, &cth);
+    rg_sincos(st[RG_PHI], &sph, &cph);
+    double dps = st[RG_DPSI], dth = st[RG_DTHETA], dph = st[RG_DPHI];
+    a[AUX_COS_TILT] = cps * cth;
+    a[AUX_UP_Y] = cps * sth * sph - sps * cph;
+    a[AUX_UP_Z] = cps * sth * cph + sps * sph;
+    a[AUX_P] = dph - dps * sth;
+    a[AUX_Q] = dth * cph + dps * cth * sph;
+    a[AUX_R] = -dth * sph + dps * cth * cph;
+}
+
+static inline float finite_or_zero(double v) { return isfinite(v) ? (float)v : 0.0f; }
+
+static void write_obs(const rg_batch *b, int i, float *o)
+{
+    const rg_lane *L = &b->lanes[i];
+    for (int j = 0; j < RG_NSTATE; j++)
+        o[j] = finite_or_zero(S_(j, i));
+    o[12] = (float)(1.0 - (double)L->steps / (double)L->horizon_steps);
+    for (int k = 1; k < AUX_N; k++)
+        o[12 + k] = finite_or_zero(AUX_(k, i));
+    for (int k = 0; k < b->n_budget; k++) {
+        int e = b->engine_of_bit[b->budget_bit[k]];
+        o[12 + AUX_N + k] = (float)(L->budget_left[e] / L->p.budget[e]);
+    }
+}
+
+void rg_batch_state(const rg_batch *b, int i, double *st)
+{
+    for (int j = 0; j < RG_NSTATE; j++)
+        st[j] = S_(j, i);
+}
+
+static inline void store_state(rg_batch *b, int i, const double *st)
+{
+    for (int j = 0; j < RG_NSTATE; j++)
+        S_(j, i) = st[j];
+}
+
+static void store_aux(rg_batch *b, int i)
+{
+    double st[RG_NSTATE], a[AUX_N];
+    rg_batch_state(b, i, st);
+    aux_of(st, a);
+    for (int k = 0; k < AUX_N; k++)
+        AUX_(k, i) = a[k];
+}
+
+/* Starts a new episode in lane i from its PRNG. */
+static void start_episode(rg_batch *b, int i, float *obs)
+{
+    rg_lane *L = &b->lanes[i];
+    rg_params *p = &L->p;
+    rg_model_sample(b->m, &L->rng, p);
+    rg_coef c;
+    rg_coef_init(&c, p);
+    CO_(CO_INV_M, i) = c.inv_m;
+    CO_(CO_G, i) = c.g;
+    CO_(CO_IT, i) = c.it;
+    CO_(CO_IA, i) = c.ia;
+    CO_(CO_INV_IT, i) = c.inv_it;
+    CO_(CO_INV_IA, i) = c.inv_ia;
+    store_state(b, i, p->initial);
+    b->lifted[i] = (!b->ground || p->initial[RG_X] > 0) ? 1.0 : 0.0;
+    b->crash[i] = 0.0;
+    for (int e = 0; e < p->n_engines; e++) {
+        double F[3], M[3];
+        rg_wrench(p, 1u << e, F, M);
+        memcpy(L->fm[e], F, sizeof F);
+        memcpy(L->fm[e] + 3, M, sizeof M);
+        L->budget_left[e] = p->budget[e];
+    }
+    L->cos_tilt_limit = cos(p->tilt_limit);
+    long hs = lround(p->duration / b->dt);
+    L->horizon_steps = (int32_t)(hs < 1 ? 1 : hs);
+    L->horizon = (double)L->horizon_steps * b->dt;
+    L->bound = rg_vertical_bound(p, L->horizon);
+    L->x_prev = p->initial[RG_X];
+    L->max_alt = p->initial[RG_X];
+    L->ret = 0;
+    L->steps = 0;
+    L->failure = RG_FAILURE_NONE;
+    L->fired = 0;
+    L->ended = 0;
+    L->reset_pending = 0;
+    L->episodes++;
+    store_aux(b, i);
+    if (obs)
+        write_obs(b, i, obs);
+}
+
+void rg_batch_reset(rg_batch *b, int i, uint64_t seed, float *obs)
+{
+    rg_rng_seed(&b->lanes[i].rng, seed);
+    b->lanes[i].episodes = 0;
+    start_episode(b, i, obs);
+}
+
+void rg_batch_reset_next(rg_batch *b, int i, float *obs) { start_episode(b, i, obs); }
+
+int rg_batch_check_actions(const rg_batch *b, const int32_t *actions, int n)
+{
+    int32_t limit = (int32_t)1 << b->bits;
+    for (int i = 0; i < n; i++)
+        if (actions[i] < 0 || actions[i] >= limit)
+            return i;
+    return -1;
+}
+
+/* Sums the wrench of lane i's firing engines into the fm rows; returns the engines fired. */
+static uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
+{
+    rg_lane *L = &b->lanes[i];
+    uint32_t mask = L->p.always_on;
+    for (int k = 0; k < b->bits; k++)
+        if ((action >> k) & 1) {
+            int e = b->engine_of_bit[k];
+            if (L->budget_left[e] > 0) {
+                mask |= 1u << e;
+                L->budget_left[e] = L->budget_left[e] > b->dt ? L->budget_left[e] - b->dt : 0.0;
+            }
+        }
+    double w[6] = {0, 0, 0, 0, 0, 0};
+    for (int e = 0; e < L->p.n_engines; e++)
+        if ((mask >> e) & 1u)
+            for (int k = 0; k < 6; k++)
+                w[k] += L->fm[e][k];
+    for (int k = 0; k < 6; k++)
+        FM_(k, i) = w[k];
+    L->x_prev = S_(RG_X, i);
+    return mask;
+}
+
+/* One integrator step of the RG_LANES environments of a block, with the pad. rk4 and ground
+ * are constants at each call site, so each combination compiles to a branch-free loop that the
+ * compiler vectorizes across the block's lanes. */
+static inline __attribute__((always_inline)) void integrate_block(double *restrict s, const double *restrict co,
+                                                                  const double *restrict fm, double *restrict lifted,
+                                                                  double *restrict crash, double h, const int rk4,
+                                                                  const int ground, const int lanes)
+{
+    for (int l = 0; l < lanes; l++) {
+        double st[RG_NSTATE], before[RG_NSTATE];
+        rg_coef c = {co[CO_INV_M * RG_LANES + l], co[CO_G * RG_LANES + l],     co[CO_IT * RG_LANES + l],
+                     co[CO_IA * RG_LANES + l],    co[CO_INV_IT * RG_LANES + l], co[CO_INV_IA * RG_LANES + l]};
+        double F[3] = {fm[0 * RG_LANES + l], fm[1 * RG_LANES + l], fm[2 * RG_LANES + l]};
+        double M[3] = {fm[3 * RG_LANES + l], fm[4 * RG_LANES + l], fm[5 * RG_LANES + l]};
+        for (int j = 0; j < RG_NSTATE; j++)
+            st[j] = before[j] = s[j * RG_LANES + l];
+        if (rk4)
+            rg_rk4_step(&c, F, M, h, st);
+        else
+            rg_euler_step(&c, F, M, h, st);
+        if (ground) {
+            // rg_pad_apply, written as selects so the loop stays branch-free.
+            double up = lifted[l];
+            int below = st[RG_X] <= 0.0;
+            int rest = up == 0.0 && below;
+            crash[l] = (up != 0.0 && below) ? 1.0 : crash[l];
+            lifted[l] = st[RG_X] > 0.0 ? 1.0 : up;
+            st[RG_X] = rest ? 0.0 : st[RG_X];
+            st[RG_Y] = rest ? before[RG_Y] : st[RG_Y];
+            st[RG_Z] = rest ? before[RG_Z] : st[RG_Z];
+            st[RG_VX] = rest ? 0.0 : st[RG_VX];
+            st[RG_VY] = rest ? 0.0 : st[RG_VY];
+            st[RG_VZ] = rest ? 0.0 : st[RG_VZ];
+        }
+        for (int j = 0; j < RG_NSTATE; j++)
+            s[j * RG_LANES + l] = st[j];
+    }
+}
+
+static inline __attribute__((always_inline)) void aux_block(const double *restrict s, double *restrict aux,
+                                                            const int lanes)
+{
+    for (int l = 0; l < lanes; l++) {
+        double st[RG_NSTATE], a[AUX_N];
+        for (int j = 0; j < RG_NSTATE; j++)
+            st[j] = s[j * RG_LANES + l];
+        aux_of(st, a);
+        for (int k = 0; k < AUX_N; k++)
+            aux[k * RG_LANES + l] = a[k];
+    }
+}
+
+static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, int blo, int bhi, const int rk4,
+                                                                   const int ground, const int lanes)
+{
+    for (int k = blo; k < bhi; k++)
+        integrate_block(b->s + (size_t)k * RG_NSTATE * RG_LANES, b->co + (size_t)k * CO_N * RG_LANES,
+                        b->fm + (size_t)k * 6 * RG_LANES, b->lifted + (size_t)k * RG_LANES,
+                        b->crash + (size_t)k * RG_LANES, b->h, rk4, ground, lanes);
+}
+
+static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int blo, int bhi, const int lanes)
+{
+    for (int k = 0; k < b->substeps; k++) {
+        if (b->integrator == RG_RK4) {
+            if (b->ground)
+                integrate_blocks(b, blo, bhi, 1, 1, lanes);
+            else
+                integrate_blocks(b, blo, bhi, 1, 0, lanes);
+        } else {
+            if (b->ground)
+                integrate_blocks(b, blo, bhi, 0, 1, lanes);
+            else
+                integrate_blocks(b, blo, bhi, 0, 0, lanes);
+        }
+    }
+    for (int k = blo; k < bhi; k++)
+        aux_block(b->s + (size_t)k * RG_NSTATE * RG_LANES, b->aux + (size_t)k * AUX_N * RG_LANES, lanes);
+}
+
+/* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by one step. Every lane computes
+ * the same IEEE operations whichever variant runs, so results never depend on the width, the
+ * instruction set or the thread split. A batch of one skips the padding lanes. */
+__attribute__((target_clones("avx512f", "avx2", "default"))) static void physics(rg_batch *b, int lo, int hi)
+{
+    int blo = lo / RG_LANES, bhi = (hi + RG_LANES - 1) / RG_LANES;
+    if (b->n == 1)
+        physics_lanes(b, blo, bhi, 1);
+    else
+        physics_lanes(b, blo, bhi, RG_LANES);
+}
+
+/* Scores lane i's step: failure, truncation, reward. Returns the reward. */
+static double finish_lane(rg_batch *b, int i, uint32_t mask)
+{
+    rg_lane *L = &b->lanes[i];
+    double sum = 0;
+    for (int j = 0; j < RG_NSTATE; j++)
+        sum += S_(j, i);
+    int finite = (sum - sum) == 0.0;
+    double x = S_(RG_X, i);
+    int fired = __builtin_popcount(mask & ~L->p.always_on);
+    double r = finite ? x - L->x_prev : 0.0;
+    r -= b->thruster_cost * fired;
+    L->steps++;
+    L->fired = mask;
+    int failure = !finite                                           ? RG_FAILURE_NONFINITE
+                  : b->crash[i] != 0.0                              ? RG_FAILURE_CRASH
+                  : AUX_(AUX_COS_TILT, i) < L->cos_tilt_limit ? RG_FAILURE_TILT
+                                                                    : RG_FAILURE_NONE;
+    if (failure) {
+        L->failure = failure;
+        L->ended = 1;
+        r = b->fail_mode == RG_FAIL_FORFEIT ? -L->ret : (finite ? r : 0.0) - b->penalty;
+    } else if (L->steps >= L->horizon_steps) {
+        L->ended = 2;
+    }
+    if (finite && x > L->max_alt)
+        L->max_alt = x;
+    L->ret += r;
+    if (L->ended)
+        rg_batch_state(b, i, L->final_state);
+    return r;
+}
+
+void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *obs, float *rewards,
+                   uint8_t *terminated, uint8_t *truncated, int mode)
+{
+    const int hold = mode == RG_BATCH_HOLD;
+    uint32_t masks[256];
+    for (int c0 = lo; c0 < hi; c0 += 256) {
+        int c1 = hi - c0 > 256 ? c0 + 256 : hi;
+        for (int i = c0; i < c1; i++) {
+            const rg_lane *L = &b->lanes[i];
+            int idle = L->reset_pending || (hold && L->ended);
+            masks[i - c0] = prepare_lane(b, i, idle ? 0 : actions[i]);
+        }
+        physics(b, c0, c1);
+        for (int i = c0; i < c1; i++) {
+            rg_lane *L = &b->lanes[i];
+            float *o = obs + (size_t)i * (size_t)b->obs_size;
+            double r = 0;
+            if (L->reset_pending) {
+                start_episode(b, i, o);
+            } else if (hold && L->ended) {
+                store_state(b, i, L->final_state);
+                store_aux(b, i);
+                write_obs(b, i, o);
+            } else {
+                r = finish_lane(b, i, masks[i - c0]);
+                write_obs(b, i, o);
+            }
+            if (rewards)
+                rewards[i] = (float)r;
+            if (terminated)
+                terminated[i] = L->ended == 1;
+            if (truncated)
+                truncated[i] = L->ended == 2;
+            if (mode == RG_BATCH_AUTORESET && L->ended)
+                L->reset_pending = 1;
+        }
+    }
+}
+
+void rg_batch_info(const rg_batch *b, int i, rg_info *info)
+{
+    const rg_lane *L = &b->lanes[i];
+    double st[RG_NSTATE];
+    rg_batch_state(b, i, st);
+    info->altitude = isfinite(st[RG_X]) ? st[RG_X] : 0.0;
+    info->max_altitude = L->max_alt;
+    info->time = (double)L->steps * b->dt;
+    double ct = AUX_(AUX_COS_TILT, i);
+    info->tilt = isfinite(ct) ? acos(fmax(-1.0, fmin(1.0, ct))) : 0.0;
+    info->bound = L->bound;
+    info->horizon = L->horizon;
+    info->episode_return = L->ret;
+    info->fired = L->fired;
+    info->steps = L->steps;
+    info->failure = L->failure;
+    info->episodes = L->episodes;
+}

@@ -1,0 +1,103 @@
+/* Internal: a batch of environments in structure-of-arrays layout, stepped by one kernel.
+ * A single environment is a batch of one, so both APIs compute bit-identical episodes. */
+#ifndef RG_BATCH_H
+#define RG_BATCH_H
+
+#include <stdint.h>
+
+#include "rocketgym/env.h"
+#include "rocketgym/model.h"
+#include "rocketgym/rng.h"
+
+/* Environments per block of the structure-of-arrays layout (one AVX-512 vector of doubles). */
+#define RG_LANES 8
+
+/* Per-step derived values the kernel computes beside the state. */
+enum { AUX_COS_TILT = 0, AUX_UP_Y, AUX_UP_Z, AUX_P, AUX_Q, AUX_R, AUX_N };
+
+/* Coefficients of one environment, structure of arrays. */
+enum { CO_INV_M = 0, CO_G, CO_IT, CO_IA, CO_INV_IT, CO_INV_IA, CO_N };
+
+/* Episode state of one environment (everything the vectorized loop does not touch). */
+typedef struct rg_lane {
+    rg_rng rng;
+    rg_params p;                      // this episode's parameters
+    double fm[RG_MAX_ENGINES][6];     // per engine: body force (N) and moment r x F (N m)
+    double budget_left[RG_MAX_ENGINES]; // s of firing left
+    double final_state[RG_NSTATE];    // the state an ended episode ended in
+    double cos_tilt_limit;            // cos(task.tilt_limit)
+    double x_prev;                    // m, X before the step
+    double max_alt;                   // m
+    double ret;                       // episode return so far
+    double bound;                     // m
+    double horizon;                   // s, horizon_steps * dt
+    int32_t horizon_steps;
+    int32_t steps;
+    int32_t failure;                  // RG_FAILURE_*
+    int32_t episodes;
+    uint32_t fired;
+    uint8_t ended;                    // 0 running, 1 terminated, 2 truncated
+    uint8_t reset_pending;            // autoreset at the next step
+} rg_lane;
+
+typedef struct rg_batch {
+    const rg_model *m;
+    int n;             // environments
+    int stride;        // n rounded up to a multiple of RG_LANES
+    int obs_size;
+    int bits;          // controllable engines
+    int engine_of_bit[RG_MAX_ENGINES];
+    int n_budget;      // controllable engines with a budget (they add observation elements)
+    int budget_bit[RG_MAX_ENGINES]; // action bit of the b-th budgeted engine
+    double dt;
+    double h;          // dt / substeps
+    int substeps;
+    int integrator;
+    int ground;
+    int fail_mode;
+    double penalty;
+    double thruster_cost;
+    // Blocked arrays, [stride / RG_LANES][rows][RG_LANES]:
+    double *s;         // rows RG_NSTATE: the state
+    double *co;        // rows CO_N: coefficients
+    double *fm;        // rows 6: this step's body force and moment
+    double *lifted;    // rows 1: 1 once off the pad
+    double *crash;     // rows 1: 1 when the step ended back on the pad
+    double *aux;       // rows AUX_N
+    rg_lane *lanes;    // [n]
+} rg_batch;
+
+/* Allocates a batch of n environments of m. Returns 0, RG_ENOMEM or RG_EINVAL. */
+int rg_batch_init(rg_batch *b, const rg_model *m, int n);
+
+/* Frees what the batch owns. */
+void rg_batch_free(rg_batch *b);
+
+/* Seeds environment i's PRNG with seed and starts its first episode; writes its observation. */
+void rg_batch_reset(rg_batch *b, int i, uint64_t seed, float *obs);
+
+/* Starts environment i's next episode from its PRNG stream; writes its observation. */
+void rg_batch_reset_next(rg_batch *b, int i, float *obs);
+
+/* What rg_batch_step does with ended episodes. */
+enum {
+    RG_BATCH_SINGLE = 0,    // the caller never steps an ended environment
+    RG_BATCH_AUTORESET = 1, // an ended environment is reset at its next step (reset_pending)
+    RG_BATCH_HOLD = 2       // an ended environment is held unchanged
+};
+
+/* Steps environments [lo, hi). actions are indexed by environment; the outputs too (obs by
+ * environment x obs_size). Actions must have been validated. */
+void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *obs, float *rewards,
+                   uint8_t *terminated, uint8_t *truncated, int mode);
+
+/* Writes environment i's state (RG_NSTATE doubles). */
+void rg_batch_state(const rg_batch *b, int i, double *st);
+
+/* Writes environment i's info. */
+void rg_batch_info(const rg_batch *b, int i, rg_info *info);
+
+/* Returns the index of the first action outside [0, 2^bits) in actions[0..n), or -1. */
+int rg_batch_check_actions(const rg_batch *b, const int32_t *actions, int n);
+
+#endif

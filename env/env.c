@@ -1,0 +1,164 @@
+/* A single environment: a batch of one. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "batch.h"
+#include "rocketgym/env.h"
+#include "rocketgym/error.h"
+
+struct rg_env {
+    rg_batch b;
+    int started;
+};
+
+static const char *const info_fields[] = {"altitude", "max_altitude", "time",     "tilt",  "bound",
+                                          "horizon",  "episode_return", "fired", "steps", "failure",
+                                          "episodes"};
+#define N_INFO ((int)(sizeof info_fields / sizeof info_fields[0]))
+
+const char *rg_failure_name(int failure)
+{
+    switch (failure) {
+    case RG_FAILURE_NONE: return "none";
+    case RG_FAILURE_TILT: return "tilt";
+    case RG_FAILURE_CRASH: return "crash";
+    case RG_FAILURE_NONFINITE: return "nonfinite";
+    default: return "unknown";
+    }
+}
+
+size_t rg_info_size(void) { return sizeof(rg_info); }
+int rg_info_field_count(void) { return N_INFO; }
+const char *rg_info_field_name(int i) { return i >= 0 && i < N_INFO ? info_fields[i] : NULL; }
+
+static void info_flat(const rg_info *in, double *out)
+{
+    const double v[N_INFO] = {in->altitude, in->max_altitude,   in->time,          in->tilt,
+                              in->bound,    in->horizon,        in->episode_return, (double)in->fired,
+                              (double)in->steps, (double)in->failure, (double)in->episodes};
+    memcpy(out, v, sizeof v);
+}
+
+int rg_env_create(const rg_model *m, rg_env **out, char *err, size_t errlen)
+{
+    if (!out || !m) {
+        if (err && errlen)
+            snprintf(err, errlen, "rg_env_create: no model given");
+        return RG_EINVAL;
+    }
+    *out = NULL;
+    rg_env *env = calloc(1, sizeof *env);
+    int rc = env ? rg_batch_init(&env->b, m, 1) : RG_ENOMEM;
+    if (rc) {
+        free(env);
+        if (err && errlen)
+            snprintf(err, errlen, "rg_env_create: %s", rg_strerror(rc));
+        return rc;
+    }
+    *out = env;
+    return RG_OK;
+}
+
+void rg_env_free(rg_env *env)
+{
+    if (!env)
+        return;
+    rg_batch_free(&env->b);
+    free(env);
+}
+
+const rg_model *rg_env_model(const rg_env *env) { return env->b.m; }
+
+int rg_env_reset(rg_env *env, uint64_t seed, float *obs, rg_info *info)
+{
+    if (!env || !obs)
+        return RG_EINVAL;
+    rg_batch_reset(&env->b, 0, seed, obs);
+    env->started = 1;
+    if (info)
+        rg_batch_info(&env->b, 0, info);
+    return RG_OK;
+}
+
+int rg_env_reset_next(rg_env *env, float *obs, rg_info *info)
+{
+    if (!env || !obs)
+        return RG_EINVAL;
+    if (!env->started)
+        return RG_ESTATE;
+    rg_batch_reset_next(&env->b, 0, obs);
+    if (info)
+        rg_batch_info(&env->b, 0, info);
+    return RG_OK;
+}
+
+int rg_env_step(rg_env *env, int32_t action, float *obs, float *reward, uint8_t *terminated, uint8_t *truncated,
+                rg_info *info)
+{
+    if (!env || !obs)
+        return RG_EINVAL;
+    if (rg_batch_check_actions(&env->b, &action, 1) >= 0)
+        return RG_ERANGE;
+    if (!env->started || env->b.lanes[0].ended)
+        return RG_ESTATE;
+    float r;
+    uint8_t te, tr;
+    rg_batch_step(&env->b, 0, 1, &action, obs, &r, &te, &tr, RG_BATCH_SINGLE);
+    if (reward)
+        *reward = r;
+    if (terminated)
+        *terminated = te;
+    if (truncated)
+        *truncated = tr;
+    if (info)
+        rg_batch_info(&env->b, 0, info);
+    return RG_OK;
+}
+
+int rg_env_step_flat(rg_env *env, int32_t action, float *obs, double *out)
+{
+    float r;
+    uint8_t te, tr;
+    rg_info info;
+    int rc = rg_env_step(env, action, obs, &r, &te, &tr, &info);
+    if (rc)
+        return rc;
+    out[0] = r;
+    out[1] = te;
+    out[2] = tr;
+    info_flat(&info, out + 3);
+    return RG_OK;
+}
+
+int rg_env_reset_flat(rg_env *env, int reseed, uint64_t seed, float *obs, double *out)
+{
+    rg_info info;
+    int rc = reseed ? rg_env_reset(env, seed, obs, &info) : rg_env_reset_next(env, obs, &info);
+    if (rc)
+        return rc;
+    info_flat(&info, out);
+    return RG_OK;
+}
+
+int rg_env_state(const rg_env *env, double state[12], rg_params *params)
+{
+    if (!env || !state)
+        return RG_EINVAL;
+    if (!env->started)
+        return RG_ESTATE;
+    rg_batch_state(&env->b, 0, state);
+    if (params)
+        *params = env->b.lanes[0].p;
+    return RG_OK;
+}
+
+int rg_env_info(const rg_env *env, rg_info *info)
+{
+    if (!env || !info)
+        return RG_EINVAL;
+    if (!env->started)
+        return RG_ESTATE;
+    rg_batch_info(&env->b, 0, info);
+    return RG_OK;
+}

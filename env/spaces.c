@@ -1,0 +1,74 @@
+/* The observation and action spaces of a model's environments. */
+#include <math.h>
+
+#include "batch.h"
+#include "model_internal.h"
+#include "rocketgym/error.h"
+
+/* Observation layout: the 12 states, the fraction of the horizon left, the inertial up vector's
+ * body y and z components, the body rates, then one remaining-budget fraction per controllable
+ * engine that has a budget. */
+static const char *const fixed_names[] = {"x", "y", "z", "vx", "vy", "vz", "psi", "theta", "phi",
+                                          "dpsi", "dtheta", "dphi", "time_left", "up_y", "up_z",
+                                          "p", "q", "r"};
+#define N_FIXED ((int)(sizeof fixed_names / sizeof fixed_names[0]))
+
+int rg_action_bits(const rg_model *m) { return m->n_engines - __builtin_popcount(m->always_on); }
+
+int rg_action_count(const rg_model *m) { return 1 << rg_action_bits(m); }
+
+int rg_action_engine(const rg_model *m, int bit)
+{
+    for (int e = 0, k = 0; e < m->n_engines; e++) {
+        if ((m->always_on >> e) & 1u)
+            continue;
+        if (k++ == bit)
+            return e;
+    }
+    return -1;
+}
+
+/* Returns the engine of the b-th budgeted controllable engine, or -1. */
+static int budget_engine(const rg_model *m, int b)
+{
+    for (int k = 0, n = 0; k < rg_action_bits(m); k++) {
+        int e = rg_action_engine(m, k);
+        if (((m->has_budget >> e) & 1u) && n++ == b)
+            return e;
+    }
+    return -1;
+}
+
+int rg_obs_size(const rg_model *m)
+{
+    int n = 0;
+    for (int k = 0; k < rg_action_bits(m); k++)
+        n += (int)((m->has_budget >> rg_action_engine(m, k)) & 1u);
+    return N_FIXED + n;
+}
+
+const char *rg_obs_name(const rg_model *m, int i)
+{
+    if (i >= 0 && i < N_FIXED)
+        return fixed_names[i];
+    int e = budget_engine(m, i - N_FIXED);
+    return e >= 0 ? m->budget_names[e] : NULL;
+}
+
+int rg_obs_bounds(const rg_model *m, int i, double *lo, double *hi)
+{
+    if (i < 0 || i >= rg_obs_size(m))
+        return RG_EINVAL;
+    double l = -INFINITY, h = INFINITY;
+    if (i >= 12 && i <= 14) {
+        l = i == 12 ? 0.0 : -1.0;
+        h = 1.0;
+    }
+    if (i >= N_FIXED) {
+        l = 0.0;
+        h = 1.0;
+    }
+    *lo = l;
+    *hi = h;
+    return RG_OK;
+}

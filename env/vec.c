@@ -1,0 +1,150 @@
+/* The vector API over one batch and a persistent pool. */
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "batch.h"
+#include "pool.h"
+#include "rocketgym/error.h"
+#include "rocketgym/vec.h"
+
+struct rg_vec {
+    rg_batch b;
+    rg_pool pool;
+    int mode;    // RG_BATCH_AUTORESET or RG_BATCH_HOLD
+    int started;
+    // The job in flight.
+    const int32_t *actions;
+    float *obs, *rewards;
+    uint8_t *terminated, *truncated;
+    const uint64_t *seeds;
+    uint64_t seed;
+};
+
+int rg_vec_create(const rg_model *m, int n, int threads, rg_vec **out, char *err, size_t errlen)
+{
+    if (!out || !m || n < 1 || n > RG_MAX_VEC_ENVS || threads < 1 || threads > RG_MAX_THREADS) {
+        if (err && errlen)
+            snprintf(err, errlen, "rg_vec_create: need a model, 1 to %d environments and 1 to %d threads (got %d, %d)",
+                     RG_MAX_VEC_ENVS, RG_MAX_THREADS, n, threads);
+        return RG_EINVAL;
+    }
+    *out = NULL;
+    rg_vec *v = calloc(1, sizeof *v);
+    int rc = v ? rg_batch_init(&v->b, m, n) : RG_ENOMEM;
+    if (rc) {
+        free(v);
+        if (err && errlen)
+            snprintf(err, errlen, "rg_vec_create: %s", rg_strerror(rc));
+        return rc;
+    }
+    if (threads > n)
+        threads = n;
+    if ((rc = rg_pool_init(&v->pool, threads))) {
+        rg_batch_free(&v->b);
+        free(v);
+        if (err && errlen)
+            snprintf(err, errlen, "rg_vec_create: %s", rg_strerror(rc));
+        return rc;
+    }
+    v->mode = RG_BATCH_AUTORESET;
+    *out = v;
+    return RG_OK;
+}
+
+void rg_vec_free(rg_vec *v)
+{
+    if (!v)
+        return;
+    rg_pool_free(&v->pool);
+    rg_batch_free(&v->b);
+    free(v);
+}
+
+int rg_vec_size(const rg_vec *v) { return v->b.n; }
+int rg_vec_threads(const rg_vec *v) { return v->pool.parts; }
+
+int rg_vec_set_autoreset(rg_vec *v, int mode)
+{
+    if (!v || (mode != RG_AUTORESET_NEXT_STEP && mode != RG_AUTORESET_DISABLED))
+        return RG_EINVAL;
+    v->mode = mode == RG_AUTORESET_NEXT_STEP ? RG_BATCH_AUTORESET : RG_BATCH_HOLD;
+    return RG_OK;
+}
+
+static void reset_part(void *ctx, int part, int parts)
+{
+    rg_vec *v = ctx;
+    int lo, hi;
+    rg_pool_slice(v->b.n, part, parts, 8, &lo, &hi);
+    for (int i = lo; i < hi; i++)
+        rg_batch_reset(&v->b, i, v->seeds ? v->seeds[i] : v->seed + (uint64_t)i,
+                       v->obs + (size_t)i * (size_t)v->b.obs_size);
+}
+
+static int reset_all(rg_vec *v, uint64_t seed, const uint64_t *seeds, float *obs)
+{
+    if (!v || !obs)
+        return RG_EINVAL;
+    v->seed = seed;
+    v->seeds = seeds;
+    v->obs = obs;
+    rg_pool_run(&v->pool, reset_part, v);
+    v->started = 1;
+    return RG_OK;
+}
+
+int rg_vec_reset(rg_vec *v, uint64_t seed, float *obs) { return reset_all(v, seed, NULL, obs); }
+
+int rg_vec_reset_seeds(rg_vec *v, const uint64_t *seeds, float *obs)
+{
+    return seeds ? reset_all(v, 0, seeds, obs) : RG_EINVAL;
+}
+
+static void step_part(void *ctx, int part, int parts)
+{
+    rg_vec *v = ctx;
+    int lo, hi;
+    rg_pool_slice(v->b.n, part, parts, 8, &lo, &hi);
+    if (lo < hi)
+        rg_batch_step(&v->b, lo, hi, v->actions, v->obs, v->rewards, v->terminated, v->truncated, v->mode);
+}
+
+int rg_vec_step(rg_vec *v, const int32_t *actions, float *obs, float *rewards, uint8_t *terminated,
+                uint8_t *truncated)
+{
+    if (!v || !actions || !obs)
+        return RG_EINVAL;
+    if (!v->started)
+        return RG_ESTATE;
+    if (rg_batch_check_actions(&v->b, actions, v->b.n) >= 0)
+        return RG_ERANGE;
+    v->actions = actions;
+    v->obs = obs;
+    v->rewards = rewards;
+    v->terminated = terminated;
+    v->truncated = truncated;
+    rg_pool_run(&v->pool, step_part, v);
+    return RG_OK;
+}
+
+int rg_vec_info(const rg_vec *v, int i, rg_info *info)
+{
+    if (!v || !info || i < 0 || i >= v->b.n)
+        return RG_EINVAL;
+    if (!v->started)
+        return RG_ESTATE;
+    rg_batch_info(&v->b, i, info);
+    return RG_OK;
+}
+
+int rg_vec_state(const rg_vec *v, int i, double state[12], rg_params *params)
+{
+    if (!v || !state || i < 0 || i >= v->b.n)
+        return RG_EINVAL;
+    if (!v->started)
+        return RG_ESTATE;
+    rg_batch_state(&v->b, i, state);
+    if (params)
+        *params = v->b.lanes[i].p;
+    return RG_OK;
+}
