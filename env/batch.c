@@ -118,6 +118,38 @@ static void store_aux(rg_batch *b, int i)
         AUX_(k, i) = a[k];
 }
 
+/* Returns the engines action fires in lane i, always-on included (no budgets applied). */
+static uint32_t action_mask(const rg_batch *b, const rg_lane *L, int32_t action)
+{
+    uint32_t mask = L->p.always_on;
+    for (int k = 0; k < b->bits; k++)
+        if ((action >> k) & 1)
+            mask |= 1u << b->engine_of_bit[k];
+    return mask;
+}
+
+/* Sums the wrench of the engines of mask. */
+static void sum_wrench(const rg_lane *L, uint32_t mask, double w[6])
+{
+    for (int k = 0; k < 6; k++)
+        w[k] = 0;
+    for (int e = 0; e < L->p.n_engines; e++)
+        if ((mask >> e) & 1u)
+            for (int k = 0; k < 6; k++)
+                w[k] += L->fm[e][k];
+}
+
+/* Tabulates lane i's wrench per action, when the action space is small. */
+static void tabulate_wrench(const rg_batch *b, rg_lane *L)
+{
+    if (b->bits > RG_WTAB_BITS)
+        return;
+    for (int32_t a = 0; a < (1 << b->bits); a++) {
+        L->mtab[a] = action_mask(b, L, a);
+        sum_wrench(L, L->mtab[a], L->wtab[a]);
+    }
+}
+
 /* Starts a new episode in lane i from its PRNG. */
 static void start_episode(rg_batch *b, int i, float *obs)
 {
@@ -142,6 +174,7 @@ static void start_episode(rg_batch *b, int i, float *obs)
         memcpy(L->fm[e] + 3, M, sizeof M);
         L->budget_left[e] = p->budget[e];
     }
+    tabulate_wrench(b, L);
     L->cos_tilt_limit = cos(p->tilt_limit);
     long hs = lround(p->duration / b->dt);
     L->horizon_steps = (int32_t)(hs < 1 ? 1 : hs);
@@ -154,7 +187,6 @@ static void start_episode(rg_batch *b, int i, float *obs)
     L->failure = RG_FAILURE_NONE;
     L->fired = 0;
     L->ended = 0;
-    L->reset_pending = 0;
     L->episodes++;
     store_aux(b, i);
     if (obs)
@@ -180,23 +212,29 @@ int rg_batch_check_actions(const rg_batch *b, const int32_t *actions, int n)
 }
 
 /* Sums the wrench of lane i's firing engines into the fm rows; returns the engines fired. */
+/* Writes lane i's wrench for action into the fm rows, spending thruster budgets; returns the
+ * engines fired. */
 static uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
 {
     rg_lane *L = &b->lanes[i];
-    uint32_t mask = L->p.always_on;
-    for (int k = 0; k < b->bits; k++)
-        if ((action >> k) & 1) {
-            int e = b->engine_of_bit[k];
-            if (L->budget_left[e] > 0) {
-                mask |= 1u << e;
-                L->budget_left[e] = L->budget_left[e] > b->dt ? L->budget_left[e] - b->dt : 0.0;
-            }
-        }
-    double w[6] = {0, 0, 0, 0, 0, 0};
-    for (int e = 0; e < L->p.n_engines; e++)
-        if ((mask >> e) & 1u)
-            for (int k = 0; k < 6; k++)
-                w[k] += L->fm[e][k];
+    for (int k = 0; k < b->n_budget; k++) {
+        int bit = b->budget_bit[k], e = b->engine_of_bit[bit];
+        if (!((action >> bit) & 1))
+            continue;
+        if (L->budget_left[e] > 0)
+            L->budget_left[e] = L->budget_left[e] > b->dt ? L->budget_left[e] - b->dt : 0.0;
+        else
+            action &= ~((int32_t)1 << bit); // exhausted: the thruster no longer fires
+    }
+    uint32_t mask;
+    double w[6];
+    if (b->bits <= RG_WTAB_BITS) {
+        mask = L->mtab[action];
+        memcpy(w, L->wtab[action], sizeof w);
+    } else {
+        mask = action_mask(b, L, action);
+        sum_wrench(L, mask, w);
+    }
     for (int k = 0; k < 6; k++)
         FM_(k, i) = w[k];
     L->x_prev = S_(RG_X, i);
@@ -227,9 +265,10 @@ static inline __attribute__((always_inline)) void integrate_block(double *restri
             // rg_pad_apply, written as selects so the loop stays branch-free.
             double up = lifted[l];
             int below = st[RG_X] <= 0.0;
-            int rest = up == 0.0 && below;
+            int leave = st[RG_X] > 0.0 || (st[RG_X] == 0.0 && st[RG_VX] > 0.0);
+            int rest = up == 0.0 && !leave;
             crash[l] = (up != 0.0 && below) ? 1.0 : crash[l];
-            lifted[l] = st[RG_X] > 0.0 ? 1.0 : up;
+            lifted[l] = leave ? 1.0 : up;
             st[RG_X] = rest ? 0.0 : st[RG_X];
             st[RG_Y] = rest ? before[RG_Y] : st[RG_Y];
             st[RG_Z] = rest ? before[RG_Z] : st[RG_Z];
@@ -332,12 +371,15 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
                    uint8_t *terminated, uint8_t *truncated, int mode)
 {
     const int hold = mode == RG_BATCH_HOLD;
+    // What happens to an ended episode follows the mode of this call, so switching
+    // rg_vec_set_autoreset between steps resets (or holds) environments that already ended.
+    const int autoreset = mode == RG_BATCH_AUTORESET;
     uint32_t masks[256];
     for (int c0 = lo; c0 < hi; c0 += 256) {
         int c1 = hi - c0 > 256 ? c0 + 256 : hi;
         for (int i = c0; i < c1; i++) {
             const rg_lane *L = &b->lanes[i];
-            int idle = L->reset_pending || (hold && L->ended);
+            int idle = L->ended && (autoreset || hold);
             masks[i - c0] = prepare_lane(b, i, idle ? 0 : actions[i]);
         }
         physics(b, c0, c1);
@@ -345,15 +387,22 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
             rg_lane *L = &b->lanes[i];
             float *o = obs + (size_t)i * (size_t)b->obs_size;
             double r = 0;
-            if (L->reset_pending) {
+            if (autoreset && L->ended) {
                 start_episode(b, i, o);
             } else if (hold && L->ended) {
+                // Held: undo what the vector loop integrated, and repeat the final observation.
                 store_state(b, i, L->final_state);
-                store_aux(b, i);
-                write_obs(b, i, o);
+                for (int k = 0; k < AUX_N; k++)
+                    AUX_(k, i) = L->final_aux[k];
+                memcpy(o, L->final_obs, (size_t)b->obs_size * sizeof *o);
             } else {
                 r = finish_lane(b, i, masks[i - c0]);
                 write_obs(b, i, o);
+                if (L->ended) {
+                    for (int k = 0; k < AUX_N; k++)
+                        L->final_aux[k] = AUX_(k, i);
+                    memcpy(L->final_obs, o, (size_t)b->obs_size * sizeof *o);
+                }
             }
             if (rewards)
                 rewards[i] = (float)r;
@@ -361,8 +410,6 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
                 terminated[i] = L->ended == 1;
             if (truncated)
                 truncated[i] = L->ended == 2;
-            if (mode == RG_BATCH_AUTORESET && L->ended)
-                L->reset_pending = 1;
         }
     }
 }

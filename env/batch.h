@@ -12,6 +12,12 @@
 /* Environments per block of the structure-of-arrays layout (one AVX-512 vector of doubles). */
 #define RG_LANES 8
 
+/* Up to this many controllable engines, each environment tabulates its wrench per action. */
+#define RG_WTAB_BITS 5
+
+/* Longest observation: 18 fixed elements and one budget per engine. */
+#define RG_MAX_OBS (18 + RG_MAX_ENGINES)
+
 /* Per-step derived values the kernel computes beside the state. */
 enum { AUX_COS_TILT = 0, AUX_UP_Y, AUX_UP_Z, AUX_P, AUX_Q, AUX_R, AUX_N };
 
@@ -23,8 +29,12 @@ typedef struct rg_lane {
     rg_rng rng;
     rg_params p;                      // this episode's parameters
     double fm[RG_MAX_ENGINES][6];     // per engine: body force (N) and moment r x F (N m)
+    double wtab[1 << RG_WTAB_BITS][6]; // per action: the total wrench (when bits <= RG_WTAB_BITS)
+    uint32_t mtab[1 << RG_WTAB_BITS];  // per action: the engines it fires, always-on included
     double budget_left[RG_MAX_ENGINES]; // s of firing left
     double final_state[RG_NSTATE];    // the state an ended episode ended in
+    double final_aux[AUX_N];          // its derived values
+    float final_obs[RG_MAX_OBS];      // and its observation
     double cos_tilt_limit;            // cos(task.tilt_limit)
     double x_prev;                    // m, X before the step
     double max_alt;                   // m
@@ -37,7 +47,6 @@ typedef struct rg_lane {
     int32_t episodes;
     uint32_t fired;
     uint8_t ended;                    // 0 running, 1 terminated, 2 truncated
-    uint8_t reset_pending;            // autoreset at the next step
 } rg_lane;
 
 typedef struct rg_batch {
@@ -82,7 +91,7 @@ void rg_batch_reset_next(rg_batch *b, int i, float *obs);
 /* What rg_batch_step does with ended episodes. */
 enum {
     RG_BATCH_SINGLE = 0,    // the caller never steps an ended environment
-    RG_BATCH_AUTORESET = 1, // an ended environment is reset at its next step (reset_pending)
+    RG_BATCH_AUTORESET = 1, // an ended environment is reset at its next step
     RG_BATCH_HOLD = 2       // an ended environment is held unchanged
 };
 

@@ -1,6 +1,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,12 +12,17 @@
 #include "rocketgym/error.h"
 #include "rocketgym/io.h"
 
+/* Bytes buffered before a write(2). */
+#define RG_OFILE_BUF (64u << 10)
+
 struct rg_ofile {
     char *path;
     char *tmp;
     int fd;
     gzFile gz; // NULL when plain
     int failed;
+    size_t used;
+    char buf[RG_OFILE_BUF];
 };
 
 static int fail(char *err, size_t errlen, int code, const char *path, const char *what, int e)
@@ -40,7 +46,9 @@ int rg_ofile_open(const char *path, int gzip, rg_ofile **out, char *err, size_t 
     struct stat st;
     if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
         return fail(err, errlen, RG_EIO, path, "is a directory", 0);
-    rg_ofile *f = calloc(1, sizeof *f);
+    rg_ofile *f = malloc(sizeof *f);
+    if (f)
+        memset(f, 0, offsetof(rg_ofile, buf));
     size_t n = strlen(path);
     if (!f || !(f->path = strdup(path)) || !(f->tmp = malloc(n + 16))) {
         if (f) {
@@ -75,10 +83,9 @@ int rg_ofile_open(const char *path, int gzip, rg_ofile **out, char *err, size_t 
     return RG_OK;
 }
 
-int rg_ofile_write(rg_ofile *f, const void *data, size_t len)
+/* Writes len bytes straight to the file or the gzip stream. */
+static int write_out(rg_ofile *f, const void *data, size_t len)
 {
-    if (f->failed)
-        return RG_EIO;
     const char *p = data;
     while (len > 0) {
         if (f->gz) {
@@ -102,6 +109,26 @@ int rg_ofile_write(rg_ofile *f, const void *data, size_t len)
             len -= (size_t)w;
         }
     }
+    return RG_OK;
+}
+
+static int flush_buf(rg_ofile *f)
+{
+    int rc = f->used ? write_out(f, f->buf, f->used) : RG_OK;
+    f->used = 0;
+    return rc;
+}
+
+int rg_ofile_write(rg_ofile *f, const void *data, size_t len)
+{
+    if (f->failed)
+        return RG_EIO;
+    if (f->used + len > sizeof f->buf && flush_buf(f))
+        return RG_EIO;
+    if (len > sizeof f->buf)
+        return write_out(f, data, len);
+    memcpy(f->buf + f->used, data, len);
+    f->used += len;
     return RG_OK;
 }
 
@@ -168,6 +195,7 @@ static void sync_dir(const char *path)
 
 int rg_ofile_commit(rg_ofile *f, char *err, size_t errlen)
 {
+    flush_buf(f);
     int e = f->failed;
     if (f->gz) {
         if (gzclose(f->gz) != Z_OK && !e)

@@ -112,6 +112,29 @@ static void line_col(const char *text, size_t off, int *line, int *col)
     }
 }
 
+/* Returns 1 when text ends inside a string or with a bracket still open: a truncated file. */
+static int open_at_end(const char *text, size_t len)
+{
+    long depth = 0;
+    int in_string = 0;
+    for (size_t i = 0; i < len; i++) {
+        char c = text[i];
+        if (in_string) {
+            if (c == '\\')
+                i++;
+            else if (c == '"')
+                in_string = 0;
+        } else if (c == '"') {
+            in_string = 1;
+        } else if (c == '{' || c == '[') {
+            depth++;
+        } else if (c == '}' || c == ']') {
+            depth--;
+        }
+    }
+    return in_string || depth > 0;
+}
+
 static int cmp_names(const void *a, const void *b)
 {
     return strcmp(*(const char *const *)a, *(const char *const *)b);
@@ -187,7 +210,7 @@ int rg_jparse(const rg_jctx *ctx, const char *text, size_t len, cJSON **out)
         size_t off = end && end >= text && end <= text + len ? (size_t)(end - text) : 0;
         int line, col;
         line_col(text, off, &line, &col);
-        if (off >= len)
+        if (off >= len || open_at_end(text, len))
             return rg_jfail(ctx, RG_EPARSE, NULL, "line %d column %d: malformed JSON: unexpected end of file (truncated?)",
                             line, col);
         char near[24];
@@ -315,5 +338,43 @@ int rg_jstring(const rg_jctx *ctx, const cJSON *obj, const char *key, const char
     if (!cJSON_IsString(v))
         return rg_jfail(ctx, RG_ECONFIG, sub, "expected a string");
     *out = v->valuestring;
+    return RG_OK;
+}
+
+cJSON *rg_jnum(double v)
+{
+    char buf[32];
+    if (!isfinite(v))
+        return cJSON_CreateNull();
+    snprintf(buf, sizeof buf, "%.17g", v);
+    return cJSON_CreateRaw(buf);
+}
+
+cJSON *rg_jadd_num(cJSON *obj, const char *key, double v)
+{
+    cJSON *n = rg_jnum(v);
+    if (n && !cJSON_AddItemToObject(obj, key, n)) {
+        cJSON_Delete(n);
+        return NULL;
+    }
+    return n;
+}
+
+int rg_jexact_numbers(cJSON *node)
+{
+    for (; node; node = node->next) {
+        if (cJSON_IsNumber(node) && isfinite(node->valuedouble)) {
+            char buf[32];
+            snprintf(buf, sizeof buf, "%.17g", node->valuedouble);
+            char *text = malloc(strlen(buf) + 1);
+            if (!text)
+                return RG_ENOMEM;
+            strcpy(text, buf);
+            node->type = cJSON_Raw;
+            node->valuestring = text;
+        }
+        if (node->child && rg_jexact_numbers(node->child))
+            return RG_ENOMEM;
+    }
     return RG_OK;
 }

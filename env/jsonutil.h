@@ -49,4 +49,14 @@ int rg_jbool(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *
 int rg_jstring(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
                const char *def, const char **out);
 
+/* Returns a JSON number that prints with 17 significant digits, so it reads back bit-exactly
+ * (cJSON's own printer may round to 15). Non-finite values become null. */
+cJSON *rg_jnum(double v);
+
+/* Turns every number of a tree into a 17-digit raw number (see rg_jnum). Returns 0 or RG_ENOMEM. */
+int rg_jexact_numbers(cJSON *node);
+
+/* Adds rg_jnum(v) to obj under key; returns the item or NULL. */
+cJSON *rg_jadd_num(cJSON *obj, const char *key, double v);
+
 #endif

@@ -116,8 +116,9 @@ int rg_param_parse_value(const rg_jctx *ctx, const cJSON *v, const char *path, i
         }
         for (int i = 0; positive && i < n; i++)
             if (!(vals[i] > 0)) {
+                char el[256]; // not sub: snprintf from a buffer into itself is undefined
                 free(vals);
-                return rg_jfail(ctx, RG_ECONFIG, rg_jpath_index(sub, sizeof sub, sub, i), "must be positive");
+                return rg_jfail(ctx, RG_ECONFIG, rg_jpath_index(el, sizeof el, sub, i), "must be positive");
             }
         p->kind = RG_PCHOICE;
         p->n = n;

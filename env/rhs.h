@@ -142,7 +142,8 @@ static inline int rg_pad_apply(double *s, const double *prev, int *lifted)
 {
     if (*lifted)
         return s[RG_X] <= 0.0;
-    if (s[RG_X] > 0.0) {
+    // One Euler step from rest leaves X at 0 with upward speed: that is lift-off too.
+    if (s[RG_X] > 0.0 || (s[RG_X] == 0.0 && s[RG_VX] > 0.0)) {
         *lifted = 1;
         return 0;
     }

@@ -3,6 +3,7 @@
 #ifndef ROCKETGYM_H
 #define ROCKETGYM_H
 
+#include "rocketgym/agents.h"
 #include "rocketgym/env.h"
 #include "rocketgym/error.h"
 #include "rocketgym/io.h"

@@ -1,0 +1,203 @@
+/* The linear-policy agent: Augmented Random Search V2-t (Mania, Guy and Recht 2018).
+ * Each iteration perturbs the weights along N directions from a shared noise table, flies each
+ * perturbation both ways on one training seed, and steps along the b best directions, scaled by
+ * the standard deviation of their returns. Observations are normalized by running statistics
+ * of every state the rollouts visit (V2). The policy fires bit b where its score is positive. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rocketgym/error.h"
+#include "trainer_internal.h"
+
+/* Doubles in the shared noise table. */
+#define RG_NOISE_N (1u << 18)
+
+static int alloc_stepping(rg_trainer *t, int nenv)
+{
+    size_t d = (size_t)rg_obs_size(t->m), n = (size_t)nenv;
+    int rc = rg_vec_create(t->m, nenv, t->o.threads, &t->vec, NULL, 0);
+    if (rc)
+        return rc;
+    rg_vec_set_autoreset(t->vec, RG_AUTORESET_DISABLED);
+    t->nenv = nenv;
+    t->obs = malloc(n * d * sizeof *t->obs);
+    t->act = malloc(n * sizeof *t->act);
+    t->rew = malloc(n * sizeof *t->rew);
+    t->te = malloc(n);
+    t->tr = malloc(n);
+    t->seeds = malloc(n * sizeof *t->seeds);
+    return t->obs && t->act && t->rew && t->te && t->tr && t->seeds ? RG_OK : RG_ENOMEM;
+}
+
+int rg_ars_setup(rg_trainer *t)
+{
+    size_t d = (size_t)rg_obs_size(t->m);
+    int bits = rg_action_bits(t->m);
+    int rc = alloc_stepping(t, 2 * t->o.directions);
+    if (rc)
+        return rc;
+    if (!t->pol) {
+        t->pol = rg_policy_new(t->m, RG_POL_LINEAR, "linear");
+        if (!t->pol || rg_policy_linear_alloc(t->pol))
+            return RG_ENOMEM;
+    }
+    if (!t->norm_s1) {
+        t->norm_s1 = calloc(d, sizeof *t->norm_s1);
+        t->norm_s2 = calloc(d, sizeof *t->norm_s2);
+    }
+    size_t B = bits < 4 ? 4 : (size_t)bits;
+    t->we = malloc((size_t)t->nenv * B * (d + 1) * sizeof *t->we);
+    t->noise_n = RG_NOISE_N;
+    t->noise = malloc(t->noise_n * sizeof *t->noise);
+    if (!t->norm_s1 || !t->norm_s2 || !t->we || !t->noise)
+        return RG_ENOMEM;
+    // The table depends on the seed only, so a resumed run rebuilds the same one.
+    rg_rng nr;
+    rg_rng_seed(&nr, t->o.seed ^ 0x5EED0F5EED0F5EEDULL);
+    for (size_t i = 0; i < t->noise_n; i++)
+        t->noise[i] = rg_rng_normal(&nr);
+    return RG_OK;
+}
+
+void rg_ars_update_normalizer(rg_trainer *t)
+{
+    rg_policy *p = t->pol;
+    for (int j = 0; j < p->d; j++) {
+        double mean = t->norm_n > 0 ? t->norm_s1[j] / t->norm_n : 0.0;
+        double var = t->norm_n > 1 ? t->norm_s2[j] / t->norm_n - mean * mean : 0.0;
+        double sd = var > 1e-12 ? sqrt(var) : 1.0; // constant features (roll in the default task)
+        p->mean[j] = mean;
+        p->std[j] = sd;
+    }
+}
+
+/* Scores side by side for up to this many controllable engines. */
+#define RG_ARS_LANES 4
+
+/* Action of effective weights we (element-major, B scores per element, bias last). */
+static inline int32_t ars_act(const double *we, const float *o, int d, int bits, int B)
+{
+    double s[RG_MAX_ENGINES];
+    for (int b = 0; b < B; b++)
+        s[b] = we[(size_t)d * (size_t)B + (size_t)b];
+    for (int j = 0; j < d; j++)
+        for (int b = 0; b < B; b++)
+            s[b] += we[(size_t)j * (size_t)B + (size_t)b] * o[j];
+    int32_t a = 0;
+    for (int b = 0; b < bits; b++)
+        a |= (int32_t)(s[b] > 0) << b;
+    return a;
+}
+
+/* ars_act with B = RG_ARS_LANES known at compile time. */
+static int32_t ars_act_small(const double *we, const float *o, int d, int bits)
+{
+    return ars_act(we, o, d, bits, RG_ARS_LANES);
+}
+
+int rg_ars_iteration(rg_trainer *t)
+{
+    rg_policy *p = t->pol;
+    const int N = t->o.directions, d = p->d, bits = p->bits, n = t->nenv;
+    const size_t span = (size_t)bits * (size_t)d;
+    size_t offset[256];
+    if (N > 256)
+        return RG_EINVAL;
+    for (int k = 0; k < N; k++) {
+        uint64_t seed = rg_rng_next(&t->rng) & ~(1ULL << 63); // training seeds: top bit clear
+        t->seeds[2 * k] = t->seeds[2 * k + 1] = seed;
+        offset[k] = (size_t)rg_rng_below(&t->rng, t->noise_n - span);
+    }
+    // Effective weights of each rollout, (W +- nu delta) / std with the mean folded into a bias,
+    // stored element-major with RG_ARS_LANES scores side by side so the dot products vectorize.
+    const int B = bits <= RG_ARS_LANES ? RG_ARS_LANES : bits;
+    const size_t per_env = (size_t)(d + 1) * (size_t)B;
+    for (int i = 0; i < n; i++) {
+        const double *delta = t->noise + offset[i / 2];
+        double sign = (i % 2) ? -t->o.noise : t->o.noise;
+        double *we = t->we + (size_t)i * per_env;
+        memset(we, 0, per_env * sizeof *we);
+        for (int b = 0; b < bits; b++) {
+            double bias = 0;
+            for (int j = 0; j < d; j++) {
+                size_t q = (size_t)b * (size_t)d + (size_t)j;
+                double w = (p->w[q] + sign * delta[q]) / p->std[j];
+                we[(size_t)j * (size_t)B + (size_t)b] = w;
+                bias -= w * p->mean[j];
+            }
+            we[(size_t)d * (size_t)B + (size_t)b] = bias;
+        }
+    }
+    rg_vec_reset_seeds(t->vec, t->seeds, t->obs);
+    memset(t->te, 0, (size_t)n);
+    memset(t->tr, 0, (size_t)n);
+    double *s1 = t->norm_s1, *s2 = t->norm_s2, seen = 0;
+    for (;;) {
+        int running = 0;
+        for (int i = 0; i < n; i++) {
+            if (t->te[i] || t->tr[i]) {
+                t->act[i] = 0;
+                continue;
+            }
+            running++;
+            const float *o = t->obs + (size_t)i * (size_t)d;
+            const double *we = t->we + (size_t)i * per_env;
+            t->act[i] = B == RG_ARS_LANES ? ars_act_small(we, o, d, bits) : ars_act(we, o, d, bits, B);
+            for (int j = 0; j < d; j++) {
+                s1[j] += o[j];
+                s2[j] += (double)o[j] * o[j];
+            }
+            seen += 1;
+        }
+        if (!running)
+            break;
+        rg_vec_step(t->vec, t->act, t->obs, NULL, t->te, t->tr);
+    }
+    t->norm_n += seen;
+    // Returns, progress rows, and the update along the best directions.
+    double r[512], score[256];
+    int order[256];
+    for (int i = 0; i < n; i++) {
+        rg_info info;
+        rg_vec_info(t->vec, i, &info);
+        r[i] = info.episode_return;
+        t->used++;
+        int rc = rg_trainer_add_row(t, info.episode_return, info.max_altitude, info.bound, (double)t->iteration,
+                                    info.failure == RG_FAILURE_NONE, 0);
+        if (rc)
+            return rc;
+    }
+    for (int k = 0; k < N; k++) {
+        score[k] = fmax(r[2 * k], r[2 * k + 1]);
+        order[k] = k;
+    }
+    for (int a = 1; a < N; a++) // insertion sort, best first; ties keep the lower index first
+        for (int b = a; b > 0 && score[order[b]] > score[order[b - 1]]; b--) {
+            int tmp = order[b];
+            order[b] = order[b - 1];
+            order[b - 1] = tmp;
+        }
+    const int top = t->o.top;
+    double mean = 0, var = 0;
+    for (int k = 0; k < top; k++)
+        mean += r[2 * order[k]] + r[2 * order[k] + 1];
+    mean /= 2 * top;
+    for (int k = 0; k < top; k++) {
+        double a = r[2 * order[k]] - mean, b = r[2 * order[k] + 1] - mean;
+        var += a * a + b * b;
+    }
+    double sigma = sqrt(var / (2 * top));
+    if (sigma > 0) {
+        double scale = t->o.step_size / (top * sigma);
+        for (int k = 0; k < top; k++) {
+            const double *delta = t->noise + offset[order[k]];
+            double diff = r[2 * order[k]] - r[2 * order[k] + 1];
+            for (size_t q = 0; q < span; q++)
+                p->w[q] += scale * diff * delta[q];
+        }
+    }
+    rg_ars_update_normalizer(t);
+    t->iteration++;
+    return RG_OK;
+}

@@ -1,0 +1,112 @@
+/* Evaluation of a policy on held-out episodes, over the vector API. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "policy_internal.h"
+#include "rocketgym/error.h"
+#include "rocketgym/vec.h"
+
+/* Environments stepped together while evaluating. */
+#define RG_EVAL_BATCH 256
+
+uint64_t rg_eval_seed(uint64_t seed, int64_t j)
+{
+    uint64_t s = seed ^ 0x6A09E667F3BCC909ULL;
+    uint64_t base = rg_splitmix64(&s);
+    return (base + (uint64_t)j * 0x9E3779B97F4A7C15ULL) | (1ULL << 63);
+}
+
+int rg_evaluate(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads, rg_eval_stats *out,
+                double *returns)
+{
+    return rg_evaluate_ex(p, m, episodes, seed, threads, out, returns, NULL, NULL);
+}
+
+int rg_evaluate_ex(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads, rg_eval_stats *out,
+                   double *returns, rg_info *infos, rg_schedule *fired)
+{
+    if (!p || !m || !out || episodes < 1 || threads < 1)
+        return RG_EINVAL;
+    if (fired)
+        memset(fired, 0, (size_t)episodes * sizeof *fired);
+    if (rg_obs_size(m) != p->d || rg_action_count(m) != p->actions)
+        return RG_EMISMATCH;
+    int batch = episodes < RG_EVAL_BATCH ? episodes : RG_EVAL_BATCH, d = p->d, rc;
+    rg_vec *v = NULL;
+    if ((rc = rg_vec_create(m, batch, threads, &v, NULL, 0)))
+        return rc;
+    rg_vec_set_autoreset(v, RG_AUTORESET_DISABLED);
+    float *obs = malloc((size_t)batch * (size_t)d * sizeof *obs);
+    uint64_t *seeds = malloc((size_t)batch * sizeof *seeds);
+    int32_t *act = malloc((size_t)batch * sizeof *act);
+    uint8_t *te = malloc((size_t)batch), *tr = malloc((size_t)batch);
+    double *rets = returns ? returns : malloc((size_t)episodes * sizeof *rets);
+    if (!obs || !seeds || !act || !te || !tr || !rets) {
+        rc = RG_ENOMEM;
+        goto done;
+    }
+    double sum = 0, alt = 0, bound = 0;
+    int ok = 0;
+    for (int j0 = 0; j0 < episodes; j0 += batch) {
+        // The last batch reuses the vector; surplus environments replay seeds already counted.
+        int nb = episodes - j0 < batch ? episodes - j0 : batch;
+        for (int i = 0; i < batch; i++)
+            seeds[i] = rg_eval_seed(seed, j0 + (i < nb ? i : 0));
+        rg_vec_reset_seeds(v, seeds, obs);
+        memset(te, 0, (size_t)batch);
+        memset(tr, 0, (size_t)batch);
+        for (int32_t step = 0;; step++) {
+            int running = 0;
+            for (int i = 0; i < batch; i++) {
+                running += !te[i] && !tr[i];
+                act[i] = rg_policy_act(p, obs + (size_t)i * (size_t)d, seeds[i], step);
+            }
+            if (!running)
+                break;
+            rg_vec_step(v, act, obs, NULL, te, tr);
+            for (int i = 0; fired && i < nb; i++) {
+                rg_info info;
+                rg_schedule *s = &fired[j0 + i];
+                rg_vec_info(v, i, &info);
+                if (info.steps == step + 1 && (s->n == 0 || s->mask[s->n - 1] != info.fired) &&
+                    rg_schedule_append(s, (double)step * rg_model_dt(m), info.fired)) {
+                    rc = RG_ENOMEM;
+                    goto done;
+                }
+            }
+        }
+        for (int i = 0; i < nb; i++) {
+            rg_info info;
+            rg_vec_info(v, i, &info);
+            rets[j0 + i] = info.episode_return;
+            if (infos)
+                infos[j0 + i] = info;
+            sum += info.episode_return;
+            alt += info.max_altitude;
+            bound += info.bound;
+            ok += info.failure == RG_FAILURE_NONE;
+        }
+    }
+    double n = episodes, var = 0;
+    for (int j = 0; j < episodes; j++)
+        var += (rets[j] - sum / n) * (rets[j] - sum / n);
+    out->episodes = episodes;
+    out->mean_return = sum / n;
+    out->std_return = sqrt(var / n);
+    out->mean_max_altitude = alt / n;
+    out->success_rate = ok / n;
+    out->mean_bound = bound / n;
+    out->bound_fraction = bound > 0 ? sum / bound : 0.0;
+    rc = RG_OK;
+done:
+    free(obs);
+    free(seeds);
+    free(act);
+    free(te);
+    free(tr);
+    if (rets != returns)
+        free(rets);
+    rg_vec_free(v);
+    return rc;
+}

@@ -1,0 +1,219 @@
+/* Policies: acting, baselines. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "policy_internal.h"
+#include "rocketgym/env.h"
+#include "rocketgym/error.h"
+#include "rocketgym/rng.h"
+#include "rocketgym/sim.h"
+
+rg_policy *rg_policy_new(const rg_model *m, int kind, const char *name)
+{
+    rg_policy *p = calloc(1, sizeof *p);
+    if (!p)
+        return NULL;
+    p->kind = kind;
+    snprintf(p->name, sizeof p->name, "%s", name);
+    p->m = m;
+    p->d = rg_obs_size(m);
+    p->bits = rg_action_bits(m);
+    p->actions = rg_action_count(m);
+    for (int k = 0; k < 4; k++)
+        p->pd_bit[k] = -1;
+    return p;
+}
+
+int rg_policy_linear_alloc(rg_policy *p)
+{
+    size_t d = (size_t)p->d;
+    p->w = calloc((size_t)p->bits * d, sizeof *p->w);
+    p->mean = calloc(d, sizeof *p->mean);
+    p->std = malloc(d * sizeof *p->std);
+    if (!p->w || !p->mean || !p->std)
+        return RG_ENOMEM;
+    for (size_t j = 0; j < d; j++)
+        p->std[j] = 1.0;
+    return RG_OK;
+}
+
+int rg_policy_tabular_alloc(rg_policy *p, const rg_discretization *disc)
+{
+    p->disc = *disc;
+    size_t states = 1;
+    for (int k = 0; k < disc->dims; k++) {
+        states *= (size_t)disc->bins[k];
+        if (states > RG_TAB_MAX_VALUES)
+            return RG_ELIMIT;
+    }
+    p->disc.states = states;
+    if (states * (size_t)p->actions > RG_TAB_MAX_VALUES)
+        return RG_ELIMIT;
+    p->q = calloc(states * (size_t)p->actions, sizeof *p->q);
+    return p->q ? RG_OK : RG_ENOMEM;
+}
+
+void rg_policy_free(rg_policy *p)
+{
+    if (!p)
+        return;
+    free(p->w);
+    free(p->mean);
+    free(p->std);
+    free(p->q);
+    for (int i = 0; i < p->n_sched; i++)
+        rg_schedule_free(&p->sched[i]);
+    free(p->sched);
+    free(p->sched_seed);
+    free(p->sched_alt);
+    rg_model_free(p->owned);
+    free(p);
+}
+
+const char *rg_policy_kind(const rg_policy *p) { return p->name; }
+const rg_model *rg_policy_model(const rg_policy *p) { return p->m; }
+
+size_t rg_discretize(const rg_discretization *disc, const float *obs)
+{
+    size_t idx = 0;
+    for (int k = 0; k < disc->dims; k++) {
+        double v = obs[disc->elem[k]];
+        double u = (v - disc->lo[k]) / (disc->hi[k] - disc->lo[k]) * disc->bins[k];
+        int b = u >= 0 ? (int)fmin(u, disc->bins[k] - 1) : 0; // NaN compares false: bin 0
+        idx = idx * (size_t)disc->bins[k] + (size_t)b;
+    }
+    return idx;
+}
+
+int32_t rg_argmax(const float *q, int actions)
+{
+    int32_t best = 0;
+    for (int a = 1; a < actions; a++)
+        if (q[a] > q[best])
+            best = a;
+    return best;
+}
+
+int32_t rg_linear_act(const double *w, const double *mean, const double *std, int d, int bits, const float *obs)
+{
+    int32_t a = 0;
+    for (int b = 0; b < bits; b++) {
+        double s = 0;
+        const double *wb = w + (size_t)b * (size_t)d;
+        for (int j = 0; j < d; j++)
+            s += wb[j] * ((obs[j] - mean[j]) / std[j]);
+        if (s > 0)
+            a |= (int32_t)1 << b;
+    }
+    return a;
+}
+
+uint64_t rg_hash2(uint64_t key, uint64_t step)
+{
+    uint64_t s = key ^ (step * 0xD1B54A32D192ED03ULL);
+    rg_splitmix64(&s);
+    return rg_splitmix64(&s);
+}
+
+/* The roll-aware PD law of the notes: fire the thruster that opposes the tilt plus 2 s of its
+ * rate, measured in the body frame (inertial up in body axes, body rates). At zero roll this is
+ * "psi + 2 dpsi with -+y, theta + 2 dtheta with +-z", with a deadband of 0.002. */
+static int32_t pd_act(const rg_policy *p, const float *obs)
+{
+    const double db = 0.002;
+    double ey = obs[13] - 2.0 * obs[17]; // up_y - 2 r
+    double ez = obs[14] + 2.0 * obs[16]; // up_z + 2 q
+    int32_t a = 0;
+    int fire[4] = {ey > db, ey < -db, ez > db, ez < -db}; // +y, -y, +z, -z
+    for (int k = 0; k < 4; k++)
+        if (fire[k] && p->pd_bit[k] >= 0)
+            a |= (int32_t)1 << p->pd_bit[k];
+    return a;
+}
+
+static int32_t schedule_act(const rg_policy *p, uint64_t key, int32_t step)
+{
+    int i = -1;
+    for (int k = 0; k < p->n_sched; k++)
+        if (p->sched_seed[k] == key) {
+            i = k;
+            break;
+        }
+    if (i < 0)
+        i = (int)(key % (uint64_t)p->n_sched);
+    uint32_t mask = rg_schedule_mask_at(&p->sched[i], step, rg_model_dt(p->m));
+    int32_t a = 0;
+    for (int b = 0; b < p->bits; b++)
+        if ((mask >> rg_action_engine(p->m, b)) & 1u)
+            a |= (int32_t)1 << b;
+    return a;
+}
+
+int32_t rg_policy_act(const rg_policy *p, const float *obs, uint64_t episode_key, int32_t step)
+{
+    switch (p->kind) {
+    case RG_POL_LINEAR: return rg_linear_act(p->w, p->mean, p->std, p->d, p->bits, obs);
+    case RG_POL_TABULAR: return rg_argmax(p->q + rg_discretize(&p->disc, obs) * (size_t)p->actions, p->actions);
+    case RG_POL_RANDOM: return (int32_t)(rg_hash2(episode_key, (uint64_t)step) % (uint64_t)p->actions);
+    case RG_POL_PD: return pd_act(p, obs);
+    case RG_POL_FIXED: return p->fixed;
+    case RG_POL_SCHEDULES: return schedule_act(p, episode_key, step);
+    default: return 0;
+    }
+}
+
+/* Finds the action bits of the thrusters pushing +y, -y, +z, -z (largest component). */
+static void find_pd_bits(rg_policy *p)
+{
+    rg_params nominal;
+    rg_model_nominal(p->m, &nominal);
+    double best[4] = {0, 0, 0, 0};
+    for (int b = 0; b < p->bits; b++) {
+        const double *f = nominal.force[rg_action_engine(p->m, b)];
+        double v[4] = {f[1], -f[1], f[2], -f[2]};
+        for (int k = 0; k < 4; k++)
+            if (v[k] > best[k]) {
+                best[k] = v[k];
+                p->pd_bit[k] = b;
+            }
+    }
+}
+
+int rg_policy_baseline(const rg_model *m, const char *name, rg_policy **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    int kind;
+    if (strcmp(name, "idle") == 0)
+        kind = RG_POL_IDLE;
+    else if (strcmp(name, "random") == 0)
+        kind = RG_POL_RANDOM;
+    else if (strcmp(name, "pd") == 0)
+        kind = RG_POL_PD;
+    else if (strncmp(name, "situation", 9) == 0 && name[9] >= '1' && name[9] <= '4' && !name[10])
+        kind = RG_POL_FIXED;
+    else {
+        if (err && errlen)
+            snprintf(err, errlen, "unknown baseline '%s' (idle, random, pd, situation1..situation4)", name);
+        return RG_EINVAL;
+    }
+    rg_policy *p = rg_policy_new(m, kind, name);
+    if (!p)
+        return RG_ENOMEM;
+    if (kind == RG_POL_PD) {
+        find_pd_bits(p);
+    } else if (kind == RG_POL_FIXED) {
+        uint32_t mask;
+        int rc = rg_situation_mask(m, name[9] - '0', &mask, err, errlen);
+        if (rc) {
+            rg_policy_free(p);
+            return rc;
+        }
+        for (int b = 0; b < p->bits; b++)
+            if ((mask >> rg_action_engine(m, b)) & 1u)
+                p->fixed |= (int32_t)1 << b;
+    }
+    *out = p;
+    return RG_OK;
+}

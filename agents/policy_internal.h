@@ -1,0 +1,75 @@
+/* Internal: the layout of policies, shared by acting, file I/O and the trainers. */
+#ifndef RG_POLICY_INTERNAL_H
+#define RG_POLICY_INTERNAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "rocketgym/agents.h"
+#include "rocketgym/schedule.h"
+
+enum { RG_POL_LINEAR = 0, RG_POL_TABULAR, RG_POL_IDLE, RG_POL_RANDOM, RG_POL_PD, RG_POL_FIXED, RG_POL_SCHEDULES };
+
+/* Most observation elements one table may discretize. */
+#define RG_TAB_MAX_DIMS 8
+/* Largest table, in values (states x actions). */
+#define RG_TAB_MAX_VALUES (64u << 20)
+
+/* How the tabular agent sees an observation: chosen elements cut into bins over ranges. */
+typedef struct rg_discretization {
+    int dims;                       // elements used
+    int elem[RG_TAB_MAX_DIMS];      // observation indices
+    int bins[RG_TAB_MAX_DIMS];      // bins per element (values outside the range go to the end bins)
+    double lo[RG_TAB_MAX_DIMS];     // range low, in observation units
+    double hi[RG_TAB_MAX_DIMS];     // range high
+    size_t states;                  // product of bins
+} rg_discretization;
+
+struct rg_policy {
+    int kind;
+    char name[24];
+    rg_model *owned;       // the model built from the file's embedded config, or NULL
+    const rg_model *m;
+    int d;                 // observation size
+    int bits;              // controllable engines
+    int actions;           // 2^bits
+    // linear: score_b = sum_j w[b*d+j] (obs_j - mean_j) / std_j, fire bit b when score_b > 0
+    double *w;
+    double *mean;
+    double *std;
+    // tabular: greedy over q[state * actions + a]
+    rg_discretization disc;
+    float *q;
+    // pd: action bits of the thrusters pushing +y, -y, +z, -z (-1 when absent)
+    int pd_bit[4];
+    // fixed: one action throughout (the paper's situations)
+    int32_t fixed;
+    // schedules: open-loop replay
+    int n_sched;
+    rg_schedule *sched;
+    uint64_t *sched_seed;
+    double *sched_alt;     // the final altitude each recorded
+};
+
+/* Allocates an empty policy of kind for m (no weights yet). */
+rg_policy *rg_policy_new(const rg_model *m, int kind, const char *name);
+
+/* Allocates the linear policy's arrays (w zero, mean 0, std 1). Returns 0 or RG_ENOMEM. */
+int rg_policy_linear_alloc(rg_policy *p);
+
+/* Allocates the table for disc (all zero). Returns 0, RG_ELIMIT or RG_ENOMEM. */
+int rg_policy_tabular_alloc(rg_policy *p, const rg_discretization *disc);
+
+/* Returns the table row (state index) of obs. */
+size_t rg_discretize(const rg_discretization *disc, const float *obs);
+
+/* Returns the greedy action of row q[0..actions) (lowest index on ties). */
+int32_t rg_argmax(const float *q, int actions);
+
+/* Linear scores to action: bit b set where score_b > 0. */
+int32_t rg_linear_act(const double *w, const double *mean, const double *std, int d, int bits, const float *obs);
+
+/* Returns a 64-bit hash of (key, step): the random baseline's action source. */
+uint64_t rg_hash2(uint64_t key, uint64_t step);
+
+#endif

@@ -1,0 +1,24 @@
+/* Internal: policy files as JSON documents. */
+#ifndef RG_POLICY_IO_H
+#define RG_POLICY_IO_H
+
+#include <cjson/cJSON.h>
+
+#include "jsonutil.h"
+#include "policy_internal.h"
+
+/* Builds the policy document (format, version, kind, spaces, embedded config, weights or table).
+ * The caller may add members (hyperparameters, trainer state) and frees it with cJSON_Delete.
+ * Returns NULL when out of memory. */
+cJSON *rg_policy_to_json(const rg_policy *p);
+
+/* Builds a policy from a parsed document; see rg_policy_load for m. */
+int rg_policy_from_json(const rg_jctx *ctx, const cJSON *root, const rg_model *m, rg_policy **out);
+
+/* Reads and parses a policy file into *root (freed by the caller). */
+int rg_policy_read_json(const char *path, cJSON **root, char *err, size_t errlen);
+
+/* Writes doc to path atomically. */
+int rg_json_write_atomic(const cJSON *doc, const char *path, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,13 @@
+list(APPEND RG_SOURCES
+  agents/policy.c
+  agents/codec.c
+  agents/policy_io.c
+  agents/evaluate.c
+  agents/schedules.c
+)
+list(APPEND RG_SOURCES
+  agents/ars.c
+  agents/tabular.c
+  agents/trainer.c
+  agents/resume.c
+)

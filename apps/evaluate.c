@@ -1,0 +1,324 @@
+/* evaluate: score a trained policy, recorded schedules or a baseline on held-out episodes. */
+#include <getopt.h>
+#include <inttypes.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cli.h"
+#include "rocketgym/rocketgym.h"
+
+static const char *const TOOL = "evaluate";
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "Usage: evaluate (--policy FILE | --schedule FILE | --baseline NAME) [--config FILE]\n"
+            "                [--episodes N] [--seed S] [--threads T] [--json] [--trajectory-out FILE]\n"
+            "Score a policy on held-out episodes: mean +- std return, mean max altitude, success rate,\n"
+            "and the fraction of the bound (mean return / mean bound, bound = 1/2 (F/m - g) T^2).\n\n"
+            "  --policy FILE        a train run's policy.json; the baselines are shown beside it on the same seeds\n"
+            "  --schedule FILE      a train run's schedules.json: replays each recorded schedule on its own seed\n"
+            "                       (must reproduce the recorded altitude exactly, else exit 1), then compares\n"
+            "                       open-loop replay (episode seed mod count picks the schedule) against the\n"
+            "                       closed loop (policy.json beside FILE, or the pd baseline) on fresh seeds\n"
+            "  --baseline NAME      idle, random, pd, situation1..situation4, alone\n"
+            "  --config FILE        task config JSON or builtin:NAME (default: the policy's or schedules'\n"
+            "                       embedded config; builtin:takeoff for a baseline); a policy must fit it\n"
+            "  --episodes N         evaluation episodes, 1-10000000 (default 1000)\n"
+            "  --seed S             evaluation seed (default 0): episode j resets with rg_eval_seed(S, j), whose\n"
+            "                       top bit is set, while training seeds always have it clear: they never overlap\n"
+            "  --threads T          threads stepping environments (default 1); results do not depend on it\n"
+            "  --json               print {\"episodes\", \"mean_return\", \"std_return\", \"success_rate\", \"mean_bound\",\n"
+            "                       \"bound_fraction\", \"mean_max_altitude\"} of the evaluated policy\n"
+            "  --trajectory-out F   write the first episode in simulate's CSV format (gzipped if F ends in .gz)\n"
+            "  --help, --version\n"
+            "Exit status: 0 success, 1 internal failure or a replay that does not reproduce, 2 bad input or usage.\n");
+}
+
+static void print_row(const char *name, const rg_eval_stats *s)
+{
+    printf("%-12s %10.2f +- %-9.2f %12.2f %9.3f %9.4f\n", name, s->mean_return, s->std_return, s->mean_max_altitude,
+           s->success_rate, s->bound_fraction);
+}
+
+static void print_header(int episodes, uint64_t seed)
+{
+    printf("%d held-out episodes, seed %" PRIu64 "\n", episodes, seed);
+    printf("%-12s %23s %12s %9s %9s\n", "policy", "return (m)", "max alt (m)", "success", "of bound");
+}
+
+static void print_json(const rg_eval_stats *s)
+{
+    printf("{\"episodes\": %d, \"mean_return\": %.17g, \"std_return\": %.17g, \"success_rate\": %.17g, "
+           "\"mean_bound\": %.17g, \"bound_fraction\": %.17g, \"mean_max_altitude\": %.17g}\n",
+           s->episodes, s->mean_return, s->std_return, s->success_rate, s->mean_bound, s->bound_fraction,
+           s->mean_max_altitude);
+}
+
+/* Flies episode 0 of the evaluation seeds with p and writes it as simulate's CSV. */
+static int write_trajectory(const rg_policy *p, const rg_model *m, uint64_t seed, const char *path)
+{
+    char err[RG_ERRLEN], names[RG_MAX_ENGINES * (RG_MAX_NAME + 1) + 8];
+    rg_env *env;
+    rg_ofile *f;
+    float obs[64];
+    if (rg_env_create(m, &env, err, sizeof err)) {
+        cli_error(TOOL, "%s", err);
+        return RG_EXIT_FAIL;
+    }
+    if (rg_ofile_open(path, -1, &f, err, sizeof err)) {
+        cli_error(TOOL, "%s", err);
+        rg_env_free(env);
+        return RG_EXIT_USAGE;
+    }
+    uint64_t key = rg_eval_seed(seed, 0);
+    rg_info info;
+    rg_params par;
+    double s[RG_NSTATE], ds[RG_NSTATE], F[3], M[3];
+    rg_env_reset(env, key, obs, &info);
+    rg_env_state(env, s, &par);
+    rg_ofile_printf(f, "t");
+    for (int j = 0; j < RG_NSTATE; j++)
+        rg_ofile_printf(f, ",%s", rg_state_name(j));
+    rg_ofile_printf(f, ",ax,ay,az,ddpsi,ddtheta,ddphi,engines\n");
+    uint8_t te = 0, tr = 0;
+    uint32_t mask = par.always_on;
+    // Row k holds the state before step k and the engines that fire during it; the last row the
+    // final state, with the last engines.
+    for (int32_t k = 0;; k++) {
+        int stepped = !te && !tr;
+        if (stepped) {
+            double before[RG_NSTATE];
+            memcpy(before, s, sizeof s);
+            rg_env_step(env, rg_policy_act(p, obs, key, k), obs, NULL, &te, &tr, &info);
+            mask = info.fired;
+            memcpy(s, before, sizeof s);
+        }
+        rg_wrench(&par, mask, F, M);
+        rg_derivative(&par, F, M, s, ds);
+        rg_mask_names(m, mask, names, sizeof names);
+        rg_ofile_printf(f, "%.10g", (double)k * rg_model_dt(m));
+        for (int j = 0; j < RG_NSTATE; j++)
+            rg_ofile_printf(f, ",%.12g", s[j]);
+        for (int j = RG_VX; j <= RG_VZ; j++)
+            rg_ofile_printf(f, ",%.12g", ds[j]);
+        for (int j = RG_DPSI; j <= RG_DPHI; j++)
+            rg_ofile_printf(f, ",%.12g", ds[j]);
+        rg_ofile_printf(f, ",%s\n", names);
+        if (!stepped)
+            break;
+        rg_env_state(env, s, NULL);
+    }
+    rg_env_free(env);
+    if (rg_ofile_commit(f, err, sizeof err)) {
+        cli_error(TOOL, "%s", err);
+        return RG_EXIT_FAIL;
+    }
+    return RG_EXIT_OK;
+}
+
+/* Evaluates the baselines on the same seeds and prints their rows. */
+static int baselines(const rg_model *m, int episodes, uint64_t seed, int threads)
+{
+    static const char *const names[] = {"idle", "random", "pd", "situation1", "situation2", "situation3", "situation4"};
+    rg_eval_stats s, bound_row = {0};
+    for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
+        rg_policy *b;
+        if (rg_policy_baseline(m, names[k], &b, NULL, 0))
+            continue;
+        int rc = rg_evaluate(b, m, episodes, seed, threads, &s, NULL);
+        rg_policy_free(b);
+        if (rc) {
+            cli_error(TOOL, "evaluating %s: %s", names[k], rg_strerror(rc));
+            return RG_EXIT_FAIL;
+        }
+        print_row(names[k], &s);
+        bound_row = s;
+    }
+    bound_row.mean_return = bound_row.mean_bound;
+    bound_row.std_return = 0;
+    bound_row.mean_max_altitude = bound_row.mean_bound;
+    bound_row.success_rate = 1;
+    bound_row.bound_fraction = 1;
+    print_row("bound", &bound_row);
+    return RG_EXIT_OK;
+}
+
+/* Replays recorded schedules on their own seeds; returns the count that reproduce exactly. */
+static int replay(const rg_policy *sched, const rg_model *m, const char *path, int threads, int *total)
+{
+    // The recorded seeds are rg_eval_seed(seed, j) of the run; evaluate each on its own seed by
+    // running single environments (seed lists are short).
+    (void)threads;
+    int n = 0, ok = 0;
+    char err[RG_ERRLEN];
+    rg_env *env;
+    float obs[64];
+    if (rg_env_create(m, &env, err, sizeof err))
+        return -1;
+    for (int j = 0;; j++) {
+        uint64_t seed;
+        double altitude;
+        if (rg_policy_schedule_record(sched, j, &seed, &altitude))
+            break;
+        rg_info info;
+        uint8_t te = 0, tr = 0;
+        rg_env_reset(env, seed, obs, &info);
+        for (int32_t k = 0; !te && !tr; k++)
+            rg_env_step(env, rg_policy_act(sched, obs, seed, k), obs, NULL, &te, &tr, &info);
+        n++;
+        if (info.altitude == altitude)
+            ok++;
+        else
+            fprintf(stderr, "evaluate: %s: schedules[%d] (seed %" PRIu64 "): replayed altitude %.17g, recorded %.17g\n",
+                    path, j, seed, info.altitude, altitude);
+    }
+    rg_env_free(env);
+    *total = n;
+    return ok;
+}
+
+int main(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"policy", required_argument, 0, 'p'},   {"schedule", required_argument, 0, 's'},
+        {"baseline", required_argument, 0, 'b'}, {"config", required_argument, 0, 'c'},
+        {"episodes", required_argument, 0, 'e'}, {"seed", required_argument, 0, 'S'},
+        {"threads", required_argument, 0, 't'},  {"json", no_argument, 0, 'j'},
+        {"trajectory-out", required_argument, 0, 'T'}, {"help", no_argument, 0, 'h'},
+        {"version", no_argument, 0, 'V'},        {0, 0, 0, 0}};
+    const char *policy_path = NULL, *schedule_path = NULL, *baseline = NULL, *config = NULL, *traj = NULL;
+    long episodes = 1000, threads = 1;
+    uint64_t seed = 0;
+    int json = 0, c, sources = 0;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+        switch (c) {
+        case 'p': policy_path = optarg, sources++; break;
+        case 's': schedule_path = optarg, sources++; break;
+        case 'b': baseline = optarg, sources++; break;
+        case 'c': config = optarg; break;
+        case 'e':
+            if (cli_long(TOOL, "--episodes", optarg, 1, 10000000, &episodes))
+                return cli_usage_error(TOOL);
+            break;
+        case 'S':
+            if (cli_u64(TOOL, "--seed", optarg, &seed))
+                return cli_usage_error(TOOL);
+            break;
+        case 't':
+            if (cli_long(TOOL, "--threads", optarg, 1, RG_MAX_THREADS, &threads))
+                return cli_usage_error(TOOL);
+            break;
+        case 'j': json = 1; break;
+        case 'T': traj = optarg; break;
+        case 'h': usage(stdout); return RG_EXIT_OK;
+        case 'V': printf("evaluate (rocketgym) %s\n", rg_version()); return RG_EXIT_OK;
+        default:
+            cli_error(TOOL, "unknown option or missing value: '%s'", argv[optind - 1]);
+            return cli_usage_error(TOOL);
+        }
+    }
+    if (optind < argc) {
+        cli_error(TOOL, "unexpected argument '%s'", argv[optind]);
+        return cli_usage_error(TOOL);
+    }
+    if (sources != 1) {
+        cli_error(TOOL, "give exactly one of --policy, --schedule, --baseline");
+        return cli_usage_error(TOOL);
+    }
+    char err[RG_ERRLEN];
+    rg_model *m = NULL;
+    rg_policy *p = NULL, *closed = NULL;
+    int status = RG_EXIT_USAGE, rc;
+    if (config && !(m = cli_model(TOOL, config, "takeoff")))
+        return RG_EXIT_USAGE;
+    if (policy_path) {
+        if ((rc = rg_policy_load(policy_path, m, &p, err, sizeof err))) {
+            cli_error(TOOL, "%s", err);
+            status = rc == RG_ENOMEM ? RG_EXIT_FAIL : RG_EXIT_USAGE;
+            goto done;
+        }
+    } else if (schedule_path) {
+        if (!m) { // the schedules' embedded config
+            if ((rc = rg_schedules_config(schedule_path, &m, err, sizeof err))) {
+                cli_error(TOOL, "%s", err);
+                goto done;
+            }
+        }
+        if ((rc = rg_policy_schedules(schedule_path, m, &p, err, sizeof err))) {
+            cli_error(TOOL, "%s", err);
+            status = rc == RG_ENOMEM ? RG_EXIT_FAIL : RG_EXIT_USAGE;
+            goto done;
+        }
+    } else {
+        if (!m && !(m = cli_model(TOOL, NULL, "takeoff")))
+            goto done;
+        if ((rc = rg_policy_baseline(m, baseline, &p, err, sizeof err))) {
+            cli_error(TOOL, "%s", err);
+            goto done;
+        }
+    }
+    const rg_model *mm = rg_policy_model(p);
+    rg_eval_stats st;
+    if (schedule_path) {
+        int total = 0, ok = replay(p, mm, schedule_path, (int)threads, &total);
+        if (ok < 0) {
+            status = RG_EXIT_FAIL;
+            goto done;
+        }
+        if (!json)
+            printf("replay: %d of %d recorded schedules reproduce their altitude exactly\n", ok, total);
+        // Closed loop: the run's policy beside the schedules, else the PD law.
+        char beside[4096];
+        const char *slash = strrchr(schedule_path, '/');
+        snprintf(beside, sizeof beside, "%.*spolicy.json", slash ? (int)(slash - schedule_path + 1) : 0, schedule_path);
+        struct stat sb;
+        if (stat(beside, &sb) != 0 || rg_policy_load(beside, mm, &closed, err, sizeof err))
+            rg_policy_baseline(mm, "pd", &closed, NULL, 0);
+        if ((rc = rg_evaluate(p, mm, (int)episodes, seed, (int)threads, &st, NULL))) {
+            cli_error(TOOL, "evaluation failed: %s", rg_strerror(rc));
+            status = RG_EXIT_FAIL;
+            goto done;
+        }
+        rg_eval_stats cs;
+        if ((rc = rg_evaluate(closed, mm, (int)episodes, seed, (int)threads, &cs, NULL))) {
+            cli_error(TOOL, "evaluation failed: %s", rg_strerror(rc));
+            status = RG_EXIT_FAIL;
+            goto done;
+        }
+        if (json) {
+            print_json(&st);
+        } else {
+            print_header((int)episodes, seed);
+            print_row("open-loop", &st);
+            print_row(rg_policy_kind(closed), &cs);
+        }
+        status = ok == total ? RG_EXIT_OK : RG_EXIT_FAIL;
+    } else {
+        if ((rc = rg_evaluate(p, mm, (int)episodes, seed, (int)threads, &st, NULL))) {
+            cli_error(TOOL, "evaluation failed: %s", rg_strerror(rc));
+            status = rc == RG_EMISMATCH ? RG_EXIT_USAGE : RG_EXIT_FAIL;
+            goto done;
+        }
+        if (json) {
+            print_json(&st);
+        } else {
+            print_header((int)episodes, seed);
+            print_row(rg_policy_kind(p), &st);
+            if (policy_path && (status = baselines(mm, (int)episodes, seed, (int)threads)))
+                goto done;
+        }
+        status = RG_EXIT_OK;
+    }
+    if (traj && (status == RG_EXIT_OK)) {
+        status = write_trajectory(p, mm, seed, traj);
+    }
+done:
+    rg_policy_free(p);
+    rg_policy_free(closed);
+    rg_model_free(m);
+    return status;
+}

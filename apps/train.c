@@ -1,0 +1,273 @@
+/* train: learn a firing policy for the take-off task (ARS linear policy, or tabular control). */
+#include <getopt.h>
+#include <inttypes.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "rocketgym/rocketgym.h"
+
+static const char *const TOOL = "train";
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "Usage: train [--config FILE] [--agent linear|tabular] --episodes N [--seed S] [--threads T]\n"
+            "             [--out DIR] [--eval-every K] [--eval-episodes M] [--set KEY=VALUE]... [--quiet]\n"
+            "       train --resume DIR [--threads T] [--quiet]\n"
+            "Search for an engine-firing policy that maximizes altitude.\n\n"
+            "  --config FILE       task config JSON or builtin:NAME (default builtin:takeoff)\n"
+            "  --agent NAME        linear (ARS V2-t, default) or tabular (Q-learning by default)\n"
+            "  --episodes N        the budget: environment episodes of every kind count, training rollouts,\n"
+            "                      periodic evaluations, and the final evaluation of the policy and each\n"
+            "                      baseline (M episodes each); training stops when the next iteration no\n"
+            "                      longer fits\n"
+            "  --seed S            training seed (default 0); evaluation seeds derive from it, and never\n"
+            "                      overlap training seeds (their top bit is set; training seeds' is clear)\n"
+            "  --threads T         threads stepping environments, 1-256 (default 1); results do not depend on it\n"
+            "  --out DIR           output directory (default runs/<agent>-<seed>)\n"
+            "  --eval-every K      evaluate and checkpoint every K episodes (default 5000; 0: only at the end)\n"
+            "  --eval-episodes M   episodes per evaluation, and held-out seeds of the final one (default 100)\n"
+            "  --set KEY=VALUE     a hyperparameter: linear: directions, top, step_size, noise;\n"
+            "                      tabular: method (q|sarsa|mc), envs, alpha, alpha_end, epsilon, epsilon_end,\n"
+            "                      decay_fraction, gamma, bins (every discretized element)\n"
+            "  --resume DIR        continue a killed run from its last checkpoint, with its own settings;\n"
+            "                      it ends bit-identical to an uninterrupted run\n"
+            "  --quiet             no progress on stderr\n"
+            "  --help, --version\n\n"
+            "Writes into DIR, each file atomically (temporary file, then rename):\n"
+            "  policy.json     agent kind, hyperparameters, the embedded config, weights and normalizer or the\n"
+            "                  zlib-compressed table, and the trainer state (the checkpoint --resume reads)\n"
+            "  progress.csv    episode,return,max_altitude,success,bound,epsilon_or_iteration,phase\n"
+            "  schedules.json  the engines fired per step on each of the M held-out evaluation seeds\n"
+            "  summary.json    final evaluation of the policy beside the baselines and the bound\n"
+            "Progress (episodes, episodes/s, ETA, recent return and its fraction of the bound) goes to stderr:\n"
+            "a bar on a terminal, plain lines otherwise.\n"
+            "Exit status: 0 success, 1 internal failure (I/O), 2 bad input or usage.\n");
+}
+
+typedef struct bar {
+    int quiet, tty;
+    double start, last;
+    int64_t start_episodes;
+} bar;
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int show(void *user, const rg_train_progress *p)
+{
+    bar *b = user;
+    double t = now();
+    if (b->quiet || (!p->final && t - b->last < (b->tty ? 0.2 : 5.0)))
+        return 0;
+    b->last = t;
+    double el = t - b->start, done = (double)(p->episodes_done - b->start_episodes);
+    double rate = el > 0 ? done / el : 0, left = (double)(p->episodes_total - p->episodes_done);
+    double eta = rate > 0 ? left / rate : 0, frac = p->recent_bound > 0 ? p->recent_return / p->recent_bound : 0;
+    int width = 24, fill = (int)(width * (double)p->episodes_done / (double)p->episodes_total);
+    char meter[32];
+    for (int i = 0; i < width; i++)
+        meter[i] = i < fill ? '#' : '.';
+    meter[width] = '\0';
+    fprintf(stderr, "%s[%s] %" PRId64 "/%" PRId64 " episodes  %.0f ep/s  ETA %d:%02d  recent return %.1f m (%.3f of bound)%s",
+            b->tty ? "\r" : "", meter, p->episodes_done, p->episodes_total, rate, (int)(eta / 60), (int)eta % 60,
+            p->recent_return, frac, b->tty ? (p->final ? "\n" : "") : "\n");
+    fflush(stderr);
+    return 0;
+}
+
+/* Applies one --set KEY=VALUE. Returns 0, or -1 after printing the error. */
+static int set_param(rg_train_opts *o, const char *kv)
+{
+    const char *eq = strchr(kv, '=');
+    char key[32];
+    if (!eq || eq == kv || (size_t)(eq - kv) >= sizeof key) {
+        cli_error(TOOL, "--set: '%s' is not KEY=VALUE", kv);
+        return -1;
+    }
+    memcpy(key, kv, (size_t)(eq - kv));
+    key[eq - kv] = '\0';
+    const char *v = eq + 1;
+    long l;
+    double d;
+    if (strcmp(key, "method") == 0) {
+        o->method = strcmp(v, "q") == 0 ? RG_TD_Q : strcmp(v, "sarsa") == 0 ? RG_TD_SARSA : strcmp(v, "mc") == 0 ? RG_TD_MC : -1;
+        if (o->method < 0) {
+            cli_error(TOOL, "--set method: '%s' is not q, sarsa or mc", v);
+            return -1;
+        }
+        return 0;
+    }
+    struct {
+        const char *name;
+        int *i;
+        long lo, hi;
+        double *d;
+        double dlo, dhi;
+    } table[] = {{"directions", &o->directions, 1, 256, NULL, 0, 0}, {"top", &o->top, 1, 256, NULL, 0, 0},
+                 {"envs", &o->envs, 1, 1024, NULL, 0, 0},           {"bins", NULL, 1, 1000, NULL, 0, 0},
+                 {"step_size", NULL, 0, 0, &o->step_size, 1e-12, 1e6}, {"noise", NULL, 0, 0, &o->noise, 1e-12, 1e6},
+                 {"alpha", NULL, 0, 0, &o->alpha, 1e-12, 1},         {"alpha_end", NULL, 0, 0, &o->alpha_end, 0, 1},
+                 {"epsilon", NULL, 0, 0, &o->epsilon, 0, 1},         {"epsilon_end", NULL, 0, 0, &o->epsilon_end, 0, 1},
+                 {"decay_fraction", NULL, 0, 0, &o->decay_fraction, 0, 1}, {"gamma", NULL, 0, 0, &o->gamma, 0, 1}};
+    for (size_t k = 0; k < sizeof table / sizeof table[0]; k++) {
+        if (strcmp(key, table[k].name) != 0)
+            continue;
+        char opt[48];
+        snprintf(opt, sizeof opt, "--set %s", key);
+        if (table[k].d)
+            return cli_double(TOOL, opt, v, table[k].dlo, table[k].dhi, table[k].d);
+        if (cli_long(TOOL, opt, v, table[k].lo, table[k].hi, &l))
+            return -1;
+        if (table[k].i)
+            *table[k].i = (int)l;
+        else
+            for (int j = 0; j < o->dims; j++)
+                o->bins[j] = (int)l;
+        return 0;
+    }
+    (void)d;
+    cli_error(TOOL, "--set: unknown hyperparameter '%s'", key);
+    return -1;
+}
+
+int main(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"config", required_argument, 0, 'c'},      {"agent", required_argument, 0, 'a'},
+        {"episodes", required_argument, 0, 'e'},    {"seed", required_argument, 0, 's'},
+        {"threads", required_argument, 0, 't'},     {"out", required_argument, 0, 'o'},
+        {"eval-every", required_argument, 0, 'k'},  {"eval-episodes", required_argument, 0, 'm'},
+        {"resume", required_argument, 0, 'r'},      {"quiet", no_argument, 0, 'q'},
+        {"set", required_argument, 0, 'S'},         {"help", no_argument, 0, 'h'},
+        {"version", no_argument, 0, 'V'},           {0, 0, 0, 0}};
+    const char *config = NULL, *agent = "linear", *out = NULL, *resume = NULL;
+    const char *sets[64];
+    int nsets = 0, quiet = 0, c, other = 0;
+    long episodes = -1, threads = 0, eval_every = -1, eval_episodes = -1;
+    uint64_t seed = 0;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+        switch (c) {
+        case 'c': config = optarg, other = 1; break;
+        case 'a': agent = optarg, other = 1; break;
+        case 'e':
+            if (cli_long(TOOL, "--episodes", optarg, 1, 1000000000000L, &episodes))
+                return cli_usage_error(TOOL);
+            other = 1;
+            break;
+        case 's':
+            if (cli_u64(TOOL, "--seed", optarg, &seed))
+                return cli_usage_error(TOOL);
+            other = 1;
+            break;
+        case 't':
+            if (cli_long(TOOL, "--threads", optarg, 1, RG_MAX_THREADS, &threads))
+                return cli_usage_error(TOOL);
+            break;
+        case 'o': out = optarg, other = 1; break;
+        case 'k':
+            if (cli_long(TOOL, "--eval-every", optarg, 0, 1000000000000L, &eval_every))
+                return cli_usage_error(TOOL);
+            other = 1;
+            break;
+        case 'm':
+            if (cli_long(TOOL, "--eval-episodes", optarg, 1, 1000000, &eval_episodes))
+                return cli_usage_error(TOOL);
+            other = 1;
+            break;
+        case 'r': resume = optarg; break;
+        case 'q': quiet = 1; break;
+        case 'S':
+            if (nsets == 64) {
+                cli_error(TOOL, "too many --set options");
+                return cli_usage_error(TOOL);
+            }
+            sets[nsets++] = optarg, other = 1;
+            break;
+        case 'h': usage(stdout); return RG_EXIT_OK;
+        case 'V': printf("train (rocketgym) %s\n", rg_version()); return RG_EXIT_OK;
+        default:
+            cli_error(TOOL, "unknown option or missing value: '%s'", argv[optind - 1]);
+            return cli_usage_error(TOOL);
+        }
+    }
+    if (optind < argc) {
+        cli_error(TOOL, "unexpected argument '%s'", argv[optind]);
+        return cli_usage_error(TOOL);
+    }
+    char err[RG_ERRLEN], dir[4096];
+    rg_model *m = NULL;
+    rg_trainer *t = NULL;
+    int status = RG_EXIT_USAGE, rc;
+    if (resume) {
+        if (other) {
+            cli_error(TOOL, "--resume takes its settings from the run; only --threads and --quiet may go with it");
+            return cli_usage_error(TOOL);
+        }
+        if ((rc = rg_trainer_resume(resume, (int)threads, &t, err, sizeof err))) {
+            cli_error(TOOL, "%s", err);
+            return rc == RG_ENOMEM ? RG_EXIT_FAIL : RG_EXIT_USAGE;
+        }
+        snprintf(dir, sizeof dir, "%s", resume);
+        if (rg_trainer_done(t) && !quiet)
+            fprintf(stderr, "train: %s is already complete\n", resume);
+    } else {
+        int kind = strcmp(agent, "linear") == 0 ? RG_AGENT_LINEAR : strcmp(agent, "tabular") == 0 ? RG_AGENT_TABULAR : -1;
+        if (kind < 0) {
+            cli_error(TOOL, "--agent: '%s' is not linear or tabular", agent);
+            return cli_usage_error(TOOL);
+        }
+        if (episodes < 0) {
+            cli_error(TOOL, "--episodes N is required");
+            return cli_usage_error(TOOL);
+        }
+        if (!(m = cli_model(TOOL, config, "takeoff")))
+            return RG_EXIT_USAGE;
+        rg_train_opts o;
+        rg_train_defaults(&o, kind, m);
+        o.episodes = episodes;
+        o.seed = seed;
+        o.threads = threads > 0 ? (int)threads : 1;
+        if (eval_every >= 0)
+            o.eval_every = eval_every;
+        if (eval_episodes > 0)
+            o.eval_episodes = (int)eval_episodes;
+        for (int k = 0; k < nsets; k++)
+            if (set_param(&o, sets[k]))
+                goto done;
+        if ((rc = rg_trainer_create(m, &o, &t, err, sizeof err))) {
+            cli_error(TOOL, "%s", err);
+            status = rc == RG_ENOMEM || rc == RG_ETHREAD ? RG_EXIT_FAIL : RG_EXIT_USAGE;
+            goto done;
+        }
+        if (out)
+            snprintf(dir, sizeof dir, "%s", out);
+        else
+            snprintf(dir, sizeof dir, "runs/%s-%" PRIu64, agent, seed);
+    }
+    bar b = {quiet, isatty(2), now(), 0, 0};
+    b.last = b.start - 100;
+    if ((rc = rg_trainer_run(t, dir, show, &b, err, sizeof err))) {
+        cli_error(TOOL, "%s", err);
+        status = rc == RG_EINVAL ? RG_EXIT_USAGE : RG_EXIT_FAIL;
+        goto done;
+    }
+    if (!quiet)
+        fprintf(stderr, "train: done in %.1f s; results in %s/ (policy.json, progress.csv, schedules.json, summary.json)\n",
+                now() - b.start, dir);
+    printf("%s\n", dir);
+    status = RG_EXIT_OK;
+done:
+    rg_trainer_free(t);
+    rg_model_free(m);
+    return status;
+}

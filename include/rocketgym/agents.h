@@ -1,0 +1,183 @@
+/* Policies (learned, baseline, open-loop) and their evaluation on held-out episodes. */
+#ifndef RG_AGENTS_H
+#define RG_AGENTS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "rocketgym/export.h"
+#include "rocketgym/env.h"
+#include "rocketgym/model.h"
+#include "rocketgym/schedule.h"
+
+/* Largest policy file accepted, in bytes. */
+#define RG_MAX_POLICY_BYTES (256u << 20)
+/* Policy file format version written and read. */
+#define RG_POLICY_VERSION 1
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* A policy maps an observation to an action. Opaque; immutable once made, so one policy may act
+ * for many environments and threads at once. */
+typedef struct rg_policy rg_policy;
+
+/* Loads a policy file written by train (kinds "linear" and "tabular"). When m is NULL the model is
+ * built from the config embedded in the file, and owned by the policy; otherwise the policy must
+ * fit m (observation size and action count), else RG_EMISMATCH. On failure writes
+ * "FILE: path.to.key: what is wrong" into err. The caller frees *out with rg_policy_free. */
+RG_API int rg_policy_load(const char *path, const rg_model *m, rg_policy **out, char *err, size_t errlen);
+
+/* Makes a baseline policy for m: "idle", "random", "pd", "situation1".."situation4". Frees with
+ * rg_policy_free. */
+RG_API int rg_policy_baseline(const rg_model *m, const char *name, rg_policy **out, char *err, size_t errlen);
+
+/* Writes p to path atomically as a policy file (kind, spaces, embedded config, weights or table). */
+RG_API int rg_policy_save(const rg_policy *p, const char *path, char *err, size_t errlen);
+
+/* Loads the open-loop schedules of a train run's schedules.json as a policy for m: an episode
+ * whose reset seed is recorded replays its own schedule, any other replays schedule
+ * (seed mod count). Frees with rg_policy_free. */
+RG_API int rg_policy_schedules(const char *path, const rg_model *m, rg_policy **out, char *err, size_t errlen);
+
+/* Writes the seed and the recorded final altitude of schedule j of a schedules policy. Returns 0,
+ * or RG_EINVAL past the end or for another kind of policy. */
+RG_API int rg_policy_schedule_record(const rg_policy *p, int j, uint64_t *seed, double *altitude);
+
+/* Builds the model of the config embedded in a schedules.json. The caller frees *out. */
+RG_API int rg_schedules_config(const char *path, rg_model **out, char *err, size_t errlen);
+
+/* Frees a policy; NULL is allowed. */
+RG_API void rg_policy_free(rg_policy *p);
+
+/* Returns the policy's kind ("linear", "tabular", "idle", "random", "pd", "situation1", ...). */
+RG_API const char *rg_policy_kind(const rg_policy *p);
+
+/* Returns the model the policy acts in (its embedded config's, or the one given to load). */
+RG_API const rg_model *rg_policy_model(const rg_policy *p);
+
+/* Chooses the action for obs at step `step` of the episode identified by `episode_key` (the
+ * episode's reset seed). Deterministic: the same arguments give the same action (the random
+ * baseline hashes key and step). */
+RG_API int32_t rg_policy_act(const rg_policy *p, const float *obs, uint64_t episode_key, int32_t step);
+
+/* Evaluation statistics over a set of episodes. */
+typedef struct rg_eval_stats {
+    int32_t episodes;
+    double mean_return;       // m
+    double std_return;        // m (population standard deviation)
+    double mean_max_altitude; // m
+    double success_rate;      // fraction of episodes not terminated by a failure
+    double mean_bound;        // m, mean of 1/2 (F/m - g) T^2
+    double bound_fraction;    // mean_return / mean_bound
+} rg_eval_stats;
+
+/* Returns the reset seed of evaluation episode j for seed: evaluation seeds have the top bit set,
+ * training seeds never do, so the two sets never overlap. */
+RG_API uint64_t rg_eval_seed(uint64_t seed, int64_t j);
+
+/* Runs `episodes` evaluation episodes of p in m (rg_eval_seed(seed, j)) on `threads` threads and
+ * writes their statistics. returns, if non-NULL, receives each episode's return. Results do not
+ * depend on threads. */
+RG_API int rg_evaluate(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
+                       rg_eval_stats *out, double *returns);
+
+/* Like rg_evaluate, and also writes each episode's final info into infos[episodes] and, when
+ * fired is non-NULL, the schedule of engines it fired (fired[j], freed by the caller with
+ * rg_schedule_free). Any of returns, infos, fired may be NULL. */
+RG_API int rg_evaluate_ex(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
+                          rg_eval_stats *out, double *returns, rg_info *infos, rg_schedule *fired);
+
+/* Agents train() can run. */
+enum { RG_AGENT_LINEAR = 0, RG_AGENT_TABULAR = 1 };
+
+/* Tabular learning rules. */
+enum { RG_TD_Q = 0, RG_TD_SARSA = 1, RG_TD_MC = 2 };
+
+/* Most observation elements the tabular agent may discretize. */
+#define RG_TRAIN_MAX_DIMS 8
+
+/* Training settings. rg_train_defaults fills every field. */
+typedef struct rg_train_opts {
+    int agent;                          // RG_AGENT_LINEAR or RG_AGENT_TABULAR
+    int64_t episodes;                   // budget: every environment episode, rollouts, evaluations, baselines
+    uint64_t seed;                      // training seeds and evaluation seeds derive from it
+    int threads;                        // threads stepping environments (results do not depend on it)
+    int64_t eval_every;                 // episodes between evaluation + checkpoint (0: only at the end)
+    int eval_episodes;                  // episodes of each evaluation; held-out seeds of the final one
+    // linear agent: ARS V2-t (Mania, Guy and Recht 2018)
+    int directions;                     // N random directions per iteration (2N rollouts)
+    int top;                            // b best directions used in the update
+    double step_size;                   // alpha
+    double noise;                       // nu, in normalized-observation units
+    // tabular agent
+    int method;                         // RG_TD_Q, RG_TD_SARSA or RG_TD_MC
+    int envs;                           // environments learning together (one shared table)
+    double alpha;                       // step size at the start
+    double alpha_end;                   // step size from decay_fraction of the budget on
+    double epsilon;                     // exploration at the start
+    double epsilon_end;                 // exploration from decay_fraction of the budget on
+    double decay_fraction;              // fraction of the budget over which both decay linearly
+    double gamma;                       // discount
+    int dims;                           // observation elements discretized
+    int elem[RG_TRAIN_MAX_DIMS];        // their indices in the observation
+    int bins[RG_TRAIN_MAX_DIMS];        // bins per element
+    double low[RG_TRAIN_MAX_DIMS];      // range of each element (outside values go to the end bins)
+    double high[RG_TRAIN_MAX_DIMS];
+} rg_train_opts;
+
+/* Fills opts with the defaults of agent (RG_AGENT_LINEAR or RG_AGENT_TABULAR) for model m. */
+RG_API void rg_train_defaults(rg_train_opts *opts, int agent, const rg_model *m);
+
+/* Returns the episodes a budget must have at least for these settings (one iteration or round,
+ * and the final evaluation with its baselines). */
+RG_API int64_t rg_train_min_episodes(const rg_train_opts *opts);
+
+/* What a progress callback sees. */
+typedef struct rg_train_progress {
+    int64_t episodes_done;     // episodes used so far, evaluations included
+    int64_t episodes_total;    // the budget
+    double recent_return;      // mean return of the last training episodes (up to 1000)
+    double recent_bound;       // mean bound of the same episodes
+    double epsilon_or_iteration; // tabular: current epsilon; linear: iteration
+    int final;                 // 1 for the last call
+} rg_train_progress;
+
+/* Called after each iteration (linear) or round (tabular); a non-zero return stops training. */
+typedef int (*rg_train_progress_fn)(void *user, const rg_train_progress *p);
+
+typedef struct rg_trainer rg_trainer;
+
+/* Creates a trainer for m (which must outlive it). Frees with rg_trainer_free. */
+RG_API int rg_trainer_create(const rg_model *m, const rg_train_opts *opts, rg_trainer **out, char *err,
+                             size_t errlen);
+
+/* Recreates the trainer of run directory dir from its last checkpoint (dir/policy.json and
+ * dir/progress.csv): settings, model (embedded config), state. threads overrides the saved
+ * thread count when > 0. Frees with rg_trainer_free. */
+RG_API int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err, size_t errlen);
+
+/* Trains until the budget is spent, writing a checkpoint into dir every eval_every episodes and
+ * the final outputs at the end: policy.json, progress.csv, schedules.json, summary.json, each
+ * atomically. progress may be NULL. Returns 0, a negative code with a message in err, or the
+ * callback's non-zero return. */
+RG_API int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err,
+                          size_t errlen);
+
+/* Returns the trainer's settings. */
+RG_API const rg_train_opts *rg_trainer_opts(const rg_trainer *t);
+
+/* Returns the trainer's model. */
+RG_API const rg_model *rg_trainer_model(const rg_trainer *t);
+
+/* Returns 1 when the run is complete (the final outputs were written). */
+RG_API int rg_trainer_done(const rg_trainer *t);
+
+/* Frees a trainer; NULL is allowed. */
+RG_API void rg_trainer_free(rg_trainer *t);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,17 @@
+rg_cmocka(test_config SOURCES test_config.c TESTS
+  config_error_table_base_is_valid
+  config_errors_name_the_file_and_the_key
+  config_errors_from_text_use_the_given_name
+  config_error_codes_tell_syntax_value_and_limit_apart
+  truncated_config_is_reported_as_truncated
+  sixteen_engines_are_accepted
+  config_over_the_size_limit_is_refused
+  paper_config_has_the_papers_numbers
+  omitted_keys_take_their_defaults
+  nominal_values_are_mode_mean_and_first_choice
+  triangular_samples_have_mean_a_plus_b_plus_c_over_3
+  uniform_samples_have_the_midpoint_mean_and_width_variance
+  choice_samples_are_equally_frequent
+  normal_samples_have_the_given_mean_and_std
+  sampling_is_reproducible_and_fixed_values_stay_fixed
+)

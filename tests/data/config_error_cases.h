@@ -1,0 +1,170 @@
+/* Config errors, shared by test_config.c (library level) and test_simulate_tool.c (tool level).
+ *
+ * Each case is {name, config, expected}. config is one of:
+ *   "OLD=>NEW"  config_error_base with the one occurrence of OLD replaced by NEW;
+ *   "@dir"      a directory given as the config;
+ *   "@missing"  a path that does not exist;
+ *   otherwise   the whole file's text.
+ * The error message must be exactly one line that begins "FILE: " followed by expected, where FILE
+ * is the path given (the tool prefixes "simulate: "). A new case is one line. */
+#ifndef RG_TEST_CONFIG_ERROR_CASES_H
+#define RG_TEST_CONFIG_ERROR_CASES_H
+
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct config_error_case {
+    const char *name;
+    const char *config;
+    const char *expected;
+} config_error_case;
+
+/* A valid config (builtin:paper), written so that every OLD below occurs exactly once. */
+static const char config_error_base[] =
+    "{\n"
+    "  \"description\": \"paper rocket\",\n"
+    "  \"rocket\": {\"mass\": 2513.74, \"height\": 10.0, \"inertia_transverse\": 171000.0, \"inertia_axial\": 451000.61},\n"
+    "  \"gravity\": 9.81,\n"
+    "  \"engines\": [\n"
+    "    {\"name\": \"M1D\", \"force\": [22000, 0, 0], \"position\": [-5, 0, 0], \"always_on\": true},\n"
+    "    {\"name\": \"T1\", \"force\": [0, 1500, 0], \"position\": [5, 0, 0]},\n"
+    "    {\"name\": \"T2\", \"force\": [0, 0, 1500], \"position\": [5, 0, 0]}\n"
+    "  ],\n"
+    "  \"initial_state\": {\"x\": 0, \"psi\": 0},\n"
+    "  \"sim\": {\"dt\": 0.1, \"duration\": 15, \"integrator\": \"euler\", \"substeps\": 1},\n"
+    "  \"ground\": false\n"
+    "}\n";
+
+#define RG_ENGINE_(n) "{\"name\": \"E" #n "\", \"force\": [1, 0, 0], \"position\": [0, 0, 0]}"
+#define RG_ENGINES4_(a, b, c, d) RG_ENGINE_(a) ", " RG_ENGINE_(b) ", " RG_ENGINE_(c) ", " RG_ENGINE_(d)
+#define RG_ENGINES13_                                                                                 \
+    RG_ENGINES4_(1, 2, 3, 4) ", " RG_ENGINES4_(5, 6, 7, 8) ", " RG_ENGINES4_(9, 10, 11, 12) ", " RG_ENGINE_(13)
+/* The base config (3 engines) grown to 16 engines, the limit, and to 17. */
+#define RG_SIXTEEN_ENGINES "\"engines\": [=>\"engines\": [" RG_ENGINES13_ ", "
+#define RG_SEVENTEEN_ENGINES "\"engines\": [=>\"engines\": [" RG_ENGINES13_ ", " RG_ENGINE_(14) ", "
+
+static const config_error_case config_error_cases[] = {
+    // unknown keys
+    {"unknown_top_level_key", "\"ground\": false=>\"ground\": false, \"grund\": true", "grund: unknown key"},
+    {"unknown_rocket_key", "\"height\": 10.0=>\"height\": 10.0, \"masss\": 1", "rocket.masss: unknown key"},
+    {"unknown_engine_key", "\"name\": \"T1\",=>\"name\": \"T1\", \"thrust\": 1,", "engines[1].thrust: unknown key"},
+    {"unknown_sim_key", "\"substeps\": 1=>\"substeps\": 1, \"steps\": 3", "sim.steps: unknown key"},
+    {"unknown_initial_state_key", "\"x\": 0,=>\"alt\": 0,", "initial_state.alt: unknown key"},
+    {"unknown_distribution", "\"mass\": 2513.74=>\"mass\": {\"gauss\": [1, 2]}", "rocket.mass.gauss: unknown key"},
+    // wrong types
+    {"mass_is_a_string", "\"mass\": 2513.74=>\"mass\": \"heavy\"", "rocket.mass: expected a number or a distribution"},
+    {"ground_is_a_number", "\"ground\": false=>\"ground\": 0", "ground: expected true or false"},
+    {"engine_name_is_a_number", "\"name\": \"T1\"=>\"name\": 1", "engines[1].name: expected a string"},
+    {"always_on_is_a_string", "\"always_on\": true=>\"always_on\": \"yes\"", "engines[0].always_on: expected true or false"},
+    {"force_has_two_components", "[0, 1500, 0]=>[0, 1500]", "engines[1].force: expected an array of 3 numbers"},
+    {"force_component_is_a_string", "[0, 0, 1500]=>[0, 0, \"1500\"]", "engines[2].force[2]: expected a number or a distribution"},
+    {"initial_state_is_an_array", "{\"x\": 0, \"psi\": 0}=>[0, 0]", "initial_state: expected an object"},
+    {"engine_is_a_number", "{\"name\": \"T2\", \"force\": [0, 0, 1500], \"position\": [5, 0, 0]}=>7", "engines[2]: expected an object"},
+    {"top_level_is_an_array", "[1, 2]\n", "(top level): expected an object"},
+    {"integrator_unknown", "\"euler\"=>\"midpoint\"", "sim.integrator: 'midpoint' is not \"euler\" or \"rk4\""},
+    {"substeps_not_whole", "\"substeps\": 1=>\"substeps\": 1.5", "sim.substeps: expected a whole number"},
+    {"dt_is_a_distribution", "\"dt\": 0.1=>\"dt\": {\"uniform\": [0.1, 0.2]}", "sim.dt: must be a plain number"},
+    // missing required keys
+    {"missing_rocket_mass", "\"mass\": 2513.74, =>", "rocket.mass: missing required key"},
+    {"missing_inertia_axial", "\"inertia_axial\": 451000.61=>\"note\": \"none\"", "rocket.inertia_axial: missing required key"},
+    {"missing_gravity", "\"gravity\": 9.81,=>", "gravity: missing required key"},
+    {"missing_engine_force", "\"force\": [0, 1500, 0], =>", "engines[1].force: missing required key"},
+    {"missing_engine_name", "\"name\": \"T2\", =>", "engines[2].name: missing required key"},
+    {"missing_sim_dt", "\"dt\": 0.1, =>", "sim.dt: missing required key"},
+    {"missing_sim_duration", "\"duration\": 15, =>", "sim.duration: missing required key"},
+    {"missing_rocket", "{\"gravity\": 9.81, \"engines\": [], \"sim\": {\"dt\": 0.1, \"duration\": 1}}", "rocket: missing required key"},
+    {"missing_engines", "{\"rocket\": {\"mass\": 1, \"inertia_transverse\": 1, \"inertia_axial\": 1}, \"gravity\": 9.81, \"sim\": {\"dt\": 0.1, \"duration\": 1}}", "engines: missing required key"},
+    {"missing_sim", "{\"rocket\": {\"mass\": 1, \"inertia_transverse\": 1, \"inertia_axial\": 1}, \"gravity\": 9.81, \"engines\": [{\"name\": \"M\", \"force\": [1, 0, 0], \"position\": [0, 0, 0]}]}", "sim: missing required key"},
+    // non-finite numbers
+    {"mass_overflows", "\"mass\": 2513.74=>\"mass\": 1e400", "rocket.mass: number out of range (not finite)"},
+    {"gravity_overflows", "\"gravity\": 9.81=>\"gravity\": -1e400", "gravity: number out of range (not finite)"},
+    {"force_overflows", "[22000, 0, 0]=>[1e400, 0, 0]", "engines[0].force[0]: number out of range (not finite)"},
+    {"dt_overflows", "\"dt\": 0.1=>\"dt\": 1e999", "sim.dt: number out of range (not finite)"},
+    {"uniform_bound_overflows", "\"psi\": 0=>\"psi\": {\"uniform\": [0, 1e400]}", "initial_state.psi.uniform[1]: number out of range (not finite)"},
+    // not positive
+    {"mass_zero", "\"mass\": 2513.74=>\"mass\": 0", "rocket.mass: must be positive"},
+    {"mass_negative", "\"mass\": 2513.74=>\"mass\": -5", "rocket.mass: must be positive"},
+    {"inertia_transverse_zero", "\"inertia_transverse\": 171000.0=>\"inertia_transverse\": 0", "rocket.inertia_transverse: must be positive"},
+    {"inertia_axial_negative", "\"inertia_axial\": 451000.61=>\"inertia_axial\": -1", "rocket.inertia_axial: must be positive"},
+    {"dt_zero", "\"dt\": 0.1=>\"dt\": 0", "sim.dt: must be positive"},
+    {"dt_negative", "\"dt\": 0.1=>\"dt\": -0.1", "sim.dt: must be positive"},
+    {"duration_zero", "\"duration\": 15=>\"duration\": 0", "sim.duration: must be positive"},
+    {"duration_negative", "\"duration\": 15=>\"duration\": -15", "sim.duration: must be positive"},
+    {"duration_uniform_from_zero", "\"duration\": 15=>\"duration\": {\"uniform\": [0, 15]}", "sim.duration.uniform: must be positive"},
+    {"mass_choice_with_zero", "\"mass\": 2513.74=>\"mass\": {\"choice\": [1000, 0]}", "rocket.mass.choice[1]: must be positive"},
+    {"mass_normal", "\"mass\": 2513.74=>\"mass\": {\"normal\": [1000, 10]}", "rocket.mass.normal: must be positive, which a normal"},
+    {"duration_over_step_limit", "\"duration\": 15=>\"duration\": 1e7", "sim.duration: 1e+07 s at dt 0.1 is over the limit"},
+    // distributions
+    {"triangular_lo_above_mode", "\"mass\": 2513.74=>\"mass\": {\"triangular\": [500, 400, 2000]}", "rocket.mass.triangular: lo > mode"},
+    {"triangular_mode_above_hi", "\"mass\": 2513.74=>\"mass\": {\"triangular\": [400, 3000, 2000]}", "rocket.mass.triangular: mode > hi"},
+    {"triangular_two_numbers", "\"mass\": 2513.74=>\"mass\": {\"triangular\": [400, 3000]}", "rocket.mass.triangular: expected 3 numbers, got 2"},
+    {"uniform_lo_above_hi", "\"psi\": 0=>\"psi\": {\"uniform\": [0.1, -0.1]}", "initial_state.psi.uniform: lo > hi"},
+    {"normal_negative_std", "\"psi\": 0=>\"psi\": {\"normal\": [0, -1]}", "initial_state.psi.normal: std must not be negative"},
+    {"choice_empty", "\"gravity\": 9.81=>\"gravity\": {\"choice\": []}", "gravity.choice: empty choice"},
+    {"two_distributions", "\"gravity\": 9.81=>\"gravity\": {\"choice\": [1], \"uniform\": [1, 2]}", "gravity: a distribution needs exactly one of"},
+    // engines
+    {"duplicate_engine_name", "\"name\": \"T1\"=>\"name\": \"M1D\"", "engines[1].name: duplicate engine name 'M1D'"},
+    {"invalid_engine_name", "\"name\": \"T2\"=>\"name\": \"T 2\"", "engines[2].name: 'T 2' is not a valid name"},
+    {"no_engines", "{\"rocket\": {\"mass\": 1, \"inertia_transverse\": 1, \"inertia_axial\": 1}, \"gravity\": 9.81, \"engines\": [], \"sim\": {\"dt\": 0.1, \"duration\": 1}}", "engines: at least one engine is needed"},
+    {"seventeen_engines", RG_SEVENTEEN_ENGINES, "engines: 17 engines, over the limit of 16"},
+    // JSON syntax
+    {"duplicate_key_in_rocket", "\"mass\": 2513.74=>\"mass\": 2513.74, \"mass\": 1000", "rocket.mass: duplicate key"},
+    {"duplicate_top_level_key", "\"gravity\": 9.81,=>\"gravity\": 9.81, \"gravity\": 3.71,", "gravity: duplicate key"},
+    {"duplicate_key_in_engine", "\"name\": \"T1\",=>\"name\": \"T1\", \"name\": \"T9\",", "engines[1].name: duplicate key"},
+    {"malformed_missing_comma", "\"gravity\": 9.81,=>\"gravity\": 9.81", "line 5 column 3: malformed JSON near '\"engines\": ['"},
+    {"malformed_trailing_comma", "\"ground\": false=>\"ground\": false,", "line 13 column"},
+    {"malformed_trailing_text", "{\"a\": 1} x\n", "line 1 column 10: malformed JSON near 'x'"},
+    {"empty_file", "", "empty file, expected a JSON object"},
+    {"blank_file", " \n\t\n", "empty file, expected a JSON object"},
+    {"truncated_file", "{\n  \"rocket\": {\"mass\": 2513.74, \"height\": 10.", "line 2 column 43: malformed JSON"},
+    {"non_utf8_byte", "\"paper rocket\"=>\"paper \xff rocket\"", "line 2 column 25: not valid UTF-8"},
+    {"non_utf8_overlong", "\"paper rocket\"=>\"paper \xc0\xaf rocket\"", "line 2 column 25: not valid UTF-8"},
+    {"non_utf8_surrogate", "\"paper rocket\"=>\"paper \xed\xa0\x80 rocket\"", "line 2 column 25: not valid UTF-8"},
+    {"latin1_key", "\"height\": 10.0=>\"h\xe9ight\": 10.0", "line 3 column 33: not valid UTF-8"},
+    // files
+    {"directory", "@dir", "is a directory, not a file"},
+    {"missing_file", "@missing", "cannot open: No such file or directory"},
+};
+
+#define CONFIG_ERROR_CASE_COUNT ((int)(sizeof config_error_cases / sizeof config_error_cases[0]))
+
+enum { CONFIG_TEXT = 0, CONFIG_DIR = 1, CONFIG_MISSING = 2, CONFIG_BAD_CASE = -1 };
+
+/* Builds the file text of case c into *text (malloc'd, NUL-terminated, length *len). Returns
+ * CONFIG_TEXT, CONFIG_DIR or CONFIG_MISSING (no text then), or CONFIG_BAD_CASE when OLD does not
+ * occur exactly once in config_error_base. */
+static int config_error_text(const config_error_case *c, char **text, size_t *len)
+{
+    *text = NULL;
+    *len = 0;
+    if (strcmp(c->config, "@dir") == 0)
+        return CONFIG_DIR;
+    if (strcmp(c->config, "@missing") == 0)
+        return CONFIG_MISSING;
+    const char *arrow = strstr(c->config, "=>");
+    if (!arrow) {
+        *len = strlen(c->config);
+        *text = malloc(*len + 1);
+        memcpy(*text, c->config, *len + 1);
+        return CONFIG_TEXT;
+    }
+    size_t olen = (size_t)(arrow - c->config);
+    const char *repl = arrow + 2;
+    char old[4096];
+    if (olen == 0 || olen >= sizeof old)
+        return CONFIG_BAD_CASE;
+    memcpy(old, c->config, olen);
+    old[olen] = '\0';
+    const char *at = strstr(config_error_base, old);
+    if (!at || strstr(at + 1, old))
+        return CONFIG_BAD_CASE;
+    size_t pre = (size_t)(at - config_error_base), rlen = strlen(repl), blen = strlen(config_error_base);
+    *len = blen - olen + rlen;
+    *text = malloc(*len + 1);
+    memcpy(*text, config_error_base, pre);
+    memcpy(*text + pre, repl, rlen);
+    memcpy(*text + pre + rlen, at + olen, blen - pre - olen + 1);
+    return CONFIG_TEXT;
+}
+
+#endif

@@ -1,0 +1,33 @@
+# The environment: single (rg_env) and vector (rg_vec) APIs, and the C example.
+rg_cmocka(test_env SOURCES test_env.c TESTS
+  env_same_seed_gives_bitwise_identical_trajectories
+  env_invalid_action_is_erange_and_leaves_the_state_untouched
+  env_step_before_reset_and_after_the_end_is_estate
+  env_truncated_return_is_the_final_altitude_and_failure_forfeits
+  env_penalty_mode_charges_the_penalty_and_thruster_cost
+  env_horizon_is_within_8_to_11_s_and_bound_is_half_a_t_squared
+  env_sampled_parameters_have_the_configured_moments
+  env_pd_law_reaches_the_bound_and_idle_does_not
+  env_hard_budgets_are_observed_deplete_and_stop_the_thruster
+  env_info_tilt_fired_and_time_match_the_state
+  env_flat_step_matches_the_struct_step
+  env_observation_layout_names_and_bounds
+)
+rg_cmocka(test_vec SOURCES test_vec.c TESTS
+  vec_is_bitwise_identical_at_1_2_and_4_threads_across_autoresets
+  vec_env_i_equals_a_single_env_seeded_seed_plus_i
+  vec_reset_seeds_seeds_each_env_with_its_own_seed
+  vec_next_step_autoreset_ignores_the_action_and_returns_the_reset_obs
+  vec_autoreset_disabled_holds_ended_envs_unchanged
+  vec_switching_autoreset_mode_applies_to_ended_envs_at_the_next_step
+  vec_invalid_action_is_erange_and_steps_nothing
+  vec_step_before_reset_is_estate_and_bad_arguments_are_einval
+  vec_observations_are_finite_and_within_bounds_over_2000_episodes
+)
+
+# The C example: built against the static library and run (it exits non-zero on any API error).
+add_executable(example_random_agent ${CMAKE_SOURCE_DIR}/examples/c/random_agent.c)
+target_link_libraries(example_random_agent PRIVATE rocketgym_static)
+add_test(NAME example_random_agent_runs COMMAND example_random_agent 20 1)
+set_tests_properties(example_random_agent_runs PROPERTIES LABELS c
+                     PASS_REGULAR_EXPRESSION "mean return [0-9.]+ m, mean return / mean bound [0-9.]+")

@@ -1,0 +1,18 @@
+rg_cmocka(test_simulate_tool SOURCES test_simulate_tool.c TESTS
+  simulate_situation_1_writes_a_row_per_step
+  simulate_situation_2_writes_a_row_per_step
+  simulate_situation_3_writes_a_row_per_step
+  simulate_situation_4_writes_a_row_per_step
+  simulate_gz_output_is_gzip_of_the_same_csv
+  simulate_json_prints_the_documented_keys
+  simulate_help_and_version_exit_0
+  simulate_engines_list_flies_like_the_situation
+  simulate_options_override_dt_duration_and_integrator
+  simulate_stops_rows_at_an_event
+  simulate_schedule_with_two_segments_switches_engines
+  simulate_schedule_errors_exit_2_without_output
+  simulate_config_errors_exit_2_without_output
+  simulate_usage_errors_exit_2_without_output
+)
+# The tests run the tool itself.
+add_dependencies(test_simulate_tool simulate)
