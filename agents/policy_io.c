@@ -167,7 +167,7 @@ static int load_tabular(const rg_jctx *ctx, const cJSON *tab, rg_policy *p)
     if ((rc = rg_policy_tabular_alloc(p, &dz)))
         return rg_jfail(ctx, rc, "tabular.bins", rc == RG_ELIMIT ? "table over the limit of %u values" : "out of memory",
                         RG_TAB_MAX_VALUES);
-    size_t values = dz.states * (size_t)p->actions;
+    size_t values = p->disc.states * (size_t)p->actions;
     double v;
     if ((rc = rg_jnumber(ctx, tab, "values", "tabular", 1, 0, &v)))
         return rc;

@@ -48,7 +48,7 @@ void rg_train_defaults(rg_train_opts *o, int agent, const rg_model *m)
         if (idx < 0)
             continue;
         o->elem[o->dims] = idx;
-        o->bins[o->dims] = 9;
+        o->bins[o->dims] = 7;
         o->low[o->dims] = -range[k];
         o->high[o->dims] = range[k];
         o->dims++;
