@@ -47,10 +47,11 @@ int rg_ars_setup(rg_trainer *t)
         t->norm_s2 = calloc(d, sizeof *t->norm_s2);
     }
     size_t B = bits < 4 ? 4 : (size_t)bits;
+    t->roll_stats = malloc((size_t)t->nenv * (2 * d + 1) * sizeof *t->roll_stats);
     t->we = malloc((size_t)t->nenv * B * (d + 1) * sizeof *t->we);
     t->noise_n = RG_NOISE_N;
     t->noise = malloc(t->noise_n * sizeof *t->noise);
-    if (!t->norm_s1 || !t->norm_s2 || !t->we || !t->noise)
+    if (!t->norm_s1 || !t->norm_s2 || !t->we || !t->noise || !t->roll_stats)
         return RG_ENOMEM;
     // The table depends on the seed only, so a resumed run rebuilds the same one.
     rg_rng nr;
@@ -132,7 +133,11 @@ int rg_ars_iteration(rg_trainer *t)
     rg_vec_reset_seeds(t->vec, t->seeds, t->obs);
     memset(t->te, 0, (size_t)n);
     memset(t->tr, 0, (size_t)n);
-    double *s1 = t->norm_s1, *s2 = t->norm_s2, seen = 0;
+    // Observation statistics per rollout, summed into the normalizer in rollout order after the
+    // iteration: the totals do not depend on how rollouts are spread over threads or processes.
+    double *rs = t->roll_stats;
+    const size_t rstride = 2 * (size_t)d + 1;
+    memset(rs, 0, (size_t)n * rstride * sizeof *rs);
     for (;;) {
         int running = 0;
         for (int i = 0; i < n; i++) {
@@ -144,17 +149,25 @@ int rg_ars_iteration(rg_trainer *t)
             const float *o = t->obs + (size_t)i * (size_t)d;
             const double *we = t->we + (size_t)i * per_env;
             t->act[i] = B == RG_ARS_LANES ? ars_act_small(we, o, d, bits) : ars_act(we, o, d, bits, B);
+            double *r1 = rs + (size_t)i * rstride, *r2 = r1 + d;
             for (int j = 0; j < d; j++) {
-                s1[j] += o[j];
-                s2[j] += (double)o[j] * o[j];
+                r1[j] += o[j];
+                r2[j] += (double)o[j] * o[j];
             }
-            seen += 1;
+            r1[2 * d] += 1;
         }
         if (!running)
             break;
         rg_vec_step(t->vec, t->act, t->obs, NULL, t->te, t->tr);
     }
-    t->norm_n += seen;
+    for (int i = 0; i < n; i++) {
+        const double *r1 = rs + (size_t)i * rstride, *r2 = r1 + d;
+        for (int j = 0; j < d; j++) {
+            t->norm_s1[j] += r1[j];
+            t->norm_s2[j] += r2[j];
+        }
+        t->norm_n += r1[2 * d];
+    }
     // Returns, progress rows, and the update along the best directions.
     double r[512], score[256];
     int order[256];

@@ -200,6 +200,7 @@ void rg_trainer_free(rg_trainer *t)
     free(t->evals);
     free(t->norm_s1);
     free(t->norm_s2);
+    free(t->roll_stats);
     free(t->noise);
     free(t->obs);
     free(t->act);

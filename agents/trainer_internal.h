@@ -51,6 +51,7 @@ struct rg_trainer {
     double norm_n;      // observations seen
     double *norm_s1;    // their sums
     double *norm_s2;    // their sums of squares
+    double *roll_stats; // per rollout of an iteration: sums, sums of squares, count (2d + 1)
     double *noise;      // shared Gaussian noise table
     size_t noise_n;
     // stepping
