@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# Measures every figure of BENCHMARKS.md on this machine and prints them as Markdown.
+# Usage: bench/run.sh [BUILD_DIR]   (default build; builds it if needed)
+# Medians of 5 runs; ratios are measured within one run (interleaved).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+[ -x "$build/bin/bench" ] || { cmake -S . -B "$build" >/dev/null && cmake --build "$build" -j"$(nproc)" >/dev/null; }
+bin=$build/bin
+py=/usr/bin/python3
+median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+json() { $py -c "import json,sys; print(json.load(sys.stdin)['$1'])"; }
+
+echo "Machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(date -u +%Y-%m-%d)"
+echo
+echo "### bench (steps per second, median of 5)"
+echo
+echo "| config | envs | threads | vector API | single env |"
+echo "| --- | --- | --- | --- | --- |"
+for cfg in builtin:takeoff builtin:takeoff-hard; do
+  for n in 1 64 1024; do
+    for t in 1 2; do
+      [ "$n" -eq 1 ] && [ "$t" -eq 2 ] && continue
+      steps=$(( n == 1 ? 4000000 : 20000000 ))
+      v=(); s=()
+      for k in 1 2 3 4 5; do
+        out=$($bin/bench --config $cfg --envs $n --threads $t --steps $steps --json)
+        v+=("$(echo "$out" | json steps_per_second)"); s+=("$(echo "$out" | json single_steps_per_second)")
+      done
+      printf '| %s | %d | %d | %.3g | %.3g |\n' "$cfg" "$n" "$t" "$(printf '%s\n' "${v[@]}" | median)" "$(printf '%s\n' "${s[@]}" | median)"
+    done
+  done
+done
+echo
+echo "### train against bench, same number of steps, interleaved (median of 3)"
+echo
+echo "| agent | threads | train s | bench s (1 thread, 1024 envs) | ratio |"
+echo "| --- | --- | --- | --- | --- |"
+tmp=$(mktemp -d)
+for agent in linear tabular; do
+  for t in 1 2; do
+    r=(); tt=(); bb=()
+    for k in 1 2 3; do
+      t0=$(date +%s.%N); $bin/train --agent $agent --episodes 50000 --threads $t --quiet --out "$tmp/$agent" >/dev/null; t1=$(date +%s.%N)
+      # The issue's reference: 50000 episodes of 9.5 s on average at dt 0.1 s, 4.75M steps;
+      # summary.json's environment_steps gives the run's own count.
+      $bin/bench --envs 1024 --threads 1 --steps 4750000 --json > "$tmp/b.json"; t2=$(date +%s.%N)
+      tt+=("$($py -c "print($t1 - $t0)")"); bb+=("$($py -c "print($t2 - $t1)")")
+      r+=("$($py -c "print(($t1 - $t0) / ($t2 - $t1))")")
+    done
+    printf '| %s | %d | %.3f | %.3f | %.2f |\n' $agent $t "$(printf '%s\n' "${tt[@]}" | median)" "$(printf '%s\n' "${bb[@]}" | median)" "$(printf '%s\n' "${r[@]}" | median)"
+  done
+done
+echo
+echo "### quality: train --episodes 50000, evaluate --episodes 1000 (bound_fraction)"
+echo
+echo "| config | agent | seed 0 | seed 1 | seed 2 | mean | spread (max-min) |"
+echo "| --- | --- | --- | --- | --- | --- | --- |"
+for cfg in builtin:takeoff builtin:takeoff-hard; do
+  for agent in linear tabular; do
+    f=()
+    for seed in 0 1 2; do
+      $bin/train --config $cfg --agent $agent --episodes 50000 --seed $seed --quiet --out "$tmp/q" >/dev/null
+      f+=("$($bin/evaluate --policy "$tmp/q/policy.json" --episodes 1000 --json | json bound_fraction)")
+    done
+    $py - "$cfg" "$agent" "${f[@]}" <<'PY'
+import sys
+cfg, agent, *v = sys.argv[1:]
+v = [float(x) for x in v]
+print(f"| {cfg} | {agent} | " + " | ".join(f"{x:.4f}" for x in v) + f" | {sum(v)/len(v):.4f} | {max(v)-min(v):.4f} |")
+PY
+  done
+  for b in idle random pd; do
+    printf '| %s | baseline %s | %s | | | | |\n' $cfg $b "$($bin/evaluate --config $cfg --baseline $b --episodes 1000 --json | json bound_fraction | xargs printf '%.4f')"
+  done
+done
+rm -rf "$tmp"

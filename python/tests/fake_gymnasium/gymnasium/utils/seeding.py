@@ -1,0 +1,1 @@
+from ..spaces import np_random  # noqa: F401

@@ -1,0 +1,265 @@
+"""RocketTakeoffEnv: Gymnasium's Env contract, spaces, seeding, episode ends, rendering."""
+
+import json
+
+import numpy as np
+import pytest
+
+import rocketgym
+from helpers import run_episode
+
+INFO_KEYS = {"altitude", "max_altitude", "time", "tilt", "bound", "horizon", "episode_return", "fired", "steps",
+             "failure", "episodes"}
+
+
+@pytest.fixture
+def env():
+    e = rocketgym.RocketTakeoffEnv()
+    yield e
+    e.close()
+
+
+def test_version_matches_library():
+    assert rocketgym.library_version() == rocketgym.__version__
+
+
+def test_spaces(env):
+    os_, as_ = env.observation_space, env.action_space
+    assert os_.shape == (18,) and os_.dtype == np.float32
+    assert as_.n == 16 and env.action_engines == ("T1", "T2", "T3", "T4")
+    names = env.obs_names
+    assert names[:12] == ("x", "y", "z", "vx", "vy", "vz", "psi", "theta", "phi", "dpsi", "dtheta", "dphi")
+    assert names[12:] == ("time_left", "up_y", "up_z", "p", "q", "r")
+    low, high = os_.low, os_.high
+    assert low.dtype == np.float32 and high.dtype == np.float32
+    assert (low[12], high[12]) == (0.0, 1.0)
+    assert all((low[i], high[i]) == (-1.0, 1.0) for i in (13, 14))
+    for i in list(range(12)) + [15, 16, 17]:
+        assert low[i] == -np.inf and high[i] == np.inf
+    assert isinstance(env.metadata["render_modes"], list) and env.metadata["render_fps"] == 10
+    s = as_.sample()
+    assert as_.contains(s) and 0 <= int(s) < 16
+    assert os_.contains(os_.sample())
+
+
+def test_reset_and_step_types(env):
+    obs, info = env.reset(seed=1)
+    assert isinstance(obs, np.ndarray) and obs.dtype == np.float32 and obs.shape == (18,)
+    assert isinstance(info, dict) and set(info) == INFO_KEYS
+    assert info["steps"] == 0 and info["episodes"] == 1 and obs[12] == 1.0
+    obs2, r, te, tr, info = env.step(5)
+    assert isinstance(obs2, np.ndarray) and obs2.dtype == np.float32 and obs2.shape == (18,)
+    assert type(r) is float and type(te) is bool and type(tr) is bool
+    assert type(info) is dict and set(info) == INFO_KEYS
+    for k in ("fired", "steps", "failure", "episodes"):
+        assert type(info[k]) is int
+    for k in INFO_KEYS - {"fired", "steps", "failure", "episodes"}:
+        assert type(info[k]) is float
+    assert info["steps"] == 1 and info["time"] == pytest.approx(0.1)
+    # fired: M1D (engine 0, always on) and action 5 = T1 (bit 0) + T2... bit 2 = T3 -> engines 1 and 3
+    assert info["fired"] == 0b1011
+    assert info["episode_return"] == pytest.approx(r, abs=1e-6)
+    # Returned observations are fresh arrays, not views of the library's buffer.
+    assert not np.shares_memory(obs, obs2)
+    before = obs2.copy()
+    env.step(0)
+    assert np.array_equal(obs2, before)
+
+
+def test_observations_within_bounds(env):
+    rng = np.random.default_rng(0)
+    for ep in range(5):
+        for obs, r, te, tr, info in run_episode(env, lambda o, t: int(rng.integers(16)), seed=ep):
+            assert env.observation_space.contains(obs)
+            assert np.all(np.isfinite(obs))
+
+
+def test_episode_ends_and_step_after_end_raises(env):
+    steps = run_episode(env, seed=3)
+    *_, (obs, r, te, tr, info) = steps
+    assert te or tr
+    assert not any(s[2] or s[3] for s in steps[:-1])
+    if tr:
+        assert info["time"] == pytest.approx(info["horizon"])
+        assert obs[12] == 0.0
+    with pytest.raises(rocketgym.StateError, match="episode ended"):
+        env.step(0)
+    with pytest.raises(RuntimeError):
+        env.step(0)
+    obs, info = env.reset()
+    assert info["episodes"] == 2 and info["steps"] == 0
+    env.step(0)
+
+
+def test_truncation_at_horizon():
+    # A well-behaved policy reaches the horizon: fire nothing from an upright, still start.
+    cfg = json.loads(rocketgym.Model().source)
+    cfg["initial_state"] = {}
+    env = rocketgym.RocketTakeoffEnv(cfg)
+    steps = run_episode(env, seed=11)
+    *_, (obs, r, te, tr, info) = steps
+    assert tr and not te and info["failure"] == 0
+    assert len(steps) - 1 == round(info["horizon"] / 0.1)
+    env.close()
+
+
+def test_failure_forfeits_return(env):
+    # Always firing T1 tips the rocket over: a tilt failure that forfeits the return.
+    *_, (obs, r, te, tr, info) = run_episode(env, lambda o, t: 1, seed=4)
+    assert te and not tr
+    assert env.failure_name(info["failure"]) == "tilt"
+    assert info["episode_return"] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_step_before_reset_raises(env):
+    with pytest.raises(rocketgym.StateError, match="before reset"):
+        env.step(0)
+
+
+def test_close_twice_and_use_after_close():
+    e = rocketgym.RocketTakeoffEnv()
+    e.reset(seed=0)
+    e.close()
+    e.close()
+    with pytest.raises(rocketgym.StateError, match="closed"):
+        e.step(0)
+    with pytest.raises(rocketgym.StateError, match="closed"):
+        e.reset(seed=0)
+
+
+def test_context_manager():
+    with rocketgym.RocketTakeoffEnv() as e:
+        e.reset(seed=0)
+    with pytest.raises(rocketgym.StateError):
+        e.step(0)
+
+
+def test_render():
+    e = rocketgym.RocketTakeoffEnv(render_mode="ansi")
+    assert e.render_mode == "ansi"
+    e.reset(seed=0)
+    e.step(3)
+    text = e.render()
+    assert isinstance(text, str) and "altitude=" in text and "T1,T2" in text
+    e.close()
+    e = rocketgym.RocketTakeoffEnv()
+    e.reset(seed=0)
+    assert e.render() is None
+    with pytest.raises(ValueError):
+        rocketgym.RocketTakeoffEnv(render_mode="human")
+
+
+def test_state(env):
+    obs, _ = env.reset(seed=9)
+    s = env.state()
+    assert s.shape == (12,) and s.dtype == np.float64
+    assert np.array_equal(s.astype(np.float32), obs[:12])
+
+
+# -- seeding ---------------------------------------------------------------------------------------
+
+
+def _trajectory(env, seed, actions):
+    obs, info = env.reset(seed=seed)
+    out = [obs]
+    infos = [info]
+    for a in actions:
+        obs, r, te, tr, info = env.step(a)
+        out.append(np.append(obs, [r, te, tr]))
+        infos.append(info)
+        if te or tr:
+            break
+    return out, infos
+
+
+def test_same_seed_same_episode(env):
+    actions = np.random.default_rng(5).integers(0, 16, size=60).tolist()
+    a, ia = _trajectory(env, 123, actions)
+    b, ib = _trajectory(env, 123, actions)
+    assert len(a) == len(b)
+    for x, y in zip(a, b):
+        assert np.array_equal(x, y)
+    assert ia == ib
+    other = rocketgym.RocketTakeoffEnv()
+    c, ic = _trajectory(other, 123, actions)
+    assert all(np.array_equal(x, y) for x, y in zip(a, c)) and ia == ic
+    other.close()
+
+
+def test_different_seeds_differ(env):
+    a, _ = _trajectory(env, 123, [0] * 5)
+    b, _ = _trajectory(env, 124, [0] * 5)
+    assert not np.array_equal(a[0], b[0])
+
+
+def test_reset_without_seed_continues_stream():
+    e1, e2 = rocketgym.RocketTakeoffEnv(), rocketgym.RocketTakeoffEnv()
+    o1, _ = e1.reset(seed=77)
+    o2, _ = e2.reset(seed=77)
+    n1, i1 = e1.reset()
+    n2, i2 = e2.reset()
+    assert np.array_equal(n1, n2) and i1 == i2
+    assert not np.array_equal(n1, o1)
+    assert i1["episodes"] == 2
+    # Mid-episode reset() continues the stream the same way.
+    e1.step(0)
+    assert np.array_equal(e1.reset()[0], e2.reset()[0])
+    e1.close()
+    e2.close()
+
+
+def test_first_reset_without_seed_uses_entropy():
+    firsts = []
+    for _ in range(3):
+        e = rocketgym.RocketTakeoffEnv()
+        firsts.append(e.reset()[0])
+        e.close()
+    assert not np.array_equal(firsts[0], firsts[1]) or not np.array_equal(firsts[1], firsts[2])
+
+
+def test_np_random_seeded_by_reset(env):
+    env.reset(seed=42)
+    a = env.np_random.random(3)
+    assert np.array_equal(a, np.random.Generator(np.random.PCG64(np.random.SeedSequence(42))).random(3))
+    env.reset(seed=42)
+    assert np.array_equal(env.np_random.random(3), a)
+    assert env.np_random_seed == 42
+
+
+def test_seed_validation(env):
+    with pytest.raises(ValueError):
+        env.reset(seed=-1)
+    with pytest.raises(ValueError):
+        env.reset(seed=2**64)
+    with pytest.raises(TypeError):
+        env.reset(seed=1.5)
+    obs, _ = env.reset(seed=2**64 - 1)
+    assert obs.shape == (18,)
+    obs, _ = env.reset(seed=np.uint64(5), options={"ignored": True})
+
+
+# -- configs ---------------------------------------------------------------------------------------
+
+
+def test_config_forms_agree(takeoff_json):
+    with open(takeoff_json) as f:
+        as_dict = json.load(f)
+    envs = [rocketgym.RocketTakeoffEnv(c) for c in (None, "builtin:takeoff", takeoff_json, as_dict,
+                                                   rocketgym.Model())]
+    firsts = [_trajectory(e, 8, [1, 2, 3, 4, 0])[0] for e in envs]
+    for t in firsts[1:]:
+        assert all(np.array_equal(x, y) for x, y in zip(firsts[0], t))
+    for e in envs:
+        e.close()
+
+
+def test_other_builtin_config():
+    e = rocketgym.RocketTakeoffEnv("builtin:takeoff-hard")
+    assert e.observation_space.shape == (22,)
+    assert e.obs_names[18:] == ("budget_T1", "budget_T2", "budget_T3", "budget_T4")
+    assert np.all(e.observation_space.low[18:] == 0) and np.all(e.observation_space.high[18:] == 1)
+    rng = np.random.default_rng(1)
+    for ep in range(3):
+        for obs, *_ in run_episode(e, lambda o, t: int(rng.integers(16)), seed=ep):
+            assert e.observation_space.contains(obs)
+    e.close()
