@@ -176,6 +176,7 @@ int rg_ars_iteration(rg_trainer *t)
         rg_vec_info(t->vec, i, &info);
         r[i] = info.episode_return;
         t->used++;
+        t->steps += info.steps;
         int rc = rg_trainer_add_row(t, info.episode_return, info.max_altitude, info.bound, (double)t->iteration,
                                     info.failure == RG_FAILURE_NONE, 0);
         if (rc)

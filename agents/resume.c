@@ -211,15 +211,17 @@ int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err,
     for (int k = 0; k < 4; k++)
         if ((rc = u64_field(&ctx, cJSON_GetArrayItem(rng, k), "trainer.rng", &t->rng.s[k])))
             goto fail;
-    double used, iteration, next_eval, rows;
+    double used, iteration, next_eval, rows, steps;
     int done;
     if ((rc = rg_jnumber(&ctx, st, "used", "trainer", 1, 0, &used)) ||
         (rc = rg_jnumber(&ctx, st, "iteration", "trainer", 1, 0, &iteration)) ||
+        (rc = rg_jnumber(&ctx, st, "steps", "trainer", 1, 0, &steps)) ||
         (rc = rg_jnumber(&ctx, st, "next_eval", "trainer", 1, 0, &next_eval)) ||
         (rc = rg_jnumber(&ctx, st, "rows", "trainer", 1, 0, &rows)) ||
         (rc = rg_jbool(&ctx, st, "done", "trainer", 0, &done)))
         goto fail;
     t->iteration = (int64_t)iteration;
+    t->steps = (int64_t)steps;
     t->next_eval = next_eval < 0 ? INT64_MAX : (int64_t)next_eval;
     t->done = done;
     if ((rc = t->o.agent == RG_AGENT_LINEAR ? rg_ars_setup(t) : rg_tabular_setup(t))) {

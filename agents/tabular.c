@@ -184,6 +184,7 @@ int rg_tabular_round(rg_trainer *t)
         rg_info info;
         rg_vec_info(t->vec, i, &info);
         t->used++;
+        t->steps += info.steps;
         int rc = rg_trainer_add_row(t, info.episode_return, info.max_altitude, info.bound, eps,
                                     info.failure == RG_FAILURE_NONE, 0);
         if (rc)

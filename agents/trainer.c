@@ -307,6 +307,7 @@ static cJSON *trainer_state(const rg_trainer *t)
         cJSON_AddItemToArray(rng, u64_string(t->rng.s[k]));
     rg_jadd_num(s, "used", (double)t->used);
     rg_jadd_num(s, "iteration", (double)t->iteration);
+    rg_jadd_num(s, "steps", (double)t->steps);
     rg_jadd_num(s, "next_eval", t->next_eval == INT64_MAX ? -1.0 : (double)t->next_eval);
     rg_jadd_num(s, "rows", (double)t->nrows);
     cJSON_AddBoolToObject(s, "done", t->done);
@@ -389,6 +390,7 @@ static int periodic_eval(rg_trainer *t, rg_eval_stats *st)
     }
     for (int j = 0; !rc && j < M; j++) {
         t->used++;
+        t->steps += infos[j].steps;
         rc = rg_trainer_add_row(t, infos[j].episode_return, infos[j].max_altitude, infos[j].bound,
                                 t->o.agent == RG_AGENT_LINEAR ? (double)t->iteration : rg_tabular_epsilon(t),
                                 infos[j].failure == RG_FAILURE_NONE, 1);
@@ -402,11 +404,11 @@ static int final_outputs(rg_trainer *t, const char *dir, char *err, size_t errle
     char path[4096];
     int M = t->o.eval_episodes, rc;
     rg_eval_stats st;
-    rg_info *infos = malloc((size_t)M * sizeof *infos);
+    rg_info *infos = malloc((size_t)M * sizeof *infos), *binfos = malloc((size_t)M * sizeof *binfos);
     rg_schedule *fired = calloc((size_t)M, sizeof *fired);
     uint64_t *seeds = malloc((size_t)M * sizeof *seeds);
     cJSON *summary = cJSON_CreateObject(), *sched = NULL;
-    if (!infos || !fired || !seeds || !summary) {
+    if (!infos || !binfos || !fired || !seeds || !summary) {
         rc = fail(err, errlen, RG_ENOMEM, "out of memory");
         goto done;
     }
@@ -415,8 +417,10 @@ static int final_outputs(rg_trainer *t, const char *dir, char *err, size_t errle
         goto done;
     }
     t->used += M;
-    for (int j = 0; j < M; j++)
+    for (int j = 0; j < M; j++) {
         seeds[j] = rg_eval_seed(t->o.seed, j);
+        t->steps += infos[j].steps;
+    }
     cJSON_AddStringToObject(summary, "agent", rg_policy_kind(t->pol));
     cJSON_AddStringToObject(summary, "config", rg_model_label(t->m));
     cJSON_AddItemToObject(summary, "seed", u64_string(t->o.seed));
@@ -428,13 +432,15 @@ static int final_outputs(rg_trainer *t, const char *dir, char *err, size_t errle
         rg_eval_stats bs;
         if (rg_policy_baseline(t->m, rg_baseline_names[k], &b, NULL, 0) != RG_OK)
             continue;
-        rc = rg_evaluate(b, t->m, M, t->o.seed, t->o.threads, &bs, NULL);
+        rc = rg_evaluate_ex(b, t->m, M, t->o.seed, t->o.threads, &bs, NULL, binfos, NULL);
         rg_policy_free(b);
         if (rc) {
             fail(err, errlen, rc, "baseline evaluation failed");
             goto done;
         }
         t->used += M;
+        for (int j = 0; j < M; j++)
+            t->steps += binfos[j].steps;
         cJSON_AddItemToObject(base, rg_baseline_names[k], stats_json(&bs));
     }
     cJSON *bound = cJSON_AddObjectToObject(base, "bound");
@@ -451,6 +457,7 @@ static int final_outputs(rg_trainer *t, const char *dir, char *err, size_t errle
     rg_jadd_num(summary, "episodes_budget", (double)t->o.episodes);
     rg_jadd_num(summary, "episodes_used", (double)t->used);
     rg_jadd_num(summary, "iterations", (double)t->iteration);
+    rg_jadd_num(summary, "environment_steps", (double)t->steps);
     sched = rg_schedules_to_json(t->m, M, fired, seeds, infos);
     if (!sched) {
         rc = fail(err, errlen, RG_ENOMEM, "out of memory");
@@ -469,6 +476,7 @@ done:
         rg_schedule_free(&fired[j]);
     free(fired);
     free(infos);
+    free(binfos);
     free(seeds);
     cJSON_Delete(summary);
     cJSON_Delete(sched);

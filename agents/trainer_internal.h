@@ -36,6 +36,7 @@ struct rg_trainer {
     rg_train_opts o;
     rg_rng rng;
     int64_t used;       // episodes used
+    int64_t steps;      // environment steps of those episodes
     int64_t iteration;  // ARS iterations or tabular rounds done
     int64_t next_eval;  // episodes at which the next evaluation + checkpoint is due
     int done;
