@@ -15,6 +15,7 @@ option(RG_WERROR "Treat warnings as errors (CI)" OFF)
 option(RG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RG_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(RG_PYTHON_TESTS "Register the Python tests with CTest" ON)
+option(RG_MPI "Build the tools' --mpi mode against Open MPI" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

@@ -13,30 +13,43 @@
 /* Doubles in the shared noise table. */
 #define RG_NOISE_N (1u << 18)
 
-static int alloc_stepping(rg_trainer *t, int nenv)
+/* Doubles of one rollout's record: return, max altitude, bound, success, steps, then the sums and
+ * sums of squares of its observations and their count. */
+static size_t record_size(int d) { return 5 + 2 * (size_t)d + 1; }
+
+/* Directions of one process: ceil(N / size). */
+static int chunk_of(const rg_trainer *t)
 {
+    int P = t->comm ? t->comm->size : 1;
+    return (t->o.directions + P - 1) / P;
+}
+
+/* Creates this process's vector and buffers for 2 x its directions (lazily, once the comm is known). */
+static int alloc_stepping(rg_trainer *t)
+{
+    int nenv = 2 * chunk_of(t);
     size_t d = (size_t)rg_obs_size(t->m), n = (size_t)nenv;
-    int rc = rg_vec_create(t->m, nenv, t->o.threads, &t->vec, NULL, 0);
-    if (rc)
+    int P = t->comm ? t->comm->size : 1, rc;
+    if ((rc = rg_vec_create(t->m, nenv, t->o.threads, &t->vec, NULL, 0)))
         return rc;
     rg_vec_set_autoreset(t->vec, RG_AUTORESET_DISABLED);
     t->nenv = nenv;
     t->obs = malloc(n * d * sizeof *t->obs);
     t->act = malloc(n * sizeof *t->act);
-    t->rew = malloc(n * sizeof *t->rew);
     t->te = malloc(n);
     t->tr = malloc(n);
     t->seeds = malloc(n * sizeof *t->seeds);
-    return t->obs && t->act && t->rew && t->te && t->tr && t->seeds ? RG_OK : RG_ENOMEM;
+    size_t B = rg_action_bits(t->m) < 4 ? 4 : (size_t)rg_action_bits(t->m);
+    t->we = malloc(n * B * (d + 1) * sizeof *t->we);
+    t->roll_stats = calloc(n * record_size((int)d), sizeof *t->roll_stats);
+    t->gathered = malloc((size_t)P * n * record_size((int)d) * sizeof *t->gathered);
+    return t->obs && t->act && t->te && t->tr && t->seeds && t->we && t->roll_stats && t->gathered ? RG_OK
+                                                                                                   : RG_ENOMEM;
 }
 
 int rg_ars_setup(rg_trainer *t)
 {
     size_t d = (size_t)rg_obs_size(t->m);
-    int bits = rg_action_bits(t->m);
-    int rc = alloc_stepping(t, 2 * t->o.directions);
-    if (rc)
-        return rc;
     if (!t->pol) {
         t->pol = rg_policy_new(t->m, RG_POL_LINEAR, "linear");
         if (!t->pol || rg_policy_linear_alloc(t->pol))
@@ -46,14 +59,11 @@ int rg_ars_setup(rg_trainer *t)
         t->norm_s1 = calloc(d, sizeof *t->norm_s1);
         t->norm_s2 = calloc(d, sizeof *t->norm_s2);
     }
-    size_t B = bits < 4 ? 4 : (size_t)bits;
-    t->roll_stats = malloc((size_t)t->nenv * (2 * d + 1) * sizeof *t->roll_stats);
-    t->we = malloc((size_t)t->nenv * B * (d + 1) * sizeof *t->we);
     t->noise_n = RG_NOISE_N;
     t->noise = malloc(t->noise_n * sizeof *t->noise);
-    if (!t->norm_s1 || !t->norm_s2 || !t->we || !t->noise || !t->roll_stats)
+    if (!t->norm_s1 || !t->norm_s2 || !t->noise)
         return RG_ENOMEM;
-    // The table depends on the seed only, so a resumed run rebuilds the same one.
+    // The table depends on the seed only, so a resumed run (or another process) has the same one.
     rg_rng nr;
     rg_rng_seed(&nr, t->o.seed ^ 0x5EED0F5EED0F5EEDULL);
     for (size_t i = 0; i < t->noise_n; i++)
@@ -100,22 +110,29 @@ static int32_t ars_act_small(const double *we, const float *o, int d, int bits)
 int rg_ars_iteration(rg_trainer *t)
 {
     rg_policy *p = t->pol;
-    const int N = t->o.directions, d = p->d, bits = p->bits, n = t->nenv;
-    const size_t span = (size_t)bits * (size_t)d;
+    const int N = t->o.directions, d = p->d, bits = p->bits;
+    const size_t span = (size_t)bits * (size_t)d, R = record_size(d);
     size_t offset[256];
+    uint64_t dir_seed[256];
+    int rc;
     if (N > 256)
         return RG_EINVAL;
+    if (!t->vec && (rc = alloc_stepping(t)))
+        return rc;
+    // Every process draws the whole iteration's seeds and noise offsets, then flies its own share
+    // of the directions: [rank * chunk, rank * chunk + chunk).
     for (int k = 0; k < N; k++) {
-        uint64_t seed = rg_rng_next(&t->rng) & ~(1ULL << 63); // training seeds: top bit clear
-        t->seeds[2 * k] = t->seeds[2 * k + 1] = seed;
+        dir_seed[k] = rg_rng_next(&t->rng) & ~(1ULL << 63); // training seeds: top bit clear
         offset[k] = (size_t)rg_rng_below(&t->rng, t->noise_n - span);
     }
+    const int chunk = chunk_of(t), rank = t->comm ? t->comm->rank : 0, P = t->comm ? t->comm->size : 1;
+    const int k0 = rank * chunk, nloc = k0 >= N ? 0 : (N - k0 < chunk ? N - k0 : chunk), n = 2 * nloc;
     // Effective weights of each rollout, (W +- nu delta) / std with the mean folded into a bias,
     // stored element-major with RG_ARS_LANES scores side by side so the dot products vectorize.
     const int B = bits <= RG_ARS_LANES ? RG_ARS_LANES : bits;
     const size_t per_env = (size_t)(d + 1) * (size_t)B;
     for (int i = 0; i < n; i++) {
-        const double *delta = t->noise + offset[i / 2];
+        const double *delta = t->noise + offset[k0 + i / 2];
         double sign = (i % 2) ? -t->o.noise : t->o.noise;
         double *we = t->we + (size_t)i * per_env;
         memset(we, 0, per_env * sizeof *we);
@@ -130,17 +147,20 @@ int rg_ars_iteration(rg_trainer *t)
             we[(size_t)d * (size_t)B + (size_t)b] = bias;
         }
     }
+    for (int i = 0; i < t->nenv; i++) // surplus environments (last process) fly a seed anyway
+        t->seeds[i] = dir_seed[i < n ? k0 + i / 2 : 0];
     rg_vec_reset_seeds(t->vec, t->seeds, t->obs);
-    memset(t->te, 0, (size_t)n);
-    memset(t->tr, 0, (size_t)n);
-    // Observation statistics per rollout, summed into the normalizer in rollout order after the
-    // iteration: the totals do not depend on how rollouts are spread over threads or processes.
+    memset(t->te, 0, (size_t)t->nenv);
+    memset(t->tr, 0, (size_t)t->nenv);
+    for (int i = n; i < t->nenv; i++)
+        t->te[i] = 1; // not flown
+    // Each rollout's record: observation statistics first accumulate per rollout, and are summed
+    // into the normalizer in rollout order below, so totals do not depend on the process count.
     double *rs = t->roll_stats;
-    const size_t rstride = 2 * (size_t)d + 1;
-    memset(rs, 0, (size_t)n * rstride * sizeof *rs);
+    memset(rs, 0, (size_t)t->nenv * R * sizeof *rs);
     for (;;) {
         int running = 0;
-        for (int i = 0; i < n; i++) {
+        for (int i = 0; i < t->nenv; i++) {
             if (t->te[i] || t->tr[i]) {
                 t->act[i] = 0;
                 continue;
@@ -149,7 +169,7 @@ int rg_ars_iteration(rg_trainer *t)
             const float *o = t->obs + (size_t)i * (size_t)d;
             const double *we = t->we + (size_t)i * per_env;
             t->act[i] = B == RG_ARS_LANES ? ars_act_small(we, o, d, bits) : ars_act(we, o, d, bits, B);
-            double *r1 = rs + (size_t)i * rstride, *r2 = r1 + d;
+            double *r1 = rs + (size_t)i * R + 5, *r2 = r1 + d;
             for (int j = 0; j < d; j++) {
                 r1[j] += o[j];
                 r2[j] += (double)o[j] * o[j];
@@ -161,26 +181,38 @@ int rg_ars_iteration(rg_trainer *t)
         rg_vec_step(t->vec, t->act, t->obs, NULL, t->te, t->tr);
     }
     for (int i = 0; i < n; i++) {
-        const double *r1 = rs + (size_t)i * rstride, *r2 = r1 + d;
-        for (int j = 0; j < d; j++) {
-            t->norm_s1[j] += r1[j];
-            t->norm_s2[j] += r2[j];
-        }
-        t->norm_n += r1[2 * d];
-    }
-    // Returns, progress rows, and the update along the best directions.
-    double r[512], score[256];
-    int order[256];
-    for (int i = 0; i < n; i++) {
         rg_info info;
         rg_vec_info(t->vec, i, &info);
-        r[i] = info.episode_return;
-        t->used++;
-        t->steps += info.steps;
-        int rc = rg_trainer_add_row(t, info.episode_return, info.max_altitude, info.bound, (double)t->iteration,
-                                    info.failure == RG_FAILURE_NONE, 0);
-        if (rc)
+        double *rec = rs + (size_t)i * R;
+        rec[0] = info.episode_return;
+        rec[1] = info.max_altitude;
+        rec[2] = info.bound;
+        rec[3] = info.failure == RG_FAILURE_NONE;
+        rec[4] = info.steps;
+    }
+    const double *all = rs;
+    if (P > 1) {
+        if ((rc = t->comm->allgather(t->comm->ctx, rs, (int)((size_t)t->nenv * R), t->gathered)))
             return rc;
+        all = t->gathered;
+    }
+    // Rollout 2k + s (s = 0 for +, 1 for -) of direction k is record (k % chunk) * 2 + s of
+    // process k / chunk.
+    double r[512], score[256];
+    int order[256];
+    for (int g = 0; g < 2 * N; g++) {
+        int k = g / 2;
+        const double *rec = all + ((size_t)(k / chunk) * (size_t)t->nenv + (size_t)(2 * (k % chunk) + g % 2)) * R;
+        r[g] = rec[0];
+        t->used++;
+        t->steps += (int64_t)rec[4];
+        if ((rc = rg_trainer_add_row(t, rec[0], rec[1], rec[2], (double)t->iteration, rec[3] != 0, 0)))
+            return rc;
+        for (int j = 0; j < d; j++) {
+            t->norm_s1[j] += rec[5 + j];
+            t->norm_s2[j] += rec[5 + d + j];
+        }
+        t->norm_n += rec[5 + 2 * d];
     }
     for (int k = 0; k < N; k++) {
         score[k] = fmax(r[2 * k], r[2 * k + 1]);

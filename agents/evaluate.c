@@ -23,10 +23,51 @@ int rg_evaluate(const rg_policy *p, const rg_model *m, int episodes, uint64_t se
     return rg_evaluate_ex(p, m, episodes, seed, threads, out, returns, NULL, NULL);
 }
 
+void rg_eval_stats_of(const rg_info *infos, int n, rg_eval_stats *out)
+{
+    double sum = 0, alt = 0, bound = 0, var = 0;
+    int ok = 0;
+    for (int j = 0; j < n; j++) {
+        sum += infos[j].episode_return;
+        alt += infos[j].max_altitude;
+        bound += infos[j].bound;
+        ok += infos[j].failure == RG_FAILURE_NONE;
+    }
+    double mean = n > 0 ? sum / n : 0.0;
+    for (int j = 0; j < n; j++)
+        var += (infos[j].episode_return - mean) * (infos[j].episode_return - mean);
+    out->episodes = n;
+    out->mean_return = mean;
+    out->std_return = n > 0 ? sqrt(var / n) : 0.0;
+    out->mean_max_altitude = n > 0 ? alt / n : 0.0;
+    out->success_rate = n > 0 ? (double)ok / n : 0.0;
+    out->mean_bound = n > 0 ? bound / n : 0.0;
+    out->bound_fraction = bound > 0 ? sum / bound : 0.0;
+}
+
 int rg_evaluate_ex(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads, rg_eval_stats *out,
                    double *returns, rg_info *infos, rg_schedule *fired)
 {
-    if (!p || !m || !out || episodes < 1 || threads < 1)
+    if (!out || episodes < 1)
+        return RG_EINVAL;
+    rg_info *all = infos ? infos : malloc((size_t)episodes * sizeof *all);
+    if (!all)
+        return RG_ENOMEM;
+    int rc = rg_evaluate_range(p, m, 0, episodes, seed, threads, all, fired);
+    if (!rc) {
+        rg_eval_stats_of(all, episodes, out);
+        for (int j = 0; returns && j < episodes; j++)
+            returns[j] = all[j].episode_return;
+    }
+    if (all != infos)
+        free(all);
+    return rc;
+}
+
+int rg_evaluate_range(const rg_policy *p, const rg_model *m, int64_t first, int episodes, uint64_t seed, int threads,
+                      rg_info *infos, rg_schedule *fired)
+{
+    if (!p || !m || !infos || episodes < 1 || threads < 1 || first < 0)
         return RG_EINVAL;
     if (fired)
         memset(fired, 0, (size_t)episodes * sizeof *fired);
@@ -41,18 +82,15 @@ int rg_evaluate_ex(const rg_policy *p, const rg_model *m, int episodes, uint64_t
     uint64_t *seeds = malloc((size_t)batch * sizeof *seeds);
     int32_t *act = malloc((size_t)batch * sizeof *act);
     uint8_t *te = malloc((size_t)batch), *tr = malloc((size_t)batch);
-    double *rets = returns ? returns : malloc((size_t)episodes * sizeof *rets);
-    if (!obs || !seeds || !act || !te || !tr || !rets) {
+    if (!obs || !seeds || !act || !te || !tr) {
         rc = RG_ENOMEM;
         goto done;
     }
-    double sum = 0, alt = 0, bound = 0;
-    int ok = 0;
     for (int j0 = 0; j0 < episodes; j0 += batch) {
-        // The last batch reuses the vector; surplus environments replay seeds already counted.
+        // The last batch reuses the vector; surplus environments replay the batch's first seed.
         int nb = episodes - j0 < batch ? episodes - j0 : batch;
         for (int i = 0; i < batch; i++)
-            seeds[i] = rg_eval_seed(seed, j0 + (i < nb ? i : 0));
+            seeds[i] = rg_eval_seed(seed, first + j0 + (i < nb ? i : 0));
         rg_vec_reset_seeds(v, seeds, obs);
         memset(te, 0, (size_t)batch);
         memset(tr, 0, (size_t)batch);
@@ -76,28 +114,9 @@ int rg_evaluate_ex(const rg_policy *p, const rg_model *m, int episodes, uint64_t
                 }
             }
         }
-        for (int i = 0; i < nb; i++) {
-            rg_info info;
-            rg_vec_info(v, i, &info);
-            rets[j0 + i] = info.episode_return;
-            if (infos)
-                infos[j0 + i] = info;
-            sum += info.episode_return;
-            alt += info.max_altitude;
-            bound += info.bound;
-            ok += info.failure == RG_FAILURE_NONE;
-        }
+        for (int i = 0; i < nb; i++)
+            rg_vec_info(v, i, &infos[j0 + i]);
     }
-    double n = episodes, var = 0;
-    for (int j = 0; j < episodes; j++)
-        var += (rets[j] - sum / n) * (rets[j] - sum / n);
-    out->episodes = episodes;
-    out->mean_return = sum / n;
-    out->std_return = sqrt(var / n);
-    out->mean_max_altitude = alt / n;
-    out->success_rate = ok / n;
-    out->mean_bound = bound / n;
-    out->bound_fraction = bound > 0 ? sum / bound : 0.0;
     rc = RG_OK;
 done:
     free(obs);
@@ -105,8 +124,6 @@ done:
     free(act);
     free(te);
     free(tr);
-    if (rets != returns)
-        free(rets);
     rg_vec_free(v);
     return rc;
 }

@@ -80,6 +80,9 @@ int64_t rg_train_min_episodes(const rg_train_opts *o)
     return rg_trainer_round_cost(o) + (int64_t)(1 + RG_N_BASELINES) * o->eval_episodes;
 }
 
+/* Returns 1 on the process that writes files. */
+static int writer(const rg_trainer *t) { return !t->comm || t->comm->rank == 0; }
+
 int rg_trainer_add_row(rg_trainer *t, double ret, double max_alt, double bound, double extra, int success, int phase)
 {
     if (t->nrows == t->caprows) {
@@ -201,6 +204,7 @@ void rg_trainer_free(rg_trainer *t)
     free(t->norm_s1);
     free(t->norm_s2);
     free(t->roll_stats);
+    free(t->gathered);
     free(t->noise);
     free(t->obs);
     free(t->act);
@@ -214,6 +218,16 @@ void rg_trainer_free(rg_trainer *t)
     free(t->traj_r);
     rg_model_free(t->owned);
     free(t);
+}
+
+int rg_trainer_set_comm(rg_trainer *t, const rg_comm *comm)
+{
+    if (!t || t->vec || (comm && (comm->size < 1 || comm->rank < 0 || comm->rank >= comm->size || !comm->allgather)))
+        return RG_EINVAL;
+    if (comm && comm->size > 1 && t->o.agent != RG_AGENT_LINEAR)
+        return RG_EINVAL; // the tabular agent learns into one table, sequentially
+    t->comm = comm && comm->size > 1 ? comm : NULL;
+    return RG_OK;
 }
 
 const rg_train_opts *rg_trainer_opts(const rg_trainer *t) { return &t->o; }
@@ -341,6 +355,8 @@ static int write_progress(const rg_trainer *t, const char *dir, char *err, size_
 int rg_trainer_checkpoint(const rg_trainer *t, const char *dir, char *err, size_t errlen)
 {
     char path[4096];
+    if (!writer(t))
+        return RG_OK;
     int rc = write_progress(t, dir, err, errlen);
     if (rc)
         return rc;
@@ -464,10 +480,10 @@ static int final_outputs(rg_trainer *t, const char *dir, char *err, size_t errle
         goto done;
     }
     snprintf(path, sizeof path, "%s/schedules.json", dir);
-    if ((rc = rg_json_write_atomic(sched, path, err, errlen)))
+    if (writer(t) && (rc = rg_json_write_atomic(sched, path, err, errlen)))
         goto done;
     snprintf(path, sizeof path, "%s/summary.json", dir);
-    if ((rc = rg_json_write_atomic(summary, path, err, errlen)))
+    if (writer(t) && (rc = rg_json_write_atomic(summary, path, err, errlen)))
         goto done;
     t->done = 1;
     rc = rg_trainer_checkpoint(t, dir, err, errlen);
@@ -507,7 +523,7 @@ int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress
     int rc;
     if (t->done)
         return RG_OK;
-    if ((rc = rg_mkdirs(dir, err, errlen)))
+    if (writer(t) && (rc = rg_mkdirs(dir, err, errlen)))
         return rc;
     const int64_t round = rg_trainer_round_cost(&t->o), reserve = final_cost(t), M = t->o.eval_episodes;
     rg_train_progress pr;

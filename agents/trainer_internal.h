@@ -52,7 +52,9 @@ struct rg_trainer {
     double norm_n;      // observations seen
     double *norm_s1;    // their sums
     double *norm_s2;    // their sums of squares
-    double *roll_stats; // per rollout of an iteration: sums, sums of squares, count (2d + 1)
+    double *roll_stats; // per local rollout: return, max alt, bound, success, steps, sums, sums of squares, count
+    double *gathered;   // every process's roll_stats (MPI)
+    const rg_comm *comm; // NULL: one process
     double *noise;      // shared Gaussian noise table
     size_t noise_n;
     // stepping

@@ -1,6 +1,11 @@
 # One small main per tool, each over the static library and the shared CLI helpers.
-add_library(rg_cli STATIC cli.c)
+add_library(rg_cli STATIC cli.c cli_mpi.c)
 target_link_libraries(rg_cli PUBLIC rocketgym_static)
+if(RG_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+  target_link_libraries(rg_cli PUBLIC MPI::MPI_C)
+  target_compile_definitions(rg_cli PRIVATE RG_HAVE_MPI)
+endif()
 
 set(RG_TOOLS simulate linearize sensitivity bench train evaluate)
 foreach(tool IN LISTS RG_TOOLS)

@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 
 #include "cli.h"
+#include "cli_mpi.h"
 #include "rocketgym/rocketgym.h"
 
 static const char *const TOOL = "evaluate";
@@ -33,8 +34,58 @@ static void usage(FILE *f)
             "  --json               print {\"episodes\", \"mean_return\", \"std_return\", \"success_rate\", \"mean_bound\",\n"
             "                       \"bound_fraction\", \"mean_max_altitude\"} of the evaluated policy\n"
             "  --trajectory-out F   write the first episode in simulate's CSV format (gzipped if F ends in .gz)\n"
+            "  --mpi                shard the episodes over the ranks of mpirun -n P (a build with -DRG_MPI=ON);\n"
+            "                       the numbers equal a one-process run's; rank 0 prints and writes\n"
             "  --help, --version\n"
             "Exit status: 0 success, 1 internal failure or a replay that does not reproduce, 2 bad input or usage.\n");
+}
+
+/* The process group of --mpi (one process without it). */
+static cli_mpi mpi;
+
+/* rg_evaluate, with the episodes sharded over the ranks under --mpi: each rank flies a contiguous
+ * block, every rank gathers all episodes' results, and the statistics are summed in episode
+ * order, so the numbers equal a one-process run's. */
+static int eval_stats(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
+                      rg_eval_stats *st)
+{
+    const int P = mpi.comm.size, rank = mpi.comm.rank;
+    if (P == 1)
+        return rg_evaluate(p, m, episodes, seed, threads, st, NULL);
+    enum { F = 4 }; // return, max altitude, bound, failure
+    int chunk = (episodes + P - 1) / P, first = rank * chunk;
+    int count = episodes - first < chunk ? (episodes - first > 0 ? episodes - first : 0) : chunk;
+    double *mine = calloc((size_t)chunk * F, sizeof *mine), *all = malloc((size_t)P * (size_t)chunk * F * sizeof *all);
+    rg_info *infos = calloc((size_t)(episodes > chunk ? episodes : chunk), sizeof *infos);
+    int rc = mine && all && infos ? RG_OK : RG_ENOMEM;
+    if (!rc && count > 0)
+        rc = rg_evaluate_range(p, m, first, count, seed, threads, infos, NULL);
+    for (int k = 0; !rc && k < count; k++) {
+        mine[k * F + 0] = infos[k].episode_return;
+        mine[k * F + 1] = infos[k].max_altitude;
+        mine[k * F + 2] = infos[k].bound;
+        mine[k * F + 3] = infos[k].failure;
+    }
+    if (rc) { // this rank cannot go on: the caller brings the job down
+        free(mine);
+        free(all);
+        free(infos);
+        return rc;
+    }
+    rc = cli_mpi_allgather(NULL, mine, chunk * F, all);
+    for (int j = 0; !rc && j < episodes; j++) {
+        const double *v = all + (size_t)j * F; // rank r's block k is episode r * chunk + k
+        infos[j].episode_return = v[0];
+        infos[j].max_altitude = v[1];
+        infos[j].bound = v[2];
+        infos[j].failure = (int32_t)v[3];
+    }
+    if (!rc)
+        rg_eval_stats_of(infos, episodes, st);
+    free(mine);
+    free(all);
+    free(infos);
+    return rc;
 }
 
 static void print_row(const char *name, const rg_eval_stats *s)
@@ -128,13 +179,14 @@ static int baselines(const rg_model *m, int episodes, uint64_t seed, int threads
         rg_policy *b;
         if (rg_policy_baseline(m, names[k], &b, NULL, 0))
             continue;
-        int rc = rg_evaluate(b, m, episodes, seed, threads, &s, NULL);
+        int rc = eval_stats(b, m, episodes, seed, threads, &s);
         rg_policy_free(b);
         if (rc) {
             cli_error(TOOL, "evaluating %s: %s", names[k], rg_strerror(rc));
             return RG_EXIT_FAIL;
         }
-        print_row(names[k], &s);
+        if (mpi.comm.rank == 0)
+            print_row(names[k], &s);
         bound_row = s;
     }
     bound_row.mean_return = bound_row.mean_bound;
@@ -142,7 +194,8 @@ static int baselines(const rg_model *m, int episodes, uint64_t seed, int threads
     bound_row.mean_max_altitude = bound_row.mean_bound;
     bound_row.success_rate = 1;
     bound_row.bound_fraction = 1;
-    print_row("bound", &bound_row);
+    if (mpi.comm.rank == 0)
+        print_row("bound", &bound_row);
     return RG_EXIT_OK;
 }
 
@@ -188,11 +241,12 @@ int main(int argc, char **argv)
         {"episodes", required_argument, 0, 'e'}, {"seed", required_argument, 0, 'S'},
         {"threads", required_argument, 0, 't'},  {"json", no_argument, 0, 'j'},
         {"trajectory-out", required_argument, 0, 'T'}, {"help", no_argument, 0, 'h'},
-        {"version", no_argument, 0, 'V'},        {0, 0, 0, 0}};
+        {"version", no_argument, 0, 'V'},        {"mpi", no_argument, 0, 'M'},
+        {0, 0, 0, 0}};
     const char *policy_path = NULL, *schedule_path = NULL, *baseline = NULL, *config = NULL, *traj = NULL;
     long episodes = 1000, threads = 1;
     uint64_t seed = 0;
-    int json = 0, c, sources = 0;
+    int json = 0, c, sources = 0, use_mpi = 0;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
         switch (c) {
@@ -213,6 +267,7 @@ int main(int argc, char **argv)
                 return cli_usage_error(TOOL);
             break;
         case 'j': json = 1; break;
+        case 'M': use_mpi = 1; break;
         case 'T': traj = optarg; break;
         case 'h': usage(stdout); return RG_EXIT_OK;
         case 'V': printf("evaluate (rocketgym) %s\n", rg_version()); return RG_EXIT_OK;
@@ -233,8 +288,12 @@ int main(int argc, char **argv)
     rg_model *m = NULL;
     rg_policy *p = NULL, *closed = NULL;
     int status = RG_EXIT_USAGE, rc;
-    if (config && !(m = cli_model(TOOL, config, "takeoff")))
+    cli_mpi_none(&mpi);
+    if (use_mpi && cli_mpi_start(TOOL, &argc, &argv, &mpi))
         return RG_EXIT_USAGE;
+    const int root = mpi.comm.rank == 0;
+    if (config && !(m = cli_model(TOOL, config, "takeoff")))
+        return cli_mpi_exit(&mpi, RG_EXIT_USAGE);
     if (policy_path) {
         if ((rc = rg_policy_load(policy_path, m, &p, err, sizeof err))) {
             cli_error(TOOL, "%s", err);
@@ -264,12 +323,12 @@ int main(int argc, char **argv)
     const rg_model *mm = rg_policy_model(p);
     rg_eval_stats st;
     if (schedule_path) {
-        int total = 0, ok = replay(p, mm, schedule_path, (int)threads, &total);
+        int total = 0, ok = root ? replay(p, mm, schedule_path, (int)threads, &total) : 0;
         if (ok < 0) {
             status = RG_EXIT_FAIL;
             goto done;
         }
-        if (!json)
+        if (!json && root)
             printf("replay: %d of %d recorded schedules reproduce their altitude exactly\n", ok, total);
         // Closed loop: the run's policy beside the schedules, else the PD law.
         char beside[4096];
@@ -278,47 +337,49 @@ int main(int argc, char **argv)
         struct stat sb;
         if (stat(beside, &sb) != 0 || rg_policy_load(beside, mm, &closed, err, sizeof err))
             rg_policy_baseline(mm, "pd", &closed, NULL, 0);
-        if ((rc = rg_evaluate(p, mm, (int)episodes, seed, (int)threads, &st, NULL))) {
+        if ((rc = eval_stats(p, mm, (int)episodes, seed, (int)threads, &st))) {
             cli_error(TOOL, "evaluation failed: %s", rg_strerror(rc));
             status = RG_EXIT_FAIL;
             goto done;
         }
         rg_eval_stats cs;
-        if ((rc = rg_evaluate(closed, mm, (int)episodes, seed, (int)threads, &cs, NULL))) {
+        if ((rc = eval_stats(closed, mm, (int)episodes, seed, (int)threads, &cs))) {
             cli_error(TOOL, "evaluation failed: %s", rg_strerror(rc));
             status = RG_EXIT_FAIL;
             goto done;
         }
-        if (json) {
+        if (json && root) {
             print_json(&st);
-        } else {
+        } else if (root) {
             print_header((int)episodes, seed);
             print_row("open-loop", &st);
             print_row(rg_policy_kind(closed), &cs);
         }
         status = ok == total ? RG_EXIT_OK : RG_EXIT_FAIL;
     } else {
-        if ((rc = rg_evaluate(p, mm, (int)episodes, seed, (int)threads, &st, NULL))) {
+        if ((rc = eval_stats(p, mm, (int)episodes, seed, (int)threads, &st))) {
             cli_error(TOOL, "evaluation failed: %s", rg_strerror(rc));
             status = rc == RG_EMISMATCH ? RG_EXIT_USAGE : RG_EXIT_FAIL;
             goto done;
         }
         if (json) {
-            print_json(&st);
+            if (root)
+                print_json(&st);
         } else {
-            print_header((int)episodes, seed);
-            print_row(rg_policy_kind(p), &st);
+            if (root) {
+                print_header((int)episodes, seed);
+                print_row(rg_policy_kind(p), &st);
+            }
             if (policy_path && (status = baselines(mm, (int)episodes, seed, (int)threads)))
                 goto done;
         }
         status = RG_EXIT_OK;
     }
-    if (traj && (status == RG_EXIT_OK)) {
+    if (traj && status == RG_EXIT_OK && root)
         status = write_trajectory(p, mm, seed, traj);
-    }
 done:
     rg_policy_free(p);
     rg_policy_free(closed);
     rg_model_free(m);
-    return status;
+    return cli_mpi_exit(&mpi, status);
 }

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "cli_mpi.h"
 #include "rocketgym/rocketgym.h"
 
 static const char *const TOOL = "train";
@@ -37,6 +38,9 @@ static void usage(FILE *f)
             "  --resume DIR        continue a killed run from its last checkpoint, with its own settings;\n"
             "                      it ends bit-identical to an uninterrupted run\n"
             "  --quiet             no progress on stderr\n"
+            "  --mpi               spread the linear agent's rollouts over the ranks of mpirun -n P (a build\n"
+            "                      with -DRG_MPI=ON); the policy and every file equal a one-process run's;\n"
+            "                      only rank 0 writes files and shows progress\n"
             "  --help, --version\n\n"
             "Writes into DIR, each file atomically (temporary file, then rename):\n"
             "  policy.json     agent kind, hyperparameters, the embedded config, weights and normalizer or the\n"
@@ -148,10 +152,11 @@ int main(int argc, char **argv)
         {"eval-every", required_argument, 0, 'k'},  {"eval-episodes", required_argument, 0, 'm'},
         {"resume", required_argument, 0, 'r'},      {"quiet", no_argument, 0, 'q'},
         {"set", required_argument, 0, 'S'},         {"help", no_argument, 0, 'h'},
+        {"mpi", no_argument, 0, 'M'},
         {"version", no_argument, 0, 'V'},           {0, 0, 0, 0}};
     const char *config = NULL, *agent = "linear", *out = NULL, *resume = NULL;
     const char *sets[64];
-    int nsets = 0, quiet = 0, c, other = 0;
+    int nsets = 0, quiet = 0, c, other = 0, use_mpi = 0;
     long episodes = -1, threads = 0, eval_every = -1, eval_episodes = -1;
     uint64_t seed = 0;
     opterr = 0;
@@ -186,6 +191,7 @@ int main(int argc, char **argv)
             break;
         case 'r': resume = optarg; break;
         case 'q': quiet = 1; break;
+        case 'M': use_mpi = 1; break;
         case 'S':
             if (nsets == 64) {
                 cli_error(TOOL, "too many --set options");
@@ -208,14 +214,20 @@ int main(int argc, char **argv)
     rg_model *m = NULL;
     rg_trainer *t = NULL;
     int status = RG_EXIT_USAGE, rc;
+    cli_mpi mpi;
+    cli_mpi_none(&mpi);
+    if (use_mpi && cli_mpi_start(TOOL, &argc, &argv, &mpi))
+        return RG_EXIT_USAGE;
+    if (mpi.comm.rank != 0)
+        quiet = 1;
     if (resume) {
         if (other) {
-            cli_error(TOOL, "--resume takes its settings from the run; only --threads and --quiet may go with it");
-            return cli_usage_error(TOOL);
+            cli_error(TOOL, "--resume takes its settings from the run; only --threads, --quiet and --mpi may go with it");
+            return cli_mpi_exit(&mpi, cli_usage_error(TOOL));
         }
         if ((rc = rg_trainer_resume(resume, (int)threads, &t, err, sizeof err))) {
             cli_error(TOOL, "%s", err);
-            return rc == RG_ENOMEM ? RG_EXIT_FAIL : RG_EXIT_USAGE;
+            return cli_mpi_exit(&mpi, rc == RG_ENOMEM ? RG_EXIT_FAIL : RG_EXIT_USAGE);
         }
         snprintf(dir, sizeof dir, "%s", resume);
         if (rg_trainer_done(t) && !quiet)
@@ -224,14 +236,14 @@ int main(int argc, char **argv)
         int kind = strcmp(agent, "linear") == 0 ? RG_AGENT_LINEAR : strcmp(agent, "tabular") == 0 ? RG_AGENT_TABULAR : -1;
         if (kind < 0) {
             cli_error(TOOL, "--agent: '%s' is not linear or tabular", agent);
-            return cli_usage_error(TOOL);
+            return cli_mpi_exit(&mpi, cli_usage_error(TOOL));
         }
         if (episodes < 0) {
             cli_error(TOOL, "--episodes N is required");
-            return cli_usage_error(TOOL);
+            return cli_mpi_exit(&mpi, cli_usage_error(TOOL));
         }
         if (!(m = cli_model(TOOL, config, "takeoff")))
-            return RG_EXIT_USAGE;
+            return cli_mpi_exit(&mpi, RG_EXIT_USAGE);
         rg_train_opts o;
         rg_train_defaults(&o, kind, m);
         o.episodes = episodes;
@@ -254,6 +266,10 @@ int main(int argc, char **argv)
         else
             snprintf(dir, sizeof dir, "runs/%s-%" PRIu64, agent, seed);
     }
+    if (mpi.comm.size > 1 && rg_trainer_set_comm(t, &mpi.comm)) {
+        cli_error(TOOL, "--mpi: only the linear agent spreads over ranks");
+        goto done;
+    }
     bar b = {quiet, isatty(2), now(), 0, 0};
     b.last = b.start - 100;
     if ((rc = rg_trainer_run(t, dir, show, &b, err, sizeof err))) {
@@ -264,10 +280,11 @@ int main(int argc, char **argv)
     if (!quiet)
         fprintf(stderr, "train: done in %.1f s; results in %s/ (policy.json, progress.csv, schedules.json, summary.json)\n",
                 now() - b.start, dir);
-    printf("%s\n", dir);
+    if (mpi.comm.rank == 0)
+        printf("%s\n", dir);
     status = RG_EXIT_OK;
 done:
     rg_trainer_free(t);
     rg_model_free(m);
-    return status;
+    return cli_mpi_exit(&mpi, status);
 }

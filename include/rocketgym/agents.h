@@ -89,6 +89,27 @@ RG_API int rg_evaluate(const rg_policy *p, const rg_model *m, int episodes, uint
 RG_API int rg_evaluate_ex(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
                           rg_eval_stats *out, double *returns, rg_info *infos, rg_schedule *fired);
 
+/* A group of cooperating processes (MPI ranks) as the library sees it: the library never calls
+ * MPI itself; the tools built with RG_MPI supply this over MPI_Allgather. NULL means one process. */
+typedef struct rg_comm {
+    int rank;  // this process, 0 .. size - 1
+    int size;  // processes
+    void *ctx; // the implementation's
+    /* Every process contributes count doubles; out receives size x count doubles, rank-major.
+     * Returns 0 or a negative code. */
+    int (*allgather)(void *ctx, const double *in, int count, double *out);
+} rg_comm;
+
+/* Runs evaluation episodes [first, first + count) of seed (episode j resets with
+ * rg_eval_seed(seed, j)) and writes each one's final info into infos[count]; fired (may be NULL)
+ * receives each one's schedule, freed by the caller with rg_schedule_free. */
+RG_API int rg_evaluate_range(const rg_policy *p, const rg_model *m, int64_t first, int count, uint64_t seed,
+                             int threads, rg_info *infos, rg_schedule *fired);
+
+/* Computes the statistics of n episodes from their final infos, summing in index order (so
+ * sharded evaluations give the same numbers as one process). */
+RG_API void rg_eval_stats_of(const rg_info *infos, int n, rg_eval_stats *out);
+
 /* Agents train() can run. */
 enum { RG_AGENT_LINEAR = 0, RG_AGENT_TABULAR = 1 };
 
@@ -164,6 +185,11 @@ RG_API int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, cha
  * callback's non-zero return. */
 RG_API int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err,
                           size_t errlen);
+
+/* Spreads the linear agent's rollouts over the processes of comm (which must outlive the
+ * trainer); every process then holds the same policy, and only rank 0 writes files. Call before
+ * rg_trainer_run. Results are identical whatever comm->size is. Returns 0 or RG_EINVAL. */
+RG_API int rg_trainer_set_comm(rg_trainer *t, const rg_comm *comm);
 
 /* Returns the trainer's settings. */
 RG_API const rg_train_opts *rg_trainer_opts(const rg_trainer *t);
