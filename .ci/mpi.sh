@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# The MPI build (-DRG_MPI=ON) and its tests: every --mpi tool under mpirun -n 2 and -n 3 equals a
+# one-process run byte for byte.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${RG_MPI_BUILD_DIR:-build-mpi-test}
+rm -rf "$build"
+cmake -S . -B "$build" -DRG_MPI=ON -DRG_WERROR=ON -DRG_PYTHON_TESTS=OFF -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build" -j"$(nproc)" --target simulate bench train evaluate $( [ -f apps/sensitivity.c ] && echo sensitivity ) >/dev/null
+(cd "$build" && ctest -L mpi --output-on-failure)

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Runs a tool under mpirun -n 2 and -n 3 and compares its output with a one-process run, byte for
+# byte. Usage: compare.sh BIN_DIR train|evaluate|sensitivity
+set -euo pipefail
+bin=$1
+what=$2
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+run() { # run P DIR
+  local p=$1 dir=$2
+  local pre=()
+  [ "$p" -gt 1 ] && pre=(mpirun --oversubscribe -n "$p")
+  local mpi=()
+  [ "$p" -gt 1 ] && mpi=(--mpi)
+  case $what in
+    train) "${pre[@]}" "$bin/train" "${mpi[@]}" --episodes 3000 --eval-every 1000 --eval-episodes 20 --quiet \
+             --set directions=7 --set top=3 --out "$dir" >/dev/null ;;
+    evaluate) mkdir -p "$dir"; "${pre[@]}" "$bin/evaluate" "${mpi[@]}" --baseline pd --episodes 257 --json > "$dir/out.json"
+              "${pre[@]}" "$bin/evaluate" "${mpi[@]}" --baseline random --episodes 101 > "$dir/table.txt" ;;
+    sensitivity) "${pre[@]}" "$bin/sensitivity" "${mpi[@]}" --samples 3001 --seed 5 --out "$dir" >/dev/null ;;
+  esac
+}
+run 1 "$tmp/p1"
+for p in 2 3; do
+  run "$p" "$tmp/p$p"
+  for f in "$tmp/p1"/*; do
+    cmp "$f" "$tmp/p$p/$(basename "$f")" || { echo "FAIL: $what -n $p: $(basename "$f") differs"; exit 1; }
+  done
+  [ "$(ls "$tmp/p1" | wc -l)" -eq "$(ls "$tmp/p$p" | wc -l)" ] || { echo "FAIL: $what -n $p: file sets differ"; exit 1; }
+done
+echo "PASS: $what under mpirun -n 2 and -n 3 is byte-identical to one process ($(ls "$tmp/p1" | tr '\n' ' '))"
