@@ -4,6 +4,7 @@
 #define ROCKETGYM_H
 
 #include "rocketgym/agents.h"
+#include "rocketgym/analysis.h"
 #include "rocketgym/env.h"
 #include "rocketgym/error.h"
 #include "rocketgym/io.h"

@@ -1,0 +1,12 @@
+/* Internal: a fork-join loop over [0, n) on pthreads, in contiguous chunks. */
+#ifndef RG_PARALLEL_H
+#define RG_PARALLEL_H
+
+/* Processes indices i0 <= i < i1; returns 0 or a negative code (the first chunk's error wins). */
+typedef int (*rg_range_fn)(void *user, long i0, long i1);
+
+/* Splits [0, n) into threads contiguous chunks, runs fn on each (chunk 0 on the calling thread)
+ * and joins. Returns 0, the lowest-index chunk's error, or RG_ETHREAD. */
+int rg_parallel_for(long n, int threads, rg_range_fn fn, void *user);
+
+#endif

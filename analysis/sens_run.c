@@ -1,0 +1,113 @@
+/* A sensitivity study: the Saltelli design over the varied parameters, then its statistics. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ranks.h"
+#include "sens_internal.h"
+#include "rocketgym/error.h"
+
+static void draw(void *user, rg_rng *rng, double *x)
+{
+    const rg_sens *s = user;
+    for (int i = 0; i < s->k; i++)
+        x[i] = rg_param_sample(&s->dist[s->ids[i]], rng);
+}
+
+static double objective(void *user, const double *x) { return rg_sens_objective(user, x); }
+
+static void mean_std(const double *v, long n, double *mean, double *std)
+{
+    double m = 0, ss = 0;
+    for (long i = 0; i < n; i++)
+        m += v[i];
+    m /= (double)n;
+    for (long i = 0; i < n; i++)
+        ss += (v[i] - m) * (v[i] - m);
+    *mean = m;
+    *std = n > 1 ? sqrt(ss / (double)(n - 1)) : 0.0;
+}
+
+int rg_sens_run(const rg_sens *s, long n, uint64_t seed, int threads, rg_sens_result *out)
+{
+    if (!s || !out || n < 1 || n > RG_MAX_SAMPLES || threads < 1 || threads > RG_ANALYSIS_MAX_THREADS)
+        return RG_EINVAL;
+    memset(out, 0, sizeof *out);
+    int k = s->k;
+    size_t flights = (size_t)n * (size_t)(k + 2);
+    out->k = k;
+    out->n = n;
+    out->seed = seed;
+    out->x = malloc(flights * (size_t)k * sizeof *out->x);
+    out->y = malloc(flights * sizeof *out->y);
+    double *col = malloc(2 * (size_t)n * sizeof *col);
+    double *ys = malloc(2 * (size_t)n * sizeof *ys);
+    double *ry = malloc(2 * (size_t)n * sizeof *ry), *rx = malloc(2 * (size_t)n * sizeof *rx);
+    int rc = RG_ENOMEM;
+    if (!out->x || !out->y || !col || !ys || !ry || !rx)
+        goto fail;
+    // rg_saltelli_evaluate takes a mutable user pointer; the callbacks only read the study.
+    void *user = (void *)(uintptr_t)s;
+    if ((rc = rg_saltelli_evaluate(k, 0, n, seed, threads, draw, objective, user, out->x, out->y)))
+        goto fail;
+    if (n >= 2 &&
+        (rc = rg_sobol_indices(k, n, out->y, s->bootstrap, 0.95, seed, threads, out->index)))
+        goto fail;
+    if (n < 2)
+        for (int i = 0; i < k; i++)
+            out->index[i] = (rg_sobol_index){NAN, NAN, NAN, NAN, NAN, NAN};
+    // The 2n independent draws: blocks A and B of every sample.
+    for (long j = 0; j < n; j++)
+        for (int b = 0; b < 2; b++)
+            ys[2 * j + b] = out->y[(size_t)j * (size_t)(k + 2) + (size_t)b];
+    mean_std(ys, 2 * n, &out->y_mean, &out->y_std);
+    out->y_min = INFINITY;
+    out->y_max = -INFINITY;
+    for (long i = 0; i < 2 * n; i++) {
+        out->y_min = fmin(out->y_min, ys[i]);
+        out->y_max = fmax(out->y_max, ys[i]);
+    }
+    int ranked = 1;
+    for (long i = 0; i < 2 * n; i++)
+        ranked &= !isnan(ys[i]);
+    if (ranked && (rc = rg_avg_ranks(ys, 2 * n, ry)))
+        goto fail;
+    for (int i = 0; i < k; i++) {
+        for (long j = 0; j < n; j++)
+            for (int b = 0; b < 2; b++)
+                col[2 * j + b] = out->x[((size_t)j * (size_t)(k + 2) + (size_t)b) * (size_t)k + (size_t)i];
+        mean_std(col, 2 * n, &out->mean[i], &out->std[i]);
+        // Spearman's rho: Pearson's correlation of the ranks (the objective's ranked once).
+        if (!ranked)
+            out->spearman[i] = NAN;
+        else if ((rc = rg_avg_ranks(col, 2 * n, rx)))
+            goto fail;
+        else
+            out->spearman[i] = rg_pearson(rx, ry, 2 * n);
+    }
+    out->best = 0;
+    for (size_t f = 1; f < flights; f++)
+        if (out->y[f] > out->y[out->best] || (isnan(out->y[out->best]) && !isnan(out->y[f])))
+            out->best = (long)f;
+    free(col);
+    free(ys);
+    free(rx);
+    free(ry);
+    return RG_OK;
+fail:
+    free(col);
+    free(ys);
+    free(rx);
+    free(ry);
+    rg_sens_result_free(out);
+    return rc;
+}
+
+void rg_sens_result_free(rg_sens_result *r)
+{
+    if (!r)
+        return;
+    free(r->x);
+    free(r->y);
+    memset(r, 0, sizeof *r);
+}

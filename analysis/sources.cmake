@@ -1,0 +1,16 @@
+list(APPEND RG_SOURCES
+  analysis/parallel.c
+  analysis/bufout.c
+  analysis/linrhs.c
+  analysis/jacobian.c
+  analysis/eigen.c
+  analysis/linearize.c
+  analysis/compare.c
+  analysis/saltelli.c
+  analysis/sobol.c
+  analysis/spearman.c
+  analysis/sens_config.c
+  analysis/sens_run.c
+  analysis/sens_write.c
+  analysis/sens_rows.c
+)

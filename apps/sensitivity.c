@@ -1,0 +1,205 @@
+/* sensitivity: the paper's sensitivity analysis (sections II.G, III.D): m, h, F_mld, F_lat drawn
+ * from the config's distributions, the max height of each flight, Sobol indices (Saltelli design)
+ * with bootstrap intervals, Spearman correlations, histograms; or the max heights of given rows. */
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "rocketgym/analysis.h"
+#include "rocketgym/error.h"
+#include "rocketgym/io.h"
+#include "rocketgym/model.h"
+#include "rocketgym/sim.h"
+#include "rocketgym/version.h"
+
+static const char *const TOOL = "sensitivity";
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "Usage: sensitivity [--config FILE] [--samples N] [--seed S] [--threads T] [--out DIR]\n"
+            "                   [--rows FILE]\n"
+            "Global sensitivity of the max height (the largest altitude over a flight of sim.duration s,\n"
+            "main engine and lateral thrusters firing) to the config's \"sensitivity\" parameters m (kg),\n"
+            "h (m; lateral thrusters at x = h/2), F_mld (N) and F_lat (N).\n\n"
+            "  --config FILE   config JSON with a \"sensitivity\" section, or builtin:NAME\n"
+            "                  (default builtin:sensitivity)\n"
+            "  --samples N     base samples of the Saltelli design, 1..%ld (default 1000); the study flies\n"
+            "                  N (k + 2) rockets for k varied parameters\n"
+            "  --seed S        seed, 0..2^64-1 (default 1); sample j draws from seed ^ splitmix64(j)\n"
+            "  --threads T     worker threads, 1..%d (default: the online CPUs); results do not depend on it\n"
+            "  --out DIR       output directory, created if missing (default sensitivity-out)\n"
+            "  --rows FILE     instead of sampling, fly each row of a CSV whose header names m,h,F_mld,F_lat\n"
+            "                  (any order, other columns ignored) and write DIR/rows.csv with max_height\n"
+            "  --help, --version\n\n"
+            "Writes DIR/samples.csv (sample,matrix,<parameters>,max_height: one row per flight),\n"
+            "DIR/summary.json (best flight; per parameter mean, std, Spearman, S1, ST and 95%% intervals),\n"
+            "DIR/histograms.csv (variable,bin,lo,hi,count), each atomically; nothing on bad input.\n"
+            "Exit status: 0 success, 1 internal failure (I/O, threads), 2 bad input or usage.\n",
+            RG_MAX_SAMPLES, RG_ANALYSIS_MAX_THREADS);
+}
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int join(char *buf, size_t len, const char *dir, const char *name)
+{
+    int n = snprintf(buf, len, "%s/%s", dir, name);
+    if (n < 0 || (size_t)n >= len) {
+        cli_error(TOOL, "%s: path too long", dir);
+        return -1;
+    }
+    return 0;
+}
+
+static int run_rows(const rg_sens *s, const char *rows_path, const char *dir, int threads)
+{
+    char err[RG_ERRLEN], path[4096];
+    rg_sens_rows rows;
+    if (rg_sens_rows_load(rows_path, &rows, err, sizeof err)) {
+        cli_error(TOOL, "%s", err);
+        return RG_EXIT_USAGE;
+    }
+    int status = RG_EXIT_USAGE;
+    if (join(path, sizeof path, dir, "rows.csv"))
+        goto done;
+    int rc = rg_sens_rows_eval(s, &rows, threads);
+    if (rc) {
+        cli_error(TOOL, "evaluation failed: %s", rg_strerror(rc));
+        status = RG_EXIT_FAIL;
+        goto done;
+    }
+    if (rg_mkdirs(dir, err, sizeof err)) {
+        cli_error(TOOL, "%s", err);
+        goto done;
+    }
+    if (rg_sens_rows_write(&rows, path, err, sizeof err)) {
+        cli_error(TOOL, "%s", err);
+        status = RG_EXIT_FAIL;
+        goto done;
+    }
+    printf("%ld rows flown, max heights in %s\n", rows.n, path);
+    status = RG_EXIT_OK;
+done:
+    rg_sens_rows_free(&rows);
+    return status;
+}
+
+static int run_study(const rg_sens *s, long n, uint64_t seed, int threads, const char *dir)
+{
+    char err[RG_ERRLEN];
+    rg_sens_result r;
+    if (rg_mkdirs(dir, err, sizeof err)) {
+        cli_error(TOOL, "%s", err);
+        return RG_EXIT_USAGE;
+    }
+    double t0 = now();
+    int rc = rg_sens_run(s, n, seed, threads, &r);
+    double t1 = now();
+    if (rc) {
+        cli_error(TOOL, "study failed: %s", rg_strerror(rc));
+        return RG_EXIT_FAIL;
+    }
+    if (rg_sens_write(s, &r, dir, err, sizeof err)) {
+        cli_error(TOOL, "%s", err);
+        rg_sens_result_free(&r);
+        return RG_EXIT_FAIL;
+    }
+    int k = r.k;
+    double secs = t1 - t0 > 0 ? t1 - t0 : 1e-9;
+    printf("%ld samples, %ld flights on %d thread%s in %.3f s: %.0f samples/s, %.0f flights/s\n", n,
+           n * (k + 2), threads, threads == 1 ? "" : "s", secs, (double)n / secs, (double)n * (k + 2) / secs);
+    printf("best max height %.4f m; mean %.4f m, std %.4f m\n", r.y[r.best], r.y_mean, r.y_std);
+    printf("%-6s %10s %10s %24s %10s %24s\n", "param", "spearman", "S1", "S1 95% CI", "ST", "ST 95% CI");
+    for (int i = 0; i < k; i++) {
+        const rg_sobol_index *x = &r.index[i];
+        printf("%-6s %10.4f %10.4f   [%9.4f, %9.4f] %10.4f   [%9.4f, %9.4f]\n",
+               rg_sens_param_name(rg_sens_id(s, i)), r.spearman[i], x->S1, x->S1_lo, x->S1_hi, x->ST, x->ST_lo,
+               x->ST_hi);
+    }
+    printf("wrote %s/samples.csv, %s/summary.json, %s/histograms.csv\n", dir, dir, dir);
+    rg_sens_result_free(&r);
+    return RG_EXIT_OK;
+}
+
+int main(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"config", required_argument, 0, 'c'}, {"samples", required_argument, 0, 'n'},
+        {"seed", required_argument, 0, 's'},   {"threads", required_argument, 0, 't'},
+        {"out", required_argument, 0, 'o'},    {"rows", required_argument, 0, 'r'},
+        {"help", no_argument, 0, 'h'},         {"version", no_argument, 0, 'V'},
+        {0, 0, 0, 0}};
+    const char *config = NULL, *dir = "sensitivity-out", *rows = NULL;
+    long samples = 1000, threads = sysconf(_SC_NPROCESSORS_ONLN);
+    uint64_t seed = 1;
+    int c, have_samples = 0;
+    if (threads < 1)
+        threads = 1;
+    if (threads > RG_ANALYSIS_MAX_THREADS)
+        threads = RG_ANALYSIS_MAX_THREADS;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+        switch (c) {
+        case 'c': config = optarg; break;
+        case 'n':
+            if (cli_long(TOOL, "--samples", optarg, 1, RG_MAX_SAMPLES, &samples))
+                return cli_usage_error(TOOL);
+            have_samples = 1;
+            break;
+        case 's':
+            if (cli_u64(TOOL, "--seed", optarg, &seed))
+                return cli_usage_error(TOOL);
+            break;
+        case 't':
+            if (cli_long(TOOL, "--threads", optarg, 1, RG_ANALYSIS_MAX_THREADS, &threads))
+                return cli_usage_error(TOOL);
+            break;
+        case 'o': dir = optarg; break;
+        case 'r': rows = optarg; break;
+        case 'h': usage(stdout); return RG_EXIT_OK;
+        case 'V': printf("sensitivity (rocketgym) %s\n", rg_version()); return RG_EXIT_OK;
+        default:
+            if (optopt)
+                cli_error(TOOL, "option '%s' needs a value or is unknown", argv[optind - 1]);
+            else
+                cli_error(TOOL, "unknown option '%s'", argv[optind - 1]);
+            return cli_usage_error(TOOL);
+        }
+    }
+    if (optind < argc) {
+        cli_error(TOOL, "unexpected argument '%s'", argv[optind]);
+        return cli_usage_error(TOOL);
+    }
+    if (!*dir) {
+        cli_error(TOOL, "--out: empty directory name");
+        return cli_usage_error(TOOL);
+    }
+    if (rows && have_samples) {
+        cli_error(TOOL, "--rows flies the given rows; it does not take --samples");
+        return cli_usage_error(TOOL);
+    }
+    rg_model *m = cli_model(TOOL, config, "sensitivity");
+    if (!m)
+        return RG_EXIT_USAGE;
+    char err[RG_ERRLEN];
+    rg_sens *s = NULL;
+    int status = RG_EXIT_USAGE;
+    if (rg_sens_create(m, &s, err, sizeof err))
+        cli_error(TOOL, "%s", err);
+    else if (rows)
+        status = run_rows(s, rows, dir, (int)threads);
+    else
+        status = run_study(s, samples, seed, (int)threads, dir);
+    rg_sens_free(s);
+    rg_model_free(m);
+    return status;
+}

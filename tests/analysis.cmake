@@ -1,0 +1,30 @@
+# The analysis tools: linearization, Sobol indices, the sensitivity study and their command lines.
+rg_cmocka(test_analysis_linear SOURCES test_analysis_linear.c TESTS
+  linearize_paper_eigenvalues
+  linearize_paper_a_matrix_entries
+  linearize_paper_b_main_engine_entry
+  linearize_paper_point_is_not_equilibrium
+  jacobian_analytic_matches_central_differences
+  linear_compare_matches_nonlinear_vertical_flight
+)
+rg_cmocka(test_analysis_sobol SOURCES test_analysis_sobol.c TESTS
+  sobol_ishigami_within_confidence_intervals
+  saltelli_shards_and_threads_give_identical_designs
+  spearman_monotone_and_tied_data
+)
+rg_cmocka(test_analysis_sens SOURCES test_analysis_sens.c TESTS
+  sensitivity_paper_table_rows
+  sensitivity_config_rejects_unknown_parameter
+  sensitivity_rows_reject_missing_column
+  sensitivity_rows_reject_non_number
+  sensitivity_run_same_for_any_thread_count
+)
+rg_cmocka(test_analysis_tools SOURCES test_analysis_tools.c TESTS
+  sensitivity_tool_threads_byte_identical
+  sensitivity_tool_unknown_parameter_exit_2_no_output
+  sensitivity_tool_rows_missing_column_exit_2_no_output
+  sensitivity_tool_rows_not_number_exit_2_no_output
+  sensitivity_tool_rows_writes_max_height
+  linearize_tool_json_matches_paper
+  linearize_tool_compare_writes_csv
+)
