@@ -1,5 +1,6 @@
 /* A sensitivity study: the Saltelli design over the varied parameters, then its statistics. */
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -28,7 +29,51 @@ static void mean_std(const double *v, long n, double *mean, double *std)
     *std = n > 1 ? sqrt(ss / (double)(n - 1)) : 0.0;
 }
 
+/* Fills x and y of the whole design: here, or block by block on the processes of comm. */
+static int evaluate_design(const rg_sens *s, long n, uint64_t seed, int threads, const rg_comm *comm,
+                           rg_sens_result *out)
+{
+    int k = s->k;
+    void *user = (void *)(uintptr_t)s; // the callbacks only read the study
+    if (!comm || comm->size <= 1)
+        return rg_saltelli_evaluate(k, 0, n, seed, threads, draw, objective, user, out->x, out->y);
+    // Each process flies samples [rank * chunk, rank * chunk + chunk) and contributes a record of
+    // chunk x (k + 2) flights x (k parameters + 1 height), zero-padded past n.
+    const long chunk = (n + comm->size - 1) / comm->size, j0 = comm->rank * chunk;
+    const long j1 = j0 + chunk < n ? j0 + chunk : n;
+    const size_t per = (size_t)(k + 2) * (size_t)(k + 1), rec = (size_t)chunk * per;
+    if (rec > (size_t)INT32_MAX)
+        return RG_ELIMIT;
+    double *mine = calloc(rec, sizeof *mine), *all = malloc(rec * (size_t)comm->size * sizeof *all);
+    double *lx = malloc((size_t)chunk * (size_t)(k + 2) * (size_t)k * sizeof *lx);
+    double *ly = malloc((size_t)chunk * (size_t)(k + 2) * sizeof *ly);
+    int rc = mine && all && lx && ly ? RG_OK : RG_ENOMEM;
+    if (!rc && j1 > j0)
+        rc = rg_saltelli_evaluate(k, j0, j1, seed, threads, draw, objective, user, lx, ly);
+    for (size_t f = 0; !rc && f < (size_t)(j1 > j0 ? j1 - j0 : 0) * (size_t)(k + 2); f++) {
+        memcpy(mine + f * (size_t)(k + 1), lx + f * (size_t)k, (size_t)k * sizeof *lx);
+        mine[f * (size_t)(k + 1) + (size_t)k] = ly[f];
+    }
+    if (!rc)
+        rc = comm->allgather(comm->ctx, mine, (int)rec, all);
+    for (size_t f = 0; !rc && f < (size_t)n * (size_t)(k + 2); f++) { // rank-major = sample order
+        memcpy(out->x + f * (size_t)k, all + f * (size_t)(k + 1), (size_t)k * sizeof *lx);
+        out->y[f] = all[f * (size_t)(k + 1) + (size_t)k];
+    }
+    free(mine);
+    free(all);
+    free(lx);
+    free(ly);
+    return rc;
+}
+
 int rg_sens_run(const rg_sens *s, long n, uint64_t seed, int threads, rg_sens_result *out)
+{
+    return rg_sens_run_comm(s, n, seed, threads, NULL, out);
+}
+
+int rg_sens_run_comm(const rg_sens *s, long n, uint64_t seed, int threads, const rg_comm *comm,
+                     rg_sens_result *out)
 {
     if (!s || !out || n < 1 || n > RG_MAX_SAMPLES || threads < 1 || threads > RG_ANALYSIS_MAX_THREADS)
         return RG_EINVAL;
@@ -46,9 +91,7 @@ int rg_sens_run(const rg_sens *s, long n, uint64_t seed, int threads, rg_sens_re
     int rc = RG_ENOMEM;
     if (!out->x || !out->y || !col || !ys || !ry || !rx)
         goto fail;
-    // rg_saltelli_evaluate takes a mutable user pointer; the callbacks only read the study.
-    void *user = (void *)(uintptr_t)s;
-    if ((rc = rg_saltelli_evaluate(k, 0, n, seed, threads, draw, objective, user, out->x, out->y)))
+    if ((rc = evaluate_design(s, n, seed, threads, comm, out)))
         goto fail;
     if (n >= 2 &&
         (rc = rg_sobol_indices(k, n, out->y, s->bootstrap, 0.95, seed, threads, out->index)))

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "cli_mpi.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
 #include "rocketgym/io.h"
@@ -35,6 +36,9 @@ static void usage(FILE *f)
             "  --out DIR       output directory, created if missing (default sensitivity-out)\n"
             "  --rows FILE     instead of sampling, fly each row of a CSV whose header names m,h,F_mld,F_lat\n"
             "                  (any order, other columns ignored) and write DIR/rows.csv with max_height\n"
+            "  --mpi           shard the samples over the ranks of mpirun -n P (a build with -DRG_MPI=ON):\n"
+            "                  sample j's stream is (seed, j), and rank 0 writes files byte-identical to a\n"
+            "                  one-process run's; with --rows, rank 0 flies the rows alone\n"
             "  --help, --version\n\n"
             "Writes DIR/samples.csv (sample,matrix,<parameters>,max_height: one row per flight),\n"
             "DIR/summary.json (best flight; per parameter mean, std, Spearman, S1, ST and 95%% intervals),\n"
@@ -93,20 +97,28 @@ done:
     return status;
 }
 
+/* The process group of --mpi (one process without it); rank 0 writes and prints. */
+static cli_mpi mpi;
+
 static int run_study(const rg_sens *s, long n, uint64_t seed, int threads, const char *dir)
 {
     char err[RG_ERRLEN];
     rg_sens_result r;
-    if (rg_mkdirs(dir, err, sizeof err)) {
+    const int root = mpi.comm.rank == 0;
+    if (root && rg_mkdirs(dir, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
         return RG_EXIT_USAGE;
     }
     double t0 = now();
-    int rc = rg_sens_run(s, n, seed, threads, &r);
+    int rc = rg_sens_run_comm(s, n, seed, threads, mpi.comm.size > 1 ? &mpi.comm : NULL, &r);
     double t1 = now();
     if (rc) {
         cli_error(TOOL, "study failed: %s", rg_strerror(rc));
         return RG_EXIT_FAIL;
+    }
+    if (!root) {
+        rg_sens_result_free(&r);
+        return RG_EXIT_OK;
     }
     if (rg_sens_write(s, &r, dir, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
@@ -115,8 +127,9 @@ static int run_study(const rg_sens *s, long n, uint64_t seed, int threads, const
     }
     int k = r.k;
     double secs = t1 - t0 > 0 ? t1 - t0 : 1e-9;
-    printf("%ld samples, %ld flights on %d thread%s in %.3f s: %.0f samples/s, %.0f flights/s\n", n,
-           n * (k + 2), threads, threads == 1 ? "" : "s", secs, (double)n / secs, (double)n * (k + 2) / secs);
+    printf("%ld samples, %ld flights on %d thread%s x %d process%s in %.3f s: %.0f samples/s, %.0f flights/s\n",
+           n, n * (k + 2), threads, threads == 1 ? "" : "s", mpi.comm.size, mpi.comm.size == 1 ? "" : "es", secs,
+           (double)n / secs, (double)n * (k + 2) / secs);
     printf("best max height %.4f m; mean %.4f m, std %.4f m\n", r.y[r.best], r.y_mean, r.y_std);
     printf("%-6s %10s %10s %24s %10s %24s\n", "param", "spearman", "S1", "S1 95% CI", "ST", "ST 95% CI");
     for (int i = 0; i < k; i++) {
@@ -137,11 +150,12 @@ int main(int argc, char **argv)
         {"seed", required_argument, 0, 's'},   {"threads", required_argument, 0, 't'},
         {"out", required_argument, 0, 'o'},    {"rows", required_argument, 0, 'r'},
         {"help", no_argument, 0, 'h'},         {"version", no_argument, 0, 'V'},
+        {"mpi", no_argument, 0, 'M'},
         {0, 0, 0, 0}};
     const char *config = NULL, *dir = "sensitivity-out", *rows = NULL;
     long samples = 1000, threads = sysconf(_SC_NPROCESSORS_ONLN);
     uint64_t seed = 1;
-    int c, have_samples = 0;
+    int c, have_samples = 0, use_mpi = 0;
     if (threads < 1)
         threads = 1;
     if (threads > RG_ANALYSIS_MAX_THREADS)
@@ -165,6 +179,7 @@ int main(int argc, char **argv)
             break;
         case 'o': dir = optarg; break;
         case 'r': rows = optarg; break;
+        case 'M': use_mpi = 1; break;
         case 'h': usage(stdout); return RG_EXIT_OK;
         case 'V': printf("sensitivity (rocketgym) %s\n", rg_version()); return RG_EXIT_OK;
         default:
@@ -187,19 +202,22 @@ int main(int argc, char **argv)
         cli_error(TOOL, "--rows flies the given rows; it does not take --samples");
         return cli_usage_error(TOOL);
     }
+    cli_mpi_none(&mpi);
+    if (use_mpi && cli_mpi_start(TOOL, &argc, &argv, &mpi))
+        return RG_EXIT_USAGE;
     rg_model *m = cli_model(TOOL, config, "sensitivity");
     if (!m)
-        return RG_EXIT_USAGE;
+        return cli_mpi_exit(&mpi, RG_EXIT_USAGE);
     char err[RG_ERRLEN];
     rg_sens *s = NULL;
     int status = RG_EXIT_USAGE;
     if (rg_sens_create(m, &s, err, sizeof err))
         cli_error(TOOL, "%s", err);
     else if (rows)
-        status = run_rows(s, rows, dir, (int)threads);
+        status = mpi.comm.rank == 0 ? run_rows(s, rows, dir, (int)threads) : RG_EXIT_OK;
     else
         status = run_study(s, samples, seed, (int)threads, dir);
     rg_sens_free(s);
     rg_model_free(m);
-    return status;
+    return cli_mpi_exit(&mpi, status);
 }

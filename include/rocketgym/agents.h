@@ -6,6 +6,7 @@
 #include <stdint.h>
 
 #include "rocketgym/export.h"
+#include "rocketgym/comm.h"
 #include "rocketgym/env.h"
 #include "rocketgym/model.h"
 #include "rocketgym/schedule.h"
@@ -88,17 +89,6 @@ RG_API int rg_evaluate(const rg_policy *p, const rg_model *m, int episodes, uint
  * rg_schedule_free). Any of returns, infos, fired may be NULL. */
 RG_API int rg_evaluate_ex(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
                           rg_eval_stats *out, double *returns, rg_info *infos, rg_schedule *fired);
-
-/* A group of cooperating processes (MPI ranks) as the library sees it: the library never calls
- * MPI itself; the tools built with RG_MPI supply this over MPI_Allgather. NULL means one process. */
-typedef struct rg_comm {
-    int rank;  // this process, 0 .. size - 1
-    int size;  // processes
-    void *ctx; // the implementation's
-    /* Every process contributes count doubles; out receives size x count doubles, rank-major.
-     * Returns 0 or a negative code. */
-    int (*allgather)(void *ctx, const double *in, int count, double *out);
-} rg_comm;
 
 /* Runs evaluation episodes [first, first + count) of seed (episode j resets with
  * rg_eval_seed(seed, j)) and writes each one's final info into infos[count]; fired (may be NULL)

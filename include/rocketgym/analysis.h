@@ -8,6 +8,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "rocketgym/comm.h"
 #include "rocketgym/export.h"
 #include "rocketgym/model.h"
 #include "rocketgym/physics.h"
@@ -195,6 +196,12 @@ typedef struct rg_sens_result {
  * on (config, n, seed). On success the caller frees *out with rg_sens_result_free. Returns 0,
  * RG_EINVAL, RG_ENOMEM or RG_ETHREAD. */
 RG_API int rg_sens_run(const rg_sens *s, long n, uint64_t seed, int threads, rg_sens_result *out);
+
+/* rg_sens_run with the samples sharded over the processes of comm (NULL: one process): each
+ * flies a contiguous block of sample indices, and every process gathers the whole design, so the
+ * result is identical to one process's whatever comm->size is. */
+RG_API int rg_sens_run_comm(const rg_sens *s, long n, uint64_t seed, int threads, const rg_comm *comm,
+                            rg_sens_result *out);
 
 /* Frees what a result owns and zeroes it; NULL is allowed. */
 RG_API void rg_sens_result_free(rg_sens_result *r);
