@@ -26,6 +26,13 @@ int cli_double(const char *tool, const char *opt, const char *arg, double lo, do
 /* Loads spec (a path or builtin:NAME; NULL means builtin:def). Prints the error and returns NULL. */
 rg_model *cli_model(const char *tool, const char *spec, const char *def);
 
+/* Reports getopt_long's '?' (an unknown option, or one missing its value) and returns
+ * RG_EXIT_USAGE. Call with opterr = 0. */
+int cli_bad_option(const char *tool, char **argv);
+
+/* Returns 0 when getopt_long left no operands, else reports the first and returns RG_EXIT_USAGE. */
+int cli_no_operands(const char *tool, int argc, char **argv);
+
 /* Prints "try 'tool --help'" after a usage error and returns RG_EXIT_USAGE. */
 int cli_usage_error(const char *tool);
 

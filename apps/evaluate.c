@@ -271,15 +271,11 @@ int main(int argc, char **argv)
         case 'T': traj = optarg; break;
         case 'h': usage(stdout); return RG_EXIT_OK;
         case 'V': printf("evaluate (rocketgym) %s\n", rg_version()); return RG_EXIT_OK;
-        default:
-            cli_error(TOOL, "unknown option or missing value: '%s'", argv[optind - 1]);
-            return cli_usage_error(TOOL);
+        default: return cli_bad_option(TOOL, argv);
         }
     }
-    if (optind < argc) {
-        cli_error(TOOL, "unexpected argument '%s'", argv[optind]);
-        return cli_usage_error(TOOL);
-    }
+    if (cli_no_operands(TOOL, argc, argv))
+        return RG_EXIT_USAGE;
     if (sources != 1) {
         cli_error(TOOL, "give exactly one of --policy, --schedule, --baseline");
         return cli_usage_error(TOOL);

@@ -278,18 +278,11 @@ int main(int argc, char **argv)
             break;
         case 'h': usage(stdout); return RG_EXIT_OK;
         case 'V': printf("linearize (rocketgym) %s\n", rg_version()); return RG_EXIT_OK;
-        default:
-            if (optopt)
-                cli_error(TOOL, "option '%s' needs a value or is unknown", argv[optind - 1]);
-            else
-                cli_error(TOOL, "unknown option '%s'", argv[optind - 1]);
-            return cli_usage_error(TOOL);
+        default: return cli_bad_option(TOOL, argv);
         }
     }
-    if (optind < argc) {
-        cli_error(TOOL, "unexpected argument '%s'", argv[optind]);
-        return cli_usage_error(TOOL);
-    }
+    if (cli_no_operands(TOOL, argc, argv))
+        return RG_EXIT_USAGE;
     if (do_compare && !out) {
         cli_error(TOOL, "--compare needs --out FILE");
         return cli_usage_error(TOOL);

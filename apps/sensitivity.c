@@ -182,18 +182,11 @@ int main(int argc, char **argv)
         case 'M': use_mpi = 1; break;
         case 'h': usage(stdout); return RG_EXIT_OK;
         case 'V': printf("sensitivity (rocketgym) %s\n", rg_version()); return RG_EXIT_OK;
-        default:
-            if (optopt)
-                cli_error(TOOL, "option '%s' needs a value or is unknown", argv[optind - 1]);
-            else
-                cli_error(TOOL, "unknown option '%s'", argv[optind - 1]);
-            return cli_usage_error(TOOL);
+        default: return cli_bad_option(TOOL, argv);
         }
     }
-    if (optind < argc) {
-        cli_error(TOOL, "unexpected argument '%s'", argv[optind]);
-        return cli_usage_error(TOOL);
-    }
+    if (cli_no_operands(TOOL, argc, argv))
+        return RG_EXIT_USAGE;
     if (!*dir) {
         cli_error(TOOL, "--out: empty directory name");
         return cli_usage_error(TOOL);
