@@ -47,7 +47,7 @@ static int read_opts(const rg_jctx *ctx, const cJSON *o, rg_train_opts *opts)
         int type;
         size_t off;
     } f[] = {{"agent", 0, offsetof(rg_train_opts, agent)},         {"episodes", 1, offsetof(rg_train_opts, episodes)},
-             {"threads", 0, offsetof(rg_train_opts, threads)},     {"eval_every", 1, offsetof(rg_train_opts, eval_every)},
+             {"eval_every", 1, offsetof(rg_train_opts, eval_every)},
              {"eval_episodes", 0, offsetof(rg_train_opts, eval_episodes)},
              {"directions", 0, offsetof(rg_train_opts, directions)}, {"top", 0, offsetof(rg_train_opts, top)},
              {"step_size", 2, offsetof(rg_train_opts, step_size)}, {"noise", 2, offsetof(rg_train_opts, noise)},
@@ -70,6 +70,11 @@ static int read_opts(const rg_jctx *ctx, const cJSON *o, rg_train_opts *opts)
         else
             *(double *)(void *)p = v;
     }
+    // Checkpoints no longer record the thread count (results do not depend on it); older ones did.
+    double threads;
+    if ((rc = rg_jnumber(ctx, o, "threads", "trainer.opts", 0, 1, &threads)))
+        return rc;
+    opts->threads = (int)threads;
     if (opts->dims < 0 || opts->dims > RG_TRAIN_MAX_DIMS)
         return rg_jfail(ctx, RG_ECONFIG, "trainer.opts.dims", "out of range");
     if ((rc = u64_field(ctx, cJSON_GetObjectItemCaseSensitive(o, "seed"), "trainer.opts.seed", &opts->seed)))
@@ -171,16 +176,32 @@ int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err,
     rg_jctx ctx = {path, err, errlen};
     if ((rc = rg_policy_read_json(path, &root, err, errlen)))
         return rc;
-    if ((rc = rg_policy_from_json(&ctx, root, NULL, &pol))) {
+    // The model of the embedded config, under the label the run had (summary.json names it).
+    rg_model *model = NULL;
+    const cJSON *st0 = cJSON_IsObject(root) ? cJSON_GetObjectItemCaseSensitive(root, "trainer") : NULL;
+    const cJSON *label = cJSON_IsObject(st0) ? cJSON_GetObjectItemCaseSensitive(st0, "config_label") : NULL;
+    const cJSON *config = cJSON_IsObject(root) ? cJSON_GetObjectItemCaseSensitive(root, "config") : NULL;
+    if (cJSON_IsString(label) && cJSON_IsObject(config)) {
+        char *text = cJSON_PrintUnformatted(config), sub[RG_ERRLEN];
+        rc = text ? rg_model_parse(text, strlen(text), label->valuestring, &model, sub, sizeof sub) : RG_ENOMEM;
+        free(text);
+        if (rc) {
+            cJSON_Delete(root);
+            return rg_jfail(&ctx, rc, "config", "embedded config: %s", sub);
+        }
+    }
+    if ((rc = rg_policy_from_json(&ctx, root, model, &pol))) {
+        rg_model_free(model);
         cJSON_Delete(root);
         return rc;
     }
     rg_trainer *t = calloc(1, sizeof *t);
     if (!t) {
+        rg_model_free(model);
         rc = rg_jfail(&ctx, RG_ENOMEM, NULL, "out of memory");
         goto fail;
     }
-    t->owned = pol->owned;
+    t->owned = model ? model : pol->owned;
     pol->owned = NULL;
     t->m = t->owned;
     t->pol = pol;

@@ -243,7 +243,8 @@ static const struct {
     const char *name;
     int type; // 0 int, 1 int64, 2 double
     size_t off;
-} opt_fields[] = {OPT_INT(agent),      OPT_I64(episodes),      OPT_INT(threads),   OPT_I64(eval_every),
+} opt_fields[] = {OPT_INT(agent),      OPT_I64(episodes),      /* not threads: results do not depend on it */
+                  OPT_I64(eval_every),
                   OPT_INT(eval_episodes), OPT_INT(directions), OPT_INT(top),       OPT_DBL(step_size),
                   OPT_DBL(noise),      OPT_INT(method),        OPT_INT(envs),      OPT_DBL(alpha),
                   OPT_DBL(alpha_end),  OPT_DBL(epsilon),       OPT_DBL(epsilon_end), OPT_DBL(decay_fraction),
@@ -316,6 +317,8 @@ static cJSON *trainer_state(const rg_trainer *t)
     cJSON_AddItemToObject(opts, "bins", doubles(dz[1], t->o.dims));
     cJSON_AddItemToObject(opts, "low", doubles(dz[2], t->o.dims));
     cJSON_AddItemToObject(opts, "high", doubles(dz[3], t->o.dims));
+    // The config's label (builtin:NAME or its path), so a resumed run's summary.json names it too.
+    cJSON_AddStringToObject(s, "config_label", rg_model_label(t->m));
     cJSON *rng = cJSON_AddArrayToObject(s, "rng");
     for (int k = 0; k < 4; k++)
         cJSON_AddItemToArray(rng, u64_string(t->rng.s[k]));

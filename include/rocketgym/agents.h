@@ -165,8 +165,8 @@ RG_API int rg_trainer_create(const rg_model *m, const rg_train_opts *opts, rg_tr
                              size_t errlen);
 
 /* Recreates the trainer of run directory dir from its last checkpoint (dir/policy.json and
- * dir/progress.csv): settings, model (embedded config), state. threads overrides the saved
- * thread count when > 0. Frees with rg_trainer_free. */
+ * dir/progress.csv): settings, model (embedded config), state. threads (results do not depend
+ * on it, so it is not saved) is the number of threads to run on; <= 0 means 1. Frees with rg_trainer_free. */
 RG_API int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err, size_t errlen);
 
 /* Trains until the budget is spent, writing a checkpoint into dir every eval_every episodes and

@@ -1,0 +1,38 @@
+# The agents: policies, evaluation and training through the C API, and the train and evaluate tools.
+rg_cmocka(test_agents SOURCES test_agents.c TESTS
+  policy_file_round_trip_linear
+  policy_file_round_trip_tabular
+  trained_policy_round_trip
+  eval_seeds_have_the_top_bit_set_and_never_repeat
+  training_seeds_have_the_top_bit_clear_linear
+  training_seeds_have_the_top_bit_clear_tabular
+  evaluate_does_not_depend_on_threads
+  evaluate_flies_the_eval_seeds
+  baselines_exist_and_act_deterministically
+  train_min_episodes_matches_the_trainer
+)
+target_include_directories(test_agents PRIVATE ${CMAKE_SOURCE_DIR}/agents)
+
+rg_cmocka(test_train_tool SOURCES test_train_tool.c TESTS
+  train_is_deterministic_for_a_seed_linear
+  train_is_deterministic_for_a_seed_tabular
+  train_is_deterministic_for_a_seed_tabular_mc
+  train_resume_after_a_stop_equals_an_uninterrupted_run_linear
+  train_resume_after_a_stop_equals_an_uninterrupted_run_tabular
+  train_resume_after_a_stop_equals_an_uninterrupted_run_tabular_sarsa
+  train_resume_after_sigkill_equals_an_uninterrupted_run
+  train_small_budget_beats_random_linear
+  train_small_budget_beats_random_tabular
+  train_outputs_have_the_documented_format
+  evaluate_schedule_replay_reproduces_recorded_altitudes
+  evaluate_json_prints_the_documented_keys
+  evaluate_trajectory_out_writes_simulates_csv_gzipped
+  evaluate_bad_policy_files_exit_2_with_one_line_naming_file_and_key
+  train_usage_errors_exit_2_without_output
+  train_too_small_budget_names_the_minimum
+  evaluate_usage_errors_exit_2_without_output
+  train_and_evaluate_help_lists_every_option
+)
+target_include_directories(test_train_tool PRIVATE ${CMAKE_SOURCE_DIR}/agents)
+# The tests run the tools themselves.
+add_dependencies(test_train_tool train evaluate)

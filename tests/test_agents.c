@@ -1,0 +1,556 @@
+/* The agents library through its C API: policy files round-trip bit-exactly, evaluation seeds
+ * and training seeds never overlap, evaluation does not depend on the thread count, and the
+ * baselines. (The train and evaluate tools are tested in test_train_tool.c.) */
+#include <dirent.h>
+#include <math.h>
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "runner.h"
+#include "policy_internal.h"
+#include "rocketgym/rocketgym.h"
+#include "trainer_internal.h"
+
+/* ---- helpers ---- */
+
+static void make_temp_dir(char *buf, size_t len)
+{
+    snprintf(buf, len, "%s/../test-agents-XXXXXX", RG_BIN_DIR);
+    if (!mkdtemp(buf))
+        fail_msg("mkdtemp %s failed", buf);
+}
+
+/* Removes dir and everything below it. */
+static void remove_tree(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d) {
+        unlink(dir);
+        return;
+    }
+    struct dirent *e;
+    char path[2048];
+    while ((e = readdir(d))) {
+        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+            continue;
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        struct stat st;
+        if (lstat(path, &st) == 0 && S_ISDIR(st.st_mode))
+            remove_tree(path);
+        else
+            unlink(path);
+    }
+    closedir(d);
+    rmdir(dir);
+}
+
+static char *read_file(const char *path, size_t *len)
+{
+    if (len)
+        *len = 0;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    size_t cap = 1 << 16, n = 0, k;
+    char *buf = malloc(cap);
+    while ((k = fread(buf + n, 1, cap - n - 1, f)) > 0) {
+        n += k;
+        if (cap - n - 1 == 0)
+            buf = realloc(buf, cap *= 2);
+    }
+    fclose(f);
+    buf[n] = '\0';
+    if (len)
+        *len = n;
+    return buf;
+}
+
+static rg_model *load_model(const char *spec)
+{
+    rg_model *m = NULL;
+    char err[RG_ERRLEN];
+    if (rg_model_load(spec, &m, err, sizeof err))
+        fail_msg("%s", err);
+    return m;
+}
+
+/* xorshift for test data */
+static uint64_t next_u64(uint64_t *s)
+{
+    *s ^= *s << 13;
+    *s ^= *s >> 7;
+    *s ^= *s << 17;
+    return *s;
+}
+
+static double uniform(uint64_t *s, double lo, double hi)
+{
+    return lo + (hi - lo) * (double)(next_u64(s) >> 11) * 0x1p-53;
+}
+
+/* n observations: some from flown episodes, the rest random around zero (scaled per element so the
+ * tabular ranges, +-0.15 and +-0.1, are crossed in every bin and beyond). */
+static float *observations(const rg_model *m, int n)
+{
+    int d = rg_obs_size(m);
+    float *obs = malloc((size_t)n * (size_t)d * sizeof *obs);
+    uint64_t s = 0x1234567887654321ULL;
+    rg_env *env;
+    char err[RG_ERRLEN];
+    assert_int_equal(rg_env_create(m, &env, err, sizeof err), RG_OK);
+    int i = 0, half = n / 2;
+    for (uint64_t ep = 0; i < half; ep++) {
+        uint8_t te = 0, tr = 0;
+        rg_env_reset(env, ep, obs + (size_t)i * (size_t)d, NULL);
+        for (i++; !te && !tr && i < half; i++)
+            rg_env_step(env, (int32_t)(next_u64(&s) % (uint64_t)rg_action_count(m)), obs + (size_t)i * (size_t)d,
+                        NULL, &te, &tr, NULL);
+    }
+    rg_env_free(env);
+    for (; i < n; i++)
+        for (int j = 0; j < d; j++)
+            obs[(size_t)i * (size_t)d + (size_t)j] = (float)uniform(&s, -0.4, 0.4);
+    return obs;
+}
+
+/* A linear policy with random weights, means and standard deviations. */
+static rg_policy *random_linear(const rg_model *m, uint64_t seed)
+{
+    rg_policy *p = rg_policy_new(m, RG_POL_LINEAR, "linear");
+    assert_non_null(p);
+    assert_int_equal(rg_policy_linear_alloc(p), RG_OK);
+    uint64_t s = seed | 1;
+    for (int q = 0; q < p->bits * p->d; q++)
+        p->w[q] = uniform(&s, -1, 1) * pow(10, uniform(&s, -5, 2));
+    for (int j = 0; j < p->d; j++) {
+        p->mean[j] = uniform(&s, -0.05, 0.05);
+        p->std[j] = uniform(&s, 0.001, 3);
+    }
+    return p;
+}
+
+/* A tabular policy over the default discretization with a random table. */
+static rg_policy *random_tabular(const rg_model *m, uint64_t seed)
+{
+    rg_train_opts o;
+    rg_train_defaults(&o, RG_AGENT_TABULAR, m);
+    rg_discretization dz;
+    memset(&dz, 0, sizeof dz);
+    dz.dims = o.dims;
+    for (int k = 0; k < o.dims; k++) {
+        dz.elem[k] = o.elem[k];
+        dz.bins[k] = o.bins[k] + k; // unequal bin counts
+        dz.lo[k] = o.low[k];
+        dz.hi[k] = o.high[k];
+    }
+    rg_policy *p = rg_policy_new(m, RG_POL_TABULAR, "tabular");
+    assert_non_null(p);
+    assert_int_equal(rg_policy_tabular_alloc(p, &dz), RG_OK);
+    uint64_t s = seed | 1;
+    for (size_t i = 0; i < p->disc.states * (size_t)p->actions; i++)
+        p->q[i] = (float)(uniform(&s, -1000, 1000) * pow(10, uniform(&s, -20, 0)));
+    return p;
+}
+
+/* Saves p, loads it back (with and without the model), checks the actions agree on many
+ * observations and that saving the loaded policy gives the same bytes. */
+static void check_round_trip(rg_policy *p, const rg_model *m)
+{
+    char dir[1024], a[1200], b[1200], c[1200], err[RG_ERRLEN];
+    make_temp_dir(dir, sizeof dir);
+    snprintf(a, sizeof a, "%s/a.json", dir);
+    snprintf(b, sizeof b, "%s/b.json", dir);
+    snprintf(c, sizeof c, "%s/c.json", dir);
+    if (rg_policy_save(p, a, err, sizeof err))
+        fail_msg("save: %s", err);
+    rg_policy *own = NULL, *fit = NULL;
+    if (rg_policy_load(a, NULL, &own, err, sizeof err) || rg_policy_load(a, m, &fit, err, sizeof err))
+        fail_msg("load: %s", err);
+    assert_string_equal(rg_policy_kind(own), rg_policy_kind(p));
+    assert_string_equal(rg_policy_kind(fit), rg_policy_kind(p));
+    assert_ptr_equal(rg_policy_model(fit), m);
+    assert_ptr_not_equal(rg_policy_model(own), m);
+    assert_int_equal(rg_obs_size(rg_policy_model(own)), rg_obs_size(m));
+    assert_int_equal(rg_action_count(rg_policy_model(own)), rg_action_count(m));
+    if (p->kind == RG_POL_LINEAR) { // every number bit-exact
+        assert_memory_equal(own->w, p->w, (size_t)p->bits * (size_t)p->d * sizeof *p->w);
+        assert_memory_equal(own->mean, p->mean, (size_t)p->d * sizeof *p->mean);
+        assert_memory_equal(own->std, p->std, (size_t)p->d * sizeof *p->std);
+    } else {
+        assert_int_equal(own->disc.states, p->disc.states);
+        assert_memory_equal(own->q, p->q, p->disc.states * (size_t)p->actions * sizeof *p->q);
+    }
+    const int n = 20000, d = rg_obs_size(m);
+    float *obs = observations(m, n);
+    int distinct = 0;
+    int32_t first = rg_policy_act(p, obs, 0, 0);
+    for (int i = 0; i < n; i++) {
+        const float *o = obs + (size_t)i * (size_t)d;
+        int32_t want = rg_policy_act(p, o, (uint64_t)i, i);
+        assert_true(want >= 0 && want < rg_action_count(m));
+        distinct += want != first;
+        if (rg_policy_act(own, o, (uint64_t)i, i) != want || rg_policy_act(fit, o, (uint64_t)i, i) != want)
+            fail_msg("observation %d: the loaded policy acts differently", i);
+    }
+    if (distinct <= n / 20)
+        fail_msg("%s: only %d of %d observations change the action", rg_model_label(m), distinct, n);
+    free(obs);
+    if (rg_policy_save(own, b, err, sizeof err) || rg_policy_save(fit, c, err, sizeof err))
+        fail_msg("save again: %s", err);
+    size_t la = 0, lb = 0, lc = 0;
+    char *ta = read_file(a, &la), *tb = read_file(b, &lb), *tc = read_file(c, &lc);
+    assert_non_null(ta);
+    assert_non_null(tb);
+    assert_non_null(tc);
+    assert_int_equal(la, lb);
+    assert_int_equal(la, lc);
+    assert_memory_equal(ta, tb, la);
+    assert_memory_equal(ta, tc, la);
+    assert_int_equal(ta[la - 1], '\n');
+    free(ta);
+    free(tb);
+    free(tc);
+    rg_policy_free(own);
+    rg_policy_free(fit);
+    remove_tree(dir);
+}
+
+/* Field by field, bitwise (the struct has padding). */
+static void assert_stats_equal(const rg_eval_stats *a, const rg_eval_stats *b)
+{
+    assert_int_equal(a->episodes, b->episodes);
+    const double x[] = {a->mean_return, a->std_return, a->mean_max_altitude, a->success_rate, a->mean_bound,
+                        a->bound_fraction};
+    const double y[] = {b->mean_return, b->std_return, b->mean_max_altitude, b->success_rate, b->mean_bound,
+                        b->bound_fraction};
+    assert_memory_equal(x, y, sizeof x);
+}
+
+/* ---- tests ---- */
+
+static void policy_file_round_trip_linear(void **state)
+{
+    (void)state;
+    const char *configs[] = {"builtin:takeoff", "builtin:paper", "builtin:takeoff-hard"};
+    for (size_t k = 0; k < sizeof configs / sizeof configs[0]; k++) {
+        rg_model *m = load_model(configs[k]);
+        rg_policy *p = random_linear(m, 11 + k);
+        check_round_trip(p, m);
+        rg_policy_free(p);
+        rg_model_free(m);
+    }
+}
+
+static void policy_file_round_trip_tabular(void **state)
+{
+    (void)state;
+    const char *configs[] = {"builtin:takeoff", "builtin:paper"};
+    for (size_t k = 0; k < sizeof configs / sizeof configs[0]; k++) {
+        rg_model *m = load_model(configs[k]);
+        rg_policy *p = random_tabular(m, 29 + k);
+        check_round_trip(p, m);
+        rg_policy_free(p);
+        rg_model_free(m);
+    }
+}
+
+/* A trained policy (the trainer's own file, trainer section and all) loads, acts like the
+ * trainer's, and saves to a policy file that loads again to the same actions. */
+static void trained_policy_round_trip(void **state)
+{
+    (void)state;
+    rg_model *m = load_model("builtin:takeoff");
+    for (int agent = RG_AGENT_LINEAR; agent <= RG_AGENT_TABULAR; agent++) {
+        char dir[1024], path[1200], err[RG_ERRLEN];
+        make_temp_dir(dir, sizeof dir);
+        rg_train_opts o;
+        rg_train_defaults(&o, agent, m);
+        o.episodes = 1500;
+        o.eval_every = 0;
+        o.eval_episodes = 10;
+        o.seed = 5;
+        rg_trainer *t;
+        if (rg_trainer_create(m, &o, &t, err, sizeof err) || rg_trainer_run(t, dir, NULL, NULL, err, sizeof err))
+            fail_msg("%s", err);
+        assert_true(rg_trainer_done(t));
+        snprintf(path, sizeof path, "%s/policy.json", dir);
+        rg_policy *p;
+        if (rg_policy_load(path, m, &p, err, sizeof err))
+            fail_msg("%s", err);
+        const int n = 5000, d = rg_obs_size(m);
+        float *obs = observations(m, n);
+        for (int i = 0; i < n; i++)
+            assert_int_equal(rg_policy_act(p, obs + (size_t)i * (size_t)d, 0, i),
+                             rg_policy_act(t->pol, obs + (size_t)i * (size_t)d, 0, i));
+        free(obs);
+        check_round_trip(p, m);
+        rg_policy_free(p);
+        rg_trainer_free(t);
+        remove_tree(dir);
+    }
+    rg_model_free(m);
+}
+
+static int cmp_u64(const void *a, const void *b)
+{
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return x < y ? -1 : x > y;
+}
+
+static void eval_seeds_have_the_top_bit_set_and_never_repeat(void **state)
+{
+    (void)state;
+    const uint64_t seeds[] = {0, 1, 2, 7, 42, 1ULL << 63, (1ULL << 63) - 1, UINT64_MAX, 0x6A09E667F3BCC909ULL};
+    const int n = 50000;
+    const size_t ns = sizeof seeds / sizeof seeds[0];
+    uint64_t *all = malloc(ns * (size_t)n * sizeof *all);
+    for (size_t k = 0; k < ns; k++)
+        for (int j = 0; j < n; j++) {
+            uint64_t e = rg_eval_seed(seeds[k], j);
+            if (!(e >> 63))
+                fail_msg("rg_eval_seed(%llu, %d) = %llu has the top bit clear", (unsigned long long)seeds[k], j,
+                         (unsigned long long)e);
+            assert_true(e == rg_eval_seed(seeds[k], j)); // a function of (seed, j)
+            all[k * (size_t)n + (size_t)j] = e;
+        }
+    // No two (seed, j) pairs of these share an evaluation seed.
+    qsort(all, ns * (size_t)n, sizeof *all, cmp_u64);
+    for (size_t i = 1; i < ns * (size_t)n; i++)
+        if (all[i] == all[i - 1])
+            fail_msg("evaluation seed %llu repeats", (unsigned long long)all[i]);
+    // Large j as well.
+    assert_true(rg_eval_seed(3, INT64_MAX) >> 63);
+    assert_true(rg_eval_seed(3, (int64_t)1 << 40) >> 63);
+    free(all);
+}
+
+typedef struct seed_watch {
+    rg_trainer *t;
+    int64_t checked;
+    int64_t calls;
+} seed_watch;
+
+/* Progress callback: every seed of the iteration or round just run has the top bit clear. */
+static int watch_seeds(void *user, const rg_train_progress *p)
+{
+    seed_watch *w = user;
+    w->calls++;
+    if (p->final)
+        return 0;
+    for (int i = 0; i < w->t->nenv; i++) {
+        if (w->t->seeds[i] >> 63) {
+            fprintf(stderr, "training seed %llu has the top bit set\n", (unsigned long long)w->t->seeds[i]);
+            return 99;
+        }
+        // nor is it any of the run's evaluation seeds (those all have the top bit set)
+        for (int j = 0; j < w->t->o.eval_episodes; j++)
+            if (w->t->seeds[i] == rg_eval_seed(w->t->o.seed, j))
+                return 98;
+        w->checked++;
+    }
+    return 0;
+}
+
+static void check_training_seeds(int agent)
+{
+    rg_model *m = load_model("builtin:takeoff");
+    char dir[1024], err[RG_ERRLEN];
+    make_temp_dir(dir, sizeof dir);
+    const uint64_t seeds[] = {0, 1ULL << 63, UINT64_MAX};
+    for (size_t k = 0; k < 3; k++) {
+        rg_train_opts o;
+        rg_train_defaults(&o, agent, m);
+        o.episodes = 1200;
+        o.eval_every = 400;
+        o.eval_episodes = 10;
+        o.seed = seeds[k];
+        rg_trainer *t;
+        if (rg_trainer_create(m, &o, &t, err, sizeof err))
+            fail_msg("%s", err);
+        seed_watch w = {t, 0, 0};
+        int rc = rg_trainer_run(t, dir, watch_seeds, &w, err, sizeof err);
+        assert_int_equal(rc, 0);
+        assert_true(w.calls > 10);
+        // every training episode's seed was checked
+        int64_t train_rows = 0;
+        for (size_t i = 0; i < t->nrows; i++)
+            train_rows += t->rows[i].phase == 0;
+        assert_int_equal(w.checked, train_rows);
+        rg_trainer_free(t);
+    }
+    remove_tree(dir);
+    rg_model_free(m);
+}
+
+static void training_seeds_have_the_top_bit_clear_linear(void **state)
+{
+    (void)state;
+    check_training_seeds(RG_AGENT_LINEAR);
+}
+
+static void training_seeds_have_the_top_bit_clear_tabular(void **state)
+{
+    (void)state;
+    check_training_seeds(RG_AGENT_TABULAR);
+}
+
+static void evaluate_does_not_depend_on_threads(void **state)
+{
+    (void)state;
+    rg_model *m = load_model("builtin:takeoff");
+    rg_policy *pols[4];
+    assert_int_equal(rg_policy_baseline(m, "random", &pols[0], NULL, 0), RG_OK);
+    assert_int_equal(rg_policy_baseline(m, "pd", &pols[1], NULL, 0), RG_OK);
+    pols[2] = random_linear(m, 3);
+    pols[3] = random_tabular(m, 4);
+    const int n = 300; // more than one batch of 256
+    for (int k = 0; k < 4; k++) {
+        double r1[300], r[300];
+        rg_info i1[300], ii[300];
+        rg_schedule f1[300], ff[300];
+        rg_eval_stats s1, s;
+        assert_int_equal(rg_evaluate_ex(pols[k], m, n, 17, 1, &s1, r1, i1, f1), RG_OK);
+        assert_int_equal(s1.episodes, n);
+        for (int threads = 2; threads <= 3; threads++) {
+            assert_int_equal(rg_evaluate_ex(pols[k], m, n, 17, threads, &s, r, ii, ff), RG_OK);
+            assert_stats_equal(&s, &s1);
+            assert_memory_equal(r, r1, sizeof r);
+            for (int j = 0; j < n; j++) {
+                assert_memory_equal(&ii[j], &i1[j], sizeof ii[j]);
+                assert_int_equal(ff[j].n, f1[j].n);
+                assert_memory_equal(ff[j].mask, f1[j].mask, (size_t)ff[j].n * sizeof *ff[j].mask);
+                assert_memory_equal(ff[j].t, f1[j].t, (size_t)ff[j].n * sizeof *ff[j].t);
+                rg_schedule_free(&ff[j]);
+            }
+            assert_int_equal(rg_evaluate(pols[k], m, n, 17, threads, &s, r), RG_OK);
+            assert_stats_equal(&s, &s1);
+            assert_memory_equal(r, r1, sizeof r);
+        }
+        // The statistics are those of the returns, and a prefix of the episodes is the same
+        // episodes (episode j's seed depends on j only).
+        double sum = 0;
+        for (int j = 0; j < n; j++) {
+            sum += r1[j];
+            rg_schedule_free(&f1[j]);
+        }
+        assert_true(fabs(s1.mean_return - sum / n) <= 1e-9 * fabs(sum / n) + 1e-12);
+        double rp[20];
+        assert_int_equal(rg_evaluate(pols[k], m, 20, 17, 2, &s, rp), RG_OK);
+        assert_memory_equal(rp, r1, sizeof rp);
+        // Another seed gives other episodes.
+        assert_int_equal(rg_evaluate(pols[k], m, 20, 18, 1, &s, rp), RG_OK);
+        assert_memory_not_equal(rp, r1, sizeof rp);
+        rg_policy_free(pols[k]);
+    }
+    rg_model_free(m);
+}
+
+/* Each evaluation episode j is the environment reset with rg_eval_seed(seed, j). */
+static void evaluate_flies_the_eval_seeds(void **state)
+{
+    (void)state;
+    rg_model *m = load_model("builtin:takeoff");
+    rg_policy *p;
+    assert_int_equal(rg_policy_baseline(m, "pd", &p, NULL, 0), RG_OK);
+    double r[8];
+    rg_eval_stats s;
+    assert_int_equal(rg_evaluate(p, m, 8, 123, 1, &s, r), RG_OK);
+    rg_env *env;
+    char err[RG_ERRLEN];
+    float obs[64];
+    assert_int_equal(rg_env_create(m, &env, err, sizeof err), RG_OK);
+    for (int j = 0; j < 8; j++) {
+        uint64_t key = rg_eval_seed(123, j);
+        rg_info info;
+        uint8_t te = 0, tr = 0;
+        rg_env_reset(env, key, obs, &info);
+        for (int32_t k = 0; !te && !tr; k++)
+            rg_env_step(env, rg_policy_act(p, obs, key, k), obs, NULL, &te, &tr, &info);
+        assert_memory_equal(&info.episode_return, &r[j], sizeof r[j]);
+    }
+    rg_env_free(env);
+    rg_policy_free(p);
+    rg_model_free(m);
+}
+
+static void baselines_exist_and_act_deterministically(void **state)
+{
+    (void)state;
+    rg_model *m = load_model("builtin:takeoff");
+    const char *names[] = {"idle", "random", "pd", "situation1", "situation2", "situation3", "situation4"};
+    float *obs = observations(m, 2000);
+    int d = rg_obs_size(m);
+    for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
+        rg_policy *p = NULL;
+        char err[RG_ERRLEN];
+        if (rg_policy_baseline(m, names[k], &p, err, sizeof err))
+            fail_msg("%s: %s", names[k], err);
+        assert_string_equal(rg_policy_kind(p), names[k]);
+        assert_ptr_equal(rg_policy_model(p), m);
+        int distinct = 0;
+        for (int i = 0; i < 2000; i++) {
+            const float *o = obs + (size_t)i * (size_t)d;
+            int32_t a = rg_policy_act(p, o, (uint64_t)i * 7919, i);
+            assert_true(a >= 0 && a < rg_action_count(m));
+            assert_int_equal(a, rg_policy_act(p, o, (uint64_t)i * 7919, i));
+            distinct += a != rg_policy_act(p, obs, 0, 0);
+        }
+        if (strcmp(names[k], "idle") == 0)
+            assert_int_equal(distinct, 0);
+        if (strcmp(names[k], "random") == 0 || strcmp(names[k], "pd") == 0)
+            assert_true(distinct > 100);
+        rg_policy_free(p);
+    }
+    rg_policy *p = NULL;
+    char err[RG_ERRLEN] = "";
+    assert_int_not_equal(rg_policy_baseline(m, "situation5", &p, err, sizeof err), RG_OK);
+    assert_null(p);
+    assert_non_null(strstr(err, "situation5"));
+    assert_int_not_equal(rg_policy_baseline(m, "greedy", &p, err, sizeof err), RG_OK);
+    assert_null(p);
+    free(obs);
+    rg_model_free(m);
+}
+
+static void train_min_episodes_matches_the_trainer(void **state)
+{
+    (void)state;
+    rg_model *m = load_model("builtin:takeoff");
+    for (int agent = RG_AGENT_LINEAR; agent <= RG_AGENT_TABULAR; agent++) {
+        rg_train_opts o;
+        rg_train_defaults(&o, agent, m);
+        o.eval_episodes = 10;
+        int64_t min = rg_train_min_episodes(&o);
+        assert_int_equal(min, (agent == RG_AGENT_LINEAR ? 2 * o.directions : o.envs) + 8 * 10);
+        char err[RG_ERRLEN] = "";
+        rg_trainer *t = NULL;
+        o.episodes = min - 1;
+        assert_int_equal(rg_trainer_create(m, &o, &t, err, sizeof err), RG_EINVAL);
+        assert_null(t);
+        assert_non_null(strstr(err, "too few"));
+        o.episodes = min;
+        if (rg_trainer_create(m, &o, &t, err, sizeof err))
+            fail_msg("%s", err);
+        assert_ptr_equal(rg_trainer_model(t), m);
+        assert_int_equal(rg_trainer_opts(t)->episodes, min);
+        assert_false(rg_trainer_done(t));
+        rg_trainer_free(t);
+    }
+    rg_model_free(m);
+}
+
+static const struct CMUnitTest tests[] = {
+    cmocka_unit_test(policy_file_round_trip_linear),
+    cmocka_unit_test(policy_file_round_trip_tabular),
+    cmocka_unit_test(trained_policy_round_trip),
+    cmocka_unit_test(eval_seeds_have_the_top_bit_set_and_never_repeat),
+    cmocka_unit_test(training_seeds_have_the_top_bit_clear_linear),
+    cmocka_unit_test(training_seeds_have_the_top_bit_clear_tabular),
+    cmocka_unit_test(evaluate_does_not_depend_on_threads),
+    cmocka_unit_test(evaluate_flies_the_eval_seeds),
+    cmocka_unit_test(baselines_exist_and_act_deterministically),
+    cmocka_unit_test(train_min_episodes_matches_the_trainer),
+};
+
+RG_TEST_MAIN(tests)
