@@ -494,7 +494,7 @@ static void train_small_budget_beats_random_tabular(void **state)
     check_beats_random("tabular");
 }
 
-/* progress.csv, summary.json and schedules.json hold what docs/agents.md says. */
+/* progress.csv, summary.json and schedules.json hold what the README says. */
 static void train_outputs_have_the_documented_format(void **state)
 {
     (void)state;
