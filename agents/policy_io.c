@@ -67,25 +67,6 @@ cJSON *rg_policy_to_json(const rg_policy *p)
     return doc;
 }
 
-/* Reads an array of exactly n finite numbers at obj[key]. */
-static int read_numbers(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int n, double *out)
-{
-    char sub[256], el[256];
-    const cJSON *a = cJSON_GetObjectItemCaseSensitive(obj, key);
-    rg_jpath(sub, sizeof sub, path, key);
-    if (!a)
-        return rg_jfail(ctx, RG_ECONFIG, sub, "missing required key");
-    if (!cJSON_IsArray(a) || cJSON_GetArraySize(a) != n)
-        return rg_jfail(ctx, RG_EMISMATCH, sub, "expected an array of %d numbers", n);
-    int i = 0;
-    for (const cJSON *c = a->child; c; c = c->next, i++) {
-        if (!cJSON_IsNumber(c) || !isfinite(c->valuedouble))
-            return rg_jfail(ctx, RG_ECONFIG, rg_jpath_index(el, sizeof el, sub, i), "expected a finite number");
-        out[i] = c->valuedouble;
-    }
-    return RG_OK;
-}
-
 static int load_linear(const rg_jctx *ctx, const cJSON *lin, rg_policy *p)
 {
     static const char *const keys[] = {"weights", "obs_mean", "obs_std", NULL};
@@ -114,8 +95,8 @@ static int load_linear(const rg_jctx *ctx, const cJSON *lin, rg_policy *p)
             p->w[(size_t)b * (size_t)p->d + (size_t)j] = c->valuedouble;
         }
     }
-    if ((rc = read_numbers(ctx, lin, "obs_mean", "linear", p->d, p->mean)) ||
-        (rc = read_numbers(ctx, lin, "obs_std", "linear", p->d, p->std)))
+    if ((rc = rg_jnumbers_at(ctx, lin, "obs_mean", "linear", p->d, p->mean)) ||
+        (rc = rg_jnumbers_at(ctx, lin, "obs_std", "linear", p->d, p->std)))
         return rc;
     for (int j = 0; j < p->d; j++)
         if (!(p->std[j] > 0)) {
@@ -150,9 +131,9 @@ static int load_tabular(const rg_jctx *ctx, const cJSON *tab, rg_policy *p)
             return rg_jfail(ctx, RG_EMISMATCH, path, "not an observation element of this config");
     }
     double bins[RG_TAB_MAX_DIMS];
-    if ((rc = read_numbers(ctx, tab, "bins", "tabular", dz.dims, bins)) ||
-        (rc = read_numbers(ctx, tab, "low", "tabular", dz.dims, dz.lo)) ||
-        (rc = read_numbers(ctx, tab, "high", "tabular", dz.dims, dz.hi)))
+    if ((rc = rg_jnumbers_at(ctx, tab, "bins", "tabular", dz.dims, bins)) ||
+        (rc = rg_jnumbers_at(ctx, tab, "low", "tabular", dz.dims, dz.lo)) ||
+        (rc = rg_jnumbers_at(ctx, tab, "high", "tabular", dz.dims, dz.hi)))
         return rc;
     for (k = 0; k < dz.dims; k++) {
         snprintf(path, sizeof path, "tabular.bins[%d]", k);

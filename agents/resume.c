@@ -24,22 +24,6 @@ static int u64_field(const rg_jctx *ctx, const cJSON *v, const char *path, uint6
     return RG_OK;
 }
 
-static int num_array(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int n, double *out)
-{
-    const cJSON *a = cJSON_GetObjectItemCaseSensitive(obj, key);
-    char sub[256];
-    rg_jpath(sub, sizeof sub, path, key);
-    if (!cJSON_IsArray(a) || cJSON_GetArraySize(a) != n)
-        return rg_jfail(ctx, RG_ECONFIG, sub, "expected %d numbers", n);
-    int i = 0;
-    for (const cJSON *c = a->child; c; c = c->next, i++) {
-        if (!cJSON_IsNumber(c))
-            return rg_jfail(ctx, RG_ECONFIG, sub, "expected numbers");
-        out[i] = c->valuedouble;
-    }
-    return RG_OK;
-}
-
 static int read_opts(const rg_jctx *ctx, const cJSON *o, rg_train_opts *opts)
 {
     static const struct {
@@ -80,16 +64,16 @@ static int read_opts(const rg_jctx *ctx, const cJSON *o, rg_train_opts *opts)
     if ((rc = u64_field(ctx, cJSON_GetObjectItemCaseSensitive(o, "seed"), "trainer.opts.seed", &opts->seed)))
         return rc;
     double tmp[RG_TRAIN_MAX_DIMS];
-    if ((rc = num_array(ctx, o, "elem", "trainer.opts", opts->dims, tmp)))
+    if ((rc = rg_jnumbers_at(ctx, o, "elem", "trainer.opts", opts->dims, tmp)))
         return rc;
     for (int k = 0; k < opts->dims; k++)
         opts->elem[k] = (int)tmp[k];
-    if ((rc = num_array(ctx, o, "bins", "trainer.opts", opts->dims, tmp)))
+    if ((rc = rg_jnumbers_at(ctx, o, "bins", "trainer.opts", opts->dims, tmp)))
         return rc;
     for (int k = 0; k < opts->dims; k++)
         opts->bins[k] = (int)tmp[k];
-    if ((rc = num_array(ctx, o, "low", "trainer.opts", opts->dims, opts->low)) ||
-        (rc = num_array(ctx, o, "high", "trainer.opts", opts->dims, opts->high)))
+    if ((rc = rg_jnumbers_at(ctx, o, "low", "trainer.opts", opts->dims, opts->low)) ||
+        (rc = rg_jnumbers_at(ctx, o, "high", "trainer.opts", opts->dims, opts->high)))
         return rc;
     return RG_OK;
 }
@@ -148,14 +132,7 @@ static int read_evals(rg_trainer *t, const rg_jctx *ctx, const cJSON *st)
     int i = 0;
     for (const cJSON *e = ev->child; e; e = e->next, i++) {
         double v[3];
-        const cJSON *wrap = NULL;
-        cJSON *tmp = cJSON_CreateObject();
-        if (!tmp)
-            return RG_ENOMEM;
-        cJSON_AddItemReferenceToObject(tmp, "e", (cJSON *)e);
-        wrap = tmp;
-        int rc = num_array(ctx, wrap, "e", "trainer.evaluations", 3, v);
-        cJSON_Delete(tmp);
+        int rc = rg_jnumbers(ctx, e, "trainer.evaluations", 3, v);
         if (rc)
             return rc;
         t->evals[i] = (rg_eval_point){(int64_t)v[0], v[1], v[2]};
@@ -252,8 +229,8 @@ int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err,
     if (t->o.agent == RG_AGENT_LINEAR) {
         const cJSON *n = cJSON_GetObjectItemCaseSensitive(st, "normalizer");
         if ((rc = rg_jnumber(&ctx, n, "count", "trainer.normalizer", 1, 0, &t->norm_n)) ||
-            (rc = num_array(&ctx, n, "sum", "trainer.normalizer", t->pol->d, t->norm_s1)) ||
-            (rc = num_array(&ctx, n, "sum_sq", "trainer.normalizer", t->pol->d, t->norm_s2)))
+            (rc = rg_jnumbers_at(&ctx, n, "sum", "trainer.normalizer", t->pol->d, t->norm_s1)) ||
+            (rc = rg_jnumbers_at(&ctx, n, "sum_sq", "trainer.normalizer", t->pol->d, t->norm_s2)))
             goto fail;
     }
     if ((rc = read_rows(t, rows_path, (size_t)rows, err, errlen)) || (rc = read_evals(t, &ctx, st)))

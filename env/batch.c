@@ -81,7 +81,7 @@ static inline void aux_of(const double *st, double *a)
     a[AUX_R] = -dth * sph + dps * cth * cph;
 }
 
-static inline float finite_or_zero(double v) { return isfinite(v) ? (float)v : 0.0f; }
+static inline float finite_or_zero(double v) { return isfinite(v) && fabs(v) <= 3.4028234663852886e38 ? (float)v : 0.0f; } // FLT_MAX
 
 static void write_obs(const rg_batch *b, int i, float *o)
 {

@@ -292,6 +292,36 @@ int rg_jnumber(const rg_jctx *ctx, const cJSON *obj, const char *key, const char
     return RG_OK;
 }
 
+int rg_jnumbers(const rg_jctx *ctx, const cJSON *arr, const char *path, int n, double *out)
+{
+    char sub[256];
+    if (!cJSON_IsArray(arr))
+        return rg_jfail(ctx, RG_ECONFIG, path, "expected an array of %d numbers", n);
+    int got = cJSON_GetArraySize(arr);
+    if (got != n)
+        return rg_jfail(ctx, RG_ECONFIG, path, "expected an array of %d numbers, got %d", n, got);
+    int i = 0;
+    for (const cJSON *c = arr->child; c; c = c->next, i++) {
+        rg_jpath_index(sub, sizeof sub, path, i);
+        if (!cJSON_IsNumber(c))
+            return rg_jfail(ctx, RG_ECONFIG, sub, "expected a number");
+        if (!isfinite(c->valuedouble))
+            return rg_jfail(ctx, RG_ECONFIG, sub, "number out of range (not finite)");
+        out[i] = c->valuedouble;
+    }
+    return RG_OK;
+}
+
+int rg_jnumbers_at(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int n, double *out)
+{
+    char sub[256];
+    const cJSON *a = cJSON_GetObjectItemCaseSensitive(obj, key);
+    rg_jpath(sub, sizeof sub, path, key);
+    if (!a)
+        return rg_jfail(ctx, RG_ECONFIG, sub, "missing required key");
+    return rg_jnumbers(ctx, a, sub, n, out);
+}
+
 int rg_jint(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
             long def, long lo, long hi, long *out)
 {

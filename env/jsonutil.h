@@ -38,6 +38,12 @@ int rg_jobject(const rg_jctx *ctx, const cJSON *obj, const char *path);
 int rg_jnumber(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
                double def, double *out);
 
+/* Reads the array arr of exactly n finite numbers into out (path names it in messages). */
+int rg_jnumbers(const rg_jctx *ctx, const cJSON *arr, const char *path, int n, double *out);
+
+/* Reads obj[key] as an array of exactly n finite numbers; missing is an error. */
+int rg_jnumbers_at(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int n, double *out);
+
 /* Reads an integer in [lo, hi]; missing: required -> error, else *out = def. */
 int rg_jint(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
             long def, long lo, long hi, long *out);

@@ -5,26 +5,6 @@
 #include "model_internal.h"
 #include "rocketgym/error.h"
 
-static int numbers(const rg_jctx *ctx, const cJSON *arr, const char *path, int want, double *out)
-{
-    char sub[256];
-    if (!cJSON_IsArray(arr))
-        return rg_jfail(ctx, RG_ECONFIG, path, "expected an array of %d numbers", want);
-    int n = cJSON_GetArraySize(arr);
-    if (n != want)
-        return rg_jfail(ctx, RG_ECONFIG, path, "expected %d numbers, got %d", want, n);
-    int i = 0;
-    for (const cJSON *c = arr->child; c; c = c->next, i++) {
-        rg_jpath_index(sub, sizeof sub, path, i);
-        if (!cJSON_IsNumber(c))
-            return rg_jfail(ctx, RG_ECONFIG, sub, "expected a number");
-        if (!isfinite(c->valuedouble))
-            return rg_jfail(ctx, RG_ECONFIG, sub, "number out of range (not finite)");
-        out[i] = c->valuedouble;
-    }
-    return RG_OK;
-}
-
 int rg_param_parse_value(const rg_jctx *ctx, const cJSON *v, const char *path, int positive, rg_param *p)
 {
     static const char *const keys[] = {"uniform", "triangular", "normal", "choice", "note", NULL};
@@ -58,7 +38,7 @@ int rg_param_parse_value(const rg_jctx *ctx, const cJSON *v, const char *path, i
     const cJSON *d;
     if ((d = cJSON_GetObjectItemCaseSensitive(v, "uniform"))) {
         rg_jpath(sub, sizeof sub, path, "uniform");
-        if ((rc = numbers(ctx, d, sub, 2, x)))
+        if ((rc = rg_jnumbers(ctx, d, sub, 2, x)))
             return rc;
         if (x[0] > x[1])
             return rg_jfail(ctx, RG_ECONFIG, sub, "lo > hi (%g > %g)", x[0], x[1]);
@@ -69,7 +49,7 @@ int rg_param_parse_value(const rg_jctx *ctx, const cJSON *v, const char *path, i
         p->b = x[1];
     } else if ((d = cJSON_GetObjectItemCaseSensitive(v, "triangular"))) {
         rg_jpath(sub, sizeof sub, path, "triangular");
-        if ((rc = numbers(ctx, d, sub, 3, x)))
+        if ((rc = rg_jnumbers(ctx, d, sub, 3, x)))
             return rc;
         if (x[0] > x[2])
             return rg_jfail(ctx, RG_ECONFIG, sub, "lo > hi (%g > %g)", x[0], x[2]);
@@ -85,7 +65,7 @@ int rg_param_parse_value(const rg_jctx *ctx, const cJSON *v, const char *path, i
         p->c = x[2];
     } else if ((d = cJSON_GetObjectItemCaseSensitive(v, "normal"))) {
         rg_jpath(sub, sizeof sub, path, "normal");
-        if ((rc = numbers(ctx, d, sub, 2, x)))
+        if ((rc = rg_jnumbers(ctx, d, sub, 2, x)))
             return rc;
         if (x[1] < 0)
             return rg_jfail(ctx, RG_ECONFIG, sub, "std must not be negative, got %g", x[1]);
@@ -110,7 +90,7 @@ int rg_param_parse_value(const rg_jctx *ctx, const cJSON *v, const char *path, i
         double *vals = malloc((size_t)n * sizeof *vals);
         if (!vals)
             return rg_jfail(ctx, RG_ENOMEM, sub, "out of memory");
-        if ((rc = numbers(ctx, d, sub, n, vals))) {
+        if ((rc = rg_jnumbers(ctx, d, sub, n, vals))) {
             free(vals);
             return rc;
         }

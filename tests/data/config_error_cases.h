@@ -97,7 +97,7 @@ static const config_error_case config_error_cases[] = {
     // distributions
     {"triangular_lo_above_mode", "\"mass\": 2513.74=>\"mass\": {\"triangular\": [500, 400, 2000]}", "rocket.mass.triangular: lo > mode"},
     {"triangular_mode_above_hi", "\"mass\": 2513.74=>\"mass\": {\"triangular\": [400, 3000, 2000]}", "rocket.mass.triangular: mode > hi"},
-    {"triangular_two_numbers", "\"mass\": 2513.74=>\"mass\": {\"triangular\": [400, 3000]}", "rocket.mass.triangular: expected 3 numbers, got 2"},
+    {"triangular_two_numbers", "\"mass\": 2513.74=>\"mass\": {\"triangular\": [400, 3000]}", "rocket.mass.triangular: expected an array of 3 numbers, got 2"},
     {"uniform_lo_above_hi", "\"psi\": 0=>\"psi\": {\"uniform\": [0.1, -0.1]}", "initial_state.psi.uniform: lo > hi"},
     {"normal_negative_std", "\"psi\": 0=>\"psi\": {\"normal\": [0, -1]}", "initial_state.psi.normal: std must not be negative"},
     {"choice_empty", "\"gravity\": 9.81=>\"gravity\": {\"choice\": []}", "gravity.choice: empty choice"},
