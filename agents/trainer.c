@@ -523,7 +523,13 @@ static void fill_progress(const rg_trainer *t, rg_train_progress *p, int final)
 int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err,
                    size_t errlen)
 {
+    static const char *const outputs[] = {"policy.json", "progress.csv", "schedules.json", "summary.json"};
     int rc;
+    for (size_t k = 0; writer(t) && k < sizeof outputs / sizeof outputs[0]; k++) {
+        char path[4096]; // what a killed run left half-written
+        snprintf(path, sizeof path, "%s/%s", dir, outputs[k]);
+        rg_ofile_clean(path);
+    }
     if (t->done)
         return RG_OK;
     if (writer(t) && (rc = rg_mkdirs(dir, err, errlen)))

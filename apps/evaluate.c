@@ -1,6 +1,7 @@
 /* evaluate: score a trained policy, recorded schedules or a baseline on held-out episodes. */
 #include <getopt.h>
 #include <inttypes.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -149,6 +150,14 @@ static int write_trajectory(const rg_policy *p, const rg_model *m, uint64_t seed
         }
         rg_wrench(&par, mask, F, M);
         rg_derivative(&par, F, M, s, ds);
+        int finite = 1;
+        for (int j = 0; j < RG_NSTATE; j++)
+            finite &= isfinite(s[j]) && isfinite(ds[j]);
+        if (!finite) { // the episode ended non-finite: the rows stop at the last finite one
+            fprintf(stderr, "evaluate: note: %s ends at t = %g s, where the state stopped being finite\n", path,
+                    (double)k * rg_model_dt(m));
+            break;
+        }
         rg_mask_names(m, mask, names, sizeof names);
         rg_ofile_printf(f, "%.10g", (double)k * rg_model_dt(m));
         for (int j = 0; j < RG_NSTATE; j++)
@@ -288,6 +297,14 @@ int main(int argc, char **argv)
     if (use_mpi && cli_mpi_start(TOOL, &argc, &argv, &mpi))
         return RG_EXIT_USAGE;
     const int root = mpi.comm.rank == 0;
+    if (traj && root) { // an unwritable --trajectory-out is refused before any work
+        rg_ofile *probe;
+        if (rg_ofile_open(traj, -1, &probe, err, sizeof err)) {
+            cli_error(TOOL, "%s", err);
+            return cli_mpi_exit(&mpi, RG_EXIT_USAGE);
+        }
+        rg_ofile_abort(probe);
+    }
     if (config && !(m = cli_model(TOOL, config, "takeoff")))
         return cli_mpi_exit(&mpi, RG_EXIT_USAGE);
     if (policy_path) {

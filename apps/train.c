@@ -266,6 +266,10 @@ int main(int argc, char **argv)
         cli_error(TOOL, "--mpi: only the linear agent spreads over ranks");
         goto done;
     }
+    if (mpi.comm.rank == 0 && rg_mkdirs(dir, err, sizeof err)) { // an output directory that cannot be made is bad input
+        cli_error(TOOL, "%s", err);
+        goto done;
+    }
     bar b = {quiet, isatty(2), now(), 0, 0};
     b.last = b.start - 100;
     if ((rc = rg_trainer_run(t, dir, show, &b, err, sizeof err))) {

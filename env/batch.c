@@ -265,14 +265,13 @@ static inline __attribute__((always_inline)) void integrate_block(double *restri
             // rg_pad_apply, written as selects so the loop stays branch-free.
             double up = lifted[l];
             int below = st[RG_X] <= 0.0;
-            int leave = st[RG_X] > 0.0 || (st[RG_X] == 0.0 && st[RG_VX] > 0.0);
-            int rest = up == 0.0 && !leave;
+            int rest = up == 0.0 && below;
             crash[l] = (up != 0.0 && below) ? 1.0 : crash[l];
-            lifted[l] = leave ? 1.0 : up;
+            lifted[l] = st[RG_X] > 0.0 ? 1.0 : up;
             st[RG_X] = rest ? 0.0 : st[RG_X];
             st[RG_Y] = rest ? before[RG_Y] : st[RG_Y];
             st[RG_Z] = rest ? before[RG_Z] : st[RG_Z];
-            st[RG_VX] = rest ? 0.0 : st[RG_VX];
+            st[RG_VX] = rest ? (st[RG_VX] > 0.0 ? st[RG_VX] : 0.0) : st[RG_VX];
             st[RG_VY] = rest ? 0.0 : st[RG_VY];
             st[RG_VZ] = rest ? 0.0 : st[RG_VZ];
         }
@@ -405,7 +404,7 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
                 }
             }
             if (rewards)
-                rewards[i] = (float)r;
+                rewards[i] = finite_or_zero(r);
             if (terminated)
                 terminated[i] = L->ended == 1;
             if (truncated)

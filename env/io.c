@@ -1,3 +1,4 @@
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <stdarg.h>
@@ -218,6 +219,33 @@ int rg_ofile_commit(rg_ofile *f, char *err, size_t errlen)
     sync_dir(f->path);
     free_file(f);
     return RG_OK;
+}
+
+void rg_ofile_clean(const char *path)
+{
+    char *dir = strdup(path);
+    if (!dir)
+        return;
+    char *slash = strrchr(dir, '/');
+    const char *base = slash ? slash + 1 : path, *d = ".";
+    if (slash) {
+        *slash = '\0';
+        d = *dir ? dir : "/";
+    }
+    size_t n = strlen(base);
+    DIR *dh = opendir(d);
+    struct dirent *e;
+    while (dh && (e = readdir(dh))) {
+        // Exactly what rg_ofile_open's mkstemp template makes: base ".tmp." and six characters.
+        if (strncmp(e->d_name, base, n) != 0 || strncmp(e->d_name + n, ".tmp.", 5) != 0 || strlen(e->d_name + n + 5) != 6)
+            continue;
+        char full[4096];
+        if (snprintf(full, sizeof full, "%s/%s", d, e->d_name) < (int)sizeof full)
+            unlink(full);
+    }
+    if (dh)
+        closedir(dh);
+    free(dir);
 }
 
 int rg_write_file_atomic(const char *path, const void *data, size_t len, char *err, size_t errlen)

@@ -136,21 +136,21 @@ static inline __attribute__((always_inline)) void rg_rk4_step(const rg_coef *c, 
 }
 
 /* Applies the launch pad after an integration step from prev to s. Before lift-off the pad holds
- * the rocket (X = 0, no translation) while X would go below it. Returns 1 when the rocket, once
- * lifted off, is back at X <= 0: a crash. */
+ * the rocket while X would go below it: X = 0, no horizontal motion, and no downward speed (an
+ * upward speed is kept, so an Euler step from rest, which leaves X at 0, lifts off at the next
+ * step). Returns 1 when the rocket, once lifted off, is back at X <= 0: a crash. */
 static inline int rg_pad_apply(double *s, const double *prev, int *lifted)
 {
     if (*lifted)
         return s[RG_X] <= 0.0;
-    // One Euler step from rest leaves X at 0 with upward speed: that is lift-off too.
-    if (s[RG_X] > 0.0 || (s[RG_X] == 0.0 && s[RG_VX] > 0.0)) {
+    if (s[RG_X] > 0.0) {
         *lifted = 1;
         return 0;
     }
     s[RG_X] = 0.0;
     s[RG_Y] = prev[RG_Y];
     s[RG_Z] = prev[RG_Z];
-    s[RG_VX] = 0.0;
+    s[RG_VX] = s[RG_VX] > 0.0 ? s[RG_VX] : 0.0;
     s[RG_VY] = 0.0;
     s[RG_VZ] = 0.0;
     return 0;

@@ -58,6 +58,11 @@ int rg_simulate(const rg_params *p, const rg_sim_opts *o, const rg_schedule *sch
         uint32_t mask = (schedule ? rg_schedule_mask_at(schedule, k, o->dt) : 0) | p->always_on;
         rg_wrench(p, mask, F, M);
         rg_rhs(&c, F, M, s, ds);
+        if (!all_finite(ds)) { // a finite state whose derivative overflows: stop before writing it
+            out->event = RG_EVENT_NONFINITE;
+            out->event_time = (double)k * o->dt;
+            break;
+        }
         if (row) {
             int rc = row(user, (double)k * o->dt, s, ds, mask);
             if (rc) {

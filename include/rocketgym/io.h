@@ -30,6 +30,9 @@ RG_API int rg_ofile_commit(rg_ofile *f, char *err, size_t errlen);
 /* Removes the temporary file and frees f; NULL is allowed. */
 RG_API void rg_ofile_abort(rg_ofile *f);
 
+/* Removes the temporary files a killed writer of path left behind ("path.tmp.XXXXXX"). */
+RG_API void rg_ofile_clean(const char *path);
+
 /* Writes data to path atomically in one call (no compression). */
 RG_API int rg_write_file_atomic(const char *path, const void *data, size_t len, char *err, size_t errlen);
 
