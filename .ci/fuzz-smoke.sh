@@ -17,6 +17,10 @@ JOBS=${FUZZ_JOBS:-$(nproc)}
 [ "$JOBS" -gt 4 ] && JOBS=4
 TARGETS=${TARGETS:-"fuzz_config fuzz_schedule fuzz_policy fuzz_schedules"}
 
+# Install what the build needs when it is missing (CI machines start bare).
+if [ -x .ci/install-deps ]; then
+  .ci/install-deps
+fi
 need=()
 for p in cmake pkg-config libcjson-dev zlib1g-dev liblapacke-dev libcmocka-dev clang libclang-rt-14-dev; do
   dpkg -s "$p" >/dev/null 2>&1 || need+=("$p")

@@ -13,6 +13,9 @@ JOBS=${JOBS:-$(nproc)}
 export CC=${CC:-gcc}
 
 # Install what the build needs when it is missing (CI machines start bare).
+if [ -x .ci/install-deps ]; then
+  .ci/install-deps
+fi
 need=()
 for p in cmake pkg-config libcjson-dev zlib1g-dev liblapacke-dev libcmocka-dev; do
   dpkg -s "$p" >/dev/null 2>&1 || need+=("$p")

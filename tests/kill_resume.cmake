@@ -1,0 +1,9 @@
+# Durability: train killed with SIGKILL at fixed-seed random points, resumed, ends byte-identical
+# to an uninterrupted run; a resume removes stale temporary files.
+rg_cmocka(test_kill_resume SOURCES test_kill_resume.c TESTS
+  train_survives_four_sigkills_and_resumes_bit_identical
+  train_resume_removes_stale_temporary_files
+)
+add_dependencies(test_kill_resume train)
+set_tests_properties(train_survives_four_sigkills_and_resumes_bit_identical
+                     train_resume_removes_stale_temporary_files PROPERTIES TIMEOUT 120)

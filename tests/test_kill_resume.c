@@ -1,0 +1,450 @@
+/* Durability of train's run directory under SIGKILL.
+ *
+ * train_survives_four_sigkills_and_resumes_bit_identical: an uninterrupted reference run, then
+ * the same run killed with SIGKILL at pseudo-random points (a fixed seed): once a few ms after
+ * the start, then three times at points of its progress (a fraction of the reference's
+ * progress.csv, plus a random part of a checkpoint interval), resumed in between. After every kill each
+ * file present is whole: policy.json parses and is a checkpoint (its rows are in progress.csv),
+ * progress.csv is a byte prefix of the reference's (so whole lines only), schedules.json and
+ * summary.json are absent or equal the reference's. A kill before the first checkpoint leaves
+ * no policy.json, and the run starts again. The last `train --resume` finishes the run: no
+ * temporary file is left, and every file is byte-identical to the reference's.
+ * (Known bug, reported: a resume does not remove the "NAME.tmp.XXXXXX" a kill during a write
+ * leaves: a resume removes them.)
+ *
+ * train_resume_removes_stale_temporary_files: a run stopped at a checkpoint (through the API,
+ * deterministically) with "*.tmp.*" files planted as a kill during a write leaves them; the
+ * resumed run must finish with none left, identical to an uninterrupted run. */
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cjson/cJSON.h>
+
+#include "runner.h"
+#include "rocketgym/rocketgym.h"
+
+#define TRAIN RG_BIN_DIR "/train"
+#define EPISODES "30000"
+#define EVAL_EVERY "300"
+#define EVAL_EPISODES "10"
+#define SEED "5"
+
+static const char *const run_files[] = {"policy.json", "progress.csv", "schedules.json", "summary.json"};
+
+/* ---- helpers ---- */
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void remove_tree(const char *path)
+{
+    struct stat st;
+    if (lstat(path, &st) != 0)
+        return;
+    if (S_ISDIR(st.st_mode)) {
+        DIR *d = opendir(path);
+        struct dirent *e;
+        char sub[2048];
+        while (d && (e = readdir(d))) {
+            if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+                continue;
+            snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
+            remove_tree(sub);
+        }
+        if (d)
+            closedir(d);
+        rmdir(path);
+    } else {
+        unlink(path);
+    }
+}
+
+static char *slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    size_t cap = 1 << 16, n = 0, k;
+    char *buf = malloc(cap);
+    while ((k = fread(buf + n, 1, cap - n - 1, f)) > 0) {
+        n += k;
+        if (cap - n - 1 == 0)
+            buf = realloc(buf, cap *= 2);
+    }
+    fclose(f);
+    buf[n] = '\0';
+    if (len)
+        *len = n;
+    return buf;
+}
+
+static int exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+/* Number of "*.tmp.*" entries in dir. */
+static int temp_files(const char *dir)
+{
+    DIR *d = opendir(dir);
+    int n = 0;
+    struct dirent *e;
+    while (d && (e = readdir(d)))
+        n += strstr(e->d_name, ".tmp.") != NULL;
+    if (d)
+        closedir(d);
+    return n;
+}
+
+/* Starts train with args (NULL-terminated), stdout and stderr to files in log_dir. */
+static pid_t spawn_train(const char *log_dir, const char *const *args)
+{
+    const char *argv[32];
+    int n = 0;
+    argv[n++] = "train";
+    for (int i = 0; args[i] && n < 31; i++)
+        argv[n++] = args[i];
+    argv[n] = NULL;
+    char out[1200], err[1200];
+    snprintf(out, sizeof out, "%s/train.stdout", log_dir);
+    snprintf(err, sizeof err, "%s/train.stderr", log_dir);
+    fflush(stdout);
+    fflush(stderr);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        int fo = open(out, O_WRONLY | O_CREAT | O_TRUNC, 0666), fe = open(err, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+        if (fo < 0 || fe < 0 || dup2(fo, 1) < 0 || dup2(fe, 2) < 0)
+            _exit(127);
+        execv(TRAIN, (char *const *)argv);
+        _exit(127);
+    }
+    return pid;
+}
+
+/* Waits for pid; returns its exit status, or -signal. */
+static int wait_for(pid_t pid)
+{
+    int st;
+    assert_int_equal(waitpid(pid, &st, 0), pid);
+    return WIFSIGNALED(st) ? -WTERMSIG(st) : WEXITSTATUS(st);
+}
+
+static void run_train_ok(const char *log_dir, const char *const *args)
+{
+    int rc = wait_for(spawn_train(log_dir, args));
+    if (rc != 0) {
+        char path[1200];
+        snprintf(path, sizeof path, "%s/train.stderr", log_dir);
+        char *err = slurp(path, NULL);
+        fail_msg("train exited with %d: %s", rc, err ? err : "");
+    }
+}
+
+static void assert_same_file(const char *a_dir, const char *b_dir, const char *name)
+{
+    char pa[1300], pb[1300];
+    size_t na = 0, nb = 0;
+    snprintf(pa, sizeof pa, "%s/%s", a_dir, name);
+    snprintf(pb, sizeof pb, "%s/%s", b_dir, name);
+    char *a = slurp(pa, &na), *b = slurp(pb, &nb);
+    if (!a || !b)
+        fail_msg("%s is missing", !a ? pa : pb);
+    if (na != nb || memcmp(a, b, na) != 0)
+        fail_msg("%s differs from the uninterrupted run's (%zu vs %zu bytes)", pb, nb, na);
+    free(a);
+    free(b);
+}
+
+/* Names of the "*.tmp.*" entries of dir, one per line, into buf. */
+static void temp_names(const char *dir, char *buf, size_t len)
+{
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    size_t used = 0;
+    buf[0] = '\0';
+    while (d && (e = readdir(d)))
+        if (strstr(e->d_name, ".tmp.") && used + strlen(e->d_name) + 2 < len)
+            used += (size_t)snprintf(buf + used, len - used, "%s\n", e->d_name);
+    if (d)
+        closedir(d);
+}
+
+/* The whole run directory equals the reference: the four files byte for byte, nothing else, no
+ * temporary file. Temporary files that were there before the resume (stale: named in `before`)
+ * and survived it are the known bug "resume does not remove stale temporary files": they are
+ * reported and counted (the caller skips the test, SKIP_REGULAR_EXPRESSION "KNOWN BUG", after
+ * every other check has passed, so it passes by itself once the bug is fixed). Any other entry
+ * fails. */
+static int assert_same_run(const char *ref, const char *dir, const char *before)
+{
+    for (size_t k = 0; k < sizeof run_files / sizeof run_files[0]; k++)
+        assert_same_file(ref, dir, run_files[k]);
+    DIR *d = opendir(dir);
+    assert_non_null(d);
+    struct dirent *e;
+    int n = 0, stale = 0;
+    while ((e = readdir(d)))
+        if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0) {
+            char line[300];
+            snprintf(line, sizeof line, "%s\n", e->d_name);
+            if (strstr(e->d_name, ".tmp.") && before && strstr(before, line)) {
+                stale++;
+                continue;
+            }
+            n++;
+            if (strstr(e->d_name, ".tmp."))
+                fail_msg("%s/%s: the resumed run left a temporary file", dir, e->d_name);
+        }
+    closedir(d);
+    if (n != 4)
+        fail_msg("%s holds %d entries, expected the 4 run files", dir, n);
+    if (stale)
+        print_message("%d stale temporary file(s) from before the resume survived it in %s "
+                      "(train --resume does not remove NAME.tmp.XXXXXX left by a kill during a write)\n",
+                      stale, dir);
+    return stale;
+}
+
+/* Checks a killed run directory against the reference run. Returns 1 when it holds a
+ * checkpoint (policy.json), 0 when it holds none. */
+static int check_killed_dir(const char *ref, const char *dir, int *temps)
+{
+    char path[1300], rpath[1300];
+    size_t n = 0, rn = 0;
+    *temps = temp_files(dir);
+    // progress.csv: whole lines, a prefix of the reference's.
+    snprintf(path, sizeof path, "%s/progress.csv", dir);
+    snprintf(rpath, sizeof rpath, "%s/progress.csv", ref);
+    char *csv = slurp(path, &n), *rcsv = slurp(rpath, &rn);
+    assert_non_null(rcsv);
+    long lines = 0;
+    if (csv) {
+        if (n == 0 || csv[n - 1] != '\n')
+            fail_msg("%s: a truncated last line", path);
+        if (n > rn || memcmp(csv, rcsv, n) != 0)
+            fail_msg("%s (%zu bytes) is not a prefix of the uninterrupted run's", path, n);
+        for (size_t i = 0; i < n; i++)
+            lines += csv[i] == '\n';
+    }
+    free(rcsv);
+    // policy.json: whole JSON, a checkpoint whose rows progress.csv holds.
+    snprintf(path, sizeof path, "%s/policy.json", dir);
+    char *pol = slurp(path, &n);
+    int checkpoint = pol != NULL;
+    if (pol) {
+        cJSON *j = cJSON_ParseWithLength(pol, n);
+        if (!j)
+            fail_msg("%s does not parse", path);
+        const cJSON *t = cJSON_GetObjectItemCaseSensitive(j, "trainer");
+        double rows = cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(t, "rows"));
+        if (!csv || !(rows >= 0) || rows > (double)(lines - 1))
+            fail_msg("%s: %g rows, but progress.csv has %ld", path, rows, lines - 1);
+        cJSON_Delete(j);
+    }
+    free(pol);
+    free(csv);
+    // The final outputs: absent, or whole and final.
+    for (int k = 2; k < 4; k++) {
+        snprintf(path, sizeof path, "%s/%s", dir, run_files[k]);
+        if (exists(path))
+            assert_same_file(ref, dir, run_files[k]);
+    }
+    return checkpoint;
+}
+
+/* Directories removed at exit, also after a failure or skip (which leave the test early). */
+static char cleanup_dirs[4][1024];
+
+static void cleanup(void)
+{
+    for (int i = 0; i < 4; i++)
+        if (cleanup_dirs[i][0])
+            remove_tree(cleanup_dirs[i]);
+}
+
+static void atexit_remove(const char *dir)
+{
+    static int registered;
+    if (!registered)
+        atexit(cleanup), registered = 1;
+    for (int i = 0; i < 4; i++)
+        if (!cleanup_dirs[i][0]) {
+            snprintf(cleanup_dirs[i], sizeof cleanup_dirs[i], "%s", dir);
+            return;
+        }
+    remove_tree(dir);
+}
+
+static void make_temp_dir(char *buf, size_t len, const char *name)
+{
+    snprintf(buf, len, "%s/../test-%s-XXXXXX", RG_BIN_DIR, name);
+    if (!mkdtemp(buf))
+        fail_msg("mkdtemp %s: %s", buf, strerror(errno));
+}
+
+/* ---- tests ---- */
+
+static void train_survives_four_sigkills_and_resumes_bit_identical(void **state)
+{
+    (void)state;
+    char tmp[1024], ref[1100], dir[1100];
+    make_temp_dir(tmp, sizeof tmp, "kill-resume");
+    snprintf(ref, sizeof ref, "%s/ref", tmp);
+    snprintf(dir, sizeof dir, "%s/run", tmp);
+    const char *fresh_ref[] = {"--episodes", EPISODES, "--eval-every", EVAL_EVERY, "--eval-episodes", EVAL_EPISODES,
+                               "--seed", SEED, "--out", ref, "--quiet", NULL};
+    const char *fresh[] = {"--episodes", EPISODES, "--eval-every", EVAL_EVERY, "--eval-episodes", EVAL_EPISODES,
+                           "--seed", SEED, "--out", dir, "--quiet", NULL};
+    const char *resume[] = {"--resume", dir, "--quiet", NULL};
+
+    double t0 = now();
+    run_train_ok(tmp, fresh_ref);
+    double full = now() - t0;
+
+    // Kill points, from a fixed seed. Kill 0 comes a few ms after the start, before the first
+    // checkpoint as a rule. Kills 1-3 are points of the run's progress, not times, so that a slow
+    // or loaded machine moves them not: wait until progress.csv holds a fraction f of the
+    // reference's bytes (f in [0.05, 0.3), [0.35, 0.6), [0.65, 0.9)), then a further random
+    // 0 to 1.5 checkpoint intervals (of wall time), so a kill lands anywhere in the cycle of
+    // training, evaluating and writing.
+    rg_rng rng;
+    rg_rng_seed(&rng, 20240601);
+    char csv_path[1200], ref_csv[1200];
+    snprintf(csv_path, sizeof csv_path, "%s/progress.csv", dir);
+    snprintf(ref_csv, sizeof ref_csv, "%s/progress.csv", ref);
+    struct stat rst;
+    assert_int_equal(stat(ref_csv, &rst), 0);
+    const double interval = full * 300.0 / 30000.0; // s of wall time per checkpoint
+    int kills = 0, temps_seen = 0, checkpoints = 0;
+    for (int k = 0; k < 4; k++) {
+        int ignored, have = exists(dir) && check_killed_dir(ref, dir, &ignored) == 1;
+        double frac = k == 0 ? 0 : 0.05 + 0.3 * (k - 1) + 0.25 * rg_rng_uniform(&rng);
+        double extra = k == 0 ? 1e-3 + 4e-3 * rg_rng_uniform(&rng) : 1.5 * interval * rg_rng_uniform(&rng);
+        pid_t pid = spawn_train(tmp, have ? resume : fresh);
+        int rc = 1, st;
+        double t_start = now();
+        while (k > 0 && rc) { // until progress.csv reaches frac, or the run ends
+            struct stat cst;
+            if (stat(csv_path, &cst) == 0 && (double)cst.st_size >= frac * (double)rst.st_size)
+                break;
+            pid_t w = waitpid(pid, &st, WNOHANG);
+            if (w == pid) {
+                rc = WIFSIGNALED(st) ? -WTERMSIG(st) : WEXITSTATUS(st);
+                fail_msg("train (%s) exited with %d before reaching %.2f of the run", have ? "resume" : "fresh", rc,
+                         frac);
+            }
+            if (now() - t_start > 100 * full + 10)
+                fail_msg("train made no progress to %.2f of the run", frac);
+            struct timespec nap = {0, 200000};
+            nanosleep(&nap, NULL);
+        }
+        struct timespec nap = {(time_t)extra, (long)(1e9 * (extra - (double)(time_t)extra))};
+        nanosleep(&nap, NULL);
+        kill(pid, SIGKILL);
+        rc = wait_for(pid);
+        if (rc == -SIGKILL)
+            kills++;
+        else if (rc != 0)
+            fail_msg("train (%s) exited with %d before the kill", have ? "resume" : "fresh", rc);
+        int temps = 0;
+        int ck = check_killed_dir(ref, dir, &temps);
+        checkpoints += ck;
+        temps_seen += temps;
+        print_message("kill %d at %.2f of the run + %.1f ms: %s, %s, %d temporary file(s)\n", k, frac, 1e3 * extra,
+                      rc == -SIGKILL ? "killed" : "had already finished", ck ? "a checkpoint" : "no checkpoint",
+                      temps);
+    }
+    // The last resume (or, with no checkpoint yet, a fresh start) finishes the run.
+    int temps = 0;
+    char before[4096];
+    temp_names(dir, before, sizeof before);
+    run_train_ok(tmp, exists(dir) && check_killed_dir(ref, dir, &temps) ? resume : fresh);
+    print_message("%d kills, %d left a checkpoint, %d temporary files seen after them (counted per kill)\n", kills,
+                  checkpoints, temps_seen);
+    assert_true(kills >= 3); // kills 1-3 come before 0.9 of the run (+ 1.5 checkpoints): it cannot finish first
+    if (!getenv("RG_TEST_KEEP"))
+        atexit_remove(tmp);
+    assert_int_equal(assert_same_run(ref, dir, before), 0); // no stale temporary file survives a resume
+}
+
+typedef struct stopper {
+    int64_t after;
+} stopper;
+
+static int stop_at(void *user, const rg_train_progress *p)
+{
+    const stopper *s = user;
+    return p->episodes_done >= s->after ? 9 : 0;
+}
+
+static void train_resume_removes_stale_temporary_files(void **state)
+{
+    (void)state;
+    const char *agents[] = {"linear", "tabular"};
+    int stale = 0;
+    for (int a = 0; a < 2; a++) {
+        char tmp[1024], ref[1100], dir[1100], path[1300], err[RG_ERRLEN];
+        make_temp_dir(tmp, sizeof tmp, "stale-temp");
+        snprintf(ref, sizeof ref, "%s/ref", tmp);
+        snprintf(dir, sizeof dir, "%s/run", tmp);
+        const char *fresh_ref[] = {"--agent", agents[a], "--episodes", "6000", "--eval-every", "500",
+                                   "--eval-episodes", "10", "--seed", "8", "--out", ref, "--quiet", NULL};
+        run_train_ok(tmp, fresh_ref);
+
+        rg_model *m;
+        if (rg_model_load("builtin:takeoff", &m, err, sizeof err))
+            fail_msg("%s", err);
+        rg_train_opts o;
+        rg_train_defaults(&o, a ? RG_AGENT_TABULAR : RG_AGENT_LINEAR, m);
+        o.episodes = 6000;
+        o.eval_every = 500;
+        o.eval_episodes = 10;
+        o.seed = 8;
+        o.threads = 1;
+        rg_trainer *t;
+        if (rg_trainer_create(m, &o, &t, err, sizeof err))
+            fail_msg("%s", err);
+        stopper s = {2600};
+        assert_int_equal(rg_trainer_run(t, dir, stop_at, &s, err, sizeof err), 9);
+        rg_trainer_free(t);
+        rg_model_free(m);
+        // What a SIGKILL during a write leaves: mkstemp's "NAME.tmp.XXXXXX", partly written.
+        for (size_t k = 0; k < sizeof run_files / sizeof run_files[0]; k++) {
+            snprintf(path, sizeof path, "%s/%s.tmp.Ab3dE%zu", dir, run_files[k], k);
+            FILE *f = fopen(path, "wb");
+            assert_non_null(f);
+            fputs("{\"format\": \"rocketgym-pol", f);
+            assert_int_equal(fclose(f), 0);
+        }
+        int temps = 0;
+        assert_int_equal(check_killed_dir(ref, dir, &temps), 1);
+        assert_int_equal(temps, 4);
+        char before[4096];
+        temp_names(dir, before, sizeof before);
+        const char *resume[] = {"--resume", dir, "--quiet", NULL};
+        run_train_ok(tmp, resume);
+        atexit_remove(tmp);
+        stale += assert_same_run(ref, dir, before);
+    }
+    assert_int_equal(stale, 0);
+}
+
+static const struct CMUnitTest tests[] = {
+    cmocka_unit_test(train_survives_four_sigkills_and_resumes_bit_identical),
+    cmocka_unit_test(train_resume_removes_stale_temporary_files),
+};
+
+RG_TEST_MAIN(tests)
