@@ -9,8 +9,7 @@
  * summary.json are absent or equal the reference's. A kill before the first checkpoint leaves
  * no policy.json, and the run starts again. The last `train --resume` finishes the run: no
  * temporary file is left, and every file is byte-identical to the reference's.
- * (Known bug, reported: a resume does not remove the "NAME.tmp.XXXXXX" a kill during a write
- * leaves: a resume removes them.)
+ * A kill during a write leaves a "NAME.tmp.XXXXXX"; the resume removes it.
  *
  * train_resume_removes_stale_temporary_files: a run stopped at a checkpoint (through the API,
  * deterministically) with "*.tmp.*" files planted as a kill during a write leaves them; the
@@ -183,11 +182,8 @@ static void temp_names(const char *dir, char *buf, size_t len)
 }
 
 /* The whole run directory equals the reference: the four files byte for byte, nothing else, no
- * temporary file. Temporary files that were there before the resume (stale: named in `before`)
- * and survived it are the known bug "resume does not remove stale temporary files": they are
- * reported and counted (the caller skips the test, SKIP_REGULAR_EXPRESSION "KNOWN BUG", after
- * every other check has passed, so it passes by itself once the bug is fixed). Any other entry
- * fails. */
+ * temporary file. Temporary files that were there before the resume (named in `before`) and
+ * survived it are counted and returned (the callers require none); any other entry fails. */
 static int assert_same_run(const char *ref, const char *dir, const char *before)
 {
     for (size_t k = 0; k < sizeof run_files / sizeof run_files[0]; k++)
