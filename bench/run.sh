@@ -75,3 +75,45 @@ PY
   done
 done
 rm -rf "$tmp"
+
+echo
+echo "### sensitivity (samples per second, --samples 20000, median of 5)"
+echo
+echo "| threads | samples/s | flights/s |"
+echo "| --- | --- | --- |"
+tmp=$(mktemp -d)
+for t in 1 2; do
+  v=()
+  for k in 1 2 3 4 5; do
+    v+=("$($bin/sensitivity --samples 20000 --seed 1 --threads $t --out "$tmp/s" | sed -n 's/.* \([0-9]*\) samples\/s.*/\1/p')")
+  done
+  s=$(printf '%s\n' "${v[@]}" | median)
+  printf '| %d | %s | %s |\n' $t "$s" "$($py -c "print(round($s * 6))")"
+done
+
+echo
+echo "### Python against C, one run (python/bench_python.py)"
+echo
+ROCKETGYM_LIBRARY=$build/lib/librocketgym.so $py python/bench_python.py 2>&1 | sed 's/^/    /'
+
+if [ -x "${RG_MPI_BIN:-}/train" ]; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+  echo
+  echo "### MPI: 1 against 2 ranks (wall seconds, median of 3)"
+  echo
+  echo "| job | 1 rank | 2 ranks | speed-up |"
+  echo "| --- | --- | --- | --- |"
+  mb=$RG_MPI_BIN
+  for job in "train --mpi --episodes 50000 --quiet --out $tmp/m" \
+             "sensitivity --mpi --samples 40000 --threads 1 --out $tmp/sm" \
+             "evaluate --mpi --baseline pd --episodes 20000"; do
+    a=(); b=()
+    for k in 1 2 3; do
+      t0=$(date +%s.%N); mpirun -n 1 $mb/$job >/dev/null; t1=$(date +%s.%N); mpirun -n 2 $mb/$job >/dev/null; t2=$(date +%s.%N)
+      a+=("$($py -c "print($t1 - $t0)")"); b+=("$($py -c "print($t2 - $t1)")")
+    done
+    ma=$(printf '%s\n' "${a[@]}" | median); mbb=$(printf '%s\n' "${b[@]}" | median)
+    printf '| `%s` | %.2f | %.2f | %.2f |\n' "${job%% *} ${job#* }" "$ma" "$mbb" "$($py -c "print($ma / $mbb)")"
+  done
+fi
+rm -rf "$tmp"

@@ -1,79 +1,15 @@
 /* The agents library through its C API: policy files round-trip bit-exactly, evaluation seeds
  * and training seeds never overlap, evaluation does not depend on the thread count, and the
  * baselines. (The train and evaluate tools are tested in test_train_tool.c.) */
-#include <dirent.h>
 #include <math.h>
 #include <stdlib.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
-#include "runner.h"
+#include "testutil.h"
 #include "policy_internal.h"
 #include "rocketgym/rocketgym.h"
 #include "trainer_internal.h"
 
 /* ---- helpers ---- */
-
-static void make_temp_dir(char *buf, size_t len)
-{
-    snprintf(buf, len, "%s/../test-agents-XXXXXX", RG_BIN_DIR);
-    if (!mkdtemp(buf))
-        fail_msg("mkdtemp %s failed", buf);
-}
-
-/* Removes dir and everything below it. */
-static void remove_tree(const char *dir)
-{
-    DIR *d = opendir(dir);
-    if (!d) {
-        unlink(dir);
-        return;
-    }
-    struct dirent *e;
-    char path[2048];
-    while ((e = readdir(d))) {
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-            continue;
-        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-        struct stat st;
-        if (lstat(path, &st) == 0 && S_ISDIR(st.st_mode))
-            remove_tree(path);
-        else
-            unlink(path);
-    }
-    closedir(d);
-    rmdir(dir);
-}
-
-static char *read_file(const char *path, size_t *len)
-{
-    if (len)
-        *len = 0;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    size_t cap = 1 << 16, n = 0, k;
-    char *buf = malloc(cap);
-    while ((k = fread(buf + n, 1, cap - n - 1, f)) > 0) {
-        n += k;
-        if (cap - n - 1 == 0)
-            buf = realloc(buf, cap *= 2);
-    }
-    fclose(f);
-    buf[n] = '\0';
-    if (len)
-        *len = n;
-    return buf;
-}
-
-static rg_model *load_model(const char *spec)
-{
-    rg_model *m = NULL;
-    char err[RG_ERRLEN];
-    if (rg_model_load(spec, &m, err, sizeof err))
-        fail_msg("%s", err);
-    return m;
-}
 
 /* xorshift for test data */
 static uint64_t next_u64(uint64_t *s)
@@ -158,7 +94,7 @@ static rg_policy *random_tabular(const rg_model *m, uint64_t seed)
 static void check_round_trip(rg_policy *p, const rg_model *m)
 {
     char dir[1024], a[1200], b[1200], c[1200], err[RG_ERRLEN];
-    make_temp_dir(dir, sizeof dir);
+    tu_tmpdir(dir, sizeof dir, "agents");
     snprintf(a, sizeof a, "%s/a.json", dir);
     snprintf(b, sizeof b, "%s/b.json", dir);
     snprintf(c, sizeof c, "%s/c.json", dir);
@@ -199,7 +135,7 @@ static void check_round_trip(rg_policy *p, const rg_model *m)
     if (rg_policy_save(own, b, err, sizeof err) || rg_policy_save(fit, c, err, sizeof err))
         fail_msg("save again: %s", err);
     size_t la = 0, lb = 0, lc = 0;
-    char *ta = read_file(a, &la), *tb = read_file(b, &lb), *tc = read_file(c, &lc);
+    char *ta = tu_read_file(a, &la), *tb = tu_read_file(b, &lb), *tc = tu_read_file(c, &lc);
     assert_non_null(ta);
     assert_non_null(tb);
     assert_non_null(tc);
@@ -213,7 +149,7 @@ static void check_round_trip(rg_policy *p, const rg_model *m)
     free(tc);
     rg_policy_free(own);
     rg_policy_free(fit);
-    remove_tree(dir);
+    tu_remove_tree(dir);
 }
 
 /* Field by field, bitwise (the struct has padding). */
@@ -234,7 +170,7 @@ static void policy_file_round_trip_linear(void **state)
     (void)state;
     const char *configs[] = {"builtin:takeoff", "builtin:paper", "builtin:takeoff-hard"};
     for (size_t k = 0; k < sizeof configs / sizeof configs[0]; k++) {
-        rg_model *m = load_model(configs[k]);
+        rg_model *m = tu_load_model(configs[k]);
         rg_policy *p = random_linear(m, 11 + k);
         check_round_trip(p, m);
         rg_policy_free(p);
@@ -247,7 +183,7 @@ static void policy_file_round_trip_tabular(void **state)
     (void)state;
     const char *configs[] = {"builtin:takeoff", "builtin:paper"};
     for (size_t k = 0; k < sizeof configs / sizeof configs[0]; k++) {
-        rg_model *m = load_model(configs[k]);
+        rg_model *m = tu_load_model(configs[k]);
         rg_policy *p = random_tabular(m, 29 + k);
         check_round_trip(p, m);
         rg_policy_free(p);
@@ -260,10 +196,10 @@ static void policy_file_round_trip_tabular(void **state)
 static void trained_policy_round_trip(void **state)
 {
     (void)state;
-    rg_model *m = load_model("builtin:takeoff");
+    rg_model *m = tu_load_model("builtin:takeoff");
     for (int agent = RG_AGENT_LINEAR; agent <= RG_AGENT_TABULAR; agent++) {
         char dir[1024], path[1200], err[RG_ERRLEN];
-        make_temp_dir(dir, sizeof dir);
+        tu_tmpdir(dir, sizeof dir, "agents");
         rg_train_opts o;
         rg_train_defaults(&o, agent, m);
         o.episodes = 1500;
@@ -287,7 +223,7 @@ static void trained_policy_round_trip(void **state)
         check_round_trip(p, m);
         rg_policy_free(p);
         rg_trainer_free(t);
-        remove_tree(dir);
+        tu_remove_tree(dir);
     }
     rg_model_free(m);
 }
@@ -354,9 +290,9 @@ static int watch_seeds(void *user, const rg_train_progress *p)
 
 static void check_training_seeds(int agent)
 {
-    rg_model *m = load_model("builtin:takeoff");
+    rg_model *m = tu_load_model("builtin:takeoff");
     char dir[1024], err[RG_ERRLEN];
-    make_temp_dir(dir, sizeof dir);
+    tu_tmpdir(dir, sizeof dir, "agents");
     const uint64_t seeds[] = {0, 1ULL << 63, UINT64_MAX};
     for (size_t k = 0; k < 3; k++) {
         rg_train_opts o;
@@ -379,7 +315,7 @@ static void check_training_seeds(int agent)
         assert_int_equal(w.checked, train_rows);
         rg_trainer_free(t);
     }
-    remove_tree(dir);
+    tu_remove_tree(dir);
     rg_model_free(m);
 }
 
@@ -398,7 +334,7 @@ static void training_seeds_have_the_top_bit_clear_tabular(void **state)
 static void evaluate_does_not_depend_on_threads(void **state)
 {
     (void)state;
-    rg_model *m = load_model("builtin:takeoff");
+    rg_model *m = tu_load_model("builtin:takeoff");
     rg_policy *pols[4];
     assert_int_equal(rg_policy_baseline(m, "random", &pols[0], NULL, 0), RG_OK);
     assert_int_equal(rg_policy_baseline(m, "pd", &pols[1], NULL, 0), RG_OK);
@@ -450,7 +386,7 @@ static void evaluate_does_not_depend_on_threads(void **state)
 static void evaluate_flies_the_eval_seeds(void **state)
 {
     (void)state;
-    rg_model *m = load_model("builtin:takeoff");
+    rg_model *m = tu_load_model("builtin:takeoff");
     rg_policy *p;
     assert_int_equal(rg_policy_baseline(m, "pd", &p, NULL, 0), RG_OK);
     double r[8];
@@ -477,7 +413,7 @@ static void evaluate_flies_the_eval_seeds(void **state)
 static void baselines_exist_and_act_deterministically(void **state)
 {
     (void)state;
-    rg_model *m = load_model("builtin:takeoff");
+    rg_model *m = tu_load_model("builtin:takeoff");
     const char *names[] = {"idle", "random", "pd", "situation1", "situation2", "situation3", "situation4"};
     float *obs = observations(m, 2000);
     int d = rg_obs_size(m);
@@ -516,7 +452,7 @@ static void baselines_exist_and_act_deterministically(void **state)
 static void train_min_episodes_matches_the_trainer(void **state)
 {
     (void)state;
-    rg_model *m = load_model("builtin:takeoff");
+    rg_model *m = tu_load_model("builtin:takeoff");
     for (int agent = RG_AGENT_LINEAR; agent <= RG_AGENT_TABULAR; agent++) {
         rg_train_opts o;
         rg_train_defaults(&o, agent, m);

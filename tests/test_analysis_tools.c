@@ -4,31 +4,21 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <cjson/cJSON.h>
 
-#include "runner.h"
+#include "testutil.h"
 
 #define BIN RG_BIN_DIR "/"
 #define DATA RG_SOURCE_DIR "/tests/data/analysis/"
 
 /* A fresh temporary directory for one test, removed by cleanup(). */
-static char tmp[64];
+static char tmp[1024];
 
-static void make_tmp(void)
-{
-    strcpy(tmp, "/tmp/rg_analysis_XXXXXX");
-    assert_non_null(mkdtemp(tmp));
-}
+static void make_tmp(void) { tu_tmpdir(tmp, sizeof tmp, "analysis"); }
 
-static void cleanup(void)
-{
-    char cmd[128];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
-    assert_int_equal(system(cmd), 0);
-}
+static void cleanup(void) { assert_int_equal(tu_remove_tree(tmp), 0); }
 
 /* Runs a shell command line; returns its exit status. */
 static int run(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
@@ -44,35 +34,21 @@ static int run(const char *fmt, ...)
     return WEXITSTATUS(st);
 }
 
-/* Reads a whole file (NUL-terminated) or returns NULL. */
+/* Reads dir/name (NUL-terminated) or returns NULL; the caller frees it. */
 static char *slurp(const char *dir, const char *name, size_t *len)
 {
-    char path[512];
+    char path[1200];
     snprintf(path, sizeof path, "%s/%s", dir, name);
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *buf = malloc((size_t)n + 1);
-    assert_non_null(buf);
-    assert_int_equal(fread(buf, 1, (size_t)n, f), (size_t)n);
-    buf[n] = '\0';
-    fclose(f);
-    if (len)
-        *len = (size_t)n;
-    return buf;
+    return tu_read_file(path, len);
 }
 
 static int starts_with(const char *s, const char *prefix) { return strncmp(s, prefix, strlen(prefix)) == 0; }
 
 static int exists(const char *dir, const char *name)
 {
-    char path[512];
-    struct stat st;
+    char path[1200];
     snprintf(path, sizeof path, "%s/%s", dir, name);
-    return stat(path, &st) == 0;
+    return tu_exists(path);
 }
 
 static void sensitivity_tool_threads_byte_identical(void **state)
@@ -82,7 +58,7 @@ static void sensitivity_tool_threads_byte_identical(void **state)
     assert_int_equal(run(BIN "sensitivity --samples 300 --seed 5 --threads 1 --out %s/t1 > /dev/null", tmp), 0);
     assert_int_equal(run(BIN "sensitivity --samples 300 --seed 5 --threads 2 --out %s/t2 > /dev/null", tmp), 0);
     const char *files[3] = {"samples.csv", "summary.json", "histograms.csv"};
-    char d1[96], d2[96];
+    char d1[1100], d2[1100];
     snprintf(d1, sizeof d1, "%s/t1", tmp);
     snprintf(d2, sizeof d2, "%s/t2", tmp);
     for (int i = 0; i < 3; i++) {
@@ -157,7 +133,7 @@ static void sensitivity_tool_rows_writes_max_height(void **state)
     (void)state;
     make_tmp();
     assert_int_equal(run(BIN "sensitivity --rows " DATA "paper_table.csv --out %s/out > /dev/null", tmp), 0);
-    char dir[96];
+    char dir[1100];
     snprintf(dir, sizeof dir, "%s/out", tmp);
     char *csv = slurp(dir, "rows.csv", NULL);
     assert_non_null(csv);

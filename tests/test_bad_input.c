@@ -35,18 +35,16 @@
  * RG_TEST_WRAPPER (e.g. "valgrind --log-file=...") runs every tool under that command; rows
  * whose generated input is over 1 MiB are then skipped (.ci/valgrind.sh). */
 #include <dirent.h>
-#include <errno.h>
 #include <fcntl.h>
 #include <math.h>
 #include <stdlib.h>
 #include <strings.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cjson/cJSON.h>
 
-#include "runner.h"
+#include "testutil.h"
 #include "data/config_error_cases.h"
 #include "rocketgym/rocketgym.h"
 
@@ -290,63 +288,10 @@ static char fx_policy[1300], fx_tabular[1300], fx_schedules[1300], fx_progress[1
 static char *fx_snapshot;    // listing of the fixtures, checked after every case
 static const char *wrapper;  // RG_TEST_WRAPPER
 
-static void remove_tree(const char *path)
-{
-    struct stat st;
-    if (lstat(path, &st) != 0)
-        return;
-    if (S_ISDIR(st.st_mode)) {
-        DIR *d = opendir(path);
-        struct dirent *e;
-        char sub[4096];
-        while (d && (e = readdir(d))) {
-            if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-                continue;
-            snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
-            remove_tree(sub);
-        }
-        if (d)
-            closedir(d);
-        rmdir(path);
-    } else {
-        unlink(path);
-    }
-}
-
 static void cleanup_work(void)
 {
     if (work[0] && !getenv("RG_TEST_KEEP"))
-        remove_tree(work);
-}
-
-/* Reads a whole file (NUL-terminated); NULL when it cannot be read. */
-static char *slurp(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    size_t cap = 1 << 16, n = 0, k;
-    char *buf = malloc(cap);
-    while ((k = fread(buf + n, 1, cap - n - 1, f)) > 0) {
-        n += k;
-        if (cap - n - 1 == 0)
-            buf = realloc(buf, cap *= 2);
-    }
-    fclose(f);
-    buf[n] = '\0';
-    if (len)
-        *len = n;
-    return buf;
-}
-
-static void spit(const char *path, const char *text, size_t len)
-{
-    FILE *f = fopen(path, "wb");
-    if (!f)
-        fail_msg("cannot write %s: %s", path, strerror(errno));
-    if (len && fwrite(text, 1, len, f) != len)
-        fail_msg("cannot write %s", path);
-    assert_int_equal(fclose(f), 0);
+        tu_remove_tree(work);
 }
 
 /* Appends a sorted-enough recursive listing of path ("name size" per entry) to *buf. */
@@ -396,20 +341,13 @@ static char *snapshot(const char *path)
     return buf;
 }
 
-typedef struct run {
-    int status; // exit status; -1 if killed by a signal
-    int signal;
-    char *out, *err;
-} run;
-
 /* Runs tool argv (argv[0] a path) with stdout and stderr captured; under RG_TEST_WRAPPER when
  * set. */
-static run run_tool(char *const *argv)
+static tu_result run_tool(char *const *argv)
 {
-    char out_path[1200], err_path[1200];
     const char *full[160];
     int n = 0;
-    char wrap_copy[2048];
+    char wrap_copy[2048], capture[1100];
     if (wrapper && *wrapper) {
         snprintf(wrap_copy, sizeof wrap_copy, "%s", wrapper);
         for (char *tok = strtok(wrap_copy, " "); tok && n < 32; tok = strtok(NULL, " "))
@@ -418,34 +356,8 @@ static run run_tool(char *const *argv)
     for (int i = 0; argv[i] && n < 158; i++)
         full[n++] = argv[i];
     full[n] = NULL;
-    snprintf(out_path, sizeof out_path, "%s/stdout", work);
-    snprintf(err_path, sizeof err_path, "%s/stderr", work);
-    fflush(stdout);
-    fflush(stderr);
-    pid_t pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-        int fo = open(out_path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-        int fe = open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-        int fi = open("/dev/null", O_RDONLY);
-        if (fo < 0 || fe < 0 || fi < 0 || dup2(fo, 1) < 0 || dup2(fe, 2) < 0 || dup2(fi, 0) < 0)
-            _exit(127);
-        execvp(full[0], (char *const *)full);
-        _exit(127);
-    }
-    int st = 0;
-    assert_int_equal(waitpid(pid, &st, 0), pid);
-    run r = {WIFEXITED(st) ? WEXITSTATUS(st) : -1, WIFSIGNALED(st) ? WTERMSIG(st) : 0, slurp(out_path, NULL),
-             slurp(err_path, NULL)};
-    assert_non_null(r.out);
-    assert_non_null(r.err);
-    return r;
-}
-
-static void run_free(run *r)
-{
-    free(r->out);
-    free(r->err);
+    snprintf(capture, sizeof capture, "%s/tool", work);
+    return tu_run(full[0], full + 1, capture);
 }
 
 static void tool_path(char *buf, size_t len, const char *tool)
@@ -468,11 +380,11 @@ static void train_fixture(const char *dir, const char *agent)
                     "--out", (char *)dir, NULL};
     const char *saved = wrapper;
     wrapper = NULL; // fixtures are not what is under test
-    run r = run_tool(argv);
+    tu_result r = run_tool(argv);
     wrapper = saved;
     if (r.status != 0)
         fail_msg("making fixture %s: status %d: %s", dir, r.status, r.err);
-    run_free(&r);
+    tu_result_free(&r);
 }
 
 static void setup_once(void)
@@ -480,9 +392,7 @@ static void setup_once(void)
     if (work[0])
         return;
     wrapper = getenv("RG_TEST_WRAPPER");
-    snprintf(work, sizeof work, "%s/../test-bad-input-XXXXXX", RG_BIN_DIR);
-    if (!mkdtemp(work))
-        fail_msg("mkdtemp %s: %s", work, strerror(errno));
+    tu_tmpdir(work, sizeof work, "bad-input");
     atexit(cleanup_work);
     snprintf(fx_dir, sizeof fx_dir, "%s/fixtures", work);
     assert_int_equal(mkdir(fx_dir, 0777), 0);
@@ -658,7 +568,7 @@ static int make_text(const char *spec, char **text, size_t *len)
         fixture = "", spec += 8;
     if (fixture) {
         size_t flen = 0;
-        char *ftext = *fixture ? slurp(fixture, &flen) : strdup(rg_builtin_config("takeoff"));
+        char *ftext = *fixture ? tu_read_file(fixture, &flen) : strdup(rg_builtin_config("takeoff"));
         assert_non_null(ftext);
         if (!*fixture)
             flen = strlen(ftext);
@@ -711,7 +621,7 @@ static size_t make_files(const char *spec, const char *dir, char *first, size_t 
             if (len > biggest)
                 biggest = len;
         } else {
-            spit(path, text, len);
+            tu_write_file(path, text, len);
             if (len > biggest)
                 biggest = len;
             free(text);
@@ -795,7 +705,7 @@ static int run_case(int i, int *ran, int *known)
         if (wrapper && *wrapper && c->file[0] == '@' &&
             (strncmp(c->file, "@engines:1000000", 16) == 0 || strncmp(c->file, "@segments:", 10) == 0 ||
              strncmp(c->file, "@sparse:", 8) == 0)) {
-            remove_tree(dir);
+            tu_remove_tree(dir);
             return 0;
         }
         make_files(c->file, dir, file, sizeof file);
@@ -808,7 +718,7 @@ static int run_case(int i, int *ran, int *known)
     tool_path(bin, sizeof bin, c->tool);
     argv[0] = bin;
     split_args(args, argv + 1, 120);
-    run r = run_tool(argv);
+    tu_result r = run_tool(argv);
     (*ran)++;
     char *after = snapshot(dir), *fx_after = snapshot(fx_dir);
     const char *why = NULL;
@@ -841,11 +751,11 @@ static int run_case(int i, int *ran, int *known)
     if (why)
         print_message("FAIL bad_cases[%d] %s %s\n  %s\n  expected: %s\n  stderr: %s\n", i, c->tool, shown, why, want,
                       r.err);
-    run_free(&r);
+    tu_result_free(&r);
     free(before);
     free(after);
     free(fx_after);
-    remove_tree(dir);
+    tu_remove_tree(dir);
     return why != NULL;
 }
 
@@ -900,7 +810,7 @@ static void config_error_table_fails_cleanly_in_every_tool(void **state)
             int kind = config_error_text(c, &text, &len);
             assert_true(kind != CONFIG_BAD_CASE);
             if (kind == CONFIG_TEXT)
-                spit(file, text, len);
+                tu_write_file(file, text, len);
             else if (kind == CONFIG_DIR)
                 assert_int_equal(mkdir(file, 0777), 0);
             free(text);
@@ -913,7 +823,7 @@ static void config_error_table_fails_cleanly_in_every_tool(void **state)
             tool_path(bin, sizeof bin, tools[t][0]);
             argv[0] = bin;
             split_args(args, argv + 1, 60);
-            run r = run_tool(argv);
+            tu_result r = run_tool(argv);
             ran++;
             char *after = snapshot(dir);
             const char *why = r.signal ? "killed by a signal"
@@ -926,10 +836,10 @@ static void config_error_table_fails_cleanly_in_every_tool(void **state)
                               c->name, why, r.status, want, r.err);
                 failed++;
             }
-            run_free(&r);
+            tu_result_free(&r);
             free(before);
             free(after);
-            remove_tree(dir);
+            tu_remove_tree(dir);
         }
     }
     print_message("%d config error runs, %d failed\n", ran, failed);
@@ -1050,7 +960,7 @@ static void assert_no_nonfinite_text(const char *text, const char *what)
 }
 
 /* Runs simulate with a config file of text and extra args; returns the run, the CSV in *csv. */
-static run simulate_with(const char *name, const char *text, const char *extra, char **csv)
+static tu_result simulate_with(const char *name, const char *text, const char *extra, char **csv)
 {
     setup_once();
     char dir[1300], cfg[1400], out[1400], bin[1200], args[4096];
@@ -1058,18 +968,18 @@ static run simulate_with(const char *name, const char *text, const char *extra, 
     mkdir(dir, 0777);
     snprintf(cfg, sizeof cfg, "%s/config.json", dir);
     snprintf(out, sizeof out, "%s/out.csv", dir);
-    spit(cfg, text, strlen(text));
+    tu_write_file(cfg, text, strlen(text));
     snprintf(args, sizeof args, "--config %s --out %s %s", cfg, out, extra);
     char *argv[32];
     tool_path(bin, sizeof bin, "simulate");
     argv[0] = bin;
     split_args(args, argv + 1, 28);
-    run r = run_tool(argv);
-    *csv = slurp(out, NULL);
+    tu_result r = run_tool(argv);
+    *csv = tu_read_file(out, NULL);
     // And the same flight as JSON on stdout.
     snprintf(args, sizeof args, "--config %s --json %s", cfg, extra);
     split_args(args, argv + 1, 28);
-    run j = run_tool(argv);
+    tu_result j = run_tool(argv);
     free(r.out);
     r.out = j.out;
     free(j.err);
@@ -1081,7 +991,7 @@ static void simulate_nonfinite_flight_reports_the_event_without_inf_or_nan(void 
 {
     (void)state;
     char *csv;
-    run r = simulate_with("nonfinite", nonfinite_config, "--engines T1", &csv);
+    tu_result r = simulate_with("nonfinite", nonfinite_config, "--engines T1", &csv);
     assert_int_equal(r.signal, 0);
     assert_int_equal(r.status, 0);
     assert_non_null(csv);
@@ -1093,7 +1003,7 @@ static void simulate_nonfinite_flight_reports_the_event_without_inf_or_nan(void 
     assert_non_null(j);
     cJSON_Delete(j);
     free(csv);
-    run_free(&r);
+    tu_result_free(&r);
 }
 
 /* An infinite acceleration from the start (1e300 N on 1e-300 kg): the first step is not finite,
@@ -1109,7 +1019,7 @@ static void simulate_infinite_acceleration_prints_no_inf(void **state)
 {
     (void)state;
     char *csv;
-    run r = simulate_with("infinite", infinite_config, "--engines M1D", &csv);
+    tu_result r = simulate_with("infinite", infinite_config, "--engines M1D", &csv);
     assert_int_equal(r.signal, 0);
     assert_int_equal(r.status, 0);
     assert_non_null(csv);
@@ -1119,7 +1029,7 @@ static void simulate_infinite_acceleration_prints_no_inf(void **state)
     if (p)
         fail_msg("simulate's CSV prints '%.20s' for an infinite derivative", p);
     free(csv);
-    run_free(&r);
+    tu_result_free(&r);
 }
 
 /* The paper's rocket pitched to 1.4 rad and pitching up at 0.5 rad/s, with a small yaw rate so
@@ -1140,7 +1050,7 @@ static void simulate_gimbal_lock_is_reported_without_inf_or_nan(void **state)
 {
     (void)state;
     char *csv;
-    run r = simulate_with("gimbal", gimbal_config, "--situation 1", &csv);
+    tu_result r = simulate_with("gimbal", gimbal_config, "--situation 1", &csv);
     assert_int_equal(r.signal, 0);
     assert_int_equal(r.status, 0);
     assert_non_null(csv);
@@ -1157,7 +1067,7 @@ static void simulate_gimbal_lock_is_reported_without_inf_or_nan(void **state)
     assert_true(fabs(cos(theta)) < 0.05 || fabs(theta) > 1.5);
     cJSON_Delete(j);
     free(csv);
-    run_free(&r);
+    tu_result_free(&r);
 }
 
 static const struct CMUnitTest tests[] = {

@@ -1,52 +1,14 @@
 /* The config parser: every error names the file and the key in one line; defaults; the paper's
  * numbers; distributions' nominal values and sampled moments. */
-#include <dirent.h>
 #include <math.h>
 #include <stdlib.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
-#include "runner.h"
+#include "testutil.h"
 #include "data/config_error_cases.h"
 #include "rocketgym/rocketgym.h"
 
 /* ---- helpers ---- */
-
-static char *make_temp_dir(char *buf, size_t len)
-{
-    snprintf(buf, len, "%s/../test-config-XXXXXX", RG_BIN_DIR);
-    if (!mkdtemp(buf))
-        fail_msg("mkdtemp %s failed", buf);
-    return buf;
-}
-
-/* Removes dir and what it holds (files and empty directories, one level). */
-static void remove_dir(const char *dir)
-{
-    DIR *d = opendir(dir);
-    if (!d)
-        return;
-    struct dirent *e;
-    char path[1024];
-    while ((e = readdir(d))) {
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-            continue;
-        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-        if (unlink(path) != 0)
-            rmdir(path);
-    }
-    closedir(d);
-    rmdir(dir);
-}
-
-static void write_file(const char *path, const char *text, size_t len)
-{
-    FILE *f = fopen(path, "wb");
-    if (!f)
-        fail_msg("cannot write %s", path);
-    assert_int_equal(fwrite(text, 1, len, f), len);
-    assert_int_equal(fclose(f), 0);
-}
 
 /* Materializes case c in dir; writes the path to give into path. */
 static void case_path(const config_error_case *c, const char *dir, char *path, size_t len)
@@ -63,7 +25,7 @@ static void case_path(const config_error_case *c, const char *dir, char *path, s
         snprintf(path, len, "%s/%s-missing.json", dir, c->name);
     } else {
         snprintf(path, len, "%s/%s.json", dir, c->name);
-        write_file(path, text, n);
+        tu_write_file(path, text, n);
     }
     free(text);
 }
@@ -110,7 +72,7 @@ static void config_errors_name_the_file_and_the_key(void **state)
     (void)state;
     char dir[1024];
     int bad = 0;
-    make_temp_dir(dir, sizeof dir);
+    tu_tmpdir(dir, sizeof dir, "config");
     for (int i = 0; i < CONFIG_ERROR_CASE_COUNT; i++) {
         const config_error_case *c = &config_error_cases[i];
         char path[1200], err[RG_ERRLEN];
@@ -125,7 +87,7 @@ static void config_errors_name_the_file_and_the_key(void **state)
         }
         rg_model_free(m);
     }
-    remove_dir(dir);
+    tu_remove_tree(dir);
     if (bad)
         fail_msg("%d of %d config error cases gave the wrong message", bad, CONFIG_ERROR_CASE_COUNT);
 }
@@ -240,26 +202,26 @@ static void config_over_the_size_limit_is_refused(void **state)
 {
     (void)state;
     char dir[1024], path[1200], err[RG_ERRLEN];
-    make_temp_dir(dir, sizeof dir);
+    tu_tmpdir(dir, sizeof dir, "config");
     snprintf(path, sizeof path, "%s/big.json", dir);
     // A valid config padded with white space past the limit.
     size_t base = strlen(config_error_base), n = RG_MAX_CONFIG_BYTES + 1;
     char *text = malloc(n);
     memcpy(text, config_error_base, base);
     memset(text + base, ' ', n - base);
-    write_file(path, text, n);
+    tu_write_file(path, text, n);
     rg_model *m = NULL;
     assert_int_equal(rg_model_load(path, &m, err, sizeof err), RG_ELIMIT);
     assert_null(m);
     assert_true(message_ok(err, path, "file is 1048577 bytes, over the limit"));
     assert_int_equal(rg_model_parse(text, n, "big", &m, err, sizeof err), RG_ELIMIT);
     // At the limit it loads.
-    write_file(path, text, n - 1);
+    tu_write_file(path, text, n - 1);
     if (rg_model_load(path, &m, err, sizeof err))
         fail_msg("%s", err);
     rg_model_free(m);
     free(text);
-    remove_dir(dir);
+    tu_remove_tree(dir);
 }
 
 /* ---- values and defaults ---- */

@@ -3,7 +3,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "runner.h"
+#include "testutil.h"
 #include "rocketgym/env.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
@@ -11,28 +11,13 @@
 
 #define MAX_OBS 64
 
-#define CHECK(cond, ...)                                                                             \
-    do {                                                                                             \
-        if (!(cond))                                                                                 \
-            fail_msg(__VA_ARGS__);                                                                   \
-    } while (0)
-
-static rg_model *load(const char *spec)
-{
-    char err[RG_ERRLEN];
-    rg_model *m = NULL;
-    int rc = rg_model_load(spec, &m, err, sizeof err);
-    CHECK(rc == RG_OK && m, "rg_model_load(%s): %d %s", spec, rc, err);
-    return m;
-}
-
 /* Parses builtin config `name` with the text `from` replaced by `to`. */
 static rg_model *load_edited_config(const char *name, const char *from, const char *to)
 {
     const char *src = rg_builtin_config(name);
-    CHECK(src != NULL, "no builtin %s config", name);
+    TU_CHECK(src != NULL, "no builtin %s config", name);
     const char *at = strstr(src, from);
-    CHECK(at != NULL, "'%s' not in the takeoff config", from);
+    TU_CHECK(at != NULL, "'%s' not in the takeoff config", from);
     size_t pre = (size_t)(at - src), flen = strlen(from), tlen = strlen(to), len = strlen(src) - flen + tlen;
     char *text = malloc(len + 1);
     assert_non_null(text);
@@ -43,20 +28,11 @@ static rg_model *load_edited_config(const char *name, const char *from, const ch
     rg_model *m = NULL;
     int rc = rg_model_parse(text, len, "edited-takeoff", &m, err, sizeof err);
     free(text);
-    CHECK(rc == RG_OK && m, "rg_model_parse: %d %s", rc, err);
+    TU_CHECK(rc == RG_OK && m, "rg_model_parse: %d %s", rc, err);
     return m;
 }
 
 static rg_model *load_edited(const char *from, const char *to) { return load_edited_config("takeoff", from, to); }
-
-static rg_env *make_env(const rg_model *m)
-{
-    char err[RG_ERRLEN];
-    rg_env *env = NULL;
-    int rc = rg_env_create(m, &env, err, sizeof err);
-    CHECK(rc == RG_OK && env, "rg_env_create: %d %s", rc, err);
-    return env;
-}
 
 static int obs_index(const rg_model *m, const char *name)
 {
@@ -118,10 +94,10 @@ static int run_episode(rg_env *env, int pol, uint64_t *s, float *o, double *rewa
     while (!*te && !*tr) {
         float r;
         int rc = rg_env_step(env, policy(pol, m, o, s), o, &r, te, tr, info);
-        CHECK(rc == RG_OK, "rg_env_step: %d", rc);
+        TU_CHECK(rc == RG_OK, "rg_env_step: %d", rc);
         fsum += r;
         n++;
-        CHECK(n <= 10000, "episode never ends");
+        TU_CHECK(n <= 10000, "episode never ends");
     }
     if (reward_sum)
         *reward_sum = (double)fsum;
@@ -134,7 +110,7 @@ static int run_episode(rg_env *env, int pol, uint64_t *s, float *o, double *rewa
  * end: observations, rewards and flags. */
 static void record(const rg_model *m, uint64_t seed, int n, float *obs, float *rew, uint8_t *flags)
 {
-    rg_env *env = make_env(m);
+    rg_env *env = tu_make_env(m);
     int os = rg_obs_size(m);
     float o[MAX_OBS];
     uint64_t s = 99;
@@ -156,7 +132,7 @@ static void env_same_seed_gives_bitwise_identical_trajectories(void **state)
     (void)state;
     const char *specs[] = {"builtin:takeoff", "builtin:takeoff-hard"};
     for (int c = 0; c < 2; c++) {
-        rg_model *m = load(specs[c]);
+        rg_model *m = tu_load_model(specs[c]);
         const int n = 600;
         size_t os = (size_t)rg_obs_size(m), no = (size_t)(n + 1) * os;
         float *oa = malloc(no * sizeof(float)), *ob = malloc(no * sizeof(float)), *oc = malloc(no * sizeof(float));
@@ -168,12 +144,13 @@ static void env_same_seed_gives_bitwise_identical_trajectories(void **state)
         int ends = 0;
         for (int t = 0; t < n; t++)
             ends += fa[t] != 0;
-        CHECK(ends >= 3, "%s: only %d episodes ended in %d steps; the test must cross resets", specs[c], ends, n);
+        TU_CHECK(ends >= 3, "%s: only %d episodes ended in %d steps; the test must cross resets", specs[c], ends, n);
         assert_memory_equal(oa, ob, no * sizeof(float));
         assert_memory_equal(ra, rb, sizeof ra);
         assert_memory_equal(fa, fb, sizeof fa);
-        CHECK(memcmp(oa, oc, os * sizeof(float)) != 0, "%s: seeds 12345 and 12346 give the same first obs", specs[c]);
-        CHECK(memcmp(ra, rc, sizeof ra) != 0, "%s: seeds 12345 and 12346 give the same rewards", specs[c]);
+        TU_CHECK(memcmp(oa, oc, os * sizeof(float)) != 0, "%s: seeds 12345 and 12346 give the same first obs",
+                 specs[c]);
+        TU_CHECK(memcmp(ra, rc, sizeof ra) != 0, "%s: seeds 12345 and 12346 give the same rewards", specs[c]);
         free(oa);
         free(ob);
         free(oc);
@@ -181,22 +158,11 @@ static void env_same_seed_gives_bitwise_identical_trajectories(void **state)
     }
 }
 
-static int infos_equal(const rg_info *a, const rg_info *b)
-{
-    return memcmp(&a->altitude, &b->altitude, sizeof(double)) == 0 &&
-           memcmp(&a->max_altitude, &b->max_altitude, sizeof(double)) == 0 &&
-           memcmp(&a->time, &b->time, sizeof(double)) == 0 && memcmp(&a->tilt, &b->tilt, sizeof(double)) == 0 &&
-           memcmp(&a->bound, &b->bound, sizeof(double)) == 0 &&
-           memcmp(&a->horizon, &b->horizon, sizeof(double)) == 0 &&
-           memcmp(&a->episode_return, &b->episode_return, sizeof(double)) == 0 && a->fired == b->fired &&
-           a->steps == b->steps && a->failure == b->failure && a->episodes == b->episodes;
-}
-
 static void env_invalid_action_is_erange_and_leaves_the_state_untouched(void **state)
 {
     (void)state;
-    rg_model *m = load("builtin:takeoff-hard");
-    rg_env *env = make_env(m), *ref = make_env(m);
+    rg_model *m = tu_load_model("builtin:takeoff-hard");
+    rg_env *env = tu_make_env(m), *ref = tu_make_env(m);
     int os = rg_obs_size(m), count = rg_action_count(m);
     assert_int_equal(count, 16);
     float o[MAX_OBS], oref[MAX_OBS];
@@ -220,18 +186,18 @@ static void env_invalid_action_is_erange_and_leaves_the_state_untouched(void **s
         float r = -5.0f;
         uint8_t te = 9, tr = 9;
         int rc = rg_env_step(env, bad[k], junk, &r, &te, &tr, NULL);
-        CHECK(rc == RG_ERANGE, "action %d: got %d, want RG_ERANGE", (int)bad[k], rc);
+        TU_CHECK(rc == RG_ERANGE, "action %d: got %d, want RG_ERANGE", (int)bad[k], rc);
         for (int j = 0; j < os; j++)
-            CHECK(junk[j] == -777.0f, "action %d wrote obs[%d]", (int)bad[k], j);
-        CHECK(r == -5.0f && te == 9 && tr == 9, "action %d wrote reward or flags", (int)bad[k]);
+            TU_CHECK(junk[j] == -777.0f, "action %d wrote obs[%d]", (int)bad[k], j);
+        TU_CHECK(r == -5.0f && te == 9 && tr == 9, "action %d wrote reward or flags", (int)bad[k]);
         double out[64];
-        CHECK(rg_env_step_flat(env, bad[k], junk, out) == RG_ERANGE, "flat step accepts action %d", (int)bad[k]);
+        TU_CHECK(rg_env_step_flat(env, bad[k], junk, out) == RG_ERANGE, "flat step accepts action %d", (int)bad[k]);
     }
     assert_int_equal(rg_env_state(env, s1, &p1), RG_OK);
     assert_int_equal(rg_env_info(env, &i1), RG_OK);
     assert_memory_equal(s0, s1, sizeof s0);
     assert_memory_equal(&p0, &p1, sizeof p0);
-    CHECK(infos_equal(&i0, &i1), "an invalid action changed the info");
+    TU_CHECK(tu_infos_equal(&i0, &i1), "an invalid action changed the info");
     // The rest of the episode matches an env that never saw the invalid actions (PRNG, budgets).
     uint8_t te = 0, tr = 0, rte = 0, rtr = 0;
     for (int t = 0; t < 300; t++) {
@@ -256,8 +222,8 @@ static void env_invalid_action_is_erange_and_leaves_the_state_untouched(void **s
 static void env_step_before_reset_and_after_the_end_is_estate(void **state)
 {
     (void)state;
-    rg_model *m = load("builtin:takeoff");
-    rg_env *env = make_env(m);
+    rg_model *m = tu_load_model("builtin:takeoff");
+    rg_env *env = tu_make_env(m);
     float o[MAX_OBS];
     double st[12];
     rg_info info;
@@ -271,7 +237,7 @@ static void env_step_before_reset_and_after_the_end_is_estate(void **state)
     char err[RG_ERRLEN] = "";
     assert_int_equal(rg_env_create(NULL, &bad, err, sizeof err), RG_EINVAL);
     assert_null(bad);
-    CHECK(err[0] != 0, "rg_env_create(NULL) wrote no message");
+    TU_CHECK(err[0] != 0, "rg_env_create(NULL) wrote no message");
     // Both ways an episode ends: a failure (idle) and the horizon (PD law).
     const int pols[] = {POL_IDLE, POL_PD};
     int ended[2] = {0, 0};
@@ -289,16 +255,16 @@ static void env_step_before_reset_and_after_the_end_is_estate(void **state)
             assert_int_equal(rg_env_state(env, s0, NULL), RG_OK);
             float r = 3.0f;
             int rc = rg_env_step(env, 0, o, &r, &te, &tr, NULL);
-            CHECK(rc == RG_ESTATE, "step after the episode %s: got %d", which ? "truncated" : "terminated", rc);
+            TU_CHECK(rc == RG_ESTATE, "step after the episode %s: got %d", which ? "truncated" : "terminated", rc);
             assert_int_equal(rg_env_info(env, &after), RG_OK);
             assert_int_equal(rg_env_state(env, s1, NULL), RG_OK);
-            CHECK(infos_equal(&before, &after), "a refused step changed the info");
+            TU_CHECK(tu_infos_equal(&before, &after), "a refused step changed the info");
             assert_memory_equal(s0, s1, sizeof s0);
             // reset_next starts again.
             assert_int_equal(rg_env_reset_next(env, o, &info), RG_OK);
             assert_int_equal(rg_env_step(env, 0, o, NULL, NULL, NULL, NULL), RG_OK);
         }
-    CHECK(ended[0] && ended[1], "no terminated and truncated episodes seen (%d %d)", ended[0], ended[1]);
+    TU_CHECK(ended[0] && ended[1], "no terminated and truncated episodes seen (%d %d)", ended[0], ended[1]);
     rg_env_free(env);
     rg_model_free(m);
 }
@@ -306,11 +272,11 @@ static void env_step_before_reset_and_after_the_end_is_estate(void **state)
 static void env_truncated_return_is_the_final_altitude_and_failure_forfeits(void **state)
 {
     (void)state;
-    rg_model *m = load("builtin:takeoff");
+    rg_model *m = tu_load_model("builtin:takeoff");
     double pen = -1, cost = -1;
     assert_int_equal(rg_model_failure(m, &pen, &cost), RG_FAIL_FORFEIT);
     assert_true(cost == 0.0);
-    rg_env *env = make_env(m);
+    rg_env *env = tu_make_env(m);
     float o[MAX_OBS];
     int truncs = 0, fails = 0;
     for (uint64_t seed = 0; seed < 120; seed++) {
@@ -326,20 +292,20 @@ static void env_truncated_return_is_the_final_altitude_and_failure_forfeits(void
         if (tr) {
             truncs++;
             assert_int_equal(info.failure, RG_FAILURE_NONE);
-            CHECK(fabs(info.episode_return - info.altitude) <= 1e-9 * fabs(info.altitude) + 1e-9,
-                  "seed %d: return %.17g, final altitude %.17g", (int)seed, info.episode_return, info.altitude);
-            CHECK(fabs(fsum - info.altitude) <= tol, "seed %d: float reward sum %.9g, final altitude %.9g", (int)seed,
-                  fsum, info.altitude);
+            TU_CHECK(fabs(info.episode_return - info.altitude) <= 1e-9 * fabs(info.altitude) + 1e-9,
+                     "seed %d: return %.17g, final altitude %.17g", (int)seed, info.episode_return, info.altitude);
+            TU_CHECK(fabs(fsum - info.altitude) <= tol, "seed %d: float reward sum %.9g, final altitude %.9g",
+                     (int)seed, fsum, info.altitude);
         } else {
             fails++;
-            CHECK(info.failure != RG_FAILURE_NONE, "terminated without a failure reason");
-            CHECK(info.episode_return == 0.0, "seed %d: a failed episode's return is %.17g, want exactly 0",
-                  (int)seed, info.episode_return);
-            CHECK(fabs(fsum) <= 1e-5 * info.max_altitude + 1e-3, "seed %d: float reward sum %.9g of a failure",
-                  (int)seed, fsum);
+            TU_CHECK(info.failure != RG_FAILURE_NONE, "terminated without a failure reason");
+            TU_CHECK(info.episode_return == 0.0, "seed %d: a failed episode's return is %.17g, want exactly 0",
+                     (int)seed, info.episode_return);
+            TU_CHECK(fabs(fsum) <= 1e-5 * info.max_altitude + 1e-3, "seed %d: float reward sum %.9g of a failure",
+                     (int)seed, fsum);
         }
     }
-    CHECK(truncs >= 20 && fails >= 20, "too few of either outcome: %d truncated, %d failed", truncs, fails);
+    TU_CHECK(truncs >= 20 && fails >= 20, "too few of either outcome: %d truncated, %d failed", truncs, fails);
     rg_env_free(env);
     rg_model_free(m);
 }
@@ -347,13 +313,13 @@ static void env_truncated_return_is_the_final_altitude_and_failure_forfeits(void
 static void env_penalty_mode_charges_the_penalty_and_thruster_cost(void **state)
 {
     (void)state;
-    rg_model *base = load("builtin:takeoff");
+    rg_model *base = tu_load_model("builtin:takeoff");
     rg_model *pm = load_edited("\"failure\": \"forfeit\"",
                                "\"failure\": \"penalty\", \"failure_penalty\": 100, \"thruster_cost\": 0.25");
     double pen = 0, cost = 0;
     assert_int_equal(rg_model_failure(pm, &pen, &cost), RG_FAIL_PENALTY);
     assert_true(pen == 100.0 && cost == 0.25);
-    rg_env *a = make_env(base), *b = make_env(pm);
+    rg_env *a = tu_make_env(base), *b = tu_make_env(pm);
     float oa[MAX_OBS], ob[MAX_OBS];
     int fails = 0, fired_steps = 0;
     for (uint64_t seed = 0; seed < 40; seed++) {
@@ -377,19 +343,19 @@ static void env_penalty_mode_charges_the_penalty_and_thruster_cost(void **state)
             double gain = ib.altitude - alt_prev;
             double want = gain - 0.25 * n - (te ? 100.0 : 0.0);
             ret += want;
-            CHECK(fabs((double)rb - want) <= 1e-5 * fabs(want) + 1e-4,
-                  "seed %d step %d: reward %.9g, want gain %.9g - 0.25 x %d fired%s", (int)seed, ib.steps, (double)rb,
-                  gain, n, te ? " - 100" : "");
-            CHECK(fabs(ib.episode_return - ret) <= 1e-9 * fabs(ret) + 1e-9, "return %.17g, want %.17g",
-                  ib.episode_return, ret);
+            TU_CHECK(fabs((double)rb - want) <= 1e-5 * fabs(want) + 1e-4,
+                     "seed %d step %d: reward %.9g, want gain %.9g - 0.25 x %d fired%s", (int)seed, ib.steps,
+                     (double)rb, gain, n, te ? " - 100" : "");
+            TU_CHECK(fabs(ib.episode_return - ret) <= 1e-9 * fabs(ret) + 1e-9, "return %.17g, want %.17g",
+                     ib.episode_return, ret);
             if (!te)
-                CHECK(fabs((double)ra - gain) <= 1e-5 * fabs(gain) + 1e-4, "base reward %.9g, gain %.9g", (double)ra,
-                      gain);
+                TU_CHECK(fabs((double)ra - gain) <= 1e-5 * fabs(gain) + 1e-4, "base reward %.9g, gain %.9g", (double)ra,
+                         gain);
             alt_prev = ib.altitude;
         }
         fails += te;
     }
-    CHECK(fails >= 10 && fired_steps > 100, "too few failures (%d) or firings (%d) to check", fails, fired_steps);
+    TU_CHECK(fails >= 10 && fired_steps > 100, "too few failures (%d) or firings (%d) to check", fails, fired_steps);
     rg_env_free(a);
     rg_env_free(b);
     rg_model_free(base);
@@ -399,8 +365,8 @@ static void env_penalty_mode_charges_the_penalty_and_thruster_cost(void **state)
 static void env_horizon_is_within_8_to_11_s_and_bound_is_half_a_t_squared(void **state)
 {
     (void)state;
-    rg_model *m = load("builtin:takeoff");
-    rg_env *env = make_env(m);
+    rg_model *m = tu_load_model("builtin:takeoff");
+    rg_env *env = tu_make_env(m);
     float o[MAX_OBS];
     double dt = rg_model_dt(m);
     int lo = 1 << 30, hi = 0;
@@ -414,16 +380,16 @@ static void env_horizon_is_within_8_to_11_s_and_bound_is_half_a_t_squared(void *
         double st[12];
         assert_int_equal(rg_env_state(env, st, &p), RG_OK);
         int hs = (int)lround(info.horizon / dt);
-        CHECK(hs >= 80 && hs <= 110, "horizon %g s = %d steps outside [80, 110]", info.horizon, hs);
-        CHECK(fabs(info.horizon - hs * dt) <= 1e-12, "horizon %.17g is not a whole number of steps", info.horizon);
-        CHECK(p.duration >= 8.0 && p.duration <= 11.0, "duration %g outside [8, 11]", p.duration);
-        CHECK(fabs(p.duration - info.horizon) <= dt / 2 + 1e-12, "horizon %g far from duration %g", info.horizon,
-              p.duration);
+        TU_CHECK(hs >= 80 && hs <= 110, "horizon %g s = %d steps outside [80, 110]", info.horizon, hs);
+        TU_CHECK(fabs(info.horizon - hs * dt) <= 1e-12, "horizon %.17g is not a whole number of steps", info.horizon);
+        TU_CHECK(p.duration >= 8.0 && p.duration <= 11.0, "duration %g outside [8, 11]", p.duration);
+        TU_CHECK(fabs(p.duration - info.horizon) <= dt / 2 + 1e-12, "horizon %g far from duration %g", info.horizon,
+                 p.duration);
         lo = hs < lo ? hs : lo;
         hi = hs > hi ? hs : hi;
         double a = p.force[0][0] / p.mass - p.gravity;
         double want = a > 0 ? 0.5 * a * info.horizon * info.horizon : 0.0;
-        CHECK(fabs(info.bound - want) <= 1e-12 * want + 1e-12, "bound %.17g, want %.17g", info.bound, want);
+        TU_CHECK(fabs(info.bound - want) <= 1e-12 * want + 1e-12, "bound %.17g, want %.17g", info.bound, want);
         assert_true(o[time_left] == 1.0f);
         if (ep < 100) {
             // The PD law survives, so the episode runs to the horizon exactly.
@@ -431,19 +397,19 @@ static void env_horizon_is_within_8_to_11_s_and_bound_is_half_a_t_squared(void *
             uint8_t te, tr;
             int n = run_episode(env, POL_PD, &s, o, NULL, &te, &tr, &info);
             if (tr) {
-                CHECK(n == hs, "truncated after %d steps, horizon %d", n, hs);
+                TU_CHECK(n == hs, "truncated after %d steps, horizon %d", n, hs);
                 assert_true(o[time_left] == 0.0f);
             } else {
-                CHECK(n < hs, "terminated at step %d past the horizon %d", n, hs);
+                TU_CHECK(n < hs, "terminated at step %d past the horizon %d", n, hs);
             }
         }
     }
-    CHECK(lo <= 83 && hi >= 107, "horizons cover only [%d, %d] steps of [80, 110]", lo, hi);
+    TU_CHECK(lo <= 83 && hi >= 107, "horizons cover only [%d, %d] steps of [80, 110]", lo, hi);
     rg_env_free(env);
 
     // A rocket too heavy to lift off on Earth: the bound is 0 there, and it sits on the pad.
     rg_model *heavy = load_edited("\"mass\": {\"triangular\": [400, 1000, 2000]}", "\"mass\": 3000");
-    env = make_env(heavy);
+    env = tu_make_env(heavy);
     int zero = 0, pos = 0;
     for (int ep = 0; ep < 60; ep++) {
         if (ep == 0)
@@ -455,19 +421,19 @@ static void env_horizon_is_within_8_to_11_s_and_bound_is_half_a_t_squared(void *
         assert_int_equal(rg_env_state(env, st, &p), RG_OK);
         if (p.force[0][0] / p.mass < p.gravity) {
             zero++;
-            CHECK(info.bound == 0.0, "thrust/weight %g < 1 but bound %g", p.force[0][0] / (p.mass * p.gravity),
-                  info.bound);
+            TU_CHECK(info.bound == 0.0, "thrust/weight %g < 1 but bound %g", p.force[0][0] / (p.mass * p.gravity),
+                     info.bound);
             uint64_t s = 0;
             uint8_t te, tr;
             run_episode(env, POL_PD, &s, o, NULL, &te, &tr, &info);
-            CHECK(info.max_altitude == 0.0 && info.episode_return == 0.0, "a rocket below weight rose to %g",
-                  info.max_altitude);
+            TU_CHECK(info.max_altitude == 0.0 && info.episode_return == 0.0, "a rocket below weight rose to %g",
+                     info.max_altitude);
         } else {
             pos++;
-            CHECK(info.bound > 0.0, "thrust/weight > 1 but bound %g", info.bound);
+            TU_CHECK(info.bound > 0.0, "thrust/weight > 1 but bound %g", info.bound);
         }
     }
-    CHECK(zero >= 5 && pos >= 5, "zero-bound %d and positive-bound %d episodes", zero, pos);
+    TU_CHECK(zero >= 5 && pos >= 5, "zero-bound %d and positive-bound %d episodes", zero, pos);
     rg_env_free(env);
     rg_model_free(heavy);
     rg_model_free(m);
@@ -476,8 +442,8 @@ static void env_horizon_is_within_8_to_11_s_and_bound_is_half_a_t_squared(void *
 static void env_sampled_parameters_have_the_configured_moments(void **state)
 {
     (void)state;
-    rg_model *m = load("builtin:takeoff");
-    rg_env *env = make_env(m);
+    rg_model *m = tu_load_model("builtin:takeoff");
+    rg_env *env = tu_make_env(m);
     float o[MAX_OBS];
     const int n = 30000;
     double sm = 0, sm2 = 0, sf = 0, sf2 = 0, st1 = 0, st3 = 0, spsi = 0, spsi2 = 0;
@@ -490,8 +456,8 @@ static void env_sampled_parameters_have_the_configured_moments(void **state)
         double s[12];
         rg_params p;
         assert_int_equal(rg_env_state(env, s, &p), RG_OK);
-        CHECK(p.mass >= 400 && p.mass <= 2000, "mass %g", p.mass);
-        CHECK(p.force[0][0] >= 19000 && p.force[0][0] <= 23000, "M1D force %g", p.force[0][0]);
+        TU_CHECK(p.mass >= 400 && p.mass <= 2000, "mass %g", p.mass);
+        TU_CHECK(p.force[0][0] >= 19000 && p.force[0][0] <= 23000, "M1D force %g", p.force[0][0]);
         sm += p.mass;
         sm2 += p.mass * p.mass;
         sf += p.force[0][0];
@@ -500,39 +466,39 @@ static void env_sampled_parameters_have_the_configured_moments(void **state)
         st3 += p.force[3][1];
         spsi += s[RG_PSI];
         spsi2 += s[RG_PSI] * s[RG_PSI];
-        CHECK(s[RG_PSI] >= -0.1 && s[RG_PSI] <= 0.1 && (double)o[RG_PSI] == (double)(float)s[RG_PSI], "psi0 %g",
-              s[RG_PSI]);
+        TU_CHECK(s[RG_PSI] >= -0.1 && s[RG_PSI] <= 0.1 && (double)o[RG_PSI] == (double)(float)s[RG_PSI], "psi0 %g",
+                 s[RG_PSI]);
         int found = 0;
         for (int j = 0; j < 3; j++)
             if (p.gravity == gv[j]) {
                 g[j]++;
                 found = 1;
             }
-        CHECK(found, "gravity %.17g is none of the choices", p.gravity);
+        TU_CHECK(found, "gravity %.17g is none of the choices", p.gravity);
     }
     // Triangular(a, b, c): mean (a+b+c)/3, variance (a^2+b^2+c^2-ab-ac-bc)/18.
     double mm = sm / n, mf = sf / n;
     double vm = (400.0 * 400 + 1000.0 * 1000 + 2000.0 * 2000 - 400.0 * 1000 - 400.0 * 2000 - 1000.0 * 2000) / 18;
     double vf = (19000.0 * 19000 + 21000.0 * 21000 + 23000.0 * 23000 - 19000.0 * 21000 - 19000.0 * 23000 -
                  21000.0 * 23000) / 18;
-    CHECK(fabs(mm - 3400.0 / 3) < 5 * sqrt(vm / n), "mass mean %g, want %g +- %g", mm, 3400.0 / 3, 5 * sqrt(vm / n));
-    CHECK(fabs(mf - 21000) < 5 * sqrt(vf / n), "M1D mean %g, want 21000 +- %g", mf, 5 * sqrt(vf / n));
-    CHECK(fabs((sm2 / n - mm * mm) / vm - 1) < 0.05, "mass variance %g, want %g", sm2 / n - mm * mm, vm);
-    CHECK(fabs((sf2 / n - mf * mf) / vf - 1) < 0.05, "M1D variance %g, want %g", sf2 / n - mf * mf, vf);
-    CHECK(fabs(st1 / n - 1250) < 5 * sqrt(10416.7 / n), "T1 mean %g, want 1250", st1 / n);
-    CHECK(fabs(st3 / n + 1250) < 5 * sqrt(10416.7 / n), "T3 mean %g, want -1250", st3 / n);
-    CHECK(fabs(spsi / n) < 5 * sqrt(0.01 / 3 / n), "psi0 mean %g, want 0", spsi / n);
-    CHECK(fabs(spsi2 / n / (0.01 / 3) - 1) < 0.05, "psi0 variance %g, want %g", spsi2 / n, 0.01 / 3);
+    TU_CHECK(fabs(mm - 3400.0 / 3) < 5 * sqrt(vm / n), "mass mean %g, want %g +- %g", mm, 3400.0 / 3, 5 * sqrt(vm / n));
+    TU_CHECK(fabs(mf - 21000) < 5 * sqrt(vf / n), "M1D mean %g, want 21000 +- %g", mf, 5 * sqrt(vf / n));
+    TU_CHECK(fabs((sm2 / n - mm * mm) / vm - 1) < 0.05, "mass variance %g, want %g", sm2 / n - mm * mm, vm);
+    TU_CHECK(fabs((sf2 / n - mf * mf) / vf - 1) < 0.05, "M1D variance %g, want %g", sf2 / n - mf * mf, vf);
+    TU_CHECK(fabs(st1 / n - 1250) < 5 * sqrt(10416.7 / n), "T1 mean %g, want 1250", st1 / n);
+    TU_CHECK(fabs(st3 / n + 1250) < 5 * sqrt(10416.7 / n), "T3 mean %g, want -1250", st3 / n);
+    TU_CHECK(fabs(spsi / n) < 5 * sqrt(0.01 / 3 / n), "psi0 mean %g, want 0", spsi / n);
+    TU_CHECK(fabs(spsi2 / n / (0.01 / 3) - 1) < 0.05, "psi0 variance %g, want %g", spsi2 / n, 0.01 / 3);
     for (int j = 0; j < 3; j++)
-        CHECK(fabs((double)g[j] / n - 1.0 / 3) < 5 * sqrt(2.0 / 9 / n), "gravity %g drawn %d of %d times", gv[j],
-              g[j], n);
+        TU_CHECK(fabs((double)g[j] / n - 1.0 / 3) < 5 * sqrt(2.0 / 9 / n), "gravity %g drawn %d of %d times", gv[j],
+                 g[j], n);
     rg_env_free(env);
     rg_model_free(m);
 }
 
 static double policy_ratio(const rg_model *m, int pol, int episodes, double *success)
 {
-    rg_env *env = make_env(m);
+    rg_env *env = tu_make_env(m);
     float o[MAX_OBS];
     double ret = 0, bound = 0;
     int ok = 0;
@@ -554,21 +520,21 @@ static double policy_ratio(const rg_model *m, int pol, int episodes, double *suc
 static void env_pd_law_reaches_the_bound_and_idle_does_not(void **state)
 {
     (void)state;
-    rg_model *m = load("builtin:takeoff");
+    rg_model *m = tu_load_model("builtin:takeoff");
     double spd, sidle;
     double pd = policy_ratio(m, POL_PD, 200, &spd);
     double idle = policy_ratio(m, POL_IDLE, 200, &sidle);
     print_message("PD: return/bound %.4f, success %.3f; idle: %.4f, success %.3f\n", pd, spd, idle, sidle);
-    CHECK(pd >= 0.98, "PD law: mean return / mean bound %.4f < 0.98 (success %.3f)", pd, spd);
-    CHECK(pd <= 1.0 + 1e-9, "PD law beats the bound: %.6f", pd);
-    CHECK(idle < 0.5, "idle policy: mean return / mean bound %.4f >= 0.5", idle);
+    TU_CHECK(pd >= 0.98, "PD law: mean return / mean bound %.4f < 0.98 (success %.3f)", pd, spd);
+    TU_CHECK(pd <= 1.0 + 1e-9, "PD law beats the bound: %.6f", pd);
+    TU_CHECK(idle < 0.5, "idle policy: mean return / mean bound %.4f >= 0.5", idle);
     rg_model_free(m);
 }
 
 static void env_hard_budgets_are_observed_deplete_and_stop_the_thruster(void **state)
 {
     (void)state;
-    rg_model *m = load("builtin:takeoff-hard");
+    rg_model *m = tu_load_model("builtin:takeoff-hard");
     int os = rg_obs_size(m);
     assert_int_equal(os, 22);
     assert_int_equal(rg_action_bits(m), 4);
@@ -576,12 +542,12 @@ static void env_hard_budgets_are_observed_deplete_and_stop_the_thruster(void **s
         double lo, hi;
         assert_int_equal(rg_obs_bounds(m, 18 + k, &lo, &hi), RG_OK);
         assert_true(lo == 0.0 && hi == 1.0);
-        CHECK(rg_obs_name(m, 18 + k) != NULL, "budget element %d has no name", k);
+        TU_CHECK(rg_obs_name(m, 18 + k) != NULL, "budget element %d has no name", k);
     }
     assert_null(rg_obs_name(m, os));
     rg_model *mc = load_edited_config("takeoff-hard", "\"failure\": \"forfeit\"",
                                       "\"failure\": \"forfeit\", \"thruster_cost\": 0.5");
-    rg_env *env = make_env(m), *ec = make_env(mc);
+    rg_env *env = tu_make_env(m), *ec = tu_make_env(mc);
     float o[MAX_OBS], oc[MAX_OBS];
     double dt = rg_model_dt(m);
     int checked = 0;
@@ -609,9 +575,9 @@ static void env_hard_budgets_are_observed_deplete_and_stop_the_thruster(void **s
             // The cost is charged per thruster that fired, not per bit requested.
             int nfired = __builtin_popcount(info.fired & ~rg_model_always_on_mask(m));
             if (!te)
-                CHECK(fabs((double)rc - ((double)r - 0.5 * nfired)) < 1e-4,
-                      "seed %d step %d: reward with cost %g, without %g, %d thrusters fired", (int)seed, t + 1,
-                      (double)rc, (double)r, nfired);
+                TU_CHECK(fabs((double)rc - ((double)r - 0.5 * nfired)) < 1e-4,
+                         "seed %d step %d: reward with cost %g, without %g, %d thrusters fired", (int)seed, t + 1,
+                         (double)rc, (double)r, nfired);
             uint32_t want = rg_model_always_on_mask(m);
             for (int k = 0; k < 4; k++) {
                 int e = rg_action_engine(m, k);
@@ -622,26 +588,27 @@ static void env_hard_budgets_are_observed_deplete_and_stop_the_thruster(void **s
                 }
                 double left = p.budget[e] - fires[k] * dt;
                 left = left < 0 ? 0 : left;
-                CHECK(fabs((double)o[18 + k] - left / p.budget[e]) < 1e-6, "seed %d step %d bit %d: budget %g, want %g",
-                      (int)seed, t + 1, k, (double)o[18 + k], left / p.budget[e]);
+                TU_CHECK(fabs((double)o[18 + k] - left / p.budget[e]) < 1e-6,
+                         "seed %d step %d bit %d: budget %g, want %g", (int)seed, t + 1, k, (double)o[18 + k],
+                         left / p.budget[e]);
                 if (fire)
-                    CHECK(o[18 + k] < prev[18 + k], "budget %d did not decrease when it fired", k);
+                    TU_CHECK(o[18 + k] < prev[18 + k], "budget %d did not decrease when it fired", k);
                 else
-                    CHECK(o[18 + k] == prev[18 + k], "budget %d changed without firing", k);
+                    TU_CHECK(o[18 + k] == prev[18 + k], "budget %d changed without firing", k);
             }
-            CHECK(info.fired == want, "seed %d step %d action %d: fired 0x%x, want 0x%x", (int)seed, t + 1, (int)a,
-                  info.fired, want);
+            TU_CHECK(info.fired == want, "seed %d step %d action %d: fired 0x%x, want 0x%x", (int)seed, t + 1, (int)a,
+                     info.fired, want);
         }
         if (t >= 75) {
             for (int k = 0; k < 4; k++)
-                CHECK(o[18 + k] == 0.0f, "budget %d is %g after %d firings of a 3 s budget", k, (double)o[18 + k],
-                      fires[k]);
+                TU_CHECK(o[18 + k] == 0.0f, "budget %d is %g after %d firings of a 3 s budget", k, (double)o[18 + k],
+                         fires[k]);
             assert_int_equal(fires[0], 30);
             assert_int_equal(fires[1], 30);
             checked++;
         }
     }
-    CHECK(checked == 3, "only %d episodes lasted long enough to exhaust the budgets", checked);
+    TU_CHECK(checked == 3, "only %d episodes lasted long enough to exhaust the budgets", checked);
     rg_env_free(env);
     rg_env_free(ec);
     rg_model_free(m);
@@ -653,12 +620,12 @@ static void env_info_tilt_fired_and_time_match_the_state(void **state)
     (void)state;
     const char *specs[] = {"builtin:takeoff", "builtin:takeoff-hard"};
     for (int c = 0; c < 2; c++) {
-        rg_model *m = load(specs[c]);
-        rg_env *env = make_env(m);
+        rg_model *m = tu_load_model(specs[c]);
+        rg_env *env = tu_make_env(m);
         float o[MAX_OBS];
         double dt = rg_model_dt(m);
         uint32_t on = rg_model_always_on_mask(m);
-        CHECK(on == 1u, "%s: M1D (engine 0) should be the always-on engine, mask 0x%x", specs[c], on);
+        TU_CHECK(on == 1u, "%s: M1D (engine 0) should be the always-on engine, mask 0x%x", specs[c], on);
         uint64_t s = 5;
         int steps = 0, tilted = 0;
         rg_info info;
@@ -666,8 +633,8 @@ static void env_info_tilt_fired_and_time_match_the_state(void **state)
         for (int ep = 0; ep < 30; ep++) {
             if (ep)
                 assert_int_equal(rg_env_reset_next(env, o, &info), RG_OK);
-            CHECK(info.episodes == ep + 1, "episodes %d after %d resets", info.episodes, ep + 1);
-            CHECK(info.steps == 0 && info.time == 0.0 && info.fired == 0 && info.failure == 0, "fresh info");
+            TU_CHECK(info.episodes == ep + 1, "episodes %d after %d resets", info.episodes, ep + 1);
+            TU_CHECK(info.steps == 0 && info.time == 0.0 && info.fired == 0 && info.failure == 0, "fresh info");
             double bound = info.bound, horizon = info.horizon, maxalt = 0, ret = 0;
             uint8_t te = 0, tr = 0;
             while (!te && !tr) {
@@ -676,43 +643,43 @@ static void env_info_tilt_fired_and_time_match_the_state(void **state)
                 assert_int_equal(rg_env_step(env, a, o, &r, &te, &tr, &info), RG_OK);
                 rg_info again;
                 assert_int_equal(rg_env_info(env, &again), RG_OK);
-                CHECK(infos_equal(&info, &again), "rg_env_info differs from the step's info");
+                TU_CHECK(tu_infos_equal(&info, &again), "rg_env_info differs from the step's info");
                 double st[12];
                 rg_params p;
                 assert_int_equal(rg_env_state(env, st, &p), RG_OK);
                 steps++;
                 double tilt = acos(cos(st[RG_PSI]) * cos(st[RG_THETA]));
-                CHECK(fabs(info.tilt - tilt) <= 1e-7, "tilt %.17g, acos(cos psi cos theta) %.17g", info.tilt, tilt);
-                CHECK(fabs(info.tilt - rg_tilt(st)) <= 1e-7, "tilt %.17g, rg_tilt %.17g", info.tilt, rg_tilt(st));
+                TU_CHECK(fabs(info.tilt - tilt) <= 1e-7, "tilt %.17g, acos(cos psi cos theta) %.17g", info.tilt, tilt);
+                TU_CHECK(fabs(info.tilt - rg_tilt(st)) <= 1e-7, "tilt %.17g, rg_tilt %.17g", info.tilt, rg_tilt(st));
                 tilted += info.tilt > 0.05;
                 uint32_t want = on;
                 for (int k = 0; k < rg_action_bits(m); k++)
                     if ((a >> k) & 1)
                         want |= 1u << rg_action_engine(m, k);
                 if (c == 0) // unlimited budgets: every requested thruster fires
-                    CHECK(info.fired == want, "fired 0x%x, want 0x%x", info.fired, want);
+                    TU_CHECK(info.fired == want, "fired 0x%x, want 0x%x", info.fired, want);
                 else
-                    CHECK((info.fired & on) == on && (info.fired & ~want) == 0, "fired 0x%x, requested 0x%x",
-                          info.fired, want);
-                CHECK(info.time == info.steps * dt, "time %.17g, steps %d x dt %g", info.time, info.steps, dt);
-                CHECK(info.altitude == st[RG_X], "altitude %.17g, state X %.17g", info.altitude, st[RG_X]);
+                    TU_CHECK((info.fired & on) == on && (info.fired & ~want) == 0, "fired 0x%x, requested 0x%x",
+                             info.fired, want);
+                TU_CHECK(info.time == info.steps * dt, "time %.17g, steps %d x dt %g", info.time, info.steps, dt);
+                TU_CHECK(info.altitude == st[RG_X], "altitude %.17g, state X %.17g", info.altitude, st[RG_X]);
                 maxalt = fmax(maxalt, st[RG_X]);
-                CHECK(info.max_altitude == maxalt, "max_altitude %.17g, want %.17g", info.max_altitude, maxalt);
-                CHECK(info.bound == bound && info.horizon == horizon, "bound or horizon changed mid-episode");
+                TU_CHECK(info.max_altitude == maxalt, "max_altitude %.17g, want %.17g", info.max_altitude, maxalt);
+                TU_CHECK(info.bound == bound && info.horizon == horizon, "bound or horizon changed mid-episode");
                 ret += (double)r;
                 if (te)
-                    CHECK(info.failure >= RG_FAILURE_TILT && info.failure <= RG_FAILURE_NONFINITE, "failure %d",
-                          info.failure);
+                    TU_CHECK(info.failure >= RG_FAILURE_TILT && info.failure <= RG_FAILURE_NONFINITE, "failure %d",
+                             info.failure);
                 else
                     assert_int_equal(info.failure, RG_FAILURE_NONE);
                 if (info.failure == RG_FAILURE_TILT)
-                    CHECK(info.tilt > p.tilt_limit, "tilt failure at tilt %g <= limit %g", info.tilt, p.tilt_limit);
+                    TU_CHECK(info.tilt > p.tilt_limit, "tilt failure at tilt %g <= limit %g", info.tilt, p.tilt_limit);
                 if (!te && !tr)
-                    CHECK(info.tilt <= p.tilt_limit + 1e-12, "tilt %g past the limit without failing", info.tilt);
+                    TU_CHECK(info.tilt <= p.tilt_limit + 1e-12, "tilt %g past the limit without failing", info.tilt);
             }
             (void)ret;
         }
-        CHECK(steps > 500 && tilted > 50, "too little exercised: %d steps, %d tilted", steps, tilted);
+        TU_CHECK(steps > 500 && tilted > 50, "too little exercised: %d steps, %d tilted", steps, tilted);
         assert_int_equal(rg_failure_name(RG_FAILURE_TILT)[0], 't');
         assert_string_equal(rg_failure_name(RG_FAILURE_CRASH), "crash");
         assert_string_equal(rg_failure_name(RG_FAILURE_NONFINITE), "nonfinite");
@@ -724,8 +691,8 @@ static void env_info_tilt_fired_and_time_match_the_state(void **state)
 static void env_flat_step_matches_the_struct_step(void **state)
 {
     (void)state;
-    rg_model *m = load("builtin:takeoff");
-    rg_env *a = make_env(m), *b = make_env(m);
+    rg_model *m = tu_load_model("builtin:takeoff");
+    rg_env *a = tu_make_env(m), *b = tu_make_env(m);
     int nf = rg_info_field_count();
     assert_int_equal(nf, 11);
     assert_int_equal(rg_info_size(), sizeof(rg_info));
@@ -767,7 +734,7 @@ static void env_flat_step_matches_the_struct_step(void **state)
 static void env_observation_layout_names_and_bounds(void **state)
 {
     (void)state;
-    rg_model *m = load("builtin:takeoff");
+    rg_model *m = tu_load_model("builtin:takeoff");
     const char *names[] = {"x",      "y",      "z",    "vx",        "vy",   "vz",   "psi", "theta", "phi",
                            "dpsi",   "dtheta", "dphi", "time_left", "up_y", "up_z", "p",   "q",     "r"};
     assert_int_equal(rg_obs_size(m), 18);
@@ -791,7 +758,7 @@ static void env_observation_layout_names_and_bounds(void **state)
     assert_int_equal(rg_obs_bounds(m, 18, &lo, &hi), RG_EINVAL);
     assert_int_equal(rg_obs_bounds(m, -1, &lo, &hi), RG_EINVAL);
     // The derived elements are the state's up vector and body rates.
-    rg_env *env = make_env(m);
+    rg_env *env = tu_make_env(m);
     float o[MAX_OBS];
     assert_int_equal(rg_env_reset(env, 4, o, NULL), RG_OK);
     uint64_t s = 3;
@@ -804,10 +771,10 @@ static void env_observation_layout_names_and_bounds(void **state)
             assert_true(o[j] == (float)st[j]);
         rg_rotation(st[RG_PSI], st[RG_THETA], st[RG_PHI], R);
         rg_body_rates(st, pqr);
-        CHECK(fabs((double)o[13] - R[0][1]) < 1e-6 && fabs((double)o[14] - R[0][2]) < 1e-6, "up_y/up_z %g %g vs %g %g",
-              (double)o[13], (double)o[14], R[0][1], R[0][2]);
+        TU_CHECK(fabs((double)o[13] - R[0][1]) < 1e-6 && fabs((double)o[14] - R[0][2]) < 1e-6,
+                 "up_y/up_z %g %g vs %g %g", (double)o[13], (double)o[14], R[0][1], R[0][2]);
         for (int k = 0; k < 3; k++)
-            CHECK(fabs((double)o[15 + k] - pqr[k]) < 1e-6, "body rate %d: %g vs %g", k, (double)o[15 + k], pqr[k]);
+            TU_CHECK(fabs((double)o[15 + k] - pqr[k]) < 1e-6, "body rate %d: %g vs %g", k, (double)o[15 + k], pqr[k]);
         if (te || tr)
             break;
     }

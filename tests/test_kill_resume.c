@@ -15,18 +15,15 @@
  * deterministically) with "*.tmp.*" files planted as a kill during a write leaves them; the
  * resumed run must finish with none left, identical to an uninterrupted run. */
 #include <dirent.h>
-#include <errno.h>
-#include <fcntl.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
-#include <unistd.h>
 
 #include <cjson/cJSON.h>
 
-#include "runner.h"
+#include "testutil.h"
 #include "rocketgym/rocketgym.h"
 
 #define TRAIN RG_BIN_DIR "/train"
@@ -46,54 +43,6 @@ static double now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static void remove_tree(const char *path)
-{
-    struct stat st;
-    if (lstat(path, &st) != 0)
-        return;
-    if (S_ISDIR(st.st_mode)) {
-        DIR *d = opendir(path);
-        struct dirent *e;
-        char sub[2048];
-        while (d && (e = readdir(d))) {
-            if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-                continue;
-            snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
-            remove_tree(sub);
-        }
-        if (d)
-            closedir(d);
-        rmdir(path);
-    } else {
-        unlink(path);
-    }
-}
-
-static char *slurp(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    size_t cap = 1 << 16, n = 0, k;
-    char *buf = malloc(cap);
-    while ((k = fread(buf + n, 1, cap - n - 1, f)) > 0) {
-        n += k;
-        if (cap - n - 1 == 0)
-            buf = realloc(buf, cap *= 2);
-    }
-    fclose(f);
-    buf[n] = '\0';
-    if (len)
-        *len = n;
-    return buf;
-}
-
-static int exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
-
 /* Number of "*.tmp.*" entries in dir. */
 static int temp_files(const char *dir)
 {
@@ -107,49 +56,40 @@ static int temp_files(const char *dir)
     return n;
 }
 
+/* Where train's stdout and stderr go: LOG_DIR/train.stdout and LOG_DIR/train.stderr. */
+static void capture_of(char *buf, size_t len, const char *log_dir)
+{
+    snprintf(buf, len, "%s/train", log_dir);
+}
+
 /* Starts train with args (NULL-terminated), stdout and stderr to files in log_dir. */
 static pid_t spawn_train(const char *log_dir, const char *const *args)
 {
-    const char *argv[32];
-    int n = 0;
-    argv[n++] = "train";
-    for (int i = 0; args[i] && n < 31; i++)
-        argv[n++] = args[i];
-    argv[n] = NULL;
-    char out[1200], err[1200];
-    snprintf(out, sizeof out, "%s/train.stdout", log_dir);
-    snprintf(err, sizeof err, "%s/train.stderr", log_dir);
-    fflush(stdout);
-    fflush(stderr);
-    pid_t pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-        int fo = open(out, O_WRONLY | O_CREAT | O_TRUNC, 0666), fe = open(err, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-        if (fo < 0 || fe < 0 || dup2(fo, 1) < 0 || dup2(fe, 2) < 0)
-            _exit(127);
-        execv(TRAIN, (char *const *)argv);
-        _exit(127);
-    }
-    return pid;
+    char capture[1200];
+    capture_of(capture, sizeof capture, log_dir);
+    return tu_spawn(TRAIN, args, capture);
 }
 
-/* Waits for pid; returns its exit status, or -signal. */
-static int wait_for(pid_t pid)
+/* Waits for pid, started by spawn_train in log_dir; returns its exit status, or -signal. */
+static int wait_for(pid_t pid, const char *log_dir)
 {
-    int st;
-    assert_int_equal(waitpid(pid, &st, 0), pid);
-    return WIFSIGNALED(st) ? -WTERMSIG(st) : WEXITSTATUS(st);
+    char capture[1200];
+    capture_of(capture, sizeof capture, log_dir);
+    tu_result r = tu_wait(pid, capture);
+    int rc = r.signal ? -r.signal : r.status;
+    tu_result_free(&r);
+    return rc;
 }
 
 static void run_train_ok(const char *log_dir, const char *const *args)
 {
-    int rc = wait_for(spawn_train(log_dir, args));
-    if (rc != 0) {
-        char path[1200];
-        snprintf(path, sizeof path, "%s/train.stderr", log_dir);
-        char *err = slurp(path, NULL);
-        fail_msg("train exited with %d: %s", rc, err ? err : "");
-    }
+    char capture[1200];
+    capture_of(capture, sizeof capture, log_dir);
+    tu_result r = tu_run(TRAIN, args, capture);
+    int rc = r.signal ? -r.signal : r.status;
+    if (rc != 0)
+        fail_msg("train exited with %d: %s", rc, r.err);
+    tu_result_free(&r);
 }
 
 static void assert_same_file(const char *a_dir, const char *b_dir, const char *name)
@@ -158,7 +98,7 @@ static void assert_same_file(const char *a_dir, const char *b_dir, const char *n
     size_t na = 0, nb = 0;
     snprintf(pa, sizeof pa, "%s/%s", a_dir, name);
     snprintf(pb, sizeof pb, "%s/%s", b_dir, name);
-    char *a = slurp(pa, &na), *b = slurp(pb, &nb);
+    char *a = tu_read_file(pa, &na), *b = tu_read_file(pb, &nb);
     if (!a || !b)
         fail_msg("%s is missing", !a ? pa : pb);
     if (na != nb || memcmp(a, b, na) != 0)
@@ -224,7 +164,7 @@ static int check_killed_dir(const char *ref, const char *dir, int *temps)
     // progress.csv: whole lines, a prefix of the reference's.
     snprintf(path, sizeof path, "%s/progress.csv", dir);
     snprintf(rpath, sizeof rpath, "%s/progress.csv", ref);
-    char *csv = slurp(path, &n), *rcsv = slurp(rpath, &rn);
+    char *csv = tu_read_file(path, &n), *rcsv = tu_read_file(rpath, &rn);
     assert_non_null(rcsv);
     long lines = 0;
     if (csv) {
@@ -238,7 +178,7 @@ static int check_killed_dir(const char *ref, const char *dir, int *temps)
     free(rcsv);
     // policy.json: whole JSON, a checkpoint whose rows progress.csv holds.
     snprintf(path, sizeof path, "%s/policy.json", dir);
-    char *pol = slurp(path, &n);
+    char *pol = tu_read_file(path, &n);
     int checkpoint = pol != NULL;
     if (pol) {
         cJSON *j = cJSON_ParseWithLength(pol, n);
@@ -255,7 +195,7 @@ static int check_killed_dir(const char *ref, const char *dir, int *temps)
     // The final outputs: absent, or whole and final.
     for (int k = 2; k < 4; k++) {
         snprintf(path, sizeof path, "%s/%s", dir, run_files[k]);
-        if (exists(path))
+        if (tu_exists(path))
             assert_same_file(ref, dir, run_files[k]);
     }
     return checkpoint;
@@ -268,7 +208,7 @@ static void cleanup(void)
 {
     for (int i = 0; i < 4; i++)
         if (cleanup_dirs[i][0])
-            remove_tree(cleanup_dirs[i]);
+            tu_remove_tree(cleanup_dirs[i]);
 }
 
 static void atexit_remove(const char *dir)
@@ -281,14 +221,7 @@ static void atexit_remove(const char *dir)
             snprintf(cleanup_dirs[i], sizeof cleanup_dirs[i], "%s", dir);
             return;
         }
-    remove_tree(dir);
-}
-
-static void make_temp_dir(char *buf, size_t len, const char *name)
-{
-    snprintf(buf, len, "%s/../test-%s-XXXXXX", RG_BIN_DIR, name);
-    if (!mkdtemp(buf))
-        fail_msg("mkdtemp %s: %s", buf, strerror(errno));
+    tu_remove_tree(dir);
 }
 
 /* ---- tests ---- */
@@ -297,7 +230,7 @@ static void train_survives_four_sigkills_and_resumes_bit_identical(void **state)
 {
     (void)state;
     char tmp[1024], ref[1100], dir[1100];
-    make_temp_dir(tmp, sizeof tmp, "kill-resume");
+    tu_tmpdir(tmp, sizeof tmp, "kill-resume");
     snprintf(ref, sizeof ref, "%s/ref", tmp);
     snprintf(dir, sizeof dir, "%s/run", tmp);
     const char *fresh_ref[] = {"--episodes", EPISODES, "--eval-every", EVAL_EVERY, "--eval-episodes", EVAL_EPISODES,
@@ -326,7 +259,7 @@ static void train_survives_four_sigkills_and_resumes_bit_identical(void **state)
     const double interval = full * 300.0 / 30000.0; // s of wall time per checkpoint
     int kills = 0, temps_seen = 0, checkpoints = 0;
     for (int k = 0; k < 4; k++) {
-        int ignored, have = exists(dir) && check_killed_dir(ref, dir, &ignored) == 1;
+        int ignored, have = tu_exists(dir) && check_killed_dir(ref, dir, &ignored) == 1;
         double frac = k == 0 ? 0 : 0.05 + 0.3 * (k - 1) + 0.25 * rg_rng_uniform(&rng);
         double extra = k == 0 ? 1e-3 + 4e-3 * rg_rng_uniform(&rng) : 1.5 * interval * rg_rng_uniform(&rng);
         pid_t pid = spawn_train(tmp, have ? resume : fresh);
@@ -350,7 +283,7 @@ static void train_survives_four_sigkills_and_resumes_bit_identical(void **state)
         struct timespec nap = {(time_t)extra, (long)(1e9 * (extra - (double)(time_t)extra))};
         nanosleep(&nap, NULL);
         kill(pid, SIGKILL);
-        rc = wait_for(pid);
+        rc = wait_for(pid, tmp);
         if (rc == -SIGKILL)
             kills++;
         else if (rc != 0)
@@ -367,7 +300,7 @@ static void train_survives_four_sigkills_and_resumes_bit_identical(void **state)
     int temps = 0;
     char before[4096];
     temp_names(dir, before, sizeof before);
-    run_train_ok(tmp, exists(dir) && check_killed_dir(ref, dir, &temps) ? resume : fresh);
+    run_train_ok(tmp, tu_exists(dir) && check_killed_dir(ref, dir, &temps) ? resume : fresh);
     print_message("%d kills, %d left a checkpoint, %d temporary files seen after them (counted per kill)\n", kills,
                   checkpoints, temps_seen);
     assert_true(kills >= 3); // kills 1-3 come before 0.9 of the run (+ 1.5 checkpoints): it cannot finish first
@@ -393,7 +326,7 @@ static void train_resume_removes_stale_temporary_files(void **state)
     int stale = 0;
     for (int a = 0; a < 2; a++) {
         char tmp[1024], ref[1100], dir[1100], path[1300], err[RG_ERRLEN];
-        make_temp_dir(tmp, sizeof tmp, "stale-temp");
+        tu_tmpdir(tmp, sizeof tmp, "stale-temp");
         snprintf(ref, sizeof ref, "%s/ref", tmp);
         snprintf(dir, sizeof dir, "%s/run", tmp);
         const char *fresh_ref[] = {"--agent", agents[a], "--episodes", "6000", "--eval-every", "500",

@@ -1,17 +1,13 @@
 /* The simulate tool end to end: CSV rows and header, gzip, --json, schedules, and exit status 2
  * with no output file for every config, schedule and usage error. */
-#include <dirent.h>
-#include <fcntl.h>
 #include <math.h>
 #include <stdlib.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cjson/cJSON.h>
 #include <zlib.h>
 
-#include "runner.h"
+#include "testutil.h"
 #include "data/config_error_cases.h"
 #include "rocketgym/rocketgym.h"
 
@@ -21,118 +17,13 @@
 
 /* ---- helpers ---- */
 
-static void make_temp_dir(char *buf, size_t len)
+/* Runs simulate with args (NULL-terminated, without argv[0]); stdout and stderr go through files
+ * beside dir (not in it, so that its entries can be counted). */
+static tu_result simulate(const char *dir, const char *const *args)
 {
-    snprintf(buf, len, "%s/../test-simulate-XXXXXX", RG_BIN_DIR);
-    if (!mkdtemp(buf))
-        fail_msg("mkdtemp %s failed", buf);
-}
-
-/* Number of entries in dir, not counting "." and "..". */
-static int dir_entries(const char *dir)
-{
-    DIR *d = opendir(dir);
-    assert_non_null(d);
-    int n = 0;
-    struct dirent *e;
-    while ((e = readdir(d)))
-        n += strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0;
-    closedir(d);
-    return n;
-}
-
-static void remove_dir(const char *dir)
-{
-    DIR *d = opendir(dir);
-    if (!d)
-        return;
-    struct dirent *e;
-    char path[1400];
-    while ((e = readdir(d))) {
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-            continue;
-        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
-        if (unlink(path) != 0)
-            rmdir(path);
-    }
-    closedir(d);
-    rmdir(dir);
-}
-
-static void write_file(const char *path, const char *text, size_t len)
-{
-    FILE *f = fopen(path, "wb");
-    if (!f)
-        fail_msg("cannot write %s", path);
-    assert_int_equal(fwrite(text, 1, len, f), len);
-    assert_int_equal(fclose(f), 0);
-}
-
-/* Reads a whole file (NUL-terminated); NULL when it does not exist. */
-static char *read_file(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    size_t cap = 1 << 16, n = 0;
-    char *buf = malloc(cap);
-    size_t k;
-    while ((k = fread(buf + n, 1, cap - n - 1, f)) > 0) {
-        n += k;
-        if (cap - n - 1 == 0)
-            buf = realloc(buf, cap *= 2);
-    }
-    fclose(f);
-    buf[n] = '\0';
-    if (len)
-        *len = n;
-    return buf;
-}
-
-typedef struct run {
-    int status;  // exit status, or -1 when killed by a signal
-    char *out;   // stdout (owned)
-    char *err;   // stderr (owned)
-} run;
-
-static void run_free(run *r)
-{
-    free(r->out);
-    free(r->err);
-}
-
-/* Runs simulate with args (NULL-terminated, without argv[0]); captures stdout and stderr in dir. */
-static run simulate(const char *dir, const char *const *args)
-{
-    char out_path[1200], err_path[1200];
-    const char *argv[64];
-    int n = 0;
-    argv[n++] = "simulate";
-    for (; args[n - 1] && n < 63; n++)
-        argv[n] = args[n - 1];
-    argv[n] = NULL;
-    snprintf(out_path, sizeof out_path, "%s/../%s.stdout", dir, strrchr(dir, '/') + 1);
-    snprintf(err_path, sizeof err_path, "%s/../%s.stderr", dir, strrchr(dir, '/') + 1);
-    fflush(stdout);
-    fflush(stderr);
-    pid_t pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-        int fo = open(out_path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-        int fe = open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-        if (fo < 0 || fe < 0 || dup2(fo, 1) < 0 || dup2(fe, 2) < 0)
-            _exit(127);
-        execv(SIMULATE, (char *const *)argv);
-        _exit(127);
-    }
-    int st = 0;
-    assert_int_equal(waitpid(pid, &st, 0), pid);
-    run r = {WIFEXITED(st) ? WEXITSTATUS(st) : -1, read_file(out_path, NULL), read_file(err_path, NULL)};
-    unlink(out_path);
-    unlink(err_path);
-    assert_non_null(r.out);
-    assert_non_null(r.err);
-    return r;
+    char capture[2500];
+    snprintf(capture, sizeof capture, "%s/../%s", dir, strrchr(dir, '/') + 1);
+    return tu_run(SIMULATE, args, capture);
 }
 
 /* A parsed CSV: rows of numbers (the engines column kept as text). */
@@ -190,7 +81,7 @@ static csv parse_csv(const char *text)
 
 static csv read_csv(const char *path)
 {
-    char *text = read_file(path, NULL);
+    char *text = tu_read_file(path, NULL);
     if (!text)
         fail_msg("no output file %s", path);
     csv c = parse_csv(text);
@@ -228,11 +119,11 @@ static void check_situation(int n)
 {
     static const char *const names[] = {"M1D+T1+T2", "M1D", "M1D+T1", "M1D+T2"};
     char dir[1024], out[1200], num[8];
-    make_temp_dir(dir, sizeof dir);
+    tu_tmpdir(dir, sizeof dir, "simulate");
     snprintf(out, sizeof out, "%s/s%d.csv", dir, n);
     snprintf(num, sizeof num, "%d", n);
     const char *args[] = {"--situation", num, "--out", out, "--json", NULL};
-    run r = simulate(dir, args);
+    tu_result r = simulate(dir, args);
     if (r.status != 0)
         fail_msg("situation %d: exit %d: %s", n, r.status, r.err);
     cJSON *j = cJSON_Parse(r.out);
@@ -269,11 +160,11 @@ static void check_situation(int n)
     rg_sim_result lib = library_flight(&s);
     rg_schedule_free(&s);
     assert_state_close(final, lib.final_state, "--json final_state");
-    assert_int_equal(dir_entries(dir), 1); // no temporary file left beside the output
+    assert_int_equal(tu_dir_entries(dir), 1); // no temporary file left beside the output
     csv_free(&c);
     cJSON_Delete(j);
-    run_free(&r);
-    remove_dir(dir);
+    tu_result_free(&r);
+    tu_remove_tree(dir);
 }
 
 static void simulate_situation_1_writes_a_row_per_step(void **state)
@@ -304,16 +195,16 @@ static void simulate_gz_output_is_gzip_of_the_same_csv(void **state)
 {
     (void)state;
     char dir[1024], plain[1200], gz[1200];
-    make_temp_dir(dir, sizeof dir);
+    tu_tmpdir(dir, sizeof dir, "simulate");
     snprintf(plain, sizeof plain, "%s/a.csv", dir);
     snprintf(gz, sizeof gz, "%s/a.csv.gz", dir);
     const char *a1[] = {"--situation", "1", "--out", plain, NULL};
     const char *a2[] = {"--situation", "1", "--out", gz, NULL};
-    run r1 = simulate(dir, a1), r2 = simulate(dir, a2);
+    tu_result r1 = simulate(dir, a1), r2 = simulate(dir, a2);
     assert_int_equal(r1.status, 0);
     assert_int_equal(r2.status, 0);
     size_t np, nz;
-    char *tp = read_file(plain, &np), *tz = read_file(gz, &nz);
+    char *tp = tu_read_file(plain, &np), *tz = tu_read_file(gz, &nz);
     assert_non_null(tp);
     assert_non_null(tz);
     assert_true(nz > 18 && (unsigned char)tz[0] == 0x1f && (unsigned char)tz[1] == 0x8b && tz[2] == 8);
@@ -328,18 +219,18 @@ static void simulate_gz_output_is_gzip_of_the_same_csv(void **state)
     free(dec);
     free(tp);
     free(tz);
-    run_free(&r1);
-    run_free(&r2);
-    remove_dir(dir);
+    tu_result_free(&r1);
+    tu_result_free(&r2);
+    tu_remove_tree(dir);
 }
 
 static void simulate_json_prints_the_documented_keys(void **state)
 {
     (void)state;
     char dir[1024];
-    make_temp_dir(dir, sizeof dir);
+    tu_tmpdir(dir, sizeof dir, "simulate");
     const char *args[] = {"--situation", "2", "--json", NULL};
-    run r = simulate(dir, args);
+    tu_result r = simulate(dir, args);
     assert_int_equal(r.status, 0);
     // One line, one JSON object.
     char *nl = strchr(r.out, '\n');
@@ -372,61 +263,61 @@ static void simulate_json_prints_the_documented_keys(void **state)
     double x = cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(fs, "x"));
     assert_true(fabs(x - a * 0.01 * 150 * 149 / 2) < 1e-9 * fabs(x));
     cJSON_Delete(j);
-    run_free(&r);
-    assert_int_equal(dir_entries(dir), 0);
-    remove_dir(dir);
+    tu_result_free(&r);
+    assert_int_equal(tu_dir_entries(dir), 0);
+    tu_remove_tree(dir);
 }
 
 static void simulate_help_and_version_exit_0(void **state)
 {
     (void)state;
     char dir[1024];
-    make_temp_dir(dir, sizeof dir);
+    tu_tmpdir(dir, sizeof dir, "simulate");
     const char *h[] = {"--help", NULL}, *v[] = {"--version", NULL};
-    run r = simulate(dir, h);
+    tu_result r = simulate(dir, h);
     assert_int_equal(r.status, 0);
     assert_non_null(strstr(r.out, "Usage: simulate"));
     assert_non_null(strstr(r.out, FULL_HEADER));
-    run_free(&r);
+    tu_result_free(&r);
     r = simulate(dir, v);
     assert_int_equal(r.status, 0);
     assert_string_equal(r.out, "simulate (rocketgym) " RG_VERSION_STRING "\n");
-    run_free(&r);
-    remove_dir(dir);
+    tu_result_free(&r);
+    tu_remove_tree(dir);
 }
 
 static void simulate_engines_list_flies_like_the_situation(void **state)
 {
     (void)state;
     char dir[1024], a[1200], b[1200];
-    make_temp_dir(dir, sizeof dir);
+    tu_tmpdir(dir, sizeof dir, "simulate");
     snprintf(a, sizeof a, "%s/a.csv", dir);
     snprintf(b, sizeof b, "%s/b.csv", dir);
     const char *a1[] = {"--situation", "3", "--out", a, NULL};
     const char *a2[] = {"--engines", "T1", "--out", b, NULL}; // M1D is always on
-    run r1 = simulate(dir, a1), r2 = simulate(dir, a2);
+    tu_result r1 = simulate(dir, a1), r2 = simulate(dir, a2);
     assert_int_equal(r1.status, 0);
     assert_int_equal(r2.status, 0);
-    char *ta = read_file(a, NULL), *tb = read_file(b, NULL);
+    char *ta = tu_read_file(a, NULL), *tb = tu_read_file(b, NULL);
     assert_non_null(ta);
     assert_non_null(tb);
     assert_string_equal(ta, tb);
     free(ta);
     free(tb);
-    run_free(&r1);
-    run_free(&r2);
-    remove_dir(dir);
+    tu_result_free(&r1);
+    tu_result_free(&r2);
+    tu_remove_tree(dir);
 }
 
 static void simulate_options_override_dt_duration_and_integrator(void **state)
 {
     (void)state;
     char dir[1024], out[1200];
-    make_temp_dir(dir, sizeof dir);
+    tu_tmpdir(dir, sizeof dir, "simulate");
     snprintf(out, sizeof out, "%s/o.csv", dir);
     const char *args[] = {"--situation", "2", "--dt", "0.05", "--duration", "2", "--integrator", "rk4",
                           "--out", out, NULL};
-    run r = simulate(dir, args);
+    tu_result r = simulate(dir, args);
     assert_int_equal(r.status, 0);
     csv c = read_csv(out);
     assert_int_equal(c.rows, 41);
@@ -438,8 +329,8 @@ static void simulate_options_override_dt_duration_and_integrator(void **state)
         assert_true(fabs(c.v[k][13] - a) < 1e-9);               // ax column
     }
     csv_free(&c);
-    run_free(&r);
-    remove_dir(dir);
+    tu_result_free(&r);
+    tu_remove_tree(dir);
 }
 
 static void simulate_stops_rows_at_an_event(void **state)
@@ -453,13 +344,13 @@ static void simulate_stops_rows_at_an_event(void **state)
     char *g = strstr(text, "\"ground\": false");
     assert_non_null(g);
     memcpy(g, "\"ground\": true ", 15);
-    make_temp_dir(dir, sizeof dir);
+    tu_tmpdir(dir, sizeof dir, "simulate");
     snprintf(cfg, sizeof cfg, "%s/toss.json", dir);
     snprintf(out, sizeof out, "%s/toss.csv", dir);
-    write_file(cfg, text, n);
+    tu_write_file(cfg, text, n);
     free(text);
     const char *args[] = {"--config", cfg, "--situation", "2", "--out", out, "--json", NULL};
-    run r = simulate(dir, args);
+    tu_result r = simulate(dir, args);
     assert_int_equal(r.status, 0);
     assert_non_null(strstr(r.err, "crash"));
     cJSON *j = cJSON_Parse(r.out);
@@ -473,8 +364,8 @@ static void simulate_stops_rows_at_an_event(void **state)
     assert_true(c.v[c.rows - 1][1] <= 0 && c.v[c.rows - 2][1] > 0);
     csv_free(&c);
     cJSON_Delete(j);
-    run_free(&r);
-    remove_dir(dir);
+    tu_result_free(&r);
+    tu_remove_tree(dir);
 }
 
 /* ---- schedules ---- */
@@ -485,12 +376,12 @@ static void simulate_schedule_with_two_segments_switches_engines(void **state)
     static const char sched[] = "{\"segments\": [{\"t\": 0.0, \"engines\": [\"M1D\"]},"
                                 " {\"t\": 5.0, \"engines\": [\"M1D\", \"T1\"]}]}";
     char dir[1024], sp[1200], out[1200];
-    make_temp_dir(dir, sizeof dir);
+    tu_tmpdir(dir, sizeof dir, "simulate");
     snprintf(sp, sizeof sp, "%s/sched.json", dir);
     snprintf(out, sizeof out, "%s/sched.csv", dir);
-    write_file(sp, sched, strlen(sched));
+    tu_write_file(sp, sched, strlen(sched));
     const char *args[] = {"--schedule", sp, "--out", out, NULL};
-    run r = simulate(dir, args);
+    tu_result r = simulate(dir, args);
     if (r.status != 0)
         fail_msg("exit %d: %s", r.status, r.err);
     csv c = read_csv(out);
@@ -517,8 +408,8 @@ static void simulate_schedule_with_two_segments_switches_engines(void **state)
     rg_schedule_free(&s);
     assert_state_close(&c.v[150][1], lib.final_state, "last CSV row");
     csv_free(&c);
-    run_free(&r);
-    remove_dir(dir);
+    tu_result_free(&r);
+    tu_remove_tree(dir);
 }
 
 typedef struct schedule_case {
@@ -548,21 +439,21 @@ static void simulate_schedule_errors_exit_2_without_output(void **state)
     for (size_t i = 0; i < sizeof schedule_cases / sizeof schedule_cases[0]; i++) {
         const schedule_case *sc = &schedule_cases[i];
         char dir[1024], sp[1200], out[1200], want[1600];
-        make_temp_dir(dir, sizeof dir);
+        tu_tmpdir(dir, sizeof dir, "simulate");
         snprintf(sp, sizeof sp, "%s/%s.json", dir, sc->name);
         snprintf(out, sizeof out, "%s/out.csv", dir);
         if (sc->json)
-            write_file(sp, sc->json, strlen(sc->json));
+            tu_write_file(sp, sc->json, strlen(sc->json));
         const char *args[] = {"--schedule", sp, "--out", out, NULL};
-        run r = simulate(dir, args);
+        tu_result r = simulate(dir, args);
         snprintf(want, sizeof want, "simulate: %s: %s", sp, sc->expected);
-        if (r.status != 2 || strncmp(r.err, want, strlen(want)) != 0 || dir_entries(dir) != (sc->json ? 1 : 0)) {
+        if (r.status != 2 || strncmp(r.err, want, strlen(want)) != 0 || tu_dir_entries(dir) != (sc->json ? 1 : 0)) {
             print_error("schedule case %s: exit %d, %d files, stderr\n  %s\nexpected exit 2, no output, and\n  %s\n",
-                        sc->name, r.status, dir_entries(dir), r.err, want);
+                        sc->name, r.status, tu_dir_entries(dir), r.err, want);
             bad++;
         }
-        run_free(&r);
-        remove_dir(dir);
+        tu_result_free(&r);
+        tu_remove_tree(dir);
     }
     if (bad)
         fail_msg("%d schedule error cases failed", bad);
@@ -575,7 +466,7 @@ static void simulate_config_errors_exit_2_without_output(void **state)
     (void)state;
     int bad = 0;
     char dir[1024];
-    make_temp_dir(dir, sizeof dir);
+    tu_tmpdir(dir, sizeof dir, "simulate");
     for (int i = 0; i < CONFIG_ERROR_CASE_COUNT; i++) {
         const config_error_case *c = &config_error_cases[i];
         char sub[1200], path[1400], out[1400], want[2000];
@@ -589,15 +480,15 @@ static void simulate_config_errors_exit_2_without_output(void **state)
         if (kind == CONFIG_DIR)
             assert_int_equal(mkdir(path, 0777), 0);
         else if (kind == CONFIG_TEXT)
-            write_file(path, text, n);
+            tu_write_file(path, text, n);
         free(text);
         snprintf(out, sizeof out, "%s/out.csv", sub);
         const char *args[] = {"--config", path, "--situation", "2", "--out", out, NULL};
-        run r = simulate(sub, args);
+        tu_result r = simulate(sub, args);
         snprintf(want, sizeof want, "simulate: %s: %s", path, c->expected);
         char *nl = strchr(r.err, '\n');
         int one_line = nl && nl[1] == '\0';
-        int files = dir_entries(sub);
+        int files = tu_dir_entries(sub);
         if (r.status != 2 || !one_line || strncmp(r.err, want, strlen(want)) != 0 ||
             files != (kind == CONFIG_MISSING ? 0 : 1) || r.out[0]) {
             print_error("config case %s: exit %d, %d files, stderr\n  %s\nexpected exit 2, no output, and one line\n"
@@ -605,10 +496,10 @@ static void simulate_config_errors_exit_2_without_output(void **state)
                         c->name, r.status, files, r.err, want);
             bad++;
         }
-        run_free(&r);
-        remove_dir(sub);
+        tu_result_free(&r);
+        tu_remove_tree(sub);
     }
-    remove_dir(dir);
+    tu_remove_tree(dir);
     if (bad)
         fail_msg("%d of %d config error cases failed at tool level", bad, CONFIG_ERROR_CASE_COUNT);
 }
@@ -641,22 +532,22 @@ static void simulate_usage_errors_exit_2_without_output(void **state)
     int bad = 0;
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         char dir[1024], out[1200];
-        make_temp_dir(dir, sizeof dir);
+        tu_tmpdir(dir, sizeof dir, "simulate");
         snprintf(out, sizeof out, "%s/out.csv", dir);
         const char *args[16] = {"--out", out};
         int n = 2;
         for (int k = 0; cases[i][k]; k++)
             args[n++] = cases[i][k];
         args[n] = NULL;
-        run r = simulate(dir, args);
-        if (r.status != 2 || strncmp(r.err, "simulate: ", 10) != 0 || dir_entries(dir) != 0) {
+        tu_result r = simulate(dir, args);
+        if (r.status != 2 || strncmp(r.err, "simulate: ", 10) != 0 || tu_dir_entries(dir) != 0) {
             print_error("usage case %zu (%s %s ...): exit %d, %d files, stderr: %s\n", i,
                         cases[i][0] ? cases[i][0] : "", cases[i][0] && cases[i][1] ? cases[i][1] : "", r.status,
-                        dir_entries(dir), r.err);
+                        tu_dir_entries(dir), r.err);
             bad++;
         }
-        run_free(&r);
-        remove_dir(dir);
+        tu_result_free(&r);
+        tu_remove_tree(dir);
     }
     if (bad)
         fail_msg("%d usage error cases failed", bad);

@@ -2,20 +2,17 @@
  * resume equal to an uninterrupted run (after a stop at a checkpoint and after SIGKILL), a small
  * budget beating the random baseline, the documented output files, schedule replay, every policy
  * file error exiting 2 with one line naming the file and key, and usage errors. */
-#include <dirent.h>
-#include <fcntl.h>
 #include <math.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
 #include <cjson/cJSON.h>
 #include <zlib.h>
 
-#include "runner.h"
+#include "testutil.h"
 #include "codec.h"
 #include "rocketgym/rocketgym.h"
 
@@ -29,87 +26,19 @@ static const char *const OUTPUTS[] = {"policy.json", "progress.csv", "schedules.
 
 /* ---- helpers ---- */
 
-static void make_temp_dir(char *buf, size_t len)
-{
-    snprintf(buf, len, "%s/../test-train-XXXXXX", RG_BIN_DIR);
-    if (!mkdtemp(buf))
-        fail_msg("mkdtemp %s failed", buf);
-}
-
-/* Removes path and everything below it. */
-static void remove_tree(const char *path)
-{
-    DIR *d = opendir(path);
-    if (!d) {
-        unlink(path);
-        return;
-    }
-    struct dirent *e;
-    char sub[2048];
-    while ((e = readdir(d))) {
-        if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
-            continue;
-        snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
-        struct stat st;
-        if (lstat(sub, &st) == 0 && S_ISDIR(st.st_mode))
-            remove_tree(sub);
-        else
-            unlink(sub);
-    }
-    closedir(d);
-    rmdir(path);
-}
-
-static int exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
-
-/* Reads a whole file (NUL-terminated); NULL when it does not exist. */
-static char *read_file(const char *path, size_t *len)
-{
-    if (len)
-        *len = 0;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    size_t cap = 1 << 16, n = 0, k;
-    char *buf = malloc(cap);
-    while ((k = fread(buf + n, 1, cap - n - 1, f)) > 0) {
-        n += k;
-        if (cap - n - 1 == 0)
-            buf = realloc(buf, cap *= 2);
-    }
-    fclose(f);
-    buf[n] = '\0';
-    if (len)
-        *len = n;
-    return buf;
-}
-
-static void write_file(const char *path, const char *text, size_t len)
-{
-    FILE *f = fopen(path, "wb");
-    if (!f)
-        fail_msg("cannot write %s", path);
-    assert_int_equal(fwrite(text, 1, len, f), len);
-    assert_int_equal(fclose(f), 0);
-}
-
 static void copy_file(const char *from, const char *to)
 {
     size_t n;
-    char *t = read_file(from, &n);
+    char *t = tu_read_file(from, &n);
     if (!t)
         fail_msg("no file %s", from);
-    write_file(to, t, n);
+    tu_write_file(to, t, n);
     free(t);
 }
 
 static cJSON *read_json(const char *path)
 {
-    char *t = read_file(path, NULL);
+    char *t = tu_read_file(path, NULL);
     if (!t)
         fail_msg("no file %s", path);
     cJSON *j = cJSON_Parse(t);
@@ -123,7 +52,7 @@ static cJSON *read_json(const char *path)
 static void assert_same_file(const char *a, const char *b)
 {
     size_t na, nb;
-    char *ta = read_file(a, &na), *tb = read_file(b, &nb);
+    char *ta = tu_read_file(a, &na), *tb = tu_read_file(b, &nb);
     if (!ta || !tb)
         fail_msg("missing %s", ta ? b : a);
     if (na != nb || memcmp(ta, tb, na) != 0) {
@@ -147,70 +76,18 @@ static void assert_same_run(const char *a, const char *b)
     }
 }
 
-typedef struct run {
-    int status; // exit status, or -1 when killed by a signal
-    char *out;  // stdout (owned)
-    char *err;  // stderr (owned)
-} run;
-
-static void run_free(run *r)
-{
-    free(r->out);
-    free(r->err);
-}
-
-/* Starts tool with args (NULL-terminated, without argv[0]), stdout and stderr into files of tmp. */
-static pid_t spawn(const char *tool, const char *tmp, const char *const *args)
-{
-    char out_path[1200], err_path[1200];
-    const char *argv[64];
-    int n = 0;
-    argv[n++] = strrchr(tool, '/') + 1;
-    for (; args[n - 1] && n < 63; n++)
-        argv[n] = args[n - 1];
-    argv[n] = NULL;
-    snprintf(out_path, sizeof out_path, "%s/stdout.txt", tmp);
-    snprintf(err_path, sizeof err_path, "%s/stderr.txt", tmp);
-    fflush(stdout);
-    fflush(stderr);
-    pid_t pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-        int fo = open(out_path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-        int fe = open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-        if (fo < 0 || fe < 0 || dup2(fo, 1) < 0 || dup2(fe, 2) < 0)
-            _exit(127);
-        execv(tool, (char *const *)argv);
-        _exit(127);
-    }
-    return pid;
-}
-
-static run collect(pid_t pid, const char *tmp)
-{
-    char out_path[1200], err_path[1200];
-    int st = 0;
-    assert_int_equal(waitpid(pid, &st, 0), pid);
-    snprintf(out_path, sizeof out_path, "%s/stdout.txt", tmp);
-    snprintf(err_path, sizeof err_path, "%s/stderr.txt", tmp);
-    run r = {WIFEXITED(st) ? WEXITSTATUS(st) : -1, read_file(out_path, NULL), read_file(err_path, NULL)};
-    unlink(out_path);
-    unlink(err_path);
-    assert_non_null(r.out);
-    assert_non_null(r.err);
-    return r;
-}
-
 /* Runs tool with args; stdout and stderr go through files in tmp (which must not be a run dir). */
-static run tool(const char *path, const char *tmp, const char *const *args)
+static tu_result tool(const char *path, const char *tmp, const char *const *args)
 {
-    return collect(spawn(path, tmp, args), tmp);
+    char capture[1200];
+    snprintf(capture, sizeof capture, "%s/tool", tmp);
+    return tu_run(path, args, capture);
 }
 
 /* Runs tool and requires exit 0. */
-static run tool_ok(const char *path, const char *tmp, const char *const *args)
+static tu_result tool_ok(const char *path, const char *tmp, const char *const *args)
 {
-    run r = tool(path, tmp, args);
+    tu_result r = tool(path, tmp, args);
     if (r.status != 0)
         fail_msg("%s %s... exited %d: %s", path, args[0], r.status, r.err);
     return r;
@@ -224,21 +101,12 @@ static void train(const char *tmp, const char *dir, const char *agent, const cha
     const char *args[] = {"--agent", agent,   "--episodes", episodes, "--eval-every", every, "--eval-episodes",
                           "20",      "--seed", seed,         "--threads", threads,      "--out", dir,
                           "--quiet", extra1,  extra2,       NULL};
-    run r = tool_ok(TRAIN, tmp, args);
+    tu_result r = tool_ok(TRAIN, tmp, args);
     char want[1200];
     snprintf(want, sizeof want, "%s\n", dir);
     assert_string_equal(r.out, want);
     assert_string_equal(r.err, ""); // --quiet
-    run_free(&r);
-}
-
-static rg_model *load_model(const char *spec)
-{
-    rg_model *m = NULL;
-    char err[RG_ERRLEN];
-    if (rg_model_load(spec, &m, err, sizeof err))
-        fail_msg("%s", err);
-    return m;
+    tu_result_free(&r);
 }
 
 static double jnum(const cJSON *obj, const char *key)
@@ -273,7 +141,7 @@ static void assert_keys(const cJSON *obj, const char *const *keys, const char *w
 static void check_deterministic(const char *agent, const char *extra)
 {
     char tmp[1024], a[1200], b[1200], c[1200], d[1200];
-    make_temp_dir(tmp, sizeof tmp);
+    tu_tmpdir(tmp, sizeof tmp, "train");
     snprintf(a, sizeof a, "%s/a", tmp);
     snprintf(b, sizeof b, "%s/b", tmp);
     snprintf(c, sizeof c, "%s/c", tmp);
@@ -289,11 +157,11 @@ static void check_deterministic(const char *agent, const char *extra)
     snprintf(pa, sizeof pa, "%s/policy.json", a);
     snprintf(pd, sizeof pd, "%s/policy.json", d);
     size_t na, nd;
-    char *ta = read_file(pa, &na), *td = read_file(pd, &nd);
+    char *ta = tu_read_file(pa, &na), *td = tu_read_file(pd, &nd);
     assert_true(na != nd || memcmp(ta, td, na) != 0);
     free(ta);
     free(td);
-    remove_tree(tmp);
+    tu_remove_tree(tmp);
 }
 
 static void train_is_deterministic_for_a_seed_linear(void **state)
@@ -338,12 +206,12 @@ static void check_resume(int agent, const char *method)
     char set[64] = "";
     if (method)
         snprintf(set, sizeof set, "--set=method=%s", method);
-    make_temp_dir(tmp, sizeof tmp);
+    tu_tmpdir(tmp, sizeof tmp, "train");
     snprintf(a, sizeof a, "%s/a", tmp);
     snprintf(b, sizeof b, "%s/b", tmp);
     train(tmp, a, name, "3000", "500", "21", "1", method ? set : NULL, NULL);
 
-    rg_model *m = load_model("builtin:takeoff");
+    rg_model *m = tu_load_model("builtin:takeoff");
     rg_train_opts o;
     rg_train_defaults(&o, agent, m);
     o.episodes = 3000;
@@ -363,17 +231,17 @@ static void check_resume(int agent, const char *method)
     rg_model_free(m);
     // Killed between checkpoints: a checkpoint, and no final outputs.
     snprintf(path, sizeof path, "%s/policy.json", b);
-    assert_true(exists(path));
+    assert_true(tu_exists(path));
     snprintf(path, sizeof path, "%s/summary.json", b);
-    assert_false(exists(path));
+    assert_false(tu_exists(path));
     snprintf(path, sizeof path, "%s/schedules.json", b);
-    assert_false(exists(path));
+    assert_false(tu_exists(path));
     // The checkpoint is not the end: it differs from A's policy file.
     char pa[1300], pb[1300];
     snprintf(pa, sizeof pa, "%s/policy.json", a);
     snprintf(pb, sizeof pb, "%s/policy.json", b);
     size_t na, nb;
-    char *ta = read_file(pa, &na), *tb = read_file(pb, &nb);
+    char *ta = tu_read_file(pa, &na), *tb = tu_read_file(pb, &nb);
     assert_true(na != nb || memcmp(ta, tb, na) != 0);
     free(ta);
     free(tb);
@@ -387,17 +255,17 @@ static void check_resume(int agent, const char *method)
     assert_int_equal(fclose(f), 0);
 
     const char *resume[] = {"--resume", b, "--threads", "2", "--quiet", NULL};
-    run r = tool_ok(TRAIN, tmp, resume);
-    run_free(&r);
+    tu_result r = tool_ok(TRAIN, tmp, resume);
+    tu_result_free(&r);
     assert_same_run(a, b);
 
     // Resuming a complete run changes nothing.
     const char *again[] = {"--resume", b, NULL};
     r = tool_ok(TRAIN, tmp, again);
     assert_non_null(strstr(r.err, "already complete"));
-    run_free(&r);
+    tu_result_free(&r);
     assert_same_run(a, b);
-    remove_tree(tmp);
+    tu_remove_tree(tmp);
 }
 
 static void train_resume_after_a_stop_equals_an_uninterrupted_run_linear(void **state)
@@ -426,7 +294,7 @@ static void train_resume_after_sigkill_equals_an_uninterrupted_run(void **state)
     const char *agents[] = {"linear", "tabular"};
     for (int k = 0; k < 2; k++) {
         char tmp[1024], a[1200], b[1200], ckpt[1300], summary[1300];
-        make_temp_dir(tmp, sizeof tmp);
+        tu_tmpdir(tmp, sizeof tmp, "train");
         snprintf(a, sizeof a, "%s/a", tmp);
         snprintf(b, sizeof b, "%s/b", tmp);
         snprintf(ckpt, sizeof ckpt, "%s/policy.json", b);
@@ -434,22 +302,24 @@ static void train_resume_after_sigkill_equals_an_uninterrupted_run(void **state)
         train(tmp, a, agents[k], "8000", "400", "3", "1", NULL, NULL);
         const char *args[] = {"--agent", agents[k], "--episodes", "8000", "--eval-every", "400", "--eval-episodes",
                               "20",      "--seed",  "3",          "--out", b,            "--quiet", NULL};
-        pid_t pid = spawn(TRAIN, tmp, args);
+        char capture[1200];
+        snprintf(capture, sizeof capture, "%s/tool", tmp);
+        pid_t pid = tu_spawn(TRAIN, args, capture);
         struct timespec nap = {0, 200000}; // 0.2 ms
-        for (int i = 0; i < 100000 && !exists(ckpt); i++)
+        for (int i = 0; i < 100000 && !tu_exists(ckpt); i++)
             nanosleep(&nap, NULL);
-        assert_true(exists(ckpt));
+        assert_true(tu_exists(ckpt));
         kill(pid, SIGKILL);
-        run r = collect(pid, tmp);
+        tu_result r = tu_wait(pid, capture);
         int killed = r.status == -1;
-        run_free(&r);
+        tu_result_free(&r);
         if (killed) // (it may have finished first on a fast machine; the resume must then change nothing)
-            assert_false(exists(summary));
+            assert_false(tu_exists(summary));
         const char *resume[] = {"--resume", b, "--quiet", NULL};
         r = tool_ok(TRAIN, tmp, resume);
-        run_free(&r);
+        tu_result_free(&r);
         assert_same_run(a, b);
-        remove_tree(tmp);
+        tu_remove_tree(tmp);
     }
 }
 
@@ -458,7 +328,7 @@ static void train_resume_after_sigkill_equals_an_uninterrupted_run(void **state)
 static void check_beats_random(const char *agent)
 {
     char tmp[1024], dir[1200], path[1300];
-    make_temp_dir(tmp, sizeof tmp);
+    tu_tmpdir(tmp, sizeof tmp, "train");
     snprintf(dir, sizeof dir, "%s/run", tmp);
     train(tmp, dir, agent, "3000", "0", "0", "2", NULL, NULL);
     snprintf(path, sizeof path, "%s/summary.json", dir);
@@ -471,15 +341,15 @@ static void check_beats_random(const char *agent)
     // ... on the same held-out seeds: evaluate gives the random baseline's numbers exactly.
     char seed_arg[8] = "0";
     const char *args[] = {"--baseline", "random", "--episodes", "20", "--seed", seed_arg, "--json", NULL};
-    run r = tool_ok(EVALUATE, tmp, args);
+    tu_result r = tool_ok(EVALUATE, tmp, args);
     cJSON *e = cJSON_Parse(r.out);
     assert_non_null(e);
     assert_true(jnum(e, "bound_fraction") == rnd);
     assert_true(jnum(e, "mean_return") == jnum(jobj(jobj(s, "baselines"), "random"), "mean_return"));
     cJSON_Delete(e);
-    run_free(&r);
+    tu_result_free(&r);
     cJSON_Delete(s);
-    remove_tree(tmp);
+    tu_remove_tree(tmp);
 }
 
 static void train_small_budget_beats_random_linear(void **state)
@@ -499,7 +369,7 @@ static void train_outputs_have_the_documented_format(void **state)
 {
     (void)state;
     char tmp[1024], dir[1200], path[1300];
-    make_temp_dir(tmp, sizeof tmp);
+    tu_tmpdir(tmp, sizeof tmp, "train");
     snprintf(dir, sizeof dir, "%s/run", tmp);
     train(tmp, dir, "linear", "2000", "700", "9", "1", NULL, NULL);
     snprintf(path, sizeof path, "%s/summary.json", dir);
@@ -534,7 +404,7 @@ static void train_outputs_have_the_documented_format(void **state)
     assert_true(used <= budget && used > budget - 32); // stops when the next iteration no longer fits
     // progress.csv: one row per training rollout and periodic-evaluation episode.
     snprintf(path, sizeof path, "%s/progress.csv", dir);
-    char *csv = read_file(path, NULL), *line = csv;
+    char *csv = tu_read_file(path, NULL), *line = csv;
     assert_non_null(csv);
     assert_memory_equal(csv, PROGRESS_HEADER "\n", strlen(PROGRESS_HEADER) + 1);
     line = strchr(csv, '\n') + 1;
@@ -610,7 +480,7 @@ static void train_outputs_have_the_documented_format(void **state)
     assert_true(jnum(p, "version") == RG_POLICY_VERSION);
     cJSON_Delete(p);
     cJSON_Delete(s);
-    remove_tree(tmp);
+    tu_remove_tree(tmp);
 }
 
 /* ---- schedule replay ---- */
@@ -619,16 +489,16 @@ static void evaluate_schedule_replay_reproduces_recorded_altitudes(void **state)
 {
     (void)state;
     char tmp[1024], dir[1200], path[1300], err[RG_ERRLEN];
-    make_temp_dir(tmp, sizeof tmp);
+    tu_tmpdir(tmp, sizeof tmp, "train");
     snprintf(dir, sizeof dir, "%s/run", tmp);
     train(tmp, dir, "tabular", "2000", "0", "4", "1", NULL, NULL);
     snprintf(path, sizeof path, "%s/schedules.json", dir);
     const char *args[] = {"--schedule", path, "--episodes", "30", NULL};
-    run r = tool_ok(EVALUATE, tmp, args);
+    tu_result r = tool_ok(EVALUATE, tmp, args);
     assert_non_null(strstr(r.out, "replay: 20 of 20 recorded schedules reproduce their altitude exactly"));
     assert_non_null(strstr(r.out, "open-loop"));
     assert_non_null(strstr(r.out, "tabular")); // the closed loop: policy.json beside the schedules
-    run_free(&r);
+    tu_result_free(&r);
 
     // The C API: every recorded seed replays its schedule to the recorded final altitude, bit for bit,
     // and that is also where the trained policy ends on that seed.
@@ -679,7 +549,7 @@ static void evaluate_schedule_replay_reproduces_recorded_altitudes(void **state)
     // The check can fail: a recorded altitude off by one ulp does not reproduce: exit 1, named. (The
     // number is replaced in the text: cJSON's printer would round others to 15 digits.)
     size_t len;
-    char *text = read_file(path, &len), *at = text;
+    char *text = tu_read_file(path, &len), *at = text;
     for (int k = 0; k < 4; k++) {
         at = strstr(at, "\"altitude\":");
         assert_non_null(at);
@@ -702,8 +572,8 @@ static void evaluate_schedule_replay_reproduces_recorded_altitudes(void **state)
     if (r.status != 1 || !strstr(r.out, "replay: 19 of 20"))
         fail_msg("tampered schedules: exit %d, stdout '%s', stderr '%s'", r.status, r.out, r.err);
     assert_non_null(strstr(r.err, "schedules[3]"));
-    run_free(&r);
-    remove_tree(tmp);
+    tu_result_free(&r);
+    tu_remove_tree(tmp);
 }
 
 /* ---- evaluate's outputs ---- */
@@ -712,7 +582,7 @@ static void evaluate_json_prints_the_documented_keys(void **state)
 {
     (void)state;
     char tmp[1024], dir[1200], path[1300], err[RG_ERRLEN];
-    make_temp_dir(tmp, sizeof tmp);
+    tu_tmpdir(tmp, sizeof tmp, "train");
     snprintf(dir, sizeof dir, "%s/run", tmp);
     train(tmp, dir, "linear", "1000", "0", "2", "1", NULL, NULL);
     snprintf(path, sizeof path, "%s/policy.json", dir);
@@ -720,7 +590,7 @@ static void evaluate_json_prints_the_documented_keys(void **state)
                                        "mean_bound", "bound_fraction", "mean_max_altitude", NULL};
     const char *a1[] = {"--policy", path, "--episodes", "300", "--seed", "77", "--json", NULL};
     const char *a2[] = {"--policy", path, "--episodes", "300", "--seed", "77", "--json", "--threads", "2", NULL};
-    run r1 = tool_ok(EVALUATE, tmp, a1), r2 = tool_ok(EVALUATE, tmp, a2);
+    tu_result r1 = tool_ok(EVALUATE, tmp, a1), r2 = tool_ok(EVALUATE, tmp, a2);
     assert_string_equal(r1.out, r2.out); // threads change nothing
     assert_string_equal(r1.err, "");
     assert_int_equal(strchr(r1.out, '\n') - r1.out + 1, (long)strlen(r1.out)); // one line
@@ -742,8 +612,8 @@ static void evaluate_json_prints_the_documented_keys(void **state)
     assert_true(jnum(j, "mean_max_altitude") == s.mean_max_altitude);
     rg_policy_free(p);
     cJSON_Delete(j);
-    run_free(&r1);
-    run_free(&r2);
+    tu_result_free(&r1);
+    tu_result_free(&r2);
     // A baseline and a schedules file print the same keys.
     char sp[1300];
     snprintf(sp, sizeof sp, "%s/schedules.json", dir);
@@ -751,31 +621,31 @@ static void evaluate_json_prints_the_documented_keys(void **state)
     const char *a4[] = {"--schedule", sp, "--episodes", "10", "--json", NULL};
     const char *const *more[] = {a3, a4};
     for (int k = 0; k < 2; k++) {
-        run r = tool_ok(EVALUATE, tmp, more[k]);
+        tu_result r = tool_ok(EVALUATE, tmp, more[k]);
         cJSON *o = cJSON_Parse(r.out);
         if (!o)
             fail_msg("not JSON: %s", r.out);
         assert_keys(o, keys, "evaluate --json");
         cJSON_Delete(o);
-        run_free(&r);
+        tu_result_free(&r);
     }
     // Without --json: a table with the baselines and the bound beside the policy.
     const char *a5[] = {"--policy", path, "--episodes", "10", NULL};
-    run r = tool_ok(EVALUATE, tmp, a5);
+    tu_result r = tool_ok(EVALUATE, tmp, a5);
     const char *rows[] = {"10 held-out episodes, seed 0", "linear", "idle", "random", "pd", "situation1",
                           "situation4", "bound"};
     for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++)
         if (!strstr(r.out, rows[k]))
             fail_msg("no '%s' in:\n%s", rows[k], r.out);
-    run_free(&r);
-    remove_tree(tmp);
+    tu_result_free(&r);
+    tu_remove_tree(tmp);
 }
 
 static void evaluate_trajectory_out_writes_simulates_csv_gzipped(void **state)
 {
     (void)state;
     char tmp[1024], dir[1200], path[1300], gz[1300], plain[1300];
-    make_temp_dir(tmp, sizeof tmp);
+    tu_tmpdir(tmp, sizeof tmp, "train");
     snprintf(dir, sizeof dir, "%s/run", tmp);
     train(tmp, dir, "linear", "1000", "0", "2", "1", NULL, NULL);
     snprintf(path, sizeof path, "%s/policy.json", dir);
@@ -783,12 +653,12 @@ static void evaluate_trajectory_out_writes_simulates_csv_gzipped(void **state)
     snprintf(plain, sizeof plain, "%s/traj.csv", tmp);
     const char *a1[] = {"--policy", path, "--episodes", "5", "--trajectory-out", gz, NULL};
     const char *a2[] = {"--policy", path, "--episodes", "5", "--trajectory-out", plain, "--threads", "2", NULL};
-    run r = tool_ok(EVALUATE, tmp, a1);
-    run_free(&r);
+    tu_result r = tool_ok(EVALUATE, tmp, a1);
+    tu_result_free(&r);
     r = tool_ok(EVALUATE, tmp, a2);
-    run_free(&r);
+    tu_result_free(&r);
     size_t nz, np;
-    char *tz = read_file(gz, &nz), *tp = read_file(plain, &np);
+    char *tz = tu_read_file(gz, &nz), *tp = tu_read_file(plain, &np);
     assert_non_null(tz);
     assert_non_null(tp);
     assert_true(nz > 2 && (unsigned char)tz[0] == 0x1f && (unsigned char)tz[1] == 0x8b); // gzip magic
@@ -801,7 +671,7 @@ static void evaluate_trajectory_out_writes_simulates_csv_gzipped(void **state)
     assert_memory_equal(dec, tp, np); // the same CSV
     assert_memory_equal(tp, FULL_HEADER "\n", strlen(FULL_HEADER) + 1);
     // rows: t from 0 in steps of dt, 19 numbers and the engines; the episode's steps + 1 rows
-    rg_model *m = load_model("builtin:takeoff");
+    rg_model *m = tu_load_model("builtin:takeoff");
     double dt = rg_model_dt(m);
     int rows = 0;
     for (char *line = strchr(tp, '\n') + 1; *line; rows++) {
@@ -831,7 +701,7 @@ static void evaluate_trajectory_out_writes_simulates_csv_gzipped(void **state)
     free(dec);
     free(tz);
     free(tp);
-    remove_tree(tmp);
+    tu_remove_tree(tmp);
 }
 
 /* ---- bad policy files: one table ---- */
@@ -948,15 +818,15 @@ static void make_bad_file(const bad_case *c, const char *src, const char *out)
     if (c->op == MISSING)
         return;
     if (c->op == NONE) {
-        write_file(out, src, n);
+        tu_write_file(out, src, n);
         return;
     }
     if (c->op == TRUNCATE) {
-        write_file(out, src, n / 2);
+        tu_write_file(out, src, n / 2);
         return;
     }
     if (c->op == TEXT) {
-        write_file(out, c->value, strlen(c->value));
+        tu_write_file(out, c->value, strlen(c->value));
         return;
     }
     cJSON *root = cJSON_Parse(src), *parent, *item;
@@ -1006,7 +876,7 @@ static void make_bad_file(const bad_case *c, const char *src, const char *out)
         }
     }
     char *text = cJSON_Print(root);
-    write_file(out, text, strlen(text));
+    tu_write_file(out, text, strlen(text));
     free(text);
     cJSON_Delete(root);
 }
@@ -1015,7 +885,7 @@ static void evaluate_bad_policy_files_exit_2_with_one_line_naming_file_and_key(v
 {
     (void)state;
     char tmp[1024], lin[1200], tab[1200], path[1300], traj[1300];
-    make_temp_dir(tmp, sizeof tmp);
+    tu_tmpdir(tmp, sizeof tmp, "train");
     snprintf(lin, sizeof lin, "%s/lin", tmp);
     snprintf(tab, sizeof tab, "%s/tab", tmp);
     train(tmp, lin, "linear", "200", "0", "1", "1", "--eval-episodes=5", NULL);
@@ -1023,7 +893,7 @@ static void evaluate_bad_policy_files_exit_2_with_one_line_naming_file_and_key(v
     char p1[1300], p2[1300];
     snprintf(p1, sizeof p1, "%s/policy.json", lin);
     snprintf(p2, sizeof p2, "%s/policy.json", tab);
-    char *src[2] = {read_file(p1, NULL), read_file(p2, NULL)};
+    char *src[2] = {tu_read_file(p1, NULL), tu_read_file(p2, NULL)};
     assert_non_null(src[0]);
     assert_non_null(src[1]);
     snprintf(traj, sizeof traj, "%s/traj.csv", tmp);
@@ -1033,7 +903,7 @@ static void evaluate_bad_policy_files_exit_2_with_one_line_naming_file_and_key(v
         snprintf(path, sizeof path, "%s/bad-%02zu.json", tmp, k);
         make_bad_file(c, src[c->src], path);
         // The library: an error naming the file and the key, and no policy.
-        rg_model *m = c->config ? load_model(c->config) : NULL;
+        rg_model *m = c->config ? tu_load_model(c->config) : NULL;
         rg_policy *p = (rg_policy *)&failed;
         char err[RG_ERRLEN] = "";
         int rc = rg_policy_load(path, m, &p, err, sizeof err);
@@ -1047,22 +917,22 @@ static void evaluate_bad_policy_files_exit_2_with_one_line_naming_file_and_key(v
         // The tool: exit 2, nothing on stdout, no trajectory file, one line on stderr naming both.
         const char *args[] = {"--policy", path, "--episodes", "3", "--trajectory-out", traj,
                               c->config ? "--config" : NULL, c->config, NULL};
-        run r = tool(EVALUATE, tmp, args);
+        tu_result r = tool(EVALUATE, tmp, args);
         size_t el = strlen(r.err);
         int one_line = el > 0 && r.err[el - 1] == '\n' && strchr(r.err, '\n') == r.err + el - 1;
-        if (r.status != 2 || r.out[0] || exists(traj) || !one_line || strncmp(r.err, "evaluate: ", 10) != 0 ||
+        if (r.status != 2 || r.out[0] || tu_exists(traj) || !one_line || strncmp(r.err, "evaluate: ", 10) != 0 ||
             !strstr(r.err, path) || !strstr(r.err, c->key)) {
             fprintf(stderr, "case '%s': evaluate exited %d, stdout '%s', stderr '%s'\n", c->name, r.status, r.out,
                     r.err);
             failed++;
         }
-        run_free(&r);
+        tu_result_free(&r);
         unlink(traj);
     }
     free(src[0]);
     free(src[1]);
     assert_int_equal(failed, 0);
-    remove_tree(tmp);
+    tu_remove_tree(tmp);
 }
 
 /* ---- usage errors ---- */
@@ -1071,7 +941,7 @@ static void train_usage_errors_exit_2_without_output(void **state)
 {
     (void)state;
     char tmp[1024], out[1200], empty[1200], plain[1200], done[1200], path[1300];
-    make_temp_dir(tmp, sizeof tmp);
+    tu_tmpdir(tmp, sizeof tmp, "train");
     snprintf(out, sizeof out, "%s/out", tmp);
     snprintf(empty, sizeof empty, "%s/empty", tmp);
     snprintf(plain, sizeof plain, "%s/plain", tmp);
@@ -1085,7 +955,7 @@ static void train_usage_errors_exit_2_without_output(void **state)
     cJSON_DeleteItemFromObjectCaseSensitive(doc, "trainer");
     char *text = cJSON_Print(doc);
     snprintf(path, sizeof path, "%s/policy.json", plain);
-    write_file(path, text, strlen(text));
+    tu_write_file(path, text, strlen(text));
     free(text);
     cJSON_Delete(doc);
     snprintf(path, sizeof path, "%s/progress.csv", done);
@@ -1134,17 +1004,17 @@ static void train_usage_errors_exit_2_without_output(void **state)
     };
     int failed = 0;
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
-        run r = tool(TRAIN, tmp, cases[k].args);
-        if (r.status != 2 || r.out[0] || exists(out) || !strstr(r.err, cases[k].says) ||
+        tu_result r = tool(TRAIN, tmp, cases[k].args);
+        if (r.status != 2 || r.out[0] || tu_exists(out) || !strstr(r.err, cases[k].says) ||
             strncmp(r.err, "train: ", 7) != 0) {
             fprintf(stderr, "case %zu (%s %s): exit %d, stdout '%s', stderr '%s'\n", k, cases[k].args[0],
                     cases[k].args[1] ? cases[k].args[1] : "", r.status, r.out, r.err);
             failed++;
         }
-        run_free(&r);
+        tu_result_free(&r);
     }
     assert_int_equal(failed, 0);
-    remove_tree(tmp);
+    tu_remove_tree(tmp);
 }
 
 /* A budget below the minimum names the minimum, rg_train_min_episodes. */
@@ -1152,9 +1022,9 @@ static void train_too_small_budget_names_the_minimum(void **state)
 {
     (void)state;
     char tmp[1024], out[1200], want[200];
-    make_temp_dir(tmp, sizeof tmp);
+    tu_tmpdir(tmp, sizeof tmp, "train");
     snprintf(out, sizeof out, "%s/out", tmp);
-    rg_model *m = load_model("builtin:takeoff");
+    rg_model *m = tu_load_model("builtin:takeoff");
     const char *agents[] = {"linear", "tabular"};
     for (int k = 0; k < 2; k++) {
         rg_train_opts o;
@@ -1166,28 +1036,28 @@ static void train_too_small_budget_names_the_minimum(void **state)
         snprintf(at, sizeof at, "%lld", (long long)min);
         const char *args[] = {"--agent", agents[k], "--episodes", below, "--eval-episodes", "30", "--out", out,
                               "--quiet", NULL};
-        run r = tool(TRAIN, tmp, args);
+        tu_result r = tool(TRAIN, tmp, args);
         assert_int_equal(r.status, 2);
         assert_string_equal(r.out, "");
         snprintf(want, sizeof want, "--episodes %s is too few: these settings need at least %s", below, at);
         if (!strstr(r.err, want))
             fail_msg("expected '%s' in '%s'", want, r.err);
-        assert_false(exists(out));
-        run_free(&r);
+        assert_false(tu_exists(out));
+        tu_result_free(&r);
         args[3] = at; // the minimum is enough
         r = tool_ok(TRAIN, tmp, args);
-        run_free(&r);
-        remove_tree(out);
+        tu_result_free(&r);
+        tu_remove_tree(out);
     }
     rg_model_free(m);
-    remove_tree(tmp);
+    tu_remove_tree(tmp);
 }
 
 static void evaluate_usage_errors_exit_2_without_output(void **state)
 {
     (void)state;
     char tmp[1024];
-    make_temp_dir(tmp, sizeof tmp);
+    tu_tmpdir(tmp, sizeof tmp, "train");
     struct {
         const char *args[10];
         const char *says;
@@ -1207,22 +1077,22 @@ static void evaluate_usage_errors_exit_2_without_output(void **state)
     };
     int failed = 0;
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
-        run r = tool(EVALUATE, tmp, cases[k].args);
+        tu_result r = tool(EVALUATE, tmp, cases[k].args);
         if (r.status != 2 || r.out[0] || !strstr(r.err, cases[k].says)) {
             fprintf(stderr, "case %zu: exit %d, stdout '%s', stderr '%s'\n", k, r.status, r.out, r.err);
             failed++;
         }
-        run_free(&r);
+        tu_result_free(&r);
     }
     assert_int_equal(failed, 0);
-    remove_tree(tmp);
+    tu_remove_tree(tmp);
 }
 
 static void train_and_evaluate_help_lists_every_option(void **state)
 {
     (void)state;
     char tmp[1024];
-    make_temp_dir(tmp, sizeof tmp);
+    tu_tmpdir(tmp, sizeof tmp, "train");
     const char *train_opts[] = {"--config", "--agent", "--episodes", "--seed", "--threads", "--out", "--eval-every",
                                 "--eval-episodes", "--set", "--resume", "--quiet", "--help", "--version",
                                 "policy.json", "progress.csv", "schedules.json", "summary.json", PROGRESS_HEADER,
@@ -1230,26 +1100,26 @@ static void train_and_evaluate_help_lists_every_option(void **state)
     const char *eval_opts[] = {"--policy", "--schedule", "--baseline", "--config", "--episodes", "--seed",
                                "--threads", "--json", "--trajectory-out", "--help", "--version", "Exit status"};
     const char *help[] = {"--help", NULL}, *version[] = {"--version", NULL};
-    run r = tool_ok(TRAIN, tmp, help);
+    tu_result r = tool_ok(TRAIN, tmp, help);
     for (size_t k = 0; k < sizeof train_opts / sizeof train_opts[0]; k++)
         if (!strstr(r.out, train_opts[k]))
             fail_msg("train --help does not mention %s", train_opts[k]);
-    run_free(&r);
+    tu_result_free(&r);
     r = tool_ok(EVALUATE, tmp, help);
     for (size_t k = 0; k < sizeof eval_opts / sizeof eval_opts[0]; k++)
         if (!strstr(r.out, eval_opts[k]))
             fail_msg("evaluate --help does not mention %s", eval_opts[k]);
-    run_free(&r);
+    tu_result_free(&r);
     char want[64];
     snprintf(want, sizeof want, "train (rocketgym) %s\n", rg_version());
     r = tool_ok(TRAIN, tmp, version);
     assert_string_equal(r.out, want);
-    run_free(&r);
+    tu_result_free(&r);
     snprintf(want, sizeof want, "evaluate (rocketgym) %s\n", rg_version());
     r = tool_ok(EVALUATE, tmp, version);
     assert_string_equal(r.out, want);
-    run_free(&r);
-    remove_tree(tmp);
+    tu_result_free(&r);
+    tu_remove_tree(tmp);
 }
 
 static const struct CMUnitTest tests[] = {

@@ -3,7 +3,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "runner.h"
+#include "testutil.h"
 #include "rocketgym/env.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
@@ -11,39 +11,15 @@
 
 #define MAX_OBS 64
 
-#define CHECK(cond, ...)                                                                             \
-    do {                                                                                             \
-        if (!(cond))                                                                                 \
-            fail_msg(__VA_ARGS__);                                                                   \
-    } while (0)
-
 static const char *const both_specs[] = {"builtin:takeoff", "builtin:takeoff-hard"};
-
-static rg_model *load(const char *spec)
-{
-    char err[RG_ERRLEN];
-    rg_model *m = NULL;
-    int rc = rg_model_load(spec, &m, err, sizeof err);
-    CHECK(rc == RG_OK && m, "rg_model_load(%s): %d %s", spec, rc, err);
-    return m;
-}
 
 static rg_vec *make_vec(const rg_model *m, int n, int threads)
 {
     char err[RG_ERRLEN];
     rg_vec *v = NULL;
     int rc = rg_vec_create(m, n, threads, &v, err, sizeof err);
-    CHECK(rc == RG_OK && v, "rg_vec_create(%d, %d): %d %s", n, threads, rc, err);
+    TU_CHECK(rc == RG_OK && v, "rg_vec_create(%d, %d): %d %s", n, threads, rc, err);
     return v;
-}
-
-static rg_env *make_env(const rg_model *m)
-{
-    char err[RG_ERRLEN];
-    rg_env *env = NULL;
-    int rc = rg_env_create(m, &env, err, sizeof err);
-    CHECK(rc == RG_OK && env, "rg_env_create: %d %s", rc, err);
-    return env;
 }
 
 /* The action of environment i at step t: a hash, so it does not depend on who computes it. */
@@ -60,17 +36,6 @@ static void fill_actions(int32_t *a, int n, int t, int count)
 {
     for (int i = 0; i < n; i++)
         a[i] = action_of(i, t, count);
-}
-
-static int infos_equal(const rg_info *a, const rg_info *b)
-{
-    return memcmp(&a->altitude, &b->altitude, sizeof(double)) == 0 &&
-           memcmp(&a->max_altitude, &b->max_altitude, sizeof(double)) == 0 &&
-           memcmp(&a->time, &b->time, sizeof(double)) == 0 && memcmp(&a->tilt, &b->tilt, sizeof(double)) == 0 &&
-           memcmp(&a->bound, &b->bound, sizeof(double)) == 0 &&
-           memcmp(&a->horizon, &b->horizon, sizeof(double)) == 0 &&
-           memcmp(&a->episode_return, &b->episode_return, sizeof(double)) == 0 && a->fired == b->fired &&
-           a->steps == b->steps && a->failure == b->failure && a->episodes == b->episodes;
 }
 
 /* ---------------------------------------------------------------------------------------- */
@@ -129,7 +94,7 @@ static void vec_is_bitwise_identical_at_1_2_and_4_threads_across_autoresets(void
     (void)state;
     const int n = 45, T = 400;
     for (int c = 0; c < 2; c++) {
-        rg_model *m = load(both_specs[c]);
+        rg_model *m = tu_load_model(both_specs[c]);
         size_t os = (size_t)rg_obs_size(m);
         run r1, r2, r4;
         record_vec(m, n, 1, T, 31, &r1);
@@ -140,20 +105,20 @@ static void vec_is_bitwise_identical_at_1_2_and_4_threads_across_autoresets(void
             ends += r1.flags[k] != 0;
         for (int i = 0; i < n; i++)
             restarted += r1.info[i].episodes >= 3;
-        CHECK(ends >= 3 * n && restarted >= n / 2, "%s: %d episode ends, %d envs on a third episode", both_specs[c],
-              ends, restarted);
+        TU_CHECK(ends >= 3 * n && restarted >= n / 2, "%s: %d episode ends, %d envs on a third episode", both_specs[c],
+                 ends, restarted);
         const run *other[2] = {&r2, &r4};
         for (int k = 0; k < 2; k++) {
             const run *o = other[k];
             for (int t = 0; t <= T; t++)
-                CHECK(memcmp(r1.obs + (size_t)t * (size_t)n * os, o->obs + (size_t)t * (size_t)n * os,
-                             (size_t)n * os * sizeof(float)) == 0,
-                      "%s: observations at step %d differ between 1 and %d threads", both_specs[c], t, k ? 4 : 2);
+                TU_CHECK(memcmp(r1.obs + (size_t)t * (size_t)n * os, o->obs + (size_t)t * (size_t)n * os,
+                                (size_t)n * os * sizeof(float)) == 0,
+                         "%s: observations at step %d differ between 1 and %d threads", both_specs[c], t, k ? 4 : 2);
             assert_memory_equal(r1.rew, o->rew, (size_t)T * (size_t)n * sizeof(float));
             assert_memory_equal(r1.flags, o->flags, (size_t)T * (size_t)n);
             assert_memory_equal(r1.state, o->state, (size_t)n * 12 * sizeof(double));
             for (int i = 0; i < n; i++)
-                CHECK(infos_equal(&r1.info[i], &o->info[i]), "%s: env %d's info differs", both_specs[c], i);
+                TU_CHECK(tu_infos_equal(&r1.info[i], &o->info[i]), "%s: env %d's info differs", both_specs[c], i);
         }
         free_run(&r1);
         free_run(&r2);
@@ -168,7 +133,7 @@ static void vec_env_i_equals_a_single_env_seeded_seed_plus_i(void **state)
     const int n = 13, T = 350;
     const uint64_t seed = 500;
     for (int c = 0; c < 2; c++) {
-        rg_model *m = load(both_specs[c]);
+        rg_model *m = tu_load_model(both_specs[c]);
         int os = rg_obs_size(m);
         rg_vec *v = make_vec(m, n, 2);
         rg_env *e[13];
@@ -178,12 +143,12 @@ static void vec_env_i_equals_a_single_env_seeded_seed_plus_i(void **state)
         int32_t a[13];
         assert_int_equal(rg_vec_reset(v, seed, vo), RG_OK);
         for (int i = 0; i < n; i++) {
-            e[i] = make_env(m);
+            e[i] = tu_make_env(m);
             rg_info si, vi;
             assert_int_equal(rg_env_reset(e[i], seed + (uint64_t)i, so, &si), RG_OK);
             assert_memory_equal(so, vo + i * os, sizeof(float) * (size_t)os);
             assert_int_equal(rg_vec_info(v, i, &vi), RG_OK);
-            CHECK(infos_equal(&si, &vi), "env %d: reset info differs", i);
+            TU_CHECK(tu_infos_equal(&si, &vi), "env %d: reset info differs", i);
         }
         for (int t = 0; t < T; t++) {
             fill_actions(a, n, t, rg_action_count(m));
@@ -200,25 +165,25 @@ static void vec_env_i_equals_a_single_env_seeded_seed_plus_i(void **state)
                     assert_int_equal(rg_env_step(e[i], a[i], so, &sr, &ste, &str, NULL), RG_OK);
                     pending[i] = ste || str;
                 }
-                CHECK(memcmp(so, vo + i * os, sizeof(float) * (size_t)os) == 0, "%s: env %d step %d: obs differ",
-                      both_specs[c], i, t + 1);
-                CHECK(memcmp(&sr, &vr[i], sizeof sr) == 0, "%s: env %d step %d: reward %.9g vs single %.9g",
-                      both_specs[c], i, t + 1, (double)vr[i], (double)sr);
-                CHECK(vte[i] == ste && vtr[i] == str, "env %d step %d: flags %d %d vs single %d %d", i, t + 1, vte[i],
-                      vtr[i], ste, str);
+                TU_CHECK(memcmp(so, vo + i * os, sizeof(float) * (size_t)os) == 0, "%s: env %d step %d: obs differ",
+                         both_specs[c], i, t + 1);
+                TU_CHECK(memcmp(&sr, &vr[i], sizeof sr) == 0, "%s: env %d step %d: reward %.9g vs single %.9g",
+                         both_specs[c], i, t + 1, (double)vr[i], (double)sr);
+                TU_CHECK(vte[i] == ste && vtr[i] == str, "env %d step %d: flags %d %d vs single %d %d", i, t + 1,
+                         vte[i], vtr[i], ste, str);
                 rg_info si, vi;
                 double ss[12], vs[12];
                 rg_params sp, vp;
                 assert_int_equal(rg_env_info(e[i], &si), RG_OK);
                 assert_int_equal(rg_vec_info(v, i, &vi), RG_OK);
-                CHECK(infos_equal(&si, &vi), "env %d step %d: info differs", i, t + 1);
+                TU_CHECK(tu_infos_equal(&si, &vi), "env %d step %d: info differs", i, t + 1);
                 assert_int_equal(rg_env_state(e[i], ss, &sp), RG_OK);
                 assert_int_equal(rg_vec_state(v, i, vs, &vp), RG_OK);
                 assert_memory_equal(ss, vs, sizeof ss);
                 assert_memory_equal(&sp, &vp, sizeof sp);
             }
         }
-        CHECK(resets >= 2 * n, "%s: only %d autoresets were compared", both_specs[c], resets);
+        TU_CHECK(resets >= 2 * n, "%s: only %d autoresets were compared", both_specs[c], resets);
         for (int i = 0; i < n; i++)
             rg_env_free(e[i]);
         free(vo);
@@ -230,14 +195,14 @@ static void vec_env_i_equals_a_single_env_seeded_seed_plus_i(void **state)
 static void vec_reset_seeds_seeds_each_env_with_its_own_seed(void **state)
 {
     (void)state;
-    rg_model *m = load("builtin:takeoff");
+    rg_model *m = tu_load_model("builtin:takeoff");
     int os = rg_obs_size(m);
     const uint64_t seeds[5] = {9, 1u << 20, 3, 3, UINT64_MAX};
     rg_vec *v = make_vec(m, 5, 2);
     float vo[5 * MAX_OBS], so[MAX_OBS];
     assert_int_equal(rg_vec_reset_seeds(v, NULL, vo), RG_EINVAL);
     assert_int_equal(rg_vec_reset_seeds(v, seeds, vo), RG_OK);
-    rg_env *e = make_env(m);
+    rg_env *e = tu_make_env(m);
     for (int i = 0; i < 5; i++) {
         assert_int_equal(rg_env_reset(e, seeds[i], so, NULL), RG_OK);
         assert_memory_equal(so, vo + i * os, sizeof(float) * (size_t)os);
@@ -257,11 +222,11 @@ static void vec_reset_seeds_seeds_each_env_with_its_own_seed(void **state)
 static void vec_next_step_autoreset_ignores_the_action_and_returns_the_reset_obs(void **state)
 {
     (void)state;
-    rg_model *m = load("builtin:takeoff-hard");
+    rg_model *m = tu_load_model("builtin:takeoff-hard");
     const int n = 6;
     int os = rg_obs_size(m), count = rg_action_count(m);
     rg_vec *va = make_vec(m, n, 2), *vb = make_vec(m, n, 1);
-    rg_env *ref = make_env(m);
+    rg_env *ref = tu_make_env(m);
     float oa[6 * MAX_OBS], ob[6 * MAX_OBS], ra[6], rb[6], so[MAX_OBS];
     uint8_t tea[6], tra[6], teb[6], trb[6];
     int32_t aa[6], ab[6];
@@ -291,43 +256,43 @@ static void vec_next_step_autoreset_ignores_the_action_and_returns_the_reset_obs
             assert_int_equal(rg_vec_info(va, i, &info), RG_OK);
             if (pending[i]) {
                 autoresets++;
-                CHECK(ra[i] == 0.0f && !signbit(ra[i]), "env %d: autoreset step reward %g", i, (double)ra[i]);
-                CHECK(tea[i] == 0 && tra[i] == 0, "env %d: autoreset step flags %d %d", i, tea[i], tra[i]);
-                CHECK(info.episodes == last[i].episodes + 1, "env %d: episodes %d after %d", i, info.episodes,
-                      last[i].episodes);
-                CHECK(info.steps == 0 && info.episode_return == 0.0 && info.failure == 0 && info.fired == 0 &&
-                          info.time == 0.0,
-                      "env %d: the autoreset info is not a fresh episode's", i);
+                TU_CHECK(ra[i] == 0.0f && !signbit(ra[i]), "env %d: autoreset step reward %g", i, (double)ra[i]);
+                TU_CHECK(tea[i] == 0 && tra[i] == 0, "env %d: autoreset step flags %d %d", i, tea[i], tra[i]);
+                TU_CHECK(info.episodes == last[i].episodes + 1, "env %d: episodes %d after %d", i, info.episodes,
+                         last[i].episodes);
+                TU_CHECK(info.steps == 0 && info.episode_return == 0.0 && info.failure == 0 && info.fired == 0 &&
+                             info.time == 0.0,
+                         "env %d: the autoreset info is not a fresh episode's", i);
                 // The new episode's first observation: the env's PRNG stream continues.
                 rg_env_reset(ref, 70 + (uint64_t)i, so, NULL);
                 for (int k = 1; k < info.episodes; k++)
                     rg_env_reset_next(ref, so, NULL);
                 assert_memory_equal(so, oa + i * os, sizeof(float) * (size_t)os);
                 for (int k = 18; k < 22; k++)
-                    CHECK(oa[i * os + k] == 1.0f, "env %d: budget %d is %g after the autoreset", i, k - 18,
-                          (double)oa[i * os + k]);
+                    TU_CHECK(oa[i * os + k] == 1.0f, "env %d: budget %d is %g after the autoreset", i, k - 18,
+                             (double)oa[i * os + k]);
                 assert_true(oa[i * os + 12] == 1.0f);
                 double st[12];
                 assert_int_equal(rg_vec_state(va, i, st, NULL), RG_OK);
                 assert_true(st[0] == 0.0 && st[3] == 0.0);
                 pending[i] = 0;
             } else if (tea[i] || tra[i]) {
-                CHECK(!(tea[i] && tra[i]), "env %d: both flags", i);
+                TU_CHECK(!(tea[i] && tra[i]), "env %d: both flags", i);
                 seen_te += tea[i];
                 seen_tr += tra[i];
-                CHECK(info.steps == last[i].steps + 1 && info.steps > 0, "env %d: the ending step's info", i);
-                CHECK(tea[i] ? info.failure != 0 : info.failure == 0, "env %d: failure %d with flags %d %d", i,
-                      info.failure, tea[i], tra[i]);
-                CHECK(info.episodes == last[i].episodes, "env %d: episodes changed on the ending step", i);
+                TU_CHECK(info.steps == last[i].steps + 1 && info.steps > 0, "env %d: the ending step's info", i);
+                TU_CHECK(tea[i] ? info.failure != 0 : info.failure == 0, "env %d: failure %d with flags %d %d", i,
+                         info.failure, tea[i], tra[i]);
+                TU_CHECK(info.episodes == last[i].episodes, "env %d: episodes changed on the ending step", i);
                 pending[i] = 1;
             } else {
-                CHECK(info.steps == last[i].steps + 1, "env %d: steps %d after %d", i, info.steps, last[i].steps);
+                TU_CHECK(info.steps == last[i].steps + 1, "env %d: steps %d after %d", i, info.steps, last[i].steps);
             }
             last[i] = info;
         }
     }
-    CHECK(seen_te >= 3 && seen_tr >= 1 && autoresets >= 6, "terminated %d, truncated %d, autoresets %d", seen_te,
-          seen_tr, autoresets);
+    TU_CHECK(seen_te >= 3 && seen_tr >= 1 && autoresets >= 6, "terminated %d, truncated %d, autoresets %d", seen_te,
+             seen_tr, autoresets);
     rg_env_free(ref);
     rg_vec_free(va);
     rg_vec_free(vb);
@@ -337,7 +302,7 @@ static void vec_next_step_autoreset_ignores_the_action_and_returns_the_reset_obs
 static void vec_autoreset_disabled_holds_ended_envs_unchanged(void **state)
 {
     (void)state;
-    rg_model *m = load("builtin:takeoff");
+    rg_model *m = tu_load_model("builtin:takeoff");
     const int n = 10;
     int os = rg_obs_size(m);
     rg_vec *v = make_vec(m, n, 2);
@@ -365,14 +330,14 @@ static void vec_autoreset_disabled_holds_ended_envs_unchanged(void **state)
             double st[12];
             assert_int_equal(rg_vec_info(v, i, &info), RG_OK);
             assert_int_equal(rg_vec_state(v, i, st, NULL), RG_OK);
-            CHECK(info.episodes == 1, "env %d restarted (%d episodes) with autoreset disabled", i, info.episodes);
+            TU_CHECK(info.episodes == 1, "env %d restarted (%d episodes) with autoreset disabled", i, info.episodes);
             if (ended[i]) {
-                CHECK(memcmp(o + i * os, held + i * os, sizeof(float) * (size_t)os) == 0, "env %d: held obs changed",
-                      i);
-                CHECK(r[i] == 0.0f, "env %d: held reward %g", i, (double)r[i]);
-                CHECK(te[i] == hte[i] && tr[i] == htr[i], "env %d: held flags %d %d, ended with %d %d", i, te[i], tr[i],
-                      hte[i], htr[i]);
-                CHECK(infos_equal(&info, &hinfo[i]), "env %d: held info changed", i);
+                TU_CHECK(memcmp(o + i * os, held + i * os, sizeof(float) * (size_t)os) == 0, "env %d: held obs changed",
+                         i);
+                TU_CHECK(r[i] == 0.0f, "env %d: held reward %g", i, (double)r[i]);
+                TU_CHECK(te[i] == hte[i] && tr[i] == htr[i], "env %d: held flags %d %d, ended with %d %d", i, te[i],
+                         tr[i], hte[i], htr[i]);
+                TU_CHECK(tu_infos_equal(&info, &hinfo[i]), "env %d: held info changed", i);
                 assert_memory_equal(st, hstate[i], sizeof st);
             } else if (te[i] || tr[i]) {
                 ended[i] = 1;
@@ -389,7 +354,7 @@ static void vec_autoreset_disabled_holds_ended_envs_unchanged(void **state)
         all += ended[i];
         te_n += hte[i];
     }
-    CHECK(all == n && te_n >= 2 && te_n < n, "ended %d of %d, terminated %d", all, n, te_n);
+    TU_CHECK(all == n && te_n >= 2 && te_n < n, "ended %d of %d, terminated %d", all, n, te_n);
     // rg_vec_reset starts them again, from the same seeds.
     assert_int_equal(rg_vec_reset(v, 11, o), RG_OK);
     assert_memory_equal(o, first, sizeof(float) * (size_t)(n * os));
@@ -398,7 +363,7 @@ static void vec_autoreset_disabled_holds_ended_envs_unchanged(void **state)
     for (int i = 0; i < n; i++) {
         rg_info info;
         assert_int_equal(rg_vec_info(v, i, &info), RG_OK);
-        CHECK(info.steps == 1 && info.episodes == 1 && !te[i] && !tr[i], "env %d did not restart", i);
+        TU_CHECK(info.steps == 1 && info.episodes == 1 && !te[i] && !tr[i], "env %d did not restart", i);
     }
     rg_vec_free(v);
     rg_model_free(m);
@@ -407,11 +372,11 @@ static void vec_autoreset_disabled_holds_ended_envs_unchanged(void **state)
 static void vec_switching_autoreset_mode_applies_to_ended_envs_at_the_next_step(void **state)
 {
     (void)state;
-    rg_model *m = load("builtin:takeoff");
+    rg_model *m = tu_load_model("builtin:takeoff");
     const int n = 3;
     int os = rg_obs_size(m);
     rg_vec *v = make_vec(m, n, 1);
-    rg_env *ref = make_env(m);
+    rg_env *ref = tu_make_env(m);
     float o[3 * MAX_OBS], r[3], so[MAX_OBS];
     uint8_t te[3], tr[3];
     int32_t a[3] = {0, 0, 0};
@@ -421,16 +386,16 @@ static void vec_switching_autoreset_mode_applies_to_ended_envs_at_the_next_step(
     for (int t = 0; t < 120; t++)
         assert_int_equal(rg_vec_step(v, a, o, r, te, tr), RG_OK);
     for (int i = 0; i < n; i++)
-        CHECK(te[i] || tr[i], "env %d has not ended in 120 steps", i);
+        TU_CHECK(te[i] || tr[i], "env %d has not ended in 120 steps", i);
     assert_int_equal(rg_vec_set_autoreset(v, RG_AUTORESET_NEXT_STEP), RG_OK);
     assert_int_equal(rg_vec_step(v, a, o, r, te, tr), RG_OK);
     for (int i = 0; i < n; i++) {
         rg_info info;
         assert_int_equal(rg_vec_info(v, i, &info), RG_OK);
-        CHECK(info.episodes == 2 && info.steps == 0 && !te[i] && !tr[i] && r[i] == 0.0f,
-              "env %d: after switching to next-step autoreset the step gave episodes %d steps %d flags %d %d "
-              "(held ended envs must be reset, not stepped on)",
-              i, info.episodes, info.steps, te[i], tr[i]);
+        TU_CHECK(info.episodes == 2 && info.steps == 0 && !te[i] && !tr[i] && r[i] == 0.0f,
+                 "env %d: after switching to next-step autoreset the step gave episodes %d steps %d flags %d %d "
+                 "(held ended envs must be reset, not stepped on)",
+                 i, info.episodes, info.steps, te[i], tr[i]);
         assert_int_equal(rg_env_reset(ref, 21 + (uint64_t)i, so, NULL), RG_OK);
         assert_int_equal(rg_env_reset_next(ref, so, NULL), RG_OK);
         assert_memory_equal(so, o + i * os, sizeof(float) * (size_t)os);
@@ -444,7 +409,7 @@ static void vec_switching_autoreset_mode_applies_to_ended_envs_at_the_next_step(
             if (te[i] || tr[i])
                 ended = i;
     }
-    CHECK(ended >= 0, "no env ended in 120 steps");
+    TU_CHECK(ended >= 0, "no env ended in 120 steps");
     float fin[MAX_OBS];
     uint8_t fte = te[ended], ftr = tr[ended];
     rg_info finfo, info;
@@ -454,9 +419,9 @@ static void vec_switching_autoreset_mode_applies_to_ended_envs_at_the_next_step(
     for (int t = 0; t < 3; t++) {
         assert_int_equal(rg_vec_step(v, a, o, r, te, tr), RG_OK);
         assert_int_equal(rg_vec_info(v, ended, &info), RG_OK);
-        CHECK(memcmp(fin, o + ended * os, sizeof(float) * (size_t)os) == 0 && r[ended] == 0.0f &&
-                  te[ended] == fte && tr[ended] == ftr && info.episodes == 1 && info.steps == finfo.steps,
-              "env %d was not held after switching to RG_AUTORESET_DISABLED (episodes %d)", ended, info.episodes);
+        TU_CHECK(memcmp(fin, o + ended * os, sizeof(float) * (size_t)os) == 0 && r[ended] == 0.0f &&
+                     te[ended] == fte && tr[ended] == ftr && info.episodes == 1 && info.steps == finfo.steps,
+                 "env %d was not held after switching to RG_AUTORESET_DISABLED (episodes %d)", ended, info.episodes);
     }
     rg_env_free(ref);
     rg_vec_free(v);
@@ -466,7 +431,7 @@ static void vec_switching_autoreset_mode_applies_to_ended_envs_at_the_next_step(
 static void vec_invalid_action_is_erange_and_steps_nothing(void **state)
 {
     (void)state;
-    rg_model *m = load("builtin:takeoff-hard");
+    rg_model *m = tu_load_model("builtin:takeoff-hard");
     const int n = 10;
     int os = rg_obs_size(m), count = rg_action_count(m);
     rg_vec *va = make_vec(m, n, 2), *vb = make_vec(m, n, 2);
@@ -493,28 +458,29 @@ static void vec_invalid_action_is_erange_and_steps_nothing(void **state)
         assert_int_equal(rg_vec_state(va, probe, s0, NULL), RG_OK);
         assert_int_equal(rg_vec_info(va, probe, &i0), RG_OK);
         int rc = rg_vec_step(va, bad, junk, rj, tj, tj);
-        CHECK(rc == RG_ERANGE, "step %d: invalid action %d at env %d gave %d", t, (int)bad[(t * 7) % n], (t * 7) % n,
-              rc);
+        TU_CHECK(rc == RG_ERANGE, "step %d: invalid action %d at env %d gave %d", t, (int)bad[(t * 7) % n], (t * 7) % n,
+                 rc);
         refused++;
         for (int k = 0; k < n * os; k++)
-            CHECK(junk[k] == -555.0f, "a refused step wrote obs element %d", k);
+            TU_CHECK(junk[k] == -555.0f, "a refused step wrote obs element %d", k);
         for (int k = 0; k < n; k++)
-            CHECK(rj[k] == -5.0f && tj[k] == 7, "a refused step wrote reward or flags of env %d", k);
+            TU_CHECK(rj[k] == -5.0f && tj[k] == 7, "a refused step wrote reward or flags of env %d", k);
         assert_int_equal(rg_vec_state(va, probe, s1, NULL), RG_OK);
         assert_int_equal(rg_vec_info(va, probe, &i1), RG_OK);
         assert_memory_equal(s0, s1, sizeof s0);
-        CHECK(infos_equal(&i0, &i1), "a refused step changed env %d's info", probe);
+        TU_CHECK(tu_infos_equal(&i0, &i1), "a refused step changed env %d's info", probe);
         // Then the same valid step on both: they never diverge (pending autoresets included).
         assert_int_equal(rg_vec_step(va, a, oa, ra, tea, tra), RG_OK);
         assert_int_equal(rg_vec_step(vb, a, ob, rb, teb, trb), RG_OK);
-        CHECK(memcmp(oa, ob, sizeof(float) * (size_t)(n * os)) == 0, "step %d: a refused step changed the vector", t);
+        TU_CHECK(memcmp(oa, ob, sizeof(float) * (size_t)(n * os)) == 0, "step %d: a refused step changed the vector",
+                 t);
         assert_memory_equal(ra, rb, sizeof ra);
         assert_memory_equal(tea, teb, sizeof tea);
         assert_memory_equal(tra, trb, sizeof tra);
     }
     rg_info info;
     assert_int_equal(rg_vec_info(va, 0, &info), RG_OK);
-    CHECK(info.episodes >= 2 && refused == 250, "episodes %d", info.episodes);
+    TU_CHECK(info.episodes >= 2 && refused == 250, "episodes %d", info.episodes);
     rg_vec_free(va);
     rg_vec_free(vb);
     rg_model_free(m);
@@ -523,7 +489,7 @@ static void vec_invalid_action_is_erange_and_steps_nothing(void **state)
 static void vec_step_before_reset_is_estate_and_bad_arguments_are_einval(void **state)
 {
     (void)state;
-    rg_model *m = load("builtin:takeoff");
+    rg_model *m = tu_load_model("builtin:takeoff");
     rg_vec *v = NULL;
     char err[RG_ERRLEN];
     assert_int_equal(rg_vec_create(m, 0, 1, &v, err, sizeof err), RG_EINVAL);
@@ -559,7 +525,7 @@ static void vec_observations_are_finite_and_within_bounds_over_2000_episodes(voi
     (void)state;
     const int want_eps[2] = {2000, 1000};
     for (int c = 0; c < 2; c++) {
-        rg_model *m = load(both_specs[c]);
+        rg_model *m = tu_load_model(both_specs[c]);
         const int n = 200;
         int os = rg_obs_size(m), count = rg_action_count(m);
         double lo[MAX_OBS], hi[MAX_OBS];
@@ -572,17 +538,18 @@ static void vec_observations_are_finite_and_within_bounds_over_2000_episodes(voi
         assert_int_equal(rg_vec_reset(v, 1234, o), RG_OK);
         int eps = 0, steps = 0;
         for (int t = 0; eps < want_eps[c]; t++) {
-            CHECK(t < 5000, "episodes do not end");
+            TU_CHECK(t < 5000, "episodes do not end");
             for (int i = 0; i < n; i++)
                 a[i] = i % 4 == 0 ? count - 1 : action_of(i, t, count); // some fire everything
             assert_int_equal(rg_vec_step(v, a, o, r, te, tr), RG_OK);
             for (int i = 0; i < n; i++) {
                 eps += te[i] || tr[i];
-                CHECK(isfinite(r[i]), "%s: env %d step %d: reward %g", both_specs[c], i, t, (double)r[i]);
+                TU_CHECK(isfinite(r[i]), "%s: env %d step %d: reward %g", both_specs[c], i, t, (double)r[i]);
                 for (int k = 0; k < os; k++) {
                     double x = (double)o[i * os + k];
-                    CHECK(isfinite(x) && x >= lo[k] && x <= hi[k], "%s: env %d step %d: obs %s = %g outside [%g, %g]",
-                          both_specs[c], i, t, rg_obs_name(m, k), x, lo[k], hi[k]);
+                    TU_CHECK(isfinite(x) && x >= lo[k] && x <= hi[k],
+                             "%s: env %d step %d: obs %s = %g outside [%g, %g]", both_specs[c], i, t, rg_obs_name(m, k),
+                             x, lo[k], hi[k]);
                 }
             }
             steps += n;
