@@ -24,27 +24,45 @@ static int chunk_of(const rg_trainer *t)
     return (t->o.directions + P - 1) / P;
 }
 
-/* Creates this process's vector and buffers for 2 x its directions (lazily, once the comm is known). */
+/* Creates this process's buffers for 2 x its directions, and one vector per thread slice (lazily,
+ * once the comm is known). Each thread flies whole episodes of its slice, so threads meet once an
+ * iteration, not once a step. */
 static int alloc_stepping(rg_trainer *t)
 {
     int nenv = 2 * chunk_of(t);
     size_t d = (size_t)rg_obs_size(t->m), n = (size_t)nenv;
     int P = t->comm ? t->comm->size : 1, rc;
-    if ((rc = rg_vec_create(t->m, nenv, t->o.threads, &t->vec, NULL, 0)))
-        return rc;
-    rg_vec_set_autoreset(t->vec, RG_AUTORESET_DISABLED);
+    int S = t->o.threads < nenv / 2 ? t->o.threads : nenv / 2;
+    if (S < 1)
+        S = 1;
     t->nenv = nenv;
-    t->obs = malloc(n * d * sizeof *t->obs);
-    t->act = malloc(n * sizeof *t->act);
-    t->te = malloc(n);
-    t->tr = malloc(n);
     t->seeds = malloc(n * sizeof *t->seeds);
     size_t B = rg_action_bits(t->m) < 4 ? 4 : (size_t)rg_action_bits(t->m);
     t->we = malloc(n * B * (d + 1) * sizeof *t->we);
     t->roll_stats = calloc(n * record_size((int)d), sizeof *t->roll_stats);
     t->gathered = malloc((size_t)P * n * record_size((int)d) * sizeof *t->gathered);
-    return t->obs && t->act && t->te && t->tr && t->seeds && t->we && t->roll_stats && t->gathered ? RG_OK
-                                                                                                   : RG_ENOMEM;
+    t->slices = calloc((size_t)S, sizeof *t->slices);
+    if (!t->seeds || !t->we || !t->roll_stats || !t->gathered || !t->slices)
+        return RG_ENOMEM;
+    t->nslices = S;
+    for (int k = 0; k < S; k++) {
+        rg_slice *sl = &t->slices[k];
+        rg_pool_slice(nenv, k, S, 2, &sl->lo, &sl->hi);
+        size_t m = (size_t)(sl->hi - sl->lo);
+        sl->obs = malloc(m * d * sizeof *sl->obs);
+        sl->act = malloc(m * sizeof *sl->act);
+        sl->te = malloc(m);
+        sl->tr = malloc(m);
+        if (!sl->obs || !sl->act || !sl->te || !sl->tr)
+            return RG_ENOMEM;
+        if ((rc = rg_vec_create(t->m, (int)m, 1, &sl->vec, NULL, 0)))
+            return rc;
+        rg_vec_set_autoreset(sl->vec, RG_AUTORESET_DISABLED);
+    }
+    if ((rc = rg_pool_init(&t->pool, S)))
+        return rc;
+    t->pool_ready = 1;
+    return RG_OK;
 }
 
 int rg_ars_setup(rg_trainer *t)
@@ -89,7 +107,7 @@ void rg_ars_update_normalizer(rg_trainer *t)
 /* Action of effective weights we (element-major, B scores per element, bias last). */
 static inline int32_t ars_act(const double *we, const float *o, int d, int bits, int B)
 {
-    double s[RG_MAX_ENGINES];
+    double s[RG_MAX_ENGINES] = {0};
     for (int b = 0; b < B; b++)
         s[b] = we[(size_t)d * (size_t)B + (size_t)b];
     for (int j = 0; j < d; j++)
@@ -107,6 +125,64 @@ static int32_t ars_act_small(const double *we, const float *o, int d, int bits)
     return ars_act(we, o, d, bits, RG_ARS_LANES);
 }
 
+/* One iteration's flights: local rollouts [0, n) with weights we. */
+typedef struct ars_job {
+    rg_trainer *t;
+    int n;          // rollouts this process flies (the rest of its slots are padding)
+    size_t per_env; // doubles of effective weights per rollout
+    int B;          // scores side by side
+} ars_job;
+
+/* Flies the rollouts of slice `part` to their end with its own vector, and writes their records. */
+static void fly_slice(void *ctx, int part, int parts)
+{
+    (void)parts;
+    const ars_job *job = ctx;
+    rg_trainer *t = job->t;
+    const rg_slice *sl = &t->slices[part];
+    const int d = t->pol->d, bits = t->pol->bits, lo = sl->lo, m = sl->hi - sl->lo;
+    const size_t R = record_size(d);
+    rg_vec_reset_seeds(sl->vec, t->seeds + lo, sl->obs);
+    for (int i = 0; i < m; i++) {
+        sl->te[i] = lo + i >= job->n; // padding: not flown
+        sl->tr[i] = 0;
+    }
+    // Observation statistics accumulate per rollout, and are summed into the normalizer in
+    // rollout order after the iteration: the totals do not depend on threads or processes.
+    for (;;) {
+        int running = 0;
+        for (int i = 0; i < m; i++) {
+            if (sl->te[i] || sl->tr[i]) {
+                sl->act[i] = 0;
+                continue;
+            }
+            running++;
+            const float *o = sl->obs + (size_t)i * (size_t)d;
+            const double *we = t->we + (size_t)(lo + i) * job->per_env;
+            sl->act[i] = job->B == RG_ARS_LANES ? ars_act_small(we, o, d, bits) : ars_act(we, o, d, bits, job->B);
+            double *r1 = t->roll_stats + (size_t)(lo + i) * R + 5, *r2 = r1 + d;
+            for (int j = 0; j < d; j++) {
+                r1[j] += o[j];
+                r2[j] += (double)o[j] * o[j];
+            }
+            r1[2 * d] += 1;
+        }
+        if (!running)
+            break;
+        rg_vec_step(sl->vec, sl->act, sl->obs, NULL, sl->te, sl->tr);
+    }
+    for (int i = 0; i < m && lo + i < job->n; i++) {
+        rg_info info;
+        rg_vec_info(sl->vec, i, &info);
+        double *rec = t->roll_stats + (size_t)(lo + i) * R;
+        rec[0] = info.episode_return;
+        rec[1] = info.max_altitude;
+        rec[2] = info.bound;
+        rec[3] = info.failure == RG_FAILURE_NONE;
+        rec[4] = info.steps;
+    }
+}
+
 int rg_ars_iteration(rg_trainer *t)
 {
     rg_policy *p = t->pol;
@@ -117,7 +193,7 @@ int rg_ars_iteration(rg_trainer *t)
     int rc;
     if (N > 256)
         return RG_EINVAL;
-    if (!t->vec && (rc = alloc_stepping(t)))
+    if (!t->slices && (rc = alloc_stepping(t)))
         return rc;
     // Every process draws the whole iteration's seeds and noise offsets, then flies its own share
     // of the directions: [rank * chunk, rank * chunk + chunk).
@@ -147,49 +223,12 @@ int rg_ars_iteration(rg_trainer *t)
             we[(size_t)d * (size_t)B + (size_t)b] = bias;
         }
     }
-    for (int i = 0; i < t->nenv; i++) // surplus environments (last process) fly a seed anyway
+    for (int i = 0; i < t->nenv; i++) // surplus environments (last process) are not flown
         t->seeds[i] = dir_seed[i < n ? k0 + i / 2 : 0];
-    rg_vec_reset_seeds(t->vec, t->seeds, t->obs);
-    memset(t->te, 0, (size_t)t->nenv);
-    memset(t->tr, 0, (size_t)t->nenv);
-    for (int i = n; i < t->nenv; i++)
-        t->te[i] = 1; // not flown
-    // Each rollout's record: observation statistics first accumulate per rollout, and are summed
-    // into the normalizer in rollout order below, so totals do not depend on the process count.
+    memset(t->roll_stats, 0, (size_t)t->nenv * R * sizeof *t->roll_stats);
+    ars_job job = {t, n, per_env, B};
+    rg_pool_run(&t->pool, fly_slice, &job);
     double *rs = t->roll_stats;
-    memset(rs, 0, (size_t)t->nenv * R * sizeof *rs);
-    for (;;) {
-        int running = 0;
-        for (int i = 0; i < t->nenv; i++) {
-            if (t->te[i] || t->tr[i]) {
-                t->act[i] = 0;
-                continue;
-            }
-            running++;
-            const float *o = t->obs + (size_t)i * (size_t)d;
-            const double *we = t->we + (size_t)i * per_env;
-            t->act[i] = B == RG_ARS_LANES ? ars_act_small(we, o, d, bits) : ars_act(we, o, d, bits, B);
-            double *r1 = rs + (size_t)i * R + 5, *r2 = r1 + d;
-            for (int j = 0; j < d; j++) {
-                r1[j] += o[j];
-                r2[j] += (double)o[j] * o[j];
-            }
-            r1[2 * d] += 1;
-        }
-        if (!running)
-            break;
-        rg_vec_step(t->vec, t->act, t->obs, NULL, t->te, t->tr);
-    }
-    for (int i = 0; i < n; i++) {
-        rg_info info;
-        rg_vec_info(t->vec, i, &info);
-        double *rec = rs + (size_t)i * R;
-        rec[0] = info.episode_return;
-        rec[1] = info.max_altitude;
-        rec[2] = info.bound;
-        rec[3] = info.failure == RG_FAILURE_NONE;
-        rec[4] = info.steps;
-    }
     const double *all = rs;
     if (P > 1) {
         if ((rc = t->comm->allgather(t->comm->ctx, rs, (int)((size_t)t->nenv * R), t->gathered)))

@@ -197,6 +197,16 @@ void rg_trainer_free(rg_trainer *t)
     if (!t)
         return;
     rg_vec_free(t->vec);
+    for (int k = 0; t->slices && k < t->nslices; k++) {
+        rg_vec_free(t->slices[k].vec);
+        free(t->slices[k].obs);
+        free(t->slices[k].act);
+        free(t->slices[k].te);
+        free(t->slices[k].tr);
+    }
+    free(t->slices);
+    if (t->pool_ready)
+        rg_pool_free(&t->pool);
     rg_policy_free(t->pol);
     free(t->rows);
     free(t->csv);
@@ -222,7 +232,7 @@ void rg_trainer_free(rg_trainer *t)
 
 int rg_trainer_set_comm(rg_trainer *t, const rg_comm *comm)
 {
-    if (!t || t->vec || (comm && (comm->size < 1 || comm->rank < 0 || comm->rank >= comm->size || !comm->allgather)))
+    if (!t || t->vec || t->slices || (comm && (comm->size < 1 || comm->rank < 0 || comm->rank >= comm->size || !comm->allgather)))
         return RG_EINVAL;
     if (comm && comm->size > 1 && t->o.agent != RG_AGENT_LINEAR)
         return RG_EINVAL; // the tabular agent learns into one table, sequentially

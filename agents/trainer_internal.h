@@ -5,6 +5,7 @@
 #include <stdint.h>
 
 #include "policy_internal.h"
+#include "pool.h"
 #include "rocketgym/agents.h"
 #include "rocketgym/vec.h"
 
@@ -25,6 +26,15 @@ typedef struct rg_eval_point {
     double mean_return;
     double bound_fraction;
 } rg_eval_point;
+
+/* The rollouts one ARS thread flies, [lo, hi) of the process's, with buffers of its own. */
+typedef struct rg_slice {
+    int lo, hi;
+    rg_vec *vec;     // single-threaded
+    float *obs;      // (hi - lo) x obs_size
+    int32_t *act;
+    uint8_t *te, *tr;
+} rg_slice;
 
 /* Baselines shown beside the policy in summary.json. */
 #define RG_N_BASELINES 7
@@ -54,6 +64,10 @@ struct rg_trainer {
     double *norm_s2;    // their sums of squares
     double *roll_stats; // per local rollout: return, max alt, bound, success, steps, sums, sums of squares, count
     double *gathered;   // every process's roll_stats (MPI)
+    int nslices;        // ARS: threads, each flying a slice of the rollouts with its own vector
+    rg_slice *slices;   // and its own buffers (no cache line is written by two threads)
+    rg_pool pool;       // runs the slices (one handoff per iteration, not per step)
+    int pool_ready;     // pool was initialized
     const rg_comm *comm; // NULL: one process
     double *noise;      // shared Gaussian noise table
     size_t noise_n;

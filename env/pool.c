@@ -3,10 +3,38 @@
 #include "pool.h"
 #include "rocketgym/error.h"
 
+/* Polls before sleeping, about a quarter of a millisecond. */
+#define RG_POOL_SPIN (1 << 13)
+
+static inline void cpu_relax(void)
+{
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+}
+
 typedef struct worker_arg {
     rg_pool *pool;
     int part;
 } worker_arg;
+
+/* Waits for a job newer than seen (or quit); returns the new generation. */
+static uint64_t wait_job(rg_pool *p, uint64_t seen)
+{
+    for (int i = 0; i < RG_POOL_SPIN; i++) {
+        uint64_t g = atomic_load_explicit(&p->generation, memory_order_acquire);
+        if (g != seen || atomic_load_explicit(&p->quit, memory_order_acquire))
+            return g;
+        cpu_relax();
+    }
+    pthread_mutex_lock(&p->mu);
+    uint64_t g;
+    while ((g = atomic_load_explicit(&p->generation, memory_order_acquire)) == seen &&
+           !atomic_load_explicit(&p->quit, memory_order_acquire))
+        pthread_cond_wait(&p->go, &p->mu);
+    pthread_mutex_unlock(&p->mu);
+    return g;
+}
 
 static void *worker(void *arg)
 {
@@ -15,32 +43,37 @@ static void *worker(void *arg)
     int part = w->part;
     free(w);
     uint64_t seen = 0;
-    pthread_mutex_lock(&p->mu);
     for (;;) {
-        while (!p->quit && p->generation == seen)
-            pthread_cond_wait(&p->go, &p->mu);
-        if (p->quit)
+        seen = wait_job(p, seen);
+        if (atomic_load_explicit(&p->quit, memory_order_acquire))
             break;
-        seen = p->generation;
-        rg_pool_fn fn = p->fn;
-        void *ctx = p->ctx;
-        pthread_mutex_unlock(&p->mu);
-        fn(ctx, part, p->parts);
-        pthread_mutex_lock(&p->mu);
-        if (--p->pending == 0)
+        p->fn(p->ctx, part, p->parts);
+        if (atomic_fetch_sub_explicit(&p->pending, 1, memory_order_acq_rel) == 1) {
+            pthread_mutex_lock(&p->mu); // the caller may be asleep on done
             pthread_cond_signal(&p->done);
+            pthread_mutex_unlock(&p->mu);
+        }
     }
-    pthread_mutex_unlock(&p->mu);
     return NULL;
+}
+
+static void stop_workers(rg_pool *p, int started)
+{
+    pthread_mutex_lock(&p->mu);
+    atomic_store_explicit(&p->quit, 1, memory_order_release);
+    pthread_cond_broadcast(&p->go);
+    pthread_mutex_unlock(&p->mu);
+    for (int j = 0; j < started; j++)
+        pthread_join(p->threads[j], NULL);
 }
 
 int rg_pool_init(rg_pool *p, int parts)
 {
     p->parts = parts < 1 ? 1 : parts;
     p->threads = NULL;
-    p->generation = 0;
-    p->pending = 0;
-    p->quit = 0;
+    atomic_init(&p->generation, 0);
+    atomic_init(&p->pending, 0);
+    atomic_init(&p->quit, 0);
     p->fn = NULL;
     p->ctx = NULL;
     pthread_mutex_init(&p->mu, NULL);
@@ -55,21 +88,17 @@ int rg_pool_init(rg_pool *p, int parts)
     }
     for (int k = 1; k < p->parts; k++) {
         worker_arg *w = malloc(sizeof *w);
-        if (!w || pthread_create(&p->threads[k - 1], NULL, worker, w ? (w->pool = p, w->part = k, w) : NULL)) {
+        if (w) {
+            w->pool = p;
+            w->part = k;
+        }
+        if (!w || pthread_create(&p->threads[k - 1], NULL, worker, w)) {
             free(w);
-            // Stop the workers already started.
-            int started = k - 1;
-            p->parts = k;
-            pthread_mutex_lock(&p->mu);
-            p->quit = 1;
-            pthread_cond_broadcast(&p->go);
-            pthread_mutex_unlock(&p->mu);
-            for (int j = 0; j < started; j++)
-                pthread_join(p->threads[j], NULL);
+            stop_workers(p, k - 1);
             free(p->threads);
             p->threads = NULL;
             p->parts = 1;
-            p->quit = 0;
+            atomic_store(&p->quit, 0);
             return RG_ETHREAD;
         }
     }
@@ -82,16 +111,21 @@ void rg_pool_run(rg_pool *p, rg_pool_fn fn, void *ctx)
         fn(ctx, 0, 1);
         return;
     }
-    pthread_mutex_lock(&p->mu);
     p->fn = fn;
     p->ctx = ctx;
-    p->pending = p->parts - 1;
-    p->generation++;
+    atomic_store_explicit(&p->pending, p->parts - 1, memory_order_relaxed);
+    atomic_fetch_add_explicit(&p->generation, 1, memory_order_release); // publishes fn, ctx, pending
+    pthread_mutex_lock(&p->mu); // wakes the workers that went to sleep
     pthread_cond_broadcast(&p->go);
     pthread_mutex_unlock(&p->mu);
     fn(ctx, 0, p->parts);
+    for (int i = 0; i < RG_POOL_SPIN; i++) {
+        if (atomic_load_explicit(&p->pending, memory_order_acquire) == 0)
+            return;
+        cpu_relax();
+    }
     pthread_mutex_lock(&p->mu);
-    while (p->pending > 0)
+    while (atomic_load_explicit(&p->pending, memory_order_acquire) > 0)
         pthread_cond_wait(&p->done, &p->mu);
     pthread_mutex_unlock(&p->mu);
 }
@@ -99,12 +133,7 @@ void rg_pool_run(rg_pool *p, rg_pool_fn fn, void *ctx)
 void rg_pool_free(rg_pool *p)
 {
     if (p->threads) {
-        pthread_mutex_lock(&p->mu);
-        p->quit = 1;
-        pthread_cond_broadcast(&p->go);
-        pthread_mutex_unlock(&p->mu);
-        for (int k = 0; k < p->parts - 1; k++)
-            pthread_join(p->threads[k], NULL);
+        stop_workers(p, p->parts - 1);
         free(p->threads);
         p->threads = NULL;
     }

@@ -1,23 +1,25 @@
 /* Internal: a persistent pthread pool. The caller runs part 0 of each job itself; workers run
- * the others and sleep between jobs. */
+ * the others. Between jobs workers spin briefly (a vector step can be a few microseconds, less
+ * than a sleep-and-wake costs), then sleep on a condition variable. */
 #ifndef RG_POOL_H
 #define RG_POOL_H
 
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdint.h>
 
 typedef void (*rg_pool_fn)(void *ctx, int part, int parts);
 
 typedef struct rg_pool {
-    int parts;            // threads, the caller included
-    pthread_t *threads;   // parts - 1 workers
-    pthread_mutex_t mu;
+    int parts;                     // threads, the caller included
+    pthread_t *threads;            // parts - 1 workers
+    pthread_mutex_t mu;            // guards the sleeping side of the handoffs
     pthread_cond_t go;
     pthread_cond_t done;
-    uint64_t generation;
-    int pending;
-    int quit;
-    rg_pool_fn fn;
+    _Atomic uint64_t generation;   // job number; a change starts the workers
+    _Atomic int pending;           // workers still running the current job
+    _Atomic int quit;
+    rg_pool_fn fn;                 // the current job (published by generation)
     void *ctx;
 } rg_pool;
 
