@@ -149,7 +149,7 @@ static int assert_same_run(const char *ref, const char *dir, const char *before)
         fail_msg("%s holds %d entries, expected the 4 run files", dir, n);
     if (stale)
         print_message("%d stale temporary file(s) from before the resume survived it in %s "
-                      "(train --resume does not remove NAME.tmp.XXXXXX left by a kill during a write)\n",
+                      "(a resume must remove the NAME.tmp.XXXXXX a kill during a write left)\n",
                       stale, dir);
     return stale;
 }
