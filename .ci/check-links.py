@@ -23,8 +23,8 @@ HEADING = re.compile(r"^\s{0,3}(#{1,6})\s+(.*?)\s*#*\s*$")
 URL = re.compile(r"^[a-zA-Z][a-zA-Z0-9+.-]*:")
 
 
-def prose_lines(text):
-    """Yields (line number, line) outside fenced code blocks, code spans blanked."""
+def outside_fences(text):
+    """Yields (line number, line) of the lines outside fenced code blocks."""
     fence = None
     for number, line in enumerate(text.splitlines(), 1):
         m = FENCE.match(line)
@@ -33,9 +33,14 @@ def prose_lines(text):
                 fence = m.group(1)
             elif m.group(1) == fence:
                 fence = None
-            continue
-        if fence is None:
-            yield number, CODE_SPAN.sub(lambda s: " " * len(s.group(0)), line)
+        elif fence is None:
+            yield number, line
+
+
+def prose_lines(text):
+    """Yields (line number, line) outside fenced code blocks, code spans blanked."""
+    for number, line in outside_fences(text):
+        yield number, CODE_SPAN.sub(lambda s: " " * len(s.group(0)), line)
 
 
 def slug(heading):
@@ -50,16 +55,8 @@ def anchors(path, cache):
         seen, found = {}, set()
         with open(path, encoding="utf-8") as f:
             text = f.read()
-        fence = None
-        for line in text.splitlines():
-            m = FENCE.match(line)
-            if m:
-                if fence is None:
-                    fence = m.group(1)
-                elif m.group(1) == fence:
-                    fence = None
-                continue
-            h = HEADING.match(line) if fence is None else None
+        for _, line in outside_fences(text):
+            h = HEADING.match(line)
             if h:
                 base = slug(h.group(2))
                 n = seen.get(base, 0)
