@@ -217,3 +217,42 @@ int rg_policy_baseline(const rg_model *m, const char *name, rg_policy **out, cha
     *out = p;
     return RG_OK;
 }
+
+int rg_policy_linear(const rg_model *m, const double *w, const double *mean, const double *std, rg_policy **out,
+                     char *err, size_t errlen)
+{
+    if (!m || !w || !out) {
+        if (err && errlen)
+            snprintf(err, errlen, "rg_policy_linear: no model, weights or output given");
+        return RG_EINVAL;
+    }
+    *out = NULL;
+    int d = rg_obs_size(m), bits = rg_action_bits(m);
+    for (int k = 0; k < bits * d; k++)
+        if (!isfinite(w[k])) {
+            if (err && errlen)
+                snprintf(err, errlen, "rg_policy_linear: weights[%d][%d] is not finite", k / d, k % d);
+            return RG_EINVAL;
+        }
+    for (int j = 0; j < d; j++)
+        if ((mean && !isfinite(mean[j])) || (std && !(isfinite(std[j]) && std[j] > 0))) {
+            if (err && errlen)
+                snprintf(err, errlen, "rg_policy_linear: obs_mean[%d] must be finite and obs_std[%d] finite and > 0", j,
+                         j);
+            return RG_EINVAL;
+        }
+    rg_policy *p = rg_policy_new(m, RG_POL_LINEAR, "linear");
+    if (!p || rg_policy_linear_alloc(p)) {
+        rg_policy_free(p);
+        if (err && errlen)
+            snprintf(err, errlen, "rg_policy_linear: %s", rg_strerror(RG_ENOMEM));
+        return RG_ENOMEM;
+    }
+    memcpy(p->w, w, (size_t)bits * (size_t)d * sizeof *w);
+    if (mean)
+        memcpy(p->mean, mean, (size_t)d * sizeof *mean);
+    if (std)
+        memcpy(p->std, std, (size_t)d * sizeof *std);
+    *out = p;
+    return RG_OK;
+}

@@ -66,6 +66,7 @@ typedef struct rg_batch {
     int fail_mode;
     double penalty;
     double thruster_cost;
+    int32_t max_steps; // truncate episodes after this many steps (INT32_MAX: at the horizon only)
     // Blocked arrays, [stride / RG_LANES][rows][RG_LANES]:
     double *s;         // rows RG_NSTATE: the state
     double *co;        // rows CO_N: coefficients
@@ -105,6 +106,16 @@ void rg_batch_state(const rg_batch *b, int i, double *st);
 
 /* Writes environment i's info. */
 void rg_batch_info(const rg_batch *b, int i, rg_info *info);
+
+/* Returns the size of one environment's snapshot (rg_batch_snapshot). */
+size_t rg_batch_snapshot_size(void);
+
+/* Writes environment i's whole state (episode, PRNG, counters) into buf (rg_batch_snapshot_size bytes). */
+void rg_batch_snapshot(const rg_batch *b, int i, void *buf);
+
+/* Restores environment i from a snapshot of an environment of the same model. Returns 0,
+ * RG_EMISMATCH (wrong size or another model) or RG_EPARSE (not a snapshot, or out of range). */
+int rg_batch_restore(rg_batch *b, int i, const void *buf, size_t len);
 
 /* Returns the index of the first action outside [0, 2^bits) in actions[0..n), or -1. */
 int rg_batch_check_actions(const rg_batch *b, const int32_t *actions, int n);

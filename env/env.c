@@ -162,3 +162,23 @@ int rg_env_info(const rg_env *env, rg_info *info)
     rg_batch_info(&env->b, 0, info);
     return RG_OK;
 }
+
+int rg_env_snapshot(const rg_env *env, void *buf, size_t len)
+{
+    if (!env || !buf || len < rg_batch_snapshot_size())
+        return RG_EINVAL;
+    if (!env->started)
+        return RG_ESTATE;
+    rg_batch_snapshot(&env->b, 0, buf);
+    return RG_OK;
+}
+
+int rg_env_restore(rg_env *env, const void *buf, size_t len)
+{
+    if (!env || !buf)
+        return RG_EINVAL;
+    int rc = rg_batch_restore(&env->b, 0, buf, len);
+    if (rc == RG_OK)
+        env->started = 1;
+    return rc;
+}

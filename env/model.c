@@ -183,6 +183,8 @@ static int parse_sim(builder *b, const cJSON *root)
         return rg_jfail(&b->ctx, RG_ELIMIT, "sim.duration", "%g s at dt %g is over the limit of %d steps", longest,
                         m->dt, RG_MAX_STEPS);
     }
+    long longest_steps = lround(longest / m->dt);
+    m->max_steps = (int32_t)(longest_steps < 1 ? 1 : longest_steps);
     if ((rc = add_slot(b, offsetof(rg_params, duration), &dur))) {
         rg_param_free(&dur);
         return rc;
@@ -383,6 +385,7 @@ void rg_model_sample(const rg_model *m, rg_rng *rng, rg_params *out)
 }
 
 const char *rg_model_label(const rg_model *m) { return m->label; }
+int32_t rg_model_max_steps(const rg_model *m) { return m->max_steps; }
 const char *rg_model_source(const rg_model *m) { return m->source; }
 int rg_model_engine_count(const rg_model *m) { return m->n_engines; }
 const char *rg_model_engine_name(const rg_model *m, int i) { return i >= 0 && i < m->n_engines ? m->names[i] : NULL; }

@@ -34,6 +34,7 @@ struct rg_model {
     uint32_t always_on;
     uint32_t has_budget;
     double dt;
+    int32_t max_steps; // the longest horizon, in steps (lround(longest duration / dt), at least 1)
     int substeps;
     int integrator;
     int ground;

@@ -1,4 +1,5 @@
 /* The vector API over one batch and a persistent pool. */
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -17,6 +18,7 @@ struct rg_vec {
     float *obs, *rewards;
     uint8_t *terminated, *truncated;
     const uint64_t *seeds;
+    const uint8_t *mask, *seeded;
     uint64_t seed;
 };
 
@@ -76,28 +78,91 @@ static void reset_part(void *ctx, int part, int parts)
     rg_vec *v = ctx;
     int lo, hi;
     rg_pool_slice(v->b.n, part, parts, 8, &lo, &hi);
-    for (int i = lo; i < hi; i++)
-        rg_batch_reset(&v->b, i, v->seeds ? v->seeds[i] : v->seed + (uint64_t)i,
-                       v->obs + (size_t)i * (size_t)v->b.obs_size);
+    for (int i = lo; i < hi; i++) {
+        if (v->mask && !v->mask[i])
+            continue;
+        float *o = v->obs + (size_t)i * (size_t)v->b.obs_size;
+        if (v->seeded && !v->seeded[i])
+            rg_batch_reset_next(&v->b, i, o);
+        else
+            rg_batch_reset(&v->b, i, v->seeds ? v->seeds[i] : v->seed + (uint64_t)i, o);
+    }
 }
 
-static int reset_all(rg_vec *v, uint64_t seed, const uint64_t *seeds, float *obs)
+/* Resets the environments mask selects (all when NULL): with seeds[i] (seed + i when seeds is
+ * NULL) where seeded selects them (all when NULL), else from their streams. */
+static int reset_some(rg_vec *v, uint64_t seed, const uint64_t *seeds, const uint8_t *mask, const uint8_t *seeded,
+                      float *obs)
 {
     if (!v || !obs)
         return RG_EINVAL;
+    if (seeded)
+        for (int i = 0; i < v->b.n; i++)
+            if ((!mask || mask[i]) && !seeded[i] && v->b.lanes[i].episodes == 0)
+                return RG_ESTATE;
     v->seed = seed;
     v->seeds = seeds;
+    v->mask = mask;
+    v->seeded = seeded;
     v->obs = obs;
     rg_pool_run(&v->pool, reset_part, v);
-    v->started = 1;
+    int started = 1;
+    for (int i = 0; i < v->b.n && started; i++)
+        started = v->b.lanes[i].episodes > 0;
+    v->started = started;
     return RG_OK;
 }
 
-int rg_vec_reset(rg_vec *v, uint64_t seed, float *obs) { return reset_all(v, seed, NULL, obs); }
+int rg_vec_reset(rg_vec *v, uint64_t seed, float *obs) { return reset_some(v, seed, NULL, NULL, NULL, obs); }
 
 int rg_vec_reset_seeds(rg_vec *v, const uint64_t *seeds, float *obs)
 {
-    return seeds ? reset_all(v, 0, seeds, obs) : RG_EINVAL;
+    return seeds ? reset_some(v, 0, seeds, NULL, NULL, obs) : RG_EINVAL;
+}
+
+int rg_vec_reset_some(rg_vec *v, const uint8_t *mask, const uint64_t *seeds, const uint8_t *seeded, float *obs)
+{
+    if (!v || (!seeds && !seeded))
+        return RG_EINVAL;
+    if (!seeds)
+        for (int i = 0; i < v->b.n; i++)
+            if ((!mask || mask[i]) && seeded[i])
+                return RG_EINVAL;
+    return reset_some(v, 0, seeds, mask, seeded, obs);
+}
+
+int rg_vec_set_max_steps(rg_vec *v, int32_t max_steps)
+{
+    if (!v || max_steps < 0)
+        return RG_EINVAL;
+    v->b.max_steps = max_steps ? max_steps : INT32_MAX;
+    return RG_OK;
+}
+
+size_t rg_snapshot_size(void) { return rg_batch_snapshot_size(); }
+
+int rg_vec_snapshot(const rg_vec *v, int i, void *buf, size_t len)
+{
+    if (!v || !buf || i < 0 || i >= v->b.n || len < rg_batch_snapshot_size())
+        return RG_EINVAL;
+    if (v->b.lanes[i].episodes == 0)
+        return RG_ESTATE;
+    rg_batch_snapshot(&v->b, i, buf);
+    return RG_OK;
+}
+
+int rg_vec_restore(rg_vec *v, int i, const void *buf, size_t len)
+{
+    if (!v || !buf || i < 0 || i >= v->b.n)
+        return RG_EINVAL;
+    int rc = rg_batch_restore(&v->b, i, buf, len);
+    if (rc)
+        return rc;
+    int started = 1;
+    for (int k = 0; k < v->b.n && started; k++)
+        started = v->b.lanes[k].episodes > 0;
+    v->started = started;
+    return RG_OK;
 }
 
 static void step_part(void *ctx, int part, int parts)

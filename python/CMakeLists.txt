@@ -1,27 +1,17 @@
-# The Python package's tests (pytest over ctypes bindings of the shared library), one CTest test.
-# Runs the system interpreter (Debian's python3-numpy, python3-pytest, python3-matplotlib):
-# override with -DRG_PYTHON=/path/to/python3.
-set(RG_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter for the Python package's tests")
+# The Python package's extension module rocketgym._core (python/src/core.c), linked against the
+# shared library through its public API. Built when RG_PYTHON is ON (pip install sets it through
+# pyproject.toml); `pip install .` then installs the module and librocketgym.so.0 into the
+# package directory (install component "python"), found through RPATH $ORIGIN.
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
 
-if(DEFINED RG_PYTHON_TESTS AND NOT RG_PYTHON_TESTS)
-  return()
-endif()
+Python3_add_library(rg_python_core MODULE WITH_SOABI src/core.c)
+set_target_properties(rg_python_core PROPERTIES OUTPUT_NAME _core INSTALL_RPATH "$ORIGIN"
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/rocketgym)
+target_link_libraries(rg_python_core PRIVATE rocketgym Python3::NumPy)
+# numpy's headers first: Debian's python3-numpy also puts (its own, older) numpy headers under
+# the interpreter's include directory.
+target_include_directories(rg_python_core BEFORE PRIVATE ${Python3_NumPy_INCLUDE_DIRS})
+target_compile_definitions(rg_python_core PRIVATE NPY_TARGET_VERSION=NPY_1_23_API_VERSION)
 
-execute_process(COMMAND ${RG_PYTHON} -c "import numpy, pytest, matplotlib"
-                RESULT_VARIABLE _rg_py_ok OUTPUT_QUIET ERROR_QUIET)
-if(NOT _rg_py_ok EQUAL 0)
-  message(WARNING "rocketgym: ${RG_PYTHON} lacks numpy, pytest or matplotlib; the Python tests are not registered "
-                  "(apt-get install python3-numpy python3-pytest python3-matplotlib)")
-  return()
-endif()
-
-add_test(NAME python_tests
-         COMMAND ${RG_PYTHON} -m pytest -q -p no:cacheprovider python/tests
-         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/..)
-set_tests_properties(python_tests PROPERTIES
-  ENVIRONMENT "ROCKETGYM_LIBRARY=$<TARGET_FILE:rocketgym>;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;ROCKETGYM_REQUIRE_TESTS=1;MPLBACKEND=Agg"
-  # pytest exits non-zero when a test fails or none was collected; the conftest hook fails a run
-  # in which none passed; this catches a runner that printed the same.
-  FAIL_REGULAR_EXPRESSION "no tests ran|no test ran"
-  LABELS python
-  TIMEOUT 300)
+install(TARGETS rg_python_core LIBRARY DESTINATION rocketgym COMPONENT python)
+install(TARGETS rocketgym LIBRARY DESTINATION rocketgym COMPONENT python NAMELINK_SKIP)

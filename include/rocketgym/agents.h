@@ -49,6 +49,14 @@ RG_API int rg_policy_schedule_record(const rg_policy *p, int j, uint64_t *seed, 
 /* Builds the model of the config embedded in a schedules.json. The caller frees *out. */
 RG_API int rg_schedules_config(const char *path, rg_model **out, char *err, size_t errlen);
 
+/* Creates a linear policy for m (which must outlive it): action bit b fires when
+ * sum_j w[b * d + j] (obs_j - mean_j) / std_j > 0, with d = rg_obs_size(m) and b < rg_action_bits(m).
+ * w holds bits x d finite doubles; mean and std hold d (NULL: 0 and 1), std > 0. The arrays are
+ * copied. Save it with rg_policy_save; free it with rg_policy_free. Returns RG_EINVAL with a message
+ * for a non-finite value or a std <= 0, or RG_ENOMEM. */
+RG_API int rg_policy_linear(const rg_model *m, const double *w, const double *mean, const double *std, rg_policy **out,
+                            char *err, size_t errlen);
+
 /* Frees a policy; NULL is allowed. */
 RG_API void rg_policy_free(rg_policy *p);
 

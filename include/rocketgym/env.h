@@ -109,6 +109,21 @@ RG_API int rg_env_state(const rg_env *env, double state[12], rg_params *params);
 /* Writes the info of the last step or reset. */
 RG_API int rg_env_info(const rg_env *env, rg_info *info);
 
+/* Returns the size in bytes of one environment's snapshot (rg_env_snapshot, rg_vec_snapshot):
+ * the same for every environment of this library build. */
+RG_API size_t rg_snapshot_size(void);
+
+/* Writes the environment's whole state (episode parameters, state, PRNG stream, counters) into
+ * buf, which holds len >= rg_snapshot_size() bytes; restoring it into an environment of the same
+ * config makes both step identically from there. The bytes are only meaningful to the same
+ * library build. Returns RG_EINVAL (NULL or len too small) or RG_ESTATE before the first reset. */
+RG_API int rg_env_snapshot(const rg_env *env, void *buf, size_t len);
+
+/* Restores a snapshot of len bytes written by rg_env_snapshot or rg_vec_snapshot. Returns
+ * RG_EMISMATCH (wrong size, or an environment of another config) or RG_EPARSE (not a snapshot,
+ * or fields out of range), leaving env untouched; on success env is started. */
+RG_API int rg_env_restore(rg_env *env, const void *buf, size_t len);
+
 #ifdef __cplusplus
 }
 #endif

@@ -51,6 +51,10 @@ RG_API const char *rg_model_label(const rg_model *m);
 /* Returns the config's JSON text exactly as loaded; owned by the model. */
 RG_API const char *rg_model_source(const rg_model *m);
 
+/* Returns the most steps an episode of m can last: its longest horizon, lround(duration / dt)
+ * for the largest duration the config can sample (at least 1). */
+RG_API int32_t rg_model_max_steps(const rg_model *m);
+
 /* Returns the number of engines. */
 RG_API int rg_model_engine_count(const rg_model *m);
 

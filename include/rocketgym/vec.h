@@ -55,6 +55,27 @@ RG_API int rg_vec_reset(rg_vec *v, uint64_t seed, float *obs);
 /* Resets every environment i with seeds[i]. */
 RG_API int rg_vec_reset_seeds(rg_vec *v, const uint64_t *seeds, float *obs);
 
+/* Resets the environments that mask selects (mask[i] != 0; all when mask is NULL): environment i
+ * with seeds[i] where seeded[i] != 0 (every selected one when seeded is NULL), else from its
+ * PRNG stream (rg_env_reset_next). At least one of seeds and seeded must be non-NULL; seeds may
+ * be NULL only when no selected environment is seeded. Writes the observations of the reset
+ * environments only (obs[i x obs_size]); the others are untouched. Returns RG_ESTATE, resetting
+ * nothing, if an environment that was never reset would continue its stream. */
+RG_API int rg_vec_reset_some(rg_vec *v, const uint8_t *mask, const uint64_t *seeds, const uint8_t *seeded,
+                             float *obs);
+
+/* Truncates every episode after max_steps steps (as at the horizon: truncated, and the next
+ * step autoresets) besides its own horizon; 0 (the default) means at the horizon only.
+ * Returns RG_EINVAL for a negative max_steps. */
+RG_API int rg_vec_set_max_steps(rg_vec *v, int32_t max_steps);
+
+/* Snapshots environment i (see rg_env_snapshot; len >= rg_snapshot_size()). Returns RG_EINVAL
+ * or RG_ESTATE before environment i's first reset. */
+RG_API int rg_vec_snapshot(const rg_vec *v, int i, void *buf, size_t len);
+
+/* Restores environment i from a snapshot (see rg_env_restore). */
+RG_API int rg_vec_restore(rg_vec *v, int i, const void *buf, size_t len);
+
 /* Steps all n environments: actions[n] in, obs[n x obs_size], rewards[n], terminated[n],
  * truncated[n] out (rewards, terminated, truncated may be NULL). Returns RG_ERANGE, stepping
  * nothing, if any action is outside the space; RG_ESTATE before the first reset. */

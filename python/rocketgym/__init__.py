@@ -1,16 +1,17 @@
-"""rocketgym: a randomized 6-DOF rocket take-off environment (Python bindings over ctypes).
+"""rocketgym: a randomized 6-DOF rocket take-off environment, Gymnasium-native, in C.
 
-    import rocketgym
-    env = rocketgym.RocketTakeoffEnv()            # Gymnasium Env contract
+    import gymnasium, rocketgym
+    env = gymnasium.make("RocketTakeoff-v0")       # or rocketgym.RocketTakeoffEnv()
     obs, info = env.reset(seed=0)
     obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
 
-    envs = rocketgym.VectorEnv(1024)              # the C vector API, next-step autoreset
+    envs = gymnasium.make_vec("RocketTakeoff-v0", num_envs=1024)   # rocketgym.VectorEnv, in C
 
-The shared library is found through ROCKETGYM_LIBRARY, next to the package, or in the source
-tree's build/lib (see rocketgym._lib); it is loaded on first use. With Gymnasium installed the
-environment subclasses gymnasium.Env and is registered as "RocketTakeoff-v0".
+The C library ships inside the package (rocketgym._core and librocketgym.so.0); the environment
+variable ROCKETGYM_LIBRARY may point at another build of librocketgym.so (see rocketgym._lib).
 """
+
+import gymnasium
 
 from ._errors import (
     ConfigError,
@@ -20,13 +21,13 @@ from ._errors import (
     RocketGymError,
     StateError,
 )
-from ._lib import library_path, library_version
+from ._lib import _core, library_path, library_version
 from ._model import Model
-from ._version import __version__
-from ._compat import HAVE_GYMNASIUM
-from .agents import Policy, baseline_policy, eval_seed, evaluate, has_agents, load_policy, save_linear_policy
+from .agents import Policy, baseline_policy, eval_seed, evaluate, load_policy, save_linear_policy
 from .env import RocketTakeoffEnv
 from .vector import VectorEnv
+
+__version__ = _core.VERSION
 
 ENV_ID = "RocketTakeoff-v0"
 
@@ -41,7 +42,6 @@ __all__ = [
     "evaluate",
     "eval_seed",
     "save_linear_policy",
-    "has_agents",
     "library_path",
     "library_version",
     "RocketGymError",
@@ -50,22 +50,20 @@ __all__ = [
     "InvalidArgumentError",
     "StateError",
     "LibraryError",
-    "HAVE_GYMNASIUM",
     "ENV_ID",
 ]
 
 
 def _register():
-    import gymnasium
-
     if ENV_ID in gymnasium.registry:
         return
-    kwargs = dict(id=ENV_ID, entry_point="rocketgym.env:RocketTakeoffEnv")
-    try:
-        gymnasium.register(**kwargs, vector_entry_point="rocketgym.vector:VectorEnv")
-    except TypeError:  # Gymnasium < 1.0 has no vector entry points
-        gymnasium.register(**kwargs)
+    gymnasium.register(
+        id=ENV_ID,
+        entry_point="rocketgym.env:RocketTakeoffEnv",
+        vector_entry_point="rocketgym.vector:VectorEnv",
+        # The longest episode of the default task: its horizon truncates every episode first.
+        max_episode_steps=Model().max_steps,
+    )
 
 
-if HAVE_GYMNASIUM:
-    _register()
+_register()

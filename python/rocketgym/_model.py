@@ -1,81 +1,95 @@
 """A parsed, validated config (rg_model), shared by the environments made from it."""
 
-import ctypes
 import json
 import os
 
 import numpy as np
 
-from . import _lib
 from ._errors import ConfigError
+from ._lib import _core
 
 DEFAULT_CONFIG = "builtin:takeoff"
+
+
+def _dumps(config):
+    """The JSON text of a config dict; ConfigError for anything JSON cannot hold."""
+    try:
+        return json.dumps(config, allow_nan=False).encode()
+    except (TypeError, ValueError, RecursionError) as e:
+        raise ConfigError(f"<dict>: the config is not JSON-serializable: {e}") from None
+
+
+def _path_bytes(config):
+    """A path (str, bytes or os.PathLike) as bytes for the library, the way open() takes it."""
+    try:
+        spec = os.fsencode(config)
+    except (TypeError, UnicodeError) as e:
+        raise ConfigError(f"config: not a usable path: {e}") from None
+    if not spec:
+        raise ConfigError("config: an empty path")
+    if b"\0" in spec:
+        raise ConfigError(f"config: the path {os.fsdecode(spec)!r} holds a NUL byte")
+    return spec
 
 
 class Model:
     """An immutable model built from a config.
 
-    ``config`` is None (the default task, ``builtin:takeoff``), a path (str or os.PathLike) to a
-    JSON config, ``"builtin:NAME"`` for an embedded one, or a dict holding a config (it is
-    serialized with json.dumps and parsed by the library). Raises ConfigError carrying the
-    library's message ("FILE: path.to.key: what is wrong") when the config is invalid."""
+    ``config`` is None (the default task, ``builtin:takeoff``), a path (str, bytes or
+    os.PathLike) to a JSON config, ``"builtin:NAME"`` for an embedded one, or a dict holding a
+    config (serialized with json.dumps and parsed by the library). Raises ConfigError carrying
+    the library's message ("FILE: path.to.key: what is wrong") when the config is invalid.
+    Models pickle and copy by their config text."""
 
     def __init__(self, config=None):
-        lib = _lib.get()
-        self._lib = lib
-        self._free = lib.rg_model_free
-        self._handle = None
-        out = ctypes.c_void_p()
-        err = _lib.errbuf()
         if config is None:
             config = DEFAULT_CONFIG
         if isinstance(config, dict):
-            try:
-                text = json.dumps(config, allow_nan=False).encode()
-            except (TypeError, ValueError) as e:
-                raise ConfigError(f"<dict>: the config is not JSON-serializable: {e}") from None
-            rc = lib.rg_model_parse(text, len(text), b"<dict>", ctypes.byref(out), err, _lib.ERRLEN)
+            core = _core.model_parse(_dumps(config), b"<dict>")
         elif isinstance(config, (str, bytes, os.PathLike)):
-            spec = os.fsencode(config)
-            if not spec:
-                raise ConfigError("config: an empty path")
-            rc = lib.rg_model_load(spec, ctypes.byref(out), err, _lib.ERRLEN)
+            core = _core.model_load(_path_bytes(config))
         else:
             raise TypeError(f"config must be None, a path, 'builtin:NAME' or a dict, not {type(config).__name__}")
-        _lib.check(rc, err, "config", ConfigError)
-        self._handle = out.value
-        h = self._handle
-        self.label = lib.rg_model_label(h).decode()
-        self.obs_size = lib.rg_obs_size(h)
-        self.obs_names = tuple(lib.rg_obs_name(h, i).decode() for i in range(self.obs_size))
-        lo, hi = ctypes.c_double(), ctypes.c_double()
-        low, high = [], []
-        for i in range(self.obs_size):
-            _lib.check(lib.rg_obs_bounds(h, i, ctypes.byref(lo), ctypes.byref(hi)), None, "rg_obs_bounds")
-            low.append(lo.value)
-            high.append(hi.value)
-        self.obs_low = np.array(low, dtype=np.float32)
-        self.obs_high = np.array(high, dtype=np.float32)
-        self.action_count = lib.rg_action_count(h)
-        self.action_bits = lib.rg_action_bits(h)
-        self.engine_names = tuple(lib.rg_model_engine_name(h, i).decode() for i in range(lib.rg_model_engine_count(h)))
+        self._init(core)
+
+    def _init(self, core):
+        self._core = core
+        d = core.describe()
+        self.label = d["label"]
+        self.source = d["source"]
+        self.obs_size = d["obs_size"]
+        self.obs_names = d["obs_names"]
+        self.obs_low = np.array(d["obs_low"], dtype=np.float32)
+        self.obs_high = np.array(d["obs_high"], dtype=np.float32)
+        self.action_count = d["action_count"]
+        self.action_bits = d["action_bits"]
+        self.engine_names = d["engine_names"]
         # The engine each action bit fires: action a fires bit b's engine when (a >> b) & 1.
-        self.action_engines = tuple(self.engine_names[lib.rg_action_engine(h, b)] for b in range(self.action_bits))
-        self.dt = lib.rg_model_dt(h)
+        self.action_engines = d["action_engines"]
+        self.dt = d["dt"]
+        self.max_steps = d["max_steps"]  # the longest episode the config allows, in steps
 
-    @property
-    def handle(self):
-        return self._handle
+    @classmethod
+    def from_source(cls, source, label):
+        """The model of config text ``source`` labelled ``label`` (how models unpickle)."""
+        m = cls.__new__(cls)
+        m._init(_core.model_parse(source.encode(), label.encode()))
+        return m
 
-    @property
-    def source(self):
-        """The config's JSON text exactly as loaded."""
-        return self._lib.rg_model_source(self._handle).decode()
+    @classmethod
+    def _wrap(cls, core):
+        m = cls.__new__(cls)
+        m._init(core)
+        return m
 
-    def __del__(self):
-        h, self._handle = getattr(self, "_handle", None), None
-        if h is not None:
-            self._free(h)
+    def __reduce__(self):
+        return (Model.from_source, (self.source, self.label))
+
+    def __deepcopy__(self, memo):
+        return self  # immutable
+
+    def __copy__(self):
+        return self
 
     def __repr__(self):
         return f"Model({self.label!r})"

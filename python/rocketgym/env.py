@@ -1,49 +1,37 @@
-"""RocketTakeoffEnv: one randomized 6-DOF rocket take-off, with Gymnasium's Env contract."""
+"""RocketTakeoffEnv: one randomized 6-DOF rocket take-off, a gymnasium.Env."""
 
-import ctypes
+import copy
 import operator
 
+import gymnasium
 import numpy as np
+from gymnasium import spaces
 
-from . import _lib
-from ._compat import Box, Discrete, EnvBase
-from ._errors import RG_EINVAL, RG_ERANGE, RG_ESTATE, InvalidActionError, InvalidArgumentError, RocketGymError, StateError
-from ._model import as_model
+from . import _checks
+from ._errors import InvalidActionError, StateError
+from ._lib import _core
+from ._model import Model, as_model
 
-__all__ = ["RocketTakeoffEnv", "INT_INFO_FIELDS"]
-
-# Info fields that hold integers (the flat API carries every field as a double).
-INT_INFO_FIELDS = frozenset(("fired", "steps", "failure", "episodes"))
-_U64 = 1 << 64
+__all__ = ["RocketTakeoffEnv"]
 
 
-def check_seed(seed):
-    """Returns seed as a Python int in [0, 2^64), or raises ValueError/TypeError."""
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
-        raise TypeError(f"seed must be an integer or None, not {type(seed).__name__}")
-    seed = int(seed)
-    if not 0 <= seed < _U64:
-        raise InvalidArgumentError(f"seed must be in [0, 2**64), got {seed}")
-    return seed
-
-
-def entropy_seed():
-    """A 64-bit seed drawn from the operating system's entropy."""
-    return int(np.random.SeedSequence().entropy) & (_U64 - 1)
-
-
-class RocketTakeoffEnv(EnvBase):
+class RocketTakeoffEnv(gymnasium.Env):
     """The randomized rocket take-off task through the C library (one environment).
 
-    ``config`` is None (the default task, ``builtin:takeoff``), a config path, ``"builtin:NAME"``
-    or a dict; ``render_mode`` is None or ``"ansi"`` (``render()`` returns one line of text).
+    ``config`` is None (the default task, ``builtin:takeoff``), a config path, ``"builtin:NAME"``,
+    a dict or a Model; ``render_mode`` is None or ``"ansi"`` (``render()`` returns one line of
+    text).
 
     Observations are float32 vectors (``observation_space``, bounds from the library); actions are
     ``Discrete(2**k)`` bitmasks over the k controllable engines (bit b fires
-    ``action_engines[b]``). ``step`` returns ``(obs, reward, terminated, truncated, info)``; the
-    episode truncates itself at its sampled horizon. ``info`` holds the library's info fields
-    (altitude, max_altitude, time, tilt, bound, horizon, episode_return, fired, steps, failure,
-    episodes). Stepping after ``terminated`` or ``truncated`` without a reset raises StateError.
+    ``action_engines[b]``). ``step`` returns ``(obs, reward, terminated, truncated, info)``, each
+    observation a new array; the episode truncates itself at its sampled horizon (at most
+    ``model.max_steps`` steps). ``info`` holds the library's info fields (altitude, max_altitude,
+    time, tilt, bound, horizon, episode_return, fired, steps, failure, episodes). Stepping after
+    ``terminated`` or ``truncated`` without a reset raises StateError.
+
+    ``copy.copy``, ``copy.deepcopy`` and ``pickle`` give independent environments in the same
+    state, with the same random stream: the next steps of both agree.
     """
 
     metadata = {"render_modes": ["ansi"], "render_fps": 10}
@@ -51,37 +39,20 @@ class RocketTakeoffEnv(EnvBase):
     def __init__(self, config=None, render_mode=None):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, not {render_mode!r}")
-        self._handle = None
-        lib = _lib.get()
-        self._lib = lib
         self.model = as_model(config)
+        self._setup(render_mode)
+        self._env = _core.Env(self.model._core)
+        self._started = False
+
+    def _setup(self, render_mode):
         m = self.model
-        out = ctypes.c_void_p()
-        err = _lib.errbuf()
-        _lib.check(lib.rg_env_create(m.handle, ctypes.byref(out), err, _lib.ERRLEN), err, "rg_env_create")
-        self._handle = out.value
-        self._free = lib.rg_env_free
         self.render_mode = render_mode
-        self.metadata = dict(type(self).metadata, render_fps=max(1, round(1.0 / m.dt)))
-        self.observation_space = Box(m.obs_low, m.obs_high, shape=(m.obs_size,), dtype=np.float32)
-        self.action_space = Discrete(m.action_count)
+        self.metadata = dict(type(self).metadata, render_fps=1.0 / m.dt)
+        self.observation_space = spaces.Box(m.obs_low, m.obs_high, shape=(m.obs_size,), dtype=np.float32)
+        self.action_space = spaces.Discrete(m.action_count)
         self.obs_names = m.obs_names
         self.action_engines = m.action_engines
-
-        nf = lib.rg_info_field_count()
-        self.info_fields = tuple(lib.rg_info_field_name(i).decode() for i in range(nf))
-        self._ints = tuple(n for n in self.info_fields if n in INT_INFO_FIELDS)
-        # Persistent buffers the library writes: the observation, and the flat record.
-        self._obs_buf = (ctypes.c_float * m.obs_size)()
-        self._obs = np.frombuffer(self._obs_buf, dtype=np.float32)
-        self._out = (ctypes.c_double * (3 + nf))()
-        self._obs_ptr = ctypes.c_void_p(ctypes.addressof(self._obs_buf))
-        self._out_ptr = ctypes.c_void_p(ctypes.addressof(self._out))
-        self._step_flat = lib.rg_env_step_flat
-        self._hptr = ctypes.c_void_p(self._handle)
         self._n = m.action_count
-        self._started = False
-        self._info = None
 
     # -- Gymnasium API -----------------------------------------------------------------------
 
@@ -90,61 +61,39 @@ class RocketTakeoffEnv(EnvBase):
         ``self.np_random``); ``reset()`` continues the environment's random stream; the first
         reset without a seed seeds it from the operating system's entropy. ``options`` is
         accepted and ignored. Returns ``(obs, info)``."""
-        if self._handle is None:
-            raise StateError("reset() on a closed environment")
         if seed is not None:
-            seed = check_seed(seed)
+            seed = _checks.seed(seed)
         super().reset(seed=seed)
-        reseed = 1
-        if seed is None:
-            if self._started:
-                reseed, seed = 0, 0
-            else:
-                seed = entropy_seed()
-        rc = self._lib.rg_env_reset_flat(self._hptr, reseed, seed, self._obs_ptr, self._out_ptr)
-        _lib.check(rc, None, "rg_env_reset")
+        if seed is None and not self._started:
+            seed = _checks.entropy_seed()
+        result = self._env.reset(seed)
         self._started = True
-        info = self._make_info(self._out[:], 0)
-        self._info = info
-        return self._obs.copy(), info
+        return result
 
     def step(self, action):
         """Advances one step: ``(obs, reward, terminated, truncated, info)``."""
         if action.__class__ is not int:
             action = self._coerce(action)
-        if not 0 <= action < self._n:
-            raise InvalidActionError(f"action {action} is outside the action space Discrete({self._n})", RG_ERANGE)
-        rc = self._step_flat(self._hptr, action, self._obs_ptr, self._out_ptr)
-        if rc:
-            self._step_error(rc, action)
-        v = self._out[:]
-        info = dict(zip(self.info_fields, v[3:]))
-        for k in self._ints:
-            info[k] = int(info[k])
-        self._info = info
-        return self._obs.copy(), v[0], v[1] != 0.0, v[2] != 0.0, info
+        return self._env.step(action)
 
     def render(self):
         """With render_mode "ansi": one line describing the current state; else None."""
         if self.render_mode is None:
             return None
-        i = self._info
-        if i is None:
+        if not self._started:
             return "RocketTakeoffEnv: not reset"
+        i = self._env.info()
         fired = [e for b, e in enumerate(self.model.engine_names) if (i["fired"] >> b) & 1]
-        failure = self._lib.rg_failure_name(i["failure"]).decode()
         return (
             f"t={i['time']:6.2f} s  altitude={i['altitude']:9.3f} m  max={i['max_altitude']:9.3f} m  "
             f"tilt={i['tilt']:.4f} rad  return={i['episode_return']:9.3f} m  bound={i['bound']:9.3f} m  "
-            f"fired={','.join(fired) or '-'}  failure={failure}"
+            f"fired={','.join(fired) or '-'}  failure={_core.failure_name(i['failure'])}"
         )
 
     def close(self):
-        """Frees the library's environment; may be called more than once."""
-        h, self._handle = self._handle, None
-        if h is not None:
-            self._hptr = ctypes.c_void_p(None)
-            self._free(h)
+        """Frees the library's environment; may be called more than once. Any later call but
+        close raises StateError."""
+        self._env.close()
         super().close()
 
     # -- extras --------------------------------------------------------------------------------
@@ -152,55 +101,55 @@ class RocketTakeoffEnv(EnvBase):
     def state(self):
         """The current 12-element state (x, y, z, vx, vy, vz, psi, theta, phi, dpsi, dtheta, dphi)
         in double precision."""
-        buf = np.zeros(12, dtype=np.float64)
-        rc = self._lib.rg_env_state(self._hptr, buf.ctypes.data, None)
-        if rc == RG_EINVAL and self._handle is None:
-            raise StateError("state() on a closed environment", rc)
-        _lib.check(rc, None, "rg_env_state", StateError)
-        return buf
+        return self._env.state()
 
-    def failure_name(self, code):
+    @staticmethod
+    def failure_name(code):
         """The name of an info["failure"] code: "none", "tilt", "crash" or "nonfinite"."""
-        return self._lib.rg_failure_name(int(code)).decode()
-
-    def __del__(self):
-        try:
-            self.close()
-        except Exception:
-            pass
+        return _core.failure_name(int(code))
 
     def __repr__(self):
         return f"RocketTakeoffEnv({self.model.label!r})"
 
-    # -- internals -----------------------------------------------------------------------------
+    # -- copies and pickling -------------------------------------------------------------------
 
-    def _make_info(self, v, offset):
-        info = dict(zip(self.info_fields, v[offset:]))
-        for k in self._ints:
-            info[k] = int(info[k])
-        return info
+    def __reduce__(self):
+        snapshot = self._env.snapshot() if self._started else None
+        return (_rebuild, (self.model, self.render_mode, snapshot, self._np_random, self._np_random_seed))
+
+    def __copy__(self):
+        # Never share the C environment or the Generator: a copy is a new environment.
+        model, mode, snapshot, rng, rng_seed = self.__reduce__()[1]
+        return _rebuild(model, mode, snapshot, copy.deepcopy(rng), rng_seed)
+
+    def __deepcopy__(self, memo):
+        return self.__copy__()
+
+    # -- internals -----------------------------------------------------------------------------
 
     def _coerce(self, action):
         try:
-            if isinstance(action, (float, np.floating)) or (
-                isinstance(action, np.ndarray) and action.dtype.kind not in "iub"
+            if isinstance(action, (float, np.floating, bool, np.bool_)) or (
+                isinstance(action, np.ndarray) and action.dtype.kind not in "iu"
             ):
                 raise TypeError
-            return operator.index(action)
+            action = operator.index(action)
         except TypeError:
-            raise InvalidActionError(
-                f"action must be an integer of Discrete({self._n}), not {action!r}", RG_ERANGE
-            ) from None
+            raise InvalidActionError(f"action must be an integer of Discrete({self._n}), not {action!r}") from None
+        if not 0 <= action < self._n:
+            raise InvalidActionError(f"action {action} is outside the action space Discrete({self._n})")
+        return action
 
-    def _step_error(self, rc, action):
-        if self._handle is None:
-            raise StateError("step() on a closed environment", rc)
-        if rc == RG_ESTATE:
-            if not self._started:
-                raise StateError("step() before reset(): call reset() first", rc)
-            raise StateError(
-                "step() after the episode ended (terminated or truncated): call reset() first", rc
-            )
-        if rc == RG_ERANGE:
-            raise InvalidActionError(f"action {action} is outside the action space Discrete({self._n})", rc)
-        raise RocketGymError(f"rg_env_step: {_lib.strerror(rc)}", rc)
+
+def _rebuild(model, render_mode, snapshot, np_random, np_random_seed):
+    """An environment of model in the state of snapshot (None: not reset yet)."""
+    env = RocketTakeoffEnv.__new__(RocketTakeoffEnv)
+    env.model = model if isinstance(model, Model) else as_model(model)
+    env._setup(render_mode)
+    env._env = _core.Env(env.model._core)
+    env._started = snapshot is not None
+    if snapshot is not None:
+        env._env.restore(snapshot)
+    env._np_random = np_random
+    env._np_random_seed = np_random_seed
+    return env

@@ -1,19 +1,24 @@
-"""VectorEnv: N environments stepped by the C vector API over persistent numpy buffers."""
+"""VectorEnv: num_envs environments stepped together by the C vector API, a gymnasium VectorEnv."""
 
-import ctypes
+import copy as _copy
 
+import gymnasium
 import numpy as np
+from gymnasium import spaces
+from gymnasium.vector import AutoresetMode
+from gymnasium.vector.utils import batch_space
 
-from . import _lib
-from ._compat import AUTORESET_NEXT_STEP, Box, Discrete, VectorEnvBase, batch_space, np_random
-from ._errors import RG_EINVAL, RG_ERANGE, RG_ESTATE, InvalidActionError, InvalidArgumentError, RocketGymError, StateError
+from . import _checks
+from ._errors import InvalidActionError, InvalidArgumentError
+from ._lib import _core
 from ._model import as_model
-from .env import check_seed
 
 __all__ = ["VectorEnv"]
 
+_AUTORESET_MODES = {AutoresetMode.NEXT_STEP: 0}
 
-class VectorEnv(VectorEnvBase):
+
+class VectorEnv(gymnasium.vector.VectorEnv):
     """``num_envs`` take-off environments stepped together in C, on ``num_threads`` threads.
 
     Gymnasium VectorEnv semantics with next-step autoreset (``metadata["autoreset_mode"]``): the
@@ -22,145 +27,162 @@ class VectorEnv(VectorEnvBase):
     reward 0 and both flags False.
 
     ``reset(seed=s)`` seeds environment i with s + i, so it matches
-    ``RocketTakeoffEnv().reset(seed=s + i)`` step for step; ``reset(seed=[s0, s1, ...])`` seeds
-    each; ``reset()`` seeds environment i with s' + i for s' drawn from ``self.np_random`` (itself
-    seeded by the last integer seed, or from entropy).
+    ``RocketTakeoffEnv().reset(seed=s + i)`` step for step; ``reset(seed=[s0, None, ...])`` seeds
+    each (None: environment i continues its stream, or draws from entropy on its first reset);
+    ``reset()`` seeds environment i with s' + i for s' drawn from ``self.np_random`` (itself seeded
+    by the last integer seed, or from entropy). ``reset(options={"reset_mask": mask})`` resets
+    only the environments mask selects (a bool array of num_envs) and returns every
+    environment's current observation.
 
-    ``step`` returns the persistent buffers the library writes (no copy per step): observations
-    (num_envs, obs_size) float32, rewards (num_envs,) float32, terminations and truncations
-    (num_envs,) bool. They are overwritten by the next step or reset; pass ``copy=True`` to get
-    fresh arrays instead. ``infos`` is an empty dict (next-step autoreset needs no final
-    observation); ``states()`` returns every environment's 12-element state.
+    ``max_episode_steps`` truncates every episode after that many steps (in C, as the horizon
+    does); ``gymnasium.make_vec`` passes the registration's maximum.
+
+    ``step`` returns new arrays every call (``copy=True``, the default). ``copy=False`` returns
+    the persistent buffers the library writes instead, overwritten by the next step or reset:
+    zero-copy, for loops that consume each step before the next.
+
+    ``infos`` follow Gymnasium's vector convention: for the environments whose episode ended at
+    this step, ``episode_return``, ``bound``, ``max_altitude`` (float64 arrays), ``failure`` and
+    ``steps`` (int32 arrays), each with its ``_key`` bool mask; an empty dict when none ended.
+    ``infos_all()`` gives every environment's info fields; ``states()`` every state.
+
+    ``copy.copy``, ``copy.deepcopy`` and ``pickle`` give independent vector environments in the
+    same state, with the same random streams.
     """
 
-    metadata = {"autoreset_mode": AUTORESET_NEXT_STEP, "render_modes": []}
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
 
-    def __init__(self, num_envs, config=None, num_threads=1, copy=False):
-        self._handle = None
-        self.closed = True
-        num_envs, num_threads = int(num_envs), int(num_threads)
-        lib = _lib.get()
-        self._lib = lib
+    def __init__(self, num_envs=1, config=None, num_threads=1, copy=True, max_episode_steps=None,
+                 render_mode=None, autoreset_mode=AutoresetMode.NEXT_STEP):
+        num_envs = _checks.integer(num_envs, "num_envs", 1, _core.MAX_VEC_ENVS)
+        num_threads = _checks.integer(num_threads, "num_threads", 1, _core.MAX_THREADS)
+        if max_episode_steps is not None:
+            max_episode_steps = _checks.integer(max_episode_steps, "max_episode_steps", 1, 2**31 - 1)
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, not {render_mode!r}")
+        if AutoresetMode(autoreset_mode) not in _AUTORESET_MODES:
+            raise ValueError(f"autoreset_mode must be AutoresetMode.NEXT_STEP, not {autoreset_mode!r}")
         self.model = as_model(config)
-        m = self.model
-        out = ctypes.c_void_p()
-        err = _lib.errbuf()
-        rc = lib.rg_vec_create(m.handle, num_envs, num_threads, ctypes.byref(out), err, _lib.ERRLEN)
-        _lib.check(rc, err, "rg_vec_create", InvalidArgumentError if rc == RG_EINVAL else RocketGymError)
-        self._handle = out.value
-        self.closed = False
-        self._hptr = ctypes.c_void_p(self._handle)
-        self._free = lib.rg_vec_free
-        self._step_fn = lib.rg_vec_step
-        self.num_envs = num_envs
-        self.num_threads = lib.rg_vec_threads(self._hptr)
-        self.copy = bool(copy)
+        self._settings = dict(num_envs=num_envs, num_threads=num_threads, copy=bool(copy),
+                              max_episode_steps=max_episode_steps, render_mode=render_mode)
+        self._setup()
+        self._np_random = None
+        self._np_random_seed = None
+
+    def _setup(self):
+        s, m = self._settings, self.model
+        self._vec = _core.Vec(m._core, s["num_envs"], s["num_threads"])
+        self._vec.set(0, s["max_episode_steps"] or 0)
+        self._actions, self._obs, self._rewards, self._terminated, self._truncated = self._vec.buffers()
+        self.num_envs = s["num_envs"]
+        self.num_threads = self._vec.threads()
+        self.copy = s["copy"]
+        self.max_episode_steps = s["max_episode_steps"]
+        self.render_mode = s["render_mode"]
         self.metadata = dict(type(self).metadata)
-        self.render_mode = None
-        self.single_observation_space = Box(m.obs_low, m.obs_high, shape=(m.obs_size,), dtype=np.float32)
-        self.single_action_space = Discrete(m.action_count)
-        self.observation_space = batch_space(self.single_observation_space, num_envs)
-        self.action_space = batch_space(self.single_action_space, num_envs)
+        self.closed = False
+        self.single_observation_space = spaces.Box(m.obs_low, m.obs_high, shape=(m.obs_size,), dtype=np.float32)
+        self.single_action_space = spaces.Discrete(m.action_count)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.obs_names = m.obs_names
         self.action_engines = m.action_engines
         self._n = m.action_count
-
-        # Persistent buffers: the library reads actions and writes the rest in place.
-        self._actions = np.zeros(num_envs, dtype=np.int32)
-        self._obs = np.zeros((num_envs, m.obs_size), dtype=np.float32)
-        self._rewards = np.zeros(num_envs, dtype=np.float32)
-        # bool is one byte holding 0 or 1, exactly what the library writes to its uint8 flags.
-        self._terminated = np.zeros(num_envs, dtype=np.bool_)
-        self._truncated = np.zeros(num_envs, dtype=np.bool_)
-        self._seeds = np.zeros(num_envs, dtype=np.uint64)
-        self._p_actions = self._actions.ctypes.data
-        self._p_obs = self._obs.ctypes.data
-        self._p_rewards = self._rewards.ctypes.data
-        self._p_terminated = self._terminated.ctypes.data
-        self._p_truncated = self._truncated.ctypes.data
-        self._started = False
+        self._ever_reset = np.zeros(self.num_envs, dtype=np.bool_)
 
     def reset(self, *, seed=None, options=None):
-        """Resets every environment; returns ``(observations, {})``."""
-        if self._handle is None:
-            raise StateError("reset() on a closed VectorEnv")
-        if options and "reset_mask" in options:
-            raise ValueError("VectorEnv autoresets on the next step; partial resets (reset_mask) are not supported")
-        if seed is None or isinstance(seed, (int, np.integer)):
+        """Resets the environments (all, or those of ``options["reset_mask"]``); returns
+        ``(observations, {})``."""
+        n = self.num_envs
+        mask = None
+        if options:
+            unknown = set(options) - {"reset_mask"}
+            if unknown:
+                raise ValueError(f"reset: unknown options {sorted(unknown)} (VectorEnv takes reset_mask)")
+            mask = np.asarray(options["reset_mask"])
+            if mask.dtype != np.bool_ or mask.shape != (n,):
+                raise InvalidArgumentError(f"reset_mask must be a bool array of shape ({n},), got {mask.dtype} {mask.shape}")
+        seeded = None
+        if seed is None or isinstance(seed, (int, np.integer)) and not isinstance(seed, (bool, np.bool_)):
             if seed is not None:
-                seed = check_seed(seed)
-                self._np_random, self._np_random_seed = np_random(seed)
+                base = _checks.seed(seed)
+                self._np_random, self._np_random_seed = gymnasium.utils.seeding.np_random(base)
             else:
-                seed = int(self.np_random.integers(0, 2**63, dtype=np.int64))
-            if seed + self.num_envs > 1 << 64:
-                raise ValueError(f"seed + num_envs must not exceed 2**64 (seed {seed})")
-            rc = self._lib.rg_vec_reset(self._hptr, seed, self._p_obs)
+                base = int(self.np_random.integers(0, 2**63, dtype=np.int64))
+            if base + n > _checks.U64:
+                raise InvalidArgumentError(f"seed + num_envs must not exceed 2**64 (seed {base})")
+            seeds = np.arange(n, dtype=np.uint64) + np.uint64(base)
         else:
-            seeds = [check_seed(s) for s in seed]
-            if len(seeds) != self.num_envs:
-                raise ValueError(f"reset(seed=list) needs {self.num_envs} seeds, got {len(seeds)}")
-            self._seeds[:] = seeds
-            rc = self._lib.rg_vec_reset_seeds(self._hptr, self._seeds.ctypes.data, self._p_obs)
-        _lib.check(rc, None, "rg_vec_reset")
-        self._rewards[:] = 0
-        self._terminated[:] = False
-        self._truncated[:] = False
-        self._started = True
+            seeds = list(seed)
+            if len(seeds) != n:
+                raise InvalidArgumentError(f"reset(seed=list) needs {n} seeds, got {len(seeds)}")
+            seeded = np.array([s is not None for s in seeds], dtype=np.bool_)
+            # None: continue the stream; on an environment never reset, a seed from entropy.
+            seeds = np.array([_checks.seed(s, f"seed[{i}]") if s is not None
+                              else (0 if self._ever_reset[i] else _checks.entropy_seed())
+                              for i, s in enumerate(seeds)], dtype=np.uint64)
+            seeded |= ~self._ever_reset
+        self._vec.reset(seeds, seeded, mask)
+        if mask is None:
+            self._ever_reset[:] = True
+            self._rewards[:] = 0
+            self._terminated[:] = False
+            self._truncated[:] = False
+        else:
+            self._ever_reset |= mask
+            self._rewards[mask] = 0
+            self._terminated[mask] = False
+            self._truncated[mask] = False
         return (self._obs.copy() if self.copy else self._obs), {}
 
     def step(self, actions):
-        """Steps every environment: ``(observations, rewards, terminations, truncations, {})``."""
+        """Steps every environment: ``(observations, rewards, terminations, truncations, infos)``."""
         a = actions
-        if a.__class__ is not np.ndarray or a.dtype != np.int32:
+        if a.__class__ is not np.ndarray or a.dtype.kind not in "iu" or a.shape != self._actions.shape:
             a = self._convert(actions)
-        elif a.shape != self._actions.shape:
-            raise InvalidActionError(f"actions must have shape ({self.num_envs},), got {a.shape}")
-        self._actions[...] = a
-        rc = self._step_fn(self._hptr, self._p_actions, self._p_obs, self._p_rewards, self._p_terminated,
-                           self._p_truncated)
-        if rc:
-            self._step_error(rc)
+        np.copyto(self._actions, a, casting="unsafe")
+        if a.dtype != np.int32 and not np.array_equal(self._actions, a):
+            self._bad_action(np.asarray(a))
+        infos = self._vec.step()
         if self.copy:
-            return (self._obs.copy(), self._rewards.copy(), self._terminated.copy(), self._truncated.copy(), {})
-        return self._obs, self._rewards, self._terminated, self._truncated, {}
+            return (self._obs.copy(), self._rewards.copy(), self._terminated.copy(), self._truncated.copy(), infos)
+        return self._obs, self._rewards, self._terminated, self._truncated, infos
 
     def close_extras(self, **kwargs):
-        h, self._handle = self._handle, None
-        if h is not None:
-            self._hptr = ctypes.c_void_p(None)
-            self._free(h)
+        self._vec.close()
 
-    def close(self, **kwargs):
-        """Frees the library's vector and joins its threads; may be called more than once."""
-        if getattr(self, "closed", True):
-            return
-        self.close_extras(**kwargs)
-        self.closed = True
+    def infos_all(self):
+        """Every environment's info fields as of the last step: a dict of arrays of num_envs."""
+        return self._vec.infos()
 
     def states(self):
         """Every environment's current 12-element state, (num_envs, 12) float64."""
-        if self._handle is None:
-            raise StateError("states() on a closed VectorEnv")
-        out = np.zeros((self.num_envs, 12), dtype=np.float64)
-        p, stride, f = out.ctypes.data, out.strides[0], self._lib.rg_vec_state
-        for i in range(self.num_envs):
-            _lib.check(f(self._hptr, i, p + i * stride, None), None, "rg_vec_state", StateError)
-        return out
-
-    def __del__(self):
-        try:
-            self.close()
-        except Exception:
-            pass
+        return self._vec.states()
 
     def __repr__(self):
         return f"VectorEnv({self.model.label!r}, num_envs={self.num_envs}, num_threads={self.num_threads})"
+
+    # -- copies and pickling -------------------------------------------------------------------
+
+    def __reduce__(self):
+        snapshots = self._vec.snapshot() if self._ever_reset.all() else None
+        buffers = (self._obs.copy(), self._rewards.copy(), self._terminated.copy(), self._truncated.copy())
+        return (_rebuild, (self.model, dict(self._settings), snapshots, buffers, self._ever_reset.copy(),
+                           self._np_random, self._np_random_seed))
+
+    def __copy__(self):
+        args = list(self.__reduce__()[1])
+        args[5] = _copy.deepcopy(args[5])
+        return _rebuild(*args)
+
+    def __deepcopy__(self, memo):
+        return self.__copy__()
 
     # -- internals -----------------------------------------------------------------------------
 
     def _convert(self, actions):
         a = np.asarray(actions)
-        if a.dtype.kind not in "iub":
+        if a.dtype.kind not in "iu":
             raise InvalidActionError(f"actions must be integers of Discrete({self._n}), got dtype {a.dtype}")
         if a.shape != self._actions.shape:
             if a.shape == () and self.num_envs == 1:
@@ -176,15 +198,19 @@ class VectorEnv(VectorEnvBase):
         i = int(bad[0])
         raise InvalidActionError(
             f"actions[{i}] = {int(a[i])} is outside the action space Discrete({self._n})"
-            + (f" ({bad.size} invalid actions)" if bad.size > 1 else ""),
-            RG_ERANGE,
+            + (f" ({bad.size} invalid actions)" if bad.size > 1 else "")
         )
 
-    def _step_error(self, rc):
-        if self._handle is None:
-            raise StateError("step() on a closed VectorEnv", rc)
-        if rc == RG_ESTATE:
-            raise StateError("step() before reset(): call reset() first", rc)
-        if rc == RG_ERANGE:
-            self._bad_action(self._actions)
-        raise RocketGymError(f"rg_vec_step: {_lib.strerror(rc)}", rc)
+
+def _rebuild(model, settings, snapshots, buffers, ever_reset, np_random, np_random_seed):
+    v = VectorEnv.__new__(VectorEnv)
+    v.model = model
+    v._settings = settings
+    v._setup()
+    if snapshots is not None:
+        v._vec.restore(snapshots)
+    for dst, src in zip((v._obs, v._rewards, v._terminated, v._truncated), buffers):
+        dst[...] = src
+    v._ever_reset[:] = ever_reset
+    v._np_random, v._np_random_seed = np_random, np_random_seed
+    return v

@@ -1,0 +1,1049 @@
+/* rocketgym._core: the CPython extension over the library's public C API (include/rocketgym/).
+ *
+ * It builds observations, info dicts and numpy arrays in C, so a step costs one call. The Python
+ * modules (rocketgym.env, rocketgym.vector, rocketgym.agents) hold the Gymnasium contract; this
+ * file only converts. Every library error becomes the rocketgym._errors exception the Python
+ * side documents: ConfigError, InvalidActionError, InvalidArgumentError, StateError or
+ * RocketGymError, each with the library's code. */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
+#include <numpy/arrayobject.h>
+
+#include <string.h>
+
+#include "rocketgym/agents.h"
+#include "rocketgym/env.h"
+#include "rocketgym/error.h"
+#include "rocketgym/model.h"
+#include "rocketgym/vec.h"
+#include "rocketgym/version.h"
+
+/* The exception classes of rocketgym._errors, fetched at import. */
+static PyObject *E_base, *E_config, *E_action, *E_arg, *E_state;
+
+/* Interned info keys, in rg_info order. */
+enum { K_ALT, K_MAXALT, K_TIME, K_TILT, K_BOUND, K_HORIZON, K_RETURN, K_FIRED, K_STEPS, K_FAILURE, K_EPISODES, K_N };
+static const char *const key_names[K_N] = {"altitude", "max_altitude", "time",    "tilt",    "bound",   "horizon",
+                                           "episode_return", "fired", "steps", "failure", "episodes"};
+static PyObject *keys[K_N];
+/* The vector env's end-of-episode info keys and their "_key" masks (Gymnasium's convention). */
+enum { F_RETURN, F_BOUND, F_MAXALT, F_FAILURE, F_STEPS, F_N };
+static PyObject *final_keys[F_N], *final_masks[F_N];
+
+/* Raises cls (or the class the code implies when cls is NULL) with the library's message in err
+ * when it wrote one, else "what: rg_strerror(code)". Returns NULL. */
+static PyObject *fail(int code, const char *err, const char *what, PyObject *cls)
+{
+    if (!cls)
+        cls = code == RG_ESTATE ? E_state : code == RG_ERANGE ? E_action : code == RG_EINVAL ? E_arg : E_base;
+    PyObject *msg = err && err[0] ? PyUnicode_DecodeUTF8(err, (Py_ssize_t)strlen(err), "replace")
+                                  : PyUnicode_FromFormat("%s: %s", what, rg_strerror(code));
+    if (!msg)
+        return NULL;
+    PyObject *exc = PyObject_CallFunction(cls, "Oi", msg, code);
+    Py_DECREF(msg);
+    if (exc) {
+        PyErr_SetObject(cls, exc);
+        Py_DECREF(exc);
+    }
+    return NULL;
+}
+
+/* Converts a Python integer to uint64 (0 <= v < 2^64), raising OverflowError/TypeError. */
+static int to_u64(PyObject *o, uint64_t *out)
+{
+    PyObject *i = PyNumber_Index(o);
+    if (!i)
+        return -1;
+    unsigned long long v = PyLong_AsUnsignedLongLong(i);
+    Py_DECREF(i);
+    if (v == (unsigned long long)-1 && PyErr_Occurred())
+        return -1;
+    *out = (uint64_t)v;
+    return 0;
+}
+
+static PyObject *info_dict(const rg_info *in)
+{
+    PyObject *d = PyDict_New();
+    if (!d)
+        return NULL;
+    PyObject *v[K_N] = {PyFloat_FromDouble(in->altitude),     PyFloat_FromDouble(in->max_altitude),
+                        PyFloat_FromDouble(in->time),         PyFloat_FromDouble(in->tilt),
+                        PyFloat_FromDouble(in->bound),        PyFloat_FromDouble(in->horizon),
+                        PyFloat_FromDouble(in->episode_return), PyLong_FromUnsignedLong(in->fired),
+                        PyLong_FromLong(in->steps),           PyLong_FromLong(in->failure),
+                        PyLong_FromLong(in->episodes)};
+    int ok = 1;
+    for (int k = 0; k < K_N; k++) {
+        if (!v[k] || PyDict_SetItem(d, keys[k], v[k]) < 0)
+            ok = 0;
+        Py_XDECREF(v[k]);
+    }
+    if (!ok) {
+        Py_DECREF(d);
+        return NULL;
+    }
+    return d;
+}
+
+/* ---- Model ------------------------------------------------------------------------------ */
+
+typedef struct {
+    PyObject_HEAD
+    rg_model *m;      // owned unless owner is set
+    const rg_model *cm;
+    PyObject *owner;  // the object that owns cm (a Policy), or NULL
+} ModelObject;
+
+static PyTypeObject ModelType;
+
+static void Model_dealloc(ModelObject *self)
+{
+    rg_model_free(self->m);
+    Py_XDECREF(self->owner);
+    Py_TYPE(self)->tp_free((PyObject *)self);
+}
+
+static PyObject *model_wrap(rg_model *owned, const rg_model *borrowed, PyObject *owner)
+{
+    ModelObject *o = PyObject_New(ModelObject, &ModelType);
+    if (!o) {
+        rg_model_free(owned);
+        return NULL;
+    }
+    o->m = owned;
+    o->cm = owned ? owned : borrowed;
+    o->owner = owner;
+    Py_XINCREF(owner);
+    return (PyObject *)o;
+}
+
+/* model_load(spec: bytes) -> Model: a path or "builtin:NAME". */
+static PyObject *mod_model_load(PyObject *mod, PyObject *arg)
+{
+    (void)mod;
+    if (!PyBytes_Check(arg))
+        return PyErr_Format(PyExc_TypeError, "model_load needs bytes");
+    char err[RG_ERRLEN] = "";
+    rg_model *m = NULL;
+    int rc = rg_model_load(PyBytes_AS_STRING(arg), &m, err, sizeof err);
+    if (rc)
+        return fail(rc, err, "config", E_config);
+    return model_wrap(m, NULL, NULL);
+}
+
+/* model_parse(text: bytes, name: bytes) -> Model. */
+static PyObject *mod_model_parse(PyObject *mod, PyObject *args)
+{
+    (void)mod;
+    const char *text, *name;
+    Py_ssize_t len;
+    if (!PyArg_ParseTuple(args, "y#y", &text, &len, &name))
+        return NULL;
+    char err[RG_ERRLEN] = "";
+    rg_model *m = NULL;
+    int rc = rg_model_parse(text, (size_t)len, name, &m, err, sizeof err);
+    if (rc)
+        return fail(rc, err, "config", E_config);
+    return model_wrap(m, NULL, NULL);
+}
+
+static PyObject *str_or_none(const char *s) { return s ? PyUnicode_FromString(s) : Py_NewRef(Py_None); }
+
+static PyObject *Model_describe(ModelObject *self, PyObject *unused)
+{
+    (void)unused;
+    const rg_model *m = self->cm;
+    int d = rg_obs_size(m), ne = rg_model_engine_count(m), bits = rg_action_bits(m);
+    PyObject *names = PyTuple_New(d), *low = PyTuple_New(d), *high = PyTuple_New(d);
+    PyObject *engines = PyTuple_New(ne), *action_engines = PyTuple_New(bits);
+    if (!names || !low || !high || !engines || !action_engines)
+        goto fail;
+    for (int i = 0; i < d; i++) {
+        double lo, hi;
+        rg_obs_bounds(m, i, &lo, &hi);
+        PyTuple_SET_ITEM(names, i, str_or_none(rg_obs_name(m, i)));
+        PyTuple_SET_ITEM(low, i, PyFloat_FromDouble(lo));
+        PyTuple_SET_ITEM(high, i, PyFloat_FromDouble(hi));
+    }
+    for (int i = 0; i < ne; i++)
+        PyTuple_SET_ITEM(engines, i, str_or_none(rg_model_engine_name(m, i)));
+    for (int b = 0; b < bits; b++)
+        PyTuple_SET_ITEM(action_engines, b, str_or_none(rg_model_engine_name(m, rg_action_engine(m, b))));
+    return Py_BuildValue("{s:s,s:s,s:i,s:N,s:N,s:N,s:i,s:i,s:N,s:N,s:d,s:i}", "label", rg_model_label(m), "source",
+                         rg_model_source(m), "obs_size", d, "obs_names", names, "obs_low", low, "obs_high", high,
+                         "action_count", rg_action_count(m), "action_bits", bits, "engine_names", engines,
+                         "action_engines", action_engines, "dt", rg_model_dt(m), "max_steps",
+                         (int)rg_model_max_steps(m));
+fail:
+    Py_XDECREF(names);
+    Py_XDECREF(low);
+    Py_XDECREF(high);
+    Py_XDECREF(engines);
+    Py_XDECREF(action_engines);
+    return NULL;
+}
+
+static PyMethodDef Model_methods[] = {
+    {"describe", (PyCFunction)Model_describe, METH_NOARGS, "A dict of the model's spaces, names and texts."},
+    {NULL, NULL, 0, NULL}};
+
+static PyTypeObject ModelType = {
+    PyVarObject_HEAD_INIT(NULL, 0).tp_name = "rocketgym._core.Model",
+    .tp_basicsize = sizeof(ModelObject),
+    .tp_dealloc = (destructor)Model_dealloc,
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "A parsed config (rg_model); made by model_load or model_parse.",
+    .tp_methods = Model_methods,
+};
+
+static const rg_model *model_of(PyObject *o)
+{
+    if (!PyObject_TypeCheck(o, &ModelType)) {
+        PyErr_SetString(PyExc_TypeError, "expected a rocketgym._core.Model");
+        return NULL;
+    }
+    return ((ModelObject *)o)->cm;
+}
+
+/* ---- Env -------------------------------------------------------------------------------- */
+
+typedef struct {
+    PyObject_HEAD
+    rg_env *env;
+    PyObject *model;
+    int obs_size;
+    int actions;
+    npy_intp dims[1];
+    float obs[64];
+} EnvObject;
+
+static void Env_dealloc(EnvObject *self)
+{
+    rg_env_free(self->env);
+    Py_XDECREF(self->model);
+    Py_TYPE(self)->tp_free((PyObject *)self);
+}
+
+static PyObject *Env_new(PyTypeObject *type, PyObject *args, PyObject *kw)
+{
+    PyObject *model;
+    static char *kwlist[] = {"model", NULL};
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "O", kwlist, &model))
+        return NULL;
+    const rg_model *m = model_of(model);
+    if (!m)
+        return NULL;
+    if (rg_obs_size(m) > 64)
+        return PyErr_Format(PyExc_ValueError, "observation of %d elements: more than this build holds",
+                            rg_obs_size(m));
+    EnvObject *self = (EnvObject *)type->tp_alloc(type, 0);
+    if (!self)
+        return NULL;
+    char err[RG_ERRLEN] = "";
+    int rc = rg_env_create(m, &self->env, err, sizeof err);
+    if (rc) {
+        Py_DECREF(self);
+        return fail(rc, err, "rg_env_create", NULL);
+    }
+    self->model = Py_NewRef(model);
+    self->obs_size = rg_obs_size(m);
+    self->actions = rg_action_count(m);
+    self->dims[0] = self->obs_size;
+    return (PyObject *)self;
+}
+
+static int env_open(EnvObject *self)
+{
+    if (self->env)
+        return 0;
+    PyErr_SetString(E_state, "the environment is closed");
+    return -1;
+}
+
+static PyObject *obs_array(EnvObject *self)
+{
+    PyObject *a = PyArray_SimpleNew(1, self->dims, NPY_FLOAT32);
+    if (a)
+        memcpy(PyArray_DATA((PyArrayObject *)a), self->obs, (size_t)self->obs_size * sizeof(float));
+    return a;
+}
+
+/* reset(seed) with seed an int seeds the environment; reset(None) continues its stream.
+ * Returns (obs, info). */
+static PyObject *Env_reset(EnvObject *self, PyObject *seed)
+{
+    if (env_open(self))
+        return NULL;
+    rg_info info;
+    int rc;
+    if (seed == Py_None) {
+        rc = rg_env_reset_next(self->env, self->obs, &info);
+    } else {
+        uint64_t s;
+        if (to_u64(seed, &s))
+            return NULL;
+        rc = rg_env_reset(self->env, s, self->obs, &info);
+    }
+    if (rc)
+        return fail(rc, NULL, "rg_env_reset", NULL);
+    PyObject *o = obs_array(self);
+    PyObject *d = o ? info_dict(&info) : NULL;
+    if (!d) {
+        Py_XDECREF(o);
+        return NULL;
+    }
+    return Py_BuildValue("(NN)", o, d);
+}
+
+/* step(action: int) -> (obs, reward, terminated, truncated, info). */
+static PyObject *Env_step(EnvObject *self, PyObject *action)
+{
+    if (env_open(self))
+        return NULL;
+    long a = PyLong_AsLong(action);
+    if (a == -1 && PyErr_Occurred())
+        return NULL;
+    if (a < 0 || a >= self->actions)
+        return PyErr_Format(E_action, "action %ld is outside the action space Discrete(%d)", a, self->actions);
+    float r;
+    uint8_t te, tr;
+    rg_info info;
+    int rc = rg_env_step(self->env, (int32_t)a, self->obs, &r, &te, &tr, &info);
+    if (rc == RG_ESTATE) {
+        rg_info cur;
+        return PyErr_Format(E_state, rg_env_info(self->env, &cur)
+                                         ? "step() before reset(): call reset() first"
+                                         : "step() after the episode ended (terminated or truncated): call reset() first");
+    }
+    if (rc)
+        return fail(rc, NULL, "rg_env_step", NULL);
+    PyObject *o = obs_array(self);
+    PyObject *d = o ? info_dict(&info) : NULL;
+    if (!d) {
+        Py_XDECREF(o);
+        return NULL;
+    }
+    return Py_BuildValue("(NdNNN)", o, (double)r, PyBool_FromLong(te), PyBool_FromLong(tr), d);
+}
+
+static PyObject *Env_info(EnvObject *self, PyObject *unused)
+{
+    (void)unused;
+    if (env_open(self))
+        return NULL;
+    rg_info info;
+    int rc = rg_env_info(self->env, &info);
+    return rc ? fail(rc, NULL, "rg_env_info", NULL) : info_dict(&info);
+}
+
+static PyObject *state_array(int rc, const double *st)
+{
+    if (rc)
+        return fail(rc, NULL, "state", NULL);
+    npy_intp n = RG_NSTATE;
+    PyObject *a = PyArray_SimpleNew(1, &n, NPY_FLOAT64);
+    if (a)
+        memcpy(PyArray_DATA((PyArrayObject *)a), st, sizeof(double) * RG_NSTATE);
+    return a;
+}
+
+static PyObject *Env_state(EnvObject *self, PyObject *unused)
+{
+    (void)unused;
+    if (env_open(self))
+        return NULL;
+    double st[RG_NSTATE];
+    return state_array(rg_env_state(self->env, st, NULL), st);
+}
+
+static PyObject *Env_snapshot(EnvObject *self, PyObject *unused)
+{
+    (void)unused;
+    if (env_open(self))
+        return NULL;
+    PyObject *b = PyBytes_FromStringAndSize(NULL, (Py_ssize_t)rg_snapshot_size());
+    if (!b)
+        return NULL;
+    int rc = rg_env_snapshot(self->env, PyBytes_AS_STRING(b), rg_snapshot_size());
+    if (rc) {
+        Py_DECREF(b);
+        return fail(rc, NULL, "rg_env_snapshot", NULL);
+    }
+    return b;
+}
+
+static PyObject *Env_restore(EnvObject *self, PyObject *arg)
+{
+    if (env_open(self))
+        return NULL;
+    if (!PyBytes_Check(arg))
+        return PyErr_Format(PyExc_TypeError, "restore needs bytes");
+    int rc = rg_env_restore(self->env, PyBytes_AS_STRING(arg), (size_t)PyBytes_GET_SIZE(arg));
+    if (rc)
+        return fail(rc, NULL, "rg_env_restore", E_arg);
+    Py_RETURN_NONE;
+}
+
+static PyObject *Env_close(EnvObject *self, PyObject *unused)
+{
+    (void)unused;
+    rg_env_free(self->env);
+    self->env = NULL;
+    Py_RETURN_NONE;
+}
+
+static PyMethodDef Env_methods[] = {
+    {"reset", (PyCFunction)Env_reset, METH_O, "reset(seed or None) -> (obs, info)"},
+    {"step", (PyCFunction)Env_step, METH_O, "step(action) -> (obs, reward, terminated, truncated, info)"},
+    {"info", (PyCFunction)Env_info, METH_NOARGS, "The info of the last step or reset."},
+    {"state", (PyCFunction)Env_state, METH_NOARGS, "The 12-element state, float64."},
+    {"snapshot", (PyCFunction)Env_snapshot, METH_NOARGS, "The whole state as bytes (rg_env_snapshot)."},
+    {"restore", (PyCFunction)Env_restore, METH_O, "Restores a snapshot (rg_env_restore)."},
+    {"close", (PyCFunction)Env_close, METH_NOARGS, "Frees the environment."},
+    {NULL, NULL, 0, NULL}};
+
+static PyTypeObject EnvType = {
+    PyVarObject_HEAD_INIT(NULL, 0).tp_name = "rocketgym._core.Env",
+    .tp_basicsize = sizeof(EnvObject),
+    .tp_dealloc = (destructor)Env_dealloc,
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "One environment (rg_env) of a Model.",
+    .tp_methods = Env_methods,
+    .tp_new = Env_new,
+};
+
+/* ---- Vec -------------------------------------------------------------------------------- */
+
+typedef struct {
+    PyObject_HEAD
+    rg_vec *v;
+    PyObject *model;
+    int n, obs_size;
+    // Persistent numpy buffers the library writes (owned by this object).
+    PyArrayObject *actions, *obs, *rewards, *terminated, *truncated;
+} VecObject;
+
+static void Vec_dealloc(VecObject *self)
+{
+    rg_vec_free(self->v);
+    Py_XDECREF(self->model);
+    Py_XDECREF(self->actions);
+    Py_XDECREF(self->obs);
+    Py_XDECREF(self->rewards);
+    Py_XDECREF(self->terminated);
+    Py_XDECREF(self->truncated);
+    Py_TYPE(self)->tp_free((PyObject *)self);
+}
+
+static PyObject *Vec_new(PyTypeObject *type, PyObject *args, PyObject *kw)
+{
+    PyObject *model;
+    int n, threads;
+    static char *kwlist[] = {"model", "num_envs", "num_threads", NULL};
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "Oii", kwlist, &model, &n, &threads))
+        return NULL;
+    const rg_model *m = model_of(model);
+    if (!m)
+        return NULL;
+    VecObject *self = (VecObject *)type->tp_alloc(type, 0);
+    if (!self)
+        return NULL;
+    char err[RG_ERRLEN] = "";
+    int rc = rg_vec_create(m, n, threads, &self->v, err, sizeof err);
+    if (rc) {
+        Py_DECREF(self);
+        return fail(rc, err, "rg_vec_create", NULL);
+    }
+    self->model = Py_NewRef(model);
+    self->n = n;
+    self->obs_size = rg_obs_size(m);
+    npy_intp d1[1] = {n}, d2[2] = {n, self->obs_size};
+    self->actions = (PyArrayObject *)PyArray_ZEROS(1, d1, NPY_INT32, 0);
+    self->obs = (PyArrayObject *)PyArray_ZEROS(2, d2, NPY_FLOAT32, 0);
+    self->rewards = (PyArrayObject *)PyArray_ZEROS(1, d1, NPY_FLOAT32, 0);
+    // bool is one byte holding 0 or 1, what the library writes to its uint8 flags.
+    self->terminated = (PyArrayObject *)PyArray_ZEROS(1, d1, NPY_BOOL, 0);
+    self->truncated = (PyArrayObject *)PyArray_ZEROS(1, d1, NPY_BOOL, 0);
+    if (!self->actions || !self->obs || !self->rewards || !self->terminated || !self->truncated) {
+        Py_DECREF(self);
+        return NULL;
+    }
+    return (PyObject *)self;
+}
+
+static int vec_open(VecObject *self)
+{
+    if (self->v)
+        return 0;
+    PyErr_SetString(E_state, "the vector environment is closed");
+    return -1;
+}
+
+static PyObject *Vec_buffers(VecObject *self, PyObject *unused)
+{
+    (void)unused;
+    return Py_BuildValue("(OOOOO)", self->actions, self->obs, self->rewards, self->terminated, self->truncated);
+}
+
+/* A contiguous array of dtype and n elements from o, or NULL with an exception set. */
+static PyArrayObject *as_array(PyObject *o, int type, npy_intp n, const char *what)
+{
+    PyArrayObject *a = (PyArrayObject *)PyArray_FROMANY(o, type, 1, 1, NPY_ARRAY_IN_ARRAY);
+    if (!a)
+        return NULL;
+    if (PyArray_SIZE(a) != n) {
+        PyErr_Format(E_arg, "%s must have %zd elements, got %zd", what, (Py_ssize_t)n, (Py_ssize_t)PyArray_SIZE(a));
+        Py_DECREF(a);
+        return NULL;
+    }
+    return a;
+}
+
+/* reset(seeds uint64[n] or None, seeded bool[n] or None, mask bool[n] or None): rg_vec_reset_some;
+ * with seeds None and seeded None: every selected environment continues its stream. */
+static PyObject *Vec_reset(VecObject *self, PyObject *args)
+{
+    PyObject *seeds_o, *seeded_o, *mask_o;
+    if (!PyArg_ParseTuple(args, "OOO", &seeds_o, &seeded_o, &mask_o) || vec_open(self))
+        return NULL;
+    PyArrayObject *seeds = NULL, *seeded = NULL, *mask = NULL, *none = NULL;
+    PyObject *result = NULL;
+    if (seeds_o != Py_None && !(seeds = as_array(seeds_o, NPY_UINT64, self->n, "seeds")))
+        goto done;
+    if (seeded_o != Py_None && !(seeded = as_array(seeded_o, NPY_BOOL, self->n, "seeded")))
+        goto done;
+    if (mask_o != Py_None && !(mask = as_array(mask_o, NPY_BOOL, self->n, "reset_mask")))
+        goto done;
+    if (!seeds && !seeded) {
+        npy_intp d1[1] = {self->n};
+        if (!(none = (PyArrayObject *)PyArray_ZEROS(1, d1, NPY_BOOL, 0)))
+            goto done;
+    }
+    int rc = rg_vec_reset_some(self->v, mask ? PyArray_DATA(mask) : NULL, seeds ? PyArray_DATA(seeds) : NULL,
+                               seeded ? PyArray_DATA(seeded) : none ? PyArray_DATA(none) : NULL,
+                               PyArray_DATA(self->obs));
+    if (rc == RG_ESTATE)
+        PyErr_SetString(E_state, "reset: an environment that was never reset needs a seed");
+    else if (rc)
+        fail(rc, NULL, "rg_vec_reset", NULL);
+    else
+        result = Py_NewRef(Py_None);
+done:
+    Py_XDECREF(seeds);
+    Py_XDECREF(seeded);
+    Py_XDECREF(mask);
+    Py_XDECREF(none);
+    return result;
+}
+
+/* Fills the end-of-episode infos of the environments whose flags are set into a new dict (empty
+ * when none ended): per key a float64 or int32 array of n and its "_key" bool mask. */
+static PyObject *final_infos(VecObject *self)
+{
+    const npy_bool *te = PyArray_DATA(self->terminated), *tr = PyArray_DATA(self->truncated);
+    int n = self->n, any = 0;
+    for (int i = 0; i < n && !any; i++)
+        any = te[i] | tr[i];
+    PyObject *d = PyDict_New();
+    if (!d || !any)
+        return d;
+    npy_intp d1[1] = {n};
+    PyArrayObject *val[F_N], *mask = (PyArrayObject *)PyArray_ZEROS(1, d1, NPY_BOOL, 0);
+    static const int types[F_N] = {NPY_FLOAT64, NPY_FLOAT64, NPY_FLOAT64, NPY_INT32, NPY_INT32};
+    int ok = mask != NULL;
+    for (int k = 0; k < F_N; k++)
+        ok &= (val[k] = (PyArrayObject *)PyArray_ZEROS(1, d1, types[k], 0)) != NULL;
+    if (ok) {
+        double *ret = PyArray_DATA(val[F_RETURN]), *bound = PyArray_DATA(val[F_BOUND]);
+        double *alt = PyArray_DATA(val[F_MAXALT]);
+        int32_t *failure = PyArray_DATA(val[F_FAILURE]), *steps = PyArray_DATA(val[F_STEPS]);
+        npy_bool *mk = PyArray_DATA(mask);
+        for (int i = 0; i < n; i++) {
+            rg_info info;
+            if (!(te[i] | tr[i]) || rg_vec_info(self->v, i, &info))
+                continue;
+            mk[i] = 1;
+            ret[i] = info.episode_return;
+            bound[i] = info.bound;
+            alt[i] = info.max_altitude;
+            failure[i] = info.failure;
+            steps[i] = info.steps;
+        }
+        for (int k = 0; k < F_N && ok; k++) {
+            PyObject *m = k ? PyArray_NewCopy(mask, NPY_CORDER) : Py_NewRef(mask);
+            ok = m && PyDict_SetItem(d, final_keys[k], (PyObject *)val[k]) == 0 &&
+                 PyDict_SetItem(d, final_masks[k], m) == 0;
+            Py_XDECREF(m);
+        }
+    }
+    for (int k = 0; k < F_N; k++)
+        Py_XDECREF(val[k]);
+    Py_XDECREF(mask);
+    if (!ok) {
+        Py_DECREF(d);
+        return NULL;
+    }
+    return d;
+}
+
+/* step() steps with the actions in the actions buffer; returns the infos dict. */
+static PyObject *Vec_step(VecObject *self, PyObject *unused)
+{
+    (void)unused;
+    if (vec_open(self))
+        return NULL;
+    int rc;
+    Py_BEGIN_ALLOW_THREADS rc = rg_vec_step(self->v, PyArray_DATA(self->actions), PyArray_DATA(self->obs),
+                                            PyArray_DATA(self->rewards), PyArray_DATA(self->terminated),
+                                            PyArray_DATA(self->truncated));
+    Py_END_ALLOW_THREADS if (rc == RG_ESTATE) return PyErr_Format(E_state, "step() before reset(): call reset() first");
+    if (rc)
+        return fail(rc, NULL, "rg_vec_step", NULL);
+    return final_infos(self);
+}
+
+/* infos() -> dict of every environment's info fields, each an array of n. */
+static PyObject *Vec_infos(VecObject *self, PyObject *unused)
+{
+    (void)unused;
+    if (vec_open(self))
+        return NULL;
+    npy_intp d1[1] = {self->n};
+    PyArrayObject *a[K_N];
+    int ok = 1;
+    for (int k = 0; k < K_N; k++)
+        ok &= (a[k] = (PyArrayObject *)PyArray_ZEROS(1, d1, k < K_FIRED ? NPY_FLOAT64 : k == K_FIRED ? NPY_UINT32 : NPY_INT32,
+                                                      0)) != NULL;
+    PyObject *d = ok ? PyDict_New() : NULL;
+    for (int i = 0; d && i < self->n; i++) {
+        rg_info in;
+        int rc = rg_vec_info(self->v, i, &in);
+        if (rc) {
+            Py_CLEAR(d);
+            fail(rc, NULL, "rg_vec_info", NULL);
+            break;
+        }
+        const double f[K_FIRED] = {in.altitude, in.max_altitude, in.time, in.tilt, in.bound, in.horizon, in.episode_return};
+        for (int k = 0; k < K_FIRED; k++)
+            ((double *)PyArray_DATA(a[k]))[i] = f[k];
+        ((uint32_t *)PyArray_DATA(a[K_FIRED]))[i] = in.fired;
+        ((int32_t *)PyArray_DATA(a[K_STEPS]))[i] = in.steps;
+        ((int32_t *)PyArray_DATA(a[K_FAILURE]))[i] = in.failure;
+        ((int32_t *)PyArray_DATA(a[K_EPISODES]))[i] = in.episodes;
+    }
+    for (int k = 0; k < K_N; k++) {
+        if (d && PyDict_SetItem(d, keys[k], (PyObject *)a[k]) < 0)
+            Py_CLEAR(d);
+        Py_XDECREF(a[k]);
+    }
+    return d;
+}
+
+static PyObject *Vec_states(VecObject *self, PyObject *unused)
+{
+    (void)unused;
+    if (vec_open(self))
+        return NULL;
+    npy_intp d2[2] = {self->n, RG_NSTATE};
+    PyArrayObject *a = (PyArrayObject *)PyArray_ZEROS(2, d2, NPY_FLOAT64, 0);
+    for (int i = 0; a && i < self->n; i++) {
+        int rc = rg_vec_state(self->v, i, (double *)PyArray_DATA(a) + (size_t)i * RG_NSTATE, NULL);
+        if (rc) {
+            Py_DECREF(a);
+            return fail(rc, NULL, "rg_vec_state", NULL);
+        }
+    }
+    return (PyObject *)a;
+}
+
+static PyObject *Vec_set(VecObject *self, PyObject *args)
+{
+    int autoreset, max_steps;
+    if (!PyArg_ParseTuple(args, "ii", &autoreset, &max_steps) || vec_open(self))
+        return NULL;
+    int rc = rg_vec_set_autoreset(self->v, autoreset);
+    if (!rc)
+        rc = rg_vec_set_max_steps(self->v, max_steps);
+    if (rc)
+        return fail(rc, NULL, "rg_vec_set", E_arg);
+    Py_RETURN_NONE;
+}
+
+static PyObject *Vec_threads(VecObject *self, PyObject *unused)
+{
+    (void)unused;
+    return vec_open(self) ? NULL : PyLong_FromLong(rg_vec_threads(self->v));
+}
+
+/* snapshot() -> a list of n bytes (rg_vec_snapshot of each environment). */
+static PyObject *Vec_snapshot(VecObject *self, PyObject *unused)
+{
+    (void)unused;
+    if (vec_open(self))
+        return NULL;
+    PyObject *list = PyList_New(self->n);
+    for (int i = 0; list && i < self->n; i++) {
+        PyObject *b = PyBytes_FromStringAndSize(NULL, (Py_ssize_t)rg_snapshot_size());
+        int rc = b ? rg_vec_snapshot(self->v, i, PyBytes_AS_STRING(b), rg_snapshot_size()) : 0;
+        if (!b || rc) {
+            Py_XDECREF(b);
+            Py_DECREF(list);
+            return b ? fail(rc, NULL, "rg_vec_snapshot", NULL) : NULL;
+        }
+        PyList_SET_ITEM(list, i, b);
+    }
+    return list;
+}
+
+static PyObject *Vec_restore(VecObject *self, PyObject *list)
+{
+    if (vec_open(self))
+        return NULL;
+    if (!PyList_Check(list) || PyList_GET_SIZE(list) != self->n)
+        return PyErr_Format(PyExc_TypeError, "restore needs a list of %d bytes", self->n);
+    for (int i = 0; i < self->n; i++) {
+        PyObject *b = PyList_GET_ITEM(list, i);
+        if (!PyBytes_Check(b))
+            return PyErr_Format(PyExc_TypeError, "restore needs a list of bytes");
+        int rc = rg_vec_restore(self->v, i, PyBytes_AS_STRING(b), (size_t)PyBytes_GET_SIZE(b));
+        if (rc)
+            return fail(rc, NULL, "rg_vec_restore", E_arg);
+    }
+    Py_RETURN_NONE;
+}
+
+static PyObject *Vec_close(VecObject *self, PyObject *unused)
+{
+    (void)unused;
+    rg_vec *v = self->v;
+    self->v = NULL;
+    Py_BEGIN_ALLOW_THREADS rg_vec_free(v);
+    Py_END_ALLOW_THREADS Py_RETURN_NONE;
+}
+
+static PyMethodDef Vec_methods[] = {
+    {"buffers", (PyCFunction)Vec_buffers, METH_NOARGS, "(actions, obs, rewards, terminated, truncated) arrays."},
+    {"reset", (PyCFunction)Vec_reset, METH_VARARGS, "reset(seeds, seeded, mask)"},
+    {"step", (PyCFunction)Vec_step, METH_NOARGS, "Steps with the actions buffer; returns the final infos."},
+    {"infos", (PyCFunction)Vec_infos, METH_NOARGS, "Every environment's info fields as arrays."},
+    {"states", (PyCFunction)Vec_states, METH_NOARGS, "(n, 12) float64 states."},
+    {"set", (PyCFunction)Vec_set, METH_VARARGS, "set(autoreset_mode, max_steps)"},
+    {"threads", (PyCFunction)Vec_threads, METH_NOARGS, "Threads stepping."},
+    {"snapshot", (PyCFunction)Vec_snapshot, METH_NOARGS, "Each environment's snapshot, a list of bytes."},
+    {"restore", (PyCFunction)Vec_restore, METH_O, "Restores a list of snapshots."},
+    {"close", (PyCFunction)Vec_close, METH_NOARGS, "Frees the vector and joins its threads."},
+    {NULL, NULL, 0, NULL}};
+
+static PyTypeObject VecType = {
+    PyVarObject_HEAD_INIT(NULL, 0).tp_name = "rocketgym._core.Vec",
+    .tp_basicsize = sizeof(VecObject),
+    .tp_dealloc = (destructor)Vec_dealloc,
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "num_envs environments (rg_vec) of a Model stepped together.",
+    .tp_methods = Vec_methods,
+    .tp_new = Vec_new,
+};
+
+/* ---- Policy ----------------------------------------------------------------------------- */
+
+typedef struct {
+    PyObject_HEAD
+    rg_policy *p;
+    PyObject *model; // the Model given to load/baseline/linear, or NULL (the policy owns its model)
+    int obs_size;
+} PolicyObject;
+
+static PyTypeObject PolicyType;
+
+static void Policy_dealloc(PolicyObject *self)
+{
+    rg_policy_free(self->p);
+    Py_XDECREF(self->model);
+    Py_TYPE(self)->tp_free((PyObject *)self);
+}
+
+static PyObject *policy_wrap(rg_policy *p, PyObject *model)
+{
+    PolicyObject *o = PyObject_New(PolicyObject, &PolicyType);
+    if (!o) {
+        rg_policy_free(p);
+        return NULL;
+    }
+    o->p = p;
+    o->model = model;
+    Py_XINCREF(model);
+    o->obs_size = rg_obs_size(rg_policy_model(p));
+    return (PyObject *)o;
+}
+
+/* policy_load(path: bytes, model or None). */
+static PyObject *mod_policy_load(PyObject *mod, PyObject *args)
+{
+    (void)mod;
+    const char *path;
+    PyObject *model;
+    if (!PyArg_ParseTuple(args, "yO", &path, &model))
+        return NULL;
+    const rg_model *m = NULL;
+    if (model != Py_None && !(m = model_of(model)))
+        return NULL;
+    char err[RG_ERRLEN] = "";
+    rg_policy *p = NULL;
+    int rc = rg_policy_load(path, m, &p, err, sizeof err);
+    if (rc)
+        return fail(rc, err, "policy", E_config);
+    return policy_wrap(p, model == Py_None ? NULL : model);
+}
+
+/* policy_baseline(model, name: str). */
+static PyObject *mod_policy_baseline(PyObject *mod, PyObject *args)
+{
+    (void)mod;
+    PyObject *model;
+    const char *name;
+    if (!PyArg_ParseTuple(args, "Os", &model, &name))
+        return NULL;
+    const rg_model *m = model_of(model);
+    if (!m)
+        return NULL;
+    char err[RG_ERRLEN] = "";
+    rg_policy *p = NULL;
+    int rc = rg_policy_baseline(m, name, &p, err, sizeof err);
+    if (rc)
+        return fail(rc, err, "baseline", E_config);
+    return policy_wrap(p, model);
+}
+
+/* policy_linear(model, weights, mean, std): float64 arrays (bits x d, d, d). */
+static PyObject *mod_policy_linear(PyObject *mod, PyObject *args)
+{
+    (void)mod;
+    PyObject *model, *wo, *mo, *so;
+    if (!PyArg_ParseTuple(args, "OOOO", &model, &wo, &mo, &so))
+        return NULL;
+    const rg_model *m = model_of(model);
+    if (!m)
+        return NULL;
+    int d = rg_obs_size(m), bits = rg_action_bits(m);
+    PyArrayObject *w = (PyArrayObject *)PyArray_FROMANY(wo, NPY_FLOAT64, 0, 0, NPY_ARRAY_IN_ARRAY);
+    PyArrayObject *mean = w ? as_array(mo, NPY_FLOAT64, d, "obs_mean") : NULL;
+    PyArrayObject *std = mean ? as_array(so, NPY_FLOAT64, d, "obs_std") : NULL;
+    PyObject *result = NULL;
+    if (std) {
+        if (PyArray_NDIM(w) != 2 || PyArray_DIM(w, 0) != bits || PyArray_DIM(w, 1) != d) {
+            PyErr_Format(E_arg, "weights must have shape (%d, %d)", bits, d);
+        } else {
+            char err[RG_ERRLEN] = "";
+            rg_policy *p = NULL;
+            int rc = rg_policy_linear(m, PyArray_DATA(w), PyArray_DATA(mean), PyArray_DATA(std), &p, err, sizeof err);
+            result = rc ? fail(rc, err, "rg_policy_linear", E_arg) : policy_wrap(p, model);
+        }
+    }
+    Py_XDECREF(w);
+    Py_XDECREF(mean);
+    Py_XDECREF(std);
+    return result;
+}
+
+/* act(obs float32 (d,) or (n, d), keys uint64 (n,), steps int32 (n,)) -> int32 array (n,). */
+static PyObject *Policy_act(PolicyObject *self, PyObject *args)
+{
+    PyObject *oo, *ko, *so;
+    if (!PyArg_ParseTuple(args, "OOO", &oo, &ko, &so))
+        return NULL;
+    PyArrayObject *obs = (PyArrayObject *)PyArray_FROMANY(oo, NPY_FLOAT32, 2, 2, NPY_ARRAY_IN_ARRAY);
+    if (!obs)
+        return NULL;
+    npy_intp n = PyArray_DIM(obs, 0);
+    PyArrayObject *k = NULL, *s = NULL, *out = NULL;
+    if (PyArray_DIM(obs, 1) != self->obs_size) {
+        PyErr_Format(E_arg, "obs must have shape (n, %d)", self->obs_size);
+    } else if ((k = as_array(ko, NPY_UINT64, n, "episode_key")) && (s = as_array(so, NPY_INT32, n, "step")) &&
+               (out = (PyArrayObject *)PyArray_SimpleNew(1, &n, NPY_INT32))) {
+        const float *o = PyArray_DATA(obs);
+        const uint64_t *kk = PyArray_DATA(k);
+        const int32_t *ss = PyArray_DATA(s);
+        int32_t *a = PyArray_DATA(out);
+        for (npy_intp i = 0; i < n; i++)
+            a[i] = rg_policy_act(self->p, o + i * self->obs_size, kk[i], ss[i]);
+    }
+    Py_DECREF(obs);
+    Py_XDECREF(k);
+    Py_XDECREF(s);
+    return (PyObject *)out;
+}
+
+static PyObject *Policy_save(PolicyObject *self, PyObject *arg)
+{
+    if (!PyBytes_Check(arg))
+        return PyErr_Format(PyExc_TypeError, "save needs a bytes path");
+    char err[RG_ERRLEN] = "";
+    int rc = rg_policy_save(self->p, PyBytes_AS_STRING(arg), err, sizeof err);
+    if (rc)
+        return fail(rc, err, "rg_policy_save", rc == RG_EIO ? PyExc_OSError : NULL);
+    Py_RETURN_NONE;
+}
+
+static PyObject *Policy_kind(PolicyObject *self, PyObject *unused)
+{
+    (void)unused;
+    return PyUnicode_FromString(rg_policy_kind(self->p));
+}
+
+/* model() -> the Model the policy acts in (borrowed from the policy when it owns it). */
+static PyObject *Policy_model(PolicyObject *self, PyObject *unused)
+{
+    (void)unused;
+    if (self->model)
+        return Py_NewRef(self->model);
+    return model_wrap(NULL, rg_policy_model(self->p), (PyObject *)self);
+}
+
+static PyMethodDef Policy_methods[] = {
+    {"act", (PyCFunction)Policy_act, METH_VARARGS, "act(obs (n, d), keys (n,), steps (n,)) -> actions (n,)"},
+    {"save", (PyCFunction)Policy_save, METH_O, "Writes the policy file (rg_policy_save)."},
+    {"kind", (PyCFunction)Policy_kind, METH_NOARGS, "The policy's kind."},
+    {"model", (PyCFunction)Policy_model, METH_NOARGS, "The Model the policy acts in."},
+    {NULL, NULL, 0, NULL}};
+
+static PyTypeObject PolicyType = {
+    PyVarObject_HEAD_INIT(NULL, 0).tp_name = "rocketgym._core.Policy",
+    .tp_basicsize = sizeof(PolicyObject),
+    .tp_dealloc = (destructor)Policy_dealloc,
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "A policy (rg_policy).",
+    .tp_methods = Policy_methods,
+};
+
+/* evaluate(policy, model or None, episodes, seed, threads, returns float64 (episodes,) or None) -> dict. */
+static PyObject *mod_evaluate(PyObject *mod, PyObject *args)
+{
+    (void)mod;
+    PyObject *po, *model, *seed_o, *ro;
+    int episodes, threads;
+    if (!PyArg_ParseTuple(args, "OOiOiO", &po, &model, &episodes, &seed_o, &threads, &ro))
+        return NULL;
+    if (!PyObject_TypeCheck(po, &PolicyType))
+        return PyErr_Format(PyExc_TypeError, "expected a rocketgym._core.Policy");
+    PolicyObject *p = (PolicyObject *)po;
+    const rg_model *m = rg_policy_model(p->p);
+    if (model != Py_None && !(m = model_of(model)))
+        return NULL;
+    uint64_t seed;
+    if (to_u64(seed_o, &seed))
+        return NULL;
+    double *rets = NULL;
+    if (ro != Py_None) {
+        if (!PyArray_Check(ro) || PyArray_TYPE((PyArrayObject *)ro) != NPY_FLOAT64 ||
+            !PyArray_IS_C_CONTIGUOUS((PyArrayObject *)ro) || PyArray_SIZE((PyArrayObject *)ro) != episodes)
+            return PyErr_Format(PyExc_TypeError, "returns must be a contiguous float64 array of episodes");
+        rets = PyArray_DATA((PyArrayObject *)ro);
+    }
+    rg_eval_stats st;
+    int rc;
+    Py_BEGIN_ALLOW_THREADS rc = rg_evaluate(p->p, m, episodes, seed, threads, &st, rets);
+    Py_END_ALLOW_THREADS if (rc) return fail(rc, NULL, "rg_evaluate", rc == RG_EMISMATCH ? E_arg : NULL);
+    return Py_BuildValue("{s:i,s:d,s:d,s:d,s:d,s:d,s:d}", "episodes", st.episodes, "mean_return", st.mean_return,
+                         "std_return", st.std_return, "success_rate", st.success_rate, "mean_bound", st.mean_bound,
+                         "bound_fraction", st.bound_fraction, "mean_max_altitude", st.mean_max_altitude);
+}
+
+static PyObject *mod_eval_seed(PyObject *mod, PyObject *args)
+{
+    (void)mod;
+    PyObject *seed_o;
+    long long j;
+    if (!PyArg_ParseTuple(args, "OL", &seed_o, &j))
+        return NULL;
+    uint64_t seed;
+    if (to_u64(seed_o, &seed))
+        return NULL;
+    return PyLong_FromUnsignedLongLong(rg_eval_seed(seed, (int64_t)j));
+}
+
+static PyObject *mod_failure_name(PyObject *mod, PyObject *arg)
+{
+    (void)mod;
+    long f = PyLong_AsLong(arg);
+    if (f == -1 && PyErr_Occurred())
+        return NULL;
+    return PyUnicode_FromString(rg_failure_name((int)f));
+}
+
+static PyObject *mod_strerror(PyObject *mod, PyObject *arg)
+{
+    (void)mod;
+    long c = PyLong_AsLong(arg);
+    if (c == -1 && PyErr_Occurred())
+        return NULL;
+    return PyUnicode_FromString(rg_strerror((int)c));
+}
+
+static PyObject *mod_version(PyObject *mod, PyObject *unused)
+{
+    (void)mod;
+    (void)unused;
+    return PyUnicode_FromString(rg_version());
+}
+
+static PyMethodDef module_methods[] = {
+    {"model_load", mod_model_load, METH_O, "model_load(spec: bytes) -> Model"},
+    {"model_parse", mod_model_parse, METH_VARARGS, "model_parse(text: bytes, name: bytes) -> Model"},
+    {"policy_load", mod_policy_load, METH_VARARGS, "policy_load(path: bytes, model or None) -> Policy"},
+    {"policy_baseline", mod_policy_baseline, METH_VARARGS, "policy_baseline(model, name) -> Policy"},
+    {"policy_linear", mod_policy_linear, METH_VARARGS, "policy_linear(model, weights, mean, std) -> Policy"},
+    {"evaluate", mod_evaluate, METH_VARARGS, "evaluate(policy, model, episodes, seed, threads, returns) -> dict"},
+    {"eval_seed", mod_eval_seed, METH_VARARGS, "eval_seed(seed, j) -> int"},
+    {"failure_name", mod_failure_name, METH_O, "The name of a failure code."},
+    {"strerror", mod_strerror, METH_O, "The text of an error code."},
+    {"version", mod_version, METH_NOARGS, "The library's version, MAJOR.MINOR.PATCH."},
+    {NULL, NULL, 0, NULL}};
+
+static struct PyModuleDef module_def = {PyModuleDef_HEAD_INIT, "_core", "rocketgym's C extension.", -1,
+                                        module_methods, NULL, NULL, NULL, NULL};
+
+PyMODINIT_FUNC PyInit__core(void);
+PyMODINIT_FUNC PyInit__core(void)
+{
+    import_array();
+    PyObject *errors = PyImport_ImportModule("rocketgym._errors");
+    if (!errors)
+        return NULL;
+    E_base = PyObject_GetAttrString(errors, "RocketGymError");
+    E_config = PyObject_GetAttrString(errors, "ConfigError");
+    E_action = PyObject_GetAttrString(errors, "InvalidActionError");
+    E_arg = PyObject_GetAttrString(errors, "InvalidArgumentError");
+    E_state = PyObject_GetAttrString(errors, "StateError");
+    Py_DECREF(errors);
+    if (!E_base || !E_config || !E_action || !E_arg || !E_state)
+        return NULL;
+    for (int k = 0; k < K_N; k++)
+        if (!(keys[k] = PyUnicode_InternFromString(key_names[k])))
+            return NULL;
+    static const char *const fk[F_N] = {"episode_return", "bound", "max_altitude", "failure", "steps"};
+    static const char *const fm[F_N] = {"_episode_return", "_bound", "_max_altitude", "_failure", "_steps"};
+    for (int k = 0; k < F_N; k++)
+        if (!(final_keys[k] = PyUnicode_InternFromString(fk[k])) || !(final_masks[k] = PyUnicode_InternFromString(fm[k])))
+            return NULL;
+    if (PyType_Ready(&ModelType) < 0 || PyType_Ready(&EnvType) < 0 || PyType_Ready(&VecType) < 0 ||
+        PyType_Ready(&PolicyType) < 0)
+        return NULL;
+    PyObject *m = PyModule_Create(&module_def);
+    if (!m)
+        return NULL;
+    if (PyModule_AddObjectRef(m, "Model", (PyObject *)&ModelType) < 0 ||
+        PyModule_AddObjectRef(m, "Env", (PyObject *)&EnvType) < 0 ||
+        PyModule_AddObjectRef(m, "Vec", (PyObject *)&VecType) < 0 ||
+        PyModule_AddObjectRef(m, "Policy", (PyObject *)&PolicyType) < 0 ||
+        PyModule_AddIntConstant(m, "SNAPSHOT_SIZE", (long)rg_snapshot_size()) < 0 ||
+        PyModule_AddIntConstant(m, "MAX_VEC_ENVS", RG_MAX_VEC_ENVS) < 0 ||
+        PyModule_AddIntConstant(m, "MAX_THREADS", RG_MAX_THREADS) < 0 ||
+        PyModule_AddStringConstant(m, "VERSION", RG_VERSION_STRING) < 0) {
+        Py_DECREF(m);
+        return NULL;
+    }
+    return m;
+}

@@ -1,1 +1,0 @@
-from . import seeding  # noqa: F401

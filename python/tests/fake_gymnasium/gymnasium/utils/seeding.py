@@ -1,1 +1,0 @@
-from ..spaces import np_random  # noqa: F401
