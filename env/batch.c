@@ -182,6 +182,7 @@ static void start_episode(rg_batch *b, int i, float *obs)
     L->horizon_steps = (int32_t)(hs < 1 ? 1 : hs);
     L->horizon = (double)L->horizon_steps * b->dt;
     L->bound = rg_vertical_bound(p, L->horizon);
+    L->ceiling = rg_altitude_ceiling(p, L->horizon);
     L->x_prev = p->initial[RG_X];
     L->max_alt = p->initial[RG_X];
     L->ret = 0;
@@ -426,6 +427,7 @@ void rg_batch_info(const rg_batch *b, int i, rg_info *info)
     double ct = AUX_(AUX_COS_TILT, i);
     info->tilt = isfinite(ct) ? acos(fmax(-1.0, fmin(1.0, ct))) : 0.0;
     info->bound = L->bound;
+    info->ceiling = L->ceiling;
     info->horizon = L->horizon;
     info->episode_return = L->ret;
     info->fired = L->fired;

@@ -40,6 +40,7 @@ typedef struct rg_lane {
     double max_alt;                   // m
     double ret;                       // episode return so far
     double bound;                     // m
+    double ceiling;                   // m, rg_altitude_ceiling over the horizon
     double horizon;                   // s, horizon_steps * dt
     int32_t horizon_steps;
     int32_t steps;

@@ -96,3 +96,45 @@ double rg_vertical_bound(const rg_params *p, double T)
     double a = fx / p->mass - p->gravity;
     return a > 0 ? 0.5 * a * T * T : 0.0;
 }
+
+/* The largest |F| over the engine combinations the agent can choose (always-on engines always
+ * fire): exact for up to 8 controllable engines, else the triangle inequality's bound. */
+static double largest_force(const rg_params *p)
+{
+    uint32_t all = p->n_engines >= 32 ? 0xffffffffu : (1u << p->n_engines) - 1u;
+    uint32_t ctrl = all & ~p->always_on;
+    if (__builtin_popcount(ctrl) > 8) {
+        double F[3], M[3], sum;
+        rg_wrench(p, p->always_on, F, M);
+        sum = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
+        for (int i = 0; i < p->n_engines; i++)
+            if ((ctrl >> i) & 1u)
+                sum += sqrt(p->force[i][0] * p->force[i][0] + p->force[i][1] * p->force[i][1] +
+                            p->force[i][2] * p->force[i][2]);
+        return sum;
+    }
+    double best = 0;
+    uint32_t sub = 0;
+    do { // every subset of ctrl, the empty one included
+        double F[3], M[3];
+        rg_wrench(p, p->always_on | sub, F, M);
+        best = fmax(best, sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]));
+        sub = (sub - ctrl) & ctrl;
+    } while (sub != 0);
+    return best;
+}
+
+double rg_altitude_ceiling(const rg_params *p, double T)
+{
+    // No vertical acceleration exceeds A = |F|max / m - g, and the pad only ever removes downward
+    // speed, so X(t) - X(0) <= v t + A t^2 / 2 with v the initial upward speed (0 if downward).
+    double A = largest_force(p) / p->mass - p->gravity;
+    double v = fmax(p->initial[RG_VX], 0.0);
+    double best = fmax(0.0, v * T + 0.5 * A * T * T);
+    if (A < 0) {
+        double t = -v / A;
+        if (t < T)
+            best = fmax(best, v * t + 0.5 * A * t * t);
+    }
+    return best;
+}

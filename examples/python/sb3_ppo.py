@@ -55,7 +55,7 @@ def main():
     ap.add_argument("--compare", metavar="POLICY", help="a rocketgym policy file to evaluate on the same seeds")
     args = ap.parse_args()
 
-    venv = make_vec_env("RocketTakeoff-v0", n_envs=args.envs, seed=args.seed, env_kwargs={"config": args.config})
+    venv = make_vec_env("RocketTakeoff-v0", n_envs=args.envs, seed=args.seed, env_kwargs={"config": args.config, "render_mode": None})
     model = PPO("MlpPolicy", venv, seed=args.seed, device="cpu", verbose=0)
     t = time.perf_counter()
     model.learn(total_timesteps=args.timesteps)

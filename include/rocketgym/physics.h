@@ -74,6 +74,15 @@ RG_API void rg_rotation(double psi, double theta, double phi, double R[3][3]);
  * force over T seconds, or 0 when thrust does not exceed weight. */
 RG_API double rg_vertical_bound(const rg_params *p, double T);
 
+/* Returns a true upper bound (m) on the altitude any policy can gain over T seconds from the
+ * initial state: the largest of v t + 1/2 (|F|max / m - g) t^2 over 0 <= t <= T, with v the
+ * initial upward speed (0 if downward) and |F|max the largest force magnitude any allowed
+ * combination of engines gives (exact for up to 8 controllable engines, else the sum of their
+ * magnitudes). Budgets are ignored, so it holds whatever they are. Unlike rg_vertical_bound (the
+ * return of the always-on engines' vertical flight, which tilted thrusters can beat), no
+ * episode's return or altitude gain exceeds it. */
+RG_API double rg_altitude_ceiling(const rg_params *p, double T);
+
 #ifdef __cplusplus
 }
 #endif

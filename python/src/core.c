@@ -23,12 +23,12 @@
 static PyObject *E_base, *E_config, *E_action, *E_arg, *E_state;
 
 /* Interned info keys, in rg_info order. */
-enum { K_ALT, K_MAXALT, K_TIME, K_TILT, K_BOUND, K_HORIZON, K_RETURN, K_FIRED, K_STEPS, K_FAILURE, K_EPISODES, K_N };
-static const char *const key_names[K_N] = {"altitude", "max_altitude", "time",    "tilt",    "bound",   "horizon",
+enum { K_ALT, K_MAXALT, K_TIME, K_TILT, K_BOUND, K_CEILING, K_HORIZON, K_RETURN, K_FIRED, K_STEPS, K_FAILURE, K_EPISODES, K_N };
+static const char *const key_names[K_N] = {"altitude", "max_altitude", "time", "tilt", "bound", "ceiling", "horizon",
                                            "episode_return", "fired", "steps", "failure", "episodes"};
 static PyObject *keys[K_N];
 /* The vector env's end-of-episode info keys and their "_key" masks (Gymnasium's convention). */
-enum { F_RETURN, F_BOUND, F_MAXALT, F_FAILURE, F_STEPS, F_N };
+enum { F_RETURN, F_BOUND, F_CEILING, F_MAXALT, F_FAILURE, F_STEPS, F_N };
 static PyObject *final_keys[F_N], *final_masks[F_N];
 
 /* Raises cls (or the class the code implies when cls is NULL) with the library's message in err
@@ -71,7 +71,8 @@ static PyObject *info_dict(const rg_info *in)
         return NULL;
     PyObject *v[K_N] = {PyFloat_FromDouble(in->altitude),     PyFloat_FromDouble(in->max_altitude),
                         PyFloat_FromDouble(in->time),         PyFloat_FromDouble(in->tilt),
-                        PyFloat_FromDouble(in->bound),        PyFloat_FromDouble(in->horizon),
+                        PyFloat_FromDouble(in->bound),        PyFloat_FromDouble(in->ceiling),
+                        PyFloat_FromDouble(in->horizon),
                         PyFloat_FromDouble(in->episode_return), PyLong_FromUnsignedLong(in->fired),
                         PyLong_FromLong(in->steps),           PyLong_FromLong(in->failure),
                         PyLong_FromLong(in->episodes)};
@@ -552,12 +553,13 @@ static PyObject *final_infos(VecObject *self)
         return d;
     npy_intp d1[1] = {n};
     PyArrayObject *val[F_N], *mask = (PyArrayObject *)PyArray_ZEROS(1, d1, NPY_BOOL, 0);
-    static const int types[F_N] = {NPY_FLOAT64, NPY_FLOAT64, NPY_FLOAT64, NPY_INT32, NPY_INT32};
+    static const int types[F_N] = {NPY_FLOAT64, NPY_FLOAT64, NPY_FLOAT64, NPY_FLOAT64, NPY_INT32, NPY_INT32};
     int ok = mask != NULL;
     for (int k = 0; k < F_N; k++)
         ok &= (val[k] = (PyArrayObject *)PyArray_ZEROS(1, d1, types[k], 0)) != NULL;
     if (ok) {
         double *ret = PyArray_DATA(val[F_RETURN]), *bound = PyArray_DATA(val[F_BOUND]);
+        double *ceiling = PyArray_DATA(val[F_CEILING]);
         double *alt = PyArray_DATA(val[F_MAXALT]);
         int32_t *failure = PyArray_DATA(val[F_FAILURE]), *steps = PyArray_DATA(val[F_STEPS]);
         npy_bool *mk = PyArray_DATA(mask);
@@ -568,6 +570,7 @@ static PyObject *final_infos(VecObject *self)
             mk[i] = 1;
             ret[i] = info.episode_return;
             bound[i] = info.bound;
+            ceiling[i] = info.ceiling;
             alt[i] = info.max_altitude;
             failure[i] = info.failure;
             steps[i] = info.steps;
@@ -626,7 +629,8 @@ static PyObject *Vec_infos(VecObject *self, PyObject *unused)
             fail(rc, NULL, "rg_vec_info", NULL);
             break;
         }
-        const double f[K_FIRED] = {in.altitude, in.max_altitude, in.time, in.tilt, in.bound, in.horizon, in.episode_return};
+        const double f[K_FIRED] = {in.altitude,   in.max_altitude, in.time,          in.tilt,
+                                   in.bound,      in.ceiling,      in.horizon,       in.episode_return};
         for (int k = 0; k < K_FIRED; k++)
             ((double *)PyArray_DATA(a[k]))[i] = f[k];
         ((uint32_t *)PyArray_DATA(a[K_FIRED]))[i] = in.fired;
@@ -1023,8 +1027,8 @@ PyMODINIT_FUNC PyInit__core(void)
     for (int k = 0; k < K_N; k++)
         if (!(keys[k] = PyUnicode_InternFromString(key_names[k])))
             return NULL;
-    static const char *const fk[F_N] = {"episode_return", "bound", "max_altitude", "failure", "steps"};
-    static const char *const fm[F_N] = {"_episode_return", "_bound", "_max_altitude", "_failure", "_steps"};
+    static const char *const fk[F_N] = {"episode_return", "bound", "ceiling", "max_altitude", "failure", "steps"};
+    static const char *const fm[F_N] = {"_episode_return", "_bound", "_ceiling", "_max_altitude", "_failure", "_steps"};
     for (int k = 0; k < F_N; k++)
         if (!(final_keys[k] = PyUnicode_InternFromString(fk[k])) || !(final_masks[k] = PyUnicode_InternFromString(fm[k])))
             return NULL;
