@@ -8,7 +8,7 @@
 #include "policy_io.h"
 #include "rocketgym/env.h"
 #include "rocketgym/error.h"
-#include "rocketgym/io.h"
+#include "io.h"
 
 static cJSON *numbers(const double *v, int n)
 {

@@ -4,7 +4,7 @@
 
 #include <stddef.h>
 
-#include "rocketgym/io.h"
+#include "io.h"
 
 typedef struct rg_bufout {
     rg_ofile *f;

@@ -218,8 +218,6 @@ void rg_sens_free(rg_sens *s)
 
 int rg_sens_count(const rg_sens *s) { return s->k; }
 int rg_sens_id(const rg_sens *s, int i) { return i >= 0 && i < s->k ? s->ids[i] : -1; }
-int rg_sens_bins(const rg_sens *s) { return s->bins; }
-int rg_sens_bootstrap(const rg_sens *s) { return s->bootstrap; }
 
 void rg_sens_nominal(const rg_sens *s, double v[RG_SENS_NPARAM])
 {

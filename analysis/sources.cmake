@@ -1,4 +1,5 @@
-list(APPEND RG_SOURCES
+# The analysis library (librocketgym_analysis): linearization, Sobol sensitivity (LAPACKE).
+list(APPEND RG_ANALYSIS_SOURCES
   analysis/parallel.c
   analysis/bufout.c
   analysis/linrhs.c

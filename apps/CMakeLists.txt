@@ -1,6 +1,9 @@
-# One small main per tool, each over the static library and the shared CLI helpers.
+# One small main per tool, each over the static libraries and the shared CLI helpers. The tools
+# may use the libraries' internals (env/io.h), so they include the private headers.
 add_library(rg_cli STATIC cli.c cli_mpi.c)
-target_link_libraries(rg_cli PUBLIC rocketgym_static)
+rg_target_defaults(rg_cli)
+target_include_directories(rg_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/env)
+target_link_libraries(rg_cli PUBLIC rocketgym_agents_static rocketgym_analysis_static)
 if(RG_MPI)
   find_package(MPI REQUIRED COMPONENTS C)
   target_link_libraries(rg_cli PUBLIC MPI::MPI_C)
@@ -9,8 +12,8 @@ endif()
 
 set(RG_TOOLS simulate linearize sensitivity bench train evaluate)
 foreach(tool IN LISTS RG_TOOLS)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}.c)
-    add_executable(${tool} ${tool}.c)
-    target_link_libraries(${tool} PRIVATE rg_cli)
-  endif()
+  add_executable(${tool} ${tool}.c)
+  rg_target_defaults(${tool})
+  target_link_libraries(${tool} PRIVATE rg_cli)
 endforeach()
+set(RG_TOOLS ${RG_TOOLS} PARENT_SCOPE)

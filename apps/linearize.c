@@ -10,7 +10,7 @@
 #include "cli.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
-#include "rocketgym/io.h"
+#include "io.h"
 #include "rocketgym/model.h"
 #include "rocketgym/sim.h"
 #include "rocketgym/version.h"

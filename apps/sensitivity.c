@@ -12,7 +12,7 @@
 #include "cli_mpi.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
-#include "rocketgym/io.h"
+#include "io.h"
 #include "rocketgym/model.h"
 #include "rocketgym/sim.h"
 #include "rocketgym/version.h"

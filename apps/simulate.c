@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "io.h"
 #include "rocketgym/rocketgym.h"
 
 static const char *const TOOL = "simulate";

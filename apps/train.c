@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "io.h"
 #include "cli_mpi.h"
 #include "rocketgym/rocketgym.h"
 

@@ -12,11 +12,6 @@ struct rg_env {
     int started;
 };
 
-static const char *const info_fields[] = {"altitude", "max_altitude", "time",     "tilt",  "bound",
-                                          "horizon",  "episode_return", "fired", "steps", "failure",
-                                          "episodes"};
-#define N_INFO ((int)(sizeof info_fields / sizeof info_fields[0]))
-
 const char *rg_failure_name(int failure)
 {
     switch (failure) {
@@ -26,18 +21,6 @@ const char *rg_failure_name(int failure)
     case RG_FAILURE_NONFINITE: return "nonfinite";
     default: return "unknown";
     }
-}
-
-size_t rg_info_size(void) { return sizeof(rg_info); }
-int rg_info_field_count(void) { return N_INFO; }
-const char *rg_info_field_name(int i) { return i >= 0 && i < N_INFO ? info_fields[i] : NULL; }
-
-static void info_flat(const rg_info *in, double *out)
-{
-    const double v[N_INFO] = {in->altitude, in->max_altitude,   in->time,          in->tilt,
-                              in->bound,    in->horizon,        in->episode_return, (double)in->fired,
-                              (double)in->steps, (double)in->failure, (double)in->episodes};
-    memcpy(out, v, sizeof v);
 }
 
 int rg_env_create(const rg_model *m, rg_env **out, char *err, size_t errlen)
@@ -113,31 +96,6 @@ int rg_env_step(rg_env *env, int32_t action, float *obs, float *reward, uint8_t 
         *truncated = tr;
     if (info)
         rg_batch_info(&env->b, 0, info);
-    return RG_OK;
-}
-
-int rg_env_step_flat(rg_env *env, int32_t action, float *obs, double *out)
-{
-    float r;
-    uint8_t te, tr;
-    rg_info info;
-    int rc = rg_env_step(env, action, obs, &r, &te, &tr, &info);
-    if (rc)
-        return rc;
-    out[0] = r;
-    out[1] = te;
-    out[2] = tr;
-    info_flat(&info, out + 3);
-    return RG_OK;
-}
-
-int rg_env_reset_flat(rg_env *env, int reseed, uint64_t seed, float *obs, double *out)
-{
-    rg_info info;
-    int rc = reseed ? rg_env_reset(env, seed, obs, &info) : rg_env_reset_next(env, obs, &info);
-    if (rc)
-        return rc;
-    info_flat(&info, out);
     return RG_OK;
 }
 

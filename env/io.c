@@ -11,7 +11,7 @@
 #include <zlib.h>
 
 #include "rocketgym/error.h"
-#include "rocketgym/io.h"
+#include "io.h"
 
 /* Bytes buffered before a write(2). */
 #define RG_OFILE_BUF (64u << 10)

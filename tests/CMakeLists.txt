@@ -3,17 +3,21 @@
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
 # The helpers every test shares (tests/testutil.h), compiled once.
+# The tools are found where they were built (RG_BIN_DIR), wherever that is.
+set(RG_TEST_DEFS RG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RG_BIN_DIR="$<TARGET_FILE_DIR:train>")
 add_library(rg_testutil STATIC testutil.c)
+rg_target_defaults(rg_testutil)
 target_include_directories(rg_testutil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rg_testutil PUBLIC rocketgym_static PkgConfig::CMOCKA)
-target_compile_definitions(rg_testutil PRIVATE RG_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+target_link_libraries(rg_testutil PUBLIC rocketgym_agents_static rocketgym_analysis_static PkgConfig::CMOCKA)
+target_compile_definitions(rg_testutil PRIVATE ${RG_TEST_DEFS})
 
 function(rg_cmocka exe)
   cmake_parse_arguments(ARG "" "" "SOURCES;TESTS" ${ARGN})
   add_executable(${exe} ${ARG_SOURCES})
-  target_include_directories(${exe} PRIVATE ${CMAKE_SOURCE_DIR}/env ${CMAKE_SOURCE_DIR}/tests)
-  target_link_libraries(${exe} PRIVATE rg_testutil rocketgym_static PkgConfig::CMOCKA)
-  target_compile_definitions(${exe} PRIVATE RG_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RG_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  rg_target_defaults(${exe})
+  target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/env ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${exe} PRIVATE rg_testutil PkgConfig::CMOCKA)
+  target_compile_definitions(${exe} PRIVATE ${RG_TEST_DEFS})
   foreach(t IN LISTS ARG_TESTS)
     add_test(NAME ${t} COMMAND ${exe} ${t})
     set_tests_properties(${t} PROPERTIES LABELS c)
@@ -21,8 +25,6 @@ function(rg_cmocka exe)
 endfunction()
 
 # Each area keeps its own list in tests/<area>.cmake.
-file(GLOB _rg_test_lists ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
-list(SORT _rg_test_lists)
-foreach(f IN LISTS _rg_test_lists)
-  include(${f})
+foreach(area agents analysis bad_input config env kill_resume mpi physics simulate_tool smoke public_api)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
 endforeach()

@@ -10,7 +10,6 @@ rg_cmocka(test_env SOURCES test_env.c TESTS
   env_pd_law_reaches_the_bound_and_idle_does_not
   env_hard_budgets_are_observed_deplete_and_stop_the_thruster
   env_info_tilt_fired_and_time_match_the_state
-  env_flat_step_matches_the_struct_step
   env_observation_layout_names_and_bounds
 )
 rg_cmocka(test_vec SOURCES test_vec.c TESTS
@@ -25,9 +24,11 @@ rg_cmocka(test_vec SOURCES test_vec.c TESTS
   vec_observations_are_finite_and_within_bounds_over_2000_episodes
 )
 
-# The C example: built against the static library and run (it exits non-zero on any API error).
-add_executable(example_random_agent ${CMAKE_SOURCE_DIR}/examples/c/random_agent.c)
-target_link_libraries(example_random_agent PRIVATE rocketgym_static)
+# The C example: built against the shared library (the public API only) and run (it exits
+# non-zero on any API error).
+add_executable(example_random_agent ${PROJECT_SOURCE_DIR}/examples/c/random_agent.c)
+rg_target_defaults(example_random_agent)
+target_link_libraries(example_random_agent PRIVATE rocketgym)
 add_test(NAME example_random_agent_runs COMMAND example_random_agent 20 1)
 set_tests_properties(example_random_agent_runs PROPERTIES LABELS c
                      PASS_REGULAR_EXPRESSION "mean return [0-9.]+ m, mean return / mean bound [0-9.]+")

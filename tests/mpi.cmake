@@ -2,7 +2,7 @@
 if(RG_MPI)
   foreach(tool train evaluate sensitivity)
     add_test(NAME mpi_${tool}_matches_one_process
-             COMMAND bash ${CMAKE_SOURCE_DIR}/tests/mpi/compare.sh ${CMAKE_BINARY_DIR}/bin ${tool})
+             COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mpi/compare.sh $<TARGET_FILE_DIR:train> ${tool})
     set_tests_properties(mpi_${tool}_matches_one_process PROPERTIES LABELS mpi TIMEOUT 300
                          FAIL_REGULAR_EXPRESSION "FAIL:")
   endforeach()

@@ -190,8 +190,6 @@ static void env_invalid_action_is_erange_and_leaves_the_state_untouched(void **s
         for (int j = 0; j < os; j++)
             TU_CHECK(junk[j] == -777.0f, "action %d wrote obs[%d]", (int)bad[k], j);
         TU_CHECK(r == -5.0f && te == 9 && tr == 9, "action %d wrote reward or flags", (int)bad[k]);
-        double out[64];
-        TU_CHECK(rg_env_step_flat(env, bad[k], junk, out) == RG_ERANGE, "flat step accepts action %d", (int)bad[k]);
     }
     assert_int_equal(rg_env_state(env, s1, &p1), RG_OK);
     assert_int_equal(rg_env_info(env, &i1), RG_OK);
@@ -688,49 +686,6 @@ static void env_info_tilt_fired_and_time_match_the_state(void **state)
     }
 }
 
-static void env_flat_step_matches_the_struct_step(void **state)
-{
-    (void)state;
-    rg_model *m = tu_load_model("builtin:takeoff");
-    rg_env *a = tu_make_env(m), *b = tu_make_env(m);
-    int nf = rg_info_field_count();
-    assert_int_equal(nf, 11);
-    assert_int_equal(rg_info_size(), sizeof(rg_info));
-    const char *names[] = {"altitude", "max_altitude", "time", "tilt", "bound", "horizon", "episode_return",
-                           "fired", "steps", "failure", "episodes"};
-    for (int i = 0; i < nf; i++)
-        assert_string_equal(rg_info_field_name(i), names[i]);
-    assert_null(rg_info_field_name(nf));
-    float oa[MAX_OBS], ob[MAX_OBS];
-    double out[3 + 11];
-    rg_info info;
-    assert_int_equal(rg_env_reset(a, 9, oa, &info), RG_OK);
-    assert_int_equal(rg_env_reset_flat(b, 1, 9, ob, out), RG_OK);
-    assert_memory_equal(oa, ob, sizeof(float) * (size_t)rg_obs_size(m));
-    uint64_t s = 1;
-    for (int t = 0; t < 300; t++) {
-        int32_t act = next_action(&s, 16);
-        float r;
-        uint8_t te, tr;
-        assert_int_equal(rg_env_step(a, act, oa, &r, &te, &tr, &info), RG_OK);
-        assert_int_equal(rg_env_step_flat(b, act, ob, out), RG_OK);
-        assert_memory_equal(oa, ob, sizeof(float) * (size_t)rg_obs_size(m));
-        const double want[14] = {(double)r,        te,           tr,           info.altitude, info.max_altitude,
-                                 info.time,        info.tilt,    info.bound,   info.horizon,  info.episode_return,
-                                 (double)info.fired, info.steps, info.failure, info.episodes};
-        assert_memory_equal(out, want, sizeof want);
-        if (te || tr) {
-            assert_int_equal(rg_env_reset_next(a, oa, &info), RG_OK);
-            assert_int_equal(rg_env_reset_flat(b, 0, 0, ob, out), RG_OK);
-            assert_memory_equal(oa, ob, sizeof(float) * (size_t)rg_obs_size(m));
-            assert_true(out[10] == info.episodes);
-        }
-    }
-    rg_env_free(a);
-    rg_env_free(b);
-    rg_model_free(m);
-}
-
 static void env_observation_layout_names_and_bounds(void **state)
 {
     (void)state;
@@ -793,7 +748,6 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(env_pd_law_reaches_the_bound_and_idle_does_not),
     cmocka_unit_test(env_hard_budgets_are_observed_deplete_and_stop_the_thruster),
     cmocka_unit_test(env_info_tilt_fired_and_time_match_the_state),
-    cmocka_unit_test(env_flat_step_matches_the_struct_step),
     cmocka_unit_test(env_observation_layout_names_and_bounds),
 };
 

@@ -155,12 +155,6 @@ RG_API int rg_sens_count(const rg_sens *s);
 /* Returns the RG_SENS_* id of the i-th varied parameter (ids ascending), or -1. */
 RG_API int rg_sens_id(const rg_sens *s, int i);
 
-/* Returns the number of histogram bins ("bins", default 20). */
-RG_API int rg_sens_bins(const rg_sens *s);
-
-/* Returns the number of bootstrap replicates ("bootstrap", default 200). */
-RG_API int rg_sens_bootstrap(const rg_sens *s);
-
 /* Writes the values used for parameters the study does not vary: the mass, the rocket height, the
  * main engine's force magnitude, the first lateral engine's force magnitude. */
 RG_API void rg_sens_nominal(const rg_sens *s, double v[RG_SENS_NPARAM]);

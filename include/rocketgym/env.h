@@ -41,15 +41,6 @@ typedef struct rg_info {
     int32_t episodes;      // episodes this environment has started (resets, autoresets included)
 } rg_info;
 
-/* Returns sizeof(rg_info), so bindings can check their layout. */
-RG_API size_t rg_info_size(void);
-
-/* Returns the number of fields of the flat info record (see rg_env_step_flat). */
-RG_API int rg_info_field_count(void);
-
-/* Returns the name of flat info field i ("altitude", ...), or NULL; static. */
-RG_API const char *rg_info_field_name(int i);
-
 /* Returns the observation length of environments of m. */
 RG_API int rg_obs_size(const rg_model *m);
 
@@ -94,14 +85,6 @@ RG_API int rg_env_reset_next(rg_env *env, float *obs, rg_info *info);
  * or after the episode ended. */
 RG_API int rg_env_step(rg_env *env, int32_t action, float *obs, float *reward, uint8_t *terminated,
                        uint8_t *truncated, rg_info *info);
-
-/* Bindings' step: out receives 3 + rg_info_field_count() doubles: reward, terminated,
- * truncated, then the info fields in rg_info_field_name order. */
-RG_API int rg_env_step_flat(rg_env *env, int32_t action, float *obs, double *out);
-
-/* Bindings' reset: reseed != 0 seeds with seed first (rg_env_reset), else rg_env_reset_next.
- * out receives rg_info_field_count() doubles. */
-RG_API int rg_env_reset_flat(rg_env *env, int reseed, uint64_t seed, float *obs, double *out);
 
 /* Writes the current state (12 doubles) and, if params is non-NULL, this episode's parameters. */
 RG_API int rg_env_state(const rg_env *env, double state[12], rg_params *params);

@@ -7,7 +7,6 @@
 #include "rocketgym/analysis.h"
 #include "rocketgym/env.h"
 #include "rocketgym/error.h"
-#include "rocketgym/io.h"
 #include "rocketgym/model.h"
 #include "rocketgym/physics.h"
 #include "rocketgym/rng.h"

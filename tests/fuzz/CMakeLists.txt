@@ -19,8 +19,8 @@ set(RG_FUZZ_SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fn
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/builtin_configs.c
   COMMAND ${CMAKE_COMMAND} "-DCONFIGS=${_rg_builtins_arg}" -DOUT=${CMAKE_CURRENT_BINARY_DIR}/builtin_configs.c
-          -P ${CMAKE_SOURCE_DIR}/cmake/embed.cmake
-  DEPENDS ${_rg_cfg_files} ${CMAKE_SOURCE_DIR}/cmake/embed.cmake
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${_rg_cfg_files} ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
   COMMENT "Embedding configs (fuzz build)"
   VERBATIM)
 
@@ -29,13 +29,14 @@ foreach(src IN LISTS RG_SOURCES)
   if(IS_ABSOLUTE "${src}")
     list(APPEND _rg_fuzz_sources "${src}")
   else()
-    list(APPEND _rg_fuzz_sources "${CMAKE_SOURCE_DIR}/${src}")
+    list(APPEND _rg_fuzz_sources "${PROJECT_SOURCE_DIR}/${src}")
   endif()
 endforeach()
 
 add_library(rg_fuzz_lib STATIC ${_rg_fuzz_sources} ${CMAKE_CURRENT_BINARY_DIR}/builtin_configs.c)
-target_include_directories(rg_fuzz_lib PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/env
-                           ${CMAKE_SOURCE_DIR}/agents ${CMAKE_SOURCE_DIR}/analysis)
+rg_target_defaults(rg_fuzz_lib)
+target_include_directories(rg_fuzz_lib PUBLIC ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/env
+                           ${PROJECT_SOURCE_DIR}/agents ${PROJECT_SOURCE_DIR}/analysis)
 target_compile_definitions(rg_fuzz_lib PUBLIC RG_STATIC PRIVATE RG_BUILDING)
 target_compile_options(rg_fuzz_lib PRIVATE -fsanitize=fuzzer-no-link ${RG_FUZZ_SAN})
 target_link_libraries(rg_fuzz_lib PUBLIC PkgConfig::CJSON ZLIB::ZLIB Threads::Threads PkgConfig::LAPACKE m)
@@ -43,6 +44,7 @@ target_link_libraries(rg_fuzz_lib PUBLIC PkgConfig::CJSON ZLIB::ZLIB Threads::Th
 set(RG_FUZZ_TARGETS fuzz_config fuzz_schedule fuzz_policy fuzz_schedules)
 foreach(t IN LISTS RG_FUZZ_TARGETS)
   add_executable(${t} ${t}.c)
+  rg_target_defaults(${t})
   target_compile_options(${t} PRIVATE -fsanitize=fuzzer ${RG_FUZZ_SAN})
   target_link_options(${t} PRIVATE -fsanitize=fuzzer ${RG_FUZZ_SAN})
   target_link_libraries(${t} PRIVATE rg_fuzz_lib)
