@@ -10,6 +10,7 @@
 #include "jsonutil.h"
 #include "parallel.h"
 #include "sens_internal.h"
+#include "sens_rows.h"
 #include "rocketgym/error.h"
 
 /* Largest rows file accepted, in bytes. */

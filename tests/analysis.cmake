@@ -19,6 +19,7 @@ rg_cmocka(test_analysis_sens SOURCES test_analysis_sens.c TESTS
   sensitivity_rows_reject_non_number
   sensitivity_run_same_for_any_thread_count
 )
+target_include_directories(test_analysis_sens PRIVATE ${PROJECT_SOURCE_DIR}/analysis)
 rg_cmocka(test_analysis_tools SOURCES test_analysis_tools.c TESTS
   sensitivity_tool_threads_byte_identical
   sensitivity_tool_unknown_parameter_exit_2_no_output

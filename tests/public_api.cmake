@@ -6,3 +6,23 @@ foreach(lib IN LISTS RG_LIBRARIES)
                    ${CMAKE_CURRENT_SOURCE_DIR}/abi/lib${lib}.symbols)
   set_tests_properties(${lib}_exports_exactly_the_committed_symbol_list PROPERTIES LABELS c)
 endforeach()
+
+# Consumers (tests/consumer/run.sh): each installs this build into a temporary prefix, moves it,
+# and builds against it. Label "consumer": the sanitizer and valgrind runs leave them out.
+include(CheckLanguage)
+check_language(CXX)
+if(NOT CMAKE_CXX_COMPILER)
+  message(FATAL_ERROR "rocketgym: the consumer tests need a C++ compiler (apt-get install g++)")
+endif()
+foreach(check relocatable headers cmake pkgconfig versions)
+  set(_t consumer_${check})
+  add_test(NAME ${_t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
+                              ${PROJECT_SOURCE_DIR} ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER} ${check})
+  set_tests_properties(${_t} PROPERTIES LABELS consumer TIMEOUT 300 FAIL_REGULAR_EXPRESSION "FAIL:")
+endforeach()
+set_tests_properties(consumer_relocatable PROPERTIES
+                     PASS_REGULAR_EXPRESSION "ok: installed files are relative to the prefix")
+set_tests_properties(consumer_headers PROPERTIES PASS_REGULAR_EXPRESSION "ok: every public header")
+set_tests_properties(consumer_cmake PROPERTIES PASS_REGULAR_EXPRESSION "ok: find_package")
+set_tests_properties(consumer_pkgconfig PROPERTIES PASS_REGULAR_EXPRESSION "ok: cc with pkg-config")
+set_tests_properties(consumer_versions PROPERTIES PASS_REGULAR_EXPRESSION "ok: the versions agree")

@@ -7,6 +7,7 @@
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
+#include "sens_rows.h"
 
 #define DATA RG_SOURCE_DIR "/tests/data/analysis/"
 

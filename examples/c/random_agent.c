@@ -1,7 +1,9 @@
 /* A random agent on the default take-off task, through the public C API.
- * Build: cc random_agent.c -lrocketgym -lm. Prints the mean return and the fraction of the
- * bound (the vertical-flight altitude 1/2 (F/m - g) T^2) it reaches; exits non-zero on any
- * API error. Usage: random_agent [episodes] [seed]. */
+ * Build against an installed prefix P (docs/c-library.md):
+ *   cc random_agent.c $(PKG_CONFIG_PATH=P/lib/pkgconfig pkg-config --cflags --libs rocketgym)
+ * or with CMake from examples/c/CMakeLists.txt (find_package(rocketgym)). Prints the mean return
+ * and the fraction of the bound (the vertical-flight altitude 1/2 (F/m - g) T^2) it reaches;
+ * exits non-zero on any API error. Usage: random_agent [episodes] [seed]. */
 #include <stdio.h>
 #include <stdlib.h>
 

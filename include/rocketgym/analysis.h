@@ -22,8 +22,6 @@
 /* Most base samples of one sensitivity study, and most worker threads. */
 #define RG_MAX_SAMPLES 10000000L
 #define RG_ANALYSIS_MAX_THREADS 256
-/* Most rows of a --rows file. */
-#define RG_MAX_ROWS 10000000L
 
 #ifdef __cplusplus
 extern "C" {
@@ -203,27 +201,6 @@ RG_API void rg_sens_result_free(rg_sens_result *r);
 /* Writes dir/samples.csv, dir/summary.json and dir/histograms.csv, each atomically, creating dir.
  * Returns 0, RG_EIO or RG_ENOMEM with a message naming the file in err. */
 RG_API int rg_sens_write(const rg_sens *s, const rg_sens_result *r, const char *dir, char *err, size_t errlen);
-
-/* Parameter sets read from a CSV file, and their objective. */
-typedef struct rg_sens_rows {
-    long n;                        // rows
-    double (*v)[RG_SENS_NPARAM];   // m (kg), h (m), F_mld (N), F_lat (N) per row (owned)
-    double *y;                     // max heights (m) once evaluated (owned)
-} rg_sens_rows;
-
-/* Loads a CSV whose header names the columns m, h, F_mld, F_lat (any order; other columns are
- * ignored). Errors name the file, line and column. On success free *out with rg_sens_rows_free.
- * Returns 0, RG_EIO, RG_EPARSE, RG_ECONFIG, RG_ELIMIT or RG_ENOMEM. */
-RG_API int rg_sens_rows_load(const char *path, rg_sens_rows *out, char *err, size_t errlen);
-
-/* Evaluates rg_sens_max_height for every row into rows->y. Returns 0, RG_ENOMEM or RG_ETHREAD. */
-RG_API int rg_sens_rows_eval(const rg_sens *s, rg_sens_rows *rows, int threads);
-
-/* Writes the rows as CSV m,h,F_mld,F_lat,max_height to path atomically. */
-RG_API int rg_sens_rows_write(const rg_sens_rows *rows, const char *path, char *err, size_t errlen);
-
-/* Frees what rows owns and zeroes it; NULL is allowed. */
-RG_API void rg_sens_rows_free(rg_sens_rows *rows);
 
 #ifdef __cplusplus
 }
