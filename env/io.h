@@ -6,6 +6,8 @@
 
 #include <stddef.h>
 
+#include "rocketgym/export.h"
+
 typedef struct rg_ofile rg_ofile;
 
 /* Opens a temporary file beside path. gzip: 1 compresses with zlib, 0 does not, -1 decides by a
@@ -16,7 +18,7 @@ int rg_ofile_open(const char *path, int gzip, rg_ofile **out, char *err, size_t 
 int rg_ofile_write(rg_ofile *f, const void *data, size_t len);
 
 /* Writes formatted text. Returns 0 or RG_EIO. */
-int rg_ofile_printf(rg_ofile *f, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+int rg_ofile_printf(rg_ofile *f, const char *fmt, ...) RG_PRINTF(2, 3);
 
 /* Flushes, syncs and renames the file into place, then frees f. On failure the temporary file is
  * removed, the target is untouched, and a message naming the path goes into err. */

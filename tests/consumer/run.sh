@@ -5,7 +5,7 @@
 #   headers      every public header compiles alone as C11 and as C++11 (-Wall -Wextra -pedantic
 #                -Werror), and the environment library's link line holds no LAPACKE
 #   cmake        examples/c/ configured out of tree with find_package(rocketgym) (C and C++)
-#   pkgconfig    examples/c/random_agent.c built with a plain `cc ... $(pkg-config ...)`
+#   pkgconfig    examples/c/minimal.c and random_agent.c built with a plain `cc ... $(pkg-config ...)`
 #   versions     rocketgym.pc, the CMake package version and rg_version() agree
 # Each built program runs and must have stepped an episode. Prints "FAIL: ..." and exits 1 on
 # any failure.
@@ -72,6 +72,11 @@ cmake)
   echo "ok: find_package(rocketgym) from C and C++ against a moved prefix"
   ;;
 pkgconfig)
+  # The ten-line program of docs/c-library.md, then the random agent.
+  # shellcheck disable=SC2046
+  cc -o "$tmp/minimal" "$src/examples/c/minimal.c" $(pkg-config --cflags --libs rocketgym)
+  LD_LIBRARY_PATH=$libdir "$tmp/minimal" | tee "$tmp/minimal.out"
+  grep -Eq '^[1-9][0-9]* steps, [a-z]+, return' "$tmp/minimal.out" || fail "the ten-line program stepped no episode"
   # shellcheck disable=SC2046
   "$cc" -std=c11 -o "$tmp/random_agent" "$src/examples/c/random_agent.c" $(pkg-config --cflags --libs rocketgym)
   LD_LIBRARY_PATH=$libdir "$tmp/random_agent" 2 7 | tee "$tmp/c.out"
