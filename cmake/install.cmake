@@ -32,6 +32,7 @@ install(FILES ${PROJECT_BINARY_DIR}/rocketgymConfig.cmake ${PROJECT_BINARY_DIR}/
 
 # pkg-config: prefix is found from the .pc file's own place (${pcfiledir}).
 file(RELATIVE_PATH RG_PC_PREFIX /root/${CMAKE_INSTALL_LIBDIR}/pkgconfig /root)
+string(REGEX REPLACE "/$" "" RG_PC_PREFIX "${RG_PC_PREFIX}")
 set(RG_PC_rocketgym_DESC "rocketgym environment: 6-DOF rocket take-off model, single and vector envs")
 set(RG_PC_rocketgym_REQUIRES "")
 set(RG_PC_rocketgym_PRIVATE "libcjson zlib")

@@ -4,7 +4,8 @@
 #   relocatable  no installed file names the build tree, the source tree or the first prefix
 #   headers      every public header compiles alone as C11 and as C++11 (-Wall -Wextra -pedantic
 #                -Werror), and the environment library's link line holds no LAPACKE
-#   cmake        examples/c/ configured out of tree with find_package(rocketgym) (C and C++)
+#   cmake        examples/c/ configured out of tree with find_package(rocketgym) (C and C++), and
+#                the static targets
 #   pkgconfig    examples/c/minimal.c and random_agent.c built with a plain `cc ... $(pkg-config ...)`
 #   versions     rocketgym.pc, the CMake package version and rg_version() agree
 # Each built program runs and must have stepped an episode. Prints "FAIL: ..." and exits 1 on
@@ -69,7 +70,15 @@ cmake)
   grep -Eq '^episode  1: .* after +[1-9][0-9]* steps' "$tmp/c.out" || fail "the C program stepped no episode"
   "$tmp/b/pd_agent" 3 | tee "$tmp/cxx.out"
   grep -Eq 'pd episode of [1-9][0-9]* steps' "$tmp/cxx.out" || fail "the C++ program stepped no episode"
-  echo "ok: find_package(rocketgym) from C and C++ against a moved prefix"
+  # The static targets, from a project of two lines more.
+  mkdir "$tmp/s"
+  printf 'cmake_minimum_required(VERSION 3.18)\nproject(s LANGUAGES CXX)\nfind_package(rocketgym CONFIG REQUIRED)\nadd_executable(pd_agent %s/examples/c/pd_agent.cpp)\ntarget_link_libraries(pd_agent PRIVATE rocketgym::agents_static rocketgym::analysis_static)\n' \
+    "$src" >"$tmp/s/CMakeLists.txt"
+  cmake -S "$tmp/s" -B "$tmp/sb" -DCMAKE_PREFIX_PATH="$P" -DCMAKE_CXX_COMPILER="$cxx" >"$tmp/s.log" 2>&1 \
+    && cmake --build "$tmp/sb" >>"$tmp/s.log" 2>&1 || { cat "$tmp/s.log"; fail "static targets"; }
+  if readelf -d "$tmp/sb/pd_agent" | grep NEEDED | grep -q librocketgym; then fail "static targets link a shared library"; fi
+  "$tmp/sb/pd_agent" 3 | cmp - "$tmp/cxx.out" || fail "static and shared C++ builds differ"
+  echo "ok: find_package(rocketgym) from C and C++ against a moved prefix, shared and static targets"
   ;;
 pkgconfig)
   # The ten-line program of docs/c-library.md, then the random agent.
