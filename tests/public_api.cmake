@@ -8,7 +8,7 @@ foreach(lib IN LISTS RG_LIBRARIES)
 endforeach()
 
 # Consumers (tests/consumer/run.sh): each installs this build into a temporary prefix, moves it,
-# and builds against it. Label "consumer": the sanitizer and valgrind runs leave them out.
+# and builds against it. Label "install" (not matched by the sanitizer run's `ctest -L c`).
 include(CheckLanguage)
 check_language(CXX)
 if(NOT CMAKE_CXX_COMPILER)
@@ -18,7 +18,7 @@ foreach(check relocatable headers cmake pkgconfig versions)
   set(_t consumer_${check})
   add_test(NAME ${_t} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
                               ${PROJECT_SOURCE_DIR} ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER} ${check})
-  set_tests_properties(${_t} PROPERTIES LABELS consumer TIMEOUT 300 FAIL_REGULAR_EXPRESSION "FAIL:")
+  set_tests_properties(${_t} PROPERTIES LABELS install TIMEOUT 300 FAIL_REGULAR_EXPRESSION "FAIL:")
 endforeach()
 set_tests_properties(consumer_relocatable PROPERTIES
                      PASS_REGULAR_EXPRESSION "ok: installed files are relative to the prefix")
