@@ -1,4 +1,5 @@
-/* The one place the version lives. The shared library's SONAME is RG_VERSION_MAJOR. */
+/* The one place the version lives. The shared libraries' SONAMEs are lib<name>.so.RG_VERSION_MAJOR;
+ * what bumps each part is the ABI policy of docs/c-library.md. */
 #ifndef RG_VERSION_H
 #define RG_VERSION_H
 
