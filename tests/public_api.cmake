@@ -26,3 +26,10 @@ set_tests_properties(consumer_headers PROPERTIES PASS_REGULAR_EXPRESSION "ok: ev
 set_tests_properties(consumer_cmake PROPERTIES PASS_REGULAR_EXPRESSION "ok: find_package")
 set_tests_properties(consumer_pkgconfig PROPERTIES PASS_REGULAR_EXPRESSION "ok: cc with pkg-config")
 set_tests_properties(consumer_versions PROPERTIES PASS_REGULAR_EXPRESSION "ok: the versions agree")
+
+# A parent project holding rocketgym through add_subdirectory: the parent's flags win, the
+# exact-math options stay, no warnings, output directories or tests leak (tests/nested/run.sh).
+add_test(NAME nested_build_keeps_the_parents_flags_and_steps_an_episode
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nested/run.sh ${PROJECT_SOURCE_DIR} ${CMAKE_C_COMPILER})
+set_tests_properties(nested_build_keeps_the_parents_flags_and_steps_an_episode PROPERTIES
+                     LABELS build TIMEOUT 600 FAIL_REGULAR_EXPRESSION "FAIL:" PASS_REGULAR_EXPRESSION "ok: rocketgym nests")

@@ -1,0 +1,16 @@
+# A parent project that nests rocketgym with add_subdirectory (tests/nested/run.sh): the parent's
+# flags, output directories and warnings must win, and the nested library must work.
+cmake_minimum_required(VERSION 3.18)
+project(parent LANGUAGES C)
+set(CMAKE_C_FLAGS_RELEASE "-O0")
+add_subdirectory(${RG_SOURCE} rocketgym)
+add_executable(app ${RG_SOURCE}/examples/c/minimal.c)
+target_link_libraries(app PRIVATE rocketgym::rocketgym)
+foreach(v CMAKE_RUNTIME_OUTPUT_DIRECTORY CMAKE_LIBRARY_OUTPUT_DIRECTORY CMAKE_ARCHIVE_OUTPUT_DIRECTORY)
+  if(DEFINED ${v})
+    message(FATAL_ERROR "FAIL: ${v} is set in the parent: ${${v}}")
+  endif()
+endforeach()
+if(TARGET rg_testutil OR BUILD_TESTING)
+  message(FATAL_ERROR "FAIL: the nested build added its tests")
+endif()
