@@ -33,7 +33,7 @@ fi
 
 start=$(date +%s)
 mkdir -p "$BUILD_DIR"
-CC=clang cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRG_FUZZ=ON -DRG_PYTHON_TESTS=OFF \
+CC=clang cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRG_FUZZ=ON \
   >"$BUILD_DIR/fuzz-configure.log" 2>&1 || { cat "$BUILD_DIR/fuzz-configure.log"; exit 1; }
 # shellcheck disable=SC2086
 cmake --build "$BUILD_DIR" -j "$(nproc)" --target $TARGETS >"$BUILD_DIR/fuzz-build.log" 2>&1 \

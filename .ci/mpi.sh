@@ -5,6 +5,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${RG_MPI_BUILD_DIR:-build-mpi-test}
 rm -rf "$build"
-cmake -S . -B "$build" -DRG_MPI=ON -DRG_WERROR=ON -DRG_PYTHON_TESTS=OFF -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake -S . -B "$build" -DRG_MPI=ON -DRG_WERROR=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j"$(nproc)" --target simulate bench train evaluate $( [ -f apps/sensitivity.c ] && echo sensitivity ) >/dev/null
 (cd "$build" && ctest -L mpi --output-on-failure)

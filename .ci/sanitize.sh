@@ -30,7 +30,7 @@ fi
 start=$(date +%s)
 mkdir -p "$BUILD_DIR"
 cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRG_SANITIZE=ON \
-      -DRG_PYTHON_TESTS=OFF >"$BUILD_DIR/sanitize-configure.log" 2>&1 || { cat "$BUILD_DIR/sanitize-configure.log"; exit 1; }
+      >"$BUILD_DIR/sanitize-configure.log" 2>&1 || { cat "$BUILD_DIR/sanitize-configure.log"; exit 1; }
 cmake --build "$BUILD_DIR" -j "$JOBS" >"$BUILD_DIR/sanitize-build.log" 2>&1 || { tail -50 "$BUILD_DIR/sanitize-build.log"; exit 1; }
 echo "sanitize.sh: built in $(( $(date +%s) - start )) s ($BUILD_DIR)"
 

@@ -27,7 +27,7 @@ fi
 
 start=$(date +%s)
 mkdir -p "$BUILD_DIR"
-cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRG_PYTHON_TESTS=OFF \
+cmake -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   >"$BUILD_DIR/valgrind-configure.log" 2>&1 || { cat "$BUILD_DIR/valgrind-configure.log"; exit 1; }
 targets="simulate train evaluate bench test_bad_input"
 for t in linearize sensitivity; do [ -f "apps/$t.c" ] && targets="$targets $t"; done

@@ -12,10 +12,11 @@
 #include "cli_mpi.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
-#include "rocketgym/io.h"
+#include "io.h"
 #include "rocketgym/model.h"
 #include "rocketgym/sim.h"
 #include "rocketgym/version.h"
+#include "sens_rows.h"
 
 static const char *const TOOL = "sensitivity";
 

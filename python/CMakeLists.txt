@@ -1,17 +1,19 @@
 # The Python package's extension module rocketgym._core (python/src/core.c), linked against the
-# shared library through its public API. Built when RG_PYTHON is ON (pip install sets it through
-# pyproject.toml); `pip install .` then installs the module and librocketgym.so.0 into the
-# package directory (install component "python"), found through RPATH $ORIGIN.
+# shared libraries through their public API. Built when RG_PYTHON is ON (pip install sets it through
+# pyproject.toml); `pip install .` then installs the module, librocketgym.so.0 and
+# librocketgym_agents.so.0 into the package directory (install component "python"), found
+# through RPATH $ORIGIN.
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
 
 Python3_add_library(rg_python_core MODULE WITH_SOABI src/core.c)
+rg_target_defaults(rg_python_core)
 set_target_properties(rg_python_core PROPERTIES OUTPUT_NAME _core INSTALL_RPATH "$ORIGIN"
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/rocketgym)
-target_link_libraries(rg_python_core PRIVATE rocketgym Python3::NumPy)
+target_link_libraries(rg_python_core PRIVATE rocketgym rocketgym_agents Python3::NumPy)
+target_compile_definitions(rg_python_core PRIVATE NPY_TARGET_VERSION=NPY_1_23_API_VERSION)
 # numpy's headers first: Debian's python3-numpy also puts (its own, older) numpy headers under
 # the interpreter's include directory.
 target_include_directories(rg_python_core BEFORE PRIVATE ${Python3_NumPy_INCLUDE_DIRS})
-target_compile_definitions(rg_python_core PRIVATE NPY_TARGET_VERSION=NPY_1_23_API_VERSION)
 
 install(TARGETS rg_python_core LIBRARY DESTINATION rocketgym COMPONENT python)
-install(TARGETS rocketgym LIBRARY DESTINATION rocketgym COMPONENT python NAMELINK_SKIP)
+install(TARGETS rocketgym rocketgym_agents LIBRARY DESTINATION rocketgym COMPONENT python NAMELINK_SKIP)
