@@ -1,5 +1,6 @@
 /* bench: steps per second of one environment and of the vector API. */
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -108,7 +109,7 @@ int main(int argc, char **argv)
         if (a || b)
             rg_env_reset_next(env, obs, NULL);
     }
-    double single = (double)single_steps / (now() - t0);
+    double single = (double)single_steps / fmax(now() - t0, 1e-9); // a clock tick, never 0
     // The vector API.
     if (rg_vec_create(m, n, (int)threads, &v, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
@@ -123,8 +124,9 @@ int main(int argc, char **argv)
         act[k % n] = table[k & (NA - 1)];
         rg_vec_step(v, act, obs, rew, te, tr);
     }
-    double vec = (double)iters * (double)n / (now() - t0);
+    double vec = (double)iters * (double)n / fmax(now() - t0, 1e-9);
     if (json)
+        // Rates are finite (a count over a time of at least 1 ns), so %.0f is a JSON integer.
         printf("{\"steps_per_second\": %.0f, \"envs\": %d, \"threads\": %d, \"single_steps_per_second\": %.0f, "
                "\"steps\": %ld}\n",
                vec, n, rg_vec_threads(v), single, iters * n);

@@ -1,4 +1,6 @@
+#include <ctype.h>
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -19,15 +21,39 @@ void cli_error(const char *tool, const char *fmt, ...)
     fputc('\n', stderr);
 }
 
+/* The one integer parser of every flag: optional '-' (signed only), then decimal digits and nothing
+ * else (no whitespace, no '+', no base prefix). Returns 0 with the magnitude in *mag and the sign
+ * in *neg, or -1 when arg is not of that form or its magnitude is over 2^64-1. */
+static int parse_whole(const char *arg, int sign_allowed, int *neg, uint64_t *mag)
+{
+    const char *p = arg;
+    *neg = sign_allowed && *p == '-';
+    p += *neg;
+    if (*p < '0' || *p > '9')
+        return -1;
+    uint64_t v = 0;
+    for (; *p; p++) {
+        if (*p < '0' || *p > '9')
+            return -1;
+        unsigned d = (unsigned)(*p - '0');
+        if (v > (UINT64_MAX - d) / 10)
+            return -1;
+        v = v * 10 + d;
+    }
+    *mag = v;
+    return 0;
+}
+
 int cli_long(const char *tool, const char *opt, const char *arg, long lo, long hi, long *out)
 {
-    char *end;
-    errno = 0;
-    long v = strtol(arg, &end, 10);
-    if (!*arg || *end || errno == ERANGE) {
+    int neg;
+    uint64_t mag;
+    // Magnitudes past LONG_MAX (or -LONG_MIN) are "not a whole number": a long cannot hold them.
+    if (parse_whole(arg, 1, &neg, &mag) || mag > (uint64_t)LONG_MAX + (uint64_t)neg) {
         cli_error(tool, "%s: '%s' is not a whole number", opt, arg);
         return -1;
     }
+    long v = neg ? (mag == (uint64_t)LONG_MAX + 1 ? LONG_MIN : -(long)mag) : (long)mag;
     if (v < lo || v > hi) {
         cli_error(tool, "%s: %ld is out of range (%ld to %ld)", opt, v, lo, hi);
         return -1;
@@ -38,18 +64,15 @@ int cli_long(const char *tool, const char *opt, const char *arg, long lo, long h
 
 int cli_u64(const char *tool, const char *opt, const char *arg, uint64_t *out)
 {
-    char *end;
-    errno = 0;
-    if (!*arg || *arg == '-') {
+    int neg;
+    if (*arg == '-' || *arg == '+') {
         cli_error(tool, "%s: '%s' is not a non-negative whole number", opt, arg);
         return -1;
     }
-    unsigned long long v = strtoull(arg, &end, 10);
-    if (*end || errno == ERANGE) {
+    if (parse_whole(arg, 0, &neg, out)) {
         cli_error(tool, "%s: '%s' is not a whole number below 2^64", opt, arg);
         return -1;
     }
-    *out = (uint64_t)v;
     return 0;
 }
 
@@ -58,7 +81,8 @@ int cli_double(const char *tool, const char *opt, const char *arg, double lo, do
     char *end;
     errno = 0;
     double v = strtod(arg, &end);
-    if (!*arg || *end || !isfinite(v)) {
+    // strtod skips leading whitespace; a flag's value is the number and nothing else.
+    if (!*arg || isspace((unsigned char)*arg) || *end || !isfinite(v)) {
         cli_error(tool, "%s: '%s' is not a finite number", opt, arg);
         return -1;
     }
@@ -68,6 +92,14 @@ int cli_double(const char *tool, const char *opt, const char *arg, double lo, do
     }
     *out = v;
     return 0;
+}
+
+void cli_json_number(double v)
+{
+    if (isfinite(v))
+        printf("%.17g", v);
+    else
+        fputs("null", stdout);
 }
 
 rg_model *cli_model(const char *tool, const char *spec, const char *def)

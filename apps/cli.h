@@ -14,14 +14,24 @@
 /* Prints "tool: message" to stderr. */
 void cli_error(const char *tool, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
+/* Every integer flag of every tool goes through cli_long or cli_u64, one parser: decimal digits
+ * only, with a leading '-' for signed values; no whitespace, no '+', no base prefix, and the
+ * full range checked (a value a long or uint64_t cannot hold is refused, never wrapped). */
+
 /* Parses a whole decimal integer in [lo, hi] for option opt; on error prints and returns -1. */
 int cli_long(const char *tool, const char *opt, const char *arg, long lo, long hi, long *out);
 
-/* Parses an unsigned 64-bit integer (a seed). */
+/* Parses an unsigned 64-bit integer (a seed), 0 to 2^64-1; a sign is refused. */
 int cli_u64(const char *tool, const char *opt, const char *arg, uint64_t *out);
 
-/* Parses a finite double in [lo, hi]. */
+/* Parses a finite double in [lo, hi] (strtod's syntax, but no leading whitespace). */
 int cli_double(const char *tool, const char *opt, const char *arg, double lo, double hi, double *out);
+
+/* Prints v to stdout as a JSON number with 17 significant digits (it reads back bit-exactly), or
+ * as null when v is not finite: inf and nan are not JSON, and every --json output parses with a
+ * strict JSON parser. null means "not a finite number" (a statistic of a flight whose state
+ * overflowed, for example). */
+void cli_json_number(double v);
 
 /* Loads spec (a path or builtin:NAME; NULL means builtin:def). Prints the error and returns NULL. */
 rg_model *cli_model(const char *tool, const char *spec, const char *def);

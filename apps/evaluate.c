@@ -103,10 +103,16 @@ static void print_header(int episodes, uint64_t seed)
 
 static void print_json(const rg_eval_stats *s)
 {
-    printf("{\"episodes\": %d, \"mean_return\": %.17g, \"std_return\": %.17g, \"success_rate\": %.17g, "
-           "\"mean_bound\": %.17g, \"bound_fraction\": %.17g, \"mean_max_altitude\": %.17g}\n",
-           s->episodes, s->mean_return, s->std_return, s->success_rate, s->mean_bound, s->bound_fraction,
-           s->mean_max_altitude);
+    const char *keys[] = {"mean_return", "std_return", "success_rate", "mean_bound", "bound_fraction",
+                          "mean_max_altitude"};
+    const double vals[] = {s->mean_return, s->std_return, s->success_rate, s->mean_bound, s->bound_fraction,
+                           s->mean_max_altitude};
+    printf("{\"episodes\": %d", s->episodes);
+    for (size_t i = 0; i < sizeof vals / sizeof vals[0]; i++) {
+        printf(", \"%s\": ", keys[i]);
+        cli_json_number(vals[i]);
+    }
+    printf("}\n");
 }
 
 /* Flies episode 0 of the evaluation seeds with p and writes it as simulate's CSV. */

@@ -134,8 +134,10 @@ static void print_text(const rg_model *m, const rg_params *p, int situation, con
 static void json_row(const double *a, int n)
 {
     printf("[");
-    for (int j = 0; j < n; j++)
-        printf("%s%.17g", j ? ", " : "", a[j]);
+    for (int j = 0; j < n; j++) {
+        printf("%s", j ? ", " : "");
+        cli_json_number(a[j]);
+    }
     printf("]");
 }
 
@@ -186,9 +188,13 @@ static void print_json(const rg_model *m, int situation, const rg_linear *lin)
     json_matrix("C", RG_NOUTPUT, RG_NSTATE, &lin->C[0][0], RG_NSTATE);
     json_matrix("D", RG_NOUTPUT, lin->n_inputs, &lin->D[0][0], RG_MAX_ENGINES);
     printf("  \"eigenvalues\": [");
-    for (int j = 0; j < RG_NSTATE; j++)
-        printf("%s[%.17g, %.17g]", j ? ", " : "", lin->eig_re[j], lin->eig_im[j]);
-    printf("],\n  \"max_real_part\": %.17g,\n  \"stable\": %s,\n", lin->max_real, lin->stable ? "true" : "false");
+    for (int j = 0; j < RG_NSTATE; j++) {
+        printf("%s", j ? ", " : "");
+        json_row((const double[]){lin->eig_re[j], lin->eig_im[j]}, 2);
+    }
+    printf("],\n  \"max_real_part\": ");
+    cli_json_number(lin->max_real);
+    printf(",\n  \"stable\": %s,\n", lin->stable ? "true" : "false");
     printf("  \"operating_point\": {\"x\": ");
     json_row(lin->x0, RG_NSTATE);
     printf(", \"u\": ");
@@ -305,6 +311,11 @@ int main(int argc, char **argv)
         goto done;
     }
     int rc = rg_linearize(&p, mask, RG_JAC_ANALYTIC, &lin);
+    if (rc == RG_ENUMERIC) { // the config's numbers, not a failure of ours: bad input
+        cli_error(TOOL, "%s: the linearization is not finite (inf or nan): the config's magnitudes overflow or "
+                  "underflow the equations", rg_model_label(m));
+        goto done;
+    }
     if (rc) {
         cli_error(TOOL, "linearization failed: %s", rg_strerror(rc));
         status = RG_EXIT_FAIL;

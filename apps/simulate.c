@@ -184,10 +184,15 @@ int main(int argc, char **argv)
                 : r.event == RG_EVENT_CRASH ? "crash (fell back onto the pad)"
                                             : "nonfinite (the state stopped being finite)");
     if (json) {
-        printf("{\"steps\": %ld, \"max_altitude\": %.17g, \"event\": \"%s\", \"event_time\": %.17g, \"final_state\": {",
-               r.steps, r.max_altitude, rg_event_name(r.event), r.event_time);
-        for (int j = 0; j < RG_NSTATE; j++)
-            printf("%s\"%s\": %.17g", j ? ", " : "", rg_state_name(j), r.final_state[j]);
+        printf("{\"steps\": %ld, \"max_altitude\": ", r.steps);
+        cli_json_number(r.max_altitude);
+        printf(", \"event\": \"%s\", \"event_time\": ", rg_event_name(r.event));
+        cli_json_number(r.event_time);
+        printf(", \"final_state\": {");
+        for (int j = 0; j < RG_NSTATE; j++) {
+            printf("%s\"%s\": ", j ? ", " : "", rg_state_name(j));
+            cli_json_number(r.final_state[j]);
+        }
         printf("}}\n");
     } else if (!out) {
         printf("steps %ld, max altitude %.6g m, event %s at t = %g s\n", r.steps, r.max_altitude,

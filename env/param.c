@@ -5,6 +5,10 @@
 #include "model_internal.h"
 #include "rocketgym/error.h"
 
+/* How many standard deviations a normal draw can reach: rg_rng_normal's Box-Muller gives at most
+ * sqrt(-2 ln 2^-53) = 8.57. */
+#define RG_NORMAL_REACH 9.0
+
 int rg_param_parse_value(const rg_jctx *ctx, const cJSON *v, const char *path, int positive, rg_param *p)
 {
     static const char *const keys[] = {"uniform", "triangular", "normal", "choice", "note", NULL};
@@ -69,6 +73,11 @@ int rg_param_parse_value(const rg_jctx *ctx, const cJSON *v, const char *path, i
             return rc;
         if (x[1] < 0)
             return rg_jfail(ctx, RG_ECONFIG, sub, "std must not be negative, got %g", x[1]);
+        if (!isfinite(fabs(x[0]) + RG_NORMAL_REACH * x[1]))
+            return rg_jfail(ctx, RG_ECONFIG, sub,
+                            "mean %g and std %g can draw values beyond the largest double (|mean| + %g std "
+                            "must be finite)",
+                            x[0], x[1], RG_NORMAL_REACH);
         if (positive && x[1] > 0)
             return rg_jfail(ctx, RG_ECONFIG, sub,
                             "must be positive, which a normal distribution cannot ensure; use triangular or uniform");
@@ -124,29 +133,55 @@ int rg_param_parse(const rg_jctx *ctx, const cJSON *obj, const char *key, const 
     return rg_param_parse_value(ctx, v, sub, positive, p);
 }
 
+/* Distribution arithmetic never overflows a finite range: the usual expressions are computed
+ * first (so every result they give finitely stays bit-identical), and only when one overflows
+ * is the value recomputed on the halved range, then doubled and clamped into [lo, hi]. Halving
+ * is exact for every double not subnormal, and each half-range fits a double. */
+static double clamp(double x, double lo, double hi) { return fmin(fmax(x, lo), hi); }
+
 double rg_param_nominal(const rg_param *p)
 {
     switch (p->kind) {
-    case RG_PUNIFORM: return 0.5 * (p->a + p->b);
+    case RG_PUNIFORM: {
+        double mid = 0.5 * (p->a + p->b);
+        return isfinite(mid) ? mid : 0.5 * p->a + 0.5 * p->b;
+    }
     case RG_PTRIANGULAR: return p->b;
     case RG_PCHOICE: return p->choices[0];
     default: return p->a; // fixed, normal mean
     }
 }
 
+/* Inverse CDF of triangular(lo, mode, hi) at u, computed as products of square roots so that
+ * no intermediate overflows once the range is halved. */
+static double triangular_halved(double lo, double mode, double hi, double u)
+{
+    double l = 0.5 * lo, m = 0.5 * mode, h = 0.5 * hi, w = h - l;
+    double x = u * w < m - l ? l + sqrt(u * w) * sqrt(m - l) : h - sqrt((1.0 - u) * w) * sqrt(h - m);
+    return clamp(2.0 * x, lo, hi);
+}
+
 double rg_param_sample(const rg_param *p, rg_rng *rng)
 {
     switch (p->kind) {
-    case RG_PUNIFORM: return p->a + (p->b - p->a) * rg_rng_uniform(rng);
+    case RG_PUNIFORM: {
+        double u = rg_rng_uniform(rng), x = p->a + (p->b - p->a) * u;
+        if (isfinite(x))
+            return x;
+        return clamp(2.0 * (0.5 * p->a + (0.5 * p->b - 0.5 * p->a) * u), p->a, p->b);
+    }
     case RG_PTRIANGULAR: {
         double lo = p->a, mode = p->b, hi = p->c, u = rg_rng_uniform(rng);
-        double w = hi - lo;
+        double w = hi - lo, x;
         if (!(w > 0))
             return lo;
         if (u * w < mode - lo)
-            return lo + sqrt(u * w * (mode - lo));
-        return hi - sqrt((1.0 - u) * w * (hi - mode));
+            x = lo + sqrt(u * w * (mode - lo));
+        else
+            x = hi - sqrt((1.0 - u) * w * (hi - mode));
+        return isfinite(x) ? x : triangular_halved(lo, mode, hi, u);
     }
+    // Finite by the parser's check: |mean| + RG_NORMAL_REACH std is finite, and |z| < 8.6.
     case RG_PNORMAL: return p->a + p->b * rg_rng_normal(rng);
     case RG_PCHOICE: return p->choices[rg_rng_below(rng, (uint64_t)p->n)];
     default: return p->a;

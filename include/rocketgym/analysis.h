@@ -72,7 +72,9 @@ RG_API int rg_eigenvalues(const double A[RG_NSTATE][RG_NSTATE], double re[RG_NST
 
 /* Linearizes p about the paper's operating point: every state zero except X = p->initial[RG_X],
  * the engines of mask firing at their configured force magnitudes. Fills everything in *out.
- * Returns 0, RG_EINVAL (bad argument, mask naming no engine of p) or RG_ENUMERIC. */
+ * Returns 0, RG_EINVAL (bad argument, mask naming no engine of p) or RG_ENUMERIC (an operating
+ * input, residual, A or B entry is not finite: p's magnitudes overflow or underflow the equations;
+ * *out then holds the values computed so far). */
 RG_API int rg_linearize(const rg_params *p, uint32_t mask, int method, rg_linear *out);
 
 /* Called once per row of rg_linear_compare with the time (s) and both states. A non-zero return
