@@ -1,3 +1,4 @@
+#include <errno.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,6 +26,7 @@ void rg_bprintf(rg_bufout *b, const char *fmt, ...)
         va_end(ap);
         if (n < 0) {
             b->rc = RG_EIO;
+            rg_ofile_fail(b->f, errno);
             return;
         }
         if ((size_t)n < room) {
@@ -37,6 +39,7 @@ void rg_bprintf(rg_bufout *b, const char *fmt, ...)
             char *big = malloc((size_t)n + 1);
             if (!big) {
                 b->rc = RG_ENOMEM;
+                rg_ofile_fail(b->f, ENOMEM);
                 return;
             }
             va_start(ap, fmt);
@@ -72,14 +75,10 @@ int rg_bopen(const char *path, rg_bufout **out, char *err, size_t errlen)
 
 int rg_bcommit(rg_bufout *b, char *err, size_t errlen)
 {
-    int rc = rg_bflush(b);
-    if (rc) {
-        if (err && errlen)
-            snprintf(err, errlen, "%s: write failed: %s", b->path, rg_strerror(rc));
-        rg_babort(b);
-        return rc;
-    }
-    rc = rg_ofile_commit(b->f, err, errlen);
+    // A failed write marked the file (rg_ofile_write, rg_ofile_fail): the commit then removes it
+    // and names the path and the system's reason.
+    rg_bflush(b);
+    int rc = rg_ofile_commit(b->f, err, errlen);
     free(b);
     return rc;
 }

@@ -3,6 +3,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "bufout.h"
 #include "sens_internal.h"
@@ -194,15 +195,40 @@ static int write_histograms(const rg_sens *s, const rg_sens_result *r, const cha
     return rg_bcommit(b, err, errlen);
 }
 
-static int join(char *buf, size_t len, const char *dir, const char *name, char *err, size_t errlen)
+/* What rg_sens_write makes in its directory, in the order it writes them. */
+static const char *const sens_files[] = {"/samples.csv", "/histograms.csv", "/summary.json"};
+#define SENS_FILES ((int)(sizeof sens_files / sizeof sens_files[0]))
+
+int rg_sens_check_out(const char *dir, char *err, size_t errlen)
 {
-    int n = snprintf(buf, len, "%s/%s", dir, name);
-    if (n < 0 || (size_t)n >= len) {
+    int rc = rg_path_check(dir, NULL, err, errlen);
+    for (int i = 0; i < SENS_FILES && !rc; i++)
+        rc = rg_path_check(dir, sens_files[i], err, errlen);
+    return rc;
+}
+
+/* Writes file i of sens_files into path (dir joined with its name). */
+static int write_one(const rg_sens *s, const rg_sens_result *r, int i, const char *path, char *err, size_t errlen)
+{
+    if (i == 0)
+        return write_samples(s, r, path, err, errlen);
+    if (i == 1)
+        return write_histograms(s, r, path, err, errlen);
+    char *summary = summary_text(s, r);
+    if (!summary) {
         if (err && errlen)
-            snprintf(err, errlen, "%s: path too long", dir);
-        return RG_EINVAL;
+            snprintf(err, errlen, "%s: out of memory", path);
+        return RG_ENOMEM;
     }
-    return RG_OK;
+    // The summary ends with a newline, like every other text file.
+    rg_bufout *b;
+    int rc = rg_bopen(path, &b, err, errlen);
+    if (!rc) {
+        rg_bprintf(b, "%s\n", summary);
+        rc = rg_bcommit(b, err, errlen);
+    }
+    cJSON_free(summary);
+    return rc;
 }
 
 int rg_sens_write(const rg_sens *s, const rg_sens_result *r, const char *dir, char *err, size_t errlen)
@@ -214,26 +240,18 @@ int rg_sens_write(const rg_sens *s, const rg_sens_result *r, const char *dir, ch
             snprintf(err, errlen, "%s: nothing to write", dir ? dir : "<output>");
         return RG_EINVAL;
     }
-    char *summary = summary_text(s, r);
-    if (!summary) {
-        if (err && errlen)
-            snprintf(err, errlen, "%s: out of memory", dir);
-        return RG_ENOMEM;
-    }
-    if ((rc = rg_mkdirs(dir, err, errlen)) || (rc = join(path, sizeof path, dir, "samples.csv", err, errlen)) ||
-        (rc = write_samples(s, r, path, err, errlen)) ||
-        (rc = join(path, sizeof path, dir, "histograms.csv", err, errlen)) ||
-        (rc = write_histograms(s, r, path, err, errlen)) ||
-        (rc = join(path, sizeof path, dir, "summary.json", err, errlen))) {
-        cJSON_free(summary);
+    if ((rc = rg_sens_check_out(dir, err, errlen)) || (rc = rg_mkdirs(dir, err, errlen)))
         return rc;
+    for (int i = 0; i < SENS_FILES; i++) {
+        snprintf(path, sizeof path, "%s%s", dir, sens_files[i]); // fits: rg_sens_check_out
+        if ((rc = write_one(s, r, i, path, err, errlen))) {
+            // All three or none: the files this call already wrote go too.
+            for (int j = 0; j < i; j++) {
+                snprintf(path, sizeof path, "%s%s", dir, sens_files[j]);
+                unlink(path);
+            }
+            return rc;
+        }
     }
-    // The summary ends with a newline, like every other text file.
-    rg_bufout *b;
-    if (!(rc = rg_bopen(path, &b, err, errlen))) {
-        rg_bprintf(b, "%s\n", summary);
-        rc = rg_bcommit(b, err, errlen);
-    }
-    cJSON_free(summary);
-    return rc;
+    return RG_OK;
 }

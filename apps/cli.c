@@ -10,6 +10,7 @@
 #include <getopt.h>
 
 #include "cli.h"
+#include "rocketgym/error.h"
 
 void cli_error(const char *tool, const char *fmt, ...)
 {
@@ -100,6 +101,20 @@ void cli_json_number(double v)
         printf("%.17g", v);
     else
         fputs("null", stdout);
+}
+
+int cli_write_failed(const char *tool, rg_ofile *f, int rc, const char *what)
+{
+    char err[RG_ERRLEN];
+    if (rc == RG_EIO && f) { // the writer's own failure: its file and the system's reason
+        rg_ofile_fail(f, 0);
+        rg_ofile_commit(f, err, sizeof err);
+        cli_error(tool, "%s", err);
+    } else {
+        rg_ofile_abort(f);
+        cli_error(tool, "%s failed: %s", what, rg_strerror(rc));
+    }
+    return RG_EXIT_FAIL;
 }
 
 rg_model *cli_model(const char *tool, const char *spec, const char *def)

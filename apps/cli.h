@@ -5,6 +5,7 @@
 
 #include <stdint.h>
 
+#include "rocketgym/io.h"
 #include "rocketgym/model.h"
 
 #define RG_EXIT_OK 0
@@ -32,6 +33,11 @@ int cli_double(const char *tool, const char *opt, const char *arg, double lo, do
  * strict JSON parser. null means "not a finite number" (a statistic of a flight whose state
  * overflowed, for example). */
 void cli_json_number(double v);
+
+/* Ends f (NULL allowed) after a run whose row writer returned rc != 0: RG_EIO, the writer's
+ * failure, is reported as "path: write failed: reason" (ENOSPC named); anything else as "what
+ * failed: rg_strerror(rc)". The temporary file is removed. Returns RG_EXIT_FAIL. */
+int cli_write_failed(const char *tool, rg_ofile *f, int rc, const char *what);
 
 /* Loads spec (a path or builtin:NAME; NULL means builtin:def). Prints the error and returns NULL. */
 rg_model *cli_model(const char *tool, const char *spec, const char *def);

@@ -239,11 +239,8 @@ static int compare(const rg_model *m, const rg_params *p, const rg_linear *lin, 
     rg_ofile_printf(w.f, "t,x_nonlinear,x_linear,y_nonlinear,y_linear,z_nonlinear,z_linear\n");
     rg_sim_result r;
     int rc = rg_linear_compare(p, lin, u, &o, write_row, &w, &r);
-    if (rc) {
-        cli_error(TOOL, "comparison failed: %s", rg_strerror(rc));
-        rg_ofile_abort(w.f);
-        return RG_EXIT_FAIL;
-    }
+    if (rc)
+        return cli_write_failed(TOOL, w.f, rc, "comparison");
     if (rg_ofile_commit(w.f, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
         return RG_EXIT_FAIL;

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -81,12 +82,16 @@ static int run_rows(const rg_sens *s, const char *rows_path, const char *dir, in
         status = RG_EXIT_FAIL;
         goto done;
     }
+    struct stat st;
+    const int made = stat(dir, &st) != 0;
     if (rg_mkdirs(dir, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
         goto done;
     }
     if (rg_sens_rows_write(&rows, path, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
+        if (made)
+            rmdir(dir);
         status = RG_EXIT_FAIL;
         goto done;
     }
@@ -105,6 +110,8 @@ static int run_study(const rg_sens *s, long n, uint64_t seed, int threads, const
     char err[RG_ERRLEN];
     rg_sens_result r;
     const int root = mpi.comm.rank == 0;
+    struct stat st;
+    const int made = root && stat(dir, &st) != 0; // ours to remove again if nothing lands in it
     if (root && rg_mkdirs(dir, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
         return RG_EXIT_USAGE;
@@ -114,6 +121,8 @@ static int run_study(const rg_sens *s, long n, uint64_t seed, int threads, const
     double t1 = now();
     if (rc) {
         cli_error(TOOL, "study failed: %s", rg_strerror(rc));
+        if (made)
+            rmdir(dir);
         return RG_EXIT_FAIL;
     }
     if (!root) {
@@ -122,6 +131,8 @@ static int run_study(const rg_sens *s, long n, uint64_t seed, int threads, const
     }
     if (rg_sens_write(s, &r, dir, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
+        if (made)
+            rmdir(dir); // empty again: rg_sens_write writes all three files or none
         rg_sens_result_free(&r);
         return RG_EXIT_FAIL;
     }
@@ -156,6 +167,7 @@ int main(int argc, char **argv)
     long samples = 1000, threads = sysconf(_SC_NPROCESSORS_ONLN);
     uint64_t seed = 1;
     int c, have_samples = 0, use_mpi = 0;
+    char err[RG_ERRLEN];
     if (threads < 1)
         threads = 1;
     if (threads > RG_ANALYSIS_MAX_THREADS)
@@ -191,6 +203,11 @@ int main(int argc, char **argv)
         cli_error(TOOL, "--out: empty directory name");
         return cli_usage_error(TOOL);
     }
+    // Paths over the system's limits are refused before anything is created or computed.
+    if (rows ? rg_path_check(dir, "/rows.csv", err, sizeof err) : rg_sens_check_out(dir, err, sizeof err)) {
+        cli_error(TOOL, "%s", err);
+        return RG_EXIT_USAGE;
+    }
     if (rows && have_samples) {
         cli_error(TOOL, "--rows flies the given rows; it does not take --samples");
         return cli_usage_error(TOOL);
@@ -201,7 +218,6 @@ int main(int argc, char **argv)
     rg_model *m = cli_model(TOOL, config, "sensitivity");
     if (!m)
         return cli_mpi_exit(&mpi, RG_EXIT_USAGE);
-    char err[RG_ERRLEN];
     rg_sens *s = NULL;
     int status = RG_EXIT_USAGE;
     if (rg_sens_create(m, &s, err, sizeof err))

@@ -168,9 +168,7 @@ int main(int argc, char **argv)
     rg_sim_result r;
     int rc = rg_simulate(&p, &o, &sched, w.f ? write_row : NULL, &w, &r);
     if (rc) {
-        cli_error(TOOL, "simulation failed: %s", rg_strerror(rc));
-        rg_ofile_abort(w.f);
-        status = RG_EXIT_FAIL;
+        status = cli_write_failed(TOOL, w.f, rc, "simulation");
         goto done;
     }
     if (w.f && rg_ofile_commit(w.f, err, sizeof err)) {

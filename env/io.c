@@ -1,6 +1,9 @@
+/* realpath (POSIX, but under the XSI option): resolving a symbolic link to write its target. */
+#define _XOPEN_SOURCE 700
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -13,12 +16,16 @@
 #include "rocketgym/error.h"
 #include "rocketgym/io.h"
 
+/* Length of the temporary file's suffix, ".tmp.XXXXXX". */
+#define RG_TMP_SUFFIX_LEN 11
+
 /* Bytes buffered before a write(2). */
 #define RG_OFILE_BUF (64u << 10)
 
 struct rg_ofile {
-    char *path;
-    char *tmp;
+    char *name; // the caller's path, for messages
+    char *path; // the file written: the target of a symbolic link, when name is one
+    char *tmp;  // NULL when written directly (a device, a FIFO: nothing to rename)
     int fd;
     gzFile gz; // NULL when plain
     int failed;
@@ -39,35 +46,104 @@ static int ends_with(const char *s, const char *suffix)
     return n >= k && strcmp(s + n - k, suffix) == 0;
 }
 
-int rg_ofile_open(const char *path, int gzip, rg_ofile **out, char *err, size_t errlen)
+int rg_path_check(const char *path, const char *file, char *err, size_t errlen)
 {
-    *out = NULL;
     if (!path || !*path)
         return fail(err, errlen, RG_EINVAL, "<output>", "no output path", 0);
-    struct stat st;
-    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode))
-        return fail(err, errlen, RG_EIO, path, "is a directory", 0);
-    rg_ofile *f = malloc(sizeof *f);
-    if (f)
-        memset(f, 0, offsetof(rg_ofile, buf));
-    size_t n = strlen(path);
-    if (!f || !(f->path = strdup(path)) || !(f->tmp = malloc(n + 16))) {
-        if (f) {
-            free(f->path);
-            free(f);
-        }
-        return fail(err, errlen, RG_ENOMEM, path, "out of memory", 0);
+    // A file is written through "NAME.tmp.XXXXXX" beside it; a directory is made as it is.
+    size_t extra = file ? RG_TMP_SUFFIX_LEN : 0, plen = strlen(path), flen = file ? strlen(file) : 0;
+    char msg[200];
+    if (plen + flen + extra > PATH_MAX - 1) {
+        snprintf(msg, sizeof msg, "path too long: %zu bytes%s%s, over the system's limit of %d (PATH_MAX)",
+                 plen + flen + extra, file && *file ? " with " : "", file ? (*file ? file : " with its temporary file") : "",
+                 PATH_MAX - 1);
+        return fail(err, errlen, RG_ELIMIT, path, msg, 0);
     }
-    snprintf(f->tmp, n + 16, "%s.tmp.XXXXXX", path);
+    for (size_t i = 0, n; i < plen + flen; i += n + 1) {
+        n = 0; // the component at i of path followed by file
+        while (i + n < plen + flen && (i + n < plen ? path[i + n] : file[i + n - plen]) != '/')
+            n++;
+        size_t len = n + (i + n == plen + flen ? extra : 0);
+        if (len > NAME_MAX) {
+            snprintf(msg, sizeof msg, "a name in the path is too long: %zu bytes%s, over the system's limit of %d (NAME_MAX)",
+                     len, extra && i + n == plen + flen ? " with its temporary file's suffix" : "", NAME_MAX);
+            return fail(err, errlen, RG_ELIMIT, path, msg, 0);
+        }
+    }
+    return RG_OK;
+}
+
+/* Opens the existing non-regular file path (a device, a FIFO) to be written directly. */
+static int open_direct(rg_ofile *f, char *err, size_t errlen)
+{
+    f->fd = open(f->path, O_WRONLY | O_NOCTTY | O_CLOEXEC);
+    if (f->fd < 0)
+        return fail(err, errlen, RG_EIO, f->name, "cannot open", errno);
+    return RG_OK;
+}
+
+/* Creates the temporary file beside f->path, to be renamed over it at commit. */
+static int open_temporary(rg_ofile *f, char *err, size_t errlen)
+{
+    size_t n = strlen(f->path) + RG_TMP_SUFFIX_LEN + 1;
+    if (!(f->tmp = malloc(n)))
+        return fail(err, errlen, RG_ENOMEM, f->name, "out of memory", 0);
+    snprintf(f->tmp, n, "%s.tmp.XXXXXX", f->path);
     f->fd = mkstemp(f->tmp);
     if (f->fd < 0) {
         int e = errno;
         free(f->tmp);
-        free(f->path);
-        free(f);
-        return fail(err, errlen, RG_EIO, path, "cannot create", e);
+        f->tmp = NULL;
+        return fail(err, errlen, RG_EIO, f->name, "cannot create", e);
     }
     fchmod(f->fd, 0644);
+    return RG_OK;
+}
+
+/* Decides how path is written (see io.h): sets f->path to what is written and opens it. */
+static int open_target(rg_ofile *f, const char *path, char *err, size_t errlen)
+{
+    struct stat st;
+    if (lstat(path, &st) != 0) {
+        if (errno != ENOENT)
+            return fail(err, errlen, RG_EIO, path, "cannot create", errno);
+        return (f->path = strdup(path)) ? open_temporary(f, err, errlen)
+                                        : fail(err, errlen, RG_ENOMEM, path, "out of memory", 0);
+    }
+    if (S_ISLNK(st.st_mode)) { // write through the link: its target is what the user means
+        if (!(f->path = realpath(path, NULL)))
+            return fail(err, errlen, RG_EIO, path, "symbolic link to nothing that can be written", errno);
+        if (stat(f->path, &st) != 0)
+            return fail(err, errlen, RG_EIO, path, "cannot create", errno);
+    } else if (!(f->path = strdup(path))) {
+        return fail(err, errlen, RG_ENOMEM, path, "out of memory", 0);
+    }
+    if (S_ISDIR(st.st_mode))
+        return fail(err, errlen, RG_EIO, path, "is a directory", 0);
+    return S_ISREG(st.st_mode) ? open_temporary(f, err, errlen) : open_direct(f, err, errlen);
+}
+
+int rg_ofile_open(const char *path, int gzip, rg_ofile **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    int rc = rg_path_check(path, "", err, errlen);
+    if (rc)
+        return rc;
+    rg_ofile *f = malloc(sizeof *f);
+    if (!f)
+        return fail(err, errlen, RG_ENOMEM, path, "out of memory", 0);
+    memset(f, 0, offsetof(rg_ofile, buf));
+    f->fd = -1;
+    if (!(f->name = strdup(path)))
+        rc = fail(err, errlen, RG_ENOMEM, path, "out of memory", 0);
+    else
+        rc = open_target(f, path, err, errlen);
+    if (rc) {
+        free(f->path);
+        free(f->name);
+        free(f);
+        return rc;
+    }
     if (gzip < 0)
         gzip = ends_with(path, ".gz");
     if (gzip) {
@@ -84,6 +160,20 @@ int rg_ofile_open(const char *path, int gzip, rg_ofile **out, char *err, size_t 
     return RG_OK;
 }
 
+void rg_ofile_fail(rg_ofile *f, int e)
+{
+    if (f && !f->failed)
+        f->failed = e ? e : EIO;
+}
+
+/* The reason of zlib's last failure on f: errno when it was the system's, else EIO. */
+static int gz_errno(rg_ofile *f, int saved)
+{
+    int zerr = Z_OK;
+    gzerror(f->gz, &zerr);
+    return zerr == Z_ERRNO && saved ? saved : EIO;
+}
+
 /* Writes len bytes straight to the file or the gzip stream. */
 static int write_out(rg_ofile *f, const void *data, size_t len)
 {
@@ -91,9 +181,10 @@ static int write_out(rg_ofile *f, const void *data, size_t len)
     while (len > 0) {
         if (f->gz) {
             unsigned chunk = len > (1u << 30) ? (1u << 30) : (unsigned)len;
+            errno = 0;
             int w = gzwrite(f->gz, p, chunk);
             if (w <= 0) {
-                f->failed = EIO;
+                f->failed = gz_errno(f, errno);
                 return RG_EIO;
             }
             p += w;
@@ -140,13 +231,17 @@ int rg_ofile_printf(rg_ofile *f, const char *fmt, ...)
     va_start(ap, fmt);
     int n = vsnprintf(small, sizeof small, fmt, ap);
     va_end(ap);
-    if (n < 0)
+    if (n < 0) {
+        rg_ofile_fail(f, errno);
         return RG_EIO;
+    }
     if ((size_t)n < sizeof small)
         return rg_ofile_write(f, small, (size_t)n);
     char *big = malloc((size_t)n + 1);
-    if (!big)
+    if (!big) {
+        rg_ofile_fail(f, ENOMEM);
         return RG_ENOMEM;
+    }
     va_start(ap, fmt);
     vsnprintf(big, (size_t)n + 1, fmt, ap);
     va_end(ap);
@@ -159,6 +254,7 @@ static void free_file(rg_ofile *f)
 {
     free(f->tmp);
     free(f->path);
+    free(f->name);
     free(f);
 }
 
@@ -170,7 +266,8 @@ void rg_ofile_abort(rg_ofile *f)
         gzclose(f->gz);
     if (f->fd >= 0)
         close(f->fd);
-    unlink(f->tmp);
+    if (f->tmp)
+        unlink(f->tmp);
     free_file(f);
 }
 
@@ -199,24 +296,29 @@ int rg_ofile_commit(rg_ofile *f, char *err, size_t errlen)
     flush_buf(f);
     int e = f->failed;
     if (f->gz) {
-        if (gzclose(f->gz) != Z_OK && !e)
-            e = EIO;
+        errno = 0;
+        int zrc = gzclose(f->gz);
+        if (zrc != Z_OK && !e)
+            e = zrc == Z_ERRNO && errno ? errno : EIO;
         f->gz = NULL;
     }
-    if (!e && fsync(f->fd) != 0)
+    // A device or a FIFO may not sync (EINVAL, ENOTSUP: /dev/null, a pipe); only a file must.
+    if (!e && fsync(f->fd) != 0 && (f->tmp || (errno != EINVAL && errno != ENOTSUP && errno != EROFS)))
         e = errno;
     if (close(f->fd) != 0 && !e)
         e = errno;
     f->fd = -1;
-    if (!e && rename(f->tmp, f->path) != 0)
+    if (!e && f->tmp && rename(f->tmp, f->path) != 0)
         e = errno;
     if (e) {
-        int rc = fail(err, errlen, RG_EIO, f->path, "write failed", e);
-        unlink(f->tmp);
+        int rc = fail(err, errlen, RG_EIO, f->name, "write failed", e);
+        if (f->tmp)
+            unlink(f->tmp);
         free_file(f);
         return rc;
     }
-    sync_dir(f->path);
+    if (f->tmp)
+        sync_dir(f->path);
     free_file(f);
     return RG_OK;
 }
@@ -260,6 +362,9 @@ int rg_write_file_atomic(const char *path, const void *data, size_t len, char *e
 
 int rg_mkdirs(const char *path, char *err, size_t errlen)
 {
+    int rc = rg_path_check(path, NULL, err, errlen);
+    if (rc)
+        return rc;
     char *buf = strdup(path);
     if (!buf)
         return fail(err, errlen, RG_ENOMEM, path, "out of memory", 0);

@@ -208,8 +208,14 @@ RG_API int rg_sens_run_comm(const rg_sens *s, long n, uint64_t seed, int threads
 /* Frees what a result owns and zeroes it; NULL is allowed. */
 RG_API void rg_sens_result_free(rg_sens_result *r);
 
-/* Writes dir/samples.csv, dir/summary.json and dir/histograms.csv, each atomically, creating dir.
- * Returns 0, RG_EIO or RG_ENOMEM with a message naming the file in err. */
+/* Writes dir/samples.csv, dir/histograms.csv and dir/summary.json, each atomically, creating dir.
+ * All three or none: on a failure the ones this call wrote are removed. Returns 0, RG_ELIMIT (a
+ * path over the system's limits), RG_EIO or RG_ENOMEM with a message naming the file and the
+ * reason in err. */
+/* Checks, before a study runs, that dir and every file rg_sens_write makes in it fit the
+ * system's path limits (rg_path_check). Returns 0 or RG_ELIMIT/RG_EINVAL with the message. */
+RG_API int rg_sens_check_out(const char *dir, char *err, size_t errlen);
+
 RG_API int rg_sens_write(const rg_sens *s, const rg_sens_result *r, const char *dir, char *err, size_t errlen);
 
 /* Parameter sets read from a CSV file, and their objective. */

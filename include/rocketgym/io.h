@@ -1,5 +1,14 @@
-/* Durable output files: written to a temporary file in the same directory, flushed, synced, then
- * renamed over the target, so a reader sees the old file, the new one, or nothing: never half. */
+/* Durable output files. What is written depends on what the path names now:
+ *   - nothing, or a regular file: a temporary file "NAME.tmp.XXXXXX" in the same directory is
+ *     written, flushed, synced, then renamed over it, so a reader sees the old file, the new one,
+ *     or nothing: never half;
+ *   - a symbolic link: its target, resolved (realpath), is written by these same rules; the link
+ *     stays a link. A link to nothing (dangling, or a loop) is refused;
+ *   - a device, a FIFO or any other non-regular file: written directly, in place, as every Unix
+ *     tool does (--out /dev/null discards, /dev/full fails with ENOSPC): never replaced by a
+ *     regular file, and no temporary file is made beside it (not in /dev);
+ *   - a directory: refused.
+ * Every failure names the path and the system's reason (strerror). */
 #ifndef RG_IO_H
 #define RG_IO_H
 
@@ -13,7 +22,14 @@ extern "C" {
 
 typedef struct rg_ofile rg_ofile;
 
-/* Opens a temporary file beside path. gzip: 1 compresses with zlib, 0 does not, -1 decides by a
+/* Checks, before anything is created, that path fits the system's limits: at most PATH_MAX - 1
+ * bytes and every name at most NAME_MAX bytes. file NULL: path is a directory to create. Else
+ * path followed by file (e.g. "/summary.json", or "") is a file to write, checked with its
+ * temporary file's ".tmp.XXXXXX". Returns 0, RG_EINVAL (empty path) or RG_ELIMIT, with
+ * "path: what is wrong" in err. rg_ofile_open and rg_mkdirs call it themselves. */
+RG_API int rg_path_check(const char *path, const char *file, char *err, size_t errlen);
+
+/* Opens path for writing as described above (a temporary file beside it, or the file itself). gzip: 1 compresses with zlib, 0 does not, -1 decides by a
  * ".gz" suffix. On success *out must be finished with rg_ofile_commit or rg_ofile_abort. */
 RG_API int rg_ofile_open(const char *path, int gzip, rg_ofile **out, char *err, size_t errlen);
 
@@ -24,10 +40,17 @@ RG_API int rg_ofile_write(rg_ofile *f, const void *data, size_t len);
 RG_API int rg_ofile_printf(rg_ofile *f, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 /* Flushes, syncs and renames the file into place, then frees f. On failure the temporary file is
- * removed, the target is untouched, and a message naming the path goes into err. */
+ * removed, the target is untouched, and "path: write failed: reason" goes into err (ENOSPC is
+ * "No space left on device"). Written directly: flushes and closes (a device that cannot sync is
+ * not an error). */
 RG_API int rg_ofile_commit(rg_ofile *f, char *err, size_t errlen);
 
-/* Removes the temporary file and frees f; NULL is allowed. */
+/* Marks f failed with the errno value e (0: EIO) unless it already failed; its commit then
+ * fails with "path: write failed: strerror(e)". For writers that fail before reaching f. */
+RG_API void rg_ofile_fail(rg_ofile *f, int e);
+
+/* Removes the temporary file and frees f; NULL is allowed. Written directly, what was written
+ * stays written. */
 RG_API void rg_ofile_abort(rg_ofile *f);
 
 /* Removes the temporary files a killed writer of path left behind ("path.tmp.XXXXXX"). */
