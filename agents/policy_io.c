@@ -194,8 +194,9 @@ int rg_policy_from_json(const rg_jctx *ctx, const cJSON *root, const rg_model *m
     if (!m) {
         if (!cJSON_IsObject(config))
             return rg_jfail(ctx, RG_ECONFIG, "config", "missing the embedded config object");
-        char *text = cJSON_PrintUnformatted(config), label[300], err[RG_ERRLEN];
-        snprintf(label, sizeof label, "%s: config", ctx->file);
+        char *text = cJSON_PrintUnformatted(config), label[RG_MSG_PATH_MAX + 16], err[RG_ERRLEN];
+        char shown[RG_MSG_PATH_MAX + 4];
+        snprintf(label, sizeof label, "%s: config", rg_msg_path(shown, sizeof shown, ctx->file));
         rc = text ? rg_model_parse(text, strlen(text), label, &owned, err, sizeof err) : RG_ENOMEM;
         free(text);
         if (rc)

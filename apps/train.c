@@ -218,6 +218,13 @@ int main(int argc, char **argv)
         return RG_EXIT_USAGE;
     if (mpi.comm.rank != 0)
         quiet = 1;
+    // A run directory whose longest file (schedules.json, with its temporary name) would be over
+    // the system's path limits is refused before anything is created or trained.
+    const char *run_dir = resume ? resume : out;
+    if (run_dir && rg_path_check(run_dir, "/schedules.json", err, sizeof err)) {
+        cli_error(TOOL, "%s", err);
+        return cli_mpi_exit(&mpi, cli_usage_error(TOOL));
+    }
     if (resume) {
         if (other) {
             cli_error(TOOL, "--resume takes its settings from the run; only --threads, --quiet and --mpi may go with it");

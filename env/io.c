@@ -13,6 +13,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include "jsonutil.h"
 #include "rocketgym/error.h"
 #include "rocketgym/io.h"
 
@@ -35,8 +36,10 @@ struct rg_ofile {
 
 static int fail(char *err, size_t errlen, int code, const char *path, const char *what, int e)
 {
+    char shown[RG_MSG_PATH_MAX + 4];
     if (err && errlen)
-        snprintf(err, errlen, "%s: %s%s%s", path, what, e ? ": " : "", e ? strerror(e) : "");
+        snprintf(err, errlen, "%s: %s%s%s", rg_msg_path(shown, sizeof shown, path), what, e ? ": " : "",
+                 e ? strerror(e) : "");
     return code;
 }
 
@@ -54,9 +57,9 @@ int rg_path_check(const char *path, const char *file, char *err, size_t errlen)
     size_t extra = file ? RG_TMP_SUFFIX_LEN : 0, plen = strlen(path), flen = file ? strlen(file) : 0;
     char msg[200];
     if (plen + flen + extra > PATH_MAX - 1) {
-        snprintf(msg, sizeof msg, "path too long: %zu bytes%s%s, over the system's limit of %d (PATH_MAX)",
-                 plen + flen + extra, file && *file ? " with " : "", file ? (*file ? file : " with its temporary file") : "",
-                 PATH_MAX - 1);
+        snprintf(msg, sizeof msg, "path too long: %zu bytes%s%s%s, over the system's limit of %d (PATH_MAX)",
+                 plen + flen + extra, file ? " with " : "", file && *file ? file : "",
+                 file ? (*file ? " and its temporary name" : "its temporary name") : "", PATH_MAX - 1);
         return fail(err, errlen, RG_ELIMIT, path, msg, 0);
     }
     for (size_t i = 0, n; i < plen + flen; i += n + 1) {

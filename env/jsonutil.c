@@ -9,10 +9,22 @@
 #include "jsonutil.h"
 #include "rocketgym/error.h"
 
+const char *rg_msg_path(char *buf, size_t len, const char *path)
+{
+    size_t n = strlen(path);
+    if (n <= RG_MSG_PATH_MAX || len < RG_MSG_PATH_MAX + 4)
+        return path;
+    size_t half = RG_MSG_PATH_MAX / 2;
+    snprintf(buf, len, "%.*s...%s", (int)half, path, path + n - half);
+    return buf;
+}
+
 int rg_jfail(const rg_jctx *ctx, int code, const char *path, const char *fmt, ...)
 {
     if (ctx->err && ctx->errlen) {
-        int n = snprintf(ctx->err, ctx->errlen, "%s: %s%s", ctx->file ? ctx->file : "<config>",
+        char shown[RG_MSG_PATH_MAX + 4];
+        int n = snprintf(ctx->err, ctx->errlen, "%s: %s%s",
+                         ctx->file ? rg_msg_path(shown, sizeof shown, ctx->file) : "<config>",
                          path && *path ? path : "", path && *path ? ": " : "");
         if (n >= 0 && (size_t)n < ctx->errlen) {
             va_list ap;

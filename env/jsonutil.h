@@ -13,7 +13,15 @@ typedef struct rg_jctx {
     size_t errlen;
 } rg_jctx;
 
-/* Writes "file: path: message" into ctx->err and returns code. */
+/* Longest path a message shows whole: one a system can open (PATH_MAX, 4096 on Linux). */
+#define RG_MSG_PATH_MAX 4096
+
+/* Returns path for a message: itself, or when over RG_MSG_PATH_MAX bytes its head and tail
+ * around "..." written into buf (len >= RG_MSG_PATH_MAX + 4), so that an RG_ERRLEN message
+ * always has room for its reason after it. */
+const char *rg_msg_path(char *buf, size_t len, const char *path);
+
+/* Writes "file: path: message" into ctx->err and returns code (file shown by rg_msg_path). */
 int rg_jfail(const rg_jctx *ctx, int code, const char *path, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
 

@@ -10,8 +10,10 @@
 #include "rocketgym/physics.h"
 #include "rocketgym/rng.h"
 
-/* Size of an error buffer that holds any message the library writes. */
-#define RG_ERRLEN 512
+/* Size of an error buffer that holds any message the library writes: room for two paths of
+ * 4096 bytes (a file and the file embedded in it) and the reason, never cut before the reason
+ * (longer paths are shown as their head and tail around "..."). */
+#define RG_ERRLEN 16384
 /* Largest config file accepted, in bytes. */
 #define RG_MAX_CONFIG_BYTES (1u << 20)
 /* Longest engine name, in bytes, without the terminating NUL. */
