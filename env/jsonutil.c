@@ -190,6 +190,65 @@ static int check_duplicates(const rg_jctx *ctx, const cJSON *node, const char *p
     return RG_OK;
 }
 
+/* Length of the JSON number (RFC 8259: -?(0|[1-9][0-9]*)(.[0-9]+)?([eE][+-]?[0-9]+)?) at s, or 0
+ * when the n bytes at s are not exactly one. */
+static int json_number(const char *s, size_t n)
+{
+    size_t i = 0;
+#define DIGITS(min)                                                                                               \
+    do {                                                                                                          \
+        size_t start = i;                                                                                         \
+        while (i < n && s[i] >= '0' && s[i] <= '9')                                                               \
+            i++;                                                                                                  \
+        if (i - start < (min))                                                                                    \
+            return 0;                                                                                             \
+    } while (0)
+    if (i < n && s[i] == '-')
+        i++;
+    if (i < n && s[i] == '0')
+        i++;
+    else
+        DIGITS(1);
+    if (i < n && s[i] == '.') {
+        i++;
+        DIGITS(1);
+    }
+    if (i < n && (s[i] == 'e' || s[i] == 'E')) {
+        i++;
+        if (i < n && (s[i] == '+' || s[i] == '-'))
+            i++;
+        DIGITS(1);
+    }
+#undef DIGITS
+    return i == n;
+}
+
+/* cJSON reads numbers with strtod, which also takes "0123", "5." and "1.e5": refuses every number
+ * token of text (parsed already) that is not a JSON number. */
+static int strict_numbers(const rg_jctx *ctx, const char *text, size_t len)
+{
+    for (size_t i = 0; i < len; i++) {
+        char c = text[i];
+        if (c == '"') { // skip the string
+            for (i++; i < len && text[i] != '"'; i++)
+                if (text[i] == '\\')
+                    i++;
+        } else if (c == '-' || (c >= '0' && c <= '9')) {
+            size_t n = strspn(text + i, "0123456789+-.eE");
+            if (!json_number(text + i, n)) {
+                int line, col;
+                line_col(text, i, &line, &col);
+                return rg_jfail(ctx, RG_EPARSE, NULL,
+                                "line %d column %d: '%.*s' is not a JSON number (no leading zeros, a digit on both "
+                                "sides of '.')",
+                                line, col, (int)(n > 32 ? 32 : n), text + i);
+            }
+            i += n - 1;
+        }
+    }
+    return RG_OK;
+}
+
 int rg_jparse(const rg_jctx *ctx, const char *text, size_t len, cJSON **out)
 {
     *out = NULL;
@@ -232,7 +291,9 @@ int rg_jparse(const rg_jctx *ctx, const char *text, size_t len, cJSON **out)
         near[k] = '\0';
         return rg_jfail(ctx, RG_EPARSE, NULL, "line %d column %d: malformed JSON near '%s'", line, col, near);
     }
-    int rc = check_duplicates(ctx, root, "");
+    int rc = strict_numbers(ctx, text, len);
+    if (!rc)
+        rc = check_duplicates(ctx, root, "");
     if (rc) {
         cJSON_Delete(root);
         return rc;
