@@ -197,7 +197,7 @@ int rg_sens_rows_write(const rg_sens_rows *rows, const char *path, char *err, si
     rg_bprintf(b, "m,h,F_mld,F_lat,max_height\n");
     for (long i = 0; i < rows->n; i++)
         rg_bprintf(b, "%.10g,%.10g,%.10g,%.10g,%.10g\n", rows->v[i][0], rows->v[i][1], rows->v[i][2],
-                   rows->v[i][3], rows->y[i]);
+                   rows->v[i][3], isnan(rows->y[i]) ? fabs(rows->y[i]) : rows->y[i]); // "nan", not "-nan"
     return rg_bcommit(b, err, errlen);
 }
 

@@ -35,7 +35,7 @@ static int write_samples(const rg_sens *s, const rg_sens_result *r, const char *
             rg_bprintf(b, "%ld,%s", j, block_name(s, blk, name, sizeof name));
             for (int i = 0; i < k; i++)
                 rg_bprintf(b, ",%.10g", r->x[f * (size_t)k + (size_t)i]);
-            rg_bprintf(b, ",%.10g\n", r->y[f]);
+            rg_bprintf(b, ",%.10g\n", isnan(r->y[f]) ? fabs(r->y[f]) : r->y[f]); // "nan", never "-nan"
         }
     }
     return rg_bcommit(b, err, errlen);

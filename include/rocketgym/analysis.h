@@ -169,7 +169,9 @@ RG_API void rg_sens_nominal(const rg_sens *s, double v[RG_SENS_NPARAM]);
 
 /* Returns the objective: the largest altitude X (m) over a flight of the config's duration with the
  * main and lateral engines firing, mass v[0] kg, lateral engines at x = v[1]/2 m, main force
- * magnitude v[2] N, lateral magnitudes v[3] N; every other value at its nominal. */
+ * magnitude v[2] N, lateral magnitudes v[3] N; every other value at its nominal. NaN when the
+ * flight's state stopped being finite (its numbers overflow): such a flight has no height, and
+ * is never recorded as one. */
 RG_API double rg_sens_max_height(const rg_sens *s, const double v[RG_SENS_NPARAM]);
 
 /* Returns the objective at the k varied parameters x (the others nominal). */
