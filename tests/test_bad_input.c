@@ -10,7 +10,8 @@
  *   args    space-separated arguments; '' is an empty argument. {F} is the case's (first) input
  *           file, {D} the case's own empty directory, {P} a real linear policy.json (train
  *           --episodes 1200 --eval-episodes 10), {T} a real tabular one, {S} the linear run's
- *           schedules.json, {R} the linear run's directory.
+ *           schedules.json, {R} the linear run's directory, {L} a name of 5000 bytes (over
+ *           PATH_MAX), {N} one of 300 (over NAME_MAX); {_} is a space inside an argument.
  *   file    what {F} holds (NULL: not created), one of
  *             "text"                   the text itself
  *             "@base" / "@base:OLD=>NEW"  tests/data/config_error_cases.h's base config
@@ -112,6 +113,14 @@ static const bad_case bad_cases[] = {
     {"simulate", "--config {F} " SIM, NULL, 2, "simulate: {F}: cannot open: No such file or directory", "{D}/out.csv"},
     {"simulate", "--config {F} " SIM, "@dir", 2, "simulate: {F}: is a directory, not a file", "{D}/out.csv"},
     {"simulate", "--config builtin:nosuch " SIM, NULL, 2, "simulate: builtin:nosuch: no such embedded config", "{D}/out.csv"},
+    // Strict JSON numbers (cJSON alone reads these with strtod).
+    {"simulate", "--config {F} " SIM, "@base:" B_GRAVITY "=>\"gravity\": 0123", 2, "simulate: {F}: line 4 column 14: '0123' is not a JSON number", "{D}/out.csv"},
+    {"simulate", "--config {F} " SIM, "@base:" B_MASS "=>\"mass\": 5.", 2, "simulate: {F}: line 3 column 22: '5.' is not a JSON number", "{D}/out.csv"},
+    {"simulate", "--config {F} " SIM, "@base:" B_MASS "=>\"mass\": 1.e3", 2, "{F}: line 3 column 22: '1.e3' is not a JSON number", NULL},
+    {"simulate", "--config {F} " SIM, "@base:" B_MASS "=>\"mass\": -01", 2, "{F}: line 3 column 22: '-01' is not a JSON number", NULL},
+    // Ranges that cannot be sampled finitely are refused up front.
+    {"simulate", "--config {F} " SIM, "@base:" B_GRAVITY "=>\"gravity\": {\"normal\": [0, 1e308]}", 2, "{F}: gravity.normal: mean 0 and std 1e+308 can draw values beyond the largest double", "{D}/out.csv"},
+    {"simulate", "--config {F} " SIM, "@base:" B_GRAVITY "=>\"gravity\": {\"normal\": [-1.7e308, 1e307]}", 2, "{F}: gravity.normal: mean -1.7e+308 and std 1e+307 can draw", "{D}/out.csv"},
     // ---- simulate: the schedule ----
     {"simulate", "--schedule {F} --out {D}/out.csv", "{\"segments\": [{\"t\": 0, \"engines\": [\"M1D\", \"T9\"]}]}", 2, "simulate: {F}: segments[0].engines[1]: unknown engine 'T9'", "{D}/out.csv"},
     {"simulate", "--schedule {F} --out {D}/out.csv", "{\"segments\": [{\"t\": 1, \"engines\": []}, {\"t\": 0.5, \"engines\": [\"T1\"]}]}", 2, "{F}: segments[1].t: times must increase: 0.5 follows 1", "{D}/out.csv"},
@@ -133,6 +142,16 @@ static const bad_case bad_cases[] = {
     {"simulate", "--situation 1 --out /proc/rocketgym-out.csv", NULL, 2, "simulate: /proc/rocketgym-out.csv: cannot create", "/proc/rocketgym-out.csv"},
     {"simulate", "--situation 1 --out {D}", NULL, 2, "simulate: {D}: is a directory", NULL},
     {"simulate", "--situation 1 --out '' --json", NULL, 2, "simulate: <output>: no output path", NULL},
+    {"simulate", "--situation 1 --out {D}/{L}", NULL, 2, "simulate: {D}/*: path too long: * bytes with its temporary name, over the system's limit of 4095 (PATH_MAX)", NULL},
+    {"simulate", "--situation 1 --out {D}/{N}/out.csv", NULL, 2, "simulate: {D}/{N}/out.csv: a name in the path is too long: 300 bytes, over the system's limit of 255 (NAME_MAX)", NULL},
+    {"simulate", "--situation 1 --out {D}/{N}", NULL, 2, "a name in the path is too long: 311 bytes with its temporary file's suffix", NULL},
+    {"simulate", "--situation 1 --out /dev/full", NULL, 1, "simulate: /dev/full: write failed: No space left on device", NULL},
+    {"simulate", "--situation 1 --duration 100 --out /dev/full", NULL, 1, "simulate: /dev/full: write failed: No space left on device", NULL},
+    {"simulate", "--situation {_}1", NULL, 2, "simulate: --situation: ' 1' is not a whole number", NULL},
+    {"simulate", "--situation +1", NULL, 2, "simulate: --situation: '+1' is not a whole number", NULL},
+    {"simulate", "--situation 1 --substeps 0x2", NULL, 2, "simulate: --substeps: '0x2' is not a whole number", NULL},
+    {"simulate", "--situation 1 --substeps 99999999999999999999", NULL, 2, "simulate: --substeps: '99999999999999999999' is not a whole number", NULL},
+    {"simulate", "--situation 1 --dt {_}0.1", NULL, 2, "simulate: --dt: ' 0.1' is not a finite number", NULL},
     {"simulate", "--situation 1 --bogus", NULL, 2, "simulate: unknown option '--bogus'", NULL},
     {"simulate", "--situation 1 --threads 2", NULL, 2, "simulate: unknown option '--threads'", NULL},
     {"simulate", "--situation", NULL, 2, "simulate: *option '--situation'", NULL},
@@ -169,6 +188,12 @@ static const bad_case bad_cases[] = {
     {"train", "--eval-every -1 " TRAIN, NULL, 2, "train: --eval-every: -1 is out of range", "{D}/run"},
     {"train", "--eval-episodes 0 " TRAIN, NULL, 2, "train: --eval-episodes: 0 is out of range", "{D}/run"},
     {"train", "--seed -1 " TRAIN, NULL, 2, "train: --seed: '-1' is not a non-negative whole number", "{D}/run"},
+    {"train", "--seed {_}-1 " TRAIN, NULL, 2, "train: --seed: ' -1' is not a whole number below 2^64", "{D}/run"},
+    {"train", "--seed +7 " TRAIN, NULL, 2, "train: --seed: '+7' is not a non-negative whole number", "{D}/run"},
+    {"train", "--seed 18446744073709551616 " TRAIN, NULL, 2, "train: --seed: '18446744073709551616' is not a whole number below 2^64", "{D}/run"},
+    {"train", "--episodes {_}1200 --quiet --out {D}/run", NULL, 2, "train: --episodes: ' 1200' is not a whole number", "{D}/run"},
+    {"train", "--episodes 1200 --eval-episodes 10 --quiet --out {D}/{L}", NULL, 2, "train: {D}/*: path too long: * bytes with /schedules.json and its temporary name", NULL},
+    {"train", "--episodes 1200 --eval-episodes 10 --quiet --out {D}/{N}/run", NULL, 2, "train: {D}/{N}/run: a name in the path is too long: 300 bytes", NULL},
     {"train", "--agent quantum " TRAIN, NULL, 2, "train: --agent: 'quantum' is not linear or tabular", "{D}/run"},
     {"train", "--set warp=9 " TRAIN, NULL, 2, "train: --set: unknown hyperparameter 'warp'", "{D}/run"},
     {"train", "--set directions=0 " TRAIN, NULL, 2, "train: --set directions: 0 is out of range", "{D}/run"},
@@ -231,6 +256,10 @@ static const bad_case bad_cases[] = {
     {"evaluate", "--baseline pd --episodes 0", NULL, 2, "evaluate: --episodes: 0 is out of range (1 to 10000000)", NULL},
     {"evaluate", "--baseline pd --episodes -5", NULL, 2, "evaluate: --episodes: -5 is out of range", NULL},
     {"evaluate", "--baseline pd --episodes 1e99", NULL, 2, "evaluate: --episodes: '1e99' is not a whole number", NULL},
+    {"evaluate", "--baseline pd --episodes {_}5", NULL, 2, "evaluate: --episodes: ' 5' is not a whole number", NULL},
+    {"evaluate", "--baseline pd --episodes 5 --seed {_}-1", NULL, 2, "evaluate: --seed: ' -1' is not a whole number below 2^64", NULL},
+    {"evaluate", "--baseline pd --episodes 5 --trajectory-out /dev/full", NULL, 1, "evaluate: /dev/full: write failed: No space left on device", NULL},
+    {"evaluate", "--baseline pd --episodes 5 --trajectory-out {D}/{L}", NULL, 2, "evaluate: {D}/*: path too long", NULL},
     {"evaluate", "--baseline pd --threads 0", NULL, 2, "evaluate: --threads: 0 is out of range (1 to 256)", NULL},
     {"evaluate", "--baseline pd --threads 10000", NULL, 2, "evaluate: --threads: 10000 is out of range (1 to 256)", NULL},
     {"evaluate", "--baseline warp " EVAL, NULL, 2, "evaluate: ", "{D}/traj.csv"},
@@ -254,6 +283,9 @@ static const bad_case bad_cases[] = {
     {"bench", "--episodes 5", NULL, 2, "bench: unknown option '--episodes'", NULL},
     {"bench", "--steps", NULL, 2, "bench: *option '--steps'", NULL},
     {"bench", "--seed x --steps 1000", NULL, 2, "bench: --seed: 'x' is not a whole number", NULL},
+    {"bench", "--seed {_}-1 --steps 1000", NULL, 2, "bench: --seed: ' -1' is not a whole number below 2^64", NULL},
+    {"bench", "--seed {_}5 --steps 1000", NULL, 2, "bench: --seed: ' 5' is not a whole number below 2^64", NULL},
+    {"bench", "--steps {_}1000", NULL, 2, "bench: --steps: ' 1000' is not a whole number", NULL},
     // ---- linearize (when built) ----
     {"linearize", "--config {F} " LIN, "@head:300:@base", 2, "linearize: {F}: line * unexpected end of file (truncated?)", "{D}/lin.csv"},
     {"linearize", "--config {F} " LIN, "@base:\"inertia_transverse\": 171000.0=>\"inertia_transverse\": -3", 2, "linearize: {F}: rocket.inertia_transverse: must be positive", "{D}/lin.csv"},
@@ -262,6 +294,9 @@ static const bad_case bad_cases[] = {
     {"linearize", "--compare", NULL, 2, "linearize: --compare needs --out FILE", NULL},
     {"linearize", "--compare --out {F}/lin.csv", "a regular file", 2, "linearize: {F}/lin.csv: cannot create: Not a directory", NULL},
     {"linearize", "--input-scale nan " LIN, NULL, 2, "linearize: --input-scale: 'nan' is not a finite number", "{D}/lin.csv"},
+    {"linearize", "--config {F} " LIN, "@base:" B_MASS "=>\"mass\": 1e-310", 2, "linearize: {F}: the linearization is not finite (inf or nan)", "{D}/lin.csv"},
+    {"linearize", "--compare --out /dev/full", NULL, 1, "linearize: /dev/full: write failed: No space left on device", NULL},
+    {"linearize", "--compare --out {D}/{L}", NULL, 2, "linearize: {D}/*: path too long", NULL},
     {"linearize", "--bogus", NULL, 2, "linearize: unknown option '--bogus'", NULL},
     {"linearize", "--situation", NULL, 2, "linearize: *option '--situation'", NULL},
     // ---- sensitivity (when built) ----
@@ -275,6 +310,10 @@ static const bad_case bad_cases[] = {
     {"sensitivity", "--threads 10000 --out {D}/sens", NULL, 2, "sensitivity: --threads: 10000 is out of range", "{D}/sens"},
     {"sensitivity", "--samples 4 --threads 1 --out {F}/sens", "a regular file", 2, "sensitivity: {F}/sens: ", NULL},
     {"sensitivity", "--bogus", NULL, 2, "sensitivity: unknown option '--bogus'", NULL},
+    {"sensitivity", "--seed {_}-1 " SENS, NULL, 2, "sensitivity: --seed: ' -1' is not a whole number below 2^64", "{D}/sens"},
+    {"sensitivity", "--samples {_}4 --out {D}/sens", NULL, 2, "sensitivity: --samples: ' 4' is not a whole number", "{D}/sens"},
+    {"sensitivity", "--samples 4 --threads 1 --out {D}/{L}", NULL, 2, "sensitivity: {D}/*: path too long: * bytes, over the system's limit of 4095 (PATH_MAX)", NULL},
+    {"sensitivity", "--samples 4 --threads 1 --out {D}/{N}", NULL, 2, "sensitivity: {D}/{N}: a name in the path is too long: 300 bytes", NULL},
     {"sensitivity", "--out", NULL, 2, "sensitivity: *option '--out'", NULL},
 };
 
@@ -411,7 +450,17 @@ static void setup_once(void)
 
 /* ---- the case machinery ---- */
 
-/* Replaces every {F} {D} {P} {T} {S} {R} of in. */
+/* A name of n bytes (n < 8192), "aaa...", for the path-limit rows. */
+static const char *long_name(size_t n)
+{
+    static char name[2][8192];
+    char *b = name[n == 300];
+    memset(b, 'a', n);
+    b[n] = '\0';
+    return b;
+}
+
+/* Replaces every {F} {D} {P} {T} {S} {R} {L} {N} of in ({_} stays, for split_args). */
 static void expand(char *out, size_t len, const char *in, const char *file, const char *dir)
 {
     size_t n = 0;
@@ -426,6 +475,8 @@ static void expand(char *out, size_t len, const char *in, const char *file, cons
             case 'T': sub = fx_tabular; break;
             case 'S': sub = fx_schedules; break;
             case 'R': sub = fx_run; break;
+            case 'L': sub = long_name(5000); break;
+            case 'N': sub = long_name(300); break;
             default: break;
             }
         }
@@ -678,12 +729,16 @@ static const char *check_stderr(const char *tool, const char *err, const char *w
     return found ? NULL : "the error line does not contain the expected text";
 }
 
-/* Splits expanded args on spaces into argv (after argv[0]); "''" is an empty argument. */
+/* Splits expanded args on spaces into argv (after argv[0]); "''" is an empty argument, and {_}
+ * inside an argument is a space. */
 static int split_args(char *args, char **argv, int max)
 {
     int n = 0;
-    for (char *tok = strtok(args, " "); tok && n < max; tok = strtok(NULL, " "))
+    for (char *tok = strtok(args, " "); tok && n < max; tok = strtok(NULL, " ")) {
+        for (char *sp; (sp = strstr(tok, "{_}"));)
+            memmove(sp, " ", 1), memmove(sp + 1, sp + 3, strlen(sp + 3) + 1);
         argv[n++] = strcmp(tok, "''") == 0 ? (char *)"" : tok;
+    }
     argv[n] = NULL;
     return n;
 }
