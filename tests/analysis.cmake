@@ -18,6 +18,7 @@ rg_cmocka(test_analysis_sens SOURCES test_analysis_sens.c TESTS
   sensitivity_rows_reject_missing_column
   sensitivity_rows_reject_non_number
   sensitivity_run_same_for_any_thread_count
+  sensitivity_nonfinite_flight_is_not_a_height
 )
 rg_cmocka(test_analysis_tools SOURCES test_analysis_tools.c TESTS
   sensitivity_tool_threads_byte_identical

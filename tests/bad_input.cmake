@@ -13,6 +13,8 @@ rg_cmocka(test_bad_input SOURCES test_bad_input.c TESTS
   simulate_nonfinite_flight_reports_the_event_without_inf_or_nan
   simulate_infinite_acceleration_prints_no_inf
   simulate_gimbal_lock_is_reported_without_inf_or_nan
+  json_outputs_parse_strictly_when_numbers_overflow
+  sensitivity_write_failure_names_the_reason_and_leaves_no_file
 )
 # The tests run the tools themselves (linearize and sensitivity when they are built).
 foreach(_rg_tool simulate train evaluate bench linearize sensitivity)

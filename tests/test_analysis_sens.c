@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "runner.h"
+#include "testutil.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
@@ -143,7 +144,26 @@ static void sensitivity_run_same_for_any_thread_count(void **state)
     rg_model_free(m);
 }
 
+/* A sensitivity flight whose state stops being finite has no height: NaN, not 0. */
+static void sensitivity_nonfinite_flight_is_not_a_height(void **state)
+{
+    (void)state;
+    rg_model *m = tu_load_model("builtin:sensitivity");
+    rg_sens *s;
+    char err[RG_ERRLEN];
+    assert_int_equal(rg_sens_create(m, &s, err, sizeof err), 0);
+    double v[RG_SENS_NPARAM];
+    rg_sens_nominal(s, v);
+    assert_true(isfinite(rg_sens_max_height(s, v)));
+    v[RG_SENS_M] = 1e-300; // then 20 kN give an acceleration that overflows
+    v[RG_SENS_FMLD] = 1e300;
+    assert_true(isnan(rg_sens_max_height(s, v)));
+    rg_sens_free(s);
+    rg_model_free(m);
+}
+
 static const struct CMUnitTest tests[] = {
+    cmocka_unit_test(sensitivity_nonfinite_flight_is_not_a_height),
     cmocka_unit_test(sensitivity_paper_table_rows),
     cmocka_unit_test(sensitivity_config_rejects_unknown_parameter),
     cmocka_unit_test(sensitivity_rows_reject_missing_column),

@@ -45,6 +45,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "jsonutil.h"
 #include "testutil.h"
 #include "data/config_error_cases.h"
 #include "rocketgym/rocketgym.h"
@@ -1125,6 +1126,154 @@ static void simulate_gimbal_lock_is_reported_without_inf_or_nan(void **state)
     tu_result_free(&r);
 }
 
+/* ---- strict JSON out, whatever the numbers ---- */
+
+/* Fails unless text is one strict JSON value: rg_jparse refuses NaN, Infinity, inf, nan, numbers
+ * that are not JSON numbers (0123, 5.) and duplicate keys. Returns the tree (caller frees). */
+static cJSON *strict_json(const char *text, const char *what)
+{
+    char err[RG_ERRLEN];
+    rg_jctx ctx = {what, err, sizeof err};
+    cJSON *root = NULL;
+    if (!text || rg_jparse(&ctx, text, strlen(text), &root) != 0)
+        fail_msg("%s is not strict JSON: %s\n%.600s", what, text ? err : "(missing)", text ? text : "");
+    return root;
+}
+
+/* Runs tool with args (split on spaces, {D} not expanded); fails unless it exits 0. */
+static tu_result run_ok(const char *tool, const char *args)
+{
+    char bin[1200], copy[8192], *argv[64];
+    tool_path(bin, sizeof bin, tool);
+    snprintf(copy, sizeof copy, "%s", args);
+    argv[0] = bin;
+    split_args(copy, argv + 1, 60);
+    tu_result r = run_tool(argv);
+    if (r.status != 0)
+        fail_msg("%s %s: status %d: %s", tool, args, r.status, r.err);
+    return r;
+}
+
+/* The null a non-finite value becomes, at key of obj. */
+static void assert_null_at(const cJSON *obj, const char *key)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
+    if (!cJSON_IsNull(v))
+        fail_msg("'%s' is not null (a value that is not finite)", key);
+}
+
+/* Every --json output and every JSON file the tools write parses with a strict parser, also when
+ * finite inputs overflow: a non-finite value is null, never inf or nan. */
+static void json_outputs_parse_strictly_when_numbers_overflow(void **state)
+{
+    (void)state;
+    setup_once();
+    char dir[1300], path[1400], args[4096];
+    snprintf(dir, sizeof dir, "%s/strict-json", work);
+    mkdir(dir, 0777);
+    // simulate: a state that overflows (1e300 N on 1e-300 kg), and a mass whose nominal, the
+    // uniform's midpoint, overflowed as 0.5 * (a + b).
+    snprintf(path, sizeof path, "%s/infinite.json", dir);
+    tu_write_file(path, infinite_config, strlen(infinite_config));
+    snprintf(args, sizeof args, "--config %s --engines M1D --json", path);
+    tu_result r = run_ok("simulate", args);
+    cJSON_Delete(strict_json(r.out, "simulate --json (infinite acceleration)"));
+    tu_result_free(&r);
+    static const char big_m1d[] =
+        "{\"rocket\": {\"mass\": 1e-3, \"height\": 10, \"inertia_transverse\": 1000, \"inertia_axial\": 1000},\n"
+        " \"gravity\": 9.81,\n"
+        " \"engines\": [{\"name\": \"M1D\", \"force\": [1.7e308, 0, 0], \"position\": [-5, 0, 0], \"always_on\": true}],\n"
+        " \"sim\": {\"dt\": 0.1, \"duration\": 1}, \"ground\": false}\n";
+    snprintf(path, sizeof path, "%s/big.json", dir);
+    tu_write_file(path, big_m1d, strlen(big_m1d));
+    snprintf(args, sizeof args, "--config %s --engines M1D --json", path);
+    r = run_ok("simulate", args);
+    cJSON *j = strict_json(r.out, "simulate --json (1.7e308 N on 1 g)");
+    assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(j, "event")), "nonfinite");
+    cJSON_Delete(j);
+    tu_result_free(&r);
+    config_error_case c = {"strict", "\"mass\": 2513.74=>\"mass\": {\"uniform\": [1e308, 1.7e308]}", ""};
+    char *text;
+    size_t len;
+    assert_int_equal(config_error_text(&c, &text, &len), CONFIG_TEXT);
+    snprintf(path, sizeof path, "%s/uniform.json", dir);
+    tu_write_file(path, text, len);
+    free(text);
+    snprintf(args, sizeof args, "--config %s --situation 1 --json", path);
+    r = run_ok("simulate", args);
+    cJSON_Delete(strict_json(r.out, "simulate --json (uniform mass [1e308, 1.7e308])"));
+    tu_result_free(&r);
+    // evaluate: a gravity triangular(-1e308, 0, 1e308), whose samples were -inf; the heights
+    // bound (from g) overflows, and its mean is null.
+    char *takeoff = strdup(rg_builtin_config("takeoff"));
+    const char *g = "\"gravity\": {\"choice\": [9.81, 3.71, 1.62]";
+    char *at = strstr(takeoff, g);
+    assert_non_null(at);
+    size_t cap = strlen(takeoff) + 64;
+    char *gtext = malloc(cap);
+    int n = snprintf(gtext, cap, "%.*s\"gravity\": {\"triangular\": [-1e308, 0, 1e308]%s", (int)(at - takeoff),
+                     takeoff, at + strlen(g));
+    assert_true(n > 0 && (size_t)n < cap);
+    free(takeoff);
+    snprintf(path, sizeof path, "%s/gravity.json", dir);
+    tu_write_file(path, gtext, (size_t)n);
+    free(gtext);
+    snprintf(args, sizeof args, "--config %s --baseline pd --episodes 3 --json", path);
+    r = run_ok("evaluate", args);
+    j = strict_json(r.out, "evaluate --json (gravity triangular(-1e308, 0, 1e308))");
+    assert_null_at(j, "mean_bound");
+    cJSON_Delete(j);
+    tu_result_free(&r);
+    // The other --json outputs, and the files train writes.
+    r = run_ok("bench", "--steps 1000 --envs 8 --json");
+    cJSON_Delete(strict_json(r.out, "bench --json"));
+    tu_result_free(&r);
+    if (tool_exists("linearize")) {
+        r = run_ok("linearize", "--json");
+        cJSON_Delete(strict_json(r.out, "linearize --json"));
+        tu_result_free(&r);
+    }
+    static const char *const files[] = {"policy.json", "schedules.json", "summary.json"};
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
+        snprintf(path, sizeof path, "%s/%s", fx_run, files[i]);
+        char *t = tu_read_file(path, NULL);
+        cJSON_Delete(strict_json(t, path));
+        free(t);
+    }
+}
+
+/* sensitivity's files come all or none: a write that fails (histograms.csv a link to /dev/full)
+ * names the file and the system's reason, and removes samples.csv, written just before. */
+static void sensitivity_write_failure_names_the_reason_and_leaves_no_file(void **state)
+{
+    (void)state;
+    setup_once();
+    if (!tool_exists("sensitivity"))
+        skip();
+    char dir[1300], link[1400], args[2048];
+    snprintf(dir, sizeof dir, "%s/sens-full", work);
+    assert_int_equal(mkdir(dir, 0777), 0);
+    snprintf(link, sizeof link, "%s/histograms.csv", dir);
+    assert_int_equal(symlink("/dev/full", link), 0);
+    snprintf(args, sizeof args, "--samples 4 --threads 1 --out %s", dir);
+    char bin[1200], *argv[16];
+    tool_path(bin, sizeof bin, "sensitivity");
+    argv[0] = bin;
+    split_args(args, argv + 1, 12);
+    tu_result r = run_tool(argv);
+    assert_int_equal(r.signal, 0);
+    assert_int_equal(r.status, 1);
+    char want[1500];
+    snprintf(want, sizeof want, "sensitivity: %s: write failed: No space left on device", link);
+    if (!strstr(r.err, want))
+        fail_msg("expected '%s', got '%s'", want, r.err);
+    assert_int_equal(tu_dir_entries(dir), 1); // only the link
+    struct stat st;
+    assert_int_equal(lstat(link, &st), 0);
+    assert_true(S_ISLNK(st.st_mode));
+    tu_result_free(&r);
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(bad_input_simulate),
     cmocka_unit_test(bad_input_train),
@@ -1138,6 +1287,8 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(simulate_nonfinite_flight_reports_the_event_without_inf_or_nan),
     cmocka_unit_test(simulate_infinite_acceleration_prints_no_inf),
     cmocka_unit_test(simulate_gimbal_lock_is_reported_without_inf_or_nan),
+    cmocka_unit_test(json_outputs_parse_strictly_when_numbers_overflow),
+    cmocka_unit_test(sensitivity_write_failure_names_the_reason_and_leaves_no_file),
 };
 
 RG_TEST_MAIN(tests)
