@@ -1203,7 +1203,7 @@ static void json_outputs_parse_strictly_when_numbers_overflow(void **state)
     r = run_ok("simulate", args);
     cJSON_Delete(strict_json(r.out, "simulate --json (uniform mass [1e308, 1.7e308])"));
     tu_result_free(&r);
-    // evaluate: a gravity triangular(-1e308, 0, 1e308), whose samples were -inf; the heights
+    // evaluate: a gravity triangular(-1e308, 0, 1e308), whose samples were -inf; the
     // bound (from g) overflows, and its mean is null.
     char *takeoff = strdup(rg_builtin_config("takeoff"));
     const char *g = "\"gravity\": {\"choice\": [9.81, 3.71, 1.62]";

@@ -467,7 +467,132 @@ static void sampling_is_reproducible_and_fixed_values_stay_fixed(void **state)
     rg_model_free(m);
 }
 
+/* ---- overflow-safe distributions and strict numbers ---- */
+
+/* builtin:paper with "gravity": 9.81 replaced by value (a number or a distribution). */
+static char *paper_with_gravity(const char *value)
+{
+    char spec[256], *text;
+    size_t n;
+    snprintf(spec, sizeof spec, "\"gravity\": 9.81=>\"gravity\": %s", value);
+    config_error_case c = {"gravity", spec, ""};
+    if (config_error_text(&c, &text, &n) != CONFIG_TEXT)
+        fail_msg("no gravity in the base config");
+    return text;
+}
+
+/* Huge but finite ranges: the uniform's midpoint (once 0.5 * (a + b) = inf) and every sample of
+ * a triangular whose width overflows (once -inf every time) are finite and within the range,
+ * while ordinary ranges still sample bit-identically to the textbook expressions. */
+static void distributions_over_huge_finite_ranges_give_finite_values(void **state)
+{
+    (void)state;
+    char *text = paper_with_gravity("{\"uniform\": [1e308, 1.7e308]}");
+    rg_model *m = parse_ok(text);
+    free(text);
+    rg_params p;
+    rg_model_nominal(m, &p);
+    assert_true(p.gravity == 1.35e308);
+    rg_rng rng;
+    rg_rng_seed(&rng, 5);
+    for (int i = 0; i < 10000; i++) {
+        rg_model_sample(m, &rng, &p);
+        if (!(p.gravity >= 1e308 && p.gravity <= 1.7e308))
+            fail_msg("uniform [1e308, 1.7e308] sampled %.17g", p.gravity);
+    }
+    rg_model_free(m);
+    static const char *const wide[] = {"{\"triangular\": [-1e308, 0, 1e308]}", "{\"triangular\": [-1.7e308, 1e308, 1.7e308]}",
+                                       "{\"triangular\": [1e200, 1e300, 1.7e308]}", "{\"uniform\": [-1.7e308, 1.7e308]}"};
+    for (size_t k = 0; k < sizeof wide / sizeof wide[0]; k++) {
+        text = paper_with_gravity(wide[k]);
+        m = parse_ok(text);
+        free(text);
+        rg_model_nominal(m, &p);
+        assert_true(isfinite(p.gravity));
+        double lo = INFINITY, hi = -INFINITY;
+        for (int i = 0; i < 10000; i++) {
+            rg_model_sample(m, &rng, &p);
+            if (!isfinite(p.gravity))
+                fail_msg("%s sampled %.17g", wide[k], p.gravity);
+            lo = fmin(lo, p.gravity);
+            hi = fmax(hi, p.gravity);
+        }
+        if (!(lo < hi))
+            fail_msg("%s: every sample is %.17g", wide[k], lo);
+        rg_model_free(m);
+    }
+    // An ordinary range: the values of a + (b - a) u and of the triangular inverse CDF, exactly.
+    text = paper_with_gravity("{\"triangular\": [1, 2, 5]}");
+    m = parse_ok(text);
+    free(text);
+    rg_rng ref; // gravity is the config's one distribution: one uniform per sample
+    rg_rng_seed(&rng, 11);
+    rg_rng_seed(&ref, 11);
+    for (int i = 0; i < 1000; i++) {
+        rg_model_sample(m, &rng, &p);
+        double u = rg_rng_uniform(&ref), w = 4.0;
+        double want = u * w < 1.0 ? 1.0 + sqrt(u * w * 1.0) : 5.0 - sqrt((1.0 - u) * w * 3.0);
+        if (memcmp(&p.gravity, &want, sizeof want) != 0)
+            fail_msg("triangular(1, 2, 5) sample %d: %.17g, the inverse CDF gives %.17g", i, p.gravity, want);
+    }
+    rg_model_free(m);
+}
+
+/* A normal whose reach (|mean| + 9 std: Box-Muller stays within 8.6 std) overflows is refused. */
+static void normal_that_can_draw_past_the_largest_double_is_refused(void **state)
+{
+    (void)state;
+    static const char *const bad[] = {"{\"normal\": [0, 1e308]}", "{\"normal\": [1.7e308, 1e307]}",
+                                      "{\"normal\": [-1e308, 1e307]}"};
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        char *text = paper_with_gravity(bad[k]), err[RG_ERRLEN];
+        rg_model *m = NULL;
+        int rc = rg_model_parse(text, strlen(text), "n.json", &m, err, sizeof err);
+        free(text);
+        assert_int_equal(rc, RG_ECONFIG);
+        if (!strstr(err, "n.json: gravity.normal: mean") || !strstr(err, "can draw values beyond the largest double"))
+            fail_msg("%s: %s", bad[k], err);
+    }
+    char *text = paper_with_gravity("{\"normal\": [0, 1e306]}");
+    rg_model *m = parse_ok(text);
+    free(text);
+    rg_model_free(m);
+}
+
+/* Config numbers are JSON numbers (RFC 8259): cJSON alone would read these with strtod. */
+static void config_numbers_must_be_json_numbers(void **state)
+{
+    (void)state;
+    static const char *const bad[] = {"0123", "5.", "1.e5", "-01", "00", ".5", "+1", "1e", "1e+", "-", "0x10", "1.5.2", "--1"};
+    static const char *const good[] = {"0", "-0", "9.81", "1e5", "1E+5", "1.5e-3", "-0.0", "10", "1.7976931348623157e308"};
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        char *text = paper_with_gravity(bad[k]), err[RG_ERRLEN];
+        rg_model *m = NULL;
+        int rc = rg_model_parse(text, strlen(text), "n.json", &m, err, sizeof err);
+        free(text);
+        if (rc != RG_EPARSE)
+            fail_msg("gravity %s: accepted (%d: %s)", bad[k], rc, rc ? err : "");
+        if (strncmp(err, "n.json: line 4 column ", 22) != 0)
+            fail_msg("gravity %s: %s", bad[k], err);
+    }
+    for (size_t k = 0; k < sizeof good / sizeof good[0]; k++) {
+        char *text = paper_with_gravity(good[k]);
+        rg_model_free(parse_ok(text));
+        free(text);
+    }
+    // Inside strings, anything goes.
+    config_error_case c = {"d", "\"paper rocket\"=>\"0123 and 5. and 1.e5\"", ""};
+    char *text;
+    size_t n;
+    assert_int_equal(config_error_text(&c, &text, &n), CONFIG_TEXT);
+    rg_model_free(parse_ok(text));
+    free(text);
+}
+
 static const struct CMUnitTest tests[] = {
+    cmocka_unit_test(distributions_over_huge_finite_ranges_give_finite_values),
+    cmocka_unit_test(normal_that_can_draw_past_the_largest_double_is_refused),
+    cmocka_unit_test(config_numbers_must_be_json_numbers),
     cmocka_unit_test(config_error_table_base_is_valid),
     cmocka_unit_test(config_errors_name_the_file_and_the_key),
     cmocka_unit_test(config_errors_from_text_use_the_given_name),
