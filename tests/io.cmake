@@ -1,0 +1,14 @@
+# Durable writes (env/io.c): regular files, symbolic links, devices, FIFOs, path limits, full disks.
+rg_cmocka(test_io SOURCES test_io.c TESTS
+  ofile_replaces_a_regular_file_atomically_leaving_no_temporary
+  ofile_through_a_symlink_writes_the_target_and_keeps_the_link
+  ofile_refuses_a_dangling_symlink_and_creates_nothing
+  ofile_refuses_a_directory
+  ofile_writes_dev_null_in_place_and_leaves_the_device_node
+  ofile_reports_enospc_on_dev_full_plain_and_gzip
+  ofile_writes_a_fifo_directly
+  path_check_refuses_paths_over_path_max_and_names_over_name_max
+  mkdirs_refuses_an_overlong_path_before_creating_anything
+  long_path_messages_keep_their_reason
+  full_filesystem_keeps_the_old_file_and_names_enospc
+)
