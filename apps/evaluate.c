@@ -352,9 +352,11 @@ int main(int argc, char **argv)
         // Closed loop: the run's policy beside the schedules, else the PD law.
         char beside[4096];
         const char *slash = strrchr(schedule_path, '/');
-        snprintf(beside, sizeof beside, "%.*spolicy.json", slash ? (int)(slash - schedule_path + 1) : 0, schedule_path);
-        struct stat sb;
-        if (stat(beside, &sb) != 0 || rg_policy_load(beside, mm, &closed, err, sizeof err))
+        int blen = snprintf(beside, sizeof beside, "%.*spolicy.json", slash ? (int)(slash - schedule_path + 1) : 0,
+                            schedule_path);
+        struct stat sb; // a path too long to hold is no policy beside (never a truncated name)
+        if (blen < 0 || (size_t)blen >= sizeof beside || stat(beside, &sb) != 0 ||
+            rg_policy_load(beside, mm, &closed, err, sizeof err))
             rg_policy_baseline(mm, "pd", &closed, NULL, 0);
         if ((rc = eval_stats(p, mm, (int)episodes, seed, (int)threads, &st))) {
             cli_error(TOOL, "evaluation failed: %s", rg_strerror(rc));

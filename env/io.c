@@ -34,13 +34,28 @@ struct rg_ofile {
     char buf[RG_OFILE_BUF];
 };
 
-static int fail(char *err, size_t errlen, int code, const char *path, const char *what, int e)
+/* Writes "path: " and the formatted reason into err (path shown by rg_msg_path, so the reason
+ * always fits an RG_ERRLEN buffer); returns code. */
+static int failf(char *err, size_t errlen, int code, const char *path, const char *fmt, ...)
+    __attribute__((format(printf, 5, 6)));
+static int failf(char *err, size_t errlen, int code, const char *path, const char *fmt, ...)
 {
     char shown[RG_MSG_PATH_MAX + 4];
-    if (err && errlen)
-        snprintf(err, errlen, "%s: %s%s%s", rg_msg_path(shown, sizeof shown, path), what, e ? ": " : "",
-                 e ? strerror(e) : "");
+    if (!err || !errlen)
+        return code;
+    int n = snprintf(err, errlen, "%s: ", rg_msg_path(shown, sizeof shown, path));
+    if (n >= 0 && (size_t)n < errlen) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(err + n, errlen - (size_t)n, fmt, ap);
+        va_end(ap);
+    }
     return code;
+}
+
+static int fail(char *err, size_t errlen, int code, const char *path, const char *what, int e)
+{
+    return failf(err, errlen, code, path, "%s%s%s", what, e ? ": " : "", e ? strerror(e) : "");
 }
 
 static int ends_with(const char *s, const char *suffix)
@@ -55,23 +70,19 @@ int rg_path_check(const char *path, const char *file, char *err, size_t errlen)
         return fail(err, errlen, RG_EINVAL, "<output>", "no output path", 0);
     // A file is written through "NAME.tmp.XXXXXX" beside it; a directory is made as it is.
     size_t extra = file ? RG_TMP_SUFFIX_LEN : 0, plen = strlen(path), flen = file ? strlen(file) : 0;
-    char msg[200];
-    if (plen + flen + extra > PATH_MAX - 1) {
-        snprintf(msg, sizeof msg, "path too long: %zu bytes%s%s%s, over the system's limit of %d (PATH_MAX)",
-                 plen + flen + extra, file ? " with " : "", file && *file ? file : "",
-                 file ? (*file ? " and its temporary name" : "its temporary name") : "", PATH_MAX - 1);
-        return fail(err, errlen, RG_ELIMIT, path, msg, 0);
-    }
+    if (plen + flen + extra > PATH_MAX - 1)
+        return failf(err, errlen, RG_ELIMIT, path, "path too long: %zu bytes%s%s%s, over the system's limit of %d (PATH_MAX)",
+                     plen + flen + extra, file ? " with " : "", file && *file ? file : "",
+                     file ? (*file ? " and its temporary name" : "its temporary name") : "", PATH_MAX - 1);
     for (size_t i = 0, n; i < plen + flen; i += n + 1) {
         n = 0; // the component at i of path followed by file
         while (i + n < plen + flen && (i + n < plen ? path[i + n] : file[i + n - plen]) != '/')
             n++;
         size_t len = n + (i + n == plen + flen ? extra : 0);
-        if (len > NAME_MAX) {
-            snprintf(msg, sizeof msg, "a name in the path is too long: %zu bytes%s, over the system's limit of %d (NAME_MAX)",
-                     len, extra && i + n == plen + flen ? " with its temporary file's suffix" : "", NAME_MAX);
-            return fail(err, errlen, RG_ELIMIT, path, msg, 0);
-        }
+        if (len > NAME_MAX)
+            return failf(err, errlen, RG_ELIMIT, path,
+                         "a name in the path is too long: %zu bytes%s, over the system's limit of %d (NAME_MAX)", len,
+                         extra && i + n == plen + flen ? " with its temporary file's suffix" : "", NAME_MAX);
     }
     return RG_OK;
 }
