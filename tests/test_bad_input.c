@@ -1171,8 +1171,8 @@ static void json_outputs_parse_strictly_when_numbers_overflow(void **state)
     char dir[1300], path[1400], args[4096];
     snprintf(dir, sizeof dir, "%s/strict-json", work);
     mkdir(dir, 0777);
-    // simulate: a state that overflows (1e300 N on 1e-300 kg), and a mass whose nominal, the
-    // uniform's midpoint, overflowed as 0.5 * (a + b).
+    // simulate: a state that overflows (1e300 N on 1e-300 kg), and a start altitude whose
+    // nominal, the uniform's midpoint, overflowed as 0.5 * (a + b) (once printed as inf).
     snprintf(path, sizeof path, "%s/infinite.json", dir);
     tu_write_file(path, infinite_config, strlen(infinite_config));
     snprintf(args, sizeof args, "--config %s --engines M1D --json", path);
@@ -1192,7 +1192,7 @@ static void json_outputs_parse_strictly_when_numbers_overflow(void **state)
     assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(j, "event")), "nonfinite");
     cJSON_Delete(j);
     tu_result_free(&r);
-    config_error_case c = {"strict", "\"mass\": 2513.74=>\"mass\": {\"uniform\": [1e308, 1.7e308]}", ""};
+    config_error_case c = {"strict", "{\"x\": 0,=>{\"x\": {\"uniform\": [1e308, 1.7e308]},", ""};
     char *text;
     size_t len;
     assert_int_equal(config_error_text(&c, &text, &len), CONFIG_TEXT);
@@ -1201,7 +1201,9 @@ static void json_outputs_parse_strictly_when_numbers_overflow(void **state)
     free(text);
     snprintf(args, sizeof args, "--config %s --situation 1 --json", path);
     r = run_ok("simulate", args);
-    cJSON_Delete(strict_json(r.out, "simulate --json (uniform mass [1e308, 1.7e308])"));
+    j = strict_json(r.out, "simulate --json (initial x uniform [1e308, 1.7e308])");
+    assert_true(cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(j, "max_altitude")) == 1.35e308);
+    cJSON_Delete(j);
     tu_result_free(&r);
     // evaluate: a gravity triangular(-1e308, 0, 1e308), whose samples were -inf; the
     // bound (from g) overflows, and its mean is null.
