@@ -115,21 +115,17 @@ static void print_json(const rg_eval_stats *s)
     printf("}\n");
 }
 
-/* Flies episode 0 of the evaluation seeds with p and writes it as simulate's CSV. */
-static int write_trajectory(const rg_policy *p, const rg_model *m, uint64_t seed, const char *path)
+/* Flies episode 0 of the evaluation seeds with p and writes it as simulate's CSV into f, opened
+ * before any work (path names it in notes); commits or aborts f. */
+static int write_trajectory(const rg_policy *p, const rg_model *m, uint64_t seed, rg_ofile *f, const char *path)
 {
     char err[RG_ERRLEN], names[RG_MAX_ENGINES * (RG_MAX_NAME + 1) + 8];
     rg_env *env;
-    rg_ofile *f;
     float obs[64];
     if (rg_env_create(m, &env, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
+        rg_ofile_abort(f);
         return RG_EXIT_FAIL;
-    }
-    if (rg_ofile_open(path, -1, &f, err, sizeof err)) {
-        cli_error(TOOL, "%s", err);
-        rg_env_free(env);
-        return RG_EXIT_USAGE;
     }
     uint64_t key = rg_eval_seed(seed, 0);
     rg_info info;
@@ -303,16 +299,17 @@ int main(int argc, char **argv)
     if (use_mpi && cli_mpi_start(TOOL, &argc, &argv, &mpi))
         return RG_EXIT_USAGE;
     const int root = mpi.comm.rank == 0;
-    if (traj && root) { // an unwritable --trajectory-out is refused before any work
-        rg_ofile *probe;
-        if (rg_ofile_open(traj, -1, &probe, err, sizeof err)) {
-            cli_error(TOOL, "%s", err);
-            return cli_mpi_exit(&mpi, RG_EXIT_USAGE);
-        }
-        rg_ofile_abort(probe);
-    }
-    if (config && !(m = cli_model(TOOL, config, "takeoff")))
+    // An unwritable --trajectory-out is refused before any work; the file opened here is the one
+    // written at the end (opened once: a FIFO's reader sees one stream).
+    rg_ofile *traj_f = NULL;
+    if (traj && root && rg_ofile_open(traj, -1, &traj_f, err, sizeof err)) {
+        cli_error(TOOL, "%s", err);
         return cli_mpi_exit(&mpi, RG_EXIT_USAGE);
+    }
+    if (config && !(m = cli_model(TOOL, config, "takeoff"))) {
+        rg_ofile_abort(traj_f);
+        return cli_mpi_exit(&mpi, RG_EXIT_USAGE);
+    }
     if (policy_path) {
         if ((rc = rg_policy_load(policy_path, m, &p, err, sizeof err))) {
             cli_error(TOOL, "%s", err);
@@ -396,9 +393,12 @@ int main(int argc, char **argv)
         }
         status = RG_EXIT_OK;
     }
-    if (traj && status == RG_EXIT_OK && root)
-        status = write_trajectory(p, mm, seed, traj);
+    if (traj_f && status == RG_EXIT_OK) {
+        status = write_trajectory(p, mm, seed, traj_f, traj);
+        traj_f = NULL; // committed or aborted there
+    }
 done:
+    rg_ofile_abort(traj_f);
     rg_policy_free(p);
     rg_policy_free(closed);
     rg_model_free(m);

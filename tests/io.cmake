@@ -11,4 +11,6 @@ rg_cmocka(test_io SOURCES test_io.c TESTS
   mkdirs_refuses_an_overlong_path_before_creating_anything
   long_path_messages_keep_their_reason
   full_filesystem_keeps_the_old_file_and_names_enospc
+  evaluate_trajectory_to_a_fifo_is_one_stream
 )
+add_dependencies(test_io evaluate)

@@ -11,7 +11,9 @@
 #include <string.h>
 #include <sys/mount.h>
 #include <sys/stat.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "testutil.h"
@@ -334,6 +336,61 @@ static void full_filesystem_keeps_the_old_file_and_names_enospc(void **state)
     assert_int_equal(entries, 1);
 }
 
+/* evaluate --trajectory-out a FIFO: opened once, before the work (the unwritable-output check),
+ * and written at the end through that same opening, so the reader sees one whole CSV and the
+ * tool does not wait for a second reader. */
+static void evaluate_trajectory_to_a_fifo_is_one_stream(void **state)
+{
+    (void)state;
+    setup_work("io-evaluate-fifo");
+    char fifo[1200], copy[1200], capture[1200], bin[1200];
+    snprintf(fifo, sizeof fifo, "%s/pipe", work);
+    snprintf(copy, sizeof copy, "%s/copy.csv", work);
+    snprintf(capture, sizeof capture, "%s/run", work);
+    snprintf(bin, sizeof bin, "%s/evaluate", RG_BIN_DIR);
+    assert_int_equal(mkfifo(fifo, 0644), 0);
+    pid_t reader = fork();
+    assert_true(reader >= 0);
+    if (reader == 0) { // reads the FIFO to its end, once
+        alarm(60);
+        int in = open(fifo, O_RDONLY), out = open(copy, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        char buf[4096];
+        ssize_t n;
+        while (in >= 0 && out >= 0 && (n = read(in, buf, sizeof buf)) > 0)
+            if (write(out, buf, (size_t)n) != n)
+                _exit(2);
+        _exit(in >= 0 && out >= 0 ? 0 : 1);
+    }
+    const char *args[] = {"--baseline", "pd", "--episodes", "3", "--trajectory-out", fifo, NULL};
+    pid_t pid = tu_spawn(bin, args, capture);
+    // A second reader after 5 s unblocks a tool that wrongly opens the FIFO twice: it is then
+    // caught by the check below, not by the test's timeout.
+    int hung = 1;
+    for (int i = 0; i < 100 && hung; i++) { // WNOWAIT: tu_wait reaps it
+        siginfo_t info = {0};
+        hung = !(waitid(P_PID, (id_t)pid, &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid);
+        if (hung)
+            nanosleep(&(struct timespec){0, 50000000}, NULL);
+    }
+    if (hung) {
+        int fd = open(fifo, O_RDONLY | O_NONBLOCK);
+        if (fd >= 0)
+            close(fd);
+    }
+    tu_result r = tu_wait(pid, capture);
+    int rstatus;
+    waitpid(reader, &rstatus, 0);
+    assert_false(hung);
+    assert_int_equal(r.status, 0);
+    size_t len;
+    char *csv = tu_read_file(copy, &len);
+    assert_non_null(csv);
+    assert_true(strncmp(csv, "t,x,y,z,", 8) == 0 && len > 100 && csv[len - 1] == '\n');
+    free(csv);
+    tu_result_free(&r);
+    teardown_work();
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(ofile_replaces_a_regular_file_atomically_leaving_no_temporary),
     cmocka_unit_test(ofile_through_a_symlink_writes_the_target_and_keeps_the_link),
@@ -346,6 +403,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(mkdirs_refuses_an_overlong_path_before_creating_anything),
     cmocka_unit_test(long_path_messages_keep_their_reason),
     cmocka_unit_test(full_filesystem_keeps_the_old_file_and_names_enospc),
+    cmocka_unit_test(evaluate_trajectory_to_a_fifo_is_one_stream),
 };
 
 RG_TEST_MAIN(tests)
