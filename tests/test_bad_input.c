@@ -25,6 +25,9 @@
  *             "@choices:N"             builtin:paper with a gravity choice of N values
  *             "@segments:N:ENGINE"     a schedule of N segments firing ENGINE
  *             "@dir"                   a directory
+ *             "@link:TARGET"           a symbolic link to TARGET (rows write to /dev/full through
+ *                                      one, so that a tool that replaced what it writes would
+ *                                      replace the link, never the device node)
  *           "NAME|SPEC" names the file (default in.json); "SPEC;;NAME|SPEC" makes several.
  *   status  the exit status expected: the documented one. KNOWN_BUG(documented, actual) marks a
  *           reported deviation: the row passes with either, and the test prints "KNOWN BUG" and
@@ -146,8 +149,8 @@ static const bad_case bad_cases[] = {
     {"simulate", "--situation 1 --out {D}/{L}", NULL, 2, "simulate: {D}/*: path too long: * bytes with its temporary name, over the system's limit of 4095 (PATH_MAX)", NULL},
     {"simulate", "--situation 1 --out {D}/{N}/out.csv", NULL, 2, "simulate: {D}/{N}/out.csv: a name in the path is too long: 300 bytes, over the system's limit of 255 (NAME_MAX)", NULL},
     {"simulate", "--situation 1 --out {D}/{N}", NULL, 2, "a name in the path is too long: 311 bytes with its temporary file's suffix", NULL},
-    {"simulate", "--situation 1 --out /dev/full", NULL, 1, "simulate: /dev/full: write failed: No space left on device", NULL},
-    {"simulate", "--situation 1 --duration 100 --out /dev/full", NULL, 1, "simulate: /dev/full: write failed: No space left on device", NULL},
+    {"simulate", "--situation 1 --out {F}", "full|@link:/dev/full", 1, "simulate: {F}: write failed: No space left on device", NULL},
+    {"simulate", "--situation 1 --duration 100 --out {F}", "full|@link:/dev/full", 1, "simulate: {F}: write failed: No space left on device", NULL},
     {"simulate", "--situation {_}1", NULL, 2, "simulate: --situation: ' 1' is not a whole number", NULL},
     {"simulate", "--situation +1", NULL, 2, "simulate: --situation: '+1' is not a whole number", NULL},
     {"simulate", "--situation 1 --substeps 0x2", NULL, 2, "simulate: --substeps: '0x2' is not a whole number", NULL},
@@ -248,6 +251,8 @@ static const bad_case bad_cases[] = {
     {"evaluate", "--schedule {F} --episodes 5", "@schedules:\"version\":\t1=>\"version\":\t7", 2, "evaluate: {F}: version: version 7 is not supported", NULL},
     {"evaluate", "--schedule {F} --episodes 5", "@schedules:\"dt\":\t0.1=>\"dt\":\t0.2", 2, "evaluate: {F}: dt: recorded at dt 0.2, but the config steps at 0.1", NULL},
     {"evaluate", "--schedule {F} --episodes 5", "@schedules:\"seed\":\t\"=>\"seed\":\t\"-", 2, "evaluate: {F}: schedules[0].seed: expected a decimal seed string", NULL},
+    {"evaluate", "--schedule {F} --episodes 5", "@schedules:\"seed\":\t\"=>\"seed\":\t\" -", 2, "evaluate: {F}: schedules[0].seed: expected a decimal seed string", NULL},
+    {"evaluate", "--schedule {F} --episodes 5", "@schedules:\"seed\":\t\"=>\"seed\":\t\"+", 2, "evaluate: {F}: schedules[0].seed: expected a decimal seed string", NULL},
     {"evaluate", "--schedule {F} --episodes 5", "@schedules:\"config\":\t{=>\"configuration\":\t{", 2, "evaluate: {F}: config: missing the embedded config object", NULL},
     {"evaluate", "--schedule {F} --config builtin:paper --episodes 5", "@schedules", 2, "evaluate: {F}: schedules[0].segments[0].engines[*]: unknown engine", NULL},
     {"evaluate", "--schedule {F} --episodes 5", NULL, 2, "evaluate: {F}: cannot open: No such file or directory", NULL},
@@ -259,7 +264,7 @@ static const bad_case bad_cases[] = {
     {"evaluate", "--baseline pd --episodes 1e99", NULL, 2, "evaluate: --episodes: '1e99' is not a whole number", NULL},
     {"evaluate", "--baseline pd --episodes {_}5", NULL, 2, "evaluate: --episodes: ' 5' is not a whole number", NULL},
     {"evaluate", "--baseline pd --episodes 5 --seed {_}-1", NULL, 2, "evaluate: --seed: ' -1' is not a whole number below 2^64", NULL},
-    {"evaluate", "--baseline pd --episodes 5 --trajectory-out /dev/full", NULL, 1, "evaluate: /dev/full: write failed: No space left on device", NULL},
+    {"evaluate", "--baseline pd --episodes 5 --trajectory-out {F}", "full|@link:/dev/full", 1, "evaluate: {F}: write failed: No space left on device", NULL},
     {"evaluate", "--baseline pd --episodes 5 --trajectory-out {D}/{L}", NULL, 2, "evaluate: {D}/*: path too long", NULL},
     {"evaluate", "--baseline pd --threads 0", NULL, 2, "evaluate: --threads: 0 is out of range (1 to 256)", NULL},
     {"evaluate", "--baseline pd --threads 10000", NULL, 2, "evaluate: --threads: 10000 is out of range (1 to 256)", NULL},
@@ -296,7 +301,7 @@ static const bad_case bad_cases[] = {
     {"linearize", "--compare --out {F}/lin.csv", "a regular file", 2, "linearize: {F}/lin.csv: cannot create: Not a directory", NULL},
     {"linearize", "--input-scale nan " LIN, NULL, 2, "linearize: --input-scale: 'nan' is not a finite number", "{D}/lin.csv"},
     {"linearize", "--config {F} " LIN, "@base:" B_MASS "=>\"mass\": 1e-310", 2, "linearize: {F}: the linearization is not finite (inf or nan)", "{D}/lin.csv"},
-    {"linearize", "--compare --out /dev/full", NULL, 1, "linearize: /dev/full: write failed: No space left on device", NULL},
+    {"linearize", "--compare --out {F}", "full|@link:/dev/full", 1, "linearize: {F}: write failed: No space left on device", NULL},
     {"linearize", "--compare --out {D}/{L}", NULL, 2, "linearize: {D}/*: path too long", NULL},
     {"linearize", "--bogus", NULL, 2, "linearize: unknown option '--bogus'", NULL},
     {"linearize", "--situation", NULL, 2, "linearize: *option '--situation'", NULL},
@@ -533,7 +538,7 @@ static void sb_add(sbuf *b, const char *s, size_t k)
 static void sb_str(sbuf *b, const char *s) { sb_add(b, s, strlen(s)); }
 
 /* Builds the text of spec into *text (malloc'd). Returns 0, or 1 for "@dir", 2 for "@sparse"
- * (then *len is the size and *text NULL). */
+ * (then *len is the size and *text NULL), 3 for "@link" (*text the target). */
 static int make_text(const char *spec, char **text, size_t *len)
 {
     *text = NULL;
@@ -541,6 +546,10 @@ static int make_text(const char *spec, char **text, size_t *len)
     const char *fixture = NULL;
     if (strcmp(spec, "@dir") == 0)
         return 1;
+    if (strncmp(spec, "@link:", 6) == 0) {
+        *text = strdup(spec + 6);
+        return 3;
+    }
     if (strncmp(spec, "@sparse:", 8) == 0) {
         char *end;
         unsigned long long v = strtoull(spec + 8, &end, 10);
@@ -665,6 +674,9 @@ static size_t make_files(const char *spec, const char *dir, char *first, size_t 
         int kind = make_text(body, &text, &len);
         if (kind == 1) {
             assert_int_equal(mkdir(path, 0777), 0);
+        } else if (kind == 3) {
+            assert_int_equal(symlink(text, path), 0);
+            free(text);
         } else if (kind == 2) {
             int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
             assert_true(fd >= 0);

@@ -135,45 +135,66 @@ static void ofile_refuses_a_directory(void **state)
     teardown_work();
 }
 
-/* /dev/null is written in place: the node stays a character device, and no temporary file is
- * made in /dev (an unprivileged user could not make one). */
+/* A link in the work directory to dev: tests reach /dev/null and /dev/full through one, so that
+ * a library that replaced what it writes would replace the link, never the device node. */
+static void dev_link(char *buf, size_t len, const char *dev)
+{
+    snprintf(buf, len, "%s/%s", work, strrchr(dev, '/') + 1);
+    assert_int_equal(symlink(dev, buf), 0);
+}
+
+/* /dev/null is written in place: the node stays a character device, the link a link, and no
+ * temporary file is made in /dev (an unprivileged user could not make one). */
 static void ofile_writes_dev_null_in_place_and_leaves_the_device_node(void **state)
 {
     (void)state;
-    char err[RG_ERRLEN];
+    setup_work("io-null");
+    char link[1200], err[RG_ERRLEN];
+    dev_link(link, sizeof link, "/dev/null");
     struct stat before, after;
     assert_int_equal(stat("/dev/null", &before), 0);
-    assert_int_equal(write_text("/dev/null", 0, "discarded\n", err, sizeof err), 0);
-    assert_int_equal(write_text("/dev/null", 1, "discarded\n", err, sizeof err), 0);
+    assert_int_equal(write_text(link, 0, "discarded\n", err, sizeof err), 0);
+    assert_int_equal(write_text(link, 1, "discarded\n", err, sizeof err), 0);
+    assert_int_equal(lstat(link, &after), 0);
+    assert_true(S_ISLNK(after.st_mode));
     assert_int_equal(stat("/dev/null", &after), 0);
     assert_true(S_ISCHR(after.st_mode));
     assert_true(before.st_ino == after.st_ino && before.st_rdev == after.st_rdev);
     assert_no_temporary("/dev");
+    assert_int_equal(tu_dir_entries(work), 1);
+    teardown_work();
 }
 
-/* /dev/full fails as every Unix tool does: with ENOSPC, named. */
+/* /dev/full fails as every Unix tool does: with ENOSPC, named (by the path given). */
 static void ofile_reports_enospc_on_dev_full_plain_and_gzip(void **state)
 {
     (void)state;
-    char err[RG_ERRLEN];
+    setup_work("io-full-dev");
+    char link[1200], err[RG_ERRLEN], want[1300];
+    dev_link(link, sizeof link, "/dev/full");
+    snprintf(want, sizeof want, "%s: write failed: No space left on device", link);
     for (int gzip = 0; gzip <= 1; gzip++) {
-        assert_int_equal(write_text("/dev/full", gzip, "x\n", err, sizeof err), RG_EIO);
-        assert_string_equal(err, "/dev/full: write failed: No space left on device");
+        assert_int_equal(write_text(link, gzip, "x\n", err, sizeof err), RG_EIO);
+        assert_string_equal(err, want);
         // More than the buffer: the failure comes from a write, not the final flush.
         rg_ofile *f;
-        assert_int_equal(rg_ofile_open("/dev/full", gzip, &f, err, sizeof err), 0);
+        assert_int_equal(rg_ofile_open(link, gzip, &f, err, sizeof err), 0);
         static char block[1 << 16];
         memset(block, 'x', sizeof block);
         int failed = 0;
         for (int i = 0; i < 64 && !failed; i++) // gzip compresses repetition: many blocks
             failed = rg_ofile_write(f, block, sizeof block) != 0;
         assert_int_equal(rg_ofile_commit(f, err, sizeof err), RG_EIO);
-        assert_string_equal(err, "/dev/full: write failed: No space left on device");
+        assert_string_equal(err, want);
     }
     struct stat st;
+    assert_int_equal(lstat(link, &st), 0);
+    assert_true(S_ISLNK(st.st_mode));
     assert_int_equal(stat("/dev/full", &st), 0);
     assert_true(S_ISCHR(st.st_mode));
     assert_no_temporary("/dev");
+    assert_int_equal(tu_dir_entries(work), 1);
+    teardown_work();
 }
 
 static void ofile_writes_a_fifo_directly(void **state)
