@@ -59,7 +59,7 @@ static int parse_seed(const rg_jctx *ctx, const cJSON *e, const char *path, uint
     char *end;
     errno = 0;
     unsigned long long v = strtoull(text, &end, 10);
-    if (!*text || *end || *text == '-' || errno)
+    if (*text < '0' || *text > '9' || *end || errno) // digits only: strtoull takes " -1" as 2^64-1
         return rg_jfail(ctx, RG_ECONFIG, rg_jpath(sub, sizeof sub, path, "seed"), "expected a decimal seed string");
     *out = (uint64_t)v;
     return RG_OK;
