@@ -234,7 +234,9 @@ static int strict_numbers(const rg_jctx *ctx, const char *text, size_t len)
                 if (text[i] == '\\')
                     i++;
         } else if (c == '-' || (c >= '0' && c <= '9')) {
-            size_t n = strspn(text + i, "0123456789+-.eE");
+            size_t n = 0; // the token: text need not be NUL-terminated
+            while (i + n < len && strchr("0123456789+-.eE", text[i + n]) && text[i + n])
+                n++;
             if (!json_number(text + i, n)) {
                 int line, col;
                 line_col(text, i, &line, &col);
