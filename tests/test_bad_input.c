@@ -301,6 +301,8 @@ static const bad_case bad_cases[] = {
     {"linearize", "--compare --out {F}/lin.csv", "a regular file", 2, "linearize: {F}/lin.csv: cannot create: Not a directory", NULL},
     {"linearize", "--input-scale nan " LIN, NULL, 2, "linearize: --input-scale: 'nan' is not a finite number", "{D}/lin.csv"},
     {"linearize", "--config {F} " LIN, "@base:" B_MASS "=>\"mass\": 1e-310", 2, "linearize: {F}: the linearization is not finite (inf or nan)", "{D}/lin.csv"},
+    // Underflowing mass and forces: B held inf and the JSON printed it (exit 0).
+    {"linearize", "--config {F} --json", "{\"rocket\": {\"mass\": 1e-310, \"inertia_transverse\": 1e-310, \"inertia_axial\": 1e-310}, \"gravity\": 9.81, \"engines\": [{\"name\": \"M1D\", \"force\": [1e-10, 0, 0], \"position\": [-5, 0, 0], \"always_on\": true}, {\"name\": \"T1\", \"force\": [0, 1e-10, 0], \"position\": [5, 0, 0]}, {\"name\": \"T2\", \"force\": [0, 0, 1e-10], \"position\": [5, 0, 0]}], \"sim\": {\"dt\": 0.1, \"duration\": 15}}", 2, "linearize: {F}: the linearization is not finite (inf or nan)", NULL},
     {"linearize", "--compare --out {F}", "full|@link:/dev/full", 1, "linearize: {F}: write failed: No space left on device", NULL},
     {"linearize", "--compare --out {D}/{L}", NULL, 2, "linearize: {D}/*: path too long", NULL},
     {"linearize", "--bogus", NULL, 2, "linearize: unknown option '--bogus'", NULL},
