@@ -143,6 +143,20 @@ static void dev_link(char *buf, size_t len, const char *dev)
     assert_int_equal(symlink(dev, buf), 0);
 }
 
+/* After writing through link to the device dev: the link is still a link, the node still the
+ * same character device, and nothing was left in /dev or beside the link. */
+static void assert_device_untouched(const char *link, const char *dev, const struct stat *before)
+{
+    struct stat st;
+    assert_int_equal(lstat(link, &st), 0);
+    assert_true(S_ISLNK(st.st_mode));
+    assert_int_equal(stat(dev, &st), 0);
+    assert_true(S_ISCHR(st.st_mode));
+    assert_true(before->st_ino == st.st_ino && before->st_rdev == st.st_rdev);
+    assert_no_temporary("/dev");
+    assert_int_equal(tu_dir_entries(work), 1);
+}
+
 /* /dev/null is written in place: the node stays a character device, the link a link, and no
  * temporary file is made in /dev (an unprivileged user could not make one). */
 static void ofile_writes_dev_null_in_place_and_leaves_the_device_node(void **state)
@@ -151,17 +165,11 @@ static void ofile_writes_dev_null_in_place_and_leaves_the_device_node(void **sta
     setup_work("io-null");
     char link[1200], err[RG_ERRLEN];
     dev_link(link, sizeof link, "/dev/null");
-    struct stat before, after;
+    struct stat before;
     assert_int_equal(stat("/dev/null", &before), 0);
     assert_int_equal(write_text(link, 0, "discarded\n", err, sizeof err), 0);
     assert_int_equal(write_text(link, 1, "discarded\n", err, sizeof err), 0);
-    assert_int_equal(lstat(link, &after), 0);
-    assert_true(S_ISLNK(after.st_mode));
-    assert_int_equal(stat("/dev/null", &after), 0);
-    assert_true(S_ISCHR(after.st_mode));
-    assert_true(before.st_ino == after.st_ino && before.st_rdev == after.st_rdev);
-    assert_no_temporary("/dev");
-    assert_int_equal(tu_dir_entries(work), 1);
+    assert_device_untouched(link, "/dev/null", &before);
     teardown_work();
 }
 
@@ -173,6 +181,8 @@ static void ofile_reports_enospc_on_dev_full_plain_and_gzip(void **state)
     char link[1200], err[RG_ERRLEN], want[1300];
     dev_link(link, sizeof link, "/dev/full");
     snprintf(want, sizeof want, "%s: write failed: No space left on device", link);
+    struct stat before;
+    assert_int_equal(stat("/dev/full", &before), 0);
     for (int gzip = 0; gzip <= 1; gzip++) {
         assert_int_equal(write_text(link, gzip, "x\n", err, sizeof err), RG_EIO);
         assert_string_equal(err, want);
@@ -187,13 +197,7 @@ static void ofile_reports_enospc_on_dev_full_plain_and_gzip(void **state)
         assert_int_equal(rg_ofile_commit(f, err, sizeof err), RG_EIO);
         assert_string_equal(err, want);
     }
-    struct stat st;
-    assert_int_equal(lstat(link, &st), 0);
-    assert_true(S_ISLNK(st.st_mode));
-    assert_int_equal(stat("/dev/full", &st), 0);
-    assert_true(S_ISCHR(st.st_mode));
-    assert_no_temporary("/dev");
-    assert_int_equal(tu_dir_entries(work), 1);
+    assert_device_untouched(link, "/dev/full", &before);
     teardown_work();
 }
 
