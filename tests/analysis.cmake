@@ -26,6 +26,7 @@ rg_cmocka(test_analysis_tools SOURCES test_analysis_tools.c TESTS
   sensitivity_tool_rows_missing_column_exit_2_no_output
   sensitivity_tool_rows_not_number_exit_2_no_output
   sensitivity_tool_rows_writes_max_height
+  sensitivity_tool_rows_record_a_nonfinite_flight_as_nan
   linearize_tool_json_matches_paper
   linearize_tool_compare_writes_csv
 )

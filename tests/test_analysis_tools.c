@@ -143,6 +143,27 @@ static void sensitivity_tool_rows_writes_max_height(void **state)
     cleanup();
 }
 
+/* A row whose flight's state overflows (20 orders of magnitude of thrust on 1e-300 kg) has no
+ * height: nan, not the 0 of a rocket that stayed on the pad. */
+static void sensitivity_tool_rows_record_a_nonfinite_flight_as_nan(void **state)
+{
+    (void)state;
+    make_tmp();
+    char rows[1200];
+    snprintf(rows, sizeof rows, "%s/rows.in.csv", tmp);
+    static const char text[] = "m,h,F_mld,F_lat\n1e-300,4,1e300,1200\n1000,4,20000,1200\n";
+    tu_write_file(rows, text, strlen(text));
+    assert_int_equal(run(BIN "sensitivity --rows %s --threads 1 --out %s/out > /dev/null", rows, tmp), 0);
+    char dir[1100];
+    snprintf(dir, sizeof dir, "%s/out", tmp);
+    char *csv = slurp(dir, "rows.csv", NULL);
+    assert_non_null(csv);
+    if (!starts_with(csv, "m,h,F_mld,F_lat,max_height\n1e-300,4,1e+300,1200,nan\n1000,4,20000,1200,81.0"))
+        fail_msg("rows.csv:\n%s", csv);
+    free(csv);
+    cleanup();
+}
+
 static double num(const cJSON *a, int i) { return cJSON_GetArrayItem(a, i)->valuedouble; }
 
 static void linearize_tool_json_matches_paper(void **state)
@@ -208,6 +229,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(sensitivity_tool_rows_missing_column_exit_2_no_output),
     cmocka_unit_test(sensitivity_tool_rows_not_number_exit_2_no_output),
     cmocka_unit_test(sensitivity_tool_rows_writes_max_height),
+    cmocka_unit_test(sensitivity_tool_rows_record_a_nonfinite_flight_as_nan),
     cmocka_unit_test(linearize_tool_json_matches_paper),
     cmocka_unit_test(linearize_tool_compare_writes_csv),
 };
