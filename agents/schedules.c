@@ -59,7 +59,7 @@ static int parse_seed(const rg_jctx *ctx, const cJSON *e, const char *path, uint
     char *end;
     errno = 0;
     unsigned long long v = strtoull(text, &end, 10);
-    if (!*text || *end || *text == '-' || errno)
+    if (*text < '0' || *text > '9' || *end || errno) // digits only: strtoull takes " -1" as 2^64-1
         return rg_jfail(ctx, RG_ECONFIG, rg_jpath(sub, sizeof sub, path, "seed"), "expected a decimal seed string");
     *out = (uint64_t)v;
     return RG_OK;
@@ -155,8 +155,9 @@ int rg_schedules_config(const char *path, rg_model **out, char *err, size_t errl
     cJSON_Delete(root);
     if (!text)
         return rg_jfail(&ctx, RG_ECONFIG, "config", "missing the embedded config object");
-    char label[300], sub[RG_ERRLEN];
-    snprintf(label, sizeof label, "%s: config", path);
+    char label[RG_MSG_PATH_MAX + 16], sub[RG_ERRLEN];
+    char shown[RG_MSG_PATH_MAX + 4];
+    snprintf(label, sizeof label, "%s: config", rg_msg_path(shown, sizeof shown, path));
     rc = rg_model_parse(text, strlen(text), label, out, sub, sizeof sub);
     free(text);
     return rc ? rg_jfail(&ctx, rc, NULL, "embedded config: %s", sub) : RG_OK;

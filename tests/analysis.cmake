@@ -18,6 +18,7 @@ rg_cmocka(test_analysis_sens SOURCES test_analysis_sens.c TESTS
   sensitivity_rows_reject_missing_column
   sensitivity_rows_reject_non_number
   sensitivity_run_same_for_any_thread_count
+  sensitivity_nonfinite_flight_is_not_a_height
 )
 target_include_directories(test_analysis_sens PRIVATE ${PROJECT_SOURCE_DIR}/analysis)
 rg_cmocka(test_analysis_tools SOURCES test_analysis_tools.c TESTS
@@ -26,6 +27,7 @@ rg_cmocka(test_analysis_tools SOURCES test_analysis_tools.c TESTS
   sensitivity_tool_rows_missing_column_exit_2_no_output
   sensitivity_tool_rows_not_number_exit_2_no_output
   sensitivity_tool_rows_writes_max_height
+  sensitivity_tool_rows_record_a_nonfinite_flight_as_nan
   linearize_tool_json_matches_paper
   linearize_tool_compare_writes_csv
 )

@@ -10,7 +10,8 @@
  *   args    space-separated arguments; '' is an empty argument. {F} is the case's (first) input
  *           file, {D} the case's own empty directory, {P} a real linear policy.json (train
  *           --episodes 1200 --eval-episodes 10), {T} a real tabular one, {S} the linear run's
- *           schedules.json, {R} the linear run's directory.
+ *           schedules.json, {R} the linear run's directory, {L} a name of 5000 bytes (over
+ *           PATH_MAX), {N} one of 300 (over NAME_MAX); {_} is a space inside an argument.
  *   file    what {F} holds (NULL: not created), one of
  *             "text"                   the text itself
  *             "@base" / "@base:OLD=>NEW"  tests/data/config_error_cases.h's base config
@@ -24,6 +25,9 @@
  *             "@choices:N"             builtin:paper with a gravity choice of N values
  *             "@segments:N:ENGINE"     a schedule of N segments firing ENGINE
  *             "@dir"                   a directory
+ *             "@link:TARGET"           a symbolic link to TARGET (rows write to /dev/full through
+ *                                      one, so that a tool that replaced what it writes would
+ *                                      replace the link, never the device node)
  *           "NAME|SPEC" names the file (default in.json); "SPEC;;NAME|SPEC" makes several.
  *   status  the exit status expected: the documented one. KNOWN_BUG(documented, actual) marks a
  *           reported deviation: the row passes with either, and the test prints "KNOWN BUG" and
@@ -44,6 +48,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "jsonutil.h"
 #include "testutil.h"
 #include "data/config_error_cases.h"
 #include "rocketgym/rocketgym.h"
@@ -112,6 +117,14 @@ static const bad_case bad_cases[] = {
     {"simulate", "--config {F} " SIM, NULL, 2, "simulate: {F}: cannot open: No such file or directory", "{D}/out.csv"},
     {"simulate", "--config {F} " SIM, "@dir", 2, "simulate: {F}: is a directory, not a file", "{D}/out.csv"},
     {"simulate", "--config builtin:nosuch " SIM, NULL, 2, "simulate: builtin:nosuch: no such embedded config", "{D}/out.csv"},
+    // Strict JSON numbers (cJSON alone reads these with strtod).
+    {"simulate", "--config {F} " SIM, "@base:" B_GRAVITY "=>\"gravity\": 0123", 2, "simulate: {F}: line 4 column 14: '0123' is not a JSON number", "{D}/out.csv"},
+    {"simulate", "--config {F} " SIM, "@base:" B_MASS "=>\"mass\": 5.", 2, "simulate: {F}: line 3 column 22: '5.' is not a JSON number", "{D}/out.csv"},
+    {"simulate", "--config {F} " SIM, "@base:" B_MASS "=>\"mass\": 1.e3", 2, "{F}: line 3 column 22: '1.e3' is not a JSON number", NULL},
+    {"simulate", "--config {F} " SIM, "@base:" B_MASS "=>\"mass\": -01", 2, "{F}: line 3 column 22: '-01' is not a JSON number", NULL},
+    // Ranges that cannot be sampled finitely are refused up front.
+    {"simulate", "--config {F} " SIM, "@base:" B_GRAVITY "=>\"gravity\": {\"normal\": [0, 1e308]}", 2, "{F}: gravity.normal: mean 0 and std 1e+308 can draw values beyond the largest double", "{D}/out.csv"},
+    {"simulate", "--config {F} " SIM, "@base:" B_GRAVITY "=>\"gravity\": {\"normal\": [-1.7e308, 1e307]}", 2, "{F}: gravity.normal: mean -1.7e+308 and std 1e+307 can draw", "{D}/out.csv"},
     // ---- simulate: the schedule ----
     {"simulate", "--schedule {F} --out {D}/out.csv", "{\"segments\": [{\"t\": 0, \"engines\": [\"M1D\", \"T9\"]}]}", 2, "simulate: {F}: segments[0].engines[1]: unknown engine 'T9'", "{D}/out.csv"},
     {"simulate", "--schedule {F} --out {D}/out.csv", "{\"segments\": [{\"t\": 1, \"engines\": []}, {\"t\": 0.5, \"engines\": [\"T1\"]}]}", 2, "{F}: segments[1].t: times must increase: 0.5 follows 1", "{D}/out.csv"},
@@ -133,6 +146,16 @@ static const bad_case bad_cases[] = {
     {"simulate", "--situation 1 --out /proc/rocketgym-out.csv", NULL, 2, "simulate: /proc/rocketgym-out.csv: cannot create", "/proc/rocketgym-out.csv"},
     {"simulate", "--situation 1 --out {D}", NULL, 2, "simulate: {D}: is a directory", NULL},
     {"simulate", "--situation 1 --out '' --json", NULL, 2, "simulate: <output>: no output path", NULL},
+    {"simulate", "--situation 1 --out {D}/{L}", NULL, 2, "simulate: {D}/*: path too long: * bytes with its temporary name, over the system's limit of 4095 (PATH_MAX)", NULL},
+    {"simulate", "--situation 1 --out {D}/{N}/out.csv", NULL, 2, "simulate: {D}/{N}/out.csv: a name in the path is too long: 300 bytes, over the system's limit of 255 (NAME_MAX)", NULL},
+    {"simulate", "--situation 1 --out {D}/{N}", NULL, 2, "a name in the path is too long: 311 bytes with its temporary file's suffix", NULL},
+    {"simulate", "--situation 1 --out {F}", "full|@link:/dev/full", 1, "simulate: {F}: write failed: No space left on device", NULL},
+    {"simulate", "--situation 1 --duration 100 --out {F}", "full|@link:/dev/full", 1, "simulate: {F}: write failed: No space left on device", NULL},
+    {"simulate", "--situation {_}1", NULL, 2, "simulate: --situation: ' 1' is not a whole number", NULL},
+    {"simulate", "--situation +1", NULL, 2, "simulate: --situation: '+1' is not a whole number", NULL},
+    {"simulate", "--situation 1 --substeps 0x2", NULL, 2, "simulate: --substeps: '0x2' is not a whole number", NULL},
+    {"simulate", "--situation 1 --substeps 99999999999999999999", NULL, 2, "simulate: --substeps: '99999999999999999999' is not a whole number", NULL},
+    {"simulate", "--situation 1 --dt {_}0.1", NULL, 2, "simulate: --dt: ' 0.1' is not a finite number", NULL},
     {"simulate", "--situation 1 --bogus", NULL, 2, "simulate: unknown option '--bogus'", NULL},
     {"simulate", "--situation 1 --threads 2", NULL, 2, "simulate: unknown option '--threads'", NULL},
     {"simulate", "--situation", NULL, 2, "simulate: *option '--situation'", NULL},
@@ -169,6 +192,12 @@ static const bad_case bad_cases[] = {
     {"train", "--eval-every -1 " TRAIN, NULL, 2, "train: --eval-every: -1 is out of range", "{D}/run"},
     {"train", "--eval-episodes 0 " TRAIN, NULL, 2, "train: --eval-episodes: 0 is out of range", "{D}/run"},
     {"train", "--seed -1 " TRAIN, NULL, 2, "train: --seed: '-1' is not a non-negative whole number", "{D}/run"},
+    {"train", "--seed {_}-1 " TRAIN, NULL, 2, "train: --seed: ' -1' is not a whole number below 2^64", "{D}/run"},
+    {"train", "--seed +7 " TRAIN, NULL, 2, "train: --seed: '+7' is not a non-negative whole number", "{D}/run"},
+    {"train", "--seed 18446744073709551616 " TRAIN, NULL, 2, "train: --seed: '18446744073709551616' is not a whole number below 2^64", "{D}/run"},
+    {"train", "--episodes {_}1200 --quiet --out {D}/run", NULL, 2, "train: --episodes: ' 1200' is not a whole number", "{D}/run"},
+    {"train", "--episodes 1200 --eval-episodes 10 --quiet --out {D}/{L}", NULL, 2, "train: {D}/*: path too long: * bytes with /schedules.json and its temporary name", NULL},
+    {"train", "--episodes 1200 --eval-episodes 10 --quiet --out {D}/{N}/run", NULL, 2, "train: {D}/{N}/run: a name in the path is too long: 300 bytes", NULL},
     {"train", "--agent quantum " TRAIN, NULL, 2, "train: --agent: 'quantum' is not linear or tabular", "{D}/run"},
     {"train", "--set warp=9 " TRAIN, NULL, 2, "train: --set: unknown hyperparameter 'warp'", "{D}/run"},
     {"train", "--set directions=0 " TRAIN, NULL, 2, "train: --set directions: 0 is out of range", "{D}/run"},
@@ -222,6 +251,8 @@ static const bad_case bad_cases[] = {
     {"evaluate", "--schedule {F} --episodes 5", "@schedules:\"version\":\t1=>\"version\":\t7", 2, "evaluate: {F}: version: version 7 is not supported", NULL},
     {"evaluate", "--schedule {F} --episodes 5", "@schedules:\"dt\":\t0.1=>\"dt\":\t0.2", 2, "evaluate: {F}: dt: recorded at dt 0.2, but the config steps at 0.1", NULL},
     {"evaluate", "--schedule {F} --episodes 5", "@schedules:\"seed\":\t\"=>\"seed\":\t\"-", 2, "evaluate: {F}: schedules[0].seed: expected a decimal seed string", NULL},
+    {"evaluate", "--schedule {F} --episodes 5", "@schedules:\"seed\":\t\"=>\"seed\":\t\" -", 2, "evaluate: {F}: schedules[0].seed: expected a decimal seed string", NULL},
+    {"evaluate", "--schedule {F} --episodes 5", "@schedules:\"seed\":\t\"=>\"seed\":\t\"+", 2, "evaluate: {F}: schedules[0].seed: expected a decimal seed string", NULL},
     {"evaluate", "--schedule {F} --episodes 5", "@schedules:\"config\":\t{=>\"configuration\":\t{", 2, "evaluate: {F}: config: missing the embedded config object", NULL},
     {"evaluate", "--schedule {F} --config builtin:paper --episodes 5", "@schedules", 2, "evaluate: {F}: schedules[0].segments[0].engines[*]: unknown engine", NULL},
     {"evaluate", "--schedule {F} --episodes 5", NULL, 2, "evaluate: {F}: cannot open: No such file or directory", NULL},
@@ -231,6 +262,10 @@ static const bad_case bad_cases[] = {
     {"evaluate", "--baseline pd --episodes 0", NULL, 2, "evaluate: --episodes: 0 is out of range (1 to 10000000)", NULL},
     {"evaluate", "--baseline pd --episodes -5", NULL, 2, "evaluate: --episodes: -5 is out of range", NULL},
     {"evaluate", "--baseline pd --episodes 1e99", NULL, 2, "evaluate: --episodes: '1e99' is not a whole number", NULL},
+    {"evaluate", "--baseline pd --episodes {_}5", NULL, 2, "evaluate: --episodes: ' 5' is not a whole number", NULL},
+    {"evaluate", "--baseline pd --episodes 5 --seed {_}-1", NULL, 2, "evaluate: --seed: ' -1' is not a whole number below 2^64", NULL},
+    {"evaluate", "--baseline pd --episodes 5 --trajectory-out {F}", "full|@link:/dev/full", 1, "evaluate: {F}: write failed: No space left on device", NULL},
+    {"evaluate", "--baseline pd --episodes 5 --trajectory-out {D}/{L}", NULL, 2, "evaluate: {D}/*: path too long", NULL},
     {"evaluate", "--baseline pd --threads 0", NULL, 2, "evaluate: --threads: 0 is out of range (1 to 256)", NULL},
     {"evaluate", "--baseline pd --threads 10000", NULL, 2, "evaluate: --threads: 10000 is out of range (1 to 256)", NULL},
     {"evaluate", "--baseline warp " EVAL, NULL, 2, "evaluate: ", "{D}/traj.csv"},
@@ -254,6 +289,9 @@ static const bad_case bad_cases[] = {
     {"bench", "--episodes 5", NULL, 2, "bench: unknown option '--episodes'", NULL},
     {"bench", "--steps", NULL, 2, "bench: *option '--steps'", NULL},
     {"bench", "--seed x --steps 1000", NULL, 2, "bench: --seed: 'x' is not a whole number", NULL},
+    {"bench", "--seed {_}-1 --steps 1000", NULL, 2, "bench: --seed: ' -1' is not a whole number below 2^64", NULL},
+    {"bench", "--seed {_}5 --steps 1000", NULL, 2, "bench: --seed: ' 5' is not a whole number below 2^64", NULL},
+    {"bench", "--steps {_}1000", NULL, 2, "bench: --steps: ' 1000' is not a whole number", NULL},
     // ---- linearize (when built) ----
     {"linearize", "--config {F} " LIN, "@head:300:@base", 2, "linearize: {F}: line * unexpected end of file (truncated?)", "{D}/lin.csv"},
     {"linearize", "--config {F} " LIN, "@base:\"inertia_transverse\": 171000.0=>\"inertia_transverse\": -3", 2, "linearize: {F}: rocket.inertia_transverse: must be positive", "{D}/lin.csv"},
@@ -262,6 +300,11 @@ static const bad_case bad_cases[] = {
     {"linearize", "--compare", NULL, 2, "linearize: --compare needs --out FILE", NULL},
     {"linearize", "--compare --out {F}/lin.csv", "a regular file", 2, "linearize: {F}/lin.csv: cannot create: Not a directory", NULL},
     {"linearize", "--input-scale nan " LIN, NULL, 2, "linearize: --input-scale: 'nan' is not a finite number", "{D}/lin.csv"},
+    {"linearize", "--config {F} " LIN, "@base:" B_MASS "=>\"mass\": 1e-310", 2, "linearize: {F}: the linearization is not finite (inf or nan)", "{D}/lin.csv"},
+    // Underflowing mass and forces: B held inf and the JSON printed it (exit 0).
+    {"linearize", "--config {F} --json", "{\"rocket\": {\"mass\": 1e-310, \"inertia_transverse\": 1e-310, \"inertia_axial\": 1e-310}, \"gravity\": 9.81, \"engines\": [{\"name\": \"M1D\", \"force\": [1e-10, 0, 0], \"position\": [-5, 0, 0], \"always_on\": true}, {\"name\": \"T1\", \"force\": [0, 1e-10, 0], \"position\": [5, 0, 0]}, {\"name\": \"T2\", \"force\": [0, 0, 1e-10], \"position\": [5, 0, 0]}], \"sim\": {\"dt\": 0.1, \"duration\": 15}}", 2, "linearize: {F}: the linearization is not finite (inf or nan)", NULL},
+    {"linearize", "--compare --out {F}", "full|@link:/dev/full", 1, "linearize: {F}: write failed: No space left on device", NULL},
+    {"linearize", "--compare --out {D}/{L}", NULL, 2, "linearize: {D}/*: path too long", NULL},
     {"linearize", "--bogus", NULL, 2, "linearize: unknown option '--bogus'", NULL},
     {"linearize", "--situation", NULL, 2, "linearize: *option '--situation'", NULL},
     // ---- sensitivity (when built) ----
@@ -275,6 +318,10 @@ static const bad_case bad_cases[] = {
     {"sensitivity", "--threads 10000 --out {D}/sens", NULL, 2, "sensitivity: --threads: 10000 is out of range", "{D}/sens"},
     {"sensitivity", "--samples 4 --threads 1 --out {F}/sens", "a regular file", 2, "sensitivity: {F}/sens: ", NULL},
     {"sensitivity", "--bogus", NULL, 2, "sensitivity: unknown option '--bogus'", NULL},
+    {"sensitivity", "--seed {_}-1 " SENS, NULL, 2, "sensitivity: --seed: ' -1' is not a whole number below 2^64", "{D}/sens"},
+    {"sensitivity", "--samples {_}4 --out {D}/sens", NULL, 2, "sensitivity: --samples: ' 4' is not a whole number", "{D}/sens"},
+    {"sensitivity", "--samples 4 --threads 1 --out {D}/{L}", NULL, 2, "sensitivity: {D}/*: path too long: * bytes, over the system's limit of 4095 (PATH_MAX)", NULL},
+    {"sensitivity", "--samples 4 --threads 1 --out {D}/{N}", NULL, 2, "sensitivity: {D}/{N}: a name in the path is too long: 300 bytes", NULL},
     {"sensitivity", "--out", NULL, 2, "sensitivity: *option '--out'", NULL},
 };
 
@@ -411,7 +458,17 @@ static void setup_once(void)
 
 /* ---- the case machinery ---- */
 
-/* Replaces every {F} {D} {P} {T} {S} {R} of in. */
+/* A name of n bytes (n < 8192), "aaa...", for the path-limit rows. */
+static const char *long_name(size_t n)
+{
+    static char name[2][8192];
+    char *b = name[n == 300];
+    memset(b, 'a', n);
+    b[n] = '\0';
+    return b;
+}
+
+/* Replaces every {F} {D} {P} {T} {S} {R} {L} {N} of in ({_} stays, for split_args). */
 static void expand(char *out, size_t len, const char *in, const char *file, const char *dir)
 {
     size_t n = 0;
@@ -426,6 +483,8 @@ static void expand(char *out, size_t len, const char *in, const char *file, cons
             case 'T': sub = fx_tabular; break;
             case 'S': sub = fx_schedules; break;
             case 'R': sub = fx_run; break;
+            case 'L': sub = long_name(5000); break;
+            case 'N': sub = long_name(300); break;
             default: break;
             }
         }
@@ -481,7 +540,7 @@ static void sb_add(sbuf *b, const char *s, size_t k)
 static void sb_str(sbuf *b, const char *s) { sb_add(b, s, strlen(s)); }
 
 /* Builds the text of spec into *text (malloc'd). Returns 0, or 1 for "@dir", 2 for "@sparse"
- * (then *len is the size and *text NULL). */
+ * (then *len is the size and *text NULL), 3 for "@link" (*text the target). */
 static int make_text(const char *spec, char **text, size_t *len)
 {
     *text = NULL;
@@ -489,6 +548,10 @@ static int make_text(const char *spec, char **text, size_t *len)
     const char *fixture = NULL;
     if (strcmp(spec, "@dir") == 0)
         return 1;
+    if (strncmp(spec, "@link:", 6) == 0) {
+        *text = strdup(spec + 6);
+        return 3;
+    }
     if (strncmp(spec, "@sparse:", 8) == 0) {
         char *end;
         unsigned long long v = strtoull(spec + 8, &end, 10);
@@ -613,6 +676,9 @@ static size_t make_files(const char *spec, const char *dir, char *first, size_t 
         int kind = make_text(body, &text, &len);
         if (kind == 1) {
             assert_int_equal(mkdir(path, 0777), 0);
+        } else if (kind == 3) {
+            assert_int_equal(symlink(text, path), 0);
+            free(text);
         } else if (kind == 2) {
             int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
             assert_true(fd >= 0);
@@ -678,12 +744,16 @@ static const char *check_stderr(const char *tool, const char *err, const char *w
     return found ? NULL : "the error line does not contain the expected text";
 }
 
-/* Splits expanded args on spaces into argv (after argv[0]); "''" is an empty argument. */
+/* Splits expanded args on spaces into argv (after argv[0]); "''" is an empty argument, and {_}
+ * inside an argument is a space. */
 static int split_args(char *args, char **argv, int max)
 {
     int n = 0;
-    for (char *tok = strtok(args, " "); tok && n < max; tok = strtok(NULL, " "))
+    for (char *tok = strtok(args, " "); tok && n < max; tok = strtok(NULL, " ")) {
+        for (char *sp; (sp = strstr(tok, "{_}"));)
+            memmove(sp, " ", 1), memmove(sp + 1, sp + 3, strlen(sp + 3) + 1);
         argv[n++] = strcmp(tok, "''") == 0 ? (char *)"" : tok;
+    }
     argv[n] = NULL;
     return n;
 }
@@ -1070,6 +1140,156 @@ static void simulate_gimbal_lock_is_reported_without_inf_or_nan(void **state)
     tu_result_free(&r);
 }
 
+/* ---- strict JSON out, whatever the numbers ---- */
+
+/* Fails unless text is one strict JSON value: rg_jparse refuses NaN, Infinity, inf, nan, numbers
+ * that are not JSON numbers (0123, 5.) and duplicate keys. Returns the tree (caller frees). */
+static cJSON *strict_json(const char *text, const char *what)
+{
+    char err[RG_ERRLEN];
+    rg_jctx ctx = {what, err, sizeof err};
+    cJSON *root = NULL;
+    if (!text || rg_jparse(&ctx, text, strlen(text), &root) != 0)
+        fail_msg("%s is not strict JSON: %s\n%.600s", what, text ? err : "(missing)", text ? text : "");
+    return root;
+}
+
+/* Runs tool with args (split on spaces, {D} not expanded); fails unless it exits 0. */
+static tu_result run_ok(const char *tool, const char *args)
+{
+    char bin[1200], copy[8192], *argv[64];
+    tool_path(bin, sizeof bin, tool);
+    snprintf(copy, sizeof copy, "%s", args);
+    argv[0] = bin;
+    split_args(copy, argv + 1, 60);
+    tu_result r = run_tool(argv);
+    if (r.status != 0)
+        fail_msg("%s %s: status %d: %s", tool, args, r.status, r.err);
+    return r;
+}
+
+/* The null a non-finite value becomes, at key of obj. */
+static void assert_null_at(const cJSON *obj, const char *key)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
+    if (!cJSON_IsNull(v))
+        fail_msg("'%s' is not null (a value that is not finite)", key);
+}
+
+/* Every --json output and every JSON file the tools write parses with a strict parser, also when
+ * finite inputs overflow: a non-finite value is null, never inf or nan. */
+static void json_outputs_parse_strictly_when_numbers_overflow(void **state)
+{
+    (void)state;
+    setup_once();
+    char dir[1300], path[1400], args[4096];
+    snprintf(dir, sizeof dir, "%s/strict-json", work);
+    mkdir(dir, 0777);
+    // simulate: a state that overflows (1e300 N on 1e-300 kg), and a start altitude whose
+    // nominal, the uniform's midpoint, overflowed as 0.5 * (a + b) (once printed as inf).
+    snprintf(path, sizeof path, "%s/infinite.json", dir);
+    tu_write_file(path, infinite_config, strlen(infinite_config));
+    snprintf(args, sizeof args, "--config %s --engines M1D --json", path);
+    tu_result r = run_ok("simulate", args);
+    cJSON_Delete(strict_json(r.out, "simulate --json (infinite acceleration)"));
+    tu_result_free(&r);
+    static const char big_m1d[] =
+        "{\"rocket\": {\"mass\": 1e-3, \"height\": 10, \"inertia_transverse\": 1000, \"inertia_axial\": 1000},\n"
+        " \"gravity\": 9.81,\n"
+        " \"engines\": [{\"name\": \"M1D\", \"force\": [1.7e308, 0, 0], \"position\": [-5, 0, 0], \"always_on\": true}],\n"
+        " \"sim\": {\"dt\": 0.1, \"duration\": 1}, \"ground\": false}\n";
+    snprintf(path, sizeof path, "%s/big.json", dir);
+    tu_write_file(path, big_m1d, strlen(big_m1d));
+    snprintf(args, sizeof args, "--config %s --engines M1D --json", path);
+    r = run_ok("simulate", args);
+    cJSON *j = strict_json(r.out, "simulate --json (1.7e308 N on 1 g)");
+    assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(j, "event")), "nonfinite");
+    cJSON_Delete(j);
+    tu_result_free(&r);
+    config_error_case c = {"strict", "{\"x\": 0,=>{\"x\": {\"uniform\": [1e308, 1.7e308]},", ""};
+    char *text;
+    size_t len;
+    assert_int_equal(config_error_text(&c, &text, &len), CONFIG_TEXT);
+    snprintf(path, sizeof path, "%s/uniform.json", dir);
+    tu_write_file(path, text, len);
+    free(text);
+    snprintf(args, sizeof args, "--config %s --situation 1 --json", path);
+    r = run_ok("simulate", args);
+    j = strict_json(r.out, "simulate --json (initial x uniform [1e308, 1.7e308])");
+    assert_true(cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(j, "max_altitude")) == 1.35e308);
+    cJSON_Delete(j);
+    tu_result_free(&r);
+    // evaluate: a gravity triangular(-1e308, 0, 1e308), whose samples were -inf; the
+    // bound (from g) overflows, and its mean is null.
+    char *takeoff = strdup(rg_builtin_config("takeoff"));
+    const char *g = "\"gravity\": {\"choice\": [9.81, 3.71, 1.62]";
+    char *at = strstr(takeoff, g);
+    assert_non_null(at);
+    size_t cap = strlen(takeoff) + 64;
+    char *gtext = malloc(cap);
+    int n = snprintf(gtext, cap, "%.*s\"gravity\": {\"triangular\": [-1e308, 0, 1e308]%s", (int)(at - takeoff),
+                     takeoff, at + strlen(g));
+    assert_true(n > 0 && (size_t)n < cap);
+    free(takeoff);
+    snprintf(path, sizeof path, "%s/gravity.json", dir);
+    tu_write_file(path, gtext, (size_t)n);
+    free(gtext);
+    snprintf(args, sizeof args, "--config %s --baseline pd --episodes 3 --json", path);
+    r = run_ok("evaluate", args);
+    j = strict_json(r.out, "evaluate --json (gravity triangular(-1e308, 0, 1e308))");
+    assert_null_at(j, "mean_bound");
+    cJSON_Delete(j);
+    tu_result_free(&r);
+    // The other --json outputs, and the files train writes.
+    r = run_ok("bench", "--steps 1000 --envs 8 --json");
+    cJSON_Delete(strict_json(r.out, "bench --json"));
+    tu_result_free(&r);
+    if (tool_exists("linearize")) {
+        r = run_ok("linearize", "--json");
+        cJSON_Delete(strict_json(r.out, "linearize --json"));
+        tu_result_free(&r);
+    }
+    static const char *const files[] = {"policy.json", "schedules.json", "summary.json"};
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
+        snprintf(path, sizeof path, "%s/%s", fx_run, files[i]);
+        char *t = tu_read_file(path, NULL);
+        cJSON_Delete(strict_json(t, path));
+        free(t);
+    }
+}
+
+/* sensitivity's files come all or none: a write that fails (histograms.csv a link to /dev/full)
+ * names the file and the system's reason, and removes samples.csv, written just before. */
+static void sensitivity_write_failure_names_the_reason_and_leaves_no_file(void **state)
+{
+    (void)state;
+    setup_once();
+    if (!tool_exists("sensitivity"))
+        skip();
+    char dir[1300], link[1400], args[2048];
+    snprintf(dir, sizeof dir, "%s/sens-full", work);
+    assert_int_equal(mkdir(dir, 0777), 0);
+    snprintf(link, sizeof link, "%s/histograms.csv", dir);
+    assert_int_equal(symlink("/dev/full", link), 0);
+    snprintf(args, sizeof args, "--samples 4 --threads 1 --out %s", dir);
+    char bin[1200], *argv[16];
+    tool_path(bin, sizeof bin, "sensitivity");
+    argv[0] = bin;
+    split_args(args, argv + 1, 12);
+    tu_result r = run_tool(argv);
+    assert_int_equal(r.signal, 0);
+    assert_int_equal(r.status, 1);
+    char want[1500];
+    snprintf(want, sizeof want, "sensitivity: %s: write failed: No space left on device", link);
+    if (!strstr(r.err, want))
+        fail_msg("expected '%s', got '%s'", want, r.err);
+    assert_int_equal(tu_dir_entries(dir), 1); // only the link
+    struct stat st;
+    assert_int_equal(lstat(link, &st), 0);
+    assert_true(S_ISLNK(st.st_mode));
+    tu_result_free(&r);
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(bad_input_simulate),
     cmocka_unit_test(bad_input_train),
@@ -1083,6 +1303,8 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(simulate_nonfinite_flight_reports_the_event_without_inf_or_nan),
     cmocka_unit_test(simulate_infinite_acceleration_prints_no_inf),
     cmocka_unit_test(simulate_gimbal_lock_is_reported_without_inf_or_nan),
+    cmocka_unit_test(json_outputs_parse_strictly_when_numbers_overflow),
+    cmocka_unit_test(sensitivity_write_failure_names_the_reason_and_leaves_no_file),
 };
 
 RG_TEST_MAIN(tests)

@@ -70,7 +70,9 @@ RG_API int rg_eigenvalues(const double A[RG_NSTATE][RG_NSTATE], double re[RG_NST
 
 /* Linearizes p about the paper's operating point: every state zero except X = p->initial[RG_X],
  * the engines of mask firing at their configured force magnitudes. Fills everything in *out.
- * Returns 0, RG_EINVAL (bad argument, mask naming no engine of p) or RG_ENUMERIC. */
+ * Returns 0, RG_EINVAL (bad argument, mask naming no engine of p) or RG_ENUMERIC (an operating
+ * input, residual, A or B entry is not finite: p's magnitudes overflow or underflow the equations;
+ * *out then holds the values computed so far). */
 RG_API int rg_linearize(const rg_params *p, uint32_t mask, int method, rg_linear *out);
 
 /* Called once per row of rg_linear_compare with the time (s) and both states. A non-zero return
@@ -159,7 +161,9 @@ RG_API void rg_sens_nominal(const rg_sens *s, double v[RG_SENS_NPARAM]);
 
 /* Returns the objective: the largest altitude X (m) over a flight of the config's duration with the
  * main and lateral engines firing, mass v[0] kg, lateral engines at x = v[1]/2 m, main force
- * magnitude v[2] N, lateral magnitudes v[3] N; every other value at its nominal. */
+ * magnitude v[2] N, lateral magnitudes v[3] N; every other value at its nominal. NaN when the
+ * flight's state stopped being finite (its numbers overflow): such a flight has no height, and
+ * is never recorded as one. */
 RG_API double rg_sens_max_height(const rg_sens *s, const double v[RG_SENS_NPARAM]);
 
 /* Returns the objective at the k varied parameters x (the others nominal). */
@@ -198,8 +202,14 @@ RG_API int rg_sens_run_comm(const rg_sens *s, long n, uint64_t seed, int threads
 /* Frees what a result owns and zeroes it; NULL is allowed. */
 RG_API void rg_sens_result_free(rg_sens_result *r);
 
-/* Writes dir/samples.csv, dir/summary.json and dir/histograms.csv, each atomically, creating dir.
- * Returns 0, RG_EIO or RG_ENOMEM with a message naming the file in err. */
+/* Writes dir/samples.csv, dir/histograms.csv and dir/summary.json, each atomically, creating dir.
+ * All three or none: on a failure the ones this call wrote are removed. Returns 0, RG_ELIMIT (a
+ * path over the system's limits), RG_EIO or RG_ENOMEM with a message naming the file and the
+ * reason in err. */
+/* Checks, before a study runs, that dir and every file rg_sens_write makes in it fit the
+ * system's path limits (rg_path_check). Returns 0 or RG_ELIMIT/RG_EINVAL with the message. */
+RG_API int rg_sens_check_out(const char *dir, char *err, size_t errlen);
+
 RG_API int rg_sens_write(const rg_sens *s, const rg_sens_result *r, const char *dir, char *err, size_t errlen);
 
 #ifdef __cplusplus
