@@ -1,18 +1,13 @@
-"""Shared fixtures. The package is imported from the source tree (python/); the library from
-ROCKETGYM_LIBRARY or the package's own search (see rocketgym/_lib.py)."""
+"""Shared fixtures. The tests run against the INSTALLED package (``pip install .``): nothing here
+puts the source tree on sys.path, and no environment variable is needed. Data files of the
+repository (configs, examples) are found relative to this file."""
 
 import os
-import sys
 
 import pytest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-PYDIR = os.path.dirname(HERE)
-ROOT = os.path.dirname(PYDIR)
-if PYDIR not in sys.path:
-    sys.path.insert(0, PYDIR)
-
-import rocketgym  # noqa: E402
+ROOT = os.path.dirname(os.path.dirname(HERE))
 
 
 @pytest.fixture(scope="session")
@@ -21,21 +16,8 @@ def root():
 
 
 @pytest.fixture(scope="session")
-def lib_path():
-    """The loaded library's path; a missing library fails the tests that need it."""
-    return rocketgym.library_path()
-
-
-@pytest.fixture(scope="session")
-def bin_dir(lib_path):
-    """The build tree's tool directory (<build>/bin) next to <build>/lib, or None."""
-    d = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(lib_path))), "bin")
-    return d if os.path.isdir(d) else None
-
-
-@pytest.fixture(scope="session")
-def takeoff_json(root):
-    return os.path.join(root, "configs", "takeoff.json")
+def takeoff_json():
+    return os.path.join(ROOT, "configs", "takeoff.json")
 
 
 # With ROCKETGYM_REQUIRE_TESTS set (CTest sets it), a run in which no test passed fails, even

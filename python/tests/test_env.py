@@ -1,12 +1,13 @@
 """RocketTakeoffEnv: Gymnasium's Env contract, spaces, seeding, episode ends, rendering."""
 
 import json
+import os
 
 import numpy as np
 import pytest
 
 import rocketgym
-from helpers import run_episode
+from rg_testutil import assert_installed, run_episode
 
 INFO_KEYS = {"altitude", "max_altitude", "time", "tilt", "bound", "horizon", "episode_return", "fired", "steps",
              "failure", "episodes"}
@@ -19,8 +20,16 @@ def env():
     e.close()
 
 
-def test_version_matches_library():
+def test_the_installed_package_is_under_test_and_its_versions_agree():
+    import importlib.metadata
+
+    assert_installed()
     assert rocketgym.library_version() == rocketgym.__version__
+    assert importlib.metadata.version("rocketgym") == rocketgym.__version__
+    # The library is the one shipped inside the package, unless ROCKETGYM_LIBRARY overrides it.
+    override = os.environ.get("ROCKETGYM_LIBRARY")
+    expect = os.path.dirname(os.path.realpath(override or rocketgym.__file__))
+    assert os.path.dirname(os.path.realpath(rocketgym.library_path())) == expect
 
 
 def test_spaces(env):

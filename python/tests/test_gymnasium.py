@@ -1,84 +1,137 @@
-"""The Gymnasium path: with real Gymnasium when installed (env checker, make, make_vec), and
-always with a tiny stand-in package (tests/fake_gymnasium) so the subclassing and registration
-code runs here too."""
+"""The real Gymnasium (>= 1.0): its env checker, gymnasium.make and gymnasium.make_vec in every
+vectorization mode, the registration's step limit."""
 
-import os
-import subprocess
-import sys
+import json
+import warnings
 
+import gymnasium
 import numpy as np
 import pytest
+from gymnasium.utils.env_checker import check_env
 
 import rocketgym
-from helpers import subprocess_env
+from rg_testutil import BUILTINS
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-
-try:
-    import gymnasium
-
-    REAL = rocketgym.HAVE_GYMNASIUM
-except ImportError:
-    REAL = False
-
-FAKE_CHECK = r"""
-import numpy as np, gymnasium, rocketgym
-assert rocketgym.HAVE_GYMNASIUM
-assert gymnasium.__version__.endswith("-fake")
-spec = gymnasium.registry["RocketTakeoff-v0"]
-assert spec.entry_point == "rocketgym.env:RocketTakeoffEnv"
-assert spec.vector_entry_point == "rocketgym.vector:VectorEnv"
-e = rocketgym.RocketTakeoffEnv()
-assert isinstance(e, gymnasium.Env)
-obs, info = e.reset(seed=3)
-assert e.np_random_seed == 3
-obs, r, te, tr, info = e.step(e.action_space.sample())
-v = rocketgym.VectorEnv(3)
-assert isinstance(v, gymnasium.vector.VectorEnv)
-assert v.metadata["autoreset_mode"] is gymnasium.vector.AutoresetMode.NEXT_STEP
-v.reset(seed=1)
-v.step(v.action_space.sample())
-v.close()
-e.close()
-print("fake gymnasium ok")
-"""
+ID = rocketgym.ENV_ID
+MODES = ("sync", "async", "vector_entry_point")
 
 
-def test_with_fake_gymnasium():
-    env = subprocess_env()
-    env["PYTHONPATH"] = os.path.join(HERE, "fake_gymnasium") + os.pathsep + env["PYTHONPATH"]
-    env.pop("ROCKETGYM_NO_GYMNASIUM", None)
-    r = subprocess.run([sys.executable, "-c", FAKE_CHECK], env=env, capture_output=True, text=True, timeout=60)
-    assert r.returncode == 0, r.stderr
-    assert "fake gymnasium ok" in r.stdout
+def still_config():
+    """The default task from an upright, still start: with action 0 (the M1D alone) nothing ends
+    an episode before its horizon (8-11 s, 80-110 steps)."""
+    cfg = json.loads(rocketgym.Model().source)
+    cfg["initial_state"] = {}
+    return cfg
 
 
-def test_without_gymnasium_forced():
-    r = subprocess.run([sys.executable, "-c", "import rocketgym; print(rocketgym.HAVE_GYMNASIUM)"],
-                       env=subprocess_env(ROCKETGYM_NO_GYMNASIUM="1"), capture_output=True, text=True, timeout=60)
-    assert r.returncode == 0 and r.stdout.strip() == "False", r.stderr
+@pytest.mark.parametrize("render_mode", [None] + rocketgym.RocketTakeoffEnv.metadata["render_modes"])
+@pytest.mark.parametrize("config", BUILTINS)
+def test_gymnasium_env_checker_passes_every_builtin_task_and_render_mode(config, render_mode):
+    env = gymnasium.make(ID, config=config, render_mode=render_mode)
+    assert env.unwrapped.model.label == config
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")  # the checker reports most problems as warnings
+        # The environment gymnasium.make built (render_mode passed through make), render check on.
+        check_env(env.unwrapped, skip_render_check=False)
+    # The only warnings allowed: the documented unbounded observation elements (positions,
+    # velocities and rates have no bound, obs_low/obs_high are -inf/inf there).
+    unexpected = [str(w.message) for w in caught if "infinity" not in str(w.message)]
+    assert not unexpected, unexpected
+    if render_mode == "ansi":
+        env.reset(seed=0)
+        assert isinstance(env.render(), str)
+    env.close()
 
 
-@pytest.mark.skipif(not REAL, reason="Gymnasium >= 1.0 is not installed")
-def test_real_gymnasium_env_checker():
-    from gymnasium.utils.env_checker import check_env
-
+def test_registration_points_at_the_package_and_limits_episodes_to_the_longest_one():
+    spec = gymnasium.spec(ID)
+    assert spec.entry_point == "rocketgym.env:RocketTakeoffEnv"
+    assert spec.vector_entry_point == "rocketgym.vector:VectorEnv"
+    model = rocketgym.Model()
+    # The default task: dt 0.1 s and horizons uniform in 8-11 s, so at most 110 steps.
+    assert model.dt == 0.1 and model.max_steps == 110
+    assert spec.max_episode_steps == model.max_steps
+    # No episode of the default task outlasts it, and the longest horizons reach it: the limit
+    # never truncates an episode early.
     env = rocketgym.RocketTakeoffEnv()
-    assert isinstance(env, gymnasium.Env)
-    check_env(env, skip_render_check=True)
+    longest = 0
+    for seed in range(300):
+        _, info = env.reset(seed=seed)
+        longest = max(longest, round(info["horizon"] / model.dt))
+    assert longest <= model.max_steps and longest >= model.max_steps - 3
     env.close()
 
 
-@pytest.mark.skipif(not REAL, reason="Gymnasium >= 1.0 is not installed")
-def test_real_gymnasium_make():
-    env = gymnasium.make("RocketTakeoff-v0")
-    obs, info = env.reset(seed=0)
-    assert env.observation_space.contains(obs)
-    env.step(env.action_space.sample())
+def test_make_with_max_episode_steps_truncates_at_exactly_that_step():
+    env = gymnasium.make(ID, config=still_config(), max_episode_steps=20)
+    env.reset(seed=0)
+    for t in range(1, 21):
+        _, _, te, tr, info = env.step(0)
+        assert not te
+        assert tr == (t == 20), t
+    assert info["steps"] == 20
     env.close()
-    if hasattr(gymnasium, "make_vec"):
-        venv = gymnasium.make_vec("RocketTakeoff-v0", num_envs=4, vectorization_mode="vector_entry_point")
-        obs, _ = venv.reset(seed=0)
-        assert obs.shape == (4, 18)
-        venv.step(np.zeros(4, dtype=np.int64))
-        venv.close()
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_make_vec_truncates_at_max_episode_steps_in_every_mode(mode):
+    n, limit = 3, 50
+    envs = gymnasium.make_vec(ID, num_envs=n, vectorization_mode=mode, max_episode_steps=limit,
+                              config=still_config())
+    try:
+        if mode == "vector_entry_point":
+            assert isinstance(envs, rocketgym.VectorEnv) and envs.max_episode_steps == limit
+        obs, _ = envs.reset(seed=7)
+        assert obs.shape == (n, 18) and obs.dtype == np.float32
+        zeros = np.zeros(n, dtype=np.int64)
+        ends = []
+        for t in range(1, 2 * limit + 3):
+            obs, rew, te, tr, infos = envs.step(zeros)
+            assert not te.any(), (mode, t)
+            if tr.any():
+                assert tr.all(), (mode, t)  # same actions, same limit: all at once
+                ends.append(t)
+        # Next-step autoreset: truncated at step 50, reset at 51, truncated again 50 steps later.
+        assert ends == [limit, 2 * limit + 1], (mode, ends)
+    finally:
+        envs.close()
+
+
+def test_make_vec_default_is_the_registrations_limit_and_episodes_end_by_their_horizon():
+    envs = gymnasium.make_vec(ID, num_envs=4, vectorization_mode="vector_entry_point")
+    assert isinstance(envs, rocketgym.VectorEnv)
+    assert envs.max_episode_steps == gymnasium.spec(ID).max_episode_steps
+    assert envs.copy is True  # safe by default
+    envs.close()
+
+
+@pytest.mark.parametrize("mode", MODES)
+def test_make_vec_accepts_the_keywords_it_passes(mode):
+    envs = gymnasium.make_vec(ID, num_envs=2, vectorization_mode=mode, render_mode=None, max_episode_steps=30,
+                              config="builtin:takeoff-hard")
+    obs, _ = envs.reset(seed=1)
+    assert obs.shape == (2, 22)
+    envs.step(np.array([1, 2]))
+    envs.close()
+
+
+def test_make_vec_entry_point_agrees_with_sync_vector_env():
+    n, limit = 4, 40
+    fast = gymnasium.make_vec(ID, num_envs=n, vectorization_mode="vector_entry_point", max_episode_steps=limit)
+    sync = gymnasium.make_vec(ID, num_envs=n, vectorization_mode="sync", max_episode_steps=limit)
+    a, _ = fast.reset(seed=3)
+    b, _ = sync.reset(seed=3)
+    np.testing.assert_array_equal(a, b)
+    rng = np.random.default_rng(0)
+    for t in range(120):
+        acts = rng.integers(0, 16, size=n)
+        fa, sa = fast.step(acts), sync.step(acts)
+        for x, y in zip(fa[:4], sa[:4]):
+            np.testing.assert_array_equal(x, np.asarray(y, dtype=x.dtype), err_msg=f"step {t}")
+    fast.close()
+    sync.close()
+
+
+def test_vector_env_refuses_render_modes_it_does_not_have():
+    with pytest.raises(ValueError, match="render_mode"):
+        rocketgym.VectorEnv(2, render_mode="human")
