@@ -113,6 +113,9 @@ class VectorEnv(gymnasium.vector.VectorEnv):
                 raise InvalidArgumentError(f"seed + num_envs must not exceed 2**64 (seed {base})")
             seeds = np.arange(n, dtype=np.uint64) + np.uint64(base)
         else:
+            if isinstance(seed, (str, bytes, float, np.floating, bool, np.bool_)) or not hasattr(seed, "__len__"):
+                raise TypeError(f"seed must be an integer, None or a list of {n} integers or None, "
+                                f"not {type(seed).__name__}")
             seeds = list(seed)
             if len(seeds) != n:
                 raise InvalidArgumentError(f"reset(seed=list) needs {n} seeds, got {len(seeds)}")
