@@ -168,7 +168,7 @@ class VectorEnv(gymnasium.vector.VectorEnv):
     # -- copies and pickling -------------------------------------------------------------------
 
     def __reduce__(self):
-        snapshots = self._vec.snapshot() if self._ever_reset.all() else None
+        snapshots = self._vec.snapshot() if self._ever_reset.any() else None  # None: never reset
         buffers = (self._obs.copy(), self._rewards.copy(), self._terminated.copy(), self._truncated.copy())
         return (_rebuild, (self.model, dict(self._settings), snapshots, buffers, self._ever_reset.copy(),
                            self._np_random, self._np_random_seed))

@@ -678,7 +678,8 @@ static PyObject *Vec_threads(VecObject *self, PyObject *unused)
     return vec_open(self) ? NULL : PyLong_FromLong(rg_vec_threads(self->v));
 }
 
-/* snapshot() -> a list of n bytes (rg_vec_snapshot of each environment). */
+/* snapshot() -> a list of n bytes (rg_vec_snapshot of each environment), None for an environment
+ * never reset (restore() leaves that one as it is). */
 static PyObject *Vec_snapshot(VecObject *self, PyObject *unused)
 {
     (void)unused;
@@ -688,6 +689,10 @@ static PyObject *Vec_snapshot(VecObject *self, PyObject *unused)
     for (int i = 0; list && i < self->n; i++) {
         PyObject *b = PyBytes_FromStringAndSize(NULL, (Py_ssize_t)rg_snapshot_size());
         int rc = b ? rg_vec_snapshot(self->v, i, PyBytes_AS_STRING(b), rg_snapshot_size()) : 0;
+        if (rc == RG_ESTATE) {
+            Py_SETREF(b, Py_NewRef(Py_None));
+            rc = 0;
+        }
         if (!b || rc) {
             Py_XDECREF(b);
             Py_DECREF(list);
@@ -706,8 +711,10 @@ static PyObject *Vec_restore(VecObject *self, PyObject *list)
         return PyErr_Format(PyExc_TypeError, "restore needs a list of %d bytes", self->n);
     for (int i = 0; i < self->n; i++) {
         PyObject *b = PyList_GET_ITEM(list, i);
+        if (b == Py_None)
+            continue;
         if (!PyBytes_Check(b))
-            return PyErr_Format(PyExc_TypeError, "restore needs a list of bytes");
+            return PyErr_Format(PyExc_TypeError, "restore needs a list of bytes or None");
         int rc = rg_vec_restore(self->v, i, PyBytes_AS_STRING(b), (size_t)PyBytes_GET_SIZE(b));
         if (rc)
             return fail(rc, NULL, "rg_vec_restore", E_arg);
