@@ -73,7 +73,7 @@ class Model:
     def from_source(cls, source, label):
         """The model of config text ``source`` labelled ``label`` (how models unpickle)."""
         m = cls.__new__(cls)
-        m._init(_core.model_parse(source.encode(), label.encode()))
+        m._init(_core.model_parse(source.encode("utf-8", "surrogateescape"), label.encode("utf-8", "surrogateescape")))
         return m
 
     @classmethod

@@ -146,7 +146,11 @@ class VectorEnv(gymnasium.vector.VectorEnv):
         np.copyto(self._actions, a, casting="unsafe")
         if a.dtype != np.int32 and not np.array_equal(self._actions, a):
             self._bad_action(np.asarray(a))
-        infos = self._vec.step()
+        try:
+            infos = self._vec.step()
+        except InvalidActionError:  # int32 actions went straight to C: name the first bad one
+            self._bad_action(self._actions)
+            raise
         if self.copy:
             return (self._obs.copy(), self._rewards.copy(), self._terminated.copy(), self._truncated.copy(), infos)
         return self._obs, self._rewards, self._terminated, self._truncated, infos

@@ -41,7 +41,8 @@ static PyObject *fail(int code, const char *err, const char *what, PyObject *cls
                                   : PyUnicode_FromFormat("%s: %s", what, rg_strerror(code));
     if (!msg)
         return NULL;
-    PyObject *exc = PyObject_CallFunction(cls, "Oi", msg, code);
+    /* OSError(msg, code) would read the code as an errno: an OSError gets the message alone. */
+    PyObject *exc = cls == PyExc_OSError ? PyObject_CallFunctionObjArgs(cls, msg, NULL) : PyObject_CallFunction(cls, "Oi", msg, code);
     Py_DECREF(msg);
     if (exc) {
         PyErr_SetObject(cls, exc);
@@ -152,6 +153,13 @@ static PyObject *mod_model_parse(PyObject *mod, PyObject *args)
 
 static PyObject *str_or_none(const char *s) { return s ? PyUnicode_FromString(s) : Py_NewRef(Py_None); }
 
+/* A label or config text as str, bytes that are not UTF-8 kept as surrogates (os.fsdecode's way):
+ * a path label need not be UTF-8. Python encodes it back with "surrogateescape". */
+static PyObject *text_of(const char *s)
+{
+    return s ? PyUnicode_DecodeUTF8(s, (Py_ssize_t)strlen(s), "surrogateescape") : Py_NewRef(Py_None);
+}
+
 static PyObject *Model_describe(ModelObject *self, PyObject *unused)
 {
     (void)unused;
@@ -159,7 +167,8 @@ static PyObject *Model_describe(ModelObject *self, PyObject *unused)
     int d = rg_obs_size(m), ne = rg_model_engine_count(m), bits = rg_action_bits(m);
     PyObject *names = PyTuple_New(d), *low = PyTuple_New(d), *high = PyTuple_New(d);
     PyObject *engines = PyTuple_New(ne), *action_engines = PyTuple_New(bits);
-    if (!names || !low || !high || !engines || !action_engines)
+    PyObject *label = text_of(rg_model_label(m)), *source = text_of(rg_model_source(m));
+    if (!names || !low || !high || !engines || !action_engines || !label || !source)
         goto fail;
     for (int i = 0; i < d; i++) {
         double lo, hi;
@@ -172,8 +181,8 @@ static PyObject *Model_describe(ModelObject *self, PyObject *unused)
         PyTuple_SET_ITEM(engines, i, str_or_none(rg_model_engine_name(m, i)));
     for (int b = 0; b < bits; b++)
         PyTuple_SET_ITEM(action_engines, b, str_or_none(rg_model_engine_name(m, rg_action_engine(m, b))));
-    return Py_BuildValue("{s:s,s:s,s:i,s:N,s:N,s:N,s:i,s:i,s:N,s:N,s:d,s:i}", "label", rg_model_label(m), "source",
-                         rg_model_source(m), "obs_size", d, "obs_names", names, "obs_low", low, "obs_high", high,
+    return Py_BuildValue("{s:N,s:N,s:i,s:N,s:N,s:N,s:i,s:i,s:N,s:N,s:d,s:i}", "label", label, "source", source,
+                         "obs_size", d, "obs_names", names, "obs_low", low, "obs_high", high,
                          "action_count", rg_action_count(m), "action_bits", bits, "engine_names", engines,
                          "action_engines", action_engines, "dt", rg_model_dt(m), "max_steps",
                          (int)rg_model_max_steps(m));
@@ -183,6 +192,8 @@ fail:
     Py_XDECREF(high);
     Py_XDECREF(engines);
     Py_XDECREF(action_engines);
+    Py_XDECREF(label);
+    Py_XDECREF(source);
     return NULL;
 }
 
@@ -303,9 +314,12 @@ static PyObject *Env_step(EnvObject *self, PyObject *action)
 {
     if (env_open(self))
         return NULL;
-    long a = PyLong_AsLong(action);
+    int overflow = 0;
+    long a = PyLong_AsLongAndOverflow(action, &overflow);
     if (a == -1 && PyErr_Occurred())
         return NULL;
+    if (overflow)
+        return PyErr_Format(E_action, "action %S is outside the action space Discrete(%d)", action, self->actions);
     if (a < 0 || a >= self->actions)
         return PyErr_Format(E_action, "action %ld is outside the action space Discrete(%d)", a, self->actions);
     float r;

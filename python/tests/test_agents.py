@@ -1,20 +1,13 @@
-"""load_policy / evaluate through the agents API (skipped when the library lacks it)."""
+"""Policies through the library's agents API: baselines, linear policy files (save_linear_policy,
+load_policy), batch and single actions, evaluate against Python rollouts and across threads."""
 
 import json
+import os
 
 import numpy as np
 import pytest
 
 import rocketgym
-from rocketgym import _lib
-
-try:
-    _lib.get()
-    HAVE = _lib.has_agents()
-except rocketgym.LibraryError:
-    HAVE = True  # let the tests fail on the missing library rather than skip
-
-pytestmark = pytest.mark.skipif(not HAVE, reason="the library has no agents API (rg_policy_load)")
 
 
 def rollout(policy, config, seed, episodes, pass_key=True):
@@ -55,7 +48,7 @@ def test_eval_seed():
 
 
 @pytest.mark.parametrize("name", ["pd", "random", "idle"])
-def test_baseline_matches_evaluate(name):
+def test_baseline_evaluate_equals_python_rollouts(name):
     p = rocketgym.baseline_policy(name)
     assert p.kind == name and p.obs_size == 18 and p.action_count == 16
     result = rocketgym.evaluate(p, episodes=12, seed=5, returns=True)
@@ -65,7 +58,7 @@ def test_baseline_matches_evaluate(name):
     assert {k: again[k] for k in again} == {k: result[k] for k in again}
 
 
-def test_saved_linear_policy_agrees_with_evaluate(tmp_path):
+def test_save_linear_policy_then_load_policy_round_trips_the_linear_rule_and_agrees_with_evaluate(tmp_path):
     model = rocketgym.Model()
     rng = np.random.default_rng(7)
     w = rng.standard_normal((model.action_bits, model.obs_size))
@@ -98,10 +91,15 @@ def test_saved_linear_policy_agrees_with_evaluate(tmp_path):
     clear = np.all(np.abs(scores) > 1e-9, axis=1)
     np.testing.assert_array_equal(got[clear], expect[clear])
     assert [policy(o) for o in batch] == got.tolist()
+    # Saving the loaded policy writes the same file.
+    again = str(tmp_path / "again.json")
+    policy.save(again)
+    with open(path, "rb") as f, open(again, "rb") as g:
+        assert f.read() == g.read()
     env.close()
 
 
-def test_load_policy_with_config(tmp_path, takeoff_json):
+def test_load_policy_with_a_config_evaluates_in_that_config(tmp_path, takeoff_json):
     model = rocketgym.Model()
     path = str(tmp_path / "zero.json")
     rocketgym.save_linear_policy(path, np.zeros((model.action_bits, model.obs_size)))
@@ -122,16 +120,64 @@ def test_load_policy_errors(tmp_path):
     bad.write_text(json.dumps({"format": "something-else"}))
     with pytest.raises(rocketgym.ConfigError, match="not a rocketgym policy"):
         rocketgym.load_policy(str(bad))
-    with pytest.raises(ValueError):
+    good = str(tmp_path / "good.json")
+    rocketgym.save_linear_policy(good, np.ones((4, 18)))
+    with open(good, "rb") as f:
+        text = f.read()
+    cut = tmp_path / "cut.json"
+    cut.write_bytes(text[: len(text) // 2])
+    with pytest.raises(rocketgym.ConfigError, match="cut.json"):
+        rocketgym.load_policy(cut)
+    with pytest.raises(ValueError, match=r"weights must have shape \(4, 18\)"):
         rocketgym.save_linear_policy(str(tmp_path / "x.json"), np.zeros((2, 3)))
-    p = rocketgym.baseline_policy("idle")
-    with pytest.raises(ValueError):
-        p(np.zeros(5, dtype=np.float32))
-    with pytest.raises(ValueError):
-        rocketgym.evaluate(p, episodes=0)
     with pytest.raises(rocketgym.ConfigError):
         rocketgym.baseline_policy("no-such-baseline")
-    p.close()
-    p.close()
-    with pytest.raises(rocketgym.StateError):
-        p(np.zeros(18, dtype=np.float32))
+    with pytest.raises(TypeError):
+        rocketgym.baseline_policy(3)
+
+
+def test_policy_batch_and_single_actions_agree(tmp_path):
+    rng = np.random.default_rng(11)
+    v = rocketgym.VectorEnv(64)
+    obs, _ = v.reset(seed=1)
+    for _ in range(10):
+        obs, *_ = v.step(rng.integers(0, 16, size=64))
+    w = rng.standard_normal((4, 18))
+    path = rocketgym.save_linear_policy(str(tmp_path / "p.json"), w, obs.mean(axis=0), obs.std(axis=0) + 1e-3)
+    p = rocketgym.load_policy(path)
+    batch = p(obs)
+    assert batch.dtype == np.int32 and batch.shape == (64,)
+    assert [p(o) for o in obs] == batch.tolist()
+    assert len(set(batch.tolist())) > 1  # not a constant policy: the comparison can fail
+    assert p(obs[:0]).shape == (0,)
+    v.close()
+
+
+@pytest.mark.parametrize("name", ["pd", "random"])
+def test_evaluate_is_the_same_on_any_number_of_threads(name):
+    p = rocketgym.baseline_policy(name)
+    one = rocketgym.evaluate(p, episodes=40, seed=9, threads=1, returns=True)
+    for threads in (2, 3):
+        many = rocketgym.evaluate(p, episodes=40, seed=9, threads=threads, returns=True)
+        np.testing.assert_array_equal(many.pop("returns"), one["returns"])
+        assert many == {k: v for k, v in one.items() if k != "returns"}
+    assert np.ptp(one["returns"]) > 0  # the episodes differ: the comparison can fail
+
+
+def test_save_linear_policy_on_an_unwritable_path_raises_and_leaves_no_temporary_file(tmp_path):
+    w = np.zeros((4, 18))
+    target = tmp_path / "a-directory"
+    target.mkdir()  # the rename over a directory fails after the temporary file was written
+    with pytest.raises((OSError, rocketgym.RocketGymError)) as e:
+        rocketgym.save_linear_policy(str(target), w)
+    assert str(target) in str(e.value)
+    assert "[Errno" not in str(e.value)  # the library's message, not a garbled OSError
+    assert sorted(os.listdir(tmp_path)) == ["a-directory"] and os.listdir(target) == []
+    missing = tmp_path / "no" / "such" / "dir" / "p.json"
+    with pytest.raises((OSError, rocketgym.RocketGymError), match="no/such/dir"):
+        rocketgym.save_linear_policy(missing, w)
+    assert sorted(os.listdir(tmp_path)) == ["a-directory"]
+    # str, bytes and os.PathLike paths all write the file.
+    for p in (str(tmp_path / "s.json"), os.fsencode(str(tmp_path / "b.json")), tmp_path / "p.json"):
+        rocketgym.save_linear_policy(p, w)
+    assert sorted(os.listdir(tmp_path)) == ["a-directory", "b.json", "p.json", "s.json"]

@@ -1,6 +1,8 @@
-"""No memory growth over a million steps, nor over many environments made and closed."""
+"""No memory growth over a million steps, nor over many environments made, copied and closed."""
 
+import copy
 import gc
+import pickle
 
 import numpy as np
 import pytest
@@ -16,7 +18,7 @@ def rss_kb():
     pytest.skip("no VmRSS in /proc/self/status")
 
 
-def test_single_env_million_steps():
+def test_a_million_single_env_steps_keep_rss_flat():
     env = rocketgym.RocketTakeoffEnv()
     env.reset(seed=0)
     acts = np.random.default_rng(0).integers(0, 16, size=1000).tolist()
@@ -39,8 +41,9 @@ def test_single_env_million_steps():
     assert growth < 4096, f"RSS grew by {growth} kB over 1e6 steps"
 
 
-def test_vector_env_million_steps():
-    v = rocketgym.VectorEnv(1000)
+@pytest.mark.parametrize("copy_arrays", [True, False])
+def test_a_million_vector_env_steps_keep_rss_flat(copy_arrays):
+    v = rocketgym.VectorEnv(1000, copy=copy_arrays, max_episode_steps=40)  # episode ends: infos every step
     v.reset(seed=0)
     acts = [np.random.default_rng(i).integers(0, 16, size=1000).astype(np.int32) for i in range(8)]
     for k in range(50):
@@ -55,7 +58,7 @@ def test_vector_env_million_steps():
     assert growth < 2048, f"RSS grew by {growth} kB over 1e6 vector steps"
 
 
-def test_create_close_cycles():
+def test_create_copy_step_close_cycles_keep_rss_flat():
     model = rocketgym.Model()
 
     def cycle(n):
@@ -63,11 +66,17 @@ def test_create_close_cycles():
             e = rocketgym.RocketTakeoffEnv(model)
             e.reset(seed=i)
             e.step(0)
-            e.close()
+            d = copy.deepcopy(e) if i % 3 else pickle.loads(pickle.dumps(e))
+            d.step(1)
+            if i % 2:
+                e.close()
             v = rocketgym.VectorEnv(8, model, num_threads=2 if i % 10 == 0 else 1)
             v.reset(seed=i)
             v.step(np.zeros(8, dtype=np.int32))
-            del v  # freed by __del__
+            c = copy.copy(v) if i % 2 else pickle.loads(pickle.dumps(v))
+            c.step(np.ones(8, dtype=np.int32))
+            c.close()
+            del e, d, v  # the unclosed ones are freed by the garbage collector
             if i % 20 == 0:
                 with pytest.raises(rocketgym.ConfigError):
                     rocketgym.Model({"rocket": {"mass": -1}})
