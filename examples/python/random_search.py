@@ -11,27 +11,22 @@ VectorEnv of 2 * directions * episodes environments, and steps W along the best 
 every candidate, so the bounds cancel in the ranking); the bound of each episode comes from
 info["bound"] of a single environment's reset.
 
-  ROCKETGYM_LIBRARY=build/lib/librocketgym.so PYTHONPATH=python \\
-      /usr/bin/python3 examples/python/random_search.py [--iterations 60] [--save policy.json]
+  python3 examples/python/random_search.py [--iterations 60] [--save policy.json]
 
-With --save the policy is written as a rocketgym policy file (load_policy, the evaluate tool).
-The last line printed is JSON: {"bound_fraction": ..., "mean_return": ..., ...} of the held-out
-evaluation (by rocketgym.evaluate when the library has the agents API, else by a Python rollout).
+(with the package installed: python3 -m pip install .). With --save the policy is written as a
+rocketgym policy file (load_policy, the evaluate tool). The last line printed is JSON:
+{"bound_fraction": ..., "mean_return": ..., ...} of the held-out evaluation by rocketgym.evaluate.
 """
 
 import argparse
 import json
 import os
-import sys
+import tempfile
 import time
 
 import numpy as np
 
-try:
-    import rocketgym
-except ImportError:  # run from a source tree without PYTHONPATH
-    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, os.pardir, "python"))
-    import rocketgym
+import rocketgym
 
 
 def act(W, z, bitval):
@@ -59,28 +54,6 @@ def bounds_of(probe, seeds):
     return sum(probe.reset(seed=int(s))[1]["bound"] for s in seeds)
 
 
-def python_evaluate(config, W, mean, std, seeds, bitval):
-    """Held-out evaluation through RocketTakeoffEnv: the evaluate tool's statistics."""
-    env = rocketgym.RocketTakeoffEnv(config)
-    rets, bounds, alts, ok = [], [], [], 0
-    for s in seeds:
-        obs, info = env.reset(seed=int(s))
-        while True:
-            a = int((((obs - mean) / std) @ W[0].T > 0) @ bitval)
-            obs, _, term, trunc, info = env.step(a)
-            if term or trunc:
-                break
-        rets.append(info["episode_return"])
-        bounds.append(info["bound"])
-        alts.append(info["max_altitude"])
-        ok += info["failure"] == 0
-    env.close()
-    rets = np.array(rets)
-    return {"episodes": len(seeds), "mean_return": float(rets.mean()), "std_return": float(rets.std()),
-            "success_rate": ok / len(seeds), "mean_bound": float(np.mean(bounds)),
-            "bound_fraction": float(rets.sum() / np.sum(bounds)), "mean_max_altitude": float(np.mean(alts))}
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--config", default=None, help="config path or builtin:NAME (default builtin:takeoff)")
@@ -106,6 +79,7 @@ def main():
 
     # Observation normalization from episodes under random actions.
     obs, _ = envs.reset(seed=args.seed * 1_000_003 + 10**9)
+    envs.action_space.seed(args.seed)  # reproducible: the same --seed trains the same policy
     batch = [obs.copy()]
     for _ in range(60):
         obs, *_ = envs.step(envs.action_space.sample())
@@ -134,19 +108,11 @@ def main():
                   flush=True)
     envs.close()
 
-    # Held-out evaluation: the library's evaluate when present, else a Python rollout.
-    if args.save or rocketgym.has_agents():
-        path = args.save or os.path.join(os.environ.get("TMPDIR", "/tmp"), f"random_search_{os.getpid()}.json")
+    # Held-out evaluation by the library's evaluate, on the policy file.
+    with tempfile.TemporaryDirectory() as tmp:
+        path = args.save or os.path.join(tmp, "policy.json")
         rocketgym.save_linear_policy(path, W, mean, std, envs.model)
-    if rocketgym.has_agents():
         result = rocketgym.evaluate(path, args.eval_episodes, seed=args.seed, threads=args.threads)
-        result["evaluated_by"] = "rocketgym.evaluate"
-        if not args.save:
-            os.remove(path)
-    else:
-        seeds = [(1 << 63) + args.seed * 1_000_003 + j for j in range(args.eval_episodes)]
-        result = python_evaluate(envs.model, W[None], mean, std, seeds, bitval)
-        result["evaluated_by"] = "python rollout"
     result["seconds"] = round(time.perf_counter() - t0, 2)
     print(f"held-out bound fraction {result['bound_fraction']:.4f} over {result['episodes']} episodes "
           f"(success rate {result['success_rate']:.3f})")

@@ -1,24 +1,37 @@
-"""Smoke test of examples/python/random_search.py with a tiny budget."""
+"""examples/python/random_search.py: runs against the installed package with a short budget, and
+the policy it trains beats the idle baseline on held-out episodes."""
 
 import json
 import os
 import subprocess
 import sys
 
-from helpers import ROOT, subprocess_env
+import rocketgym
+from rg_testutil import ROOT
+
+SCRIPT = os.path.join(ROOT, "examples", "python", "random_search.py")
 
 
-def test_random_search_smoke(tmp_path):
-    script = os.path.join(ROOT, "examples", "python", "random_search.py")
-    policy = tmp_path / "policy.json"
-    r = subprocess.run(
-        [sys.executable, script, "--iterations", "3", "--directions", "2", "--top", "1", "--episodes", "4",
-         "--eval-episodes", "8", "--save", str(policy)],
-        env=subprocess_env(), capture_output=True, text=True, timeout=120)
+def _run(tmp_path, *args):
+    r = subprocess.run([sys.executable, SCRIPT, *args], capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    result = json.loads(r.stdout.strip().splitlines()[-1])
-    assert result["episodes"] == 8
-    assert 0.0 <= result["success_rate"] <= 1.0
-    assert isinstance(result["bound_fraction"], float)
-    assert "held-out bound fraction" in r.stdout
-    assert policy.stat().st_size > 0
+    return r.stdout, json.loads(r.stdout.strip().splitlines()[-1])
+
+
+def test_random_search_trains_a_policy_that_beats_idle_on_held_out_episodes(tmp_path):
+    policy = tmp_path / "policy.json"
+    budget = ["--iterations", "30", "--directions", "8", "--top", "4", "--episodes", "16", "--eval-episodes",
+              "200", "--seed", "1"]
+    out, result = _run(tmp_path, *budget, "--save", str(policy))
+    assert "held-out bound fraction" in out
+    assert result["episodes"] == 200
+    idle = rocketgym.evaluate(rocketgym.baseline_policy("idle"), episodes=200, seed=1)
+    assert result["bound_fraction"] > idle["bound_fraction"] + 0.3, (result, idle)
+    assert result["success_rate"] > idle["success_rate"]
+    # The printed figures are the saved policy's held-out evaluation.
+    again = rocketgym.evaluate(str(policy), episodes=200, seed=1)
+    assert {k: result[k] for k in again} == again
+    # A second run with the same seed trains the same policy: the same figures.
+    _, second = _run(tmp_path, *budget)
+    assert {k: second[k] for k in again} == again
+    assert sorted(os.listdir(tmp_path)) == ["policy.json"]  # no temporary file left behind
