@@ -26,6 +26,7 @@ import json
 import math
 import os
 import sys
+import zlib
 
 import numpy as np
 
@@ -37,6 +38,11 @@ COMPARE_COLUMNS = ("t", "x_nonlinear", "x_linear", "y_nonlinear", "y_linear", "z
 
 class PlotError(ValueError):
     """An input that cannot be plotted."""
+
+
+# What a damaged input file raises while it is read: bytes that are not UTF-8, a truncated or
+# corrupt gzip stream, a line the csv module refuses.
+_READ_ERRORS = (UnicodeDecodeError, EOFError, gzip.BadGzipFile, zlib.error, csv.Error)
 
 
 # -- reading ---------------------------------------------------------------------------------------
@@ -59,8 +65,11 @@ def _header(path):
 def read_csv(path):
     """Reads a CSV with a header into {column: array}; numeric columns become float64 arrays,
     others stay lists of strings."""
-    with _open_text(path) as f:
-        rows = list(csv.reader(f))
+    try:
+        with _open_text(path) as f:
+            rows = list(csv.reader(f))
+    except _READ_ERRORS as e:
+        raise PlotError(f"{path}: cannot read: {e}") from None
     if not rows:
         raise PlotError(f"{path}: empty file")
     names = [c.strip() for c in rows[0]]
@@ -102,7 +111,7 @@ def detect(path):
         return detect(parent)
     try:
         cols = set(_header(path))
-    except (OSError, UnicodeDecodeError, EOFError, gzip.BadGzipFile) as e:
+    except (OSError,) + _READ_ERRORS as e:
         raise PlotError(f"{path}: cannot read: {e}") from None
     if set(COMPARE_COLUMNS) <= cols:
         return "compare", path
@@ -223,6 +232,26 @@ def _moving_count(n, w):
     return np.minimum(i, w).astype(np.float64)
 
 
+def _summary(path):
+    """summary.json of a run or sensitivity directory as a dict ({} when there is none)."""
+    if not os.path.isfile(path):
+        return {}
+    try:
+        with open(path, encoding="utf-8") as f:
+            summary = json.load(f)
+    except (OSError, ValueError) as e:
+        raise PlotError(f"{path}: {e}") from None
+    if not isinstance(summary, dict):
+        raise PlotError(f"{path}: not a JSON object")
+    return summary
+
+
+def _number(v, where):
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return float(v)
+    raise PlotError(f"{where}: not a number: {v!r}")
+
+
 def _baselines(summary):
     """[(name, bound_fraction or None, mean_return or None)] from summary.json's baselines,
     which may map names to numbers (bound fractions) or to objects, or be a list of objects."""
@@ -270,14 +299,7 @@ def plot_train(run_dir, out_dir, dpi=100, window=None, prefix=None):
         raise PlotError(f"{progress}: no rows")
     x = cols["episode"] if isinstance(cols.get("episode"), np.ndarray) else np.arange(1, n + 1, dtype=np.float64)
     w = int(window) if window else max(1, n // 50)
-    summary = {}
-    sp = os.path.join(run_dir, "summary.json")
-    if os.path.isfile(sp):
-        try:
-            with open(sp, encoding="utf-8") as f:
-                summary = json.load(f)
-        except (OSError, ValueError) as e:
-            raise PlotError(f"{sp}: {e}") from None
+    summary = _summary(os.path.join(run_dir, "summary.json"))
     baselines = _baselines(summary)
     final = _final_eval(summary)
     bound = cols.get("bound") if isinstance(cols.get("bound"), np.ndarray) else None
@@ -366,14 +388,10 @@ def plot_sensitivity(sens_dir, out_dir, dpi=100, prefix=None):
     path_h = os.path.join(sens_dir, "histograms.csv")
     path_s = os.path.join(sens_dir, "samples.csv")
     sp = os.path.join(sens_dir, "summary.json")
-    summary = {}
-    if os.path.isfile(sp):
-        try:
-            with open(sp, encoding="utf-8") as f:
-                summary = json.load(f)
-        except (OSError, ValueError) as e:
-            raise PlotError(f"{sp}: {e}") from None
-    params = summary.get("parameters", {}) if isinstance(summary, dict) else {}
+    summary = _summary(sp)
+    params = summary.get("parameters", {})
+    if not isinstance(params, dict):
+        raise PlotError(f"{sp}: parameters: not a JSON object")
     written = []
     if os.path.isfile(path_h) or os.path.isfile(path_s):
         for name, (lo, hi, count) in _histograms(sens_dir, path_h, path_s).items():
@@ -395,11 +413,12 @@ def plot_sensitivity(sens_dir, out_dir, dpi=100, prefix=None):
         ax = fig.add_subplot()
         xs = np.arange(len(names))
         for off, key, color in ((-0.2, "S1", "C0"), (0.2, "ST", "C3")):
-            vals = np.array([float(params[n][key]) for n in names])
+            vals = np.array([_number(params[n][key], f"{sp}: parameters.{n}.{key}") for n in names])
             err = None
             cis = [params[n].get(f"{key}_ci") for n in names]
             if all(isinstance(c, list) and len(c) == 2 for c in cis):
-                ci = np.array(cis, dtype=np.float64)
+                ci = np.array([[_number(v, f"{sp}: parameters.{n}.{key}_ci") for v in c]
+                               for n, c in zip(names, cis)])
                 err = np.vstack([np.maximum(vals - ci[:, 0], 0), np.maximum(ci[:, 1] - vals, 0)])
             ax.bar(xs + off, vals, width=0.4, yerr=err, capsize=3, color=color,
                    label={"S1": "first order S1", "ST": "total ST"}[key])
@@ -447,6 +466,11 @@ def main(argv=None):
                     help="moving-average window of learning curves (default: episodes / 50)")
     ap.add_argument("--dpi", type=int, default=100)
     args = ap.parse_args(argv)
+    try:
+        import matplotlib.figure  # noqa: F401  (an optional dependency: the [plot] extra)
+    except ImportError as e:
+        print(f"rocketgym.plot: matplotlib is needed ({e}): python3 -m pip install 'rocketgym[plot]'", file=sys.stderr)
+        return 1
     try:
         written = plot_paths(args.inputs, args.out, args.overlay, args.dpi, args.window)
     except (PlotError, OSError) as e:
