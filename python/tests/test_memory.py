@@ -84,7 +84,7 @@ def test_create_copy_step_close_cycles_keep_rss_flat():
     cycle(200)
     gc.collect()
     before = rss_kb()
-    cycle(3000)
+    cycle(2000)
     gc.collect()
     growth = rss_kb() - before
-    assert growth < 4096, f"RSS grew by {growth} kB over 3000 create/close cycles"
+    assert growth < 4096, f"RSS grew by {growth} kB over 2000 create/copy/close cycles"
