@@ -3,6 +3,7 @@ environments (the same config, state and random streams: the next steps agree bi
 never sharing the C environment (closing one leaves the other working)."""
 
 import copy
+import json
 import pickle
 import subprocess
 import sys
@@ -66,12 +67,21 @@ def test_a_single_env_copy_mid_episode_steps_like_the_original_and_outlives_its_
     env.close()
 
 
+def _heavier():
+    """A config given as a dict (its copies carry the config text, not a path)."""
+    cfg = json.loads(rocketgym.Model().source)
+    cfg["rocket"]["height"] *= 1.25
+    return cfg
+
+
+@pytest.mark.parametrize("config", [None, "dict"])
 @pytest.mark.parametrize("how", COPIERS)
-def test_a_single_env_copy_runs_the_same_100_steps(how):
-    env = rocketgym.RocketTakeoffEnv()
+def test_a_single_env_copy_runs_the_same_100_steps(how, config):
+    env = rocketgym.RocketTakeoffEnv(_heavier() if config == "dict" else config)
     env.reset(seed=40)
     env.step(2)
     dup = COPIERS[how](env)
+    assert dup.model.source == env.model.source and dup.model.label == env.model.label
     actions = np.random.default_rng(2).integers(0, 16, size=100)
     assert _single_run(env, actions) == _single_run(dup, actions)
     # Stepping the copy does not move the original.
