@@ -42,7 +42,8 @@ static PyObject *fail(int code, const char *err, const char *what, PyObject *cls
     if (!msg)
         return NULL;
     /* OSError(msg, code) would read the code as an errno: an OSError gets the message alone. */
-    PyObject *exc = cls == PyExc_OSError ? PyObject_CallFunctionObjArgs(cls, msg, NULL) : PyObject_CallFunction(cls, "Oi", msg, code);
+    PyObject *exc = cls == PyExc_OSError ? PyObject_CallFunctionObjArgs(cls, msg, NULL)
+                                         : PyObject_CallFunction(cls, "Oi", msg, code);
     Py_DECREF(msg);
     if (exc) {
         PyErr_SetObject(cls, exc);
