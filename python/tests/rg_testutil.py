@@ -3,8 +3,6 @@ rootdir-relative import of test modules), never from the package's source tree."
 
 import os
 
-import numpy as np
-
 import rocketgym
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -29,17 +27,3 @@ def run_episode(env, policy=lambda obs, t: 0, seed=None):
         t += 1
         if te or tr:
             return out
-
-
-def step_many(env, actions):
-    """Steps a single env through actions, resetting (stream continues) at episode ends; returns
-    the stacked observations and rewards, for bit-for-bit comparisons."""
-    obs, rews = [], []
-    for a in actions:
-        o, r, te, tr, _ = env.step(int(a))
-        obs.append(o)
-        rews.append(r)
-        if te or tr:
-            o, _ = env.reset()
-            obs.append(o)
-    return np.array(obs), np.array(rews)
