@@ -113,6 +113,9 @@ class VectorEnv(gymnasium.vector.VectorEnv):
                 raise InvalidArgumentError(f"seed + num_envs must not exceed 2**64 (seed {base})")
             seeds = np.arange(n, dtype=np.uint64) + np.uint64(base)
         else:
+            if isinstance(seed, (str, bytes, float, np.floating, bool, np.bool_)) or not hasattr(seed, "__len__"):
+                raise TypeError(f"seed must be an integer, None or a list of {n} integers or None, "
+                                f"not {type(seed).__name__}")
             seeds = list(seed)
             if len(seeds) != n:
                 raise InvalidArgumentError(f"reset(seed=list) needs {n} seeds, got {len(seeds)}")
@@ -143,7 +146,11 @@ class VectorEnv(gymnasium.vector.VectorEnv):
         np.copyto(self._actions, a, casting="unsafe")
         if a.dtype != np.int32 and not np.array_equal(self._actions, a):
             self._bad_action(np.asarray(a))
-        infos = self._vec.step()
+        try:
+            infos = self._vec.step()
+        except InvalidActionError:  # int32 actions went straight to C: name the first bad one
+            self._bad_action(self._actions)
+            raise
         if self.copy:
             return (self._obs.copy(), self._rewards.copy(), self._terminated.copy(), self._truncated.copy(), infos)
         return self._obs, self._rewards, self._terminated, self._truncated, infos
@@ -165,7 +172,7 @@ class VectorEnv(gymnasium.vector.VectorEnv):
     # -- copies and pickling -------------------------------------------------------------------
 
     def __reduce__(self):
-        snapshots = self._vec.snapshot() if self._ever_reset.all() else None
+        snapshots = self._vec.snapshot() if self._ever_reset.any() else None  # None: never reset
         buffers = (self._obs.copy(), self._rewards.copy(), self._terminated.copy(), self._truncated.copy())
         return (_rebuild, (self.model, dict(self._settings), snapshots, buffers, self._ever_reset.copy(),
                            self._np_random, self._np_random_seed))

@@ -41,7 +41,9 @@ static PyObject *fail(int code, const char *err, const char *what, PyObject *cls
                                   : PyUnicode_FromFormat("%s: %s", what, rg_strerror(code));
     if (!msg)
         return NULL;
-    PyObject *exc = PyObject_CallFunction(cls, "Oi", msg, code);
+    /* OSError(msg, code) would read the code as an errno: an OSError gets the message alone. */
+    PyObject *exc = cls == PyExc_OSError ? PyObject_CallFunctionObjArgs(cls, msg, NULL)
+                                         : PyObject_CallFunction(cls, "Oi", msg, code);
     Py_DECREF(msg);
     if (exc) {
         PyErr_SetObject(cls, exc);
@@ -153,6 +155,13 @@ static PyObject *mod_model_parse(PyObject *mod, PyObject *args)
 
 static PyObject *str_or_none(const char *s) { return s ? PyUnicode_FromString(s) : Py_NewRef(Py_None); }
 
+/* A label or config text as str, bytes that are not UTF-8 kept as surrogates (os.fsdecode's way):
+ * a path label need not be UTF-8. Python encodes it back with "surrogateescape". */
+static PyObject *text_of(const char *s)
+{
+    return s ? PyUnicode_DecodeUTF8(s, (Py_ssize_t)strlen(s), "surrogateescape") : Py_NewRef(Py_None);
+}
+
 static PyObject *Model_describe(ModelObject *self, PyObject *unused)
 {
     (void)unused;
@@ -160,7 +169,8 @@ static PyObject *Model_describe(ModelObject *self, PyObject *unused)
     int d = rg_obs_size(m), ne = rg_model_engine_count(m), bits = rg_action_bits(m);
     PyObject *names = PyTuple_New(d), *low = PyTuple_New(d), *high = PyTuple_New(d);
     PyObject *engines = PyTuple_New(ne), *action_engines = PyTuple_New(bits);
-    if (!names || !low || !high || !engines || !action_engines)
+    PyObject *label = text_of(rg_model_label(m)), *source = text_of(rg_model_source(m));
+    if (!names || !low || !high || !engines || !action_engines || !label || !source)
         goto fail;
     for (int i = 0; i < d; i++) {
         double lo, hi;
@@ -173,8 +183,8 @@ static PyObject *Model_describe(ModelObject *self, PyObject *unused)
         PyTuple_SET_ITEM(engines, i, str_or_none(rg_model_engine_name(m, i)));
     for (int b = 0; b < bits; b++)
         PyTuple_SET_ITEM(action_engines, b, str_or_none(rg_model_engine_name(m, rg_action_engine(m, b))));
-    return Py_BuildValue("{s:s,s:s,s:i,s:N,s:N,s:N,s:i,s:i,s:N,s:N,s:d,s:i}", "label", rg_model_label(m), "source",
-                         rg_model_source(m), "obs_size", d, "obs_names", names, "obs_low", low, "obs_high", high,
+    return Py_BuildValue("{s:N,s:N,s:i,s:N,s:N,s:N,s:i,s:i,s:N,s:N,s:d,s:i}", "label", label, "source", source,
+                         "obs_size", d, "obs_names", names, "obs_low", low, "obs_high", high,
                          "action_count", rg_action_count(m), "action_bits", bits, "engine_names", engines,
                          "action_engines", action_engines, "dt", rg_model_dt(m), "max_steps",
                          (int)rg_model_max_steps(m));
@@ -184,6 +194,8 @@ fail:
     Py_XDECREF(high);
     Py_XDECREF(engines);
     Py_XDECREF(action_engines);
+    Py_XDECREF(label);
+    Py_XDECREF(source);
     return NULL;
 }
 
@@ -304,9 +316,12 @@ static PyObject *Env_step(EnvObject *self, PyObject *action)
 {
     if (env_open(self))
         return NULL;
-    long a = PyLong_AsLong(action);
+    int overflow = 0;
+    long a = PyLong_AsLongAndOverflow(action, &overflow);
     if (a == -1 && PyErr_Occurred())
         return NULL;
+    if (overflow)
+        return PyErr_Format(E_action, "action %S is outside the action space Discrete(%d)", action, self->actions);
     if (a < 0 || a >= self->actions)
         return PyErr_Format(E_action, "action %ld is outside the action space Discrete(%d)", a, self->actions);
     float r;
@@ -682,7 +697,8 @@ static PyObject *Vec_threads(VecObject *self, PyObject *unused)
     return vec_open(self) ? NULL : PyLong_FromLong(rg_vec_threads(self->v));
 }
 
-/* snapshot() -> a list of n bytes (rg_vec_snapshot of each environment). */
+/* snapshot() -> a list of n bytes (rg_vec_snapshot of each environment), None for an environment
+ * never reset (restore() leaves that one as it is). */
 static PyObject *Vec_snapshot(VecObject *self, PyObject *unused)
 {
     (void)unused;
@@ -692,6 +708,10 @@ static PyObject *Vec_snapshot(VecObject *self, PyObject *unused)
     for (int i = 0; list && i < self->n; i++) {
         PyObject *b = PyBytes_FromStringAndSize(NULL, (Py_ssize_t)rg_snapshot_size());
         int rc = b ? rg_vec_snapshot(self->v, i, PyBytes_AS_STRING(b), rg_snapshot_size()) : 0;
+        if (rc == RG_ESTATE) {
+            Py_SETREF(b, Py_NewRef(Py_None));
+            rc = 0;
+        }
         if (!b || rc) {
             Py_XDECREF(b);
             Py_DECREF(list);
@@ -710,8 +730,10 @@ static PyObject *Vec_restore(VecObject *self, PyObject *list)
         return PyErr_Format(PyExc_TypeError, "restore needs a list of %d bytes", self->n);
     for (int i = 0; i < self->n; i++) {
         PyObject *b = PyList_GET_ITEM(list, i);
+        if (b == Py_None)
+            continue;
         if (!PyBytes_Check(b))
-            return PyErr_Format(PyExc_TypeError, "restore needs a list of bytes");
+            return PyErr_Format(PyExc_TypeError, "restore needs a list of bytes or None");
         int rc = rg_vec_restore(self->v, i, PyBytes_AS_STRING(b), (size_t)PyBytes_GET_SIZE(b));
         if (rc)
             return fail(rc, NULL, "rg_vec_restore", E_arg);
