@@ -9,7 +9,7 @@ import pytest
 import rocketgym
 from rg_testutil import assert_installed, run_episode
 
-INFO_KEYS = {"altitude", "max_altitude", "time", "tilt", "bound", "horizon", "episode_return", "fired", "steps",
+INFO_KEYS = {"altitude", "max_altitude", "time", "tilt", "bound", "ceiling", "horizon", "episode_return", "fired", "steps",
              "failure", "episodes"}
 
 

@@ -8,7 +8,7 @@ from gymnasium.vector import AutoresetMode
 
 import rocketgym
 
-FINAL_KEYS = ("episode_return", "bound", "max_altitude", "failure", "steps")
+FINAL_KEYS = ("episode_return", "bound", "ceiling", "max_altitude", "failure", "steps")
 
 
 def test_spaces_and_metadata_are_the_single_envs_batched():
