@@ -15,5 +15,13 @@ target_compile_definitions(rg_python_core PRIVATE NPY_TARGET_VERSION=NPY_1_23_AP
 # the interpreter's include directory.
 target_include_directories(rg_python_core BEFORE PRIVATE ${Python3_NumPy_INCLUDE_DIRS})
 
+set(_rg_python_libs rocketgym rocketgym_agents)
+# The renderer (render_mode="rgb_array") when it is built (RG_RENDER, cairo).
+if(TARGET rocketgym_render)
+  target_link_libraries(rg_python_core PRIVATE rocketgym_render)
+  target_compile_definitions(rg_python_core PRIVATE RG_HAVE_RENDER)
+  list(APPEND _rg_python_libs rocketgym_render)
+endif()
+
 install(TARGETS rg_python_core LIBRARY DESTINATION rocketgym COMPONENT python)
-install(TARGETS rocketgym rocketgym_agents LIBRARY DESTINATION rocketgym COMPONENT python NAMELINK_SKIP)
+install(TARGETS ${_rg_python_libs} LIBRARY DESTINATION rocketgym COMPONENT python NAMELINK_SKIP)

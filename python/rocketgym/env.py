@@ -19,8 +19,9 @@ class RocketTakeoffEnv(gymnasium.Env):
     """The randomized rocket take-off task through the C library (one environment).
 
     ``config`` is None (the default task, ``builtin:takeoff``), a config path, ``"builtin:NAME"``,
-    a dict or a Model; ``render_mode`` is None or ``"ansi"`` (``render()`` returns one line of
-    text).
+    a dict or a Model; ``render_mode`` is None, ``"ansi"`` (``render()`` returns one line of
+    text) or ``"rgb_array"`` (``render()`` returns the C renderer's frame of the current state, a
+    uint8 array of shape (height, width, 3); ``width`` and ``height`` default to 400).
 
     Observations are float32 vectors (``observation_space``, bounds from the library); actions are
     ``Discrete(2**k)`` bitmasks over the k controllable engines (bit b fires
@@ -34,11 +35,13 @@ class RocketTakeoffEnv(gymnasium.Env):
     state, with the same random stream: the next steps of both agree.
     """
 
-    metadata = {"render_modes": ["ansi"], "render_fps": 10}
+    metadata = {"render_modes": ["ansi", "rgb_array"] if _core.HAVE_RENDER else ["ansi"], "render_fps": 10}
 
-    def __init__(self, config=None, render_mode=None):
+    def __init__(self, config=None, render_mode=None, width=400, height=400):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, not {render_mode!r}")
+        self.width = _checks.integer(width, "width", 32, 4096)
+        self.height = _checks.integer(height, "height", 32, 4096)
         self.model = as_model(config)
         self._setup(render_mode)
         self._env = _core.Env(self.model._core)
@@ -77,9 +80,12 @@ class RocketTakeoffEnv(gymnasium.Env):
         return self._env.step(action)
 
     def render(self):
-        """With render_mode "ansi": one line describing the current state; else None."""
+        """With render_mode "rgb_array": the frame of the current state, uint8 (height, width, 3);
+        with "ansi": one line describing it; else None."""
         if self.render_mode is None:
             return None
+        if self.render_mode == "rgb_array":
+            return self._env.render(self.width, self.height)
         if not self._started:
             return "RocketTakeoffEnv: not reset"
         i = self._env.info()
@@ -115,12 +121,13 @@ class RocketTakeoffEnv(gymnasium.Env):
 
     def __reduce__(self):
         snapshot = self._env.snapshot() if self._started else None
-        return (_rebuild, (self.model, self.render_mode, snapshot, self._np_random, self._np_random_seed))
+        return (_rebuild, (self.model, (self.render_mode, self.width, self.height), snapshot, self._np_random,
+                           self._np_random_seed))
 
     def __copy__(self):
         # Never share the C environment or the Generator: a copy is a new environment.
-        model, mode, snapshot, rng, rng_seed = self.__reduce__()[1]
-        return _rebuild(model, mode, snapshot, copy.deepcopy(rng), rng_seed)
+        model, render, snapshot, rng, rng_seed = self.__reduce__()[1]
+        return _rebuild(model, render, snapshot, copy.deepcopy(rng), rng_seed)
 
     def __deepcopy__(self, memo):
         return self.__copy__()
@@ -141,10 +148,11 @@ class RocketTakeoffEnv(gymnasium.Env):
         return action
 
 
-def _rebuild(model, render_mode, snapshot, np_random, np_random_seed):
+def _rebuild(model, render, snapshot, np_random, np_random_seed):
     """An environment of model in the state of snapshot (None: not reset yet)."""
     env = RocketTakeoffEnv.__new__(RocketTakeoffEnv)
     env.model = model if isinstance(model, Model) else as_model(model)
+    render_mode, env.width, env.height = render
     env._setup(render_mode)
     env._env = _core.Env(env.model._core)
     env._started = snapshot is not None

@@ -9,7 +9,7 @@ from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
 from . import _checks
-from ._errors import InvalidActionError, InvalidArgumentError
+from ._errors import InvalidActionError, InvalidArgumentError, RocketGymError
 from ._lib import _core
 from ._model import as_model
 
@@ -50,10 +50,10 @@ class VectorEnv(gymnasium.vector.VectorEnv):
     same state, with the same random streams.
     """
 
-    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": ["rgb_array"] if _core.HAVE_RENDER else []}
 
     def __init__(self, num_envs=1, config=None, num_threads=1, copy=True, max_episode_steps=None,
-                 render_mode=None, autoreset_mode=AutoresetMode.NEXT_STEP):
+                 render_mode=None, autoreset_mode=AutoresetMode.NEXT_STEP, width=400, height=400):
         num_envs = _checks.integer(num_envs, "num_envs", 1, _core.MAX_VEC_ENVS)
         num_threads = _checks.integer(num_threads, "num_threads", 1, _core.MAX_THREADS)
         if max_episode_steps is not None:
@@ -62,9 +62,11 @@ class VectorEnv(gymnasium.vector.VectorEnv):
             raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, not {render_mode!r}")
         if AutoresetMode(autoreset_mode) not in _AUTORESET_MODES:
             raise ValueError(f"autoreset_mode must be AutoresetMode.NEXT_STEP, not {autoreset_mode!r}")
+        width = _checks.integer(width, "width", 32, 4096)
+        height = _checks.integer(height, "height", 32, 4096)
         self.model = as_model(config)
         self._settings = dict(num_envs=num_envs, num_threads=num_threads, copy=bool(copy),
-                              max_episode_steps=max_episode_steps, render_mode=render_mode)
+                              max_episode_steps=max_episode_steps, render_mode=render_mode, width=width, height=height)
         self._setup()
         self._np_random = None
         self._np_random_seed = None
@@ -79,6 +81,7 @@ class VectorEnv(gymnasium.vector.VectorEnv):
         self.copy = s["copy"]
         self.max_episode_steps = s["max_episode_steps"]
         self.render_mode = s["render_mode"]
+        self.width, self.height = s["width"], s["height"]
         self.metadata = dict(type(self).metadata)
         self.closed = False
         self.single_observation_space = spaces.Box(m.obs_low, m.obs_high, shape=(m.obs_size,), dtype=np.float32)
@@ -157,6 +160,20 @@ class VectorEnv(gymnasium.vector.VectorEnv):
 
     def close_extras(self, **kwargs):
         self._vec.close()
+
+    def render(self):
+        """With render_mode "rgb_array": a tuple of every environment's frame (uint8, (height,
+        width, 3)), as Gymnasium's vector environments return; else None. ``render_index(i)``
+        draws one."""
+        if self.render_mode is None:
+            return None
+        return tuple(self._vec.render(i, self.width, self.height) for i in range(self.num_envs))
+
+    def render_index(self, i):
+        """The frame of environment i (uint8, (height, width, 3)), whatever render_mode."""
+        if not _core.HAVE_RENDER:
+            raise RocketGymError("render_index: this build of rocketgym has no renderer (cairo)")
+        return self._vec.render(_checks.integer(i, "i", 0, self.num_envs - 1), self.width, self.height)
 
     def infos_all(self):
         """Every environment's info fields as of the last step: a dict of arrays of num_envs."""

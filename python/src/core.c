@@ -18,6 +18,9 @@
 #include "rocketgym/model.h"
 #include "rocketgym/vec.h"
 #include "rocketgym/version.h"
+#ifdef RG_HAVE_RENDER
+#include "rocketgym/render.h"
+#endif
 
 /* The exception classes of rocketgym._errors, fetched at import. */
 static PyObject *E_base, *E_config, *E_action, *E_arg, *E_state;
@@ -411,6 +414,39 @@ static PyObject *Env_close(EnvObject *self, PyObject *unused)
     Py_RETURN_NONE;
 }
 
+#ifdef RG_HAVE_RENDER
+/* A new (height, width, 3) uint8 array, or NULL with an exception set. */
+static PyArrayObject *frame_array(int width, int height)
+{
+    if (width < RG_RENDER_MIN_SIZE || width > RG_RENDER_MAX_SIZE || height < RG_RENDER_MIN_SIZE ||
+        height > RG_RENDER_MAX_SIZE) {
+        PyErr_Format(E_arg, "render size %dx%d: width and height must be %d to %d pixels", width, height,
+                     RG_RENDER_MIN_SIZE, RG_RENDER_MAX_SIZE);
+        return NULL;
+    }
+    npy_intp d3[3] = {height, width, 3};
+    return (PyArrayObject *)PyArray_SimpleNew(3, d3, NPY_UINT8);
+}
+
+/* render(width, height) -> (height, width, 3) uint8 frame of the current state. */
+static PyObject *Env_render(EnvObject *self, PyObject *args)
+{
+    int width, height;
+    if (!PyArg_ParseTuple(args, "ii", &width, &height) || env_open(self))
+        return NULL;
+    PyArrayObject *a = frame_array(width, height);
+    if (!a)
+        return NULL;
+    char err[RG_ERRLEN] = "";
+    int rc = rg_render_env(self->env, PyArray_DATA(a), width, height, err, sizeof err);
+    if (rc) {
+        Py_DECREF(a);
+        return fail(rc, err, "rg_render_env", NULL);
+    }
+    return (PyObject *)a;
+}
+#endif
+
 static PyMethodDef Env_methods[] = {
     {"reset", (PyCFunction)Env_reset, METH_O, "reset(seed or None) -> (obs, info)"},
     {"step", (PyCFunction)Env_step, METH_O, "step(action) -> (obs, reward, terminated, truncated, info)"},
@@ -419,6 +455,9 @@ static PyMethodDef Env_methods[] = {
     {"snapshot", (PyCFunction)Env_snapshot, METH_NOARGS, "The whole state as bytes (rg_env_snapshot)."},
     {"restore", (PyCFunction)Env_restore, METH_O, "Restores a snapshot (rg_env_restore)."},
     {"close", (PyCFunction)Env_close, METH_NOARGS, "Frees the environment."},
+#ifdef RG_HAVE_RENDER
+    {"render", (PyCFunction)Env_render, METH_VARARGS, "render(width, height) -> uint8 (height, width, 3)"},
+#endif
     {NULL, NULL, 0, NULL}};
 
 static PyTypeObject EnvType = {
@@ -750,6 +789,28 @@ static PyObject *Vec_close(VecObject *self, PyObject *unused)
     Py_END_ALLOW_THREADS Py_RETURN_NONE;
 }
 
+#ifdef RG_HAVE_RENDER
+/* render(i, width, height) -> (height, width, 3) uint8 frame of environment i. */
+static PyObject *Vec_render(VecObject *self, PyObject *args)
+{
+    int i, width, height;
+    if (!PyArg_ParseTuple(args, "iii", &i, &width, &height) || vec_open(self))
+        return NULL;
+    if (i < 0 || i >= self->n)
+        return PyErr_Format(E_arg, "render: environment %d of %d does not exist", i, self->n);
+    PyArrayObject *a = frame_array(width, height);
+    if (!a)
+        return NULL;
+    char err[RG_ERRLEN] = "";
+    int rc = rg_render_vec(self->v, i, PyArray_DATA(a), width, height, err, sizeof err);
+    if (rc) {
+        Py_DECREF(a);
+        return fail(rc, err, "rg_render_vec", NULL);
+    }
+    return (PyObject *)a;
+}
+#endif
+
 static PyMethodDef Vec_methods[] = {
     {"buffers", (PyCFunction)Vec_buffers, METH_NOARGS, "(actions, obs, rewards, terminated, truncated) arrays."},
     {"reset", (PyCFunction)Vec_reset, METH_VARARGS, "reset(seeds, seeded, mask)"},
@@ -761,6 +822,9 @@ static PyMethodDef Vec_methods[] = {
     {"snapshot", (PyCFunction)Vec_snapshot, METH_NOARGS, "Each environment's snapshot, a list of bytes."},
     {"restore", (PyCFunction)Vec_restore, METH_O, "Restores a list of snapshots."},
     {"close", (PyCFunction)Vec_close, METH_NOARGS, "Frees the vector and joins its threads."},
+#ifdef RG_HAVE_RENDER
+    {"render", (PyCFunction)Vec_render, METH_VARARGS, "render(i, width, height) -> uint8 (height, width, 3)"},
+#endif
     {NULL, NULL, 0, NULL}};
 
 static PyTypeObject VecType = {
@@ -1067,7 +1131,12 @@ PyMODINIT_FUNC PyInit__core(void)
         PyModule_AddIntConstant(m, "SNAPSHOT_SIZE", (long)rg_snapshot_size()) < 0 ||
         PyModule_AddIntConstant(m, "MAX_VEC_ENVS", RG_MAX_VEC_ENVS) < 0 ||
         PyModule_AddIntConstant(m, "MAX_THREADS", RG_MAX_THREADS) < 0 ||
-        PyModule_AddStringConstant(m, "VERSION", RG_VERSION_STRING) < 0) {
+        PyModule_AddStringConstant(m, "VERSION", RG_VERSION_STRING) < 0 ||
+#ifdef RG_HAVE_RENDER
+        PyModule_AddIntConstant(m, "HAVE_RENDER", 1) < 0) {
+#else
+        PyModule_AddIntConstant(m, "HAVE_RENDER", 0) < 0) {
+#endif
         Py_DECREF(m);
         return NULL;
     }
