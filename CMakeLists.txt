@@ -16,6 +16,7 @@ option(RG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 option(RG_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(RG_PYTHON_TESTS "Register the Python tests with CTest" ON)
 option(RG_MPI "Build the tools' --mpi mode against Open MPI" OFF)
+option(RG_RENDER "Build the renderer (librocketgym_render, cairo) and the tools' --video" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -89,6 +90,9 @@ target_include_directories(rocketgym_static PUBLIC ${CMAKE_SOURCE_DIR}/include)
 set_target_properties(rocketgym_static PROPERTIES OUTPUT_NAME rocketgym)
 target_compile_definitions(rocketgym_static INTERFACE RG_STATIC)
 
+if(RG_RENDER)
+  add_subdirectory(render)
+endif()
 add_subdirectory(apps)
 
 include(CTest)

@@ -431,3 +431,10 @@ void rg_batch_info(const rg_batch *b, int i, rg_info *info)
     info->failure = L->failure;
     info->episodes = L->episodes;
 }
+
+void rg_batch_budget_left(const rg_batch *b, int i, double *left)
+{
+    const rg_lane *L = &b->lanes[i];
+    for (int e = 0; e < L->p.n_engines; e++)
+        left[e] = L->budget_left[e];
+}

@@ -103,6 +103,9 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
 /* Writes environment i's state (RG_NSTATE doubles). */
 void rg_batch_state(const rg_batch *b, int i, double *st);
 
+/* Writes environment i's seconds of firing left per engine (n_engines doubles). */
+void rg_batch_budget_left(const rg_batch *b, int i, double *left);
+
 /* Writes environment i's info. */
 void rg_batch_info(const rg_batch *b, int i, rg_info *info);
 

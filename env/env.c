@@ -162,3 +162,13 @@ int rg_env_info(const rg_env *env, rg_info *info)
     rg_batch_info(&env->b, 0, info);
     return RG_OK;
 }
+
+int rg_env_budget_left(const rg_env *env, double *left)
+{
+    if (!env || !left)
+        return RG_EINVAL;
+    if (!env->started)
+        return RG_ESTATE;
+    rg_batch_budget_left(&env->b, 0, left);
+    return RG_OK;
+}

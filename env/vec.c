@@ -60,6 +60,7 @@ void rg_vec_free(rg_vec *v)
     free(v);
 }
 
+const rg_model *rg_vec_model(const rg_vec *v) { return v->b.m; }
 int rg_vec_size(const rg_vec *v) { return v->b.n; }
 int rg_vec_threads(const rg_vec *v) { return v->pool.parts; }
 
@@ -146,5 +147,15 @@ int rg_vec_state(const rg_vec *v, int i, double state[12], rg_params *params)
     rg_batch_state(&v->b, i, state);
     if (params)
         *params = v->b.lanes[i].p;
+    return RG_OK;
+}
+
+int rg_vec_budget_left(const rg_vec *v, int i, double *left)
+{
+    if (!v || !left || i < 0 || i >= v->b.n)
+        return RG_EINVAL;
+    if (!v->started)
+        return RG_ESTATE;
+    rg_batch_budget_left(&v->b, i, left);
     return RG_OK;
 }

@@ -109,6 +109,11 @@ RG_API int rg_env_state(const rg_env *env, double state[12], rg_params *params);
 /* Writes the info of the last step or reset. */
 RG_API int rg_env_info(const rg_env *env, rg_info *info);
 
+/* Writes the seconds of firing each engine has left this episode into left[0..n_engines), config
+ * order (rg_model_engine_count doubles; INFINITY for an engine without a budget). Returns
+ * RG_EINVAL for NULL arguments, RG_ESTATE before the first reset. */
+RG_API int rg_env_budget_left(const rg_env *env, double *left);
+
 #ifdef __cplusplus
 }
 #endif

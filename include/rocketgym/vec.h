@@ -40,6 +40,9 @@ RG_API int rg_vec_create(const rg_model *m, int n, int threads, rg_vec **out, ch
 /* Frees the vector and joins its workers; NULL is allowed. */
 RG_API void rg_vec_free(rg_vec *v);
 
+/* Returns the vector's model. */
+RG_API const rg_model *rg_vec_model(const rg_vec *v);
+
 /* Returns the number of environments. */
 RG_API int rg_vec_size(const rg_vec *v);
 
@@ -66,6 +69,9 @@ RG_API int rg_vec_info(const rg_vec *v, int i, rg_info *info);
 
 /* Writes environment i's state (12 doubles) and, if non-NULL, its episode parameters. */
 RG_API int rg_vec_state(const rg_vec *v, int i, double state[12], rg_params *params);
+
+/* Writes environment i's seconds of firing left per engine, as rg_env_budget_left. */
+RG_API int rg_vec_budget_left(const rg_vec *v, int i, double *left);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,13 @@
+# The renderer (built with -DRG_RENDER=ON): frames checked on pixels.
+if(TARGET rocketgym_render_static)
+  rg_cmocka(test_render SOURCES test_render.c TESTS
+    render_tilt_towards_plus_y_leans_right_and_towards_plus_z_leans_right_in_the_inset
+    render_t1_plume_is_on_the_side_t1_pushes_from_and_nothing_burns_when_nothing_fires
+    render_altitude_scale_moves_with_the_altitude_while_the_rocket_stays_in_place
+    render_same_state_gives_the_same_bytes_and_different_states_differ
+    render_vec_env_i_draws_like_a_single_env_seeded_seed_plus_i
+    render_budgets_left_show_on_the_hard_task_only
+    render_rejects_bad_sizes_and_states_with_a_message_and_survives_non_finite_states
+  )
+  target_link_libraries(test_render PRIVATE rocketgym_render_static)
+endif()
