@@ -9,6 +9,7 @@
 
 #include "cli.h"
 #include "cli_mpi.h"
+#include "video.h"
 #include "rocketgym/rocketgym.h"
 
 static const char *const TOOL = "evaluate";
@@ -18,6 +19,7 @@ static void usage(FILE *f)
     fprintf(f,
             "Usage: evaluate (--policy FILE | --schedule FILE | --baseline NAME) [--config FILE]\n"
             "                [--episodes N] [--seed S] [--threads T] [--json] [--trajectory-out FILE]\n"
+            "                [--video FILE] [--video-size N]\n"
             "Score a policy on held-out episodes: mean +- std return, mean max altitude, success rate,\n"
             "and the fraction of the bound (mean return / mean bound, bound = 1/2 (F/m - g) T^2).\n\n"
             "  --policy FILE        a train run's policy.json; the baselines are shown beside it on the same seeds\n"
@@ -35,6 +37,7 @@ static void usage(FILE *f)
             "  --json               print {\"episodes\", \"mean_return\", \"std_return\", \"success_rate\", \"mean_bound\",\n"
             "                       \"bound_fraction\", \"mean_max_altitude\"} of the evaluated policy\n"
             "  --trajectory-out F   write the first episode in simulate's CSV format (gzipped if F ends in .gz)\n"
+            VIDEO_USAGE
             "  --mpi                shard the episodes over the ranks of mpirun -n P (a build with -DRG_MPI=ON);\n"
             "                       the numbers equal a one-process run's; rank 0 prints and writes\n"
             "  --help, --version\n"
@@ -251,9 +254,11 @@ int main(int argc, char **argv)
         {"threads", required_argument, 0, 't'},  {"json", no_argument, 0, 'j'},
         {"trajectory-out", required_argument, 0, 'T'}, {"help", no_argument, 0, 'h'},
         {"version", no_argument, 0, 'V'},        {"mpi", no_argument, 0, 'M'},
+        {"video", required_argument, 0, 'v'},    {"video-size", required_argument, 0, 'z'},
         {0, 0, 0, 0}};
     const char *policy_path = NULL, *schedule_path = NULL, *baseline = NULL, *config = NULL, *traj = NULL;
-    long episodes = 1000, threads = 1;
+    const char *video = NULL;
+    long episodes = 1000, threads = 1, video_size = VIDEO_DEFAULT_SIZE;
     uint64_t seed = 0;
     int json = 0, c, sources = 0, use_mpi = 0;
     opterr = 0;
@@ -278,6 +283,11 @@ int main(int argc, char **argv)
         case 'j': json = 1; break;
         case 'M': use_mpi = 1; break;
         case 'T': traj = optarg; break;
+        case 'v': video = optarg; break;
+        case 'z':
+            if (cli_long(TOOL, "--video-size", optarg, RG_RENDER_MIN_SIZE, RG_RENDER_MAX_SIZE, &video_size))
+                return cli_usage_error(TOOL);
+            break;
         case 'h': usage(stdout); return RG_EXIT_OK;
         case 'V': printf("evaluate (rocketgym) %s\n", rg_version()); return RG_EXIT_OK;
         default: return cli_bad_option(TOOL, argv);
@@ -305,6 +315,8 @@ int main(int argc, char **argv)
         }
         rg_ofile_abort(probe);
     }
+    if (video && root && video_check(TOOL, video)) // so is an unwritable --video
+        return cli_mpi_exit(&mpi, RG_EXIT_USAGE);
     if (config && !(m = cli_model(TOOL, config, "takeoff")))
         return cli_mpi_exit(&mpi, RG_EXIT_USAGE);
     if (policy_path) {
@@ -390,6 +402,8 @@ int main(int argc, char **argv)
     }
     if (traj && status == RG_EXIT_OK && root)
         status = write_trajectory(p, mm, seed, traj);
+    if (video && status == RG_EXIT_OK && root) // the episode --trajectory-out writes
+        status = video_episode(TOOL, p, mm, rg_eval_seed(seed, 0), video, (int)video_size, NULL);
 done:
     rg_policy_free(p);
     rg_policy_free(closed);

@@ -10,4 +10,13 @@ if(TARGET rocketgym_render_static)
     render_rejects_bad_sizes_and_states_with_a_message_and_survives_non_finite_states
   )
   target_link_libraries(test_render PRIVATE rocketgym_render_static)
+
+  # evaluate --video, run as a process; the test decodes the GIF with giflib.
+  find_package(GIF REQUIRED)
+  rg_cmocka(test_video SOURCES test_video.c TESTS
+    evaluate_video_gif_decodes_with_steps_plus_one_frames_of_the_rendered_states
+    evaluate_video_bad_size_or_unwritable_path_exits_2_without_output
+  )
+  target_link_libraries(test_video PRIVATE rocketgym_render_static GIF::GIF)
+  add_dependencies(test_video evaluate)
 endif()

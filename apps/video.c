@@ -1,0 +1,81 @@
+/* An episode as an animated GIF. */
+#include "video.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "cli.h"
+#include "gif.h"
+#include "rocketgym/error.h"
+#include "rocketgym/io.h"
+#include "rocketgym/render.h"
+
+int video_check(const char *tool, const char *path)
+{
+    char err[RG_ERRLEN];
+    rg_ofile *probe;
+    if (rg_ofile_open(path, 0, &probe, err, sizeof err)) {
+        cli_error(tool, "%s", err);
+        return RG_EXIT_USAGE;
+    }
+    rg_ofile_abort(probe);
+    return RG_EXIT_OK;
+}
+
+/* Renders env's current state and appends it. */
+static int add_frame(rg_env *env, uint8_t *rgb, int size, gif_writer *g, char *err, size_t errlen)
+{
+    int rc = rg_render_env(env, rgb, size, size, err, errlen);
+    return rc ? rc : gif_frame(g, rgb, err, errlen);
+}
+
+int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint64_t key, const char *path,
+                  int size, int *frames)
+{
+    char err[RG_ERRLEN];
+    rg_env *env = NULL;
+    gif_writer *g = NULL;
+    float *obs = malloc((size_t)rg_obs_size(m) * sizeof *obs);
+    uint8_t *rgb = malloc((size_t)size * (size_t)size * 3);
+    int delay = (int)lround(fmin(100.0 * rg_model_dt(m), 65535.0)), n = 0, rc;
+    err[0] = '\0';
+    if (!rgb || !obs) {
+        free(obs);
+        free(rgb);
+        cli_error(tool, "%s: out of memory", path);
+        return RG_EXIT_FAIL;
+    }
+    if ((rc = rg_env_create(m, &env, err, sizeof err)) ||
+        (rc = gif_open(path, size, size, delay < 1 ? 1 : delay, &g, err, sizeof err))) {
+        cli_error(tool, "%s", err);
+        rg_env_free(env);
+        free(obs);
+        free(rgb);
+        return rc == RG_EIO ? RG_EXIT_USAGE : RG_EXIT_FAIL;
+    }
+    uint8_t te = 0, tr = 0;
+    rc = rg_env_reset(env, key, obs, NULL);
+    for (int32_t k = 0; !rc; k++) {
+        if ((rc = add_frame(env, rgb, size, g, err, sizeof err)))
+            break;
+        n++;
+        if (te || tr)
+            break;
+        rc = rg_env_step(env, rg_policy_act(p, obs, key, k), obs, NULL, &te, &tr, NULL);
+    }
+    rg_env_free(env);
+    free(obs);
+    free(rgb);
+    if (rc) {
+        gif_abort(g);
+        cli_error(tool, "%s: %s", path, err[0] ? err : rg_strerror(rc));
+        return RG_EXIT_FAIL;
+    }
+    if (gif_commit(g, err, sizeof err)) {
+        cli_error(tool, "%s", err);
+        return RG_EXIT_FAIL;
+    }
+    if (frames)
+        *frames = n;
+    return RG_EXIT_OK;
+}

@@ -1,0 +1,37 @@
+/* Videos of episodes for the tools: an episode flown by a policy, rendered frame by frame
+ * (rocketgym/render.h) into an animated GIF (gif.h) that plays in real time. */
+#ifndef RG_APPS_VIDEO_H
+#define RG_APPS_VIDEO_H
+
+#include <stdint.h>
+
+#include "rocketgym/agents.h"
+#include "rocketgym/model.h"
+#include "rocketgym/render.h"
+
+/* Default frame side (pixels) of --video. */
+#define VIDEO_DEFAULT_SIZE 400
+
+#define VIDEO_STR_(x) #x
+#define VIDEO_STR(x) VIDEO_STR_(x)
+
+/* Usage lines of the options --video FILE and --video-size N, for the tools' --help. */
+#define VIDEO_USAGE                                                                                    \
+    "  --video FILE         write the first episode as an animated GIF, one frame at reset and one\n" \
+    "                       per step (steps + 1 frames, 1/dt frames per second; to convert:\n"         \
+    "                       ffmpeg -i FILE -movflags faststart -pix_fmt yuv420p FILE.mp4)\n"           \
+    "  --video-size N       frame width and height in pixels, " VIDEO_STR(RG_RENDER_MIN_SIZE) "-"           \
+    VIDEO_STR(RG_RENDER_MAX_SIZE) " (default " VIDEO_STR(VIDEO_DEFAULT_SIZE) ")\n"
+
+/* Flies the episode reset with seed key under p in m (rg_policy_act(p, obs, key, step)) and writes
+ * it to path as a size x size GIF. On failure prints "tool: message" and returns RG_EXIT_FAIL (or
+ * RG_EXIT_USAGE when path cannot be written), leaving no file behind; else RG_EXIT_OK, with the
+ * number of frames in *frames (may be NULL). */
+int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint64_t key, const char *path,
+                  int size, int *frames);
+
+/* Returns 0 when path can be written (probing it as the output would be), else prints why and
+ * returns RG_EXIT_USAGE: tools call it before any work. */
+int video_check(const char *tool, const char *path);
+
+#endif

@@ -1,0 +1,133 @@
+/* evaluate --video end to end: the GIF decodes (giflib's reader), holds one frame per step plus
+ * the reset, has the asked size, and its frames are the rendered states; bad --video arguments
+ * exit 2 without output. */
+#include <gif_lib.h>
+#include <stdlib.h>
+
+#include "testutil.h"
+#include "rocketgym/agents.h"
+#include "rocketgym/render.h"
+
+#define EVALUATE RG_BIN_DIR "/evaluate"
+#define SIZE 96
+#define MAX_OBS 64
+
+static tu_result evaluate(const char *dir, const char *const *args)
+{
+    char capture[2500];
+    snprintf(capture, sizeof capture, "%s/../%s", dir, strrchr(dir, '/') + 1);
+    return tu_run(EVALUATE, args, capture);
+}
+
+/* Flies evaluate's first episode (seed 0) of baseline in builtin:takeoff; writes its first and
+ * last frames, returns its steps. */
+static int fly(const char *baseline, uint8_t *first, uint8_t *last)
+{
+    rg_model *m = tu_load_model("builtin:takeoff");
+    rg_policy *p;
+    char err[RG_ERRLEN];
+    assert_int_equal(rg_policy_baseline(m, baseline, &p, err, sizeof err), RG_OK);
+    rg_env *env = tu_make_env(m);
+    float obs[MAX_OBS];
+    uint64_t key = rg_eval_seed(0, 0);
+    uint8_t te = 0, tr = 0;
+    assert_int_equal(rg_env_reset(env, key, obs, NULL), RG_OK);
+    assert_int_equal(rg_render_env(env, first, SIZE, SIZE, err, sizeof err), RG_OK);
+    int k = 0;
+    for (; !te && !tr; k++)
+        assert_int_equal(rg_env_step(env, rg_policy_act(p, obs, key, k), obs, NULL, &te, &tr, NULL), RG_OK);
+    assert_int_equal(rg_render_env(env, last, SIZE, SIZE, err, sizeof err), RG_OK);
+    rg_env_free(env);
+    rg_policy_free(p);
+    rg_model_free(m);
+    return k;
+}
+
+/* Counts the pixels of GIF frame k that differ from rgb: all of them into *differ, and those whose
+ * rendered colour is one of the renderer's solid colours into *solid_differ. */
+static void compare(const GifFileType *g, int k, const uint8_t *rgb, int *differ, int *solid_differ)
+{
+    const SavedImage *im = &g->SavedImages[k];
+    const ColorMapObject *map = im->ImageDesc.ColorMap ? im->ImageDesc.ColorMap : g->SColorMap;
+    *differ = *solid_differ = 0;
+    for (int i = 0; i < SIZE * SIZE; i++) {
+        GifColorType c = map->Colors[im->RasterBits[i]];
+        if (c.Red == rgb[3 * i] && c.Green == rgb[3 * i + 1] && c.Blue == rgb[3 * i + 2])
+            continue;
+        ++*differ;
+        for (int s = 0; s < RG_COLOUR_COUNT; s++) {
+            uint8_t solid[3];
+            rg_render_colour(s, solid);
+            *solid_differ += memcmp(solid, rgb + 3 * i, 3) == 0;
+        }
+    }
+}
+
+static void evaluate_video_gif_decodes_with_steps_plus_one_frames_of_the_rendered_states(void **state)
+{
+    (void)state;
+    const char *baselines[2] = {"pd", "idle"}; // truncated at the horizon, and (seed 0) a failure
+    for (int b = 0; b < 2; b++) {
+        char dir[2048], path[2100];
+        tu_tmpdir(dir, sizeof dir, "video");
+        snprintf(path, sizeof path, "%s/flight.gif", dir);
+        const char *args[] = {"--baseline", baselines[b], "--episodes", "2", "--video", path, "--video-size",
+                              "96", NULL};
+        tu_result r = evaluate(dir, args);
+        TU_CHECK(r.status == 0, "evaluate exited %d: %s", r.status, r.err);
+        tu_result_free(&r);
+        uint8_t *first = malloc(SIZE * SIZE * 3), *last = malloc(SIZE * SIZE * 3);
+        int steps = fly(baselines[b], first, last), code = 0;
+        GifFileType *g = DGifOpenFileName(path, &code);
+        TU_CHECK(g != NULL, "%s does not open as a GIF: %d", path, code);
+        TU_CHECK(DGifSlurp(g) == GIF_OK, "%s does not decode: %d", path, g->Error);
+        TU_CHECK(g->SWidth == SIZE && g->SHeight == SIZE, "%s is %dx%d", path, g->SWidth, g->SHeight);
+        TU_CHECK(g->ImageCount == steps + 1, "%s: %d frames for %d steps", baselines[b], g->ImageCount, steps);
+        for (int k = 0; k < g->ImageCount; k++)
+            TU_CHECK(g->SavedImages[k].ImageDesc.Width == SIZE && g->SavedImages[k].ImageDesc.Height == SIZE,
+                     "frame %d has another size", k);
+        // The renderer's solid colours are in the palette: only blended edges may change.
+        int d0, s0, d1, s1, dx, sx;
+        compare(g, 0, first, &d0, &s0);
+        compare(g, g->ImageCount - 1, last, &d1, &s1);
+        compare(g, 0, last, &dx, &sx);
+        TU_CHECK(s0 == 0 && s1 == 0, "%d and %d solid pixels of the first and last frames changed colour", s0, s1);
+        TU_CHECK(sx > 100, "the first frame looks like the last (%d solid pixels differ)", sx);
+        DGifCloseFile(g, &code);
+        free(first);
+        free(last);
+        TU_CHECK(tu_dir_entries(dir) == 1, "evaluate left more than the GIF in %s", dir);
+        tu_remove_tree(dir);
+    }
+}
+
+static void evaluate_video_bad_size_or_unwritable_path_exits_2_without_output(void **state)
+{
+    (void)state;
+    char dir[2048], path[2100], missing[2100];
+    tu_tmpdir(dir, sizeof dir, "video-bad");
+    snprintf(path, sizeof path, "%s/flight.gif", dir);
+    snprintf(missing, sizeof missing, "%s/no/such/dir/flight.gif", dir);
+    const char *sizes[3] = {"31", "4097", "12x"};
+    for (int k = 0; k < 3; k++) {
+        const char *args[] = {"--baseline", "idle", "--episodes", "1", "--video", path, "--video-size", sizes[k], NULL};
+        tu_result r = evaluate(dir, args);
+        TU_CHECK(r.status == 2 && strstr(r.err, "--video-size"), "--video-size %s: exit %d, '%s'", sizes[k], r.status,
+                 r.err);
+        tu_result_free(&r);
+    }
+    const char *args[] = {"--baseline", "idle", "--episodes", "1", "--video", missing, NULL};
+    tu_result r = evaluate(dir, args);
+    TU_CHECK(r.status == 2 && strstr(r.err, "evaluate: ") == r.err && r.out[0] == '\0',
+             "unwritable --video: exit %d, out '%s', err '%s'", r.status, r.out, r.err);
+    tu_result_free(&r);
+    TU_CHECK(tu_dir_entries(dir) == 0, "evaluate left files in %s", dir);
+    tu_remove_tree(dir);
+}
+
+static const struct CMUnitTest tests[] = {
+    cmocka_unit_test(evaluate_video_gif_decodes_with_steps_plus_one_frames_of_the_rendered_states),
+    cmocka_unit_test(evaluate_video_bad_size_or_unwritable_path_exits_2_without_output),
+};
+
+RG_TEST_MAIN(tests)
