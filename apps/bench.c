@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include "cli.h"
+#include "video.h"
 #include "rocketgym/rocketgym.h"
 
 static const char *const TOOL = "bench";
@@ -14,6 +15,7 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "Usage: bench [--config FILE] [--envs N] [--threads T] [--steps S] [--seed S] [--json]\n"
+            "       bench --render N [--frames F] [--config FILE] [--seed S] [--json]\n"
             "Measure environment steps per second: one environment through rg_env_step, then N\n"
             "environments through rg_vec_step on T threads (autoreset on), under uniformly random\n"
             "actions drawn before timing.\n\n"
@@ -23,6 +25,9 @@ static void usage(FILE *f)
             "  --steps S       environment steps to time, in total over the vector (default 20000000)\n"
             "  --seed S        reset seed (default 1)\n"
             "  --json          print {\"steps_per_second\", \"envs\", \"threads\", \"single_steps_per_second\", \"steps\"}\n"
+            "                  (with --render: {\"frames_per_second\", \"size\", \"frames\"})\n"
+            "  --render N      instead, time the renderer: N x N frames of stepped states, one thread\n"
+            "  --frames F      frames to render with --render (default 2000)\n"
             "  --help, --version\n"
             "Exit status: 0 success, 1 internal failure, 2 bad input or usage.\n");
 }
@@ -40,9 +45,10 @@ int main(int argc, char **argv)
                                          {"threads", required_argument, 0, 't'}, {"steps", required_argument, 0, 's'},
                                          {"seed", required_argument, 0, 'S'},    {"json", no_argument, 0, 'j'},
                                          {"help", no_argument, 0, 'h'},          {"version", no_argument, 0, 'V'},
+                                         {"render", required_argument, 0, 'r'},  {"frames", required_argument, 0, 'f'},
                                          {0, 0, 0, 0}};
     const char *config = NULL;
-    long envs = 1024, threads = 1, steps = 20000000;
+    long envs = 1024, threads = 1, steps = 20000000, render = 0, frames = 2000;
     uint64_t seed = 1;
     int json = 0, c;
     opterr = 0;
@@ -66,6 +72,14 @@ int main(int argc, char **argv)
                 return cli_usage_error(TOOL);
             break;
         case 'j': json = 1; break;
+        case 'r':
+            if (cli_long(TOOL, "--render", optarg, RG_RENDER_MIN_SIZE, RG_RENDER_MAX_SIZE, &render))
+                return cli_usage_error(TOOL);
+            break;
+        case 'f':
+            if (cli_long(TOOL, "--frames", optarg, 1, 100000000L, &frames))
+                return cli_usage_error(TOOL);
+            break;
         case 'h': usage(stdout); return RG_EXIT_OK;
         case 'V': printf("bench (rocketgym) %s\n", rg_version()); return RG_EXIT_OK;
         default: return cli_bad_option(TOOL, argv);
@@ -76,6 +90,16 @@ int main(int argc, char **argv)
     rg_model *m = cli_model(TOOL, config, "takeoff");
     if (!m)
         return RG_EXIT_USAGE;
+    if (render) {
+        double fps = 0;
+        int rc = video_bench(TOOL, m, (int)render, frames, seed, &fps);
+        if (rc == RG_EXIT_OK && json)
+            printf("{\"frames_per_second\": %.0f, \"size\": %ld, \"frames\": %ld}\n", fps, render, frames);
+        else if (rc == RG_EXIT_OK)
+            printf("renderer, %ldx%ld: %.4g frames/s\n", render, render, fps);
+        rg_model_free(m);
+        return rc;
+    }
     int status = RG_EXIT_FAIL, n = (int)envs, no = rg_obs_size(m);
     char err[RG_ERRLEN];
     rg_env *env = NULL;

@@ -3,6 +3,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <time.h>
 
 #include "cli.h"
 #include "gif.h"
@@ -78,4 +79,50 @@ int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint6
     if (frames)
         *frames = n;
     return RG_EXIT_OK;
+}
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int video_bench(const char *tool, const rg_model *m, int size, long frames, uint64_t seed, double *fps)
+{
+    enum { STATES = 256 };
+    char err[RG_ERRLEN];
+    rg_env *env = NULL;
+    rg_frame *fr = malloc(STATES * sizeof *fr);
+    float *obs = malloc((size_t)rg_obs_size(m) * sizeof *obs);
+    uint8_t *rgb = malloc((size_t)size * (size_t)size * 3);
+    int status = RG_EXIT_FAIL;
+    if (!fr || !obs || !rgb || rg_env_create(m, &env, err, sizeof err)) {
+        cli_error(tool, "cannot set up the render benchmark");
+        goto done;
+    }
+    rg_rng rng;
+    rg_rng_seed(&rng, seed);
+    rg_env_reset(env, seed, obs, NULL);
+    for (int k = 0; k < STATES; k++) {
+        uint8_t te, tr;
+        rg_env_step(env, (int32_t)rg_rng_below(&rng, (uint64_t)rg_action_count(m)), obs, NULL, &te, &tr, NULL);
+        rg_frame_of_env(env, &fr[k]);
+        if (te || tr)
+            rg_env_reset_next(env, obs, NULL);
+    }
+    double t0 = now();
+    for (long k = 0; k < frames; k++)
+        if (rg_render_frame(&fr[k % STATES], rgb, size, size, err, sizeof err)) {
+            cli_error(tool, "%s", err);
+            goto done;
+        }
+    *fps = (double)frames / (now() - t0);
+    status = RG_EXIT_OK;
+done:
+    rg_env_free(env);
+    free(fr);
+    free(obs);
+    free(rgb);
+    return status;
 }

@@ -30,6 +30,11 @@
 int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint64_t key, const char *path,
                   int size, int *frames);
 
+/* Times rg_render_frame at size x size over frames renders of 256 states of an episode flown
+ * under random actions (seed), the stepping untimed; writes frames per second. Returns RG_EXIT_*,
+ * printing "tool: message" on failure. */
+int video_bench(const char *tool, const rg_model *m, int size, long frames, uint64_t seed, double *fps);
+
 /* Returns 0 when path can be written (probing it as the output would be), else prints why and
  * returns RG_EXIT_USAGE: tools call it before any work. */
 int video_check(const char *tool, const char *path);

@@ -15,3 +15,10 @@ int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint6
     (void)p, (void)m, (void)key, (void)size, (void)frames;
     return video_check(tool, path);
 }
+
+int video_bench(const char *tool, const rg_model *m, int size, long frames, uint64_t seed, double *fps)
+{
+    (void)m, (void)size, (void)frames, (void)seed, (void)fps;
+    cli_error(tool, "--render: this build has no renderer (configure with -DRG_RENDER=ON)");
+    return RG_EXIT_USAGE;
+}
