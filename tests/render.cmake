@@ -20,3 +20,12 @@ if(TARGET rocketgym_render_static)
   target_link_libraries(test_video PRIVATE rocketgym_render_static GIF::GIF)
   add_dependencies(test_video evaluate)
 endif()
+
+# docs/figures/make.sh runs and reproduces the committed pictures byte for byte (after a change
+# that moves them, run docs/figures/make.sh and commit the GIFs).
+if(TARGET rocketgym_render_static)
+  add_test(NAME docs_figures_make_sh_reproduces_the_committed_gifs
+           COMMAND bash -c "rm -rf \"$1\" && bash \"$0/docs/figures/make.sh\" \"$2\" \"$1\" 2>/dev/null && for f in linear idle pd-hard; do cmp \"$1/$f.gif\" \"$0/docs/figures/$f.gif\" || exit 1; done"
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/figures-test ${CMAKE_BINARY_DIR})
+  set_tests_properties(docs_figures_make_sh_reproduces_the_committed_gifs PROPERTIES LABELS tools)
+endif()
