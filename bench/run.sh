@@ -74,27 +74,6 @@ PY
     printf '| %s | baseline %s | %s | | | | |\n' $cfg $b "$($bin/evaluate --config $cfg --baseline $b --episodes 1000 --json | json bound_fraction | xargs printf '%.4f')"
   done
 done
-
-if [ -x "$bin/bench" ] && $bin/bench --render 128 --frames 1 >/dev/null 2>&1; then
-  echo
-  echo "### Renderer (bench --render N --frames 3000; frames per second, median of 5; instructions per frame)"
-  echo
-  echo "| size | frames/s | instructions/frame |"
-  echo "| --- | --- | --- |"
-  for n in 128 400; do
-    v=()
-    for k in 1 2 3 4 5; do v+=("$($bin/bench --render $n --frames 3000 --json | json frames_per_second)"); done
-    ir=""
-    if command -v valgrind >/dev/null; then # the difference of two runs cancels the set-up
-      for f in 100 600; do
-        valgrind --tool=callgrind --callgrind-out-file=$tmp/cg.$f $bin/bench --render $n --frames $f >/dev/null 2>&1
-      done
-      c() { grep -m1 '^summary:' "$1" | awk '{print $2}'; }
-      ir=$($py -c "print('%.3g' % (($(c $tmp/cg.600) - $(c $tmp/cg.100)) / 500))")
-    fi
-    printf '| %dx%d | %.0f | %s |\n' $n $n "$(printf '%s\n' "${v[@]}" | median)" "$ir"
-  done
-fi
 rm -rf "$tmp"
 
 echo
