@@ -248,30 +248,24 @@ static void draw_text(cairo_t *cr, const rg_frame *f, double width, double heigh
     rg_font_path(cr, x0, y += pitch, gh, line);
     snprintf(line, sizeof line, "RET %.0f/%.0f M", shown(in->episode_return), shown(in->bound));
     rg_font_path(cr, x0, y += pitch, gh, line);
-    // Budgets: two engines a line, upwards from above the bar.
-    double yb = height - 0.6 * gh - pitch;
-    size_t used = 0;
-    int on_line = 0;
-    for (int e = f->params.n_engines - 1; e >= -1; e--) {
-        int budgeted = e >= 0 && e < RG_MAX_ENGINES && isfinite(f->params.budget[e]);
-        if (budgeted) {
+    // Budgets: two engines a line, the last line just above the bar.
+    int budgeted[RG_MAX_ENGINES], nb = 0;
+    for (int e = 0; e < f->params.n_engines && e < RG_MAX_ENGINES; e++)
+        if (isfinite(f->params.budget[e]))
+            budgeted[nb++] = e;
+    double yb = height - 0.6 * gh - pitch * (double)((nb + 1) / 2);
+    for (int k = 0; k < nb; k += 2, yb += pitch) {
+        size_t used = 0;
+        for (int j = k; j < nb && j < k + 2; j++) {
+            const int e = budgeted[j];
             const char *name = f->model ? rg_model_engine_name(f->model, e) : NULL;
-            char item[48], fallback[8];
+            char fallback[16];
             snprintf(fallback, sizeof fallback, "E%d", e);
-            snprintf(item, sizeof item, "%.12s %.1f ", name ? name : fallback, shown(f->budget_left[e]));
-            size_t n = strlen(item);
-            memmove(line + n, line, used); // the engines are visited last to first
-            memcpy(line, item, n);
-            used += n;
-            line[used] = '\0';
-            on_line++;
+            int n = snprintf(line + used, sizeof line - used, "%.12s %.1f ", name ? name : fallback,
+                             shown(f->budget_left[e]));
+            used += n > 0 && (size_t)n < sizeof line - used ? (size_t)n : 0;
         }
-        if (on_line == 2 || (e == -1 && on_line > 0)) {
-            rg_font_path(cr, x0, yb, gh, line);
-            yb -= pitch;
-            used = 0;
-            on_line = 0;
-        }
+        rg_font_path(cr, x0, yb, gh, line);
     }
     cairo_stroke(cr);
     if (in->failure != RG_FAILURE_NONE) {
