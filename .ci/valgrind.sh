@@ -72,6 +72,7 @@ vg train-resume-complete train --resume "$WORK/lin" --quiet
 vg evaluate-policy evaluate --policy "$WORK/lin/policy.json" --episodes 20 --threads 2
 vg evaluate-tabular evaluate --policy "$WORK/tab/policy.json" --episodes 20 --json --trajectory-out "$WORK/t.csv.gz"
 vg evaluate-schedules evaluate --schedule "$WORK/lin/schedules.json" --episodes 10
+vg evaluate-video evaluate --baseline pd --episodes 5 --video "$WORK/v.gif" --video-size 64
 vg evaluate-baseline evaluate --baseline random --episodes 20 --trajectory-out "$WORK/t.csv"
 vg bench bench --steps 20000 --envs 64 --threads 2 --json
 if [ -x "$BIN/linearize" ]; then
