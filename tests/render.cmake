@@ -7,6 +7,7 @@ if(TARGET rocketgym_render_static)
     render_same_state_gives_the_same_bytes_and_different_states_differ
     render_vec_env_i_draws_like_a_single_env_seeded_seed_plus_i
     render_budgets_left_show_on_the_hard_task_only
+    render_two_threads_at_once_give_the_bytes_of_one
     render_rejects_bad_sizes_and_states_with_a_message_and_survives_non_finite_states
   )
   target_link_libraries(test_render PRIVATE rocketgym_render_static)

@@ -2,6 +2,7 @@
  * the vector API, budgets, and errors. Parts of a frame are found by their solid colours
  * (rg_render_colour); the inset is the top-right square of side min(w, h) / 3 (render.h). */
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 
 #include "testutil.h"
@@ -285,6 +286,44 @@ static void render_rejects_bad_sizes_and_states_with_a_message_and_survives_non_
     rg_model_free(m);
 }
 
+/* One thread's renders: 20 frames of f, each compared with the reference. */
+typedef struct job {
+    const rg_frame *f;
+    const uint8_t *reference;
+    int same;
+} job;
+
+static void *render_job(void *arg)
+{
+    job *j = arg;
+    uint8_t *rgb = malloc(W * H * 3);
+    j->same = rgb != NULL;
+    for (int k = 0; k < 20 && j->same; k++)
+        j->same = rg_render_frame(j->f, rgb, W, H, NULL, 0) == RG_OK && memcmp(rgb, j->reference, W * H * 3) == 0;
+    free(rgb);
+    return NULL;
+}
+
+static void render_two_threads_at_once_give_the_bytes_of_one(void **state)
+{
+    (void)state;
+    rg_model *m = tu_load_model("builtin:takeoff-hard");
+    rg_frame f = upright_frame(m);
+    f.state[RG_PSI] = 0.1;
+    f.state[RG_THETA] = -0.05;
+    f.info.fired = 0x1f;
+    uint8_t *reference = render(&f);
+    job jobs[2] = {{&f, reference, 0}, {&f, reference, 0}};
+    pthread_t t[2];
+    for (int k = 0; k < 2; k++)
+        assert_int_equal(pthread_create(&t[k], NULL, render_job, &jobs[k]), 0);
+    for (int k = 0; k < 2; k++)
+        pthread_join(t[k], NULL);
+    TU_CHECK(jobs[0].same && jobs[1].same, "a thread's frame differs from the single-thread one");
+    free(reference);
+    rg_model_free(m);
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(render_tilt_towards_plus_y_leans_right_and_towards_plus_z_leans_right_in_the_inset),
     cmocka_unit_test(render_t1_plume_is_on_the_side_t1_pushes_from_and_nothing_burns_when_nothing_fires),
@@ -292,6 +331,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(render_same_state_gives_the_same_bytes_and_different_states_differ),
     cmocka_unit_test(render_vec_env_i_draws_like_a_single_env_seeded_seed_plus_i),
     cmocka_unit_test(render_budgets_left_show_on_the_hard_task_only),
+    cmocka_unit_test(render_two_threads_at_once_give_the_bytes_of_one),
     cmocka_unit_test(render_rejects_bad_sizes_and_states_with_a_message_and_survives_non_finite_states),
 };
 
