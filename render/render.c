@@ -154,13 +154,14 @@ static void draw_ground(cairo_t *cr, const view *v, double h, double width, doub
 {
     const double origin[3] = {0, 0, 0}, below[3] = {-0.5 * h, 0, 0};
     pt g = project(v, origin, below);
-    if (g.y >= height)
+    if (!(g.y < height)) // below the view (or not a number)
         return;
+    const double top = fmax(g.y, -1.0); // far above the view: cairo's coordinates are fixed-point
     colour(cr, RG_COLOUR_GROUND);
-    cairo_rectangle(cr, 0, g.y, width, height - g.y);
+    cairo_rectangle(cr, 0, top, width, height - top);
     cairo_fill(cr);
     double half = 0.4 * h * v->ppm, thick = 0.06 * h * v->ppm;
-    if (g.x + half < 0 || g.x - half > width)
+    if (g.y < 0 || g.x + half < 0 || g.x - half > width) // the pad is out of the view
         return;
     colour(cr, RG_COLOUR_PAD);
     cairo_rectangle(cr, g.x - half, g.y - thick, 2 * half, thick);

@@ -272,8 +272,8 @@ static void render_rejects_bad_sizes_and_states_with_a_message_and_survives_non_
     assert_int_equal(rg_render_env(env, rgb, W, H, err, sizeof err), RG_ESTATE);
     TU_CHECK(strstr(err, "rg_render: environment") == err, "message '%s'", err);
     rg_env_free(env);
-    const double bad[3] = {NAN, INFINITY, 1e300};
-    for (int k = 0; k < 3; k++) {
+    const double bad[4] = {NAN, INFINITY, 1e300, -1e300};
+    for (int k = 0; k < 4; k++) {
         for (int i = 0; i < RG_NSTATE; i++)
             f.state[i] = bad[k];
         f.info.altitude = f.info.tilt = f.info.episode_return = bad[k];
