@@ -107,7 +107,10 @@ static void draw_plumes(cairo_t *cr, const view *v, const rg_frame *f, const dou
     for (int e = 0; e < p->n_engines && e < RG_MAX_ENGINES; e++)
         fbig = fmax(fbig, hypot(hypot(p->force[e][0], p->force[e][1]), p->force[e][2]));
     for (int e = 0; e < p->n_engines && e < RG_MAX_ENGINES; e++) {
-        const double *F = p->force[e], *pos = p->position[e];
+        const double *F = p->force[e], lim = 4.0 * h; // an engine placed far away is drawn at 4 h
+        double pos[3];
+        for (int i = 0; i < 3; i++)
+            pos[i] = isfinite(p->position[e][i]) ? fmax(-lim, fmin(lim, p->position[e][i])) : 0.0;
         double fn = hypot(hypot(F[0], F[1]), F[2]);
         if (!(f->info.fired >> e & 1u) || !(fn > 0) || !isfinite(fn))
             continue;

@@ -282,6 +282,12 @@ static void render_rejects_bad_sizes_and_states_with_a_message_and_survives_non_
         int body = find(rgb, RG_COLOUR_BODY, 0).count;
         TU_CHECK(k < 2 ? body == 0 : body > 100, "state %g: %d body pixels", bad[k], body);
     }
+    f = upright_frame(m); // engines far away, and forces too large to measure
+    for (int e = 0; e < f.params.n_engines; e++)
+        for (int i = 0; i < 3; i++)
+            f.params.position[e][i] = f.params.force[e][i] = (e + i) % 2 ? 1e300 : -1e300;
+    f.info.fired = ~0u;
+    assert_int_equal(rg_render_frame(&f, rgb, W, H, err, sizeof err), RG_OK);
     free(rgb);
     rg_model_free(m);
 }
