@@ -1,6 +1,6 @@
 /* evaluate --video end to end: the GIF decodes (giflib's reader), holds one frame per step plus
  * the reset, has the asked size, and its frames are the rendered states; bad --video arguments
- * exit 2 without output. */
+ * exit 2 without output. And bench --render's report. */
 #include <gif_lib.h>
 #include <stdlib.h>
 
@@ -125,9 +125,31 @@ static void evaluate_video_bad_size_or_unwritable_path_exits_2_without_output(vo
     tu_remove_tree(dir);
 }
 
+static void bench_render_json_reports_frames_per_second_size_and_frames(void **state)
+{
+    (void)state;
+    char dir[2048], capture[2100];
+    tu_tmpdir(dir, sizeof dir, "bench-render");
+    snprintf(capture, sizeof capture, "%s/run", dir);
+    const char *args[] = {"--render", "48", "--frames", "7", "--config", "builtin:takeoff-hard", "--json", NULL};
+    tu_result r = tu_run(RG_BIN_DIR "/bench", args, capture);
+    double fps = 0;
+    int size = 0, frames = 0;
+    int got = sscanf(r.out, "{\"frames_per_second\": %lf, \"size\": %d, \"frames\": %d}", &fps, &size, &frames);
+    TU_CHECK(r.status == 0 && got == 3 && fps > 0 && size == 48 && frames == 7, "bench --render: exit %d, '%s'",
+             r.status, r.out);
+    tu_result_free(&r);
+    const char *bad[] = {"--render", "31", NULL};
+    r = tu_run(RG_BIN_DIR "/bench", bad, capture);
+    TU_CHECK(r.status == 2 && strstr(r.err, "--render"), "bench --render 31: exit %d, '%s'", r.status, r.err);
+    tu_result_free(&r);
+    tu_remove_tree(dir);
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(evaluate_video_gif_decodes_with_steps_plus_one_frames_of_the_rendered_states),
     cmocka_unit_test(evaluate_video_bad_size_or_unwritable_path_exits_2_without_output),
+    cmocka_unit_test(bench_render_json_reports_frames_per_second_size_and_frames),
 };
 
 RG_TEST_MAIN(tests)
