@@ -402,8 +402,13 @@ int main(int argc, char **argv)
     }
     if (traj && status == RG_EXIT_OK && root)
         status = write_trajectory(p, mm, seed, traj);
-    if (video && status == RG_EXIT_OK && root) // the episode --trajectory-out writes
-        status = video_episode(TOOL, p, mm, rg_eval_seed(seed, 0), video, (int)video_size, NULL);
+    if (video && status == RG_EXIT_OK && root) { // the episode --trajectory-out writes, or with
+        uint64_t key = rg_eval_seed(seed, 0);      // --schedule the first recorded flight itself
+        double recorded;
+        if (schedule_path)
+            rg_policy_schedule_record(p, 0, &key, &recorded);
+        status = video_episode(TOOL, p, mm, key, video, (int)video_size, NULL);
+    }
 done:
     rg_policy_free(p);
     rg_policy_free(closed);

@@ -17,7 +17,8 @@
 
 /* Usage lines of the options --video FILE and --video-size N, for the tools' --help. */
 #define VIDEO_USAGE                                                                                    \
-    "  --video FILE         write the first episode as an animated GIF, one frame at reset and one\n" \
+    "  --video FILE         write the first episode (with --schedule: the first recorded schedule on\n" \
+    "                       its own seed) as an animated GIF, one frame at reset and one\n"              \
     "                       per step (steps + 1 frames, 1/dt frames per second; to convert:\n"         \
     "                       ffmpeg -i FILE -movflags faststart -pix_fmt yuv420p FILE.mp4)\n"           \
     "  --video-size N       frame width and height in pixels, " VIDEO_STR(RG_RENDER_MIN_SIZE) "-"           \

@@ -16,11 +16,12 @@ if(TARGET rocketgym_render_static)
   find_package(GIF REQUIRED)
   rg_cmocka(test_video SOURCES test_video.c TESTS
     evaluate_video_gif_decodes_with_steps_plus_one_frames_of_the_rendered_states
+    evaluate_video_of_schedules_is_the_first_recorded_flight_on_its_own_seed
     evaluate_video_bad_size_or_unwritable_path_exits_2_without_output
     bench_render_json_reports_frames_per_second_size_and_frames
   )
   target_link_libraries(test_video PRIVATE rocketgym_render_static GIF::GIF)
-  add_dependencies(test_video evaluate bench)
+  add_dependencies(test_video evaluate bench train)
 endif()
 
 # docs/figures/make.sh runs and reproduces the committed pictures byte for byte (after a change

@@ -19,17 +19,12 @@ static tu_result evaluate(const char *dir, const char *const *args)
     return tu_run(EVALUATE, args, capture);
 }
 
-/* Flies evaluate's first episode (seed 0) of baseline in builtin:takeoff; writes its first and
- * last frames, returns its steps. */
-static int fly(const char *baseline, uint8_t *first, uint8_t *last)
+/* Flies the episode seeded key under p in m; writes its first and last frames, returns its steps. */
+static int fly_policy(const rg_model *m, const rg_policy *p, uint64_t key, uint8_t *first, uint8_t *last)
 {
-    rg_model *m = tu_load_model("builtin:takeoff");
-    rg_policy *p;
     char err[RG_ERRLEN];
-    assert_int_equal(rg_policy_baseline(m, baseline, &p, err, sizeof err), RG_OK);
     rg_env *env = tu_make_env(m);
     float obs[MAX_OBS];
-    uint64_t key = rg_eval_seed(0, 0);
     uint8_t te = 0, tr = 0;
     assert_int_equal(rg_env_reset(env, key, obs, NULL), RG_OK);
     assert_int_equal(rg_render_env(env, first, SIZE, SIZE, err, sizeof err), RG_OK);
@@ -38,9 +33,20 @@ static int fly(const char *baseline, uint8_t *first, uint8_t *last)
         assert_int_equal(rg_env_step(env, rg_policy_act(p, obs, key, k), obs, NULL, &te, &tr, NULL), RG_OK);
     assert_int_equal(rg_render_env(env, last, SIZE, SIZE, err, sizeof err), RG_OK);
     rg_env_free(env);
+    return k;
+}
+
+/* Flies evaluate's first episode (seed 0) of baseline in builtin:takeoff. */
+static int fly(const char *baseline, uint8_t *first, uint8_t *last)
+{
+    rg_model *m = tu_load_model("builtin:takeoff");
+    rg_policy *p;
+    char err[RG_ERRLEN];
+    assert_int_equal(rg_policy_baseline(m, baseline, &p, err, sizeof err), RG_OK);
+    int steps = fly_policy(m, p, rg_eval_seed(0, 0), first, last);
     rg_policy_free(p);
     rg_model_free(m);
-    return k;
+    return steps;
 }
 
 /* Counts the pixels of GIF frame k that differ from rgb: all of them into *differ, and those whose
@@ -63,6 +69,29 @@ static void compare(const GifFileType *g, int k, const uint8_t *rgb, int *differ
     }
 }
 
+/* Checks that the GIF at path decodes into steps + 1 frames of SIZE x SIZE, the first and last
+ * of them the rendered first and last states. */
+static void check_gif(const char *path, int steps, const uint8_t *first, const uint8_t *last)
+{
+    int code = 0;
+    GifFileType *g = DGifOpenFileName(path, &code);
+    TU_CHECK(g != NULL, "%s does not open as a GIF: %d", path, code);
+    TU_CHECK(DGifSlurp(g) == GIF_OK, "%s does not decode: %d", path, g->Error);
+    TU_CHECK(g->SWidth == SIZE && g->SHeight == SIZE, "%s is %dx%d", path, g->SWidth, g->SHeight);
+    TU_CHECK(g->ImageCount == steps + 1, "%s: %d frames for %d steps", path, g->ImageCount, steps);
+    for (int k = 0; k < g->ImageCount; k++)
+        TU_CHECK(g->SavedImages[k].ImageDesc.Width == SIZE && g->SavedImages[k].ImageDesc.Height == SIZE,
+                 "frame %d has another size", k);
+    // The renderer's solid colours are in the palette: only blended edges may change.
+    int d0, s0, d1, s1, dx, sx;
+    compare(g, 0, first, &d0, &s0);
+    compare(g, g->ImageCount - 1, last, &d1, &s1);
+    compare(g, 0, last, &dx, &sx);
+    TU_CHECK(s0 == 0 && s1 == 0, "%d and %d solid pixels of the first and last frames changed colour", s0, s1);
+    TU_CHECK(sx > 100, "the first frame looks like the last (%d solid pixels differ)", sx);
+    DGifCloseFile(g, &code);
+}
+
 static void evaluate_video_gif_decodes_with_steps_plus_one_frames_of_the_rendered_states(void **state)
 {
     (void)state;
@@ -77,28 +106,48 @@ static void evaluate_video_gif_decodes_with_steps_plus_one_frames_of_the_rendere
         TU_CHECK(r.status == 0, "evaluate exited %d: %s", r.status, r.err);
         tu_result_free(&r);
         uint8_t *first = malloc(SIZE * SIZE * 3), *last = malloc(SIZE * SIZE * 3);
-        int steps = fly(baselines[b], first, last), code = 0;
-        GifFileType *g = DGifOpenFileName(path, &code);
-        TU_CHECK(g != NULL, "%s does not open as a GIF: %d", path, code);
-        TU_CHECK(DGifSlurp(g) == GIF_OK, "%s does not decode: %d", path, g->Error);
-        TU_CHECK(g->SWidth == SIZE && g->SHeight == SIZE, "%s is %dx%d", path, g->SWidth, g->SHeight);
-        TU_CHECK(g->ImageCount == steps + 1, "%s: %d frames for %d steps", baselines[b], g->ImageCount, steps);
-        for (int k = 0; k < g->ImageCount; k++)
-            TU_CHECK(g->SavedImages[k].ImageDesc.Width == SIZE && g->SavedImages[k].ImageDesc.Height == SIZE,
-                     "frame %d has another size", k);
-        // The renderer's solid colours are in the palette: only blended edges may change.
-        int d0, s0, d1, s1, dx, sx;
-        compare(g, 0, first, &d0, &s0);
-        compare(g, g->ImageCount - 1, last, &d1, &s1);
-        compare(g, 0, last, &dx, &sx);
-        TU_CHECK(s0 == 0 && s1 == 0, "%d and %d solid pixels of the first and last frames changed colour", s0, s1);
-        TU_CHECK(sx > 100, "the first frame looks like the last (%d solid pixels differ)", sx);
-        DGifCloseFile(g, &code);
+        int steps = fly(baselines[b], first, last);
+        check_gif(path, steps, first, last);
         free(first);
         free(last);
         TU_CHECK(tu_dir_entries(dir) == 1, "evaluate left more than the GIF in %s", dir);
         tu_remove_tree(dir);
     }
+}
+
+static void evaluate_video_of_schedules_is_the_first_recorded_flight_on_its_own_seed(void **state)
+{
+    (void)state;
+    char dir[2048], run[2100], sched[2200], path[2100];
+    tu_tmpdir(dir, sizeof dir, "video-sched");
+    snprintf(run, sizeof run, "%s/run", dir);
+    snprintf(sched, sizeof sched, "%s/schedules.json", run);
+    snprintf(path, sizeof path, "%s/flight.gif", dir);
+    const char *targs[] = {"--episodes", "600", "--eval-episodes", "5", "--out", run, "--quiet", NULL};
+    char capture[2200];
+    snprintf(capture, sizeof capture, "%s/train", dir);
+    tu_result r = tu_run(RG_BIN_DIR "/train", targs, capture);
+    TU_CHECK(r.status == 0, "train exited %d: %s", r.status, r.err);
+    tu_result_free(&r);
+    const char *args[] = {"--schedule", sched, "--episodes", "2", "--video", path, "--video-size", "96", NULL};
+    r = evaluate(dir, args);
+    TU_CHECK(r.status == 0, "evaluate exited %d: %s", r.status, r.err);
+    tu_result_free(&r);
+    rg_model *m = NULL;
+    rg_policy *p = NULL;
+    char err[RG_ERRLEN];
+    uint64_t seed;
+    double altitude;
+    assert_int_equal(rg_schedules_config(sched, &m, err, sizeof err), RG_OK);
+    assert_int_equal(rg_policy_schedules(sched, m, &p, err, sizeof err), RG_OK);
+    assert_int_equal(rg_policy_schedule_record(p, 0, &seed, &altitude), RG_OK);
+    uint8_t *first = malloc(SIZE * SIZE * 3), *last = malloc(SIZE * SIZE * 3);
+    check_gif(path, fly_policy(m, p, seed, first, last), first, last);
+    free(first);
+    free(last);
+    rg_policy_free(p);
+    rg_model_free(m);
+    tu_remove_tree(dir);
 }
 
 static void evaluate_video_bad_size_or_unwritable_path_exits_2_without_output(void **state)
@@ -148,6 +197,7 @@ static void bench_render_json_reports_frames_per_second_size_and_frames(void **s
 
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(evaluate_video_gif_decodes_with_steps_plus_one_frames_of_the_rendered_states),
+    cmocka_unit_test(evaluate_video_of_schedules_is_the_first_recorded_flight_on_its_own_seed),
     cmocka_unit_test(evaluate_video_bad_size_or_unwritable_path_exits_2_without_output),
     cmocka_unit_test(bench_render_json_reports_frames_per_second_size_and_frames),
 };
