@@ -34,6 +34,7 @@ option(RG_BUILD_TOOLS "Build the command-line tools and the C tests" ON)
 option(RG_ANALYSIS "Build librocketgym_analysis (needs LAPACKE; the tools need it)" ON)
 option(RG_MPI "Build the tools' --mpi mode against Open MPI" OFF)
 option(RG_INSTALL "Generate the install rules" ${RG_TOP_LEVEL})
+option(RG_RENDER "Build the renderer (librocketgym_render, cairo) and the tools' --video" ON)
 
 if(RG_TOP_LEVEL)
   if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

@@ -4,6 +4,7 @@
 #                                             (cJSON, zlib, libm, pthreads)
 #   rocketgym_agents    rocketgym::agents     policies, evaluation, training; on top of rocketgym
 #   rocketgym_analysis  rocketgym::analysis   linearization, sensitivity; on top of rocketgym (LAPACKE)
+#   rocketgym_render    rocketgym::render     frames of an environment's state; on top of rocketgym (cairo)
 # The static ones are <name>_static (rocketgym::<export name>_static). The internal utilities
 # (rg_util: JSON helpers, durable files, the pool) are compiled into each shared library that
 # needs them, hidden there, and once into the static environment library.
@@ -73,4 +74,16 @@ if(RG_ANALYSIS)
   rg_library(rocketgym_analysis EXPORT analysis UTIL OBJECTS rg_analysis_objects ON rocketgym
              LINK ${_rg_base} PkgConfig::LAPACKE)
   list(APPEND RG_LIBRARIES rocketgym_analysis)
+endif()
+
+# The renderer (RG_RENDER): its own library over cairo, so librocketgym keeps its dependency set.
+if(RG_RENDER)
+  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+  add_library(rg_render_objects OBJECT ${PROJECT_SOURCE_DIR}/render/render.c ${PROJECT_SOURCE_DIR}/render/font.c)
+  rg_target_defaults(rg_render_objects)
+  target_compile_definitions(rg_render_objects PRIVATE RG_BUILDING)
+  target_include_directories(rg_render_objects PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/render)
+  target_link_libraries(rg_render_objects PRIVATE PkgConfig::CAIRO)
+  rg_library(rocketgym_render EXPORT render OBJECTS rg_render_objects ON rocketgym LINK PkgConfig::CAIRO m)
+  list(APPEND RG_LIBRARIES rocketgym_render)
 endif()

@@ -507,3 +507,10 @@ int rg_batch_restore(rg_batch *b, int i, const void *buf, size_t len)
         *snap_row(b, k, i) = s.rows[k];
     return RG_OK;
 }
+
+void rg_batch_budget_left(const rg_batch *b, int i, double *left)
+{
+    const rg_lane *L = &b->lanes[i];
+    for (int e = 0; e < L->p.n_engines; e++)
+        left[e] = L->budget_left[e];
+}

@@ -140,3 +140,13 @@ int rg_env_restore(rg_env *env, const void *buf, size_t len)
         env->started = 1;
     return rc;
 }
+
+int rg_env_budget_left(const rg_env *env, double *left)
+{
+    if (!env || !left)
+        return RG_EINVAL;
+    if (!env->started)
+        return RG_ESTATE;
+    rg_batch_budget_left(&env->b, 0, left);
+    return RG_OK;
+}

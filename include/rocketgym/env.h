@@ -110,6 +110,11 @@ RG_API int rg_env_snapshot(const rg_env *env, void *buf, size_t len);
  * or fields out of range), leaving env untouched; on success env is started. */
 RG_API int rg_env_restore(rg_env *env, const void *buf, size_t len);
 
+/* Writes the seconds of firing each engine has left this episode into left[0..n_engines), config
+ * order (rg_model_engine_count doubles; INFINITY for an engine without a budget). Returns
+ * RG_EINVAL for NULL arguments, RG_ESTATE before the first reset. */
+RG_API int rg_env_budget_left(const rg_env *env, double *left);
+
 #ifdef __cplusplus
 }
 #endif

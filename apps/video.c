@@ -1,0 +1,128 @@
+/* An episode as an animated GIF. */
+#include "video.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include "cli.h"
+#include "gif.h"
+#include "rocketgym/error.h"
+#include "io.h"
+#include "rocketgym/render.h"
+
+int video_check(const char *tool, const char *path)
+{
+    char err[RG_ERRLEN];
+    rg_ofile *probe;
+    if (rg_ofile_open(path, 0, &probe, err, sizeof err)) {
+        cli_error(tool, "%s", err);
+        return RG_EXIT_USAGE;
+    }
+    rg_ofile_abort(probe);
+    return RG_EXIT_OK;
+}
+
+/* Renders env's current state and appends it. */
+static int add_frame(rg_env *env, uint8_t *rgb, int size, gif_writer *g, char *err, size_t errlen)
+{
+    int rc = rg_render_env(env, rgb, size, size, err, errlen);
+    return rc ? rc : gif_frame(g, rgb, err, errlen);
+}
+
+int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint64_t key, const char *path,
+                  int size, int *frames)
+{
+    char err[RG_ERRLEN];
+    rg_env *env = NULL;
+    gif_writer *g = NULL;
+    float *obs = malloc((size_t)rg_obs_size(m) * sizeof *obs);
+    uint8_t *rgb = malloc((size_t)size * (size_t)size * 3);
+    int delay = (int)lround(fmin(100.0 * rg_model_dt(m), 65535.0)), n = 0, rc;
+    err[0] = '\0';
+    if (!rgb || !obs) {
+        free(obs);
+        free(rgb);
+        cli_error(tool, "%s: out of memory", path);
+        return RG_EXIT_FAIL;
+    }
+    if ((rc = rg_env_create(m, &env, err, sizeof err)) ||
+        (rc = gif_open(path, size, size, delay < 1 ? 1 : delay, &g, err, sizeof err))) {
+        cli_error(tool, "%s", err);
+        rg_env_free(env);
+        free(obs);
+        free(rgb);
+        return rc == RG_EIO ? RG_EXIT_USAGE : RG_EXIT_FAIL;
+    }
+    uint8_t te = 0, tr = 0;
+    rc = rg_env_reset(env, key, obs, NULL);
+    for (int32_t k = 0; !rc; k++) {
+        if ((rc = add_frame(env, rgb, size, g, err, sizeof err)))
+            break;
+        n++;
+        if (te || tr)
+            break;
+        rc = rg_env_step(env, rg_policy_act(p, obs, key, k), obs, NULL, &te, &tr, NULL);
+    }
+    rg_env_free(env);
+    free(obs);
+    free(rgb);
+    if (rc) {
+        gif_abort(g);
+        cli_error(tool, "%s: %s", path, err[0] ? err : rg_strerror(rc));
+        return RG_EXIT_FAIL;
+    }
+    if (gif_commit(g, err, sizeof err)) {
+        cli_error(tool, "%s", err);
+        return RG_EXIT_FAIL;
+    }
+    if (frames)
+        *frames = n;
+    return RG_EXIT_OK;
+}
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int video_bench(const char *tool, const rg_model *m, int size, long frames, uint64_t seed, double *fps)
+{
+    enum { STATES = 256 };
+    char err[RG_ERRLEN];
+    rg_env *env = NULL;
+    rg_frame *fr = malloc(STATES * sizeof *fr);
+    float *obs = malloc((size_t)rg_obs_size(m) * sizeof *obs);
+    uint8_t *rgb = malloc((size_t)size * (size_t)size * 3);
+    int status = RG_EXIT_FAIL;
+    if (!fr || !obs || !rgb || rg_env_create(m, &env, err, sizeof err)) {
+        cli_error(tool, "cannot set up the render benchmark");
+        goto done;
+    }
+    rg_rng rng;
+    rg_rng_seed(&rng, seed);
+    rg_env_reset(env, seed, obs, NULL);
+    for (int k = 0; k < STATES; k++) {
+        uint8_t te, tr;
+        rg_env_step(env, (int32_t)rg_rng_below(&rng, (uint64_t)rg_action_count(m)), obs, NULL, &te, &tr, NULL);
+        rg_frame_of_env(env, &fr[k]);
+        if (te || tr)
+            rg_env_reset_next(env, obs, NULL);
+    }
+    double t0 = now();
+    for (long k = 0; k < frames; k++)
+        if (rg_render_frame(&fr[k % STATES], rgb, size, size, err, sizeof err)) {
+            cli_error(tool, "%s", err);
+            goto done;
+        }
+    *fps = (double)frames / (now() - t0);
+    status = RG_EXIT_OK;
+done:
+    rg_env_free(env);
+    free(fr);
+    free(obs);
+    free(rgb);
+    return status;
+}
