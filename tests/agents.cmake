@@ -36,3 +36,12 @@ rg_cmocka(test_train_tool SOURCES test_train_tool.c TESTS
 target_include_directories(test_train_tool PRIVATE ${CMAKE_SOURCE_DIR}/agents)
 # The tests run the tools themselves.
 add_dependencies(test_train_tool train evaluate)
+
+# What train learns, pinned by hashes computed before the trainer redesign.
+rg_cmocka(test_train_pinned SOURCES test_train_pinned.c TESTS
+  train_learns_the_pinned_weights_schedules_and_figures_linear
+  train_learns_the_pinned_table_schedules_and_figures_tabular_q
+  train_learns_the_pinned_table_schedules_and_figures_tabular_sarsa
+  train_learns_the_pinned_table_schedules_and_figures_tabular_mc
+)
+add_dependencies(test_train_pinned train)
