@@ -7,32 +7,69 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "agent.h"
+#include "pool.h"
 #include "rocketgym/error.h"
-#include "trainer_internal.h"
+#include "rocketgym/vec.h"
 
 /* Doubles in the shared noise table. */
 #define RG_NOISE_N (1u << 18)
+
+/* Most directions per iteration (sizes the iteration's arrays). */
+#define RG_ARS_MAX_DIRECTIONS 256
+
+/* The rollouts one thread flies, [lo, hi) of the process's, with buffers of its own. */
+typedef struct rg_slice {
+    int lo, hi;
+    rg_vec *vec;     // single-threaded
+    float *obs;      // (hi - lo) x obs_size
+    int32_t *act;
+    uint8_t *te, *tr;
+} rg_slice;
+
+/* The agent's state. */
+typedef struct ars {
+    const rg_model *m;
+    const rg_train_opts *o;
+    rg_rng *rng;        // the trainer's
+    rg_policy *pol;     // the trainer's
+    double norm_n;      // observations seen
+    double *norm_s1;    // their sums
+    double *norm_s2;    // their sums of squares
+    double *roll_stats; // per local rollout: return, max alt, bound, success, steps, sums, sums of squares, count
+    double *gathered;   // every process's roll_stats (MPI)
+    int nslices;        // threads, each flying a slice of the rollouts with its own vector
+    rg_slice *slices;   // and its own buffers (no cache line is written by two threads)
+    rg_pool pool;       // runs the slices (one handoff per iteration, not per step)
+    int pool_ready;     // pool was initialized
+    const rg_comm *comm; // NULL: one process
+    double *noise;      // shared Gaussian noise table
+    size_t noise_n;
+    int nenv;
+    uint64_t *seeds;
+    double *we;         // per environment, bits x d effective weights and bits biases
+} ars;
 
 /* Doubles of one rollout's record: return, max altitude, bound, success, steps, then the sums and
  * sums of squares of its observations and their count. */
 static size_t record_size(int d) { return 5 + 2 * (size_t)d + 1; }
 
 /* Directions of one process: ceil(N / size). */
-static int chunk_of(const rg_trainer *t)
+static int chunk_of(const ars *t)
 {
     int P = t->comm ? t->comm->size : 1;
-    return (t->o.directions + P - 1) / P;
+    return (t->o->directions + P - 1) / P;
 }
 
 /* Creates this process's buffers for 2 x its directions, and one vector per thread slice (lazily,
  * once the comm is known). Each thread flies whole episodes of its slice, so threads meet once an
  * iteration, not once a step. */
-static int alloc_stepping(rg_trainer *t)
+static int alloc_stepping(ars *t)
 {
     int nenv = 2 * chunk_of(t);
     size_t d = (size_t)rg_obs_size(t->m), n = (size_t)nenv;
     int P = t->comm ? t->comm->size : 1, rc;
-    int S = t->o.threads < nenv / 2 ? t->o.threads : nenv / 2;
+    int S = t->o->threads < nenv / 2 ? t->o->threads : nenv / 2;
     if (S < 1)
         S = 1;
     t->nenv = nenv;
@@ -65,31 +102,64 @@ static int alloc_stepping(rg_trainer *t)
     return RG_OK;
 }
 
-int rg_ars_setup(rg_trainer *t)
+static void ars_destroy(void *state)
 {
-    size_t d = (size_t)rg_obs_size(t->m);
-    if (!t->pol) {
-        t->pol = rg_policy_new(t->m, RG_POL_LINEAR, "linear");
-        if (!t->pol || rg_policy_linear_alloc(t->pol))
-            return RG_ENOMEM;
+    ars *t = state;
+    if (!t)
+        return;
+    for (int k = 0; t->slices && k < t->nslices; k++) {
+        rg_vec_free(t->slices[k].vec);
+        free(t->slices[k].obs);
+        free(t->slices[k].act);
+        free(t->slices[k].te);
+        free(t->slices[k].tr);
     }
-    if (!t->norm_s1) {
-        t->norm_s1 = calloc(d, sizeof *t->norm_s1);
-        t->norm_s2 = calloc(d, sizeof *t->norm_s2);
+    free(t->slices);
+    if (t->pool_ready)
+        rg_pool_free(&t->pool);
+    free(t->norm_s1);
+    free(t->norm_s2);
+    free(t->roll_stats);
+    free(t->gathered);
+    free(t->noise);
+    free(t->seeds);
+    free(t->we);
+    free(t);
+}
+
+static int ars_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg_policy **pol, void **state,
+                      const rg_jctx *ctx)
+{
+    size_t d = (size_t)rg_obs_size(m);
+    ars *t = calloc(1, sizeof *t);
+    *state = t;
+    if (!t)
+        return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
+    t->m = m;
+    t->o = o;
+    t->rng = rng;
+    if (!*pol) {
+        *pol = rg_policy_new(m, RG_POL_LINEAR, "linear");
+        if (!*pol || rg_policy_linear_alloc(*pol))
+            return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
     }
+    t->pol = *pol;
+    t->norm_s1 = calloc(d, sizeof *t->norm_s1);
+    t->norm_s2 = calloc(d, sizeof *t->norm_s2);
     t->noise_n = RG_NOISE_N;
     t->noise = malloc(t->noise_n * sizeof *t->noise);
     if (!t->norm_s1 || !t->norm_s2 || !t->noise)
-        return RG_ENOMEM;
+        return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
     // The table depends on the seed only, so a resumed run (or another process) has the same one.
     rg_rng nr;
-    rg_rng_seed(&nr, t->o.seed ^ 0x5EED0F5EED0F5EEDULL);
+    rg_rng_seed(&nr, o->seed ^ 0x5EED0F5EED0F5EEDULL);
     for (size_t i = 0; i < t->noise_n; i++)
         t->noise[i] = rg_rng_normal(&nr);
     return RG_OK;
 }
 
-void rg_ars_update_normalizer(rg_trainer *t)
+/* Sets the linear policy's normalizer from the accumulated statistics. */
+static void update_normalizer(ars *t)
 {
     rg_policy *p = t->pol;
     for (int j = 0; j < p->d; j++) {
@@ -127,7 +197,7 @@ static int32_t ars_act_small(const double *we, const float *o, int d, int bits)
 
 /* One iteration's flights: local rollouts [0, n) with weights we. */
 typedef struct ars_job {
-    rg_trainer *t;
+    ars *t;
     int n;          // rollouts this process flies (the rest of its slots are padding)
     size_t per_env; // doubles of effective weights per rollout
     int B;          // scores side by side
@@ -138,7 +208,7 @@ static void fly_slice(void *ctx, int part, int parts)
 {
     (void)parts;
     const ars_job *job = ctx;
-    rg_trainer *t = job->t;
+    ars *t = job->t;
     const rg_slice *sl = &t->slices[part];
     const int d = t->pol->d, bits = t->pol->bits, lo = sl->lo, m = sl->hi - sl->lo;
     const size_t R = record_size(d);
@@ -183,23 +253,25 @@ static void fly_slice(void *ctx, int part, int parts)
     }
 }
 
-int rg_ars_iteration(rg_trainer *t)
+static int ars_round(void *state, int64_t used, rg_episode *out)
 {
+    (void)used;
+    ars *t = state;
     rg_policy *p = t->pol;
-    const int N = t->o.directions, d = p->d, bits = p->bits;
+    const int N = t->o->directions, d = p->d, bits = p->bits;
     const size_t span = (size_t)bits * (size_t)d, R = record_size(d);
-    size_t offset[256];
-    uint64_t dir_seed[256];
+    size_t offset[RG_ARS_MAX_DIRECTIONS];
+    uint64_t dir_seed[RG_ARS_MAX_DIRECTIONS];
     int rc;
-    if (N > 256)
+    if (N < 1 || N > RG_ARS_MAX_DIRECTIONS || t->o->top < 1 || t->o->top > N)
         return RG_EINVAL;
     if (!t->slices && (rc = alloc_stepping(t)))
         return rc;
     // Every process draws the whole iteration's seeds and noise offsets, then flies its own share
     // of the directions: [rank * chunk, rank * chunk + chunk).
     for (int k = 0; k < N; k++) {
-        dir_seed[k] = rg_rng_next(&t->rng) & ~(1ULL << 63); // training seeds: top bit clear
-        offset[k] = (size_t)rg_rng_below(&t->rng, t->noise_n - span);
+        dir_seed[k] = rg_rng_next(t->rng) & ~(1ULL << 63); // training seeds: top bit clear
+        offset[k] = (size_t)rg_rng_below(t->rng, t->noise_n - span);
     }
     const int chunk = chunk_of(t), rank = t->comm ? t->comm->rank : 0, P = t->comm ? t->comm->size : 1;
     const int k0 = rank * chunk, nloc = k0 >= N ? 0 : (N - k0 < chunk ? N - k0 : chunk), n = 2 * nloc;
@@ -209,7 +281,7 @@ int rg_ars_iteration(rg_trainer *t)
     const size_t per_env = (size_t)(d + 1) * (size_t)B;
     for (int i = 0; i < n; i++) {
         const double *delta = t->noise + offset[k0 + i / 2];
-        double sign = (i % 2) ? -t->o.noise : t->o.noise;
+        double sign = (i % 2) ? -t->o->noise : t->o->noise;
         double *we = t->we + (size_t)i * per_env;
         memset(we, 0, per_env * sizeof *we);
         for (int b = 0; b < bits; b++) {
@@ -237,16 +309,13 @@ int rg_ars_iteration(rg_trainer *t)
     }
     // Rollout 2k + s (s = 0 for +, 1 for -) of direction k is record (k % chunk) * 2 + s of
     // process k / chunk.
-    double r[512], score[256];
-    int order[256];
+    double r[2 * RG_ARS_MAX_DIRECTIONS], score[RG_ARS_MAX_DIRECTIONS];
+    int order[RG_ARS_MAX_DIRECTIONS];
     for (int g = 0; g < 2 * N; g++) {
         int k = g / 2;
         const double *rec = all + ((size_t)(k / chunk) * (size_t)t->nenv + (size_t)(2 * (k % chunk) + g % 2)) * R;
         r[g] = rec[0];
-        t->used++;
-        t->steps += (int64_t)rec[4];
-        if ((rc = rg_trainer_add_row(t, rec[0], rec[1], rec[2], (double)t->iteration, rec[3] != 0, 0)))
-            return rc;
+        out[g] = (rg_episode){rec[0], rec[1], rec[2], rec[3] != 0, (int64_t)rec[4], dir_seed[k]};
         for (int j = 0; j < d; j++) {
             t->norm_s1[j] += rec[5 + j];
             t->norm_s2[j] += rec[5 + d + j];
@@ -263,7 +332,7 @@ int rg_ars_iteration(rg_trainer *t)
             order[b] = order[b - 1];
             order[b - 1] = tmp;
         }
-    const int top = t->o.top;
+    const int top = t->o->top;
     double mean = 0, var = 0;
     for (int k = 0; k < top; k++)
         mean += r[2 * order[k]] + r[2 * order[k] + 1];
@@ -274,7 +343,7 @@ int rg_ars_iteration(rg_trainer *t)
     }
     double sigma = sqrt(var / (2 * top));
     if (sigma > 0) {
-        double scale = t->o.step_size / (top * sigma);
+        double scale = t->o->step_size / (top * sigma);
         for (int k = 0; k < top; k++) {
             const double *delta = t->noise + offset[order[k]];
             double diff = r[2 * order[k]] - r[2 * order[k] + 1];
@@ -282,7 +351,98 @@ int rg_ars_iteration(rg_trainer *t)
                 p->w[q] += scale * diff * delta[q];
         }
     }
-    rg_ars_update_normalizer(t);
-    t->iteration++;
+    update_normalizer(t);
     return RG_OK;
 }
+
+static int ars_set_comm(void *state, const rg_comm *comm)
+{
+    ars *t = state;
+    if (t->slices)
+        return RG_EINVAL; // the stepping buffers are sized for the processes
+    t->comm = comm;
+    return RG_OK;
+}
+
+static int ars_save(const void *state, cJSON *trainer)
+{
+    const ars *t = state;
+    cJSON *n = cJSON_AddObjectToObject(trainer, "normalizer");
+    if (!n || !rg_jadd_num(n, "count", t->norm_n))
+        return RG_ENOMEM;
+    cJSON *s1 = cJSON_AddArrayToObject(n, "sum"), *s2 = cJSON_AddArrayToObject(n, "sum_sq");
+    if (!s1 || !s2)
+        return RG_ENOMEM;
+    for (int j = 0; j < t->pol->d; j++) {
+        cJSON_AddItemToArray(s1, rg_jnum(t->norm_s1[j]));
+        cJSON_AddItemToArray(s2, rg_jnum(t->norm_s2[j]));
+    }
+    return RG_OK;
+}
+
+static int ars_load(void *state, const cJSON *trainer, const rg_jctx *ctx)
+{
+    ars *t = state;
+    const cJSON *n = cJSON_GetObjectItemCaseSensitive(trainer, "normalizer");
+    int rc;
+    if ((rc = rg_jobject(ctx, n, "trainer.normalizer")) ||
+        (rc = rg_jnumber(ctx, n, "count", "trainer.normalizer", 1, 0, &t->norm_n)) ||
+        (rc = rg_jnumbers_at(ctx, n, "sum", "trainer.normalizer", t->pol->d, t->norm_s1)) ||
+        (rc = rg_jnumbers_at(ctx, n, "sum_sq", "trainer.normalizer", t->pol->d, t->norm_s2)))
+        return rc;
+    if (!(t->norm_n >= 0))
+        return rg_jfail(ctx, RG_ECONFIG, "trainer.normalizer.count", "must not be negative, got %.17g", t->norm_n);
+    for (int j = 0; j < t->pol->d; j++)
+        if (!(t->norm_s2[j] >= 0))
+            return rg_jfail(ctx, RG_ECONFIG, "trainer.normalizer.sum_sq", "must not be negative, got %.17g",
+                            t->norm_s2[j]);
+    return RG_OK;
+}
+
+static int64_t ars_round_cost(const rg_train_opts *o) { return 2 * (int64_t)o->directions; }
+
+/* The iterations done. */
+static double ars_measure(const rg_train_opts *o, int64_t used, int64_t rounds)
+{
+    (void)o;
+    (void)used;
+    return (double)rounds;
+}
+
+static int ars_describe(const rg_train_opts *o, cJSON *h)
+{
+    cJSON_AddStringToObject(h, "algorithm", "ARS V2-t");
+    rg_jadd_num(h, "directions", o->directions);
+    rg_jadd_num(h, "top", o->top);
+    rg_jadd_num(h, "step_size", o->step_size);
+    rg_jadd_num(h, "noise", o->noise);
+    return cJSON_AddStringToObject(h, "action_rule", "fire bit b where score_b > 0") ? RG_OK : RG_ENOMEM;
+}
+
+static const rg_option ars_options[] = {
+    {"directions", RG_OPT_INT, offsetof(rg_train_opts, directions), 1, RG_ARS_MAX_DIRECTIONS, 0, NULL, 16, NULL,
+     RG_OPT_SET | RG_OPT_SAVED, "random directions per iteration, N (2N rollouts)"},
+    {"top", RG_OPT_INT, offsetof(rg_train_opts, top), 1, RG_ARS_MAX_DIRECTIONS, 0, "directions", 8, NULL,
+     RG_OPT_SET | RG_OPT_SAVED, "best directions used in the update, b"},
+    {"step_size", RG_OPT_REAL, offsetof(rg_train_opts, step_size), 0, 1e6, 1, NULL, 0.02, NULL,
+     RG_OPT_SET | RG_OPT_SAVED, "step size, alpha"},
+    {"noise", RG_OPT_REAL, offsetof(rg_train_opts, noise), 0, 1e6, 1, NULL, 0.03, NULL, RG_OPT_SET | RG_OPT_SAVED,
+     "exploration noise, nu (normalized-observation units)"},
+};
+
+const rg_agent_ops rg_agent_linear = {
+    .name = "linear",
+    .round_name = "iteration",
+    .measure_name = "iteration",
+    .options = ars_options,
+    .noptions = sizeof ars_options / sizeof ars_options[0],
+    .round_cost = ars_round_cost,
+    .measure = ars_measure,
+    .describe = ars_describe,
+    .create = ars_create,
+    .set_comm = ars_set_comm,
+    .round = ars_round,
+    .save = ars_save,
+    .load = ars_load,
+    .destroy = ars_destroy,
+};

@@ -1,4 +1,7 @@
-/* Resuming a run from its last checkpoint: DIR/policy.json's trainer state and DIR/progress.csv. */
+/* Resuming a run from its last checkpoint: DIR/policy.json's trainer state and DIR/progress.csv.
+ * A checkpoint is untrusted input: each option goes through the same list and checks as fresh
+ * settings (train_options.h, rg_train_validate), and the counters through the rules that hold
+ * between them; every violation is "FILE: trainer.KEY: what is wrong". */
 #include <errno.h>
 #include <inttypes.h>
 #include <math.h>
@@ -9,246 +12,223 @@
 #include "jsonutil.h"
 #include "policy_io.h"
 #include "rocketgym/error.h"
+#include "rocketgym/vec.h"
 #include "trainer_internal.h"
+
+/* Largest exactly representable counter. */
+#define RG_MAX_COUNTER 9007199254740992.0 // 2^53
 
 static int u64_field(const rg_jctx *ctx, const cJSON *v, const char *path, uint64_t *out)
 {
     char *end;
-    if (!cJSON_IsString(v))
+    if (!cJSON_IsString(v) || !*v->valuestring || !strchr("0123456789", v->valuestring[0]))
         return rg_jfail(ctx, RG_ECONFIG, path, "expected a decimal string");
     errno = 0;
     unsigned long long x = strtoull(v->valuestring, &end, 10);
-    if (!*v->valuestring || *end || errno)
-        return rg_jfail(ctx, RG_ECONFIG, path, "expected a decimal string");
+    if (*end || errno)
+        return rg_jfail(ctx, RG_ECONFIG, path, "expected a decimal string of at most 64 bits");
     *out = (uint64_t)x;
     return RG_OK;
 }
 
-static int read_opts(const rg_jctx *ctx, const cJSON *o, rg_train_opts *opts)
+/* Reads trainer.KEY, a whole number in [lo, hi] (hi_name describes hi in the message). */
+static int counter(const rg_jctx *ctx, const cJSON *st, const char *key, double lo, double hi, const char *hi_name,
+                   int64_t *out)
 {
-    static const struct {
-        const char *name;
-        int type;
-        size_t off;
-    } f[] = {{"agent", 0, offsetof(rg_train_opts, agent)},         {"episodes", 1, offsetof(rg_train_opts, episodes)},
-             {"eval_every", 1, offsetof(rg_train_opts, eval_every)},
-             {"eval_episodes", 0, offsetof(rg_train_opts, eval_episodes)},
-             {"directions", 0, offsetof(rg_train_opts, directions)}, {"top", 0, offsetof(rg_train_opts, top)},
-             {"step_size", 2, offsetof(rg_train_opts, step_size)}, {"noise", 2, offsetof(rg_train_opts, noise)},
-             {"method", 0, offsetof(rg_train_opts, method)},       {"envs", 0, offsetof(rg_train_opts, envs)},
-             {"alpha", 2, offsetof(rg_train_opts, alpha)},         {"alpha_end", 2, offsetof(rg_train_opts, alpha_end)},
-             {"epsilon", 2, offsetof(rg_train_opts, epsilon)},     {"epsilon_end", 2, offsetof(rg_train_opts, epsilon_end)},
-             {"decay_fraction", 2, offsetof(rg_train_opts, decay_fraction)},
-             {"gamma", 2, offsetof(rg_train_opts, gamma)},         {"dims", 0, offsetof(rg_train_opts, dims)}};
-    int rc;
-    memset(opts, 0, sizeof *opts);
-    for (size_t k = 0; k < sizeof f / sizeof f[0]; k++) {
-        double v;
-        if ((rc = rg_jnumber(ctx, o, f[k].name, "trainer.opts", 1, 0, &v)))
-            return rc;
-        char *p = (char *)opts + f[k].off;
-        if (f[k].type == 0)
-            *(int *)(void *)p = (int)v;
-        else if (f[k].type == 1)
-            *(int64_t *)(void *)p = (int64_t)v;
-        else
-            *(double *)(void *)p = v;
-    }
-    // Checkpoints no longer record the thread count (results do not depend on it); older ones did.
-    double threads;
-    if ((rc = rg_jnumber(ctx, o, "threads", "trainer.opts", 0, 1, &threads)))
+    char path[64];
+    double v;
+    snprintf(path, sizeof path, "trainer.%s", key);
+    int rc = rg_jnumber(ctx, st, key, "trainer", 1, 0, &v);
+    if (rc)
         return rc;
-    opts->threads = (int)threads;
-    if (opts->dims < 0 || opts->dims > RG_TRAIN_MAX_DIMS)
-        return rg_jfail(ctx, RG_ECONFIG, "trainer.opts.dims", "out of range");
-    if ((rc = u64_field(ctx, cJSON_GetObjectItemCaseSensitive(o, "seed"), "trainer.opts.seed", &opts->seed)))
-        return rc;
-    double tmp[RG_TRAIN_MAX_DIMS];
-    if ((rc = rg_jnumbers_at(ctx, o, "elem", "trainer.opts", opts->dims, tmp)))
-        return rc;
-    for (int k = 0; k < opts->dims; k++)
-        opts->elem[k] = (int)tmp[k];
-    if ((rc = rg_jnumbers_at(ctx, o, "bins", "trainer.opts", opts->dims, tmp)))
-        return rc;
-    for (int k = 0; k < opts->dims; k++)
-        opts->bins[k] = (int)tmp[k];
-    if ((rc = rg_jnumbers_at(ctx, o, "low", "trainer.opts", opts->dims, opts->low)) ||
-        (rc = rg_jnumbers_at(ctx, o, "high", "trainer.opts", opts->dims, opts->high)))
-        return rc;
+    if (v != floor(v) || !(v >= lo && v <= hi))
+        return rg_jfail(ctx, RG_ECONFIG, path, "must be a whole number from %.17g to %s (%.17g), got %.17g", lo,
+                        hi_name, hi, v);
+    *out = (int64_t)v;
     return RG_OK;
 }
 
-/* Reads the first `rows` rows of progress.csv: their text verbatim, their numbers for progress. */
-static int read_rows(rg_trainer *t, const char *path, size_t rows, char *err, size_t errlen)
+static int read_opts(const rg_jctx *ctx, const cJSON *st, const rg_model *m, int threads, rg_train_opts *o)
 {
-    rg_jctx ctx = {path, err, errlen};
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return rg_jfail(&ctx, RG_EIO, NULL, "cannot open: %s", strerror(errno));
-    char line[512];
-    size_t lineno = 1;
-    int rc = RG_OK;
-    if (!fgets(line, sizeof line, f) || strncmp(line, "episode,return,", 15) != 0)
-        rc = rg_jfail(&ctx, RG_EPARSE, NULL, "line 1: not a progress.csv header");
-    for (size_t i = 0; !rc && i < rows; i++) {
-        lineno++;
-        char phase[16];
-        int64_t ep;
-        double ret, alt, bound, extra;
-        int success;
-        if (!fgets(line, sizeof line, f) || !strchr(line, '\n') ||
-            sscanf(line, "%" SCNd64 ",%lf,%lf,%d,%lf,%lf,%15s", &ep, &ret, &alt, &success, &bound, &extra, phase) != 7) {
-            rc = rg_jfail(&ctx, RG_EPARSE, NULL, "line %zu: missing or malformed row (the checkpoint has %zu rows)",
-                          lineno, rows);
-            break;
-        }
-        if (t->nrows == t->caprows) {
-            size_t cap = t->caprows ? 2 * t->caprows : 4096;
-            rg_row *r = realloc(t->rows, cap * sizeof *r);
-            if (!r) {
-                rc = RG_ENOMEM;
-                break;
-            }
-            t->rows = r;
-            t->caprows = cap;
-        }
-        rg_row *r = &t->rows[t->nrows++];
-        *r = (rg_row){ep, ret, alt, bound, extra, (int8_t)success, (int8_t)(strcmp(phase, "eval") == 0)};
-        rc = rg_trainer_add_csv(t, line, strlen(line));
-    }
-    fclose(f);
-    return rc;
+    const char *name;
+    int rc = rg_jstring(ctx, st, "agent", "trainer", 1, NULL, &name);
+    if (rc)
+        return rc;
+    int id = rg_train_agent(name);
+    if (id < 0)
+        return rg_jfail(ctx, RG_ECONFIG, "trainer.agent", "unknown agent '%s'", name);
+    const rg_agent_ops *a = rg_agent_of(id);
+    const cJSON *obj = cJSON_GetObjectItemCaseSensitive(st, "opts");
+    if ((rc = rg_jobject(ctx, obj, "trainer.opts")))
+        return rc;
+    rg_train_defaults(o, id, m);
+    if ((rc = rg_options_load(rg_common_options, rg_n_common_options, o, obj, ctx, "trainer.opts")) ||
+        (rc = rg_options_load(a->options, a->noptions, o, obj, ctx, "trainer.opts")) ||
+        (rc = u64_field(ctx, cJSON_GetObjectItemCaseSensitive(obj, "seed"), "trainer.opts.seed", &o->seed)))
+        return rc;
+    o->threads = threads > 0 ? threads : 1; // results do not depend on it, so it is not saved
+    rc = rg_train_validate(o, m, ctx->file, "trainer.opts", ctx->err, ctx->errlen);
+    return rc ? RG_ECONFIG : RG_OK;
 }
 
+/* The counters, and the rules between them and the settings. */
+static int read_counters(rg_trainer *t, const rg_jctx *ctx, const cJSON *st)
+{
+    const rg_train_opts *o = &t->o;
+    int64_t next_eval = -1, bytes = 0;
+    int rc;
+    if ((rc = rg_jbool(ctx, st, "done", "trainer", 0, &t->done)) ||
+        (rc = counter(ctx, st, "used", 0, (double)o->episodes, "episodes", &t->used)) ||
+        (rc = counter(ctx, st, "rounds", 0, (double)t->used, "used", &t->rounds)) ||
+        (rc = counter(ctx, st, "steps", 0, RG_MAX_COUNTER, "2^53", &t->steps)) ||
+        (rc = counter(ctx, st, "next_eval", -1, (double)t->used + (double)o->eval_every, "used + eval_every",
+                      &next_eval)) ||
+        (rc = counter(ctx, st, "progress_bytes", 0, RG_MAX_COUNTER, "2^53", &bytes)) ||
+        (rc = counter(ctx, st, "rows", 0, (double)t->used, "used", &t->nrows)))
+        return rc;
+    // Every episode is a row, except those of the final evaluation and its baselines.
+    int64_t rows = t->used - (t->done ? rg_trainer_final_cost(t) : 0);
+    if (t->nrows != rows)
+        return rg_jfail(ctx, RG_ECONFIG, "trainer.rows", "must be %" PRId64 " (used%s), got %" PRId64, rows,
+                        t->done ? " less the final evaluations" : "", t->nrows);
+    if (o->eval_every == 0 && next_eval != -1)
+        return rg_jfail(ctx, RG_ECONFIG, "trainer.next_eval", "must be -1 (eval_every is 0), got %" PRId64, next_eval);
+    if (o->eval_every > 0 && (next_eval < o->eval_every || next_eval % o->eval_every != 0 ||
+                              (!t->done && next_eval <= t->used - o->eval_episodes)))
+        return rg_jfail(ctx, RG_ECONFIG, "trainer.next_eval",
+                        "must be a multiple of eval_every (%" PRId64 ") past the last evaluation, got %" PRId64,
+                        o->eval_every, next_eval);
+    t->next_eval = next_eval < 0 ? INT64_MAX : next_eval;
+    t->log.bytes = bytes;
+    const cJSON *rng = cJSON_GetObjectItemCaseSensitive(st, "rng");
+    if (!cJSON_IsArray(rng) || cJSON_GetArraySize(rng) != 4)
+        return rg_jfail(ctx, RG_ECONFIG, "trainer.rng", "expected 4 state words");
+    for (int k = 0; k < 4; k++)
+        if ((rc = u64_field(ctx, cJSON_GetArrayItem(rng, k), "trainer.rng", &t->rng.s[k])))
+            return rc;
+    if (!(t->rng.s[0] | t->rng.s[1] | t->rng.s[2] | t->rng.s[3]))
+        return rg_jfail(ctx, RG_ECONFIG, "trainer.rng", "the state must not be all zero");
+    return RG_OK;
+}
+
+/* The periodic evaluations: [episode, mean_return, bound_fraction], episodes increasing within
+ * the budget used, at most one per round; a non-finite figure was written as null. */
 static int read_evals(rg_trainer *t, const rg_jctx *ctx, const cJSON *st)
 {
     const cJSON *ev = cJSON_GetObjectItemCaseSensitive(st, "evaluations");
+    char path[64];
     if (!cJSON_IsArray(ev))
         return rg_jfail(ctx, RG_ECONFIG, "trainer.evaluations", "expected an array");
     int n = cJSON_GetArraySize(ev);
+    if (n > t->rounds)
+        return rg_jfail(ctx, RG_ECONFIG, "trainer.evaluations", "%d evaluations in %" PRId64 " rounds", n, t->rounds);
     t->evals = calloc((size_t)n + 1, sizeof *t->evals);
     if (!t->evals)
-        return RG_ENOMEM;
+        return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
     int i = 0;
+    int64_t last = 0;
     for (const cJSON *e = ev->child; e; e = e->next, i++) {
         double v[3];
-        int rc = rg_jnumbers(ctx, e, "trainer.evaluations", 3, v);
-        if (rc)
-            return rc;
-        t->evals[i] = (rg_eval_point){(int64_t)v[0], v[1], v[2]};
+        rg_jpath_index(path, sizeof path, "trainer.evaluations", i);
+        if (!cJSON_IsArray(e) || cJSON_GetArraySize(e) != 3)
+            return rg_jfail(ctx, RG_ECONFIG, path, "expected [episode, mean_return, bound_fraction]");
+        int k = 0;
+        for (const cJSON *x = e->child; x; x = x->next, k++) {
+            if (cJSON_IsNull(x) && k > 0)
+                v[k] = NAN;
+            else if (cJSON_IsNumber(x) && isfinite(x->valuedouble))
+                v[k] = x->valuedouble;
+            else
+                return rg_jfail(ctx, RG_ECONFIG, path, "expected numbers (null for a non-finite figure)");
+        }
+        if (v[0] != floor(v[0]) || !(v[0] > (double)last && v[0] <= (double)t->used))
+            return rg_jfail(ctx, RG_ECONFIG, path, "episode must be a whole number from %" PRId64 " to used (%" PRId64
+                            "), got %.17g", last + 1, t->used, v[0]);
+        last = (int64_t)v[0];
+        t->evals[i] = (rg_eval_point){last, v[1], v[2]};
     }
     t->nevals = (size_t)n;
     return RG_OK;
 }
 
+static void note_row(void *user, const rg_prow *r)
+{
+    rg_trainer *t = user;
+    rg_trainer_note_row(t, r);
+}
+
+/* The model of the embedded config, under the label the run had (summary.json names it). */
+static int read_model(const rg_jctx *ctx, const cJSON *root, const cJSON *st, rg_model **out)
+{
+    const char *label;
+    int rc = rg_jstring(ctx, st, "config_label", "trainer", 1, NULL, &label);
+    if (rc)
+        return rc;
+    const cJSON *config = cJSON_GetObjectItemCaseSensitive(root, "config");
+    if ((rc = rg_jobject(ctx, config, "config")))
+        return rc;
+    char *text = cJSON_PrintUnformatted(config), sub[RG_ERRLEN];
+    rc = text ? rg_model_parse(text, strlen(text), label, out, sub, sizeof sub) : RG_ENOMEM;
+    free(text);
+    if (rc)
+        return rg_jfail(ctx, rc == RG_ENOMEM ? rc : RG_ECONFIG, "config", "embedded config: %s",
+                        rc == RG_ENOMEM ? "out of memory" : sub);
+    return RG_OK;
+}
+
 int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err, size_t errlen)
 {
-    char path[4096], rows_path[4096];
+    char path[4096], rows_path[4096], header[128];
     cJSON *root = NULL;
-    rg_policy *pol = NULL;
+    rg_model *model = NULL;
+    rg_trainer *t = NULL;
     int rc;
     *out = NULL;
-    snprintf(path, sizeof path, "%s/policy.json", dir);
-    snprintf(rows_path, sizeof rows_path, "%s/progress.csv", dir);
+    if (snprintf(path, sizeof path, "%s/policy.json", dir) >= (int)sizeof path ||
+        snprintf(rows_path, sizeof rows_path, "%s/progress.csv", dir) >= (int)sizeof rows_path) {
+        snprintf(err, errlen, "%s: path too long", dir);
+        return RG_EINVAL;
+    }
     rg_jctx ctx = {path, err, errlen};
     if ((rc = rg_policy_read_json(path, &root, err, errlen)))
         return rc;
-    // The model of the embedded config, under the label the run had (summary.json names it).
-    rg_model *model = NULL;
-    const cJSON *st0 = cJSON_IsObject(root) ? cJSON_GetObjectItemCaseSensitive(root, "trainer") : NULL;
-    const cJSON *label = cJSON_IsObject(st0) ? cJSON_GetObjectItemCaseSensitive(st0, "config_label") : NULL;
-    const cJSON *config = cJSON_IsObject(root) ? cJSON_GetObjectItemCaseSensitive(root, "config") : NULL;
-    if (cJSON_IsString(label) && cJSON_IsObject(config)) {
-        char *text = cJSON_PrintUnformatted(config), sub[RG_ERRLEN];
-        rc = text ? rg_model_parse(text, strlen(text), label->valuestring, &model, sub, sizeof sub) : RG_ENOMEM;
-        free(text);
-        if (rc) {
-            cJSON_Delete(root);
-            return rg_jfail(&ctx, rc, "config", "embedded config: %s", sub);
-        }
-    }
-    if ((rc = rg_policy_from_json(&ctx, root, model, &pol))) {
-        rg_model_free(model);
-        cJSON_Delete(root);
-        return rc;
-    }
-    rg_trainer *t = calloc(1, sizeof *t);
-    if (!t) {
-        rg_model_free(model);
-        rc = rg_jfail(&ctx, RG_ENOMEM, NULL, "out of memory");
-        goto fail;
-    }
-    t->owned = model ? model : pol->owned;
-    pol->owned = NULL;
-    t->m = t->owned;
-    t->pol = pol;
-    pol = NULL;
     const cJSON *st = cJSON_GetObjectItemCaseSensitive(root, "trainer");
     if (!cJSON_IsObject(st)) {
         rc = rg_jfail(&ctx, RG_ECONFIG, "trainer", "no trainer state: not a train run's checkpoint");
         goto fail;
     }
-    const cJSON *o = cJSON_GetObjectItemCaseSensitive(st, "opts");
-    if (!cJSON_IsObject(o)) {
-        rc = rg_jfail(&ctx, RG_ECONFIG, "trainer.opts", "missing");
+    if ((rc = read_model(&ctx, root, st, &model)))
+        goto fail;
+    if (!(t = rg_trainer_alloc())) {
+        rg_model_free(model);
+        rc = rg_jfail(&ctx, RG_ENOMEM, NULL, "out of memory");
         goto fail;
     }
-    if ((rc = read_opts(&ctx, o, &t->o)))
+    t->owned = model;
+    t->m = model;
+    if ((rc = rg_policy_from_json(&ctx, root, model, &t->pol)) || (rc = read_opts(&ctx, st, t->m, threads, &t->o)))
         goto fail;
-    if ((t->o.agent == RG_AGENT_LINEAR) != (t->pol->kind == RG_POL_LINEAR)) {
-        rc = rg_jfail(&ctx, RG_EMISMATCH, "trainer.opts.agent", "does not match the policy kind");
-        goto fail;
-    }
-    if (threads > 0)
-        t->o.threads = threads;
-    const cJSON *rng = cJSON_GetObjectItemCaseSensitive(st, "rng");
-    if (!cJSON_IsArray(rng) || cJSON_GetArraySize(rng) != 4) {
-        rc = rg_jfail(&ctx, RG_ECONFIG, "trainer.rng", "expected 4 state words");
+    t->agent = rg_agent_of(t->o.agent);
+    if (strcmp(rg_policy_kind(t->pol), t->agent->name) != 0) {
+        rc = rg_jfail(&ctx, RG_EMISMATCH, "trainer.agent", "is %s, but the policy is %s", t->agent->name,
+                      rg_policy_kind(t->pol));
         goto fail;
     }
-    for (int k = 0; k < 4; k++)
-        if ((rc = u64_field(&ctx, cJSON_GetArrayItem(rng, k), "trainer.rng", &t->rng.s[k])))
-            goto fail;
-    double used, iteration, next_eval, rows, steps;
-    int done;
-    if ((rc = rg_jnumber(&ctx, st, "used", "trainer", 1, 0, &used)) ||
-        (rc = rg_jnumber(&ctx, st, "iteration", "trainer", 1, 0, &iteration)) ||
-        (rc = rg_jnumber(&ctx, st, "steps", "trainer", 1, 0, &steps)) ||
-        (rc = rg_jnumber(&ctx, st, "next_eval", "trainer", 1, 0, &next_eval)) ||
-        (rc = rg_jnumber(&ctx, st, "rows", "trainer", 1, 0, &rows)) ||
-        (rc = rg_jbool(&ctx, st, "done", "trainer", 0, &done)))
+    t->n_baselines = rg_count_baselines(t->m);
+    if ((rc = read_counters(t, &ctx, st)) || (rc = rg_trainer_setup(t, &ctx)) ||
+        (t->agent->load && (rc = t->agent->load(t->state, st, &ctx))) || (rc = read_evals(t, &ctx, st)))
         goto fail;
-    t->iteration = (int64_t)iteration;
-    t->steps = (int64_t)steps;
-    t->next_eval = next_eval < 0 ? INT64_MAX : (int64_t)next_eval;
-    t->done = done;
-    if ((rc = t->o.agent == RG_AGENT_LINEAR ? rg_ars_setup(t) : rg_tabular_setup(t))) {
-        rc = rg_jfail(&ctx, rc, NULL, "cannot set up the trainer: %s", rg_strerror(rc));
+    int64_t rows = t->nrows;
+    t->nrows = 0; // counted again as the rows are read
+    if ((rc = rg_plog_scan(rows_path, rg_trainer_header(t->agent, header, sizeof header), rows, t->log.bytes, note_row,
+                           t, err, errlen)))
         goto fail;
-    }
-    if (t->o.agent == RG_AGENT_LINEAR) {
-        const cJSON *n = cJSON_GetObjectItemCaseSensitive(st, "normalizer");
-        if ((rc = rg_jnumber(&ctx, n, "count", "trainer.normalizer", 1, 0, &t->norm_n)) ||
-            (rc = rg_jnumbers_at(&ctx, n, "sum", "trainer.normalizer", t->pol->d, t->norm_s1)) ||
-            (rc = rg_jnumbers_at(&ctx, n, "sum_sq", "trainer.normalizer", t->pol->d, t->norm_s2)))
-            goto fail;
-    }
-    if ((rc = read_rows(t, rows_path, (size_t)rows, err, errlen)) || (rc = read_evals(t, &ctx, st)))
-        goto fail;
-    t->used = (int64_t)used;
-    // count_baselines lives in trainer.c; recount here the same way.
-    for (int k = 0; k < RG_N_BASELINES; k++) {
-        rg_policy *b;
-        if (rg_policy_baseline(t->m, rg_baseline_names[k], &b, NULL, 0) == RG_OK)
-            t->n_baselines++;
-        rg_policy_free(b);
-    }
+    t->resumed = 1;
     cJSON_Delete(root);
     *out = t;
     return RG_OK;
 fail:
     cJSON_Delete(root);
-    rg_policy_free(pol);
     rg_trainer_free(t);
     return rc;
 }

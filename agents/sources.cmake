@@ -6,8 +6,12 @@ list(APPEND RG_SOURCES
   agents/schedules.c
 )
 list(APPEND RG_SOURCES
+  agents/train_options.c
+  agents/registry.c
   agents/ars.c
   agents/tabular.c
+  agents/progress_log.c
+  agents/rundir.c
   agents/trainer.c
   agents/resume.c
 )

@@ -1,14 +1,19 @@
-/* The training driver: budget, evaluations, checkpoints, resume, and the final outputs. */
+/* The training driver: budget, progress rows, evaluations, checkpoints and the final outputs.
+ * It reaches the agent only through its rg_agent_ops (agent.h). */
+#include <errno.h>
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "policy_io.h"
 #include "rocketgym/env.h"
 #include "rocketgym/error.h"
 #include "rocketgym/io.h"
+#include "rundir.h"
 #include "schedules.h"
 #include "trainer_internal.h"
 
@@ -17,51 +22,54 @@ const char *const rg_baseline_names[RG_N_BASELINES] = {"idle",       "random",  
 
 void rg_train_defaults(rg_train_opts *o, int agent, const rg_model *m)
 {
+    const rg_agent_ops *a = rg_agent_of(agent);
     memset(o, 0, sizeof *o);
     o->agent = agent;
-    o->episodes = 50000;
-    o->seed = 0;
-    o->threads = 1;
-    o->eval_every = 5000;
-    o->eval_episodes = 100;
-    o->directions = 16;
-    o->top = 8;
-    o->step_size = 0.02;
-    o->noise = 0.03;
-    o->method = RG_TD_Q;
-    o->envs = 16;
-    o->alpha = 0.2;
-    o->alpha_end = 0.02;
-    o->epsilon = 0.5;
-    o->epsilon_end = 0.0;
-    o->decay_fraction = 0.8;
-    o->gamma = 1.0;
-    // The attitude as the thrusters see it: inertial up in body y and z, and the body rates.
-    static const char *const elems[] = {"up_y", "r", "up_z", "q"};
-    static const double range[] = {0.15, 0.1, 0.15, 0.1};
-    o->dims = 0;
-    for (int k = 0; k < 4; k++) {
-        int idx = -1;
-        for (int j = 0; m && j < rg_obs_size(m); j++)
-            if (strcmp(rg_obs_name(m, j), elems[k]) == 0)
-                idx = j;
-        if (idx < 0)
-            continue;
-        o->elem[o->dims] = idx;
-        o->bins[o->dims] = 7;
-        o->low[o->dims] = -range[k];
-        o->high[o->dims] = range[k];
-        o->dims++;
-    }
+    rg_options_defaults(rg_common_options, rg_n_common_options, o);
+    if (!a)
+        return;
+    rg_options_defaults(a->options, a->noptions, o);
+    if (a->defaults)
+        a->defaults(o, m);
 }
 
-int64_t rg_trainer_round_cost(const rg_train_opts *o)
+int64_t rg_train_min_episodes(const rg_train_opts *o)
 {
-    return o->agent == RG_AGENT_LINEAR ? 2 * (int64_t)o->directions : o->envs;
+    const rg_agent_ops *a = rg_agent_of(o->agent);
+    return a ? a->round_cost(o) + (int64_t)(1 + RG_N_BASELINES) * o->eval_episodes : INT64_MAX;
 }
 
-/* Baselines that exist for m (situations need engines M1D, T1, T2). */
-static int count_baselines(const rg_model *m)
+int rg_train_set(rg_train_opts *o, const char *key, const char *text, char *err, size_t errlen)
+{
+    const rg_agent_ops *a = rg_agent_of(o->agent);
+    rg_jctx ctx = {"--set", err, errlen};
+    const rg_option *opt = a ? rg_option_find(a->options, a->noptions, key) : NULL;
+    if (!opt || !(opt->flags & RG_OPT_SET)) {
+        char names[256] = "";
+        for (size_t k = 0; a && k < a->noptions; k++)
+            if (a->options[k].flags & RG_OPT_SET)
+                snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s", *names ? ", " : "",
+                         a->options[k].name);
+        return rg_jfail(&ctx, RG_EINVAL, NULL, "unknown hyperparameter '%s' (the %s agent has %s)", key,
+                        a ? a->name : "unknown", names);
+    }
+    return rg_option_parse(opt, o, text, &ctx, NULL);
+}
+
+size_t rg_train_help(char *buf, size_t len)
+{
+    size_t at = 0;
+    if (len)
+        buf[0] = '\0';
+    for (int k = 0; k < rg_n_agents; k++) {
+        int n = snprintf(at < len ? buf + at : NULL, at < len ? len - at : 0, "    %s agent:\n", rg_agents[k]->name);
+        at += n > 0 ? (size_t)n : 0;
+        rg_options_help(rg_agents[k]->options, rg_agents[k]->noptions, buf, len, &at);
+    }
+    return at;
+}
+
+int rg_count_baselines(const rg_model *m)
 {
     int n = 0;
     for (int k = 0; k < RG_N_BASELINES; k++) {
@@ -73,55 +81,35 @@ static int count_baselines(const rg_model *m)
     return n;
 }
 
-static int64_t final_cost(const rg_trainer *t) { return (int64_t)(1 + t->n_baselines) * t->o.eval_episodes; }
-
-int64_t rg_train_min_episodes(const rg_train_opts *o)
-{
-    return rg_trainer_round_cost(o) + (int64_t)(1 + RG_N_BASELINES) * o->eval_episodes;
-}
+int64_t rg_trainer_final_cost(const rg_trainer *t) { return (int64_t)(1 + t->n_baselines) * t->o.eval_episodes; }
 
 /* Returns 1 on the process that writes files. */
 static int writer(const rg_trainer *t) { return !t->comm || t->comm->rank == 0; }
 
-int rg_trainer_add_row(rg_trainer *t, double ret, double max_alt, double bound, double extra, int success, int phase)
+const char *rg_trainer_header(const rg_agent_ops *agent, char *buf, size_t len)
 {
-    if (t->nrows == t->caprows) {
-        size_t cap = t->caprows ? 2 * t->caprows : 4096;
-        rg_row *r = realloc(t->rows, cap * sizeof *r);
-        if (!r)
-            return RG_ENOMEM;
-        t->rows = r;
-        t->caprows = cap;
-    }
-    rg_row *r = &t->rows[t->nrows++];
-    r->episode = t->used;
-    r->ret = ret;
-    r->max_alt = max_alt;
-    r->bound = bound;
-    r->extra = extra;
-    r->success = (int8_t)success;
-    r->phase = (int8_t)phase;
-    char line[160];
-    int n = snprintf(line, sizeof line, "%" PRId64 ",%.6f,%.6f,%d,%.6f,%.6g,%s\n", r->episode, ret, max_alt, success,
-                     bound, extra, phase ? "eval" : "train");
-    return rg_trainer_add_csv(t, line, (size_t)n);
+    snprintf(buf, len, "episode,return,max_altitude,success,bound,%s,phase", agent->measure_name);
+    return buf;
 }
 
-int rg_trainer_add_csv(rg_trainer *t, const char *text, size_t len)
+void rg_trainer_note_row(rg_trainer *t, const rg_prow *r)
 {
-    if (t->csv_len + len > t->csv_cap) {
-        size_t cap = t->csv_cap ? 2 * t->csv_cap : (1u << 20);
-        while (cap < t->csv_len + len)
-            cap *= 2;
-        char *c = realloc(t->csv, cap);
-        if (!c)
-            return RG_ENOMEM;
-        t->csv = c;
-        t->csv_cap = cap;
-    }
-    memcpy(t->csv + t->csv_len, text, len);
-    t->csv_len += len;
-    return RG_OK;
+    t->nrows++;
+    if (r->phase)
+        return;
+    size_t k = (size_t)(t->nrecent % RG_RECENT_ROWS);
+    t->recent_ret[k] = r->ret;
+    t->recent_bound[k] = r->bound;
+    t->nrecent++;
+}
+
+/* Appends a progress row for the episode that just ended (t->used counts it). */
+static int add_row(rg_trainer *t, double ret, double max_alt, double bound, int success, double measure, int phase,
+                   char *err, size_t errlen)
+{
+    rg_prow r = {t->used, ret, max_alt, bound, measure, success, phase};
+    rg_trainer_note_row(t, &r);
+    return rg_plog_row(&t->log, &r, err, errlen);
 }
 
 static int fail(char *err, size_t errlen, int code, const char *msg)
@@ -131,62 +119,70 @@ static int fail(char *err, size_t errlen, int code, const char *msg)
     return code;
 }
 
-static int validate(const rg_train_opts *o, const rg_model *m, char *err, size_t errlen)
+int rg_train_validate(const rg_train_opts *o, const rg_model *m, const char *file, const char *prefix, char *err,
+                      size_t errlen)
 {
-    char msg[RG_ERRLEN];
-    if (o->agent != RG_AGENT_LINEAR && o->agent != RG_AGENT_TABULAR)
-        return fail(err, errlen, RG_EINVAL, "unknown agent");
-    if (o->threads < 1 || o->threads > RG_MAX_THREADS)
-        return fail(err, errlen, RG_EINVAL, "threads must be 1 to 256");
-    if (o->eval_episodes < 1 || o->eval_episodes > 1000000)
-        return fail(err, errlen, RG_EINVAL, "eval episodes must be 1 to 1000000");
-    if (o->eval_every < 0)
-        return fail(err, errlen, RG_EINVAL, "eval-every must not be negative");
-    if (o->agent == RG_AGENT_LINEAR &&
-        (o->directions < 1 || o->directions > 256 || o->top < 1 || o->top > o->directions || !(o->step_size > 0) ||
-         !(o->noise > 0)))
-        return fail(err, errlen, RG_EINVAL, "linear agent: need 1 <= top <= directions <= 256, step_size > 0, noise > 0");
-    if (o->agent == RG_AGENT_TABULAR) {
-        if (o->envs < 1 || o->envs > 1024 || o->method < RG_TD_Q || o->method > RG_TD_MC || o->dims < 1 ||
-            o->dims > RG_TRAIN_MAX_DIMS || !(o->alpha > 0) || o->alpha > 1 || o->alpha_end < 0 ||
-            o->alpha_end > 1 || o->epsilon < 0 || o->epsilon > 1 || o->epsilon_end < 0 || o->epsilon_end > 1 ||
-            o->decay_fraction < 0 || o->decay_fraction > 1 || o->gamma < 0 || o->gamma > 1)
-            return fail(err, errlen, RG_EINVAL, "tabular agent: a setting is out of range");
-        for (int k = 0; k < o->dims; k++)
-            if (o->elem[k] < 0 || o->elem[k] >= rg_obs_size(m) || o->bins[k] < 1 || o->bins[k] > 1000 ||
-                !(o->low[k] < o->high[k]))
-                return fail(err, errlen, RG_EINVAL, "tabular agent: bad discretization");
-    }
+    const rg_agent_ops *a = rg_agent_of(o->agent);
+    rg_jctx ctx = {file ? file : "options", err, errlen};
+    char path[96];
+    int rc;
+    if (!a)
+        return rg_jfail(&ctx, RG_EINVAL, rg_jpath(path, sizeof path, prefix, "agent"), "unknown agent %d", o->agent);
+    if ((rc = rg_options_check(rg_common_options, rg_n_common_options, o, &ctx, prefix)) ||
+        (rc = rg_options_check(a->options, a->noptions, o, &ctx, prefix)) ||
+        (a->check && (rc = a->check(o, m, &ctx, prefix))))
+        return rc;
     if (o->episodes < rg_train_min_episodes(o)) {
+        char msg[RG_ERRLEN];
         snprintf(msg, sizeof msg,
-                 "--episodes %" PRId64 " is too few: these settings need at least %" PRId64
+                 "%s %" PRId64 " is too few: these settings need at least %" PRId64
                  " (one %s of %" PRId64 " and a final evaluation of %d episodes for the policy and each baseline)",
-                 o->episodes, rg_train_min_episodes(o), o->agent == RG_AGENT_LINEAR ? "iteration" : "round",
-                 rg_trainer_round_cost(o), o->eval_episodes);
-        return fail(err, errlen, RG_EINVAL, msg);
+                 file ? "episodes" : "--episodes", o->episodes, rg_train_min_episodes(o), a->round_name,
+                 a->round_cost(o), o->eval_episodes);
+        return file ? rg_jfail(&ctx, RG_EINVAL, rg_jpath(path, sizeof path, prefix, "episodes"), "%s", msg)
+                    : fail(err, errlen, RG_EINVAL, msg);
     }
     return RG_OK;
 }
 
-static int setup(rg_trainer *t) { return t->o.agent == RG_AGENT_LINEAR ? rg_ars_setup(t) : rg_tabular_setup(t); }
+rg_trainer *rg_trainer_alloc(void)
+{
+    rg_trainer *t = calloc(1, sizeof *t);
+    if (!t)
+        return NULL;
+    t->lock_fd = -1;
+    rg_plog_none(&t->log);
+    return t;
+}
+
+int rg_trainer_setup(rg_trainer *t, const rg_jctx *ctx)
+{
+    int rc = t->agent->create(t->m, &t->o, &t->rng, &t->pol, &t->state, ctx);
+    if (rc)
+        return rc;
+    t->round_out = malloc((size_t)t->agent->round_cost(&t->o) * sizeof *t->round_out);
+    return t->round_out ? RG_OK : rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
+}
 
 int rg_trainer_create(const rg_model *m, const rg_train_opts *opts, rg_trainer **out, char *err, size_t errlen)
 {
     *out = NULL;
-    int rc = validate(opts, m, err, errlen);
+    int rc = rg_train_validate(opts, m, NULL, NULL, err, errlen);
     if (rc)
         return rc;
-    rg_trainer *t = calloc(1, sizeof *t);
+    rg_trainer *t = rg_trainer_alloc();
     if (!t)
         return fail(err, errlen, RG_ENOMEM, "out of memory");
     t->m = m;
     t->o = *opts;
+    t->agent = rg_agent_of(opts->agent);
     rg_rng_seed(&t->rng, opts->seed);
     t->next_eval = opts->eval_every > 0 ? opts->eval_every : INT64_MAX;
-    t->n_baselines = count_baselines(m);
-    if ((rc = setup(t))) {
+    t->n_baselines = rg_count_baselines(m);
+    rg_jctx ctx = {"options", err, errlen};
+    if ((rc = rg_trainer_setup(t, &ctx))) {
         rg_trainer_free(t);
-        return fail(err, errlen, rc, rc == RG_ELIMIT ? "the table is over the size limit" : rg_strerror(rc));
+        return rc;
     }
     *out = t;
     return RG_OK;
@@ -196,47 +192,37 @@ void rg_trainer_free(rg_trainer *t)
 {
     if (!t)
         return;
-    rg_vec_free(t->vec);
-    for (int k = 0; t->slices && k < t->nslices; k++) {
-        rg_vec_free(t->slices[k].vec);
-        free(t->slices[k].obs);
-        free(t->slices[k].act);
-        free(t->slices[k].te);
-        free(t->slices[k].tr);
-    }
-    free(t->slices);
-    if (t->pool_ready)
-        rg_pool_free(&t->pool);
+    if (t->agent && t->state)
+        t->agent->destroy(t->state);
     rg_policy_free(t->pol);
-    free(t->rows);
-    free(t->csv);
+    free(t->round_out);
+    rg_plog_close(&t->log);
     free(t->evals);
-    free(t->norm_s1);
-    free(t->norm_s2);
-    free(t->roll_stats);
-    free(t->gathered);
-    free(t->noise);
-    free(t->obs);
-    free(t->act);
-    free(t->rew);
-    free(t->te);
-    free(t->tr);
-    free(t->seeds);
-    free(t->we);
-    free(t->traj_s);
-    free(t->traj_a);
-    free(t->traj_r);
+    if (t->lock_fd >= 0)
+        close(t->lock_fd);
+    free(t->lock_dir);
     rg_model_free(t->owned);
     free(t);
 }
 
 int rg_trainer_set_comm(rg_trainer *t, const rg_comm *comm)
 {
-    if (!t || t->vec || t->slices || (comm && (comm->size < 1 || comm->rank < 0 || comm->rank >= comm->size || !comm->allgather)))
+    if (!t || t->rounds > 0 || (comm && (comm->size < 1 || comm->rank < 0 || comm->rank >= comm->size || !comm->allgather)))
         return RG_EINVAL;
-    if (comm && comm->size > 1 && t->o.agent != RG_AGENT_LINEAR)
-        return RG_EINVAL; // the tabular agent learns into one table, sequentially
-    t->comm = comm && comm->size > 1 ? comm : NULL;
+    const rg_comm *c = comm && comm->size > 1 ? comm : NULL;
+    if (c && !t->agent->set_comm)
+        return RG_EINVAL; // this agent runs in one process
+    int rc = t->agent->set_comm ? t->agent->set_comm(t->state, c) : RG_OK;
+    if (!rc)
+        t->comm = c;
+    return rc;
+}
+
+int rg_trainer_set_overwrite(rg_trainer *t, int overwrite)
+{
+    if (!t || t->resumed)
+        return RG_EINVAL;
+    t->overwrite = overwrite != 0;
     return RG_OK;
 }
 
@@ -246,21 +232,6 @@ int rg_trainer_done(const rg_trainer *t) { return t->done; }
 
 /* ---- checkpoints: the trainer's state inside policy.json ---- */
 
-#define OPT_INT(f) {#f, 0, offsetof(rg_train_opts, f)}
-#define OPT_I64(f) {#f, 1, offsetof(rg_train_opts, f)}
-#define OPT_DBL(f) {#f, 2, offsetof(rg_train_opts, f)}
-static const struct {
-    const char *name;
-    int type; // 0 int, 1 int64, 2 double
-    size_t off;
-} opt_fields[] = {OPT_INT(agent),      OPT_I64(episodes),      /* not threads: results do not depend on it */
-                  OPT_I64(eval_every),
-                  OPT_INT(eval_episodes), OPT_INT(directions), OPT_INT(top),       OPT_DBL(step_size),
-                  OPT_DBL(noise),      OPT_INT(method),        OPT_INT(envs),      OPT_DBL(alpha),
-                  OPT_DBL(alpha_end),  OPT_DBL(epsilon),       OPT_DBL(epsilon_end), OPT_DBL(decay_fraction),
-                  OPT_DBL(gamma),      OPT_INT(dims)};
-#define N_OPT_FIELDS (sizeof opt_fields / sizeof opt_fields[0])
-
 static cJSON *u64_string(uint64_t v)
 {
     char buf[24];
@@ -268,35 +239,13 @@ static cJSON *u64_string(uint64_t v)
     return cJSON_CreateString(buf);
 }
 
-static cJSON *doubles(const double *v, int n)
-{
-    cJSON *a = cJSON_CreateArray();
-    for (int i = 0; a && i < n; i++)
-        cJSON_AddItemToArray(a, rg_jnum(v[i]));
-    return a;
-}
-
 static cJSON *hyperparameters(const rg_trainer *t)
 {
     const rg_train_opts *o = &t->o;
     cJSON *h = cJSON_CreateObject();
-    static const char *const methods[] = {"q", "sarsa", "mc"};
-    if (o->agent == RG_AGENT_LINEAR) {
-        cJSON_AddStringToObject(h, "algorithm", "ARS V2-t");
-        rg_jadd_num(h, "directions", o->directions);
-        rg_jadd_num(h, "top", o->top);
-        rg_jadd_num(h, "step_size", o->step_size);
-        rg_jadd_num(h, "noise", o->noise);
-        cJSON_AddStringToObject(h, "action_rule", "fire bit b where score_b > 0");
-    } else {
-        cJSON_AddStringToObject(h, "algorithm", methods[o->method]);
-        rg_jadd_num(h, "envs", o->envs);
-        rg_jadd_num(h, "alpha", o->alpha);
-        rg_jadd_num(h, "alpha_end", o->alpha_end);
-        rg_jadd_num(h, "epsilon", o->epsilon);
-        rg_jadd_num(h, "epsilon_end", o->epsilon_end);
-        rg_jadd_num(h, "decay_fraction", o->decay_fraction);
-        rg_jadd_num(h, "gamma", o->gamma);
+    if (!h || t->agent->describe(o, h)) {
+        cJSON_Delete(h);
+        return NULL;
     }
     rg_jadd_num(h, "episodes", (double)o->episodes);
     cJSON_AddItemToObject(h, "seed", u64_string(o->seed));
@@ -307,81 +256,92 @@ static cJSON *hyperparameters(const rg_trainer *t)
 
 static cJSON *trainer_state(const rg_trainer *t)
 {
-    cJSON *s = cJSON_CreateObject(), *opts = cJSON_AddObjectToObject(s, "opts");
-    for (size_t k = 0; k < N_OPT_FIELDS; k++) {
-        const char *p = (const char *)&t->o + opt_fields[k].off;
-        double v = opt_fields[k].type == 0   ? *(const int *)(const void *)p
-                   : opt_fields[k].type == 1 ? (double)*(const int64_t *)(const void *)p
-                                             : *(const double *)(const void *)p;
-        rg_jadd_num(opts, opt_fields[k].name, v);
+    cJSON *s = cJSON_CreateObject();
+    if (!s)
+        return NULL;
+    cJSON_AddStringToObject(s, "agent", t->agent->name);
+    cJSON *opts = cJSON_AddObjectToObject(s, "opts");
+    if (!opts || rg_options_save(rg_common_options, rg_n_common_options, &t->o, opts) ||
+        rg_options_save(t->agent->options, t->agent->noptions, &t->o, opts)) {
+        cJSON_Delete(s);
+        return NULL;
     }
     cJSON_AddItemToObject(opts, "seed", u64_string(t->o.seed));
-    double dz[4][RG_TRAIN_MAX_DIMS];
-    for (int k = 0; k < t->o.dims; k++) {
-        dz[0][k] = t->o.elem[k];
-        dz[1][k] = t->o.bins[k];
-        dz[2][k] = t->o.low[k];
-        dz[3][k] = t->o.high[k];
-    }
-    cJSON_AddItemToObject(opts, "elem", doubles(dz[0], t->o.dims));
-    cJSON_AddItemToObject(opts, "bins", doubles(dz[1], t->o.dims));
-    cJSON_AddItemToObject(opts, "low", doubles(dz[2], t->o.dims));
-    cJSON_AddItemToObject(opts, "high", doubles(dz[3], t->o.dims));
     // The config's label (builtin:NAME or its path), so a resumed run's summary.json names it too.
     cJSON_AddStringToObject(s, "config_label", rg_model_label(t->m));
     cJSON *rng = cJSON_AddArrayToObject(s, "rng");
-    for (int k = 0; k < 4; k++)
+    for (int k = 0; rng && k < 4; k++)
         cJSON_AddItemToArray(rng, u64_string(t->rng.s[k]));
     rg_jadd_num(s, "used", (double)t->used);
-    rg_jadd_num(s, "iteration", (double)t->iteration);
+    rg_jadd_num(s, "rounds", (double)t->rounds);
     rg_jadd_num(s, "steps", (double)t->steps);
     rg_jadd_num(s, "next_eval", t->next_eval == INT64_MAX ? -1.0 : (double)t->next_eval);
     rg_jadd_num(s, "rows", (double)t->nrows);
+    rg_jadd_num(s, "progress_bytes", (double)t->log.bytes);
     cJSON_AddBoolToObject(s, "done", t->done);
     cJSON *ev = cJSON_AddArrayToObject(s, "evaluations");
-    for (size_t i = 0; i < t->nevals; i++) {
-        double v[3] = {(double)t->evals[i].episode, t->evals[i].mean_return, t->evals[i].bound_fraction};
-        cJSON_AddItemToArray(ev, doubles(v, 3));
+    for (size_t i = 0; ev && i < t->nevals; i++) {
+        cJSON *e = cJSON_CreateArray();
+        cJSON_AddItemToArray(ev, e);
+        cJSON_AddItemToArray(e, rg_jnum((double)t->evals[i].episode));
+        cJSON_AddItemToArray(e, rg_jnum(t->evals[i].mean_return));
+        cJSON_AddItemToArray(e, rg_jnum(t->evals[i].bound_fraction));
     }
-    if (t->o.agent == RG_AGENT_LINEAR) {
-        cJSON *n = cJSON_AddObjectToObject(s, "normalizer");
-        rg_jadd_num(n, "count", t->norm_n);
-        cJSON_AddItemToObject(n, "sum", doubles(t->norm_s1, t->pol->d));
-        cJSON_AddItemToObject(n, "sum_sq", doubles(t->norm_s2, t->pol->d));
+    if (t->agent->save && t->agent->save(t->state, s)) {
+        cJSON_Delete(s);
+        return NULL;
     }
     return s;
 }
 
-static int write_progress(const rg_trainer *t, const char *dir, char *err, size_t errlen)
+static int join(char *path, size_t len, const char *dir, const char *name, char *err, size_t errlen)
 {
-    char path[4096];
-    rg_ofile *f;
-    snprintf(path, sizeof path, "%s/progress.csv", dir);
-    int rc = rg_ofile_open(path, 0, &f, err, errlen);
-    if (rc)
-        return rc;
-    rg_ofile_printf(f, "episode,return,max_altitude,success,bound,epsilon_or_iteration,phase\n");
-    rg_ofile_write(f, t->csv, t->csv_len);
-    return rg_ofile_commit(f, err, errlen);
+    if (snprintf(path, len, "%s/%s", dir, name) >= (int)len) {
+        snprintf(err, errlen, "%s: path too long", dir);
+        return RG_EINVAL;
+    }
+    return RG_OK;
 }
 
-int rg_trainer_checkpoint(const rg_trainer *t, const char *dir, char *err, size_t errlen)
+int rg_trainer_checkpoint(rg_trainer *t, const char *dir, char *err, size_t errlen)
 {
     char path[4096];
     if (!writer(t))
         return RG_OK;
-    int rc = write_progress(t, dir, err, errlen);
-    if (rc)
+    int rc = rg_plog_sync(&t->log, err, errlen); // the rows first: the checkpoint counts them
+    if (rc || (rc = join(path, sizeof path, dir, "policy.json", err, errlen)))
         return rc;
-    cJSON *doc = rg_policy_to_json(t->pol);
-    if (!doc)
+    cJSON *doc = rg_policy_to_json(t->pol), *h = hyperparameters(t), *s = trainer_state(t);
+    if (!doc || !h || !s) {
+        cJSON_Delete(doc);
+        cJSON_Delete(h);
+        cJSON_Delete(s);
         return fail(err, errlen, RG_ENOMEM, "out of memory");
-    cJSON_AddItemToObject(doc, "hyperparameters", hyperparameters(t));
-    cJSON_AddItemToObject(doc, "trainer", trainer_state(t));
-    snprintf(path, sizeof path, "%s/policy.json", dir);
+    }
+    cJSON_AddItemToObject(doc, "hyperparameters", h);
+    cJSON_AddItemToObject(doc, "trainer", s);
     rc = rg_json_write_atomic(doc, path, err, errlen);
     cJSON_Delete(doc);
     return rc;
+}
+
+int rg_trainer_lock(rg_trainer *t, const char *dir, char *err, size_t errlen)
+{
+    if (t->lock_fd >= 0 && strcmp(t->lock_dir, dir) == 0)
+        return RG_OK;
+    if (t->lock_fd >= 0)
+        return fail(err, errlen, RG_EINVAL, "this trainer runs in another directory");
+    char *copy = strdup(dir);
+    if (!copy)
+        return fail(err, errlen, RG_ENOMEM, "out of memory");
+    int fd = rg_rundir_lock(dir, err, errlen);
+    if (fd < 0) {
+        free(copy);
+        return fd;
+    }
+    t->lock_fd = fd;
+    t->lock_dir = copy;
+    return RG_OK;
 }
 
 /* ---- the run ---- */
@@ -400,7 +360,7 @@ static cJSON *stats_json(const rg_eval_stats *s)
 }
 
 /* Evaluates the current policy on the held-out seeds and records the episodes as rows. */
-static int periodic_eval(rg_trainer *t, rg_eval_stats *st)
+static int periodic_eval(rg_trainer *t, rg_eval_stats *st, char *err, size_t errlen)
 {
     int M = t->o.eval_episodes;
     rg_info *infos = malloc((size_t)M * sizeof *infos);
@@ -420,11 +380,14 @@ static int periodic_eval(rg_trainer *t, rg_eval_stats *st)
     for (int j = 0; !rc && j < M; j++) {
         t->used++;
         t->steps += infos[j].steps;
-        rc = rg_trainer_add_row(t, infos[j].episode_return, infos[j].max_altitude, infos[j].bound,
-                                t->o.agent == RG_AGENT_LINEAR ? (double)t->iteration : rg_tabular_epsilon(t),
-                                infos[j].failure == RG_FAILURE_NONE, 1);
+        rc = add_row(t, infos[j].episode_return, infos[j].max_altitude, infos[j].bound,
+                     infos[j].failure == RG_FAILURE_NONE, t->agent->measure(&t->o, t->used, t->rounds), 1, err, errlen);
     }
     free(infos);
+    if (rc == RG_ENOMEM)
+        fail(err, errlen, rc, "out of memory");
+    else if (rc && rc != RG_EIO)
+        fail(err, errlen, rc, rg_strerror(rc));
     return rc;
 }
 
@@ -485,7 +448,7 @@ static int final_outputs(rg_trainer *t, const char *dir, char *err, size_t errle
     }
     rg_jadd_num(summary, "episodes_budget", (double)t->o.episodes);
     rg_jadd_num(summary, "episodes_used", (double)t->used);
-    rg_jadd_num(summary, "iterations", (double)t->iteration);
+    rg_jadd_num(summary, "iterations", (double)t->rounds);
     rg_jadd_num(summary, "environment_steps", (double)t->steps);
     sched = rg_schedules_to_json(t->m, M, fired, seeds, infos);
     if (!sched) {
@@ -515,48 +478,106 @@ done:
 static void fill_progress(const rg_trainer *t, rg_train_progress *p, int final)
 {
     double sr = 0, sb = 0;
-    size_t k = 0;
-    for (size_t i = t->nrows; i > 0 && k < 1000; i--)
-        if (!t->rows[i - 1].phase) {
-            sr += t->rows[i - 1].ret;
-            sb += t->rows[i - 1].bound;
-            k++;
-        }
+    int64_t k = t->nrecent < RG_RECENT_ROWS ? t->nrecent : RG_RECENT_ROWS;
+    for (int64_t i = 0; i < k; i++) { // newest first
+        size_t j = (size_t)((t->nrecent - 1 - i) % RG_RECENT_ROWS);
+        sr += t->recent_ret[j];
+        sb += t->recent_bound[j];
+    }
     p->episodes_done = t->used;
     p->episodes_total = t->o.episodes;
     p->recent_return = k ? sr / (double)k : 0.0;
     p->recent_bound = k ? sb / (double)k : 0.0;
-    p->epsilon_or_iteration = t->o.agent == RG_AGENT_LINEAR ? (double)t->iteration : rg_tabular_epsilon(t);
+    p->measure_name = t->agent->measure_name;
+    p->measure = t->agent->measure(&t->o, t->used, t->rounds);
     p->final = final;
+}
+
+/* Opens progress.csv: a resumed run appends after its checkpoint's bytes; a fresh run refuses a
+ * directory holding another run's checkpoint (unless overwrite) and starts the file. */
+static int open_progress(rg_trainer *t, const char *dir, char *err, size_t errlen)
+{
+    static const char *const finals[] = {"schedules.json", "summary.json", "policy.json"};
+    char path[4096], header[128];
+    int rc = join(path, sizeof path, dir, "progress.csv", err, errlen);
+    if (rc)
+        return rc;
+    if (t->resumed)
+        return rg_plog_reopen(&t->log, path, t->log.bytes, err, errlen);
+    for (size_t k = 0; k < sizeof finals / sizeof finals[0]; k++) {
+        char old[4096];
+        if ((rc = join(old, sizeof old, dir, finals[k], err, errlen)))
+            return rc;
+        struct stat st;
+        if (lstat(old, &st) != 0)
+            continue;
+        if (!t->overwrite)
+            return rg_jfail(&(rg_jctx){dir, err, errlen}, RG_EINVAL, NULL,
+                            "already holds a run (%s): resume it, or overwrite it", finals[k]);
+        if (unlink(old) != 0)
+            return rg_jfail(&(rg_jctx){old, err, errlen}, RG_EIO, NULL, "cannot remove: %s", strerror(errno));
+    }
+    return rg_plog_create(&t->log, path, rg_trainer_header(t->agent, header, sizeof header), err, errlen);
+}
+
+/* Takes the directory (made if missing), removes what a killed writer left half-written (the
+ * lock is held, so no live process owns those files), and opens progress.csv. */
+static int own_directory(rg_trainer *t, const char *dir, char *err, size_t errlen)
+{
+    static const char *const outputs[] = {"policy.json", "progress.csv", "schedules.json", "summary.json"};
+    int rc;
+    if ((rc = rg_mkdirs(dir, err, errlen)) || (rc = rg_trainer_lock(t, dir, err, errlen)))
+        return rc;
+    for (size_t k = 0; k < sizeof outputs / sizeof outputs[0]; k++) {
+        char path[4096];
+        if ((rc = join(path, sizeof path, dir, outputs[k], err, errlen)))
+            return rc;
+        rg_ofile_clean(path);
+    }
+    if (t->done || t->log.fd >= 0)
+        return RG_OK;
+    return open_progress(t, dir, err, errlen);
+}
+
+/* Runs one round and records its episodes. */
+static int one_round(rg_trainer *t, char *err, size_t errlen)
+{
+    const double measure = t->agent->measure(&t->o, t->used, t->rounds);
+    int rc = t->agent->round(t->state, t->used, t->round_out);
+    if (rc)
+        return fail(err, errlen, rc, rg_strerror(rc));
+    const int64_t n = t->agent->round_cost(&t->o);
+    for (int64_t g = 0; g < n; g++) {
+        const rg_episode *e = &t->round_out[g];
+        t->used++;
+        t->steps += e->steps;
+        if ((rc = add_row(t, e->ret, e->max_alt, e->bound, e->success, measure, 0, err, errlen)))
+            return rc;
+    }
+    t->rounds++;
+    return RG_OK;
 }
 
 int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err,
                    size_t errlen)
 {
-    static const char *const outputs[] = {"policy.json", "progress.csv", "schedules.json", "summary.json"};
     int rc;
-    for (size_t k = 0; writer(t) && k < sizeof outputs / sizeof outputs[0]; k++) {
-        char path[4096]; // what a killed run left half-written
-        snprintf(path, sizeof path, "%s/%s", dir, outputs[k]);
-        rg_ofile_clean(path);
-    }
+    if (writer(t) && (rc = own_directory(t, dir, err, errlen)))
+        return rc;
     if (t->done)
         return RG_OK;
-    if (writer(t) && (rc = rg_mkdirs(dir, err, errlen)))
-        return rc;
-    const int64_t round = rg_trainer_round_cost(&t->o), reserve = final_cost(t), M = t->o.eval_episodes;
+    const int64_t round = t->agent->round_cost(&t->o), reserve = rg_trainer_final_cost(t), M = t->o.eval_episodes;
     rg_train_progress pr;
     while (t->used + round + reserve <= t->o.episodes) {
-        rc = t->o.agent == RG_AGENT_LINEAR ? rg_ars_iteration(t) : rg_tabular_round(t);
-        if (rc)
-            return fail(err, errlen, rc, rg_strerror(rc));
+        if ((rc = one_round(t, err, errlen)))
+            return rc;
         if (t->used >= t->next_eval) {
-            while (t->next_eval <= t->used)
-                t->next_eval += t->o.eval_every;
+            // the first multiple of eval_every past used (next_eval is one, at most used)
+            t->next_eval = (t->used / t->o.eval_every + 1) * t->o.eval_every;
             if (t->used + M + reserve <= t->o.episodes) {
                 rg_eval_stats st;
-                if ((rc = periodic_eval(t, &st)))
-                    return fail(err, errlen, rc, rg_strerror(rc));
+                if ((rc = periodic_eval(t, &st, err, errlen)))
+                    return rc;
             }
             if ((rc = rg_trainer_checkpoint(t, dir, err, errlen)))
                 return rc;

@@ -15,28 +15,42 @@ static const char *const TOOL = "train";
 
 static void usage(FILE *f)
 {
+    char agents[128] = "";
+    for (int k = 0; rg_train_agent_name(k); k++)
+        snprintf(agents + strlen(agents), sizeof agents - strlen(agents), "%s%s", k ? "|" : "", rg_train_agent_name(k));
     fprintf(f,
-            "Usage: train [--config FILE] [--agent linear|tabular] --episodes N [--seed S] [--threads T]\n"
-            "             [--out DIR] [--eval-every K] [--eval-episodes M] [--set KEY=VALUE]... [--quiet]\n"
+            "Usage: train [--config FILE] [--agent %s] --episodes N [--seed S] [--threads T]\n"
+            "             [--out DIR] [--overwrite] [--eval-every K] [--eval-episodes M] [--set KEY=VALUE]...\n"
+            "             [--quiet]\n"
             "       train --resume DIR [--threads T] [--quiet]\n"
             "Search for an engine-firing policy that maximizes altitude.\n\n"
             "  --config FILE       task config JSON or builtin:NAME (default builtin:takeoff)\n"
             "  --agent NAME        linear (ARS V2-t, default) or tabular (Q-learning by default)\n"
-            "  --episodes N        the budget: environment episodes of every kind count, training rollouts,\n"
-            "                      periodic evaluations, and the final evaluation of the policy and each\n"
+            "  --episodes N        the budget (1 to %lld): environment episodes of every kind count, training\n"
+            "                      rollouts, periodic evaluations, and the final evaluation of the policy and each\n"
             "                      baseline (M episodes each); training stops when the next iteration no\n"
             "                      longer fits\n"
             "  --seed S            training seed (default 0); evaluation seeds derive from it, and never\n"
             "                      overlap training seeds (their top bit is set; training seeds' is clear)\n"
-            "  --threads T         threads stepping environments, 1-256 (default 1); results do not depend on it;\n"
+            "  --threads T         threads stepping environments, 1-%d (default 1); results do not depend on it;\n"
             "                      the tabular agent learns on one thread (its updates are sequential) and\n"
             "                      uses T for its evaluations only\n"
-            "  --out DIR           output directory (default runs/<agent>-<seed>)\n"
+            "  --out DIR           output directory (default runs/<agent>-<seed>); train holds DIR/.lock while\n"
+            "                      it runs, and another train on DIR exits 2 (\"DIR is in use by process N\")\n"
+            "  --overwrite         replace the run DIR already holds (without it, a DIR holding a run is refused)\n"
             "  --eval-every K      evaluate and checkpoint every K episodes (default 5000; 0: only at the end)\n"
-            "  --eval-episodes M   episodes per evaluation, and held-out seeds of the final one (default 100)\n"
-            "  --set KEY=VALUE     a hyperparameter: linear: directions, top, step_size, noise;\n"
-            "                      tabular: method (q|sarsa|mc), envs, alpha, alpha_end, epsilon, epsilon_end,\n"
-            "                      decay_fraction, gamma, bins (every discretized element)\n"
+            "  --eval-episodes M   episodes per evaluation, and held-out seeds of the final one (1 to %d,\n"
+            "                      default 100)\n"
+            "  --set KEY=VALUE     a hyperparameter of the agent:\n",
+            agents, (long long)RG_TRAIN_MAX_EPISODES, RG_MAX_THREADS, RG_TRAIN_MAX_EVAL_EPISODES);
+    size_t n = rg_train_help(NULL, 0);
+    char *help = malloc(n + 1);
+    if (help) {
+        rg_train_help(help, n + 1);
+        fputs(help, f);
+        free(help);
+    }
+    fprintf(f,
             "  --resume DIR        continue a killed run from its last checkpoint, with its own settings;\n"
             "                      it ends bit-identical to an uninterrupted run\n"
             "  --quiet             no progress on stderr\n"
@@ -44,15 +58,18 @@ static void usage(FILE *f)
             "                      with -DRG_MPI=ON); the policy and every file equal a one-process run's;\n"
             "                      only rank 0 writes files and shows progress\n"
             "  --help, --version\n\n"
-            "Writes into DIR, each file atomically (temporary file, then rename):\n"
+            "Writes into DIR, each file atomically (temporary file, then rename) except progress.csv:\n"
             "  policy.json     agent kind, hyperparameters, the embedded config, weights and normalizer or the\n"
             "                  zlib-compressed table, and the trainer state (the checkpoint --resume reads)\n"
-            "  progress.csv    episode,return,max_altitude,success,bound,epsilon_or_iteration,phase\n"
+            "  progress.csv    episode,return,max_altitude,success,bound,MEASURE,phase, one row per episode,\n"
+            "                  appended as episodes end; MEASURE is iteration (linear) or epsilon (tabular);\n"
+            "                  --resume cuts it back to the size its checkpoint records\n"
             "  schedules.json  the engines fired per step on each of the M held-out evaluation seeds\n"
             "  summary.json    final evaluation of the policy beside the baselines and the bound\n"
             "Progress (episodes, episodes/s, ETA, recent return and its fraction of the bound) goes to stderr:\n"
             "a bar on a terminal, plain lines otherwise.\n"
-            "Exit status: 0 success, 1 internal failure (I/O), 2 bad input or usage.\n");
+            "Exit status: 0 success, 1 internal failure (I/O), 2 bad input or usage (a damaged checkpoint,\n"
+            "a directory in use or holding another run included).\n");
 }
 
 typedef struct bar {
@@ -94,55 +111,18 @@ static int show(void *user, const rg_train_progress *p)
 static int set_param(rg_train_opts *o, const char *kv)
 {
     const char *eq = strchr(kv, '=');
-    char key[32];
+    char key[32], err[RG_ERRLEN];
     if (!eq || eq == kv || (size_t)(eq - kv) >= sizeof key) {
         cli_error(TOOL, "--set: '%s' is not KEY=VALUE", kv);
         return -1;
     }
     memcpy(key, kv, (size_t)(eq - kv));
     key[eq - kv] = '\0';
-    const char *v = eq + 1;
-    long l;
-    double d;
-    if (strcmp(key, "method") == 0) {
-        o->method = strcmp(v, "q") == 0 ? RG_TD_Q : strcmp(v, "sarsa") == 0 ? RG_TD_SARSA : strcmp(v, "mc") == 0 ? RG_TD_MC : -1;
-        if (o->method < 0) {
-            cli_error(TOOL, "--set method: '%s' is not q, sarsa or mc", v);
-            return -1;
-        }
-        return 0;
+    if (rg_train_set(o, key, eq + 1, err, sizeof err)) {
+        cli_error(TOOL, "%s", err);
+        return -1;
     }
-    struct {
-        const char *name;
-        int *i;
-        long lo, hi;
-        double *d;
-        double dlo, dhi;
-    } table[] = {{"directions", &o->directions, 1, 256, NULL, 0, 0}, {"top", &o->top, 1, 256, NULL, 0, 0},
-                 {"envs", &o->envs, 1, 1024, NULL, 0, 0},           {"bins", NULL, 1, 1000, NULL, 0, 0},
-                 {"step_size", NULL, 0, 0, &o->step_size, 1e-12, 1e6}, {"noise", NULL, 0, 0, &o->noise, 1e-12, 1e6},
-                 {"alpha", NULL, 0, 0, &o->alpha, 1e-12, 1},         {"alpha_end", NULL, 0, 0, &o->alpha_end, 0, 1},
-                 {"epsilon", NULL, 0, 0, &o->epsilon, 0, 1},         {"epsilon_end", NULL, 0, 0, &o->epsilon_end, 0, 1},
-                 {"decay_fraction", NULL, 0, 0, &o->decay_fraction, 0, 1}, {"gamma", NULL, 0, 0, &o->gamma, 0, 1}};
-    for (size_t k = 0; k < sizeof table / sizeof table[0]; k++) {
-        if (strcmp(key, table[k].name) != 0)
-            continue;
-        char opt[48];
-        snprintf(opt, sizeof opt, "--set %s", key);
-        if (table[k].d)
-            return cli_double(TOOL, opt, v, table[k].dlo, table[k].dhi, table[k].d);
-        if (cli_long(TOOL, opt, v, table[k].lo, table[k].hi, &l))
-            return -1;
-        if (table[k].i)
-            *table[k].i = (int)l;
-        else
-            for (int j = 0; j < o->dims; j++)
-                o->bins[j] = (int)l;
-        return 0;
-    }
-    (void)d;
-    cli_error(TOOL, "--set: unknown hyperparameter '%s'", key);
-    return -1;
+    return 0;
 }
 
 int main(int argc, char **argv)
@@ -154,11 +134,11 @@ int main(int argc, char **argv)
         {"eval-every", required_argument, 0, 'k'},  {"eval-episodes", required_argument, 0, 'm'},
         {"resume", required_argument, 0, 'r'},      {"quiet", no_argument, 0, 'q'},
         {"set", required_argument, 0, 'S'},         {"help", no_argument, 0, 'h'},
-        {"mpi", no_argument, 0, 'M'},
+        {"mpi", no_argument, 0, 'M'},             {"overwrite", no_argument, 0, 'W'},
         {"version", no_argument, 0, 'V'},           {0, 0, 0, 0}};
     const char *config = NULL, *agent = "linear", *out = NULL, *resume = NULL;
     const char *sets[64];
-    int nsets = 0, quiet = 0, c, other = 0, use_mpi = 0;
+    int nsets = 0, quiet = 0, c, other = 0, use_mpi = 0, overwrite = 0;
     long episodes = -1, threads = 0, eval_every = -1, eval_episodes = -1;
     uint64_t seed = 0;
     opterr = 0;
@@ -167,7 +147,7 @@ int main(int argc, char **argv)
         case 'c': config = optarg, other = 1; break;
         case 'a': agent = optarg, other = 1; break;
         case 'e':
-            if (cli_long(TOOL, "--episodes", optarg, 1, 1000000000000L, &episodes))
+            if (cli_long(TOOL, "--episodes", optarg, 1, RG_TRAIN_MAX_EPISODES, &episodes))
                 return cli_usage_error(TOOL);
             other = 1;
             break;
@@ -182,18 +162,19 @@ int main(int argc, char **argv)
             break;
         case 'o': out = optarg, other = 1; break;
         case 'k':
-            if (cli_long(TOOL, "--eval-every", optarg, 0, 1000000000000L, &eval_every))
+            if (cli_long(TOOL, "--eval-every", optarg, 0, RG_TRAIN_MAX_EPISODES, &eval_every))
                 return cli_usage_error(TOOL);
             other = 1;
             break;
         case 'm':
-            if (cli_long(TOOL, "--eval-episodes", optarg, 1, 1000000, &eval_episodes))
+            if (cli_long(TOOL, "--eval-episodes", optarg, 1, RG_TRAIN_MAX_EVAL_EPISODES, &eval_episodes))
                 return cli_usage_error(TOOL);
             other = 1;
             break;
         case 'r': resume = optarg; break;
         case 'q': quiet = 1; break;
         case 'M': use_mpi = 1; break;
+        case 'W': overwrite = 1, other = 1; break;
         case 'S':
             if (nsets == 64) {
                 cli_error(TOOL, "too many --set options");
@@ -231,9 +212,13 @@ int main(int argc, char **argv)
         if (rg_trainer_done(t) && !quiet)
             fprintf(stderr, "train: %s is already complete\n", resume);
     } else {
-        int kind = strcmp(agent, "linear") == 0 ? RG_AGENT_LINEAR : strcmp(agent, "tabular") == 0 ? RG_AGENT_TABULAR : -1;
+        int kind = rg_train_agent(agent);
         if (kind < 0) {
-            cli_error(TOOL, "--agent: '%s' is not linear or tabular", agent);
+            char names[128] = "";
+            for (int k = 0; rg_train_agent_name(k); k++)
+                snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s",
+                         k == 0 ? "" : rg_train_agent_name(k + 1) ? ", " : " or ", rg_train_agent_name(k));
+            cli_error(TOOL, "--agent: '%s' is not %s", agent, names);
             return cli_mpi_exit(&mpi, cli_usage_error(TOOL));
         }
         if (episodes < 0) {
@@ -259,6 +244,7 @@ int main(int argc, char **argv)
             status = rc == RG_ENOMEM || rc == RG_ETHREAD ? RG_EXIT_FAIL : RG_EXIT_USAGE;
             goto done;
         }
+        rg_trainer_set_overwrite(t, overwrite);
         if (out)
             snprintf(dir, sizeof dir, "%s", out);
         else

@@ -274,14 +274,15 @@ static int watch_seeds(void *user, const rg_train_progress *p)
     w->calls++;
     if (p->final)
         return 0;
-    for (int i = 0; i < w->t->nenv; i++) {
-        if (w->t->seeds[i] >> 63) {
-            fprintf(stderr, "training seed %llu has the top bit set\n", (unsigned long long)w->t->seeds[i]);
+    for (int64_t i = 0; i < w->t->agent->round_cost(&w->t->o); i++) {
+        uint64_t seed = w->t->round_out[i].seed;
+        if (seed >> 63) {
+            fprintf(stderr, "training seed %llu has the top bit set\n", (unsigned long long)seed);
             return 99;
         }
         // nor is it any of the run's evaluation seeds (those all have the top bit set)
         for (int j = 0; j < w->t->o.eval_episodes; j++)
-            if (w->t->seeds[i] == rg_eval_seed(w->t->o.seed, j))
+            if (seed == rg_eval_seed(w->t->o.seed, j))
                 return 98;
         w->checked++;
     }
@@ -304,15 +305,14 @@ static void check_training_seeds(int agent)
         rg_trainer *t;
         if (rg_trainer_create(m, &o, &t, err, sizeof err))
             fail_msg("%s", err);
+        assert_int_equal(rg_trainer_set_overwrite(t, 1), 0); // the three runs share dir
         seed_watch w = {t, 0, 0};
         int rc = rg_trainer_run(t, dir, watch_seeds, &w, err, sizeof err);
         assert_int_equal(rc, 0);
         assert_true(w.calls > 10);
         // every training episode's seed was checked
-        int64_t train_rows = 0;
-        for (size_t i = 0; i < t->nrows; i++)
-            train_rows += t->rows[i].phase == 0;
-        assert_int_equal(w.checked, train_rows);
+        assert_int_equal(w.checked, t->nrecent); // the training rows
+        assert_true(t->nrecent > 0);
         rg_trainer_free(t);
     }
     tu_remove_tree(dir);

@@ -100,8 +100,20 @@ RG_API int rg_evaluate_range(const rg_policy *p, const rg_model *m, int64_t firs
  * sharded evaluations give the same numbers as one process). */
 RG_API void rg_eval_stats_of(const rg_info *infos, int n, rg_eval_stats *out);
 
-/* Agents train() can run. */
+/* Agents train can run (ids of the registry, agents/registry.c). */
 enum { RG_AGENT_LINEAR = 0, RG_AGENT_TABULAR = 1 };
+
+/* Returns the id of the agent called name ("linear", "tabular"), or -1 when there is none. */
+RG_API int rg_train_agent(const char *name);
+
+/* Returns the name of agent id, or NULL when there is none. */
+RG_API const char *rg_train_agent_name(int agent);
+
+/* Largest budget, in episodes. */
+#define RG_TRAIN_MAX_EPISODES 1000000000000LL
+/* Most episodes of one evaluation (the final one's schedules.json stays under RG_MAX_POLICY_BYTES
+ * for tasks of up to RG_TRAIN_MAX_EVAL_STEPS steps; longer tasks are refused up front). */
+#define RG_TRAIN_MAX_EVAL_EPISODES 100000
 
 /* Tabular learning rules. */
 enum { RG_TD_Q = 0, RG_TD_SARSA = 1, RG_TD_MC = 2 };
@@ -141,6 +153,15 @@ typedef struct rg_train_opts {
 /* Fills opts with the defaults of agent (RG_AGENT_LINEAR or RG_AGENT_TABULAR) for model m. */
 RG_API void rg_train_defaults(rg_train_opts *opts, int agent, const rg_model *m);
 
+/* Sets hyperparameter key of opts' agent from text (train --set KEY=VALUE): the whole text must
+ * be the value, within the option's range. Returns 0, or RG_EINVAL with "--set: KEY: what is
+ * wrong" in err. */
+RG_API int rg_train_set(rg_train_opts *opts, const char *key, const char *text, char *err, size_t errlen);
+
+/* Writes the help of every agent's hyperparameters (one line each: key, meaning, range,
+ * default) into buf, snprintf-style: returns the length the whole text needs. */
+RG_API size_t rg_train_help(char *buf, size_t len);
+
 /* Returns the episodes a budget must have at least for these settings (one iteration or round,
  * and the final evaluation with its baselines). */
 RG_API int64_t rg_train_min_episodes(const rg_train_opts *opts);
@@ -151,7 +172,8 @@ typedef struct rg_train_progress {
     int64_t episodes_total;    // the budget
     double recent_return;      // mean return of the last training episodes (up to 1000)
     double recent_bound;       // mean bound of the same episodes
-    double epsilon_or_iteration; // tabular: current epsilon; linear: iteration
+    const char *measure_name;  // the agent's progress measure (a progress.csv column): "iteration" (linear)
+    double measure;            // or "epsilon" (tabular: the exploration in force)
     int final;                 // 1 for the last call
 } rg_train_progress;
 
@@ -165,13 +187,18 @@ RG_API int rg_trainer_create(const rg_model *m, const rg_train_opts *opts, rg_tr
                              size_t errlen);
 
 /* Recreates the trainer of run directory dir from its last checkpoint (dir/policy.json and
- * dir/progress.csv): settings, model (embedded config), state. threads (results do not depend
+ * dir/progress.csv): settings, model (embedded config), state. The checkpoint is untrusted input:
+ * every value is checked like fresh settings ("FILE: trainer.opts.KEY: what is wrong" and
+ * RG_ECONFIG/RG_EINVAL/RG_EPARSE). Takes the directory's lock (RG_EINVAL, "DIR is in use by
+ * process N", when another process holds it) and keeps it until rg_trainer_free. threads (results do not depend
  * on it, so it is not saved) is the number of threads to run on; <= 0 means 1. Frees with rg_trainer_free. */
 RG_API int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err, size_t errlen);
 
 /* Trains until the budget is spent, writing a checkpoint into dir every eval_every episodes and
- * the final outputs at the end: policy.json, progress.csv, schedules.json, summary.json, each
- * atomically. progress may be NULL. Returns 0, a negative code with a message in err, or the
+ * the final outputs at the end: policy.json, schedules.json, summary.json, each atomically, and
+ * progress.csv, appended as rows come (a checkpoint records how many of its bytes are valid).
+ * Holds dir's lock (the file .lock) from the start until rg_trainer_free: a directory another
+ * process trains in gives RG_EINVAL ("DIR is in use by process N"). progress may be NULL. Returns 0, a negative code with a message in err, or the
  * callback's non-zero return. */
 RG_API int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err,
                           size_t errlen);
@@ -180,6 +207,10 @@ RG_API int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn p
  * trainer); every process then holds the same policy, and only rank 0 writes files. Call before
  * rg_trainer_run. Results are identical whatever comm->size is. Returns 0 or RG_EINVAL. */
 RG_API int rg_trainer_set_comm(rg_trainer *t, const rg_comm *comm);
+
+/* A fresh run (rg_trainer_create) refuses a directory that already holds a run's checkpoint
+ * unless overwrite is set; then it replaces that run. Returns 0 or RG_EINVAL. */
+RG_API int rg_trainer_set_overwrite(rg_trainer *t, int overwrite);
 
 /* Returns the trainer's settings. */
 RG_API const rg_train_opts *rg_trainer_opts(const rg_trainer *t);
