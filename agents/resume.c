@@ -193,8 +193,12 @@ int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err,
     if ((rc = rg_policy_read_json(path, &root, err, errlen)))
         return rc;
     const cJSON *st = cJSON_GetObjectItemCaseSensitive(root, "trainer");
-    if (!cJSON_IsObject(st)) {
-        rc = rg_jfail(&ctx, RG_ECONFIG, "trainer", "no trainer state: not a train run's checkpoint");
+    if (!cJSON_IsObject(st)) { // a policy file's own faults first, then the missing state
+        rg_policy *p = NULL;
+        rc = rg_policy_from_json(&ctx, root, NULL, &p);
+        rg_policy_free(p);
+        if (!rc)
+            rc = rg_jfail(&ctx, RG_ECONFIG, "trainer", "no trainer state: not a train run's checkpoint");
         goto fail;
     }
     if ((rc = read_model(&ctx, root, st, &model)))

@@ -1,6 +1,7 @@
 /* Training options as data: defaults, checks, parsing, checkpoint writing and reading, help. */
 #include <ctype.h>
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -77,8 +78,8 @@ static int choice_count(const rg_option *opt)
     return n;
 }
 
-/* Checks value v of opt: integral for integer types, within [lo, hi], and (o not NULL) at most
- * the hi_name option of list. */
+/* Checks value v of opt: integral for integer types, at most the hi_name option of list (when o
+ * is not NULL), and within [lo, hi]. */
 static int check_value(const rg_option *opt, const rg_option *list, size_t n, const rg_train_opts *o, double v,
                        const rg_jctx *ctx, const char *path)
 {
@@ -87,14 +88,26 @@ static int check_value(const rg_option *opt, const rg_option *list, size_t n, co
         return rg_jfail(ctx, RG_EINVAL, path, "must be a whole number, got %.17g", v);
     if (opt->type == RG_OPT_CHOICE && !(v >= lo && v <= hi))
         return rg_jfail(ctx, RG_EINVAL, path, "must name one of the choices, got %.17g", v);
+    const rg_option *bound = o && opt->hi_name ? rg_option_find(list, n, opt->hi_name) : NULL;
+    if (bound && (v > get(bound, o, 0) || v < lo))
+        return rg_jfail(ctx, RG_EINVAL, path, "must be %.17g to %s (%.17g), got %.17g", lo, bound->name,
+                        get(bound, o, 0), v);
     if (opt->open_lo ? !(v > lo && v <= hi) : !(v >= lo && v <= hi))
         return rg_jfail(ctx, RG_EINVAL, path, "must be %s%.17g to %.17g, got %.17g", opt->open_lo ? "over " : "", lo,
                         hi, v);
-    const rg_option *bound = o && opt->hi_name ? rg_option_find(list, n, opt->hi_name) : NULL;
-    if (bound && v > get(bound, o, 0))
-        return rg_jfail(ctx, RG_EINVAL, path, "must be %.17g to %s (%.17g), got %.17g", lo, bound->name,
-                        get(bound, o, 0), v);
     return RG_OK;
+}
+
+/* 1 when v can be stored in opt's field exactly (so the full check can run on the stored value). */
+static int representable(const rg_option *opt, double v)
+{
+    switch (opt->type) {
+    case RG_OPT_INT:
+    case RG_OPT_INTS: return v == floor(v) && v >= INT_MIN && v <= INT_MAX;
+    case RG_OPT_I64: return v == floor(v) && fabs(v) <= 9007199254740992.0;
+    case RG_OPT_CHOICE: return v >= 0 && v < choice_count(opt) && v == floor(v);
+    default: return isfinite(v);
+    }
 }
 
 void rg_options_defaults(const rg_option *list, size_t n, rg_train_opts *o)
@@ -209,7 +222,12 @@ static int load_value(const rg_option *opt, const cJSON *v, const rg_jctx *ctx, 
     if (!cJSON_IsNumber(v) || !isfinite(v->valuedouble))
         return rg_jfail(ctx, RG_ECONFIG, path, "expected a finite number");
     *out = v->valuedouble;
-    return check_value(opt, NULL, 0, NULL, *out, ctx, path) ? RG_ECONFIG : RG_OK;
+    // Stored when it fits the field; the range (and options bounding it) is checked afterwards.
+    if (representable(opt, *out))
+        return RG_OK;
+    if (!check_value(opt, NULL, 0, NULL, *out, ctx, path))
+        rg_jfail(ctx, RG_ECONFIG, path, "out of range, got %.17g", *out);
+    return RG_ECONFIG;
 }
 
 int rg_options_load(const rg_option *list, size_t n, rg_train_opts *o, const cJSON *obj, const rg_jctx *ctx,

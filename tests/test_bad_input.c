@@ -15,7 +15,8 @@
  *             "text"                   the text itself
  *             "@base" / "@base:OLD=>NEW"  tests/data/config_error_cases.h's base config
  *                                      (builtin:paper), with its one OLD replaced by NEW
- *             "@policy", "@tabular", "@schedules", "@progress", "@takeoff" [":OLD=>NEW"]
+ *             "@policy", "@tabular", "@schedules", "@progress", "@tprogress" (the tabular run's),
+ *             "@takeoff" [":OLD=>NEW"]
  *                                      a fixture file (or builtin:takeoff) with the first OLD
  *                                      replaced by NEW
  *             "@head:N:SPEC"           the first N bytes of SPEC (a truncated file)
@@ -171,7 +172,7 @@ static const bad_case bad_cases[] = {
     {"train", "--seed -1 " TRAIN, NULL, 2, "train: --seed: '-1' is not a non-negative whole number", "{D}/run"},
     {"train", "--agent quantum " TRAIN, NULL, 2, "train: --agent: 'quantum' is not linear or tabular", "{D}/run"},
     {"train", "--set warp=9 " TRAIN, NULL, 2, "train: --set: unknown hyperparameter 'warp'", "{D}/run"},
-    {"train", "--set directions=0 " TRAIN, NULL, 2, "train: --set directions: 0 is out of range", "{D}/run"},
+    {"train", "--set directions=0 " TRAIN, NULL, 2, "train: --set: directions: must be 1 to 256, got 0", "{D}/run"},
     {"train", "--set noise " TRAIN, NULL, 2, "train: --set: 'noise' is not KEY=VALUE", "{D}/run"},
     {"train", "--bogus " TRAIN, NULL, 2, "train: unknown option '--bogus'", "{D}/run"},
     {"train", "--quiet --out {D}/run --episodes", NULL, 2, "train: *option '--episodes'", "{D}/run"},
@@ -186,8 +187,35 @@ static const bad_case bad_cases[] = {
     {"train", "--resume {D} --quiet", "policy.json|@policy:\"used\":=>\"unused\":;;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.used: missing required key", NULL},
     {"train", "--resume {D} --quiet", "policy.json|@head:4000:@policy;;progress.csv|@progress", 2, "train: {D}/policy.json: line * unexpected end of file (truncated?)", NULL},
     {"train", "--resume {D} --quiet", "policy.json|@policy;;progress.csv|@head:20000:@progress", 2, "train: {D}/progress.csv: line *: missing or malformed row", NULL},
-    {"train", "--resume {D} --quiet", "policy.json|@policy;;progress.csv|episode,return\n", 2, "train: {D}/progress.csv: line 1: not a progress.csv header", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy;;progress.csv|episode,return\n", 2, "train: {D}/progress.csv: line 1: expected the header", NULL},
     {"train", "--resume {D} --quiet", "policy.json|@tabular:\"kind\":\t\"tabular\"=>\"kind\":\t\"linear\"", 2, "train: {D}/policy.json: linear: missing the linear policy's weights", NULL},
+    // a checkpoint is untrusted: every option through the option list's checks, the counters
+    // through the rules between them (each of these crashed, hung or was accepted before)
+    {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\t\"top\":\t8=>\t\t\t\"top\":\t1000;;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.opts.top: must be 1 to directions (16), got 1000", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\t\"directions\":\t16=>\t\t\t\"directions\":\t4;;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.opts.top: must be 1 to directions (4), got 8", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\t\"directions\":\t16=>\t\t\t\"directions\":\t-5;;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.opts.directions: must be 1 to 256, got -5", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\t\"eval_every\":\t5000=>\t\t\t\"eval_every\":\t0;;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.next_eval: must be a whole number from -1 to used + eval_every (1200), got 5000", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\t\"eval_every\":\t5000=>\t\t\t\"eval_every\":\t-3;;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.opts.eval_every: must be 0 to 1000000000000, got -3", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\"used\":\t1200=>\t\t\"used\":\t-1e18;;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.used: must be a whole number from 0 to episodes (1200), got -1e+18", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\"used\":\t1200=>\t\t\"used\":\t1e300;;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.used: must be a whole number from 0 to episodes (1200), got 1.0000000000000001e+300", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\"rows\":\t1120=>\t\t\"rows\":\t1119;;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.rows: must be 1120 (used less the final evaluations), got 1119", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\t\"step_size\":\t0.02=>\t\t\t\"step_size\":\t-1;;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.opts.step_size: must be over 0 to 1000000, got -1", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\t\"noise\":\t0.029999999999999999=>\t\t\t\"noise\":\t0;;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.opts.noise: must be over 0 to 1000000, got 0", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\t\"episodes\":\t1200=>\t\t\t\"episodes\":\t1e300;;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.opts.episodes: must be 1 to 1000000000000, got 1.0000000000000001e+300", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\t\"eval_episodes\":\t10=>\t\t\t\"eval_episodes\":\t2.5;;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.opts.eval_episodes: must be a whole number, got 2.5", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\"config_label\":\t\"builtin:takeoff\"=>\t\t\"label\":\t\"builtin:takeoff\";;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.config_label: missing required key", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\"agent\":\t\"linear\"=>\t\t\"agent\":\t\"dqn\";;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.agent: unknown agent 'dqn'", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\"agent\":\t\"linear\"=>\t\t\"agent\":\t\"tabular\";;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.opts.method: missing", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\t\"seed\":\t\"0\"=>\t\t\t\"seed\":\t\" 1\";;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.opts.seed: expected a decimal string", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\"next_eval\":\t5000=>\t\t\"next_eval\":\t77;;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.next_eval: must be a multiple of eval_every (5000) past the last evaluation, got 77", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\"progress_bytes\":\t53419=>\t\t\"progress_bytes\":\t53418;;progress.csv|@progress", 2, "train: {D}/progress.csv: line 1121: missing or malformed row (the checkpoint has 1120 rows in 53418 bytes)", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@tabular:\t\t\t\"method\":\t\"q\"=>\t\t\t\"method\":\t7;;progress.csv|@tprogress", 2, "train: {D}/policy.json: trainer.opts.method: expected a string", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@tabular:\t\t\t\"method\":\t\"q\"=>\t\t\t\"method\":\t\"dqn\";;progress.csv|@tprogress", 2, "train: {D}/policy.json: trainer.opts.method: 'dqn' is not one of q, sarsa, mc", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@tabular:\t\t\t\"epsilon\":\t0.5=>\t\t\t\"epsilon\":\t2;;progress.csv|@tprogress", 2, "train: {D}/policy.json: trainer.opts.epsilon: must be 0 to 1, got 2", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@tabular:\t\t\t\"elem\":\t[13,=>\t\t\t\"elem\":\t[99,;;progress.csv|@tprogress", 2, "train: {D}/policy.json: trainer.opts.elem[0]: must be 0 to 17 (an observation element), got 99", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@tabular:\t\t\t\"bins\":\t[7,=>\t\t\t\"bins\":\t[8,;;progress.csv|@tprogress", 2, "train: {D}/policy.json: trainer.opts.bins[0]: element 0 does not match the table", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@tabular:\t\t\t\"envs\":\t16=>\t\t\t\"envs\":\t0;;progress.csv|@tprogress", 2, "train: {D}/policy.json: trainer.opts.envs: must be 1 to 1024, got 0", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@tabular:\t\t\t\"dims\":\t4=>\t\t\t\"dims\":\t3;;progress.csv|@tprogress", 2, "train: {D}/policy.json: trainer.opts.elem: expected an array of dims (3) numbers", NULL},
     // ---- evaluate: the policy ----
     {"evaluate", "--policy {F} " EVAL, "{\"format\": \"rocketgym-policy\",", 2, "evaluate: {F}: line 1 column*unexpected end of file (truncated?)", "{D}/traj.csv"},
     {"evaluate", "--policy {F} " EVAL, "@head:3000:@policy", 2, "evaluate: {F}: line * unexpected end of file (truncated?)", "{D}/traj.csv"},
@@ -284,7 +312,7 @@ static const bad_case bad_cases[] = {
 
 static char work[1024];      // this process's scratch directory (removed at exit)
 static char fx_dir[1100];    // fixtures
-static char fx_policy[1300], fx_tabular[1300], fx_schedules[1300], fx_progress[1300], fx_run[1300];
+static char fx_policy[1300], fx_tabular[1300], fx_schedules[1300], fx_progress[1300], fx_tprogress[1300], fx_run[1300];
 static char *fx_snapshot;    // listing of the fixtures, checked after every case
 static const char *wrapper;  // RG_TEST_WRAPPER
 
@@ -406,6 +434,7 @@ static void setup_once(void)
     snprintf(fx_schedules, sizeof fx_schedules, "%s/schedules.json", lin);
     snprintf(fx_progress, sizeof fx_progress, "%s/progress.csv", lin);
     snprintf(fx_tabular, sizeof fx_tabular, "%s/policy.json", tab);
+    snprintf(fx_tprogress, sizeof fx_tprogress, "%s/progress.csv", tab);
     fx_snapshot = snapshot(fx_dir);
 }
 
@@ -564,6 +593,8 @@ static int make_text(const char *spec, char **text, size_t *len)
         fixture = fx_schedules, spec += 10;
     else if (strncmp(spec, "@progress", 9) == 0)
         fixture = fx_progress, spec += 9;
+    else if (strncmp(spec, "@tprogress", 10) == 0)
+        fixture = fx_tprogress, spec += 10;
     else if (strncmp(spec, "@takeoff", 8) == 0)
         fixture = "", spec += 8;
     if (fixture) {

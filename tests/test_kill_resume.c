@@ -121,8 +121,8 @@ static void temp_names(const char *dir, char *buf, size_t len)
         closedir(d);
 }
 
-/* The whole run directory equals the reference: the four files byte for byte, nothing else, no
- * temporary file. Temporary files that were there before the resume (named in `before`) and
+/* The whole run directory equals the reference: the four files byte for byte, the lock file,
+ * nothing else, no temporary file. Temporary files that were there before the resume (named in `before`) and
  * survived it are counted and returned (the callers require none); any other entry fails. */
 static int assert_same_run(const char *ref, const char *dir, const char *before)
 {
@@ -145,8 +145,10 @@ static int assert_same_run(const char *ref, const char *dir, const char *before)
                 fail_msg("%s/%s: the resumed run left a temporary file", dir, e->d_name);
         }
     closedir(d);
-    if (n != 4)
-        fail_msg("%s holds %d entries, expected the 4 run files", dir, n);
+    char lock[1300];
+    snprintf(lock, sizeof lock, "%s/.lock", dir);
+    if (n != 5 || !tu_exists(lock))
+        fail_msg("%s holds %d entries, expected the 4 run files and .lock", dir, n);
     if (stale)
         print_message("%d stale temporary file(s) from before the resume survived it in %s "
                       "(a resume must remove the NAME.tmp.XXXXXX a kill during a write left)\n",
@@ -161,22 +163,17 @@ static int check_killed_dir(const char *ref, const char *dir, int *temps)
     char path[1300], rpath[1300];
     size_t n = 0, rn = 0;
     *temps = temp_files(dir);
-    // progress.csv: whole lines, a prefix of the reference's.
+    // progress.csv: a prefix of the reference's (rows are appended as they come; a kill may cut
+    // the last one, past the checkpoint, which a resume cuts off).
     snprintf(path, sizeof path, "%s/progress.csv", dir);
     snprintf(rpath, sizeof rpath, "%s/progress.csv", ref);
     char *csv = tu_read_file(path, &n), *rcsv = tu_read_file(rpath, &rn);
+    size_t csv_len = n;
     assert_non_null(rcsv);
-    long lines = 0;
-    if (csv) {
-        if (n == 0 || csv[n - 1] != '\n')
-            fail_msg("%s: a truncated last line", path);
-        if (n > rn || memcmp(csv, rcsv, n) != 0)
-            fail_msg("%s (%zu bytes) is not a prefix of the uninterrupted run's", path, n);
-        for (size_t i = 0; i < n; i++)
-            lines += csv[i] == '\n';
-    }
+    if (csv && (n > rn || memcmp(csv, rcsv, n) != 0))
+        fail_msg("%s (%zu bytes) is not a prefix of the uninterrupted run's", path, n);
     free(rcsv);
-    // policy.json: whole JSON, a checkpoint whose rows progress.csv holds.
+    // policy.json: whole JSON, a checkpoint whose rows progress.csv holds, in whole lines.
     snprintf(path, sizeof path, "%s/policy.json", dir);
     char *pol = tu_read_file(path, &n);
     int checkpoint = pol != NULL;
@@ -186,8 +183,14 @@ static int check_killed_dir(const char *ref, const char *dir, int *temps)
             fail_msg("%s does not parse", path);
         const cJSON *t = cJSON_GetObjectItemCaseSensitive(j, "trainer");
         double rows = cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(t, "rows"));
-        if (!csv || !(rows >= 0) || rows > (double)(lines - 1))
-            fail_msg("%s: %g rows, but progress.csv has %ld", path, rows, lines - 1);
+        double bytes = cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(t, "progress_bytes"));
+        long lines = 0;
+        for (size_t i = 0; csv && i < (size_t)bytes && i < csv_len; i++)
+            lines += csv[i] == '\n';
+        if (!csv || !(bytes >= 1) || bytes > (double)csv_len || csv[(size_t)bytes - 1] != '\n' ||
+            rows != (double)(lines - 1))
+            fail_msg("%s: %g rows in %g bytes, but progress.csv has %ld lines in them (%zu bytes)", path, rows, bytes,
+                     lines, csv_len);
         cJSON_Delete(j);
     }
     free(pol);

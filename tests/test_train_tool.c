@@ -20,7 +20,8 @@
 #define EVALUATE RG_BIN_DIR "/evaluate"
 #define FULL_HEADER                                                                                                  \
     "t,x,y,z,vx,vy,vz,psi,theta,phi,dpsi,dtheta,dphi,ax,ay,az,ddpsi,ddtheta,ddphi,engines"
-#define PROGRESS_HEADER "episode,return,max_altitude,success,bound,epsilon_or_iteration,phase"
+#define PROGRESS_HEADER "episode,return,max_altitude,success,bound,MEASURE,phase"
+#define PROGRESS_HEADER_LINEAR "episode,return,max_altitude,success,bound,iteration,phase"
 
 static const char *const OUTPUTS[] = {"policy.json", "progress.csv", "schedules.json", "summary.json"};
 
@@ -406,7 +407,7 @@ static void train_outputs_have_the_documented_format(void **state)
     snprintf(path, sizeof path, "%s/progress.csv", dir);
     char *csv = tu_read_file(path, NULL), *line = csv;
     assert_non_null(csv);
-    assert_memory_equal(csv, PROGRESS_HEADER "\n", strlen(PROGRESS_HEADER) + 1);
+    assert_memory_equal(csv, PROGRESS_HEADER_LINEAR "\n", strlen(PROGRESS_HEADER_LINEAR) + 1);
     line = strchr(csv, '\n') + 1;
     long rows = 0, evals_rows = 0, last_iter = -1;
     const cJSON *ev = evals->child;
