@@ -6,7 +6,7 @@
 #   FUZZ_TIME   seconds per target (default 20)
 #   FUZZ_JOBS   targets run at once (default: nproc, at most 4)
 #   BUILD_DIR   build directory (default build-fuzz)
-#   TARGETS     which targets (default: all four)
+#   TARGETS     which targets (default: all five)
 # A longer run for TESTING.md: FUZZ_TIME=300 .ci/fuzz-smoke.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,7 +15,7 @@ BUILD_DIR=${BUILD_DIR:-$ROOT/build-fuzz}
 FUZZ_TIME=${FUZZ_TIME:-20}
 JOBS=${FUZZ_JOBS:-$(nproc)}
 [ "$JOBS" -gt 4 ] && JOBS=4
-TARGETS=${TARGETS:-"fuzz_config fuzz_schedule fuzz_policy fuzz_schedules"}
+TARGETS=${TARGETS:-"fuzz_config fuzz_schedule fuzz_policy fuzz_schedules fuzz_resume"}
 
 # Install what the build needs when it is missing (CI machines start bare).
 if [ -x .ci/install-deps ]; then

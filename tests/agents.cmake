@@ -30,6 +30,10 @@ rg_cmocka(test_train_tool SOURCES test_train_tool.c TESTS
   evaluate_bad_policy_files_exit_2_with_one_line_naming_file_and_key
   train_usage_errors_exit_2_without_output
   train_too_small_budget_names_the_minimum
+  train_huge_forces_are_written_whole_and_resumed
+  train_huge_failure_penalties_are_written_whole_and_resumed
+  train_refuses_a_directory_in_use_by_another_process
+  train_refuses_a_directory_holding_another_run_unless_overwrite
   evaluate_usage_errors_exit_2_without_output
   train_and_evaluate_help_lists_every_option
 )

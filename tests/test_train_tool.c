@@ -69,7 +69,7 @@ static void assert_same_file(const char *a, const char *b)
 /* Fails unless run directories a and b hold the same four output files. */
 static void assert_same_run(const char *a, const char *b)
 {
-    char pa[1200], pb[1200];
+    char pa[1300], pb[1300];
     for (size_t k = 0; k < 4; k++) {
         snprintf(pa, sizeof pa, "%s/%s", a, OUTPUTS[k]);
         snprintf(pb, sizeof pb, "%s/%s", b, OUTPUTS[k]);
@@ -1019,6 +1019,155 @@ static void train_usage_errors_exit_2_without_output(void **state)
 }
 
 /* A budget below the minimum names the minimum, rg_train_min_episodes. */
+/* ---- extreme values, and who owns a run directory ---- */
+
+/* Writes configs/takeoff.json with its first `old` replaced by `new` into path. */
+static void write_config(const char *path, const char *old, const char *new)
+{
+    size_t n;
+    char *t = tu_read_file(RG_SOURCE_DIR "/configs/takeoff.json", &n);
+    assert_non_null(t);
+    char *at = strstr(t, old);
+    if (!at)
+        fail_msg("configs/takeoff.json has no '%s'", old);
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    fwrite(t, 1, (size_t)(at - t), f);
+    fputs(new, f);
+    fputs(at + strlen(old), f);
+    assert_int_equal(fclose(f), 0);
+    free(t);
+}
+
+/* A valid config with huge forces or penalties: the rows (up to 300-digit numbers) are written
+ * whole, and a run stopped at a checkpoint resumes from its own files to the uninterrupted end. */
+static void check_huge_values(const char *old, const char *new)
+{
+    char tmp[1024], a[1200], b[1200], config[1200], err[RG_ERRLEN];
+    tu_tmpdir(tmp, sizeof tmp, "train");
+    snprintf(a, sizeof a, "%s/a", tmp);
+    snprintf(b, sizeof b, "%s/b", tmp);
+    snprintf(config, sizeof config, "%s/huge.json", tmp);
+    write_config(config, old, new);
+    char cfg[1300];
+    snprintf(cfg, sizeof cfg, "--config=%s", config);
+    train(tmp, a, "linear", "1500", "300", "4", "1", cfg, NULL);
+    rg_model *m = tu_load_model(config);
+    rg_train_opts o;
+    rg_train_defaults(&o, RG_AGENT_LINEAR, m);
+    o.episodes = 1500;
+    o.eval_every = 300;
+    o.eval_episodes = 20;
+    o.seed = 4;
+    rg_trainer *t;
+    if (rg_trainer_create(m, &o, &t, err, sizeof err))
+        fail_msg("%s", err);
+    stopper st = {700, 0};
+    assert_int_equal(rg_trainer_run(t, b, stop_at, &st, err, sizeof err), 7);
+    rg_trainer_free(t);
+    rg_model_free(m);
+    const char *resume[] = {"--resume", b, "--quiet", NULL};
+    tu_result r = tool_ok(TRAIN, tmp, resume);
+    tu_result_free(&r);
+    assert_same_run(a, b);
+    // Some row holds a number of over 100 digits, and every row is whole.
+    char path[1300];
+    snprintf(path, sizeof path, "%s/progress.csv", a);
+    char *csv = tu_read_file(path, NULL);
+    assert_non_null(csv);
+    size_t longest = 0;
+    for (char *line = csv, *end; (end = strchr(line, '\n')); line = end + 1)
+        longest = (size_t)(end - line) > longest ? (size_t)(end - line) : longest;
+    assert_true(longest > 160); // the 160-byte row buffer this used to overrun
+    assert_memory_equal(strchr(csv, '\0') - 1, "\n", 1);
+    free(csv);
+    tu_remove_tree(tmp);
+}
+
+static void train_huge_forces_are_written_whole_and_resumed(void **state)
+{
+    (void)state;
+    check_huge_values("[{\"triangular\": [19000, 21000, 23000]}, 0, 0]", "[1e200, 0, 0]");
+}
+
+static void train_huge_failure_penalties_are_written_whole_and_resumed(void **state)
+{
+    (void)state;
+    check_huge_values("\"failure\": \"forfeit\"", "\"failure\": \"penalty\", \"failure_penalty\": 1e140");
+}
+
+/* A second train or --resume on a directory a live train holds exits 2 naming that process. */
+static void train_refuses_a_directory_in_use_by_another_process(void **state)
+{
+    (void)state;
+    char tmp[1024], dir[1200], ckpt[1300], lock[1300], capture[1200], want[1300];
+    tu_tmpdir(tmp, sizeof tmp, "train");
+    snprintf(dir, sizeof dir, "%s/run", tmp);
+    snprintf(ckpt, sizeof ckpt, "%s/policy.json", dir);
+    snprintf(lock, sizeof lock, "%s/.lock", dir);
+    snprintf(capture, sizeof capture, "%s/first", tmp);
+    const char *first[] = {"--episodes", "100000000", "--eval-every", "200", "--eval-episodes", "5", "--out", dir,
+                           "--quiet", NULL};
+    pid_t pid = tu_spawn(TRAIN, first, capture);
+    struct timespec nap = {0, 1000000}; // 1 ms
+    for (int i = 0; i < 20000 && !tu_exists(ckpt); i++)
+        nanosleep(&nap, NULL);
+    assert_true(tu_exists(ckpt));
+    snprintf(want, sizeof want, "train: %s is in use by process %d", dir, (int)pid);
+    const char *second[] = {"--episodes", "3000", "--eval-episodes", "5", "--out", dir, "--quiet", NULL};
+    const char *again[] = {"--episodes", "3000", "--eval-episodes", "5", "--out", dir, "--overwrite", "--quiet", NULL};
+    const char *resume[] = {"--resume", dir, "--quiet", NULL};
+    const char *const *cases[] = {second, again, resume};
+    for (int k = 0; k < 3; k++) {
+        tu_result r = tool(TRAIN, tmp, cases[k]);
+        if (r.status != 2 || !strstr(r.err, want))
+            fail_msg("case %d: exit %d, stderr '%s', expected exit 2 and '%s'", k, r.status, r.err, want);
+        tu_result_free(&r);
+    }
+    kill(pid, SIGKILL);
+    tu_result r = tu_wait(pid, capture);
+    assert_int_equal(r.signal, SIGKILL); // it was alive throughout
+    tu_result_free(&r);
+    // Its lock died with it: the run resumes (and is refused only by its size, not its owner).
+    const char *check[] = {"--resume", dir, "--quiet", NULL};
+    pid = tu_spawn(TRAIN, check, capture);
+    nanosleep(&(struct timespec){0, 300000000}, NULL);
+    kill(pid, SIGKILL);
+    r = tu_wait(pid, capture);
+    assert_int_equal(r.signal, SIGKILL); // still running: it took the directory
+    tu_result_free(&r);
+    tu_remove_tree(tmp);
+}
+
+/* A fresh run into a directory holding another run is refused (the run untouched), unless
+ * --overwrite, which gives the same files as a run into an empty directory. */
+static void train_refuses_a_directory_holding_another_run_unless_overwrite(void **state)
+{
+    (void)state;
+    char tmp[1024], a[1200], b[1200], pa[1300], copy[1300];
+    tu_tmpdir(tmp, sizeof tmp, "train");
+    snprintf(a, sizeof a, "%s/a", tmp);
+    snprintf(b, sizeof b, "%s/b", tmp);
+    snprintf(pa, sizeof pa, "%s/policy.json", a);
+    snprintf(copy, sizeof copy, "%s/before.json", tmp);
+    train(tmp, a, "linear", "1200", "400", "1", "1", NULL, NULL);
+    copy_file(pa, copy);
+    const char *args[] = {"--episodes", "1200", "--eval-every", "400", "--eval-episodes", "20", "--seed", "2",
+                          "--out", a, "--quiet", NULL, NULL};
+    tu_result r = tool(TRAIN, tmp, args);
+    assert_int_equal(r.status, 2);
+    if (!strstr(r.err, "already holds a run"))
+        fail_msg("stderr '%s'", r.err);
+    tu_result_free(&r);
+    assert_same_file(pa, copy);
+    args[11] = "--overwrite";
+    r = tool_ok(TRAIN, tmp, args);
+    tu_result_free(&r);
+    train(tmp, b, "linear", "1200", "400", "2", "1", NULL, NULL);
+    assert_same_run(a, b);
+    tu_remove_tree(tmp);
+}
+
 static void train_too_small_budget_names_the_minimum(void **state)
 {
     (void)state;
@@ -1140,6 +1289,10 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(evaluate_bad_policy_files_exit_2_with_one_line_naming_file_and_key),
     cmocka_unit_test(train_usage_errors_exit_2_without_output),
     cmocka_unit_test(train_too_small_budget_names_the_minimum),
+    cmocka_unit_test(train_huge_forces_are_written_whole_and_resumed),
+    cmocka_unit_test(train_huge_failure_penalties_are_written_whole_and_resumed),
+    cmocka_unit_test(train_refuses_a_directory_in_use_by_another_process),
+    cmocka_unit_test(train_refuses_a_directory_holding_another_run_unless_overwrite),
     cmocka_unit_test(evaluate_usage_errors_exit_2_without_output),
     cmocka_unit_test(train_and_evaluate_help_lists_every_option),
 };

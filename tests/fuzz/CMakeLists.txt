@@ -4,6 +4,8 @@
 #   fuzz_schedule   rg_schedule_parse against builtin:takeoff and builtin:paper
 #   fuzz_policy     rg_jparse + rg_policy_from_json (embedded config, and against builtin:takeoff)
 #   fuzz_schedules  rg_schedules_config + rg_policy_schedules (a schedules.json, via a temp file)
+#   fuzz_resume     rg_trainer_resume on a run directory (policy.json NUL progress.csv), then
+#                   rg_trainer_create on the settings it accepted, and a short run
 # The library is compiled once more here with coverage instrumentation
 # (-fsanitize=fuzzer-no-link,address,undefined), so the normal targets stay uninstrumented.
 # Seed corpora: tests/fuzz/corpus/<target>/. Runs: .ci/fuzz-smoke.sh, TESTING.md.
@@ -40,7 +42,7 @@ target_compile_definitions(rg_fuzz_lib PUBLIC RG_STATIC PRIVATE RG_BUILDING)
 target_compile_options(rg_fuzz_lib PRIVATE -fsanitize=fuzzer-no-link ${RG_FUZZ_SAN})
 target_link_libraries(rg_fuzz_lib PUBLIC PkgConfig::CJSON ZLIB::ZLIB Threads::Threads PkgConfig::LAPACKE m)
 
-set(RG_FUZZ_TARGETS fuzz_config fuzz_schedule fuzz_policy fuzz_schedules)
+set(RG_FUZZ_TARGETS fuzz_config fuzz_schedule fuzz_policy fuzz_schedules fuzz_resume)
 foreach(t IN LISTS RG_FUZZ_TARGETS)
   add_executable(${t} ${t}.c)
   target_compile_options(${t} PRIVATE -fsanitize=fuzzer ${RG_FUZZ_SAN})
