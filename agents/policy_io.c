@@ -270,6 +270,13 @@ int rg_json_write_atomic(const cJSON *doc, const char *path, char *err, size_t e
         return RG_ENOMEM;
     }
     size_t n = strlen(text);
+    if (n + 1 > RG_MAX_POLICY_BYTES) { // what the readers (rg_policy_read_json) would refuse
+        if (err && errlen)
+            snprintf(err, errlen, "%s: %zu bytes, over the limit of %u that policy and schedules files may have", path,
+                     n + 1, RG_MAX_POLICY_BYTES);
+        free(text);
+        return RG_ELIMIT;
+    }
     text[n] = '\n'; // cJSON_Print leaves room: replace the NUL, write n + 1 bytes
     int rc = rg_write_file_atomic(path, text, n + 1, err, errlen);
     free(text);

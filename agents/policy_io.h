@@ -19,6 +19,7 @@ int rg_policy_from_json(const rg_jctx *ctx, const cJSON *root, const rg_model *m
 int rg_policy_read_json(const char *path, cJSON **root, char *err, size_t errlen);
 
 /* Writes doc to path atomically. */
+/* (Files over RG_MAX_POLICY_BYTES, which no reader would accept, are refused: RG_ELIMIT.) */
 int rg_json_write_atomic(const cJSON *doc, const char *path, char *err, size_t errlen);
 
 #endif

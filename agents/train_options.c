@@ -156,7 +156,8 @@ static int parse_number(const rg_option *opt, const char *text, const rg_jctx *c
         return rg_jfail(ctx, RG_EINVAL, path, "'%s' is not one of %s", text, names);
     }
     errno = 0;
-    if (!*text || !strchr(first, *text) || (text[0] == '-' && !isdigit((unsigned char)text[1]) && text[1] != '.'))
+    if (!*text || !strchr(first, *text) || (text[0] == '-' && !isdigit((unsigned char)text[1]) && text[1] != '.') ||
+        strpbrk(text, "xXpPnN"))
         return rg_jfail(ctx, RG_EINVAL, path, "'%s' is not a number", text);
     if (is_integer(opt)) {
         long long v = strtoll(text, &end, 10);
