@@ -27,7 +27,8 @@ typedef struct rg_episode {
 } rg_episode;
 
 typedef struct rg_agent_ops {
-    const char *name;         // --agent NAME, trainer.agent of checkpoints, and the kind of its policy
+    const char *name;         // --agent NAME, trainer.agent of checkpoints
+    const char *policy_kind;  // the kind of policy it learns (rg_policy_kind)
     const char *round_name;   // what one round is called in messages ("iteration", "round")
     const char *measure_name; // its progress measure: progress.csv column, rg_train_progress.measure_name
     const rg_option *options; // its options (after the shared rg_common_options)

@@ -432,6 +432,7 @@ static const rg_option ars_options[] = {
 
 const rg_agent_ops rg_agent_linear = {
     .name = "linear",
+    .policy_kind = "linear",
     .round_name = "iteration",
     .measure_name = "iteration",
     .options = ars_options,

@@ -213,9 +213,9 @@ int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err,
     if ((rc = rg_policy_from_json(&ctx, root, model, &t->pol)) || (rc = read_opts(&ctx, st, t->m, threads, &t->o)))
         goto fail;
     t->agent = rg_agent_of(t->o.agent);
-    if (strcmp(rg_policy_kind(t->pol), t->agent->name) != 0) {
-        rc = rg_jfail(&ctx, RG_EMISMATCH, "trainer.agent", "is %s, but the policy is %s", t->agent->name,
-                      rg_policy_kind(t->pol));
+    if (strcmp(rg_policy_kind(t->pol), t->agent->policy_kind) != 0) {
+        rc = rg_jfail(&ctx, RG_EMISMATCH, "trainer.agent", "is %s, which learns a %s policy, but the policy is %s",
+                      t->agent->name, t->agent->policy_kind, rg_policy_kind(t->pol));
         goto fail;
     }
     t->n_baselines = rg_count_baselines(t->m);

@@ -355,6 +355,7 @@ static const rg_option tab_options[] = {
 
 const rg_agent_ops rg_agent_tabular = {
     .name = "tabular",
+    .policy_kind = "tabular",
     .round_name = "round",
     .measure_name = "epsilon",
     .options = tab_options,

@@ -41,7 +41,7 @@ for agent in linear tabular; do
   for t in 1 2; do
     r=(); tt=(); bb=()
     for k in 1 2 3; do
-      t0=$(date +%s.%N); $bin/train --agent $agent --episodes 50000 --threads $t --quiet --out "$tmp/$agent" >/dev/null; t1=$(date +%s.%N)
+      t0=$(date +%s.%N); $bin/train --agent $agent --episodes 50000 --threads $t --quiet --overwrite --out "$tmp/$agent" >/dev/null; t1=$(date +%s.%N)
       # The issue's reference: 50000 episodes of 9.5 s on average at dt 0.1 s, 4.75M steps;
       # summary.json's environment_steps gives the run's own count.
       $bin/bench --envs 1024 --threads 1 --steps 4750000 --json > "$tmp/b.json"; t2=$(date +%s.%N)
@@ -60,7 +60,7 @@ for cfg in builtin:takeoff builtin:takeoff-hard; do
   for agent in linear tabular; do
     f=()
     for seed in 0 1 2; do
-      $bin/train --config $cfg --agent $agent --episodes 50000 --seed $seed --quiet --out "$tmp/q" >/dev/null
+      $bin/train --config $cfg --agent $agent --episodes 50000 --seed $seed --quiet --overwrite --out "$tmp/q" >/dev/null
       f+=("$($bin/evaluate --policy "$tmp/q/policy.json" --episodes 1000 --json | json bound_fraction)")
     done
     $py - "$cfg" "$agent" "${f[@]}" <<'PY'
@@ -104,7 +104,7 @@ if [ -x "${RG_MPI_BIN:-}/train" ]; then
   echo "| job | 1 rank | 2 ranks | speed-up |"
   echo "| --- | --- | --- | --- |"
   mb=$RG_MPI_BIN
-  for job in "train --mpi --episodes 50000 --quiet --out $tmp/m" \
+  for job in "train --mpi --episodes 50000 --quiet --overwrite --out $tmp/m" \
              "sensitivity --mpi --samples 40000 --threads 1 --out $tmp/sm" \
              "evaluate --mpi --baseline pd --episodes 20000"; do
     a=(); b=()
