@@ -11,7 +11,7 @@
 enum { RG_POL_LINEAR = 0, RG_POL_TABULAR, RG_POL_IDLE, RG_POL_RANDOM, RG_POL_PD, RG_POL_FIXED, RG_POL_SCHEDULES };
 
 /* Most observation elements one table may discretize. */
-#define RG_TAB_MAX_DIMS 8
+#define RG_TAB_MAX_DIMS RG_TRAIN_MAX_DIMS
 /* Largest table, in values (states x actions). */
 #define RG_TAB_MAX_VALUES (64u << 20)
 

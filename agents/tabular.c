@@ -294,7 +294,6 @@ static void tab_defaults(rg_train_opts *o, const rg_model *m)
         if (idx < 0)
             continue;
         o->elem[o->dims] = idx;
-        o->bins[o->dims] = 7;
         o->low[o->dims] = -range[k];
         o->high[o->dims] = range[k];
         o->dims++;

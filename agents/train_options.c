@@ -113,8 +113,8 @@ static int representable(const rg_option *opt, double v)
 void rg_options_defaults(const rg_option *list, size_t n, rg_train_opts *o)
 {
     for (size_t i = 0; i < n; i++)
-        if (!is_array(&list[i]))
-            put(&list[i], o, 0, list[i].def);
+        for (int k = 0; k < (is_array(&list[i]) ? RG_TRAIN_MAX_DIMS : 1); k++)
+            put(&list[i], o, k, list[i].def);
 }
 
 int rg_options_check(const rg_option *list, size_t n, const rg_train_opts *o, const rg_jctx *ctx, const char *prefix)
@@ -295,9 +295,6 @@ void rg_options_help(const rg_option *list, size_t n, char *buf, size_t len, siz
             append(buf, len, at, "%s", opt->hi_name);
         else
             append(buf, len, at, "%g", opt->hi);
-        if (is_array(opt))
-            append(buf, len, at, "; every element)\n");
-        else
-            append(buf, len, at, "; default %g)\n", opt->def);
+        append(buf, len, at, "; default %g%s)\n", opt->def, is_array(opt) ? " for every element" : "");
     }
 }

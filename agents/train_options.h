@@ -31,7 +31,7 @@ typedef struct rg_option {
     double lo, hi;               // inclusive range of each value
     int open_lo;                 // 1: lo itself is excluded (the value must be > lo)
     const char *hi_name;         // not NULL: the value must also be at most this INT option's value
-    double def;                  // default (arrays: filled by the agent's defaults)
+    double def;                  // default (arrays: of every element)
     const char *const *choices;  // RG_OPT_CHOICE: the names, NULL-terminated
     unsigned flags;              // RG_OPT_SET, RG_OPT_SAVED
     const char *help;
@@ -41,7 +41,7 @@ typedef struct rg_option {
 extern const rg_option rg_common_options[];
 extern const size_t rg_n_common_options;
 
-/* Sets every scalar option of list[0..n) to its default. */
+/* Sets every option of list[0..n) to its default (arrays: every element). */
 void rg_options_defaults(const rg_option *list, size_t n, rg_train_opts *o);
 
 /* Checks every option of list against its type and range (and hi_name); messages name
