@@ -36,9 +36,14 @@ static int open_log(rg_plog *l, const char *path, int flags, char *err, size_t e
         rg_jctx ctx = {path, err, errlen};
         return rg_jfail(&ctx, RG_ENOMEM, NULL, "out of memory");
     }
-    l->fd = open(path, flags | O_WRONLY | O_CLOEXEC, 0666);
-    if (l->fd < 0) {
-        int rc = io_fail(l, RG_EIO, "cannot open", err, errlen);
+    // Never through a link, and only a regular file: the run directory is untrusted.
+    struct stat st;
+    l->fd = open(path, flags | O_WRONLY | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK, 0666);
+    if (l->fd < 0 || fstat(l->fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        if (l->fd >= 0)
+            errno = EINVAL;
+        int rc = l->fd >= 0 ? rg_jfail(&(rg_jctx){path, err, errlen}, RG_EINVAL, NULL, "not a regular file")
+                            : io_fail(l, RG_EIO, "cannot open", err, errlen);
         rg_plog_close(l);
         return rc;
     }
@@ -47,7 +52,11 @@ static int open_log(rg_plog *l, const char *path, int flags, char *err, size_t e
 
 int rg_plog_create(rg_plog *l, const char *path, const char *header, char *err, size_t errlen)
 {
-    int rc = open_log(l, path, O_CREAT | O_TRUNC, err, errlen);
+    if (unlink(path) != 0 && errno != ENOENT) { // a new file, whatever was there (a link is not followed)
+        rg_jctx ctx = {path, err, errlen};
+        return rg_jfail(&ctx, RG_EIO, NULL, "cannot replace: %s", strerror(errno));
+    }
+    int rc = open_log(l, path, O_CREAT | O_EXCL, err, errlen);
     if (rc)
         return rc;
     size_t n = strlen(header);
@@ -174,9 +183,19 @@ int rg_plog_scan(const char *path, const char *header, int64_t rows, int64_t byt
                  void (*row)(void *user, const rg_prow *r), void *user, char *err, size_t errlen)
 {
     rg_jctx ctx = {path, err, errlen};
-    FILE *f = fopen(path, "r");
-    if (!f)
+    struct stat st;
+    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK); // a FIFO must not block the resume
+    if (fd < 0)
         return rg_jfail(&ctx, RG_EIO, NULL, "cannot open: %s", strerror(errno));
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        close(fd);
+        return rg_jfail(&ctx, RG_EPARSE, NULL, "not a regular file");
+    }
+    FILE *f = fdopen(fd, "r");
+    if (!f) {
+        close(fd);
+        return rg_jfail(&ctx, RG_ENOMEM, NULL, "out of memory");
+    }
     char *line = NULL;
     size_t cap = 0;
     int64_t offset = 0;

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "rocketgym/error.h"
@@ -18,10 +19,17 @@ int rg_rundir_lock(const char *dir, char *err, size_t errlen)
         return RG_EINVAL;
     }
     // flock locks belong to the open file: a second trainer in the same process is refused too.
-    int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    // Never through a link, and only a regular file (the run directory is untrusted).
+    int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK, 0666);
+    struct stat st;
     if (fd < 0) {
         snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-        return RG_EIO;
+        return errno == ELOOP || errno == EISDIR ? RG_EINVAL : RG_EIO;
+    }
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        snprintf(err, errlen, "%s: not a regular file", path);
+        close(fd);
+        return RG_EINVAL;
     }
     if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
         int e = errno;

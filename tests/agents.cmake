@@ -34,6 +34,7 @@ rg_cmocka(test_train_tool SOURCES test_train_tool.c TESTS
   train_huge_failure_penalties_are_written_whole_and_resumed
   train_refuses_a_directory_in_use_by_another_process
   train_refuses_a_directory_holding_another_run_unless_overwrite
+  train_does_not_write_through_links_in_its_run_directory
   evaluate_usage_errors_exit_2_without_output
   train_and_evaluate_help_lists_every_option
 )

@@ -198,6 +198,8 @@ static const bad_case bad_cases[] = {
     {"train", "--resume {D} --quiet", "policy.json|@policy;;progress.csv|@head:20000:@progress", 2, "train: {D}/progress.csv: line *: missing or malformed row", NULL},
     {"train", "--resume {D} --quiet", "policy.json|@policy;;progress.csv|episode,return\n", 2, "train: {D}/progress.csv: line 1: expected the header", NULL},
     {"train", "--resume {D} --quiet", "policy.json|@tabular:\"kind\":\t\"tabular\"=>\"kind\":\t\"linear\"", 2, "train: {D}/policy.json: linear: missing the linear policy's weights", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@policy;;progress.csv|@dir", 2, "train: {D}/progress.csv: not a regular file", NULL},
+    {"train", "--episodes 1200 --eval-episodes 10 --quiet --out {D}", ".lock|@dir", 2, "train: {D}/.lock: cannot open: Is a directory", NULL},
     // a checkpoint is untrusted: every option through the option list's checks, the counters
     // through the rules between them (each of these crashed, hung or was accepted before)
     {"train", "--resume {D} --quiet", "policy.json|@policy:\t\t\t\"top\":\t8=>\t\t\t\"top\":\t1000;;progress.csv|@progress", 2, "train: {D}/policy.json: trainer.opts.top: must be 1 to directions (16), got 1000", NULL},

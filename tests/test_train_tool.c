@@ -1168,6 +1168,38 @@ static void train_refuses_a_directory_holding_another_run_unless_overwrite(void 
     tu_remove_tree(tmp);
 }
 
+/* Links in a run directory are not followed: a .lock link is refused, a progress.csv link is
+ * replaced by the run's own file; their targets stay untouched. */
+static void train_does_not_write_through_links_in_its_run_directory(void **state)
+{
+    (void)state;
+    char tmp[1024], dir[1200], victim[1200], link[1300];
+    tu_tmpdir(tmp, sizeof tmp, "train");
+    snprintf(dir, sizeof dir, "%s/run", tmp);
+    snprintf(victim, sizeof victim, "%s/victim", tmp);
+    tu_write_file(victim, "keep\n", 5);
+    assert_int_equal(mkdir(dir, 0777), 0);
+    snprintf(link, sizeof link, "%s/.lock", dir);
+    assert_int_equal(symlink(victim, link), 0);
+    const char *args[] = {"--episodes", "1200", "--eval-episodes", "10", "--out", dir, "--quiet", NULL};
+    tu_result r = tool(TRAIN, tmp, args);
+    assert_int_equal(r.status, 2);
+    assert_non_null(strstr(r.err, ".lock: cannot open"));
+    tu_result_free(&r);
+    assert_int_equal(unlink(link), 0);
+    snprintf(link, sizeof link, "%s/progress.csv", dir);
+    assert_int_equal(symlink(victim, link), 0);
+    r = tool_ok(TRAIN, tmp, args);
+    tu_result_free(&r);
+    char *t = tu_read_file(victim, NULL);
+    assert_string_equal(t, "keep\n");
+    free(t);
+    struct stat st;
+    assert_int_equal(lstat(link, &st), 0);
+    assert_true(S_ISREG(st.st_mode));
+    tu_remove_tree(tmp);
+}
+
 static void train_too_small_budget_names_the_minimum(void **state)
 {
     (void)state;
@@ -1293,6 +1325,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(train_huge_failure_penalties_are_written_whole_and_resumed),
     cmocka_unit_test(train_refuses_a_directory_in_use_by_another_process),
     cmocka_unit_test(train_refuses_a_directory_holding_another_run_unless_overwrite),
+    cmocka_unit_test(train_does_not_write_through_links_in_its_run_directory),
     cmocka_unit_test(evaluate_usage_errors_exit_2_without_output),
     cmocka_unit_test(train_and_evaluate_help_lists_every_option),
 };
