@@ -228,6 +228,10 @@ int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err,
                            t, err, errlen)))
         goto fail;
     t->resumed = 1;
+    if (!(t->lock_dir = strdup(dir))) { // it runs there, and only there
+        rc = rg_jfail(&ctx, RG_ENOMEM, NULL, "out of memory");
+        goto fail;
+    }
     cJSON_Delete(root);
     *out = t;
     return RG_OK;

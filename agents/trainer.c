@@ -327,20 +327,18 @@ int rg_trainer_checkpoint(rg_trainer *t, const char *dir, char *err, size_t errl
 
 int rg_trainer_lock(rg_trainer *t, const char *dir, char *err, size_t errlen)
 {
-    if (t->lock_fd >= 0 && strcmp(t->lock_dir, dir) == 0)
-        return RG_OK;
+    if (t->lock_dir && strcmp(t->lock_dir, dir) != 0) {
+        snprintf(err, errlen, "%s: this trainer runs in %s", dir, t->lock_dir);
+        return RG_EINVAL;
+    }
     if (t->lock_fd >= 0)
-        return fail(err, errlen, RG_EINVAL, "this trainer runs in another directory");
-    char *copy = strdup(dir);
-    if (!copy)
+        return RG_OK;
+    if (!t->lock_dir && !(t->lock_dir = strdup(dir)))
         return fail(err, errlen, RG_ENOMEM, "out of memory");
     int fd = rg_rundir_lock(dir, err, errlen);
-    if (fd < 0) {
-        free(copy);
+    if (fd < 0)
         return fd;
-    }
     t->lock_fd = fd;
-    t->lock_dir = copy;
     return RG_OK;
 }
 

@@ -46,7 +46,7 @@ struct rg_trainer {
     int n_baselines;    // baselines that exist for this config
     const rg_comm *comm; // NULL: one process
     int lock_fd;        // the run directory's lock, or -1
-    char *lock_dir;     // the directory it locks
+    char *lock_dir;     // the directory it runs in (set by resume, or by the first run)
     int resumed;        // made by rg_trainer_resume (its progress.csv is open)
     int overwrite;      // a fresh run may replace a run in its directory
 };
@@ -75,7 +75,8 @@ void rg_trainer_note_row(rg_trainer *t, const rg_prow *r);
 /* progress.csv's header for the agent. */
 const char *rg_trainer_header(const rg_agent_ops *agent, char *buf, size_t len);
 
-/* Takes the lock of dir (unless already held). Returns 0 or a code with a message. */
+/* Takes the lock of dir (unless already held); a trainer runs in one directory only. Returns 0
+ * or a code with a message. */
 int rg_trainer_lock(rg_trainer *t, const char *dir, char *err, size_t errlen);
 
 /* Writes policy.json (with the trainer state) into dir, after syncing progress.csv. */

@@ -189,8 +189,8 @@ RG_API int rg_trainer_create(const rg_model *m, const rg_train_opts *opts, rg_tr
 /* Recreates the trainer of run directory dir from its last checkpoint (dir/policy.json and
  * dir/progress.csv): settings, model (embedded config), state. The checkpoint is untrusted input:
  * every value is checked like fresh settings ("FILE: trainer.opts.KEY: what is wrong" and
- * RG_ECONFIG/RG_EINVAL/RG_EPARSE). Takes the directory's lock (RG_EINVAL, "DIR is in use by
- * process N", when another process holds it) and keeps it until rg_trainer_free. threads (results do not depend
+ * RG_ECONFIG/RG_EINVAL/RG_EPARSE). It only reads dir: rg_trainer_run takes the directory's lock
+ * and cuts progress.csv back to the checkpoint's size. threads (results do not depend
  * on it, so it is not saved) is the number of threads to run on; <= 0 means 1. Frees with rg_trainer_free. */
 RG_API int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err, size_t errlen);
 
@@ -198,8 +198,10 @@ RG_API int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, cha
  * the final outputs at the end: policy.json, schedules.json, summary.json, each atomically, and
  * progress.csv, appended as rows come (a checkpoint records how many of its bytes are valid).
  * Holds dir's lock (the file .lock) from the start until rg_trainer_free: a directory another
- * process trains in gives RG_EINVAL ("DIR is in use by process N"). progress may be NULL. Returns 0, a negative code with a message in err, or the
- * callback's non-zero return. */
+ * trainer holds gives RG_EINVAL ("DIR is in use by process N"); so does, for a fresh trainer, a
+ * directory holding another run (see rg_trainer_set_overwrite). A resumed trainer runs in the
+ * directory it was resumed from. progress may be NULL. Returns 0, a negative code with a message
+ * in err, or the callback's non-zero return. */
 RG_API int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err,
                           size_t errlen);
 
