@@ -43,7 +43,8 @@ echo "fuzz-smoke.sh: built in $(( $(date +%s) - start )) s; ${FUZZ_TIME} s per t
 export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:allocator_may_return_null=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 BIN=$BUILD_DIR/bin
-[ -x "$BIN/fuzz_config" ] || BIN=$BUILD_DIR/tests/fuzz
+first=${TARGETS%% *}
+[ -x "$BIN/$first" ] || BIN=$BUILD_DIR/tests/fuzz
 LOGS=$BUILD_DIR/fuzz-logs
 rm -rf "$BUILD_DIR/fuzz-work" "$LOGS"
 mkdir -p "$BUILD_DIR/fuzz-artifacts" "$LOGS"
