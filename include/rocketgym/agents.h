@@ -111,8 +111,9 @@ RG_API const char *rg_train_agent_name(int agent);
 
 /* Largest budget, in episodes. */
 #define RG_TRAIN_MAX_EPISODES 1000000000000LL
-/* Most episodes of one evaluation (the final one's schedules.json stays under RG_MAX_POLICY_BYTES
- * for tasks of up to RG_TRAIN_MAX_EVAL_STEPS steps; longer tasks are refused up front). */
+/* Most episodes of one evaluation. The final one's schedules.json must stay under
+ * RG_MAX_POLICY_BYTES, the limit evaluate --schedule reads (about 160 MB at this many episodes of
+ * builtin:takeoff); train refuses to write a larger one (RG_ELIMIT). */
 #define RG_TRAIN_MAX_EVAL_EPISODES 100000
 
 /* Tabular learning rules. */
