@@ -363,7 +363,7 @@ static int periodic_eval(rg_trainer *t, rg_eval_stats *st, char *err, size_t err
     int M = t->o.eval_episodes;
     rg_info *infos = malloc((size_t)M * sizeof *infos);
     if (!infos)
-        return RG_ENOMEM;
+        return fail(err, errlen, RG_ENOMEM, "out of memory");
     int rc = rg_evaluate_ex(t->pol, t->m, M, t->o.seed, t->o.threads, st, NULL, infos, NULL);
     rg_eval_point *e = rc ? NULL : realloc(t->evals, (t->nevals + 1) * sizeof *e);
     if (!rc && !e)
