@@ -1278,7 +1278,9 @@ static void train_and_evaluate_help_lists_every_option(void **state)
     const char *train_opts[] = {"--config", "--agent", "--episodes", "--seed", "--threads", "--out", "--eval-every",
                                 "--eval-episodes", "--set", "--resume", "--quiet", "--help", "--version",
                                 "policy.json", "progress.csv", "schedules.json", "summary.json", PROGRESS_HEADER,
-                                "Exit status"};
+                                "Exit status", "--overwrite", "linear agent:", "directions", "top", "step_size",
+                                "noise", "tabular agent:", "method", "envs", "alpha_end", "epsilon_end",
+                                "decay_fraction", "gamma", "bins", "1 to directions"};
     const char *eval_opts[] = {"--policy", "--schedule", "--baseline", "--config", "--episodes", "--seed",
                                "--threads", "--json", "--trajectory-out", "--help", "--version", "Exit status"};
     const char *help[] = {"--help", NULL}, *version[] = {"--version", NULL};
