@@ -30,9 +30,23 @@ rg_cmocka(test_train_tool SOURCES test_train_tool.c TESTS
   evaluate_bad_policy_files_exit_2_with_one_line_naming_file_and_key
   train_usage_errors_exit_2_without_output
   train_too_small_budget_names_the_minimum
+  train_huge_forces_are_written_whole_and_resumed
+  train_huge_failure_penalties_are_written_whole_and_resumed
+  train_refuses_a_directory_in_use_by_another_process
+  train_refuses_a_directory_holding_another_run_unless_overwrite
+  train_does_not_write_through_links_in_its_run_directory
   evaluate_usage_errors_exit_2_without_output
   train_and_evaluate_help_lists_every_option
 )
 target_include_directories(test_train_tool PRIVATE ${PROJECT_SOURCE_DIR}/agents)
 # The tests run the tools themselves.
 add_dependencies(test_train_tool train evaluate)
+
+# What train learns, pinned by hashes computed before the trainer redesign.
+rg_cmocka(test_train_pinned SOURCES test_train_pinned.c TESTS
+  train_learns_the_pinned_weights_schedules_and_figures_linear
+  train_learns_the_pinned_table_schedules_and_figures_tabular_q
+  train_learns_the_pinned_table_schedules_and_figures_tabular_sarsa
+  train_learns_the_pinned_table_schedules_and_figures_tabular_mc
+)
+add_dependencies(test_train_pinned train)

@@ -321,8 +321,8 @@ def plot_train(run_dir, out_dir, dpi=100, window=None, prefix=None):
     ax.set_title(f"Learning curve: {_stem(run_dir)}")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small", loc="best")
-    eps = next((cols[c] for c in ("epsilon", "epsilon_or_iteration") if isinstance(cols.get(c), np.ndarray)), None)
-    if eps is not None and np.nanmax(eps) <= 1.0 and np.nanmin(eps) >= 0.0:
+    eps = cols.get("epsilon")  # the tabular agent's column (the linear agent's is "iteration")
+    if isinstance(eps, np.ndarray) and np.nanmax(eps) <= 1.0 and np.nanmin(eps) >= 0.0:
         tw = ax.twinx()
         tw.plot(x, eps, "-", lw=1, color="C1", alpha=0.7)
         tw.set_ylabel("epsilon", color="C1")

@@ -48,7 +48,7 @@ def write_train(d, n=300, extra=True):
     rng = np.random.default_rng(0)
     with open(os.path.join(d, "progress.csv"), "w") as f:
         # Columns by name, in another order, with an extra one.
-        f.write("episode,bound,return,success,max_altitude,epsilon_or_iteration" + (",wall_time\n" if extra else "\n"))
+        f.write("episode,bound,return,success,max_altitude,epsilon" + (",wall_time\n" if extra else "\n"))
         for k in range(n):
             bound = rng.uniform(300, 900)
             ok = rng.random() < k / n
