@@ -25,12 +25,13 @@ int rg_evaluate(const rg_policy *p, const rg_model *m, int episodes, uint64_t se
 
 void rg_eval_stats_of(const rg_info *infos, int n, rg_eval_stats *out)
 {
-    double sum = 0, alt = 0, bound = 0, var = 0;
+    double sum = 0, alt = 0, bound = 0, ceiling = 0, var = 0;
     int ok = 0;
     for (int j = 0; j < n; j++) {
         sum += infos[j].episode_return;
         alt += infos[j].max_altitude;
         bound += infos[j].bound;
+        ceiling += infos[j].ceiling;
         ok += infos[j].failure == RG_FAILURE_NONE;
     }
     double mean = n > 0 ? sum / n : 0.0;
@@ -42,7 +43,21 @@ void rg_eval_stats_of(const rg_info *infos, int n, rg_eval_stats *out)
     out->mean_max_altitude = n > 0 ? alt / n : 0.0;
     out->success_rate = n > 0 ? (double)ok / n : 0.0;
     out->mean_bound = n > 0 ? bound / n : 0.0;
+    out->mean_ceiling = n > 0 ? ceiling / n : 0.0;
     out->bound_fraction = bound > 0 ? sum / bound : 0.0;
+}
+
+static const char *const stats_names[RG_EVAL_STATS_COUNT] = {
+    "episodes", "mean_return", "std_return", "mean_max_altitude", "success_rate", "mean_bound", "mean_ceiling",
+    "bound_fraction"};
+
+const char *rg_eval_stats_name(int i) { return i >= 0 && i < RG_EVAL_STATS_COUNT ? stats_names[i] : NULL; }
+
+double rg_eval_stats_value(const rg_eval_stats *s, int i)
+{
+    const double v[RG_EVAL_STATS_COUNT] = {s->episodes,    s->mean_return,  s->std_return,   s->mean_max_altitude,
+                                           s->success_rate, s->mean_bound, s->mean_ceiling, s->bound_fraction};
+    return i >= 0 && i < RG_EVAL_STATS_COUNT ? v[i] : 0.0;
 }
 
 int rg_evaluate_ex(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads, rg_eval_stats *out,

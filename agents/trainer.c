@@ -347,13 +347,8 @@ int rg_trainer_lock(rg_trainer *t, const char *dir, char *err, size_t errlen)
 static cJSON *stats_json(const rg_eval_stats *s)
 {
     cJSON *o = cJSON_CreateObject();
-    rg_jadd_num(o, "episodes", s->episodes);
-    rg_jadd_num(o, "mean_return", s->mean_return);
-    rg_jadd_num(o, "std_return", s->std_return);
-    rg_jadd_num(o, "mean_max_altitude", s->mean_max_altitude);
-    rg_jadd_num(o, "success_rate", s->success_rate);
-    rg_jadd_num(o, "mean_bound", s->mean_bound);
-    rg_jadd_num(o, "bound_fraction", s->bound_fraction);
+    for (int i = 0; i < RG_EVAL_STATS_COUNT; i++)
+        rg_jadd_num(o, rg_eval_stats_name(i), rg_eval_stats_value(s, i));
     return o;
 }
 

@@ -35,8 +35,9 @@ static void usage(FILE *f)
             "  --seed S             evaluation seed (default 0): episode j resets with rg_eval_seed(S, j), whose\n"
             "                       top bit is set, while training seeds always have it clear: they never overlap\n"
             "  --threads T          threads stepping environments (default 1); results do not depend on it\n"
-            "  --json               print {\"episodes\", \"mean_return\", \"std_return\", \"success_rate\", \"mean_bound\",\n"
-            "                       \"bound_fraction\", \"mean_max_altitude\"} of the evaluated policy\n"
+            "  --json               print {\"episodes\", \"mean_return\", \"std_return\", \"mean_max_altitude\",\n"
+            "                       \"success_rate\", \"mean_bound\", \"mean_ceiling\", \"bound_fraction\"} of the\n"
+            "                       evaluated policy (the ceiling: what no policy's return exceeds)\n"
             "  --trajectory-out F   write the first episode in simulate's CSV format (gzipped if F ends in .gz)\n"
             VIDEO_USAGE
             "  --mpi                shard the episodes over the ranks of mpirun -n P (a build with -DRG_MPI=ON);\n"
@@ -107,14 +108,10 @@ static void print_header(int episodes, uint64_t seed)
 
 static void print_json(const rg_eval_stats *s)
 {
-    const char *keys[] = {"mean_return", "std_return", "success_rate", "mean_bound", "bound_fraction",
-                          "mean_max_altitude"};
-    const double vals[] = {s->mean_return, s->std_return, s->success_rate, s->mean_bound, s->bound_fraction,
-                           s->mean_max_altitude};
     printf("{\"episodes\": %d", s->episodes);
-    for (size_t i = 0; i < sizeof vals / sizeof vals[0]; i++) {
-        printf(", \"%s\": ", keys[i]);
-        cli_json_number(vals[i]);
+    for (int i = 1; i < RG_EVAL_STATS_COUNT; i++) { // 0 is the episodes, an integer
+        printf(", \"%s\": ", rg_eval_stats_name(i));
+        cli_json_number(rg_eval_stats_value(s, i));
     }
     printf("}\n");
 }

@@ -157,9 +157,9 @@ static void assert_stats_equal(const rg_eval_stats *a, const rg_eval_stats *b)
 {
     assert_int_equal(a->episodes, b->episodes);
     const double x[] = {a->mean_return, a->std_return, a->mean_max_altitude, a->success_rate, a->mean_bound,
-                        a->bound_fraction};
+                        a->mean_ceiling, a->bound_fraction};
     const double y[] = {b->mean_return, b->std_return, b->mean_max_altitude, b->success_rate, b->mean_bound,
-                        b->bound_fraction};
+                        b->mean_ceiling, b->bound_fraction};
     assert_memory_equal(x, y, sizeof x);
 }
 

@@ -117,11 +117,11 @@ static void check_pin(const pin *p)
 }
 
 static const pin PINS[] = {
-    {"linear", NULL, 0xc2023b492199418eULL, 0x0c78e9494d18a53bULL, 0x317b903b3fe93020ULL, 0x2e68dd87e53fdaf0ULL},
-    {"tabular", NULL, 0x7feb6d0263f13f1cULL, 0xe98b190c5512d154ULL, 0xc7573aa8c1f865aaULL, 0x476ce01be43c85aaULL},
-    {"tabular", "--set=method=sarsa", 0x30666b25b2b8ddcbULL, 0xf48d9cc374a454d7ULL, 0x8191301973496958ULL,
+    {"linear", NULL, 0xc2023b492199418eULL, 0x0c78e9494d18a53bULL, 0x167212be071933bbULL, 0x2e68dd87e53fdaf0ULL},
+    {"tabular", NULL, 0x7feb6d0263f13f1cULL, 0xe98b190c5512d154ULL, 0xbc7013171f544487ULL, 0x476ce01be43c85aaULL},
+    {"tabular", "--set=method=sarsa", 0x30666b25b2b8ddcbULL, 0xf48d9cc374a454d7ULL, 0x5d167e97eb0cab69ULL,
      0x16dcd6dcfe49e050ULL},
-    {"tabular", "--set=method=mc", 0x7bb07205e4522884ULL, 0xda95c7bc4ba3d659ULL, 0xd00bfa863ee2529fULL,
+    {"tabular", "--set=method=mc", 0x7bb07205e4522884ULL, 0xda95c7bc4ba3d659ULL, 0x56a57f2b55dcc4b8ULL,
      0xd2ff265db765b0c9ULL},
 };
 

@@ -379,7 +379,7 @@ static void train_outputs_have_the_documented_format(void **state)
                                       "baselines", "evaluations", "episodes_budget", "episodes_used", "iterations",
                                       "environment_steps", NULL};
     static const char *const stats[] = {"episodes",    "mean_return",  "std_return",     "mean_max_altitude",
-                                        "success_rate", "mean_bound", "bound_fraction", NULL};
+                                        "success_rate", "mean_bound", "mean_ceiling", "bound_fraction", NULL};
     static const char *const bases[] = {"idle",       "random",     "pd",         "situation1", "situation2",
                                         "situation3", "situation4", "bound",      NULL};
     static const char *const bound[] = {"mean_return", "bound_fraction", NULL};
@@ -587,8 +587,8 @@ static void evaluate_json_prints_the_documented_keys(void **state)
     snprintf(dir, sizeof dir, "%s/run", tmp);
     train(tmp, dir, "linear", "1000", "0", "2", "1", NULL, NULL);
     snprintf(path, sizeof path, "%s/policy.json", dir);
-    static const char *const keys[] = {"episodes",   "mean_return",    "std_return",        "success_rate",
-                                       "mean_bound", "bound_fraction", "mean_max_altitude", NULL};
+    static const char *const keys[] = {"episodes",     "mean_return", "std_return",   "mean_max_altitude",
+                                       "success_rate", "mean_bound",  "mean_ceiling", "bound_fraction", NULL};
     const char *a1[] = {"--policy", path, "--episodes", "300", "--seed", "77", "--json", NULL};
     const char *a2[] = {"--policy", path, "--episodes", "300", "--seed", "77", "--json", "--threads", "2", NULL};
     tu_result r1 = tool_ok(EVALUATE, tmp, a1), r2 = tool_ok(EVALUATE, tmp, a2);
@@ -609,6 +609,7 @@ static void evaluate_json_prints_the_documented_keys(void **state)
     assert_true(jnum(j, "std_return") == s.std_return);
     assert_true(jnum(j, "success_rate") == s.success_rate);
     assert_true(jnum(j, "mean_bound") == s.mean_bound);
+    assert_true(jnum(j, "mean_ceiling") == s.mean_ceiling && s.mean_ceiling >= s.mean_return);
     assert_true(jnum(j, "bound_fraction") == s.bound_fraction);
     assert_true(jnum(j, "mean_max_altitude") == s.mean_max_altitude);
     rg_policy_free(p);

@@ -78,9 +78,21 @@ typedef struct rg_eval_stats {
     double std_return;        // m (population standard deviation)
     double mean_max_altitude; // m
     double success_rate;      // fraction of episodes not terminated by a failure
-    double mean_bound;        // m, mean of 1/2 (F/m - g) T^2
+    double mean_bound;        // m, mean of 1/2 (F/m - g) T^2: the vertical-flight reference
+    double mean_ceiling;      // m, mean of the episodes' ceilings (rg_altitude_ceiling): no return exceeds it
     double bound_fraction;    // mean_return / mean_bound
 } rg_eval_stats;
+
+/* The statistics as named values, in the order of every JSON file and output that holds them
+ * (summary.json, evaluate --json, Python's evaluate): RG_EVAL_STATS_COUNT of them. */
+#define RG_EVAL_STATS_COUNT 8
+
+/* Returns the name of statistic i ("episodes", "mean_return", ...), or NULL outside
+ * [0, RG_EVAL_STATS_COUNT); static. */
+RG_API const char *rg_eval_stats_name(int i);
+
+/* Returns the value of statistic i of s (episodes as a double), or 0 outside the range. */
+RG_API double rg_eval_stats_value(const rg_eval_stats *s, int i);
 
 /* Returns the reset seed of evaluation episode j for seed: evaluation seeds have the top bit set,
  * training seeds never do, so the two sets never overlap. */

@@ -12,8 +12,8 @@ from ._model import Model, _path_bytes, as_model
 __all__ = ["Policy", "load_policy", "baseline_policy", "evaluate", "eval_seed", "save_linear_policy"]
 
 # The keys of evaluate's result: those of the evaluate tool's --json output.
-EVAL_KEYS = ("episodes", "mean_return", "std_return", "success_rate", "mean_bound", "bound_fraction",
-             "mean_max_altitude")
+EVAL_KEYS = ("episodes", "mean_return", "std_return", "mean_max_altitude", "success_rate", "mean_bound",
+             "mean_ceiling", "bound_fraction")
 
 _MAX_EPISODES = 1_000_000  # rg_evaluate's limit (RG_MAX_EVAL_EPISODES)
 

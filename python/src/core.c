@@ -1036,9 +1036,14 @@ static PyObject *mod_evaluate(PyObject *mod, PyObject *args)
     int rc;
     Py_BEGIN_ALLOW_THREADS rc = rg_evaluate(p->p, m, episodes, seed, threads, &st, rets);
     Py_END_ALLOW_THREADS if (rc) return fail(rc, NULL, "rg_evaluate", rc == RG_EMISMATCH ? E_arg : NULL);
-    return Py_BuildValue("{s:i,s:d,s:d,s:d,s:d,s:d,s:d}", "episodes", st.episodes, "mean_return", st.mean_return,
-                         "std_return", st.std_return, "success_rate", st.success_rate, "mean_bound", st.mean_bound,
-                         "bound_fraction", st.bound_fraction, "mean_max_altitude", st.mean_max_altitude);
+    PyObject *d = PyDict_New();
+    for (int i = 0; d && i < RG_EVAL_STATS_COUNT; i++) {
+        PyObject *v = i == 0 ? PyLong_FromLong(st.episodes) : PyFloat_FromDouble(rg_eval_stats_value(&st, i));
+        if (!v || PyDict_SetItemString(d, rg_eval_stats_name(i), v) < 0)
+            Py_CLEAR(d);
+        Py_XDECREF(v);
+    }
+    return d;
 }
 
 static PyObject *mod_eval_seed(PyObject *mod, PyObject *args)
