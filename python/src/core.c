@@ -428,22 +428,30 @@ static PyArrayObject *frame_array(int width, int height)
     return (PyArrayObject *)PyArray_SimpleNew(3, d3, NPY_UINT8);
 }
 
+/* Draws frame f (filled with rc == 0 by rg_frame_of_env or rg_frame_of_vec) into a new array. */
+static PyObject *render_frame(int rc, const rg_frame *f, int width, int height)
+{
+    if (rc)
+        return fail(rc, NULL, "render", NULL);
+    PyArrayObject *a = frame_array(width, height);
+    if (!a)
+        return NULL;
+    char err[RG_ERRLEN] = "";
+    if ((rc = rg_render_frame(f, PyArray_DATA(a), width, height, err, sizeof err))) {
+        Py_DECREF(a);
+        return fail(rc, err, "rg_render_frame", NULL);
+    }
+    return (PyObject *)a;
+}
+
 /* render(width, height) -> (height, width, 3) uint8 frame of the current state. */
 static PyObject *Env_render(EnvObject *self, PyObject *args)
 {
     int width, height;
     if (!PyArg_ParseTuple(args, "ii", &width, &height) || env_open(self))
         return NULL;
-    PyArrayObject *a = frame_array(width, height);
-    if (!a)
-        return NULL;
-    char err[RG_ERRLEN] = "";
-    int rc = rg_render_env(self->env, PyArray_DATA(a), width, height, err, sizeof err);
-    if (rc) {
-        Py_DECREF(a);
-        return fail(rc, err, "rg_render_env", NULL);
-    }
-    return (PyObject *)a;
+    rg_frame f;
+    return render_frame(rg_frame_of_env(self->env, &f), &f, width, height);
 }
 #endif
 
@@ -798,16 +806,8 @@ static PyObject *Vec_render(VecObject *self, PyObject *args)
         return NULL;
     if (i < 0 || i >= self->n)
         return PyErr_Format(E_arg, "render: environment %d of %d does not exist", i, self->n);
-    PyArrayObject *a = frame_array(width, height);
-    if (!a)
-        return NULL;
-    char err[RG_ERRLEN] = "";
-    int rc = rg_render_vec(self->v, i, PyArray_DATA(a), width, height, err, sizeof err);
-    if (rc) {
-        Py_DECREF(a);
-        return fail(rc, err, "rg_render_vec", NULL);
-    }
-    return (PyObject *)a;
+    rg_frame f;
+    return render_frame(rg_frame_of_vec(self->v, i, &f), &f, width, height);
 }
 #endif
 
