@@ -8,6 +8,7 @@ build=${1:-build}
 [ -x "$build/bin/bench" ] || { cmake -S . -B "$build" >/dev/null && cmake --build "$build" -j"$(nproc)" >/dev/null; }
 bin=$build/bin
 py=/usr/bin/python3
+[ -x "$py" ] || py=$(command -v python3)
 median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 json() { $py -c "import json,sys; print(json.load(sys.stdin)['$1'])"; }
 
@@ -92,9 +93,13 @@ for t in 1 2; do
 done
 
 echo
-echo "### Python against C, one run (python/bench_python.py)"
+echo "### Python against Gymnasium's CartPole, one run (bench/python_bench.py)"
 echo
-ROCKETGYM_LIBRARY=$build/lib/librocketgym.so $py python/bench_python.py 2>&1 | sed 's/^/    /'
+# The package as a user gets it: pip-installed into a virtual environment (RG_VENV to reuse one).
+venv=$(realpath -m "${RG_VENV:-$build/venv}")
+root=$PWD
+[ -x "$venv/bin/python" ] || { $py -m venv "$venv" && "$venv/bin/pip" install -q . "gymnasium==1.3.0"; }
+(cd /tmp && "$venv/bin/python" "$root/bench/python_bench.py") 2>&1 | sed 's/^/    /'
 
 if [ -x "${RG_MPI_BIN:-}/train" ]; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
