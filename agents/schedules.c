@@ -49,6 +49,17 @@ cJSON *rg_schedules_to_json(const rg_model *m, int n, const rg_schedule *s, cons
     return doc;
 }
 
+double rg_schedules_max_bytes(const rg_model *m, int n)
+{
+    // Formatted by cJSON_Print: a segment is {"t": 17 digits, "engines": ["NAME", ...]} indented
+    // by tabs, an episode its five fields and 17-digit numbers, the document the config twice over.
+    double segment = 96;
+    for (int i = 0; i < rg_model_engine_count(m); i++)
+        segment += (double)strlen(rg_model_engine_name(m, i)) + 8;
+    double episode = 512 + segment * rg_model_max_steps(m);
+    return 4096 + 2.0 * (double)strlen(rg_model_source(m)) + episode * n;
+}
+
 static int parse_seed(const rg_jctx *ctx, const cJSON *e, const char *path, uint64_t *out)
 {
     char sub[256];

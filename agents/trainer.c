@@ -142,6 +142,21 @@ int rg_train_validate(const rg_train_opts *o, const rg_model *m, const char *fil
         return file ? rg_jfail(&ctx, RG_EINVAL, rg_jpath(path, sizeof path, prefix, "episodes"), "%s", msg)
                     : fail(err, errlen, RG_EINVAL, msg);
     }
+    // What train writes, evaluate --schedule must read back: refuse up front a final evaluation
+    // whose schedules.json could pass the readers' limit.
+    if (rg_schedules_max_bytes(m, o->eval_episodes) > RG_MAX_POLICY_BYTES) {
+        int most = (int)((double)o->eval_episodes * RG_MAX_POLICY_BYTES / rg_schedules_max_bytes(m, o->eval_episodes));
+        while (most > 1 && rg_schedules_max_bytes(m, most) > RG_MAX_POLICY_BYTES)
+            most--;
+        char msg[RG_ERRLEN];
+        snprintf(msg, sizeof msg,
+                 "%s %d could write a schedules.json of up to %.0f bytes (%d steps an episode at most), over the %u "
+                 "bytes evaluate --schedule reads: at most %d for this config",
+                 file ? "eval_episodes" : "--eval-episodes", o->eval_episodes,
+                 rg_schedules_max_bytes(m, o->eval_episodes), (int)rg_model_max_steps(m), RG_MAX_POLICY_BYTES, most);
+        return file ? rg_jfail(&ctx, RG_ELIMIT, rg_jpath(path, sizeof path, prefix, "eval_episodes"), "%s", msg)
+                    : fail(err, errlen, RG_ELIMIT, msg);
+    }
     return RG_OK;
 }
 

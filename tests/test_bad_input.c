@@ -212,6 +212,8 @@ static const bad_case bad_cases[] = {
     {"train", "--set method=q " TRAIN, NULL, 2, "train: --set: unknown hyperparameter 'method' (the linear agent has directions, top, step_size, noise)", "{D}/run"},
     // schedules.json of the final evaluation must stay readable by evaluate --schedule
     {"train", "--eval-episodes 170000 " TRAIN, NULL, 2, "train: --eval-episodes: 170000 is out of range", "{D}/run"},
+    // Within the flag's range, but its schedules.json could pass what evaluate --schedule reads.
+    {"train", "--episodes 2000000 --eval-episodes 20000 --quiet --out {D}/run", NULL, 2, "train: --eval-episodes 20000 could write a schedules.json of up to * bytes (110 steps an episode at most), over the 268435456 bytes evaluate --schedule reads: at most 16090 for this config", "{D}/run"},
     {"train", "--bogus " TRAIN, NULL, 2, "train: unknown option '--bogus'", "{D}/run"},
     {"train", "--quiet --out {D}/run --episodes", NULL, 2, "train: *option '--episodes'", "{D}/run"},
     {"train", TRAIN " stray", NULL, 2, "train: unexpected argument 'stray'", "{D}/run"},
