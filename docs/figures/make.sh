@@ -3,7 +3,9 @@
 #   linear.gif    the linear policy learned by a short train run, on evaluation episode 0 (seed 0)
 #   idle.gif      the idle baseline (never fires the thrusters) on the same episode
 #   pd-hard.gif   the PD law on the hard task (random roll, cold-gas budgets shown)
-# Usage: docs/figures/make.sh [BUILD_DIR [OUT_DIR]]   (default build, docs/figures; builds if needed)
+#   and, given PYTHON (an interpreter with rocketgym and matplotlib pip-installed), the plots of
+#   docs/figures/plots.sh: learning curves, the paper's situations, the sensitivity study
+# Usage: docs/figures/make.sh [BUILD_DIR [OUT_DIR [PYTHON]]]   (default build, docs/figures; builds if needed)
 # Every picture is a function of the tools' flags: running it twice gives the same bytes.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -21,3 +23,6 @@ trap 'rm -rf "$tmp"' EXIT
 "$bin/evaluate" --baseline idle --config builtin:takeoff --episodes 100 --video "$out/idle.gif" --video-size $size >/dev/null
 "$bin/evaluate" --baseline pd --config builtin:takeoff-hard --episodes 100 --video "$out/pd-hard.gif" --video-size $size >/dev/null
 ls -l "$out"/*.gif >&2
+if [ -n "${3:-}" ]; then
+  docs/figures/plots.sh "$3" "$build" "$out"
+fi
