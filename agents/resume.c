@@ -8,9 +8,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "jsonutil.h"
 #include "policy_io.h"
+#include "rundir.h"
 #include "rocketgym/error.h"
 #include "rocketgym/vec.h"
 #include "trainer_internal.h"
@@ -190,8 +193,18 @@ int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err,
         return RG_EINVAL;
     }
     rg_jctx ctx = {path, err, errlen};
+    // The directory's owner first: nothing is read, or cut back, while another process runs there.
+    // Every run train makes has its lock file from the start; a directory without one (copied, or
+    // made by hand) gets it when the run starts (rg_trainer_run), and none is made here, so a
+    // refused resume leaves the directory as it was.
+    char lock_path[4096];
+    struct stat sb;
+    int lock = -1;
+    if (snprintf(lock_path, sizeof lock_path, "%s/" RG_RUNDIR_LOCK, dir) < (int)sizeof lock_path &&
+        lstat(lock_path, &sb) == 0 && (lock = rg_rundir_lock(dir, err, errlen)) < 0)
+        return lock;
     if ((rc = rg_policy_read_json(path, &root, err, errlen)))
-        return rc;
+        goto fail;
     const cJSON *st = cJSON_GetObjectItemCaseSensitive(root, "trainer");
     if (!cJSON_IsObject(st)) { // a policy file's own faults first, then the missing state
         rg_policy *p = NULL;
@@ -210,6 +223,8 @@ int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err,
     }
     t->owned = model;
     t->m = model;
+    t->lock_fd = lock; // the trainer holds it from here
+    lock = -1;
     if ((rc = rg_policy_from_json(&ctx, root, model, &t->pol)) || (rc = read_opts(&ctx, st, t->m, threads, &t->o)))
         goto fail;
     t->agent = rg_agent_of(t->o.agent);
@@ -236,6 +251,8 @@ int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err,
     *out = t;
     return RG_OK;
 fail:
+    if (lock >= 0)
+        close(lock);
     cJSON_Delete(root);
     rg_trainer_free(t);
     return rc;
