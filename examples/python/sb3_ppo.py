@@ -53,15 +53,20 @@ def main():
     ap.add_argument("--episodes", type=int, default=1000, help="held-out evaluation episodes")
     ap.add_argument("--config", default="builtin:takeoff", help="the task (a config path or builtin:NAME)")
     ap.add_argument("--compare", metavar="POLICY", help="a rocketgym policy file to evaluate on the same seeds")
+    ap.add_argument("--torch-threads", type=int, default=1, help="torch's intra-op threads (default 1)")
     args = ap.parse_args()
+    import torch
+
+    torch.set_num_threads(args.torch_threads)
 
     venv = make_vec_env("RocketTakeoff-v0", n_envs=args.envs, seed=args.seed, env_kwargs={"config": args.config, "render_mode": None})
     model = PPO("MlpPolicy", venv, seed=args.seed, device="cpu", verbose=0)
-    t = time.perf_counter()
+    t, cpu = time.perf_counter(), time.process_time()
     model.learn(total_timesteps=args.timesteps)
-    train_s = time.perf_counter() - t
+    train_s, train_cpu = time.perf_counter() - t, time.process_time() - cpu
     fraction, mean_return = held_out(model, args.config, args.seed, args.episodes)
     result = {"agent": "sb3-ppo", "timesteps": args.timesteps, "train_seconds": round(train_s, 1),
+              "train_cpu_seconds": round(train_cpu, 1),
               "bound_fraction": fraction, "mean_return": mean_return, "episodes": args.episodes, "seed": args.seed,
               "config": args.config, "gymnasium": gymnasium.__version__}
     if args.compare:
