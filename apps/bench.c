@@ -1,5 +1,6 @@
 /* bench: steps per second of one environment and of the vector API. */
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,7 +14,8 @@ static const char *const TOOL = "bench";
 static void usage(FILE *f)
 {
     fprintf(f,
-            "Usage: bench [--config FILE] [--envs N] [--threads T] [--steps S] [--seed S] [--json]\n"
+            "Usage: bench [--config FILE] [--envs N] [--threads T] [--steps S] [--seed S] [--vec-only]\n"
+            "             [--reference] [--checksum] [--json]\n"
             "Measure environment steps per second: one environment through rg_env_step, then N\n"
             "environments through rg_vec_step on T threads (autoreset on), under uniformly random\n"
             "actions drawn before timing.\n\n"
@@ -22,7 +24,12 @@ static void usage(FILE *f)
             "  --threads T     worker threads of the vector, the caller included (default 1)\n"
             "  --steps S       environment steps to time, in total over the vector (default 20000000)\n"
             "  --seed S        reset seed (default 1)\n"
+            "  --vec-only      time the vector only (for instruction counts: two runs that differ in --steps)\n"
+            "  --reference     also time a naive scalar RK4 loop of the same model (one environment at a\n"
+            "                  time through rg_integrate), in the same run, and print the vector's ratio\n"
+            "  --checksum      print an FNV-1a hash of every observation, reward and flag the vector wrote\n"
             "  --json          print {\"steps_per_second\", \"envs\", \"threads\", \"single_steps_per_second\", \"steps\"}\n"
+            "                  (and \"reference_steps_per_second\", \"ratio\", \"checksum\" when asked)\n"
             "  --help, --version\n"
             "Exit status: 0 success, 1 internal failure, 2 bad input or usage.\n");
 }
@@ -34,17 +41,90 @@ static double now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* FNV-1a over n bytes, continuing from h. */
+static uint64_t fnv(uint64_t h, const void *data, size_t n)
+{
+    const unsigned char *c = data;
+    for (size_t k = 0; k < n; k++)
+        h = (h ^ c[k]) * 1099511628211u;
+    return h;
+}
+
+/* The naive reference: one environment at a time, rg_integrate's scalar RK4 with the wrench
+ * recomputed from the engines every step, the pad, the reward, the tilt and crash checks and the
+ * observation, as a straightforward simulator would write them. An ended episode restarts from its
+ * initial state (no new draw). Returns the steps flown. */
+typedef struct ref_env {
+    rg_params p;
+    double s[RG_NSTATE];
+    double cos_limit;
+    int lifted, steps, horizon;
+} ref_env;
+
+static void ref_start(ref_env *e, int ground, double dt)
+{
+    memcpy(e->s, e->p.initial, sizeof e->s);
+    e->lifted = !ground || e->s[RG_X] > 0;
+    e->steps = 0;
+    long hs = lround(e->p.duration / dt);
+    e->horizon = (int)(hs < 1 ? 1 : hs);
+    e->cos_limit = cos(e->p.tilt_limit);
+}
+
+static double ref_step(const rg_model *m, ref_env *e, int32_t action, double dt, int ground, float *o)
+{
+    uint32_t mask = e->p.always_on;
+    for (int k = 0; k < rg_action_bits(m); k++)
+        if ((action >> k) & 1)
+            mask |= 1u << rg_action_engine(m, k);
+    double F[3], M[3], prev[RG_NSTATE];
+    rg_wrench(&e->p, mask, F, M);
+    memcpy(prev, e->s, sizeof prev);
+    rg_integrate(&e->p, RG_RK4, F, M, dt, e->s);
+    int crash = 0;
+    if (ground) {
+        if (e->lifted)
+            crash = e->s[RG_X] <= 0.0;
+        else if (e->s[RG_X] > 0.0)
+            e->lifted = 1;
+        else {
+            e->s[RG_X] = 0.0;
+            e->s[RG_Y] = prev[RG_Y];
+            e->s[RG_Z] = prev[RG_Z];
+            e->s[RG_VX] = e->s[RG_VX] > 0.0 ? e->s[RG_VX] : 0.0;
+            e->s[RG_VY] = e->s[RG_VZ] = 0.0;
+        }
+    }
+    double R[3][3], pqr[3];
+    rg_rotation(e->s[RG_PSI], e->s[RG_THETA], e->s[RG_PHI], R);
+    rg_body_rates(e->s, pqr);
+    for (int j = 0; j < RG_NSTATE; j++)
+        o[j] = (float)e->s[j];
+    o[12] = (float)(1.0 - (double)++e->steps / e->horizon);
+    o[13] = (float)R[0][1];
+    o[14] = (float)R[0][2];
+    for (int k = 0; k < 3; k++)
+        o[15 + k] = (float)pqr[k];
+    double r = e->s[RG_X] - prev[RG_X];
+    if (crash || R[0][0] < e->cos_limit || e->steps >= e->horizon)
+        ref_start(e, ground, dt);
+    return r;
+}
+
+static double now_since(double t0) { return now() - t0; }
+
 int main(int argc, char **argv)
 {
     static const struct option opts[] = {{"config", required_argument, 0, 'c'}, {"envs", required_argument, 0, 'n'},
                                          {"threads", required_argument, 0, 't'}, {"steps", required_argument, 0, 's'},
                                          {"seed", required_argument, 0, 'S'},    {"json", no_argument, 0, 'j'},
-                                         {"help", no_argument, 0, 'h'},          {"version", no_argument, 0, 'V'},
-                                         {0, 0, 0, 0}};
+                                         {"vec-only", no_argument, 0, 'v'},      {"reference", no_argument, 0, 'r'},
+                                         {"checksum", no_argument, 0, 'k'},      {"help", no_argument, 0, 'h'},
+                                         {"version", no_argument, 0, 'V'},       {0, 0, 0, 0}};
     const char *config = NULL;
     long envs = 1024, threads = 1, steps = 20000000;
     uint64_t seed = 1;
-    int json = 0, c;
+    int json = 0, vec_only = 0, reference = 0, checksum = 0, c;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
         switch (c) {
@@ -66,6 +146,9 @@ int main(int argc, char **argv)
                 return cli_usage_error(TOOL);
             break;
         case 'j': json = 1; break;
+        case 'v': vec_only = 1; break;
+        case 'r': reference = 1; break;
+        case 'k': checksum = 1; break;
         case 'h': usage(stdout); return RG_EXIT_OK;
         case 'V': printf("bench (rocketgym) %s\n", rg_version()); return RG_EXIT_OK;
         default: return cli_bad_option(TOOL, argv);
@@ -76,6 +159,11 @@ int main(int argc, char **argv)
     rg_model *m = cli_model(TOOL, config, "takeoff");
     if (!m)
         return RG_EXIT_USAGE;
+    if (reference && (rg_model_integrator(m) != RG_RK4 || rg_model_substeps(m) != 1 || rg_obs_size(m) != 18)) {
+        cli_error(TOOL, "--reference needs a config with rk4, one substep and no thruster budgets");
+        rg_model_free(m);
+        return RG_EXIT_USAGE;
+    }
     int status = RG_EXIT_FAIL, n = (int)envs, no = rg_obs_size(m);
     char err[RG_ERRLEN];
     rg_env *env = NULL;
@@ -86,7 +174,8 @@ int main(int argc, char **argv)
     float *rew = malloc((size_t)n * sizeof *rew);
     uint8_t *te = malloc((size_t)n), *tr = malloc((size_t)n);
     int32_t *act = malloc((size_t)n * sizeof *act);
-    if (!table || !obs || !rew || !te || !tr || !act) {
+    ref_env *ref = reference ? malloc((size_t)n * sizeof *ref) : NULL;
+    if (!table || !obs || !rew || !te || !tr || !act || (reference && !ref)) {
         cli_error(TOOL, "out of memory");
         goto done;
     }
@@ -94,21 +183,23 @@ int main(int argc, char **argv)
     rg_rng_seed(&rng, seed ^ 0xbe5c);
     for (int k = 0; k < NA; k++)
         table[k] = (int32_t)rg_rng_below(&rng, (uint64_t)rg_action_count(m));
-    // One environment.
-    if (rg_env_create(m, &env, err, sizeof err)) {
-        cli_error(TOOL, "%s", err);
-        goto done;
+    double single = 0;
+    if (!vec_only) { // One environment.
+        if (rg_env_create(m, &env, err, sizeof err)) {
+            cli_error(TOOL, "%s", err);
+            goto done;
+        }
+        long single_steps = steps / 4 > 0 ? steps / 4 : 1;
+        rg_env_reset(env, seed, obs, NULL);
+        double t0 = now();
+        for (long k = 0; k < single_steps; k++) {
+            uint8_t a, b;
+            rg_env_step(env, table[k & (NA - 1)], obs, rew, &a, &b, NULL);
+            if (a || b)
+                rg_env_reset_next(env, obs, NULL);
+        }
+        single = (double)single_steps / now_since(t0);
     }
-    long single_steps = steps / 4 > 0 ? steps / 4 : 1;
-    rg_env_reset(env, seed, obs, NULL);
-    double t0 = now();
-    for (long k = 0; k < single_steps; k++) {
-        uint8_t a, b;
-        rg_env_step(env, table[k & (NA - 1)], obs, rew, &a, &b, NULL);
-        if (a || b)
-            rg_env_reset_next(env, obs, NULL);
-    }
-    double single = (double)single_steps / (now() - t0);
     // The vector API.
     if (rg_vec_create(m, n, (int)threads, &v, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
@@ -118,19 +209,60 @@ int main(int argc, char **argv)
     long iters = steps / n > 0 ? steps / n : 1;
     for (int i = 0; i < n; i++)
         act[i] = table[i & (NA - 1)];
-    t0 = now();
+    uint64_t hash = 1469598103934665603u;
+    double t0 = now();
     for (long k = 0; k < iters; k++) {
         act[k % n] = table[k & (NA - 1)];
         rg_vec_step(v, act, obs, rew, te, tr);
+        if (checksum) {
+            hash = fnv(hash, obs, (size_t)n * (size_t)no * sizeof *obs);
+            hash = fnv(hash, rew, (size_t)n * sizeof *rew);
+            hash = fnv(hash, te, (size_t)n);
+            hash = fnv(hash, tr, (size_t)n);
+        }
     }
-    double vec = (double)iters * (double)n / (now() - t0);
-    if (json)
+    double vec = (double)iters * (double)n / now_since(t0);
+    double refs = 0;
+    if (reference) { // The same environments and actions, one at a time, right after the vector.
+        double dt = rg_model_dt(m), sink = 0;
+        int ground = rg_model_ground(m);
+        for (int i = 0; i < n; i++) {
+            double st[RG_NSTATE];
+            rg_vec_state(v, i, st, &ref[i].p);
+            ref_start(&ref[i], ground, dt);
+        }
+        for (int i = 0; i < n; i++)
+            act[i] = table[i & (NA - 1)];
+        t0 = now();
+        for (long k = 0; k < iters; k++) {
+            act[k % n] = table[k & (NA - 1)];
+            for (int i = 0; i < n; i++)
+                sink += ref_step(m, &ref[i], act[i], dt, ground, obs + (size_t)i * (size_t)no);
+        }
+        refs = (double)iters * (double)n / now_since(t0);
+        if (sink != sink) // keeps the loop's results alive
+            fprintf(stderr, "bench: the reference returned NaN\n");
+    }
+    if (json) {
         printf("{\"steps_per_second\": %.0f, \"envs\": %d, \"threads\": %d, \"single_steps_per_second\": %.0f, "
-               "\"steps\": %ld}\n",
+               "\"steps\": %ld",
                vec, n, rg_vec_threads(v), single, iters * n);
-    else
-        printf("single environment: %.3g steps/s\nvector, %d envs, %d threads: %.3g steps/s (%.3g per thread)\n",
-               single, n, rg_vec_threads(v), vec, vec / rg_vec_threads(v));
+        if (reference)
+            printf(", \"reference_steps_per_second\": %.0f, \"ratio\": %.3f", refs, vec / refs);
+        if (checksum)
+            printf(", \"checksum\": \"%016llx\"", (unsigned long long)hash);
+        printf("}\n");
+    } else {
+        if (!vec_only)
+            printf("single environment: %.3g steps/s\n", single);
+        printf("vector, %d envs, %d threads: %.3g steps/s (%.3g per thread)\n", n, rg_vec_threads(v), vec,
+               vec / rg_vec_threads(v));
+        if (reference)
+            printf("naive scalar rk4 reference, one thread: %.3g steps/s (vector per thread / reference: %.2f)\n", refs,
+                   vec / rg_vec_threads(v) / refs);
+        if (checksum)
+            printf("checksum: %016llx\n", (unsigned long long)hash);
+    }
     status = RG_EXIT_OK;
 done:
     rg_vec_free(v);
@@ -141,6 +273,7 @@ done:
     free(te);
     free(tr);
     free(act);
+    free(ref);
     rg_model_free(m);
     return status;
 }

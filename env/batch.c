@@ -13,6 +13,7 @@
 #define CO_(k, i) AT(b->co, CO_N, k, i)
 #define FM_(k, i) AT(b->fm, 6, k, i)
 #define AUX_(k, i) AT(b->aux, AUX_N, k, i)
+#define TRIG_(k, i) AT(b->trig, RG_NTRIG, k, i)
 
 int rg_batch_init(rg_batch *b, const rg_model *m, int n)
 {
@@ -37,12 +38,15 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
     b->fail_mode = rg_model_failure(m, &b->penalty, &b->thruster_cost);
     b->max_steps = INT32_MAX;
     size_t row = (size_t)b->stride;
-    size_t doubles = row * (RG_NSTATE + CO_N + 6 + 2 + AUX_N);
+    size_t doubles = row * (RG_NSTATE + CO_N + 6 + 2 + AUX_N + RG_NTRIG + 1);
     double *all = calloc(doubles, sizeof(double));
+    b->obf = calloc(row * RG_OBF_ROWS, sizeof(float));
     b->lanes = calloc((size_t)n, sizeof *b->lanes);
-    if (!all || !b->lanes) {
+    if (!all || !b->obf || !b->lanes) {
         free(all);
+        free(b->obf);
         free(b->lanes);
+        b->obf = NULL;
         b->lanes = NULL;
         return RG_ENOMEM;
     }
@@ -52,28 +56,31 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
     b->lifted = b->fm + 6 * row;
     b->crash = b->lifted + row;
     b->aux = b->crash + row;
-    // Padding lanes hold a harmless rocket so the vector loops never see 0/0.
-    for (int k = 0; k < CO_N; k++)
-        for (int i = 0; i < b->stride; i++)
+    b->trig = b->aux + AUX_N * row;
+    b->fin = b->trig + RG_NTRIG * row;
+    // Padding lanes hold a harmless rocket at rest (angles 0) so the vector loops never see 0/0.
+    for (int i = 0; i < b->stride; i++) {
+        for (int k = 0; k < CO_N; k++)
             CO_(k, i) = 1.0;
+        TRIG_(RG_T_CPS, i) = TRIG_(RG_T_CTH, i) = TRIG_(RG_T_CPH, i) = 1.0;
+    }
     return RG_OK;
 }
 
 void rg_batch_free(rg_batch *b)
 {
     free(b->s);
+    free(b->obf);
     free(b->lanes);
     memset(b, 0, sizeof *b);
 }
 
 /* Observation-side values of a state: cos(tilt), the inertial up vector's body y and z
  * components, and the body rates. */
-static inline void aux_of(const double *st, double *a)
+static inline __attribute__((always_inline)) void aux_of_trig(const double *st, const double *t, double *a)
 {
-    double sps, cps, sth, cth, sph, cph;
-    rg_sincos(st[RG_PSI], &sps, &cps);
-    rg_sincos(st[RG_THETA], &sth, &cth);
-    rg_sincos(st[RG_PHI], &sph, &cph);
+    double sps = t[RG_T_SPS], cps = t[RG_T_CPS], sth = t[RG_T_STH], cth = t[RG_T_CTH], sph = t[RG_T_SPH],
+           cph = t[RG_T_CPH];
     double dps = st[RG_DPSI], dth = st[RG_DTHETA], dph = st[RG_DPHI];
     a[AUX_COS_TILT] = cps * cth;
     a[AUX_UP_Y] = cps * sth * sph - sps * cph;
@@ -83,7 +90,11 @@ static inline void aux_of(const double *st, double *a)
     a[AUX_R] = -dth * sph + dps * cth * cph;
 }
 
-static inline float finite_or_zero(double v) { return isfinite(v) && fabs(v) <= 3.4028234663852886e38 ? (float)v : 0.0f; } // FLT_MAX
+/* v as a float, 0 when v is not finite or beyond FLT_MAX (a NaN fails the comparison). */
+static inline __attribute__((always_inline)) float finite_or_zero(double v)
+{
+    return fabs(v) <= 3.4028234663852886e38 ? (float)v : 0.0f;
+}
 
 static void write_obs(const rg_batch *b, int i, float *o)
 {
@@ -111,11 +122,25 @@ static inline void store_state(rg_batch *b, int i, const double *st)
         S_(j, i) = st[j];
 }
 
+/* Computes environment i's trig rows from its state. */
+static void store_trig(rg_batch *b, int i)
+{
+    double st[RG_NSTATE], t[RG_NTRIG];
+    rg_batch_state(b, i, st);
+    rg_trig(st, t);
+    for (int k = 0; k < RG_NTRIG; k++)
+        TRIG_(k, i) = t[k];
+}
+
+/* Computes environment i's trig and aux rows from its state. */
 static void store_aux(rg_batch *b, int i)
 {
-    double st[RG_NSTATE], a[AUX_N];
+    double st[RG_NSTATE], t[RG_NTRIG], a[AUX_N];
+    store_trig(b, i);
     rg_batch_state(b, i, st);
-    aux_of(st, a);
+    for (int k = 0; k < RG_NTRIG; k++)
+        t[k] = TRIG_(k, i);
+    aux_of_trig(st, t, a);
     for (int k = 0; k < AUX_N; k++)
         AUX_(k, i) = a[k];
 }
@@ -244,26 +269,30 @@ static uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
     return mask;
 }
 
-/* One integrator step of the RG_LANES environments of a block, with the pad. rk4 and ground
- * are constants at each call site, so each combination compiles to a branch-free loop that the
- * compiler vectorizes across the block's lanes. */
-static inline __attribute__((always_inline)) void integrate_block(double *restrict s, const double *restrict co,
+/* One integrator step of the RG_LANES environments of a block, with the pad; the trig rows hold
+ * rg_trig of the state on entry and on exit (so the first stage reuses the sines and cosines of the
+ * step before). rk4 and ground are constants at each call site, so each combination compiles to a
+ * branch-free loop that the compiler vectorizes across the block's lanes. */
+static inline __attribute__((always_inline)) void integrate_block(double *restrict s, double *restrict trig,
+                                                                  const double *restrict co,
                                                                   const double *restrict fm, double *restrict lifted,
                                                                   double *restrict crash, double h, const int rk4,
                                                                   const int ground, const int lanes)
 {
     for (int l = 0; l < lanes; l++) {
-        double st[RG_NSTATE], before[RG_NSTATE];
+        double st[RG_NSTATE], t[RG_NTRIG];
         rg_coef c = {co[CO_INV_M * RG_LANES + l], co[CO_G * RG_LANES + l],     co[CO_IT * RG_LANES + l],
                      co[CO_IA * RG_LANES + l],    co[CO_INV_IT * RG_LANES + l], co[CO_INV_IA * RG_LANES + l]};
         double F[3] = {fm[0 * RG_LANES + l], fm[1 * RG_LANES + l], fm[2 * RG_LANES + l]};
         double M[3] = {fm[3 * RG_LANES + l], fm[4 * RG_LANES + l], fm[5 * RG_LANES + l]};
         for (int j = 0; j < RG_NSTATE; j++)
-            st[j] = before[j] = s[j * RG_LANES + l];
+            st[j] = s[j * RG_LANES + l];
+        for (int k = 0; k < RG_NTRIG; k++)
+            t[k] = trig[k * RG_LANES + l];
         if (rk4)
-            rg_rk4_step(&c, F, M, h, st);
+            rg_rk4_step_trig(&c, F, M, h, st, t);
         else
-            rg_euler_step(&c, F, M, h, st);
+            rg_euler_step_trig(&c, F, M, h, st, t);
         if (ground) {
             // rg_pad_apply, written as selects so the loop stays branch-free.
             double up = lifted[l];
@@ -272,27 +301,42 @@ static inline __attribute__((always_inline)) void integrate_block(double *restri
             crash[l] = (up != 0.0 && below) ? 1.0 : crash[l];
             lifted[l] = st[RG_X] > 0.0 ? 1.0 : up;
             st[RG_X] = rest ? 0.0 : st[RG_X];
-            st[RG_Y] = rest ? before[RG_Y] : st[RG_Y];
-            st[RG_Z] = rest ? before[RG_Z] : st[RG_Z];
+            st[RG_Y] = rest ? s[RG_Y * RG_LANES + l] : st[RG_Y];
+            st[RG_Z] = rest ? s[RG_Z * RG_LANES + l] : st[RG_Z];
             st[RG_VX] = rest ? (st[RG_VX] > 0.0 ? st[RG_VX] : 0.0) : st[RG_VX];
             st[RG_VY] = rest ? 0.0 : st[RG_VY];
             st[RG_VZ] = rest ? 0.0 : st[RG_VZ];
         }
         for (int j = 0; j < RG_NSTATE; j++)
             s[j * RG_LANES + l] = st[j];
+        rg_trig(st, t);
+        for (int k = 0; k < RG_NTRIG; k++)
+            trig[k * RG_LANES + l] = t[k];
     }
 }
 
-static inline __attribute__((always_inline)) void aux_block(const double *restrict s, double *restrict aux,
-                                                            const int lanes)
+/* The block's aux rows, its finite flags and its observation elements as floats. */
+static inline __attribute__((always_inline)) void aux_block(const double *restrict s, const double *restrict trig,
+                                                            double *restrict aux, double *restrict fin,
+                                                            float *restrict obf, const int lanes)
 {
     for (int l = 0; l < lanes; l++) {
-        double st[RG_NSTATE], a[AUX_N];
+        double st[RG_NSTATE], t[RG_NTRIG], a[AUX_N];
         for (int j = 0; j < RG_NSTATE; j++)
             st[j] = s[j * RG_LANES + l];
-        aux_of(st, a);
+        for (int k = 0; k < RG_NTRIG; k++)
+            t[k] = trig[k * RG_LANES + l];
+        aux_of_trig(st, t, a);
         for (int k = 0; k < AUX_N; k++)
             aux[k * RG_LANES + l] = a[k];
+        double sum = 0;
+        for (int j = 0; j < RG_NSTATE; j++)
+            sum += st[j];
+        fin[l] = (sum - sum) == 0.0 ? 1.0 : 0.0;
+        for (int j = 0; j < RG_NSTATE; j++)
+            obf[j * RG_LANES + l] = finite_or_zero(st[j]);
+        for (int k = 1; k < AUX_N; k++)
+            obf[(RG_NSTATE + k - 1) * RG_LANES + l] = finite_or_zero(a[k]);
     }
 }
 
@@ -300,9 +344,10 @@ static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, 
                                                                    const int ground, const int lanes)
 {
     for (int k = blo; k < bhi; k++)
-        integrate_block(b->s + (size_t)k * RG_NSTATE * RG_LANES, b->co + (size_t)k * CO_N * RG_LANES,
-                        b->fm + (size_t)k * 6 * RG_LANES, b->lifted + (size_t)k * RG_LANES,
-                        b->crash + (size_t)k * RG_LANES, b->h, rk4, ground, lanes);
+        integrate_block(b->s + (size_t)k * RG_NSTATE * RG_LANES, b->trig + (size_t)k * RG_NTRIG * RG_LANES,
+                        b->co + (size_t)k * CO_N * RG_LANES, b->fm + (size_t)k * 6 * RG_LANES,
+                        b->lifted + (size_t)k * RG_LANES, b->crash + (size_t)k * RG_LANES, b->h, rk4, ground,
+                        lanes);
 }
 
 static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int blo, int bhi, const int lanes)
@@ -321,7 +366,9 @@ static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int
         }
     }
     for (int k = blo; k < bhi; k++)
-        aux_block(b->s + (size_t)k * RG_NSTATE * RG_LANES, b->aux + (size_t)k * AUX_N * RG_LANES, lanes);
+        aux_block(b->s + (size_t)k * RG_NSTATE * RG_LANES, b->trig + (size_t)k * RG_NTRIG * RG_LANES,
+                  b->aux + (size_t)k * AUX_N * RG_LANES, b->fin + (size_t)k * RG_LANES,
+                  b->obf + (size_t)k * RG_OBF_ROWS * RG_LANES, lanes);
 }
 
 /* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by one step. Every lane computes
@@ -336,24 +383,25 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) static void physics
         physics_lanes(b, blo, bhi, RG_LANES);
 }
 
-/* Scores lane i's step: failure, truncation, reward. Returns the reward. */
-static double finish_lane(rg_batch *b, int i, uint32_t mask)
+/* Scores lane i's step: failure, truncation, reward; writes its observation from the kernel's
+ * rows. Returns the reward. */
+static double finish_lane(rg_batch *b, int i, uint32_t mask, float *o)
 {
     rg_lane *L = &b->lanes[i];
-    double sum = 0;
-    for (int j = 0; j < RG_NSTATE; j++)
-        sum += S_(j, i);
-    int finite = (sum - sum) == 0.0;
-    double x = S_(RG_X, i);
-    int fired = __builtin_popcount(mask & ~L->p.always_on);
+    size_t blk = (size_t)(i / RG_LANES), l = (size_t)(i % RG_LANES);
+    const double *st = b->s + blk * RG_NSTATE * RG_LANES + l;
+    const float *of = b->obf + blk * RG_OBF_ROWS * RG_LANES + l;
+    int finite = b->fin[i] != 0.0;
+    double x = st[RG_X * RG_LANES];
     double r = finite ? x - L->x_prev : 0.0;
-    r -= b->thruster_cost * fired;
+    if (b->thruster_cost != 0.0) // r - 0 * fired is r: skipping it changes nothing
+        r -= b->thruster_cost * __builtin_popcount(mask & ~L->p.always_on);
     L->steps++;
     L->fired = mask;
-    int failure = !finite                                           ? RG_FAILURE_NONFINITE
-                  : b->crash[i] != 0.0                              ? RG_FAILURE_CRASH
-                  : AUX_(AUX_COS_TILT, i) < L->cos_tilt_limit ? RG_FAILURE_TILT
-                                                                    : RG_FAILURE_NONE;
+    int failure = !finite                                                           ? RG_FAILURE_NONFINITE
+                  : b->crash[i] != 0.0                                              ? RG_FAILURE_CRASH
+                  : b->aux[(blk * AUX_N + AUX_COS_TILT) * RG_LANES + l] < L->cos_tilt_limit ? RG_FAILURE_TILT
+                                                                                    : RG_FAILURE_NONE;
     if (failure) {
         L->failure = failure;
         L->ended = 1;
@@ -364,8 +412,21 @@ static double finish_lane(rg_batch *b, int i, uint32_t mask)
     if (finite && x > L->max_alt)
         L->max_alt = x;
     L->ret += r;
-    if (L->ended)
+    for (int j = 0; j < RG_NSTATE; j++)
+        o[j] = of[j * RG_LANES];
+    o[RG_NSTATE] = (float)(1.0 - (double)L->steps / (double)L->horizon_steps);
+    for (int k = RG_NSTATE; k < RG_OBF_ROWS; k++)
+        o[k + 1] = of[k * RG_LANES];
+    for (int k = 0; k < b->n_budget; k++) {
+        int e = b->engine_of_bit[b->budget_bit[k]];
+        o[12 + AUX_N + k] = (float)(L->budget_left[e] / L->p.budget[e]);
+    }
+    if (L->ended) {
         rg_batch_state(b, i, L->final_state);
+        for (int k = 0; k < AUX_N; k++)
+            L->final_aux[k] = b->aux[(blk * AUX_N + (size_t)k) * RG_LANES + l];
+        memcpy(L->final_obs, o, (size_t)b->obs_size * sizeof *o);
+    }
     return r;
 }
 
@@ -394,17 +455,12 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
             } else if (hold && L->ended) {
                 // Held: undo what the vector loop integrated, and repeat the final observation.
                 store_state(b, i, L->final_state);
+                store_trig(b, i);
                 for (int k = 0; k < AUX_N; k++)
                     AUX_(k, i) = L->final_aux[k];
                 memcpy(o, L->final_obs, (size_t)b->obs_size * sizeof *o);
             } else {
-                r = finish_lane(b, i, masks[i - c0]);
-                write_obs(b, i, o);
-                if (L->ended) {
-                    for (int k = 0; k < AUX_N; k++)
-                        L->final_aux[k] = AUX_(k, i);
-                    memcpy(L->final_obs, o, (size_t)b->obs_size * sizeof *o);
-                }
+                r = finish_lane(b, i, masks[i - c0], o);
             }
             if (rewards)
                 rewards[i] = finite_or_zero(r);
@@ -505,5 +561,6 @@ int rg_batch_restore(rg_batch *b, int i, const void *buf, size_t len)
     b->lanes[i] = s.lane;
     for (int k = 0; k < SNAP_ROWS; k++)
         *snap_row(b, k, i) = s.rows[k];
+    store_trig(b, i);
     return RG_OK;
 }

@@ -21,6 +21,9 @@
 /* Per-step derived values the kernel computes beside the state. */
 enum { AUX_COS_TILT = 0, AUX_UP_Y, AUX_UP_Z, AUX_P, AUX_Q, AUX_R, AUX_N };
 
+/* Observation elements the kernel converts: the state, then aux from AUX_UP_Y on. */
+#define RG_OBF_ROWS (RG_NSTATE + AUX_N - 1)
+
 /* Coefficients of one environment, structure of arrays. */
 enum { CO_INV_M = 0, CO_G, CO_IT, CO_IA, CO_INV_IT, CO_INV_IA, CO_N };
 
@@ -75,6 +78,10 @@ typedef struct rg_batch {
     double *lifted;    // rows 1: 1 once off the pad
     double *crash;     // rows 1: 1 when the step ended back on the pad
     double *aux;       // rows AUX_N
+    // Derived from the rows above, never in snapshots:
+    double *trig;      // rows 6: sin and cos of psi, theta, phi of s (rg_trig order)
+    double *fin;       // rows 1: 1 when the step's state is finite
+    float *obf;        // rows RG_OBF_ROWS: the step's observation elements that come from s and aux
     rg_lane *lanes;    // [n]
 } rg_batch;
 

@@ -68,13 +68,23 @@ static inline void rg_coef_init(rg_coef *c, const rg_params *p)
     c->inv_ia = 1.0 / p->inertia_a;
 }
 
-/* ds = f(s) under body force F and moment M. One division (1/cos theta). */
-static inline __attribute__((always_inline)) void rg_rhs(const rg_coef *c, const double F[3], const double M[3], const double *s, double *ds)
+/* The sines and cosines of a state's three angles, in this order (rg_trig). */
+enum { RG_T_SPS = 0, RG_T_CPS, RG_T_STH, RG_T_CTH, RG_T_SPH, RG_T_CPH, RG_NTRIG };
+
+/* Writes the sines and cosines of s's angles into t (RG_NTRIG). */
+static inline __attribute__((always_inline)) void rg_trig(const double *s, double *t)
 {
-    double sps, cps, sth, cth, sph, cph;
-    rg_sincos(s[RG_PSI], &sps, &cps);
-    rg_sincos(s[RG_THETA], &sth, &cth);
-    rg_sincos(s[RG_PHI], &sph, &cph);
+    rg_sincos(s[RG_PSI], &t[RG_T_SPS], &t[RG_T_CPS]);
+    rg_sincos(s[RG_THETA], &t[RG_T_STH], &t[RG_T_CTH]);
+    rg_sincos(s[RG_PHI], &t[RG_T_SPH], &t[RG_T_CPH]);
+}
+
+/* ds = f(s) under body force F and moment M, given t = rg_trig(s). One division (1/cos theta). */
+static inline __attribute__((always_inline)) void rg_rhs_trig(const rg_coef *c, const double F[3], const double M[3],
+                                                              const double *s, const double *t, double *ds)
+{
+    double sps = t[RG_T_SPS], cps = t[RG_T_CPS], sth = t[RG_T_STH], cth = t[RG_T_CTH], sph = t[RG_T_SPH],
+           cph = t[RG_T_CPH];
     double dps = s[RG_DPSI], dth = s[RG_DTHETA], dph = s[RG_DPHI];
     // Translational (2a-2c): R * F / m - g e_x, with R = Rz(psi) Ry(theta) Rx(phi).
     double r00 = cps * cth, r01 = cps * sth * sph - sps * cph, r02 = cps * sth * cph + sps * sph;
@@ -101,21 +111,31 @@ static inline __attribute__((always_inline)) void rg_rhs(const rg_coef *c, const
     ds[RG_DPHI] = phidd;
 }
 
-/* One explicit Euler step of h seconds, in place. */
-static inline __attribute__((always_inline)) void rg_euler_step(const rg_coef *c, const double F[3], const double M[3], double h, double *s)
+/* ds = f(s) under body force F and moment M. */
+static inline __attribute__((always_inline)) void rg_rhs(const rg_coef *c, const double F[3], const double M[3], const double *s, double *ds)
+{
+    double t[RG_NTRIG];
+    rg_trig(s, t);
+    rg_rhs_trig(c, F, M, s, t, ds);
+}
+
+/* One explicit Euler step of h seconds, in place, given t = rg_trig(s). */
+static inline __attribute__((always_inline)) void rg_euler_step_trig(const rg_coef *c, const double F[3], const double M[3],
+                                                                     double h, double *s, const double *t)
 {
     double k[RG_NSTATE];
-    rg_rhs(c, F, M, s, k);
+    rg_rhs_trig(c, F, M, s, t, k);
     for (int j = 0; j < RG_NSTATE; j++)
         s[j] = s[j] + h * k[j];
 }
 
-/* One classical Runge-Kutta step of h seconds, in place. */
-static inline __attribute__((always_inline)) void rg_rk4_step(const rg_coef *c, const double F[3], const double M[3], double h, double *s)
+/* One classical Runge-Kutta step of h seconds, in place, given t = rg_trig(s). */
+static inline __attribute__((always_inline)) void rg_rk4_step_trig(const rg_coef *c, const double F[3], const double M[3],
+                                                                   double h, double *s, const double *t)
 {
     double k[RG_NSTATE], acc[RG_NSTATE], tmp[RG_NSTATE];
     double h2 = 0.5 * h, h6 = h / 6.0;
-    rg_rhs(c, F, M, s, k);
+    rg_rhs_trig(c, F, M, s, t, k);
     for (int j = 0; j < RG_NSTATE; j++) {
         acc[j] = k[j];
         tmp[j] = s[j] + h2 * k[j];
@@ -133,6 +153,22 @@ static inline __attribute__((always_inline)) void rg_rk4_step(const rg_coef *c, 
     rg_rhs(c, F, M, tmp, k);
     for (int j = 0; j < RG_NSTATE; j++)
         s[j] = s[j] + h6 * (acc[j] + k[j]);
+}
+
+/* One explicit Euler step of h seconds, in place. */
+static inline __attribute__((always_inline)) void rg_euler_step(const rg_coef *c, const double F[3], const double M[3], double h, double *s)
+{
+    double t[RG_NTRIG];
+    rg_trig(s, t);
+    rg_euler_step_trig(c, F, M, h, s, t);
+}
+
+/* One classical Runge-Kutta step of h seconds, in place. */
+static inline __attribute__((always_inline)) void rg_rk4_step(const rg_coef *c, const double F[3], const double M[3], double h, double *s)
+{
+    double t[RG_NTRIG];
+    rg_trig(s, t);
+    rg_rk4_step_trig(c, F, M, h, s, t);
 }
 
 /* Applies the launch pad after an integration step from prev to s. Before lift-off the pad holds
