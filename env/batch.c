@@ -93,7 +93,14 @@ static inline __attribute__((always_inline)) void aux_of_trig(const double *st, 
 /* v as a float, 0 when v is not finite or beyond FLT_MAX (a NaN fails the comparison). */
 static inline __attribute__((always_inline)) float finite_or_zero(double v)
 {
-    return fabs(v) <= 3.4028234663852886e38 ? (float)v : 0.0f;
+    // Converts, then masks the bits: branch-free, so vector loops need no if-conversion (which a
+    // conversion that could raise an overflow flag would block).
+    float f = (float)v;
+    uint32_t bits, keep = 0u - (uint32_t)(fabs(v) <= 3.4028234663852886e38);
+    memcpy(&bits, &f, sizeof bits);
+    bits &= keep;
+    memcpy(&f, &bits, sizeof f);
+    return f;
 }
 
 static void write_obs(const rg_batch *b, int i, float *o)
