@@ -246,10 +246,9 @@ int rg_batch_check_actions(const rg_batch *b, const int32_t *actions, int n)
     return -1;
 }
 
-/* Sums the wrench of lane i's firing engines into the fm rows; returns the engines fired. */
 /* Writes lane i's wrench for action into the fm rows, spending thruster budgets; returns the
  * engines fired. */
-static uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
+static inline uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
 {
     rg_lane *L = &b->lanes[i];
     for (int k = 0; k < b->n_budget; k++) {
@@ -261,33 +260,40 @@ static uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
         else
             action &= ~((int32_t)1 << bit); // exhausted: the thruster no longer fires
     }
+    size_t blk = (size_t)(i / RG_LANES), l = (size_t)(i % RG_LANES);
+    double *fm = b->fm + blk * 6 * RG_LANES + l;
     uint32_t mask;
-    double w[6];
     if (b->bits <= RG_WTAB_BITS) {
         mask = L->mtab[action];
-        memcpy(w, L->wtab[action], sizeof w);
+        const double *w = L->wtab[action];
+        for (int k = 0; k < 6; k++)
+            fm[k * RG_LANES] = w[k];
     } else {
+        double w[6];
         mask = action_mask(b, L, action);
         sum_wrench(L, mask, w);
+        for (int k = 0; k < 6; k++)
+            fm[k * RG_LANES] = w[k];
     }
-    for (int k = 0; k < 6; k++)
-        FM_(k, i) = w[k];
-    L->x_prev = S_(RG_X, i);
+    L->x_prev = b->s[blk * RG_NSTATE * RG_LANES + RG_X * RG_LANES + l];
     return mask;
 }
 
 /* One integrator step of the RG_LANES environments of a block, with the pad; the trig rows hold
  * rg_trig of the state on entry and on exit (so the first stage reuses the sines and cosines of the
- * step before). rk4 and ground are constants at each call site, so each combination compiles to a
- * branch-free loop that the compiler vectorizes across the block's lanes. */
-static inline __attribute__((always_inline)) void integrate_block(double *restrict s, double *restrict trig,
-                                                                  const double *restrict co,
-                                                                  const double *restrict fm, double *restrict lifted,
-                                                                  double *restrict crash, double h, const int rk4,
-                                                                  const int ground, const int lanes)
+ * step before). rk4, ground and small are constants at each call site, so each combination
+ * compiles to a branch-free loop that the compiler vectorizes across the block's lanes. With small,
+ * the sines and cosines skip the argument reduction (rg_trig_sel): returns 1 when an angle was too
+ * large for that, and the block must then be redone from its previous rows with small = 0. */
+static inline __attribute__((always_inline)) int integrate_block(double *restrict s, double *restrict trig,
+                                                                 const double *restrict co,
+                                                                 const double *restrict fm, double *restrict lifted,
+                                                                 double *restrict crash, double h, const int rk4,
+                                                                 const int ground, const int small, const int lanes)
 {
+    int any = 0;
     for (int l = 0; l < lanes; l++) {
-        double st[RG_NSTATE], t[RG_NTRIG];
+        double st[RG_NSTATE], t[RG_NTRIG], bad = 0.0;
         rg_coef c = {co[CO_INV_M * RG_LANES + l], co[CO_G * RG_LANES + l],     co[CO_IT * RG_LANES + l],
                      co[CO_IA * RG_LANES + l],    co[CO_INV_IT * RG_LANES + l], co[CO_INV_IA * RG_LANES + l]};
         double F[3] = {fm[0 * RG_LANES + l], fm[1 * RG_LANES + l], fm[2 * RG_LANES + l]};
@@ -297,7 +303,7 @@ static inline __attribute__((always_inline)) void integrate_block(double *restri
         for (int k = 0; k < RG_NTRIG; k++)
             t[k] = trig[k * RG_LANES + l];
         if (rk4)
-            rg_rk4_step_trig(&c, F, M, h, st, t);
+            rg_rk4_step_trig(&c, F, M, h, st, t, small, &bad);
         else
             rg_euler_step_trig(&c, F, M, h, st, t);
         if (ground) {
@@ -316,10 +322,12 @@ static inline __attribute__((always_inline)) void integrate_block(double *restri
         }
         for (int j = 0; j < RG_NSTATE; j++)
             s[j * RG_LANES + l] = st[j];
-        rg_trig(st, t);
+        rg_trig_sel(st, t, small, &bad);
         for (int k = 0; k < RG_NTRIG; k++)
             trig[k * RG_LANES + l] = t[k];
+        any |= bad != 0.0;
     }
+    return any;
 }
 
 /* The block's aux rows, its finite flags and its observation elements as floats. */
@@ -350,11 +358,25 @@ static inline __attribute__((always_inline)) void aux_block(const double *restri
 static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, int blo, int bhi, const int rk4,
                                                                    const int ground, const int lanes)
 {
-    for (int k = blo; k < bhi; k++)
-        integrate_block(b->s + (size_t)k * RG_NSTATE * RG_LANES, b->trig + (size_t)k * RG_NTRIG * RG_LANES,
-                        b->co + (size_t)k * CO_N * RG_LANES, b->fm + (size_t)k * 6 * RG_LANES,
-                        b->lifted + (size_t)k * RG_LANES, b->crash + (size_t)k * RG_LANES, b->h, rk4, ground,
-                        lanes);
+    for (int k = blo; k < bhi; k++) {
+        double *s = b->s + (size_t)k * RG_NSTATE * RG_LANES, *trig = b->trig + (size_t)k * RG_NTRIG * RG_LANES;
+        double *lifted = b->lifted + (size_t)k * RG_LANES, *crash = b->crash + (size_t)k * RG_LANES;
+        const double *co = b->co + (size_t)k * CO_N * RG_LANES, *fm = b->fm + (size_t)k * 6 * RG_LANES;
+        if (rk4) { // small angles first (the common case); redone in full when one is not small
+            double s0[RG_NSTATE * RG_LANES], t0[RG_NTRIG * RG_LANES], l0[RG_LANES], c0[RG_LANES];
+            memcpy(s0, s, sizeof s0);
+            memcpy(t0, trig, sizeof t0);
+            memcpy(l0, lifted, sizeof l0);
+            memcpy(c0, crash, sizeof c0);
+            if (!integrate_block(s, trig, co, fm, lifted, crash, b->h, rk4, ground, 1, lanes))
+                continue;
+            memcpy(s, s0, sizeof s0);
+            memcpy(trig, t0, sizeof t0);
+            memcpy(lifted, l0, sizeof l0);
+            memcpy(crash, c0, sizeof c0);
+        }
+        integrate_block(s, trig, co, fm, lifted, crash, b->h, rk4, ground, 0, lanes);
+    }
 }
 
 static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int blo, int bhi, const int lanes)

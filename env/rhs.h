@@ -5,9 +5,30 @@
 #define RG_RHS_H
 
 #include <stdint.h>
+#include <math.h>
 #include <string.h>
 
 #include "rocketgym/physics.h"
+
+/* The polynomials of rg_sincos on the reduced argument r (|r| <= pi/4). */
+static inline __attribute__((always_inline)) void rg_sincos_poly(double r, double *sr, double *cr)
+{
+    double z = r * r;
+    double sp = 1.58969099521155010221e-10;
+    sp = -2.50507602534068634195e-08 + z * sp;
+    sp = 2.75573137070700676789e-06 + z * sp;
+    sp = -1.98412698298579493134e-04 + z * sp;
+    sp = 8.33333333332248946124e-03 + z * sp;
+    sp = -1.66666666666666324348e-01 + z * sp;
+    *sr = r + r * z * sp;
+    double cp = -1.13596475577881948265e-11;
+    cp = 2.08757232129817482790e-09 + z * cp;
+    cp = -2.75573143513906633035e-07 + z * cp;
+    cp = 2.48015872894767294178e-05 + z * cp;
+    cp = -1.38888888888741095749e-03 + z * cp;
+    cp = 4.16666666666666019037e-02 + z * cp;
+    *cr = (1.0 - 0.5 * z) + z * z * cp;
+}
 
 /* sin and cos of x, within 2 ulp for |x| < 2^20 pi/2; NaN gives NaN. Branch-free. */
 static inline __attribute__((always_inline)) void rg_sincos(double x, double *s, double *c)
@@ -22,21 +43,8 @@ static inline __attribute__((always_inline)) void rg_sincos(double x, double *s,
     double r = x - k * 1.57079632673412561417e+00;
     r = r - k * 6.07710050630396597660e-11;
     r = r - k * 2.02226624871116645580e-21;
-    double z = r * r;
-    double sp = 1.58969099521155010221e-10;
-    sp = -2.50507602534068634195e-08 + z * sp;
-    sp = 2.75573137070700676789e-06 + z * sp;
-    sp = -1.98412698298579493134e-04 + z * sp;
-    sp = 8.33333333332248946124e-03 + z * sp;
-    sp = -1.66666666666666324348e-01 + z * sp;
-    double sr = r + r * z * sp;
-    double cp = -1.13596475577881948265e-11;
-    cp = 2.08757232129817482790e-09 + z * cp;
-    cp = -2.75573143513906633035e-07 + z * cp;
-    cp = 2.48015872894767294178e-05 + z * cp;
-    cp = -1.38888888888741095749e-03 + z * cp;
-    cp = 4.16666666666666019037e-02 + z * cp;
-    double cr = (1.0 - 0.5 * z) + z * z * cp;
+    double sr, cr;
+    rg_sincos_poly(r, &sr, &cr);
     // Quadrant selection with bit operations (swap on odd q, negate), so loops vectorize.
     uint64_t sb, cb;
     memcpy(&sb, &sr, sizeof sb);
@@ -48,6 +56,10 @@ static inline __attribute__((always_inline)) void rg_sincos(double x, double *s,
     memcpy(c, &c0, sizeof c0);
 }
 
+/* Below this |x|, rg_sincos rounds x * 2/pi to k = +0 (|x| 2/pi < 1/2), so its reduction leaves
+ * r = x exactly (x - (+0) is x, -0 included) and its quadrant q is 0: rg_sincos_poly(x) is then
+ * rg_sincos(x) bit for bit. NaN is never below it. */
+#define RG_SINCOS_SMALL 0.78
 /* Per-flight constants of the right-hand side. */
 typedef struct rg_coef {
     double inv_m;  // 1/kg
@@ -77,6 +89,23 @@ static inline __attribute__((always_inline)) void rg_trig(const double *s, doubl
     rg_sincos(s[RG_PSI], &t[RG_T_SPS], &t[RG_T_CPS]);
     rg_sincos(s[RG_THETA], &t[RG_T_STH], &t[RG_T_CTH]);
     rg_sincos(s[RG_PHI], &t[RG_T_SPH], &t[RG_T_CPH]);
+}
+
+/* rg_trig(s, t) when small is 0. When small is 1 (a constant at the call site), the sines and
+ * cosines skip the reduction, which is exact while every angle is below RG_SINCOS_SMALL; *bad
+ * becomes 1 when one is not (then the caller must redo the work with small = 0). */
+static inline __attribute__((always_inline)) void rg_trig_sel(const double *s, double *t, const int small, double *bad)
+{
+    if (!small) {
+        rg_trig(s, t);
+        return;
+    }
+    rg_sincos_poly(s[RG_PSI], &t[RG_T_SPS], &t[RG_T_CPS]);
+    rg_sincos_poly(s[RG_THETA], &t[RG_T_STH], &t[RG_T_CTH]);
+    rg_sincos_poly(s[RG_PHI], &t[RG_T_SPH], &t[RG_T_CPH]);
+    int ok = (fabs(s[RG_PSI]) < RG_SINCOS_SMALL) & (fabs(s[RG_THETA]) < RG_SINCOS_SMALL) &
+             (fabs(s[RG_PHI]) < RG_SINCOS_SMALL);
+    *bad = ok ? *bad : 1.0;
 }
 
 /* ds = f(s) under body force F and moment M, given t = rg_trig(s). One division (1/cos theta). */
@@ -129,28 +158,33 @@ static inline __attribute__((always_inline)) void rg_euler_step_trig(const rg_co
         s[j] = s[j] + h * k[j];
 }
 
-/* One classical Runge-Kutta step of h seconds, in place, given t = rg_trig(s). */
+/* One classical Runge-Kutta step of h seconds, in place, given t0 = rg_trig(s); small and bad as
+ * for rg_trig_sel (small = 0: bad is untouched). */
 static inline __attribute__((always_inline)) void rg_rk4_step_trig(const rg_coef *c, const double F[3], const double M[3],
-                                                                   double h, double *s, const double *t)
+                                                                   double h, double *s, const double *t0,
+                                                                   const int small, double *bad)
 {
-    double k[RG_NSTATE], acc[RG_NSTATE], tmp[RG_NSTATE];
+    double k[RG_NSTATE], acc[RG_NSTATE], tmp[RG_NSTATE], t[RG_NTRIG];
     double h2 = 0.5 * h, h6 = h / 6.0;
-    rg_rhs_trig(c, F, M, s, t, k);
+    rg_rhs_trig(c, F, M, s, t0, k);
     for (int j = 0; j < RG_NSTATE; j++) {
         acc[j] = k[j];
         tmp[j] = s[j] + h2 * k[j];
     }
-    rg_rhs(c, F, M, tmp, k);
+    rg_trig_sel(tmp, t, small, bad);
+    rg_rhs_trig(c, F, M, tmp, t, k);
     for (int j = 0; j < RG_NSTATE; j++) {
         acc[j] = acc[j] + 2.0 * k[j];
         tmp[j] = s[j] + h2 * k[j];
     }
-    rg_rhs(c, F, M, tmp, k);
+    rg_trig_sel(tmp, t, small, bad);
+    rg_rhs_trig(c, F, M, tmp, t, k);
     for (int j = 0; j < RG_NSTATE; j++) {
         acc[j] = acc[j] + 2.0 * k[j];
         tmp[j] = s[j] + h * k[j];
     }
-    rg_rhs(c, F, M, tmp, k);
+    rg_trig_sel(tmp, t, small, bad);
+    rg_rhs_trig(c, F, M, tmp, t, k);
     for (int j = 0; j < RG_NSTATE; j++)
         s[j] = s[j] + h6 * (acc[j] + k[j]);
 }
@@ -166,9 +200,9 @@ static inline __attribute__((always_inline)) void rg_euler_step(const rg_coef *c
 /* One classical Runge-Kutta step of h seconds, in place. */
 static inline __attribute__((always_inline)) void rg_rk4_step(const rg_coef *c, const double F[3], const double M[3], double h, double *s)
 {
-    double t[RG_NTRIG];
+    double t[RG_NTRIG], bad = 0;
     rg_trig(s, t);
-    rg_rk4_step_trig(c, F, M, h, s, t);
+    rg_rk4_step_trig(c, F, M, h, s, t, 0, &bad);
 }
 
 /* Applies the launch pad after an integration step from prev to s. Before lift-off the pad holds
