@@ -93,14 +93,13 @@ static inline __attribute__((always_inline)) void aux_of_trig(const double *st, 
 /* v as a float, 0 when v is not finite or beyond FLT_MAX (a NaN fails the comparison). */
 static inline __attribute__((always_inline)) float finite_or_zero(double v)
 {
-    // Converts, then masks the bits: branch-free, so vector loops need no if-conversion (which a
+    // Masks the bits, then converts: branch-free, so vector loops need no if-conversion (which a
     // conversion that could raise an overflow flag would block).
-    float f = (float)v;
-    uint32_t bits, keep = 0u - (uint32_t)(fabs(v) <= 3.4028234663852886e38);
-    memcpy(&bits, &f, sizeof bits);
+    uint64_t bits, keep = 0u - (uint64_t)(fabs(v) <= 3.4028234663852886e38);
+    memcpy(&bits, &v, sizeof bits);
     bits &= keep;
-    memcpy(&f, &bits, sizeof f);
-    return f;
+    memcpy(&v, &bits, sizeof v);
+    return (float)v;
 }
 
 static void write_obs(const rg_batch *b, int i, float *o)
@@ -173,14 +172,23 @@ static void sum_wrench(const rg_lane *L, uint32_t mask, double w[6])
                 w[k] += L->fm[e][k];
 }
 
-/* Tabulates lane i's wrench per action, when the action space is small. */
+/* Tabulates lane i's wrench per action, when the action space is small. An action whose highest
+ * engine is one it chose extends the action without that engine by one addition, which is the
+ * last addition of sum_wrench's ascending order too, so the table is the same bit for bit. */
 static void tabulate_wrench(const rg_batch *b, rg_lane *L)
 {
     if (b->bits > RG_WTAB_BITS)
         return;
     for (int32_t a = 0; a < (1 << b->bits); a++) {
-        L->mtab[a] = action_mask(b, L, a);
-        sum_wrench(L, L->mtab[a], L->wtab[a]);
+        uint32_t mask = L->mtab[a] = action_mask(b, L, a);
+        int top = a ? 31 - __builtin_clz((unsigned)a) : 0;
+        int e = b->engine_of_bit[top];
+        uint32_t rest = a ? L->mtab[a & ~(1 << top)] : 0;
+        if (a && !((rest >> e) & 1u) && (rest | (1u << e)) == mask && (mask >> e) == 1u)
+            for (int k = 0; k < 6; k++)
+                L->wtab[a][k] = L->wtab[a & ~(1 << top)][k] + L->fm[e][k];
+        else
+            sum_wrench(L, mask, L->wtab[a]);
     }
 }
 
@@ -260,7 +268,7 @@ static inline uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
         else
             action &= ~((int32_t)1 << bit); // exhausted: the thruster no longer fires
     }
-    size_t blk = (size_t)(i / RG_LANES), l = (size_t)(i % RG_LANES);
+    size_t blk = (size_t)i / RG_LANES, l = (size_t)i % RG_LANES;
     double *fm = b->fm + blk * 6 * RG_LANES + l;
     uint32_t mask;
     if (b->bits <= RG_WTAB_BITS) {
@@ -417,7 +425,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) static void physics
 static double finish_lane(rg_batch *b, int i, uint32_t mask, float *o)
 {
     rg_lane *L = &b->lanes[i];
-    size_t blk = (size_t)(i / RG_LANES), l = (size_t)(i % RG_LANES);
+    size_t blk = (size_t)i / RG_LANES, l = (size_t)i % RG_LANES;
     const double *st = b->s + blk * RG_NSTATE * RG_LANES + l;
     const float *of = b->obf + blk * RG_OBF_ROWS * RG_LANES + l;
     int finite = b->fin[i] != 0.0;
