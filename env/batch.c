@@ -38,7 +38,7 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
     b->fail_mode = rg_model_failure(m, &b->penalty, &b->thruster_cost);
     b->max_steps = INT32_MAX;
     size_t row = (size_t)b->stride;
-    size_t doubles = row * (RG_NSTATE + CO_N + 6 + 2 + AUX_N + RG_NTRIG + 1);
+    size_t doubles = row * (RG_NSTATE + CO_N + 6 + 2 + AUX_N + RG_NTRIG + 5);
     double *all = calloc(doubles, sizeof(double));
     b->obf = calloc(row * RG_OBF_ROWS, sizeof(float));
     b->lanes = calloc((size_t)n, sizeof *b->lanes);
@@ -58,6 +58,10 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
     b->aux = b->crash + row;
     b->trig = b->aux + AUX_N * row;
     b->fin = b->trig + RG_NTRIG * row;
+    b->lim = b->fin + row;
+    b->xprev = b->lim + row;
+    b->rew = b->xprev + row;
+    b->fail = b->rew + row;
     // Padding lanes hold a harmless rocket at rest (angles 0) so the vector loops never see 0/0.
     for (int i = 0; i < b->stride; i++) {
         for (int k = 0; k < CO_N; k++)
@@ -90,15 +94,23 @@ static inline __attribute__((always_inline)) void aux_of_trig(const double *st, 
     a[AUX_R] = -dth * sph + dps * cth * cph;
 }
 
+/* v when keep, else +0, by masking bits: a select of computed values that the compiler could
+ * sink into a branch (and then refuse to vectorize, as a trapping operation) otherwise. */
+static inline __attribute__((always_inline)) double keep_or_zero(double v, int keep)
+{
+    uint64_t bits;
+    memcpy(&bits, &v, sizeof bits);
+    bits &= 0u - (uint64_t)(keep != 0);
+    memcpy(&v, &bits, sizeof v);
+    return v;
+}
+
 /* v as a float, 0 when v is not finite or beyond FLT_MAX (a NaN fails the comparison). */
 static inline __attribute__((always_inline)) float finite_or_zero(double v)
 {
     // Masks the bits, then converts: branch-free, so vector loops need no if-conversion (which a
     // conversion that could raise an overflow flag would block).
-    uint64_t bits, keep = 0u - (uint64_t)(fabs(v) <= 3.4028234663852886e38);
-    memcpy(&bits, &v, sizeof bits);
-    bits &= keep;
-    memcpy(&v, &bits, sizeof v);
+    v = keep_or_zero(v, fabs(v) <= 3.4028234663852886e38);
     return (float)v;
 }
 
@@ -218,6 +230,7 @@ static void start_episode(rg_batch *b, int i, float *obs)
     }
     tabulate_wrench(b, L);
     L->cos_tilt_limit = cos(p->tilt_limit);
+    b->lim[i] = L->cos_tilt_limit;
     long hs = lround(p->duration / b->dt);
     L->horizon_steps = (int32_t)(hs < 1 ? 1 : hs);
     L->horizon = (double)L->horizon_steps * b->dt;
@@ -247,9 +260,11 @@ void rg_batch_reset_next(rg_batch *b, int i, float *obs) { start_episode(b, i, o
 
 int rg_batch_check_actions(const rg_batch *b, const int32_t *actions, int n)
 {
-    int32_t limit = (int32_t)1 << b->bits;
-    for (int i = 0; i < n; i++)
-        if (actions[i] < 0 || actions[i] >= limit)
+    uint32_t limit = 1u << b->bits, bad = 0;
+    for (int i = 0; i < n; i++) // branch-free first (it vectorizes), then find the first
+        bad |= (uint32_t)actions[i] >= limit;
+    for (int i = 0; bad && i < n; i++)
+        if ((uint32_t)actions[i] >= limit)
             return i;
     return -1;
 }
@@ -283,7 +298,7 @@ static inline uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
         for (int k = 0; k < 6; k++)
             fm[k * RG_LANES] = w[k];
     }
-    L->x_prev = b->s[blk * RG_NSTATE * RG_LANES + RG_X * RG_LANES + l];
+    L->x_prev = b->xprev[i] = b->s[blk * RG_NSTATE * RG_LANES + RG_X * RG_LANES + l];
     return mask;
 }
 
@@ -338,10 +353,14 @@ static inline __attribute__((always_inline)) int integrate_block(double *restric
     return any;
 }
 
-/* The block's aux rows, its finite flags and its observation elements as floats. */
+/* The block's aux rows, its finite flags, altitude gains and failures, and its observation
+ * elements as floats. */
 static inline __attribute__((always_inline)) void aux_block(const double *restrict s, const double *restrict trig,
                                                             double *restrict aux, double *restrict fin,
-                                                            float *restrict obf, const int lanes)
+                                                            float *restrict obf, const double *restrict crash,
+                                                            const double *restrict lim,
+                                                            const double *restrict xprev, double *restrict rew,
+                                                            double *restrict fail, const int lanes)
 {
     for (int l = 0; l < lanes; l++) {
         double st[RG_NSTATE], t[RG_NTRIG], a[AUX_N];
@@ -355,7 +374,14 @@ static inline __attribute__((always_inline)) void aux_block(const double *restri
         double sum = 0;
         for (int j = 0; j < RG_NSTATE; j++)
             sum += st[j];
-        fin[l] = (sum - sum) == 0.0 ? 1.0 : 0.0;
+        // Every load unconditional and every choice a select, so the loop stays branch-free.
+        double gain = st[RG_X] - xprev[l], crashed = crash[l], limit = lim[l];
+        int finite = (sum - sum) == 0.0;
+        double f = a[AUX_COS_TILT] < limit ? (double)RG_FAILURE_TILT : (double)RG_FAILURE_NONE;
+        f = crashed != 0.0 ? (double)RG_FAILURE_CRASH : f;
+        fail[l] = finite ? f : (double)RG_FAILURE_NONFINITE;
+        fin[l] = finite ? 1.0 : 0.0;
+        rew[l] = keep_or_zero(gain, finite);
         for (int j = 0; j < RG_NSTATE; j++)
             obf[j * RG_LANES + l] = finite_or_zero(st[j]);
         for (int k = 1; k < AUX_N; k++)
@@ -405,7 +431,9 @@ static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int
     for (int k = blo; k < bhi; k++)
         aux_block(b->s + (size_t)k * RG_NSTATE * RG_LANES, b->trig + (size_t)k * RG_NTRIG * RG_LANES,
                   b->aux + (size_t)k * AUX_N * RG_LANES, b->fin + (size_t)k * RG_LANES,
-                  b->obf + (size_t)k * RG_OBF_ROWS * RG_LANES, lanes);
+                  b->obf + (size_t)k * RG_OBF_ROWS * RG_LANES, b->crash + (size_t)k * RG_LANES,
+                  b->lim + (size_t)k * RG_LANES, b->xprev + (size_t)k * RG_LANES, b->rew + (size_t)k * RG_LANES,
+                  b->fail + (size_t)k * RG_LANES, lanes);
 }
 
 /* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by one step. Every lane computes
@@ -430,15 +458,12 @@ static double finish_lane(rg_batch *b, int i, uint32_t mask, float *o)
     const float *of = b->obf + blk * RG_OBF_ROWS * RG_LANES + l;
     int finite = b->fin[i] != 0.0;
     double x = st[RG_X * RG_LANES];
-    double r = finite ? x - L->x_prev : 0.0;
+    double r = b->rew[i];
     if (b->thruster_cost != 0.0) // r - 0 * fired is r: skipping it changes nothing
         r -= b->thruster_cost * __builtin_popcount(mask & ~L->p.always_on);
     L->steps++;
     L->fired = mask;
-    int failure = !finite                                                           ? RG_FAILURE_NONFINITE
-                  : b->crash[i] != 0.0                                              ? RG_FAILURE_CRASH
-                  : b->aux[(blk * AUX_N + AUX_COS_TILT) * RG_LANES + l] < L->cos_tilt_limit ? RG_FAILURE_TILT
-                                                                                    : RG_FAILURE_NONE;
+    int failure = (int)b->fail[i];
     if (failure) {
         L->failure = failure;
         L->ended = 1;
@@ -599,5 +624,6 @@ int rg_batch_restore(rg_batch *b, int i, const void *buf, size_t len)
     for (int k = 0; k < SNAP_ROWS; k++)
         *snap_row(b, k, i) = s.rows[k];
     store_trig(b, i);
+    b->lim[i] = L->cos_tilt_limit;
     return RG_OK;
 }

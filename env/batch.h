@@ -81,6 +81,10 @@ typedef struct rg_batch {
     // Derived from the rows above, never in snapshots:
     double *trig;      // rows 6: sin and cos of psi, theta, phi of s (rg_trig order)
     double *fin;       // rows 1: 1 when the step's state is finite
+    double *lim;       // rows 1: the lane's cos_tilt_limit
+    double *xprev;     // rows 1: X before the step
+    double *rew;       // rows 1: the step's altitude gain (0 when not finite)
+    double *fail;      // rows 1: the step's RG_FAILURE_* (before the thruster cost and the mode)
     float *obf;        // rows RG_OBF_ROWS: the step's observation elements that come from s and aux
     rg_lane *lanes;    // [n]
 } rg_batch;
