@@ -12,6 +12,15 @@
 /* Environments per block of the structure-of-arrays layout (one AVX-512 vector of doubles). */
 #define RG_LANES 8
 
+/* Work per thread below which another thread costs more than it saves (rg_vec splits a step
+ * into one part per RG_VEC_GRAIN of it), in environment-stages: one right-hand side of one
+ * environment, about 12 ns on one core, while waking a worker and handing it a slice costs a few
+ * microseconds. 1024 is 256 environments of an rk4 step per thread. */
+#define RG_VEC_GRAIN 1024
+
+/* A reset costs about as much as this many stages (the draw, the tables, the bounds). */
+#define RG_VEC_RESET_STAGES 8
+
 /* Up to this many controllable engines, each environment tabulates its wrench per action. */
 #define RG_WTAB_BITS 5
 

@@ -1,10 +1,14 @@
+#include <sched.h>
 #include <stdlib.h>
 
 #include "pool.h"
 #include "rocketgym/error.h"
 
-/* Polls before sleeping, about a quarter of a millisecond. */
-#define RG_POOL_SPIN (1 << 13)
+/* A waiting thread polls this many times (about a few microseconds), then yields the core this
+ * many times (each returns at once when nothing else wants the core: about a millisecond in all),
+ * then sleeps. */
+#define RG_POOL_SPIN (1 << 8)
+#define RG_POOL_YIELDS (1 << 11)
 
 static inline void cpu_relax(void)
 {
@@ -13,46 +17,76 @@ static inline void cpu_relax(void)
 #endif
 }
 
+/* Pauses the k-th time round a wait loop: spins, then yields. Returns 0 once it is time to sleep. */
+static inline int backoff(int k)
+{
+    if (k < RG_POOL_SPIN)
+        cpu_relax();
+    else if (k < RG_POOL_SPIN + RG_POOL_YIELDS)
+        sched_yield();
+    else
+        return 0;
+    return 1;
+}
+
+#define TICKET_JOB(t) ((uint32_t)((t) >> 32))
+#define TICKET_PARTS(t) ((int)(((t) >> 16) & 0xffffu))
+#define TICKET_NEXT(t) ((int)((t) & 0xffffu))
+
 typedef struct worker_arg {
     rg_pool *pool;
-    int part;
 } worker_arg;
 
-/* Waits for a job newer than seen (or quit); returns the new generation. */
-static uint64_t wait_job(rg_pool *p, uint64_t seen)
+/* Claims and runs parts of the current job until none is left. */
+static void run_parts(rg_pool *p)
 {
-    for (int i = 0; i < RG_POOL_SPIN; i++) {
-        uint64_t g = atomic_load_explicit(&p->generation, memory_order_acquire);
-        if (g != seen || atomic_load_explicit(&p->quit, memory_order_acquire))
-            return g;
-        cpu_relax();
+    uint64_t t = atomic_load_explicit(&p->ticket, memory_order_acquire);
+    while (TICKET_NEXT(t) < TICKET_PARTS(t)) {
+        if (!atomic_compare_exchange_weak_explicit(&p->ticket, &t, t + 1, memory_order_acq_rel,
+                                                   memory_order_acquire))
+            continue; // t now holds the current word
+        // The job cannot end before this part does, so fn and ctx are its own.
+        p->fn(p->ctx, TICKET_NEXT(t), TICKET_PARTS(t));
+        if (atomic_fetch_sub(&p->pending, 1) == 1 && atomic_load(&p->caller_asleep)) {
+            pthread_mutex_lock(&p->mu);
+            pthread_cond_signal(&p->done);
+            pthread_mutex_unlock(&p->mu);
+        }
+        t = atomic_load_explicit(&p->ticket, memory_order_acquire);
+    }
+}
+
+/* Waits for a job other than seen (or quit); returns its number. */
+static uint32_t wait_job(rg_pool *p, uint32_t seen)
+{
+    for (int k = 0;; k++) {
+        uint32_t j = TICKET_JOB(atomic_load_explicit(&p->ticket, memory_order_acquire));
+        if (j != seen || atomic_load_explicit(&p->quit, memory_order_acquire))
+            return j;
+        if (!backoff(k))
+            break;
     }
     pthread_mutex_lock(&p->mu);
-    uint64_t g;
-    while ((g = atomic_load_explicit(&p->generation, memory_order_acquire)) == seen &&
-           !atomic_load_explicit(&p->quit, memory_order_acquire))
+    atomic_fetch_add(&p->sleepers, 1); // then the caller, having published, sees a sleeper
+    uint32_t j;
+    while ((j = TICKET_JOB(atomic_load(&p->ticket))) == seen && !atomic_load(&p->quit))
         pthread_cond_wait(&p->go, &p->mu);
+    atomic_fetch_sub(&p->sleepers, 1);
     pthread_mutex_unlock(&p->mu);
-    return g;
+    return j;
 }
 
 static void *worker(void *arg)
 {
     worker_arg *w = arg;
     rg_pool *p = w->pool;
-    int part = w->part;
     free(w);
-    uint64_t seen = 0;
+    uint32_t seen = 0;
     for (;;) {
         seen = wait_job(p, seen);
         if (atomic_load_explicit(&p->quit, memory_order_acquire))
             break;
-        p->fn(p->ctx, part, p->parts);
-        if (atomic_fetch_sub_explicit(&p->pending, 1, memory_order_acq_rel) == 1) {
-            pthread_mutex_lock(&p->mu); // the caller may be asleep on done
-            pthread_cond_signal(&p->done);
-            pthread_mutex_unlock(&p->mu);
-        }
+        run_parts(p);
     }
     return NULL;
 }
@@ -69,10 +103,12 @@ static void stop_workers(rg_pool *p, int started)
 
 int rg_pool_init(rg_pool *p, int parts)
 {
-    p->parts = parts < 1 ? 1 : parts;
+    p->parts = parts < 1 ? 1 : parts > 0xffff ? 0xffff : parts;
     p->threads = NULL;
-    atomic_init(&p->generation, 0);
+    atomic_init(&p->ticket, 0);
     atomic_init(&p->pending, 0);
+    atomic_init(&p->sleepers, 0);
+    atomic_init(&p->caller_asleep, 0);
     atomic_init(&p->quit, 0);
     p->fn = NULL;
     p->ctx = NULL;
@@ -88,10 +124,8 @@ int rg_pool_init(rg_pool *p, int parts)
     }
     for (int k = 1; k < p->parts; k++) {
         worker_arg *w = malloc(sizeof *w);
-        if (w) {
+        if (w)
             w->pool = p;
-            w->part = k;
-        }
         if (!w || pthread_create(&p->threads[k - 1], NULL, worker, w)) {
             free(w);
             stop_workers(p, k - 1);
@@ -105,30 +139,42 @@ int rg_pool_init(rg_pool *p, int parts)
     return RG_OK;
 }
 
-void rg_pool_run(rg_pool *p, rg_pool_fn fn, void *ctx)
+void rg_pool_run_parts(rg_pool *p, rg_pool_fn fn, void *ctx, int parts)
 {
-    if (p->parts == 1) {
+    if (parts > p->parts)
+        parts = p->parts;
+    if (parts <= 1) {
         fn(ctx, 0, 1);
         return;
     }
     p->fn = fn;
     p->ctx = ctx;
-    atomic_store_explicit(&p->pending, p->parts - 1, memory_order_relaxed);
-    atomic_fetch_add_explicit(&p->generation, 1, memory_order_release); // publishes fn, ctx, pending
-    pthread_mutex_lock(&p->mu); // wakes the workers that went to sleep
-    pthread_cond_broadcast(&p->go);
-    pthread_mutex_unlock(&p->mu);
-    fn(ctx, 0, p->parts);
-    for (int i = 0; i < RG_POOL_SPIN; i++) {
+    atomic_store_explicit(&p->pending, parts - 1, memory_order_relaxed);
+    uint64_t job = (uint64_t)(TICKET_JOB(atomic_load_explicit(&p->ticket, memory_order_relaxed)) + 1u);
+    // Publishes fn, ctx and pending with the job; part 0 is the caller's.
+    atomic_store(&p->ticket, job << 32 | (uint64_t)parts << 16 | 1u);
+    if (atomic_load(&p->sleepers)) { // wakes the workers that went to sleep
+        pthread_mutex_lock(&p->mu);
+        pthread_cond_broadcast(&p->go);
+        pthread_mutex_unlock(&p->mu);
+    }
+    fn(ctx, 0, parts);
+    run_parts(p); // the parts no worker has claimed yet
+    for (int k = 0;; k++) {
         if (atomic_load_explicit(&p->pending, memory_order_acquire) == 0)
             return;
-        cpu_relax();
+        if (!backoff(k))
+            break;
     }
     pthread_mutex_lock(&p->mu);
-    while (atomic_load_explicit(&p->pending, memory_order_acquire) > 0)
+    atomic_store(&p->caller_asleep, 1); // then the worker that finishes last sees it
+    while (atomic_load(&p->pending) > 0)
         pthread_cond_wait(&p->done, &p->mu);
+    atomic_store(&p->caller_asleep, 0);
     pthread_mutex_unlock(&p->mu);
 }
+
+void rg_pool_run(rg_pool *p, rg_pool_fn fn, void *ctx) { rg_pool_run_parts(p, fn, ctx, p->parts); }
 
 void rg_pool_free(rg_pool *p)
 {

@@ -6,6 +6,7 @@
 #include "batch.h"
 #include "pool.h"
 #include "rocketgym/error.h"
+#include "rocketgym/model.h"
 #include "rocketgym/vec.h"
 
 struct rg_vec {
@@ -20,7 +21,17 @@ struct rg_vec {
     const uint64_t *seeds;
     const uint8_t *mask, *seeded;
     uint64_t seed;
+    int step_stages; // cost of one environment's step in stages
 };
+
+/* How many of the pool's threads a job of n environments of the given cost uses: one per
+ * RG_VEC_GRAIN stages, at least one. The split never changes results (every environment is
+ * computed alone), only who computes it. */
+static int parts_for(const rg_vec *v, int stages)
+{
+    long work = (long)v->b.n * stages, parts = work / RG_VEC_GRAIN;
+    return parts < 1 ? 1 : parts > v->pool.parts ? v->pool.parts : (int)parts;
+}
 
 int rg_vec_create(const rg_model *m, int n, int threads, rg_vec **out, char *err, size_t errlen)
 {
@@ -49,6 +60,7 @@ int rg_vec_create(const rg_model *m, int n, int threads, rg_vec **out, char *err
         return rc;
     }
     v->mode = RG_BATCH_AUTORESET;
+    v->step_stages = v->b.substeps * (v->b.integrator == RG_RK4 ? 4 : 1) + 1; // + the per-lane scoring
     *out = v;
     return RG_OK;
 }
@@ -105,7 +117,7 @@ static int reset_some(rg_vec *v, uint64_t seed, const uint64_t *seeds, const uin
     v->mask = mask;
     v->seeded = seeded;
     v->obs = obs;
-    rg_pool_run(&v->pool, reset_part, v);
+    rg_pool_run_parts(&v->pool, reset_part, v, parts_for(v, RG_VEC_RESET_STAGES));
     int started = 1;
     for (int i = 0; i < v->b.n && started; i++)
         started = v->b.lanes[i].episodes > 0;
@@ -188,7 +200,7 @@ int rg_vec_step(rg_vec *v, const int32_t *actions, float *obs, float *rewards, u
     v->rewards = rewards;
     v->terminated = terminated;
     v->truncated = truncated;
-    rg_pool_run(&v->pool, step_part, v);
+    rg_pool_run_parts(&v->pool, step_part, v, parts_for(v, v->step_stages));
     return RG_OK;
 }
 

@@ -1,0 +1,281 @@
+/* The batch kernel computes what the scalar equations compute, bit for bit, whichever of its
+ * paths runs (small angles without the argument reduction, or in full); splitting a step over
+ * threads changes nothing; the pool runs every part of every job exactly once. */
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "batch.h"
+#include "pool.h"
+#include "rhs.h"
+#include "testutil.h"
+#include "rocketgym/env.h"
+#include "rocketgym/error.h"
+#include "rocketgym/model.h"
+#include "rocketgym/physics.h"
+#include "rocketgym/vec.h"
+
+/* takeoff.json with a roll of up to 0.9 rad: about one lane in seven starts beyond the kernel's
+ * small-angle bound, so most blocks take the full path and some the small one. */
+static const char mixed_roll[] =
+    "{\"rocket\": {\"mass\": {\"triangular\": [400, 1000, 2000]}, \"height\": 10.0, \"inertia_transverse\": 171000.0,"
+    " \"inertia_axial\": 451000.61},"
+    " \"gravity\": {\"choice\": [9.81, 3.71, 1.62]},"
+    " \"engines\": ["
+    "  {\"name\": \"M1D\", \"force\": [{\"triangular\": [19000, 21000, 23000]}, 0, 0], \"position\": [-5, 0, 0], \"always_on\": true},"
+    "  {\"name\": \"T1\", \"force\": [0, 1250, 0], \"position\": [5, 0, 0], \"budget\": 2.0},"
+    "  {\"name\": \"T2\", \"force\": [0, 0, 1250], \"position\": [5, 0, 0]},"
+    "  {\"name\": \"T3\", \"force\": [0, -1250, 0], \"position\": [5, 0, 0]},"
+    "  {\"name\": \"T4\", \"force\": [0, 0, -1250], \"position\": [5, 0, 0]}],"
+    " \"initial_state\": {\"psi\": {\"uniform\": [-0.1, 0.1]}, \"theta\": {\"uniform\": [-0.1, 0.1]},"
+    "  \"phi\": {\"uniform\": [-0.9, 0.9]}, \"dphi\": {\"uniform\": [-0.3, 0.3]}},"
+    " \"sim\": {\"dt\": 0.1, \"duration\": {\"uniform\": [8, 11]}, \"integrator\": \"rk4\", \"substeps\": 2},"
+    " \"ground\": true, \"task\": {\"tilt_limit\": 0.6, \"failure\": \"forfeit\"}}";
+
+static rg_model *load(int k)
+{
+    static const char *const specs[] = {"builtin:takeoff", "builtin:takeoff-hard", "builtin:paper"};
+    if (k < 3)
+        return tu_load_model(specs[k]);
+    rg_model *m = NULL;
+    char err[RG_ERRLEN];
+    TU_CHECK(rg_model_parse(mixed_roll, sizeof mixed_roll - 1, "mixed_roll", &m, err, sizeof err) == RG_OK, "%s",
+             err);
+    return m;
+}
+
+static int32_t action_of(int i, int t, int count)
+{
+    uint64_t z = (uint64_t)i * UINT64_C(0x9e3779b97f4a7c15) + (uint64_t)t * UINT64_C(0xbf58476d1ce4e5b9) + 7u;
+    z ^= z >> 31;
+    z *= UINT64_C(0xd6e8feb96aa8d6eb);
+    z ^= z >> 29;
+    return (int32_t)(z % (uint64_t)count);
+}
+
+/* One environment the scalar way: the public wrench and integrator, rhs.h's pad. */
+typedef struct ref {
+    rg_params p;
+    double s[RG_NSTATE], left[RG_MAX_ENGINES];
+    int lifted;
+} ref;
+
+static void ref_step(const rg_model *m, ref *e, int32_t action)
+{
+    double dt = rg_model_dt(m), h = dt / rg_model_substeps(m);
+    uint32_t mask = e->p.always_on;
+    for (int k = 0; k < rg_action_bits(m); k++) {
+        int eng = rg_action_engine(m, k);
+        if (!((action >> k) & 1))
+            continue;
+        if (rg_model_engine_has_budget(m, eng)) {
+            if (!(e->left[eng] > 0))
+                continue; // exhausted
+            e->left[eng] = e->left[eng] > dt ? e->left[eng] - dt : 0.0;
+        }
+        mask |= 1u << eng;
+    }
+    double F[3], M[3];
+    rg_wrench(&e->p, mask, F, M);
+    for (int k = 0; k < rg_model_substeps(m); k++) {
+        double prev[RG_NSTATE];
+        memcpy(prev, e->s, sizeof prev);
+        rg_integrate(&e->p, rg_model_integrator(m), F, M, h, e->s);
+        if (rg_model_ground(m))
+            rg_pad_apply(e->s, prev, &e->lifted);
+    }
+}
+
+static void kernel_matches_rg_integrate_and_the_pad_bit_for_bit_at_small_and_large_angles(void **state)
+{
+    (void)state;
+    const int n = 37, T = 60;
+    for (int c = 0; c < 4; c++) {
+        rg_model *m = load(c);
+        rg_vec *v = NULL;
+        char err[RG_ERRLEN];
+        assert_int_equal(rg_vec_create(m, n, 1, &v, err, sizeof err), RG_OK);
+        assert_int_equal(rg_vec_set_autoreset(v, RG_AUTORESET_DISABLED), RG_OK);
+        float *obs = malloc((size_t)n * (size_t)rg_obs_size(m) * sizeof *obs);
+        float rew[37];
+        uint8_t te[37], tr[37], done[37] = {0};
+        int32_t act[37];
+        ref *r = malloc((size_t)n * sizeof *r);
+        assert_int_equal(rg_vec_reset(v, 77, obs), RG_OK);
+        int large = 0, compared = 0;
+        for (int i = 0; i < n; i++) {
+            double st[RG_NSTATE];
+            assert_int_equal(rg_vec_state(v, i, st, &r[i].p), RG_OK);
+            memcpy(r[i].s, r[i].p.initial, sizeof r[i].s);
+            assert_memory_equal(st, r[i].s, sizeof st);
+            memcpy(r[i].left, r[i].p.budget, sizeof r[i].left);
+            r[i].lifted = !rg_model_ground(m) || r[i].s[RG_X] > 0;
+            large += fabs(r[i].s[RG_PHI]) >= RG_SINCOS_SMALL;
+        }
+        for (int t = 0; t < T; t++) {
+            for (int i = 0; i < n; i++)
+                act[i] = action_of(i, t, rg_action_count(m));
+            assert_int_equal(rg_vec_step(v, act, obs, rew, te, tr), RG_OK);
+            for (int i = 0; i < n; i++) {
+                if (done[i])
+                    continue;
+                double x0 = r[i].s[RG_X], st[RG_NSTATE];
+                ref_step(m, &r[i], act[i]);
+                assert_int_equal(rg_vec_state(v, i, st, NULL), RG_OK);
+                TU_CHECK(memcmp(st, r[i].s, sizeof st) == 0, "config %d env %d step %d: the state differs from rg_integrate's",
+                         c, i, t);
+                const float *o = obs + (size_t)i * (size_t)rg_obs_size(m);
+                for (int j = 0; j < RG_NSTATE; j++)
+                    TU_CHECK(o[j] == (float)r[i].s[j], "config %d env %d step %d: obs[%d]", c, i, t, j);
+                if (!te[i] || rg_model_failure(m, NULL, NULL) != RG_FAIL_FORFEIT) {
+                    float gain = (float)(r[i].s[RG_X] - x0);
+                    TU_CHECK(te[i] || rew[i] == gain, "config %d env %d step %d: reward %.9g, gain %.9g", c, i, t,
+                             rew[i], gain);
+                }
+                compared++;
+                done[i] = te[i] || tr[i];
+            }
+        }
+        TU_CHECK(compared > n * T / 4, "config %d: only %d steps compared", c, compared);
+        if (c == 1 || c == 3)
+            TU_CHECK(large > 0 && large < n, "config %d: %d of %d rolls beyond the small-angle bound", c, large, n);
+        free(r);
+        free(obs);
+        rg_vec_free(v);
+        rg_model_free(m);
+    }
+}
+
+static void vec_is_bitwise_identical_at_1_to_4_threads_when_the_step_is_split(void **state)
+{
+    (void)state;
+    // Enough environments that a step is split into four parts (RG_VEC_GRAIN of work each).
+    const int n = 4 * RG_VEC_GRAIN / 5 + 13, T = 40;
+    for (int c = 0; c < 4; c++) {
+        rg_model *m = load(c);
+        size_t os = (size_t)rg_obs_size(m);
+        float *ref_obs = malloc((size_t)n * os * sizeof(float)), *obs = malloc((size_t)n * os * sizeof(float));
+        float *ref_rew = malloc((size_t)n * (size_t)T * sizeof(float)), *rew = malloc((size_t)n * sizeof(float));
+        uint8_t *ref_te = malloc((size_t)n * (size_t)T), *te = malloc((size_t)n), *tr = malloc((size_t)n);
+        int32_t *act = malloc((size_t)n * sizeof *act);
+        double *ref_st = malloc((size_t)n * RG_NSTATE * sizeof(double));
+        for (int threads = 1; threads <= 4; threads++) {
+            rg_vec *v = NULL;
+            char err[RG_ERRLEN];
+            assert_int_equal(rg_vec_create(m, n, threads, &v, err, sizeof err), RG_OK);
+            assert_int_equal(rg_vec_reset(v, 5, obs), RG_OK);
+            for (int t = 0; t < T; t++) {
+                for (int i = 0; i < n; i++)
+                    act[i] = action_of(i, t, rg_action_count(m));
+                assert_int_equal(rg_vec_step(v, act, obs, rew, te, tr), RG_OK);
+                for (int i = 0; i < n; i++)
+                    te[i] = (uint8_t)(te[i] | tr[i] << 1);
+                if (threads == 1) {
+                    memcpy(ref_rew + (size_t)t * (size_t)n, rew, (size_t)n * sizeof *rew);
+                    memcpy(ref_te + (size_t)t * (size_t)n, te, (size_t)n);
+                } else {
+                    TU_CHECK(memcmp(ref_rew + (size_t)t * (size_t)n, rew, (size_t)n * sizeof *rew) == 0 &&
+                                 memcmp(ref_te + (size_t)t * (size_t)n, te, (size_t)n) == 0,
+                             "config %d, %d threads, step %d: rewards or flags differ", c, threads, t);
+                }
+            }
+            for (int i = 0; i < n; i++) {
+                double st[RG_NSTATE];
+                assert_int_equal(rg_vec_state(v, i, st, NULL), RG_OK);
+                if (threads == 1)
+                    memcpy(ref_st + (size_t)i * RG_NSTATE, st, sizeof st);
+                else
+                    TU_CHECK(memcmp(ref_st + (size_t)i * RG_NSTATE, st, sizeof st) == 0,
+                             "config %d, %d threads: env %d's state differs", c, threads, i);
+            }
+            if (threads == 1)
+                memcpy(ref_obs, obs, (size_t)n * os * sizeof(float));
+            else
+                TU_CHECK(memcmp(ref_obs, obs, (size_t)n * os * sizeof(float)) == 0,
+                         "config %d, %d threads: observations differ", c, threads);
+            rg_vec_free(v);
+        }
+        free(ref_obs);
+        free(obs);
+        free(ref_rew);
+        free(rew);
+        free(ref_te);
+        free(te);
+        free(tr);
+        free(act);
+        free(ref_st);
+        rg_model_free(m);
+    }
+}
+
+/* A job that counts who ran which part. */
+typedef struct count_job {
+    _Atomic int runs[8];
+    _Atomic int wrong_parts;
+    pthread_t caller;
+    _Atomic int part0_elsewhere;
+    int parts;
+} count_job;
+
+static void count_part(void *ctx, int part, int parts)
+{
+    count_job *j = ctx;
+    if (parts != j->parts || part < 0 || part >= parts)
+        atomic_fetch_add(&j->wrong_parts, 1);
+    else
+        atomic_fetch_add(&j->runs[part], 1);
+    if (part == 0 && !pthread_equal(pthread_self(), j->caller))
+        atomic_fetch_add(&j->part0_elsewhere, 1);
+}
+
+static void run_and_check(rg_pool *p, int parts, int expect_parts)
+{
+    count_job j;
+    memset(&j, 0, sizeof j);
+    j.caller = pthread_self();
+    j.parts = expect_parts;
+    rg_pool_run_parts(p, count_part, &j, parts);
+    TU_CHECK(atomic_load(&j.wrong_parts) == 0 && atomic_load(&j.part0_elsewhere) == 0,
+             "parts %d: %d calls with a wrong part, part 0 off the caller %d times", parts,
+             atomic_load(&j.wrong_parts), atomic_load(&j.part0_elsewhere));
+    for (int k = 0; k < 8; k++)
+        TU_CHECK(atomic_load(&j.runs[k]) == (k < expect_parts), "parts %d: part %d ran %d times", parts, k,
+                 atomic_load(&j.runs[k]));
+}
+
+static void pool_runs_every_part_once_with_part_0_on_the_caller(void **state)
+{
+    (void)state;
+    rg_pool p;
+    assert_int_equal(rg_pool_init(&p, 4), RG_OK);
+    for (int rep = 0; rep < 3000; rep++) {
+        int parts = 1 + rep % 6; // 5 and 6 ask for more than the pool has: clamped to 4
+        run_and_check(&p, parts, parts > 4 ? 4 : parts);
+    }
+    rg_pool_free(&p);
+}
+
+static void pool_finishes_jobs_after_its_workers_went_to_sleep(void **state)
+{
+    (void)state;
+    rg_pool p;
+    assert_int_equal(rg_pool_init(&p, 3), RG_OK);
+    for (int rep = 0; rep < 6; rep++) {
+        // Long enough for the workers to spin, yield and then sleep on the condition variable.
+        struct timespec ts = {0, 30 * 1000 * 1000};
+        nanosleep(&ts, NULL);
+        run_and_check(&p, 3, 3);
+        run_and_check(&p, 2, 2);
+    }
+    rg_pool_free(&p);
+}
+
+static const struct CMUnitTest tests[] = {
+    cmocka_unit_test(kernel_matches_rg_integrate_and_the_pad_bit_for_bit_at_small_and_large_angles),
+    cmocka_unit_test(vec_is_bitwise_identical_at_1_to_4_threads_when_the_step_is_split),
+    cmocka_unit_test(pool_runs_every_part_once_with_part_0_on_the_caller),
+    cmocka_unit_test(pool_finishes_jobs_after_its_workers_went_to_sleep),
+};
+
+RG_TEST_MAIN(tests)
