@@ -38,7 +38,7 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
     b->fail_mode = rg_model_failure(m, &b->penalty, &b->thruster_cost);
     b->max_steps = INT32_MAX;
     size_t row = (size_t)b->stride;
-    size_t doubles = row * (RG_NSTATE + CO_N + 6 + 2 + AUX_N + RG_NTRIG + 5);
+    size_t doubles = row * (RG_NSTATE + CO_N + 6 + 2 + AUX_N + RG_NTRIG + 12);
     double *all = calloc(doubles, sizeof(double));
     b->obf = calloc(row * RG_OBF_ROWS, sizeof(float));
     b->lanes = calloc((size_t)n, sizeof *b->lanes);
@@ -62,6 +62,13 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
     b->xprev = b->lim + row;
     b->rew = b->xprev + row;
     b->fail = b->rew + row;
+    b->steps = b->fail + row;
+    b->hsteps = b->steps + row;
+    b->ret = b->hsteps + row;
+    b->max_alt = b->ret + row;
+    b->nfired = b->max_alt + row;
+    b->ended = b->nfired + row;
+    b->reward = b->ended + row;
     // Padding lanes hold a harmless rocket at rest (angles 0) so the vector loops never see 0/0.
     for (int i = 0; i < b->stride; i++) {
         for (int k = 0; k < CO_N; k++)
@@ -204,6 +211,17 @@ static void tabulate_wrench(const rg_batch *b, rg_lane *L)
     }
 }
 
+/* Copies lane i's fields that the vector loop reads into its rows. */
+static void rows_of_lane(rg_batch *b, int i)
+{
+    const rg_lane *L = &b->lanes[i];
+    b->lim[i] = L->cos_tilt_limit;
+    b->steps[i] = (double)L->steps;
+    b->hsteps[i] = (double)L->horizon_steps;
+    b->ret[i] = L->ret;
+    b->max_alt[i] = L->max_alt;
+}
+
 /* Starts a new episode in lane i from its PRNG. */
 static void start_episode(rg_batch *b, int i, float *obs)
 {
@@ -230,7 +248,6 @@ static void start_episode(rg_batch *b, int i, float *obs)
     }
     tabulate_wrench(b, L);
     L->cos_tilt_limit = cos(p->tilt_limit);
-    b->lim[i] = L->cos_tilt_limit;
     long hs = lround(p->duration / b->dt);
     L->horizon_steps = (int32_t)(hs < 1 ? 1 : hs);
     L->horizon = (double)L->horizon_steps * b->dt;
@@ -244,6 +261,7 @@ static void start_episode(rg_batch *b, int i, float *obs)
     L->fired = 0;
     L->ended = 0;
     L->episodes++;
+    rows_of_lane(b, i);
     store_aux(b, i);
     if (obs)
         write_obs(b, i, obs);
@@ -299,6 +317,8 @@ static inline uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
             fm[k * RG_LANES] = w[k];
     }
     L->x_prev = b->xprev[i] = b->s[blk * RG_NSTATE * RG_LANES + RG_X * RG_LANES + l];
+    // r - 0 * 0 is r: with free thrusters the count is not needed.
+    b->nfired[i] = b->thruster_cost != 0.0 ? (double)__builtin_popcount(mask & ~L->p.always_on) : 0.0;
     return mask;
 }
 
@@ -353,40 +373,76 @@ static inline __attribute__((always_inline)) int integrate_block(double *restric
     return any;
 }
 
-/* The block's aux rows, its finite flags, altitude gains and failures, and its observation
- * elements as floats. */
-static inline __attribute__((always_inline)) void aux_block(const double *restrict s, const double *restrict trig,
-                                                            double *restrict aux, double *restrict fin,
-                                                            float *restrict obf, const double *restrict crash,
-                                                            const double *restrict lim,
-                                                            const double *restrict xprev, double *restrict rew,
-                                                            double *restrict fail, const int lanes)
+/* a when keep, else b, by masking bits (see keep_or_zero). */
+static inline __attribute__((always_inline)) double select_bits(int keep, double a, double b)
+{
+    uint64_t ab, bb, m = 0u - (uint64_t)(keep != 0);
+    memcpy(&ab, &a, sizeof ab);
+    memcpy(&bb, &b, sizeof bb);
+    ab = (ab & m) | (bb & ~m);
+    memcpy(&a, &ab, sizeof a);
+    return a;
+}
+
+/* Scores block k's step in its rows: aux, finite flags, failures, rewards, returns, step counts,
+ * ends, and the observation elements as floats; what finish_lane did lane by lane, in the same
+ * operations. Every load is unconditional and every choice a select, so the loop stays
+ * branch-free and vectorizes. */
+static inline __attribute__((always_inline)) void score_block(
+    const double *restrict s, const double *restrict trig, const double *restrict crash, const double *restrict lim,
+    const double *restrict xprev, const double *restrict hsteps, const double *restrict nfired, double *restrict aux,
+    double *restrict fin, double *restrict rew, double *restrict fail, double *restrict steps, double *restrict ret,
+    double *restrict max_alt, double *restrict ended, double *restrict reward, float *restrict obf, double cost,
+    double penalty, double max_steps, int forfeit, const int lanes)
 {
     for (int l = 0; l < lanes; l++) {
         double st[RG_NSTATE], t[RG_NTRIG], a[AUX_N];
         for (int j = 0; j < RG_NSTATE; j++)
             st[j] = s[j * RG_LANES + l];
-        for (int k = 0; k < RG_NTRIG; k++)
-            t[k] = trig[k * RG_LANES + l];
+        for (int q = 0; q < RG_NTRIG; q++)
+            t[q] = trig[q * RG_LANES + l];
         aux_of_trig(st, t, a);
-        for (int k = 0; k < AUX_N; k++)
-            aux[k * RG_LANES + l] = a[k];
+        for (int q = 0; q < AUX_N; q++)
+            aux[q * RG_LANES + l] = a[q];
         double sum = 0;
         for (int j = 0; j < RG_NSTATE; j++)
             sum += st[j];
-        // Every load unconditional and every choice a select, so the loop stays branch-free.
-        double gain = st[RG_X] - xprev[l], crashed = crash[l], limit = lim[l];
+        double x = st[RG_X], gain = x - xprev[l], crashed = crash[l], limit = lim[l];
+        double n = steps[l] + 1.0, h = hsteps[l], r0 = ret[l], m0 = max_alt[l];
         int finite = (sum - sum) == 0.0;
         double f = a[AUX_COS_TILT] < limit ? (double)RG_FAILURE_TILT : (double)RG_FAILURE_NONE;
         f = crashed != 0.0 ? (double)RG_FAILURE_CRASH : f;
-        fail[l] = finite ? f : (double)RG_FAILURE_NONFINITE;
+        f = finite ? f : (double)RG_FAILURE_NONFINITE;
+        int failed = f != (double)RG_FAILURE_NONE;
+        double r = keep_or_zero(gain, finite);
+        r = r - cost * nfired[l];
+        double rf = select_bits(forfeit, -r0, keep_or_zero(r, finite) - penalty);
+        r = select_bits(failed, rf, r);
+        int over = n >= (h < max_steps ? h : max_steps); // at the horizon or the step limit
+        ended[l] = select_bits(failed, 1.0, select_bits(over, 2.0, 0.0));
+        max_alt[l] = select_bits(finite & (x > m0), x, m0);
+        ret[l] = r0 + r;
+        reward[l] = r;
+        steps[l] = n;
+        fail[l] = f;
         fin[l] = finite ? 1.0 : 0.0;
-        rew[l] = keep_or_zero(gain, finite);
+        rew[l] = r;
         for (int j = 0; j < RG_NSTATE; j++)
             obf[j * RG_LANES + l] = finite_or_zero(st[j]);
-        for (int k = 1; k < AUX_N; k++)
-            obf[(RG_NSTATE + k - 1) * RG_LANES + l] = finite_or_zero(a[k]);
+        obf[RG_NSTATE * RG_LANES + l] = (float)(1.0 - n / h);
+        for (int q = 1; q < AUX_N; q++)
+            obf[(RG_NSTATE + q) * RG_LANES + l] = finite_or_zero(a[q]);
     }
+}
+
+static inline __attribute__((always_inline)) void aux_block(rg_batch *b, int k, const int lanes)
+{
+    size_t o1 = (size_t)k * RG_LANES;
+    score_block(b->s + o1 * RG_NSTATE, b->trig + o1 * RG_NTRIG, b->crash + o1, b->lim + o1, b->xprev + o1,
+                b->hsteps + o1, b->nfired + o1, b->aux + o1 * AUX_N, b->fin + o1, b->rew + o1, b->fail + o1,
+                b->steps + o1, b->ret + o1, b->max_alt + o1, b->ended + o1, b->reward + o1,
+                b->obf + o1 * RG_OBF_ROWS, b->thruster_cost, b->penalty, (double)b->max_steps,
+                b->fail_mode == RG_FAIL_FORFEIT, lanes);
 }
 
 static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, int blo, int bhi, const int rk4,
@@ -429,11 +485,7 @@ static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int
         }
     }
     for (int k = blo; k < bhi; k++)
-        aux_block(b->s + (size_t)k * RG_NSTATE * RG_LANES, b->trig + (size_t)k * RG_NTRIG * RG_LANES,
-                  b->aux + (size_t)k * AUX_N * RG_LANES, b->fin + (size_t)k * RG_LANES,
-                  b->obf + (size_t)k * RG_OBF_ROWS * RG_LANES, b->crash + (size_t)k * RG_LANES,
-                  b->lim + (size_t)k * RG_LANES, b->xprev + (size_t)k * RG_LANES, b->rew + (size_t)k * RG_LANES,
-                  b->fail + (size_t)k * RG_LANES, lanes);
+        aux_block(b, k, lanes);
 }
 
 /* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by one step. Every lane computes
@@ -448,40 +500,27 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) static void physics
         physics_lanes(b, blo, bhi, RG_LANES);
 }
 
-/* Scores lane i's step: failure, truncation, reward; writes its observation from the kernel's
- * rows. Returns the reward. */
+/* Takes lane i's step results from the rows (aux_block scored it) and writes its observation.
+ * Returns the reward. */
 static double finish_lane(rg_batch *b, int i, uint32_t mask, float *o)
 {
     rg_lane *L = &b->lanes[i];
     size_t blk = (size_t)i / RG_LANES, l = (size_t)i % RG_LANES;
-    const double *st = b->s + blk * RG_NSTATE * RG_LANES + l;
     const float *of = b->obf + blk * RG_OBF_ROWS * RG_LANES + l;
-    int finite = b->fin[i] != 0.0;
-    double x = st[RG_X * RG_LANES];
-    double r = b->rew[i];
-    if (b->thruster_cost != 0.0) // r - 0 * fired is r: skipping it changes nothing
-        r -= b->thruster_cost * __builtin_popcount(mask & ~L->p.always_on);
-    L->steps++;
+    L->steps = (int32_t)b->steps[i];
     L->fired = mask;
-    int failure = (int)b->fail[i];
-    if (failure) {
-        L->failure = failure;
-        L->ended = 1;
-        r = b->fail_mode == RG_FAIL_FORFEIT ? -L->ret : (finite ? r : 0.0) - b->penalty;
-    } else if (L->steps >= L->horizon_steps || L->steps >= b->max_steps) {
-        L->ended = 2;
-    }
-    if (finite && x > L->max_alt)
-        L->max_alt = x;
-    L->ret += r;
-    for (int j = 0; j < RG_NSTATE; j++)
+    L->ret = b->ret[i];
+    L->max_alt = b->max_alt[i];
+    L->ended = (uint8_t)b->ended[i];
+    if (L->ended == 1)
+        L->failure = (int32_t)b->fail[i];
+    for (int j = 0; j < RG_NSTATE; j++) // two short loops: the compiler unrolls them
         o[j] = of[j * RG_LANES];
-    o[RG_NSTATE] = (float)(1.0 - (double)L->steps / (double)L->horizon_steps);
-    for (int k = RG_NSTATE; k < RG_OBF_ROWS; k++)
-        o[k + 1] = of[k * RG_LANES];
+    for (int j = RG_NSTATE; j < RG_OBF_ROWS; j++)
+        o[j] = of[j * RG_LANES];
     for (int k = 0; k < b->n_budget; k++) {
         int e = b->engine_of_bit[b->budget_bit[k]];
-        o[12 + AUX_N + k] = (float)(L->budget_left[e] / L->p.budget[e]);
+        o[RG_OBF_ROWS + k] = (float)(L->budget_left[e] / L->p.budget[e]);
     }
     if (L->ended) {
         rg_batch_state(b, i, L->final_state);
@@ -489,7 +528,7 @@ static double finish_lane(rg_batch *b, int i, uint32_t mask, float *o)
             L->final_aux[k] = b->aux[(blk * AUX_N + (size_t)k) * RG_LANES + l];
         memcpy(L->final_obs, o, (size_t)b->obs_size * sizeof *o);
     }
-    return r;
+    return b->reward[i];
 }
 
 void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *obs, float *rewards,
@@ -518,6 +557,7 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
                 // Held: undo what the vector loop integrated, and repeat the final observation.
                 store_state(b, i, L->final_state);
                 store_trig(b, i);
+                rows_of_lane(b, i);
                 for (int k = 0; k < AUX_N; k++)
                     AUX_(k, i) = L->final_aux[k];
                 memcpy(o, L->final_obs, (size_t)b->obs_size * sizeof *o);
@@ -624,6 +664,6 @@ int rg_batch_restore(rg_batch *b, int i, const void *buf, size_t len)
     for (int k = 0; k < SNAP_ROWS; k++)
         *snap_row(b, k, i) = s.rows[k];
     store_trig(b, i);
-    b->lim[i] = L->cos_tilt_limit;
+    rows_of_lane(b, i);
     return RG_OK;
 }

@@ -30,8 +30,9 @@
 /* Per-step derived values the kernel computes beside the state. */
 enum { AUX_COS_TILT = 0, AUX_UP_Y, AUX_UP_Z, AUX_P, AUX_Q, AUX_R, AUX_N };
 
-/* Observation elements the kernel converts: the state, then aux from AUX_UP_Y on. */
-#define RG_OBF_ROWS (RG_NSTATE + AUX_N - 1)
+/* Observation elements the kernel converts, in observation order: the state, the time left, then
+ * aux from AUX_UP_Y on (the budgets follow, per lane). */
+#define RG_OBF_ROWS (RG_NSTATE + AUX_N)
 
 /* Coefficients of one environment, structure of arrays. */
 enum { CO_INV_M = 0, CO_G, CO_IT, CO_IA, CO_INV_IT, CO_INV_IA, CO_N };
@@ -93,7 +94,16 @@ typedef struct rg_batch {
     double *lim;       // rows 1: the lane's cos_tilt_limit
     double *xprev;     // rows 1: X before the step
     double *rew;       // rows 1: the step's altitude gain (0 when not finite)
-    double *fail;      // rows 1: the step's RG_FAILURE_* (before the thruster cost and the mode)
+    double *fail;      // rows 1: the step's RG_FAILURE_*
+    // Copies of rg_lane fields for the vector loop (rows_of_lane writes them; the loop updates
+    // them and the lane takes them back, unless the lane is held or reset):
+    double *steps;     // rows 1: steps
+    double *hsteps;    // rows 1: horizon_steps
+    double *ret;       // rows 1: ret
+    double *max_alt;   // rows 1: max_alt
+    double *nfired;    // rows 1: thrusters this step fires (0 when they cost nothing)
+    double *ended;     // rows 1: 0 running, 1 terminated, 2 truncated after the step
+    double *reward;    // rows 1: the step's reward
     float *obf;        // rows RG_OBF_ROWS: the step's observation elements that come from s and aux
     rg_lane *lanes;    // [n]
 } rg_batch;
