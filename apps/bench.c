@@ -26,7 +26,8 @@ static void usage(FILE *f)
             "  --seed S        reset seed (default 1)\n"
             "  --vec-only      time the vector only (for instruction counts: two runs that differ in --steps)\n"
             "  --reference     also time a naive scalar RK4 loop of the same model (one environment at a\n"
-            "                  time through rg_integrate), in the same run, and print the vector's ratio\n"
+            "                  time through rg_integrate, new parameters drawn at each episode's end), in\n"
+            "                  the same run, and print the vector's ratio\n"
             "  --checksum      print an FNV-1a hash of every observation, reward and flag the vector wrote\n"
             "  --json          print {\"steps_per_second\", \"envs\", \"threads\", \"single_steps_per_second\", \"steps\"}\n"
             "                  (and \"reference_steps_per_second\", \"ratio\", \"checksum\" when asked)\n"
@@ -52,9 +53,10 @@ static uint64_t fnv(uint64_t h, const void *data, size_t n)
 
 /* The naive reference: one environment at a time, rg_integrate's scalar RK4 with the wrench
  * recomputed from the engines every step, the pad, the reward, the tilt and crash checks and the
- * observation, as a straightforward simulator would write them. An ended episode restarts from its
- * initial state (no new draw). Returns the steps flown. */
+ * observation, as a straightforward simulator would write them. An ended episode starts the next
+ * with a new draw of the model's parameters (rg_model_sample), as the vector's autoreset does. */
 typedef struct ref_env {
+    rg_rng rng;
     rg_params p;
     double s[RG_NSTATE];
     double cos_limit;
@@ -106,8 +108,10 @@ static double ref_step(const rg_model *m, ref_env *e, int32_t action, double dt,
     for (int k = 0; k < 3; k++)
         o[15 + k] = (float)pqr[k];
     double r = e->s[RG_X] - prev[RG_X];
-    if (crash || R[0][0] < e->cos_limit || e->steps >= e->horizon)
+    if (crash || R[0][0] < e->cos_limit || e->steps >= e->horizon) {
+        rg_model_sample(m, &e->rng, &e->p);
         ref_start(e, ground, dt);
+    }
     return r;
 }
 
@@ -210,39 +214,61 @@ int main(int argc, char **argv)
     for (int i = 0; i < n; i++)
         act[i] = table[i & (NA - 1)];
     uint64_t hash = 1469598103934665603u;
-    double t0 = now();
-    for (long k = 0; k < iters; k++) {
-        act[k % n] = table[k & (NA - 1)];
-        rg_vec_step(v, act, obs, rew, te, tr);
-        if (checksum) {
-            hash = fnv(hash, obs, (size_t)n * (size_t)no * sizeof *obs);
-            hash = fnv(hash, rew, (size_t)n * sizeof *rew);
-            hash = fnv(hash, te, (size_t)n);
-            hash = fnv(hash, tr, (size_t)n);
+    double dt = rg_model_dt(m), sink = 0, tvec = 0, tref = 0;
+    int ground = rg_model_ground(m);
+    float *robs = NULL;
+    int32_t *ract = NULL; // the reference's actions, drawn as the vector's are
+    if (reference) { // the same environments, one at a time, from their first episodes
+        robs = malloc((size_t)n * (size_t)no * sizeof *robs);
+        ract = malloc((size_t)n * sizeof *ract);
+        if (!robs || !ract) {
+            free(robs);
+            free(ract);
+            cli_error(TOOL, "out of memory");
+            goto done;
         }
-    }
-    double vec = (double)iters * (double)n / now_since(t0);
-    double refs = 0;
-    if (reference) { // The same environments and actions, one at a time, right after the vector.
-        double dt = rg_model_dt(m), sink = 0;
-        int ground = rg_model_ground(m);
         for (int i = 0; i < n; i++) {
             double st[RG_NSTATE];
             rg_vec_state(v, i, st, &ref[i].p);
+            rg_rng_seed(&ref[i].rng, seed + (uint64_t)i + 0x9e37u);
             ref_start(&ref[i], ground, dt);
+            ract[i] = table[i & (NA - 1)];
         }
-        for (int i = 0; i < n; i++)
-            act[i] = table[i & (NA - 1)];
-        t0 = now();
-        for (long k = 0; k < iters; k++) {
-            act[k % n] = table[k & (NA - 1)];
-            for (int i = 0; i < n; i++)
-                sink += ref_step(m, &ref[i], act[i], dt, ground, obs + (size_t)i * (size_t)no);
-        }
-        refs = (double)iters * (double)n / now_since(t0);
-        if (sink != sink) // keeps the loop's results alive
-            fprintf(stderr, "bench: the reference returned NaN\n");
     }
+    // With --reference the two loops alternate in rounds, so a change of the machine's load
+    // between them does not bias the ratio.
+    enum { ROUNDS = 16 };
+    int rounds = reference ? ROUNDS : 1;
+    for (int round = 0; round < rounds; round++) {
+        long k0 = iters * round / rounds, k1 = iters * (round + 1) / rounds;
+        double t0 = now();
+        for (long k = k0; k < k1; k++) {
+            act[k % n] = table[k & (NA - 1)];
+            rg_vec_step(v, act, obs, rew, te, tr);
+            if (checksum) {
+                hash = fnv(hash, obs, (size_t)n * (size_t)no * sizeof *obs);
+                hash = fnv(hash, rew, (size_t)n * sizeof *rew);
+                hash = fnv(hash, te, (size_t)n);
+                hash = fnv(hash, tr, (size_t)n);
+            }
+        }
+        tvec += now_since(t0);
+        if (!reference)
+            continue;
+        t0 = now();
+        for (long k = k0; k < k1; k++) {
+            ract[k % n] = table[k & (NA - 1)];
+            for (int i = 0; i < n; i++)
+                sink += ref_step(m, &ref[i], ract[i], dt, ground, robs + (size_t)i * (size_t)no);
+        }
+        tref += now_since(t0);
+    }
+    free(robs);
+    free(ract);
+    if (sink != sink) // keeps the reference's results alive
+        fprintf(stderr, "bench: the reference returned NaN\n");
+    double vec = (double)iters * (double)n / tvec;
+    double refs = reference ? (double)iters * (double)n / tref : 0;
     if (json) {
         printf("{\"steps_per_second\": %.0f, \"envs\": %d, \"threads\": %d, \"single_steps_per_second\": %.0f, "
                "\"steps\": %ld",
