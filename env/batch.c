@@ -41,12 +41,15 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
     size_t doubles = row * (RG_NSTATE + CO_N + 6 + 2 + AUX_N + RG_NTRIG + 12);
     double *all = calloc(doubles, sizeof(double));
     b->obf = calloc(row * RG_OBF_ROWS, sizeof(float));
+    b->large = calloc(row / RG_LANES, 1);
     b->lanes = calloc((size_t)n, sizeof *b->lanes);
-    if (!all || !b->obf || !b->lanes) {
+    if (!all || !b->obf || !b->large || !b->lanes) {
         free(all);
         free(b->obf);
+        free(b->large);
         free(b->lanes);
         b->obf = NULL;
+        b->large = NULL;
         b->lanes = NULL;
         return RG_ENOMEM;
     }
@@ -82,6 +85,7 @@ void rg_batch_free(rg_batch *b)
 {
     free(b->s);
     free(b->obf);
+    free(b->large);
     free(b->lanes);
     memset(b, 0, sizeof *b);
 }
@@ -368,6 +372,9 @@ static inline __attribute__((always_inline)) int integrate_block(double *restric
         rg_trig_sel(st, t, small, &bad);
         for (int k = 0; k < RG_NTRIG; k++)
             trig[k * RG_LANES + l] = t[k];
+        if (!small) // whether the next step can take the small path
+            bad = (fabs(st[RG_PSI]) < RG_SINCOS_SMALL) & (fabs(st[RG_THETA]) < RG_SINCOS_SMALL) &
+                  (fabs(st[RG_PHI]) < RG_SINCOS_SMALL) ? 0.0 : 1.0;
         any |= bad != 0.0;
     }
     return any;
@@ -452,7 +459,9 @@ static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, 
         double *s = b->s + (size_t)k * RG_NSTATE * RG_LANES, *trig = b->trig + (size_t)k * RG_NTRIG * RG_LANES;
         double *lifted = b->lifted + (size_t)k * RG_LANES, *crash = b->crash + (size_t)k * RG_LANES;
         const double *co = b->co + (size_t)k * CO_N * RG_LANES, *fm = b->fm + (size_t)k * 6 * RG_LANES;
-        if (rk4) { // small angles first (the common case); redone in full when one is not small
+        // Small angles first (the common case), redone in full when one is not small; a block
+        // that ended its last step with a large angle goes the full way at once.
+        if (rk4 && !b->large[k]) {
             double s0[RG_NSTATE * RG_LANES], t0[RG_NTRIG * RG_LANES], l0[RG_LANES], c0[RG_LANES];
             memcpy(s0, s, sizeof s0);
             memcpy(t0, trig, sizeof t0);
@@ -460,12 +469,14 @@ static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, 
             memcpy(c0, crash, sizeof c0);
             if (!integrate_block(s, trig, co, fm, lifted, crash, b->h, rk4, ground, 1, lanes))
                 continue;
+            b->large[k] = 1;
             memcpy(s, s0, sizeof s0);
             memcpy(trig, t0, sizeof t0);
             memcpy(lifted, l0, sizeof l0);
             memcpy(crash, c0, sizeof c0);
         }
-        integrate_block(s, trig, co, fm, lifted, crash, b->h, rk4, ground, 0, lanes);
+        int large = integrate_block(s, trig, co, fm, lifted, crash, b->h, rk4, ground, 0, lanes);
+        b->large[k] = (uint8_t)large;
     }
 }
 

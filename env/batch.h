@@ -104,6 +104,7 @@ typedef struct rg_batch {
     double *nfired;    // rows 1: thrusters this step fires (0 when they cost nothing)
     double *ended;     // rows 1: 0 running, 1 terminated, 2 truncated after the step
     double *reward;    // rows 1: the step's reward
+    uint8_t *large;    // per block: an angle was beyond the small-angle path after the last step
     float *obf;        // rows RG_OBF_ROWS: the step's observation elements that come from s and aux
     rg_lane *lanes;    // [n]
 } rg_batch;
