@@ -202,12 +202,13 @@ static void tabulate_wrench(const rg_batch *b, rg_lane *L)
 {
     if (b->bits > RG_WTAB_BITS)
         return;
-    for (int32_t a = 0; a < (1 << b->bits); a++) {
-        uint32_t mask = L->mtab[a] = action_mask(b, L, a);
-        int top = a ? 31 - __builtin_clz((unsigned)a) : 0;
+    L->mtab[0] = action_mask(b, L, 0);
+    sum_wrench(L, L->mtab[0], L->wtab[0]);
+    for (int32_t a = 1; a < (1 << b->bits); a++) {
+        int top = 31 - __builtin_clz((unsigned)a);
         int e = b->engine_of_bit[top];
-        uint32_t rest = a ? L->mtab[a & ~(1 << top)] : 0;
-        if (a && !((rest >> e) & 1u) && (rest | (1u << e)) == mask && (mask >> e) == 1u)
+        uint32_t rest = L->mtab[a & ~(1 << top)], mask = L->mtab[a] = rest | (1u << e); // = action_mask(a)
+        if (!((rest >> e) & 1u) && (mask >> e) == 1u)
             for (int k = 0; k < 6; k++)
                 L->wtab[a][k] = L->wtab[a & ~(1 << top)][k] + L->fm[e][k];
         else
