@@ -374,8 +374,8 @@ static inline __attribute__((always_inline)) int integrate_block(double *restric
         for (int k = 0; k < RG_NTRIG; k++)
             trig[k * RG_LANES + l] = t[k];
         if (!small) // whether the next step can take the small path
-            bad = (fabs(st[RG_PSI]) < RG_SINCOS_SMALL) & (fabs(st[RG_THETA]) < RG_SINCOS_SMALL) &
-                  (fabs(st[RG_PHI]) < RG_SINCOS_SMALL) ? 0.0 : 1.0;
+            bad = ((fabs(st[RG_PSI]) < RG_SINCOS_SMALL) & (fabs(st[RG_THETA]) < RG_SINCOS_SMALL) &
+                   (fabs(st[RG_PHI]) < RG_SINCOS_SMALL)) ? 0.0 : 1.0;
         any |= bad != 0.0;
     }
     return any;
