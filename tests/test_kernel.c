@@ -151,7 +151,7 @@ static void vec_is_bitwise_identical_at_1_to_4_threads_when_the_step_is_split(vo
 {
     (void)state;
     // Enough environments that a step is split into four parts (RG_VEC_GRAIN of work each).
-    const int n = 4 * RG_VEC_GRAIN / 5 + 13, T = 40;
+    const int n = 4 * RG_VEC_GRAIN / 5 + 15, T = 40; // not a multiple of RG_LANES
     for (int c = 0; c < 4; c++) {
         rg_model *m = load(c);
         size_t os = (size_t)rg_obs_size(m);

@@ -34,7 +34,9 @@ enum {
 typedef struct rg_vec rg_vec;
 
 /* Creates n environments of m (which must outlive them) stepped by threads workers (1 means the
- * calling thread only; workers persist until rg_vec_free). Frees with rg_vec_free. */
+ * calling thread only; workers persist until rg_vec_free). A step or reset uses as many of them as
+ * its work pays for (about one per 256 environments of an rk4 step), so small vectors run on the
+ * calling thread alone; results never depend on it. Frees with rg_vec_free. */
 RG_API int rg_vec_create(const rg_model *m, int n, int threads, rg_vec **out, char *err, size_t errlen);
 
 /* Frees the vector and joins its workers; NULL is allowed. */
@@ -43,7 +45,7 @@ RG_API void rg_vec_free(rg_vec *v);
 /* Returns the number of environments. */
 RG_API int rg_vec_size(const rg_vec *v);
 
-/* Returns the number of threads stepping (>= 1). */
+/* Returns the number of threads that may step (>= 1; a small step uses fewer). */
 RG_API int rg_vec_threads(const rg_vec *v);
 
 /* Sets RG_AUTORESET_NEXT_STEP (default) or RG_AUTORESET_DISABLED. */
