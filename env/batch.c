@@ -38,7 +38,7 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
     b->fail_mode = rg_model_failure(m, &b->penalty, &b->thruster_cost);
     b->max_steps = INT32_MAX;
     size_t row = (size_t)b->stride;
-    size_t doubles = row * (RG_NSTATE + CO_N + 6 + 2 + AUX_N + RG_NTRIG + 12);
+    size_t doubles = row * (RG_NSTATE + CO_N + 6 + 2 + AUX_N + RG_NTRIG + 10);
     double *all = calloc(doubles, sizeof(double));
     b->obf = calloc(row * RG_OBF_ROWS, sizeof(float));
     b->large = calloc(row / RG_LANES, 1);
@@ -60,11 +60,9 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
     b->crash = b->lifted + row;
     b->aux = b->crash + row;
     b->trig = b->aux + AUX_N * row;
-    b->fin = b->trig + RG_NTRIG * row;
-    b->lim = b->fin + row;
+    b->lim = b->trig + RG_NTRIG * row;
     b->xprev = b->lim + row;
-    b->rew = b->xprev + row;
-    b->fail = b->rew + row;
+    b->fail = b->xprev + row;
     b->steps = b->fail + row;
     b->hsteps = b->steps + row;
     b->ret = b->hsteps + row;
@@ -392,14 +390,14 @@ static inline __attribute__((always_inline)) double select_bits(int keep, double
     return a;
 }
 
-/* Scores block k's step in its rows: aux, finite flags, failures, rewards, returns, step counts,
+/* Scores block k's step in its rows: aux, failures, rewards, returns, step counts,
  * ends, and the observation elements as floats; what finish_lane did lane by lane, in the same
  * operations. Every load is unconditional and every choice a select, so the loop stays
  * branch-free and vectorizes. */
 static inline __attribute__((always_inline)) void score_block(
     const double *restrict s, const double *restrict trig, const double *restrict crash, const double *restrict lim,
     const double *restrict xprev, const double *restrict hsteps, const double *restrict nfired, double *restrict aux,
-    double *restrict fin, double *restrict rew, double *restrict fail, double *restrict steps, double *restrict ret,
+    double *restrict fail, double *restrict steps, double *restrict ret,
     double *restrict max_alt, double *restrict ended, double *restrict reward, float *restrict obf, double cost,
     double penalty, double max_steps, int forfeit, const int lanes)
 {
@@ -433,8 +431,6 @@ static inline __attribute__((always_inline)) void score_block(
         reward[l] = r;
         steps[l] = n;
         fail[l] = f;
-        fin[l] = finite ? 1.0 : 0.0;
-        rew[l] = r;
         for (int j = 0; j < RG_NSTATE; j++)
             obf[j * RG_LANES + l] = finite_or_zero(st[j]);
         obf[RG_NSTATE * RG_LANES + l] = (float)(1.0 - n / h);
@@ -447,7 +443,7 @@ static inline __attribute__((always_inline)) void aux_block(rg_batch *b, int k, 
 {
     size_t o1 = (size_t)k * RG_LANES;
     score_block(b->s + o1 * RG_NSTATE, b->trig + o1 * RG_NTRIG, b->crash + o1, b->lim + o1, b->xprev + o1,
-                b->hsteps + o1, b->nfired + o1, b->aux + o1 * AUX_N, b->fin + o1, b->rew + o1, b->fail + o1,
+                b->hsteps + o1, b->nfired + o1, b->aux + o1 * AUX_N, b->fail + o1,
                 b->steps + o1, b->ret + o1, b->max_alt + o1, b->ended + o1, b->reward + o1,
                 b->obf + o1 * RG_OBF_ROWS, b->thruster_cost, b->penalty, (double)b->max_steps,
                 b->fail_mode == RG_FAIL_FORFEIT, lanes);

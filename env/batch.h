@@ -90,10 +90,8 @@ typedef struct rg_batch {
     double *aux;       // rows AUX_N
     // Derived from the rows above, never in snapshots:
     double *trig;      // rows 6: sin and cos of psi, theta, phi of s (rg_trig order)
-    double *fin;       // rows 1: 1 when the step's state is finite
     double *lim;       // rows 1: the lane's cos_tilt_limit
     double *xprev;     // rows 1: X before the step
-    double *rew;       // rows 1: the step's altitude gain (0 when not finite)
     double *fail;      // rows 1: the step's RG_FAILURE_*
     // Copies of rg_lane fields for the vector loop (rows_of_lane writes them; the loop updates
     // them and the lane takes them back, unless the lane is held or reset):
