@@ -32,6 +32,21 @@ for cfg in builtin:takeoff builtin:takeoff-hard; do
   done
 done
 echo
+echo "### kernel: instructions per step (callgrind) and the in-run ratio against the naive RK4"
+echo
+if command -v valgrind >/dev/null; then
+  for cfg in builtin:takeoff builtin:takeoff-hard builtin:paper; do bench/instructions.sh "$build" $cfg 1024; done
+fi
+echo
+echo "| vector steps/s | reference steps/s | ratio (median of 5) |"
+echo "| --- | --- | --- |"
+v=(); r=(); q=()
+for k in 1 2 3 4 5; do
+  out=$($bin/bench --vec-only --reference --steps 8000000 --json)
+  v+=("$(echo "$out" | json steps_per_second)"); r+=("$(echo "$out" | json reference_steps_per_second)"); q+=("$(echo "$out" | json ratio)")
+done
+printf '| %.3g | %.3g | %s |\n' "$(printf '%s\n' "${v[@]}" | median)" "$(printf '%s\n' "${r[@]}" | median)" "$(printf '%s\n' "${q[@]}" | median)"
+echo
 echo "### train against bench, same number of steps, interleaved (median of 3)"
 echo
 echo "| agent | threads | train s | bench s (1 thread, 1024 envs) | ratio |"
