@@ -13,6 +13,7 @@
 #define CO_(k, i) AT(b->co, CO_N, k, i)
 #define FM_(k, i) AT(b->fm, 6, k, i)
 #define AUX_(k, i) AT(b->aux, AUX_N, k, i)
+#define TRIG_(k, i) AT(b->trig, RG_NTRIG, k, i)
 
 int rg_batch_init(rg_batch *b, const rg_model *m, int n)
 {
@@ -37,12 +38,18 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
     b->fail_mode = rg_model_failure(m, &b->penalty, &b->thruster_cost);
     b->max_steps = INT32_MAX;
     size_t row = (size_t)b->stride;
-    size_t doubles = row * (RG_NSTATE + CO_N + 6 + 2 + AUX_N);
+    size_t doubles = row * (RG_NSTATE + CO_N + 6 + 2 + AUX_N + RG_NTRIG + 10);
     double *all = calloc(doubles, sizeof(double));
+    b->obf = calloc(row * RG_OBF_ROWS, sizeof(float));
+    b->large = calloc(row / RG_LANES, 1);
     b->lanes = calloc((size_t)n, sizeof *b->lanes);
-    if (!all || !b->lanes) {
+    if (!all || !b->obf || !b->large || !b->lanes) {
         free(all);
+        free(b->obf);
+        free(b->large);
         free(b->lanes);
+        b->obf = NULL;
+        b->large = NULL;
         b->lanes = NULL;
         return RG_ENOMEM;
     }
@@ -52,28 +59,41 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
     b->lifted = b->fm + 6 * row;
     b->crash = b->lifted + row;
     b->aux = b->crash + row;
-    // Padding lanes hold a harmless rocket so the vector loops never see 0/0.
-    for (int k = 0; k < CO_N; k++)
-        for (int i = 0; i < b->stride; i++)
+    b->trig = b->aux + AUX_N * row;
+    b->lim = b->trig + RG_NTRIG * row;
+    b->xprev = b->lim + row;
+    b->fail = b->xprev + row;
+    b->steps = b->fail + row;
+    b->hsteps = b->steps + row;
+    b->ret = b->hsteps + row;
+    b->max_alt = b->ret + row;
+    b->nfired = b->max_alt + row;
+    b->ended = b->nfired + row;
+    b->reward = b->ended + row;
+    // Padding lanes hold a harmless rocket at rest (angles 0) so the vector loops never see 0/0.
+    for (int i = 0; i < b->stride; i++) {
+        for (int k = 0; k < CO_N; k++)
             CO_(k, i) = 1.0;
+        TRIG_(RG_T_CPS, i) = TRIG_(RG_T_CTH, i) = TRIG_(RG_T_CPH, i) = 1.0;
+    }
     return RG_OK;
 }
 
 void rg_batch_free(rg_batch *b)
 {
     free(b->s);
+    free(b->obf);
+    free(b->large);
     free(b->lanes);
     memset(b, 0, sizeof *b);
 }
 
 /* Observation-side values of a state: cos(tilt), the inertial up vector's body y and z
  * components, and the body rates. */
-static inline void aux_of(const double *st, double *a)
+static inline __attribute__((always_inline)) void aux_of_trig(const double *st, const double *t, double *a)
 {
-    double sps, cps, sth, cth, sph, cph;
-    rg_sincos(st[RG_PSI], &sps, &cps);
-    rg_sincos(st[RG_THETA], &sth, &cth);
-    rg_sincos(st[RG_PHI], &sph, &cph);
+    double sps = t[RG_T_SPS], cps = t[RG_T_CPS], sth = t[RG_T_STH], cth = t[RG_T_CTH], sph = t[RG_T_SPH],
+           cph = t[RG_T_CPH];
     double dps = st[RG_DPSI], dth = st[RG_DTHETA], dph = st[RG_DPHI];
     a[AUX_COS_TILT] = cps * cth;
     a[AUX_UP_Y] = cps * sth * sph - sps * cph;
@@ -83,7 +103,25 @@ static inline void aux_of(const double *st, double *a)
     a[AUX_R] = -dth * sph + dps * cth * cph;
 }
 
-static inline float finite_or_zero(double v) { return isfinite(v) && fabs(v) <= 3.4028234663852886e38 ? (float)v : 0.0f; } // FLT_MAX
+/* v when keep, else +0, by masking bits: a select of computed values that the compiler could
+ * sink into a branch (and then refuse to vectorize, as a trapping operation) otherwise. */
+static inline __attribute__((always_inline)) double keep_or_zero(double v, int keep)
+{
+    uint64_t bits;
+    memcpy(&bits, &v, sizeof bits);
+    bits &= 0u - (uint64_t)(keep != 0);
+    memcpy(&v, &bits, sizeof v);
+    return v;
+}
+
+/* v as a float, 0 when v is not finite or beyond FLT_MAX (a NaN fails the comparison). */
+static inline __attribute__((always_inline)) float finite_or_zero(double v)
+{
+    // Masks the bits, then converts: branch-free, so vector loops need no if-conversion (which a
+    // conversion that could raise an overflow flag would block).
+    v = keep_or_zero(v, fabs(v) <= 3.4028234663852886e38);
+    return (float)v;
+}
 
 static void write_obs(const rg_batch *b, int i, float *o)
 {
@@ -111,11 +149,25 @@ static inline void store_state(rg_batch *b, int i, const double *st)
         S_(j, i) = st[j];
 }
 
+/* Computes environment i's trig rows from its state. */
+static void store_trig(rg_batch *b, int i)
+{
+    double st[RG_NSTATE], t[RG_NTRIG];
+    rg_batch_state(b, i, st);
+    rg_trig(st, t);
+    for (int k = 0; k < RG_NTRIG; k++)
+        TRIG_(k, i) = t[k];
+}
+
+/* Computes environment i's trig and aux rows from its state. */
 static void store_aux(rg_batch *b, int i)
 {
-    double st[RG_NSTATE], a[AUX_N];
+    double st[RG_NSTATE], t[RG_NTRIG], a[AUX_N];
+    store_trig(b, i);
     rg_batch_state(b, i, st);
-    aux_of(st, a);
+    for (int k = 0; k < RG_NTRIG; k++)
+        t[k] = TRIG_(k, i);
+    aux_of_trig(st, t, a);
     for (int k = 0; k < AUX_N; k++)
         AUX_(k, i) = a[k];
 }
@@ -141,15 +193,36 @@ static void sum_wrench(const rg_lane *L, uint32_t mask, double w[6])
                 w[k] += L->fm[e][k];
 }
 
-/* Tabulates lane i's wrench per action, when the action space is small. */
+/* Tabulates lane i's wrench per action, when the action space is small. An action whose highest
+ * engine is one it chose extends the action without that engine by one addition, which is the
+ * last addition of sum_wrench's ascending order too, so the table is the same bit for bit. */
 static void tabulate_wrench(const rg_batch *b, rg_lane *L)
 {
     if (b->bits > RG_WTAB_BITS)
         return;
-    for (int32_t a = 0; a < (1 << b->bits); a++) {
-        L->mtab[a] = action_mask(b, L, a);
-        sum_wrench(L, L->mtab[a], L->wtab[a]);
+    L->mtab[0] = action_mask(b, L, 0);
+    sum_wrench(L, L->mtab[0], L->wtab[0]);
+    for (int32_t a = 1; a < (1 << b->bits); a++) {
+        int top = 31 - __builtin_clz((unsigned)a);
+        int e = b->engine_of_bit[top];
+        uint32_t rest = L->mtab[a & ~(1 << top)], mask = L->mtab[a] = rest | (1u << e); // = action_mask(a)
+        if (!((rest >> e) & 1u) && (mask >> e) == 1u)
+            for (int k = 0; k < 6; k++)
+                L->wtab[a][k] = L->wtab[a & ~(1 << top)][k] + L->fm[e][k];
+        else
+            sum_wrench(L, mask, L->wtab[a]);
     }
+}
+
+/* Copies lane i's fields that the vector loop reads into its rows. */
+static void rows_of_lane(rg_batch *b, int i)
+{
+    const rg_lane *L = &b->lanes[i];
+    b->lim[i] = L->cos_tilt_limit;
+    b->steps[i] = (double)L->steps;
+    b->hsteps[i] = (double)L->horizon_steps;
+    b->ret[i] = L->ret;
+    b->max_alt[i] = L->max_alt;
 }
 
 /* Starts a new episode in lane i from its PRNG. */
@@ -191,6 +264,7 @@ static void start_episode(rg_batch *b, int i, float *obs)
     L->fired = 0;
     L->ended = 0;
     L->episodes++;
+    rows_of_lane(b, i);
     store_aux(b, i);
     if (obs)
         write_obs(b, i, obs);
@@ -207,17 +281,18 @@ void rg_batch_reset_next(rg_batch *b, int i, float *obs) { start_episode(b, i, o
 
 int rg_batch_check_actions(const rg_batch *b, const int32_t *actions, int n)
 {
-    int32_t limit = (int32_t)1 << b->bits;
-    for (int i = 0; i < n; i++)
-        if (actions[i] < 0 || actions[i] >= limit)
+    uint32_t limit = 1u << b->bits, bad = 0;
+    for (int i = 0; i < n; i++) // branch-free first (it vectorizes), then find the first
+        bad |= (uint32_t)actions[i] >= limit;
+    for (int i = 0; bad && i < n; i++)
+        if ((uint32_t)actions[i] >= limit)
             return i;
     return -1;
 }
 
-/* Sums the wrench of lane i's firing engines into the fm rows; returns the engines fired. */
 /* Writes lane i's wrench for action into the fm rows, spending thruster budgets; returns the
  * engines fired. */
-static uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
+static inline uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
 {
     rg_lane *L = &b->lanes[i];
     for (int k = 0; k < b->n_budget; k++) {
@@ -229,41 +304,54 @@ static uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
         else
             action &= ~((int32_t)1 << bit); // exhausted: the thruster no longer fires
     }
+    size_t blk = (size_t)i / RG_LANES, l = (size_t)i % RG_LANES;
+    double *fm = b->fm + blk * 6 * RG_LANES + l;
     uint32_t mask;
-    double w[6];
     if (b->bits <= RG_WTAB_BITS) {
         mask = L->mtab[action];
-        memcpy(w, L->wtab[action], sizeof w);
+        const double *w = L->wtab[action];
+        for (int k = 0; k < 6; k++)
+            fm[k * RG_LANES] = w[k];
     } else {
+        double w[6];
         mask = action_mask(b, L, action);
         sum_wrench(L, mask, w);
+        for (int k = 0; k < 6; k++)
+            fm[k * RG_LANES] = w[k];
     }
-    for (int k = 0; k < 6; k++)
-        FM_(k, i) = w[k];
-    L->x_prev = S_(RG_X, i);
+    L->x_prev = b->xprev[i] = b->s[blk * RG_NSTATE * RG_LANES + RG_X * RG_LANES + l];
+    // r - 0 * 0 is r: with free thrusters the count is not needed.
+    b->nfired[i] = b->thruster_cost != 0.0 ? (double)__builtin_popcount(mask & ~L->p.always_on) : 0.0;
     return mask;
 }
 
-/* One integrator step of the RG_LANES environments of a block, with the pad. rk4 and ground
- * are constants at each call site, so each combination compiles to a branch-free loop that the
- * compiler vectorizes across the block's lanes. */
-static inline __attribute__((always_inline)) void integrate_block(double *restrict s, const double *restrict co,
-                                                                  const double *restrict fm, double *restrict lifted,
-                                                                  double *restrict crash, double h, const int rk4,
-                                                                  const int ground, const int lanes)
+/* One integrator step of the RG_LANES environments of a block, with the pad; the trig rows hold
+ * rg_trig of the state on entry and on exit (so the first stage reuses the sines and cosines of the
+ * step before). rk4, ground and small are constants at each call site, so each combination
+ * compiles to a branch-free loop that the compiler vectorizes across the block's lanes. With small,
+ * the sines and cosines skip the argument reduction (rg_trig_sel): returns 1 when an angle was too
+ * large for that, and the block must then be redone from its previous rows with small = 0. */
+static inline __attribute__((always_inline)) int integrate_block(double *restrict s, double *restrict trig,
+                                                                 const double *restrict co,
+                                                                 const double *restrict fm, double *restrict lifted,
+                                                                 double *restrict crash, double h, const int rk4,
+                                                                 const int ground, const int small, const int lanes)
 {
+    int any = 0;
     for (int l = 0; l < lanes; l++) {
-        double st[RG_NSTATE], before[RG_NSTATE];
+        double st[RG_NSTATE], t[RG_NTRIG], bad = 0.0;
         rg_coef c = {co[CO_INV_M * RG_LANES + l], co[CO_G * RG_LANES + l],     co[CO_IT * RG_LANES + l],
                      co[CO_IA * RG_LANES + l],    co[CO_INV_IT * RG_LANES + l], co[CO_INV_IA * RG_LANES + l]};
         double F[3] = {fm[0 * RG_LANES + l], fm[1 * RG_LANES + l], fm[2 * RG_LANES + l]};
         double M[3] = {fm[3 * RG_LANES + l], fm[4 * RG_LANES + l], fm[5 * RG_LANES + l]};
         for (int j = 0; j < RG_NSTATE; j++)
-            st[j] = before[j] = s[j * RG_LANES + l];
+            st[j] = s[j * RG_LANES + l];
+        for (int k = 0; k < RG_NTRIG; k++)
+            t[k] = trig[k * RG_LANES + l];
         if (rk4)
-            rg_rk4_step(&c, F, M, h, st);
+            rg_rk4_step_trig(&c, F, M, h, st, t, small, &bad);
         else
-            rg_euler_step(&c, F, M, h, st);
+            rg_euler_step_trig(&c, F, M, h, st, t);
         if (ground) {
             // rg_pad_apply, written as selects so the loop stays branch-free.
             double up = lifted[l];
@@ -272,37 +360,121 @@ static inline __attribute__((always_inline)) void integrate_block(double *restri
             crash[l] = (up != 0.0 && below) ? 1.0 : crash[l];
             lifted[l] = st[RG_X] > 0.0 ? 1.0 : up;
             st[RG_X] = rest ? 0.0 : st[RG_X];
-            st[RG_Y] = rest ? before[RG_Y] : st[RG_Y];
-            st[RG_Z] = rest ? before[RG_Z] : st[RG_Z];
+            st[RG_Y] = rest ? s[RG_Y * RG_LANES + l] : st[RG_Y];
+            st[RG_Z] = rest ? s[RG_Z * RG_LANES + l] : st[RG_Z];
             st[RG_VX] = rest ? (st[RG_VX] > 0.0 ? st[RG_VX] : 0.0) : st[RG_VX];
             st[RG_VY] = rest ? 0.0 : st[RG_VY];
             st[RG_VZ] = rest ? 0.0 : st[RG_VZ];
         }
         for (int j = 0; j < RG_NSTATE; j++)
             s[j * RG_LANES + l] = st[j];
+        rg_trig_sel(st, t, small, &bad);
+        for (int k = 0; k < RG_NTRIG; k++)
+            trig[k * RG_LANES + l] = t[k];
+        if (!small) // whether the next step can take the small path
+            bad = ((fabs(st[RG_PSI]) < RG_SINCOS_SMALL) & (fabs(st[RG_THETA]) < RG_SINCOS_SMALL) &
+                   (fabs(st[RG_PHI]) < RG_SINCOS_SMALL)) ? 0.0 : 1.0;
+        any |= bad != 0.0;
+    }
+    return any;
+}
+
+/* a when keep, else b, by masking bits (see keep_or_zero). */
+static inline __attribute__((always_inline)) double select_bits(int keep, double a, double b)
+{
+    uint64_t ab, bb, m = 0u - (uint64_t)(keep != 0);
+    memcpy(&ab, &a, sizeof ab);
+    memcpy(&bb, &b, sizeof bb);
+    ab = (ab & m) | (bb & ~m);
+    memcpy(&a, &ab, sizeof a);
+    return a;
+}
+
+/* Scores block k's step in its rows: aux, failures, rewards, returns, step counts,
+ * ends, and the observation elements as floats; what finish_lane did lane by lane, in the same
+ * operations. Every load is unconditional and every choice a select, so the loop stays
+ * branch-free and vectorizes. */
+static inline __attribute__((always_inline)) void score_block(
+    const double *restrict s, const double *restrict trig, const double *restrict crash, const double *restrict lim,
+    const double *restrict xprev, const double *restrict hsteps, const double *restrict nfired, double *restrict aux,
+    double *restrict fail, double *restrict steps, double *restrict ret,
+    double *restrict max_alt, double *restrict ended, double *restrict reward, float *restrict obf, double cost,
+    double penalty, double max_steps, int forfeit, const int lanes)
+{
+    for (int l = 0; l < lanes; l++) {
+        double st[RG_NSTATE], t[RG_NTRIG], a[AUX_N];
+        for (int j = 0; j < RG_NSTATE; j++)
+            st[j] = s[j * RG_LANES + l];
+        for (int q = 0; q < RG_NTRIG; q++)
+            t[q] = trig[q * RG_LANES + l];
+        aux_of_trig(st, t, a);
+        for (int q = 0; q < AUX_N; q++)
+            aux[q * RG_LANES + l] = a[q];
+        double sum = 0;
+        for (int j = 0; j < RG_NSTATE; j++)
+            sum += st[j];
+        double x = st[RG_X], gain = x - xprev[l], crashed = crash[l], limit = lim[l];
+        double n = steps[l] + 1.0, h = hsteps[l], r0 = ret[l], m0 = max_alt[l];
+        int finite = (sum - sum) == 0.0;
+        double f = a[AUX_COS_TILT] < limit ? (double)RG_FAILURE_TILT : (double)RG_FAILURE_NONE;
+        f = crashed != 0.0 ? (double)RG_FAILURE_CRASH : f;
+        f = finite ? f : (double)RG_FAILURE_NONFINITE;
+        int failed = f != (double)RG_FAILURE_NONE;
+        double r = keep_or_zero(gain, finite);
+        r = r - cost * nfired[l];
+        double rf = select_bits(forfeit, -r0, keep_or_zero(r, finite) - penalty);
+        r = select_bits(failed, rf, r);
+        int over = n >= (h < max_steps ? h : max_steps); // at the horizon or the step limit
+        ended[l] = select_bits(failed, 1.0, select_bits(over, 2.0, 0.0));
+        max_alt[l] = select_bits(finite & (x > m0), x, m0);
+        ret[l] = r0 + r;
+        reward[l] = r;
+        steps[l] = n;
+        fail[l] = f;
+        for (int j = 0; j < RG_NSTATE; j++)
+            obf[j * RG_LANES + l] = finite_or_zero(st[j]);
+        obf[RG_NSTATE * RG_LANES + l] = (float)(1.0 - n / h);
+        for (int q = 1; q < AUX_N; q++)
+            obf[(RG_NSTATE + q) * RG_LANES + l] = finite_or_zero(a[q]);
     }
 }
 
-static inline __attribute__((always_inline)) void aux_block(const double *restrict s, double *restrict aux,
-                                                            const int lanes)
+static inline __attribute__((always_inline)) void aux_block(rg_batch *b, int k, const int lanes)
 {
-    for (int l = 0; l < lanes; l++) {
-        double st[RG_NSTATE], a[AUX_N];
-        for (int j = 0; j < RG_NSTATE; j++)
-            st[j] = s[j * RG_LANES + l];
-        aux_of(st, a);
-        for (int k = 0; k < AUX_N; k++)
-            aux[k * RG_LANES + l] = a[k];
-    }
+    size_t o1 = (size_t)k * RG_LANES;
+    score_block(b->s + o1 * RG_NSTATE, b->trig + o1 * RG_NTRIG, b->crash + o1, b->lim + o1, b->xprev + o1,
+                b->hsteps + o1, b->nfired + o1, b->aux + o1 * AUX_N, b->fail + o1,
+                b->steps + o1, b->ret + o1, b->max_alt + o1, b->ended + o1, b->reward + o1,
+                b->obf + o1 * RG_OBF_ROWS, b->thruster_cost, b->penalty, (double)b->max_steps,
+                b->fail_mode == RG_FAIL_FORFEIT, lanes);
 }
 
 static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, int blo, int bhi, const int rk4,
                                                                    const int ground, const int lanes)
 {
-    for (int k = blo; k < bhi; k++)
-        integrate_block(b->s + (size_t)k * RG_NSTATE * RG_LANES, b->co + (size_t)k * CO_N * RG_LANES,
-                        b->fm + (size_t)k * 6 * RG_LANES, b->lifted + (size_t)k * RG_LANES,
-                        b->crash + (size_t)k * RG_LANES, b->h, rk4, ground, lanes);
+    for (int k = blo; k < bhi; k++) {
+        double *s = b->s + (size_t)k * RG_NSTATE * RG_LANES, *trig = b->trig + (size_t)k * RG_NTRIG * RG_LANES;
+        double *lifted = b->lifted + (size_t)k * RG_LANES, *crash = b->crash + (size_t)k * RG_LANES;
+        const double *co = b->co + (size_t)k * CO_N * RG_LANES, *fm = b->fm + (size_t)k * 6 * RG_LANES;
+        // Small angles first (the common case), redone in full when one is not small; a block
+        // that ended its last step with a large angle goes the full way at once.
+        if (rk4 && !b->large[k]) {
+            double s0[RG_NSTATE * RG_LANES], t0[RG_NTRIG * RG_LANES], l0[RG_LANES], c0[RG_LANES];
+            memcpy(s0, s, sizeof s0);
+            memcpy(t0, trig, sizeof t0);
+            memcpy(l0, lifted, sizeof l0);
+            memcpy(c0, crash, sizeof c0);
+            if (!integrate_block(s, trig, co, fm, lifted, crash, b->h, rk4, ground, 1, lanes))
+                continue;
+            b->large[k] = 1;
+            memcpy(s, s0, sizeof s0);
+            memcpy(trig, t0, sizeof t0);
+            memcpy(lifted, l0, sizeof l0);
+            memcpy(crash, c0, sizeof c0);
+        }
+        int large = integrate_block(s, trig, co, fm, lifted, crash, b->h, rk4, ground, 0, lanes);
+        b->large[k] = (uint8_t)large;
+    }
 }
 
 static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int blo, int bhi, const int lanes)
@@ -321,7 +493,7 @@ static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int
         }
     }
     for (int k = blo; k < bhi; k++)
-        aux_block(b->s + (size_t)k * RG_NSTATE * RG_LANES, b->aux + (size_t)k * AUX_N * RG_LANES, lanes);
+        aux_block(b, k, lanes);
 }
 
 /* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by one step. Every lane computes
@@ -336,37 +508,35 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) static void physics
         physics_lanes(b, blo, bhi, RG_LANES);
 }
 
-/* Scores lane i's step: failure, truncation, reward. Returns the reward. */
-static double finish_lane(rg_batch *b, int i, uint32_t mask)
+/* Takes lane i's step results from the rows (aux_block scored it) and writes its observation.
+ * Returns the reward. */
+static double finish_lane(rg_batch *b, int i, uint32_t mask, float *o)
 {
     rg_lane *L = &b->lanes[i];
-    double sum = 0;
-    for (int j = 0; j < RG_NSTATE; j++)
-        sum += S_(j, i);
-    int finite = (sum - sum) == 0.0;
-    double x = S_(RG_X, i);
-    int fired = __builtin_popcount(mask & ~L->p.always_on);
-    double r = finite ? x - L->x_prev : 0.0;
-    r -= b->thruster_cost * fired;
-    L->steps++;
+    size_t blk = (size_t)i / RG_LANES, l = (size_t)i % RG_LANES;
+    const float *of = b->obf + blk * RG_OBF_ROWS * RG_LANES + l;
+    L->steps = (int32_t)b->steps[i];
     L->fired = mask;
-    int failure = !finite                                           ? RG_FAILURE_NONFINITE
-                  : b->crash[i] != 0.0                              ? RG_FAILURE_CRASH
-                  : AUX_(AUX_COS_TILT, i) < L->cos_tilt_limit ? RG_FAILURE_TILT
-                                                                    : RG_FAILURE_NONE;
-    if (failure) {
-        L->failure = failure;
-        L->ended = 1;
-        r = b->fail_mode == RG_FAIL_FORFEIT ? -L->ret : (finite ? r : 0.0) - b->penalty;
-    } else if (L->steps >= L->horizon_steps || L->steps >= b->max_steps) {
-        L->ended = 2;
+    L->ret = b->ret[i];
+    L->max_alt = b->max_alt[i];
+    L->ended = (uint8_t)b->ended[i];
+    if (L->ended == 1)
+        L->failure = (int32_t)b->fail[i];
+    for (int j = 0; j < RG_NSTATE; j++) // two short loops: the compiler unrolls them
+        o[j] = of[j * RG_LANES];
+    for (int j = RG_NSTATE; j < RG_OBF_ROWS; j++)
+        o[j] = of[j * RG_LANES];
+    for (int k = 0; k < b->n_budget; k++) {
+        int e = b->engine_of_bit[b->budget_bit[k]];
+        o[RG_OBF_ROWS + k] = (float)(L->budget_left[e] / L->p.budget[e]);
     }
-    if (finite && x > L->max_alt)
-        L->max_alt = x;
-    L->ret += r;
-    if (L->ended)
+    if (L->ended) {
         rg_batch_state(b, i, L->final_state);
-    return r;
+        for (int k = 0; k < AUX_N; k++)
+            L->final_aux[k] = b->aux[(blk * AUX_N + (size_t)k) * RG_LANES + l];
+        memcpy(L->final_obs, o, (size_t)b->obs_size * sizeof *o);
+    }
+    return b->reward[i];
 }
 
 void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *obs, float *rewards,
@@ -394,17 +564,13 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
             } else if (hold && L->ended) {
                 // Held: undo what the vector loop integrated, and repeat the final observation.
                 store_state(b, i, L->final_state);
+                store_trig(b, i);
+                rows_of_lane(b, i);
                 for (int k = 0; k < AUX_N; k++)
                     AUX_(k, i) = L->final_aux[k];
                 memcpy(o, L->final_obs, (size_t)b->obs_size * sizeof *o);
             } else {
-                r = finish_lane(b, i, masks[i - c0]);
-                write_obs(b, i, o);
-                if (L->ended) {
-                    for (int k = 0; k < AUX_N; k++)
-                        L->final_aux[k] = AUX_(k, i);
-                    memcpy(L->final_obs, o, (size_t)b->obs_size * sizeof *o);
-                }
+                r = finish_lane(b, i, masks[i - c0], o);
             }
             if (rewards)
                 rewards[i] = finite_or_zero(r);
@@ -505,6 +671,8 @@ int rg_batch_restore(rg_batch *b, int i, const void *buf, size_t len)
     b->lanes[i] = s.lane;
     for (int k = 0; k < SNAP_ROWS; k++)
         *snap_row(b, k, i) = s.rows[k];
+    store_trig(b, i);
+    rows_of_lane(b, i);
     return RG_OK;
 }
 

@@ -12,6 +12,15 @@
 /* Environments per block of the structure-of-arrays layout (one AVX-512 vector of doubles). */
 #define RG_LANES 8
 
+/* Work per thread below which another thread costs more than it saves (rg_vec splits a step
+ * into one part per RG_VEC_GRAIN of it), in environment-stages: one right-hand side of one
+ * environment, about 12 ns on one core, while waking a worker and handing it a slice costs a few
+ * microseconds. 1024 is 256 environments of an rk4 step per thread. */
+#define RG_VEC_GRAIN 1024
+
+/* A reset costs about as much as this many stages (the draw, the tables, the bounds). */
+#define RG_VEC_RESET_STAGES 8
+
 /* Up to this many controllable engines, each environment tabulates its wrench per action. */
 #define RG_WTAB_BITS 5
 
@@ -20,6 +29,10 @@
 
 /* Per-step derived values the kernel computes beside the state. */
 enum { AUX_COS_TILT = 0, AUX_UP_Y, AUX_UP_Z, AUX_P, AUX_Q, AUX_R, AUX_N };
+
+/* Observation elements the kernel converts, in observation order: the state, the time left, then
+ * aux from AUX_UP_Y on (the budgets follow, per lane). */
+#define RG_OBF_ROWS (RG_NSTATE + AUX_N)
 
 /* Coefficients of one environment, structure of arrays. */
 enum { CO_INV_M = 0, CO_G, CO_IT, CO_IA, CO_INV_IT, CO_INV_IA, CO_N };
@@ -75,6 +88,22 @@ typedef struct rg_batch {
     double *lifted;    // rows 1: 1 once off the pad
     double *crash;     // rows 1: 1 when the step ended back on the pad
     double *aux;       // rows AUX_N
+    // Derived from the rows above, never in snapshots:
+    double *trig;      // rows 6: sin and cos of psi, theta, phi of s (rg_trig order)
+    double *lim;       // rows 1: the lane's cos_tilt_limit
+    double *xprev;     // rows 1: X before the step
+    double *fail;      // rows 1: the step's RG_FAILURE_*
+    // Copies of rg_lane fields for the vector loop (rows_of_lane writes them; the loop updates
+    // them and the lane takes them back, unless the lane is held or reset):
+    double *steps;     // rows 1: steps
+    double *hsteps;    // rows 1: horizon_steps
+    double *ret;       // rows 1: ret
+    double *max_alt;   // rows 1: max_alt
+    double *nfired;    // rows 1: thrusters this step fires (0 when they cost nothing)
+    double *ended;     // rows 1: 0 running, 1 terminated, 2 truncated after the step
+    double *reward;    // rows 1: the step's reward
+    uint8_t *large;    // per block: an angle was beyond the small-angle path after the last step
+    float *obf;        // rows RG_OBF_ROWS: the step's observation elements that come from s and aux
     rg_lane *lanes;    // [n]
 } rg_batch;
 
