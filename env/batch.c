@@ -214,6 +214,16 @@ static void tabulate_wrench(const rg_batch *b, rg_lane *L)
     }
 }
 
+/* The largest force magnitude over the tabulated actions (rg_altitude_ceiling's |F|max). */
+static double largest_tabulated_force(const rg_batch *b, const rg_lane *L)
+{
+    double best = 0;
+    for (int32_t a = 0; a < (1 << b->bits); a++)
+        best = fmax(best, sqrt(L->wtab[a][0] * L->wtab[a][0] + L->wtab[a][1] * L->wtab[a][1] +
+                               L->wtab[a][2] * L->wtab[a][2]));
+    return best;
+}
+
 /* Copies lane i's fields that the vector loop reads into its rows. */
 static void rows_of_lane(rg_batch *b, int i)
 {
@@ -255,7 +265,8 @@ static void start_episode(rg_batch *b, int i, float *obs)
     L->horizon_steps = (int32_t)(hs < 1 ? 1 : hs);
     L->horizon = (double)L->horizon_steps * b->dt;
     L->bound = rg_vertical_bound(p, L->horizon);
-    L->ceiling = rg_altitude_ceiling(p, L->horizon);
+    L->ceiling = b->bits <= RG_WTAB_BITS ? rg_ceiling_of_force(p, L->horizon, largest_tabulated_force(b, L))
+                                         : rg_altitude_ceiling(p, L->horizon);
     L->x_prev = p->initial[RG_X];
     L->max_alt = p->initial[RG_X];
     L->ret = 0;

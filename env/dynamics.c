@@ -124,11 +124,13 @@ static double largest_force(const rg_params *p)
     return best;
 }
 
-double rg_altitude_ceiling(const rg_params *p, double T)
+double rg_altitude_ceiling(const rg_params *p, double T) { return rg_ceiling_of_force(p, T, largest_force(p)); }
+
+double rg_ceiling_of_force(const rg_params *p, double T, double force)
 {
     // No vertical acceleration exceeds A = |F|max / m - g, and the pad only ever removes downward
     // speed, so X(t) - X(0) <= v t + A t^2 / 2 with v the initial upward speed (0 if downward).
-    double A = largest_force(p) / p->mass - p->gravity;
+    double A = force / p->mass - p->gravity;
     double v = fmax(p->initial[RG_VX], 0.0);
     double best = fmax(0.0, v * T + 0.5 * A * T * T);
     if (A < 0) {

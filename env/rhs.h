@@ -226,4 +226,8 @@ static inline int rg_pad_apply(double *s, const double *prev, int *lifted)
     return 0;
 }
 
+/* rg_altitude_ceiling for a largest force magnitude force (N) the caller already knows (the batch,
+ * from its table of wrenches per action). */
+double rg_ceiling_of_force(const rg_params *p, double T, double force);
+
 #endif
