@@ -1,8 +1,10 @@
 /* The tabular agent: Q-learning (default), SARSA or every-visit Monte Carlo control over a
  * discretization of the observation, epsilon-greedy, with linear decay of epsilon and of the
- * step size over a fraction of the budget. Several environments learn into one table; their
- * updates are applied in environment order after each vector step, so results do not depend on
- * the thread count. */
+ * step size over a fraction of the budget. Several environments learn into one table in rounds:
+ * each flies one whole episode greedy-or-exploring over the table as the round found it (threads
+ * fly slices of the environments, one handoff per round), recording its transitions; then their
+ * updates are applied in environment order, each episode's in time order. Results do not depend
+ * on the thread count. */
 #include <float.h>
 #include <limits.h>
 #include <math.h>
@@ -11,15 +13,36 @@
 #include <string.h>
 
 #include "agent.h"
+#include "pool.h"
 #include "rocketgym/error.h"
 #include "rocketgym/vec.h"
 
-/* Steps one Monte Carlo trajectory may hold before it grows. */
-#define RG_TRAJ_START 256
+/* Steps one episode's record holds before it grows. */
+#define RG_TRAJ_START 128
 /* Most environments learning together (sizes the round's arrays). */
 #define RG_TAB_MAX_ENVS 1024
 /* Most bins per element. */
 #define RG_TAB_MAX_BINS 1000
+
+/* One environment's episode of the round. */
+typedef struct tab_traj {
+    size_t *s;    // len + 1 table rows: the states visited
+    int32_t *a;   // len actions
+    float *r;     // len rewards
+    int len, cap; // steps recorded, and room for
+    int terminal; // ended by a failure (no bootstrap from its last state)
+    rg_rng rng;   // its exploration draws (seeded from the trainer's each round)
+} tab_traj;
+
+/* The environments one thread flies, [lo, hi), with buffers of its own. */
+typedef struct tab_slice {
+    int lo, hi;
+    rg_vec *vec; // single-threaded
+    float *obs, *rew;
+    int32_t *act;
+    uint8_t *te, *tr, *was_done;
+    int rc;      // RG_ENOMEM when a record could not grow
+} tab_slice;
 
 /* The agent's state. */
 typedef struct tab {
@@ -27,18 +50,14 @@ typedef struct tab {
     const rg_train_opts *o;
     rg_rng *rng;    // the trainer's
     rg_policy *pol; // the trainer's
-    rg_vec *vec;
     int nenv;
-    float *obs;
-    int32_t *act;
-    float *rew;
-    uint8_t *te, *tr;
     uint64_t *seeds;
-    // Monte Carlo: per environment trajectory of (row, action, reward)
-    size_t *traj_s;
-    int32_t *traj_a;
-    float *traj_r;
-    int traj_cap;
+    tab_traj *traj; // one per environment
+    int nslices;
+    tab_slice *slices;
+    rg_pool pool;
+    int pool_ready;
+    double eps;     // exploration of the round in flight
 } tab;
 
 static double progress_fraction(const rg_train_opts *o, int64_t used)
@@ -64,16 +83,26 @@ static void tab_destroy(void *state)
     tab *t = state;
     if (!t)
         return;
-    rg_vec_free(t->vec);
-    free(t->obs);
-    free(t->act);
-    free(t->rew);
-    free(t->te);
-    free(t->tr);
+    for (int k = 0; t->slices && k < t->nslices; k++) {
+        tab_slice *sl = &t->slices[k];
+        rg_vec_free(sl->vec);
+        free(sl->obs);
+        free(sl->rew);
+        free(sl->act);
+        free(sl->te);
+        free(sl->tr);
+        free(sl->was_done);
+    }
+    free(t->slices);
+    if (t->pool_ready)
+        rg_pool_free(&t->pool);
+    for (int i = 0; t->traj && i < t->nenv; i++) {
+        free(t->traj[i].s);
+        free(t->traj[i].a);
+        free(t->traj[i].r);
+    }
+    free(t->traj);
     free(t->seeds);
-    free(t->traj_s);
-    free(t->traj_a);
-    free(t->traj_r);
     free(t);
 }
 
@@ -107,6 +136,56 @@ static int check_table(const rg_train_opts *o, const rg_policy *p, const rg_jctx
     return RG_OK;
 }
 
+/* Gives trajectory tr room for cap steps, keeping what it holds. Returns 0 or RG_ENOMEM. */
+static int traj_reserve(tab_traj *tr, int cap)
+{
+    size_t *s = realloc(tr->s, ((size_t)cap + 1) * sizeof *s);
+    if (s)
+        tr->s = s;
+    int32_t *a = realloc(tr->a, (size_t)cap * sizeof *a);
+    if (a)
+        tr->a = a;
+    float *r = realloc(tr->r, (size_t)cap * sizeof *r);
+    if (r)
+        tr->r = r;
+    if (!s || !a || !r)
+        return RG_ENOMEM;
+    tr->cap = cap;
+    return RG_OK;
+}
+
+/* Makes the threads' slices of the environments, each with its own single-threaded vector. */
+static int make_slices(tab *t)
+{
+    const int n = t->nenv, S = t->o->threads < n ? t->o->threads : n;
+    const size_t d = (size_t)rg_obs_size(t->m);
+    int rc;
+    t->slices = calloc((size_t)S, sizeof *t->slices);
+    if (!t->slices)
+        return RG_ENOMEM;
+    t->nslices = S;
+    for (int k = 0; k < S; k++) {
+        tab_slice *sl = &t->slices[k];
+        rg_pool_slice(n, k, S, 1, &sl->lo, &sl->hi);
+        size_t m = (size_t)(sl->hi - sl->lo);
+        sl->obs = malloc(m * d * sizeof *sl->obs);
+        sl->rew = malloc(m * sizeof *sl->rew);
+        sl->act = malloc(m * sizeof *sl->act);
+        sl->te = malloc(m);
+        sl->tr = malloc(m);
+        sl->was_done = malloc(m);
+        if (!sl->obs || !sl->rew || !sl->act || !sl->te || !sl->tr || !sl->was_done)
+            return RG_ENOMEM;
+        if ((rc = rg_vec_create(t->m, (int)m, 1, &sl->vec, NULL, 0)))
+            return rc;
+        rg_vec_set_autoreset(sl->vec, RG_AUTORESET_DISABLED);
+    }
+    if ((rc = rg_pool_init(&t->pool, S)))
+        return rc;
+    t->pool_ready = 1;
+    return RG_OK;
+}
+
 static int tab_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg_policy **pol, void **state,
                       const rg_jctx *ctx)
 {
@@ -117,24 +196,17 @@ static int tab_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg
     t->m = m;
     t->o = o;
     t->rng = rng;
-    int n = o->envs;
-    // The table's updates are sequential, step by step, so the round's few environments are stepped
-    // on one thread: handing a 16-environment step to a second thread costs more than it saves
-    // (measured: 2.6x slower). Evaluations still use o.threads.
-    int rc = rg_vec_create(t->m, n, 1, &t->vec, NULL, 0);
-    if (rc)
-        return rg_jfail(ctx, rc, NULL, "cannot make the environments: %s", rg_strerror(rc));
-    rg_vec_set_autoreset(t->vec, RG_AUTORESET_DISABLED);
-    size_t d = (size_t)rg_obs_size(t->m);
-    t->nenv = n;
-    t->obs = malloc((size_t)n * d * sizeof *t->obs);
-    t->act = malloc((size_t)n * sizeof *t->act);
-    t->rew = malloc((size_t)n * sizeof *t->rew);
-    t->te = malloc((size_t)n);
-    t->tr = malloc((size_t)n);
-    t->seeds = malloc((size_t)n * sizeof *t->seeds);
-    if (!t->obs || !t->act || !t->rew || !t->te || !t->tr || !t->seeds)
+    t->nenv = o->envs;
+    t->seeds = malloc((size_t)t->nenv * sizeof *t->seeds);
+    t->traj = calloc((size_t)t->nenv, sizeof *t->traj);
+    if (!t->seeds || !t->traj)
         return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
+    int rc;
+    for (int i = 0; i < t->nenv; i++)
+        if (traj_reserve(&t->traj[i], RG_TRAJ_START))
+            return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
+    if ((rc = make_slices(t)))
+        return rg_jfail(ctx, rc, NULL, "cannot make the environments: %s", rg_strerror(rc));
     if (*pol && (rc = check_table(o, *pol, ctx)))
         return rc;
     if (!*pol) {
@@ -148,22 +220,13 @@ static int tab_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg
                             rc == RG_ELIMIT ? "the table is over the size limit" : rg_strerror(rc));
     }
     t->pol = *pol;
-    if (o->method == RG_TD_MC) {
-        t->traj_cap = RG_TRAJ_START;
-        t->traj_s = malloc((size_t)n * (size_t)t->traj_cap * sizeof *t->traj_s);
-        t->traj_a = malloc((size_t)n * (size_t)t->traj_cap * sizeof *t->traj_a);
-        t->traj_r = malloc((size_t)n * (size_t)t->traj_cap * sizeof *t->traj_r);
-        if (!t->traj_s || !t->traj_a || !t->traj_r)
-            return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
-    }
     return RG_OK;
 }
 
-static int32_t choose(tab *t, const float *qrow, double eps)
+static int32_t choose(rg_rng *rng, const float *qrow, int actions, double eps)
 {
-    const int actions = t->pol->actions;
-    if (rg_rng_uniform(t->rng) < eps)
-        return (int32_t)rg_rng_below(t->rng, (uint64_t)actions);
+    if (rg_rng_uniform(rng) < eps)
+        return (int32_t)rg_rng_below(rng, (uint64_t)actions);
     return rg_argmax(qrow, actions);
 }
 
@@ -175,104 +238,108 @@ static float row_max(const float *q, int actions)
     return m;
 }
 
-/* Doubles every trajectory's capacity, keeping what each holds. */
-static int grow_traj(tab *t)
+/* Flies the episodes of slice `part` to their end over the table as it is (nothing writes it
+ * meanwhile), recording each one's states, actions and rewards. */
+static void fly_slice(void *ctx, int part, int parts)
 {
-    size_t n = (size_t)t->nenv, old = (size_t)t->traj_cap, cap = 2 * old;
-    size_t *s = malloc(n * cap * sizeof *s);
-    int32_t *a = malloc(n * cap * sizeof *a);
-    float *r = malloc(n * cap * sizeof *r);
-    if (!s || !a || !r) {
-        free(s);
-        free(a);
-        free(r);
-        return RG_ENOMEM;
+    (void)parts;
+    tab *t = ctx;
+    tab_slice *sl = &t->slices[part];
+    const rg_policy *p = t->pol;
+    const int lo = sl->lo, m = sl->hi - sl->lo, d = p->d, actions = p->actions;
+    rg_vec_reset_seeds(sl->vec, t->seeds + lo, sl->obs);
+    memset(sl->te, 0, (size_t)m);
+    memset(sl->tr, 0, (size_t)m);
+    sl->rc = RG_OK;
+    for (int i = 0; i < m; i++) {
+        tab_traj *tr = &t->traj[lo + i];
+        tr->len = 0;
+        tr->terminal = 0;
+        tr->s[0] = rg_discretize(&p->disc, sl->obs + (size_t)i * (size_t)d);
+        sl->act[i] = choose(&tr->rng, p->q + tr->s[0] * (size_t)actions, actions, t->eps);
     }
-    for (size_t i = 0; i < n; i++) {
-        memcpy(s + i * cap, t->traj_s + i * old, old * sizeof *s);
-        memcpy(a + i * cap, t->traj_a + i * old, old * sizeof *a);
-        memcpy(r + i * cap, t->traj_r + i * old, old * sizeof *r);
+    for (;;) {
+        int running = 0;
+        for (int i = 0; i < m; i++) {
+            sl->was_done[i] = sl->te[i] || sl->tr[i];
+            running += !sl->was_done[i];
+        }
+        if (!running)
+            return;
+        rg_vec_step(sl->vec, sl->act, sl->obs, sl->rew, sl->te, sl->tr);
+        for (int i = 0; i < m; i++) {
+            if (sl->was_done[i])
+                continue;
+            tab_traj *tr = &t->traj[lo + i];
+            if (tr->len == tr->cap && traj_reserve(tr, 2 * tr->cap)) {
+                sl->rc = RG_ENOMEM;
+                return;
+            }
+            size_t s2 = rg_discretize(&p->disc, sl->obs + (size_t)i * (size_t)d);
+            tr->a[tr->len] = sl->act[i];
+            tr->r[tr->len] = sl->rew[i];
+            tr->s[++tr->len] = s2;
+            tr->terminal = sl->te[i];
+            if (!sl->te[i] && !sl->tr[i])
+                sl->act[i] = choose(&tr->rng, p->q + s2 * (size_t)actions, actions, t->eps);
+        }
     }
-    free(t->traj_s);
-    free(t->traj_a);
-    free(t->traj_r);
-    t->traj_s = s;
-    t->traj_a = a;
-    t->traj_r = r;
-    t->traj_cap = (int)cap;
-    return RG_OK;
+}
+
+/* Applies the updates of episode tr, in time order (Monte Carlo: its every-visit returns,
+ * backwards). */
+static void learn(const tab *t, const tab_traj *tr, double alpha)
+{
+    rg_policy *p = t->pol;
+    const int actions = p->actions, method = t->o->method;
+    const double gamma = t->o->gamma;
+    if (method == RG_TD_MC) {
+        double g = 0;
+        for (int j = tr->len - 1; j >= 0; j--) {
+            g = tr->r[j] + gamma * g;
+            float *q = p->q + tr->s[j] * (size_t)actions + tr->a[j];
+            *q = (float)(*q + alpha * (g - *q));
+        }
+        return;
+    }
+    for (int j = 0; j < tr->len; j++) {
+        float *q = p->q + tr->s[j] * (size_t)actions, *q2 = p->q + tr->s[j + 1] * (size_t)actions;
+        const int last = j == tr->len - 1;
+        // Truncation at the horizon is not terminal: bootstrap from the next state.
+        double boot = last && tr->terminal                 ? 0.0
+                      : method == RG_TD_SARSA && !last     ? q2[tr->a[j + 1]]
+                                                           : row_max(q2, actions);
+        int32_t a = tr->a[j];
+        q[a] = (float)(q[a] + alpha * (tr->r[j] + gamma * boot - q[a]));
+    }
 }
 
 static int tab_round(void *self, int64_t used, rg_episode *out)
 {
     tab *t = self;
-    rg_policy *p = t->pol;
-    const int n = t->nenv, d = p->d, actions = p->actions, method = t->o->method;
-    const double eps = tab_measure(t->o, used, 0), alpha = step_size(t->o, used), gamma = t->o->gamma;
-    size_t state[RG_TAB_MAX_ENVS];
-    int len[RG_TAB_MAX_ENVS];
+    const int n = t->nenv;
     if (n < 1 || n > RG_TAB_MAX_ENVS)
         return RG_EINVAL;
     for (int i = 0; i < n; i++)
         t->seeds[i] = rg_rng_next(t->rng) & ~(1ULL << 63); // training seeds: top bit clear
-    rg_vec_reset_seeds(t->vec, t->seeds, t->obs);
-    memset(t->te, 0, (size_t)n);
-    memset(t->tr, 0, (size_t)n);
-    for (int i = 0; i < n; i++) {
-        state[i] = rg_discretize(&p->disc, t->obs + (size_t)i * (size_t)d);
-        t->act[i] = choose(t, p->q + state[i] * (size_t)actions, eps);
-        len[i] = 0;
-    }
-    for (;;) {
-        int running = 0;
-        for (int i = 0; i < n; i++)
-            running += !t->te[i] && !t->tr[i];
-        if (!running)
-            break;
-        uint8_t was_done[RG_TAB_MAX_ENVS];
-        for (int i = 0; i < n; i++)
-            was_done[i] = t->te[i] || t->tr[i];
-        rg_vec_step(t->vec, t->act, t->obs, t->rew, t->te, t->tr);
-        for (int i = 0; i < n; i++) {
-            if (was_done[i])
-                continue;
-            size_t s = state[i], s2 = rg_discretize(&p->disc, t->obs + (size_t)i * (size_t)d);
-            float *q = p->q + s * (size_t)actions, *q2 = p->q + s2 * (size_t)actions;
-            int32_t a = t->act[i];
-            double r = t->rew[i];
-            int terminal = t->te[i], ended = terminal || t->tr[i];
-            int32_t next = ended ? 0 : choose(t, q2, eps);
-            if (method == RG_TD_MC) {
-                if (len[i] == t->traj_cap && grow_traj(t))
-                    return RG_ENOMEM;
-                size_t k = (size_t)i * (size_t)t->traj_cap + (size_t)len[i]++;
-                t->traj_s[k] = s;
-                t->traj_a[k] = a;
-                t->traj_r[k] = (float)r;
-                if (ended) { // every-visit returns, backwards
-                    double g = 0;
-                    for (int j = len[i] - 1; j >= 0; j--) {
-                        size_t kj = (size_t)i * (size_t)t->traj_cap + (size_t)j;
-                        g = t->traj_r[kj] + gamma * g;
-                        float *qj = p->q + t->traj_s[kj] * (size_t)actions + t->traj_a[kj];
-                        *qj = (float)(*qj + alpha * (g - *qj));
-                    }
-                }
-            } else {
-                // Truncation at the horizon is not terminal: bootstrap from the next state.
-                double boot = terminal ? 0.0 : method == RG_TD_SARSA && !ended ? q2[next] : row_max(q2, actions);
-                q[a] = (float)(q[a] + alpha * (r + gamma * boot - q[a]));
-            }
-            state[i] = s2;
-            t->act[i] = next;
+    for (int i = 0; i < n; i++)
+        rg_rng_seed(&t->traj[i].rng, rg_rng_next(t->rng));
+    t->eps = tab_measure(t->o, used, 0);
+    rg_pool_run(&t->pool, fly_slice, t);
+    for (int k = 0; k < t->nslices; k++) {
+        const tab_slice *sl = &t->slices[k];
+        if (sl->rc)
+            return sl->rc;
+        for (int i = 0; i < sl->hi - sl->lo; i++) {
+            rg_info info;
+            rg_vec_info(sl->vec, i, &info);
+            out[sl->lo + i] = (rg_episode){info.episode_return, info.max_altitude, info.bound,
+                                           info.failure == RG_FAILURE_NONE, info.steps, t->seeds[sl->lo + i]};
         }
     }
-    for (int i = 0; i < n; i++) {
-        rg_info info;
-        rg_vec_info(t->vec, i, &info);
-        out[i] = (rg_episode){info.episode_return, info.max_altitude, info.bound, info.failure == RG_FAILURE_NONE,
-                              info.steps, t->seeds[i]};
-    }
+    const double alpha = step_size(t->o, used);
+    for (int i = 0; i < n; i++)
+        learn(t, &t->traj[i], alpha);
     return RG_OK;
 }
 
@@ -284,7 +351,7 @@ static const char *const tab_methods[] = {"q", "sarsa", "mc", NULL}; // RG_TD_Q,
 static void tab_defaults(rg_train_opts *o, const rg_model *m)
 {
     static const char *const elems[] = {"up_y", "r", "up_z", "q"};
-    static const double range[] = {0.15, 0.1, 0.15, 0.1};
+    static const double range[] = {0.2, 0.15, 0.2, 0.15};
     o->dims = 0;
     for (int k = 0; k < 4; k++) {
         int idx = -1;
@@ -347,7 +414,7 @@ static const rg_option tab_options[] = {
     TAB_OPT(gamma, RG_OPT_REAL, 0, 1, 0, 1.0, RG_OPT_SET | RG_OPT_SAVED, "discount"),
     TAB_OPT(dims, RG_OPT_INT, 1, RG_TRAIN_MAX_DIMS, 0, 0, RG_OPT_SAVED, "observation elements discretized"),
     TAB_OPT(elem, RG_OPT_INTS, 0, INT_MAX, 0, 0, RG_OPT_SAVED, "their indices in the observation"),
-    TAB_OPT(bins, RG_OPT_INTS, 1, RG_TAB_MAX_BINS, 0, 7, RG_OPT_SET | RG_OPT_SAVED, "bins per element"),
+    TAB_OPT(bins, RG_OPT_INTS, 1, RG_TAB_MAX_BINS, 0, 5, RG_OPT_SET | RG_OPT_SAVED, "bins per element"),
     TAB_OPT(low, RG_OPT_REALS, -DBL_MAX, DBL_MAX, 0, 0, RG_OPT_SAVED, "range low of each element"),
     TAB_OPT(high, RG_OPT_REALS, -DBL_MAX, DBL_MAX, 0, 0, RG_OPT_SAVED, "range high of each element"),
 };

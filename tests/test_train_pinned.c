@@ -118,11 +118,11 @@ static void check_pin(const pin *p)
 
 static const pin PINS[] = {
     {"linear", NULL, 0xc2023b492199418eULL, 0x0c78e9494d18a53bULL, 0x167212be071933bbULL, 0x2e68dd87e53fdaf0ULL},
-    {"tabular", NULL, 0x7feb6d0263f13f1cULL, 0xe98b190c5512d154ULL, 0xbc7013171f544487ULL, 0x476ce01be43c85aaULL},
-    {"tabular", "--set=method=sarsa", 0x30666b25b2b8ddcbULL, 0xf48d9cc374a454d7ULL, 0x5d167e97eb0cab69ULL,
-     0x16dcd6dcfe49e050ULL},
-    {"tabular", "--set=method=mc", 0x7bb07205e4522884ULL, 0xda95c7bc4ba3d659ULL, 0x56a57f2b55dcc4b8ULL,
-     0xd2ff265db765b0c9ULL},
+    {"tabular", NULL, 0x17f10fdd5eb1a481ULL, 0x1cd2e91b61226a5bULL, 0xfd22f4229054b20aULL, 0x5240a4e9b11c9d58ULL},
+    {"tabular", "--set=method=sarsa", 0xd6f934a080cae08dULL, 0x5f94b663dd1e06f6ULL, 0xaad0df19cb32bfcbULL,
+     0x6cdeb8992db9f5aaULL},
+    {"tabular", "--set=method=mc", 0x3ee7098b64b35076ULL, 0x22a1a6247d4d5909ULL, 0x3e6c4b599cb26741ULL,
+     0xf712c55db2aaa13bULL},
 };
 
 static void train_learns_the_pinned_weights_schedules_and_figures_linear(void **state)
