@@ -401,7 +401,7 @@ static int tab_describe(const rg_train_opts *o, cJSON *h)
 static const rg_option tab_options[] = {
     {"method", RG_OPT_CHOICE, offsetof(rg_train_opts, method), 0, 0, 0, NULL, RG_TD_Q, tab_methods,
      RG_OPT_SET | RG_OPT_SAVED, "learning rule"},
-    TAB_OPT(envs, RG_OPT_INT, 1, RG_TAB_MAX_ENVS, 0, 16, RG_OPT_SET | RG_OPT_SAVED,
+    TAB_OPT(envs, RG_OPT_INT, 1, RG_TAB_MAX_ENVS, 0, 32, RG_OPT_SET | RG_OPT_SAVED,
             "environments learning together into one table"),
     TAB_OPT(alpha, RG_OPT_REAL, 0, 1, 1, 0.2, RG_OPT_SET | RG_OPT_SAVED, "step size at the start"),
     TAB_OPT(alpha_end, RG_OPT_REAL, 0, 1, 0, 0.02, RG_OPT_SET | RG_OPT_SAVED,

@@ -254,7 +254,7 @@ static const bad_case bad_cases[] = {
     {"train", "--resume {D} --quiet", "policy.json|@tabular:\t\t\t\"epsilon\":\t0.5=>\t\t\t\"epsilon\":\t2;;progress.csv|@tprogress", 2, "train: {D}/policy.json: trainer.opts.epsilon: must be 0 to 1, got 2", NULL},
     {"train", "--resume {D} --quiet", "policy.json|@tabular:\t\t\t\"elem\":\t[13,=>\t\t\t\"elem\":\t[99,;;progress.csv|@tprogress", 2, "train: {D}/policy.json: trainer.opts.elem[0]: must be 0 to 17 (an observation element), got 99", NULL},
     {"train", "--resume {D} --quiet", "policy.json|@tabular:\t\t\t\"bins\":\t[5,=>\t\t\t\"bins\":\t[6,;;progress.csv|@tprogress", 2, "train: {D}/policy.json: trainer.opts.bins[0]: element 0 does not match the table", NULL},
-    {"train", "--resume {D} --quiet", "policy.json|@tabular:\t\t\t\"envs\":\t16=>\t\t\t\"envs\":\t0;;progress.csv|@tprogress", 2, "train: {D}/policy.json: trainer.opts.envs: must be 1 to 1024, got 0", NULL},
+    {"train", "--resume {D} --quiet", "policy.json|@tabular:\t\t\t\"envs\":\t32=>\t\t\t\"envs\":\t0;;progress.csv|@tprogress", 2, "train: {D}/policy.json: trainer.opts.envs: must be 1 to 1024, got 0", NULL},
     {"train", "--resume {D} --quiet", "policy.json|@tabular:\t\t\t\"dims\":\t4=>\t\t\t\"dims\":\t3;;progress.csv|@tprogress", 2, "train: {D}/policy.json: trainer.opts.elem: expected an array of dims (3) numbers", NULL},
     // ---- evaluate: the policy ----
     {"evaluate", "--policy {F} " EVAL, "{\"format\": \"rocketgym-policy\",", 2, "evaluate: {F}: line 1 column*unexpected end of file (truncated?)", "{D}/traj.csv"},

@@ -118,11 +118,11 @@ static void check_pin(const pin *p)
 
 static const pin PINS[] = {
     {"linear", NULL, 0xc2023b492199418eULL, 0x0c78e9494d18a53bULL, 0x167212be071933bbULL, 0x2e68dd87e53fdaf0ULL},
-    {"tabular", NULL, 0x17f10fdd5eb1a481ULL, 0x1cd2e91b61226a5bULL, 0xfd22f4229054b20aULL, 0x5240a4e9b11c9d58ULL},
-    {"tabular", "--set=method=sarsa", 0xd6f934a080cae08dULL, 0x5f94b663dd1e06f6ULL, 0xaad0df19cb32bfcbULL,
-     0x6cdeb8992db9f5aaULL},
-    {"tabular", "--set=method=mc", 0x3ee7098b64b35076ULL, 0x22a1a6247d4d5909ULL, 0x3e6c4b599cb26741ULL,
-     0xf712c55db2aaa13bULL},
+    {"tabular", NULL, 0x68f944fbaa70173aULL, 0xd0f71031acc21e13ULL, 0x28e0c195c2311243ULL, 0x2dfd6bf674ec180aULL},
+    {"tabular", "--set=method=sarsa", 0xfc512cfbe555c74fULL, 0xa6795229666ad981ULL, 0xd2cf49363675b778ULL,
+     0xa4ebabdaa61fbd74ULL},
+    {"tabular", "--set=method=mc", 0x331119a884c0456dULL, 0x960041952122917fULL, 0x39ec26f9f69f0672ULL,
+     0x180c272b3e566be5ULL},
 };
 
 static void train_learns_the_pinned_weights_schedules_and_figures_linear(void **state)
