@@ -60,8 +60,8 @@ for cfg in builtin:takeoff builtin:takeoff-hard; do
   for agent in linear tabular; do
     f=()
     for seed in 0 1 2; do
-      $bin/train --config $cfg --agent $agent --episodes 50000 --seed $seed --quiet --overwrite --out "$tmp/q" >/dev/null
-      f+=("$($bin/evaluate --policy "$tmp/q/policy.json" --episodes 1000 --json | json bound_fraction)")
+      $bin/train --config $cfg --agent $agent --episodes 50000 --seed $seed --quiet --overwrite --out "$tmp/q-$cfg-$agent-$seed" >/dev/null
+      f+=("$($bin/evaluate --policy "$tmp/q-$cfg-$agent-$seed/policy.json" --episodes 1000 --json | json bound_fraction)")
     done
     $py - "$cfg" "$agent" "${f[@]}" <<'PY'
 import sys
@@ -73,6 +73,40 @@ PY
   for b in idle random pd; do
     printf '| %s | baseline %s | %s | | | | |\n' $cfg $b "$($bin/evaluate --config $cfg --baseline $b --episodes 1000 --json | json bound_fraction | xargs printf '%.4f')"
   done
+done
+echo
+echo "### sample efficiency: the same runs' summary.json (periodic evaluations every 5000 episodes, 100 held-out seeds)"
+echo
+echo "| config | agent | first >= 0.95 (seeds 0, 1, 2) | first >= 0.99 (seeds 0, 1, 2) | final (seeds 0, 1, 2) |"
+echo "| --- | --- | --- | --- | --- |"
+for cfg in builtin:takeoff builtin:takeoff-hard; do
+  for agent in linear tabular; do
+    $py - "$cfg" "$agent" "$tmp"/q-$cfg-$agent-{0,1,2}/summary.json <<'PY'
+import json, sys
+cfg, agent, *files = sys.argv[1:]
+runs = [json.load(open(f)) for f in files]
+def first(s, level):
+    hit = [e["episode"] for e in s["evaluations"] if e["bound_fraction"] >= level]
+    return f"{hit[0]:.0f}" if hit else "never"
+cells = [", ".join(first(s, lv) for s in runs) for lv in (0.95, 0.99)]
+cells.append(", ".join(f"{s['policy']['bound_fraction']:.4f}" for s in runs))
+print(f"| {cfg} | {agent} | " + " | ".join(cells) + " |")
+PY
+  done
+done
+echo
+echo "### tabular --threads 1 against 2, interleaved (median of 5 each; load: $(cut -d' ' -f1-3 /proc/loadavg))"
+echo
+echo "| threads | wall s | user s |"
+echo "| --- | --- | --- |"
+for t in 1 2; do : > "$tmp/threads-$t"; done
+for k in 1 2 3 4 5; do
+  for t in 1 2; do
+    /usr/bin/time -f '%e %U' -a -o "$tmp/threads-$t" $bin/train --agent tabular --episodes 50000 --threads $t --quiet --overwrite --out "$tmp/th" >/dev/null
+  done
+done
+for t in 1 2; do
+  printf '| %d | %s | %s |\n' $t "$(cut -d' ' -f1 "$tmp/threads-$t" | median)" "$(cut -d' ' -f2 "$tmp/threads-$t" | median)"
 done
 rm -rf "$tmp"
 
