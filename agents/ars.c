@@ -8,24 +8,15 @@
 #include <string.h>
 
 #include "agent.h"
-#include "pool.h"
 #include "rocketgym/error.h"
 #include "rocketgym/vec.h"
+#include "slices.h"
 
 /* Doubles in the shared noise table. */
 #define RG_NOISE_N (1u << 18)
 
 /* Most directions per iteration (sizes the iteration's arrays). */
 #define RG_ARS_MAX_DIRECTIONS 256
-
-/* The rollouts one thread flies, [lo, hi) of the process's, with buffers of its own. */
-typedef struct rg_slice {
-    int lo, hi;
-    rg_vec *vec;     // single-threaded
-    float *obs;      // (hi - lo) x obs_size
-    int32_t *act;
-    uint8_t *te, *tr;
-} rg_slice;
 
 /* The agent's state. */
 typedef struct ars {
@@ -38,10 +29,7 @@ typedef struct ars {
     double *norm_s2;    // their sums of squares
     double *roll_stats; // per local rollout: return, max alt, bound, success, steps, sums, sums of squares, count
     double *gathered;   // every process's roll_stats (MPI)
-    int nslices;        // threads, each flying a slice of the rollouts with its own vector
-    rg_slice *slices;   // and its own buffers (no cache line is written by two threads)
-    rg_pool pool;       // runs the slices (one handoff per iteration, not per step)
-    int pool_ready;     // pool was initialized
+    rg_slices crew;     // one slice of the rollouts per thread (made lazily, once the comm is known)
     const rg_comm *comm; // NULL: one process
     double *noise;      // shared Gaussian noise table
     size_t noise_n;
@@ -68,7 +56,7 @@ static int alloc_stepping(ars *t)
 {
     int nenv = 2 * chunk_of(t);
     size_t d = (size_t)rg_obs_size(t->m), n = (size_t)nenv;
-    int P = t->comm ? t->comm->size : 1, rc;
+    int P = t->comm ? t->comm->size : 1;
     int S = t->o->threads < nenv / 2 ? t->o->threads : nenv / 2;
     if (S < 1)
         S = 1;
@@ -78,28 +66,9 @@ static int alloc_stepping(ars *t)
     t->we = malloc(n * B * (d + 1) * sizeof *t->we);
     t->roll_stats = calloc(n * record_size((int)d), sizeof *t->roll_stats);
     t->gathered = malloc((size_t)P * n * record_size((int)d) * sizeof *t->gathered);
-    t->slices = calloc((size_t)S, sizeof *t->slices);
-    if (!t->seeds || !t->we || !t->roll_stats || !t->gathered || !t->slices)
+    if (!t->seeds || !t->we || !t->roll_stats || !t->gathered)
         return RG_ENOMEM;
-    t->nslices = S;
-    for (int k = 0; k < S; k++) {
-        rg_slice *sl = &t->slices[k];
-        rg_pool_slice(nenv, k, S, 2, &sl->lo, &sl->hi);
-        size_t m = (size_t)(sl->hi - sl->lo);
-        sl->obs = malloc(m * d * sizeof *sl->obs);
-        sl->act = malloc(m * sizeof *sl->act);
-        sl->te = malloc(m);
-        sl->tr = malloc(m);
-        if (!sl->obs || !sl->act || !sl->te || !sl->tr)
-            return RG_ENOMEM;
-        if ((rc = rg_vec_create(t->m, (int)m, 1, &sl->vec, NULL, 0)))
-            return rc;
-        rg_vec_set_autoreset(sl->vec, RG_AUTORESET_DISABLED);
-    }
-    if ((rc = rg_pool_init(&t->pool, S)))
-        return rc;
-    t->pool_ready = 1;
-    return RG_OK;
+    return rg_slices_make(&t->crew, t->m, nenv, S, 2); // direction pairs stay together
 }
 
 static void ars_destroy(void *state)
@@ -107,16 +76,7 @@ static void ars_destroy(void *state)
     ars *t = state;
     if (!t)
         return;
-    for (int k = 0; t->slices && k < t->nslices; k++) {
-        rg_vec_free(t->slices[k].vec);
-        free(t->slices[k].obs);
-        free(t->slices[k].act);
-        free(t->slices[k].te);
-        free(t->slices[k].tr);
-    }
-    free(t->slices);
-    if (t->pool_ready)
-        rg_pool_free(&t->pool);
+    rg_slices_free(&t->crew);
     free(t->norm_s1);
     free(t->norm_s2);
     free(t->roll_stats);
@@ -209,7 +169,7 @@ static void fly_slice(void *ctx, int part, int parts)
     (void)parts;
     const ars_job *job = ctx;
     ars *t = job->t;
-    const rg_slice *sl = &t->slices[part];
+    const rg_slice *sl = &t->crew.s[part];
     const int d = t->pol->d, bits = t->pol->bits, lo = sl->lo, m = sl->hi - sl->lo;
     const size_t R = record_size(d);
     rg_vec_reset_seeds(sl->vec, t->seeds + lo, sl->obs);
@@ -265,7 +225,7 @@ static int ars_round(void *state, int64_t used, rg_episode *out)
     int rc;
     if (N < 1 || N > RG_ARS_MAX_DIRECTIONS || t->o->top < 1 || t->o->top > N)
         return RG_EINVAL;
-    if (!t->slices && (rc = alloc_stepping(t)))
+    if (!t->crew.s && (rc = alloc_stepping(t)))
         return rc;
     // Every process draws the whole iteration's seeds and noise offsets, then flies its own share
     // of the directions: [rank * chunk, rank * chunk + chunk).
@@ -299,7 +259,7 @@ static int ars_round(void *state, int64_t used, rg_episode *out)
         t->seeds[i] = dir_seed[i < n ? k0 + i / 2 : 0];
     memset(t->roll_stats, 0, (size_t)t->nenv * R * sizeof *t->roll_stats);
     ars_job job = {t, n, per_env, B};
-    rg_pool_run(&t->pool, fly_slice, &job);
+    rg_pool_run(&t->crew.pool, fly_slice, &job);
     double *rs = t->roll_stats;
     const double *all = rs;
     if (P > 1) {
@@ -358,7 +318,7 @@ static int ars_round(void *state, int64_t used, rg_episode *out)
 static int ars_set_comm(void *state, const rg_comm *comm)
 {
     ars *t = state;
-    if (t->slices)
+    if (t->crew.s)
         return RG_EINVAL; // the stepping buffers are sized for the processes
     t->comm = comm;
     return RG_OK;

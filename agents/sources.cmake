@@ -9,6 +9,7 @@ list(APPEND RG_AGENTS_SOURCES
 list(APPEND RG_AGENTS_SOURCES
   agents/train_options.c
   agents/registry.c
+  agents/slices.c
   agents/ars.c
   agents/tabular.c
   agents/progress_log.c

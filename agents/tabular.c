@@ -13,9 +13,9 @@
 #include <string.h>
 
 #include "agent.h"
-#include "pool.h"
 #include "rocketgym/error.h"
 #include "rocketgym/vec.h"
+#include "slices.h"
 
 /* Steps one episode's record holds before it grows. */
 #define RG_TRAJ_START 128
@@ -34,16 +34,6 @@ typedef struct tab_traj {
     rg_rng rng;   // its exploration draws (seeded from the trainer's each round)
 } tab_traj;
 
-/* The environments one thread flies, [lo, hi), with buffers of its own. */
-typedef struct tab_slice {
-    int lo, hi;
-    rg_vec *vec; // single-threaded
-    float *obs, *rew;
-    int32_t *act;
-    uint8_t *te, *tr, *was_done;
-    int rc;      // RG_ENOMEM when a record could not grow
-} tab_slice;
-
 /* The agent's state. */
 typedef struct tab {
     const rg_model *m;
@@ -53,10 +43,8 @@ typedef struct tab {
     int nenv;
     uint64_t *seeds;
     tab_traj *traj; // one per environment
-    int nslices;
-    tab_slice *slices;
-    rg_pool pool;
-    int pool_ready;
+    rg_slices crew;  // one slice of the environments per thread
+    int rc[RG_MAX_THREADS]; // per slice: RG_ENOMEM when a record could not grow
     double eps;     // exploration of the round in flight
 } tab;
 
@@ -83,19 +71,7 @@ static void tab_destroy(void *state)
     tab *t = state;
     if (!t)
         return;
-    for (int k = 0; t->slices && k < t->nslices; k++) {
-        tab_slice *sl = &t->slices[k];
-        rg_vec_free(sl->vec);
-        free(sl->obs);
-        free(sl->rew);
-        free(sl->act);
-        free(sl->te);
-        free(sl->tr);
-        free(sl->was_done);
-    }
-    free(t->slices);
-    if (t->pool_ready)
-        rg_pool_free(&t->pool);
+    rg_slices_free(&t->crew);
     for (int i = 0; t->traj && i < t->nenv; i++) {
         free(t->traj[i].s);
         free(t->traj[i].a);
@@ -154,38 +130,6 @@ static int traj_reserve(tab_traj *tr, int cap)
     return RG_OK;
 }
 
-/* Makes the threads' slices of the environments, each with its own single-threaded vector. */
-static int make_slices(tab *t)
-{
-    const int n = t->nenv, S = t->o->threads < n ? t->o->threads : n;
-    const size_t d = (size_t)rg_obs_size(t->m);
-    int rc;
-    t->slices = calloc((size_t)S, sizeof *t->slices);
-    if (!t->slices)
-        return RG_ENOMEM;
-    t->nslices = S;
-    for (int k = 0; k < S; k++) {
-        tab_slice *sl = &t->slices[k];
-        rg_pool_slice(n, k, S, 1, &sl->lo, &sl->hi);
-        size_t m = (size_t)(sl->hi - sl->lo);
-        sl->obs = malloc(m * d * sizeof *sl->obs);
-        sl->rew = malloc(m * sizeof *sl->rew);
-        sl->act = malloc(m * sizeof *sl->act);
-        sl->te = malloc(m);
-        sl->tr = malloc(m);
-        sl->was_done = malloc(m);
-        if (!sl->obs || !sl->rew || !sl->act || !sl->te || !sl->tr || !sl->was_done)
-            return RG_ENOMEM;
-        if ((rc = rg_vec_create(t->m, (int)m, 1, &sl->vec, NULL, 0)))
-            return rc;
-        rg_vec_set_autoreset(sl->vec, RG_AUTORESET_DISABLED);
-    }
-    if ((rc = rg_pool_init(&t->pool, S)))
-        return rc;
-    t->pool_ready = 1;
-    return RG_OK;
-}
-
 static int tab_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg_policy **pol, void **state,
                       const rg_jctx *ctx)
 {
@@ -205,7 +149,7 @@ static int tab_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg
     for (int i = 0; i < t->nenv; i++)
         if (traj_reserve(&t->traj[i], RG_TRAJ_START))
             return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
-    if ((rc = make_slices(t)))
+    if ((rc = rg_slices_make(&t->crew, m, t->nenv, o->threads < t->nenv ? o->threads : t->nenv, 1)))
         return rg_jfail(ctx, rc, NULL, "cannot make the environments: %s", rg_strerror(rc));
     if (*pol && (rc = check_table(o, *pol, ctx)))
         return rc;
@@ -255,13 +199,13 @@ static void fly_slice(void *ctx, int part, int parts)
 {
     (void)parts;
     tab *t = ctx;
-    tab_slice *sl = &t->slices[part];
+    const rg_slice *sl = &t->crew.s[part];
     const rg_policy *p = t->pol;
     const int lo = sl->lo, m = sl->hi - sl->lo, d = p->d, actions = p->actions;
     rg_vec_reset_seeds(sl->vec, t->seeds + lo, sl->obs);
     memset(sl->te, 0, (size_t)m);
     memset(sl->tr, 0, (size_t)m);
-    sl->rc = RG_OK;
+    t->rc[part] = RG_OK;
     for (int i = 0; i < m; i++) {
         tab_traj *tr = &t->traj[lo + i];
         tr->len = 0;
@@ -283,7 +227,7 @@ static void fly_slice(void *ctx, int part, int parts)
                 continue;
             tab_traj *tr = &t->traj[lo + i];
             if (tr->len == tr->cap && traj_reserve(tr, 2 * tr->cap)) {
-                sl->rc = RG_ENOMEM;
+                t->rc[part] = RG_ENOMEM;
                 return;
             }
             size_t s2 = rg_discretize(&p->disc, sl->obs + (size_t)i * (size_t)d);
@@ -336,11 +280,11 @@ static int tab_round(void *self, int64_t used, rg_episode *out)
     for (int i = 0; i < n; i++)
         rg_rng_seed(&t->traj[i].rng, rg_rng_next(t->rng));
     t->eps = tab_measure(t->o, used, 0);
-    rg_pool_run(&t->pool, fly_slice, t);
-    for (int k = 0; k < t->nslices; k++) {
-        const tab_slice *sl = &t->slices[k];
-        if (sl->rc)
-            return sl->rc;
+    rg_pool_run(&t->crew.pool, fly_slice, t);
+    for (int k = 0; k < t->crew.n; k++) {
+        const rg_slice *sl = &t->crew.s[k];
+        if (t->rc[k])
+            return t->rc[k];
         for (int i = 0; i < sl->hi - sl->lo; i++) {
             rg_info info;
             rg_vec_info(sl->vec, i, &info);

@@ -1,0 +1,38 @@
+/* Internal: a round's environments split into one slice per thread, each with its own
+ * single-threaded vector and buffers (no cache line is written by two threads), and the pool
+ * that runs them: the threads meet once a round, not once a step. The agents that fly whole
+ * episodes per thread (ars.c, tabular.c) share it. */
+#ifndef RG_SLICES_H
+#define RG_SLICES_H
+
+#include <stdint.h>
+
+#include "pool.h"
+#include "rocketgym/vec.h"
+
+/* The environments [lo, hi) of a round that one thread flies. */
+typedef struct rg_slice {
+    int lo, hi;
+    rg_vec *vec;       // hi - lo environments, one thread, autoreset disabled
+    float *obs;        // (hi - lo) x obs_size
+    float *rew;        // hi - lo each
+    int32_t *act;
+    uint8_t *te, *tr, *was_done;
+} rg_slice;
+
+typedef struct rg_slices {
+    int n;          // slices, one per thread
+    rg_slice *s;    // NULL until made
+    rg_pool pool;   // runs part k on slice k
+    int pool_ready; // pool was initialized
+} rg_slices;
+
+/* Makes `parts` slices of n environments of m (boundaries rounded to multiples of align),
+ * zeroing ss first. Returns 0, RG_ENOMEM, or the code of rg_vec_create or rg_pool_init; on
+ * failure rg_slices_free frees what was made. */
+int rg_slices_make(rg_slices *ss, const rg_model *m, int n, int parts, int align);
+
+/* Frees the slices and stops the pool (ss may be zeroed or partly made). */
+void rg_slices_free(rg_slices *ss);
+
+#endif
