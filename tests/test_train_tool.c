@@ -141,17 +141,20 @@ static void assert_keys(const cJSON *obj, const char *const *keys, const char *w
 
 static void check_deterministic(const char *agent, const char *extra)
 {
-    char tmp[1024], a[1200], b[1200], c[1200], d[1200];
+    char tmp[1024], a[1200], b[1200], c[1200], d[1200], e[1200];
     tu_tmpdir(tmp, sizeof tmp, "train");
     snprintf(a, sizeof a, "%s/a", tmp);
     snprintf(b, sizeof b, "%s/b", tmp);
     snprintf(c, sizeof c, "%s/c", tmp);
     snprintf(d, sizeof d, "%s/d", tmp);
+    snprintf(e, sizeof e, "%s/e", tmp);
     train(tmp, a, agent, "3000", "1000", "11", "1", extra, NULL);
     train(tmp, b, agent, "3000", "1000", "11", "1", extra, NULL);
     train(tmp, c, agent, "3000", "1000", "11", "2", extra, NULL);
+    train(tmp, e, agent, "3000", "1000", "11", "3", extra, NULL); // slices of unequal sizes
     assert_same_run(a, b);
     assert_same_run(a, c); // the thread count changes nothing, the policy file included
+    assert_same_run(a, e);
     // The comparison can fail: another seed gives another policy.
     train(tmp, d, agent, "3000", "1000", "12", "1", extra, NULL);
     char pa[1300], pd[1300];
