@@ -56,12 +56,13 @@ echo "### quality: train --episodes 50000, evaluate --episodes 1000 (bound_fract
 echo
 echo "| config | agent | seed 0 | seed 1 | seed 2 | mean | spread (max-min) |"
 echo "| --- | --- | --- | --- | --- | --- | --- |"
+eff="" # the sample-efficiency rows of the same runs, printed after this table
 for cfg in builtin:takeoff builtin:takeoff-hard; do
   for agent in linear tabular; do
     f=()
     for seed in 0 1 2; do
-      $bin/train --config $cfg --agent $agent --episodes 50000 --seed $seed --quiet --overwrite --out "$tmp/q-$cfg-$agent-$seed" >/dev/null
-      f+=("$($bin/evaluate --policy "$tmp/q-$cfg-$agent-$seed/policy.json" --episodes 1000 --json | json bound_fraction)")
+      $bin/train --config $cfg --agent $agent --episodes 50000 --seed $seed --quiet --overwrite --out "$tmp/q-$seed" >/dev/null
+      f+=("$($bin/evaluate --policy "$tmp/q-$seed/policy.json" --episodes 1000 --json | json bound_fraction)")
     done
     $py - "$cfg" "$agent" "${f[@]}" <<'PY'
 import sys
@@ -69,19 +70,8 @@ cfg, agent, *v = sys.argv[1:]
 v = [float(x) for x in v]
 print(f"| {cfg} | {agent} | " + " | ".join(f"{x:.4f}" for x in v) + f" | {sum(v)/len(v):.4f} | {max(v)-min(v):.4f} |")
 PY
-  done
-  for b in idle random pd; do
-    printf '| %s | baseline %s | %s | | | | |\n' $cfg $b "$($bin/evaluate --config $cfg --baseline $b --episodes 1000 --json | json bound_fraction | xargs printf '%.4f')"
-  done
-done
-echo
-echo "### sample efficiency: the same runs' summary.json (periodic evaluations every 5000 episodes, 100 held-out seeds)"
-echo
-echo "| config | agent | first >= 0.95 (seeds 0, 1, 2) | first >= 0.99 (seeds 0, 1, 2) | final (seeds 0, 1, 2) |"
-echo "| --- | --- | --- | --- | --- |"
-for cfg in builtin:takeoff builtin:takeoff-hard; do
-  for agent in linear tabular; do
-    $py - "$cfg" "$agent" "$tmp"/q-$cfg-$agent-{0,1,2}/summary.json <<'PY'
+    # Episodes to the first periodic evaluation at or over 0.95 and 0.99, and the final figure.
+    eff+=$($py - "$cfg" "$agent" "$tmp"/q-{0,1,2}/summary.json <<'PY'
 import json, sys
 cfg, agent, *files = sys.argv[1:]
 runs = [json.load(open(f)) for f in files]
@@ -92,8 +82,18 @@ cells = [", ".join(first(s, lv) for s in runs) for lv in (0.95, 0.99)]
 cells.append(", ".join(f"{s['policy']['bound_fraction']:.4f}" for s in runs))
 print(f"| {cfg} | {agent} | " + " | ".join(cells) + " |")
 PY
+)$'\n'
+  done
+  for b in idle random pd; do
+    printf '| %s | baseline %s | %s | | | | |\n' $cfg $b "$($bin/evaluate --config $cfg --baseline $b --episodes 1000 --json | json bound_fraction | xargs printf '%.4f')"
   done
 done
+echo
+echo "### sample efficiency: the same runs' summary.json (periodic evaluations every 5000 episodes, 100 held-out seeds)"
+echo
+echo "| config | agent | first >= 0.95 (seeds 0, 1, 2) | first >= 0.99 (seeds 0, 1, 2) | final (seeds 0, 1, 2) |"
+echo "| --- | --- | --- | --- | --- |"
+printf '%s' "$eff"
 echo
 echo "### tabular --threads 1 against 2, interleaved (median of 5 each; load: $(cut -d' ' -f1-3 /proc/loadavg))"
 echo
