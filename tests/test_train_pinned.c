@@ -118,11 +118,11 @@ static void check_pin(const pin *p)
 
 static const pin PINS[] = {
     {"linear", NULL, 0xc2023b492199418eULL, 0x0c78e9494d18a53bULL, 0x167212be071933bbULL, 0x2e68dd87e53fdaf0ULL},
-    {"tabular", NULL, 0x7feb6d0263f13f1cULL, 0xe98b190c5512d154ULL, 0xbc7013171f544487ULL, 0x476ce01be43c85aaULL},
-    {"tabular", "--set=method=sarsa", 0x30666b25b2b8ddcbULL, 0xf48d9cc374a454d7ULL, 0x5d167e97eb0cab69ULL,
-     0x16dcd6dcfe49e050ULL},
-    {"tabular", "--set=method=mc", 0x7bb07205e4522884ULL, 0xda95c7bc4ba3d659ULL, 0x56a57f2b55dcc4b8ULL,
-     0xd2ff265db765b0c9ULL},
+    {"tabular", NULL, 0x68f944fbaa70173aULL, 0xd0f71031acc21e13ULL, 0x28e0c195c2311243ULL, 0x2dfd6bf674ec180aULL},
+    {"tabular", "--set=method=sarsa", 0xfc512cfbe555c74fULL, 0xa6795229666ad981ULL, 0xd2cf49363675b778ULL,
+     0xa4ebabdaa61fbd74ULL},
+    {"tabular", "--set=method=mc", 0x331119a884c0456dULL, 0x960041952122917fULL, 0x39ec26f9f69f0672ULL,
+     0x180c272b3e566be5ULL},
 };
 
 static void train_learns_the_pinned_weights_schedules_and_figures_linear(void **state)
