@@ -6,5 +6,5 @@ cd "$(dirname "$0")/.."
 build=${RG_MPI_BUILD_DIR:-build-mpi-test}
 rm -rf "$build"
 cmake -S . -B "$build" -DRG_MPI=ON -DRG_WERROR=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$build" -j"$(nproc)" --target simulate bench train evaluate $( [ -f apps/sensitivity.c ] && echo sensitivity ) >/dev/null
+cmake --build "$build" -j"$(nproc)" --target simulate bench train evaluate sensitivity >/dev/null
 (cd "$build" && ctest -L mpi --output-on-failure)

@@ -75,13 +75,9 @@ vg evaluate-schedules evaluate --schedule "$WORK/lin/schedules.json" --episodes 
 vg evaluate-video evaluate --baseline pd --episodes 5 --video "$WORK/v.gif" --video-size 64
 vg evaluate-baseline evaluate --baseline random --episodes 20 --trajectory-out "$WORK/t.csv"
 vg bench bench --steps 20000 --envs 64 --threads 2 --json
-if [ -x "$BIN/linearize" ]; then
-  vg linearize-json linearize --json
-  vg linearize-compare linearize --situation 3 --compare --out "$WORK/lin.csv"
-fi
-if [ -x "$BIN/sensitivity" ]; then
-  vg sensitivity sensitivity --samples 16 --threads 2 --out "$WORK/sens"
-fi
+vg linearize-json linearize --json
+vg linearize-compare linearize --situation 3 --compare --out "$WORK/lin.csv"
+vg sensitivity sensitivity --samples 16 --threads 2 --out "$WORK/sens"
 echo "valgrind.sh: $runs tool runs clean so far ($(( $(date +%s) - start )) s)"
 
 if [ "$VG_TABLE" = 1 ]; then

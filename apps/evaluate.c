@@ -58,7 +58,7 @@ static int eval_stats(const rg_policy *p, const rg_model *m, int episodes, uint6
     const int P = mpi.comm.size, rank = mpi.comm.rank;
     if (P == 1)
         return rg_evaluate(p, m, episodes, seed, threads, st, NULL);
-    enum { F = 4 }; // return, max altitude, bound, failure
+    enum { F = 5 }; // what rg_eval_stats_of reads: return, max altitude, bound, ceiling, failure
     int chunk = (episodes + P - 1) / P, first = rank * chunk;
     int count = episodes - first < chunk ? (episodes - first > 0 ? episodes - first : 0) : chunk;
     double *mine = calloc((size_t)chunk * F, sizeof *mine), *all = malloc((size_t)P * (size_t)chunk * F * sizeof *all);
@@ -70,7 +70,8 @@ static int eval_stats(const rg_policy *p, const rg_model *m, int episodes, uint6
         mine[k * F + 0] = infos[k].episode_return;
         mine[k * F + 1] = infos[k].max_altitude;
         mine[k * F + 2] = infos[k].bound;
-        mine[k * F + 3] = infos[k].failure;
+        mine[k * F + 3] = infos[k].ceiling;
+        mine[k * F + 4] = infos[k].failure;
     }
     if (rc) { // this rank cannot go on: the caller brings the job down
         free(mine);
@@ -84,7 +85,8 @@ static int eval_stats(const rg_policy *p, const rg_model *m, int episodes, uint6
         infos[j].episode_return = v[0];
         infos[j].max_altitude = v[1];
         infos[j].bound = v[2];
-        infos[j].failure = (int32_t)v[3];
+        infos[j].ceiling = v[3];
+        infos[j].failure = (int32_t)v[4];
     }
     if (!rc)
         rg_eval_stats_of(infos, episodes, st);
