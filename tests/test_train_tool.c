@@ -1124,8 +1124,12 @@ static void train_refuses_a_directory_in_use_by_another_process(void **state)
     const char *const *cases[] = {second, again, resume};
     for (int k = 0; k < 3; k++) {
         tu_result r = tool(TRAIN, tmp, cases[k]);
-        if (r.status != 2 || !strstr(r.err, want))
+        if (r.status != 2 || !strstr(r.err, want)) {
+            kill(pid, SIGKILL); // never leave the 10^8-episode run behind
+            tu_result w = tu_wait(pid, capture);
+            tu_result_free(&w);
             fail_msg("case %d: exit %d, stderr '%s', expected exit 2 and '%s'", k, r.status, r.err, want);
+        }
         tu_result_free(&r);
     }
     kill(pid, SIGKILL);
