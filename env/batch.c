@@ -470,7 +470,10 @@ static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, 
         // Small angles first (the common case), redone in full when one is not small; a block
         // that ended its last step with a large angle goes the full way at once.
         if (rk4 && !b->large[k]) {
-            double s0[RG_NSTATE * RG_LANES], t0[RG_NTRIG * RG_LANES], l0[RG_LANES], c0[RG_LANES];
+            // The block as it was, to redo in full: per thread, not on the stack (a sanitizer's
+            // fake stack frames do not keep the vector alignment the compiler counts on).
+            static _Thread_local double s0[RG_NSTATE * RG_LANES], t0[RG_NTRIG * RG_LANES], l0[RG_LANES],
+                c0[RG_LANES];
             memcpy(s0, s, sizeof s0);
             memcpy(t0, trig, sizeof t0);
             memcpy(l0, lifted, sizeof l0);
