@@ -1,22 +1,25 @@
-#include <pthread.h>
+/* A fork-join loop over [0, n) on the project's one thread pool (env/pool.h). */
 #include <stdlib.h>
 
 #include "parallel.h"
+#include "pool.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
 
-typedef struct chunk {
+typedef struct loop {
     rg_range_fn fn;
     void *user;
-    long i0, i1;
-    int rc;
-} chunk;
+    long n;
+    int *rc; // per part
+} loop;
 
-static void *run_chunk(void *arg)
+/* Part k of parts: the k-th contiguous chunk of [0, n), sizes differing by at most one. */
+static void run_part(void *ctx, int k, int parts)
 {
-    chunk *c = arg;
-    c->rc = c->fn(c->user, c->i0, c->i1);
-    return NULL;
+    loop *l = ctx;
+    long q = l->n / parts, r = l->n % parts;
+    long i0 = q * k + (k < r ? k : r), i1 = i0 + q + (k < r);
+    l->rc[k] = l->fn(l->user, i0, i1);
 }
 
 int rg_parallel_for(long n, int threads, rg_range_fn fn, void *user)
@@ -29,40 +32,17 @@ int rg_parallel_for(long n, int threads, rg_range_fn fn, void *user)
         threads = (int)n;
     if (threads == 1)
         return fn(user, 0, n);
-    chunk *c = calloc((size_t)threads, sizeof *c);
-    pthread_t *tid = calloc((size_t)threads, sizeof *tid);
-    int *started = calloc((size_t)threads, sizeof *started);
-    if (!c || !tid || !started) {
-        free(c);
-        free(tid);
-        free(started);
+    loop l = {fn, user, n, calloc((size_t)threads, sizeof(int))};
+    if (!l.rc)
         return RG_ENOMEM;
+    rg_pool pool;
+    int rc = rg_pool_init(&pool, threads);
+    if (rc == RG_OK) {
+        rg_pool_run(&pool, run_part, &l);
+        rg_pool_free(&pool);
+        for (int k = 0; k < threads && rc == RG_OK; k++)
+            rc = l.rc[k];
     }
-    for (int t = 0; t < threads; t++) {
-        c[t].fn = fn;
-        c[t].user = user;
-        long q = n / threads, r = n % threads;
-        c[t].i0 = q * t + (t < r ? t : r);
-        c[t].i1 = c[t].i0 + q + (t < r);
-    }
-    int rc = RG_OK;
-    for (int t = 1; t < threads; t++) {
-        if (pthread_create(&tid[t], NULL, run_chunk, &c[t]) != 0) {
-            rc = RG_ETHREAD;
-            break;
-        }
-        started[t] = 1;
-    }
-    if (rc == RG_OK)
-        run_chunk(&c[0]);
-    for (int t = 1; t < threads; t++)
-        if (started[t])
-            pthread_join(tid[t], NULL);
-    for (int t = 0; rc == RG_OK && t < threads; t++)
-        if (c[t].rc)
-            rc = c[t].rc;
-    free(c);
-    free(tid);
-    free(started);
+    free(l.rc);
     return rc;
 }

@@ -1,4 +1,4 @@
-/* Internal: a fork-join loop over [0, n) on pthreads, in contiguous chunks. */
+/* Internal: a fork-join loop over [0, n) in contiguous chunks, on the thread pool of env/pool.h. */
 #ifndef RG_PARALLEL_H
 #define RG_PARALLEL_H
 
@@ -6,7 +6,7 @@
 typedef int (*rg_range_fn)(void *user, long i0, long i1);
 
 /* Splits [0, n) into threads contiguous chunks, runs fn on each (chunk 0 on the calling thread)
- * and joins. Returns 0, the lowest-index chunk's error, or RG_ETHREAD. */
+ * and joins. Returns 0, the lowest-index chunk's error, RG_ETHREAD or RG_ENOMEM. */
 int rg_parallel_for(long n, int threads, rg_range_fn fn, void *user);
 
 #endif

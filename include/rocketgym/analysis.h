@@ -14,6 +14,7 @@
 #include "rocketgym/physics.h"
 #include "rocketgym/rng.h"
 #include "rocketgym/sim.h"
+#include "rocketgym/vec.h"
 
 /* Outputs of the linear model: the positions X, Y, Z (the paper's Figure 9). */
 #define RG_NOUTPUT 3
@@ -21,7 +22,7 @@
 #define RG_STABILITY_TOL 1e-9
 /* Most base samples of one sensitivity study, and most worker threads. */
 #define RG_MAX_SAMPLES 10000000L
-#define RG_ANALYSIS_MAX_THREADS 256
+#define RG_ANALYSIS_MAX_THREADS RG_MAX_THREADS
 
 #ifdef __cplusplus
 extern "C" {
