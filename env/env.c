@@ -99,7 +99,7 @@ int rg_env_step(rg_env *env, int32_t action, float *obs, float *reward, uint8_t 
     return RG_OK;
 }
 
-int rg_env_state(const rg_env *env, double state[12], rg_params *params)
+int rg_env_state(const rg_env *env, double state[RG_NSTATE], rg_params *params)
 {
     if (!env || !state)
         return RG_EINVAL;

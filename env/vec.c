@@ -215,7 +215,7 @@ int rg_vec_info(const rg_vec *v, int i, rg_info *info)
     return RG_OK;
 }
 
-int rg_vec_state(const rg_vec *v, int i, double state[12], rg_params *params)
+int rg_vec_state(const rg_vec *v, int i, double state[RG_NSTATE], rg_params *params)
 {
     if (!v || !state || i < 0 || i >= v->b.n)
         return RG_EINVAL;

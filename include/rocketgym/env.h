@@ -89,8 +89,8 @@ RG_API int rg_env_reset_next(rg_env *env, float *obs, rg_info *info);
 RG_API int rg_env_step(rg_env *env, int32_t action, float *obs, float *reward, uint8_t *terminated,
                        uint8_t *truncated, rg_info *info);
 
-/* Writes the current state (12 doubles) and, if params is non-NULL, this episode's parameters. */
-RG_API int rg_env_state(const rg_env *env, double state[12], rg_params *params);
+/* Writes the current state (RG_NSTATE doubles) and, if params is non-NULL, this episode's parameters. */
+RG_API int rg_env_state(const rg_env *env, double state[RG_NSTATE], rg_params *params);
 
 /* Writes the info of the last step or reset. */
 RG_API int rg_env_info(const rg_env *env, rg_info *info);

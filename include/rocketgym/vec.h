@@ -90,8 +90,8 @@ RG_API int rg_vec_step(rg_vec *v, const int32_t *actions, float *obs, float *rew
 /* Writes environment i's info as of the last step (for an ended one: its final step). */
 RG_API int rg_vec_info(const rg_vec *v, int i, rg_info *info);
 
-/* Writes environment i's state (12 doubles) and, if non-NULL, its episode parameters. */
-RG_API int rg_vec_state(const rg_vec *v, int i, double state[12], rg_params *params);
+/* Writes environment i's state (RG_NSTATE doubles) and, if non-NULL, its episode parameters. */
+RG_API int rg_vec_state(const rg_vec *v, int i, double state[RG_NSTATE], rg_params *params);
 
 /* Writes environment i's seconds of firing left per engine, as rg_env_budget_left. */
 RG_API int rg_vec_budget_left(const rg_vec *v, int i, double *left);
