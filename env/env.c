@@ -81,10 +81,10 @@ int rg_env_step(rg_env *env, int32_t action, float *obs, float *reward, uint8_t 
 {
     if (!env || !obs)
         return RG_EINVAL;
-    if (rg_batch_check_actions(&env->b, &action, 1) >= 0)
-        return RG_ERANGE;
     if (!env->started || env->b.lanes[0].ended)
         return RG_ESTATE;
+    if (rg_batch_check_actions(&env->b, &action, 1) >= 0)
+        return RG_ERANGE;
     float r;
     uint8_t te, tr;
     rg_batch_step(&env->b, 0, 1, &action, obs, &r, &te, &tr, RG_BATCH_SINGLE);

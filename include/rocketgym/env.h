@@ -84,8 +84,8 @@ RG_API int rg_env_reset_next(rg_env *env, float *obs, rg_info *info);
 /* Advances one step under action (a bitmask over the controllable engines, 0..2^k-1).
  * Writes the observation, the reward (m of altitude gained, less costs; minus the return so far
  * on a forfeited failure), and the flags. Any output pointer but obs may be NULL. Returns
- * RG_ERANGE for an action outside the space (state untouched), RG_ESTATE before the first reset
- * or after the episode ended. */
+ * RG_ESTATE before the first reset or after the episode ended, else RG_ERANGE for an action
+ * outside the space (state untouched): the order rg_vec_step checks in. */
 RG_API int rg_env_step(rg_env *env, int32_t action, float *obs, float *reward, uint8_t *terminated,
                        uint8_t *truncated, rg_info *info);
 
