@@ -30,12 +30,10 @@
  *                                      one, so that a tool that replaced what it writes would
  *                                      replace the link, never the device node)
  *           "NAME|SPEC" names the file (default in.json); "SPEC;;NAME|SPEC" makes several.
- *   status  the exit status expected: the documented one. KNOWN_BUG(documented, actual) marks a
- *           reported deviation: the row passes with either, and the test prints "KNOWN BUG" and
- *           is skipped (after every other row has passed), until the tool is fixed.
+ *   status  the exit status expected: the documented one.
  *   expect  text the error line must contain; '*' matches anything; {F}, {D} expand.
  *   absent  a path that must not exist afterwards (NULL: only the directory check).
- * Rows of a tool whose binary is not built (linearize, sensitivity) are skipped.
+ * Every tool is built with the tests, so a missing one fails.
  *
  * RG_TEST_WRAPPER (e.g. "valgrind --log-file=...") runs every tool under that command; rows
  * whose generated input is over 1 MiB are then skipped (.ci/valgrind.sh). */
@@ -63,9 +61,6 @@ typedef struct bad_case {
     const char *absent;
 } bad_case;
 
-#define KNOWN_BUG(documented, actual) ((documented) | (((actual) + 1) << 8))
-#define DOCUMENTED(status) ((status) & 0xff)
-#define BUGGY(status) (((status) >> 8) - 1)
 
 /* Parts of a valid base config (builtin:paper as in config_error_cases.h), for rows below. */
 #define B_MASS "\"mass\": 2513.74"
@@ -453,11 +448,13 @@ static void tool_path(char *buf, size_t len, const char *tool)
     snprintf(buf, len, "%s/%s", RG_BIN_DIR, tool);
 }
 
-static int tool_exists(const char *tool)
+/* Fails the test unless tool is built (it always is with the tests: a missing one is an error). */
+static void need_tool(const char *tool)
 {
     char path[1200];
     tool_path(path, sizeof path, tool);
-    return access(path, X_OK) == 0;
+    if (access(path, X_OK) != 0)
+        fail_msg("%s: not built", path);
 }
 
 static void train_fixture(const char *dir, const char *agent)
@@ -802,13 +799,10 @@ static int split_args(char *args, char **argv, int max)
     return n;
 }
 
-/* Runs case i; returns 1 when it ran and failed (with a message printed), 0 otherwise. A row
- * that ended with its KNOWN_BUG status counts in *known. */
-static int run_case(int i, int *ran, int *known)
+/* Runs case i; returns 1 when it ran and failed (with a message printed), 0 otherwise. */
+static int run_case(int i, int *ran)
 {
     const bad_case *c = &bad_cases[i];
-    if (!tool_exists(c->tool))
-        return 0;
     char dir[1300], file[2100], args[8192], shown[8192], want[4096], absent[4096], bin[1200];
     snprintf(dir, sizeof dir, "%s/case-%03d", work, i);
     assert_int_equal(mkdir(dir, 0777), 0);
@@ -840,8 +834,8 @@ static int run_case(int i, int *ran, int *known)
     if (r.signal) {
         snprintf(buf, sizeof buf, "killed by signal %d", r.signal);
         why = buf;
-    } else if (r.status != DOCUMENTED(c->status) && !(c->status > 0xff && r.status == BUGGY(c->status))) {
-        snprintf(buf, sizeof buf, "exit status %d, expected %d", r.status, DOCUMENTED(c->status));
+    } else if (r.status != c->status) {
+        snprintf(buf, sizeof buf, "exit status %d, expected %d", r.status, c->status);
         why = buf;
     } else if ((why = check_stderr(c->tool, r.err, want))) {
     } else if (strcmp(before, after) != 0) {
@@ -857,11 +851,6 @@ static int run_case(int i, int *ran, int *known)
         if (lstat(absent, &st) == 0)
             why = "the output path exists";
     }
-    if (!why && c->status > 0xff && r.status == BUGGY(c->status)) {
-        print_message("KNOWN BUG bad_cases[%d] %s %s: exit status %d, documented %d\n", i, c->tool, shown, r.status,
-                      DOCUMENTED(c->status));
-        (*known)++;
-    }
     if (why)
         print_message("FAIL bad_cases[%d] %s %s\n  %s\n  expected: %s\n  stderr: %s\n", i, c->tool, shown, why, want,
                       r.err);
@@ -876,20 +865,16 @@ static int run_case(int i, int *ran, int *known)
 static void run_tool_rows(const char *tool)
 {
     setup_once();
-    if (!tool_exists(tool)) {
-        print_message("%s is not built: its rows are skipped\n", tool);
-        skip();
-    }
-    int failed = 0, ran = 0, rows = 0, known = 0;
+    need_tool(tool);
+    int failed = 0, ran = 0, rows = 0;
     for (int i = 0; i < BAD_CASE_COUNT; i++)
         if (strcmp(bad_cases[i].tool, tool) == 0) {
             rows++;
-            failed += run_case(i, &ran, &known);
+            failed += run_case(i, &ran);
         }
-    print_message("%s: %d of %d rows run, %d failed, %d known bugs\n", tool, ran, rows, failed, known);
+    print_message("%s: %d of %d rows run, %d failed\n", tool, ran, rows, failed);
     assert_true(rows > 0);
     assert_int_equal(failed, 0);
-    assert_int_equal(known, 0); // a KNOWN_BUG row whose tool now answers as documented: mark it fixed
 }
 
 static void bad_input_simulate(void **state) { (void)state, run_tool_rows("simulate"); }
@@ -912,8 +897,7 @@ static void config_error_table_fails_cleanly_in_every_tool(void **state)
                                            {"sensitivity", "--samples 4 --threads 1 --out {D}/sens"}};
     int failed = 0, ran = 0;
     for (size_t t = 0; t < sizeof tools / sizeof tools[0]; t++) {
-        if (!tool_exists(tools[t][0]))
-            continue;
+        need_tool(tools[t][0]);
         for (int k = 0; k < CONFIG_ERROR_CASE_COUNT; k++) {
             const config_error_case *c = &config_error_cases[k];
             char dir[1300], file[1400], args[8192], want[2048], bin[1200], *text;
@@ -1288,11 +1272,9 @@ static void json_outputs_parse_strictly_when_numbers_overflow(void **state)
     r = run_ok("bench", "--steps 1000 --envs 8 --json");
     cJSON_Delete(strict_json(r.out, "bench --json"));
     tu_result_free(&r);
-    if (tool_exists("linearize")) {
-        r = run_ok("linearize", "--json");
-        cJSON_Delete(strict_json(r.out, "linearize --json"));
-        tu_result_free(&r);
-    }
+    r = run_ok("linearize", "--json");
+    cJSON_Delete(strict_json(r.out, "linearize --json"));
+    tu_result_free(&r);
     static const char *const files[] = {"policy.json", "schedules.json", "summary.json"};
     for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
         snprintf(path, sizeof path, "%s/%s", fx_run, files[i]);
@@ -1308,8 +1290,7 @@ static void sensitivity_write_failure_names_the_reason_and_leaves_no_file(void *
 {
     (void)state;
     setup_once();
-    if (!tool_exists("sensitivity"))
-        skip();
+    need_tool("sensitivity");
     char dir[1300], link[1400], args[2048];
     snprintf(dir, sizeof dir, "%s/sens-full", work);
     assert_int_equal(mkdir(dir, 0777), 0);
