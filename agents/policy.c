@@ -68,7 +68,6 @@ void rg_policy_free(rg_policy *p)
     free(p->sched);
     free(p->sched_seed);
     free(p->sched_alt);
-    rg_model_free(p->owned);
     free(p);
 }
 

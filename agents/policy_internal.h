@@ -28,7 +28,6 @@ typedef struct rg_discretization {
 struct rg_policy {
     int kind;
     char name[24];
-    rg_model *owned;       // the model built from the file's embedded config, or NULL
     const rg_model *m;
     int d;                 // observation size
     int bits;              // controllable engines

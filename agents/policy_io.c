@@ -166,15 +166,16 @@ static int load_tabular(const rg_jctx *ctx, const cJSON *tab, rg_policy *p)
     return RG_OK;
 }
 
-int rg_policy_from_json(const rg_jctx *ctx, const cJSON *root, const rg_model *m, rg_policy **out)
+/* Checks a policy document's format, keys, version and kind: writes the kind's name and its
+ * RG_POL_* code. */
+static int check_header(const rg_jctx *ctx, const cJSON *root, const char **kind, int *code)
 {
     static const char *const keys[] = {"format", "version", "kind", "obs_size", "action_count", "action_engines",
                                        "config", "linear", "tabular", "hyperparameters", "trainer", "created_by",
                                        NULL};
-    const char *fmt, *kind;
-    double version, d, actions;
+    const char *fmt;
+    double version;
     int rc;
-    *out = NULL;
     if ((rc = rg_jobject(ctx, root, NULL)) || (rc = rg_jstring(ctx, root, "format", "", 1, NULL, &fmt)))
         return rc;
     if (strcmp(fmt, "rocketgym-policy") != 0)
@@ -184,40 +185,35 @@ int rg_policy_from_json(const rg_jctx *ctx, const cJSON *root, const rg_model *m
     if (version != RG_POLICY_VERSION)
         return rg_jfail(ctx, RG_EVERSION, "version", "version %g is not supported (this build reads %d)", version,
                         RG_POLICY_VERSION);
-    if ((rc = rg_jstring(ctx, root, "kind", "", 1, NULL, &kind)))
+    if ((rc = rg_jstring(ctx, root, "kind", "", 1, NULL, kind)))
         return rc;
-    int k = strcmp(kind, "linear") == 0 ? RG_POL_LINEAR : strcmp(kind, "tabular") == 0 ? RG_POL_TABULAR : -1;
-    if (k < 0)
-        return rg_jfail(ctx, RG_EVERSION, "kind", "unknown policy kind '%s' (linear, tabular)", kind);
-    rg_model *owned = NULL;
-    const cJSON *config = cJSON_GetObjectItemCaseSensitive(root, "config");
-    if (!m) {
-        if (!cJSON_IsObject(config))
-            return rg_jfail(ctx, RG_ECONFIG, "config", "missing the embedded config object");
-        char *text = cJSON_PrintUnformatted(config), label[RG_MSG_PATH_MAX + 16], err[RG_ERRLEN];
-        char shown[RG_MSG_PATH_MAX + 4];
-        snprintf(label, sizeof label, "%s: config", rg_msg_path(shown, sizeof shown, ctx->file));
-        rc = text ? rg_model_parse(text, strlen(text), label, &owned, err, sizeof err) : RG_ENOMEM;
-        free(text);
-        if (rc)
-            return rg_jfail(ctx, rc, NULL, "embedded config: %s", err);
-        m = owned;
-    }
+    *code = strcmp(*kind, "linear") == 0 ? RG_POL_LINEAR : strcmp(*kind, "tabular") == 0 ? RG_POL_TABULAR : -1;
+    if (*code < 0)
+        return rg_jfail(ctx, RG_EVERSION, "kind", "unknown policy kind '%s' (linear, tabular)", *kind);
+    return RG_OK;
+}
+
+int rg_policy_from_json(const rg_jctx *ctx, const cJSON *root, const rg_model *m, rg_policy **out)
+{
+    const char *kind;
+    double d, actions;
+    int k, rc;
+    *out = NULL;
+    if ((rc = check_header(ctx, root, &kind, &k)))
+        return rc;
+    if (!m)
+        return rg_jfail(ctx, RG_EINVAL, NULL, "no model given");
     if ((rc = rg_jnumber(ctx, root, "obs_size", "", 1, 0, &d)) ||
         (rc = rg_jnumber(ctx, root, "action_count", "", 1, 0, &actions)))
-        goto fail;
+        return rc;
     if (d != rg_obs_size(m) || actions != rg_action_count(m)) {
-        rc = rg_jfail(ctx, RG_EMISMATCH, d != rg_obs_size(m) ? "obs_size" : "action_count",
-                      "the policy has %g observations and %g actions; config %s has %d and %d", d, actions,
-                      rg_model_label(m), rg_obs_size(m), rg_action_count(m));
-        goto fail;
+        return rg_jfail(ctx, RG_EMISMATCH, d != rg_obs_size(m) ? "obs_size" : "action_count",
+                        "the policy has %g observations and %g actions; config %s has %d and %d", d, actions,
+                        rg_model_label(m), rg_obs_size(m), rg_action_count(m));
     }
     rg_policy *p = rg_policy_new(m, k, kind);
-    if (!p) {
-        rc = rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
-        goto fail;
-    }
-    p->owned = owned;
+    if (!p)
+        return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
     const cJSON *body = cJSON_GetObjectItemCaseSensitive(root, kind);
     if (!body)
         rc = rg_jfail(ctx, RG_ECONFIG, kind, "missing the %s policy's weights", kind);
@@ -229,8 +225,43 @@ int rg_policy_from_json(const rg_jctx *ctx, const cJSON *root, const rg_model *m
     }
     *out = p;
     return RG_OK;
-fail:
-    rg_model_free(owned);
+}
+
+int rg_embedded_config(const rg_jctx *ctx, const cJSON *root, const char *label, rg_model **out)
+{
+    *out = NULL;
+    const cJSON *config = cJSON_IsObject(root) ? cJSON_GetObjectItemCaseSensitive(root, "config") : NULL;
+    if (!cJSON_IsObject(config))
+        return rg_jfail(ctx, RG_ECONFIG, "config", "missing the embedded config object");
+    char *text = cJSON_PrintUnformatted(config), shown[RG_MSG_PATH_MAX + 4], own[RG_MSG_PATH_MAX + 16];
+    char sub[RG_ERRLEN];
+    const char *key = label ? "config" : NULL; // (the file's own label names the key already)
+    if (!label) {
+        snprintf(own, sizeof own, "%s: config", rg_msg_path(shown, sizeof shown, ctx->file));
+        label = own;
+    }
+    int rc = text ? rg_model_parse(text, strlen(text), label, out, sub, sizeof sub) : RG_ENOMEM;
+    free(text);
+    if (rc)
+        return rg_jfail(ctx, rc, key, "embedded config: %s", rc == RG_ENOMEM ? "out of memory" : sub);
+    return RG_OK;
+}
+
+int rg_policy_config(const char *path, rg_model **out, char *err, size_t errlen)
+{
+    cJSON *root;
+    rg_jctx ctx = {path, err, errlen};
+    if (!path || !out)
+        return RG_EINVAL;
+    *out = NULL;
+    int rc = rg_policy_read_json(path, &root, err, errlen);
+    if (rc)
+        return rc;
+    const char *kind;
+    int k;
+    if (!(rc = check_header(&ctx, root, &kind, &k)))
+        rc = rg_embedded_config(&ctx, root, NULL, out);
+    cJSON_Delete(root);
     return rc;
 }
 
@@ -251,7 +282,7 @@ int rg_policy_load(const char *path, const rg_model *m, rg_policy **out, char *e
 {
     cJSON *root;
     rg_jctx ctx = {path, err, errlen};
-    if (!path || !out)
+    if (!path || !m || !out)
         return RG_EINVAL;
     *out = NULL;
     int rc = rg_policy_read_json(path, &root, err, errlen);

@@ -167,16 +167,7 @@ static int read_model(const rg_jctx *ctx, const cJSON *root, const cJSON *st, rg
     int rc = rg_jstring(ctx, st, "config_label", "trainer", 1, NULL, &label);
     if (rc)
         return rc;
-    const cJSON *config = cJSON_GetObjectItemCaseSensitive(root, "config");
-    if ((rc = rg_jobject(ctx, config, "config")))
-        return rc;
-    char *text = cJSON_PrintUnformatted(config), sub[RG_ERRLEN];
-    rc = text ? rg_model_parse(text, strlen(text), label, out, sub, sizeof sub) : RG_ENOMEM;
-    free(text);
-    if (rc)
-        return rg_jfail(ctx, rc == RG_ENOMEM ? rc : RG_ECONFIG, "config", "embedded config: %s",
-                        rc == RG_ENOMEM ? "out of memory" : sub);
-    return RG_OK;
+    return rg_embedded_config(ctx, root, label, out);
 }
 
 int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err, size_t errlen)
@@ -208,8 +199,11 @@ int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err,
     const cJSON *st = cJSON_GetObjectItemCaseSensitive(root, "trainer");
     if (!cJSON_IsObject(st)) { // a policy file's own faults first, then the missing state
         rg_policy *p = NULL;
-        rc = rg_policy_from_json(&ctx, root, NULL, &p);
+        if (!(rc = rg_embedded_config(&ctx, root, NULL, &model)))
+            rc = rg_policy_from_json(&ctx, root, model, &p);
         rg_policy_free(p);
+        rg_model_free(model);
+        model = NULL;
         if (!rc)
             rc = rg_jfail(&ctx, RG_ECONFIG, "trainer", "no trainer state: not a train run's checkpoint");
         goto fail;

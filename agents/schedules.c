@@ -161,15 +161,7 @@ int rg_schedules_config(const char *path, rg_model **out, char *err, size_t errl
     int rc = rg_policy_read_json(path, &root, err, errlen);
     if (rc)
         return rc;
-    const cJSON *config = cJSON_IsObject(root) ? cJSON_GetObjectItemCaseSensitive(root, "config") : NULL;
-    char *text = cJSON_IsObject(config) ? cJSON_PrintUnformatted(config) : NULL;
+    rc = rg_embedded_config(&ctx, root, NULL, out);
     cJSON_Delete(root);
-    if (!text)
-        return rg_jfail(&ctx, RG_ECONFIG, "config", "missing the embedded config object");
-    char label[RG_MSG_PATH_MAX + 16], sub[RG_ERRLEN];
-    char shown[RG_MSG_PATH_MAX + 4];
-    snprintf(label, sizeof label, "%s: config", rg_msg_path(shown, sizeof shown, path));
-    rc = rg_model_parse(text, strlen(text), label, out, sub, sizeof sub);
-    free(text);
-    return rc ? rg_jfail(&ctx, rc, NULL, "embedded config: %s", sub) : RG_OK;
+    return rc;
 }

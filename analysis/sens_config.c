@@ -243,7 +243,7 @@ double rg_sens_max_height(const rg_sens *s, const double v[RG_SENS_NPARAM])
     q.always_on = s->lateral | (1u << me);
     rg_sim_result r;
     // A flight whose state stopped being finite has no height (NaN), whatever it reached before.
-    if (rg_simulate(&q, &s->opts, NULL, NULL, NULL, &r) != RG_OK || r.event == RG_EVENT_NONFINITE)
+    if (rg_simulate(&q, &s->opts, NULL, NULL, NULL, &r) != RG_OK || r.failure == RG_FAILURE_NONFINITE)
         return NAN;
     return r.max_altitude;
 }

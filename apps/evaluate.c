@@ -323,7 +323,8 @@ int main(int argc, char **argv)
         return cli_mpi_exit(&mpi, RG_EXIT_USAGE);
     }
     if (policy_path) {
-        if ((rc = rg_policy_load(policy_path, m, &p, err, sizeof err))) {
+        if ((!m && (rc = rg_policy_config(policy_path, &m, err, sizeof err))) || // the policy's embedded config
+            (rc = rg_policy_load(policy_path, m, &p, err, sizeof err))) {
             cli_error(TOOL, "%s", err);
             status = rc == RG_ENOMEM ? RG_EXIT_FAIL : RG_EXIT_USAGE;
             goto done;

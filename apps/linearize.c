@@ -245,9 +245,9 @@ static int compare(const rg_model *m, const rg_params *p, const rg_linear *lin, 
         cli_error(TOOL, "%s", err);
         return RG_EXIT_FAIL;
     }
-    if (r.event != RG_EVENT_NONE)
+    if (r.failure != RG_FAILURE_NONE)
         fprintf(stderr, "linearize: note: the nonlinear flight ended at t = %g s (%s); the CSV stops there\n",
-                r.event_time, rg_event_name(r.event));
+                r.end_time, rg_failure_name(r.failure));
     return RG_EXIT_OK;
 }
 

@@ -1,5 +1,6 @@
 /* simulate: fly the model's nominal rocket under a firing schedule; CSV and JSON out. */
 #include <getopt.h>
+#include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,12 +27,12 @@ static void usage(FILE *f)
             "  --integrator NAME    euler or rk4 (default: sim.integrator)\n"
             "  --substeps N         integrator steps per step (default: sim.substeps)\n"
             "  --out FILE           write the trajectory as CSV (gzipped when FILE ends in .gz)\n"
-            "  --json               print {\"steps\", \"max_altitude\", \"event\", \"final_state\"} as JSON\n"
+            "  --json               print {\"steps\", \"max_altitude\", \"failure\", \"final_state\"} as JSON\n"
             "  --help, --version\n\n"
             "CSV columns: t,x,y,z,vx,vy,vz,psi,theta,phi,dpsi,dtheta,dphi,ax,ay,az,ddpsi,ddtheta,ddphi,engines\n"
             "(SI units, angles in rad; a* and dd* are the derivatives at that row; engines is A+B).\n"
-            "A flight ends early at an event: gimbal_lock (pitch at +-90 deg), crash (back on the pad),\n"
-            "nonfinite. The rows up to the event are written and the event is reported.\n"
+            "A flight ends early at a failure: gimbal_lock (pitch at +-90 deg), crash (back on the pad),\n"
+            "nonfinite. The rows up to it are written and the failure is reported.\n"
             "Exit status: 0 success, 1 internal failure (I/O), 2 bad input or usage.\n");
 }
 
@@ -177,16 +178,16 @@ int main(int argc, char **argv)
         status = RG_EXIT_FAIL;
         goto done;
     }
-    if (r.event != RG_EVENT_NONE)
-        fprintf(stderr, "simulate: note: the flight ended at t = %g s: %s\n", r.event_time,
-                r.event == RG_EVENT_GIMBAL ? "gimbal_lock (pitch reached +-90 deg, where the Euler-angle equations are singular)"
-                : r.event == RG_EVENT_CRASH ? "crash (fell back onto the pad)"
+    if (r.failure != RG_FAILURE_NONE)
+        fprintf(stderr, "simulate: note: the flight ended at t = %g s: %s\n", r.end_time,
+                r.failure == RG_FAILURE_GIMBAL ? "gimbal_lock (pitch reached +-90 deg, where the Euler-angle equations are singular)"
+                : r.failure == RG_FAILURE_CRASH ? "crash (fell back onto the pad)"
                                             : "nonfinite (the state stopped being finite)");
     if (json) {
-        printf("{\"steps\": %ld, \"max_altitude\": ", r.steps);
+        printf("{\"steps\": %" PRId64 ", \"max_altitude\": ", r.steps);
         cli_json_number(r.max_altitude);
-        printf(", \"event\": \"%s\", \"event_time\": ", rg_event_name(r.event));
-        cli_json_number(r.event_time);
+        printf(", \"failure\": \"%s\", \"end_time\": ", rg_failure_name(r.failure));
+        cli_json_number(r.end_time);
         printf(", \"final_state\": {");
         for (int j = 0; j < RG_NSTATE; j++) {
             printf("%s\"%s\": ", j ? ", " : "", rg_state_name(j));
@@ -194,8 +195,8 @@ int main(int argc, char **argv)
         }
         printf("}}\n");
     } else if (!out) {
-        printf("steps %ld, max altitude %.6g m, event %s at t = %g s\n", r.steps, r.max_altitude,
-               rg_event_name(r.event), r.event_time);
+        printf("steps %" PRId64 ", max altitude %.6g m, ended (%s) at t = %g s\n", r.steps, r.max_altitude,
+               rg_failure_name(r.failure), r.end_time);
         for (int j = 0; j < RG_NSTATE; j++)
             printf("  %-7s % .10g\n", rg_state_name(j), r.final_state[j]);
     }

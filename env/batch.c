@@ -457,7 +457,7 @@ static inline __attribute__((always_inline)) void aux_block(rg_batch *b, int k, 
                 b->hsteps + o1, b->nfired + o1, b->aux + o1 * AUX_N, b->fail + o1,
                 b->steps + o1, b->ret + o1, b->max_alt + o1, b->ended + o1, b->reward + o1,
                 b->obf + o1 * RG_OBF_ROWS, b->thruster_cost, b->penalty, (double)b->max_steps,
-                b->fail_mode == RG_FAIL_FORFEIT, lanes);
+                b->fail_mode == RG_ON_FAILURE_FORFEIT, lanes);
 }
 
 static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, int blo, int bhi, const int rk4,

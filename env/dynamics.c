@@ -2,6 +2,18 @@
 
 #include "rhs.h"
 
+const char *rg_failure_name(int failure)
+{
+    switch (failure) {
+    case RG_FAILURE_NONE: return "none";
+    case RG_FAILURE_TILT: return "tilt";
+    case RG_FAILURE_CRASH: return "crash";
+    case RG_FAILURE_NONFINITE: return "nonfinite";
+    case RG_FAILURE_GIMBAL: return "gimbal_lock";
+    default: return "unknown";
+    }
+}
+
 void rg_wrench(const rg_params *p, uint32_t mask, double F[3], double M[3])
 {
     F[0] = F[1] = F[2] = 0;

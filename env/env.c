@@ -12,17 +12,6 @@ struct rg_env {
     int started;
 };
 
-const char *rg_failure_name(int failure)
-{
-    switch (failure) {
-    case RG_FAILURE_NONE: return "none";
-    case RG_FAILURE_TILT: return "tilt";
-    case RG_FAILURE_CRASH: return "crash";
-    case RG_FAILURE_NONFINITE: return "nonfinite";
-    default: return "unknown";
-    }
-}
-
 int rg_env_create(const rg_model *m, rg_env **out, char *err, size_t errlen)
 {
     if (!out || !m) {

@@ -219,16 +219,16 @@ static int parse_task(builder *b, const cJSON *root)
     if ((rc = rg_jstring(&b->ctx, task, "failure", "task", 0, "forfeit", &mode)))
         return rc;
     if (strcmp(mode, "forfeit") == 0)
-        m->fail_mode = RG_FAIL_FORFEIT;
+        m->fail_mode = RG_ON_FAILURE_FORFEIT;
     else if (strcmp(mode, "penalty") == 0)
-        m->fail_mode = RG_FAIL_PENALTY;
+        m->fail_mode = RG_ON_FAILURE_PENALTY;
     else
         return rg_jfail(&b->ctx, RG_ECONFIG, "task.failure", "'%s' is not \"forfeit\" or \"penalty\"", mode);
     if ((rc = rg_jnumber(&b->ctx, task, "failure_penalty", "task", 0, 0, &m->penalty)))
         return rc;
     if (m->penalty < 0)
         return rg_jfail(&b->ctx, RG_ECONFIG, "task.failure_penalty", "must not be negative, got %g", m->penalty);
-    if (m->fail_mode == RG_FAIL_FORFEIT && cJSON_GetObjectItemCaseSensitive(task, "failure_penalty"))
+    if (m->fail_mode == RG_ON_FAILURE_FORFEIT && cJSON_GetObjectItemCaseSensitive(task, "failure_penalty"))
         return rg_jfail(&b->ctx, RG_ECONFIG, "task.failure_penalty", "needs \"failure\": \"penalty\"");
     if ((rc = rg_jnumber(&b->ctx, task, "thruster_cost", "task", 0, 0, &m->thruster_cost)))
         return rc;

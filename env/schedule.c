@@ -50,7 +50,7 @@ int rg_schedule_constant(rg_schedule *out, uint32_t mask)
     return rg_schedule_append(out, 0.0, mask);
 }
 
-uint32_t rg_schedule_mask_at(const rg_schedule *s, long k, double dt)
+uint32_t rg_schedule_mask_at(const rg_schedule *s, int64_t k, double dt)
 {
     // Segment i is in force from the first step at or after t[i] (to within 1e-9 of a step).
     double pos = (double)k + 1e-9;

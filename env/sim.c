@@ -9,17 +9,6 @@
 /* |cos theta| below this ends a flight: the Euler-angle equations divide by cos theta. */
 #define RG_GIMBAL_COS 1e-2
 
-const char *rg_event_name(int event)
-{
-    switch (event) {
-    case RG_EVENT_NONE: return "none";
-    case RG_EVENT_CRASH: return "crash";
-    case RG_EVENT_NONFINITE: return "nonfinite";
-    case RG_EVENT_GIMBAL: return "gimbal_lock";
-    default: return "unknown";
-    }
-}
-
 void rg_sim_opts_from_model(const rg_model *m, const rg_params *p, rg_sim_opts *opts)
 {
     opts->dt = rg_model_dt(m);
@@ -45,7 +34,7 @@ int rg_simulate(const rg_params *p, const rg_sim_opts *o, const rg_schedule *sch
         return RG_EINVAL;
     rg_coef c;
     rg_coef_init(&c, p);
-    long n = lround(o->duration / o->dt);
+    int64_t n = (int64_t)lround(o->duration / o->dt);
     double s[RG_NSTATE], prev[RG_NSTATE], ds[RG_NSTATE], F[3], M[3];
     double h = o->dt / o->substeps;
     memcpy(s, p->initial, sizeof s);
@@ -54,13 +43,13 @@ int rg_simulate(const rg_params *p, const rg_sim_opts *o, const rg_schedule *sch
     rg_sincos(s[RG_THETA], &s0, &c0);
     memset(out, 0, sizeof *out);
     out->max_altitude = s[RG_X];
-    for (long k = 0;; k++) {
+    for (int64_t k = 0;; k++) {
         uint32_t mask = (schedule ? rg_schedule_mask_at(schedule, k, o->dt) : 0) | p->always_on;
         rg_wrench(p, mask, F, M);
         rg_rhs(&c, F, M, s, ds);
         if (!all_finite(ds)) { // a finite state whose derivative overflows: stop before writing it
-            out->event = RG_EVENT_NONFINITE;
-            out->event_time = (double)k * o->dt;
+            out->failure = RG_FAILURE_NONFINITE;
+            out->end_time = (double)k * o->dt;
             break;
         }
         if (row) {
@@ -72,11 +61,11 @@ int rg_simulate(const rg_params *p, const rg_sim_opts *o, const rg_schedule *sch
         }
         if (s[RG_X] > out->max_altitude)
             out->max_altitude = s[RG_X];
-        out->event_time = (double)k * o->dt;
-        if (k == n || out->event)
+        out->end_time = (double)k * o->dt;
+        if (k == n || out->failure)
             break;
         memcpy(prev, s, sizeof s);
-        for (int j = 0; j < o->substeps && !out->event; j++) {
+        for (int j = 0; j < o->substeps && !out->failure; j++) {
             double before[RG_NSTATE];
             memcpy(before, s, sizeof s);
             if (o->integrator == RG_EULER)
@@ -84,12 +73,12 @@ int rg_simulate(const rg_params *p, const rg_sim_opts *o, const rg_schedule *sch
             else
                 rg_rk4_step(&c, F, M, h, s);
             if (o->ground && rg_pad_apply(s, before, &lifted))
-                out->event = RG_EVENT_CRASH;
+                out->failure = RG_FAILURE_CRASH;
         }
         if (!all_finite(s)) {
             memcpy(s, prev, sizeof s);
-            out->event = RG_EVENT_NONFINITE;
-            out->event_time = (double)(k + 1) * o->dt;
+            out->failure = RG_FAILURE_NONFINITE;
+            out->end_time = (double)(k + 1) * o->dt;
             break;
         }
         out->steps++;
@@ -99,7 +88,7 @@ int rg_simulate(const rg_params *p, const rg_sim_opts *o, const rg_schedule *sch
         // in the pitch plane (no yaw or roll rate), where their numerators are exactly 0.
         int planar = s[RG_DPSI] == 0 && s[RG_DPHI] == 0;
         if (!planar && (fabs(c1) < RG_GIMBAL_COS || (c1 > 0) != (c0 > 0)))
-            out->event = out->event ? out->event : RG_EVENT_GIMBAL;
+            out->failure = out->failure ? out->failure : RG_FAILURE_GIMBAL;
         c0 = c1;
     }
     memcpy(out->final_state, s, sizeof s);

@@ -101,12 +101,16 @@ static void check_round_trip(rg_policy *p, const rg_model *m)
     if (rg_policy_save(p, a, err, sizeof err))
         fail_msg("save: %s", err);
     rg_policy *own = NULL, *fit = NULL;
-    if (rg_policy_load(a, NULL, &own, err, sizeof err) || rg_policy_load(a, m, &fit, err, sizeof err))
+    rg_model *embedded = NULL;
+    assert_int_equal(rg_policy_load(a, NULL, &own, err, sizeof err), RG_EINVAL); // a model is required
+    assert_null(own);
+    if (rg_policy_config(a, &embedded, err, sizeof err) || rg_policy_load(a, embedded, &own, err, sizeof err) ||
+        rg_policy_load(a, m, &fit, err, sizeof err))
         fail_msg("load: %s", err);
     assert_string_equal(rg_policy_kind(own), rg_policy_kind(p));
     assert_string_equal(rg_policy_kind(fit), rg_policy_kind(p));
     assert_ptr_equal(rg_policy_model(fit), m);
-    assert_ptr_not_equal(rg_policy_model(own), m);
+    assert_ptr_equal(rg_policy_model(own), embedded);
     assert_int_equal(rg_obs_size(rg_policy_model(own)), rg_obs_size(m));
     assert_int_equal(rg_action_count(rg_policy_model(own)), rg_action_count(m));
     if (p->kind == RG_POL_LINEAR) { // every number bit-exact
@@ -148,6 +152,7 @@ static void check_round_trip(rg_policy *p, const rg_model *m)
     free(tb);
     free(tc);
     rg_policy_free(own);
+    rg_model_free(embedded);
     rg_policy_free(fit);
     tu_remove_tree(dir);
 }

@@ -1094,7 +1094,7 @@ static void simulate_nonfinite_flight_reports_the_event_without_inf_or_nan(void 
     assert_int_equal(r.status, 0);
     assert_non_null(csv);
     assert_non_null(strstr(r.err, "nonfinite"));
-    assert_non_null(strstr(r.out, "\"event\": \"nonfinite\""));
+    assert_non_null(strstr(r.out, "\"failure\": \"nonfinite\""));
     assert_no_nonfinite_text(csv, "the CSV");
     assert_no_nonfinite_text(r.out, "the JSON");
     cJSON *j = cJSON_Parse(r.out);
@@ -1121,7 +1121,7 @@ static void simulate_infinite_acceleration_prints_no_inf(void **state)
     assert_int_equal(r.signal, 0);
     assert_int_equal(r.status, 0);
     assert_non_null(csv);
-    assert_non_null(strstr(r.out, "\"event\": \"nonfinite\""));
+    assert_non_null(strstr(r.out, "\"failure\": \"nonfinite\""));
     assert_no_nonfinite_text(r.out, "the JSON");
     const char *p = nonfinite_text(csv);
     if (p)
@@ -1152,7 +1152,7 @@ static void simulate_gimbal_lock_is_reported_without_inf_or_nan(void **state)
     assert_int_equal(r.signal, 0);
     assert_int_equal(r.status, 0);
     assert_non_null(csv);
-    if (!strstr(r.out, "\"event\": \"gimbal_lock\""))
+    if (!strstr(r.out, "\"failure\": \"gimbal_lock\""))
         fail_msg("no gimbal_lock event: %s", r.out);
     assert_non_null(strstr(r.err, "gimbal_lock"));
     assert_no_nonfinite_text(csv, "the CSV");
@@ -1231,7 +1231,7 @@ static void json_outputs_parse_strictly_when_numbers_overflow(void **state)
     snprintf(args, sizeof args, "--config %s --engines M1D --json", path);
     r = run_ok("simulate", args);
     cJSON *j = strict_json(r.out, "simulate --json (1.7e308 N on 1 g)");
-    assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(j, "event")), "nonfinite");
+    assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(j, "failure")), "nonfinite");
     cJSON_Delete(j);
     tu_result_free(&r);
     config_error_case c = {"strict", "{\"x\": 0,=>{\"x\": {\"uniform\": [1e308, 1.7e308]},", ""};

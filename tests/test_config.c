@@ -281,7 +281,7 @@ static void omitted_keys_take_their_defaults(void **state)
     for (int j = 0; j < RG_NSTATE; j++)
         assert_true(p.initial[j] == 0.0);
     double pen = -1, cost = -1;
-    assert_int_equal(rg_model_failure(m, &pen, &cost), RG_FAIL_FORFEIT);
+    assert_int_equal(rg_model_failure(m, &pen, &cost), RG_ON_FAILURE_FORFEIT);
     assert_true(pen == 0 && cost == 0);
     rg_model_free(m);
 }

@@ -272,7 +272,7 @@ static void env_truncated_return_is_the_final_altitude_and_failure_forfeits(void
     (void)state;
     rg_model *m = tu_load_model("builtin:takeoff");
     double pen = -1, cost = -1;
-    assert_int_equal(rg_model_failure(m, &pen, &cost), RG_FAIL_FORFEIT);
+    assert_int_equal(rg_model_failure(m, &pen, &cost), RG_ON_FAILURE_FORFEIT);
     assert_true(cost == 0.0);
     rg_env *env = tu_make_env(m);
     float o[MAX_OBS];
@@ -315,7 +315,7 @@ static void env_penalty_mode_charges_the_penalty_and_thruster_cost(void **state)
     rg_model *pm = load_edited("\"failure\": \"forfeit\"",
                                "\"failure\": \"penalty\", \"failure_penalty\": 100, \"thruster_cost\": 0.25");
     double pen = 0, cost = 0;
-    assert_int_equal(rg_model_failure(pm, &pen, &cost), RG_FAIL_PENALTY);
+    assert_int_equal(rg_model_failure(pm, &pen, &cost), RG_ON_FAILURE_PENALTY);
     assert_true(pen == 100.0 && cost == 0.25);
     rg_env *a = tu_make_env(base), *b = tu_make_env(pm);
     float oa[MAX_OBS], ob[MAX_OBS];

@@ -128,7 +128,7 @@ static void kernel_matches_rg_integrate_and_the_pad_bit_for_bit_at_small_and_lar
                 const float *o = obs + (size_t)i * (size_t)rg_obs_size(m);
                 for (int j = 0; j < RG_NSTATE; j++)
                     TU_CHECK(o[j] == (float)r[i].s[j], "config %d env %d step %d: obs[%d]", c, i, t, j);
-                if (!te[i] || rg_model_failure(m, NULL, NULL) != RG_FAIL_FORFEIT) {
+                if (!te[i] || rg_model_failure(m, NULL, NULL) != RG_ON_FAILURE_FORFEIT) {
                     float gain = (float)(r[i].s[RG_X] - x0);
                     TU_CHECK(te[i] || rew[i] == gain, "config %d env %d step %d: reward %.9g, gain %.9g", c, i, t,
                              rew[i], gain);

@@ -80,7 +80,7 @@ static void vertical_flight(int integrator, double mass)
     rg_sim_opts o = {0.1, 15.0, integrator, 1, 0};
     vertical_check c = {22000.0 / mass - p.gravity, o.dt, integrator, 0, 0.0};
     rg_sim_result r = fly(&p, &o, situation(m, 2), vertical_row, &c);
-    assert_int_equal(r.event, RG_EVENT_NONE);
+    assert_int_equal(r.failure, RG_FAILURE_NONE);
     assert_int_equal(c.rows, 151);
     if (c.worst > 1e-9)
         fail_msg("%s: vertical flight off its closed form by %g (relative)",
@@ -132,7 +132,7 @@ static void situation_plane(int n, const int *zero, const int *moving)
         o.integrator = integ;
         plane_check c = {zero, 0};
         rg_sim_result r = fly(&p, &o, situation(m, n), plane_row, &c);
-        assert_int_equal(r.event, RG_EVENT_NONE);
+        assert_int_equal(r.failure, RG_FAILURE_NONE);
         assert_int_equal(c.rows, 151);
         for (const int *j = moving; *j >= 0; j++)
             if (!(fabs(r.final_state[*j]) > 1e-3))
@@ -509,7 +509,7 @@ static void pad_holds_the_papers_rocket_whose_thrust_is_below_weight(void **stat
                 fail_msg("%s, situation %d: %ld rows left the pad (final X %g)", integrators[i], n, c.off_pad,
                          r.final_state[RG_X]);
             assert_int_equal(c.rows, 151);
-            assert_int_equal(r.event, RG_EVENT_NONE);
+            assert_int_equal(r.failure, RG_FAILURE_NONE);
             // Held on the pad: no horizontal motion either.
             assert_true(r.final_state[RG_Y] == 0.0 && r.final_state[RG_Z] == 0.0);
             assert_true(r.final_state[RG_VX] == 0.0 && r.final_state[RG_VY] == 0.0 && r.final_state[RG_VZ] == 0.0);
@@ -528,10 +528,10 @@ static void pad_releases(const char *integrator)
     pad_check c = {0, 0, 0};
     rg_sim_result r = fly(&p, &o, situation(m, 2), pad_row, &c);
     double bound = 0.5 * (22000.0 / 1000.0 - 9.81) * 15.0 * 15.0;
-    if (r.event != RG_EVENT_NONE || !(r.final_state[RG_X] > 0.9 * bound))
+    if (r.failure != RG_FAILURE_NONE || !(r.final_state[RG_X] > 0.9 * bound))
         fail_msg("%s: thrust > weight on the pad: final X %g (vertical bound %g), event %s, %ld of %ld rows "
                  "off the pad",
-                 integrator, r.final_state[RG_X], bound, rg_event_name(r.event), c.off_pad, c.rows);
+                 integrator, r.final_state[RG_X], bound, rg_failure_name(r.failure), c.off_pad, c.rows);
     // Once up, the pad changes nothing: the flight is the one without a pad.
     rg_sim_opts free_o = o;
     free_o.ground = 0;
@@ -563,9 +563,9 @@ static void pad_reports_a_crash_when_the_rocket_falls_back(void **state)
         pad_check c = {0, 0, 0};
         rg_sim_result r = fly(&p, &o, situation(m, 2), pad_row, &c);
         // 5 m/s against 1.058 m/s^2 of net deceleration: back down near t = 9.45 s.
-        if (r.event != RG_EVENT_CRASH || fabs(r.event_time - 9.5) > 0.25)
-            fail_msg("%s: event %s at %g s, expected crash near 9.45 s", integrators[i], rg_event_name(r.event),
-                     r.event_time);
+        if (r.failure != RG_FAILURE_CRASH || fabs(r.end_time - 9.5) > 0.25)
+            fail_msg("%s: event %s at %g s, expected crash near 9.45 s", integrators[i], rg_failure_name(r.failure),
+                     r.end_time);
         assert_true(r.max_altitude > 11.0 && r.max_altitude < 12.5); // v^2 / 2a = 11.8 m
         assert_int_equal(c.rows, r.steps + 1);
         assert_true(c.last_x <= 0.0);

@@ -128,21 +128,21 @@ static void check_situation(int n)
         fail_msg("situation %d: exit %d: %s", n, r.status, r.err);
     cJSON *j = cJSON_Parse(r.out);
     assert_non_null(j);
-    const char *event = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(j, "event"));
+    const char *event = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(j, "failure"));
     assert_non_null(event);
     double steps = cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(j, "steps"));
-    double event_time = cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(j, "event_time"));
+    double end_time = cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(j, "end_time"));
     csv c = read_csv(out);
     assert_true(strncmp(c.header, STATE_HEADER, strlen(STATE_HEADER)) == 0);
     assert_string_equal(c.header, FULL_HEADER);
-    int want = strcmp(event, "none") == 0 ? 151 : (int)lround(event_time / 0.1) + 1;
+    int want = strcmp(event, "none") == 0 ? 151 : (int)lround(end_time / 0.1) + 1;
     if (c.rows != want || c.rows != (int)steps + 1)
         fail_msg("situation %d: %d rows, expected %d (event %s, %g steps)", n, c.rows, want, event, steps);
     for (int k = 0; k < c.rows; k++) {
         assert_true(fabs(c.v[k][0] - 0.1 * k) < 1e-9);
         assert_string_equal(c.engines[k], names[n - 1]);
     }
-    assert_true(fabs(c.v[c.rows - 1][0] - event_time) < 1e-9);
+    assert_true(fabs(c.v[c.rows - 1][0] - end_time) < 1e-9);
     // The last row is the final state, and both are the library's flight.
     const cJSON *fs = cJSON_GetObjectItemCaseSensitive(j, "final_state");
     double final[RG_NSTATE];
@@ -238,7 +238,7 @@ static void simulate_json_prints_the_documented_keys(void **state)
     assert_int_equal(nl[1], '\0');
     cJSON *j = cJSON_Parse(r.out);
     assert_non_null(j);
-    static const char *const keys[] = {"steps", "max_altitude", "event", "event_time", "final_state"};
+    static const char *const keys[] = {"steps", "max_altitude", "failure", "end_time", "final_state"};
     int i = 0;
     for (const cJSON *c = j->child; c; c = c->next, i++) {
         assert_true(i < 5);
@@ -246,8 +246,8 @@ static void simulate_json_prints_the_documented_keys(void **state)
     }
     assert_int_equal(i, 5);
     assert_true(cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(j, "steps")) == 150);
-    assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(j, "event")), "none");
-    assert_true(cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(j, "event_time")) == 15);
+    assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(j, "failure")), "none");
+    assert_true(cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(j, "end_time")) == 15);
     assert_true(cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(j, "max_altitude")) == 0); // it sinks
     const cJSON *fs = cJSON_GetObjectItemCaseSensitive(j, "final_state");
     assert_true(cJSON_IsObject(fs));
@@ -355,8 +355,8 @@ static void simulate_stops_rows_at_an_event(void **state)
     assert_non_null(strstr(r.err, "crash"));
     cJSON *j = cJSON_Parse(r.out);
     assert_non_null(j);
-    assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(j, "event")), "crash");
-    double te = cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(j, "event_time"));
+    assert_string_equal(cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(j, "failure")), "crash");
+    double te = cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(j, "end_time"));
     assert_true(te > 9 && te < 10);
     csv c = read_csv(out);
     assert_int_equal(c.rows, (int)lround(te / 0.1) + 1);

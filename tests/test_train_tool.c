@@ -604,7 +604,8 @@ static void evaluate_json_prints_the_documented_keys(void **state)
     assert_true(jnum(j, "episodes") == 300);
     // The numbers are rg_evaluate's, printed exactly.
     rg_policy *p;
-    if (rg_policy_load(path, NULL, &p, err, sizeof err))
+    rg_model *pm;
+    if (rg_policy_config(path, &pm, err, sizeof err) || rg_policy_load(path, pm, &p, err, sizeof err))
         fail_msg("%s", err);
     rg_eval_stats s;
     assert_int_equal(rg_evaluate(p, rg_policy_model(p), 300, 77, 1, &s, NULL), RG_OK);
@@ -616,6 +617,7 @@ static void evaluate_json_prints_the_documented_keys(void **state)
     assert_true(jnum(j, "bound_fraction") == s.bound_fraction);
     assert_true(jnum(j, "mean_max_altitude") == s.mean_max_altitude);
     rg_policy_free(p);
+    rg_model_free(pm);
     cJSON_Delete(j);
     tu_result_free(&r1);
     tu_result_free(&r2);
@@ -908,10 +910,15 @@ static void evaluate_bad_policy_files_exit_2_with_one_line_naming_file_and_key(v
         snprintf(path, sizeof path, "%s/bad-%02zu.json", tmp, k);
         make_bad_file(c, src[c->src], path);
         // The library: an error naming the file and the key, and no policy.
+        // (Without a config: the file's own, as evaluate builds it.)
         rg_model *m = c->config ? tu_load_model(c->config) : NULL;
         rg_policy *p = (rg_policy *)&failed;
         char err[RG_ERRLEN] = "";
-        int rc = rg_policy_load(path, m, &p, err, sizeof err);
+        int rc = m ? RG_OK : rg_policy_config(path, &m, err, sizeof err);
+        if (rc)
+            p = NULL; // (no load to report on)
+        else
+            rc = rg_policy_load(path, m, &p, err, sizeof err);
         if (rc == 0 || p || strncmp(err, path, strlen(path)) != 0 || !strstr(err, c->key) || strchr(err, '\n')) {
             fprintf(stderr, "case '%s': rg_policy_load returned %d, policy %p, message '%s'\n", c->name, rc,
                     (void *)p, err);

@@ -24,11 +24,16 @@ extern "C" {
  * for many environments and threads at once. */
 typedef struct rg_policy rg_policy;
 
-/* Loads a policy file written by train (kinds "linear" and "tabular"). When m is NULL the model is
- * built from the config embedded in the file, and owned by the policy; otherwise the policy must
- * fit m (observation size and action count), else RG_EMISMATCH. On failure writes
- * "FILE: path.to.key: what is wrong" into err. The caller frees *out with rg_policy_free. */
+/* Loads a policy file written by train (kinds "linear" and "tabular") to act in m (not NULL; for
+ * the model the file was trained on, see rg_policy_config). The policy must fit m (observation
+ * size and action count), else RG_EMISMATCH. A policy never owns its model: m must outlive it. On
+ * failure writes "FILE: path.to.key: what is wrong" into err. The caller frees *out with
+ * rg_policy_free. */
 RG_API int rg_policy_load(const char *path, const rg_model *m, rg_policy **out, char *err, size_t errlen);
+
+/* Builds the model of the config embedded in a policy file. The caller frees *out with
+ * rg_model_free. On failure returns a negative code with the message in err. */
+RG_API int rg_policy_config(const char *path, rg_model **out, char *err, size_t errlen);
 
 /* Makes a baseline policy for m: "idle", "random", "pd", "situation1".."situation4". Frees with
  * rg_policy_free. */

@@ -85,7 +85,7 @@ typedef int (*rg_compare_fn)(void *user, double t, const double nonlinear[RG_NST
  * nonlinear model with the engines of lin->mask pushing u[i] N, and beside it the linear model
  * dx' = A dx + B (u - u0) + f0 with the same integrator and steps. u has lin->n_inputs entries
  * (entries outside lin->mask are ignored). row may be NULL; *out describes the nonlinear flight,
- * which may end early at an event (rg_sim_result.event). Returns 0, RG_EINVAL, or row's return. */
+ * which may end early at a failure (rg_sim_result.failure). Returns 0, RG_EINVAL, or row's return. */
 RG_API int rg_linear_compare(const rg_params *p, const rg_linear *lin, const double *u, const rg_sim_opts *opts,
                              rg_compare_fn row, void *user, rg_sim_result *out);
 

@@ -15,17 +15,6 @@
 extern "C" {
 #endif
 
-/* Why an episode failed (terminated). */
-enum {
-    RG_FAILURE_NONE = 0,      // not failed (running, or truncated at the horizon)
-    RG_FAILURE_TILT = 1,      // tilt beyond task.tilt_limit
-    RG_FAILURE_CRASH = 2,     // fell back onto the pad after lift-off
-    RG_FAILURE_NONFINITE = 3  // the state stopped being finite
-};
-
-/* Returns a static name for a failure reason ("none", "tilt", "crash", "nonfinite"). */
-RG_API const char *rg_failure_name(int failure);
-
 /* What a step or reset reports beside the observation. */
 typedef struct rg_info {
     double altitude;       // m, X after the step

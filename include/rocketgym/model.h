@@ -26,7 +26,7 @@ extern "C" {
 typedef struct rg_model rg_model;
 
 /* Failure handling of the environment (config "task.failure"). */
-enum { RG_FAIL_FORFEIT = 0, RG_FAIL_PENALTY = 1 };
+enum { RG_ON_FAILURE_FORFEIT = 0, RG_ON_FAILURE_PENALTY = 1 };
 
 /* Loads a config: a file path, or "builtin:NAME" for an embedded one. On success *out is a new
  * model the caller frees with rg_model_free. On failure returns a negative code and writes a
@@ -87,7 +87,7 @@ RG_API int rg_model_ground(const rg_model *m);
 /* Returns 1 when engine i has a finite cold-gas budget, else 0. */
 RG_API int rg_model_engine_has_budget(const rg_model *m, int i);
 
-/* Returns RG_FAIL_FORFEIT or RG_FAIL_PENALTY, and writes the penalty and the per-firing cost. */
+/* Returns RG_ON_FAILURE_FORFEIT or RG_ON_FAILURE_PENALTY, and writes the penalty and the per-firing cost. */
 RG_API int rg_model_failure(const rg_model *m, double *penalty, double *thruster_cost);
 
 /* Returns 1 when any value of the config is a distribution. */

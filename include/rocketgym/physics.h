@@ -41,6 +41,22 @@ typedef struct rg_params {
     double tilt_limit;                    // rad, environment failure threshold
 } rg_params;
 
+/* How a flight or an episode ended: one list for both. An environment's episode ends in NONE
+ * (running, or truncated at the horizon), TILT, CRASH or NONFINITE (rg_info.failure); a flight of
+ * rg_simulate in NONE (it ran for its whole duration), CRASH, NONFINITE or GIMBAL
+ * (rg_sim_result.failure). */
+enum {
+    RG_FAILURE_NONE = 0,      // not failed
+    RG_FAILURE_TILT = 1,      // tilt beyond task.tilt_limit (environments only)
+    RG_FAILURE_CRASH = 2,     // fell back onto the pad after lift-off
+    RG_FAILURE_NONFINITE = 3, // the state stopped being finite
+    RG_FAILURE_GIMBAL = 4     // pitch reached +-90 degrees, where Euler angles are singular (rg_simulate only)
+};
+
+/* Returns a static name for a failure code ("none", "tilt", "crash", "nonfinite", "gimbal_lock";
+ * "unknown" for any other value). */
+RG_API const char *rg_failure_name(int failure);
+
 /* Returns the state names used in CSV and JSON ("x", "y", ..., "dphi"); static, index 0..11. */
 RG_API const char *rg_state_name(int index);
 

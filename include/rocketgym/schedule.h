@@ -39,7 +39,7 @@ RG_API int rg_schedule_constant(rg_schedule *out, uint32_t mask);
 RG_API int rg_schedule_append(rg_schedule *s, double t, uint32_t mask);
 
 /* Returns the mask in force at step k of length dt (segment boundaries are matched to steps). */
-RG_API uint32_t rg_schedule_mask_at(const rg_schedule *s, long k, double dt);
+RG_API uint32_t rg_schedule_mask_at(const rg_schedule *s, int64_t k, double dt);
 
 /* Frees what the schedule owns and zeroes it; NULL is allowed. */
 RG_API void rg_schedule_free(rg_schedule *s);

@@ -13,17 +13,6 @@
 extern "C" {
 #endif
 
-/* How a flight ended. */
-enum {
-    RG_EVENT_NONE = 0,      // ran for its whole duration
-    RG_EVENT_CRASH = 1,     // fell back onto the pad after lift-off
-    RG_EVENT_NONFINITE = 2, // the state stopped being finite
-    RG_EVENT_GIMBAL = 3     // pitch reached +-90 degrees, where Euler angles are singular
-};
-
-/* Returns a static name for an event ("none", "crash", "nonfinite", "gimbal_lock"). */
-RG_API const char *rg_event_name(int event);
-
 /* How to integrate. */
 typedef struct rg_sim_opts {
     double dt;       // s, step (rows are one step apart)
@@ -42,11 +31,11 @@ typedef int (*rg_row_fn)(void *user, double t, const double s[RG_NSTATE], const 
                          uint32_t mask);
 
 typedef struct rg_sim_result {
-    long steps;                 // steps integrated
+    int64_t steps;              // steps integrated
     double max_altitude;        // m, largest X over the rows
     double final_state[RG_NSTATE];
-    int event;                  // RG_EVENT_*
-    double event_time;          // s, when the event happened (the end time otherwise)
+    int failure;                // RG_FAILURE_NONE, _CRASH, _NONFINITE or _GIMBAL
+    double end_time;            // s, when the flight ended (at a failure, or after its duration)
 } rg_sim_result;
 
 /* Flies p from p->initial under schedule (always-on engines are added). row may be NULL.

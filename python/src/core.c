@@ -98,9 +98,7 @@ static PyObject *info_dict(const rg_info *in)
 
 typedef struct {
     PyObject_HEAD
-    rg_model *m;      // owned unless owner is set
-    const rg_model *cm;
-    PyObject *owner;  // the object that owns cm (a Policy), or NULL
+    rg_model *m; // owned
 } ModelObject;
 
 static PyTypeObject ModelType;
@@ -108,21 +106,18 @@ static PyTypeObject ModelType;
 static void Model_dealloc(ModelObject *self)
 {
     rg_model_free(self->m);
-    Py_XDECREF(self->owner);
     Py_TYPE(self)->tp_free((PyObject *)self);
 }
 
-static PyObject *model_wrap(rg_model *owned, const rg_model *borrowed, PyObject *owner)
+/* A new Model object owning m (freed here on failure). */
+static PyObject *model_wrap(rg_model *m)
 {
     ModelObject *o = PyObject_New(ModelObject, &ModelType);
     if (!o) {
-        rg_model_free(owned);
+        rg_model_free(m);
         return NULL;
     }
-    o->m = owned;
-    o->cm = owned ? owned : borrowed;
-    o->owner = owner;
-    Py_XINCREF(owner);
+    o->m = m;
     return (PyObject *)o;
 }
 
@@ -137,7 +132,7 @@ static PyObject *mod_model_load(PyObject *mod, PyObject *arg)
     int rc = rg_model_load(PyBytes_AS_STRING(arg), &m, err, sizeof err);
     if (rc)
         return fail(rc, err, "config", E_config);
-    return model_wrap(m, NULL, NULL);
+    return model_wrap(m);
 }
 
 /* model_parse(text: bytes, name: bytes) -> Model. */
@@ -153,7 +148,7 @@ static PyObject *mod_model_parse(PyObject *mod, PyObject *args)
     int rc = rg_model_parse(text, (size_t)len, name, &m, err, sizeof err);
     if (rc)
         return fail(rc, err, "config", E_config);
-    return model_wrap(m, NULL, NULL);
+    return model_wrap(m);
 }
 
 static PyObject *str_or_none(const char *s) { return s ? PyUnicode_FromString(s) : Py_NewRef(Py_None); }
@@ -168,7 +163,7 @@ static PyObject *text_of(const char *s)
 static PyObject *Model_describe(ModelObject *self, PyObject *unused)
 {
     (void)unused;
-    const rg_model *m = self->cm;
+    const rg_model *m = self->m;
     int d = rg_obs_size(m), ne = rg_model_engine_count(m), bits = rg_action_bits(m);
     PyObject *names = PyTuple_New(d), *low = PyTuple_New(d), *high = PyTuple_New(d);
     PyObject *engines = PyTuple_New(ne), *action_engines = PyTuple_New(bits);
@@ -221,7 +216,7 @@ static const rg_model *model_of(PyObject *o)
         PyErr_SetString(PyExc_TypeError, "expected a rocketgym._core.Model");
         return NULL;
     }
-    return ((ModelObject *)o)->cm;
+    return ((ModelObject *)o)->m;
 }
 
 /* ---- Env -------------------------------------------------------------------------------- */
@@ -842,7 +837,7 @@ static PyTypeObject VecType = {
 typedef struct {
     PyObject_HEAD
     rg_policy *p;
-    PyObject *model; // the Model given to load/baseline/linear, or NULL (the policy owns its model)
+    PyObject *model; // the Model the policy acts in (a policy never owns its model)
     int obs_size;
 } PolicyObject;
 
@@ -877,15 +872,23 @@ static PyObject *mod_policy_load(PyObject *mod, PyObject *args)
     PyObject *model;
     if (!PyArg_ParseTuple(args, "yO", &path, &model))
         return NULL;
-    const rg_model *m = NULL;
-    if (model != Py_None && !(m = model_of(model)))
-        return NULL;
     char err[RG_ERRLEN] = "";
+    if (model == Py_None) { // the model of the file's embedded config
+        rg_model *own = NULL;
+        int rc = rg_policy_config(path, &own, err, sizeof err);
+        if (rc)
+            return fail(rc, err, "policy", E_config);
+        if (!(model = model_wrap(own)))
+            return NULL;
+    } else {
+        Py_INCREF(model);
+    }
+    const rg_model *m = model_of(model);
     rg_policy *p = NULL;
-    int rc = rg_policy_load(path, m, &p, err, sizeof err);
-    if (rc)
-        return fail(rc, err, "policy", E_config);
-    return policy_wrap(p, model == Py_None ? NULL : model);
+    int rc = m ? rg_policy_load(path, m, &p, err, sizeof err) : RG_OK;
+    PyObject *result = !m ? NULL : rc ? fail(rc, err, "policy", E_config) : policy_wrap(p, model);
+    Py_DECREF(model);
+    return result;
 }
 
 /* policy_baseline(model, name: str). */
@@ -983,13 +986,11 @@ static PyObject *Policy_kind(PolicyObject *self, PyObject *unused)
     return PyUnicode_FromString(rg_policy_kind(self->p));
 }
 
-/* model() -> the Model the policy acts in (borrowed from the policy when it owns it). */
+/* model() -> the Model the policy acts in. */
 static PyObject *Policy_model(PolicyObject *self, PyObject *unused)
 {
     (void)unused;
-    if (self->model)
-        return Py_NewRef(self->model);
-    return model_wrap(NULL, rg_policy_model(self->p), (PyObject *)self);
+    return Py_NewRef(self->model);
 }
 
 static PyMethodDef Policy_methods[] = {

@@ -1,6 +1,6 @@
 /* Fuzzes the policy loader: rg_jparse (the same parse rg_policy_load does after reading the
- * file) and rg_policy_from_json, once building the model from the embedded config (as evaluate
- * --policy does) and once against builtin:takeoff (evaluate --config). Kinds linear and tabular
+ * file) and rg_policy_from_json, once for the model of the embedded config (rg_embedded_config,
+ * as evaluate --policy builds it) and once against builtin:takeoff (evaluate --config). Kinds linear and tabular
  * (zlib + base64 table); a policy that loads chooses a few actions. */
 #include "fuzz_common.h"
 #include "policy_io.h"
@@ -49,8 +49,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (rg_jparse(&ctx, text, size, &root) == 0) {
         for (int k = 0; k < 2; k++) {
             rg_policy *p = NULL;
+            rg_model *own = NULL;
             err[0] = '\0';
-            if (rg_policy_from_json(&ctx, root, k ? takeoff : NULL, &p) == 0) {
+            int rc = k ? RG_OK : rg_embedded_config(&ctx, root, NULL, &own);
+            if (!rc)
+                rc = rg_policy_from_json(&ctx, root, k ? takeoff : own, &p);
+            if (rc == 0) {
                 if (!p)
                     abort();
                 use_policy(p);
@@ -60,6 +64,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                     abort();
                 rg_fuzz_check_error(err, "fuzz-policy.json");
             }
+            rg_model_free(own);
         }
         cJSON_Delete(root);
     } else {
