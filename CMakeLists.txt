@@ -94,6 +94,7 @@ add_custom_command(
   VERBATIM)
 
 include(${PROJECT_SOURCE_DIR}/cmake/sources.cmake)
+include(${PROJECT_SOURCE_DIR}/cmake/layers.cmake)
 include(${PROJECT_SOURCE_DIR}/cmake/libraries.cmake)
 
 if(RG_BUILD_TOOLS)

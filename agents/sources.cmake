@@ -3,8 +3,8 @@ list(APPEND RG_AGENTS_SOURCES
   agents/policy.c
   agents/codec.c
   agents/policy_io.c
-  agents/evaluate.c
-  agents/schedules.c
+  agents/policy_eval.c
+  agents/recorded_schedules.c
 )
 list(APPEND RG_AGENTS_SOURCES
   agents/train_options.c

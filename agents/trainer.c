@@ -14,7 +14,7 @@
 #include "rocketgym/error.h"
 #include "io.h"
 #include "rundir.h"
-#include "schedules.h"
+#include "recorded_schedules.h"
 #include "trainer_internal.h"
 
 const char *const rg_baseline_names[RG_N_BASELINES] = {"idle",       "random",     "pd",        "situation1",

@@ -1,7 +1,6 @@
 #include <math.h>
 
 #include "lin_internal.h"
-#include "rhs.h"
 #include "rocketgym/analysis.h"
 
 void rg_engine_unit(const rg_params *p, int i, double d[3], double mo[3])

@@ -2,7 +2,7 @@
 #ifndef RG_SENS_INTERNAL_H
 #define RG_SENS_INTERNAL_H
 
-#include "model_internal.h"
+#include "param.h"
 #include "rocketgym/analysis.h"
 
 struct rg_sens {

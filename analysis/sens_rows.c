@@ -10,7 +10,6 @@
 #include "jsonutil.h"
 #include "parallel.h"
 #include "sens_internal.h"
-#include "sens_rows.h"
 #include "rocketgym/error.h"
 
 /* Largest rows file accepted, in bytes. */

@@ -5,7 +5,7 @@ list(APPEND RG_ANALYSIS_SOURCES
   analysis/linrhs.c
   analysis/jacobian.c
   analysis/eigen.c
-  analysis/linearize.c
+  analysis/linear_model.c
   analysis/compare.c
   analysis/saltelli.c
   analysis/sobol.c

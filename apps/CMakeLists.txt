@@ -1,9 +1,8 @@
 # One small main per tool, each over the static libraries and the shared CLI helpers. The tools
-# may use the libraries' internals (env/io.h, analysis/sens_rows.h): they see the private headers.
+# see the public headers, the internal utilities (util/io.h: durable output) and apps/ itself.
 add_library(rg_cli STATIC cli.c cli_mpi.c)
 rg_target_defaults(rg_cli)
-target_include_directories(rg_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/env
-                                         ${PROJECT_SOURCE_DIR}/analysis)
+rg_sees(rg_cli PUBLIC ${RG_SEES_apps})
 target_link_libraries(rg_cli PUBLIC rocketgym_agents_static rocketgym_analysis_static)
 if(RG_MPI)
   find_package(MPI REQUIRED COMPONENTS C)

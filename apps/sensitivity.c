@@ -17,7 +17,6 @@
 #include "rocketgym/model.h"
 #include "rocketgym/sim.h"
 #include "rocketgym/version.h"
-#include "sens_rows.h"
 
 static const char *const TOOL = "sensitivity";
 

@@ -5,7 +5,7 @@
 #include "jsonutil.h"
 #include "rocketgym/error.h"
 #include "rocketgym/schedule.h"
-#include "schedule_internal.h"
+#include "schedule_json.h"
 
 /* Largest schedule file accepted, in bytes. */
 #define RG_MAX_SCHEDULE_BYTES (64u << 20)

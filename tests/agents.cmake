@@ -11,7 +11,7 @@ rg_cmocka(test_agents SOURCES test_agents.c TESTS
   baselines_exist_and_act_deterministically
   train_min_episodes_matches_the_trainer
 )
-target_include_directories(test_agents PRIVATE ${PROJECT_SOURCE_DIR}/agents)
+rg_sees(test_agents PRIVATE agents)
 
 rg_cmocka(test_train_tool SOURCES test_train_tool.c TESTS
   train_is_deterministic_for_a_seed_linear
@@ -38,7 +38,7 @@ rg_cmocka(test_train_tool SOURCES test_train_tool.c TESTS
   evaluate_usage_errors_exit_2_without_output
   train_and_evaluate_help_lists_every_option
 )
-target_include_directories(test_train_tool PRIVATE ${PROJECT_SOURCE_DIR}/agents)
+rg_sees(test_train_tool PRIVATE agents)
 # The tests run the tools themselves.
 add_dependencies(test_train_tool train evaluate)
 

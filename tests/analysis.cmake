@@ -20,7 +20,6 @@ rg_cmocka(test_analysis_sens SOURCES test_analysis_sens.c TESTS
   sensitivity_run_same_for_any_thread_count
   sensitivity_nonfinite_flight_is_not_a_height
 )
-target_include_directories(test_analysis_sens PRIVATE ${PROJECT_SOURCE_DIR}/analysis)
 rg_cmocka(test_analysis_tools SOURCES test_analysis_tools.c TESTS
   sensitivity_tool_threads_byte_identical
   sensitivity_tool_unknown_parameter_exit_2_no_output

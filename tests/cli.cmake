@@ -4,5 +4,5 @@ rg_cmocka(test_cli SOURCES test_cli.c TESTS
   cli_long_checks_its_range_and_refuses_whitespace_and_plus
   cli_double_refuses_leading_whitespace_and_non_finite
 )
-target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+rg_sees(test_cli PRIVATE apps)
 target_link_libraries(test_cli PRIVATE rg_cli)

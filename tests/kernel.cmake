@@ -5,3 +5,4 @@ rg_cmocka(test_kernel SOURCES test_kernel.c TESTS
   pool_runs_every_part_once_with_part_0_on_the_caller
   pool_finishes_jobs_after_its_workers_went_to_sleep
 )
+rg_sees(test_kernel PRIVATE env) # the batch kernel (env/batch.h, env/rhs.h) is what it tests

@@ -18,3 +18,4 @@ rg_cmocka(test_physics SOURCES test_physics.c TESTS
   pad_releases_a_rocket_whose_thrust_exceeds_weight_euler
   pad_reports_a_crash_when_the_rocket_falls_back
 )
+rg_sees(test_physics PRIVATE env) # the inline equations (env/rhs.h)

@@ -8,7 +8,6 @@
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
-#include "sens_rows.h"
 
 #define DATA RG_SOURCE_DIR "/tests/data/analysis/"
 

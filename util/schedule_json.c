@@ -5,7 +5,7 @@
 
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
-#include "schedule_internal.h"
+#include "schedule_json.h"
 
 int rg_schedule_from_json(const rg_jctx *ctx, const cJSON *segments, const char *path, const rg_model *m,
                           rg_schedule *out)

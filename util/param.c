@@ -2,7 +2,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "model_internal.h"
+#include "param.h"
 #include "rocketgym/error.h"
 
 /* How many standard deviations a normal draw can reach: rg_rng_normal's Box-Muller gives at most

@@ -7,8 +7,8 @@
 
 #include "policy_io.h"
 #include "rocketgym/error.h"
-#include "schedule_internal.h"
-#include "schedules.h"
+#include "schedule_json.h"
+#include "recorded_schedules.h"
 
 cJSON *rg_schedules_to_json(const rg_model *m, int n, const rg_schedule *s, const uint64_t *seeds,
                             const rg_info *infos)

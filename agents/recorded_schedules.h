@@ -1,6 +1,6 @@
 /* Internal: writing and reading schedules.json. */
-#ifndef RG_SCHEDULES_H
-#define RG_SCHEDULES_H
+#ifndef RG_RECORDED_SCHEDULES_H
+#define RG_RECORDED_SCHEDULES_H
 
 #include <cjson/cJSON.h>
 

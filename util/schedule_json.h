@@ -1,6 +1,6 @@
 /* Internal: schedules inside larger JSON documents (the agents' schedules.json). */
-#ifndef RG_SCHEDULE_INTERNAL_H
-#define RG_SCHEDULE_INTERNAL_H
+#ifndef RG_SCHEDULE_JSON_H
+#define RG_SCHEDULE_JSON_H
 
 #include "jsonutil.h"
 #include "rocketgym/schedule.h"
