@@ -4,7 +4,8 @@
 # a library directory's internals (each test target names the ones it opens). The compile lines
 # follow this table (rg_sees), and the test includes_follow_the_layering_rule checks every
 # #include of the tree against it (tests/layering/check.sh).
-set(RG_LAYERS util env agents analysis render apps python examples tests)
+set(RG_LAYERS include util env agents analysis render apps python examples tests)
+set(RG_SEES_include "")
 set(RG_SEES_util util)
 set(RG_SEES_env util env)
 set(RG_SEES_agents util agents)

@@ -5,6 +5,7 @@ list(APPEND RG_ENV_SOURCES
   env/model.c
   env/dynamics.c
   env/schedule.c
+  env/schedule_file.c
   env/sim.c
 )
 list(APPEND RG_ENV_SOURCES
