@@ -168,7 +168,7 @@ int32_t rg_policy_act(const rg_policy *p, const float *obs, uint64_t episode_key
 static void find_pd_bits(rg_policy *p)
 {
     rg_params nominal;
-    rg_model_nominal(p->m, &nominal);
+    rg_model_nominal(p->m, &nominal, NULL);
     double best[4] = {0, 0, 0, 0};
     for (int b = 0; b < p->bits; b++) {
         const double *f = nominal.force[rg_action_engine(p->m, b)];

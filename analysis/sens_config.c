@@ -195,8 +195,9 @@ int rg_sens_create(const rg_model *m, rg_sens **out, char *err, size_t errlen)
         return rg_jfail(&ctx, RG_ENOMEM, NULL, "out of memory");
     }
     s->model = m;
-    rg_model_nominal(m, &s->base);
-    rg_sim_opts_from_model(m, &s->base, &s->opts);
+    rg_task task;
+    rg_model_nominal(m, &s->base, &task);
+    rg_sim_opts_from_model(m, &task, &s->opts);
     rc = parse_section(&ctx, root, s);
     cJSON_Delete(root);
     if (rc) {

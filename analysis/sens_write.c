@@ -73,7 +73,7 @@ static char *summary_text(const rg_sens *s, const rg_sens_result *r)
     cJSON_AddNumberToObject(root, "flights", (double)r->n * (k + 2));
     cJSON_AddStringToObject(root, "objective",
                             "max_height: the largest altitude X (m) over the flight, main and lateral engines firing");
-    cJSON_AddNumberToObject(root, "duration", s->base.duration);
+    cJSON_AddNumberToObject(root, "duration", s->opts.duration);
     cJSON_AddStringToObject(root, "estimators",
                             "S1: Saltelli et al. (2010); ST: Jansen (1999); V over the A and B blocks; "
                             "95% bootstrap percentile intervals; mean, std, spearman over the 2n draws of A and B");

@@ -63,6 +63,7 @@ static uint64_t fnv(uint64_t h, const void *data, size_t n)
 typedef struct ref_env {
     rg_rng rng;
     rg_params p;
+    rg_task task;
     double s[RG_NSTATE];
     double cos_limit;
     int lifted, steps, horizon;
@@ -73,9 +74,9 @@ static void ref_start(ref_env *e, int ground, double dt)
     memcpy(e->s, e->p.initial, sizeof e->s);
     e->lifted = !ground || e->s[RG_X] > 0;
     e->steps = 0;
-    long hs = lround(e->p.duration / dt);
+    long hs = lround(e->task.duration / dt);
     e->horizon = (int)(hs < 1 ? 1 : hs);
-    e->cos_limit = cos(e->p.tilt_limit);
+    e->cos_limit = cos(e->task.tilt_limit);
 }
 
 static double ref_step(const rg_model *m, ref_env *e, int32_t action, double dt, int ground, float *o)
@@ -114,7 +115,7 @@ static double ref_step(const rg_model *m, ref_env *e, int32_t action, double dt,
         o[15 + k] = (float)pqr[k];
     double r = e->s[RG_X] - prev[RG_X];
     if (crash || R[0][0] < e->cos_limit || e->steps >= e->horizon) {
-        rg_model_sample(m, &e->rng, &e->p);
+        rg_model_sample(m, &e->rng, &e->p, &e->task);
         ref_start(e, ground, dt);
     }
     return r;

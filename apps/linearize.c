@@ -217,7 +217,8 @@ static int write_row(void *user, double t, const double nl[RG_NSTATE], const dou
                : 0;
 }
 
-static int compare(const rg_model *m, const rg_params *p, const rg_linear *lin, double scale, const char *out)
+static int compare(const rg_model *m, const rg_params *p, const rg_task *task, const rg_linear *lin, double scale,
+                   const char *out)
 {
     char err[RG_ERRLEN];
     double u[RG_MAX_ENGINES];
@@ -226,7 +227,7 @@ static int compare(const rg_model *m, const rg_params *p, const rg_linear *lin, 
     if (main_engine >= 0)
         u[main_engine] *= scale;
     rg_sim_opts o;
-    rg_sim_opts_from_model(m, p, &o);
+    rg_sim_opts_from_model(m, task, &o);
     if (o.duration / o.dt > 1e7) {
         cli_error(TOOL, "%g s at dt %g is over the limit of 10^7 steps", o.duration, o.dt);
         return RG_EXIT_USAGE;
@@ -301,8 +302,9 @@ int main(int argc, char **argv)
     char err[RG_ERRLEN];
     uint32_t mask;
     rg_params p;
+    rg_task task;
     rg_linear lin;
-    rg_model_nominal(m, &p);
+    rg_model_nominal(m, &p, &task);
     if (rg_situation_mask(m, (int)situation, &mask, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
         goto done;
@@ -318,7 +320,7 @@ int main(int argc, char **argv)
         status = RG_EXIT_FAIL;
         goto done;
     }
-    if (do_compare && (status = compare(m, &p, &lin, scale, out)) != RG_EXIT_OK)
+    if (do_compare && (status = compare(m, &p, &task, &lin, scale, out)) != RG_EXIT_OK)
         goto done;
     if (json)
         print_json(m, (int)situation, &lin);

@@ -114,8 +114,9 @@ int main(int argc, char **argv)
     rg_schedule sched = {0, NULL, NULL};
     rg_params p;
     rg_sim_opts o;
-    rg_model_nominal(m, &p);
-    rg_sim_opts_from_model(m, &p, &o);
+    rg_task task;
+    rg_model_nominal(m, &p, &task);
+    rg_sim_opts_from_model(m, &task, &o);
     if (duration >= 0)
         o.duration = duration;
     if (dt > 0)

@@ -240,7 +240,7 @@ static void start_episode(rg_batch *b, int i, float *obs)
 {
     rg_lane *L = &b->lanes[i];
     rg_params *p = &L->p;
-    rg_model_sample(b->m, &L->rng, p);
+    rg_model_sample(b->m, &L->rng, p, &L->task);
     rg_coef c;
     rg_coef_init(&c, p);
     CO_(CO_INV_M, i) = c.inv_m;
@@ -260,8 +260,8 @@ static void start_episode(rg_batch *b, int i, float *obs)
         L->budget_left[e] = p->budget[e];
     }
     tabulate_wrench(b, L);
-    L->cos_tilt_limit = cos(p->tilt_limit);
-    long hs = lround(p->duration / b->dt);
+    L->cos_tilt_limit = cos(L->task.tilt_limit);
+    long hs = lround(L->task.duration / b->dt);
     L->horizon_steps = (int32_t)(hs < 1 ? 1 : hs);
     L->horizon = (double)L->horizon_steps * b->dt;
     L->bound = rg_vertical_bound(p, L->horizon);

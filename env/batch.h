@@ -41,6 +41,7 @@ enum { CO_INV_M = 0, CO_G, CO_IT, CO_IA, CO_INV_IT, CO_INV_IA, CO_N };
 typedef struct rg_lane {
     rg_rng rng;
     rg_params p;                      // this episode's parameters
+    rg_task task;                     // and its task
     double fm[RG_MAX_ENGINES][6];     // per engine: body force (N) and moment r x F (N m)
     double wtab[1 << RG_WTAB_BITS][6]; // per action: the total wrench (when bits <= RG_WTAB_BITS)
     uint32_t mtab[1 << RG_WTAB_BITS];  // per action: the engines it fires, always-on included

@@ -111,6 +111,16 @@ int rg_env_state(const rg_env *env, double state[RG_NSTATE], rg_params *params)
     return RG_OK;
 }
 
+int rg_env_task(const rg_env *env, rg_task *task)
+{
+    if (!env || !task)
+        return RG_EINVAL;
+    if (!env->started)
+        return RG_ESTATE;
+    *task = env->b.lanes[0].task;
+    return RG_OK;
+}
+
 int rg_env_info(const rg_env *env, rg_info *info)
 {
     if (!env || !info)

@@ -22,7 +22,11 @@ typedef struct builder {
     int cap;
 } builder;
 
-/* Records that parameter p fills the double at offset in rg_params. */
+/* A slot's offset names a double of rg_params, or with TASK_BIT set, of rg_task (TASK_AT). */
+#define TASK_BIT ((size_t)1 << (sizeof(size_t) * 8 - 1))
+#define TASK_AT(field) (TASK_BIT | offsetof(rg_task, field))
+
+/* Records that parameter p fills the double at offset (of rg_params, or TASK_AT of rg_task). */
 static int add_slot(builder *b, size_t offset, const rg_param *p)
 {
     if (b->m->n_slots == b->cap) {
@@ -33,7 +37,8 @@ static int add_slot(builder *b, size_t offset, const rg_param *p)
         b->m->slots = s;
         b->cap = cap;
     }
-    b->m->slots[b->m->n_slots].offset = offset;
+    b->m->slots[b->m->n_slots].offset = offset & ~TASK_BIT;
+    b->m->slots[b->m->n_slots].task = (offset & TASK_BIT) != 0;
     b->m->slots[b->m->n_slots].p = *p;
     b->m->n_slots++;
     if (p->kind != RG_PFIXED)
@@ -185,7 +190,7 @@ static int parse_sim(builder *b, const cJSON *root)
     }
     long longest_steps = lround(longest / m->dt);
     m->max_steps = (int32_t)(longest_steps < 1 ? 1 : longest_steps);
-    if ((rc = add_slot(b, offsetof(rg_params, duration), &dur))) {
+    if ((rc = add_slot(b, TASK_AT(duration), &dur))) {
         rg_param_free(&dur);
         return rc;
     }
@@ -211,10 +216,10 @@ static int parse_task(builder *b, const cJSON *root)
     int rc;
     const char *mode;
     if (!task)
-        return fixed(b, RG_DEFAULT_TILT_LIMIT, offsetof(rg_params, tilt_limit));
+        return fixed(b, RG_DEFAULT_TILT_LIMIT, TASK_AT(tilt_limit));
     if ((rc = rg_jobject(&b->ctx, task, "task")) || (rc = rg_jkeys(&b->ctx, task, "task", keys)))
         return rc;
-    if ((rc = slot(b, task, "tilt_limit", "task", 0, RG_DEFAULT_TILT_LIMIT, 1, offsetof(rg_params, tilt_limit))))
+    if ((rc = slot(b, task, "tilt_limit", "task", 0, RG_DEFAULT_TILT_LIMIT, 1, TASK_AT(tilt_limit))))
         return rc;
     if ((rc = rg_jstring(&b->ctx, task, "failure", "task", 0, "forfeit", &mode)))
         return rc;
@@ -370,19 +375,22 @@ static void base_params(const rg_model *m, rg_params *out)
     out->always_on = m->always_on;
 }
 
-void rg_model_nominal(const rg_model *m, rg_params *out)
+/* Fills out and task (NULL: a scratch one) slot by slot in config order: samples from rng, or
+ * the nominal values when rng is NULL. */
+static void resolve(const rg_model *m, rg_rng *rng, rg_params *out, rg_task *task)
 {
+    rg_task scratch;
+    char *base[2] = {(char *)out, (char *)(task ? task : &scratch)};
     base_params(m, out);
-    for (int i = 0; i < m->n_slots; i++)
-        *(double *)((char *)out + m->slots[i].offset) = rg_param_nominal(&m->slots[i].p);
+    for (int i = 0; i < m->n_slots; i++) {
+        const rg_slot *s = &m->slots[i];
+        *(double *)(base[s->task] + s->offset) = rng ? rg_param_sample(&s->p, rng) : rg_param_nominal(&s->p);
+    }
 }
 
-void rg_model_sample(const rg_model *m, rg_rng *rng, rg_params *out)
-{
-    base_params(m, out);
-    for (int i = 0; i < m->n_slots; i++)
-        *(double *)((char *)out + m->slots[i].offset) = rg_param_sample(&m->slots[i].p, rng);
-}
+void rg_model_nominal(const rg_model *m, rg_params *out, rg_task *task) { resolve(m, NULL, out, task); }
+
+void rg_model_sample(const rg_model *m, rg_rng *rng, rg_params *out, rg_task *task) { resolve(m, rng, out, task); }
 
 const char *rg_model_label(const rg_model *m) { return m->label; }
 int32_t rg_model_max_steps(const rg_model *m) { return m->max_steps; }

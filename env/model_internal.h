@@ -7,9 +7,10 @@
 #include "param.h"
 #include "rocketgym/model.h"
 
-/* One parameter and the double of rg_params it fills. */
+/* One parameter and the double it fills: of rg_params, or of rg_task when task is 1. */
 typedef struct rg_slot {
     size_t offset;
+    int task;
     rg_param p;
 } rg_slot;
 

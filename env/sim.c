@@ -20,10 +20,10 @@ const char *rg_event_name(int event)
     }
 }
 
-void rg_sim_opts_from_model(const rg_model *m, const rg_params *p, rg_sim_opts *opts)
+void rg_sim_opts_from_model(const rg_model *m, const rg_task *task, rg_sim_opts *opts)
 {
     opts->dt = rg_model_dt(m);
-    opts->duration = p->duration;
+    opts->duration = task->duration;
     opts->integrator = rg_model_integrator(m);
     opts->substeps = rg_model_substeps(m);
     opts->ground = rg_model_ground(m);

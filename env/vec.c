@@ -227,6 +227,16 @@ int rg_vec_state(const rg_vec *v, int i, double state[RG_NSTATE], rg_params *par
     return RG_OK;
 }
 
+int rg_vec_task(const rg_vec *v, int i, rg_task *task)
+{
+    if (!v || !task || i < 0 || i >= v->b.n)
+        return RG_EINVAL;
+    if (!v->started)
+        return RG_ESTATE;
+    *task = v->b.lanes[i].task;
+    return RG_OK;
+}
+
 int rg_vec_budget_left(const rg_vec *v, int i, double *left)
 {
     if (!v || !left || i < 0 || i >= v->b.n)

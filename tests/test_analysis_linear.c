@@ -15,7 +15,7 @@ static void paper(rg_params *p, rg_linear *lin, int situation)
     uint32_t mask;
     if (rg_model_load("builtin:paper", &m, err, sizeof err))
         fail_msg("%s", err);
-    rg_model_nominal(m, p);
+    rg_model_nominal(m, p, NULL);
     assert_int_equal(rg_situation_mask(m, situation, &mask, err, sizeof err), 0);
     assert_int_equal(rg_linearize(p, mask, RG_JAC_ANALYTIC, lin), 0);
     rg_model_free(m);

@@ -234,7 +234,8 @@ static void paper_config_has_the_papers_numbers(void **state)
     if (rg_model_load("builtin:paper", &m, err, sizeof err))
         fail_msg("%s", err);
     rg_params p;
-    rg_model_nominal(m, &p);
+    rg_task task;
+    rg_model_nominal(m, &p, &task);
     assert_true(p.mass == 2513.74 && p.height == 10.0 && p.gravity == 9.81);
     assert_true(p.inertia_t == 171000.0 && p.inertia_a == 451000.61);
     assert_int_equal(p.n_engines, 3);
@@ -247,7 +248,7 @@ static void paper_config_has_the_papers_numbers(void **state)
     assert_int_equal(rg_model_engine_always_on(m, 0), 1);
     assert_int_equal(rg_model_engine_always_on(m, 1), 0);
     assert_int_equal(rg_model_engine_always_on(m, 3), -1);
-    assert_true(rg_model_dt(m) == 0.1 && p.duration == 15.0);
+    assert_true(rg_model_dt(m) == 0.1 && task.duration == 15.0);
     assert_int_equal(rg_model_integrator(m), RG_EULER);
     assert_int_equal(rg_model_substeps(m), 1);
     assert_int_equal(rg_model_ground(m), 0);
@@ -269,7 +270,8 @@ static void omitted_keys_take_their_defaults(void **state)
                            " \"engines\": [{\"name\": \"A\", \"force\": [500, 0, 0], \"position\": [0, 0, 0]}],"
                            " \"sim\": {\"dt\": 0.05, \"duration\": 2}}");
     rg_params p;
-    rg_model_nominal(m, &p);
+    rg_task task;
+    rg_model_nominal(m, &p, &task);
     assert_true(p.height == 10.0);
     assert_int_equal(rg_model_integrator(m), RG_RK4);
     assert_int_equal(rg_model_substeps(m), 1);
@@ -277,7 +279,7 @@ static void omitted_keys_take_their_defaults(void **state)
     assert_int_equal(rg_model_always_on_mask(m), 0u);
     assert_int_equal(rg_model_engine_has_budget(m, 0), 0);
     assert_true(isinf(p.budget[0]) && p.budget[0] > 0);
-    assert_true(p.tilt_limit == 1.4);
+    assert_true(task.tilt_limit == 1.4);
     for (int j = 0; j < RG_NSTATE; j++)
         assert_true(p.initial[j] == 0.0);
     double pen = -1, cost = -1;
@@ -302,13 +304,14 @@ static void nominal_values_are_mode_mean_and_first_choice(void **state)
     (void)state;
     rg_model *m = parse_ok(random_config);
     rg_params p;
+    rg_task task;
     assert_int_equal(rg_model_is_random(m), 1);
-    rg_model_nominal(m, &p);
+    rg_model_nominal(m, &p, &task);
     assert_true(p.mass == 1000.0);           // triangular: mode
     assert_true(p.force[0][0] == 21000.0);   // triangular: mode
     assert_true(p.height == 10.0);           // uniform: mean
     assert_true(fabs(p.initial[RG_PSI] - 0.1) < 1e-15);
-    assert_true(p.duration == 9.5);
+    assert_true(task.duration == 9.5);
     assert_true(p.gravity == 9.81);          // choice: first
     assert_true(p.initial[RG_X] == 2.0);     // normal: mean
     rg_model_free(m);
@@ -316,9 +319,9 @@ static void nominal_values_are_mode_mean_and_first_choice(void **state)
     char err[RG_ERRLEN];
     if (rg_model_load("builtin:takeoff", &m, err, sizeof err))
         fail_msg("%s", err);
-    rg_model_nominal(m, &p);
+    rg_model_nominal(m, &p, &task);
     assert_true(p.mass == 1000.0 && p.gravity == 9.81 && p.force[0][0] == 21000.0 && p.force[3][1] == -1250.0);
-    assert_true(p.initial[RG_PSI] == 0.0 && p.initial[RG_DTHETA] == 0.0 && p.duration == 9.5);
+    assert_true(p.initial[RG_PSI] == 0.0 && p.initial[RG_DTHETA] == 0.0 && task.duration == 9.5);
     rg_model_free(m);
 }
 
@@ -328,7 +331,13 @@ typedef struct moments {
     double mean, var, lo, hi;
 } moments;
 
-/* Samples the model NSAMPLES times and returns the moments of the double at offset. */
+/* One flight's draw: its parameters and its task. */
+typedef struct flight {
+    rg_params p;
+    rg_task t;
+} flight;
+
+/* Samples the model NSAMPLES times and returns the moments of the double at offset in flight. */
 static moments sample_moments(const rg_model *m, size_t offset, double below, double *frac_below)
 {
     rg_rng rng;
@@ -336,9 +345,9 @@ static moments sample_moments(const rg_model *m, size_t offset, double below, do
     double sum = 0, sum2 = 0, lo = INFINITY, hi = -INFINITY;
     long nb = 0;
     for (int i = 0; i < NSAMPLES; i++) {
-        rg_params p;
-        rg_model_sample(m, &rng, &p);
-        double x = *(const double *)((const char *)&p + offset);
+        flight f;
+        rg_model_sample(m, &rng, &f.p, &f.t);
+        double x = *(const double *)((const char *)&f + offset);
         sum += x;
         sum2 += x * x;
         lo = fmin(lo, x);
@@ -388,17 +397,17 @@ static void uniform_samples_have_the_midpoint_mean_and_width_variance(void **sta
     (void)state;
     rg_model *m = parse_ok(random_config);
     double below;
-    moments r = sample_moments(m, offsetof(rg_params, initial) + RG_PSI * sizeof(double), 0.0, &below);
+    moments r = sample_moments(m, offsetof(flight, p.initial) + RG_PSI * sizeof(double), 0.0, &below);
     double w = 0.4;
     assert_close("uniform mean", r.mean, 0.1, w / sqrt(12));
     if (fabs(r.var / (w * w / 12) - 1) > 0.03)
         fail_msg("uniform variance %.6g, expected %.6g", r.var, w * w / 12);
     assert_close("uniform fraction below 0", below, 0.25, sqrt(0.25 * 0.75));
     assert_true(r.lo >= -0.1 && r.hi <= 0.3);
-    r = sample_moments(m, offsetof(rg_params, duration), 9.5, &below);
+    r = sample_moments(m, offsetof(flight, t.duration), 9.5, &below);
     assert_close("duration mean", r.mean, 9.5, 3 / sqrt(12));
     assert_true(r.lo >= 8 && r.hi <= 11);
-    r = sample_moments(m, offsetof(rg_params, height), 9.0, &below);
+    r = sample_moments(m, offsetof(flight, p.height), 9.0, &below);
     assert_close("height mean", r.mean, 10.0, 4 / sqrt(12));
     assert_close("height fraction below 9", below, 0.25, sqrt(0.25 * 0.75));
     rg_model_free(m);
@@ -414,7 +423,7 @@ static void choice_samples_are_equally_frequent(void **state)
     rg_rng_seed(&rng, 77);
     for (int i = 0; i < NSAMPLES; i++) {
         rg_params p;
-        rg_model_sample(m, &rng, &p);
+        rg_model_sample(m, &rng, &p, NULL);
         int k = 0;
         while (k < 3 && p.gravity != values[k])
             k++;
@@ -432,7 +441,7 @@ static void normal_samples_have_the_given_mean_and_std(void **state)
     (void)state;
     rg_model *m = parse_ok(random_config);
     double below;
-    moments r = sample_moments(m, offsetof(rg_params, initial) + RG_X * sizeof(double), 2.0 - 0.5, &below);
+    moments r = sample_moments(m, offsetof(flight, p.initial) + RG_X * sizeof(double), 2.0 - 0.5, &below);
     assert_close("normal mean", r.mean, 2.0, 0.5);
     if (fabs(sqrt(r.var) / 0.5 - 1) > 0.02)
         fail_msg("normal std %.6g, expected 0.5", sqrt(r.var));
@@ -449,9 +458,11 @@ static void sampling_is_reproducible_and_fixed_values_stay_fixed(void **state)
     rg_rng_seed(&r2, 5);
     for (int i = 0; i < 100; i++) {
         rg_params a, b;
-        rg_model_sample(m, &r1, &a);
-        rg_model_sample(m, &r2, &b);
+        rg_task ta, tb;
+        rg_model_sample(m, &r1, &a, &ta);
+        rg_model_sample(m, &r2, &b, &tb);
         assert_memory_equal(&a, &b, sizeof a);
+        assert_memory_equal(&ta, &tb, sizeof ta);
         assert_true(a.inertia_t == 171000.0 && a.force[0][1] == 0.0 && a.position[0][0] == -5.0);
     }
     rg_model_free(m);
@@ -460,10 +471,12 @@ static void sampling_is_reproducible_and_fixed_values_stay_fixed(void **state)
     if (rg_model_load("builtin:paper", &m, err, sizeof err))
         fail_msg("%s", err);
     rg_params nom, smp;
-    rg_model_nominal(m, &nom);
+    rg_task tnom, tsmp;
+    rg_model_nominal(m, &nom, &tnom);
     rg_rng_seed(&r1, 1);
-    rg_model_sample(m, &r1, &smp);
+    rg_model_sample(m, &r1, &smp, &tsmp);
     assert_memory_equal(&nom, &smp, sizeof nom);
+    assert_memory_equal(&tnom, &tsmp, sizeof tnom);
     rg_model_free(m);
 }
 
@@ -491,12 +504,12 @@ static void distributions_over_huge_finite_ranges_give_finite_values(void **stat
     rg_model *m = parse_ok(text);
     free(text);
     rg_params p;
-    rg_model_nominal(m, &p);
+    rg_model_nominal(m, &p, NULL);
     assert_true(p.gravity == 1.35e308);
     rg_rng rng;
     rg_rng_seed(&rng, 5);
     for (int i = 0; i < 10000; i++) {
-        rg_model_sample(m, &rng, &p);
+        rg_model_sample(m, &rng, &p, NULL);
         if (!(p.gravity >= 1e308 && p.gravity <= 1.7e308))
             fail_msg("uniform [1e308, 1.7e308] sampled %.17g", p.gravity);
     }
@@ -507,11 +520,11 @@ static void distributions_over_huge_finite_ranges_give_finite_values(void **stat
         text = paper_with_gravity(wide[k]);
         m = parse_ok(text);
         free(text);
-        rg_model_nominal(m, &p);
+        rg_model_nominal(m, &p, NULL);
         assert_true(isfinite(p.gravity));
         double lo = INFINITY, hi = -INFINITY;
         for (int i = 0; i < 10000; i++) {
-            rg_model_sample(m, &rng, &p);
+            rg_model_sample(m, &rng, &p, NULL);
             if (!isfinite(p.gravity))
                 fail_msg("%s sampled %.17g", wide[k], p.gravity);
             lo = fmin(lo, p.gravity);
@@ -529,7 +542,7 @@ static void distributions_over_huge_finite_ranges_give_finite_values(void **stat
     rg_rng_seed(&rng, 11);
     rg_rng_seed(&ref, 11);
     for (int i = 0; i < 1000; i++) {
-        rg_model_sample(m, &rng, &p);
+        rg_model_sample(m, &rng, &p, NULL);
         double u = rg_rng_uniform(&ref), w = 4.0;
         double want = u * w < 1.0 ? 1.0 + sqrt(u * w * 1.0) : 5.0 - sqrt((1.0 - u) * w * 3.0);
         if (memcmp(&p.gravity, &want, sizeof want) != 0)

@@ -375,14 +375,16 @@ static void env_horizon_is_within_8_to_11_s_and_bound_is_half_a_t_squared(void *
         if (ep)
             assert_int_equal(rg_env_reset_next(env, o, &info), RG_OK);
         rg_params p;
+        rg_task task;
         double st[12];
         assert_int_equal(rg_env_state(env, st, &p), RG_OK);
+        assert_int_equal(rg_env_task(env, &task), RG_OK);
         int hs = (int)lround(info.horizon / dt);
         TU_CHECK(hs >= 80 && hs <= 110, "horizon %g s = %d steps outside [80, 110]", info.horizon, hs);
         TU_CHECK(fabs(info.horizon - hs * dt) <= 1e-12, "horizon %.17g is not a whole number of steps", info.horizon);
-        TU_CHECK(p.duration >= 8.0 && p.duration <= 11.0, "duration %g outside [8, 11]", p.duration);
-        TU_CHECK(fabs(p.duration - info.horizon) <= dt / 2 + 1e-12, "horizon %g far from duration %g", info.horizon,
-                 p.duration);
+        TU_CHECK(task.duration >= 8.0 && task.duration <= 11.0, "duration %g outside [8, 11]", task.duration);
+        TU_CHECK(fabs(task.duration - info.horizon) <= dt / 2 + 1e-12, "horizon %g far from duration %g", info.horizon,
+                 task.duration);
         lo = hs < lo ? hs : lo;
         hi = hs > hi ? hs : hi;
         double a = p.force[0][0] / p.mass - p.gravity;
@@ -643,8 +645,9 @@ static void env_info_tilt_fired_and_time_match_the_state(void **state)
                 assert_int_equal(rg_env_info(env, &again), RG_OK);
                 TU_CHECK(tu_infos_equal(&info, &again), "rg_env_info differs from the step's info");
                 double st[12];
-                rg_params p;
-                assert_int_equal(rg_env_state(env, st, &p), RG_OK);
+                rg_task task;
+                assert_int_equal(rg_env_state(env, st, NULL), RG_OK);
+                assert_int_equal(rg_env_task(env, &task), RG_OK);
                 steps++;
                 double tilt = acos(cos(st[RG_PSI]) * cos(st[RG_THETA]));
                 TU_CHECK(fabs(info.tilt - tilt) <= 1e-7, "tilt %.17g, acos(cos psi cos theta) %.17g", info.tilt, tilt);
@@ -671,9 +674,10 @@ static void env_info_tilt_fired_and_time_match_the_state(void **state)
                 else
                     assert_int_equal(info.failure, RG_FAILURE_NONE);
                 if (info.failure == RG_FAILURE_TILT)
-                    TU_CHECK(info.tilt > p.tilt_limit, "tilt failure at tilt %g <= limit %g", info.tilt, p.tilt_limit);
+                    TU_CHECK(info.tilt > task.tilt_limit, "tilt failure at tilt %g <= limit %g", info.tilt,
+                             task.tilt_limit);
                 if (!te && !tr)
-                    TU_CHECK(info.tilt <= p.tilt_limit + 1e-12, "tilt %g past the limit without failing", info.tilt);
+                    TU_CHECK(info.tilt <= task.tilt_limit + 1e-12, "tilt %g past the limit without failing", info.tilt);
             }
             (void)ret;
         }

@@ -16,7 +16,7 @@ static rg_model *paper_model(rg_params *p)
     rg_model *m = NULL;
     if (rg_model_load("builtin:paper", &m, err, sizeof err))
         fail_msg("%s", err);
-    rg_model_nominal(m, p);
+    rg_model_nominal(m, p, NULL);
     return m;
 }
 
@@ -125,10 +125,12 @@ static int plane_row(void *user, double t, const double s[RG_NSTATE], const doub
 static void situation_plane(int n, const int *zero, const int *moving)
 {
     rg_params p;
+    rg_task task;
     rg_model *m = paper_model(&p);
+    rg_model_nominal(m, &p, &task);
     for (int integ = RG_EULER; integ <= RG_RK4; integ++) {
         rg_sim_opts o;
-        rg_sim_opts_from_model(m, &p, &o);
+        rg_sim_opts_from_model(m, &task, &o);
         o.integrator = integ;
         plane_check c = {zero, 0};
         rg_sim_result r = fly(&p, &o, situation(m, n), plane_row, &c);
@@ -451,7 +453,7 @@ static void euler_converges_at_order_1(void **state)
 /* ---- 6. the launch pad ---- */
 
 /* builtin:paper with "ground": true, the given mass, integrator and initial vx. */
-static rg_model *pad_model(double mass, const char *integrator, double vx, rg_params *p)
+static rg_model *pad_model(double mass, const char *integrator, double vx, rg_params *p, rg_task *task)
 {
     char json[1024], err[RG_ERRLEN];
     snprintf(json, sizeof json,
@@ -470,7 +472,7 @@ static rg_model *pad_model(double mass, const char *integrator, double vx, rg_pa
     if (rg_model_parse(json, strlen(json), "pad.json", &m, err, sizeof err))
         fail_msg("%s", err);
     assert_int_equal(rg_model_ground(m), 1);
-    rg_model_nominal(m, p);
+    rg_model_nominal(m, p, task);
     return m;
 }
 
@@ -497,10 +499,11 @@ static void pad_holds_the_papers_rocket_whose_thrust_is_below_weight(void **stat
     (void)state;
     for (int i = 0; i < 2; i++) {
         rg_params p;
-        rg_model *m = pad_model(2513.74, integrators[i], 0, &p);
+        rg_task task;
+        rg_model *m = pad_model(2513.74, integrators[i], 0, &p, &task);
         assert_true(22000.0 < p.mass * p.gravity);
         rg_sim_opts o;
-        rg_sim_opts_from_model(m, &p, &o);
+        rg_sim_opts_from_model(m, &task, &o);
         assert_int_equal(o.ground, 1);
         for (int n = 1; n <= 4; n++) {
             pad_check c = {0, 0, 0};
@@ -521,10 +524,11 @@ static void pad_holds_the_papers_rocket_whose_thrust_is_below_weight(void **stat
 static void pad_releases(const char *integrator)
 {
     rg_params p;
-    rg_model *m = pad_model(1000.0, integrator, 0, &p);
+    rg_task task;
+    rg_model *m = pad_model(1000.0, integrator, 0, &p, &task);
     assert_true(22000.0 > p.mass * p.gravity);
     rg_sim_opts o;
-    rg_sim_opts_from_model(m, &p, &o);
+    rg_sim_opts_from_model(m, &task, &o);
     pad_check c = {0, 0, 0};
     rg_sim_result r = fly(&p, &o, situation(m, 2), pad_row, &c);
     double bound = 0.5 * (22000.0 / 1000.0 - 9.81) * 15.0 * 15.0;
@@ -557,9 +561,10 @@ static void pad_reports_a_crash_when_the_rocket_falls_back(void **state)
     (void)state;
     for (int i = 0; i < 2; i++) {
         rg_params p;
-        rg_model *m = pad_model(2513.74, integrators[i], 5.0, &p); // tossed up at 5 m/s, thrust below weight
+        rg_task task;
+        rg_model *m = pad_model(2513.74, integrators[i], 5.0, &p, &task); // tossed up at 5 m/s, thrust below weight
         rg_sim_opts o;
-        rg_sim_opts_from_model(m, &p, &o);
+        rg_sim_opts_from_model(m, &task, &o);
         pad_check c = {0, 0, 0};
         rg_sim_result r = fly(&p, &o, situation(m, 2), pad_row, &c);
         // 5 m/s against 1.058 m/s^2 of net deceleration: back down near t = 9.45 s.

@@ -97,10 +97,11 @@ static rg_sim_result library_flight(const rg_schedule *s)
     if (rg_model_load("builtin:paper", &m, err, sizeof err))
         fail_msg("%s", err);
     rg_params p;
+    rg_task task;
     rg_sim_opts o;
     rg_sim_result r;
-    rg_model_nominal(m, &p);
-    rg_sim_opts_from_model(m, &p, &o);
+    rg_model_nominal(m, &p, &task);
+    rg_sim_opts_from_model(m, &task, &o);
     assert_int_equal(rg_simulate(&p, &o, s, NULL, NULL, &r), 0);
     rg_model_free(m);
     return r;

@@ -34,7 +34,7 @@ int main(int argc, char **argv)
         if (rc == RG_OK)
             rc = rg_situation_mask(model, 2, &mask, err, sizeof err);
         if (rc == RG_OK) {
-            rg_model_nominal(model, &nominal);
+            rg_model_nominal(model, &nominal, NULL);
             rc = rg_linearize(&nominal, mask, RG_JAC_ANALYTIC, &lin);
         }
         if (rc != RG_OK) {

@@ -92,6 +92,10 @@ RG_API int rg_env_step(rg_env *env, int32_t action, float *obs, float *reward, u
 /* Writes the current state (RG_NSTATE doubles) and, if params is non-NULL, this episode's parameters. */
 RG_API int rg_env_state(const rg_env *env, double state[RG_NSTATE], rg_params *params);
 
+/* Writes this episode's task (its sampled duration and tilt limit). Returns 0, RG_EINVAL (NULL
+ * argument) or RG_ESTATE before the first reset. */
+RG_API int rg_env_task(const rg_env *env, rg_task *task);
+
 /* Writes the info of the last step or reset. */
 RG_API int rg_env_info(const rg_env *env, rg_info *info);
 

@@ -25,6 +25,13 @@ extern "C" {
 
 typedef struct rg_model rg_model;
 
+/* The task of one flight, with every distribution resolved to a number: what an episode asks of
+ * the rocket, apart from its physics (rg_params). */
+typedef struct rg_task {
+    double duration;   // s, flight length (config sim.duration; the environment's horizon)
+    double tilt_limit; // rad, tilt beyond which the environment fails an episode (task.tilt_limit)
+} rg_task;
+
 /* Failure handling of the environment (config "task.failure"). */
 enum { RG_FAIL_FORFEIT = 0, RG_FAIL_PENALTY = 1 };
 
@@ -93,12 +100,13 @@ RG_API int rg_model_failure(const rg_model *m, double *penalty, double *thruster
 /* Returns 1 when any value of the config is a distribution. */
 RG_API int rg_model_is_random(const rg_model *m);
 
-/* Writes the nominal parameters: each distribution's mode (triangular), mean (uniform, normal)
- * or first choice. */
-RG_API void rg_model_nominal(const rg_model *m, rg_params *out);
+/* Writes the nominal parameters and task: each distribution's mode (triangular), mean (uniform,
+ * normal) or first choice. task may be NULL (not written). */
+RG_API void rg_model_nominal(const rg_model *m, rg_params *out, rg_task *task);
 
-/* Writes parameters with every distribution sampled from rng, in config order. */
-RG_API void rg_model_sample(const rg_model *m, rg_rng *rng, rg_params *out);
+/* Writes parameters and task with every distribution sampled from rng, in config order. task may
+ * be NULL: its values are drawn all the same (not written), so rng advances as it would with it. */
+RG_API void rg_model_sample(const rg_model *m, rg_rng *rng, rg_params *out, rg_task *task);
 
 #ifdef __cplusplus
 }

@@ -24,7 +24,9 @@ enum { RG_EULER = 0, RG_RK4 = 1 };
 extern "C" {
 #endif
 
-/* The concrete parameters of one flight: a config with every distribution resolved to a number. */
+/* The concrete physical parameters of one flight: a config's rocket, engines, gravity and initial
+ * state with every distribution resolved to a number. What the flight is for (its length, its
+ * failure threshold) is its task, rg_task (rocketgym/model.h). */
 typedef struct rg_params {
     double mass;                          // kg
     double height;                        // m (documentation and the sensitivity study's lever arm)
@@ -37,8 +39,6 @@ typedef struct rg_params {
     double position[RG_MAX_ENGINES][3];   // m, from the centre of mass, body frame
     double budget[RG_MAX_ENGINES];        // s of firing allowed; INFINITY when unlimited
     double initial[RG_NSTATE];            // initial state (m, m/s, rad, rad/s)
-    double duration;                      // s, flight length (the environment's horizon)
-    double tilt_limit;                    // rad, environment failure threshold
 } rg_params;
 
 /* Returns the state names used in CSV and JSON ("x", "y", ..., "dphi"); static, index 0..11. */

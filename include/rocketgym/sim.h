@@ -33,8 +33,8 @@ typedef struct rg_sim_opts {
     int ground;      // 1: the launch pad holds the rocket until lift-off
 } rg_sim_opts;
 
-/* Fills opts from the model's sim section, with duration = p->duration. */
-RG_API void rg_sim_opts_from_model(const rg_model *m, const rg_params *p, rg_sim_opts *opts);
+/* Fills opts from the model's sim section, with duration = task->duration. */
+RG_API void rg_sim_opts_from_model(const rg_model *m, const rg_task *task, rg_sim_opts *opts);
 
 /* Called once per row: time, state, its derivative under the engines firing during the next
  * step, and their mask. A non-zero return stops the flight and is returned by rg_simulate. */

@@ -93,6 +93,9 @@ RG_API int rg_vec_info(const rg_vec *v, int i, rg_info *info);
 /* Writes environment i's state (RG_NSTATE doubles) and, if non-NULL, its episode parameters. */
 RG_API int rg_vec_state(const rg_vec *v, int i, double state[RG_NSTATE], rg_params *params);
 
+/* Writes environment i's episode task, as rg_env_task; RG_EINVAL for i out of range. */
+RG_API int rg_vec_task(const rg_vec *v, int i, rg_task *task);
+
 /* Writes environment i's seconds of firing left per engine, as rg_env_budget_left. */
 RG_API int rg_vec_budget_left(const rg_vec *v, int i, double *left);
 

@@ -11,10 +11,11 @@ static void use_model(const rg_model *m, size_t size)
     rg_params p;
     rg_rng rng;
     char err[RG_ERRLEN];
-    rg_model_nominal(m, &p);
+    rg_task task;
+    rg_model_nominal(m, &p, &task);
     rg_rng_seed(&rng, (uint64_t)size);
     for (int k = 0; k < 4; k++)
-        rg_model_sample(m, &rng, &p);
+        rg_model_sample(m, &rng, &p, &task);
     for (int i = 0; i < rg_model_engine_count(m); i++)
         if (!rg_model_engine_name(m, i) || rg_model_engine_index(m, rg_model_engine_name(m, i)) != i)
             abort();
