@@ -2,8 +2,8 @@
 # the public headers (include/rocketgym/). Each directory sees its own internals and the shared
 # internal utilities (util/), nothing of another directory's; the tests are white-box and may open
 # a library directory's internals (each test target names the ones it opens). The compile lines
-# follow this table (rg_sees), and the test includes_follow_the_layering_rule checks every
-# #include of the tree against it (tests/layering/check.sh).
+# follow this table (rg_sees); tests/layering.cmake checks every #include of the tree against it
+# (tests/layering/check.sh).
 set(RG_LAYERS include util env agents analysis render apps python examples tests)
 set(RG_SEES_include "")
 set(RG_SEES_util util)

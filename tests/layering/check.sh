@@ -4,13 +4,13 @@
 #   check.sh includes ROOT LAYER=SEEN,SEEN... ...
 #       Every #include "X" of every C/C++ file under ROOT/LAYER must name a public header
 #       (ROOT/include/X), a file of its own directory, or a file of a directory LAYER sees; no
-#       "..". The includes between the files must form no cycle.
+#       "..". The includes between the files must form no cycle, and no file name may repeat.
 #   check.sh calls OBJECT...
 #       No two of the objects call each other in a circle (a symbol one defines and another uses
 #       is an edge from the user to the definer; the graph must be acyclic).
 #   check.sh selftest
-#       Both checks fail on a small tree with a forbidden include, an include cycle and a call
-#       cycle, and pass on the same tree without them.
+#       Both checks fail on a small tree with a forbidden include, an include cycle, a repeated
+#       file name and a call cycle, and pass on the same tree without them.
 # Prints "FAIL: ..." for each violation and exits 1 on any, else prints "ok: ..." and exits 0.
 set -u
 
@@ -54,14 +54,20 @@ includes() {
       done < <(sed -n 's/^[[:space:]]*#[[:space:]]*include[[:space:]]*"\([^"]*\)".*/\1/p' "$file")
     done < <(find "$root/$layer" -type f \( -name '*.c' -o -name '*.h' -o -name '*.cpp' \) | LC_ALL=C sort)
   done
-  local loop
+  local loop dup
   loop=$(loop_of "$edges")
+  # File names say what they hold: no name twice, whatever the directories.
+  dup=$(awk '{ print $1 }' "$edges" | sort -u | sed 's#.*/##' | LC_ALL=C sort | uniq -d | tr '\n' ' ')
   rm -f "$edges"
   if [ -n "$loop" ]; then
     echo "FAIL: the includes form a cycle through: ${loop//"$root"\//}"
     bad=1
   fi
-  [ $bad = 0 ] && echo "ok: the $n files' includes follow the layering rule and form no cycle"
+  if [ -n "$dup" ]; then
+    echo "FAIL: file names repeat across directories: $dup"
+    bad=1
+  fi
+  [ $bad = 0 ] && echo "ok: the $n files' includes follow the layering rule and form no cycle; no file name repeats"
   return $bad
 }
 
@@ -110,6 +116,10 @@ selftest() {
   includes "$t" "${rules[@]}" | grep -q 'agents/leak.c includes "e.h"' ||
     { echo "FAIL: selftest: agents/ including env/e.h was not reported"; bad=1; }
   rm "$t/agents/leak.c"
+  : >"$t/agents/e.h"
+  includes "$t" "${rules[@]}" | grep -q 'names repeat across directories: e.h' ||
+    { echo "FAIL: selftest: env/e.h and agents/e.h were not reported"; bad=1; }
+  rm "$t/agents/e.h"
   echo '#include "e.c"' >"$t/env/e.h"
   includes "$t" "${rules[@]}" | grep -q 'cycle' || { echo "FAIL: selftest: the cycle e.c -> e.h -> e.c was not reported"; bad=1; }
   mkdir -p "$t/o/x.dir"
@@ -119,7 +129,7 @@ selftest() {
   "$cc" -c "$t/agents/b.c" -o "$t/o/x.dir/b.c.o" || bad=1
   calls "$t/o/x.dir/a.c.o" "$t/o/x.dir/b.c.o" | grep -q 'circle' || { echo "FAIL: selftest: the circle a.c <-> b.c was not reported"; bad=1; }
   rm -rf "$t"
-  [ $bad = 0 ] && echo "ok: the checks report a forbidden include, an include cycle and a call circle"
+  [ $bad = 0 ] && echo "ok: the checks report a forbidden include, an include cycle, a repeated name and a call circle"
   return $bad
 }
 
