@@ -1,4 +1,4 @@
-/* A fork-join loop over [0, n) on the project's one thread pool (env/pool.h). */
+/* A fork-join loop over [0, n) on the project's one thread pool (util/pool.h). */
 #include <stdlib.h>
 
 #include "parallel.h"

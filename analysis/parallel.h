@@ -1,4 +1,4 @@
-/* Internal: a fork-join loop over [0, n) in contiguous chunks, on the thread pool of env/pool.h. */
+/* Internal: a fork-join loop over [0, n) in contiguous chunks, on the thread pool of util/pool.h. */
 #ifndef RG_PARALLEL_H
 #define RG_PARALLEL_H
 

@@ -1,4 +1,4 @@
-# Durable writes (env/io.c): regular files, symbolic links, devices, FIFOs, path limits, full disks.
+# Durable writes (util/io.c): regular files, symbolic links, devices, FIFOs, path limits, full disks.
 rg_cmocka(test_io SOURCES test_io.c TESTS
   ofile_replaces_a_regular_file_atomically_leaving_no_temporary
   ofile_through_a_symlink_writes_the_target_and_keeps_the_link

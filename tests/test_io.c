@@ -1,4 +1,4 @@
-/* Durable writes (env/io.c) respect what the path names: a regular file is replaced atomically,
+/* Durable writes (util/io.c) respect what the path names: a regular file is replaced atomically,
  * a symbolic link's target is written (the link stays), a device or FIFO is written in place (no
  * temporary file beside it, the node stays), a directory or a dangling link is refused; every
  * failure names the path and the system's reason; path limits are checked before anything is
