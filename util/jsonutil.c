@@ -347,17 +347,25 @@ static const cJSON *member(const cJSON *obj, const char *key)
     return cJSON_GetObjectItemCaseSensitive(obj, key);
 }
 
+const cJSON *rg_jmember(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
+                        char *sub, size_t len, int *rc)
+{
+    const cJSON *v = member(obj, key);
+    rg_jpath(sub, len, path, key);
+    *rc = !v && required ? rg_jfail(ctx, RG_ECONFIG, sub, "missing required key") : RG_OK;
+    return v;
+}
+
 int rg_jnumber(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
                double def, double *out)
 {
     char sub[256];
-    const cJSON *v = member(obj, key);
-    rg_jpath(sub, sizeof sub, path, key);
+    int rc;
+    const cJSON *v = rg_jmember(ctx, obj, key, path, required, sub, sizeof sub, &rc);
     if (!v) {
-        if (required)
-            return rg_jfail(ctx, RG_ECONFIG, sub, "missing required key");
-        *out = def;
-        return RG_OK;
+        if (!rc)
+            *out = def;
+        return rc;
     }
     if (!cJSON_IsNumber(v))
         return rg_jfail(ctx, RG_ECONFIG, sub, "expected a number");
@@ -390,11 +398,9 @@ int rg_jnumbers(const rg_jctx *ctx, const cJSON *arr, const char *path, int n, d
 int rg_jnumbers_at(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int n, double *out)
 {
     char sub[256];
-    const cJSON *a = cJSON_GetObjectItemCaseSensitive(obj, key);
-    rg_jpath(sub, sizeof sub, path, key);
-    if (!a)
-        return rg_jfail(ctx, RG_ECONFIG, sub, "missing required key");
-    return rg_jnumbers(ctx, a, sub, n, out);
+    int rc;
+    const cJSON *a = rg_jmember(ctx, obj, key, path, 1, sub, sizeof sub, &rc);
+    return a ? rg_jnumbers(ctx, a, sub, n, out) : rc;
 }
 
 int rg_jint(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
@@ -432,13 +438,12 @@ int rg_jstring(const rg_jctx *ctx, const cJSON *obj, const char *key, const char
                const char *def, const char **out)
 {
     char sub[256];
-    const cJSON *v = member(obj, key);
-    rg_jpath(sub, sizeof sub, path, key);
+    int rc;
+    const cJSON *v = rg_jmember(ctx, obj, key, path, required, sub, sizeof sub, &rc);
     if (!v) {
-        if (required)
-            return rg_jfail(ctx, RG_ECONFIG, sub, "missing required key");
-        *out = def;
-        return RG_OK;
+        if (!rc)
+            *out = def;
+        return rc;
     }
     if (!cJSON_IsString(v))
         return rg_jfail(ctx, RG_ECONFIG, sub, "expected a string");

@@ -39,6 +39,11 @@ int rg_jkeys(const rg_jctx *ctx, const cJSON *obj, const char *path, const char 
 const char *rg_jpath(char *buf, size_t len, const char *parent, const char *key);
 const char *rg_jpath_index(char *buf, size_t len, const char *parent, int index);
 
+/* Returns obj[key] and writes its path (path.key) into sub (len bytes). Missing: returns NULL
+ * with *rc a "missing required key" error when required, else *rc = 0 (the caller's default). */
+const cJSON *rg_jmember(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
+                        char *sub, size_t len, int *rc);
+
 /* Requires obj to be an object (what names the expected content in the message). */
 int rg_jobject(const rg_jctx *ctx, const cJSON *obj, const char *path);
 

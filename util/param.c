@@ -120,17 +120,16 @@ int rg_param_parse(const rg_jctx *ctx, const cJSON *obj, const char *key, const 
                    double def, int positive, rg_param *p)
 {
     char sub[256];
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
-    rg_jpath(sub, sizeof sub, path, key);
-    if (!v) {
-        if (required)
-            return rg_jfail(ctx, RG_ECONFIG, sub, "missing required key");
+    int rc;
+    const cJSON *v = rg_jmember(ctx, obj, key, path, required, sub, sizeof sub, &rc);
+    if (v)
+        return rg_param_parse_value(ctx, v, sub, positive, p);
+    if (!rc) {
         memset(p, 0, sizeof *p);
         p->kind = RG_PFIXED;
         p->a = def;
-        return RG_OK;
     }
-    return rg_param_parse_value(ctx, v, sub, positive, p);
+    return rc;
 }
 
 /* Distribution arithmetic never overflows a finite range: the usual expressions are computed

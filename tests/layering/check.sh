@@ -19,6 +19,11 @@ loop_of() {
   tsort "$1" 2>&1 >/dev/null | sed -n 's/^tsort: \([^:]*\)$/\1/p' | awk '!seen[$0]++' | tr '\n' ' '
 }
 
+# fail_if WHAT LIST: prints "FAIL: WHAT LIST" and returns 1 when LIST is not empty.
+fail_if() {
+  [ -z "$2" ] || { echo "FAIL: $1 $2"; return 1; }
+}
+
 includes() {
   local root=$1
   shift
@@ -59,14 +64,8 @@ includes() {
   # File names say what they hold: no name twice, whatever the directories.
   dup=$(awk '{ print $1 }' "$edges" | sort -u | sed 's#.*/##' | LC_ALL=C sort | uniq -d | tr '\n' ' ')
   rm -f "$edges"
-  if [ -n "$loop" ]; then
-    echo "FAIL: the includes form a cycle through: ${loop//"$root"\//}"
-    bad=1
-  fi
-  if [ -n "$dup" ]; then
-    echo "FAIL: file names repeat across directories: $dup"
-    bad=1
-  fi
+  fail_if "the includes form a cycle through:" "${loop//"$root"\//}" || bad=1
+  fail_if "file names repeat across directories:" "$dup" || bad=1
   [ $bad = 0 ] && echo "ok: the $n files' includes follow the layering rule and form no cycle; no file name repeats"
   return $bad
 }
@@ -91,10 +90,7 @@ calls() {
   local loop
   loop=$(loop_of "$edges")
   rm -f "$edges" "$defs" "$uses"
-  if [ -n "$loop" ]; then
-    echo "FAIL: these files call each other in a circle: $loop"
-    bad=1
-  fi
+  fail_if "these files call each other in a circle:" "$loop" || bad=1
   [ $bad = 0 ] && echo "ok: the $# objects call each other in no circle"
   return $bad
 }
