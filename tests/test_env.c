@@ -228,6 +228,10 @@ static void env_step_before_reset_and_after_the_end_is_estate(void **state)
     assert_int_equal(rg_env_step(env, 0, o, NULL, NULL, NULL, NULL), RG_ESTATE);
     assert_int_equal(rg_env_reset_next(env, o, NULL), RG_ESTATE);
     assert_int_equal(rg_env_state(env, st, NULL), RG_ESTATE);
+    rg_task task;
+    assert_int_equal(rg_env_task(env, &task), RG_ESTATE);
+    assert_int_equal(rg_env_task(env, NULL), RG_EINVAL);
+    assert_int_equal(rg_env_task(NULL, &task), RG_EINVAL);
     assert_int_equal(rg_env_info(env, &info), RG_ESTATE);
     assert_int_equal(rg_env_step(NULL, 0, o, NULL, NULL, NULL, NULL), RG_EINVAL);
     assert_int_equal(rg_env_reset(env, 1, NULL, NULL), RG_EINVAL);

@@ -181,6 +181,10 @@ static void vec_env_i_equals_a_single_env_seeded_seed_plus_i(void **state)
                 assert_int_equal(rg_vec_state(v, i, vs, &vp), RG_OK);
                 assert_memory_equal(ss, vs, sizeof ss);
                 assert_memory_equal(&sp, &vp, sizeof sp);
+                rg_task st, vt;
+                assert_int_equal(rg_env_task(e[i], &st), RG_OK);
+                assert_int_equal(rg_vec_task(v, i, &vt), RG_OK);
+                assert_memory_equal(&st, &vt, sizeof st);
             }
         }
         TU_CHECK(resets >= 2 * n, "%s: only %d autoresets were compared", both_specs[c], resets);
@@ -507,6 +511,8 @@ static void vec_step_before_reset_is_estate_and_bad_arguments_are_einval(void **
     assert_int_equal(rg_vec_step(v, a, o, NULL, NULL, NULL), RG_ESTATE);
     assert_int_equal(rg_vec_info(v, 0, &info), RG_ESTATE);
     assert_int_equal(rg_vec_state(v, 0, st, NULL), RG_ESTATE);
+    rg_task task;
+    assert_int_equal(rg_vec_task(v, 0, &task), RG_ESTATE);
     assert_int_equal(rg_vec_reset(v, 1, NULL), RG_EINVAL);
     assert_int_equal(rg_vec_reset(v, 1, o), RG_OK);
     assert_int_equal(rg_vec_step(v, NULL, o, NULL, NULL, NULL), RG_EINVAL);
@@ -515,6 +521,8 @@ static void vec_step_before_reset_is_estate_and_bad_arguments_are_einval(void **
     assert_int_equal(rg_vec_info(v, 3, &info), RG_EINVAL);
     assert_int_equal(rg_vec_info(v, -1, &info), RG_EINVAL);
     assert_int_equal(rg_vec_state(v, 3, st, NULL), RG_EINVAL);
+    assert_int_equal(rg_vec_task(v, 3, &task), RG_EINVAL);
+    assert_int_equal(rg_vec_task(v, 0, NULL), RG_EINVAL);
     rg_vec_free(v);
     rg_vec_free(NULL);
     rg_model_free(m);
