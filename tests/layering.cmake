@@ -1,5 +1,6 @@
 # The layering rule of cmake/layers.cmake (tests/layering/check.sh): every #include of the tree
-# against the table, and the library files' calls, which must go one way.
+# against the table, and the calls between the files of the libraries and of the tools' shared
+# helpers (apps/), which must go one way.
 set(_rg_rules "")
 foreach(layer IN LISTS RG_LAYERS)
   string(REPLACE ";" "," _seen "${RG_SEES_${layer}}")
@@ -7,7 +8,7 @@ foreach(layer IN LISTS RG_LAYERS)
 endforeach()
 add_test(NAME includes_follow_the_layering_rule_without_cycles_or_repeated_file_names
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/check.sh includes ${PROJECT_SOURCE_DIR} ${_rg_rules})
-set(_rg_objs rg_util rg_env_objects rg_agents_objects rg_analysis_objects)
+set(_rg_objs rg_util rg_env_objects rg_agents_objects rg_analysis_objects rg_cli rg_video)
 if(TARGET rg_render_objects)
   list(APPEND _rg_objs rg_render_objects)
 endif()
