@@ -15,7 +15,8 @@ function(rg_cmocka exe)
   cmake_parse_arguments(ARG "" "" "SOURCES;TESTS" ${ARGN})
   add_executable(${exe} ${ARG_SOURCES})
   rg_target_defaults(${exe})
-  target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/env ${CMAKE_CURRENT_SOURCE_DIR})
+  # The utilities and tests/; a test that opens a library's internals adds that directory.
+  rg_sees(${exe} PRIVATE util tests)
   target_link_libraries(${exe} PRIVATE rg_testutil PkgConfig::CMOCKA)
   target_compile_definitions(${exe} PRIVATE ${RG_TEST_DEFS})
   foreach(t IN LISTS ARG_TESTS)
@@ -25,7 +26,7 @@ function(rg_cmocka exe)
 endfunction()
 
 # Each area keeps its own list in tests/<area>.cmake.
-foreach(area agents analysis bad_input ceiling cli config env io kernel kill_resume mpi physics render simulate_tool smoke snapshot
+foreach(area agents analysis bad_input ceiling cli config env io kernel kill_resume layering mpi physics render simulate_tool smoke snapshot
              public_api)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
 endforeach()
