@@ -4,6 +4,7 @@ list(APPEND RG_AGENTS_SOURCES
   agents/codec.c
   agents/policy_io.c
   agents/evaluate.c
+  agents/eval_comm.c
   agents/schedules.c
 )
 list(APPEND RG_AGENTS_SOURCES

@@ -225,8 +225,8 @@ int rg_trainer_set_comm(rg_trainer *t, const rg_comm *comm)
     if (!t || t->rounds > 0 || (comm && (comm->size < 1 || comm->rank < 0 || comm->rank >= comm->size || !comm->allgather)))
         return RG_EINVAL;
     const rg_comm *c = comm && comm->size > 1 ? comm : NULL;
-    if (c && !t->agent->set_comm)
-        return RG_EINVAL; // this agent runs in one process
+    // The evaluations are sharded over c; an agent without set_comm flies its (deterministic)
+    // rounds whole on every process.
     int rc = t->agent->set_comm ? t->agent->set_comm(t->state, c) : RG_OK;
     if (!rc)
         t->comm = c;
@@ -374,7 +374,7 @@ static int periodic_eval(rg_trainer *t, rg_eval_stats *st, char *err, size_t err
     rg_info *infos = malloc((size_t)M * sizeof *infos);
     if (!infos)
         return fail(err, errlen, RG_ENOMEM, "out of memory");
-    int rc = rg_evaluate_ex(t->pol, t->m, M, t->o.seed, t->o.threads, st, NULL, infos, NULL);
+    int rc = rg_evaluate_comm(t->pol, t->m, M, t->o.seed, t->o.threads, t->comm, st, infos, NULL);
     rg_eval_point *e = rc ? NULL : realloc(t->evals, (t->nevals + 1) * sizeof *e);
     if (!rc && !e)
         rc = RG_ENOMEM;
@@ -412,7 +412,7 @@ static int final_outputs(rg_trainer *t, const char *dir, char *err, size_t errle
         rc = fail(err, errlen, RG_ENOMEM, "out of memory");
         goto done;
     }
-    if ((rc = rg_evaluate_ex(t->pol, t->m, M, t->o.seed, t->o.threads, &st, NULL, infos, fired))) {
+    if ((rc = rg_evaluate_comm(t->pol, t->m, M, t->o.seed, t->o.threads, t->comm, &st, infos, fired))) {
         fail(err, errlen, rc, "final evaluation failed");
         goto done;
     }
@@ -432,7 +432,7 @@ static int final_outputs(rg_trainer *t, const char *dir, char *err, size_t errle
         rg_eval_stats bs;
         if (rg_policy_baseline(t->m, rg_baseline_names[k], &b, NULL, 0) != RG_OK)
             continue;
-        rc = rg_evaluate_ex(b, t->m, M, t->o.seed, t->o.threads, &bs, NULL, binfos, NULL);
+        rc = rg_evaluate_comm(b, t->m, M, t->o.seed, t->o.threads, t->comm, &bs, binfos, NULL);
         rg_policy_free(b);
         if (rc) {
             fail(err, errlen, rc, "baseline evaluation failed");
@@ -458,17 +458,18 @@ static int final_outputs(rg_trainer *t, const char *dir, char *err, size_t errle
     rg_jadd_num(summary, "episodes_used", (double)t->used);
     rg_jadd_num(summary, "iterations", (double)t->rounds);
     rg_jadd_num(summary, "environment_steps", (double)t->steps);
-    sched = rg_schedules_to_json(t->m, M, fired, seeds, infos);
-    if (!sched) {
-        rc = fail(err, errlen, RG_ENOMEM, "out of memory");
-        goto done;
+    if (writer(t)) {
+        if (!(sched = rg_schedules_to_json(t->m, M, fired, seeds, infos))) {
+            rc = fail(err, errlen, RG_ENOMEM, "out of memory");
+            goto done;
+        }
+        snprintf(path, sizeof path, "%s/schedules.json", dir);
+        if ((rc = rg_json_write_atomic(sched, path, err, errlen)))
+            goto done;
+        snprintf(path, sizeof path, "%s/summary.json", dir);
+        if ((rc = rg_json_write_atomic(summary, path, err, errlen)))
+            goto done;
     }
-    snprintf(path, sizeof path, "%s/schedules.json", dir);
-    if (writer(t) && (rc = rg_json_write_atomic(sched, path, err, errlen)))
-        goto done;
-    snprintf(path, sizeof path, "%s/summary.json", dir);
-    if (writer(t) && (rc = rg_json_write_atomic(summary, path, err, errlen)))
-        goto done;
     t->done = 1;
     rc = rg_trainer_checkpoint(t, dir, err, errlen);
 done:

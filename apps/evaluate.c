@@ -49,51 +49,12 @@ static void usage(FILE *f)
 /* The process group of --mpi (one process without it). */
 static cli_mpi mpi;
 
-/* rg_evaluate, with the episodes sharded over the ranks under --mpi: each rank flies a contiguous
- * block, every rank gathers all episodes' results, and the statistics are summed in episode
- * order, so the numbers equal a one-process run's. */
+/* rg_evaluate, with the episodes sharded over the ranks under --mpi (rg_evaluate_comm): the
+ * numbers equal a one-process run's. */
 static int eval_stats(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
                       rg_eval_stats *st)
 {
-    const int P = mpi.comm.size, rank = mpi.comm.rank;
-    if (P == 1)
-        return rg_evaluate(p, m, episodes, seed, threads, st, NULL);
-    enum { F = 5 }; // what rg_eval_stats_of reads: return, max altitude, bound, ceiling, failure
-    int chunk = (episodes + P - 1) / P, first = rank * chunk;
-    int count = episodes - first < chunk ? (episodes - first > 0 ? episodes - first : 0) : chunk;
-    double *mine = calloc((size_t)chunk * F, sizeof *mine), *all = malloc((size_t)P * (size_t)chunk * F * sizeof *all);
-    rg_info *infos = calloc((size_t)(episodes > chunk ? episodes : chunk), sizeof *infos);
-    int rc = mine && all && infos ? RG_OK : RG_ENOMEM;
-    if (!rc && count > 0)
-        rc = rg_evaluate_range(p, m, first, count, seed, threads, infos, NULL);
-    for (int k = 0; !rc && k < count; k++) {
-        mine[k * F + 0] = infos[k].episode_return;
-        mine[k * F + 1] = infos[k].max_altitude;
-        mine[k * F + 2] = infos[k].bound;
-        mine[k * F + 3] = infos[k].ceiling;
-        mine[k * F + 4] = infos[k].failure;
-    }
-    if (rc) { // this rank cannot go on: the caller brings the job down
-        free(mine);
-        free(all);
-        free(infos);
-        return rc;
-    }
-    rc = cli_mpi_allgather(NULL, mine, chunk * F, all);
-    for (int j = 0; !rc && j < episodes; j++) {
-        const double *v = all + (size_t)j * F; // rank r's block k is episode r * chunk + k
-        infos[j].episode_return = v[0];
-        infos[j].max_altitude = v[1];
-        infos[j].bound = v[2];
-        infos[j].ceiling = v[3];
-        infos[j].failure = (int32_t)v[4];
-    }
-    if (!rc)
-        rg_eval_stats_of(infos, episodes, st);
-    free(mine);
-    free(all);
-    free(infos);
-    return rc;
+    return rg_evaluate_comm(p, m, episodes, seed, threads, &mpi.comm, st, NULL, NULL);
 }
 
 static void print_row(const char *name, const rg_eval_stats *s)

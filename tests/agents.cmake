@@ -8,10 +8,13 @@ rg_cmocka(test_agents SOURCES test_agents.c TESTS
   training_seeds_have_the_top_bit_clear_tabular
   evaluate_does_not_depend_on_threads
   evaluate_flies_the_eval_seeds
+  evaluate_comm_gives_every_process_what_one_process_computes
+  evaluate_comm_failure_on_one_process_is_returned_by_every_process
   baselines_exist_and_act_deterministically
   train_min_episodes_matches_the_trainer
 )
 target_include_directories(test_agents PRIVATE ${PROJECT_SOURCE_DIR}/agents)
+target_link_libraries(test_agents PRIVATE Threads::Threads)
 
 rg_cmocka(test_train_tool SOURCES test_train_tool.c TESTS
   train_is_deterministic_for_a_seed_linear

@@ -1,9 +1,10 @@
-# Under RG_MPI: every --mpi tool under mpirun -n 2 and -n 3 equals one process, byte for byte.
+# Under RG_MPI: every --mpi tool under mpirun -n 2 and -n 3 equals one process, byte for byte
+# (train: both agents, with periodic evaluations sharded over the ranks).
 if(RG_MPI)
-  foreach(tool train evaluate sensitivity)
-    add_test(NAME mpi_${tool}_matches_one_process
-             COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mpi/compare.sh $<TARGET_FILE_DIR:train> ${tool})
-    set_tests_properties(mpi_${tool}_matches_one_process PROPERTIES LABELS mpi TIMEOUT 300
-                         FAIL_REGULAR_EXPRESSION "FAIL:")
+  foreach(what train-linear train-tabular evaluate sensitivity)
+    string(REPLACE "-" "_" name "mpi_${what}_matches_one_process")
+    add_test(NAME ${name}
+             COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mpi/compare.sh $<TARGET_FILE_DIR:train> ${what})
+    set_tests_properties(${name} PROPERTIES LABELS mpi TIMEOUT 300 FAIL_REGULAR_EXPRESSION "FAIL:")
   endforeach()
 endif()

@@ -1,8 +1,10 @@
 /* The agents library through its C API: policy files round-trip bit-exactly, evaluation seeds
- * and training seeds never overlap, evaluation does not depend on the thread count, and the
- * baselines. (The train and evaluate tools are tested in test_train_tool.c.) */
+ * and training seeds never overlap, evaluation does not depend on the thread count nor on how many
+ * processes share it, and the baselines. (The train and evaluate tools are tested in test_train_tool.c.) */
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "testutil.h"
 #include "policy_internal.h"
@@ -410,6 +412,139 @@ static void evaluate_flies_the_eval_seeds(void **state)
     rg_model_free(m);
 }
 
+/* ---- evaluation sharded over processes (rg_evaluate_comm), the processes being threads ---- */
+
+#define FAKE_MAX_RANKS 4
+#define FAKE_ROOM (1 << 20) // doubles of the shared gather buffer
+
+/* An rg_comm whose processes are threads of this one: allgather meets at a barrier. */
+typedef struct fake_group {
+    pthread_barrier_t meet;
+    double *room;
+    int size;
+} fake_group;
+
+typedef struct fake_rank {
+    fake_group *g;
+    rg_comm comm;
+    const rg_policy *p;
+    const rg_model *m;
+    int episodes, threads, rc;
+    rg_eval_stats st;
+    rg_info *infos;
+    rg_schedule *fired;
+} fake_rank;
+
+static int fake_allgather(void *ctx, const double *in, int count, double *out)
+{
+    fake_rank *r = ctx;
+    if ((size_t)count * (size_t)r->g->size > FAKE_ROOM)
+        return RG_ELIMIT; // (every rank says so: the counts agree)
+    memcpy(r->g->room + (size_t)r->comm.rank * (size_t)count, in, (size_t)count * sizeof *in);
+    pthread_barrier_wait(&r->g->meet);
+    memcpy(out, r->g->room, (size_t)count * (size_t)r->g->size * sizeof *out);
+    pthread_barrier_wait(&r->g->meet); // nobody writes the room again before all have read it
+    return RG_OK;
+}
+
+static void *fake_run(void *arg)
+{
+    fake_rank *r = arg;
+    r->rc = rg_evaluate_comm(r->p, r->m, r->episodes, 17, r->threads, &r->comm, &r->st, r->infos, r->fired);
+    return NULL;
+}
+
+/* Runs rg_evaluate_comm on P threads acting as processes; rank bad (if 0..P-1) asks for 0
+ * threads, which its evaluation refuses. Fills ranks[P]. */
+static void fake_evaluate(const rg_policy *p, const rg_model *m, int episodes, int P, int bad, fake_rank *ranks)
+{
+    fake_group g = {.room = malloc(FAKE_ROOM * sizeof(double)), .size = P};
+    assert_non_null(g.room);
+    assert_int_equal(pthread_barrier_init(&g.meet, NULL, (unsigned)P), 0);
+    pthread_t th[FAKE_MAX_RANKS];
+    for (int k = 0; k < P; k++) {
+        ranks[k] = (fake_rank){&g, {k, P, &ranks[k], fake_allgather}, p, m, episodes, k == bad ? 0 : 1 + k % 2, 0,
+                               {0}, calloc((size_t)episodes, sizeof(rg_info)), calloc((size_t)episodes, sizeof(rg_schedule))};
+        assert_true(ranks[k].infos && ranks[k].fired);
+    }
+    for (int k = 0; k < P; k++)
+        assert_int_equal(pthread_create(&th[k], NULL, fake_run, &ranks[k]), 0);
+    for (int k = 0; k < P; k++)
+        pthread_join(th[k], NULL);
+    pthread_barrier_destroy(&g.meet);
+    free(g.room);
+}
+
+static void fake_free(fake_rank *ranks, int P)
+{
+    for (int k = 0; k < P; k++) {
+        for (int j = 0; j < ranks[k].episodes; j++)
+            rg_schedule_free(&ranks[k].fired[j]);
+        free(ranks[k].infos);
+        free(ranks[k].fired);
+    }
+}
+
+static void evaluate_comm_gives_every_process_what_one_process_computes(void **state)
+{
+    (void)state;
+    rg_model *m = tu_load_model("builtin:takeoff");
+    rg_policy *pols[3];
+    assert_int_equal(rg_policy_baseline(m, "random", &pols[0], NULL, 0), RG_OK);
+    pols[1] = random_linear(m, 5);
+    pols[2] = random_tabular(m, 6);
+    // Sizes that divide evenly, that do not, and that leave some processes without an episode.
+    const int sizes[] = {1, 2, 7, 300};
+    for (int k = 0; k < 3; k++)
+        for (size_t e = 0; e < sizeof sizes / sizeof sizes[0]; e++) {
+            const int n = sizes[e];
+            rg_info i1[300];
+            rg_schedule f1[300];
+            rg_eval_stats s1;
+            assert_int_equal(rg_evaluate_ex(pols[k], m, n, 17, 1, &s1, NULL, i1, f1), RG_OK);
+            for (int P = 1; P <= FAKE_MAX_RANKS; P++) {
+                fake_rank ranks[FAKE_MAX_RANKS];
+                fake_evaluate(pols[k], m, n, P, -1, ranks);
+                for (int r = 0; r < P; r++) {
+                    assert_int_equal(ranks[r].rc, RG_OK);
+                    assert_stats_equal(&ranks[r].st, &s1);
+                    for (int j = 0; j < n; j++) {
+                        assert_memory_equal(&ranks[r].infos[j], &i1[j], sizeof i1[j]);
+                        assert_int_equal(ranks[r].fired[j].n, f1[j].n);
+                        assert_memory_equal(ranks[r].fired[j].t, f1[j].t, (size_t)f1[j].n * sizeof *f1[j].t);
+                        assert_memory_equal(ranks[r].fired[j].mask, f1[j].mask, (size_t)f1[j].n * sizeof *f1[j].mask);
+                    }
+                }
+                fake_free(ranks, P);
+            }
+            for (int j = 0; j < n; j++)
+                rg_schedule_free(&f1[j]);
+        }
+    for (int k = 0; k < 3; k++)
+        rg_policy_free(pols[k]);
+    rg_model_free(m);
+}
+
+static void evaluate_comm_failure_on_one_process_is_returned_by_every_process(void **state)
+{
+    (void)state;
+    rg_model *m = tu_load_model("builtin:takeoff");
+    rg_policy *p;
+    assert_int_equal(rg_policy_baseline(m, "pd", &p, NULL, 0), RG_OK);
+    for (int bad = 0; bad < 3; bad++) {
+        fake_rank ranks[3];
+        fake_evaluate(p, m, 10, 3, bad, ranks);
+        for (int r = 0; r < 3; r++) {
+            assert_int_equal(ranks[r].rc, RG_EINVAL);
+            for (int j = 0; j < 10; j++)
+                assert_int_equal(ranks[r].fired[j].n, 0); // nothing left to free
+        }
+        fake_free(ranks, 3);
+    }
+    rg_policy_free(p);
+    rg_model_free(m);
+}
+
 static void baselines_exist_and_act_deterministically(void **state)
 {
     (void)state;
@@ -485,6 +620,8 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(training_seeds_have_the_top_bit_clear_tabular),
     cmocka_unit_test(evaluate_does_not_depend_on_threads),
     cmocka_unit_test(evaluate_flies_the_eval_seeds),
+    cmocka_unit_test(evaluate_comm_gives_every_process_what_one_process_computes),
+    cmocka_unit_test(evaluate_comm_failure_on_one_process_is_returned_by_every_process),
     cmocka_unit_test(baselines_exist_and_act_deterministically),
     cmocka_unit_test(train_min_episodes_matches_the_trainer),
 };

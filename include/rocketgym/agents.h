@@ -116,6 +116,17 @@ RG_API int rg_evaluate_ex(const rg_policy *p, const rg_model *m, int episodes, u
 RG_API int rg_evaluate_range(const rg_policy *p, const rg_model *m, int64_t first, int count, uint64_t seed,
                              int threads, rg_info *infos, rg_schedule *fired);
 
+/* Like rg_evaluate_ex, with the episodes sharded over the processes of comm (NULL or one process:
+ * rg_evaluate_ex itself). Every process of comm calls it with the same arguments; each flies a
+ * contiguous block of the episodes (process r episodes r * ceil(episodes / size) on), and every
+ * one receives all episodes' statistics, infos (may be NULL) and, when fired is non-NULL, their
+ * schedules (freed by the caller with rg_schedule_free), in episode order: the same values, bit
+ * for bit, as one process. Returns 0 or a negative code: a failed evaluation on any process is
+ * returned by every process (the first failing rank's code); RG_ENOMEM before the gather is
+ * returned by that process alone, and the caller must bring the group down (MPI_Abort). */
+RG_API int rg_evaluate_comm(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
+                            const rg_comm *comm, rg_eval_stats *out, rg_info *infos, rg_schedule *fired);
+
 /* Computes the statistics of n episodes from their final infos, summing in index order (so
  * sharded evaluations give the same numbers as one process). */
 RG_API void rg_eval_stats_of(const rg_info *infos, int n, rg_eval_stats *out);

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Runs a tool under mpirun -n 2 and -n 3 and compares its output with a one-process run, byte for
-# byte. Usage: compare.sh BIN_DIR train|evaluate|sensitivity
+# byte. Usage: compare.sh BIN_DIR train-linear|train-tabular|evaluate|sensitivity
+# The training runs evaluate periodically (and finally), with evaluations of a size that does not
+# divide evenly among 2 or 3 ranks, and (tabular) fewer episodes than ranks.
 set -euo pipefail
 bin=$1
 what=$2
@@ -14,8 +16,10 @@ run() { # run P DIR
   local mpi=()
   [ "$p" -gt 1 ] && mpi=(--mpi)
   case $what in
-    train) "${pre[@]}" "$bin/train" "${mpi[@]}" --episodes 3000 --eval-every 1000 --eval-episodes 20 --quiet \
-             --set directions=7 --set top=3 --out "$dir" >/dev/null ;;
+    train-linear) "${pre[@]}" "$bin/train" "${mpi[@]}" --episodes 3000 --eval-every 1000 --eval-episodes 20 --quiet \
+                    --set directions=7 --set top=3 --out "$dir" >/dev/null ;;
+    train-tabular) "${pre[@]}" "$bin/train" "${mpi[@]}" --agent tabular --episodes 3000 --eval-every 700 \
+                     --eval-episodes 2 --quiet --out "$dir" >/dev/null ;;
     evaluate) mkdir -p "$dir"; "${pre[@]}" "$bin/evaluate" "${mpi[@]}" --baseline pd --episodes 257 --json > "$dir/out.json"
               "${pre[@]}" "$bin/evaluate" "${mpi[@]}" --baseline random --episodes 101 > "$dir/table.txt" ;;
     sensitivity) "${pre[@]}" "$bin/sensitivity" "${mpi[@]}" --samples 3001 --seed 5 --out "$dir" >/dev/null ;;
