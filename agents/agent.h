@@ -51,7 +51,8 @@ typedef struct rg_agent_ops {
      * ctx). */
     int (*create)(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg_policy **pol, void **state,
                   const rg_jctx *ctx);
-    /* Spreads rounds over the processes of comm (size > 1). NULL: the agent runs in one process. */
+    /* Spreads rounds over the processes of comm (size > 1). NULL (the member or the comm): every
+     * process runs every round whole (the trainer still shards the evaluations). */
     int (*set_comm)(void *state, const rg_comm *comm);
     /* Runs one round after `used` episodes: writes round_cost(o) episodes into out, in order.
      * Returns 0 or a negative code. */

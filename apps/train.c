@@ -54,9 +54,10 @@ static void usage(FILE *f)
             "  --resume DIR        continue a killed run from its last checkpoint, with its own settings;\n"
             "                      it ends bit-identical to an uninterrupted run\n"
             "  --quiet             no progress on stderr\n"
-            "  --mpi               spread the linear agent's rollouts over the ranks of mpirun -n P (a build\n"
-            "                      with -DRG_MPI=ON); the policy and every file equal a one-process run's;\n"
-            "                      only rank 0 writes files and shows progress\n"
+            "  --mpi               spread the work over the ranks of mpirun -n P (a build with -DRG_MPI=ON):\n"
+            "                      the evaluations' episodes and the linear agent's rollouts (the tabular\n"
+            "                      agent's rounds run whole on every rank); the policy and every file equal a\n"
+            "                      one-process run's; only rank 0 writes files and shows progress\n"
             "  --help, --version\n\n"
             "Writes into DIR, each file atomically (temporary file, then rename) except progress.csv:\n"
             "  policy.json     agent kind, hyperparameters, the embedded config, weights and normalizer or the\n"
@@ -258,7 +259,7 @@ int main(int argc, char **argv)
             snprintf(dir, sizeof dir, "runs/%s-%" PRIu64, agent, seed);
     }
     if (mpi.comm.size > 1 && rg_trainer_set_comm(t, &mpi.comm)) {
-        cli_error(TOOL, "--mpi: only the linear agent spreads over ranks");
+        cli_error(TOOL, "--mpi: the trainer cannot take the ranks");
         goto done;
     }
     if (mpi.comm.rank == 0 && rg_mkdirs(dir, err, sizeof err)) { // an output directory that cannot be made is bad input

@@ -237,8 +237,10 @@ RG_API int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, cha
 RG_API int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err,
                           size_t errlen);
 
-/* Spreads the linear agent's rollouts over the processes of comm (which must outlive the
- * trainer); every process then holds the same policy, and only rank 0 writes files. Call before
+/* Spreads the run over the processes of comm (which must outlive the trainer): the periodic and
+ * final evaluations' episodes (rg_evaluate_comm), and the rounds of an agent that shards them
+ * (the linear agent's rollouts; the tabular agent flies its rounds whole on every process).
+ * Every process then holds the same policy, and only rank 0 writes files. Call before
  * rg_trainer_run. Results are identical whatever comm->size is. Returns 0 or RG_EINVAL. */
 RG_API int rg_trainer_set_comm(rg_trainer *t, const rg_comm *comm);
 
