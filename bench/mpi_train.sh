@@ -4,21 +4,27 @@
 # where a rank that waits spins), and of those, the evaluations' (rg_evaluate_range). The
 # slowest rank's work bounds the job's speed; 1 rank's work over it is the speed-up without
 # start-up and communication.
-# Usage: bench/mpi_train.sh BIN_DIR P [EPISODES]   (an -DRG_MPI=ON build; default 50000 episodes)
+# Usage: bench/mpi_train.sh BIN_DIR P [EPISODES [KEEP_DIR]]   (an -DRG_MPI=ON build; default
+# 50000 episodes; KEEP_DIR keeps the callgrind files, cg.RANK, there)
 set -euo pipefail
 bin=$1
 P=$2
 episodes=${3:-50000}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+if [ -n "${4:-}" ]; then
+  tmp=$4
+  mkdir -p "$tmp"
+  rm -rf "$tmp/run"
+else
+  tmp=$(mktemp -d)
+  trap 'rm -rf "$tmp"' EXIT
+fi
 mpirun --oversubscribe -n "$P" valgrind --tool=callgrind --callgrind-out-file="$tmp/cg.%q{OMPI_COMM_WORLD_RANK}" \
   "$bin/train" --mpi --episodes "$episodes" --quiet --out "$tmp/run" >/dev/null 2>"$tmp/log" ||
   { cat "$tmp/log"; exit 1; }
 inclusive() { # inclusive FILE FUNCTION: its inclusive instruction count (0 if never called)
   callgrind_annotate --inclusive=yes "$1" 2>/dev/null |
-    awk -v f="$2" '$2 ~ ("^[^:]*:" f " ") || $2 ~ ("^[^:]*:" f "$") { gsub(",", "", $1); print $1; found = 1; exit }
-                   END { if (!found) print 0 }'
+    awk -v f="$2" '$3 ~ ("^[^:]*:" f "$") { gsub(",", "", $1); print $1; found = 1; exit } END { if (!found) print 0 }'
 }
 most=0
 for ((r = 0; r < P; r++)); do
