@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The work of each rank of `train --mpi`, counted by callgrind (noise-free, whatever the machine's
 # load): instructions inside rg_trainer_run less those inside the gathers (cli_mpi_allgather,
-# where a rank that waits spins), and of those, the evaluations' (rg_evaluate_range). The
+# where a rank that waits spins), and of those, the evaluations' (rg_evaluate_range or _ex). The
 # slowest rank's work bounds the job's speed; 1 rank's work over it is the speed-up without
 # start-up and communication.
 # Usage: bench/mpi_train.sh BIN_DIR P [EPISODES [KEEP_DIR]]   (an -DRG_MPI=ON build; default
-# 50000 episodes; KEEP_DIR keeps the callgrind files, cg.RANK, there)
+# 50000 episodes; KEEP_DIR keeps the callgrind files, cg.RANK, there, and with RG_ANNOTATE_ONLY=1
+# reads them again without running)
 set -euo pipefail
 bin=$1
 P=$2
@@ -19,19 +20,23 @@ else
   tmp=$(mktemp -d)
   trap 'rm -rf "$tmp"' EXIT
 fi
-mpirun --oversubscribe -n "$P" valgrind --tool=callgrind --callgrind-out-file="$tmp/cg.%q{OMPI_COMM_WORLD_RANK}" \
+[ -n "${RG_ANNOTATE_ONLY:-}" ] || mpirun --oversubscribe -n "$P" valgrind --tool=callgrind --callgrind-out-file="$tmp/cg.%q{OMPI_COMM_WORLD_RANK}" \
   "$bin/train" --mpi --episodes "$episodes" --quiet --out "$tmp/run" >/dev/null 2>"$tmp/log" ||
   { cat "$tmp/log"; exit 1; }
 inclusive() { # inclusive FILE FUNCTION: its inclusive instruction count (0 if never called)
-  callgrind_annotate --inclusive=yes "$1" 2>/dev/null |
-    awk -v f="$2" '$3 ~ ("^[^:]*:" f "$") { gsub(",", "", $1); print $1; found = 1; exit } END { if (!found) print 0 }'
+  callgrind_annotate --inclusive=yes --threshold=100 "$1" 2>/dev/null |
+    awk -v f="$2" '{ for (i = 2; i <= NF && !found; i++) if ($i ~ ("^[^:]*:" f "$")) { gsub(",", "", $1); n = $1; found = 1 } }
+                   END { print found ? n : 0 }'
 }
 most=0
 for ((r = 0; r < P; r++)); do
   f=$tmp/cg.$r
   run=$(inclusive "$f" rg_trainer_run)
   gather=$(inclusive "$f" cli_mpi_allgather)
-  eval=$(inclusive "$f" rg_evaluate_range)
+  # rg_evaluate_ex (one process) calls rg_evaluate_range, which a sharded evaluation calls
+  # directly; either may be inlined into its caller.
+  eval=$(inclusive "$f" rg_evaluate_range) ex=$(inclusive "$f" rg_evaluate_ex)
+  eval=$((ex > eval ? ex : eval))
   work=$((run - gather))
   most=$((work > most ? work : most))
   awk -v r="$r" -v w="$work" -v e="$eval" \
