@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "jsonutil.h"
+#include "fixed6.h"
 #include "progress_log.h"
 #include "rocketgym/error.h"
 
@@ -24,7 +25,7 @@ static int io_fail(const rg_plog *l, int code, const char *what, char *err, size
     return rg_jfail(&ctx, code, NULL, "%s: %s", what, strerror(errno));
 }
 
-void rg_plog_none(rg_plog *l) { *l = (rg_plog){-1, NULL, NULL, 0, 0}; }
+void rg_plog_none(rg_plog *l) { *l = (rg_plog){.fd = -1}; }
 
 static int open_log(rg_plog *l, const char *path, int flags, char *err, size_t errlen)
 {
@@ -108,16 +109,46 @@ int rg_plog_row(rg_plog *l, const rg_prow *r, char *err, size_t errlen)
     int rc;
     if (RG_PLOG_BUF - l->len < RG_PLOG_ROW_MAX && (rc = flush(l, err, errlen)))
         return rc;
-    size_t room = RG_PLOG_BUF - l->len;
-    int n = snprintf(l->buf + l->len, room, "%" PRId64 ",%.6f,%.6f,%d,%.6f,%.6g,%s\n", r->episode, r->ret, r->max_alt,
-                     r->success, r->bound, r->measure, r->phase ? "eval" : "train");
-    if (n < 0 || (size_t)n >= room) { // cannot happen: room >= RG_PLOG_ROW_MAX
-        rg_jctx ctx = {l->path, err, errlen};
-        return rg_jfail(&ctx, RG_ELIMIT, NULL, "a row does not fit its buffer");
+    // "%" PRId64 ",%.6f,%.6f,%d,%.6f,%.6g,%s\n" without printf where it is slow: the numbers
+    // through rg_fixed6 (the same bytes), the measure's text kept while it does not change (a
+    // round's rows share it).
+    char *const start = l->buf + l->len, *p = start, *const end = l->buf + RG_PLOG_BUF;
+    int n;
+    if (memcmp(&r->measure, &l->measure, sizeof r->measure) != 0 || !l->measure_len) {
+        n = snprintf(l->measure_text, sizeof l->measure_text, "%.6g", r->measure);
+        if (n < 0 || (size_t)n >= sizeof l->measure_text)
+            goto overflow; // cannot happen: %.6g is at most 13 characters
+        l->measure = r->measure;
+        l->measure_len = (size_t)n;
     }
-    l->len += (size_t)n;
-    l->bytes += n;
+    p += rg_int64_text(p, r->episode);
+    const double fixed[3] = {r->ret, r->max_alt, r->bound};
+    for (int k = 0; k < 3; k++) {
+        *p++ = ',';
+        if ((n = rg_fixed6(p, (size_t)(end - p), fixed[k])) < 0 || n >= end - p)
+            goto overflow; // cannot happen: room >= RG_PLOG_ROW_MAX
+        p += n;
+        if (k == 1) {
+            *p++ = ',';
+            p += rg_int64_text(p, r->success);
+        }
+    }
+    const char *phase = r->phase ? "eval" : "train";
+    if ((size_t)(end - p) < 1 + l->measure_len + 1 + strlen(phase) + 2)
+        goto overflow;
+    *p++ = ',';
+    memcpy(p, l->measure_text, l->measure_len);
+    p += l->measure_len;
+    *p++ = ',';
+    memcpy(p, phase, strlen(phase));
+    p += strlen(phase);
+    *p++ = '\n';
+    l->len += (size_t)(p - start);
+    l->bytes += p - start;
     return RG_OK;
+overflow:;
+    rg_jctx ctx = {l->path, err, errlen};
+    return rg_jfail(&ctx, RG_ELIMIT, NULL, "a row does not fit its buffer");
 }
 
 int rg_plog_sync(rg_plog *l, char *err, size_t errlen)

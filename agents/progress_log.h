@@ -24,6 +24,9 @@ typedef struct rg_plog {
     char *buf;     // rows not yet written
     size_t len;
     int64_t bytes; // size of the file with the buffered rows
+    double measure;        // the last row's measure, and its text (measure_len 0: none yet)
+    char measure_text[32];
+    size_t measure_len;
 } rg_plog;
 
 /* A log that writes nothing (fd -1). */

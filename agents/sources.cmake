@@ -13,6 +13,7 @@ list(APPEND RG_AGENTS_SOURCES
   agents/slices.c
   agents/ars.c
   agents/tabular.c
+  agents/fixed6.c
   agents/progress_log.c
   agents/rundir.c
   agents/trainer.c

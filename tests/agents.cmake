@@ -10,6 +10,7 @@ rg_cmocka(test_agents SOURCES test_agents.c TESTS
   evaluate_flies_the_eval_seeds
   evaluate_comm_gives_every_process_what_one_process_computes
   evaluate_comm_failure_on_one_process_is_returned_by_every_process
+  fixed6_and_int64_text_write_what_printf_writes
   baselines_exist_and_act_deterministically
   train_min_episodes_matches_the_trainer
 )

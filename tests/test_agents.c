@@ -1,12 +1,15 @@
 /* The agents library through its C API: policy files round-trip bit-exactly, evaluation seeds
  * and training seeds never overlap, evaluation does not depend on the thread count nor on how many
- * processes share it, and the baselines. (The train and evaluate tools are tested in test_train_tool.c.) */
+ * processes share it, progress.csv's numbers are printf's, and the baselines. (The train and
+ * evaluate tools are tested in test_train_tool.c.) */
+#include <inttypes.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "testutil.h"
+#include "fixed6.h"
 #include "policy_internal.h"
 #include "rocketgym/rocketgym.h"
 #include "trainer_internal.h"
@@ -545,6 +548,59 @@ static void evaluate_comm_failure_on_one_process_is_returned_by_every_process(vo
     rg_model_free(m);
 }
 
+/* ---- progress.csv's number formatting ---- */
+
+static void check_fixed6(double x)
+{
+    char a[400], b[400];
+    int na = rg_fixed6(a, sizeof a, x), nb = snprintf(b, sizeof b, "%.6f", x);
+    if (na != nb || strcmp(a, b) != 0)
+        fail_msg("%.17g (%a): rg_fixed6 wrote '%s', printf '%s'", x, x, a, b);
+}
+
+/* rg_fixed6 is "%.6f" byte for byte: random bit patterns, values near every magnitude, ties at
+ * the sixth decimal (k / 2^j) and their neighbours, the boundary of its exact range, zeros,
+ * subnormals and non-finite values; rg_int64_text is "%" PRId64. */
+static void fixed6_and_int64_text_write_what_printf_writes(void **state)
+{
+    (void)state;
+    uint64_t s = 0x9E3779B97F4A7C15ULL;
+    for (int i = 0; i < 200000; i++) {
+        uint64_t u = next_u64(&s);
+        double x;
+        memcpy(&x, &u, sizeof x);
+        check_fixed6(x);
+        check_fixed6(uniform(&s, -0.5, 0.5) * ldexp(1.0, (int)(next_u64(&s) % 90) - 50));
+        double tie = (double)((int64_t)(next_u64(&s) % 4000000001ULL) - 2000000000LL) / ldexp(1.0, (int)(next_u64(&s) % 40));
+        check_fixed6(tie);
+        check_fixed6(nextafter(tie, INFINITY));
+        check_fixed6(nextafter(tie, -INFINITY));
+        double half = ((double)(next_u64(&s) % 2000000000001ULL) - 1e12 + 0.5) / 1e6;
+        check_fixed6(half);
+        check_fixed6(nextafter(half, 0));
+    }
+    const double special[] = {0.0, -0.0, 1e12, -1e12, nextafter(1e12, 0), -nextafter(1e12, 0), 0.0000005, 0.0000015,
+                              0.0078125, -0.0078125, 5e-324, -5e-324, NAN, -NAN, INFINITY, -INFINITY, 1e300, -1e-7};
+    for (size_t i = 0; i < sizeof special / sizeof special[0]; i++)
+        check_fixed6(special[i]);
+    for (int i = 0; i < 100000; i++) {
+        int64_t v = (int64_t)next_u64(&s);
+        v = i % 2 ? v : v % 100000;
+        char a[32], b[32];
+        size_t n = rg_int64_text(a, v);
+        a[n] = '\0';
+        snprintf(b, sizeof b, "%" PRId64, v);
+        assert_string_equal(a, b);
+    }
+    const int64_t ends[] = {INT64_MIN, INT64_MAX, 0, -1};
+    for (size_t i = 0; i < 4; i++) {
+        char a[32], b[32];
+        a[rg_int64_text(a, ends[i])] = '\0';
+        snprintf(b, sizeof b, "%" PRId64, ends[i]);
+        assert_string_equal(a, b);
+    }
+}
+
 static void baselines_exist_and_act_deterministically(void **state)
 {
     (void)state;
@@ -622,6 +678,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(evaluate_flies_the_eval_seeds),
     cmocka_unit_test(evaluate_comm_gives_every_process_what_one_process_computes),
     cmocka_unit_test(evaluate_comm_failure_on_one_process_is_returned_by_every_process),
+    cmocka_unit_test(fixed6_and_int64_text_write_what_printf_writes),
     cmocka_unit_test(baselines_exist_and_act_deterministically),
     cmocka_unit_test(train_min_episodes_matches_the_trainer),
 };
