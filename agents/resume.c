@@ -179,7 +179,9 @@ static int read_model(const rg_jctx *ctx, const cJSON *root, const cJSON *st, rg
     return RG_OK;
 }
 
-int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err, size_t errlen)
+/* Resumes from dir; lock_it: take the directory's lock (a process of a group whose process 0
+ * holds it does not). */
+static int resume(const char *dir, int threads, int lock_it, rg_trainer **out, char *err, size_t errlen)
 {
     char path[4096], rows_path[4096], header[128];
     cJSON *root = NULL;
@@ -200,7 +202,7 @@ int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err,
     char lock_path[4096];
     struct stat sb;
     int lock = -1;
-    if (snprintf(lock_path, sizeof lock_path, "%s/" RG_RUNDIR_LOCK, dir) < (int)sizeof lock_path &&
+    if (lock_it && snprintf(lock_path, sizeof lock_path, "%s/" RG_RUNDIR_LOCK, dir) < (int)sizeof lock_path &&
         lstat(lock_path, &sb) == 0 && (lock = rg_rundir_lock(dir, err, errlen)) < 0)
         return lock;
     if ((rc = rg_policy_read_json(path, &root, err, errlen)))
@@ -255,5 +257,48 @@ fail:
         close(lock);
     cJSON_Delete(root);
     rg_trainer_free(t);
+    return rc;
+}
+
+int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err, size_t errlen)
+{
+    return resume(dir, threads, 1, out, err, errlen);
+}
+
+/* Gathers every process's code; returns the first failure (naming its process in err when this
+ * process did not fail), or 0. */
+static int first_failure(const rg_comm *comm, const char *dir, int rc, char *err, size_t errlen)
+{
+    double mine = rc, *got = malloc((size_t)comm->size * sizeof *got);
+    if (!got) // this process cannot take part: the caller brings the group down
+        return rc ? rc : RG_ENOMEM;
+    int grc = comm->allgather(comm->ctx, &mine, 1, got);
+    for (int r = 0; !grc && !rc && r < comm->size; r++)
+        if (got[r] != 0) {
+            rc = (int)got[r];
+            if (err && errlen)
+                snprintf(err, errlen, "%s: process %d of the group could not resume", dir, r);
+        }
+    free(got);
+    return rc ? rc : grc;
+}
+
+int rg_trainer_resume_comm(const char *dir, int threads, const rg_comm *comm, rg_trainer **out, char *err,
+                           size_t errlen)
+{
+    if (!comm || comm->size <= 1)
+        return rg_trainer_resume(dir, threads, out, err, errlen);
+    *out = NULL;
+    if (comm->rank < 0 || comm->rank >= comm->size || !comm->allgather)
+        return RG_EINVAL;
+    // Process 0 owns the directory first; the others read it only once it does.
+    int rc = comm->rank == 0 ? resume(dir, threads, 1, out, err, errlen) : RG_OK;
+    if ((rc = first_failure(comm, dir, rc, err, errlen)) == RG_OK && comm->rank != 0)
+        rc = resume(dir, threads, 0, out, err, errlen);
+    // Every process has read the checkpoint before process 0 runs (and cuts progress.csv back).
+    if ((rc = first_failure(comm, dir, rc, err, errlen))) {
+        rg_trainer_free(*out);
+        *out = NULL;
+    }
     return rc;
 }

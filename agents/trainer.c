@@ -222,7 +222,8 @@ void rg_trainer_free(rg_trainer *t)
 
 int rg_trainer_set_comm(rg_trainer *t, const rg_comm *comm)
 {
-    if (!t || t->rounds > 0 || (comm && (comm->size < 1 || comm->rank < 0 || comm->rank >= comm->size || !comm->allgather)))
+    // (An agent whose rounds are spread refuses a new comm once it has flown a round.)
+    if (!t || (comm && (comm->size < 1 || comm->rank < 0 || comm->rank >= comm->size || !comm->allgather)))
         return RG_EINVAL;
     const rg_comm *c = comm && comm->size > 1 ? comm : NULL;
     // The evaluations are sharded over c; an agent without set_comm flies its (deterministic)

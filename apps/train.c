@@ -212,7 +212,7 @@ int main(int argc, char **argv)
             cli_error(TOOL, "--resume takes its settings from the run; only --threads, --quiet and --mpi may go with it");
             return cli_mpi_exit(&mpi, cli_usage_error(TOOL));
         }
-        if ((rc = rg_trainer_resume(resume, (int)threads, &t, err, sizeof err))) {
+        if ((rc = rg_trainer_resume_comm(resume, (int)threads, &mpi.comm, &t, err, sizeof err))) {
             cli_error(TOOL, "%s", err);
             return cli_mpi_exit(&mpi, rc == RG_ENOMEM ? RG_EXIT_FAIL : RG_EXIT_USAGE);
         }

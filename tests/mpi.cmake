@@ -1,7 +1,8 @@
 # Under RG_MPI: every --mpi tool under mpirun -n 2 and -n 3 equals one process, byte for byte
-# (train: both agents, with periodic evaluations sharded over the ranks).
+# (train: both agents, with periodic evaluations sharded over the ranks; and a killed run resumed
+# under mpirun).
 if(RG_MPI)
-  foreach(what train-linear train-tabular evaluate sensitivity)
+  foreach(what train-linear train-tabular train-resume evaluate sensitivity)
     string(REPLACE "-" "_" name "mpi_${what}_matches_one_process")
     add_test(NAME ${name}
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/mpi/compare.sh $<TARGET_FILE_DIR:train> ${what})

@@ -221,10 +221,18 @@ RG_API int rg_trainer_create(const rg_model *m, const rg_train_opts *opts, rg_tr
 /* Recreates the trainer of run directory dir from its last checkpoint (dir/policy.json and
  * dir/progress.csv): settings, model (embedded config), state. The checkpoint is untrusted input:
  * every value is checked like fresh settings ("FILE: trainer.opts.KEY: what is wrong" and
- * RG_ECONFIG/RG_EINVAL/RG_EPARSE). It only reads dir: rg_trainer_run takes the directory's lock
- * and cuts progress.csv back to the checkpoint's size. threads (results do not depend
+ * RG_ECONFIG/RG_EINVAL/RG_EPARSE). It takes the directory's lock (when dir has its .lock file)
+ * before reading, and only reads: rg_trainer_run cuts progress.csv back to the checkpoint's size. threads (results do not depend
  * on it, so it is not saved) is the number of threads to run on; <= 0 means 1. Frees with rg_trainer_free. */
 RG_API int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err, size_t errlen);
+
+/* rg_trainer_resume on every process of comm (NULL or one process: rg_trainer_resume itself),
+ * which all call it with the same dir: process 0 takes the directory's lock and reads it first,
+ * the others read it without the lock, and none returns before all have read it. A failure on
+ * any process is returned by every process (the others' err names the process). Then give the
+ * trainer the group with rg_trainer_set_comm, as for a fresh run. */
+RG_API int rg_trainer_resume_comm(const char *dir, int threads, const rg_comm *comm, rg_trainer **out, char *err,
+                                  size_t errlen);
 
 /* Trains until the budget is spent, writing a checkpoint into dir every eval_every episodes and
  * the final outputs at the end: policy.json, schedules.json, summary.json, each atomically, and
