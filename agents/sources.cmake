@@ -4,6 +4,7 @@ list(APPEND RG_AGENTS_SOURCES
   agents/codec.c
   agents/policy_io.c
   agents/policy_eval.c
+  agents/eval_comm.c
   agents/recorded_schedules.c
 )
 list(APPEND RG_AGENTS_SOURCES
@@ -12,6 +13,7 @@ list(APPEND RG_AGENTS_SOURCES
   agents/slices.c
   agents/ars.c
   agents/tabular.c
+  agents/fixed6.c
   agents/progress_log.c
   agents/rundir.c
   agents/trainer.c

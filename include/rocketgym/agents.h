@@ -121,6 +121,17 @@ RG_API int rg_evaluate_ex(const rg_policy *p, const rg_model *m, int episodes, u
 RG_API int rg_evaluate_range(const rg_policy *p, const rg_model *m, int64_t first, int count, uint64_t seed,
                              int threads, rg_info *infos, rg_schedule *fired);
 
+/* Like rg_evaluate_ex, with the episodes sharded over the processes of comm (NULL or one process:
+ * rg_evaluate_ex itself). Every process of comm calls it with the same arguments; each flies a
+ * contiguous block of the episodes (process r episodes r * ceil(episodes / size) on), and every
+ * one receives all episodes' statistics, infos (may be NULL) and, when fired is non-NULL, their
+ * schedules (freed by the caller with rg_schedule_free), in episode order: the same values, bit
+ * for bit, as one process. Returns 0 or a negative code: a failed evaluation on any process is
+ * returned by every process (the first failing rank's code); RG_ENOMEM before the gather is
+ * returned by that process alone, and the caller must bring the group down (MPI_Abort). */
+RG_API int rg_evaluate_comm(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
+                            const rg_comm *comm, rg_eval_stats *out, rg_info *infos, rg_schedule *fired);
+
 /* Computes the statistics of n episodes from their final infos, summing in index order (so
  * sharded evaluations give the same numbers as one process). */
 RG_API void rg_eval_stats_of(const rg_info *infos, int n, rg_eval_stats *out);
@@ -215,10 +226,18 @@ RG_API int rg_trainer_create(const rg_model *m, const rg_train_opts *opts, rg_tr
 /* Recreates the trainer of run directory dir from its last checkpoint (dir/policy.json and
  * dir/progress.csv): settings, model (embedded config), state. The checkpoint is untrusted input:
  * every value is checked like fresh settings ("FILE: trainer.opts.KEY: what is wrong" and
- * RG_ECONFIG/RG_EINVAL/RG_EPARSE). It only reads dir: rg_trainer_run takes the directory's lock
- * and cuts progress.csv back to the checkpoint's size. threads (results do not depend
+ * RG_ECONFIG/RG_EINVAL/RG_EPARSE). It takes the directory's lock (when dir has its .lock file)
+ * before reading, and only reads: rg_trainer_run cuts progress.csv back to the checkpoint's size. threads (results do not depend
  * on it, so it is not saved) is the number of threads to run on; <= 0 means 1. Frees with rg_trainer_free. */
 RG_API int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err, size_t errlen);
+
+/* rg_trainer_resume on every process of comm (NULL or one process: rg_trainer_resume itself),
+ * which all call it with the same dir: process 0 takes the directory's lock and reads it first,
+ * the others read it without the lock, and none returns before all have read it. A failure on
+ * any process is returned by every process (the others' err names the process). Then give the
+ * trainer the group with rg_trainer_set_comm, as for a fresh run. */
+RG_API int rg_trainer_resume_comm(const char *dir, int threads, const rg_comm *comm, rg_trainer **out, char *err,
+                                  size_t errlen);
 
 /* Trains until the budget is spent, writing a checkpoint into dir every eval_every episodes and
  * the final outputs at the end: policy.json, schedules.json, summary.json, each atomically, and
@@ -231,8 +250,10 @@ RG_API int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, cha
 RG_API int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err,
                           size_t errlen);
 
-/* Spreads the linear agent's rollouts over the processes of comm (which must outlive the
- * trainer); every process then holds the same policy, and only rank 0 writes files. Call before
+/* Spreads the run over the processes of comm (which must outlive the trainer): the periodic and
+ * final evaluations' episodes (rg_evaluate_comm), and the rounds of an agent that shards them
+ * (the linear agent's rollouts; the tabular agent flies its rounds whole on every process).
+ * Every process then holds the same policy, and only rank 0 writes files. Call before
  * rg_trainer_run. Results are identical whatever comm->size is. Returns 0 or RG_EINVAL. */
 RG_API int rg_trainer_set_comm(rg_trainer *t, const rg_comm *comm);
 
