@@ -15,35 +15,19 @@
 #define AUX_(k, i) AT(b->aux, AUX_N, k, i)
 #define TRIG_(k, i) AT(b->trig, RG_NTRIG, k, i)
 
-int rg_batch_init(rg_batch *b, const rg_model *m, int n)
+/* Allocates the blocked rows of n environments (b->n, b->stride) and, when with_lanes, their
+ * episode records; padding lanes hold a harmless rocket at rest. Returns 0 or RG_ENOMEM. */
+static int alloc_rows(rg_batch *b, int n, int with_lanes)
 {
-    memset(b, 0, sizeof *b);
-    if (!m || n < 1)
-        return RG_EINVAL;
-    b->m = m;
     b->n = n;
     b->stride = (n + RG_LANES - 1) / RG_LANES * RG_LANES;
-    b->obs_size = rg_obs_size(m);
-    b->bits = rg_action_bits(m);
-    for (int k = 0; k < b->bits; k++) {
-        b->engine_of_bit[k] = rg_action_engine(m, k);
-        if (rg_model_engine_has_budget(m, b->engine_of_bit[k]))
-            b->budget_bit[b->n_budget++] = k;
-    }
-    b->dt = rg_model_dt(m);
-    b->substeps = rg_model_substeps(m);
-    b->h = b->dt / b->substeps;
-    b->integrator = rg_model_integrator(m);
-    b->ground = rg_model_ground(m);
-    b->fail_mode = rg_model_failure(m, &b->penalty, &b->thruster_cost);
-    b->max_steps = INT32_MAX;
     size_t row = (size_t)b->stride;
     size_t doubles = row * (RG_NSTATE + CO_N + 6 + 2 + AUX_N + RG_NTRIG + 10);
     double *all = calloc(doubles, sizeof(double));
     b->obf = calloc(row * RG_OBF_ROWS, sizeof(float));
     b->large = calloc(row / RG_LANES, 1);
-    b->lanes = calloc((size_t)n, sizeof *b->lanes);
-    if (!all || !b->obf || !b->large || !b->lanes) {
+    b->lanes = with_lanes ? calloc((size_t)n, sizeof *b->lanes) : NULL;
+    if (!all || !b->obf || !b->large || (with_lanes && !b->lanes)) {
         free(all);
         free(b->obf);
         free(b->large);
@@ -77,6 +61,43 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
         TRIG_(RG_T_CPS, i) = TRIG_(RG_T_CTH, i) = TRIG_(RG_T_CPH, i) = 1.0;
     }
     return RG_OK;
+}
+
+int rg_batch_init(rg_batch *b, const rg_model *m, int n)
+{
+    memset(b, 0, sizeof *b);
+    if (!m || n < 1)
+        return RG_EINVAL;
+    b->m = m;
+    b->obs_size = rg_obs_size(m);
+    b->bits = rg_action_bits(m);
+    for (int k = 0; k < b->bits; k++) {
+        b->engine_of_bit[k] = rg_action_engine(m, k);
+        if (rg_model_engine_has_budget(m, b->engine_of_bit[k]))
+            b->budget_bit[b->n_budget++] = k;
+    }
+    b->dt = rg_model_dt(m);
+    b->substeps = rg_model_substeps(m);
+    b->h = b->dt / b->substeps;
+    b->integrator = rg_model_integrator(m);
+    b->ground = rg_model_ground(m);
+    b->fail_mode = rg_model_failure(m, &b->penalty, &b->thruster_cost);
+    b->max_steps = INT32_MAX;
+    return alloc_rows(b, n, 1);
+}
+
+int rg_batch_init_flights(rg_batch *b, int n, double dt, int substeps, int integrator, int ground)
+{
+    memset(b, 0, sizeof *b);
+    if (n < 1 || substeps < 1)
+        return RG_EINVAL;
+    b->dt = dt;
+    b->substeps = substeps;
+    b->h = dt / substeps;
+    b->integrator = integrator;
+    b->ground = ground;
+    b->max_steps = INT32_MAX;
+    return alloc_rows(b, n, 0);
 }
 
 void rg_batch_free(rg_batch *b)
@@ -491,21 +512,26 @@ static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, 
     }
 }
 
+/* One integrator step of h seconds of blocks [blo, bhi). */
+static inline __attribute__((always_inline)) void substep_blocks(rg_batch *b, int blo, int bhi, const int lanes)
+{
+    if (b->integrator == RG_RK4) {
+        if (b->ground)
+            integrate_blocks(b, blo, bhi, 1, 1, lanes);
+        else
+            integrate_blocks(b, blo, bhi, 1, 0, lanes);
+    } else {
+        if (b->ground)
+            integrate_blocks(b, blo, bhi, 0, 1, lanes);
+        else
+            integrate_blocks(b, blo, bhi, 0, 0, lanes);
+    }
+}
+
 static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int blo, int bhi, const int lanes)
 {
-    for (int k = 0; k < b->substeps; k++) {
-        if (b->integrator == RG_RK4) {
-            if (b->ground)
-                integrate_blocks(b, blo, bhi, 1, 1, lanes);
-            else
-                integrate_blocks(b, blo, bhi, 1, 0, lanes);
-        } else {
-            if (b->ground)
-                integrate_blocks(b, blo, bhi, 0, 1, lanes);
-            else
-                integrate_blocks(b, blo, bhi, 0, 0, lanes);
-        }
-    }
+    for (int k = 0; k < b->substeps; k++)
+        substep_blocks(b, blo, bhi, lanes);
     for (int k = blo; k < bhi; k++)
         aux_block(b, k, lanes);
 }
@@ -520,6 +546,41 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) static void physics
         physics_lanes(b, blo, bhi, 1);
     else
         physics_lanes(b, blo, bhi, RG_LANES);
+}
+
+/* One integrator step of h seconds, as in physics, without the scoring (rg_batch_substep). */
+__attribute__((target_clones("avx512f", "avx2", "default"))) static void substep(rg_batch *b, int lo, int hi)
+{
+    int blo = lo / RG_LANES, bhi = (hi + RG_LANES - 1) / RG_LANES;
+    if (b->n == 1)
+        substep_blocks(b, blo, bhi, 1);
+    else
+        substep_blocks(b, blo, bhi, RG_LANES);
+}
+
+void rg_batch_substep(rg_batch *b, int lo, int hi) { substep(b, lo, hi); }
+
+void rg_batch_load(rg_batch *b, int i, const rg_params *p)
+{
+    rg_coef c;
+    double F[3], M[3];
+    rg_coef_init(&c, p);
+    CO_(CO_INV_M, i) = c.inv_m;
+    CO_(CO_G, i) = c.g;
+    CO_(CO_IT, i) = c.it;
+    CO_(CO_IA, i) = c.ia;
+    CO_(CO_INV_IT, i) = c.inv_it;
+    CO_(CO_INV_IA, i) = c.inv_ia;
+    rg_wrench(p, p->always_on, F, M);
+    for (int k = 0; k < 3; k++) {
+        FM_(k, i) = F[k];
+        FM_(3 + k, i) = M[k];
+    }
+    store_state(b, i, p->initial);
+    store_trig(b, i);
+    b->lifted[i] = (!b->ground || p->initial[RG_X] > 0) ? 1.0 : 0.0;
+    b->crash[i] = 0.0;
+    b->large[i / RG_LANES] = 0;
 }
 
 /* Takes lane i's step results from the rows (aux_block scored it) and writes its observation.

@@ -110,6 +110,20 @@ typedef struct rg_batch {
 /* Allocates a batch of n environments of m. Returns 0, RG_ENOMEM or RG_EINVAL. */
 int rg_batch_init(rg_batch *b, const rg_model *m, int n);
 
+/* Allocates a batch of n flights for rg_batch_load and rg_batch_substep only (no model, no
+ * episodes): steps of dt / substeps seconds with integrator (RG_EULER or RG_RK4), on the launch
+ * pad when ground. Returns 0, RG_ENOMEM or RG_EINVAL. */
+int rg_batch_init_flights(rg_batch *b, int n, double dt, int substeps, int integrator, int ground);
+
+/* Loads flight i of p: its coefficients, the wrench of its always-on engines (rg_wrench), its
+ * initial state with the trig rows, off the pad unless ground holds it, no crash. */
+void rg_batch_load(rg_batch *b, int i, const rg_params *p);
+
+/* Advances environments [lo, hi) (lo a multiple of RG_LANES) by one integrator step of b->h
+ * seconds under their fm rows, with the pad: the s, trig, lifted and crash rows change exactly as
+ * in one substep of rg_batch_step, and nothing else (no scoring, no lanes). */
+void rg_batch_substep(rg_batch *b, int lo, int hi);
+
 /* Frees what the batch owns. */
 void rg_batch_free(rg_batch *b);
 

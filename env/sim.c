@@ -5,9 +5,7 @@
 #include "rhs.h"
 #include "rocketgym/error.h"
 #include "rocketgym/sim.h"
-
-/* |cos theta| below this ends a flight: the Euler-angle equations divide by cos theta. */
-#define RG_GIMBAL_COS 1e-2
+#include "sim_internal.h"
 
 const char *rg_event_name(int event)
 {
@@ -40,8 +38,7 @@ static int all_finite(const double *s)
 int rg_simulate(const rg_params *p, const rg_sim_opts *o, const rg_schedule *schedule, rg_row_fn row, void *user,
                 rg_sim_result *out)
 {
-    if (!p || !o || !out || !(o->dt > 0) || !(o->duration >= 0) || !isfinite(o->duration) || o->substeps < 1 ||
-        (o->integrator != RG_EULER && o->integrator != RG_RK4))
+    if (!p || !out || !rg_sim_opts_ok(o))
         return RG_EINVAL;
     rg_coef c;
     rg_coef_init(&c, p);
@@ -95,10 +92,7 @@ int rg_simulate(const rg_params *p, const rg_sim_opts *o, const rg_schedule *sch
         out->steps++;
         double s1, c1;
         rg_sincos(s[RG_THETA], &s1, &c1);
-        // Near cos theta = 0 the yaw and roll equations divide by ~0, unless the motion is purely
-        // in the pitch plane (no yaw or roll rate), where their numerators are exactly 0.
-        int planar = s[RG_DPSI] == 0 && s[RG_DPHI] == 0;
-        if (!planar && (fabs(c1) < RG_GIMBAL_COS || (c1 > 0) != (c0 > 0)))
+        if (rg_gimbal_lock(s, c0, c1))
             out->event = out->event ? out->event : RG_EVENT_GIMBAL;
         c0 = c1;
     }

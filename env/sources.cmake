@@ -20,6 +20,7 @@ list(APPEND RG_ENV_SOURCES
 list(APPEND RG_ENV_SOURCES
   env/spaces.c
   env/batch.c
+  env/sim_batch.c
   env/env.c
   env/vec.c
 )

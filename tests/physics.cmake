@@ -18,3 +18,7 @@ rg_cmocka(test_physics SOURCES test_physics.c TESTS
   pad_releases_a_rocket_whose_thrust_exceeds_weight_euler
   pad_reports_a_crash_when_the_rocket_falls_back
 )
+rg_cmocka(test_sim_batch SOURCES test_sim_batch.c TESTS
+  batch_flights_are_rg_simulate_bit_for_bit_for_every_ending
+  batch_flights_reject_what_rg_simulate_rejects
+)

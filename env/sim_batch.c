@@ -1,0 +1,258 @@
+/* rg_simulate_batch: rg_simulate for many rockets at once, flown side by side in the blocks of
+ * the batch kernel (batch.c) and ended one by one as rg_simulate ends each, with its numbers.
+ *
+ * rg_simulate checks each row's derivative before it steps; the kernel computes that derivative
+ * too, as the first stage of the next step, but does not report it. When it is not finite, the
+ * next step's state is not finite either (the stage enters every later stage and the sum with a
+ * positive weight: inf stays inf or turns NaN), unless the pad rewrites the state: so the check
+ * is done here only on the rows where it decides something, once per flight or per lane on the
+ * pad: on the last row, while the pad holds the rocket, and after a step whose state is not
+ * finite (to tell which of the two ended the flight). */
+#include <stdlib.h>
+#include <string.h>
+
+#include "batch.h"
+#include "rhs.h"
+#include "rocketgym/error.h"
+#include "rocketgym/sim.h"
+#include "sim_internal.h"
+
+/* Flights per batch: their rows stay in the core's caches. */
+#define GROUP 256
+
+/* Row k of flight i in the blocked arrays ([block][rows][RG_LANES]). */
+#define ROW(arr, rows, k, i) ((arr)[((size_t)((i) / RG_LANES) * (rows) + (size_t)(k)) * RG_LANES + (size_t)((i) % RG_LANES)])
+
+typedef struct group {
+    rg_batch b;
+    const rg_params *p;      // the group's rockets
+    rg_sim_result *out;      // and their results
+    int m;                   // flights in the group
+    double *prev;            // the state rows before the step (as b.s)
+    double *hit;             // the state a crash substep left, per flight (RG_NSTATE each)
+    double max[GROUP];       // m, largest X over the rows so far
+    double max_prev[GROUP];  // the same before the last row
+    double c0[GROUP];        // cos theta of the last row
+    uint8_t live[GROUP];     // 1 while the flight runs
+    uint8_t crashed[GROUP];  // 1 when this step's crash left its state in hit
+    int nlive;
+} group;
+
+static void state_of(const double *rows, int i, double *st)
+{
+    for (int j = 0; j < RG_NSTATE; j++)
+        st[j] = ROW(rows, RG_NSTATE, j, i);
+}
+
+static int all_finite(const double *s)
+{
+    for (int j = 0; j < RG_NSTATE; j++)
+        if (!isfinite(s[j]))
+            return 0;
+    return 1;
+}
+
+/* Whether rg_simulate's check of the row with state s passes: its derivative is finite. */
+static int derivative_finite(const rg_params *p, const double *s)
+{
+    rg_coef c;
+    double F[3], M[3], ds[RG_NSTATE];
+    rg_coef_init(&c, p);
+    rg_wrench(p, p->always_on, F, M);
+    rg_rhs(&c, F, M, s, ds);
+    return all_finite(ds);
+}
+
+/* Lane i flies a rocket at rest at the origin with no engine (finite, small angles) once its
+ * flight ended, so it never slows its block down. */
+static void park(group *g, int i)
+{
+    rg_batch *b = &g->b;
+    for (int j = 0; j < RG_NSTATE; j++)
+        ROW(b->s, RG_NSTATE, j, i) = 0.0;
+    for (int k = 0; k < RG_NTRIG; k++)
+        ROW(b->trig, RG_NTRIG, k, i) = (k & 1) ? 1.0 : 0.0; // sin 0, cos 0
+    for (int k = 0; k < 6; k++)
+        ROW(b->fm, 6, k, i) = 0.0;
+    b->lifted[i] = 1.0;
+    b->crash[i] = 0.0;
+}
+
+static void end_flight(group *g, int i, const double *st, long steps, int event, double t)
+{
+    rg_sim_result *r = &g->out[i];
+    r->steps = steps;
+    r->max_altitude = g->max[i];
+    memcpy(r->final_state, st, sizeof r->final_state);
+    r->event = event;
+    r->event_time = t;
+    g->live[i] = 0;
+    g->nlive--;
+    park(g, i);
+}
+
+/* Row k of live flight i, in state st, after a step that set event (0 if none), as rg_simulate
+ * reads it: the check of its derivative (where it can decide), the max, the end. */
+static void take_row(group *g, int i, const double *st, long k, long n, int event, double dt)
+{
+    const int last = event || k == n, held = g->b.ground && g->b.lifted[i] == 0.0;
+    if ((last || held) && !derivative_finite(&g->p[i], st)) {
+        end_flight(g, i, st, k, RG_EVENT_NONFINITE, (double)k * dt);
+        return;
+    }
+    g->max_prev[i] = g->max[i];
+    if (st[RG_X] > g->max[i])
+        g->max[i] = st[RG_X];
+    if (last)
+        end_flight(g, i, st, k, event, (double)k * dt);
+}
+
+/* Live flight i after step k -> k + 1, one lane at a time: any case. */
+static void after_step(group *g, int i, long k, long n, double dt)
+{
+    double st[RG_NSTATE];
+    if (g->crashed[i])
+        memcpy(st, g->hit + (size_t)i * RG_NSTATE, sizeof st);
+    else
+        state_of(g->b.s, i, st);
+    if (!all_finite(st)) {
+        // The state or the derivative of the row before it stopped being finite: rg_simulate
+        // ends at that row (without its max) in the second case, after the step in the first.
+        double before[RG_NSTATE];
+        state_of(g->prev, i, before);
+        if (derivative_finite(&g->p[i], before)) {
+            end_flight(g, i, before, k, RG_EVENT_NONFINITE, (double)(k + 1) * dt);
+        } else {
+            g->max[i] = g->max_prev[i];
+            end_flight(g, i, before, k, RG_EVENT_NONFINITE, (double)k * dt);
+        }
+        return;
+    }
+    double c1 = ROW(g->b.trig, RG_NTRIG, RG_T_CTH, i);
+    int event = g->crashed[i] || g->b.crash[i] != 0.0 ? RG_EVENT_CRASH
+                : rg_gimbal_lock(st, g->c0[i], c1) ? RG_EVENT_GIMBAL
+                                                   : RG_EVENT_NONE;
+    g->c0[i] = c1;
+    take_row(g, i, st, k + 1, n, event, dt);
+}
+
+/* Live flights of block blk after step k -> k + 1: the common case (finite, no event, not the
+ * last row, off the pad) in one branch-free pass over the lanes, the others by after_step. */
+static void after_step_block(group *g, int blk, long k, long n, double dt)
+{
+    const rg_batch *b = &g->b;
+    const double *s = b->s + (size_t)blk * RG_NSTATE * RG_LANES, *trig = b->trig + (size_t)blk * RG_NTRIG * RG_LANES;
+    const double *lifted = b->lifted + (size_t)blk * RG_LANES, *crash = b->crash + (size_t)blk * RG_LANES;
+    double *max = g->max + blk * RG_LANES, *max_prev = g->max_prev + blk * RG_LANES, *c0 = g->c0 + blk * RG_LANES;
+    const uint8_t *live = g->live + blk * RG_LANES;
+    const int ground = b->ground, last = k + 1 == n;
+    int odd[RG_LANES];
+    for (int l = 0; l < RG_LANES; l++) {
+        int fin = 1;
+        for (int j = 0; j < RG_NSTATE; j++)
+            fin &= (s[j * RG_LANES + l] - s[j * RG_LANES + l]) == 0.0;
+        double c1 = trig[RG_T_CTH * RG_LANES + l], x = s[RG_X * RG_LANES + l], m0 = max[l];
+        int planar = (s[RG_DPSI * RG_LANES + l] == 0.0) & (s[RG_DPHI * RG_LANES + l] == 0.0);
+        int gimbal = (planar == 0) & ((fabs(c1) < RG_GIMBAL_COS) | ((c1 > 0.0) != (c0[l] > 0.0)));
+        int o = (fin == 0) | gimbal | (crash[l] != 0.0) | (ground & (lifted[l] == 0.0)) | last | (live[l] == 0);
+        odd[l] = o;
+        max_prev[l] = o ? max_prev[l] : m0;
+        max[l] = o ? m0 : (x > m0 ? x : m0);
+        c0[l] = o ? c0[l] : c1;
+    }
+    for (int l = 0; l < RG_LANES; l++)
+        if (odd[l] && live[l])
+            after_step(g, blk * RG_LANES + l, k, n, dt);
+}
+
+/* One step of every live flight: the substeps over the blocks that hold one, each flight stopped
+ * at a crash as rg_simulate stops it (its state kept in hit; the lane itself flies on). */
+static void step(group *g)
+{
+    rg_batch *b = &g->b;
+    const int blocks = (g->m + RG_LANES - 1) / RG_LANES;
+    int run[GROUP / RG_LANES];
+    for (int k = 0; k < blocks; k++) {
+        run[k] = 0;
+        for (int l = 0; l < RG_LANES; l++)
+            run[k] |= g->live[k * RG_LANES + l];
+        if (run[k])
+            memcpy(g->prev + (size_t)k * RG_NSTATE * RG_LANES, b->s + (size_t)k * RG_NSTATE * RG_LANES,
+                   RG_NSTATE * RG_LANES * sizeof *b->s);
+    }
+    memset(g->crashed, 0, sizeof g->crashed);
+    for (int j = 0; j < b->substeps; j++) {
+        for (int k0 = 0; k0 < blocks;) { // runs of blocks with a live flight
+            if (!run[k0]) {
+                k0++;
+                continue;
+            }
+            int k1 = k0;
+            while (k1 < blocks && run[k1])
+                k1++;
+            rg_batch_substep(b, k0 * RG_LANES, k1 * RG_LANES < g->m ? k1 * RG_LANES : g->m);
+            k0 = k1;
+        }
+        if (b->ground && b->substeps > 1)
+            for (int i = 0; i < g->m; i++)
+                if (g->live[i] && !g->crashed[i] && b->crash[i] != 0.0) {
+                    g->crashed[i] = 1;
+                    state_of(b->s, i, g->hit + (size_t)i * RG_NSTATE);
+                }
+    }
+}
+
+static void fly_group(group *g, const rg_sim_opts *o)
+{
+    rg_batch *b = &g->b;
+    const long n = lround(o->duration / o->dt);
+    g->nlive = g->m;
+    for (int i = 0; i < g->m; i++) {
+        double st[RG_NSTATE];
+        rg_batch_load(b, i, &g->p[i]);
+        memset(&g->out[i], 0, sizeof g->out[i]);
+        g->live[i] = 1;
+        g->max[i] = g->max_prev[i] = g->p[i].initial[RG_X];
+        g->c0[i] = ROW(b->trig, RG_NTRIG, RG_T_CTH, i);
+        state_of(b->s, i, st);
+        take_row(g, i, st, 0, n, RG_EVENT_NONE, o->dt);
+    }
+    for (int i = g->m; i < b->stride; i++) { // the last block's spare lanes
+        g->live[i] = 0;
+        park(g, i);
+    }
+    for (long k = 0; g->nlive > 0; k++) {
+        step(g);
+        for (int blk = 0; blk < (g->m + RG_LANES - 1) / RG_LANES; blk++)
+            after_step_block(g, blk, k, n, o->dt);
+    }
+}
+
+int rg_simulate_batch(const rg_params *p, long n, const rg_sim_opts *o, rg_sim_result *out)
+{
+    if (n < 0 || (n > 0 && (!p || !out)) || !rg_sim_opts_ok(o))
+        return RG_EINVAL;
+    if (n == 0)
+        return RG_OK;
+    group *g = calloc(1, sizeof *g);
+    if (!g)
+        return RG_ENOMEM;
+    int width = n < GROUP ? (int)n : GROUP;
+    int rc = rg_batch_init_flights(&g->b, width, o->dt, o->substeps, o->integrator, o->ground);
+    g->prev = rc ? NULL : malloc((size_t)g->b.stride * RG_NSTATE * sizeof *g->prev);
+    g->hit = rc ? NULL : malloc((size_t)g->b.stride * RG_NSTATE * sizeof *g->hit);
+    if (!rc && (!g->prev || !g->hit))
+        rc = RG_ENOMEM;
+    for (long i0 = 0; !rc && i0 < n; i0 += GROUP) {
+        g->p = p + i0;
+        g->out = out + i0;
+        g->m = n - i0 < GROUP ? (int)(n - i0) : GROUP;
+        fly_group(g, o);
+    }
+    if (g->b.s)
+        rg_batch_free(&g->b);
+    free(g->prev);
+    free(g->hit);
+    free(g);
+    return rc;
+}
