@@ -1,4 +1,6 @@
 /* The Saltelli design: per sample j two independent points a, b and the k hybrids AB_i. */
+#include <pthread.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -17,48 +19,100 @@ uint64_t rg_stream_seed(uint64_t seed, uint64_t index)
 
 typedef struct design {
     int k;
-    long j0;
+    long j0, total;
     uint64_t seed;
     rg_draw_fn draw;
-    rg_objective_fn f;
+    rg_objective_fn f;              // one point at a time, or
+    rg_objective_batch_fn fb;       // points in groups
     void *user;
     double *x, *y;
+    rg_progress_fn progress;
+    void *puser;
+    atomic_long done;               // samples evaluated
+    pthread_mutex_t lock;           // held while progress runs
 } design;
+
+/* Writes the k + 2 points of sample j (a, b, then the AB_i) into pts (k + 2) x k. */
+static void sample_points(const design *d, long j, double *pts)
+{
+    int k = d->k;
+    rg_rng rng;
+    rg_rng_seed(&rng, rg_stream_seed(d->seed, (uint64_t)j));
+    d->draw(d->user, &rng, pts);
+    d->draw(d->user, &rng, pts + k);
+    for (int i = 0; i < k; i++) {
+        double *pt = pts + (size_t)(2 + i) * (size_t)k;
+        memcpy(pt, pts, (size_t)k * sizeof *pt);
+        pt[i] = pts[k + i];
+    }
+}
+
+/* Counts samples as done and tells progress, unless another thread is telling it now. */
+static void report(design *d, long samples)
+{
+    long done = atomic_fetch_add(&d->done, samples) + samples;
+    if (d->progress && pthread_mutex_trylock(&d->lock) == 0) {
+        d->progress(d->puser, done, d->total, 0);
+        pthread_mutex_unlock(&d->lock);
+    }
+}
 
 static int eval_range(void *user, long i0, long i1)
 {
-    const design *d = user;
-    int k = d->k;
-    double a[MAX_INPUTS], b[MAX_INPUTS], pt[MAX_INPUTS];
-    for (long i = i0; i < i1; i++) {
-        rg_rng rng;
-        rg_rng_seed(&rng, rg_stream_seed(d->seed, (uint64_t)(d->j0 + i)));
-        d->draw(d->user, &rng, a);
-        d->draw(d->user, &rng, b);
-        size_t base = (size_t)i * (size_t)(k + 2);
-        for (int blk = 0; blk < k + 2; blk++) {
-            const double *point = a;
-            if (blk == 1) {
-                point = b;
-            } else if (blk >= 2) {
-                memcpy(pt, a, (size_t)k * sizeof *pt);
-                pt[blk - 2] = b[blk - 2];
-                point = pt;
-            }
-            if (d->x)
-                memcpy(d->x + (base + (size_t)blk) * (size_t)k, point, (size_t)k * sizeof *point);
-            d->y[base + (size_t)blk] = d->f(d->user, point);
-        }
+    design *d = user;
+    const size_t k = (size_t)d->k, per = k + 2;
+    const long group = (long)(RG_SALTELLI_GROUP / per > 0 ? RG_SALTELLI_GROUP / per : 1);
+    double *own = d->x ? NULL : malloc((size_t)group * per * k * sizeof *own);
+    if (!d->x && !own)
+        return RG_ENOMEM;
+    int rc = RG_OK;
+    for (long g0 = i0; !rc && g0 < i1; g0 += group) {
+        long g1 = i1 - g0 < group ? i1 : g0 + group;
+        double *pts = d->x ? d->x + (size_t)g0 * per * k : own;
+        for (long i = g0; i < g1; i++)
+            sample_points(d, d->j0 + i, pts + (size_t)(i - g0) * per * k);
+        size_t npts = (size_t)(g1 - g0) * per;
+        double *y = d->y + (size_t)g0 * per;
+        if (d->fb)
+            rc = d->fb(d->user, (long)npts, pts, y);
+        else
+            for (size_t q = 0; q < npts; q++)
+                y[q] = d->f(d->user, pts + q * k);
+        if (!rc)
+            report(d, g1 - g0);
     }
-    return RG_OK;
+    free(own);
+    return rc;
+}
+
+static int evaluate(design *d, long j1, int threads)
+{
+    if (d->k < 1 || d->k > MAX_INPUTS || d->j0 < 0 || j1 < d->j0 || !d->draw || !(d->f || d->fb) || !d->y ||
+        threads < 1 || threads > RG_ANALYSIS_MAX_THREADS)
+        return RG_EINVAL;
+    d->total = j1 - d->j0;
+    atomic_init(&d->done, 0);
+    if (pthread_mutex_init(&d->lock, NULL))
+        return RG_ETHREAD;
+    int rc = rg_parallel_for(d->total, threads, eval_range, d);
+    pthread_mutex_destroy(&d->lock);
+    if (!rc && d->progress)
+        d->progress(d->puser, d->total, d->total, 1);
+    return rc;
 }
 
 int rg_saltelli_evaluate(int k, long j0, long j1, uint64_t seed, int threads, rg_draw_fn draw,
                          rg_objective_fn f, void *user, double *x, double *y)
 {
-    if (k < 1 || k > MAX_INPUTS || j0 < 0 || j1 < j0 || !draw || !f || !y || threads < 1 ||
-        threads > RG_ANALYSIS_MAX_THREADS)
-        return RG_EINVAL;
-    design d = {k, j0, seed, draw, f, user, x, y};
-    return rg_parallel_for(j1 - j0, threads, eval_range, &d);
+    design d = {.k = k, .j0 = j0, .seed = seed, .draw = draw, .f = f, .user = user, .x = x, .y = y};
+    return f ? evaluate(&d, j1, threads) : RG_EINVAL;
+}
+
+int rg_saltelli_evaluate_batch(int k, long j0, long j1, uint64_t seed, int threads, rg_draw_fn draw,
+                               rg_objective_batch_fn f, void *user, rg_progress_fn progress, void *puser,
+                               double *x, double *y)
+{
+    design d = {.k = k, .j0 = j0, .seed = seed, .draw = draw, .fb = f, .user = user, .x = x, .y = y,
+                .progress = progress, .puser = puser};
+    return f ? evaluate(&d, j1, threads) : RG_EINVAL;
 }

@@ -223,36 +223,3 @@ void rg_sens_nominal(const rg_sens *s, double v[RG_SENS_NPARAM])
 {
     memcpy(v, s->nominal, sizeof s->nominal);
 }
-
-double rg_sens_max_height(const rg_sens *s, const double v[RG_SENS_NPARAM])
-{
-    rg_params q = s->base;
-    int me = s->main_engine;
-    q.mass = v[RG_SENS_M];
-    q.height = v[RG_SENS_H];
-    q.position[me][0] = -0.5 * v[RG_SENS_H];
-    for (int a = 0; a < 3; a++)
-        q.force[me][a] = s->main_dir[a] * v[RG_SENS_FMLD];
-    for (int e = 0; e < q.n_engines; e++) {
-        if (!((s->lateral >> e) & 1u))
-            continue;
-        q.position[e][0] = 0.5 * v[RG_SENS_H];
-        for (int a = 0; a < 3; a++)
-            q.force[e][a] = s->lat_dir[e][a] * v[RG_SENS_FLAT];
-    }
-    q.always_on = s->lateral | (1u << me);
-    rg_sim_result r;
-    // A flight whose state stopped being finite has no height (NaN), whatever it reached before.
-    if (rg_simulate(&q, &s->opts, NULL, NULL, NULL, &r) != RG_OK || r.event == RG_EVENT_NONFINITE)
-        return NAN;
-    return r.max_altitude;
-}
-
-double rg_sens_objective(const rg_sens *s, const double *x)
-{
-    double v[RG_SENS_NPARAM];
-    memcpy(v, s->nominal, sizeof v);
-    for (int i = 0; i < s->k; i++)
-        v[s->ids[i]] = x[i];
-    return rg_sens_max_height(s, v);
-}

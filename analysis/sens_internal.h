@@ -22,4 +22,12 @@ struct rg_sens {
     int bootstrap;                      // bootstrap replicates
 };
 
+/* Writes the rocket of parameter values v (by id): the model's nominal rocket with that mass and
+ * height, the main engine at x = -h/2 pushing v[RG_SENS_FMLD] N, the lateral ones at x = h/2
+ * pushing v[RG_SENS_FLAT] N, all of them firing throughout. */
+void rg_sens_params(const rg_sens *s, const double v[RG_SENS_NPARAM], rg_params *q);
+
+/* An rg_objective_batch_fn over the study's varied parameters (user: the study). */
+int rg_sens_objective_batch(void *user, long n, const double *x, double *y);
+
 #endif

@@ -174,9 +174,7 @@ typedef struct rows_job {
 static int eval_rows(void *user, long i0, long i1)
 {
     rows_job *j = user;
-    for (long i = i0; i < i1; i++)
-        j->rows->y[i] = rg_sens_max_height(j->s, j->rows->v[i]);
-    return RG_OK;
+    return rg_sens_max_heights(j->s, i1 - i0, (const double (*)[RG_SENS_NPARAM])(j->rows->v + i0), j->rows->y + i0);
 }
 
 int rg_sens_rows_eval(const rg_sens *s, rg_sens_rows *rows, int threads)

@@ -15,7 +15,6 @@ static void draw(void *user, rg_rng *rng, double *x)
         x[i] = rg_param_sample(&s->dist[s->ids[i]], rng);
 }
 
-static double objective(void *user, const double *x) { return rg_sens_objective(user, x); }
 
 static void mean_std(const double *v, long n, double *mean, double *std)
 {
@@ -31,12 +30,13 @@ static void mean_std(const double *v, long n, double *mean, double *std)
 
 /* Fills x and y of the whole design: here, or block by block on the processes of comm. */
 static int evaluate_design(const rg_sens *s, long n, uint64_t seed, int threads, const rg_comm *comm,
-                           rg_sens_result *out)
+                           rg_progress_fn progress, void *puser, rg_sens_result *out)
 {
     int k = s->k;
     void *user = (void *)(uintptr_t)s; // the callbacks only read the study
     if (!comm || comm->size <= 1)
-        return rg_saltelli_evaluate(k, 0, n, seed, threads, draw, objective, user, out->x, out->y);
+        return rg_saltelli_evaluate_batch(k, 0, n, seed, threads, draw, rg_sens_objective_batch, user, progress,
+                                          puser, out->x, out->y);
     // Each process flies samples [rank * chunk, rank * chunk + chunk) and contributes a record of
     // chunk x (k + 2) flights x (k parameters + 1 height), zero-padded past n.
     const long chunk = (n + comm->size - 1) / comm->size, j0 = comm->rank * chunk;
@@ -49,7 +49,8 @@ static int evaluate_design(const rg_sens *s, long n, uint64_t seed, int threads,
     double *ly = malloc((size_t)chunk * (size_t)(k + 2) * sizeof *ly);
     int rc = mine && all && lx && ly ? RG_OK : RG_ENOMEM;
     if (!rc && j1 > j0)
-        rc = rg_saltelli_evaluate(k, j0, j1, seed, threads, draw, objective, user, lx, ly);
+        rc = rg_saltelli_evaluate_batch(k, j0, j1, seed, threads, draw, rg_sens_objective_batch, user, progress,
+                                        puser, lx, ly);
     for (size_t f = 0; !rc && f < (size_t)(j1 > j0 ? j1 - j0 : 0) * (size_t)(k + 2); f++) {
         memcpy(mine + f * (size_t)(k + 1), lx + f * (size_t)k, (size_t)k * sizeof *lx);
         mine[f * (size_t)(k + 1) + (size_t)k] = ly[f];
@@ -75,6 +76,12 @@ int rg_sens_run(const rg_sens *s, long n, uint64_t seed, int threads, rg_sens_re
 int rg_sens_run_comm(const rg_sens *s, long n, uint64_t seed, int threads, const rg_comm *comm,
                      rg_sens_result *out)
 {
+    return rg_sens_run_progress(s, n, seed, threads, comm, NULL, NULL, out);
+}
+
+int rg_sens_run_progress(const rg_sens *s, long n, uint64_t seed, int threads, const rg_comm *comm,
+                         rg_progress_fn progress, void *puser, rg_sens_result *out)
+{
     if (!s || !out || n < 1 || n > RG_MAX_SAMPLES || threads < 1 || threads > RG_ANALYSIS_MAX_THREADS)
         return RG_EINVAL;
     memset(out, 0, sizeof *out);
@@ -91,7 +98,7 @@ int rg_sens_run_comm(const rg_sens *s, long n, uint64_t seed, int threads, const
     int rc = RG_ENOMEM;
     if (!out->x || !out->y || !col || !ys || !ry || !rx)
         goto fail;
-    if ((rc = evaluate_design(s, n, seed, threads, comm, out)))
+    if ((rc = evaluate_design(s, n, seed, threads, comm, progress, puser, out)))
         goto fail;
     if (n >= 2 &&
         (rc = rg_sobol_indices(k, n, out->y, s->bootstrap, 0.95, seed, threads, out->index)))

@@ -11,6 +11,7 @@ list(APPEND RG_ANALYSIS_SOURCES
   analysis/sobol.c
   analysis/spearman.c
   analysis/sens_config.c
+  analysis/sens_fly.c
   analysis/sens_run.c
   analysis/sens_write.c
   analysis/sens_rows.c

@@ -1,5 +1,6 @@
 /* The sensitivity study (sections II.G, III.D): its config section, the paper's table, rows files. */
 #include <math.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -8,6 +9,7 @@
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
+#include "sens_internal.h"
 #include "sens_rows.h"
 
 #define DATA RG_SOURCE_DIR "/tests/data/analysis/"
@@ -163,6 +165,127 @@ static void sensitivity_nonfinite_flight_is_not_a_height(void **state)
     rg_model_free(m);
 }
 
+/* builtin:sensitivity with the text `from` replaced by `to` (each must occur). */
+static rg_sens *variant(rg_model **m, const char *const *edits)
+{
+    char err[RG_ERRLEN], *text = strdup(rg_builtin_config("sensitivity"));
+    assert_non_null(text);
+    for (const char *const *e = edits; e && e[0]; e += 2) {
+        char *at = strstr(text, e[0]);
+        if (!at)
+            fail_msg("the builtin config has no '%s'", e[0]);
+        size_t head = (size_t)(at - text), n = strlen(text) - head - strlen(e[0]);
+        char *next = malloc(head + strlen(e[1]) + n + 1);
+        assert_non_null(next);
+        memcpy(next, text, head);
+        strcpy(next + head, e[1]);
+        strcat(next, at + strlen(e[0]));
+        free(text);
+        text = next;
+    }
+    rg_sens *s = NULL;
+    if (rg_model_parse(text, strlen(text), "variant", m, err, sizeof err) || rg_sens_create(*m, &s, err, sizeof err))
+        fail_msg("%s", err);
+    free(text);
+    return s;
+}
+
+static void draw_scalar(void *user, rg_rng *rng, double *x)
+{
+    const rg_sens *s = user;
+    for (int i = 0; i < s->k; i++)
+        x[i] = rg_param_sample(&s->dist[s->ids[i]], rng);
+}
+
+static double objective_scalar(void *user, const double *x) { return rg_sens_objective(user, x); }
+
+static void sensitivity_batch_flights_equal_the_scalar_flights_bit_for_bit(void **state)
+{
+    (void)state;
+    // Each variant reaches other endings: the builtin (on and off the pad), Euler with substeps,
+    // no pad, long flights that tip over and crash or lock the gimbal, overflowing flights.
+    static const char *const builtin[] = {NULL};
+    static const char *const euler[] = {"\"integrator\": \"rk4\", \"substeps\": 1", "\"integrator\": \"euler\", \"substeps\": 3", NULL};
+    static const char *const no_pad[] = {"\"ground\": true", "\"ground\": false", NULL};
+    static const char *const wild[] = {"\"duration\": 4,", "\"duration\": 30, \"substeps\": 2,",
+                                       "\"substeps\": 1,", "",
+                                       "\"triangular\": [1000, 1250, 1500]", "\"uniform\": [0, 200000]",
+                                       "\"triangular\": [3, 4, 5]", "\"uniform\": [0.5, 20]", NULL};
+    static const char *const overflow[] = {"\"triangular\": [400, 1400, 2400]", "\"choice\": [1e-300, 1e-30, 1000, 2]",
+                                           "\"triangular\": [19000, 20500, 22000]", "\"choice\": [1e300, 20000, 0, 1e308]",
+                                           "\"triangular\": [1000, 1250, 1500]", "\"choice\": [0, 1e300, 1500]", NULL};
+    const char *const *variants[] = {builtin, euler, no_pad, wild, overflow};
+    for (size_t v = 0; v < sizeof variants / sizeof variants[0]; v++) {
+        rg_model *m;
+        rg_sens *s = variant(&m, variants[v]);
+        const long n = 300;
+        const int k = rg_sens_count(s);
+        size_t flights = (size_t)n * (size_t)(k + 2);
+        double *x = malloc(flights * (size_t)k * sizeof *x), *y = malloc(flights * sizeof *y);
+        assert_non_null(x);
+        assert_non_null(y);
+        assert_int_equal(rg_saltelli_evaluate(k, 0, n, 5 + v, 1, draw_scalar, objective_scalar, s, x, y), 0);
+        rg_sens_result r;
+        assert_int_equal(rg_sens_run(s, n, 5 + v, 2, &r), 0);
+        assert_memory_equal(r.x, x, flights * (size_t)k * sizeof *x);
+        assert_memory_equal(r.y, y, flights * sizeof *y);
+        int nan = 0;
+        for (size_t f = 0; f < flights; f++)
+            nan |= isnan(y[f]);
+        if (v == 4)
+            assert_true(nan); // the overflowing variant has flights without a height
+        rg_sens_result_free(&r);
+        free(x);
+        free(y);
+        rg_sens_free(s);
+        rg_model_free(m);
+    }
+}
+
+typedef struct seen {
+    atomic_int inside;  // 1 while a call runs
+    int overlapped;     // a call began while another ran
+    long calls, last, total, finals;
+    int backwards;      // done went down
+} seen;
+
+static void count_progress(void *user, long done, long total, int final)
+{
+    seen *p = user;
+    if (atomic_exchange(&p->inside, 1))
+        p->overlapped = 1;
+    p->calls++;
+    p->backwards |= done < p->last;
+    p->last = done;
+    p->total = total;
+    p->finals += final;
+    atomic_store(&p->inside, 0);
+}
+
+static void sensitivity_progress_counts_the_samples_and_ends_with_one_final_call(void **state)
+{
+    (void)state;
+    rg_model *m;
+    rg_sens *s = study(&m);
+    for (int threads = 1; threads <= 3; threads++) {
+        seen p = {0};
+        rg_sens_result r, plain;
+        assert_int_equal(rg_sens_run_progress(s, 1000, 3, threads, NULL, count_progress, &p, &r), 0);
+        assert_int_equal(rg_sens_run(s, 1000, 3, threads, &plain), 0);
+        assert_memory_equal(r.y, plain.y, 1000 * 6 * sizeof(double)); // progress changes nothing
+        assert_false(p.overlapped);
+        assert_false(p.backwards);
+        assert_int_equal(p.total, 1000);
+        assert_int_equal(p.last, 1000);
+        assert_int_equal(p.finals, 1);
+        assert_true(p.calls > 10); // along the way, not only at the end
+        rg_sens_result_free(&r);
+        rg_sens_result_free(&plain);
+    }
+    rg_sens_free(s);
+    rg_model_free(m);
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(sensitivity_nonfinite_flight_is_not_a_height),
     cmocka_unit_test(sensitivity_paper_table_rows),
@@ -170,6 +293,8 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(sensitivity_rows_reject_missing_column),
     cmocka_unit_test(sensitivity_rows_reject_non_number),
     cmocka_unit_test(sensitivity_run_same_for_any_thread_count),
+    cmocka_unit_test(sensitivity_batch_flights_equal_the_scalar_flights_bit_for_bit),
+    cmocka_unit_test(sensitivity_progress_counts_the_samples_and_ends_with_one_final_call),
 };
 
 RG_TEST_MAIN(tests)

@@ -97,6 +97,20 @@ typedef void (*rg_draw_fn)(void *user, rg_rng *rng, double *x);
 /* Returns the objective at the point x. Called from several threads at once. */
 typedef double (*rg_objective_fn)(void *user, const double *x);
 
+/* Writes the objective at the n points x[i k .. i k + k) into y[i] (i < n <= RG_SALTELLI_GROUP).
+ * Called from several threads at once. Returns 0 or a negative code, which ends the design. */
+typedef int (*rg_objective_batch_fn)(void *user, long n, const double *x, double *y);
+
+/* Points of one call of an rg_objective_batch_fn: the whole samples (k + 2 points each) that fit. */
+#define RG_SALTELLI_GROUP 64
+
+/* Told how far a long computation is: done of total units (samples, for a design). Called from
+ * the computation's threads, never from two at once, at no fixed rate (after each group of
+ * samples: often; a drawing callback rate-limits itself), and once more from the calling thread
+ * with final = 1 and done = total once everything is done. It must not call back into the
+ * computation; it cannot stop it. */
+typedef void (*rg_progress_fn)(void *user, long done, long total, int final);
+
 /* Returns the seed of stream index of a study seeded with seed: seed ^ splitmix64(index). */
 RG_API uint64_t rg_stream_seed(uint64_t seed, uint64_t index);
 
@@ -108,6 +122,14 @@ RG_API uint64_t rg_stream_seed(uint64_t seed, uint64_t index);
  * of j computed anywhere concatenate to the whole. Returns 0, RG_EINVAL or RG_ETHREAD. */
 RG_API int rg_saltelli_evaluate(int k, long j0, long j1, uint64_t seed, int threads, rg_draw_fn draw,
                                 rg_objective_fn f, void *user, double *x, double *y);
+
+/* rg_saltelli_evaluate with the objective evaluated on groups of points (the flights of several
+ * samples side by side), and progress (may be NULL) told the samples done out of j1 - j0. The
+ * result is the same as rg_saltelli_evaluate's with an objective that gives the same values.
+ * Returns 0, RG_EINVAL, RG_ENOMEM, RG_ETHREAD or the objective's error. */
+RG_API int rg_saltelli_evaluate_batch(int k, long j0, long j1, uint64_t seed, int threads, rg_draw_fn draw,
+                                      rg_objective_batch_fn f, void *user, rg_progress_fn progress, void *puser,
+                                      double *x, double *y);
 
 /* Sobol indices of one input with their bootstrap percentile confidence intervals. */
 typedef struct rg_sobol_index {
@@ -170,6 +192,10 @@ RG_API double rg_sens_max_height(const rg_sens *s, const double v[RG_SENS_NPARAM
 /* Returns the objective at the k varied parameters x (the others nominal). */
 RG_API double rg_sens_objective(const rg_sens *s, const double *x);
 
+/* Writes rg_sens_max_height(s, v[i]) into y[i] for the n rows v (n >= 0), the flights flown side
+ * by side (rg_simulate_batch): the same values, several times faster. Returns 0 or RG_ENOMEM. */
+RG_API int rg_sens_max_heights(const rg_sens *s, long n, const double (*v)[RG_SENS_NPARAM], double *y);
+
 /* A finished study. x and y are laid out as by rg_saltelli_evaluate; statistics other than the
  * Sobol indices and the best flight are over the 2n independent draws (blocks A and B). */
 typedef struct rg_sens_result {
@@ -199,6 +225,11 @@ RG_API int rg_sens_run(const rg_sens *s, long n, uint64_t seed, int threads, rg_
  * result is identical to one process's whatever comm->size is. */
 RG_API int rg_sens_run_comm(const rg_sens *s, long n, uint64_t seed, int threads, const rg_comm *comm,
                             rg_sens_result *out);
+
+/* rg_sens_run_comm with progress (may be NULL) told the samples this process flew (its shard of
+ * n under comm) as they are flown; the statistics that follow are not counted. */
+RG_API int rg_sens_run_progress(const rg_sens *s, long n, uint64_t seed, int threads, const rg_comm *comm,
+                                rg_progress_fn progress, void *user, rg_sens_result *out);
 
 /* Frees what a result owns and zeroes it; NULL is allowed. */
 RG_API void rg_sens_result_free(rg_sens_result *r);
