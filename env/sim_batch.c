@@ -8,6 +8,7 @@
  * is done here only on the rows where it decides something, once per flight or per lane on the
  * pad: on the last row, while the pad holds the rocket, and after a step whose state is not
  * finite (to tell which of the two ended the flight). */
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -33,7 +34,7 @@ typedef struct group {
     double max[GROUP];       // m, largest X over the rows so far
     double max_prev[GROUP];  // the same before the last row
     double c0[GROUP];        // cos theta of the last row
-    uint8_t live[GROUP];     // 1 while the flight runs
+    double live[GROUP];      // 1 while the flight runs, else 0
     uint8_t crashed[GROUP];  // 1 when this step's crash left its state in hit
     int nlive;
 } group;
@@ -86,7 +87,7 @@ static void end_flight(group *g, int i, const double *st, long steps, int event,
     memcpy(r->final_state, st, sizeof r->final_state);
     r->event = event;
     r->event_time = t;
-    g->live[i] = 0;
+    g->live[i] = 0.0;
     g->nlive--;
     park(g, i);
 }
@@ -136,32 +137,52 @@ static void after_step(group *g, int i, long k, long n, double dt)
     take_row(g, i, st, k + 1, n, event, dt);
 }
 
-/* Live flights of block blk after step k -> k + 1: the common case (finite, no event, not the
- * last row, off the pad) in one branch-free pass over the lanes, the others by after_step. */
-static void after_step_block(group *g, int blk, long k, long n, double dt)
+/* a when keep, else b, by masking bits: a select the compiler keeps branch-free. */
+static inline double select_bits(int64_t keep, double a, double b)
 {
-    const rg_batch *b = &g->b;
-    const double *s = b->s + (size_t)blk * RG_NSTATE * RG_LANES, *trig = b->trig + (size_t)blk * RG_NTRIG * RG_LANES;
-    const double *lifted = b->lifted + (size_t)blk * RG_LANES, *crash = b->crash + (size_t)blk * RG_LANES;
-    double *max = g->max + blk * RG_LANES, *max_prev = g->max_prev + blk * RG_LANES, *c0 = g->c0 + blk * RG_LANES;
-    const uint8_t *live = g->live + blk * RG_LANES;
-    const int ground = b->ground, last = k + 1 == n;
-    int odd[RG_LANES];
+    uint64_t ab, bb, m = (uint64_t)0 - (uint64_t)(keep != 0);
+    memcpy(&ab, &a, sizeof ab);
+    memcpy(&bb, &b, sizeof bb);
+    ab = (ab & m) | (bb & ~m);
+    memcpy(&a, &ab, sizeof a);
+    return a;
+}
+
+/* The common case of block blk's live flights after a step (finite, no event, not the last row,
+ * off the pad), in one branch-free pass over the lanes: takes the row, and marks in odd the
+ * lanes after_step must see. */
+static inline __attribute__((always_inline)) void common_rows(const double *restrict s, const double *restrict trig,
+                                                              const double *restrict lifted,
+                                                              const double *restrict crash,
+                                                              const double *restrict live, double *restrict max,
+                                                              double *restrict max_prev, double *restrict c0,
+                                                              int64_t *restrict odd, int64_t ground, int64_t last)
+{
     for (int l = 0; l < RG_LANES; l++) {
-        int fin = 1;
+        int64_t fin = 1;
         for (int j = 0; j < RG_NSTATE; j++)
             fin &= (s[j * RG_LANES + l] - s[j * RG_LANES + l]) == 0.0;
-        double c1 = trig[RG_T_CTH * RG_LANES + l], x = s[RG_X * RG_LANES + l], m0 = max[l];
-        int planar = (s[RG_DPSI * RG_LANES + l] == 0.0) & (s[RG_DPHI * RG_LANES + l] == 0.0);
-        int gimbal = (planar == 0) & ((fabs(c1) < RG_GIMBAL_COS) | ((c1 > 0.0) != (c0[l] > 0.0)));
-        int o = (fin == 0) | gimbal | (crash[l] != 0.0) | (ground & (lifted[l] == 0.0)) | last | (live[l] == 0);
+        double c1 = trig[RG_T_CTH * RG_LANES + l], x = s[RG_X * RG_LANES + l], m0 = max[l], c = c0[l];
+        int64_t planar = (s[RG_DPSI * RG_LANES + l] == 0.0) & (s[RG_DPHI * RG_LANES + l] == 0.0);
+        int64_t gimbal = (planar ^ 1) & ((fabs(c1) < RG_GIMBAL_COS) | ((c1 > 0.0) ^ (c > 0.0)));
+        int64_t o = (fin ^ 1) | gimbal | (crash[l] != 0.0) | (ground & (lifted[l] == 0.0)) | last | (live[l] == 0.0);
         odd[l] = o;
-        max_prev[l] = o ? max_prev[l] : m0;
-        max[l] = o ? m0 : (x > m0 ? x : m0);
-        c0[l] = o ? c0[l] : c1;
+        max_prev[l] = select_bits(o, max_prev[l], m0);
+        max[l] = select_bits(o | (x <= m0) | (x != x), m0, x);
+        c0[l] = select_bits(o, c, c1);
     }
+}
+
+/* Live flights of block blk after step k -> k + 1: common_rows, then after_step for the rest. */
+static inline __attribute__((always_inline)) void after_step_block(group *g, int blk, long k, long n, double dt)
+{
+    const rg_batch *b = &g->b;
+    size_t o = (size_t)blk * RG_LANES;
+    int64_t odd[RG_LANES];
+    common_rows(b->s + o * RG_NSTATE, b->trig + o * RG_NTRIG, b->lifted + o, b->crash + o, g->live + o, g->max + o,
+                g->max_prev + o, g->c0 + o, odd, b->ground, k + 1 == n);
     for (int l = 0; l < RG_LANES; l++)
-        if (odd[l] && live[l])
+        if (odd[l] && g->live[o + (size_t)l] != 0.0)
             after_step(g, blk * RG_LANES + l, k, n, dt);
 }
 
@@ -175,12 +196,14 @@ static void step(group *g)
     for (int k = 0; k < blocks; k++) {
         run[k] = 0;
         for (int l = 0; l < RG_LANES; l++)
-            run[k] |= g->live[k * RG_LANES + l];
+            run[k] |= g->live[k * RG_LANES + l] != 0.0;
         if (run[k])
             memcpy(g->prev + (size_t)k * RG_NSTATE * RG_LANES, b->s + (size_t)k * RG_NSTATE * RG_LANES,
                    RG_NSTATE * RG_LANES * sizeof *b->s);
     }
-    memset(g->crashed, 0, sizeof g->crashed);
+    const int stops = b->ground && b->substeps > 1; // a crash can stop a step before its end
+    if (stops)
+        memset(g->crashed, 0, sizeof g->crashed);
     for (int j = 0; j < b->substeps; j++) {
         for (int k0 = 0; k0 < blocks;) { // runs of blocks with a live flight
             if (!run[k0]) {
@@ -193,16 +216,18 @@ static void step(group *g)
             rg_batch_substep(b, k0 * RG_LANES, k1 * RG_LANES < g->m ? k1 * RG_LANES : g->m);
             k0 = k1;
         }
-        if (b->ground && b->substeps > 1)
+        if (stops)
             for (int i = 0; i < g->m; i++)
-                if (g->live[i] && !g->crashed[i] && b->crash[i] != 0.0) {
+                if (g->live[i] != 0.0 && !g->crashed[i] && b->crash[i] != 0.0) {
                     g->crashed[i] = 1;
                     state_of(b->s, i, g->hit + (size_t)i * RG_NSTATE);
                 }
     }
 }
 
-static void fly_group(group *g, const rg_sim_opts *o)
+/* Flies the group to its end. Cloned per instruction set, so the passes over the lanes run as
+ * wide as the kernel (each lane's arithmetic is the same whichever clone runs). */
+__attribute__((target_clones("avx512f", "avx2", "default"))) static void fly_group(group *g, const rg_sim_opts *o)
 {
     rg_batch *b = &g->b;
     const long n = lround(o->duration / o->dt);
@@ -211,14 +236,14 @@ static void fly_group(group *g, const rg_sim_opts *o)
         double st[RG_NSTATE];
         rg_batch_load(b, i, &g->p[i]);
         memset(&g->out[i], 0, sizeof g->out[i]);
-        g->live[i] = 1;
+        g->live[i] = 1.0;
         g->max[i] = g->max_prev[i] = g->p[i].initial[RG_X];
         g->c0[i] = ROW(b->trig, RG_NTRIG, RG_T_CTH, i);
         state_of(b->s, i, st);
         take_row(g, i, st, 0, n, RG_EVENT_NONE, o->dt);
     }
     for (int i = g->m; i < b->stride; i++) { // the last block's spare lanes
-        g->live[i] = 0;
+        g->live[i] = 0.0;
         park(g, i);
     }
     for (long k = 0; g->nlive > 0; k++) {

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Flights per second per thread of `sensitivity` (builtin:sensitivity: 6 flights of 40 rk4 steps
+# per sample), for one build or two side by side (an older build as the reference):
+#  - callgrind instructions per flight (noise-free; callgrind runs the AVX2 clone): the difference
+#    between --samples 500 and 1500 (start-up cancels), of the whole process and of the study
+#    alone (the calls of rg_sens_run_comm, which holds the flights and the statistics);
+#  - CPU seconds per flight from user + sys time, the difference between --samples N1 and N2 on
+#    one thread, median of R interleaved rounds; its inverse is flights/s per thread. It counts
+#    the whole tool: the study and writing samples.csv (one row per flight).
+# Usage: bench/sensitivity.sh BUILD_DIR [OLD_BUILD_DIR]   (env R, N1, N2: 5, 10000, 40000)
+set -euo pipefail
+builds=("$@")
+[ ${#builds[@]} -ge 1 ] || { echo "usage: $0 BUILD_DIR [OLD_BUILD_DIR]" >&2; exit 2; }
+R=${R:-5} N1=${N1:-10000} N2=${N2:-40000}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+cpu() { # cpu BIN N: user + sys seconds of one run
+  /usr/bin/time -f '%U %S' "$1/bin/sensitivity" --samples "$2" --threads 1 --out "$tmp/out" 2>&1 >/dev/null |
+    tail -1 | awk '{print $1 + $2}'
+}
+instr() { # instr BIN N [FUNCTION]
+  local toggle=()
+  [ -n "${3:-}" ] && toggle=(--toggle-collect="$3")
+  valgrind --tool=callgrind --callgrind-out-file=/dev/null "${toggle[@]}" "$1/bin/sensitivity" --samples "$2" \
+    --threads 1 --out "$tmp/out" 2>&1 | sed -n 's/.*Collected : //p'
+}
+for b in "${builds[@]}"; do
+  for f in "" rg_sens_run_comm; do
+    i1=$(instr "$b" 500 "$f"); i2=$(instr "$b" 1500 "$f")
+    echo "$b: $(( (i2 - i1) / 6000 )) instructions per flight (${f:-whole process})"
+  done
+done
+declare -A per
+for r in $(seq "$R"); do
+  for b in "${builds[@]}"; do
+    c1=$(cpu "$b" "$N1"); c2=$(cpu "$b" "$N2")
+    per[$b]+="$(awk -v a="$c1" -v b="$c2" -v n=$(( 6 * (N2 - N1) )) 'BEGIN {printf "%.4g", (b - a) / n * 1e6}') "
+  done
+done
+for b in "${builds[@]}"; do
+  m=$(printf '%s\n' ${per[$b]} | median)
+  echo "$b: $m us CPU per flight, $(awk -v m="$m" 'BEGIN {printf "%.0f", 1e6 / m}') flights/s per thread (rounds: ${per[$b]})"
+done
