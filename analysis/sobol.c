@@ -10,6 +10,9 @@
 
 #define BOOT_TAG 0xB007B007B007B007ULL
 
+/* Rows a resample asks for ahead of the one it sums (about the misses a core keeps in flight). */
+#define PREFETCH 16
+
 /* Estimates S1 and ST of every input from the samples idx (NULL: 0..n-1). */
 static void estimate(int k, long n, const double *y, const long *idx, double *s1, double *st)
 {
@@ -20,6 +23,9 @@ static void estimate(int k, long n, const double *y, const long *idx, double *s1
     for (int i = 0; i < k; i++)
         s1[i] = st[i] = 0;
     for (long r = 0; r < n; r++) {
+        // A resample reads rows at random: ask for them early, so the misses overlap.
+        if (idx && r + PREFETCH < n)
+            __builtin_prefetch(y + (size_t)idx[r + PREFETCH] * w);
         const double *row = y + (idx ? (size_t)idx[r] : (size_t)r) * w;
         double fa = row[0], fb = row[1];
         double da = fa - shift, db = fb - shift;

@@ -21,11 +21,17 @@
 
 static const char *const TOOL = "sensitivity";
 
+/* Progress: shown once a study has run this long (s); redrawn this often on a terminal, printed
+ * this often otherwise. */
+#define PROGRESS_AFTER 2.0
+#define PROGRESS_TTY 0.2
+#define PROGRESS_PLAIN 5.0
+
 static void usage(FILE *f)
 {
     fprintf(f,
             "Usage: sensitivity [--config FILE] [--samples N] [--seed S] [--threads T] [--out DIR]\n"
-            "                   [--rows FILE]\n"
+            "                   [--rows FILE] [--mpi] [--quiet]\n"
             "Global sensitivity of the max height (the largest altitude over a flight of sim.duration s,\n"
             "main engine and lateral thrusters firing) to the config's \"sensitivity\" parameters m (kg),\n"
             "h (m; lateral thrusters at x = h/2), F_mld (N) and F_lat (N).\n\n"
@@ -41,12 +47,15 @@ static void usage(FILE *f)
             "  --mpi           shard the samples over the ranks of mpirun -n P (a build with -DRG_MPI=ON):\n"
             "                  sample j's stream is (seed, j), and rank 0 writes files byte-identical to a\n"
             "                  one-process run's; with --rows, rank 0 flies the rows alone\n"
+            "  --quiet         no progress on stderr\n"
             "  --help, --version\n\n"
+            "A study still flying after %.0f s shows its progress (samples, samples/s, ETA; under --mpi\n"
+            "rank 0's share) on stderr: a bar on a terminal, a plain line every %.0f s otherwise.\n"
             "Writes DIR/samples.csv (sample,matrix,<parameters>,max_height: one row per flight),\n"
             "DIR/summary.json (best flight; per parameter mean, std, Spearman, S1, ST and 95%% intervals),\n"
             "DIR/histograms.csv (variable,bin,lo,hi,count), each atomically; nothing on bad input.\n"
             "Exit status: 0 success, 1 internal failure (I/O, threads), 2 bad input or usage.\n",
-            RG_MAX_SAMPLES, RG_ANALYSIS_MAX_THREADS);
+            RG_MAX_SAMPLES, RG_ANALYSIS_MAX_THREADS, PROGRESS_AFTER, PROGRESS_PLAIN);
 }
 
 static double now(void)
@@ -54,6 +63,31 @@ static double now(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+typedef struct bar {
+    int quiet, tty, shown; // shown: a line was drawn
+    double start, last;
+} bar;
+
+/* The study's rg_progress_fn: a bar on a terminal, plain lines otherwise (see usage). */
+static void show(void *user, long done, long total, int final)
+{
+    bar *b = user;
+    double t = now(), el = t - b->start;
+    if (b->quiet || el < PROGRESS_AFTER || (final ? !b->shown : t - b->last < (b->tty ? PROGRESS_TTY : PROGRESS_PLAIN)))
+        return;
+    b->last = t;
+    b->shown = 1;
+    double rate = el > 0 ? (double)done / el : 0, eta = rate > 0 ? (double)(total - done) / rate : 0;
+    int width = 24, fill = (int)(width * (double)done / (double)(total > 0 ? total : 1));
+    char meter[32];
+    for (int i = 0; i < width; i++)
+        meter[i] = i < fill ? '#' : '.';
+    meter[width] = '\0';
+    fprintf(stderr, "%s[%s] %ld/%ld samples  %.0f samples/s  ETA %d:%02d%s", b->tty ? "\r" : "", meter, done, total,
+            rate, (int)(eta / 60), (int)eta % 60, b->tty ? (final ? "\n" : "") : "\n");
+    fflush(stderr);
 }
 
 static int join(char *buf, size_t len, const char *dir, const char *name)
@@ -106,7 +140,7 @@ done:
 /* The process group of --mpi (one process without it); rank 0 writes and prints. */
 static cli_mpi mpi;
 
-static int run_study(const rg_sens *s, long n, uint64_t seed, int threads, const char *dir)
+static int run_study(const rg_sens *s, long n, uint64_t seed, int threads, const char *dir, int quiet)
 {
     char err[RG_ERRLEN];
     rg_sens_result r;
@@ -118,7 +152,8 @@ static int run_study(const rg_sens *s, long n, uint64_t seed, int threads, const
         return RG_EXIT_USAGE;
     }
     double t0 = now();
-    int rc = rg_sens_run_comm(s, n, seed, threads, mpi.comm.size > 1 ? &mpi.comm : NULL, &r);
+    bar b = {quiet || !root, isatty(2), 0, t0, t0};
+    int rc = rg_sens_run_progress(s, n, seed, threads, mpi.comm.size > 1 ? &mpi.comm : NULL, show, &b, &r);
     double t1 = now();
     if (rc) {
         cli_error(TOOL, "study failed: %s", rg_strerror(rc));
@@ -162,12 +197,12 @@ int main(int argc, char **argv)
         {"seed", required_argument, 0, 's'},   {"threads", required_argument, 0, 't'},
         {"out", required_argument, 0, 'o'},    {"rows", required_argument, 0, 'r'},
         {"help", no_argument, 0, 'h'},         {"version", no_argument, 0, 'V'},
-        {"mpi", no_argument, 0, 'M'},
+        {"mpi", no_argument, 0, 'M'},         {"quiet", no_argument, 0, 'q'},
         {0, 0, 0, 0}};
     const char *config = NULL, *dir = "sensitivity-out", *rows = NULL;
     long samples = 1000, threads = sysconf(_SC_NPROCESSORS_ONLN);
     uint64_t seed = 1;
-    int c, have_samples = 0, use_mpi = 0;
+    int c, have_samples = 0, use_mpi = 0, quiet = 0;
     char err[RG_ERRLEN];
     if (threads < 1)
         threads = 1;
@@ -193,6 +228,7 @@ int main(int argc, char **argv)
         case 'o': dir = optarg; break;
         case 'r': rows = optarg; break;
         case 'M': use_mpi = 1; break;
+        case 'q': quiet = 1; break;
         case 'h': usage(stdout); return RG_EXIT_OK;
         case 'V': printf("sensitivity (rocketgym) %s\n", rg_version()); return RG_EXIT_OK;
         default: return cli_bad_option(TOOL, argv);
@@ -226,7 +262,7 @@ int main(int argc, char **argv)
     else if (rows)
         status = mpi.comm.rank == 0 ? run_rows(s, rows, dir, (int)threads) : RG_EXIT_OK;
     else
-        status = run_study(s, samples, seed, (int)threads, dir);
+        status = run_study(s, samples, seed, (int)threads, dir, quiet);
     rg_sens_free(s);
     rg_model_free(m);
     return cli_mpi_exit(&mpi, status);
