@@ -3,7 +3,7 @@
 # per sample), for one build or two side by side (an older build as the reference):
 #  - callgrind instructions per flight (noise-free; callgrind runs the AVX2 clone): the difference
 #    between --samples 500 and 1500 (start-up cancels), of the whole process and of the study
-#    alone (the calls of rg_sens_run_comm, which holds the flights and the statistics);
+#    alone (the calls of rg_sens_run_comm or rg_sens_run_progress: the flights and the statistics);
 #  - CPU seconds per flight from user + sys time, the difference between --samples N1 and N2 on
 #    one thread, median of R interleaved rounds; its inverse is flights/s per thread. It counts
 #    the whole tool: the study and writing samples.csv (one row per flight).
@@ -26,7 +26,7 @@ instr() { # instr BIN N [FUNCTION]
     --threads 1 --out "$tmp/out" 2>&1 | sed -n 's/.*Collected : //p'
 }
 for b in "${builds[@]}"; do
-  for f in "" rg_sens_run_comm; do
+  for f in "" "rg_sens_run_*"; do
     i1=$(instr "$b" 500 "$f"); i2=$(instr "$b" 1500 "$f")
     echo "$b: $(( (i2 - i1) / 6000 )) instructions per flight (${f:-whole process})"
   done
