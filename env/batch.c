@@ -256,12 +256,9 @@ static void rows_of_lane(rg_batch *b, int i)
     b->max_alt[i] = L->max_alt;
 }
 
-/* Starts a new episode in lane i from its PRNG. */
-static void start_episode(rg_batch *b, int i, float *obs)
+/* Writes the rows of a rocket p at its start into lane i: coefficients, state, pad, no crash. */
+static void start_rows(rg_batch *b, int i, const rg_params *p)
 {
-    rg_lane *L = &b->lanes[i];
-    rg_params *p = &L->p;
-    rg_model_sample(b->m, &L->rng, p);
     rg_coef c;
     rg_coef_init(&c, p);
     CO_(CO_INV_M, i) = c.inv_m;
@@ -273,6 +270,15 @@ static void start_episode(rg_batch *b, int i, float *obs)
     store_state(b, i, p->initial);
     b->lifted[i] = (!b->ground || p->initial[RG_X] > 0) ? 1.0 : 0.0;
     b->crash[i] = 0.0;
+}
+
+/* Starts a new episode in lane i from its PRNG. */
+static void start_episode(rg_batch *b, int i, float *obs)
+{
+    rg_lane *L = &b->lanes[i];
+    rg_params *p = &L->p;
+    rg_model_sample(b->m, &L->rng, p);
+    start_rows(b, i, p);
     for (int e = 0; e < p->n_engines; e++) {
         double F[3], M[3];
         rg_wrench(p, 1u << e, F, M);
@@ -528,58 +534,41 @@ static inline __attribute__((always_inline)) void substep_blocks(rg_batch *b, in
     }
 }
 
-static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int blo, int bhi, const int lanes)
+static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int blo, int bhi, int substeps,
+                                                                int score, const int lanes)
 {
-    for (int k = 0; k < b->substeps; k++)
+    for (int k = 0; k < substeps; k++)
         substep_blocks(b, blo, bhi, lanes);
-    for (int k = blo; k < bhi; k++)
+    for (int k = blo; score && k < bhi; k++)
         aux_block(b, k, lanes);
 }
 
-/* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by one step. Every lane computes
- * the same IEEE operations whichever variant runs, so results never depend on the width, the
- * instruction set or the thread split. A batch of one skips the padding lanes. */
-__attribute__((target_clones("avx512f", "avx2", "default"))) static void physics(rg_batch *b, int lo, int hi)
+/* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by substeps integrator steps and,
+ * when score, scores the step. Every lane computes the same IEEE operations whichever variant
+ * runs, so results never depend on the width, the instruction set or the thread split. A batch
+ * of one skips the padding lanes. */
+__attribute__((target_clones("avx512f", "avx2", "default"))) static void physics(rg_batch *b, int lo, int hi,
+                                                                                 int substeps, int score)
 {
     int blo = lo / RG_LANES, bhi = (hi + RG_LANES - 1) / RG_LANES;
     if (b->n == 1)
-        physics_lanes(b, blo, bhi, 1);
+        physics_lanes(b, blo, bhi, substeps, score, 1);
     else
-        physics_lanes(b, blo, bhi, RG_LANES);
+        physics_lanes(b, blo, bhi, substeps, score, RG_LANES);
 }
 
-/* One integrator step of h seconds, as in physics, without the scoring (rg_batch_substep). */
-__attribute__((target_clones("avx512f", "avx2", "default"))) static void substep(rg_batch *b, int lo, int hi)
-{
-    int blo = lo / RG_LANES, bhi = (hi + RG_LANES - 1) / RG_LANES;
-    if (b->n == 1)
-        substep_blocks(b, blo, bhi, 1);
-    else
-        substep_blocks(b, blo, bhi, RG_LANES);
-}
-
-void rg_batch_substep(rg_batch *b, int lo, int hi) { substep(b, lo, hi); }
+void rg_batch_substep(rg_batch *b, int lo, int hi) { physics(b, lo, hi, 1, 0); }
 
 void rg_batch_load(rg_batch *b, int i, const rg_params *p)
 {
-    rg_coef c;
     double F[3], M[3];
-    rg_coef_init(&c, p);
-    CO_(CO_INV_M, i) = c.inv_m;
-    CO_(CO_G, i) = c.g;
-    CO_(CO_IT, i) = c.it;
-    CO_(CO_IA, i) = c.ia;
-    CO_(CO_INV_IT, i) = c.inv_it;
-    CO_(CO_INV_IA, i) = c.inv_ia;
+    start_rows(b, i, p);
     rg_wrench(p, p->always_on, F, M);
     for (int k = 0; k < 3; k++) {
         FM_(k, i) = F[k];
         FM_(3 + k, i) = M[k];
     }
-    store_state(b, i, p->initial);
     store_trig(b, i);
-    b->lifted[i] = (!b->ground || p->initial[RG_X] > 0) ? 1.0 : 0.0;
-    b->crash[i] = 0.0;
     b->large[i / RG_LANES] = 0;
 }
 
@@ -629,7 +618,7 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
             int idle = L->ended && (autoreset || hold);
             masks[i - c0] = prepare_lane(b, i, idle ? 0 : actions[i]);
         }
-        physics(b, c0, c1);
+        physics(b, c0, c1, b->substeps, 1);
         for (int i = c0; i < c1; i++) {
             rg_lane *L = &b->lanes[i];
             float *o = obs + (size_t)i * (size_t)b->obs_size;
