@@ -1,13 +1,13 @@
 /* rg_simulate_batch: rg_simulate for many rockets at once, flown side by side in the blocks of
  * the batch kernel (batch.c) and ended one by one as rg_simulate ends each, with its numbers.
  *
- * rg_simulate checks each row's derivative before it steps; the kernel computes that derivative
- * too, as the first stage of the next step, but does not report it. When it is not finite, the
- * next step's state is not finite either (the stage enters every later stage and the sum with a
- * positive weight: inf stays inf or turns NaN), unless the pad rewrites the state: so the check
- * is done here only on the rows where it decides something, once per flight or per lane on the
- * pad: on the last row, while the pad holds the rocket, and after a step whose state is not
- * finite (to tell which of the two ended the flight). */
+ * A flight in which anything stops being finite is flown again by rg_simulate itself, whose
+ * result it takes; the batch only has to notice every such flight. rg_simulate checks each row's
+ * derivative before it steps; the kernel computes that derivative too, as the first stage of the
+ * next step, but does not report it. When it is not finite, the next step's state is not finite
+ * either (the stage enters every later stage and the sum with a positive weight: inf stays inf or
+ * turns NaN), unless the pad rewrites the state. So the derivative is checked here only on the
+ * rows where no step follows or the pad may hide it: the last row, and the rows on the pad. */
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,12 +27,11 @@
 typedef struct group {
     rg_batch b;
     const rg_params *p;      // the group's rockets
+    const rg_sim_opts *o;    // and how they fly
     rg_sim_result *out;      // and their results
     int m;                   // flights in the group
-    double *prev;            // the state rows before the step (as b.s)
     double *hit;             // the state a crash substep left, per flight (RG_NSTATE each)
     double max[GROUP];       // m, largest X over the rows so far
-    double max_prev[GROUP];  // the same before the last row
     double c0[GROUP];        // cos theta of the last row
     double live[GROUP];      // 1 while the flight runs, else 0
     uint8_t crashed[GROUP];  // 1 when this step's crash left its state in hit
@@ -64,6 +63,24 @@ static int derivative_finite(const rg_params *p, const double *s)
     return all_finite(ds);
 }
 
+/* derivative_finite for flight i in its own state st (that of its rows): from its rows, which
+ * hold the same coefficients and wrench and, the kernel keeps them so, rg_trig of st. */
+static int rows_derivative_finite(const group *g, int i, const double *st)
+{
+    const rg_batch *b = &g->b;
+    rg_coef c = {ROW(b->co, CO_N, CO_INV_M, i),  ROW(b->co, CO_N, CO_G, i),        ROW(b->co, CO_N, CO_IT, i),
+                 ROW(b->co, CO_N, CO_IA, i),     ROW(b->co, CO_N, CO_INV_IT, i), ROW(b->co, CO_N, CO_INV_IA, i)};
+    double F[3], M[3], t[RG_NTRIG], ds[RG_NSTATE];
+    for (int k = 0; k < 3; k++) {
+        F[k] = ROW(b->fm, 6, k, i);
+        M[k] = ROW(b->fm, 6, 3 + k, i);
+    }
+    for (int k = 0; k < RG_NTRIG; k++)
+        t[k] = ROW(b->trig, RG_NTRIG, k, i);
+    rg_rhs_trig(&c, F, M, st, t, ds);
+    return all_finite(ds);
+}
+
 /* Lane i flies a rocket at rest at the origin with no engine (finite, small angles) once its
  * flight ended, so it never slows its block down. */
 static void park(group *g, int i)
@@ -92,16 +109,25 @@ static void end_flight(group *g, int i, const double *st, long steps, int event,
     park(g, i);
 }
 
-/* Row k of live flight i, in state st, after a step that set event (0 if none), as rg_simulate
- * reads it: the check of its derivative (where it can decide), the max, the end. */
-static void take_row(group *g, int i, const double *st, long k, long n, int event, double dt)
+/* Flight i, in which something stopped being finite, flown again by rg_simulate. */
+static void fly_alone(group *g, int i)
+{
+    rg_simulate(&g->p[i], g->o, NULL, NULL, NULL, &g->out[i]); // the options were checked
+    g->live[i] = 0.0;
+    g->nlive--;
+    park(g, i);
+}
+
+/* Row k of live flight i, in state st (own: that of its rows), after a step that set event (0 if
+ * none), as rg_simulate reads it: the check of its derivative (where it can decide), the max, the
+ * end. */
+static void take_row(group *g, int i, const double *st, int own, long k, long n, int event, double dt)
 {
     const int last = event || k == n, held = g->b.ground && g->b.lifted[i] == 0.0;
-    if ((last || held) && !derivative_finite(&g->p[i], st)) {
-        end_flight(g, i, st, k, RG_EVENT_NONFINITE, (double)k * dt);
+    if ((last || held) && !(own ? rows_derivative_finite(g, i, st) : derivative_finite(&g->p[i], st))) {
+        fly_alone(g, i);
         return;
     }
-    g->max_prev[i] = g->max[i];
     if (st[RG_X] > g->max[i])
         g->max[i] = st[RG_X];
     if (last)
@@ -116,17 +142,8 @@ static void after_step(group *g, int i, long k, long n, double dt)
         memcpy(st, g->hit + (size_t)i * RG_NSTATE, sizeof st);
     else
         state_of(g->b.s, i, st);
-    if (!all_finite(st)) {
-        // The state or the derivative of the row before it stopped being finite: rg_simulate
-        // ends at that row (without its max) in the second case, after the step in the first.
-        double before[RG_NSTATE];
-        state_of(g->prev, i, before);
-        if (derivative_finite(&g->p[i], before)) {
-            end_flight(g, i, before, k, RG_EVENT_NONFINITE, (double)(k + 1) * dt);
-        } else {
-            g->max[i] = g->max_prev[i];
-            end_flight(g, i, before, k, RG_EVENT_NONFINITE, (double)k * dt);
-        }
+    if (!all_finite(st)) { // the state, or the derivative of the row before it
+        fly_alone(g, i);
         return;
     }
     double c1 = ROW(g->b.trig, RG_NTRIG, RG_T_CTH, i);
@@ -134,7 +151,7 @@ static void after_step(group *g, int i, long k, long n, double dt)
                 : rg_gimbal_lock(st, g->c0[i], c1) ? RG_EVENT_GIMBAL
                                                    : RG_EVENT_NONE;
     g->c0[i] = c1;
-    take_row(g, i, st, k + 1, n, event, dt);
+    take_row(g, i, st, !g->crashed[i], k + 1, n, event, dt);
 }
 
 /* a when keep, else b, by masking bits: a select the compiler keeps branch-free. */
@@ -155,19 +172,21 @@ static inline __attribute__((always_inline)) void common_rows(const double *rest
                                                               const double *restrict lifted,
                                                               const double *restrict crash,
                                                               const double *restrict live, double *restrict max,
-                                                              double *restrict max_prev, double *restrict c0,
+                                                              double *restrict c0,
                                                               int64_t *restrict odd, int64_t ground, int64_t last)
 {
     for (int l = 0; l < RG_LANES; l++) {
-        int64_t fin = 1;
+        // A sum that is finite has finite terms (an inf or a NaN term makes it inf or NaN); one that
+        // overflows only sends the lane to after_step, which checks term by term.
+        double sum = 0.0;
         for (int j = 0; j < RG_NSTATE; j++)
-            fin &= (s[j * RG_LANES + l] - s[j * RG_LANES + l]) == 0.0;
+            sum += s[j * RG_LANES + l];
+        int64_t fin = (sum - sum) == 0.0;
         double c1 = trig[RG_T_CTH * RG_LANES + l], x = s[RG_X * RG_LANES + l], m0 = max[l], c = c0[l];
         int64_t planar = (s[RG_DPSI * RG_LANES + l] == 0.0) & (s[RG_DPHI * RG_LANES + l] == 0.0);
         int64_t gimbal = (planar ^ 1) & ((fabs(c1) < RG_GIMBAL_COS) | ((c1 > 0.0) ^ (c > 0.0)));
         int64_t o = (fin ^ 1) | gimbal | (crash[l] != 0.0) | (ground & (lifted[l] == 0.0)) | last | (live[l] == 0.0);
         odd[l] = o;
-        max_prev[l] = select_bits(o, max_prev[l], m0);
         max[l] = select_bits(o | (x <= m0) | (x != x), m0, x);
         c0[l] = select_bits(o, c, c1);
     }
@@ -180,7 +199,7 @@ static inline __attribute__((always_inline)) void after_step_block(group *g, int
     size_t o = (size_t)blk * RG_LANES;
     int64_t odd[RG_LANES];
     common_rows(b->s + o * RG_NSTATE, b->trig + o * RG_NTRIG, b->lifted + o, b->crash + o, g->live + o, g->max + o,
-                g->max_prev + o, g->c0 + o, odd, b->ground, k + 1 == n);
+                g->c0 + o, odd, b->ground, k + 1 == n);
     for (int l = 0; l < RG_LANES; l++)
         if (odd[l] && g->live[o + (size_t)l] != 0.0)
             after_step(g, blk * RG_LANES + l, k, n, dt);
@@ -197,9 +216,6 @@ static void step(group *g)
         run[k] = 0;
         for (int l = 0; l < RG_LANES; l++)
             run[k] |= g->live[k * RG_LANES + l] != 0.0;
-        if (run[k])
-            memcpy(g->prev + (size_t)k * RG_NSTATE * RG_LANES, b->s + (size_t)k * RG_NSTATE * RG_LANES,
-                   RG_NSTATE * RG_LANES * sizeof *b->s);
     }
     const int stops = b->ground && b->substeps > 1; // a crash can stop a step before its end
     if (stops)
@@ -231,19 +247,20 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) static void fly_gro
 {
     rg_batch *b = &g->b;
     const long n = lround(o->duration / o->dt);
+    g->o = o;
     g->nlive = g->m;
     for (int i = 0; i < g->m; i++) {
         double st[RG_NSTATE];
         rg_batch_load(b, i, &g->p[i]);
         memset(&g->out[i], 0, sizeof g->out[i]);
         g->live[i] = 1.0;
-        g->max[i] = g->max_prev[i] = g->p[i].initial[RG_X];
+        g->max[i] = g->p[i].initial[RG_X];
         g->c0[i] = ROW(b->trig, RG_NTRIG, RG_T_CTH, i);
         state_of(b->s, i, st);
-        take_row(g, i, st, 0, n, RG_EVENT_NONE, o->dt);
+        take_row(g, i, st, 1, 0, n, RG_EVENT_NONE, o->dt);
     }
     for (int i = g->m; i < b->stride; i++) { // the last block's spare lanes
-        g->live[i] = 0.0;
+        g->live[i] = g->max[i] = g->c0[i] = 0.0;
         park(g, i);
     }
     for (long k = 0; g->nlive > 0; k++) {
@@ -259,14 +276,14 @@ int rg_simulate_batch(const rg_params *p, long n, const rg_sim_opts *o, rg_sim_r
         return RG_EINVAL;
     if (n == 0)
         return RG_OK;
-    group *g = calloc(1, sizeof *g);
+    group *g = malloc(sizeof *g); // fly_group sets the per-flight rows
     if (!g)
         return RG_ENOMEM;
+    memset(g->crashed, 0, sizeof g->crashed);
     int width = n < GROUP ? (int)n : GROUP;
     int rc = rg_batch_init_flights(&g->b, width, o->dt, o->substeps, o->integrator, o->ground);
-    g->prev = rc ? NULL : malloc((size_t)g->b.stride * RG_NSTATE * sizeof *g->prev);
     g->hit = rc ? NULL : malloc((size_t)g->b.stride * RG_NSTATE * sizeof *g->hit);
-    if (!rc && (!g->prev || !g->hit))
+    if (!rc && !g->hit)
         rc = RG_ENOMEM;
     for (long i0 = 0; !rc && i0 < n; i0 += GROUP) {
         g->p = p + i0;
@@ -276,7 +293,6 @@ int rg_simulate_batch(const rg_params *p, long n, const rg_sim_opts *o, rg_sim_r
     }
     if (g->b.s)
         rg_batch_free(&g->b);
-    free(g->prev);
     free(g->hit);
     free(g);
     return rc;

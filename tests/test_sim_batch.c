@@ -37,7 +37,7 @@ static void draw_rocket(rg_rng *r, const rg_params *nominal, rg_params *p)
     p->always_on = 1u | ((uint32_t)rg_rng_below(r, 1u << p->n_engines) & ~1u);
     for (int j = 0; j < RG_NSTATE; j++)
         p->initial[j] = 0;
-    switch (rg_rng_below(r, 7)) {
+    switch (rg_rng_below(r, 8)) {
     case 0: // overflows at once or after a while
         p->mass = rg_rng_below(r, 2) ? 1e-300 : log_uniform(r, 1e-30, 1e-10);
         p->force[0][0] = rg_rng_below(r, 2) ? 1e300 : 1e30;
@@ -69,6 +69,16 @@ static void draw_rocket(rg_rng *r, const rg_params *nominal, rg_params *p)
         p->force[0][0] = -1e10;
         p->force[1][1] = 1e10;
         p->always_on |= 2u;
+        break;
+    case 6: // on the pad, rolling, a sideways acceleration (2e308 |cos roll|, 2e308 |sin roll|) that
+            // overflows only in the first rows (roll below 0.45 rad of the 0.8 it reaches in the 8 s
+            // flights): only their derivatives show it, as the pad zeroes the speed it overflows
+        p->mass = 1e-298;
+        for (int a = 0; a < 3; a++)
+            p->force[0][a] = p->force[1][a] = p->position[1][a] = 0;
+        p->force[1][2] = 2e10;
+        p->always_on = 3u;
+        p->initial[RG_DPHI] = 0.1;
         break;
     default:
         break;
