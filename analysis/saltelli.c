@@ -1,10 +1,9 @@
 /* The Saltelli design: per sample j two independent points a, b and the k hybrids AB_i. */
-#include <pthread.h>
-#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "parallel.h"
+#include "progress.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
 
@@ -28,8 +27,7 @@ typedef struct design {
     double *x, *y;
     rg_progress_fn progress;
     void *puser;
-    atomic_long done;               // samples evaluated
-    pthread_mutex_t lock;           // held while progress runs
+    rg_progress told;               // samples evaluated
 } design;
 
 /* Writes the k + 2 points of sample j (a, b, then the AB_i) into pts (k + 2) x k. */
@@ -44,16 +42,6 @@ static void sample_points(const design *d, long j, double *pts)
         double *pt = pts + (size_t)(2 + i) * (size_t)k;
         memcpy(pt, pts, (size_t)k * sizeof *pt);
         pt[i] = pts[k + i];
-    }
-}
-
-/* Counts samples as done and tells progress, unless another thread is telling it now. */
-static void report(design *d, long samples)
-{
-    long done = atomic_fetch_add(&d->done, samples) + samples;
-    if (d->progress && pthread_mutex_trylock(&d->lock) == 0) {
-        d->progress(d->puser, done, d->total, 0);
-        pthread_mutex_unlock(&d->lock);
     }
 }
 
@@ -79,7 +67,7 @@ static int eval_range(void *user, long i0, long i1)
             for (size_t q = 0; q < npts; q++)
                 y[q] = d->f(d->user, pts + q * k);
         if (!rc)
-            report(d, g1 - g0);
+            rg_progress_add(&d->told, g1 - g0);
     }
     free(own);
     return rc;
@@ -91,13 +79,10 @@ static int evaluate(design *d, long j1, int threads)
         threads < 1 || threads > RG_ANALYSIS_MAX_THREADS)
         return RG_EINVAL;
     d->total = j1 - d->j0;
-    atomic_init(&d->done, 0);
-    if (pthread_mutex_init(&d->lock, NULL))
+    if (rg_progress_start(&d->told, d->progress, d->puser, "samples", d->total))
         return RG_ETHREAD;
     int rc = rg_parallel_for(d->total, threads, eval_range, d);
-    pthread_mutex_destroy(&d->lock);
-    if (!rc && d->progress)
-        d->progress(d->puser, d->total, d->total, 1);
+    rg_progress_end(&d->told, rc == RG_OK);
     return rc;
 }
 

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "ranks.h"
+#include "sobol.h"
 #include "sens_internal.h"
 #include "rocketgym/error.h"
 
@@ -101,7 +102,8 @@ int rg_sens_run_progress(const rg_sens *s, long n, uint64_t seed, int threads, c
     if ((rc = evaluate_design(s, n, seed, threads, comm, progress, puser, out)))
         goto fail;
     if (n >= 2 &&
-        (rc = rg_sobol_indices(k, n, out->y, s->bootstrap, 0.95, seed, threads, out->index)))
+        (rc = rg_sobol_indices_progress(k, n, out->y, s->bootstrap, 0.95, seed, threads, progress, puser,
+                                        out->index)))
         goto fail;
     if (n < 2)
         for (int i = 0; i < k; i++)

@@ -5,6 +5,8 @@
 #include <string.h>
 
 #include "parallel.h"
+#include "progress.h"
+#include "sobol.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
 
@@ -55,6 +57,7 @@ typedef struct boot {
     const double *y;
     uint64_t seed;
     double *s1, *st; // nboot x k replicates
+    rg_progress *told;
 } boot;
 
 static int boot_range(void *user, long r0, long r1)
@@ -71,6 +74,7 @@ static int boot_range(void *user, long r0, long r1)
             idx[j] = v < b->n ? v : b->n - 1;
         }
         estimate(b->k, b->n, b->y, idx, b->s1 + (size_t)r * (size_t)b->k, b->st + (size_t)r * (size_t)b->k);
+        rg_progress_add(b->told, 1);
     }
     free(idx);
     return RG_OK;
@@ -100,6 +104,12 @@ static double quantile(const double *v, int n, double q)
 int rg_sobol_indices(int k, long n, const double *y, int nboot, double level, uint64_t seed, int threads,
                      rg_sobol_index *out)
 {
+    return rg_sobol_indices_progress(k, n, y, nboot, level, seed, threads, NULL, NULL, out);
+}
+
+int rg_sobol_indices_progress(int k, long n, const double *y, int nboot, double level, uint64_t seed, int threads,
+                              rg_progress_fn progress, void *user, rg_sobol_index *out)
+{
     if (k < 1 || k > 64 || n < 2 || !y || !out || nboot < 0 || !(level > 0 && level < 1) || threads < 1 ||
         threads > RG_ANALYSIS_MAX_THREADS)
         return RG_EINVAL;
@@ -111,11 +121,15 @@ int rg_sobol_indices(int k, long n, const double *y, int nboot, double level, ui
     }
     if (nboot == 0)
         return RG_OK;
-    boot b = {k, n, y, seed, NULL, NULL};
+    rg_progress told;
+    if (rg_progress_start(&told, progress, user, "bootstrap replicates", nboot))
+        return RG_ETHREAD;
+    boot b = {k, n, y, seed, NULL, NULL, &told};
     b.s1 = malloc((size_t)nboot * (size_t)k * sizeof *b.s1);
     b.st = malloc((size_t)nboot * (size_t)k * sizeof *b.st);
     double *col = malloc((size_t)nboot * sizeof *col);
     int rc = !b.s1 || !b.st || !col ? RG_ENOMEM : rg_parallel_for(nboot, threads, boot_range, &b);
+    rg_progress_end(&told, rc == RG_OK);
     double lo = 0.5 * (1.0 - level), hi = 1.0 - lo;
     for (int i = 0; rc == RG_OK && i < k; i++) {
         for (int pass = 0; pass < 2; pass++) {

@@ -1,6 +1,7 @@
 # The analysis library (librocketgym_analysis): linearization, Sobol sensitivity (LAPACKE).
 list(APPEND RG_ANALYSIS_SOURCES
   analysis/parallel.c
+  analysis/progress.c
   analysis/bufout.c
   analysis/linrhs.c
   analysis/jacobian.c

@@ -49,8 +49,9 @@ static void usage(FILE *f)
             "                  one-process run's; with --rows, rank 0 flies the rows alone\n"
             "  --quiet         no progress on stderr\n"
             "  --help, --version\n\n"
-            "A study still flying after %.0f s shows its progress (samples, samples/s, ETA; under --mpi\n"
-            "rank 0's share) on stderr: a bar on a terminal, a plain line every %.0f s otherwise.\n"
+            "A study still running after %.0f s shows its progress on stderr (samples flown, then bootstrap\n"
+            "replicates, with rate and ETA; under --mpi rank 0's share): a bar on a terminal, a plain line\n"
+            "every %.0f s otherwise.\n"
             "Writes DIR/samples.csv (sample,matrix,<parameters>,max_height: one row per flight),\n"
             "DIR/summary.json (best flight; per parameter mean, std, Spearman, S1, ST and 95%% intervals),\n"
             "DIR/histograms.csv (variable,bin,lo,hi,count), each atomically; nothing on bad input.\n"
@@ -67,15 +68,19 @@ static double now(void)
 
 typedef struct bar {
     int quiet, tty, shown; // shown: a line was drawn
-    double start, last;
+    double start, last;    // of the study; of the last line
+    double part;           // when the part being told (flights, bootstrap) began
 } bar;
 
 /* The study's rg_progress_fn: a bar on a terminal, plain lines otherwise (see usage). */
-static void show(void *user, long done, long total, int final)
+static void show(void *user, const char *what, long done, long total, int final)
 {
     bar *b = user;
-    double t = now(), el = t - b->start;
-    if (b->quiet || el < PROGRESS_AFTER || (final ? !b->shown : t - b->last < (b->tty ? PROGRESS_TTY : PROGRESS_PLAIN)))
+    double t = now(), el = t - b->part;
+    if (final) // the next part's clock starts now
+        b->part = t;
+    if (b->quiet || t - b->start < PROGRESS_AFTER ||
+        (final ? !b->shown : t - b->last < (b->tty ? PROGRESS_TTY : PROGRESS_PLAIN)))
         return;
     b->last = t;
     b->shown = 1;
@@ -85,8 +90,8 @@ static void show(void *user, long done, long total, int final)
     for (int i = 0; i < width; i++)
         meter[i] = i < fill ? '#' : '.';
     meter[width] = '\0';
-    fprintf(stderr, "%s[%s] %ld/%ld samples  %.0f samples/s  ETA %d:%02d%s", b->tty ? "\r" : "", meter, done, total,
-            rate, (int)(eta / 60), (int)eta % 60, b->tty ? (final ? "\n" : "") : "\n");
+    fprintf(stderr, "%s[%s] %ld/%ld %s  %.0f/s  ETA %d:%02d%s", b->tty ? "\r" : "", meter, done, total, what, rate,
+            (int)(eta / 60), (int)eta % 60, b->tty ? (final ? "\n" : "") : "\n");
     fflush(stderr);
 }
 
@@ -152,7 +157,7 @@ static int run_study(const rg_sens *s, long n, uint64_t seed, int threads, const
         return RG_EXIT_USAGE;
     }
     double t0 = now();
-    bar b = {quiet || !root, isatty(2), 0, t0, t0};
+    bar b = {quiet || !root, isatty(2), 0, t0, t0, t0};
     int rc = rg_sens_run_progress(s, n, seed, threads, mpi.comm.size > 1 ? &mpi.comm : NULL, show, &b, &r);
     double t1 = now();
     if (rc) {

@@ -20,7 +20,7 @@ rg_cmocka(test_analysis_sens SOURCES test_analysis_sens.c TESTS
   sensitivity_run_same_for_any_thread_count
   sensitivity_nonfinite_flight_is_not_a_height
   sensitivity_batch_flights_equal_the_scalar_flights_bit_for_bit
-  sensitivity_progress_counts_the_samples_and_ends_with_one_final_call
+  sensitivity_progress_counts_samples_then_replicates_each_ending_once
 )
 target_include_directories(test_analysis_sens PRIVATE ${PROJECT_SOURCE_DIR}/analysis)
 rg_cmocka(test_analysis_tools SOURCES test_analysis_tools.c TESTS

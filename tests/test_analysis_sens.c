@@ -247,22 +247,29 @@ typedef struct seen {
     int overlapped;     // a call began while another ran
     long calls, last, total, finals;
     int backwards;      // done went down
+    long boot_calls, boot_last, boot_finals;
 } seen;
 
-static void count_progress(void *user, long done, long total, int final)
+static void count_progress(void *user, const char *what, long done, long total, int final)
 {
     seen *p = user;
     if (atomic_exchange(&p->inside, 1))
         p->overlapped = 1;
-    p->calls++;
-    p->backwards |= done < p->last;
-    p->last = done;
-    p->total = total;
-    p->finals += final;
+    if (strcmp(what, "samples") != 0) { // then the bootstrap replicates
+        p->boot_calls++;
+        p->boot_last = done;
+        p->boot_finals += final;
+    } else {
+        p->calls++;
+        p->backwards |= done < p->last;
+        p->last = done;
+        p->total = total;
+        p->finals += final;
+    }
     atomic_store(&p->inside, 0);
 }
 
-static void sensitivity_progress_counts_the_samples_and_ends_with_one_final_call(void **state)
+static void sensitivity_progress_counts_samples_then_replicates_each_ending_once(void **state)
 {
     (void)state;
     rg_model *m;
@@ -279,6 +286,9 @@ static void sensitivity_progress_counts_the_samples_and_ends_with_one_final_call
         assert_int_equal(p.last, 1000);
         assert_int_equal(p.finals, 1);
         assert_true(p.calls > 10); // along the way, not only at the end
+        assert_int_equal(p.boot_last, 200); // the config's bootstrap replicates
+        assert_int_equal(p.boot_finals, 1);
+        assert_true(p.boot_calls > 1);
         rg_sens_result_free(&r);
         rg_sens_result_free(&plain);
     }
@@ -294,7 +304,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(sensitivity_rows_reject_non_number),
     cmocka_unit_test(sensitivity_run_same_for_any_thread_count),
     cmocka_unit_test(sensitivity_batch_flights_equal_the_scalar_flights_bit_for_bit),
-    cmocka_unit_test(sensitivity_progress_counts_the_samples_and_ends_with_one_final_call),
+    cmocka_unit_test(sensitivity_progress_counts_samples_then_replicates_each_ending_once),
 };
 
 RG_TEST_MAIN(tests)

@@ -104,12 +104,13 @@ typedef int (*rg_objective_batch_fn)(void *user, long n, const double *x, double
 /* Points of one call of an rg_objective_batch_fn: the whole samples (k + 2 points each) that fit. */
 #define RG_SALTELLI_GROUP 64
 
-/* Told how far a long computation is: done of total units (samples, for a design). Called from
- * the computation's threads, never from two at once, at no fixed rate (after each group of
- * samples: often; a drawing callback rate-limits itself), and once more from the calling thread
- * with final = 1 and done = total once everything is done. It must not call back into the
- * computation; it cannot stop it. */
-typedef void (*rg_progress_fn)(void *user, long done, long total, int final);
+/* Told how far a long computation is: done of total units of what ("samples" for a design's
+ * flights, "bootstrap replicates" for the intervals; static strings). Called from the
+ * computation's threads, never from two at once, at no fixed rate (after each group of samples
+ * or each replicate: often; a drawing callback rate-limits itself), and at the end of each part
+ * once more from the calling thread with final = 1 and done = total. It must not call back into
+ * the computation; it cannot stop it. */
+typedef void (*rg_progress_fn)(void *user, const char *what, long done, long total, int final);
 
 /* Returns the seed of stream index of a study seeded with seed: seed ^ splitmix64(index). */
 RG_API uint64_t rg_stream_seed(uint64_t seed, uint64_t index);
@@ -226,8 +227,9 @@ RG_API int rg_sens_run(const rg_sens *s, long n, uint64_t seed, int threads, rg_
 RG_API int rg_sens_run_comm(const rg_sens *s, long n, uint64_t seed, int threads, const rg_comm *comm,
                             rg_sens_result *out);
 
-/* rg_sens_run_comm with progress (may be NULL) told the samples this process flew (its shard of
- * n under comm) as they are flown; the statistics that follow are not counted. */
+/* rg_sens_run_comm with progress (may be NULL) told the samples this process flies (its shard of
+ * n under comm), then the bootstrap replicates of the intervals (none when n < 2 or the config's
+ * bootstrap is 0). */
 RG_API int rg_sens_run_progress(const rg_sens *s, long n, uint64_t seed, int threads, const rg_comm *comm,
                                 rg_progress_fn progress, void *user, rg_sens_result *out);
 
