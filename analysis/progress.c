@@ -14,9 +14,10 @@ int rg_progress_start(rg_progress *p, rg_progress_fn fn, void *user, const char 
 
 void rg_progress_add(rg_progress *p, long n)
 {
-    long done = atomic_fetch_add(&p->done, n) + n;
+    atomic_fetch_add(&p->done, n);
     if (p->fn && pthread_mutex_trylock(&p->lock) == 0) {
-        p->fn(p->user, p->what, done, p->total, 0);
+        // Read under the lock: a later caller never reports less than an earlier one.
+        p->fn(p->user, p->what, atomic_load(&p->done), p->total, 0);
         pthread_mutex_unlock(&p->lock);
     }
 }

@@ -107,9 +107,9 @@ typedef int (*rg_objective_batch_fn)(void *user, long n, const double *x, double
 /* Told how far a long computation is: done of total units of what ("samples" for a design's
  * flights, "bootstrap replicates" for the intervals; static strings). Called from the
  * computation's threads, never from two at once, at no fixed rate (after each group of samples
- * or each replicate: often; a drawing callback rate-limits itself), and at the end of each part
- * once more from the calling thread with final = 1 and done = total. It must not call back into
- * the computation; it cannot stop it. */
+ * or each replicate: often; a drawing callback rate-limits itself), done never decreasing, and
+ * at the end of each part once more from the calling thread with final = 1 and done = total. It
+ * must not call back into the computation; it cannot stop it. */
 typedef void (*rg_progress_fn)(void *user, const char *what, long done, long total, int final);
 
 /* Returns the seed of stream index of a study seeded with seed: seed ^ splitmix64(index). */
