@@ -7,8 +7,7 @@
 #include "rhs.h"
 #include "rocketgym/error.h"
 
-/* Arrays are blocked, [block][rows][RG_LANES]: element (row k, environment i). */
-#define AT(arr, rows, k, i) ((arr)[((size_t)((i) / RG_LANES) * (rows) + (size_t)(k)) * RG_LANES + (size_t)((i) % RG_LANES)])
+#define AT RG_AT
 #define S_(k, i) AT(b->s, RG_NSTATE, k, i)
 #define CO_(k, i) AT(b->co, CO_N, k, i)
 #define FM_(k, i) AT(b->fm, 6, k, i)

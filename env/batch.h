@@ -12,6 +12,10 @@
 /* Environments per block of the structure-of-arrays layout (one AVX-512 vector of doubles). */
 #define RG_LANES 8
 
+/* Blocked arrays are [block][rows][RG_LANES]: element (row k, environment i) of arr. */
+#define RG_AT(arr, rows, k, i) \
+    ((arr)[((size_t)((i) / RG_LANES) * (rows) + (size_t)(k)) * RG_LANES + (size_t)((i) % RG_LANES)])
+
 /* Work per thread below which another thread costs more than it saves (rg_vec splits a step
  * into one part per RG_VEC_GRAIN of it), in environment-stages: one right-hand side of one
  * environment, about 12 ns on one core, while waking a worker and handing it a slice costs a few

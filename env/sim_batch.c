@@ -21,8 +21,7 @@
 /* Flights per batch: their rows stay in the core's caches. */
 #define GROUP 256
 
-/* Row k of flight i in the blocked arrays ([block][rows][RG_LANES]). */
-#define ROW(arr, rows, k, i) ((arr)[((size_t)((i) / RG_LANES) * (rows) + (size_t)(k)) * RG_LANES + (size_t)((i) % RG_LANES)])
+#define ROW RG_AT
 
 typedef struct group {
     rg_batch b;
