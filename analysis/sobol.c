@@ -15,15 +15,16 @@
 /* Rows a resample asks for ahead of the one it sums (about the misses a core keeps in flight). */
 #define PREFETCH 16
 
-/* Estimates S1 and ST of every input from the samples idx (NULL: 0..n-1). */
-static void estimate(int k, long n, const double *y, const long *idx, double *s1, double *st)
+/* The sums of estimate: per input the S1 and ST numerators, and the shifted sums of the A and B
+ * values. k is a constant where estimate calls it, so the sums stay in registers. */
+static inline __attribute__((always_inline)) void sums(const int k, long n, const double *y, const long *idx,
+                                                       double shift, double *s1, double *st, double *sum,
+                                                       double *sum2)
 {
-    size_t w = (size_t)(k + 2);
-    // Shifted sums for the variance of the A and B values (the shift cancels exactly in V).
-    double shift = y[(idx ? (size_t)idx[0] : 0) * w];
-    double sum = 0, sum2 = 0;
+    const size_t w = (size_t)(k + 2);
+    double a1[64], a2[64], s = 0, s2 = 0;
     for (int i = 0; i < k; i++)
-        s1[i] = st[i] = 0;
+        a1[i] = a2[i] = 0;
     for (long r = 0; r < n; r++) {
         // A resample reads rows at random: ask for them early, so the misses overlap.
         if (idx && r + PREFETCH < n)
@@ -31,13 +32,34 @@ static void estimate(int k, long n, const double *y, const long *idx, double *s1
         const double *row = y + (idx ? (size_t)idx[r] : (size_t)r) * w;
         double fa = row[0], fb = row[1];
         double da = fa - shift, db = fb - shift;
-        sum += da + db;
-        sum2 += da * da + db * db;
+        s += da + db;
+        s2 += da * da + db * db;
         for (int i = 0; i < k; i++) {
             double fab = row[2 + i];
-            s1[i] += fb * (fab - fa);
-            st[i] += (fa - fab) * (fa - fab);
+            a1[i] += fb * (fab - fa);
+            a2[i] += (fa - fab) * (fa - fab);
         }
+    }
+    for (int i = 0; i < k; i++) {
+        s1[i] = a1[i];
+        st[i] = a2[i];
+    }
+    *sum = s;
+    *sum2 = s2;
+}
+
+/* Estimates S1 and ST of every input from the samples idx (NULL: 0..n-1). */
+static void estimate(int k, long n, const double *y, const long *idx, double *s1, double *st)
+{
+    // Shifted sums for the variance of the A and B values (the shift cancels exactly in V).
+    double shift = y[(idx ? (size_t)idx[0] : 0) * (size_t)(k + 2)];
+    double sum, sum2;
+    switch (k) { // the study's common sizes with a constant k
+    case 1: sums(1, n, y, idx, shift, s1, st, &sum, &sum2); break;
+    case 2: sums(2, n, y, idx, shift, s1, st, &sum, &sum2); break;
+    case 3: sums(3, n, y, idx, shift, s1, st, &sum, &sum2); break;
+    case 4: sums(4, n, y, idx, shift, s1, st, &sum, &sum2); break;
+    default: sums(k, n, y, idx, shift, s1, st, &sum, &sum2); break;
     }
     double m = sum / (2.0 * (double)n);
     double v = sum2 / (2.0 * (double)n) - m * m;
