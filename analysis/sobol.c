@@ -5,31 +5,61 @@
 #include <string.h>
 
 #include "parallel.h"
+#include "progress.h"
+#include "sobol.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
 
 #define BOOT_TAG 0xB007B007B007B007ULL
 
-/* Estimates S1 and ST of every input from the samples idx (NULL: 0..n-1). */
-static void estimate(int k, long n, const double *y, const long *idx, double *s1, double *st)
+/* Rows a resample asks for ahead of the one it sums (about the misses a core keeps in flight). */
+#define PREFETCH 16
+
+/* The sums of estimate: per input the S1 and ST numerators, and the shifted sums of the A and B
+ * values. k is a constant where estimate calls it, so the sums stay in registers. */
+static inline __attribute__((always_inline)) void sums(const int k, long n, const double *y, const long *idx,
+                                                       double shift, double *s1, double *st, double *sum,
+                                                       double *sum2)
 {
-    size_t w = (size_t)(k + 2);
-    // Shifted sums for the variance of the A and B values (the shift cancels exactly in V).
-    double shift = y[(idx ? (size_t)idx[0] : 0) * w];
-    double sum = 0, sum2 = 0;
+    const size_t w = (size_t)(k + 2);
+    double a1[64], a2[64], s = 0, s2 = 0;
     for (int i = 0; i < k; i++)
-        s1[i] = st[i] = 0;
+        a1[i] = a2[i] = 0;
     for (long r = 0; r < n; r++) {
+        // A resample reads rows at random: ask for them early, so the misses overlap.
+        if (idx && r + PREFETCH < n)
+            __builtin_prefetch(y + (size_t)idx[r + PREFETCH] * w);
         const double *row = y + (idx ? (size_t)idx[r] : (size_t)r) * w;
         double fa = row[0], fb = row[1];
         double da = fa - shift, db = fb - shift;
-        sum += da + db;
-        sum2 += da * da + db * db;
+        s += da + db;
+        s2 += da * da + db * db;
         for (int i = 0; i < k; i++) {
             double fab = row[2 + i];
-            s1[i] += fb * (fab - fa);
-            st[i] += (fa - fab) * (fa - fab);
+            a1[i] += fb * (fab - fa);
+            a2[i] += (fa - fab) * (fa - fab);
         }
+    }
+    for (int i = 0; i < k; i++) {
+        s1[i] = a1[i];
+        st[i] = a2[i];
+    }
+    *sum = s;
+    *sum2 = s2;
+}
+
+/* Estimates S1 and ST of every input from the samples idx (NULL: 0..n-1). */
+static void estimate(int k, long n, const double *y, const long *idx, double *s1, double *st)
+{
+    // Shifted sums for the variance of the A and B values (the shift cancels exactly in V).
+    double shift = y[(idx ? (size_t)idx[0] : 0) * (size_t)(k + 2)];
+    double sum, sum2;
+    switch (k) { // the study's common sizes with a constant k
+    case 1: sums(1, n, y, idx, shift, s1, st, &sum, &sum2); break;
+    case 2: sums(2, n, y, idx, shift, s1, st, &sum, &sum2); break;
+    case 3: sums(3, n, y, idx, shift, s1, st, &sum, &sum2); break;
+    case 4: sums(4, n, y, idx, shift, s1, st, &sum, &sum2); break;
+    default: sums(k, n, y, idx, shift, s1, st, &sum, &sum2); break;
     }
     double m = sum / (2.0 * (double)n);
     double v = sum2 / (2.0 * (double)n) - m * m;
@@ -49,6 +79,7 @@ typedef struct boot {
     const double *y;
     uint64_t seed;
     double *s1, *st; // nboot x k replicates
+    rg_progress *told;
 } boot;
 
 static int boot_range(void *user, long r0, long r1)
@@ -65,6 +96,7 @@ static int boot_range(void *user, long r0, long r1)
             idx[j] = v < b->n ? v : b->n - 1;
         }
         estimate(b->k, b->n, b->y, idx, b->s1 + (size_t)r * (size_t)b->k, b->st + (size_t)r * (size_t)b->k);
+        rg_progress_add(b->told, 1);
     }
     free(idx);
     return RG_OK;
@@ -94,6 +126,12 @@ static double quantile(const double *v, int n, double q)
 int rg_sobol_indices(int k, long n, const double *y, int nboot, double level, uint64_t seed, int threads,
                      rg_sobol_index *out)
 {
+    return rg_sobol_indices_progress(k, n, y, nboot, level, seed, threads, NULL, NULL, out);
+}
+
+int rg_sobol_indices_progress(int k, long n, const double *y, int nboot, double level, uint64_t seed, int threads,
+                              rg_progress_fn progress, void *user, rg_sobol_index *out)
+{
     if (k < 1 || k > 64 || n < 2 || !y || !out || nboot < 0 || !(level > 0 && level < 1) || threads < 1 ||
         threads > RG_ANALYSIS_MAX_THREADS)
         return RG_EINVAL;
@@ -105,11 +143,15 @@ int rg_sobol_indices(int k, long n, const double *y, int nboot, double level, ui
     }
     if (nboot == 0)
         return RG_OK;
-    boot b = {k, n, y, seed, NULL, NULL};
+    rg_progress told;
+    if (rg_progress_start(&told, progress, user, "bootstrap replicates", nboot))
+        return RG_ETHREAD;
+    boot b = {k, n, y, seed, NULL, NULL, &told};
     b.s1 = malloc((size_t)nboot * (size_t)k * sizeof *b.s1);
     b.st = malloc((size_t)nboot * (size_t)k * sizeof *b.st);
     double *col = malloc((size_t)nboot * sizeof *col);
     int rc = !b.s1 || !b.st || !col ? RG_ENOMEM : rg_parallel_for(nboot, threads, boot_range, &b);
+    rg_progress_end(&told, rc == RG_OK);
     double lo = 0.5 * (1.0 - level), hi = 1.0 - lo;
     for (int i = 0; rc == RG_OK && i < k; i++) {
         for (int pass = 0; pass < 2; pass++) {

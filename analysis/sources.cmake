@@ -1,6 +1,7 @@
 # The analysis library (librocketgym_analysis): linearization, Sobol sensitivity (LAPACKE).
 list(APPEND RG_ANALYSIS_SOURCES
   analysis/parallel.c
+  analysis/progress.c
   analysis/bufout.c
   analysis/linrhs.c
   analysis/jacobian.c
@@ -11,6 +12,7 @@ list(APPEND RG_ANALYSIS_SOURCES
   analysis/sobol.c
   analysis/spearman.c
   analysis/sens_config.c
+  analysis/sens_fly.c
   analysis/sens_run.c
   analysis/sens_write.c
   analysis/sens_rows.c

@@ -7,43 +7,26 @@
 #include "rhs.h"
 #include "rocketgym/error.h"
 
-/* Arrays are blocked, [block][rows][RG_LANES]: element (row k, environment i). */
-#define AT(arr, rows, k, i) ((arr)[((size_t)((i) / RG_LANES) * (rows) + (size_t)(k)) * RG_LANES + (size_t)((i) % RG_LANES)])
+#define AT RG_AT
 #define S_(k, i) AT(b->s, RG_NSTATE, k, i)
 #define CO_(k, i) AT(b->co, CO_N, k, i)
 #define FM_(k, i) AT(b->fm, 6, k, i)
 #define AUX_(k, i) AT(b->aux, AUX_N, k, i)
 #define TRIG_(k, i) AT(b->trig, RG_NTRIG, k, i)
 
-int rg_batch_init(rg_batch *b, const rg_model *m, int n)
+/* Allocates the blocked rows of n environments (b->n, b->stride) and, when with_lanes, their
+ * episode records; padding lanes hold a harmless rocket at rest. Returns 0 or RG_ENOMEM. */
+static int alloc_rows(rg_batch *b, int n, int with_lanes)
 {
-    memset(b, 0, sizeof *b);
-    if (!m || n < 1)
-        return RG_EINVAL;
-    b->m = m;
     b->n = n;
     b->stride = (n + RG_LANES - 1) / RG_LANES * RG_LANES;
-    b->obs_size = rg_obs_size(m);
-    b->bits = rg_action_bits(m);
-    for (int k = 0; k < b->bits; k++) {
-        b->engine_of_bit[k] = rg_action_engine(m, k);
-        if (rg_model_engine_has_budget(m, b->engine_of_bit[k]))
-            b->budget_bit[b->n_budget++] = k;
-    }
-    b->dt = rg_model_dt(m);
-    b->substeps = rg_model_substeps(m);
-    b->h = b->dt / b->substeps;
-    b->integrator = rg_model_integrator(m);
-    b->ground = rg_model_ground(m);
-    b->fail_mode = rg_model_failure(m, &b->penalty, &b->thruster_cost);
-    b->max_steps = INT32_MAX;
     size_t row = (size_t)b->stride;
     size_t doubles = row * (RG_NSTATE + CO_N + 6 + 2 + AUX_N + RG_NTRIG + 10);
     double *all = calloc(doubles, sizeof(double));
     b->obf = calloc(row * RG_OBF_ROWS, sizeof(float));
     b->large = calloc(row / RG_LANES, 1);
-    b->lanes = calloc((size_t)n, sizeof *b->lanes);
-    if (!all || !b->obf || !b->large || !b->lanes) {
+    b->lanes = with_lanes ? calloc((size_t)n, sizeof *b->lanes) : NULL;
+    if (!all || !b->obf || !b->large || (with_lanes && !b->lanes)) {
         free(all);
         free(b->obf);
         free(b->large);
@@ -77,6 +60,43 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
         TRIG_(RG_T_CPS, i) = TRIG_(RG_T_CTH, i) = TRIG_(RG_T_CPH, i) = 1.0;
     }
     return RG_OK;
+}
+
+int rg_batch_init(rg_batch *b, const rg_model *m, int n)
+{
+    memset(b, 0, sizeof *b);
+    if (!m || n < 1)
+        return RG_EINVAL;
+    b->m = m;
+    b->obs_size = rg_obs_size(m);
+    b->bits = rg_action_bits(m);
+    for (int k = 0; k < b->bits; k++) {
+        b->engine_of_bit[k] = rg_action_engine(m, k);
+        if (rg_model_engine_has_budget(m, b->engine_of_bit[k]))
+            b->budget_bit[b->n_budget++] = k;
+    }
+    b->dt = rg_model_dt(m);
+    b->substeps = rg_model_substeps(m);
+    b->h = b->dt / b->substeps;
+    b->integrator = rg_model_integrator(m);
+    b->ground = rg_model_ground(m);
+    b->fail_mode = rg_model_failure(m, &b->penalty, &b->thruster_cost);
+    b->max_steps = INT32_MAX;
+    return alloc_rows(b, n, 1);
+}
+
+int rg_batch_init_flights(rg_batch *b, int n, double dt, int substeps, int integrator, int ground)
+{
+    memset(b, 0, sizeof *b);
+    if (n < 1 || substeps < 1)
+        return RG_EINVAL;
+    b->dt = dt;
+    b->substeps = substeps;
+    b->h = dt / substeps;
+    b->integrator = integrator;
+    b->ground = ground;
+    b->max_steps = INT32_MAX;
+    return alloc_rows(b, n, 0);
 }
 
 void rg_batch_free(rg_batch *b)
@@ -235,12 +255,9 @@ static void rows_of_lane(rg_batch *b, int i)
     b->max_alt[i] = L->max_alt;
 }
 
-/* Starts a new episode in lane i from its PRNG. */
-static void start_episode(rg_batch *b, int i, float *obs)
+/* Writes the rows of a rocket p at its start into lane i: coefficients, state, pad, no crash. */
+static void start_rows(rg_batch *b, int i, const rg_params *p)
 {
-    rg_lane *L = &b->lanes[i];
-    rg_params *p = &L->p;
-    rg_model_sample(b->m, &L->rng, p, &L->task);
     rg_coef c;
     rg_coef_init(&c, p);
     CO_(CO_INV_M, i) = c.inv_m;
@@ -252,6 +269,15 @@ static void start_episode(rg_batch *b, int i, float *obs)
     store_state(b, i, p->initial);
     b->lifted[i] = (!b->ground || p->initial[RG_X] > 0) ? 1.0 : 0.0;
     b->crash[i] = 0.0;
+}
+
+/* Starts a new episode in lane i from its PRNG. */
+static void start_episode(rg_batch *b, int i, float *obs)
+{
+    rg_lane *L = &b->lanes[i];
+    rg_params *p = &L->p;
+    rg_model_sample(b->m, &L->rng, p, &L->task);
+    start_rows(b, i, p);
     for (int e = 0; e < p->n_engines; e++) {
         double F[3], M[3];
         rg_wrench(p, 1u << e, F, M);
@@ -491,35 +517,58 @@ static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, 
     }
 }
 
-static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int blo, int bhi, const int lanes)
+/* One integrator step of h seconds of blocks [blo, bhi). */
+static inline __attribute__((always_inline)) void substep_blocks(rg_batch *b, int blo, int bhi, const int lanes)
 {
-    for (int k = 0; k < b->substeps; k++) {
-        if (b->integrator == RG_RK4) {
-            if (b->ground)
-                integrate_blocks(b, blo, bhi, 1, 1, lanes);
-            else
-                integrate_blocks(b, blo, bhi, 1, 0, lanes);
-        } else {
-            if (b->ground)
-                integrate_blocks(b, blo, bhi, 0, 1, lanes);
-            else
-                integrate_blocks(b, blo, bhi, 0, 0, lanes);
-        }
+    if (b->integrator == RG_RK4) {
+        if (b->ground)
+            integrate_blocks(b, blo, bhi, 1, 1, lanes);
+        else
+            integrate_blocks(b, blo, bhi, 1, 0, lanes);
+    } else {
+        if (b->ground)
+            integrate_blocks(b, blo, bhi, 0, 1, lanes);
+        else
+            integrate_blocks(b, blo, bhi, 0, 0, lanes);
     }
-    for (int k = blo; k < bhi; k++)
+}
+
+static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int blo, int bhi, int substeps,
+                                                                int score, const int lanes)
+{
+    for (int k = 0; k < substeps; k++)
+        substep_blocks(b, blo, bhi, lanes);
+    for (int k = blo; score && k < bhi; k++)
         aux_block(b, k, lanes);
 }
 
-/* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by one step. Every lane computes
- * the same IEEE operations whichever variant runs, so results never depend on the width, the
- * instruction set or the thread split. A batch of one skips the padding lanes. */
-__attribute__((target_clones("avx512f", "avx2", "default"))) static void physics(rg_batch *b, int lo, int hi)
+/* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by substeps integrator steps and,
+ * when score, scores the step. Every lane computes the same IEEE operations whichever variant
+ * runs, so results never depend on the width, the instruction set or the thread split. A batch
+ * of one skips the padding lanes. */
+__attribute__((target_clones("avx512f", "avx2", "default"))) static void physics(rg_batch *b, int lo, int hi,
+                                                                                 int substeps, int score)
 {
     int blo = lo / RG_LANES, bhi = (hi + RG_LANES - 1) / RG_LANES;
     if (b->n == 1)
-        physics_lanes(b, blo, bhi, 1);
+        physics_lanes(b, blo, bhi, substeps, score, 1);
     else
-        physics_lanes(b, blo, bhi, RG_LANES);
+        physics_lanes(b, blo, bhi, substeps, score, RG_LANES);
+}
+
+void rg_batch_substep(rg_batch *b, int lo, int hi) { physics(b, lo, hi, 1, 0); }
+
+void rg_batch_load(rg_batch *b, int i, const rg_params *p)
+{
+    double F[3], M[3];
+    start_rows(b, i, p);
+    rg_wrench(p, p->always_on, F, M);
+    for (int k = 0; k < 3; k++) {
+        FM_(k, i) = F[k];
+        FM_(3 + k, i) = M[k];
+    }
+    store_trig(b, i);
+    b->large[i / RG_LANES] = 0;
 }
 
 /* Takes lane i's step results from the rows (aux_block scored it) and writes its observation.
@@ -568,7 +617,7 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
             int idle = L->ended && (autoreset || hold);
             masks[i - c0] = prepare_lane(b, i, idle ? 0 : actions[i]);
         }
-        physics(b, c0, c1);
+        physics(b, c0, c1, b->substeps, 1);
         for (int i = c0; i < c1; i++) {
             rg_lane *L = &b->lanes[i];
             float *o = obs + (size_t)i * (size_t)b->obs_size;

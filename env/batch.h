@@ -12,6 +12,10 @@
 /* Environments per block of the structure-of-arrays layout (one AVX-512 vector of doubles). */
 #define RG_LANES 8
 
+/* Blocked arrays are [block][rows][RG_LANES]: element (row k, environment i) of arr. */
+#define RG_AT(arr, rows, k, i) \
+    ((arr)[((size_t)((i) / RG_LANES) * (rows) + (size_t)(k)) * RG_LANES + (size_t)((i) % RG_LANES)])
+
 /* Work per thread below which another thread costs more than it saves (rg_vec splits a step
  * into one part per RG_VEC_GRAIN of it), in environment-stages: one right-hand side of one
  * environment, about 12 ns on one core, while waking a worker and handing it a slice costs a few
@@ -110,6 +114,20 @@ typedef struct rg_batch {
 
 /* Allocates a batch of n environments of m. Returns 0, RG_ENOMEM or RG_EINVAL. */
 int rg_batch_init(rg_batch *b, const rg_model *m, int n);
+
+/* Allocates a batch of n flights for rg_batch_load and rg_batch_substep only (no model, no
+ * episodes): steps of dt / substeps seconds with integrator (RG_EULER or RG_RK4), on the launch
+ * pad when ground. Returns 0, RG_ENOMEM or RG_EINVAL. */
+int rg_batch_init_flights(rg_batch *b, int n, double dt, int substeps, int integrator, int ground);
+
+/* Loads flight i of p: its coefficients, the wrench of its always-on engines (rg_wrench), its
+ * initial state with the trig rows, off the pad unless ground holds it, no crash. */
+void rg_batch_load(rg_batch *b, int i, const rg_params *p);
+
+/* Advances environments [lo, hi) (lo a multiple of RG_LANES) by one integrator step of b->h
+ * seconds under their fm rows, with the pad: the s, trig, lifted and crash rows change exactly as
+ * in one substep of rg_batch_step, and nothing else (no scoring, no lanes). */
+void rg_batch_substep(rg_batch *b, int lo, int hi);
 
 /* Frees what the batch owns. */
 void rg_batch_free(rg_batch *b);

@@ -19,3 +19,7 @@ rg_cmocka(test_physics SOURCES test_physics.c TESTS
   pad_reports_a_crash_when_the_rocket_falls_back
 )
 rg_sees(test_physics PRIVATE env) # the inline equations (env/rhs.h)
+rg_cmocka(test_sim_batch SOURCES test_sim_batch.c TESTS
+  batch_flights_are_rg_simulate_bit_for_bit_for_every_ending
+  batch_flights_reject_what_rg_simulate_rejects
+)
