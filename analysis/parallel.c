@@ -9,7 +9,7 @@
 typedef struct loop {
     rg_range_fn fn;
     void *user;
-    long n;
+    int64_t n;
     int *rc; // per part
 } loop;
 
@@ -17,18 +17,18 @@ typedef struct loop {
 static void run_part(void *ctx, int k, int parts)
 {
     loop *l = ctx;
-    long q = l->n / parts, r = l->n % parts;
-    long i0 = q * k + (k < r ? k : r), i1 = i0 + q + (k < r);
+    int64_t q = l->n / parts, r = l->n % parts;
+    int64_t i0 = q * k + (k < r ? k : r), i1 = i0 + q + (k < r);
     l->rc[k] = l->fn(l->user, i0, i1);
 }
 
-int rg_parallel_for(long n, int threads, rg_range_fn fn, void *user)
+int rg_parallel_for(int64_t n, int threads, rg_range_fn fn, void *user)
 {
     if (n <= 0)
         return RG_OK;
     if (threads < 1 || threads > RG_ANALYSIS_MAX_THREADS)
         return RG_EINVAL;
-    if ((long)threads > n)
+    if ((int64_t)threads > n)
         threads = (int)n;
     if (threads == 1)
         return fn(user, 0, n);

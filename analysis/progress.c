@@ -2,7 +2,7 @@
 #include "progress.h"
 #include "rocketgym/error.h"
 
-int rg_progress_start(rg_progress *p, rg_progress_fn fn, void *user, const char *what, long total)
+int rg_progress_start(rg_progress *p, rg_progress_fn fn, void *user, const char *what, int64_t total)
 {
     p->fn = fn;
     p->user = user;
@@ -12,7 +12,7 @@ int rg_progress_start(rg_progress *p, rg_progress_fn fn, void *user, const char 
     return pthread_mutex_init(&p->lock, NULL) ? RG_ETHREAD : RG_OK;
 }
 
-void rg_progress_add(rg_progress *p, long n)
+void rg_progress_add(rg_progress *p, int64_t n)
 {
     atomic_fetch_add(&p->done, n);
     if (p->fn && pthread_mutex_trylock(&p->lock) == 0) {

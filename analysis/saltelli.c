@@ -18,7 +18,7 @@ uint64_t rg_stream_seed(uint64_t seed, uint64_t index)
 
 typedef struct design {
     int k;
-    long j0, total;
+    int64_t j0, total;
     uint64_t seed;
     rg_draw_fn draw;
     rg_objective_fn f;              // one point at a time, or
@@ -31,7 +31,7 @@ typedef struct design {
 } design;
 
 /* Writes the k + 2 points of sample j (a, b, then the AB_i) into pts (k + 2) x k. */
-static void sample_points(const design *d, long j, double *pts)
+static void sample_points(const design *d, int64_t j, double *pts)
 {
     int k = d->k;
     rg_rng rng;
@@ -45,24 +45,24 @@ static void sample_points(const design *d, long j, double *pts)
     }
 }
 
-static int eval_range(void *user, long i0, long i1)
+static int eval_range(void *user, int64_t i0, int64_t i1)
 {
     design *d = user;
     const size_t k = (size_t)d->k, per = k + 2;
-    const long group = (long)(RG_SALTELLI_GROUP / per > 0 ? RG_SALTELLI_GROUP / per : 1);
+    const int64_t group = (int64_t)(RG_SALTELLI_GROUP / per > 0 ? RG_SALTELLI_GROUP / per : 1);
     double *own = d->x ? NULL : malloc((size_t)group * per * k * sizeof *own);
     if (!d->x && !own)
         return RG_ENOMEM;
     int rc = RG_OK;
-    for (long g0 = i0; !rc && g0 < i1; g0 += group) {
-        long g1 = i1 - g0 < group ? i1 : g0 + group;
+    for (int64_t g0 = i0; !rc && g0 < i1; g0 += group) {
+        int64_t g1 = i1 - g0 < group ? i1 : g0 + group;
         double *pts = d->x ? d->x + (size_t)g0 * per * k : own;
-        for (long i = g0; i < g1; i++)
+        for (int64_t i = g0; i < g1; i++)
             sample_points(d, d->j0 + i, pts + (size_t)(i - g0) * per * k);
         size_t npts = (size_t)(g1 - g0) * per;
         double *y = d->y + (size_t)g0 * per;
         if (d->fb)
-            rc = d->fb(d->user, (long)npts, pts, y);
+            rc = d->fb(d->user, (int64_t)npts, pts, y);
         else
             for (size_t q = 0; q < npts; q++)
                 y[q] = d->f(d->user, pts + q * k);
@@ -73,7 +73,7 @@ static int eval_range(void *user, long i0, long i1)
     return rc;
 }
 
-static int evaluate(design *d, long j1, int threads)
+static int evaluate(design *d, int64_t j1, int threads)
 {
     if (d->k < 1 || d->k > MAX_INPUTS || d->j0 < 0 || j1 < d->j0 || !d->draw || !(d->f || d->fb) || !d->y ||
         threads < 1 || threads > RG_ANALYSIS_MAX_THREADS)
@@ -86,14 +86,14 @@ static int evaluate(design *d, long j1, int threads)
     return rc;
 }
 
-int rg_saltelli_evaluate(int k, long j0, long j1, uint64_t seed, int threads, rg_draw_fn draw,
+int rg_saltelli_evaluate(int k, int64_t j0, int64_t j1, uint64_t seed, int threads, rg_draw_fn draw,
                          rg_objective_fn f, void *user, double *x, double *y)
 {
     design d = {.k = k, .j0 = j0, .seed = seed, .draw = draw, .f = f, .user = user, .x = x, .y = y};
     return f ? evaluate(&d, j1, threads) : RG_EINVAL;
 }
 
-int rg_saltelli_evaluate_batch(int k, long j0, long j1, uint64_t seed, int threads, rg_draw_fn draw,
+int rg_saltelli_evaluate_batch(int k, int64_t j0, int64_t j1, uint64_t seed, int threads, rg_draw_fn draw,
                                rg_objective_batch_fn f, void *user, rg_progress_fn progress, void *puser,
                                double *x, double *y)
 {

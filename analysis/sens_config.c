@@ -151,7 +151,7 @@ static int parse_section(const rg_jctx *ctx, const cJSON *root, rg_sens *s)
     static const char *const keys[] = {"note", "parameters", "main_engine", "lateral_engines", "bins",
                                        "bootstrap", NULL};
     const cJSON *sec = cJSON_GetObjectItemCaseSensitive(root, "sensitivity");
-    long v;
+    int64_t v;
     int rc;
     if (!sec)
         return rg_jfail(ctx, RG_ECONFIG, "sensitivity",

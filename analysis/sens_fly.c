@@ -52,19 +52,19 @@ double rg_sens_objective(const rg_sens *s, const double *x)
     return rg_sens_max_height(s, v);
 }
 
-int rg_sens_max_heights(const rg_sens *s, long n, const double (*v)[RG_SENS_NPARAM], double *y)
+int rg_sens_max_heights(const rg_sens *s, int64_t n, const double (*v)[RG_SENS_NPARAM], double *y)
 {
     rg_params *q = malloc(FLIGHTS * sizeof *q);
     rg_sim_result *r = malloc(FLIGHTS * sizeof *r);
     int rc = q && r ? RG_OK : RG_ENOMEM;
-    for (long i0 = 0; !rc && i0 < n; i0 += FLIGHTS) {
-        long m = n - i0 < FLIGHTS ? n - i0 : FLIGHTS;
-        for (long i = 0; i < m; i++)
+    for (int64_t i0 = 0; !rc && i0 < n; i0 += FLIGHTS) {
+        int64_t m = n - i0 < FLIGHTS ? n - i0 : FLIGHTS;
+        for (int64_t i = 0; i < m; i++)
             rg_sens_params(s, v[i0 + i], &q[i]);
         int frc = rg_simulate_batch(q, m, &s->opts, r);
         if (frc == RG_ENOMEM)
             rc = frc;
-        for (long i = 0; !rc && i < m; i++)
+        for (int64_t i = 0; !rc && i < m; i++)
             y[i0 + i] = height_of(frc, &r[i]);
     }
     free(q);
@@ -72,13 +72,13 @@ int rg_sens_max_heights(const rg_sens *s, long n, const double (*v)[RG_SENS_NPAR
     return rc;
 }
 
-int rg_sens_objective_batch(void *user, long n, const double *x, double *y)
+int rg_sens_objective_batch(void *user, int64_t n, const double *x, double *y)
 {
     const rg_sens *s = user;
     double v[RG_SALTELLI_GROUP][RG_SENS_NPARAM];
     if (n > RG_SALTELLI_GROUP)
         return RG_EINVAL;
-    for (long i = 0; i < n; i++) {
+    for (int64_t i = 0; i < n; i++) {
         memcpy(v[i], s->nominal, sizeof v[i]);
         for (int j = 0; j < s->k; j++)
             v[i][s->ids[j]] = x[i * s->k + j];

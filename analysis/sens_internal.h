@@ -2,6 +2,7 @@
 #ifndef RG_SENS_INTERNAL_H
 #define RG_SENS_INTERNAL_H
 
+#include <stdint.h>
 #include "param.h"
 #include "rocketgym/analysis.h"
 
@@ -28,6 +29,6 @@ struct rg_sens {
 void rg_sens_params(const rg_sens *s, const double v[RG_SENS_NPARAM], rg_params *q);
 
 /* An rg_objective_batch_fn over the study's varied parameters (user: the study). */
-int rg_sens_objective_batch(void *user, long n, const double *x, double *y);
+int rg_sens_objective_batch(void *user, int64_t n, const double *x, double *y);
 
 #endif

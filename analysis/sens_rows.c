@@ -1,4 +1,5 @@
 /* Parameter sets from a CSV file (e.g. the paper's table, section III.D) and their max heights. */
+#include <inttypes.h>
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -17,13 +18,13 @@
 /* Most columns in a rows file. */
 #define MAX_COLUMNS 256
 
-static int failf(const char *path, char *err, size_t errlen, int code, long line, const char *fmt, ...)
+static int failf(const char *path, char *err, size_t errlen, int code, int64_t line, const char *fmt, ...)
     __attribute__((format(printf, 6, 7)));
 
-static int failf(const char *path, char *err, size_t errlen, int code, long line, const char *fmt, ...)
+static int failf(const char *path, char *err, size_t errlen, int code, int64_t line, const char *fmt, ...)
 {
     if (err && errlen) {
-        int n = line > 0 ? snprintf(err, errlen, "%s: line %ld: ", path, line) : snprintf(err, errlen, "%s: ", path);
+        int n = line > 0 ? snprintf(err, errlen, "%s: line %" PRId64 ": ", path, line) : snprintf(err, errlen, "%s: ", path);
         if (n >= 0 && (size_t)n < errlen) {
             va_list ap;
             va_start(ap, fmt);
@@ -80,7 +81,7 @@ int rg_sens_rows_load(const char *path, rg_sens_rows *out, char *err, size_t err
         free(text);
         return failf(path, err, errlen, RG_EPARSE, 0, "NUL byte in file");
     }
-    long cap = 0, line = 0;
+    int64_t cap = 0, line = 0;
     int ncol = 0;
     char *p = text, *next;
     if (strncmp(p, "\xEF\xBB\xBF", 3) == 0) // a UTF-8 byte-order mark, as spreadsheets write
@@ -118,11 +119,11 @@ int rg_sens_rows_load(const char *path, rg_sens_rows *out, char *err, size_t err
             break;
         }
         if (out->n == RG_MAX_ROWS) {
-            rc = failf(path, err, errlen, RG_ELIMIT, line, "more than %ld rows", RG_MAX_ROWS);
+            rc = failf(path, err, errlen, RG_ELIMIT, line, "more than %" PRId64 " rows", RG_MAX_ROWS);
             break;
         }
         if (out->n == cap) {
-            long nc = cap ? 2 * cap : 64;
+            int64_t nc = cap ? 2 * cap : 64;
             void *v = realloc(out->v, (size_t)nc * sizeof *out->v);
             if (!v) {
                 rc = failf(path, err, errlen, RG_ENOMEM, line, "out of memory");
@@ -170,7 +171,7 @@ typedef struct rows_job {
     rg_sens_rows *rows;
 } rows_job;
 
-static int eval_rows(void *user, long i0, long i1)
+static int eval_rows(void *user, int64_t i0, int64_t i1)
 {
     rows_job *j = user;
     return rg_sens_max_heights(j->s, i1 - i0, (const double (*)[RG_SENS_NPARAM])(j->rows->v + i0), j->rows->y + i0);
@@ -193,7 +194,7 @@ int rg_sens_rows_write(const rg_sens_rows *rows, const char *path, char *err, si
     if (rc)
         return rc;
     rg_bprintf(b, "m,h,F_mld,F_lat,max_height\n");
-    for (long i = 0; i < rows->n; i++)
+    for (int64_t i = 0; i < rows->n; i++)
         rg_bprintf(b, "%.10g,%.10g,%.10g,%.10g,%.10g\n", rows->v[i][0], rows->v[i][1], rows->v[i][2],
                    rows->v[i][3], isnan(rows->y[i]) ? fabs(rows->y[i]) : rows->y[i]); // "nan", not "-nan"
     return rg_bcommit(b, err, errlen);

@@ -17,20 +17,20 @@ static void draw(void *user, rg_rng *rng, double *x)
 }
 
 
-static void mean_std(const double *v, long n, double *mean, double *std)
+static void mean_std(const double *v, int64_t n, double *mean, double *std)
 {
     double m = 0, ss = 0;
-    for (long i = 0; i < n; i++)
+    for (int64_t i = 0; i < n; i++)
         m += v[i];
     m /= (double)n;
-    for (long i = 0; i < n; i++)
+    for (int64_t i = 0; i < n; i++)
         ss += (v[i] - m) * (v[i] - m);
     *mean = m;
     *std = n > 1 ? sqrt(ss / (double)(n - 1)) : 0.0;
 }
 
 /* Fills x and y of the whole design: here, or block by block on the processes of comm. */
-static int evaluate_design(const rg_sens *s, long n, uint64_t seed, int threads, const rg_comm *comm,
+static int evaluate_design(const rg_sens *s, int64_t n, uint64_t seed, int threads, const rg_comm *comm,
                            rg_progress_fn progress, void *puser, rg_sens_result *out)
 {
     int k = s->k;
@@ -40,8 +40,8 @@ static int evaluate_design(const rg_sens *s, long n, uint64_t seed, int threads,
                                           puser, out->x, out->y);
     // Each process flies samples [rank * chunk, rank * chunk + chunk) and contributes a record of
     // chunk x (k + 2) flights x (k parameters + 1 height), zero-padded past n.
-    const long chunk = (n + comm->size - 1) / comm->size, j0 = comm->rank * chunk;
-    const long j1 = j0 + chunk < n ? j0 + chunk : n;
+    const int64_t chunk = (n + comm->size - 1) / comm->size, j0 = comm->rank * chunk;
+    const int64_t j1 = j0 + chunk < n ? j0 + chunk : n;
     const size_t per = (size_t)(k + 2) * (size_t)(k + 1), rec = (size_t)chunk * per;
     if (rec > (size_t)INT32_MAX)
         return RG_ELIMIT;
@@ -69,18 +69,18 @@ static int evaluate_design(const rg_sens *s, long n, uint64_t seed, int threads,
     return rc;
 }
 
-int rg_sens_run(const rg_sens *s, long n, uint64_t seed, int threads, rg_sens_result *out)
+int rg_sens_run(const rg_sens *s, int64_t n, uint64_t seed, int threads, rg_sens_result *out)
 {
     return rg_sens_run_comm(s, n, seed, threads, NULL, out);
 }
 
-int rg_sens_run_comm(const rg_sens *s, long n, uint64_t seed, int threads, const rg_comm *comm,
+int rg_sens_run_comm(const rg_sens *s, int64_t n, uint64_t seed, int threads, const rg_comm *comm,
                      rg_sens_result *out)
 {
     return rg_sens_run_progress(s, n, seed, threads, comm, NULL, NULL, out);
 }
 
-int rg_sens_run_progress(const rg_sens *s, long n, uint64_t seed, int threads, const rg_comm *comm,
+int rg_sens_run_progress(const rg_sens *s, int64_t n, uint64_t seed, int threads, const rg_comm *comm,
                          rg_progress_fn progress, void *puser, rg_sens_result *out)
 {
     if (!s || !out || n < 1 || n > RG_MAX_SAMPLES || threads < 1 || threads > RG_ANALYSIS_MAX_THREADS)
@@ -109,23 +109,23 @@ int rg_sens_run_progress(const rg_sens *s, long n, uint64_t seed, int threads, c
         for (int i = 0; i < k; i++)
             out->index[i] = (rg_sobol_index){NAN, NAN, NAN, NAN, NAN, NAN};
     // The 2n independent draws: blocks A and B of every sample.
-    for (long j = 0; j < n; j++)
+    for (int64_t j = 0; j < n; j++)
         for (int b = 0; b < 2; b++)
             ys[2 * j + b] = out->y[(size_t)j * (size_t)(k + 2) + (size_t)b];
     mean_std(ys, 2 * n, &out->y_mean, &out->y_std);
     out->y_min = INFINITY;
     out->y_max = -INFINITY;
-    for (long i = 0; i < 2 * n; i++) {
+    for (int64_t i = 0; i < 2 * n; i++) {
         out->y_min = fmin(out->y_min, ys[i]);
         out->y_max = fmax(out->y_max, ys[i]);
     }
     int ranked = 1;
-    for (long i = 0; i < 2 * n; i++)
+    for (int64_t i = 0; i < 2 * n; i++)
         ranked &= !isnan(ys[i]);
     if (ranked && (rc = rg_avg_ranks(ys, 2 * n, ry)))
         goto fail;
     for (int i = 0; i < k; i++) {
-        for (long j = 0; j < n; j++)
+        for (int64_t j = 0; j < n; j++)
             for (int b = 0; b < 2; b++)
                 col[2 * j + b] = out->x[((size_t)j * (size_t)(k + 2) + (size_t)b) * (size_t)k + (size_t)i];
         mean_std(col, 2 * n, &out->mean[i], &out->std[i]);
@@ -140,7 +140,7 @@ int rg_sens_run_progress(const rg_sens *s, long n, uint64_t seed, int threads, c
     out->best = 0;
     for (size_t f = 1; f < flights; f++)
         if (out->y[f] > out->y[out->best] || (isnan(out->y[out->best]) && !isnan(out->y[f])))
-            out->best = (long)f;
+            out->best = (int64_t)f;
     free(col);
     free(ys);
     free(rx);

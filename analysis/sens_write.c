@@ -1,4 +1,5 @@
 /* The sensitivity study's output files: samples.csv, summary.json, histograms.csv. */
+#include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -28,11 +29,11 @@ static int write_samples(const rg_sens *s, const rg_sens_result *r, const char *
     for (int i = 0; i < k; i++)
         rg_bprintf(b, ",%s", rg_sens_param_name(s->ids[i]));
     rg_bprintf(b, ",max_height\n");
-    for (long j = 0; j < r->n && !b->rc; j++) {
+    for (int64_t j = 0; j < r->n && !b->rc; j++) {
         for (int blk = 0; blk < k + 2; blk++) {
             char name[32];
             size_t f = (size_t)j * (size_t)(k + 2) + (size_t)blk;
-            rg_bprintf(b, "%ld,%s", j, block_name(s, blk, name, sizeof name));
+            rg_bprintf(b, "%" PRId64 ",%s", j, block_name(s, blk, name, sizeof name));
             for (int i = 0; i < k; i++)
                 rg_bprintf(b, ",%.10g", r->x[f * (size_t)k + (size_t)i]);
             rg_bprintf(b, ",%.10g\n", isnan(r->y[f]) ? fabs(r->y[f]) : r->y[f]); // "nan", never "-nan"
@@ -81,7 +82,7 @@ static char *summary_text(const rg_sens *s, const rg_sens_result *r)
     cJSON_AddNumberToObject(root, "confidence", 0.95);
 
     cJSON *best = cJSON_AddObjectToObject(root, "best");
-    long j = r->best / (k + 2);
+    int64_t j = r->best / (k + 2);
     int blk = (int)(r->best % (k + 2));
     cJSON_AddNumberToObject(best, "sample", (double)j);
     cJSON_AddStringToObject(best, "matrix", block_name(s, blk, name, sizeof name));
@@ -137,13 +138,13 @@ static int support(const rg_param *p, double *lo, double *hi)
 
 /* One variable's histogram over the A and B draws: column col of x (stride k), or y when x is NULL. */
 static void histogram(rg_bufout *b, const rg_sens_result *r, const char *name, const double *x, int col,
-                      const rg_param *dist, int bins, long *count)
+                      const rg_param *dist, int bins, int64_t *count)
 {
     int k = r->k;
     size_t w = (size_t)(k + 2);
     double lo = INFINITY, hi = -INFINITY;
     if (!dist || !support(dist, &lo, &hi)) {
-        for (long j = 0; j < r->n; j++)
+        for (int64_t j = 0; j < r->n; j++)
             for (size_t blk = 0; blk < 2; blk++) {
                 size_t f = (size_t)j * w + blk;
                 double v = x ? x[f * (size_t)k + (size_t)col] : r->y[f];
@@ -156,26 +157,26 @@ static void histogram(rg_bufout *b, const rg_sens_result *r, const char *name, c
     if (!(lo <= hi))
         lo = hi = 0;
     memset(count, 0, (size_t)bins * sizeof *count);
-    for (long j = 0; j < r->n; j++)
+    for (int64_t j = 0; j < r->n; j++)
         for (size_t blk = 0; blk < 2; blk++) {
             size_t f = (size_t)j * w + blk;
             double v = x ? x[f * (size_t)k + (size_t)col] : r->y[f];
             if (isnan(v))
                 continue;
-            long bin = hi > lo ? (long)floor((v - lo) / (hi - lo) * bins) : 0;
+            int64_t bin = hi > lo ? (int64_t)floor((v - lo) / (hi - lo) * bins) : 0;
             bin = bin < 0 ? 0 : bin >= bins ? bins - 1 : bin;
             count[bin]++;
         }
     for (int i = 0; i < bins; i++) {
         double a = lo + (hi - lo) * i / bins, z = i + 1 == bins ? hi : lo + (hi - lo) * (i + 1) / bins;
-        rg_bprintf(b, "%s,%d,%.10g,%.10g,%ld\n", name, i, a, z, count[i]);
+        rg_bprintf(b, "%s,%d,%.10g,%.10g,%" PRId64 "\n", name, i, a, z, count[i]);
     }
 }
 
 static int write_histograms(const rg_sens *s, const rg_sens_result *r, const char *path, char *err,
                             size_t errlen)
 {
-    long *count = malloc((size_t)s->bins * sizeof *count);
+    int64_t *count = malloc((size_t)s->bins * sizeof *count);
     if (!count) {
         if (err && errlen)
             snprintf(err, errlen, "%s: out of memory", path);

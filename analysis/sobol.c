@@ -17,7 +17,7 @@
 
 /* The sums of estimate: per input the S1 and ST numerators, and the shifted sums of the A and B
  * values. k is a constant where estimate calls it, so the sums stay in registers. */
-static inline __attribute__((always_inline)) void sums(const int k, long n, const double *y, const long *idx,
+static inline __attribute__((always_inline)) void sums(const int k, int64_t n, const double *y, const int64_t *idx,
                                                        double shift, double *s1, double *st, double *sum,
                                                        double *sum2)
 {
@@ -25,7 +25,7 @@ static inline __attribute__((always_inline)) void sums(const int k, long n, cons
     double a1[64], a2[64], s = 0, s2 = 0;
     for (int i = 0; i < k; i++)
         a1[i] = a2[i] = 0;
-    for (long r = 0; r < n; r++) {
+    for (int64_t r = 0; r < n; r++) {
         // A resample reads rows at random: ask for them early, so the misses overlap.
         if (idx && r + PREFETCH < n)
             __builtin_prefetch(y + (size_t)idx[r + PREFETCH] * w);
@@ -49,7 +49,7 @@ static inline __attribute__((always_inline)) void sums(const int k, long n, cons
 }
 
 /* Estimates S1 and ST of every input from the samples idx (NULL: 0..n-1). */
-static void estimate(int k, long n, const double *y, const long *idx, double *s1, double *st)
+static void estimate(int k, int64_t n, const double *y, const int64_t *idx, double *s1, double *st)
 {
     // Shifted sums for the variance of the A and B values (the shift cancels exactly in V).
     double shift = y[(idx ? (size_t)idx[0] : 0) * (size_t)(k + 2)];
@@ -75,24 +75,24 @@ static void estimate(int k, long n, const double *y, const long *idx, double *s1
 
 typedef struct boot {
     int k;
-    long n;
+    int64_t n;
     const double *y;
     uint64_t seed;
     double *s1, *st; // nboot x k replicates
     rg_progress *told;
 } boot;
 
-static int boot_range(void *user, long r0, long r1)
+static int boot_range(void *user, int64_t r0, int64_t r1)
 {
     const boot *b = user;
-    long *idx = malloc((size_t)b->n * sizeof *idx);
+    int64_t *idx = malloc((size_t)b->n * sizeof *idx);
     if (!idx)
         return RG_ENOMEM;
-    for (long r = r0; r < r1; r++) {
+    for (int64_t r = r0; r < r1; r++) {
         rg_rng rng;
         rg_rng_seed(&rng, rg_stream_seed(b->seed ^ BOOT_TAG, (uint64_t)r));
-        for (long j = 0; j < b->n; j++) {
-            long v = (long)(rg_rng_uniform(&rng) * (double)b->n);
+        for (int64_t j = 0; j < b->n; j++) {
+            int64_t v = (int64_t)(rg_rng_uniform(&rng) * (double)b->n);
             idx[j] = v < b->n ? v : b->n - 1;
         }
         estimate(b->k, b->n, b->y, idx, b->s1 + (size_t)r * (size_t)b->k, b->st + (size_t)r * (size_t)b->k);
@@ -123,13 +123,13 @@ static double quantile(const double *v, int n, double q)
     return v[lo] + (v[hi] - v[lo]) * frac;
 }
 
-int rg_sobol_indices(int k, long n, const double *y, int nboot, double level, uint64_t seed, int threads,
+int rg_sobol_indices(int k, int64_t n, const double *y, int nboot, double level, uint64_t seed, int threads,
                      rg_sobol_index *out)
 {
     return rg_sobol_indices_progress(k, n, y, nboot, level, seed, threads, NULL, NULL, out);
 }
 
-int rg_sobol_indices_progress(int k, long n, const double *y, int nboot, double level, uint64_t seed, int threads,
+int rg_sobol_indices_progress(int k, int64_t n, const double *y, int nboot, double level, uint64_t seed, int threads,
                               rg_progress_fn progress, void *user, rg_sobol_index *out)
 {
     if (k < 1 || k > 64 || n < 2 || !y || !out || nboot < 0 || !(level > 0 && level < 1) || threads < 1 ||

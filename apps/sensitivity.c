@@ -1,6 +1,7 @@
 /* sensitivity: the paper's sensitivity analysis (sections II.G, III.D): m, h, F_mld, F_lat drawn
  * from the config's distributions, the max height of each flight, Sobol indices (Saltelli design)
  * with bootstrap intervals, Spearman correlations, histograms; or the max heights of given rows. */
+#include <inttypes.h>
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,7 +21,7 @@
 
 static const char *const TOOL = "sensitivity";
 
-/* Progress: shown once a study has run this long (s); redrawn this often on a terminal, printed
+/* Progress: shown once a study has run this int64_t (s); redrawn this often on a terminal, printed
  * this often otherwise. */
 #define PROGRESS_AFTER 2.0
 #define PROGRESS_TTY 0.2
@@ -36,7 +37,7 @@ static void usage(FILE *f)
             "h (m; lateral thrusters at x = h/2), F_mld (N) and F_lat (N).\n\n"
             "  --config FILE   config JSON with a \"sensitivity\" section, or builtin:NAME\n"
             "                  (default builtin:sensitivity)\n"
-            "  --samples N     base samples of the Saltelli design, 1..%ld (default 1000); the study flies\n"
+            "  --samples N     base samples of the Saltelli design, 1..%" PRId64 " (default 1000); the study flies\n"
             "                  N (k + 2) rockets for k varied parameters\n"
             "  --seed S        seed, 0..2^64-1 (default 1); sample j draws from seed ^ splitmix64(j)\n"
             "  --threads T     worker threads, 1..%d (default: the online CPUs); results do not depend on it\n"
@@ -72,7 +73,7 @@ typedef struct bar {
 } bar;
 
 /* The study's rg_progress_fn: a bar on a terminal, plain lines otherwise (see usage). */
-static void show(void *user, const char *what, long done, long total, int final)
+static void show(void *user, const char *what, int64_t done, int64_t total, int final)
 {
     bar *b = user;
     double t = now(), el = t - b->part;
@@ -89,7 +90,7 @@ static void show(void *user, const char *what, long done, long total, int final)
     for (int i = 0; i < width; i++)
         meter[i] = i < fill ? '#' : '.';
     meter[width] = '\0';
-    fprintf(stderr, "%s[%s] %ld/%ld %s  %.0f/s  ETA %d:%02d%s", b->tty ? "\r" : "", meter, done, total, what, rate,
+    fprintf(stderr, "%s[%s] %" PRId64 "/%" PRId64 " %s  %.0f/s  ETA %d:%02d%s", b->tty ? "\r" : "", meter, done, total, what, rate,
             (int)(eta / 60), (int)eta % 60, b->tty ? (final ? "\n" : "") : "\n");
     fflush(stderr);
 }
@@ -98,7 +99,7 @@ static int join(char *buf, size_t len, const char *dir, const char *name)
 {
     int n = snprintf(buf, len, "%s/%s", dir, name);
     if (n < 0 || (size_t)n >= len) {
-        cli_error(TOOL, "%s: path too long", dir);
+        cli_error(TOOL, "%s: path too int64_t", dir);
         return -1;
     }
     return 0;
@@ -134,7 +135,7 @@ static int run_rows(const rg_sens *s, const char *rows_path, const char *dir, in
         status = RG_EXIT_FAIL;
         goto done;
     }
-    printf("%ld rows flown, max heights in %s\n", rows.n, path);
+    printf("%" PRId64 " rows flown, max heights in %s\n", rows.n, path);
     status = RG_EXIT_OK;
 done:
     rg_sens_rows_free(&rows);
@@ -144,7 +145,7 @@ done:
 /* The process group of --mpi (one process without it); rank 0 writes and prints. */
 static cli_mpi mpi;
 
-static int run_study(const rg_sens *s, long n, uint64_t seed, int threads, const char *dir, int quiet)
+static int run_study(const rg_sens *s, int64_t n, uint64_t seed, int threads, const char *dir, int quiet)
 {
     char err[RG_ERRLEN];
     rg_sens_result r;
@@ -178,7 +179,7 @@ static int run_study(const rg_sens *s, long n, uint64_t seed, int threads, const
     }
     int k = r.k;
     double secs = t1 - t0 > 0 ? t1 - t0 : 1e-9;
-    printf("%ld samples, %ld flights on %d thread%s x %d process%s in %.3f s: %.0f samples/s, %.0f flights/s\n",
+    printf("%" PRId64 " samples, %" PRId64 " flights on %d thread%s x %d process%s in %.3f s: %.0f samples/s, %.0f flights/s\n",
            n, n * (k + 2), threads, threads == 1 ? "" : "s", mpi.comm.size, mpi.comm.size == 1 ? "" : "es", secs,
            (double)n / secs, (double)n * (k + 2) / secs);
     printf("best max height %.4f m; mean %.4f m, std %.4f m\n", r.y[r.best], r.y_mean, r.y_std);
@@ -204,7 +205,7 @@ int main(int argc, char **argv)
         {"mpi", no_argument, 0, 'M'},         {"quiet", no_argument, 0, 'q'},
         {0, 0, 0, 0}};
     const char *config = NULL, *dir = "sensitivity-out", *rows = NULL;
-    long samples = 1000, threads = sysconf(_SC_NPROCESSORS_ONLN);
+    int64_t samples = 1000, threads = sysconf(_SC_NPROCESSORS_ONLN);
     uint64_t seed = 1;
     int c, have_samples = 0, use_mpi = 0, quiet = 0;
     char err[RG_ERRLEN];

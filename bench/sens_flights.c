@@ -34,14 +34,14 @@ int main(int argc, char **argv)
     char err[RG_ERRLEN];
     rg_model *m = NULL;
     rg_sens *s = NULL;
-    long n = argc > 1 ? atol(argv[1]) : 20000, rounds = argc > 2 ? atol(argv[2]) : 1;
+    int64_t n = argc > 1 ? atol(argv[1]) : 20000, rounds = argc > 2 ? atol(argv[2]) : 1;
     if (n < 1 || rg_model_load("builtin:sensitivity", &m, err, sizeof err) || rg_sens_create(m, &s, err, sizeof err)) {
         fprintf(stderr, "sens_flights: %s\n", n < 1 ? "SAMPLES must be positive" : err);
         return 2;
     }
     size_t flights = (size_t)n * (size_t)(s->k + 2);
     double *x = malloc(flights * (size_t)s->k * sizeof *x), *y = malloc(flights * sizeof *y);
-    for (long r = 0; r < rounds && x && y; r++) {
+    for (int64_t r = 0; r < rounds && x && y; r++) {
         double t0 = cpu();
 #ifdef RG_SALTELLI_GROUP
         int rc = rg_saltelli_evaluate_batch(s->k, 0, n, 1, 1, draw, rg_sens_objective_batch, s, NULL, NULL, x, y);

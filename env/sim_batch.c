@@ -95,7 +95,7 @@ static void park(group *g, int i)
     b->crash[i] = 0.0;
 }
 
-static void end_flight(group *g, int i, const double *st, long steps, int event, double t)
+static void end_flight(group *g, int i, const double *st, int64_t steps, int event, double t)
 {
     rg_sim_result *r = &g->out[i];
     r->steps = steps;
@@ -120,7 +120,7 @@ static void fly_alone(group *g, int i)
 /* Row k of live flight i, in state st (own: that of its rows), after a step that set event (0 if
  * none), as rg_simulate reads it: the check of its derivative (where it can decide), the max, the
  * end. */
-static void take_row(group *g, int i, const double *st, int own, long k, long n, int event, double dt)
+static void take_row(group *g, int i, const double *st, int own, int64_t k, int64_t n, int event, double dt)
 {
     const int last = event || k == n, held = g->b.ground && g->b.lifted[i] == 0.0;
     if ((last || held) && !(own ? rows_derivative_finite(g, i, st) : derivative_finite(&g->p[i], st))) {
@@ -134,7 +134,7 @@ static void take_row(group *g, int i, const double *st, int own, long k, long n,
 }
 
 /* Live flight i after step k -> k + 1, one lane at a time: any case. */
-static void after_step(group *g, int i, long k, long n, double dt)
+static void after_step(group *g, int i, int64_t k, int64_t n, double dt)
 {
     double st[RG_NSTATE];
     if (g->crashed[i])
@@ -192,7 +192,7 @@ static inline __attribute__((always_inline)) void common_rows(const double *rest
 }
 
 /* Live flights of block blk after step k -> k + 1: common_rows, then after_step for the rest. */
-static inline __attribute__((always_inline)) void after_step_block(group *g, int blk, long k, long n, double dt)
+static inline __attribute__((always_inline)) void after_step_block(group *g, int blk, int64_t k, int64_t n, double dt)
 {
     const rg_batch *b = &g->b;
     size_t o = (size_t)blk * RG_LANES;
@@ -245,7 +245,7 @@ static void step(group *g)
 __attribute__((target_clones("avx512f", "avx2", "default"))) static void fly_group(group *g, const rg_sim_opts *o)
 {
     rg_batch *b = &g->b;
-    const long n = lround(o->duration / o->dt);
+    const int64_t n = lround(o->duration / o->dt);
     g->o = o;
     g->nlive = g->m;
     for (int i = 0; i < g->m; i++) {
@@ -262,14 +262,14 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) static void fly_gro
         g->live[i] = g->max[i] = g->c0[i] = 0.0;
         park(g, i);
     }
-    for (long k = 0; g->nlive > 0; k++) {
+    for (int64_t k = 0; g->nlive > 0; k++) {
         step(g);
         for (int blk = 0; blk < (g->m + RG_LANES - 1) / RG_LANES; blk++)
             after_step_block(g, blk, k, n, o->dt);
     }
 }
 
-int rg_simulate_batch(const rg_params *p, long n, const rg_sim_opts *o, rg_sim_result *out)
+int rg_simulate_batch(const rg_params *p, int64_t n, const rg_sim_opts *o, rg_sim_result *out)
 {
     if (n < 0 || (n > 0 && (!p || !out)) || !rg_sim_opts_ok(o))
         return RG_EINVAL;
@@ -284,7 +284,7 @@ int rg_simulate_batch(const rg_params *p, long n, const rg_sim_opts *o, rg_sim_r
     g->hit = rc ? NULL : malloc((size_t)g->b.stride * RG_NSTATE * sizeof *g->hit);
     if (!rc && !g->hit)
         rc = RG_ENOMEM;
-    for (long i0 = 0; !rc && i0 < n; i0 += GROUP) {
+    for (int64_t i0 = 0; !rc && i0 < n; i0 += GROUP) {
         g->p = p + i0;
         g->out = out + i0;
         g->m = n - i0 < GROUP ? (int)(n - i0) : GROUP;

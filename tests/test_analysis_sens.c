@@ -1,4 +1,5 @@
 /* The sensitivity study (sections II.G, III.D): its config section, the paper's table, rows files. */
+#include <inttypes.h>
 #include <math.h>
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -37,14 +38,14 @@ static void sensitivity_paper_table_rows(void **state)
         fail_msg("%s", err);
     assert_int_equal(rows.n, 10);
     assert_int_equal(rg_sens_rows_eval(s, &rows, 2), 0);
-    for (long i = 0; i < rows.n; i++) {
+    for (int64_t i = 0; i < rows.n; i++) {
         const double *v = rows.v[i];
         double y = rows.y[i];
         if (v[RG_SENS_FMLD] < v[RG_SENS_M] * 9.81) {
             if (y != 0)
-                fail_msg("row %ld: thrust below weight, max height %g, expected 0", i + 1, y);
+                fail_msg("row %" PRId64 ": thrust below weight, max height %g, expected 0", i + 1, y);
         } else if (paper[i] > 10 && fabs(y - paper[i]) > 0.01 * paper[i]) {
-            fail_msg("row %ld: max height %.4f m, the paper has %.4f m", i + 1, y, paper[i]);
+            fail_msg("row %" PRId64 ": max height %.4f m, the paper has %.4f m", i + 1, y, paper[i]);
         } else {
             assert_true(y > 0);
         }
@@ -202,7 +203,7 @@ static void sensitivity_batch_flights_equal_the_scalar_flights_bit_for_bit(void 
 {
     (void)state;
     // Each variant reaches other endings: the builtin (on and off the pad), Euler with substeps,
-    // no pad, long flights that tip over and crash or lock the gimbal, overflowing flights.
+    // no pad, int64_t flights that tip over and crash or lock the gimbal, overflowing flights.
     static const char *const builtin[] = {NULL};
     static const char *const euler[] = {"\"integrator\": \"rk4\", \"substeps\": 1", "\"integrator\": \"euler\", \"substeps\": 3", NULL};
     static const char *const no_pad[] = {"\"ground\": true", "\"ground\": false", NULL};
@@ -217,7 +218,7 @@ static void sensitivity_batch_flights_equal_the_scalar_flights_bit_for_bit(void 
     for (size_t v = 0; v < sizeof variants / sizeof variants[0]; v++) {
         rg_model *m;
         rg_sens *s = variant(&m, variants[v]);
-        const long n = 300;
+        const int64_t n = 300;
         const int k = rg_sens_count(s);
         size_t flights = (size_t)n * (size_t)(k + 2);
         double *x = malloc(flights * (size_t)k * sizeof *x), *y = malloc(flights * sizeof *y);
@@ -244,12 +245,12 @@ static void sensitivity_batch_flights_equal_the_scalar_flights_bit_for_bit(void 
 typedef struct seen {
     atomic_int inside;  // 1 while a call runs
     int overlapped;     // a call began while another ran
-    long calls, last, total, finals;
+    int64_t calls, last, total, finals;
     int backwards;      // done went down
-    long boot_calls, boot_last, boot_finals;
+    int64_t boot_calls, boot_last, boot_finals;
 } seen;
 
-static void count_progress(void *user, const char *what, long done, long total, int final)
+static void count_progress(void *user, const char *what, int64_t done, int64_t total, int final)
 {
     seen *p = user;
     if (atomic_exchange(&p->inside, 1))

@@ -26,7 +26,7 @@ static double ishigami(void *user, const double *x)
 static void sobol_ishigami_within_confidence_intervals(void **state)
 {
     (void)state;
-    const long n = 4096;
+    const int64_t n = 4096;
     const double S1[3] = {0.3139, 0.4424, 0.0}, ST[3] = {0.5576, 0.4424, 0.2437};
     double *y = malloc((size_t)n * 5 * sizeof *y);
     rg_sobol_index idx[3];
@@ -49,13 +49,13 @@ static void sobol_ishigami_within_confidence_intervals(void **state)
 static void saltelli_shards_and_threads_give_identical_designs(void **state)
 {
     (void)state;
-    const long n = 1000, w = 5;
+    const int64_t n = 1000, w = 5;
     double *x1 = malloc((size_t)(n * w * 3) * sizeof(double)), *y1 = malloc((size_t)(n * w) * sizeof(double));
     double *x2 = malloc((size_t)(n * w * 3) * sizeof(double)), *y2 = malloc((size_t)(n * w) * sizeof(double));
     assert_true(x1 && y1 && x2 && y2);
     assert_int_equal(rg_saltelli_evaluate(3, 0, n, 7, 1, draw_ishigami, ishigami, NULL, x1, y1), 0);
     // Three shards, computed with different thread counts, concatenate to the whole.
-    const long cut[4] = {0, 1, 377, n};
+    const int64_t cut[4] = {0, 1, 377, n};
     for (int s = 0; s < 3; s++)
         assert_int_equal(rg_saltelli_evaluate(3, cut[s], cut[s + 1], 7, s + 1, draw_ishigami, ishigami, NULL,
                                               x2 + cut[s] * w * 3, y2 + cut[s] * w),
@@ -63,7 +63,7 @@ static void saltelli_shards_and_threads_give_identical_designs(void **state)
     assert_memory_equal(x1, x2, (size_t)(n * w * 3) * sizeof(double));
     assert_memory_equal(y1, y2, (size_t)(n * w) * sizeof(double));
     // The hybrid rows: AB_i is A with column i from B.
-    for (long j = 0; j < n; j++)
+    for (int64_t j = 0; j < n; j++)
         for (int i = 0; i < 3; i++)
             for (int c = 0; c < 3; c++)
                 assert_true(x1[(j * w + 2 + i) * 3 + c] == x1[(j * w + (c == i ? 1 : 0)) * 3 + c]);

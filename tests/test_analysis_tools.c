@@ -70,7 +70,7 @@ static void sensitivity_tool_threads_byte_identical(void **state)
         assert_memory_equal(a, b, n1);
         if (i == 0) { // header and 300 x 6 flights
             assert_true(starts_with(a, "sample,matrix,m,h,F_mld,F_lat,max_height\n0,A,"));
-            long lines = 0;
+            int64_t lines = 0;
             for (char *c = a; *c; c++)
                 lines += *c == '\n';
             assert_int_equal(lines, 1 + 300 * 6);
@@ -212,7 +212,7 @@ static void linearize_tool_compare_writes_csv(void **state)
     char *csv = slurp(tmp, "cmp.csv", NULL);
     assert_non_null(csv);
     assert_true(starts_with(csv, "t,x_nonlinear,x_linear,y_nonlinear,y_linear,z_nonlinear,z_linear\n0,0,0,0,0,0,0\n"));
-    long lines = 0;
+    int64_t lines = 0;
     for (char *c = csv; *c; c++)
         lines += *c == '\n';
     assert_int_equal(lines, 1 + 151); // 0..15 s at 0.1 s

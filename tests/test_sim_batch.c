@@ -104,7 +104,7 @@ static int end_of(const rg_sim_result *r, double dt)
 }
 
 /* Flies n drawn rockets both ways under o; counts the ends into ends. */
-static void compare(const rg_params *nominal, const rg_sim_opts *o, uint64_t seed, long n, long ends[END_N])
+static void compare(const rg_params *nominal, const rg_sim_opts *o, uint64_t seed, int64_t n, int64_t ends[END_N])
 {
     rg_params *p = malloc((size_t)n * sizeof *p);
     rg_sim_result *got = malloc((size_t)n * sizeof *got);
@@ -112,14 +112,14 @@ static void compare(const rg_params *nominal, const rg_sim_opts *o, uint64_t see
     assert_non_null(got);
     rg_rng r;
     rg_rng_seed(&r, seed);
-    for (long i = 0; i < n; i++)
+    for (int64_t i = 0; i < n; i++)
         draw_rocket(&r, nominal, &p[i]);
     assert_int_equal(rg_simulate_batch(p, n, o, got), RG_OK);
-    for (long i = 0; i < n; i++) {
+    for (int64_t i = 0; i < n; i++) {
         rg_sim_result want;
         assert_int_equal(rg_simulate(&p[i], o, NULL, NULL, NULL, &want), RG_OK);
         if (!same_result(&want, &got[i]))
-            fail_msg("rocket %ld (seed %llu, integrator %d, substeps %d, ground %d): rg_simulate steps %" PRId64 " max %.17g "
+            fail_msg("rocket %" PRId64 " (seed %llu, integrator %d, substeps %d, ground %d): rg_simulate steps %" PRId64 " max %.17g "
                      "failure %d at %.17g; batch steps %" PRId64 " max %.17g failure %d at %.17g",
                      i, (unsigned long long)seed, o->integrator, o->substeps, o->ground, want.steps, want.max_altitude,
                      want.failure, want.end_time, got[i].steps, got[i].max_altitude, got[i].failure, got[i].end_time);
@@ -138,7 +138,7 @@ static void batch_flights_are_rg_simulate_bit_for_bit_for_every_ending(void **st
         fail_msg("%s", err);
     rg_params nominal;
     rg_model_nominal(m, &nominal, NULL);
-    long ends[END_N] = {0};
+    int64_t ends[END_N] = {0};
     uint64_t seed = 1;
     for (int integrator = 0; integrator < 2; integrator++)
         for (int substeps = 1; substeps <= 3; substeps += 2)
@@ -151,7 +151,7 @@ static void batch_flights_are_rg_simulate_bit_for_bit_for_every_ending(void **st
     rg_sim_opts one = {0.1, 3.0, RG_RK4, 1, 1};
     compare(&nominal, &one, seed++, 1, ends); // a batch of one
     for (int e = 0; e < END_N; e++)
-        print_message("ending %d: %ld flights\n", e, ends[e]);
+        print_message("ending %d: %" PRId64 " flights\n", e, ends[e]);
     for (int e = 0; e < END_N; e++)
         if (ends[e] == 0)
             fail_msg("no flight ended in way %d (the draws must reach every ending)", e);

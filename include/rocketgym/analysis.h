@@ -21,7 +21,7 @@
 /* An eigenvalue whose real part exceeds this (1/s) makes the linear model unstable. */
 #define RG_STABILITY_TOL 1e-9
 /* Most base samples of one sensitivity study, and most worker threads. */
-#define RG_MAX_SAMPLES 10000000L
+#define RG_MAX_SAMPLES INT64_C(10000000)
 #define RG_ANALYSIS_MAX_THREADS RG_MAX_THREADS
 
 #ifdef __cplusplus
@@ -99,18 +99,18 @@ typedef double (*rg_objective_fn)(void *user, const double *x);
 
 /* Writes the objective at the n points x[i k .. i k + k) into y[i] (i < n <= RG_SALTELLI_GROUP).
  * Called from several threads at once. Returns 0 or a negative code, which ends the design. */
-typedef int (*rg_objective_batch_fn)(void *user, long n, const double *x, double *y);
+typedef int (*rg_objective_batch_fn)(void *user, int64_t n, const double *x, double *y);
 
 /* Points of one call of an rg_objective_batch_fn: the whole samples (k + 2 points each) that fit. */
 #define RG_SALTELLI_GROUP 64
 
-/* Told how far a long computation is: done of total units of what ("samples" for a design's
+/* Told how far a int64_t computation is: done of total units of what ("samples" for a design's
  * flights, "bootstrap replicates" for the intervals; static strings). Called from the
  * computation's threads, never from two at once, at no fixed rate (after each group of samples
  * or each replicate: often; a drawing callback rate-limits itself), done never decreasing, and
  * at the end of each part once more from the calling thread with final = 1 and done = total. It
  * must not call back into the computation; it cannot stop it. */
-typedef void (*rg_progress_fn)(void *user, const char *what, long done, long total, int final);
+typedef void (*rg_progress_fn)(void *user, const char *what, int64_t done, int64_t total, int final);
 
 /* Returns the seed of stream index of a study seeded with seed: seed ^ splitmix64(index). */
 RG_API uint64_t rg_stream_seed(uint64_t seed, uint64_t index);
@@ -121,14 +121,14 @@ RG_API uint64_t rg_stream_seed(uint64_t seed, uint64_t index);
  * y[(j - j0) (k + 2) + block] and, when x is not NULL, the points x[((j - j0) (k + 2) + block) k + i].
  * The result depends only on (seed, j), never on threads (1..RG_ANALYSIS_MAX_THREADS), so shards
  * of j computed anywhere concatenate to the whole. Returns 0, RG_EINVAL or RG_ETHREAD. */
-RG_API int rg_saltelli_evaluate(int k, long j0, long j1, uint64_t seed, int threads, rg_draw_fn draw,
+RG_API int rg_saltelli_evaluate(int k, int64_t j0, int64_t j1, uint64_t seed, int threads, rg_draw_fn draw,
                                 rg_objective_fn f, void *user, double *x, double *y);
 
 /* rg_saltelli_evaluate with the objective evaluated on groups of points (the flights of several
  * samples side by side), and progress (may be NULL) told the samples done out of j1 - j0. The
  * result is the same as rg_saltelli_evaluate's with an objective that gives the same values.
  * Returns 0, RG_EINVAL, RG_ENOMEM, RG_ETHREAD or the objective's error. */
-RG_API int rg_saltelli_evaluate_batch(int k, long j0, long j1, uint64_t seed, int threads, rg_draw_fn draw,
+RG_API int rg_saltelli_evaluate_batch(int k, int64_t j0, int64_t j1, uint64_t seed, int threads, rg_draw_fn draw,
                                       rg_objective_batch_fn f, void *user, rg_progress_fn progress, void *puser,
                                       double *x, double *y);
 
@@ -147,12 +147,12 @@ typedef struct rg_sobol_index {
  * resamplings of the n samples (nboot 0: intervals are the estimate itself). Replicate r draws from
  * rg_stream_seed(seed ^ 0xB007B007B007B007, r), so the result does not depend on threads. Indices
  * are NaN when V is 0. out has k entries. Returns 0, RG_EINVAL, RG_ENOMEM or RG_ETHREAD. */
-RG_API int rg_sobol_indices(int k, long n, const double *y, int nboot, double level, uint64_t seed, int threads,
+RG_API int rg_sobol_indices(int k, int64_t n, const double *y, int nboot, double level, uint64_t seed, int threads,
                             rg_sobol_index *out);
 
 /* Returns Spearman's rank correlation of x and y (n values each, ties ranked by their average), or
  * NaN when n < 2, either is constant, or memory runs out. */
-RG_API double rg_spearman(const double *x, const double *y, long n);
+RG_API double rg_spearman(const double *x, const double *y, int64_t n);
 
 /* ------------------------------------------------------------- the sensitivity study */
 
@@ -195,13 +195,13 @@ RG_API double rg_sens_objective(const rg_sens *s, const double *x);
 
 /* Writes rg_sens_max_height(s, v[i]) into y[i] for the n rows v (n >= 0), the flights flown side
  * by side (rg_simulate_batch): the same values, several times faster. Returns 0 or RG_ENOMEM. */
-RG_API int rg_sens_max_heights(const rg_sens *s, long n, const double (*v)[RG_SENS_NPARAM], double *y);
+RG_API int rg_sens_max_heights(const rg_sens *s, int64_t n, const double (*v)[RG_SENS_NPARAM], double *y);
 
 /* A finished study. x and y are laid out as by rg_saltelli_evaluate; statistics other than the
  * Sobol indices and the best flight are over the 2n independent draws (blocks A and B). */
 typedef struct rg_sens_result {
     int k;                               // varied parameters
-    long n;                              // base samples; n (k + 2) flights
+    int64_t n;                              // base samples; n (k + 2) flights
     uint64_t seed;                       // study seed
     double *x;                           // n (k + 2) k parameter values (owned)
     double *y;                           // n (k + 2) max heights, m (owned)
@@ -213,24 +213,24 @@ typedef struct rg_sens_result {
     double y_std;                        // m
     double y_min;                        // m
     double y_max;                        // m
-    long best;                           // flight index (j (k + 2) + block) of the largest height
+    int64_t best;                           // flight index (j (k + 2) + block) of the largest height
 } rg_sens_result;
 
 /* Runs a study of n base samples (1..RG_MAX_SAMPLES) on threads threads. The result depends only
  * on (config, n, seed). On success the caller frees *out with rg_sens_result_free. Returns 0,
  * RG_EINVAL, RG_ENOMEM or RG_ETHREAD. */
-RG_API int rg_sens_run(const rg_sens *s, long n, uint64_t seed, int threads, rg_sens_result *out);
+RG_API int rg_sens_run(const rg_sens *s, int64_t n, uint64_t seed, int threads, rg_sens_result *out);
 
 /* rg_sens_run with the samples sharded over the processes of comm (NULL: one process): each
  * flies a contiguous block of sample indices, and every process gathers the whole design, so the
  * result is identical to one process's whatever comm->size is. */
-RG_API int rg_sens_run_comm(const rg_sens *s, long n, uint64_t seed, int threads, const rg_comm *comm,
+RG_API int rg_sens_run_comm(const rg_sens *s, int64_t n, uint64_t seed, int threads, const rg_comm *comm,
                             rg_sens_result *out);
 
 /* rg_sens_run_comm with progress (may be NULL) told the samples this process flies (its shard of
  * n under comm), then the bootstrap replicates of the intervals (none when n < 2 or the config's
  * bootstrap is 0). */
-RG_API int rg_sens_run_progress(const rg_sens *s, long n, uint64_t seed, int threads, const rg_comm *comm,
+RG_API int rg_sens_run_progress(const rg_sens *s, int64_t n, uint64_t seed, int threads, const rg_comm *comm,
                                 rg_progress_fn progress, void *user, rg_sens_result *out);
 
 /* Frees what a result owns and zeroes it; NULL is allowed. */
@@ -249,12 +249,12 @@ RG_API int rg_sens_write(const rg_sens *s, const rg_sens_result *r, const char *
 /* ------------------------------------------------------------- parameter sets from a file */
 
 /* Most rows of a rg_sens_rows_load file. */
-#define RG_MAX_ROWS 10000000L
+#define RG_MAX_ROWS INT64_C(10000000)
 
 /* Parameter sets read from a CSV file (the sensitivity tool's --rows, e.g. the paper's table,
  * section III.D), and their objective. */
 typedef struct rg_sens_rows {
-    long n;                        // rows
+    int64_t n;                        // rows
     double (*v)[RG_SENS_NPARAM];   // m (kg), h (m), F_mld (N), F_lat (N) per row (owned)
     double *y;                     // max heights (m), zero until evaluated (owned)
 } rg_sens_rows;

@@ -49,7 +49,7 @@ RG_API int rg_simulate(const rg_params *p, const rg_sim_opts *opts, const rg_sch
  * per flight. p and out may be NULL when n is 0. Not thread-safe on the same out; any number of
  * calls may run at once. Returns 0, RG_EINVAL (bad options, as rg_simulate, or n < 0) or
  * RG_ENOMEM. */
-RG_API int rg_simulate_batch(const rg_params *p, long n, const rg_sim_opts *opts, rg_sim_result *out);
+RG_API int rg_simulate_batch(const rg_params *p, int64_t n, const rg_sim_opts *opts, rg_sim_result *out);
 
 /* Writes the engine mask of the paper's situation n (Table I: 1 = M1D+T1+T2, 2 = M1D, 3 = M1D+T1,
  * 4 = M1D+T2), found by engine name in m. Returns 0, or RG_EINVAL with a message in err. */
