@@ -348,7 +348,7 @@ static inline __attribute__((always_inline)) int integrate_block(double *restric
                                                                  double *restrict crash, double h, const int rk4,
                                                                  const int ground, const int small, const int lanes)
 {
-    int any = 0;
+    int64_t any = 0; // 64-bit flags, as rg_trig_sel's
     for (int l = 0; l < lanes; l++) {
         double st[RG_NSTATE], t[RG_NTRIG], bad = 0.0;
         rg_coef c = {co[CO_INV_M * RG_LANES + l], co[CO_G * RG_LANES + l],     co[CO_IT * RG_LANES + l],
@@ -366,8 +366,8 @@ static inline __attribute__((always_inline)) int integrate_block(double *restric
         if (ground) {
             // rg_pad_apply, written as selects so the loop stays branch-free.
             double up = lifted[l];
-            int below = st[RG_X] <= 0.0;
-            int rest = up == 0.0 && below;
+            int64_t below = st[RG_X] <= 0.0;
+            int64_t rest = (int64_t)(up == 0.0) & below;
             crash[l] = (up != 0.0 && below) ? 1.0 : crash[l];
             lifted[l] = st[RG_X] > 0.0 ? 1.0 : up;
             st[RG_X] = rest ? 0.0 : st[RG_X];
@@ -383,11 +383,11 @@ static inline __attribute__((always_inline)) int integrate_block(double *restric
         for (int k = 0; k < RG_NTRIG; k++)
             trig[k * RG_LANES + l] = t[k];
         if (!small) // whether the next step can take the small path
-            bad = ((fabs(st[RG_PSI]) < RG_SINCOS_SMALL) & (fabs(st[RG_THETA]) < RG_SINCOS_SMALL) &
-                   (fabs(st[RG_PHI]) < RG_SINCOS_SMALL)) ? 0.0 : 1.0;
-        any |= bad != 0.0;
+            bad = ((int64_t)(fabs(st[RG_PSI]) < RG_SINCOS_SMALL) & (int64_t)(fabs(st[RG_THETA]) < RG_SINCOS_SMALL) &
+                   (int64_t)(fabs(st[RG_PHI]) < RG_SINCOS_SMALL)) ? 0.0 : 1.0;
+        any |= (int64_t)(bad != 0.0);
     }
-    return any;
+    return any != 0;
 }
 
 /* a when keep, else b, by masking bits (see keep_or_zero). */
@@ -513,13 +513,37 @@ static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int
 /* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by one step. Every lane computes
  * the same IEEE operations whichever variant runs, so results never depend on the width, the
  * instruction set or the thread split. A batch of one skips the padding lanes. */
-__attribute__((target_clones("avx512f", "avx2", "default"))) static void physics(rg_batch *b, int lo, int hi)
+static inline __attribute__((always_inline)) void physics_any(rg_batch *b, int lo, int hi)
 {
     int blo = lo / RG_LANES, bhi = (hi + RG_LANES - 1) / RG_LANES;
     if (b->n == 1)
         physics_lanes(b, blo, bhi, 1);
     else
         physics_lanes(b, blo, bhi, RG_LANES);
+}
+
+/* physics on AVX-512: one 512-bit register per row of a block (GCC's default would split each
+ * into two 256-bit halves). */
+__attribute__((target("avx512f,prefer-vector-width=512"))) static void physics_avx512(rg_batch *b, int lo, int hi)
+{
+    physics_any(b, lo, hi);
+}
+
+/* physics on AVX2 (the variant valgrind runs). */
+__attribute__((target("avx2"))) static void physics_avx2(rg_batch *b, int lo, int hi) { physics_any(b, lo, hi); }
+
+/* physics on the baseline instruction set. */
+static void physics_base(rg_batch *b, int lo, int hi) { physics_any(b, lo, hi); }
+
+/* Runs the physics variant for the widest vectors the processor has. */
+static void physics(rg_batch *b, int lo, int hi)
+{
+    if (__builtin_cpu_supports("avx512f"))
+        physics_avx512(b, lo, hi);
+    else if (__builtin_cpu_supports("avx2"))
+        physics_avx2(b, lo, hi);
+    else
+        physics_base(b, lo, hi);
 }
 
 /* Takes lane i's step results from the rows (aux_block scored it) and writes its observation.

@@ -103,8 +103,10 @@ static inline __attribute__((always_inline)) void rg_trig_sel(const double *s, d
     rg_sincos_poly(s[RG_PSI], &t[RG_T_SPS], &t[RG_T_CPS]);
     rg_sincos_poly(s[RG_THETA], &t[RG_T_STH], &t[RG_T_CTH]);
     rg_sincos_poly(s[RG_PHI], &t[RG_T_SPH], &t[RG_T_CPH]);
-    int ok = (fabs(s[RG_PSI]) < RG_SINCOS_SMALL) & (fabs(s[RG_THETA]) < RG_SINCOS_SMALL) &
-             (fabs(s[RG_PHI]) < RG_SINCOS_SMALL);
+    // 64-bit flags: a 32-bit int among the doubles would make a vectorizer pair 16 lanes per
+    // 512-bit register, more than a block has.
+    int64_t ok = (int64_t)(fabs(s[RG_PSI]) < RG_SINCOS_SMALL) & (int64_t)(fabs(s[RG_THETA]) < RG_SINCOS_SMALL) &
+                 (int64_t)(fabs(s[RG_PHI]) < RG_SINCOS_SMALL);
     *bad = ok ? *bad : 1.0;
 }
 
