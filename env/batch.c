@@ -460,6 +460,74 @@ static inline __attribute__((always_inline)) void aux_block(rg_batch *b, int k, 
                 b->fail_mode == RG_FAIL_FORFEIT, lanes);
 }
 
+/* Eight float vectors (v8f) and the 8 x 8 transposition of their elements: out[l][j] = in[j][l]. */
+typedef float v8f __attribute__((vector_size(32)));
+typedef int32_t v8i __attribute__((vector_size(32)));
+
+/* Transposes an 8 x 8 block of floats in registers (unpack, shuffle, then swap the 128-bit halves). */
+static inline __attribute__((always_inline)) void transpose8(const v8f in[8], v8f out[8])
+{
+    const v8i lo = {0, 8, 1, 9, 4, 12, 5, 13}, hi = {2, 10, 3, 11, 6, 14, 7, 15};
+    const v8i even = {0, 1, 8, 9, 4, 5, 12, 13}, odd = {2, 3, 10, 11, 6, 7, 14, 15};
+    const v8i first = {0, 1, 2, 3, 8, 9, 10, 11}, second = {4, 5, 6, 7, 12, 13, 14, 15};
+    v8f t[8], u[8];
+#pragma GCC unroll 8
+    for (int k = 0; k < 8; k += 2) {
+        t[k] = __builtin_shuffle(in[k], in[k + 1], lo);
+        t[k + 1] = __builtin_shuffle(in[k], in[k + 1], hi);
+    }
+#pragma GCC unroll 8
+    for (int k = 0; k < 8; k += 4) {
+        u[k] = __builtin_shuffle(t[k], t[k + 2], even);
+        u[k + 1] = __builtin_shuffle(t[k], t[k + 2], odd);
+        u[k + 2] = __builtin_shuffle(t[k + 1], t[k + 3], even);
+        u[k + 3] = __builtin_shuffle(t[k + 1], t[k + 3], odd);
+    }
+#pragma GCC unroll 8
+    for (int k = 0; k < 4; k++) {
+        out[k] = __builtin_shuffle(u[k], u[k + 4], first);
+        out[k + 4] = __builtin_shuffle(u[k], u[k + 4], second);
+    }
+}
+
+/* Writes observation elements [j0, j0 + 8) of block k's eight environments from its obf rows. */
+static inline __attribute__((always_inline)) void obs_columns(const rg_batch *b, int k, int j0, float *obs)
+{
+    const float *of = b->obf + (size_t)k * RG_OBF_ROWS * RG_LANES;
+    const size_t size = (size_t)b->obs_size; // read once: the stores could alias b
+    v8f in[8], out[8];
+#pragma GCC unroll 8
+    for (int j = 0; j < 8; j++)
+        memcpy(&in[j], of + (size_t)(j0 + j) * RG_LANES, sizeof in[j]);
+    transpose8(in, out);
+#pragma GCC unroll 8
+    for (int l = 0; l < 8; l++)
+        memcpy(obs + ((size_t)k * RG_LANES + (size_t)l) * size + (size_t)j0, &out[l], sizeof out[l]);
+}
+
+/* Writes the observation elements that come from the rows (the first RG_OBF_ROWS) of the
+ * environments [lo, hi): a full block by transposing its rows in registers (the last columns
+ * [RG_OBF_ROWS - 8, RG_OBF_ROWS) overlap the ones before, with the same values), another lane by
+ * lane. */
+static inline __attribute__((always_inline)) void write_obs_rows(const rg_batch *b, int lo, int hi, float *obs)
+{
+    _Static_assert(RG_LANES == 8 && RG_OBF_ROWS >= 16 && RG_OBF_ROWS <= 24, "three 8-column transpositions");
+    for (int i = lo; i < hi;) {
+        if (i % RG_LANES == 0 && hi - i >= RG_LANES) {
+            obs_columns(b, i / RG_LANES, 0, obs);
+            obs_columns(b, i / RG_LANES, 8, obs);
+            obs_columns(b, i / RG_LANES, RG_OBF_ROWS - 8, obs);
+            i += RG_LANES;
+            continue;
+        }
+        const float *of = b->obf + (size_t)(i / RG_LANES) * RG_OBF_ROWS * RG_LANES + (size_t)(i % RG_LANES);
+        float *o = obs + (size_t)i * (size_t)b->obs_size;
+        for (int j = 0; j < RG_OBF_ROWS; j++)
+            o[j] = of[j * RG_LANES];
+        i++;
+    }
+}
+
 static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, int blo, int bhi, const int rk4,
                                                                    const int ground, const int lanes)
 {
@@ -491,8 +559,9 @@ static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, 
     }
 }
 
-static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int blo, int bhi, const int lanes)
+static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int lo, int hi, float *obs, const int lanes)
 {
+    int blo = lo / RG_LANES, bhi = (hi + RG_LANES - 1) / RG_LANES;
     for (int k = 0; k < b->substeps; k++) {
         if (b->integrator == RG_RK4) {
             if (b->ground)
@@ -508,51 +577,53 @@ static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int
     }
     for (int k = blo; k < bhi; k++)
         aux_block(b, k, lanes);
+    write_obs_rows(b, lo, hi, obs);
 }
 
 /* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by one step. Every lane computes
  * the same IEEE operations whichever variant runs, so results never depend on the width, the
  * instruction set or the thread split. A batch of one skips the padding lanes. */
-static inline __attribute__((always_inline)) void physics_any(rg_batch *b, int lo, int hi)
+static inline __attribute__((always_inline)) void physics_any(rg_batch *b, int lo, int hi, float *obs)
 {
-    int blo = lo / RG_LANES, bhi = (hi + RG_LANES - 1) / RG_LANES;
     if (b->n == 1)
-        physics_lanes(b, blo, bhi, 1);
+        physics_lanes(b, lo, hi, obs, 1);
     else
-        physics_lanes(b, blo, bhi, RG_LANES);
+        physics_lanes(b, lo, hi, obs, RG_LANES);
 }
 
 /* physics on AVX-512: one 512-bit register per row of a block (GCC's default would split each
  * into two 256-bit halves). */
-__attribute__((target("avx512f,prefer-vector-width=512"))) static void physics_avx512(rg_batch *b, int lo, int hi)
+__attribute__((target("avx512f,prefer-vector-width=512"))) static void physics_avx512(rg_batch *b, int lo, int hi, float *obs)
 {
-    physics_any(b, lo, hi);
+    physics_any(b, lo, hi, obs);
 }
 
 /* physics on AVX2 (the variant valgrind runs). */
-__attribute__((target("avx2"))) static void physics_avx2(rg_batch *b, int lo, int hi) { physics_any(b, lo, hi); }
-
-/* physics on the baseline instruction set. */
-static void physics_base(rg_batch *b, int lo, int hi) { physics_any(b, lo, hi); }
-
-/* Runs the physics variant for the widest vectors the processor has. */
-static void physics(rg_batch *b, int lo, int hi)
+__attribute__((target("avx2"))) static void physics_avx2(rg_batch *b, int lo, int hi, float *obs)
 {
-    if (__builtin_cpu_supports("avx512f"))
-        physics_avx512(b, lo, hi);
-    else if (__builtin_cpu_supports("avx2"))
-        physics_avx2(b, lo, hi);
-    else
-        physics_base(b, lo, hi);
+    physics_any(b, lo, hi, obs);
 }
 
-/* Takes lane i's step results from the rows (aux_block scored it) and writes its observation.
- * Returns the reward. */
+/* physics on the baseline instruction set. */
+static void physics_base(rg_batch *b, int lo, int hi, float *obs) { physics_any(b, lo, hi, obs); }
+
+/* Runs the physics variant for the widest vectors the processor has. */
+static void physics(rg_batch *b, int lo, int hi, float *obs)
+{
+    if (__builtin_cpu_supports("avx512f"))
+        physics_avx512(b, lo, hi, obs);
+    else if (__builtin_cpu_supports("avx2"))
+        physics_avx2(b, lo, hi, obs);
+    else
+        physics_base(b, lo, hi, obs);
+}
+
+/* Takes lane i's step results from the rows (aux_block scored it) and completes its observation
+ * (physics wrote the elements from the rows; the budgets follow). Returns the reward. */
 static double finish_lane(rg_batch *b, int i, uint32_t mask, float *o)
 {
     rg_lane *L = &b->lanes[i];
     size_t blk = (size_t)i / RG_LANES, l = (size_t)i % RG_LANES;
-    const float *of = b->obf + blk * RG_OBF_ROWS * RG_LANES + l;
     L->steps = (int32_t)b->steps[i];
     L->fired = mask;
     L->ret = b->ret[i];
@@ -560,10 +631,6 @@ static double finish_lane(rg_batch *b, int i, uint32_t mask, float *o)
     L->ended = (uint8_t)b->ended[i];
     if (L->ended == 1)
         L->failure = (int32_t)b->fail[i];
-    for (int j = 0; j < RG_NSTATE; j++) // two short loops: the compiler unrolls them
-        o[j] = of[j * RG_LANES];
-    for (int j = RG_NSTATE; j < RG_OBF_ROWS; j++)
-        o[j] = of[j * RG_LANES];
     for (int k = 0; k < b->n_budget; k++) {
         int e = b->engine_of_bit[b->budget_bit[k]];
         o[RG_OBF_ROWS + k] = (float)(L->budget_left[e] / L->p.budget[e]);
@@ -592,7 +659,7 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
             int idle = L->ended && (autoreset || hold);
             masks[i - c0] = prepare_lane(b, i, idle ? 0 : actions[i]);
         }
-        physics(b, c0, c1);
+        physics(b, c0, c1, obs);
         for (int i = c0; i < c1; i++) {
             rg_lane *L = &b->lanes[i];
             float *o = obs + (size_t)i * (size_t)b->obs_size;
