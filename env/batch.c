@@ -336,6 +336,9 @@ static inline uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
     return mask;
 }
 
+/* Rows of a block kept before its small-angle pass: the state, lifted, crash. */
+enum { KEEP_LIFTED = RG_NSTATE, KEEP_CRASH, KEEP_ROWS };
+
 /* One integrator step of the RG_LANES environments of a block, with the pad; the trig rows hold
  * rg_trig of the state on entry and on exit (so the first stage reuses the sines and cosines of the
  * step before). rk4, ground and small are constants at each call site, so each combination
@@ -388,6 +391,39 @@ static inline __attribute__((always_inline)) int integrate_block(double *restric
         any |= (int64_t)(bad != 0.0);
     }
     return any != 0;
+}
+
+typedef double v4d __attribute__((vector_size(32)));
+
+/* Copies n rows of a block, 32 bytes at a time (memcpy would become a rep movs of 8 bytes at a
+ * time, or a call). */
+static inline __attribute__((always_inline)) void copy_rows(double *restrict dst, const double *restrict src,
+                                                            const int n)
+{
+#pragma GCC unroll 32
+    for (int j = 0; j < n * RG_LANES; j += 4) {
+        v4d x;
+        memcpy(&x, src + j, sizeof x);
+        memcpy(dst + j, &x, sizeof x);
+    }
+}
+
+/* Puts back the rows kept before the small-angle pass, and their sines and cosines
+ * (rg_trig of the state: what the trig rows held, bit for bit). Rare: only when an angle grew. */
+static inline __attribute__((always_inline)) void restore_block(double *restrict s, double *restrict trig,
+                                                                double *restrict lifted, double *restrict crash,
+                                                                const double *restrict keep, const int lanes)
+{
+    for (int l = 0; l < lanes; l++) {
+        double st[RG_NSTATE], t[RG_NTRIG];
+        for (int j = 0; j < RG_NSTATE; j++)
+            s[j * RG_LANES + l] = st[j] = keep[j * RG_LANES + l];
+        lifted[l] = keep[KEEP_LIFTED * RG_LANES + l];
+        crash[l] = keep[KEEP_CRASH * RG_LANES + l];
+        rg_trig(st, t);
+        for (int q = 0; q < RG_NTRIG; q++)
+            trig[q * RG_LANES + l] = t[q];
+    }
 }
 
 /* a when keep, else b, by masking bits (see keep_or_zero). */
@@ -537,22 +573,17 @@ static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, 
         const double *co = b->co + (size_t)k * CO_N * RG_LANES, *fm = b->fm + (size_t)k * 6 * RG_LANES;
         // Small angles first (the common case), redone in full when one is not small; a block
         // that ended its last step with a large angle goes the full way at once.
+        // The block as it was, to redo in full: per thread, not on the stack (a sanitizer's fake
+        // stack frames do not keep the vector alignment the compiler counts on).
+        static _Thread_local double keep[KEEP_ROWS * RG_LANES];
         if (rk4 && !b->large[k]) {
-            // The block as it was, to redo in full: per thread, not on the stack (a sanitizer's
-            // fake stack frames do not keep the vector alignment the compiler counts on).
-            static _Thread_local double s0[RG_NSTATE * RG_LANES], t0[RG_NTRIG * RG_LANES], l0[RG_LANES],
-                c0[RG_LANES];
-            memcpy(s0, s, sizeof s0);
-            memcpy(t0, trig, sizeof t0);
-            memcpy(l0, lifted, sizeof l0);
-            memcpy(c0, crash, sizeof c0);
+            copy_rows(keep, s, RG_NSTATE);
+            copy_rows(keep + KEEP_LIFTED * RG_LANES, lifted, 1);
+            copy_rows(keep + KEEP_CRASH * RG_LANES, crash, 1);
             if (!integrate_block(s, trig, co, fm, lifted, crash, b->h, rk4, ground, 1, lanes))
                 continue;
             b->large[k] = 1;
-            memcpy(s, s0, sizeof s0);
-            memcpy(trig, t0, sizeof t0);
-            memcpy(lifted, l0, sizeof l0);
-            memcpy(crash, c0, sizeof c0);
+            restore_block(s, trig, lifted, crash, keep, lanes);
         }
         int large = integrate_block(s, trig, co, fm, lifted, crash, b->h, rk4, ground, 0, lanes);
         b->large[k] = (uint8_t)large;
