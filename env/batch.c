@@ -193,6 +193,13 @@ static void sum_wrench(const rg_lane *L, uint32_t mask, double w[6])
                 w[k] += L->fm[e][k];
 }
 
+/* w = x + y, element by element (distinct arrays: one vector addition and a half). */
+static inline void add_wrench(double *restrict w, const double *restrict x, const double *restrict y)
+{
+    for (int k = 0; k < 6; k++)
+        w[k] = x[k] + y[k];
+}
+
 /* Tabulates lane i's wrench per action, when the action space is small. An action whose highest
  * engine is one it chose extends the action without that engine by one addition, which is the
  * last addition of sum_wrench's ascending order too, so the table is the same bit for bit. */
@@ -207,8 +214,7 @@ static void tabulate_wrench(const rg_batch *b, rg_lane *L)
         int e = b->engine_of_bit[top];
         uint32_t rest = L->mtab[a & ~(1 << top)], mask = L->mtab[a] = rest | (1u << e); // = action_mask(a)
         if (!((rest >> e) & 1u) && (mask >> e) == 1u)
-            for (int k = 0; k < 6; k++)
-                L->wtab[a][k] = L->wtab[a & ~(1 << top)][k] + L->fm[e][k];
+            add_wrench(L->wtab[a], L->wtab[a & ~(1 << top)], L->fm[e]);
         else
             sum_wrench(L, mask, L->wtab[a]);
     }
@@ -218,9 +224,10 @@ static void tabulate_wrench(const rg_batch *b, rg_lane *L)
 static double largest_tabulated_force(const rg_batch *b, const rg_lane *L)
 {
     double best = 0;
-    for (int32_t a = 0; a < (1 << b->bits); a++)
-        best = fmax(best, sqrt(L->wtab[a][0] * L->wtab[a][0] + L->wtab[a][1] * L->wtab[a][1] +
-                               L->wtab[a][2] * L->wtab[a][2]));
+    for (int32_t a = 0; a < (1 << b->bits); a++) {
+        double f = sqrt(L->wtab[a][0] * L->wtab[a][0] + L->wtab[a][1] * L->wtab[a][1] + L->wtab[a][2] * L->wtab[a][2]);
+        best = f > best ? f : best; // fmax(best, f): a NaN f leaves best, and f is never -0
+    }
     return best;
 }
 
