@@ -322,8 +322,7 @@ static inline uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
         else
             action &= ~((int32_t)1 << bit); // exhausted: the thruster no longer fires
     }
-    size_t blk = (size_t)i / RG_LANES, l = (size_t)i % RG_LANES;
-    double *fm = b->fm + blk * 6 * RG_LANES + l;
+    double *fm = b->fm + (size_t)i / RG_LANES * 6 * RG_LANES + (size_t)i % RG_LANES;
     uint32_t mask;
     if (b->bits <= RG_WTAB_BITS) {
         mask = L->mtab[action];
@@ -337,7 +336,7 @@ static inline uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
         for (int k = 0; k < 6; k++)
             fm[k * RG_LANES] = w[k];
     }
-    L->x_prev = b->xprev[i] = b->s[blk * RG_NSTATE * RG_LANES + RG_X * RG_LANES + l];
+    L->x_prev = b->s[(size_t)i / RG_LANES * RG_NSTATE * RG_LANES + RG_X * RG_LANES + (size_t)i % RG_LANES];
     // r - 0 * 0 is r: with free thrusters the count is not needed.
     b->nfired[i] = b->thruster_cost != 0.0 ? (double)__builtin_popcount(mask & ~L->p.always_on) : 0.0;
     return mask;
@@ -597,9 +596,44 @@ static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, 
     }
 }
 
-static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int lo, int hi, float *obs, const int lanes)
+/* What one call of physics writes beside the batch, indexed by environment. */
+typedef struct step_io {
+    float *obs, *rewards;
+    uint8_t *terminated, *truncated;
+} step_io;
+
+/* Writes block k's X before the step into its xprev row. */
+static inline __attribute__((always_inline)) void xprev_row(rg_batch *b, int k, const int lanes)
+{
+    double *restrict xprev = b->xprev + (size_t)k * RG_LANES;
+    const double *restrict x = b->s + ((size_t)k * RG_NSTATE + RG_X) * RG_LANES;
+    for (int l = 0; l < lanes; l++)
+        xprev[l] = x[l];
+}
+
+/* Writes the rewards (as floats) and the ended flags of environments [lo, hi) from the rows. */
+static inline __attribute__((always_inline)) void write_outputs(const rg_batch *b, int lo, int hi, const step_io *io)
+{
+    const double *restrict reward = b->reward, *restrict ended = b->ended;
+    float *restrict rewards = io->rewards;
+    uint8_t *restrict terminated = io->terminated, *restrict truncated = io->truncated;
+    if (rewards)
+        for (int i = lo; i < hi; i++)
+            rewards[i] = finite_or_zero(reward[i]);
+    if (terminated)
+        for (int i = lo; i < hi; i++)
+            terminated[i] = ended[i] == 1.0;
+    if (truncated)
+        for (int i = lo; i < hi; i++)
+            truncated[i] = ended[i] == 2.0;
+}
+
+static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int lo, int hi, const step_io *io,
+                                                                const int lanes)
 {
     int blo = lo / RG_LANES, bhi = (hi + RG_LANES - 1) / RG_LANES;
+    for (int k = blo; k < bhi; k++)
+        xprev_row(b, k, lanes);
     for (int k = 0; k < b->substeps; k++) {
         if (b->integrator == RG_RK4) {
             if (b->ground)
@@ -615,50 +649,51 @@ static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int
     }
     for (int k = blo; k < bhi; k++)
         aux_block(b, k, lanes);
-    write_obs_rows(b, lo, hi, obs);
+    write_obs_rows(b, lo, hi, io->obs);
+    write_outputs(b, lo, hi, io);
 }
 
 /* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by one step. Every lane computes
  * the same IEEE operations whichever variant runs, so results never depend on the width, the
  * instruction set or the thread split. A batch of one skips the padding lanes. */
-static inline __attribute__((always_inline)) void physics_any(rg_batch *b, int lo, int hi, float *obs)
+static inline __attribute__((always_inline)) void physics_any(rg_batch *b, int lo, int hi, const step_io *io)
 {
     if (b->n == 1)
-        physics_lanes(b, lo, hi, obs, 1);
+        physics_lanes(b, lo, hi, io, 1);
     else
-        physics_lanes(b, lo, hi, obs, RG_LANES);
+        physics_lanes(b, lo, hi, io, RG_LANES);
 }
 
 /* physics on AVX-512: one 512-bit register per row of a block (GCC's default would split each
  * into two 256-bit halves). */
-__attribute__((target("avx512f,prefer-vector-width=512"))) static void physics_avx512(rg_batch *b, int lo, int hi, float *obs)
+__attribute__((target("avx512f,prefer-vector-width=512"))) static void physics_avx512(rg_batch *b, int lo, int hi, const step_io *io)
 {
-    physics_any(b, lo, hi, obs);
+    physics_any(b, lo, hi, io);
 }
 
 /* physics on AVX2 (the variant valgrind runs). */
-__attribute__((target("avx2"))) static void physics_avx2(rg_batch *b, int lo, int hi, float *obs)
+__attribute__((target("avx2"))) static void physics_avx2(rg_batch *b, int lo, int hi, const step_io *io)
 {
-    physics_any(b, lo, hi, obs);
+    physics_any(b, lo, hi, io);
 }
 
 /* physics on the baseline instruction set. */
-static void physics_base(rg_batch *b, int lo, int hi, float *obs) { physics_any(b, lo, hi, obs); }
+static void physics_base(rg_batch *b, int lo, int hi, const step_io *io) { physics_any(b, lo, hi, io); }
 
 /* Runs the physics variant for the widest vectors the processor has. */
-static void physics(rg_batch *b, int lo, int hi, float *obs)
+static void physics(rg_batch *b, int lo, int hi, const step_io *io)
 {
     if (__builtin_cpu_supports("avx512f"))
-        physics_avx512(b, lo, hi, obs);
+        physics_avx512(b, lo, hi, io);
     else if (__builtin_cpu_supports("avx2"))
-        physics_avx2(b, lo, hi, obs);
+        physics_avx2(b, lo, hi, io);
     else
-        physics_base(b, lo, hi, obs);
+        physics_base(b, lo, hi, io);
 }
 
 /* Takes lane i's step results from the rows (aux_block scored it) and completes its observation
- * (physics wrote the elements from the rows; the budgets follow). Returns the reward. */
-static double finish_lane(rg_batch *b, int i, uint32_t mask, float *o)
+ * (physics wrote the elements from the rows, the reward and the flags; the budgets follow). */
+static void finish_lane(rg_batch *b, int i, uint32_t mask, float *o)
 {
     rg_lane *L = &b->lanes[i];
     size_t blk = (size_t)i / RG_LANES, l = (size_t)i % RG_LANES;
@@ -679,7 +714,6 @@ static double finish_lane(rg_batch *b, int i, uint32_t mask, float *o)
             L->final_aux[k] = b->aux[(blk * AUX_N + (size_t)k) * RG_LANES + l];
         memcpy(L->final_obs, o, (size_t)b->obs_size * sizeof *o);
     }
-    return b->reward[i];
 }
 
 void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *obs, float *rewards,
@@ -697,14 +731,18 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
             int idle = L->ended && (autoreset || hold);
             masks[i - c0] = prepare_lane(b, i, idle ? 0 : actions[i]);
         }
-        physics(b, c0, c1, obs);
+        step_io io = {obs, rewards, terminated, truncated};
+        physics(b, c0, c1, &io);
         for (int i = c0; i < c1; i++) {
             rg_lane *L = &b->lanes[i];
             float *o = obs + (size_t)i * (size_t)b->obs_size;
-            double r = 0;
-            if (autoreset && L->ended) {
+            if (!L->ended || !(autoreset || hold)) { // physics wrote the reward and the flags
+                finish_lane(b, i, masks[i - c0], o);
+                continue;
+            }
+            if (autoreset) {
                 start_episode(b, i, o);
-            } else if (hold && L->ended) {
+            } else {
                 // Held: undo what the vector loop integrated, and repeat the final observation.
                 store_state(b, i, L->final_state);
                 store_trig(b, i);
@@ -712,11 +750,9 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
                 for (int k = 0; k < AUX_N; k++)
                     AUX_(k, i) = L->final_aux[k];
                 memcpy(o, L->final_obs, (size_t)b->obs_size * sizeof *o);
-            } else {
-                r = finish_lane(b, i, masks[i - c0], o);
             }
             if (rewards)
-                rewards[i] = finite_or_zero(r);
+                rewards[i] = 0.0f;
             if (terminated)
                 terminated[i] = L->ended == 1;
             if (truncated)
