@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Instructions per environment step of rg_vec_step, counted by callgrind (which runs the AVX2
-# clone of the kernel): two runs of `bench --vec-only` on ENVS environments that differ only in
+# variant of the kernel): two runs of `bench --vec-only` on ENVS environments that differ only in
 # the number of steps, so start-up cancels in the difference. Noise-free: the same binary gives
 # the same count on any machine load.
 # Usage: bench/instructions.sh [BUILD_DIR] [CONFIG] [ENVS]   (defaults: build builtin:takeoff 1024)
