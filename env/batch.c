@@ -240,6 +240,7 @@ static void rows_of_lane(rg_batch *b, int i)
     b->hsteps[i] = (double)L->horizon_steps;
     b->ret[i] = L->ret;
     b->max_alt[i] = L->max_alt;
+    b->xprev[i] = L->x_prev; // the row is the lane's x_prev while it steps (rg_batch_snapshot)
 }
 
 /* Starts a new episode in lane i from its PRNG. */
@@ -336,9 +337,9 @@ static inline uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
         for (int k = 0; k < 6; k++)
             fm[k * RG_LANES] = w[k];
     }
-    L->x_prev = b->s[(size_t)i / RG_LANES * RG_NSTATE * RG_LANES + RG_X * RG_LANES + (size_t)i % RG_LANES];
-    // r - 0 * 0 is r: with free thrusters the count is not needed.
-    b->nfired[i] = b->thruster_cost != 0.0 ? (double)__builtin_popcount(mask & ~L->p.always_on) : 0.0;
+    // r - 0 * 0 is r: with free thrusters the count (0 from rg_batch_init on) is not needed.
+    if (b->thruster_cost != 0.0)
+        b->nfired[i] = (double)__builtin_popcount(mask & ~L->p.always_on);
     return mask;
 }
 
@@ -744,6 +745,7 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
                 start_episode(b, i, o);
             } else {
                 // Held: undo what the vector loop integrated, and repeat the final observation.
+                L->x_prev = b->xprev[i];
                 store_state(b, i, L->final_state);
                 store_trig(b, i);
                 rows_of_lane(b, i);
@@ -827,6 +829,7 @@ void rg_batch_snapshot(const rg_batch *b, int i, void *buf)
     s.model_hash = model_hash(b->m);
     s.size = sizeof s;
     s.lane = b->lanes[i];
+    s.lane.x_prev = b->xprev[i];
     for (int k = 0; k < SNAP_ROWS; k++)
         s.rows[k] = *snap_row((rg_batch *)b, k, i);
     memcpy(buf, &s, sizeof s);
