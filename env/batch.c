@@ -240,7 +240,7 @@ static void rows_of_lane(rg_batch *b, int i)
     b->hsteps[i] = (double)L->horizon_steps;
     b->ret[i] = L->ret;
     b->max_alt[i] = L->max_alt;
-    b->xprev[i] = L->x_prev; // the row is the lane's x_prev while it steps (rg_batch_snapshot)
+    b->xprev[i] = L->x_prev;
 }
 
 /* Starts a new episode in lane i from its PRNG. */
@@ -692,16 +692,24 @@ static void physics(rg_batch *b, int lo, int hi, const step_io *io)
         physics_base(b, lo, hi, io);
 }
 
+/* Writes lane i's counters that its rows hold while it steps (steps, return, maximum altitude,
+ * X before the step) into *L: the rows are the truth from rows_of_lane on, and the lane takes them
+ * back when its episode ends or a snapshot copies it. */
+static void lane_counters(const rg_batch *b, int i, rg_lane *L)
+{
+    L->steps = (int32_t)b->steps[i];
+    L->ret = b->ret[i];
+    L->max_alt = b->max_alt[i];
+    L->x_prev = b->xprev[i];
+}
+
 /* Takes lane i's step results from the rows (aux_block scored it) and completes its observation
  * (physics wrote the elements from the rows, the reward and the flags; the budgets follow). */
 static void finish_lane(rg_batch *b, int i, uint32_t mask, float *o)
 {
     rg_lane *L = &b->lanes[i];
     size_t blk = (size_t)i / RG_LANES, l = (size_t)i % RG_LANES;
-    L->steps = (int32_t)b->steps[i];
     L->fired = mask;
-    L->ret = b->ret[i];
-    L->max_alt = b->max_alt[i];
     L->ended = (uint8_t)b->ended[i];
     if (L->ended == 1)
         L->failure = (int32_t)b->fail[i];
@@ -709,7 +717,8 @@ static void finish_lane(rg_batch *b, int i, uint32_t mask, float *o)
         int e = b->engine_of_bit[b->budget_bit[k]];
         o[RG_OBF_ROWS + k] = (float)(L->budget_left[e] / L->p.budget[e]);
     }
-    if (L->ended) {
+    if (L->ended) { // a held lane's rows come back from the lane (rows_of_lane)
+        lane_counters(b, i, L);
         rg_batch_state(b, i, L->final_state);
         for (int k = 0; k < AUX_N; k++)
             L->final_aux[k] = b->aux[(blk * AUX_N + (size_t)k) * RG_LANES + l];
@@ -744,7 +753,8 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
             if (autoreset) {
                 start_episode(b, i, o);
             } else {
-                // Held: undo what the vector loop integrated, and repeat the final observation.
+                // Held: undo what the vector loop integrated, and repeat the final observation
+                // (x_prev: the X it integrated from, as for a lane that steps).
                 L->x_prev = b->xprev[i];
                 store_state(b, i, L->final_state);
                 store_trig(b, i);
@@ -769,16 +779,17 @@ void rg_batch_info(const rg_batch *b, int i, rg_info *info)
     double st[RG_NSTATE];
     rg_batch_state(b, i, st);
     info->altitude = isfinite(st[RG_X]) ? st[RG_X] : 0.0;
-    info->max_altitude = L->max_alt;
-    info->time = (double)L->steps * b->dt;
+    int32_t steps = (int32_t)b->steps[i]; // the rows hold the counters (lane_counters)
+    info->max_altitude = b->max_alt[i];
+    info->time = (double)steps * b->dt;
     double ct = AUX_(AUX_COS_TILT, i);
     info->tilt = isfinite(ct) ? acos(fmax(-1.0, fmin(1.0, ct))) : 0.0;
     info->bound = L->bound;
     info->ceiling = L->ceiling;
     info->horizon = L->horizon;
-    info->episode_return = L->ret;
+    info->episode_return = b->ret[i];
     info->fired = L->fired;
-    info->steps = L->steps;
+    info->steps = steps;
     info->failure = L->failure;
     info->episodes = L->episodes;
 }
@@ -829,7 +840,7 @@ void rg_batch_snapshot(const rg_batch *b, int i, void *buf)
     s.model_hash = model_hash(b->m);
     s.size = sizeof s;
     s.lane = b->lanes[i];
-    s.lane.x_prev = b->xprev[i];
+    lane_counters(b, i, &s.lane);
     for (int k = 0; k < SNAP_ROWS; k++)
         s.rows[k] = *snap_row((rg_batch *)b, k, i);
     memcpy(buf, &s, sizeof s);
