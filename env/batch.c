@@ -629,6 +629,8 @@ static inline __attribute__((always_inline)) void write_outputs(const rg_batch *
             truncated[i] = ended[i] == 2.0;
 }
 
+/* One step of environments [lo, hi), lanes per block: the wrench rows' companions (xprev), the
+ * substeps, the scoring, then the outputs of io. */
 static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int lo, int hi, const step_io *io,
                                                                 const int lanes)
 {
@@ -654,9 +656,10 @@ static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int
     write_outputs(b, lo, hi, io);
 }
 
-/* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by one step. Every lane computes
- * the same IEEE operations whichever variant runs, so results never depend on the width, the
- * instruction set or the thread split. A batch of one skips the padding lanes. */
+/* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by one step and writes their
+ * observation rows, rewards and flags into io. Every lane computes the same IEEE operations
+ * whichever variant runs, so results never depend on the width, the instruction set or the
+ * thread split. A batch of one skips the padding lanes. */
 static inline __attribute__((always_inline)) void physics_any(rg_batch *b, int lo, int hi, const step_io *io)
 {
     if (b->n == 1)
