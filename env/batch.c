@@ -629,7 +629,7 @@ static inline __attribute__((always_inline)) void write_outputs(const rg_batch *
             truncated[i] = ended[i] == 2.0;
 }
 
-/* One step of environments [lo, hi), lanes per block: the wrench rows' companions (xprev), the
+/* One step of environments [lo, hi), lanes per block: the xprev rows, the
  * substeps, the scoring, then the outputs of io. */
 static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int lo, int hi, const step_io *io,
                                                                 const int lanes)
