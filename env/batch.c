@@ -213,6 +213,13 @@ static void sum_wrench(const rg_lane *L, uint32_t mask, double w[6])
                 w[k] += L->fm[e][k];
 }
 
+/* w = x + y, element by element (distinct arrays: one vector addition and a half). */
+static inline void add_wrench(double *restrict w, const double *restrict x, const double *restrict y)
+{
+    for (int k = 0; k < 6; k++)
+        w[k] = x[k] + y[k];
+}
+
 /* Tabulates lane i's wrench per action, when the action space is small. An action whose highest
  * engine is one it chose extends the action without that engine by one addition, which is the
  * last addition of sum_wrench's ascending order too, so the table is the same bit for bit. */
@@ -227,8 +234,7 @@ static void tabulate_wrench(const rg_batch *b, rg_lane *L)
         int e = b->engine_of_bit[top];
         uint32_t rest = L->mtab[a & ~(1 << top)], mask = L->mtab[a] = rest | (1u << e); // = action_mask(a)
         if (!((rest >> e) & 1u) && (mask >> e) == 1u)
-            for (int k = 0; k < 6; k++)
-                L->wtab[a][k] = L->wtab[a & ~(1 << top)][k] + L->fm[e][k];
+            add_wrench(L->wtab[a], L->wtab[a & ~(1 << top)], L->fm[e]);
         else
             sum_wrench(L, mask, L->wtab[a]);
     }
@@ -238,9 +244,10 @@ static void tabulate_wrench(const rg_batch *b, rg_lane *L)
 static double largest_tabulated_force(const rg_batch *b, const rg_lane *L)
 {
     double best = 0;
-    for (int32_t a = 0; a < (1 << b->bits); a++)
-        best = fmax(best, sqrt(L->wtab[a][0] * L->wtab[a][0] + L->wtab[a][1] * L->wtab[a][1] +
-                               L->wtab[a][2] * L->wtab[a][2]));
+    for (int32_t a = 0; a < (1 << b->bits); a++) {
+        double f = sqrt(L->wtab[a][0] * L->wtab[a][0] + L->wtab[a][1] * L->wtab[a][1] + L->wtab[a][2] * L->wtab[a][2]);
+        best = f > best ? f : best; // fmax(best, f): a NaN f leaves best, and f is never -0
+    }
     return best;
 }
 
@@ -253,6 +260,7 @@ static void rows_of_lane(rg_batch *b, int i)
     b->hsteps[i] = (double)L->horizon_steps;
     b->ret[i] = L->ret;
     b->max_alt[i] = L->max_alt;
+    b->xprev[i] = L->x_prev;
 }
 
 /* Writes the rows of a rocket p at its start into lane i: coefficients, state, pad, no crash. */
@@ -341,8 +349,7 @@ static inline uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
         else
             action &= ~((int32_t)1 << bit); // exhausted: the thruster no longer fires
     }
-    size_t blk = (size_t)i / RG_LANES, l = (size_t)i % RG_LANES;
-    double *fm = b->fm + blk * 6 * RG_LANES + l;
+    double *fm = b->fm + (size_t)i / RG_LANES * 6 * RG_LANES + (size_t)i % RG_LANES;
     uint32_t mask;
     if (b->bits <= RG_WTAB_BITS) {
         mask = L->mtab[action];
@@ -356,11 +363,14 @@ static inline uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
         for (int k = 0; k < 6; k++)
             fm[k * RG_LANES] = w[k];
     }
-    L->x_prev = b->xprev[i] = b->s[blk * RG_NSTATE * RG_LANES + RG_X * RG_LANES + l];
-    // r - 0 * 0 is r: with free thrusters the count is not needed.
-    b->nfired[i] = b->thruster_cost != 0.0 ? (double)__builtin_popcount(mask & ~L->p.always_on) : 0.0;
+    // r - 0 * 0 is r: with free thrusters the count (0 from rg_batch_init on) is not needed.
+    if (b->thruster_cost != 0.0)
+        b->nfired[i] = (double)__builtin_popcount(mask & ~L->p.always_on);
     return mask;
 }
+
+/* Rows of a block kept before its small-angle pass: the state, lifted, crash. */
+enum { KEEP_LIFTED = RG_NSTATE, KEEP_CRASH, KEEP_ROWS };
 
 /* One integrator step of the RG_LANES environments of a block, with the pad; the trig rows hold
  * rg_trig of the state on entry and on exit (so the first stage reuses the sines and cosines of the
@@ -374,7 +384,7 @@ static inline __attribute__((always_inline)) int integrate_block(double *restric
                                                                  double *restrict crash, double h, const int rk4,
                                                                  const int ground, const int small, const int lanes)
 {
-    int any = 0;
+    int64_t any = 0; // 64-bit flags, as rg_trig_sel's
     for (int l = 0; l < lanes; l++) {
         double st[RG_NSTATE], t[RG_NTRIG], bad = 0.0;
         rg_coef c = {co[CO_INV_M * RG_LANES + l], co[CO_G * RG_LANES + l],     co[CO_IT * RG_LANES + l],
@@ -392,8 +402,8 @@ static inline __attribute__((always_inline)) int integrate_block(double *restric
         if (ground) {
             // rg_pad_apply, written as selects so the loop stays branch-free.
             double up = lifted[l];
-            int below = st[RG_X] <= 0.0;
-            int rest = up == 0.0 && below;
+            int64_t below = st[RG_X] <= 0.0;
+            int64_t rest = (int64_t)(up == 0.0) & below;
             crash[l] = (up != 0.0 && below) ? 1.0 : crash[l];
             lifted[l] = st[RG_X] > 0.0 ? 1.0 : up;
             st[RG_X] = rest ? 0.0 : st[RG_X];
@@ -409,11 +419,44 @@ static inline __attribute__((always_inline)) int integrate_block(double *restric
         for (int k = 0; k < RG_NTRIG; k++)
             trig[k * RG_LANES + l] = t[k];
         if (!small) // whether the next step can take the small path
-            bad = ((fabs(st[RG_PSI]) < RG_SINCOS_SMALL) & (fabs(st[RG_THETA]) < RG_SINCOS_SMALL) &
-                   (fabs(st[RG_PHI]) < RG_SINCOS_SMALL)) ? 0.0 : 1.0;
-        any |= bad != 0.0;
+            bad = ((int64_t)(fabs(st[RG_PSI]) < RG_SINCOS_SMALL) & (int64_t)(fabs(st[RG_THETA]) < RG_SINCOS_SMALL) &
+                   (int64_t)(fabs(st[RG_PHI]) < RG_SINCOS_SMALL)) ? 0.0 : 1.0;
+        any |= (int64_t)(bad != 0.0);
     }
-    return any;
+    return any != 0;
+}
+
+typedef double v4d __attribute__((vector_size(32)));
+
+/* Copies n rows of a block, 32 bytes at a time (memcpy would become a rep movs of 8 bytes at a
+ * time, or a call). */
+static inline __attribute__((always_inline)) void copy_rows(double *restrict dst, const double *restrict src,
+                                                            const int n)
+{
+#pragma GCC unroll 32
+    for (int j = 0; j < n * RG_LANES; j += 4) {
+        v4d x;
+        memcpy(&x, src + j, sizeof x);
+        memcpy(dst + j, &x, sizeof x);
+    }
+}
+
+/* Puts back the rows kept before the small-angle pass, and their sines and cosines
+ * (rg_trig of the state: what the trig rows held, bit for bit). Rare: only when an angle grew. */
+static inline __attribute__((always_inline)) void restore_block(double *restrict s, double *restrict trig,
+                                                                double *restrict lifted, double *restrict crash,
+                                                                const double *restrict keep, const int lanes)
+{
+    for (int l = 0; l < lanes; l++) {
+        double st[RG_NSTATE], t[RG_NTRIG];
+        for (int j = 0; j < RG_NSTATE; j++)
+            s[j * RG_LANES + l] = st[j] = keep[j * RG_LANES + l];
+        lifted[l] = keep[KEEP_LIFTED * RG_LANES + l];
+        crash[l] = keep[KEEP_CRASH * RG_LANES + l];
+        rg_trig(st, t);
+        for (int q = 0; q < RG_NTRIG; q++)
+            trig[q * RG_LANES + l] = t[q];
+    }
 }
 
 /* a when keep, else b, by masking bits (see keep_or_zero). */
@@ -486,6 +529,74 @@ static inline __attribute__((always_inline)) void aux_block(rg_batch *b, int k, 
                 b->fail_mode == RG_ON_FAILURE_FORFEIT, lanes);
 }
 
+/* Eight float vectors (v8f) and the 8 x 8 transposition of their elements: out[l][j] = in[j][l]. */
+typedef float v8f __attribute__((vector_size(32)));
+typedef int32_t v8i __attribute__((vector_size(32)));
+
+/* Transposes an 8 x 8 block of floats in registers (unpack, shuffle, then swap the 128-bit halves). */
+static inline __attribute__((always_inline)) void transpose8(const v8f in[8], v8f out[8])
+{
+    const v8i lo = {0, 8, 1, 9, 4, 12, 5, 13}, hi = {2, 10, 3, 11, 6, 14, 7, 15};
+    const v8i even = {0, 1, 8, 9, 4, 5, 12, 13}, odd = {2, 3, 10, 11, 6, 7, 14, 15};
+    const v8i first = {0, 1, 2, 3, 8, 9, 10, 11}, second = {4, 5, 6, 7, 12, 13, 14, 15};
+    v8f t[8], u[8];
+#pragma GCC unroll 8
+    for (int k = 0; k < 8; k += 2) {
+        t[k] = __builtin_shuffle(in[k], in[k + 1], lo);
+        t[k + 1] = __builtin_shuffle(in[k], in[k + 1], hi);
+    }
+#pragma GCC unroll 8
+    for (int k = 0; k < 8; k += 4) {
+        u[k] = __builtin_shuffle(t[k], t[k + 2], even);
+        u[k + 1] = __builtin_shuffle(t[k], t[k + 2], odd);
+        u[k + 2] = __builtin_shuffle(t[k + 1], t[k + 3], even);
+        u[k + 3] = __builtin_shuffle(t[k + 1], t[k + 3], odd);
+    }
+#pragma GCC unroll 8
+    for (int k = 0; k < 4; k++) {
+        out[k] = __builtin_shuffle(u[k], u[k + 4], first);
+        out[k + 4] = __builtin_shuffle(u[k], u[k + 4], second);
+    }
+}
+
+/* Writes observation elements [j0, j0 + 8) of block k's eight environments from its obf rows. */
+static inline __attribute__((always_inline)) void obs_columns(const rg_batch *b, int k, int j0, float *obs)
+{
+    const float *of = b->obf + (size_t)k * RG_OBF_ROWS * RG_LANES;
+    const size_t size = (size_t)b->obs_size; // read once: the stores could alias b
+    v8f in[8], out[8];
+#pragma GCC unroll 8
+    for (int j = 0; j < 8; j++)
+        memcpy(&in[j], of + (size_t)(j0 + j) * RG_LANES, sizeof in[j]);
+    transpose8(in, out);
+#pragma GCC unroll 8
+    for (int l = 0; l < 8; l++)
+        memcpy(obs + ((size_t)k * RG_LANES + (size_t)l) * size + (size_t)j0, &out[l], sizeof out[l]);
+}
+
+/* Writes the observation elements that come from the rows (the first RG_OBF_ROWS) of the
+ * environments [lo, hi): a full block by transposing its rows in registers (the last columns
+ * [RG_OBF_ROWS - 8, RG_OBF_ROWS) overlap the ones before, with the same values), another lane by
+ * lane. */
+static inline __attribute__((always_inline)) void write_obs_rows(const rg_batch *b, int lo, int hi, float *obs)
+{
+    _Static_assert(RG_LANES == 8 && RG_OBF_ROWS >= 16 && RG_OBF_ROWS <= 24, "three 8-column transpositions");
+    for (int i = lo; i < hi;) {
+        if (i % RG_LANES == 0 && hi - i >= RG_LANES) {
+            obs_columns(b, i / RG_LANES, 0, obs);
+            obs_columns(b, i / RG_LANES, 8, obs);
+            obs_columns(b, i / RG_LANES, RG_OBF_ROWS - 8, obs);
+            i += RG_LANES;
+            continue;
+        }
+        const float *of = b->obf + (size_t)(i / RG_LANES) * RG_OBF_ROWS * RG_LANES + (size_t)(i % RG_LANES);
+        float *o = obs + (size_t)i * (size_t)b->obs_size;
+        for (int j = 0; j < RG_OBF_ROWS; j++)
+            o[j] = of[j * RG_LANES];
+        i++;
+    }
+}
+
 static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, int blo, int bhi, const int rk4,
                                                                    const int ground, const int lanes)
 {
@@ -495,26 +606,53 @@ static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, 
         const double *co = b->co + (size_t)k * CO_N * RG_LANES, *fm = b->fm + (size_t)k * 6 * RG_LANES;
         // Small angles first (the common case), redone in full when one is not small; a block
         // that ended its last step with a large angle goes the full way at once.
+        // The block as it was, to redo in full: per thread, not on the stack (a sanitizer's fake
+        // stack frames do not keep the vector alignment the compiler counts on).
+        static _Thread_local double keep[KEEP_ROWS * RG_LANES];
         if (rk4 && !b->large[k]) {
-            // The block as it was, to redo in full: per thread, not on the stack (a sanitizer's
-            // fake stack frames do not keep the vector alignment the compiler counts on).
-            static _Thread_local double s0[RG_NSTATE * RG_LANES], t0[RG_NTRIG * RG_LANES], l0[RG_LANES],
-                c0[RG_LANES];
-            memcpy(s0, s, sizeof s0);
-            memcpy(t0, trig, sizeof t0);
-            memcpy(l0, lifted, sizeof l0);
-            memcpy(c0, crash, sizeof c0);
+            copy_rows(keep, s, RG_NSTATE);
+            copy_rows(keep + KEEP_LIFTED * RG_LANES, lifted, 1);
+            copy_rows(keep + KEEP_CRASH * RG_LANES, crash, 1);
             if (!integrate_block(s, trig, co, fm, lifted, crash, b->h, rk4, ground, 1, lanes))
                 continue;
             b->large[k] = 1;
-            memcpy(s, s0, sizeof s0);
-            memcpy(trig, t0, sizeof t0);
-            memcpy(lifted, l0, sizeof l0);
-            memcpy(crash, c0, sizeof c0);
+            restore_block(s, trig, lifted, crash, keep, lanes);
         }
         int large = integrate_block(s, trig, co, fm, lifted, crash, b->h, rk4, ground, 0, lanes);
         b->large[k] = (uint8_t)large;
     }
+}
+
+/* What one call of physics writes beside the batch, indexed by environment. */
+typedef struct step_io {
+    float *obs, *rewards;
+    uint8_t *terminated, *truncated;
+} step_io;
+
+/* Writes block k's X before the step into its xprev row. */
+static inline __attribute__((always_inline)) void xprev_row(rg_batch *b, int k, const int lanes)
+{
+    double *restrict xprev = b->xprev + (size_t)k * RG_LANES;
+    const double *restrict x = b->s + ((size_t)k * RG_NSTATE + RG_X) * RG_LANES;
+    for (int l = 0; l < lanes; l++)
+        xprev[l] = x[l];
+}
+
+/* Writes the rewards (as floats) and the ended flags of environments [lo, hi) from the rows. */
+static inline __attribute__((always_inline)) void write_outputs(const rg_batch *b, int lo, int hi, const step_io *io)
+{
+    const double *restrict reward = b->reward, *restrict ended = b->ended;
+    float *restrict rewards = io->rewards;
+    uint8_t *restrict terminated = io->terminated, *restrict truncated = io->truncated;
+    if (rewards)
+        for (int i = lo; i < hi; i++)
+            rewards[i] = finite_or_zero(reward[i]);
+    if (terminated)
+        for (int i = lo; i < hi; i++)
+            terminated[i] = ended[i] == 1.0;
+    if (truncated)
+        for (int i = lo; i < hi; i++)
+            truncated[i] = ended[i] == 2.0;
 }
 
 /* One integrator step of h seconds of blocks [blo, bhi). */
@@ -533,30 +671,71 @@ static inline __attribute__((always_inline)) void substep_blocks(rg_batch *b, in
     }
 }
 
-static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int blo, int bhi, int substeps,
-                                                                int score, const int lanes)
+/* substeps integrator steps of environments [lo, hi), lanes per block. With io, one environment
+ * step: the xprev rows first, then the substeps, the scoring and the outputs of io; without
+ * (flights, rg_batch_substep), the integration alone. */
+static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int lo, int hi, int substeps,
+                                                                const step_io *io, const int lanes)
 {
+    int blo = lo / RG_LANES, bhi = (hi + RG_LANES - 1) / RG_LANES;
+    for (int k = blo; io && k < bhi; k++)
+        xprev_row(b, k, lanes);
     for (int k = 0; k < substeps; k++)
         substep_blocks(b, blo, bhi, lanes);
-    for (int k = blo; score && k < bhi; k++)
+    if (!io)
+        return;
+    for (int k = blo; k < bhi; k++)
         aux_block(b, k, lanes);
+    write_obs_rows(b, lo, hi, io->obs);
+    write_outputs(b, lo, hi, io);
 }
 
 /* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by substeps integrator steps and,
- * when score, scores the step. Every lane computes the same IEEE operations whichever variant
- * runs, so results never depend on the width, the instruction set or the thread split. A batch
- * of one skips the padding lanes. */
-__attribute__((target_clones("avx512f", "avx2", "default"))) static void physics(rg_batch *b, int lo, int hi,
-                                                                                 int substeps, int score)
+ * with io, scores the step and writes their observation rows, rewards and flags into io. Every
+ * lane computes the same IEEE operations whichever variant runs, so results never depend on the
+ * width, the instruction set or the thread split. A batch of one skips the padding lanes. */
+static inline __attribute__((always_inline)) void physics_any(rg_batch *b, int lo, int hi, int substeps,
+                                                              const step_io *io)
 {
-    int blo = lo / RG_LANES, bhi = (hi + RG_LANES - 1) / RG_LANES;
     if (b->n == 1)
-        physics_lanes(b, blo, bhi, substeps, score, 1);
+        physics_lanes(b, lo, hi, substeps, io, 1);
     else
-        physics_lanes(b, blo, bhi, substeps, score, RG_LANES);
+        physics_lanes(b, lo, hi, substeps, io, RG_LANES);
 }
 
-void rg_batch_substep(rg_batch *b, int lo, int hi) { physics(b, lo, hi, 1, 0); }
+/* physics on AVX-512: one 512-bit register per row of a block (GCC's default would split each
+ * into two 256-bit halves). */
+__attribute__((target("avx512f,prefer-vector-width=512"))) static void physics_avx512(rg_batch *b, int lo, int hi,
+                                                                                      int substeps, const step_io *io)
+{
+    physics_any(b, lo, hi, substeps, io);
+}
+
+/* physics on AVX2 (the variant valgrind runs). */
+__attribute__((target("avx2"))) static void physics_avx2(rg_batch *b, int lo, int hi, int substeps,
+                                                         const step_io *io)
+{
+    physics_any(b, lo, hi, substeps, io);
+}
+
+/* physics on the baseline instruction set. */
+static void physics_base(rg_batch *b, int lo, int hi, int substeps, const step_io *io)
+{
+    physics_any(b, lo, hi, substeps, io);
+}
+
+/* Runs the physics variant for the widest vectors the processor has. */
+static void physics(rg_batch *b, int lo, int hi, int substeps, const step_io *io)
+{
+    if (__builtin_cpu_supports("avx512f"))
+        physics_avx512(b, lo, hi, substeps, io);
+    else if (__builtin_cpu_supports("avx2"))
+        physics_avx2(b, lo, hi, substeps, io);
+    else
+        physics_base(b, lo, hi, substeps, io);
+}
+
+void rg_batch_substep(rg_batch *b, int lo, int hi) { physics(b, lo, hi, 1, NULL); }
 
 void rg_batch_load(rg_batch *b, int i, const rg_params *p)
 {
@@ -571,35 +750,38 @@ void rg_batch_load(rg_batch *b, int i, const rg_params *p)
     b->large[i / RG_LANES] = 0;
 }
 
-/* Takes lane i's step results from the rows (aux_block scored it) and writes its observation.
- * Returns the reward. */
-static double finish_lane(rg_batch *b, int i, uint32_t mask, float *o)
+/* Writes lane i's counters that its rows hold while it steps (steps, return, maximum altitude,
+ * X before the step) into *L: the rows are the truth from rows_of_lane on, and the lane takes them
+ * back when its episode ends or a snapshot copies it. */
+static void lane_counters(const rg_batch *b, int i, rg_lane *L)
+{
+    L->steps = (int32_t)b->steps[i];
+    L->ret = b->ret[i];
+    L->max_alt = b->max_alt[i];
+    L->x_prev = b->xprev[i];
+}
+
+/* Takes lane i's step results from the rows (aux_block scored it) and completes its observation
+ * (physics wrote the elements from the rows, the reward and the flags; the budgets follow). */
+static void finish_lane(rg_batch *b, int i, uint32_t mask, float *o)
 {
     rg_lane *L = &b->lanes[i];
     size_t blk = (size_t)i / RG_LANES, l = (size_t)i % RG_LANES;
-    const float *of = b->obf + blk * RG_OBF_ROWS * RG_LANES + l;
-    L->steps = (int32_t)b->steps[i];
     L->fired = mask;
-    L->ret = b->ret[i];
-    L->max_alt = b->max_alt[i];
     L->ended = (uint8_t)b->ended[i];
     if (L->ended == 1)
         L->failure = (int32_t)b->fail[i];
-    for (int j = 0; j < RG_NSTATE; j++) // two short loops: the compiler unrolls them
-        o[j] = of[j * RG_LANES];
-    for (int j = RG_NSTATE; j < RG_OBF_ROWS; j++)
-        o[j] = of[j * RG_LANES];
     for (int k = 0; k < b->n_budget; k++) {
         int e = b->engine_of_bit[b->budget_bit[k]];
         o[RG_OBF_ROWS + k] = (float)(L->budget_left[e] / L->p.budget[e]);
     }
-    if (L->ended) {
+    if (L->ended) { // a held lane's rows come back from the lane (rows_of_lane)
+        lane_counters(b, i, L);
         rg_batch_state(b, i, L->final_state);
         for (int k = 0; k < AUX_N; k++)
             L->final_aux[k] = b->aux[(blk * AUX_N + (size_t)k) * RG_LANES + l];
         memcpy(L->final_obs, o, (size_t)b->obs_size * sizeof *o);
     }
-    return b->reward[i];
 }
 
 void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *obs, float *rewards,
@@ -617,26 +799,30 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
             int idle = L->ended && (autoreset || hold);
             masks[i - c0] = prepare_lane(b, i, idle ? 0 : actions[i]);
         }
-        physics(b, c0, c1, b->substeps, 1);
+        step_io io = {obs, rewards, terminated, truncated};
+        physics(b, c0, c1, b->substeps, &io);
         for (int i = c0; i < c1; i++) {
             rg_lane *L = &b->lanes[i];
             float *o = obs + (size_t)i * (size_t)b->obs_size;
-            double r = 0;
-            if (autoreset && L->ended) {
+            if (!L->ended || !(autoreset || hold)) { // physics wrote the reward and the flags
+                finish_lane(b, i, masks[i - c0], o);
+                continue;
+            }
+            if (autoreset) {
                 start_episode(b, i, o);
-            } else if (hold && L->ended) {
-                // Held: undo what the vector loop integrated, and repeat the final observation.
+            } else {
+                // Held: undo what the vector loop integrated, and repeat the final observation
+                // (x_prev: the X it integrated from, as for a lane that steps).
+                L->x_prev = b->xprev[i];
                 store_state(b, i, L->final_state);
                 store_trig(b, i);
                 rows_of_lane(b, i);
                 for (int k = 0; k < AUX_N; k++)
                     AUX_(k, i) = L->final_aux[k];
                 memcpy(o, L->final_obs, (size_t)b->obs_size * sizeof *o);
-            } else {
-                r = finish_lane(b, i, masks[i - c0], o);
             }
             if (rewards)
-                rewards[i] = finite_or_zero(r);
+                rewards[i] = 0.0f;
             if (terminated)
                 terminated[i] = L->ended == 1;
             if (truncated)
@@ -651,16 +837,17 @@ void rg_batch_info(const rg_batch *b, int i, rg_info *info)
     double st[RG_NSTATE];
     rg_batch_state(b, i, st);
     info->altitude = isfinite(st[RG_X]) ? st[RG_X] : 0.0;
-    info->max_altitude = L->max_alt;
-    info->time = (double)L->steps * b->dt;
+    int32_t steps = (int32_t)b->steps[i]; // the rows hold the counters (lane_counters)
+    info->max_altitude = b->max_alt[i];
+    info->time = (double)steps * b->dt;
     double ct = AUX_(AUX_COS_TILT, i);
     info->tilt = isfinite(ct) ? acos(fmax(-1.0, fmin(1.0, ct))) : 0.0;
     info->bound = L->bound;
     info->ceiling = L->ceiling;
     info->horizon = L->horizon;
-    info->episode_return = L->ret;
+    info->episode_return = b->ret[i];
     info->fired = L->fired;
-    info->steps = L->steps;
+    info->steps = steps;
     info->failure = L->failure;
     info->episodes = L->episodes;
 }
@@ -711,6 +898,7 @@ void rg_batch_snapshot(const rg_batch *b, int i, void *buf)
     s.model_hash = model_hash(b->m);
     s.size = sizeof s;
     s.lane = b->lanes[i];
+    lane_counters(b, i, &s.lane);
     for (int k = 0; k < SNAP_ROWS; k++)
         s.rows[k] = *snap_row((rg_batch *)b, k, i);
     memcpy(buf, &s, sizeof s);
