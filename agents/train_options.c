@@ -265,7 +265,7 @@ int rg_options_load(const rg_option *list, size_t n, rg_train_opts *o, const cJS
     return RG_OK;
 }
 
-static void append(char *buf, size_t len, size_t *at, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
+static void append(char *buf, size_t len, size_t *at, const char *fmt, ...) RG_PRINTF(4, 5);
 
 static void append(char *buf, size_t len, size_t *at, const char *fmt, ...)
 {

@@ -6,6 +6,8 @@
 
 #include <cjson/cJSON.h>
 
+#include "rocketgym/export.h"
+
 /* Where messages go: "FILE: path: what is wrong". */
 typedef struct rg_jctx {
     const char *file; // label used in messages
@@ -23,7 +25,7 @@ const char *rg_msg_path(char *buf, size_t len, const char *path);
 
 /* Writes "file: path: message" into ctx->err and returns code (file shown by rg_msg_path). */
 int rg_jfail(const rg_jctx *ctx, int code, const char *path, const char *fmt, ...)
-    __attribute__((format(printf, 4, 5)));
+    RG_PRINTF(4, 5);
 
 /* Reads a whole regular file of at most limit bytes into a NUL-terminated malloc'd buffer. */
 int rg_read_file(const char *path, size_t limit, char **text, size_t *len, char *err, size_t errlen);
