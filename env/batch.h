@@ -18,6 +18,10 @@
  * microseconds. 1024 is 256 environments of an rk4 step per thread. */
 #define RG_VEC_GRAIN 1024
 
+/* rg_vec cuts each thread's share of a step into this many parts, so that a thread that finishes
+ * early takes over the end of another's share (env/pool.h) at a cost of one claim per part. */
+#define RG_VEC_SPLIT 8
+
 /* A reset costs about as much as this many stages (the draw, the tables, the bounds). */
 #define RG_VEC_RESET_STAGES 8
 

@@ -1,5 +1,6 @@
 #include <sched.h>
 #include <stdlib.h>
+#include <time.h>
 
 #include "pool.h"
 #include "rocketgym/error.h"
@@ -9,6 +10,15 @@
  * then sleeps. */
 #define RG_POOL_SPIN (1 << 8)
 #define RG_POOL_YIELDS (1 << 11)
+
+/* rg_pool_pace: a level's window lasts at least this long (ns). On all threads it is longer: the
+ * cost of a parked worker comes in rare long stalls (a time slice of the other process), which a
+ * short window can miss. */
+#define RG_POOL_WINDOW_ALONE (4 * 1000 * 1000)
+#define RG_POOL_WINDOW_THREADS (16 * 1000 * 1000)
+/* The hold between measures of the slower level (ns): its first and its largest value. */
+#define RG_POOL_HOLD_MIN (32 * 1000 * 1000)
+#define RG_POOL_HOLD_MAX (1024 * 1000 * 1000)
 
 static inline void cpu_relax(void)
 {
@@ -30,63 +40,96 @@ static inline int backoff(int k)
 }
 
 #define TICKET_JOB(t) ((uint32_t)((t) >> 32))
-#define TICKET_PARTS(t) ((int)(((t) >> 16) & 0xffffu))
-#define TICKET_NEXT(t) ((int)((t) & 0xffffu))
+#define TICKET_THREADS(t) ((int)(((t) >> 16) & 0xffffu))
+#define TICKET_PARTS(t) ((int)((t) & 0xffffu))
+#define SHARE_JOB(w) ((uint32_t)((w) >> 32))
+#define SHARE_END(w) ((int)(((w) >> 16) & 0xffffu))
+#define SHARE_NEXT(w) ((int)((w) & 0xffffu))
 
 typedef struct worker_arg {
     rg_pool *pool;
+    int self; // its share
 } worker_arg;
 
-/* Claims and runs parts of the current job until none is left. */
-static void run_parts(rg_pool *p)
+/* Claims a part of job t for thread self: the next of its own share, else the last of another's
+ * (from the next thread's on). Returns -1 when none is left. */
+static int claim(rg_pool *p, uint64_t t, int self)
 {
-    uint64_t t = atomic_load_explicit(&p->ticket, memory_order_acquire);
-    while (TICKET_NEXT(t) < TICKET_PARTS(t)) {
-        if (!atomic_compare_exchange_weak_explicit(&p->ticket, &t, t + 1, memory_order_acq_rel,
-                                                   memory_order_acquire))
-            continue; // t now holds the current word
-        // The job cannot end before this part does, so fn and ctx are its own.
-        p->fn(p->ctx, TICKET_NEXT(t), TICKET_PARTS(t));
-        if (atomic_fetch_sub(&p->pending, 1) == 1 && atomic_load(&p->caller_asleep)) {
-            pthread_mutex_lock(&p->mu);
-            pthread_cond_signal(&p->done);
-            pthread_mutex_unlock(&p->mu);
+    const uint32_t job = TICKET_JOB(t);
+    const int threads = TICKET_THREADS(t);
+    for (int d = 0; d < threads; d++) {
+        _Atomic uint64_t *s = &p->shares[(self + d) % threads].word;
+        uint64_t w = atomic_load_explicit(s, memory_order_acquire);
+        while (SHARE_JOB(w) == job && SHARE_NEXT(w) < SHARE_END(w)) {
+            uint64_t take = d == 0 ? w + 1 : w - (1u << 16); // the front of its own, the back of others
+            if (atomic_compare_exchange_weak_explicit(s, &w, take, memory_order_acq_rel, memory_order_acquire))
+                return d == 0 ? SHARE_NEXT(w) : SHARE_END(w) - 1;
         }
-        t = atomic_load_explicit(&p->ticket, memory_order_acquire);
     }
+    return -1;
 }
 
-/* Waits for a job other than seen (or quit); returns its number. */
-static uint32_t wait_job(rg_pool *p, uint32_t seen)
+/* Runs parts of job t for thread self until none is left; returns how many it ran (counting
+ * done, parts it ran before). */
+static int run_parts(rg_pool *p, uint64_t t, int self, int done)
 {
+    int k;
+    // Once a part is claimed, the job cannot end before it is done, so fn and ctx are its own.
+    while ((k = claim(p, t, self)) >= 0) {
+        p->fn(p->ctx, k, TICKET_PARTS(t));
+        done++;
+    }
+    if (done && atomic_fetch_sub(&p->pending, done) == done && self && atomic_load(&p->caller_asleep)) {
+        pthread_mutex_lock(&p->mu);
+        pthread_cond_signal(&p->done);
+        pthread_mutex_unlock(&p->mu);
+    }
+    return done;
+}
+
+/* Worker self waits for a job after seen that it takes part in (or quit); returns its ticket. */
+static uint64_t wait_job(rg_pool *p, uint32_t seen, int self)
+{
+    uint64_t t;
     for (int k = 0;; k++) {
-        uint32_t j = TICKET_JOB(atomic_load_explicit(&p->ticket, memory_order_acquire));
-        if (j != seen || atomic_load_explicit(&p->quit, memory_order_acquire))
-            return j;
+        t = atomic_load_explicit(&p->ticket, memory_order_acquire);
+        if (atomic_load_explicit(&p->quit, memory_order_acquire))
+            return t;
+        if (TICKET_JOB(t) != seen) {
+            if (self < TICKET_THREADS(t))
+                return t;
+            seen = TICKET_JOB(t); // a job without this worker
+        }
         if (!backoff(k))
             break;
     }
     pthread_mutex_lock(&p->mu);
     atomic_fetch_add(&p->sleepers, 1); // then the caller, having published, sees a sleeper
-    uint32_t j;
-    while ((j = TICKET_JOB(atomic_load(&p->ticket))) == seen && !atomic_load(&p->quit))
+    for (;;) {
+        t = atomic_load(&p->ticket);
+        if (atomic_load(&p->quit) || (TICKET_JOB(t) != seen && self < TICKET_THREADS(t)))
+            break;
+        seen = TICKET_JOB(t);
         pthread_cond_wait(&p->go, &p->mu);
+    }
     atomic_fetch_sub(&p->sleepers, 1);
     pthread_mutex_unlock(&p->mu);
-    return j;
+    return t;
 }
 
 static void *worker(void *arg)
 {
     worker_arg *w = arg;
     rg_pool *p = w->pool;
+    const int self = w->self;
     free(w);
     uint32_t seen = 0;
     for (;;) {
-        seen = wait_job(p, seen);
+        uint64_t t = wait_job(p, seen, self);
         if (atomic_load_explicit(&p->quit, memory_order_acquire))
             break;
-        run_parts(p);
+        seen = TICKET_JOB(t);
+        run_parts(p, t, self, 0);
     }
     return NULL;
 }
@@ -103,8 +146,9 @@ static void stop_workers(rg_pool *p, int started)
 
 int rg_pool_init(rg_pool *p, int parts)
 {
-    p->parts = parts < 1 ? 1 : parts > 0xffff ? 0xffff : parts;
+    p->parts = parts < 1 ? 1 : parts > RG_POOL_MAX_PARTS ? RG_POOL_MAX_PARTS : parts;
     p->threads = NULL;
+    p->shares = NULL;
     atomic_init(&p->ticket, 0);
     atomic_init(&p->pending, 0);
     atomic_init(&p->sleepers, 0);
@@ -118,19 +162,28 @@ int rg_pool_init(rg_pool *p, int parts)
     if (p->parts == 1)
         return RG_OK;
     p->threads = calloc((size_t)p->parts - 1, sizeof *p->threads);
-    if (!p->threads) {
+    p->shares = aligned_alloc(_Alignof(rg_pool_share), (size_t)p->parts * sizeof *p->shares);
+    if (!p->threads || !p->shares) {
+        free(p->threads);
+        free(p->shares);
+        p->threads = NULL;
+        p->shares = NULL;
         p->parts = 1;
         return RG_ENOMEM;
     }
+    for (int k = 0; k < p->parts; k++)
+        atomic_init(&p->shares[k].word, 0);
     for (int k = 1; k < p->parts; k++) {
         worker_arg *w = malloc(sizeof *w);
         if (w)
-            w->pool = p;
+            *w = (worker_arg){p, k};
         if (!w || pthread_create(&p->threads[k - 1], NULL, worker, w)) {
             free(w);
             stop_workers(p, k - 1);
             free(p->threads);
+            free(p->shares);
             p->threads = NULL;
+            p->shares = NULL;
             p->parts = 1;
             atomic_store(&p->quit, 0);
             return RG_ETHREAD;
@@ -139,27 +192,28 @@ int rg_pool_init(rg_pool *p, int parts)
     return RG_OK;
 }
 
-void rg_pool_run_parts(rg_pool *p, rg_pool_fn fn, void *ctx, int parts)
+/* Runs fn's parts on threads threads, in [2, p->parts] and at most parts. */
+static void run_job(rg_pool *p, rg_pool_fn fn, void *ctx, int parts, int threads)
 {
-    if (parts > p->parts)
-        parts = p->parts;
-    if (parts <= 1) {
-        fn(ctx, 0, 1);
-        return;
-    }
     p->fn = fn;
     p->ctx = ctx;
-    atomic_store_explicit(&p->pending, parts - 1, memory_order_relaxed);
+    atomic_store_explicit(&p->pending, parts, memory_order_relaxed);
     uint64_t job = (uint64_t)(TICKET_JOB(atomic_load_explicit(&p->ticket, memory_order_relaxed)) + 1u);
-    // Publishes fn, ctx and pending with the job; part 0 is the caller's.
-    atomic_store(&p->ticket, job << 32 | (uint64_t)parts << 16 | 1u);
+    for (int k = 0; k < threads; k++) { // thread k's share: parts [lo, hi), part 0 already the caller's
+        int lo = (int)((long)parts * k / threads), hi = (int)((long)parts * (k + 1) / threads);
+        uint64_t w = job << 32 | (uint64_t)hi << 16 | (uint64_t)(k ? lo : 1);
+        atomic_store_explicit(&p->shares[k].word, w, memory_order_relaxed);
+    }
+    // Publishes fn, ctx, pending and the shares with the job.
+    uint64_t t = job << 32 | (uint64_t)threads << 16 | (uint64_t)parts;
+    atomic_store(&p->ticket, t);
     if (atomic_load(&p->sleepers)) { // wakes the workers that went to sleep
         pthread_mutex_lock(&p->mu);
         pthread_cond_broadcast(&p->go);
         pthread_mutex_unlock(&p->mu);
     }
     fn(ctx, 0, parts);
-    run_parts(p); // the parts no worker has claimed yet
+    run_parts(p, t, 0, 1); // then the caller's share and what the others have not claimed yet
     for (int k = 0;; k++) {
         if (atomic_load_explicit(&p->pending, memory_order_acquire) == 0)
             return;
@@ -174,6 +228,17 @@ void rg_pool_run_parts(rg_pool *p, rg_pool_fn fn, void *ctx, int parts)
     pthread_mutex_unlock(&p->mu);
 }
 
+void rg_pool_run_parts(rg_pool *p, rg_pool_fn fn, void *ctx, int parts)
+{
+    parts = parts > RG_POOL_MAX_PARTS ? RG_POOL_MAX_PARTS : parts;
+    int threads = parts < p->parts ? parts : p->parts;
+    if (threads > 1)
+        run_job(p, fn, ctx, parts, threads);
+    else
+        for (int k = 0; k < parts; k++)
+            fn(ctx, k, parts);
+}
+
 void rg_pool_run(rg_pool *p, rg_pool_fn fn, void *ctx) { rg_pool_run_parts(p, fn, ctx, p->parts); }
 
 void rg_pool_free(rg_pool *p)
@@ -181,7 +246,9 @@ void rg_pool_free(rg_pool *p)
     if (p->threads) {
         stop_workers(p, p->parts - 1);
         free(p->threads);
+        free(p->shares);
         p->threads = NULL;
+        p->shares = NULL;
     }
     pthread_mutex_destroy(&p->mu);
     pthread_cond_destroy(&p->go);
@@ -195,4 +262,58 @@ void rg_pool_slice(int n, int k, int parts, int align, int *lo, int *hi)
     b = k == parts - 1 ? n : (b + align - 1) / align * align;
     *lo = (int)(a < n ? a : n);
     *hi = (int)(b < n ? b : n);
+}
+
+static int64_t now_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (int64_t)ts.tv_sec * 1000000000 + ts.tv_nsec;
+}
+
+/* Ends a window of pace at time t: records its level's figure and picks the next level. */
+static void pace_window(rg_pool_pace *pc, int64_t t)
+{
+    int level = pc->level, other = !level;
+    pc->ns[level] = pc->sum / pc->jobs;
+    pc->sum = 0;
+    pc->jobs = 0;
+    if (pc->trial) { // the other level was measured: keep the faster
+        int won = pc->ns[level] < pc->ns[other];
+        pc->level = won ? level : other;
+        pc->hold = won ? RG_POOL_HOLD_MIN : pc->hold * 2 > RG_POOL_HOLD_MAX ? RG_POOL_HOLD_MAX : pc->hold * 2;
+        pc->next = t + pc->hold;
+        pc->trial = 0;
+    } else if (!pc->ns[other] || t >= pc->next || (level && pc->ns[level] > pc->ns[other])) {
+        // Measures the other level: the first time, when due, or at once when the threads got
+        // slower than the caller alone was (measuring the caller alone is cheap; the threads on a
+        // loaded machine are not, so they wait for their turn).
+        pc->level = other;
+        pc->trial = 1;
+    }
+}
+
+void rg_pool_run_paced(rg_pool *p, rg_pool_pace *pace, rg_pool_fn fn, void *ctx, int parts, int threads)
+{
+    parts = parts > RG_POOL_MAX_PARTS ? RG_POOL_MAX_PARTS : parts;
+    threads = threads < p->parts ? threads : p->parts;
+    threads = threads < parts ? threads : parts;
+    if (threads < 2) {
+        fn(ctx, 0, 1);
+        return;
+    }
+    if (!pace->hold) { // a new pace: all threads first
+        pace->hold = RG_POOL_HOLD_MIN;
+        pace->level = 1;
+    }
+    int64_t t0 = now_ns();
+    if (pace->level)
+        run_job(p, fn, ctx, parts, threads);
+    else
+        fn(ctx, 0, 1);
+    int64_t t1 = now_ns();
+    pace->sum += t1 - t0;
+    pace->jobs++;
+    if (pace->sum >= (pace->level ? RG_POOL_WINDOW_THREADS : RG_POOL_WINDOW_ALONE))
+        pace_window(pace, t1);
 }

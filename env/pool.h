@@ -1,9 +1,15 @@
-/* Internal: a persistent pthread pool. The caller runs part 0 of each job itself; every thread,
- * the caller included, then claims the remaining parts one at a time, so a worker that the system
- * does not schedule holds nothing up: the caller runs its part instead. Waiting threads spin
- * briefly (a vector step can be a few microseconds, less than a sleep-and-wake costs), then yield
- * the core (sched_yield: on a loaded machine the thread that has the work runs sooner), then sleep
- * on a condition variable. */
+/* Internal: a persistent pthread pool. A job of P parts on T threads gives every thread, the
+ * caller included, a share of about P / T consecutive parts; a thread runs its own share front to
+ * back, then takes parts from the back of the other shares. So when all threads run, each runs
+ * the same parts job after job (its cache keeps its data), and a thread that the system does not
+ * schedule holds up at most the one part it has started: the others run the rest of its share.
+ * Part 0 always runs on the caller. Waiting threads spin briefly (a vector step can be a few
+ * microseconds, less than a sleep-and-wake costs), then yield the core (sched_yield: on a loaded
+ * machine the thread that has the work runs sooner), then sleep on a condition variable.
+ *
+ * A part in progress on a thread the system has parked cannot be taken over, so on a machine
+ * whose other cores are busy more threads can be slower than one. rg_pool_run_paced measures
+ * both and runs a recurring job on the faster (rg_pool_pace). */
 #ifndef RG_POOL_H
 #define RG_POOL_H
 
@@ -13,22 +19,33 @@
 
 typedef void (*rg_pool_fn)(void *ctx, int part, int parts);
 
+/* The parts of one thread's share of the current job: its number (high 32 bits), the end of the
+ * share (bits 16-31) and its next part (low 16 bits), in one word so that a claim is one
+ * compare-and-swap of the job it saw. Alone on its cache line. */
+typedef struct rg_pool_share {
+    _Alignas(64) _Atomic uint64_t word;
+} rg_pool_share;
+
 typedef struct rg_pool {
     int parts;                     // threads, the caller included
     pthread_t *threads;            // parts - 1 workers
+    rg_pool_share *shares;         // [parts]: share k is thread k's (0: the caller's)
     pthread_mutex_t mu;            // guards the sleeping side of the handoffs
     pthread_cond_t go;
     pthread_cond_t done;
-    // The current job: its number (high 32 bits), its parts (bits 16-31) and the next part to
-    // claim (low 16 bits), in one word so that a claim is one compare-and-swap of the job it saw.
+    // The current job: its number (high 32 bits), its threads (bits 16-31) and parts (low 16
+    // bits). Storing it publishes the job (fn, ctx, shares, pending).
     _Atomic uint64_t ticket;
-    _Atomic int pending;           // parts other than 0 not finished yet
+    _Atomic int pending;           // parts not finished yet
     _Atomic int sleepers;          // workers asleep on go
     _Atomic int caller_asleep;     // the caller is asleep on done
     _Atomic int quit;
     rg_pool_fn fn;                 // the current job (published by ticket)
     void *ctx;
 } rg_pool;
+
+/* Largest number of parts of one job. */
+#define RG_POOL_MAX_PARTS 0xffff
 
 /* Starts parts - 1 workers. Returns 0, RG_ETHREAD or RG_ENOMEM. */
 int rg_pool_init(rg_pool *p, int parts);
@@ -37,7 +54,8 @@ int rg_pool_init(rg_pool *p, int parts);
  * thread, the others on any thread of the pool; returns when all are done. */
 void rg_pool_run(rg_pool *p, rg_pool_fn fn, void *ctx);
 
-/* rg_pool_run with parts in [1, p->parts] (clamped): fewer parts than threads for a small job. */
+/* rg_pool_run with parts in [1, RG_POOL_MAX_PARTS] (clamped) on all the pool's threads (at most
+ * parts): more parts than threads balance the threads, fewer leave some threads out. */
 void rg_pool_run_parts(rg_pool *p, rg_pool_fn fn, void *ctx, int parts);
 
 /* Stops and joins the workers. */
@@ -45,5 +63,26 @@ void rg_pool_free(rg_pool *p);
 
 /* Writes the k-th of parts slices of [0, n), boundaries rounded to multiples of align. */
 void rg_pool_slice(int n, int k, int parts, int align, int *lo, int *hi);
+
+/* How a recurring job of constant size runs fastest, learned from its timing: on the caller alone
+ * (level 0) or on all the threads it is given (level 1). Each level is timed over windows of
+ * jobs (wall time per job); the job runs at the faster level, and the other is measured again
+ * after a hold that doubles each time it loses (from RG_POOL_HOLD_MIN to RG_POOL_HOLD_MAX) and
+ * resets when it wins (the caller alone is also measured at once when the threads get slower
+ * than its last figure). Zero-initialize it ({0}) for a new job; it belongs to one caller. */
+typedef struct rg_pool_pace {
+    int64_t ns[2];     // mean wall time of a job at each level in its last window (0: not yet measured)
+    int64_t sum;       // ns, the current window's jobs so far
+    int64_t next;      // ns on CLOCK_MONOTONIC: when to measure the other level again
+    int64_t hold;      // ns: the wait before the next measure of the other level
+    int jobs;          // jobs in the current window
+    int level;         // the level running now
+    int trial;         // the current window measures a level that is not the faster one
+} rg_pool_pace;
+
+/* Runs a job split into parts as the pace says: on the caller alone as fn(ctx, 0, 1), or as
+ * fn(ctx, k, parts) for every k in [0, parts) on up to threads threads (clamped to the pool's);
+ * so fn must give the same results for every split. Times the job and updates pace. */
+void rg_pool_run_paced(rg_pool *p, rg_pool_pace *pace, rg_pool_fn fn, void *ctx, int parts, int threads);
 
 #endif

@@ -22,15 +22,16 @@ struct rg_vec {
     const uint8_t *mask, *seeded;
     uint64_t seed;
     int step_stages; // cost of one environment's step in stages
+    rg_pool_pace pace; // whether a step runs faster on the caller alone or on the threads
 };
 
-/* How many of the pool's threads a job of n environments of the given cost uses: one per
+/* How many of the pool's threads a job of n environments of the given cost may use: one per
  * RG_VEC_GRAIN stages, at least one. The split never changes results (every environment is
  * computed alone), only who computes it. */
-static int parts_for(const rg_vec *v, int stages)
+static int threads_for(const rg_vec *v, int stages)
 {
-    long work = (long)v->b.n * stages, parts = work / RG_VEC_GRAIN;
-    return parts < 1 ? 1 : parts > v->pool.parts ? v->pool.parts : (int)parts;
+    long work = (long)v->b.n * stages, threads = work / RG_VEC_GRAIN;
+    return threads < 1 ? 1 : threads > v->pool.parts ? v->pool.parts : (int)threads;
 }
 
 int rg_vec_create(const rg_model *m, int n, int threads, rg_vec **out, char *err, size_t errlen)
@@ -90,7 +91,7 @@ static void reset_part(void *ctx, int part, int parts)
 {
     rg_vec *v = ctx;
     int lo, hi;
-    rg_pool_slice(v->b.n, part, parts, 8, &lo, &hi);
+    rg_pool_slice(v->b.n, part, parts, RG_LANES, &lo, &hi);
     for (int i = lo; i < hi; i++) {
         if (v->mask && !v->mask[i])
             continue;
@@ -118,7 +119,7 @@ static int reset_some(rg_vec *v, uint64_t seed, const uint64_t *seeds, const uin
     v->mask = mask;
     v->seeded = seeded;
     v->obs = obs;
-    rg_pool_run_parts(&v->pool, reset_part, v, parts_for(v, RG_VEC_RESET_STAGES));
+    rg_pool_run_parts(&v->pool, reset_part, v, threads_for(v, RG_VEC_RESET_STAGES));
     int started = 1;
     for (int i = 0; i < v->b.n && started; i++)
         started = v->b.lanes[i].episodes > 0;
@@ -182,7 +183,7 @@ static void step_part(void *ctx, int part, int parts)
 {
     rg_vec *v = ctx;
     int lo, hi;
-    rg_pool_slice(v->b.n, part, parts, 8, &lo, &hi);
+    rg_pool_slice(v->b.n, part, parts, RG_LANES, &lo, &hi);
     if (lo < hi)
         rg_batch_step(&v->b, lo, hi, v->actions, v->obs, v->rewards, v->terminated, v->truncated, v->mode);
 }
@@ -201,7 +202,9 @@ int rg_vec_step(rg_vec *v, const int32_t *actions, float *obs, float *rewards, u
     v->rewards = rewards;
     v->terminated = terminated;
     v->truncated = truncated;
-    rg_pool_run_parts(&v->pool, step_part, v, parts_for(v, v->step_stages));
+    int threads = threads_for(v, v->step_stages), blocks = (v->b.n + RG_LANES - 1) / RG_LANES;
+    int parts = threads * RG_VEC_SPLIT < blocks ? threads * RG_VEC_SPLIT : blocks;
+    rg_pool_run_paced(&v->pool, &v->pace, step_part, v, parts, threads);
     return RG_OK;
 }
 

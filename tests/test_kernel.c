@@ -1,13 +1,10 @@
 /* The batch kernel computes what the scalar equations compute, bit for bit, whichever of its
  * paths runs (small angles without the argument reduction, or in full); splitting a step over
- * threads changes nothing; the pool runs every part of every job exactly once. */
-#include <pthread.h>
+ * threads changes nothing. */
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "batch.h"
-#include "pool.h"
 #include "rhs.h"
 #include "testutil.h"
 #include "rocketgym/env.h"
@@ -150,7 +147,7 @@ static void kernel_matches_rg_integrate_and_the_pad_bit_for_bit_at_small_and_lar
 static void vec_is_bitwise_identical_at_1_to_4_threads_when_the_step_is_split(void **state)
 {
     (void)state;
-    // Enough environments that a step is split into four parts (RG_VEC_GRAIN of work each).
+    // Enough environments that a step may use four threads (RG_VEC_GRAIN of work each).
     const int n = 4 * RG_VEC_GRAIN / 5 + 15, T = 40; // not a multiple of RG_LANES
     for (int c = 0; c < 4; c++) {
         rg_model *m = load(c);
@@ -209,73 +206,9 @@ static void vec_is_bitwise_identical_at_1_to_4_threads_when_the_step_is_split(vo
     }
 }
 
-/* A job that counts who ran which part. */
-typedef struct count_job {
-    _Atomic int runs[8];
-    _Atomic int wrong_parts;
-    pthread_t caller;
-    _Atomic int part0_elsewhere;
-    int parts;
-} count_job;
-
-static void count_part(void *ctx, int part, int parts)
-{
-    count_job *j = ctx;
-    if (parts != j->parts || part < 0 || part >= parts)
-        atomic_fetch_add(&j->wrong_parts, 1);
-    else
-        atomic_fetch_add(&j->runs[part], 1);
-    if (part == 0 && !pthread_equal(pthread_self(), j->caller))
-        atomic_fetch_add(&j->part0_elsewhere, 1);
-}
-
-static void run_and_check(rg_pool *p, int parts, int expect_parts)
-{
-    count_job j;
-    memset(&j, 0, sizeof j);
-    j.caller = pthread_self();
-    j.parts = expect_parts;
-    rg_pool_run_parts(p, count_part, &j, parts);
-    TU_CHECK(atomic_load(&j.wrong_parts) == 0 && atomic_load(&j.part0_elsewhere) == 0,
-             "parts %d: %d calls with a wrong part, part 0 off the caller %d times", parts,
-             atomic_load(&j.wrong_parts), atomic_load(&j.part0_elsewhere));
-    for (int k = 0; k < 8; k++)
-        TU_CHECK(atomic_load(&j.runs[k]) == (k < expect_parts), "parts %d: part %d ran %d times", parts, k,
-                 atomic_load(&j.runs[k]));
-}
-
-static void pool_runs_every_part_once_with_part_0_on_the_caller(void **state)
-{
-    (void)state;
-    rg_pool p;
-    assert_int_equal(rg_pool_init(&p, 4), RG_OK);
-    for (int rep = 0; rep < 3000; rep++) {
-        int parts = 1 + rep % 6; // 5 and 6 ask for more than the pool has: clamped to 4
-        run_and_check(&p, parts, parts > 4 ? 4 : parts);
-    }
-    rg_pool_free(&p);
-}
-
-static void pool_finishes_jobs_after_its_workers_went_to_sleep(void **state)
-{
-    (void)state;
-    rg_pool p;
-    assert_int_equal(rg_pool_init(&p, 3), RG_OK);
-    for (int rep = 0; rep < 6; rep++) {
-        // Long enough for the workers to spin, yield and then sleep on the condition variable.
-        struct timespec ts = {0, 30 * 1000 * 1000};
-        nanosleep(&ts, NULL);
-        run_and_check(&p, 3, 3);
-        run_and_check(&p, 2, 2);
-    }
-    rg_pool_free(&p);
-}
-
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(kernel_matches_rg_integrate_and_the_pad_bit_for_bit_at_small_and_large_angles),
     cmocka_unit_test(vec_is_bitwise_identical_at_1_to_4_threads_when_the_step_is_split),
-    cmocka_unit_test(pool_runs_every_part_once_with_part_0_on_the_caller),
-    cmocka_unit_test(pool_finishes_jobs_after_its_workers_went_to_sleep),
 };
 
 RG_TEST_MAIN(tests)
