@@ -281,7 +281,8 @@ static void pace_window(rg_pool_pace *pc, int64_t t)
     if (pc->trial) { // the other level was measured: keep the faster
         int won = pc->ns[level] < pc->ns[other];
         pc->level = won ? level : other;
-        pc->hold = won ? RG_POOL_HOLD_MIN : pc->hold * 2 > RG_POOL_HOLD_MAX ? RG_POOL_HOLD_MAX : pc->hold * 2;
+        pc->hold = won ? pc->hold / 2 : pc->hold * 2;
+        pc->hold = pc->hold < RG_POOL_HOLD_MIN ? RG_POOL_HOLD_MIN : pc->hold > RG_POOL_HOLD_MAX ? RG_POOL_HOLD_MAX : pc->hold;
         pc->next = t + pc->hold;
         pc->trial = 0;
     } else if (!pc->ns[other] || t >= pc->next || (level && pc->ns[level] > pc->ns[other])) {

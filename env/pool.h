@@ -67,9 +67,10 @@ void rg_pool_slice(int n, int k, int parts, int align, int *lo, int *hi);
 /* How a recurring job of constant size runs fastest, learned from its timing: on the caller alone
  * (level 0) or on all the threads it is given (level 1). Each level is timed over windows of
  * jobs (wall time per job); the job runs at the faster level, and the other is measured again
- * after a hold that doubles each time it loses (from RG_POOL_HOLD_MIN to RG_POOL_HOLD_MAX) and
- * resets when it wins (the caller alone is also measured at once when the threads get slower
- * than its last figure). Zero-initialize it ({0}) for a new job; it belongs to one caller. */
+ * after a hold that doubles each time it loses and halves each time it wins (between
+ * RG_POOL_HOLD_MIN and RG_POOL_HOLD_MAX, env/pool.c: one lucky window does not undo a run of
+ * losses). The caller alone is also measured at once when the threads get slower than its last
+ * figure. Zero-initialize it ({0}) for a new job; it belongs to one caller. */
 typedef struct rg_pool_pace {
     int64_t ns[2];     // mean wall time of a job at each level in its last window (0: not yet measured)
     int64_t sum;       // ns, the current window's jobs so far

@@ -196,6 +196,7 @@ static double threaded_share(paced_job *j)
         t_threads += level ? dt : 0;
     }
     rg_pool_free(&p);
+    print_message("%.0f%% of the time on the threads\n", 100 * t_threads / t_all);
     TU_CHECK(atomic_load(&j->bad_parts) == 0, "%ld calls with a wrong part", atomic_load(&j->bad_parts));
     return t_threads / t_all;
 }
@@ -204,15 +205,17 @@ static void pace_runs_a_job_on_the_caller_alone_when_a_worker_holds_it_up(void *
 {
     (void)state;
     // A worker's part takes 20 ms more (a worker the system does not schedule): the time on the
-    // threads is the trials'.
+    // threads is the trials' (about 15%; under valgrind, which runs one thread at a time, 35%).
+    // Without the pace it would be all of it, and alternating windows would give about 90%.
     paced_job j = {.slow_alone = 0};
     double share = threaded_share(&j);
-    TU_CHECK(share < 0.3, "%.0f%% of the time on the threads", 100 * share);
+    TU_CHECK(share < 0.5, "%.0f%% of the time on the threads", 100 * share);
 }
 
 static void pace_runs_a_job_on_its_threads_when_they_are_faster(void **state)
 {
     (void)state;
+    // The job alone takes 20 ms more: the time alone is the trials' (about 10%).
     paced_job j = {.slow_alone = 1};
     double share = threaded_share(&j);
     TU_CHECK(share > 0.7, "only %.0f%% of the time on the threads", 100 * share);
