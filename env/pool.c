@@ -230,7 +230,7 @@ static void run_job(rg_pool *p, rg_pool_fn fn, void *ctx, int parts, int threads
 
 void rg_pool_run_parts(rg_pool *p, rg_pool_fn fn, void *ctx, int parts)
 {
-    parts = parts > RG_POOL_MAX_PARTS ? RG_POOL_MAX_PARTS : parts;
+    parts = parts < 1 ? 1 : parts > RG_POOL_MAX_PARTS ? RG_POOL_MAX_PARTS : parts;
     int threads = parts < p->parts ? parts : p->parts;
     if (threads > 1)
         run_job(p, fn, ctx, parts, threads);

@@ -36,7 +36,9 @@ typedef struct rg_vec rg_vec;
 /* Creates n environments of m (which must outlive them) stepped by threads workers (1 means the
  * calling thread only; workers persist until rg_vec_free). A step or reset uses as many of them as
  * its work pays for (about one per 256 environments of an rk4 step), so small vectors run on the
- * calling thread alone; results never depend on it. Frees with rg_vec_free. */
+ * calling thread alone; and steps time themselves, so that when the workers do not make them
+ * faster (the machine's other cores are busy) they run on the calling thread alone for a while,
+ * then try the workers again. Results never depend on it. Frees with rg_vec_free. */
 RG_API int rg_vec_create(const rg_model *m, int n, int threads, rg_vec **out, char *err, size_t errlen);
 
 /* Frees the vector and joins its workers; NULL is allowed. */
