@@ -69,9 +69,9 @@ static int claim(rg_pool *p, uint64_t t, int self)
     return -1;
 }
 
-/* Runs parts of job t for thread self until none is left; returns how many it ran (counting
- * done, parts it ran before). */
-static int run_parts(rg_pool *p, uint64_t t, int self, int done)
+/* Runs parts of job t for thread self until none is left, then counts them done (with done,
+ * parts it ran before). */
+static void run_parts(rg_pool *p, uint64_t t, int self, int done)
 {
     int k;
     // Once a part is claimed, the job cannot end before it is done, so fn and ctx are its own.
@@ -84,7 +84,6 @@ static int run_parts(rg_pool *p, uint64_t t, int self, int done)
         pthread_cond_signal(&p->done);
         pthread_mutex_unlock(&p->mu);
     }
-    return done;
 }
 
 /* Worker self waits for a job after seen that it takes part in (or quit); returns its ticket. */
