@@ -2,8 +2,9 @@
 # Two threads against one for rg_vec_step: `bench --vec-only` at 64, 256, 1024 and 4096
 # environments with --threads 1 and 2, runs interleaved (1, 2, 1, 2, ...) and repeated, first on
 # the machine as it is ("idle"), then with a CPU-bound competitor this script starts itself (one
-# busy loop, pinned nowhere: "other core busy"). Prints medians (steps/s) and the ratio of the
-# medians (2 threads / 1 thread), with the machine's load before each part.
+# busy loop, pinned nowhere: "other core busy"). Prints medians (steps/s) and the median of the
+# ratios of each run of 2 threads to the run of 1 thread just before it (so that a change of the
+# machine's load between runs cancels), with the machine's load before each part.
 # Usage: bench/threads.sh [BUILD_DIR [BEFORE_BUILD_DIR]]   (default build; builds bench if needed)
 # With BEFORE_BUILD_DIR (another build's bench, e.g. of the previous release) its runs are
 # interleaved with BUILD_DIR's and printed beside them.
@@ -53,8 +54,10 @@ for load in $loads; do
     done
     row="| $n |"
     for tag in ${before:+before} after; do
-      row+=$(awk -v a="$(median < "$tmp/$tag.1")" -v b="$(median < "$tmp/$tag.2")" \
-        'BEGIN {printf " %.3g M | %.3g M | %.2f |", a / 1e6, b / 1e6, b / a}')
+      # the ratio is the median of each run of 2 threads over the run of 1 just before it
+      r=$(paste "$tmp/$tag.1" "$tmp/$tag.2" | awk '{print $2 / $1}' | median)
+      row+=$(awk -v a="$(median < "$tmp/$tag.1")" -v b="$(median < "$tmp/$tag.2")" -v r="$r" \
+        'BEGIN {printf " %.3g M | %.3g M | %.2f |", a / 1e6, b / 1e6, r}')
     done
     echo "$row"
     rm -f "$tmp"/*
