@@ -12,14 +12,15 @@
 /* Environments per block of the structure-of-arrays layout (one AVX-512 vector of doubles). */
 #define RG_LANES 8
 
-/* Work per thread below which another thread costs more than it saves (rg_vec splits a step
- * into one part per RG_VEC_GRAIN of it), in environment-stages: one right-hand side of one
+/* Work per thread below which another thread costs more than it saves (rg_vec lets a step use
+ * one thread per RG_VEC_GRAIN of it), in environment-stages: one right-hand side of one
  * environment, about 12 ns on one core, while waking a worker and handing it a slice costs a few
  * microseconds. 1024 is 256 environments of an rk4 step per thread. */
 #define RG_VEC_GRAIN 1024
 
-/* rg_vec cuts each thread's share of a step into this many parts, so that a thread that finishes
- * early takes over the end of another's share (env/pool.h) at a cost of one claim per part. */
+/* rg_vec cuts each thread's share of a step into this many parts (whole blocks), so that a
+ * thread that finishes early takes over the end of another's share (env/pool.h), at a cost of
+ * one claim per part (about 0.6% more instructions than one part at 1024 environments). */
 #define RG_VEC_SPLIT 8
 
 /* A reset costs about as much as this many stages (the draw, the tables, the bounds). */
