@@ -148,7 +148,8 @@ static void pool_runs_the_rest_of_a_held_up_workers_share_on_the_other_threads(v
         TU_CHECK(atomic_load(&j.worker_parts) == 1, "rep %d: the held-up worker ran %d parts", rep,
                  atomic_load(&j.worker_parts));
         for (int k = 0; k < j.parts; k++)
-            TU_CHECK(atomic_load(&j.runs[k]) == 1, "rep %d: part %d ran %d times", rep, k, atomic_load(&j.runs[k]));
+            TU_CHECK(atomic_load(&j.runs[k]) == 1, "rep %d: part %d ran %d times", rep, k,
+                     atomic_load(&j.runs[k]));
     }
     rg_pool_free(&p);
 }
