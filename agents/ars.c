@@ -195,7 +195,7 @@ static void fly_slice(void *ctx, int part, int parts)
                 r1[j] += o[j];
                 r2[j] += (double)o[j] * o[j];
             }
-            r1[2 * d] += 1;
+            r1[(size_t)2 * (size_t)d] += 1;
         }
         if (!running)
             break;
@@ -283,7 +283,7 @@ static int ars_round(void *state, int64_t used, rg_episode *out)
         t->norm_n += rec[5 + 2 * d];
     }
     for (int k = 0; k < N; k++) {
-        score[k] = fmax(r[2 * k], r[2 * k + 1]);
+        score[k] = fmax(r[(size_t)2 * (size_t)k], r[(size_t)2 * (size_t)k + 1]);
         order[k] = k;
     }
     for (int a = 1; a < N; a++) // insertion sort, best first; ties keep the lower index first
@@ -295,10 +295,10 @@ static int ars_round(void *state, int64_t used, rg_episode *out)
     const int top = t->o->top;
     double mean = 0, var = 0;
     for (int k = 0; k < top; k++)
-        mean += r[2 * order[k]] + r[2 * order[k] + 1];
+        mean += r[(size_t)2 * (size_t)order[k]] + r[(size_t)2 * (size_t)order[k] + 1];
     mean /= 2 * top;
     for (int k = 0; k < top; k++) {
-        double a = r[2 * order[k]] - mean, b = r[2 * order[k] + 1] - mean;
+        double a = r[(size_t)2 * (size_t)order[k]] - mean, b = r[(size_t)2 * (size_t)order[k] + 1] - mean;
         var += a * a + b * b;
     }
     double sigma = sqrt(var / (2 * top));
@@ -306,7 +306,7 @@ static int ars_round(void *state, int64_t used, rg_episode *out)
         double scale = t->o->step_size / (top * sigma);
         for (int k = 0; k < top; k++) {
             const double *delta = t->noise + offset[order[k]];
-            double diff = r[2 * order[k]] - r[2 * order[k] + 1];
+            double diff = r[(size_t)2 * (size_t)order[k]] - r[(size_t)2 * (size_t)order[k] + 1];
             for (size_t q = 0; q < span; q++)
                 p->w[q] += scale * diff * delta[q];
         }

@@ -114,7 +114,10 @@ int rg_plog_row(rg_plog *l, const rg_prow *r, char *err, size_t errlen)
     // round's rows share it).
     char *const start = l->buf + l->len, *p = start, *const end = l->buf + RG_PLOG_BUF;
     int n;
-    if (memcmp(&r->measure, &l->measure, sizeof r->measure) != 0 || !l->measure_len) {
+    uint64_t now, was; // the same bits, not merely an equal value (0 and -0 print apart)
+    memcpy(&now, &r->measure, sizeof now);
+    memcpy(&was, &l->measure, sizeof was);
+    if (now != was || !l->measure_len) {
         n = snprintf(l->measure_text, sizeof l->measure_text, "%.6g", r->measure);
         if (n < 0 || (size_t)n >= sizeof l->measure_text)
             goto overflow; // cannot happen: %.6g is at most 13 characters

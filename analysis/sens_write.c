@@ -141,7 +141,7 @@ static void histogram(rg_bufout *b, const rg_sens_result *r, const char *name, c
                       const rg_param *dist, int bins, int64_t *count)
 {
     int k = r->k;
-    size_t w = (size_t)(k + 2);
+    size_t w = (size_t)k + 2;
     double lo = INFINITY, hi = -INFINITY;
     if (!dist || !support(dist, &lo, &hi)) {
         for (int64_t j = 0; j < r->n; j++)

@@ -21,7 +21,7 @@ static inline __attribute__((always_inline)) void sums(const int k, int64_t n, c
                                                        double shift, double *s1, double *st, double *sum,
                                                        double *sum2)
 {
-    const size_t w = (size_t)(k + 2);
+    const size_t w = (size_t)k + 2;
     double a1[64], a2[64], s = 0, s2 = 0;
     for (int i = 0; i < k; i++)
         a1[i] = a2[i] = 0;

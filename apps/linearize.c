@@ -146,7 +146,7 @@ static void json_matrix(const char *key, int rows, int cols, const double *a, in
     printf("  \"%s\": [", key);
     for (int i = 0; i < rows; i++) {
         printf("%s", i ? ",\n        " : "");
-        json_row(a + i * stride, cols);
+        json_row(a + (size_t)i * (size_t)stride, cols);
     }
     printf("],\n");
 }

@@ -257,7 +257,8 @@ static void draw_text(cairo_t *cr, const rg_frame *f, double width, double heigh
     for (int e = 0; e < f->params.n_engines && e < RG_MAX_ENGINES; e++)
         if (isfinite(f->params.budget[e]))
             budgeted[nb++] = e;
-    double yb = height - 0.6 * gh - pitch * (double)((nb + 1) / 2);
+    const int budget_lines = (nb + 1) / 2; // two engines a line
+    double yb = height - 0.6 * gh - pitch * (double)budget_lines;
     for (int k = 0; k < nb; k += 2, yb += pitch) {
         size_t used = 0;
         for (int j = k; j < nb && j < k + 2; j++) {

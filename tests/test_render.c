@@ -172,7 +172,8 @@ static void render_altitude_scale_moves_with_the_altitude_while_the_rocket_stays
     const double shift = 4.0 * H / RG_RENDER_VIEW_M, spacing = RG_RENDER_TICK_M * H / RG_RENDER_VIEW_M;
     // Each tick of b lies shift pixels below a tick of a (or entered the view from above).
     for (int j = 0; j < nb; j++) {
-        int matched = rb[j] - shift < H / 3 + spacing;
+        const int top_third = H / 3; // whole pixels
+        int matched = rb[j] - shift < top_third + spacing;
         for (int i = 0; i < na; i++)
             matched |= fabs(ra[i] + shift - rb[j]) <= 1.0;
         TU_CHECK(matched, "tick at row %d of the higher frame is not %g rows below one of the lower", rb[j], shift);

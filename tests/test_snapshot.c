@@ -286,7 +286,7 @@ static void policy_linear_acts_as_its_weights_and_refuses_bad_values(void **stat
     (void)state;
     rg_model *m = tu_load_model("builtin:takeoff");
     int d = rg_obs_size(m), bits = rg_action_bits(m);
-    double *w = calloc((size_t)(bits * d), sizeof *w), *mean = calloc((size_t)d, sizeof *mean);
+    double *w = calloc((size_t)bits * (size_t)d, sizeof *w), *mean = calloc((size_t)d, sizeof *mean);
     double *std = malloc((size_t)d * sizeof *std);
     for (int j = 0; j < d; j++)
         std[j] = 1.0;

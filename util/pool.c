@@ -14,11 +14,11 @@
 /* rg_pool_pace: a level's window lasts at least this long (ns). On all threads it is longer: the
  * cost of a parked worker comes in rare long stalls (a time slice of the other process), which a
  * short window can miss. */
-#define RG_POOL_WINDOW_ALONE (4 * 1000 * 1000)
-#define RG_POOL_WINDOW_THREADS (16 * 1000 * 1000)
+#define RG_POOL_WINDOW_ALONE INT64_C(4000000)
+#define RG_POOL_WINDOW_THREADS INT64_C(16000000)
 /* The hold between measures of the slower level (ns): its first and its largest value. */
-#define RG_POOL_HOLD_MIN (32 * 1000 * 1000)
-#define RG_POOL_HOLD_MAX (1024 * 1000 * 1000)
+#define RG_POOL_HOLD_MIN INT64_C(32000000)
+#define RG_POOL_HOLD_MAX INT64_C(1024000000)
 
 static inline void cpu_relax(void)
 {
