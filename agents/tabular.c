@@ -2,9 +2,10 @@
  * discretization of the observation, epsilon-greedy, with linear decay of epsilon and of the
  * step size over a fraction of the budget. Several environments learn into one table in rounds:
  * each flies one whole episode greedy-or-exploring over the table as the round found it (threads
- * fly slices of the environments, one handoff per round), recording its transitions; then their
- * updates are applied in environment order, each episode's in time order. Results do not depend
- * on the thread count. */
+ * fly slices of the environments), recording its transitions and, at its end, each step's target
+ * from that same table (Q-learning and SARSA bootstrap from the round's table, Monte Carlo uses
+ * its returns), one handoff per round; then the updates are applied in environment order, each
+ * episode's in time order (Monte Carlo: backwards). Results do not depend on the thread count. */
 #include <float.h>
 #include <limits.h>
 #include <math.h>
@@ -29,6 +30,7 @@ typedef struct tab_traj {
     size_t *s;    // len + 1 table rows: the states visited
     int32_t *a;   // len actions
     float *r;     // len rewards
+    double *g;    // len update targets, from the table as the round found it
     int len, cap; // steps recorded, and room for
     int terminal; // ended by a failure (no bootstrap from its last state)
     rg_rng rng;   // its exploration draws (seeded from the trainer's each round)
@@ -46,6 +48,8 @@ typedef struct tab {
     rg_slices crew;  // one slice of the environments per thread
     int rc[RG_MAX_THREADS]; // per slice: RG_ENOMEM when a record could not grow
     double eps;     // exploration of the round in flight
+    double alpha;   // step size of the round's updates
+    rg_episode *out; // the round's outcomes, filled by the threads
 } tab;
 
 static double progress_fraction(const rg_train_opts *o, int64_t used)
@@ -76,6 +80,7 @@ static void tab_destroy(void *state)
         free(t->traj[i].s);
         free(t->traj[i].a);
         free(t->traj[i].r);
+        free(t->traj[i].g);
     }
     free(t->traj);
     free(t->seeds);
@@ -124,7 +129,10 @@ static int traj_reserve(tab_traj *tr, int cap)
     float *r = realloc(tr->r, (size_t)cap * sizeof *r);
     if (r)
         tr->r = r;
-    if (!s || !a || !r)
+    double *g = realloc(tr->g, (size_t)cap * sizeof *g);
+    if (g)
+        tr->g = g;
+    if (!s || !a || !r || !g)
         return RG_ENOMEM;
     tr->cap = cap;
     return RG_OK;
@@ -193,8 +201,32 @@ static int32_t choose(rg_rng *rng, const float *qrow, int actions, double eps)
     return rg_argmax(qrow, actions);
 }
 
+/* Writes the update targets of episode tr from the table as it is: Monte Carlo its returns,
+ * Q-learning and SARSA the one-step targets. */
+static void targets(const tab *t, tab_traj *tr)
+{
+    const rg_policy *p = t->pol;
+    const int actions = p->actions, method = t->o->method;
+    const double gamma = t->o->gamma;
+    if (method == RG_TD_MC) {
+        double g = 0;
+        for (int j = tr->len - 1; j >= 0; j--)
+            tr->g[j] = g = tr->r[j] + gamma * g;
+        return;
+    }
+    for (int j = 0; j < tr->len; j++) {
+        const float *q2 = p->q + tr->s[j + 1] * (size_t)actions;
+        const int last = j == tr->len - 1;
+        // Truncation at the horizon is not terminal: bootstrap from the next state.
+        double boot = last && tr->terminal                 ? 0.0
+                      : method == RG_TD_SARSA && !last     ? q2[tr->a[j + 1]]
+                                                           : row_max(q2, actions);
+        tr->g[j] = tr->r[j] + gamma * boot;
+    }
+}
+
 /* Flies the episodes of slice `part` to their end over the table as it is (nothing writes it
- * meanwhile), recording each one's states, actions and rewards. */
+ * meanwhile), recording each one's states, actions, rewards and targets, and its outcome. */
 static void fly_slice(void *ctx, int part, int parts)
 {
     (void)parts;
@@ -220,7 +252,7 @@ static void fly_slice(void *ctx, int part, int parts)
             running += !sl->was_done[i];
         }
         if (!running)
-            return;
+            break;
         rg_vec_step(sl->vec, sl->act, sl->obs, sl->rew, sl->te, sl->tr);
         for (int i = 0; i < m; i++) {
             if (sl->was_done[i])
@@ -239,33 +271,30 @@ static void fly_slice(void *ctx, int part, int parts)
                 sl->act[i] = choose(&tr->rng, p->q + s2 * (size_t)actions, actions, t->eps);
         }
     }
+    for (int i = 0; i < m; i++) {
+        targets(t, &t->traj[lo + i]);
+        rg_info info;
+        rg_vec_info(sl->vec, i, &info);
+        t->out[lo + i] = (rg_episode){info.episode_return, info.max_altitude, info.bound,
+                                      info.failure == RG_FAILURE_NONE, info.steps, t->seeds[lo + i]};
+    }
 }
 
-/* Applies the updates of episode tr, in time order (Monte Carlo: its every-visit returns,
- * backwards). */
-static void learn(const tab *t, const tab_traj *tr, double alpha)
+/* Applies the round's updates: every episode's in environment order, each in time order (Monte
+ * Carlo: backwards). (Split by table row over the threads, this loop ran slower than on one:
+ * it is 2% of a run, and each thread read the other's records.) */
+static void learn(const tab *t)
 {
     rg_policy *p = t->pol;
-    const int actions = p->actions, method = t->o->method;
-    const double gamma = t->o->gamma;
-    if (method == RG_TD_MC) {
-        double g = 0;
-        for (int j = tr->len - 1; j >= 0; j--) {
-            g = tr->r[j] + gamma * g;
+    const int actions = p->actions, back = t->o->method == RG_TD_MC;
+    const double alpha = t->alpha;
+    for (int i = 0; i < t->nenv; i++) {
+        const tab_traj *tr = &t->traj[i];
+        for (int k = 0; k < tr->len; k++) {
+            const int j = back ? tr->len - 1 - k : k;
             float *q = p->q + tr->s[j] * (size_t)actions + tr->a[j];
-            *q = (float)(*q + alpha * (g - *q));
+            *q = (float)(*q + alpha * (tr->g[j] - *q));
         }
-        return;
-    }
-    for (int j = 0; j < tr->len; j++) {
-        float *q = p->q + tr->s[j] * (size_t)actions, *q2 = p->q + tr->s[j + 1] * (size_t)actions;
-        const int last = j == tr->len - 1;
-        // Truncation at the horizon is not terminal: bootstrap from the next state.
-        double boot = last && tr->terminal                 ? 0.0
-                      : method == RG_TD_SARSA && !last     ? q2[tr->a[j + 1]]
-                                                           : row_max(q2, actions);
-        int32_t a = tr->a[j];
-        q[a] = (float)(q[a] + alpha * (tr->r[j] + gamma * boot - q[a]));
     }
 }
 
@@ -280,21 +309,13 @@ static int tab_round(void *self, int64_t used, rg_episode *out)
     for (int i = 0; i < n; i++)
         rg_rng_seed(&t->traj[i].rng, rg_rng_next(t->rng));
     t->eps = tab_measure(t->o, used, 0);
+    t->alpha = step_size(t->o, used);
+    t->out = out;
     rg_pool_run(&t->crew.pool, fly_slice, t);
-    for (int k = 0; k < t->crew.n; k++) {
-        const rg_slice *sl = &t->crew.s[k];
+    for (int k = 0; k < t->crew.n; k++)
         if (t->rc[k])
             return t->rc[k];
-        for (int i = 0; i < sl->hi - sl->lo; i++) {
-            rg_info info;
-            rg_vec_info(sl->vec, i, &info);
-            out[sl->lo + i] = (rg_episode){info.episode_return, info.max_altitude, info.bound,
-                                           info.failure == RG_FAILURE_NONE, info.steps, t->seeds[sl->lo + i]};
-        }
-    }
-    const double alpha = step_size(t->o, used);
-    for (int i = 0; i < n; i++)
-        learn(t, &t->traj[i], alpha);
+    learn(t);
     return RG_OK;
 }
 

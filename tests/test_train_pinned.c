@@ -118,9 +118,9 @@ static void check_pin(const pin *p)
 
 static const pin PINS[] = {
     {"linear", NULL, 0xc2023b492199418eULL, 0x0c78e9494d18a53bULL, 0x167212be071933bbULL, 0x2e68dd87e53fdaf0ULL},
-    {"tabular", NULL, 0x68f944fbaa70173aULL, 0xd0f71031acc21e13ULL, 0x28e0c195c2311243ULL, 0x2dfd6bf674ec180aULL},
-    {"tabular", "--set=method=sarsa", 0xfc512cfbe555c74fULL, 0xa6795229666ad981ULL, 0xd2cf49363675b778ULL,
-     0xa4ebabdaa61fbd74ULL},
+    {"tabular", NULL, 0x027718c89a4c3b18ULL, 0xa99299c847bfa5a1ULL, 0x4b72d3cc2a276158ULL, 0xfdba1baee1fd04dbULL},
+    {"tabular", "--set=method=sarsa", 0x5127da480ba4c151ULL, 0x782336b40d246c70ULL, 0x123747353326524eULL,
+     0x7d20ea1f22c77346ULL},
     {"tabular", "--set=method=mc", 0x331119a884c0456dULL, 0x960041952122917fULL, 0x39ec26f9f69f0672ULL,
      0x180c272b3e566be5ULL},
 };
