@@ -14,9 +14,9 @@
 
 /* Bytes buffered before a write. */
 #define RG_PLOG_BUF (64u << 10)
-/* Longest row: an int64, three "%.6f" doubles (up to 309 digits, sign, point, 6 decimals), a
- * "%.6g" double, the flag, the phase, separators. Rows are formatted into at least this much room. */
-#define RG_PLOG_ROW_MAX (20 + 3 * (1 + 309 + 1 + 6) + 16 + 1 + 5 + 7 + 1)
+/* Longest row: an int64, three "%.6f" doubles, a "%.6g" double (under 32 bytes), the flag, the
+ * phase, separators. Rows are formatted into at least this much room. */
+#define RG_PLOG_ROW_MAX (20 + 3 * RG_PLOG_NUM_MAX + 32 + 1 + 5 + 7 + 1)
 
 static int io_fail(const rg_plog *l, int code, const char *what, char *err, size_t errlen)
 {
@@ -24,7 +24,7 @@ static int io_fail(const rg_plog *l, int code, const char *what, char *err, size
     return rg_jfail(&ctx, code, NULL, "%s: %s", what, strerror(errno));
 }
 
-void rg_plog_none(rg_plog *l) { *l = (rg_plog){-1, NULL, NULL, 0, 0}; }
+void rg_plog_none(rg_plog *l) { *l = (rg_plog){.fd = -1}; }
 
 static int open_log(rg_plog *l, const char *path, int flags, char *err, size_t errlen)
 {
@@ -101,6 +101,56 @@ static int flush(rg_plog *l, char *err, size_t errlen)
     return RG_OK;
 }
 
+/* Writes v in decimal at p; returns the end. */
+static char *put_u64(char *p, uint64_t v)
+{
+    char digits[20];
+    int k = 0;
+    do
+        digits[k++] = (char)('0' + v % 10);
+    while ((v /= 10) != 0);
+    while (k)
+        *p++ = digits[--k];
+    return p;
+}
+
+/* Writes v in decimal at p ("%" PRId64, "%d"); returns the end. */
+static char *put_i64(char *p, int64_t v)
+{
+    if (v < 0)
+        *p++ = '-';
+    return put_u64(p, v < 0 ? 0 - (uint64_t)v : (uint64_t)v);
+}
+
+char *rg_plog_fixed6(char *p, double x)
+{
+#ifdef __SIZEOF_INT128__
+    __extension__ typedef unsigned __int128 u128;
+    uint64_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    const int bexp = (int)(bits >> 52 & 0x7ff);
+    if (bexp < 1023 + 43) { // finite and |x| < 2^43: x 10^6 rounds to an integer below 2^63
+        const uint64_t mant = bits & ((1ULL << 52) - 1), m = bexp ? mant | 1ULL << 52 : mant;
+        const int shift = 1075 - (bexp ? bexp : 1); // x = m 2^-shift, shift >= 10
+        uint64_t q = 0;
+        if (shift < 128) { // else x 10^6 < 2^(53 + 20 - 128): rounds to 0
+            const u128 n = (u128)m * 1000000u, whole = n >> shift, rem = n - (whole << shift),
+                       half = (u128)1 << (shift - 1);
+            q = (uint64_t)whole + (rem > half || (rem == half && (whole & 1))); // to nearest, ties to even
+        }
+        if (bits >> 63)
+            *p++ = '-';
+        p = put_u64(p, q / 1000000);
+        *p++ = '.';
+        uint64_t frac = q % 1000000;
+        for (int k = 5; k >= 0; k--, frac /= 10)
+            p[k] = (char)('0' + frac % 10);
+        return p + 6;
+    }
+#endif
+    return p + snprintf(p, RG_PLOG_NUM_MAX, "%.6f", x);
+}
+
 int rg_plog_row(rg_plog *l, const rg_prow *r, char *err, size_t errlen)
 {
     if (l->fd < 0)
@@ -108,15 +158,38 @@ int rg_plog_row(rg_plog *l, const rg_prow *r, char *err, size_t errlen)
     int rc;
     if (RG_PLOG_BUF - l->len < RG_PLOG_ROW_MAX && (rc = flush(l, err, errlen)))
         return rc;
-    size_t room = RG_PLOG_BUF - l->len;
-    int n = snprintf(l->buf + l->len, room, "%" PRId64 ",%.6f,%.6f,%d,%.6f,%.6g,%s\n", r->episode, r->ret, r->max_alt,
-                     r->success, r->bound, r->measure, r->phase ? "eval" : "train");
-    if (n < 0 || (size_t)n >= room) { // cannot happen: room >= RG_PLOG_ROW_MAX
-        rg_jctx ctx = {l->path, err, errlen};
-        return rg_jfail(&ctx, RG_ELIMIT, NULL, "a row does not fit its buffer");
+    if (!l->measure_len || memcmp(&l->measure, &r->measure, sizeof r->measure) != 0) {
+        int n = snprintf(l->measure_text, sizeof l->measure_text, "%.6g", r->measure);
+        if (n < 0 || (size_t)n >= sizeof l->measure_text) { // cannot happen: "%.6g" is under 14 bytes
+            rg_jctx ctx = {l->path, err, errlen};
+            return rg_jfail(&ctx, RG_ELIMIT, NULL, "a row does not fit its buffer");
+        }
+        l->measure = r->measure;
+        l->measure_len = (size_t)n;
     }
-    l->len += (size_t)n;
-    l->bytes += n;
+    // "%" PRId64 ",%.6f,%.6f,%d,%.6f,%.6g,%s\n": episode, return, max altitude, success, bound,
+    // measure, phase (snprintf's text, written faster).
+    char *const start = l->buf + l->len;
+    char *p = start;
+    p = put_i64(p, r->episode);
+    *p++ = ',';
+    p = rg_plog_fixed6(p, r->ret);
+    *p++ = ',';
+    p = rg_plog_fixed6(p, r->max_alt);
+    *p++ = ',';
+    p = put_i64(p, r->success);
+    *p++ = ',';
+    p = rg_plog_fixed6(p, r->bound);
+    *p++ = ',';
+    memcpy(p, l->measure_text, l->measure_len);
+    p += l->measure_len;
+    const char *phase = r->phase ? ",eval\n" : ",train\n";
+    const size_t plen = strlen(phase);
+    memcpy(p, phase, plen);
+    p += plen;
+    const size_t n = (size_t)(p - start);
+    l->len += n;
+    l->bytes += (int64_t)n;
     return RG_OK;
 }
 

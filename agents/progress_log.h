@@ -24,6 +24,10 @@ typedef struct rg_plog {
     char *buf;     // rows not yet written
     size_t len;
     int64_t bytes; // size of the file with the buffered rows
+    // The last measure formatted, and its text ("%.6g"): it rarely changes from row to row.
+    double measure;
+    char measure_text[32];
+    size_t measure_len; // 0: none yet
 } rg_plog;
 
 /* A log that writes nothing (fd -1). */
@@ -38,6 +42,13 @@ int rg_plog_reopen(rg_plog *l, const char *path, int64_t bytes, char *err, size_
 
 /* Appends one row (formatting cannot overflow: any finite or non-finite double fits). */
 int rg_plog_row(rg_plog *l, const rg_prow *r, char *err, size_t errlen);
+
+/* Writes x at p as snprintf's "%.6f" does (in the default rounding mode) and returns the end of
+ * the text (not terminated). Room: RG_PLOG_NUM_MAX bytes. Exact integer arithmetic for finite
+ * |x| < 2^43, snprintf otherwise: a row costs a tenth of snprintf's time. */
+char *rg_plog_fixed6(char *p, double x);
+/* Longest text of rg_plog_fixed6: sign, 309 digits, point, 6 decimals, terminator. */
+#define RG_PLOG_NUM_MAX (1 + 309 + 1 + 6 + 1)
 
 /* Writes the buffered rows and syncs the file: l->bytes are then on disk. */
 int rg_plog_sync(rg_plog *l, char *err, size_t errlen);

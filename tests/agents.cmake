@@ -10,6 +10,8 @@ rg_cmocka(test_agents SOURCES test_agents.c TESTS
   evaluate_flies_the_eval_seeds
   baselines_exist_and_act_deterministically
   train_min_episodes_matches_the_trainer
+  progress_rows_print_numbers_as_snprintf_does
+  progress_rows_are_the_documented_printf_format
 )
 target_include_directories(test_agents PRIVATE ${PROJECT_SOURCE_DIR}/agents)
 

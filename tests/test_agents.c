@@ -1,11 +1,16 @@
 /* The agents library through its C API: policy files round-trip bit-exactly, evaluation seeds
  * and training seeds never overlap, evaluation does not depend on the thread count, and the
  * baselines. (The train and evaluate tools are tested in test_train_tool.c.) */
+#include <float.h>
+#include <inttypes.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "testutil.h"
 #include "policy_internal.h"
+#include "progress_log.h"
 #include "rocketgym/rocketgym.h"
 #include "trainer_internal.h"
 
@@ -476,6 +481,81 @@ static void train_min_episodes_matches_the_trainer(void **state)
     rg_model_free(m);
 }
 
+/* One number through rg_plog_fixed6 and snprintf's "%.6f". */
+static void check_fixed6(double x)
+{
+    char want[RG_PLOG_NUM_MAX], got[RG_PLOG_NUM_MAX];
+    snprintf(want, sizeof want, "%.6f", x);
+    char *end = rg_plog_fixed6(got, x);
+    *end = '\0';
+    TU_CHECK(strcmp(got, want) == 0, "%a: wrote %s, snprintf %s", x, got, want);
+}
+
+static void progress_rows_print_numbers_as_snprintf_does(void **state)
+{
+    (void)state;
+    const double edge[] = {0.0, -0.0, 1.0, -1.0, 0.5, 0.0000005, 0.0000015, 1e-7, -1e-7, 4.9e-324, -4.9e-324,
+                           DBL_MIN, 0x1p43, -0x1p43, 0x1p43 - 0x1p-10, 1e15, 1e300, -DBL_MAX, DBL_MAX, 0.9999995,
+                           999999.9999995, 123.4567885, 9.5, 720.33, HUGE_VAL, -HUGE_VAL, NAN, -NAN};
+    for (size_t i = 0; i < sizeof edge / sizeof edge[0]; i++)
+        check_fixed6(edge[i]);
+    // Exact ties in the seventh decimal (odd multiples of 2^-7 and finer), both signs.
+    for (int e = 7; e <= 30; e++)
+        for (int64_t k = 1; k < 4000; k += 2) {
+            check_fixed6(ldexp((double)k, -e));
+            check_fixed6(-ldexp((double)k, -e) - 3.0);
+        }
+    // Every magnitude, random bit patterns (non-finite ones included), and returns-like values.
+    uint64_t s = 0x9e3779b97f4a7c15ULL;
+    for (int i = 0; i < 200000; i++) {
+        uint64_t bits = next_u64(&s);
+        double x;
+        memcpy(&x, &bits, sizeof x);
+        check_fixed6(x);
+        check_fixed6(ldexp(uniform(&s, -1, 1), (int)(next_u64(&s) % 80) - 30));
+        check_fixed6(uniform(&s, -2000, 2000));
+    }
+}
+
+static void progress_rows_are_the_documented_printf_format(void **state)
+{
+    (void)state;
+    char dir[256], path[300], err[RG_ERRLEN] = "";
+    tu_tmpdir(dir, sizeof dir, "plog");
+    snprintf(path, sizeof path, "%s/progress.csv", dir);
+    rg_plog l;
+    if (rg_plog_create(&l, path, "h", err, sizeof err))
+        fail_msg("%s", err);
+    enum { ROWS = 5000 };
+    char *want = malloc((size_t)ROWS * 200 + 8);
+    assert_non_null(want);
+    size_t len = (size_t)sprintf(want, "h\n");
+    uint64_t s = 12345;
+    for (int64_t k = 1; k <= ROWS; k++) {
+        // The measure repeats for runs of rows (as a round's does) and changes in between.
+        rg_prow r = {k, uniform(&s, -2000, 900), uniform(&s, 0, 1000), uniform(&s, 0, 800),
+                     k % 7 == 0 ? uniform(&s, 0, 1) : 1.0 / (double)(1 + k / 32), (int)(k % 3 != 0), (int)(k % 5 == 0)};
+        if (k == 17)
+            r.ret = NAN;
+        if (rg_plog_row(&l, &r, err, sizeof err))
+            fail_msg("%s", err);
+        len += (size_t)sprintf(want + len, "%" PRId64 ",%.6f,%.6f,%d,%.6f,%.6g,%s\n", r.episode, r.ret, r.max_alt,
+                               r.success, r.bound, r.measure, r.phase ? "eval" : "train");
+    }
+    assert_int_equal(l.bytes, (int64_t)len);
+    if (rg_plog_sync(&l, err, sizeof err))
+        fail_msg("%s", err);
+    rg_plog_close(&l);
+    size_t got_len = 0;
+    char *got = tu_read_file(path, &got_len);
+    assert_non_null(got);
+    assert_int_equal(got_len, len);
+    assert_memory_equal(got, want, len);
+    free(got);
+    free(want);
+    tu_remove_tree(dir);
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(policy_file_round_trip_linear),
     cmocka_unit_test(policy_file_round_trip_tabular),
@@ -487,6 +567,8 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(evaluate_flies_the_eval_seeds),
     cmocka_unit_test(baselines_exist_and_act_deterministically),
     cmocka_unit_test(train_min_episodes_matches_the_trainer),
+    cmocka_unit_test(progress_rows_print_numbers_as_snprintf_does),
+    cmocka_unit_test(progress_rows_are_the_documented_printf_format),
 };
 
 RG_TEST_MAIN(tests)
