@@ -7,6 +7,11 @@
 
 int rg_slices_make(rg_slices *ss, const rg_model *m, int n, int parts, int align)
 {
+    return rg_slices_make_shared(ss, m, n, parts, parts, align);
+}
+
+int rg_slices_make_shared(rg_slices *ss, const rg_model *m, int n, int parts, int threads, int align)
+{
     const size_t d = (size_t)rg_obs_size(m);
     int rc;
     memset(ss, 0, sizeof *ss);
@@ -30,7 +35,7 @@ int rg_slices_make(rg_slices *ss, const rg_model *m, int n, int parts, int align
             return rc;
         rg_vec_set_autoreset(sl->vec, RG_AUTORESET_DISABLED);
     }
-    if ((rc = rg_pool_init(&ss->pool, parts)))
+    if ((rc = rg_pool_init(&ss->pool, threads < parts ? threads : parts)))
         return rc;
     ss->pool_ready = 1;
     return RG_OK;

@@ -21,9 +21,9 @@ typedef struct rg_slice {
 } rg_slice;
 
 typedef struct rg_slices {
-    int n;          // slices, one per thread
+    int n;          // slices, one per thread (rg_slices_make_shared: at least one per thread)
     rg_slice *s;    // NULL until made
-    rg_pool pool;   // runs part k on slice k
+    rg_pool pool;   // runs part k on slice k (rg_slices_make_shared: fewer parts than slices)
     int pool_ready; // pool was initialized
 } rg_slices;
 
@@ -31,6 +31,10 @@ typedef struct rg_slices {
  * zeroing ss first. Returns 0, RG_ENOMEM, or the code of rg_vec_create or rg_pool_init; on
  * failure rg_slices_free frees what was made. */
 int rg_slices_make(rg_slices *ss, const rg_model *m, int n, int parts, int align);
+
+/* rg_slices_make with a pool of min(threads, parts) threads: the caller's jobs claim the slices
+ * (so a thread the system runs late holds nothing up: the others fly its share). */
+int rg_slices_make_shared(rg_slices *ss, const rg_model *m, int n, int parts, int threads, int align);
 
 /* Frees the slices and stops the pool (ss may be zeroed or partly made). */
 void rg_slices_free(rg_slices *ss);

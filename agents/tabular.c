@@ -9,6 +9,7 @@
 #include <float.h>
 #include <limits.h>
 #include <math.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,6 +25,12 @@
 #define RG_TAB_MAX_ENVS 1024
 /* Most bins per element. */
 #define RG_TAB_MAX_BINS 1000
+/* With several threads, a round's environments are cut into slices of at most this many (one
+ * block of the vector kernel's lanes; never empty), but no more slices than this many per thread,
+ * which the threads claim one at a time: a thread the system runs late leaves its share to the
+ * others instead of holding the round up. */
+#define RG_TAB_SLICE_MIN 8
+#define RG_TAB_SLICES_PER_THREAD 4
 
 /* One environment's episode of the round. */
 typedef struct tab_traj {
@@ -45,8 +52,9 @@ typedef struct tab {
     int nenv;
     uint64_t *seeds;
     tab_traj *traj; // one per environment
-    rg_slices crew;  // one slice of the environments per thread
-    int rc[RG_MAX_THREADS]; // per slice: RG_ENOMEM when a record could not grow
+    rg_slices crew;  // slices of the environments, claimed by the threads
+    int *rc;         // per slice: RG_ENOMEM when a record could not grow
+    _Atomic int next; // the next slice to claim in the round in flight
     double eps;     // exploration of the round in flight
     double alpha;   // step size of the round's updates
     rg_episode *out; // the round's outcomes, filled by the threads
@@ -84,6 +92,7 @@ static void tab_destroy(void *state)
     }
     free(t->traj);
     free(t->seeds);
+    free(t->rc);
     free(t);
 }
 
@@ -157,7 +166,15 @@ static int tab_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg
     for (int i = 0; i < t->nenv; i++)
         if (traj_reserve(&t->traj[i], RG_TRAJ_START))
             return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
-    if ((rc = rg_slices_make(&t->crew, m, t->nenv, o->threads < t->nenv ? o->threads : t->nenv, 1)))
+    int slices = 1;
+    if (o->threads > 1) {
+        slices = (t->nenv + RG_TAB_SLICE_MIN - 1) / RG_TAB_SLICE_MIN;
+        if (slices > RG_TAB_SLICES_PER_THREAD * o->threads)
+            slices = RG_TAB_SLICES_PER_THREAD * o->threads;
+    }
+    if (!(t->rc = calloc((size_t)slices, sizeof *t->rc)))
+        return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
+    if ((rc = rg_slices_make_shared(&t->crew, m, t->nenv, slices, o->threads, 1)))
         return rg_jfail(ctx, rc, NULL, "cannot make the environments: %s", rg_strerror(rc));
     if (*pol && (rc = check_table(o, *pol, ctx)))
         return rc;
@@ -227,10 +244,8 @@ static void targets(const tab *t, tab_traj *tr)
 
 /* Flies the episodes of slice `part` to their end over the table as it is (nothing writes it
  * meanwhile), recording each one's states, actions, rewards and targets, and its outcome. */
-static void fly_slice(void *ctx, int part, int parts)
+static void fly_slice(tab *t, int part)
 {
-    (void)parts;
-    tab *t = ctx;
     const rg_slice *sl = &t->crew.s[part];
     const rg_policy *p = t->pol;
     const int lo = sl->lo, m = sl->hi - sl->lo, d = p->d, actions = p->actions;
@@ -280,6 +295,16 @@ static void fly_slice(void *ctx, int part, int parts)
     }
 }
 
+/* A thread's share of the round's flights: slices, claimed one at a time until none is left. */
+static void fly_job(void *ctx, int part, int parts)
+{
+    (void)part;
+    (void)parts;
+    tab *t = ctx;
+    for (int k; (k = atomic_fetch_add_explicit(&t->next, 1, memory_order_relaxed)) < t->crew.n;)
+        fly_slice(t, k);
+}
+
 /* Applies the round's updates: every episode's in environment order, each in time order (Monte
  * Carlo: backwards). (Split by table row over the threads, this loop ran slower than on one:
  * it is 2% of a run, and each thread read the other's records.) */
@@ -311,7 +336,8 @@ static int tab_round(void *self, int64_t used, rg_episode *out)
     t->eps = tab_measure(t->o, used, 0);
     t->alpha = step_size(t->o, used);
     t->out = out;
-    rg_pool_run(&t->crew.pool, fly_slice, t);
+    atomic_store_explicit(&t->next, 0, memory_order_relaxed); // published by the pool's handoff
+    rg_pool_run(&t->crew.pool, fly_job, t);
     for (int k = 0; k < t->crew.n; k++)
         if (t->rc[k])
             return t->rc[k];
