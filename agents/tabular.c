@@ -54,7 +54,8 @@ typedef struct tab {
     tab_traj *traj; // one per environment
     rg_slices crew;  // slices of the environments, claimed by the threads
     int *rc;         // per slice: RG_ENOMEM when a record could not grow
-    _Atomic int next; // the next slice to claim in the round in flight
+    _Atomic uint32_t *claim; // per slice: the last round that claimed it
+    uint32_t round;  // the round in flight (numbered from 1, wrapping)
     double eps;     // exploration of the round in flight
     double alpha;   // step size of the round's updates
     rg_episode *out; // the round's outcomes, filled by the threads
@@ -93,6 +94,7 @@ static void tab_destroy(void *state)
     free(t->traj);
     free(t->seeds);
     free(t->rc);
+    free((void *)t->claim);
     free(t);
 }
 
@@ -172,8 +174,12 @@ static int tab_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg
         if (slices > RG_TAB_SLICES_PER_THREAD * o->threads)
             slices = RG_TAB_SLICES_PER_THREAD * o->threads;
     }
-    if (!(t->rc = calloc((size_t)slices, sizeof *t->rc)))
+    t->rc = calloc((size_t)slices, sizeof *t->rc);
+    t->claim = calloc((size_t)slices, sizeof *t->claim);
+    if (!t->rc || !t->claim)
         return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
+    for (int k = 0; k < slices; k++)
+        atomic_init(&t->claim[k], 0);
     if ((rc = rg_slices_make_shared(&t->crew, m, t->nenv, slices, o->threads, 1)))
         return rg_jfail(ctx, rc, NULL, "cannot make the environments: %s", rg_strerror(rc));
     if (*pol && (rc = check_table(o, *pol, ctx)))
@@ -295,14 +301,26 @@ static void fly_slice(tab *t, int part)
     }
 }
 
-/* A thread's share of the round's flights: slices, claimed one at a time until none is left. */
+/* Claims slice k for the round in flight; returns 1 when this thread got it. */
+static int claim(tab *t, int k)
+{
+    return atomic_load_explicit(&t->claim[k], memory_order_relaxed) != t->round &&
+           atomic_exchange_explicit(&t->claim[k], t->round, memory_order_relaxed) != t->round;
+}
+
+/* A thread's share of the round's flights: its own slices (part, part + parts, ...: the same
+ * every round, so a slice's vector stays in one core's cache), then any slice still unclaimed,
+ * from the last, until none is left. */
 static void fly_job(void *ctx, int part, int parts)
 {
-    (void)part;
-    (void)parts;
     tab *t = ctx;
-    for (int k; (k = atomic_fetch_add_explicit(&t->next, 1, memory_order_relaxed)) < t->crew.n;)
-        fly_slice(t, k);
+    const int n = t->crew.n;
+    for (int k = part; k < n; k += parts)
+        if (claim(t, k))
+            fly_slice(t, k);
+    for (int k = n - 1; k >= 0; k--)
+        if (k % parts != part && claim(t, k))
+            fly_slice(t, k);
 }
 
 /* Applies the round's updates: every episode's in environment order, each in time order (Monte
@@ -336,8 +354,12 @@ static int tab_round(void *self, int64_t used, rg_episode *out)
     t->eps = tab_measure(t->o, used, 0);
     t->alpha = step_size(t->o, used);
     t->out = out;
-    atomic_store_explicit(&t->next, 0, memory_order_relaxed); // published by the pool's handoff
-    rg_pool_run(&t->crew.pool, fly_job, t);
+    if (++t->round == 0) { // wrapped: no slice may still hold the new number
+        for (int k = 0; k < t->crew.n; k++)
+            atomic_store_explicit(&t->claim[k], 0, memory_order_relaxed);
+        t->round = 1;
+    }
+    rg_pool_run(&t->crew.pool, fly_job, t); // publishes the round's number with the job
     for (int k = 0; k < t->crew.n; k++)
         if (t->rc[k])
             return t->rc[k];
