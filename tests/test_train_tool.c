@@ -186,6 +186,13 @@ static void train_is_deterministic_for_a_seed_tabular_mc(void **state)
     check_deterministic("tabular", "--set=method=mc");
 }
 
+/* 29 environments: four slices of 7 or 8, which 2 and 3 threads claim unevenly. */
+static void train_is_deterministic_for_a_seed_tabular_29_envs(void **state)
+{
+    (void)state;
+    check_deterministic("tabular", "--set=envs=29");
+}
+
 /* ---- resume ---- */
 
 typedef struct stopper {
@@ -1318,6 +1325,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(train_is_deterministic_for_a_seed_linear),
     cmocka_unit_test(train_is_deterministic_for_a_seed_tabular),
     cmocka_unit_test(train_is_deterministic_for_a_seed_tabular_mc),
+    cmocka_unit_test(train_is_deterministic_for_a_seed_tabular_29_envs),
     cmocka_unit_test(train_resume_after_a_stop_equals_an_uninterrupted_run_linear),
     cmocka_unit_test(train_resume_after_a_stop_equals_an_uninterrupted_run_tabular),
     cmocka_unit_test(train_resume_after_a_stop_equals_an_uninterrupted_run_tabular_sarsa),
