@@ -29,7 +29,7 @@
  * block of the vector kernel's lanes; never empty), but no more slices than this many per thread,
  * which the threads claim one at a time: a thread the system runs late leaves its share to the
  * others instead of holding the round up. */
-#define RG_TAB_SLICE_MIN 8
+#define RG_TAB_SLICE_ENVS 8
 #define RG_TAB_SLICES_PER_THREAD 4
 
 /* One environment's episode of the round. */
@@ -170,7 +170,7 @@ static int tab_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg
             return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
     int slices = 1;
     if (o->threads > 1) {
-        slices = (t->nenv + RG_TAB_SLICE_MIN - 1) / RG_TAB_SLICE_MIN;
+        slices = (t->nenv + RG_TAB_SLICE_ENVS - 1) / RG_TAB_SLICE_ENVS;
         if (slices > RG_TAB_SLICES_PER_THREAD * o->threads)
             slices = RG_TAB_SLICES_PER_THREAD * o->threads;
     }
