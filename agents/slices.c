@@ -5,6 +5,16 @@
 #include "rocketgym/error.h"
 #include "slices.h"
 
+/* Bytes of a cache line. */
+#define RG_SLICE_LINE 64
+
+/* n bytes that share no cache line with any other allocation: each slice's buffers are written
+ * at every step by the thread flying it, and slices of neighbouring memory by other threads. */
+static void *line_alloc(size_t n)
+{
+    return aligned_alloc(RG_SLICE_LINE, (n + RG_SLICE_LINE - 1) / RG_SLICE_LINE * RG_SLICE_LINE);
+}
+
 int rg_slices_make(rg_slices *ss, const rg_model *m, int n, int parts, int align)
 {
     return rg_slices_make_shared(ss, m, n, parts, parts, align);
@@ -23,12 +33,12 @@ int rg_slices_make_shared(rg_slices *ss, const rg_model *m, int n, int parts, in
         rg_slice *sl = &ss->s[k];
         rg_pool_slice(n, k, parts, align, &sl->lo, &sl->hi);
         size_t len = (size_t)(sl->hi - sl->lo);
-        sl->obs = malloc(len * d * sizeof *sl->obs);
-        sl->rew = malloc(len * sizeof *sl->rew);
-        sl->act = malloc(len * sizeof *sl->act);
-        sl->te = malloc(len);
-        sl->tr = malloc(len);
-        sl->was_done = malloc(len);
+        sl->obs = line_alloc(len * d * sizeof *sl->obs);
+        sl->rew = line_alloc(len * sizeof *sl->rew);
+        sl->act = line_alloc(len * sizeof *sl->act);
+        sl->te = line_alloc(len);
+        sl->tr = line_alloc(len);
+        sl->was_done = line_alloc(len);
         if (!sl->obs || !sl->rew || !sl->act || !sl->te || !sl->tr || !sl->was_done)
             return RG_ENOMEM;
         if ((rc = rg_vec_create(m, (int)len, 1, &sl->vec, NULL, 0)))

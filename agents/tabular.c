@@ -32,9 +32,13 @@
 #define RG_TAB_SLICE_ENVS 8
 #define RG_TAB_SLICES_PER_THREAD 4
 
-/* One environment's episode of the round. */
+/* Bytes of a cache line: what two threads write is kept this far apart. */
+#define RG_TAB_LINE 64
+
+/* One environment's episode of the round. Written at every step by the thread flying it, so each
+ * starts a cache line of its own (neighbours may be flown by another thread). */
 typedef struct tab_traj {
-    size_t *s;    // len + 1 table rows: the states visited
+    _Alignas(RG_TAB_LINE) size_t *s; // len + 1 table rows: the states visited
     int32_t *a;   // len actions
     float *r;     // len rewards
     double *g;    // len update targets, from the table as the round found it
@@ -161,7 +165,9 @@ static int tab_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg
     t->rng = rng;
     t->nenv = o->envs;
     t->seeds = malloc((size_t)t->nenv * sizeof *t->seeds);
-    t->traj = calloc((size_t)t->nenv, sizeof *t->traj);
+    t->traj = aligned_alloc(RG_TAB_LINE, (size_t)t->nenv * sizeof *t->traj); // sizeof: a multiple of the line
+    if (t->traj)
+        memset(t->traj, 0, (size_t)t->nenv * sizeof *t->traj);
     if (!t->seeds || !t->traj)
         return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
     int rc;
