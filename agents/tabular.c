@@ -42,6 +42,8 @@ typedef struct tab_traj {
     int32_t *a;   // len actions
     float *r;     // len rewards
     double *g;    // len update targets, from the table as the round found it
+    uint32_t *cell; // len cells of those updates (row * actions + action): with g, all the
+                    // updates read, written apart from what the flight writes at every step
     int len, cap; // steps recorded, and room for
     int terminal; // ended by a failure (no bootstrap from its last state)
     rg_rng rng;   // its exploration draws (seeded from the trainer's each round)
@@ -94,6 +96,7 @@ static void tab_destroy(void *state)
         free(t->traj[i].a);
         free(t->traj[i].r);
         free(t->traj[i].g);
+        free(t->traj[i].cell);
     }
     free(t->traj);
     free(t->seeds);
@@ -147,7 +150,10 @@ static int traj_reserve(tab_traj *tr, int cap)
     double *g = realloc(tr->g, (size_t)cap * sizeof *g);
     if (g)
         tr->g = g;
-    if (!s || !a || !r || !g)
+    uint32_t *cell = realloc(tr->cell, (size_t)cap * sizeof *cell);
+    if (cell)
+        tr->cell = cell;
+    if (!s || !a || !r || !g || !cell)
         return RG_ENOMEM;
     tr->cap = cap;
     return RG_OK;
@@ -230,13 +236,17 @@ static int32_t choose(rg_rng *rng, const float *qrow, int actions, double eps)
     return rg_argmax(qrow, actions);
 }
 
-/* Writes the update targets of episode tr from the table as it is: Monte Carlo its returns,
- * Q-learning and SARSA the one-step targets. */
+_Static_assert(RG_TAB_MAX_VALUES <= UINT32_MAX, "a table cell's index fits tab_traj.cell");
+
+/* Writes the updates of episode tr: their cells, and their targets from the table as it is
+ * (Monte Carlo its returns, Q-learning and SARSA the one-step targets). */
 static void targets(const tab *t, tab_traj *tr)
 {
     const rg_policy *p = t->pol;
     const int actions = p->actions, method = t->o->method;
     const double gamma = t->o->gamma;
+    for (int j = 0; j < tr->len; j++)
+        tr->cell[j] = (uint32_t)(tr->s[j] * (size_t)actions + (size_t)tr->a[j]);
     if (method == RG_TD_MC) {
         double g = 0;
         for (int j = tr->len - 1; j >= 0; j--)
@@ -334,14 +344,14 @@ static void fly_job(void *ctx, int part, int parts)
  * it is 2% of a run, and each thread read the other's records.) */
 static void learn(const tab *t)
 {
-    rg_policy *p = t->pol;
-    const int actions = p->actions, back = t->o->method == RG_TD_MC;
+    float *const table = t->pol->q;
+    const int back = t->o->method == RG_TD_MC;
     const double alpha = t->alpha;
     for (int i = 0; i < t->nenv; i++) {
         const tab_traj *tr = &t->traj[i];
         for (int k = 0; k < tr->len; k++) {
             const int j = back ? tr->len - 1 - k : k;
-            float *q = p->q + tr->s[j] * (size_t)actions + tr->a[j];
+            float *q = table + tr->cell[j];
             *q = (float)(*q + alpha * (tr->g[j] - *q));
         }
     }
