@@ -135,25 +135,25 @@ static int check_table(const rg_train_opts *o, const rg_policy *p, const rg_jctx
     return RG_OK;
 }
 
+/* Reallocates the array whose pointer is at slot to `bytes`; the pointer changes only on
+ * success. Returns 0 or RG_ENOMEM. */
+static int regrow(void *slot, size_t bytes)
+{
+    void *old, *p;
+    memcpy(&old, slot, sizeof old);
+    if (!(p = realloc(old, bytes)))
+        return RG_ENOMEM;
+    memcpy(slot, &p, sizeof p);
+    return RG_OK;
+}
+
 /* Gives trajectory tr room for cap steps, keeping what it holds. Returns 0 or RG_ENOMEM. */
 static int traj_reserve(tab_traj *tr, int cap)
 {
-    size_t *s = realloc(tr->s, ((size_t)cap + 1) * sizeof *s);
-    if (s)
-        tr->s = s;
-    int32_t *a = realloc(tr->a, (size_t)cap * sizeof *a);
-    if (a)
-        tr->a = a;
-    float *r = realloc(tr->r, (size_t)cap * sizeof *r);
-    if (r)
-        tr->r = r;
-    double *g = realloc(tr->g, (size_t)cap * sizeof *g);
-    if (g)
-        tr->g = g;
-    uint32_t *cell = realloc(tr->cell, (size_t)cap * sizeof *cell);
-    if (cell)
-        tr->cell = cell;
-    if (!s || !a || !r || !g || !cell)
+    const size_t n = (size_t)cap;
+    if (regrow(&tr->s, (n + 1) * sizeof *tr->s) || regrow(&tr->a, n * sizeof *tr->a) ||
+        regrow(&tr->r, n * sizeof *tr->r) || regrow(&tr->g, n * sizeof *tr->g) ||
+        regrow(&tr->cell, n * sizeof *tr->cell))
         return RG_ENOMEM;
     tr->cap = cap;
     return RG_OK;
