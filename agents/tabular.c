@@ -2,12 +2,14 @@
  * discretization of the observation, epsilon-greedy, with linear decay of epsilon and of the
  * step size over a fraction of the budget. Several environments learn into one table in rounds:
  * each flies one whole episode greedy-or-exploring over the table as the round found it (threads
- * fly slices of the environments, one handoff per round), recording its transitions; then their
- * updates are applied in environment order, each episode's in time order. Results do not depend
- * on the thread count. */
+ * fly slices of the environments), recording its transitions and, at its end, each step's target
+ * from that same table (Q-learning and SARSA bootstrap from the round's table, Monte Carlo uses
+ * its returns), one handoff per round; then the updates are applied in environment order, each
+ * episode's in time order (Monte Carlo: backwards). Results do not depend on the thread count. */
 #include <float.h>
 #include <limits.h>
 #include <math.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,12 +25,25 @@
 #define RG_TAB_MAX_ENVS 1024
 /* Most bins per element. */
 #define RG_TAB_MAX_BINS 1000
+/* With several threads, a round's environments are cut into slices of at most this many (one
+ * block of the vector kernel's lanes; never empty), but no more slices than this many per thread,
+ * which the threads claim one at a time: a thread the system runs late leaves its share to the
+ * others instead of holding the round up. */
+#define RG_TAB_SLICE_ENVS 8
+#define RG_TAB_SLICES_PER_THREAD 4
 
-/* One environment's episode of the round. */
+/* Bytes of a cache line: what two threads write is kept this far apart. */
+#define RG_TAB_LINE 64
+
+/* One environment's episode of the round. Written at every step by the thread flying it, so each
+ * starts a cache line of its own (neighbours may be flown by another thread). */
 typedef struct tab_traj {
-    size_t *s;    // len + 1 table rows: the states visited
+    _Alignas(RG_TAB_LINE) size_t *s; // len + 1 table rows: the states visited
     int32_t *a;   // len actions
     float *r;     // len rewards
+    double *g;    // len update targets, from the table as the round found it
+    uint32_t *cell; // len cells of those updates (row * actions + action): with g, all the
+                    // updates read, written apart from what the flight writes at every step
     int len, cap; // steps recorded, and room for
     int terminal; // ended by a failure (no bootstrap from its last state)
     rg_rng rng;   // its exploration draws (seeded from the trainer's each round)
@@ -43,9 +58,13 @@ typedef struct tab {
     int nenv;
     uint64_t *seeds;
     tab_traj *traj; // one per environment
-    rg_slices crew;  // one slice of the environments per thread
-    int rc[RG_MAX_THREADS]; // per slice: RG_ENOMEM when a record could not grow
+    rg_slices crew;  // slices of the environments, claimed by the threads
+    int *rc;         // per slice: RG_ENOMEM when a record could not grow
+    _Atomic uint32_t *claim; // per slice: the last round that claimed it
+    uint32_t round;  // the round in flight (numbered from 1, wrapping)
     double eps;     // exploration of the round in flight
+    double alpha;   // step size of the round's updates
+    rg_episode *out; // the round's outcomes, filled by the threads
 } tab;
 
 static double progress_fraction(const rg_train_opts *o, int64_t used)
@@ -76,9 +95,13 @@ static void tab_destroy(void *state)
         free(t->traj[i].s);
         free(t->traj[i].a);
         free(t->traj[i].r);
+        free(t->traj[i].g);
+        free(t->traj[i].cell);
     }
     free(t->traj);
     free(t->seeds);
+    free(t->rc);
+    free((void *)t->claim);
     free(t);
 }
 
@@ -112,19 +135,25 @@ static int check_table(const rg_train_opts *o, const rg_policy *p, const rg_jctx
     return RG_OK;
 }
 
+/* Reallocates the array whose pointer is at slot to `bytes`; the pointer changes only on
+ * success. Returns 0 or RG_ENOMEM. */
+static int regrow(void *slot, size_t bytes)
+{
+    void *old, *p;
+    memcpy(&old, slot, sizeof old);
+    if (!(p = realloc(old, bytes)))
+        return RG_ENOMEM;
+    memcpy(slot, &p, sizeof p);
+    return RG_OK;
+}
+
 /* Gives trajectory tr room for cap steps, keeping what it holds. Returns 0 or RG_ENOMEM. */
 static int traj_reserve(tab_traj *tr, int cap)
 {
-    size_t *s = realloc(tr->s, ((size_t)cap + 1) * sizeof *s);
-    if (s)
-        tr->s = s;
-    int32_t *a = realloc(tr->a, (size_t)cap * sizeof *a);
-    if (a)
-        tr->a = a;
-    float *r = realloc(tr->r, (size_t)cap * sizeof *r);
-    if (r)
-        tr->r = r;
-    if (!s || !a || !r)
+    const size_t n = (size_t)cap;
+    if (regrow(&tr->s, (n + 1) * sizeof *tr->s) || regrow(&tr->a, n * sizeof *tr->a) ||
+        regrow(&tr->r, n * sizeof *tr->r) || regrow(&tr->g, n * sizeof *tr->g) ||
+        regrow(&tr->cell, n * sizeof *tr->cell))
         return RG_ENOMEM;
     tr->cap = cap;
     return RG_OK;
@@ -142,14 +171,28 @@ static int tab_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg
     t->rng = rng;
     t->nenv = o->envs;
     t->seeds = malloc((size_t)t->nenv * sizeof *t->seeds);
-    t->traj = calloc((size_t)t->nenv, sizeof *t->traj);
+    t->traj = aligned_alloc(RG_TAB_LINE, (size_t)t->nenv * sizeof *t->traj); // sizeof: a multiple of the line
+    if (t->traj)
+        memset(t->traj, 0, (size_t)t->nenv * sizeof *t->traj);
     if (!t->seeds || !t->traj)
         return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
     int rc;
     for (int i = 0; i < t->nenv; i++)
         if (traj_reserve(&t->traj[i], RG_TRAJ_START))
             return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
-    if ((rc = rg_slices_make(&t->crew, m, t->nenv, o->threads < t->nenv ? o->threads : t->nenv, 1)))
+    int slices = 1;
+    if (o->threads > 1) {
+        slices = (t->nenv + RG_TAB_SLICE_ENVS - 1) / RG_TAB_SLICE_ENVS;
+        if (slices > RG_TAB_SLICES_PER_THREAD * o->threads)
+            slices = RG_TAB_SLICES_PER_THREAD * o->threads;
+    }
+    t->rc = calloc((size_t)slices, sizeof *t->rc);
+    t->claim = calloc((size_t)slices, sizeof *t->claim);
+    if (!t->rc || !t->claim)
+        return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
+    for (int k = 0; k < slices; k++)
+        atomic_init(&t->claim[k], 0);
+    if ((rc = rg_slices_make_shared(&t->crew, m, t->nenv, slices, o->threads, 1)))
         return rg_jfail(ctx, rc, NULL, "cannot make the environments: %s", rg_strerror(rc));
     if (*pol && (rc = check_table(o, *pol, ctx)))
         return rc;
@@ -193,12 +236,38 @@ static int32_t choose(rg_rng *rng, const float *qrow, int actions, double eps)
     return rg_argmax(qrow, actions);
 }
 
-/* Flies the episodes of slice `part` to their end over the table as it is (nothing writes it
- * meanwhile), recording each one's states, actions and rewards. */
-static void fly_slice(void *ctx, int part, int parts)
+_Static_assert(RG_TAB_MAX_VALUES <= UINT32_MAX, "a table cell's index fits tab_traj.cell");
+
+/* Writes the updates of episode tr: their cells, and their targets from the table as it is
+ * (Monte Carlo its returns, Q-learning and SARSA the one-step targets). */
+static void targets(const tab *t, tab_traj *tr)
 {
-    (void)parts;
-    tab *t = ctx;
+    const rg_policy *p = t->pol;
+    const int actions = p->actions, method = t->o->method;
+    const double gamma = t->o->gamma;
+    for (int j = 0; j < tr->len; j++)
+        tr->cell[j] = (uint32_t)(tr->s[j] * (size_t)actions + (size_t)tr->a[j]);
+    if (method == RG_TD_MC) {
+        double g = 0;
+        for (int j = tr->len - 1; j >= 0; j--)
+            tr->g[j] = g = tr->r[j] + gamma * g;
+        return;
+    }
+    for (int j = 0; j < tr->len; j++) {
+        const float *q2 = p->q + tr->s[j + 1] * (size_t)actions;
+        const int last = j == tr->len - 1;
+        // Truncation at the horizon is not terminal: bootstrap from the next state.
+        double boot = last && tr->terminal                 ? 0.0
+                      : method == RG_TD_SARSA && !last     ? q2[tr->a[j + 1]]
+                                                           : row_max(q2, actions);
+        tr->g[j] = tr->r[j] + gamma * boot;
+    }
+}
+
+/* Flies the episodes of slice `part` to their end over the table as it is (nothing writes it
+ * meanwhile), recording each one's states, actions, rewards and targets, and its outcome. */
+static void fly_slice(tab *t, int part)
+{
     const rg_slice *sl = &t->crew.s[part];
     const rg_policy *p = t->pol;
     const int lo = sl->lo, m = sl->hi - sl->lo, d = p->d, actions = p->actions;
@@ -220,7 +289,7 @@ static void fly_slice(void *ctx, int part, int parts)
             running += !sl->was_done[i];
         }
         if (!running)
-            return;
+            break;
         rg_vec_step(sl->vec, sl->act, sl->obs, sl->rew, sl->te, sl->tr);
         for (int i = 0; i < m; i++) {
             if (sl->was_done[i])
@@ -239,33 +308,52 @@ static void fly_slice(void *ctx, int part, int parts)
                 sl->act[i] = choose(&tr->rng, p->q + s2 * (size_t)actions, actions, t->eps);
         }
     }
+    for (int i = 0; i < m; i++) {
+        targets(t, &t->traj[lo + i]);
+        rg_info info;
+        rg_vec_info(sl->vec, i, &info);
+        t->out[lo + i] = (rg_episode){info.episode_return, info.max_altitude, info.bound,
+                                      info.failure == RG_FAILURE_NONE, info.steps, t->seeds[lo + i]};
+    }
 }
 
-/* Applies the updates of episode tr, in time order (Monte Carlo: its every-visit returns,
- * backwards). */
-static void learn(const tab *t, const tab_traj *tr, double alpha)
+/* Claims slice k for the round in flight; returns 1 when this thread got it. */
+static int claim(tab *t, int k)
 {
-    rg_policy *p = t->pol;
-    const int actions = p->actions, method = t->o->method;
-    const double gamma = t->o->gamma;
-    if (method == RG_TD_MC) {
-        double g = 0;
-        for (int j = tr->len - 1; j >= 0; j--) {
-            g = tr->r[j] + gamma * g;
-            float *q = p->q + tr->s[j] * (size_t)actions + tr->a[j];
-            *q = (float)(*q + alpha * (g - *q));
+    return atomic_load_explicit(&t->claim[k], memory_order_relaxed) != t->round &&
+           atomic_exchange_explicit(&t->claim[k], t->round, memory_order_relaxed) != t->round;
+}
+
+/* A thread's share of the round's flights: its own slices (part, part + parts, ...: the same
+ * every round, so a slice's vector stays in one core's cache), then any slice still unclaimed,
+ * from the last, until none is left. */
+static void fly_job(void *ctx, int part, int parts)
+{
+    tab *t = ctx;
+    const int n = t->crew.n;
+    for (int k = part; k < n; k += parts)
+        if (claim(t, k))
+            fly_slice(t, k);
+    for (int k = n - 1; k >= 0; k--)
+        if (k % parts != part && claim(t, k))
+            fly_slice(t, k);
+}
+
+/* Applies the round's updates: every episode's in environment order, each in time order (Monte
+ * Carlo: backwards). (Split by table row over the threads, this loop ran slower than on one:
+ * it is 2% of a run, and each thread read the other's records.) */
+static void learn(const tab *t)
+{
+    float *const table = t->pol->q;
+    const int back = t->o->method == RG_TD_MC;
+    const double alpha = t->alpha;
+    for (int i = 0; i < t->nenv; i++) {
+        const tab_traj *tr = &t->traj[i];
+        for (int k = 0; k < tr->len; k++) {
+            const int j = back ? tr->len - 1 - k : k;
+            float *q = table + tr->cell[j];
+            *q = (float)(*q + alpha * (tr->g[j] - *q));
         }
-        return;
-    }
-    for (int j = 0; j < tr->len; j++) {
-        float *q = p->q + tr->s[j] * (size_t)actions, *q2 = p->q + tr->s[j + 1] * (size_t)actions;
-        const int last = j == tr->len - 1;
-        // Truncation at the horizon is not terminal: bootstrap from the next state.
-        double boot = last && tr->terminal                 ? 0.0
-                      : method == RG_TD_SARSA && !last     ? q2[tr->a[j + 1]]
-                                                           : row_max(q2, actions);
-        int32_t a = tr->a[j];
-        q[a] = (float)(q[a] + alpha * (tr->r[j] + gamma * boot - q[a]));
     }
 }
 
@@ -280,21 +368,18 @@ static int tab_round(void *self, int64_t used, rg_episode *out)
     for (int i = 0; i < n; i++)
         rg_rng_seed(&t->traj[i].rng, rg_rng_next(t->rng));
     t->eps = tab_measure(t->o, used, 0);
-    rg_pool_run(&t->crew.pool, fly_slice, t);
-    for (int k = 0; k < t->crew.n; k++) {
-        const rg_slice *sl = &t->crew.s[k];
+    t->alpha = step_size(t->o, used);
+    t->out = out;
+    if (++t->round == 0) { // wrapped: no slice may still hold the new number
+        for (int k = 0; k < t->crew.n; k++)
+            atomic_store_explicit(&t->claim[k], 0, memory_order_relaxed);
+        t->round = 1;
+    }
+    rg_pool_run(&t->crew.pool, fly_job, t); // publishes the round's number with the job
+    for (int k = 0; k < t->crew.n; k++)
         if (t->rc[k])
             return t->rc[k];
-        for (int i = 0; i < sl->hi - sl->lo; i++) {
-            rg_info info;
-            rg_vec_info(sl->vec, i, &info);
-            out[sl->lo + i] = (rg_episode){info.episode_return, info.max_altitude, info.bound,
-                                           info.failure == RG_FAILURE_NONE, info.steps, t->seeds[sl->lo + i]};
-        }
-    }
-    const double alpha = step_size(t->o, used);
-    for (int i = 0; i < n; i++)
-        learn(t, &t->traj[i], alpha);
+    learn(t);
     return RG_OK;
 }
 

@@ -13,6 +13,7 @@ rg_cmocka(test_agents SOURCES test_agents.c TESTS
   fixed6_and_int64_text_write_what_printf_writes
   baselines_exist_and_act_deterministically
   train_min_episodes_matches_the_trainer
+  progress_rows_are_the_documented_printf_format
 )
 rg_sees(test_agents PRIVATE agents)
 target_link_libraries(test_agents PRIVATE Threads::Threads)
@@ -21,6 +22,7 @@ rg_cmocka(test_train_tool SOURCES test_train_tool.c TESTS
   train_is_deterministic_for_a_seed_linear
   train_is_deterministic_for_a_seed_tabular
   train_is_deterministic_for_a_seed_tabular_mc
+  train_is_deterministic_for_a_seed_tabular_29_envs
   train_resume_after_a_stop_equals_an_uninterrupted_run_linear
   train_resume_after_a_stop_equals_an_uninterrupted_run_tabular
   train_resume_after_a_stop_equals_an_uninterrupted_run_tabular_sarsa

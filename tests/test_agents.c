@@ -5,12 +5,14 @@
 #include <inttypes.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "testutil.h"
 #include "fixed6.h"
 #include "policy_internal.h"
+#include "progress_log.h"
 #include "rocketgym/rocketgym.h"
 #include "trainer_internal.h"
 
@@ -672,6 +674,46 @@ static void train_min_episodes_matches_the_trainer(void **state)
     rg_model_free(m);
 }
 
+/* progress.csv rows are the documented format, "%" PRId64 ",%.6f,%.6f,%d,%.6f,%.6g,%s\n", byte for byte. */
+static void progress_rows_are_the_documented_printf_format(void **state)
+{
+    (void)state;
+    char dir[256], path[300], err[RG_ERRLEN] = "";
+    tu_tmpdir(dir, sizeof dir, "plog");
+    snprintf(path, sizeof path, "%s/progress.csv", dir);
+    rg_plog l;
+    if (rg_plog_create(&l, path, "h", err, sizeof err))
+        fail_msg("%s", err);
+    enum { ROWS = 5000 };
+    char *want = malloc((size_t)ROWS * 200 + 8);
+    assert_non_null(want);
+    size_t len = (size_t)sprintf(want, "h\n");
+    uint64_t s = 12345;
+    for (int64_t k = 1; k <= ROWS; k++) {
+        // The measure repeats for runs of rows (as a round's does) and changes in between.
+        rg_prow r = {k, uniform(&s, -2000, 900), uniform(&s, 0, 1000), uniform(&s, 0, 800),
+                     k % 7 == 0 ? uniform(&s, 0, 1) : 1.0 / (double)(1 + k / 32), (int)(k % 3 != 0), (int)(k % 5 == 0)};
+        if (k == 17)
+            r.ret = NAN;
+        if (rg_plog_row(&l, &r, err, sizeof err))
+            fail_msg("%s", err);
+        len += (size_t)sprintf(want + len, "%" PRId64 ",%.6f,%.6f,%d,%.6f,%.6g,%s\n", r.episode, r.ret, r.max_alt,
+                               r.success, r.bound, r.measure, r.phase ? "eval" : "train");
+    }
+    assert_int_equal(l.bytes, (int64_t)len);
+    if (rg_plog_sync(&l, err, sizeof err))
+        fail_msg("%s", err);
+    rg_plog_close(&l);
+    size_t got_len = 0;
+    char *got = tu_read_file(path, &got_len);
+    assert_non_null(got);
+    assert_int_equal(got_len, len);
+    assert_memory_equal(got, want, len);
+    free(got);
+    free(want);
+    tu_remove_tree(dir);
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(policy_file_round_trip_linear),
     cmocka_unit_test(policy_file_round_trip_tabular),
@@ -686,6 +728,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(fixed6_and_int64_text_write_what_printf_writes),
     cmocka_unit_test(baselines_exist_and_act_deterministically),
     cmocka_unit_test(train_min_episodes_matches_the_trainer),
+    cmocka_unit_test(progress_rows_are_the_documented_printf_format),
 };
 
 RG_TEST_MAIN(tests)
