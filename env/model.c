@@ -299,6 +299,41 @@ static char *dup_str(const char *s, size_t n)
     return d;
 }
 
+/* Zeroes out but for the engines' count and always-on mask. */
+static void base_params(const rg_model *m, rg_params *out)
+{
+    memset(out, 0, sizeof *out);
+    out->n_engines = m->n_engines;
+    out->always_on = m->always_on;
+}
+
+/* Plans rg_model_sample: the fixed slots' values go into a template once (a fixed parameter then
+ * costs nothing per sample) and only the other slots are sampled, in config order, so the draws
+ * and the results are those of sampling every slot. Should a double be filled twice, every slot
+ * is sampled in order instead (fixed ones draw nothing), as before the plan. */
+static int plan_draws(builder *b)
+{
+    rg_model *m = b->m;
+    int repeated = 0;
+    for (int i = 0; i < m->n_slots; i++)
+        for (int j = 0; j < i; j++)
+            repeated |= m->slots[i].offset == m->slots[j].offset && m->slots[i].task == m->slots[j].task;
+    m->drawn = malloc((size_t)(m->n_slots ? m->n_slots : 1) * sizeof *m->drawn);
+    if (!m->drawn)
+        return rg_jfail(&b->ctx, RG_ENOMEM, NULL, "out of memory");
+    base_params(m, &m->fixed_p);
+    memset(&m->fixed_task, 0, sizeof m->fixed_task);
+    char *base[2] = {(char *)&m->fixed_p, (char *)&m->fixed_task};
+    for (int i = 0; i < m->n_slots; i++) {
+        const rg_slot *s = &m->slots[i];
+        if (s->p.kind == RG_PFIXED)
+            *(double *)(base[s->task] + s->offset) = s->p.a;
+        if (s->p.kind != RG_PFIXED || repeated)
+            m->drawn[m->n_drawn++] = i;
+    }
+    return RG_OK;
+}
+
 int rg_model_parse(const char *json, size_t len, const char *name, rg_model **out, char *err, size_t errlen)
 {
     builder b = {{name ? name : "<config>", err, errlen}, NULL, 0};
@@ -321,8 +356,8 @@ int rg_model_parse(const char *json, size_t len, const char *name, rg_model **ou
     b.m->source = dup_str(json, len);
     if (!b.m->label || !b.m->source)
         rc = rg_jfail(&b.ctx, RG_ENOMEM, NULL, "out of memory");
-    else
-        rc = parse_root(&b, root);
+    else if (!(rc = parse_root(&b, root)))
+        rc = plan_draws(&b);
     cJSON_Delete(root);
     if (rc) {
         rg_model_free(b.m);
@@ -363,34 +398,41 @@ void rg_model_free(rg_model *m)
     for (int i = 0; i < m->n_slots; i++)
         rg_param_free(&m->slots[i].p);
     free(m->slots);
+    free(m->drawn);
     free(m->label);
     free(m->source);
     free(m);
 }
 
-static void base_params(const rg_model *m, rg_params *out)
-{
-    memset(out, 0, sizeof *out);
-    out->n_engines = m->n_engines;
-    out->always_on = m->always_on;
-}
-
-/* Fills out and task (NULL: a scratch one) slot by slot in config order: samples from rng, or
- * the nominal values when rng is NULL. */
-static void resolve(const rg_model *m, rg_rng *rng, rg_params *out, rg_task *task)
+/* Fills out and task (NULL: not written) slot by slot with the nominal values. */
+void rg_model_nominal(const rg_model *m, rg_params *out, rg_task *task)
 {
     rg_task scratch;
     char *base[2] = {(char *)out, (char *)(task ? task : &scratch)};
     base_params(m, out);
     for (int i = 0; i < m->n_slots; i++) {
         const rg_slot *s = &m->slots[i];
-        *(double *)(base[s->task] + s->offset) = rng ? rg_param_sample(&s->p, rng) : rg_param_nominal(&s->p);
+        *(double *)(base[s->task] + s->offset) = rg_param_nominal(&s->p);
     }
 }
 
-void rg_model_nominal(const rg_model *m, rg_params *out, rg_task *task) { resolve(m, NULL, out, task); }
-
-void rg_model_sample(const rg_model *m, rg_rng *rng, rg_params *out, rg_task *task) { resolve(m, rng, out, task); }
+/* The fixed slots from the template, then the others sampled in config order (plan_draws); a
+ * NULL rng gives the nominal values, as it always has. */
+void rg_model_sample(const rg_model *m, rg_rng *rng, rg_params *out, rg_task *task)
+{
+    if (!rng) {
+        rg_model_nominal(m, out, task);
+        return;
+    }
+    rg_task scratch;
+    char *base[2] = {(char *)out, (char *)(task ? task : &scratch)};
+    memcpy(out, &m->fixed_p, sizeof *out);
+    memcpy(base[1], &m->fixed_task, sizeof m->fixed_task);
+    for (int i = 0; i < m->n_drawn; i++) {
+        const rg_slot *s = &m->slots[m->drawn[i]];
+        *(double *)(base[s->task] + s->offset) = rg_param_sample(&s->p, rng);
+    }
+}
 
 const char *rg_model_label(const rg_model *m) { return m->label; }
 int32_t rg_model_max_steps(const rg_model *m) { return m->max_steps; }

@@ -33,6 +33,12 @@ struct rg_model {
     char budget_names[RG_MAX_ENGINES][RG_MAX_NAME + 8]; // "budget_NAME" observation names
     int n_slots;
     rg_slot *slots;
+    // rg_model_sample's plan (plan_draws): every slot fixed in config order on zeroed structs,
+    // then the slots in drawn[0..n_drawn) sampled in config order.
+    rg_params fixed_p;
+    rg_task fixed_task;
+    int n_drawn;
+    int *drawn;
 };
 
 #endif
