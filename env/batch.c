@@ -287,10 +287,7 @@ static void start_episode(rg_batch *b, int i, float *obs)
     rg_model_sample(b->m, &L->rng, p, &L->task);
     start_rows(b, i, p);
     for (int e = 0; e < p->n_engines; e++) {
-        double F[3], M[3];
-        rg_wrench(p, 1u << e, F, M);
-        memcpy(L->fm[e], F, sizeof F);
-        memcpy(L->fm[e] + 3, M, sizeof M);
+        rg_engine_wrench(p, e, L->fm[e]);
         L->budget_left[e] = p->budget[e];
     }
     tabulate_wrench(b, L);

@@ -16,18 +16,18 @@ const char *rg_failure_name(int failure)
 
 void rg_wrench(const rg_params *p, uint32_t mask, double F[3], double M[3])
 {
+    // Each sum starts at +0 and so never becomes -0: adding an engine's 0 + t is adding its t.
     F[0] = F[1] = F[2] = 0;
     M[0] = M[1] = M[2] = 0;
     for (int i = 0; i < p->n_engines; i++) {
         if (!((mask >> i) & 1u))
             continue;
-        const double *f = p->force[i], *r = p->position[i];
-        F[0] += f[0];
-        F[1] += f[1];
-        F[2] += f[2];
-        M[0] += r[1] * f[2] - r[2] * f[1];
-        M[1] += r[2] * f[0] - r[0] * f[2];
-        M[2] += r[0] * f[1] - r[1] * f[0];
+        double w[6];
+        rg_engine_wrench(p, i, w);
+        for (int k = 0; k < 3; k++) {
+            F[k] += w[k];
+            M[k] += w[3 + k];
+        }
     }
 }
 

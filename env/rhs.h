@@ -228,6 +228,19 @@ static inline int rg_pad_apply(double *s, const double *prev, int *lifted)
     return 0;
 }
 
+/* Writes engine e's body force (N) and moment r x F (N m) into w[0..6), as rg_wrench gives them
+ * for that engine alone (0 + each term: a -0 term becomes +0). rg_wrench sums these. */
+static inline void rg_engine_wrench(const rg_params *p, int e, double w[6])
+{
+    const double *f = p->force[e], *r = p->position[e];
+    w[0] = 0.0 + f[0];
+    w[1] = 0.0 + f[1];
+    w[2] = 0.0 + f[2];
+    w[3] = 0.0 + (r[1] * f[2] - r[2] * f[1]);
+    w[4] = 0.0 + (r[2] * f[0] - r[0] * f[2]);
+    w[5] = 0.0 + (r[0] * f[1] - r[1] * f[0]);
+}
+
 /* rg_altitude_ceiling for a largest force magnitude force (N) the caller already knows (the batch,
  * from its table of wrenches per action). */
 double rg_ceiling_of_force(const rg_params *p, double T, double force);
