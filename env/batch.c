@@ -62,6 +62,33 @@ static int alloc_rows(rg_batch *b, int n, int with_lanes)
     return RG_OK;
 }
 
+/* Returns the engines action fires, always-on ones (the mask always) included, no budgets applied. */
+static uint32_t action_mask(const rg_batch *b, uint32_t always, int32_t action)
+{
+    uint32_t mask = always;
+    for (int k = 0; k < b->bits; k++)
+        if ((action >> k) & 1)
+            mask |= 1u << b->engine_of_bit[k];
+    return mask;
+}
+
+/* Plans tabulate_wrench for a small action space (b->mtab, b->wadd). An action whose highest
+ * engine is one it chose extends the action without that engine by one addition, which is the
+ * last addition of sum_wrench's ascending order too, so the table is the same bit for bit. */
+static void plan_wrench(rg_batch *b, uint32_t always)
+{
+    if (b->bits > RG_WTAB_BITS)
+        return;
+    b->mtab[0] = action_mask(b, always, 0);
+    b->wadd[0] = -1;
+    for (int32_t a = 1; a < (1 << b->bits); a++) {
+        int top = 31 - __builtin_clz((unsigned)a);
+        int e = b->engine_of_bit[top];
+        uint32_t rest = b->mtab[a & ~(1 << top)], mask = b->mtab[a] = rest | (1u << e); // = action_mask(a)
+        b->wadd[a] = !((rest >> e) & 1u) && (mask >> e) == 1u ? e : -1;
+    }
+}
+
 int rg_batch_init(rg_batch *b, const rg_model *m, int n)
 {
     memset(b, 0, sizeof *b);
@@ -75,6 +102,10 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
         if (rg_model_engine_has_budget(m, b->engine_of_bit[k]))
             b->budget_bit[b->n_budget++] = k;
     }
+    uint32_t always = 0;
+    for (int e = 0; e < rg_model_engine_count(m); e++)
+        always |= rg_model_engine_always_on(m, e) ? 1u << e : 0u;
+    plan_wrench(b, always);
     b->dt = rg_model_dt(m);
     b->substeps = rg_model_substeps(m);
     b->h = b->dt / b->substeps;
@@ -192,17 +223,7 @@ static void store_aux(rg_batch *b, int i)
         AUX_(k, i) = a[k];
 }
 
-/* Returns the engines action fires in lane i, always-on included (no budgets applied). */
-static uint32_t action_mask(const rg_batch *b, const rg_lane *L, int32_t action)
-{
-    uint32_t mask = L->p.always_on;
-    for (int k = 0; k < b->bits; k++)
-        if ((action >> k) & 1)
-            mask |= 1u << b->engine_of_bit[k];
-    return mask;
-}
-
-/* Sums the wrench of the engines of mask. */
+/* Writes the sum of lane L's engine wrenches in mask into w, in ascending engine order. */
 static void sum_wrench(const rg_lane *L, uint32_t mask, double w[6])
 {
     for (int k = 0; k < 6; k++)
@@ -220,27 +241,19 @@ static inline void add_wrench(double *restrict w, const double *restrict x, cons
         w[k] = x[k] + y[k];
 }
 
-/* Tabulates lane i's wrench per action, when the action space is small. An action whose highest
- * engine is one it chose extends the action without that engine by one addition, which is the
- * last addition of sum_wrench's ascending order too, so the table is the same bit for bit. */
+/* Tabulates lane i's wrench per action, when the action space is small, as plan_wrench planned. */
 static void tabulate_wrench(const rg_batch *b, rg_lane *L)
 {
     if (b->bits > RG_WTAB_BITS)
         return;
-    L->mtab[0] = action_mask(b, L, 0);
-    sum_wrench(L, L->mtab[0], L->wtab[0]);
-    for (int32_t a = 1; a < (1 << b->bits); a++) {
-        int top = 31 - __builtin_clz((unsigned)a);
-        int e = b->engine_of_bit[top];
-        uint32_t rest = L->mtab[a & ~(1 << top)], mask = L->mtab[a] = rest | (1u << e); // = action_mask(a)
-        if (!((rest >> e) & 1u) && (mask >> e) == 1u)
-            add_wrench(L->wtab[a], L->wtab[a & ~(1 << top)], L->fm[e]);
+    for (int32_t a = 0; a < (1 << b->bits); a++) {
+        if (b->wadd[a] >= 0)
+            add_wrench(L->wtab[a], L->wtab[a & ~(1 << (31 - __builtin_clz((unsigned)a)))], L->fm[b->wadd[a]]);
         else
-            sum_wrench(L, mask, L->wtab[a]);
+            sum_wrench(L, b->mtab[a], L->wtab[a]);
     }
 }
 
-/* The largest force magnitude over the tabulated actions (rg_altitude_ceiling's |F|max). */
 static double largest_tabulated_force(const rg_batch *b, const rg_lane *L)
 {
     double best = 0;
@@ -349,13 +362,13 @@ static inline uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
     double *fm = b->fm + (size_t)i / RG_LANES * 6 * RG_LANES + (size_t)i % RG_LANES;
     uint32_t mask;
     if (b->bits <= RG_WTAB_BITS) {
-        mask = L->mtab[action];
+        mask = b->mtab[action];
         const double *w = L->wtab[action];
         for (int k = 0; k < 6; k++)
             fm[k * RG_LANES] = w[k];
     } else {
         double w[6];
-        mask = action_mask(b, L, action);
+        mask = action_mask(b, L->p.always_on, action);
         sum_wrench(L, mask, w);
         for (int k = 0; k < 6; k++)
             fm[k * RG_LANES] = w[k];
@@ -859,7 +872,7 @@ typedef struct rg_lane_snapshot {
     double rows[SNAP_ROWS];
 } rg_lane_snapshot;
 
-static const char snapshot_magic[8] = {'R', 'G', 'S', 'N', 'A', 'P', 0, 1};
+static const char snapshot_magic[8] = {'R', 'G', 'S', 'N', 'A', 'P', 0, 2}; // 2: no mask table in the lane
 
 size_t rg_batch_snapshot_size(void) { return sizeof(rg_lane_snapshot); }
 

@@ -48,7 +48,6 @@ typedef struct rg_lane {
     rg_task task;                     // and its task
     double fm[RG_MAX_ENGINES][6];     // per engine: body force (N) and moment r x F (N m)
     double wtab[1 << RG_WTAB_BITS][6]; // per action: the total wrench (when bits <= RG_WTAB_BITS)
-    uint32_t mtab[1 << RG_WTAB_BITS];  // per action: the engines it fires, always-on included
     double budget_left[RG_MAX_ENGINES]; // s of firing left
     double final_state[RG_NSTATE];    // the state an ended episode ended in
     double final_aux[AUX_N];          // its derived values
@@ -77,6 +76,11 @@ typedef struct rg_batch {
     int engine_of_bit[RG_MAX_ENGINES];
     int n_budget;      // controllable engines with a budget (they add observation elements)
     int budget_bit[RG_MAX_ENGINES]; // action bit of the b-th budgeted engine
+    // When bits <= RG_WTAB_BITS, per action: the engines it fires, always-on included, and the
+    // engine whose wrench added to that of the action without its top bit gives the action's
+    // (-1: the action's wrench is summed engine by engine). The same for every lane (plan_wrench).
+    uint32_t mtab[1 << RG_WTAB_BITS];
+    int32_t wadd[1 << RG_WTAB_BITS];
     double dt;
     double h;          // dt / substeps
     int substeps;
