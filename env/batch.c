@@ -25,14 +25,20 @@ static int alloc_rows(rg_batch *b, int n, int with_lanes)
     double *all = calloc(doubles, sizeof(double));
     b->obf = calloc(row * RG_OBF_ROWS, sizeof(float));
     b->large = calloc(row / RG_LANES, 1);
+    b->done = calloc(row, 1);
+    b->fired = calloc(row, sizeof *b->fired);
     b->lanes = with_lanes ? calloc((size_t)n, sizeof *b->lanes) : NULL;
-    if (!all || !b->obf || !b->large || (with_lanes && !b->lanes)) {
+    if (!all || !b->obf || !b->large || !b->done || !b->fired || (with_lanes && !b->lanes)) {
         free(all);
         free(b->obf);
         free(b->large);
+        free(b->done);
+        free(b->fired);
         free(b->lanes);
         b->obf = NULL;
         b->large = NULL;
+        b->done = NULL;
+        b->fired = NULL;
         b->lanes = NULL;
         return RG_ENOMEM;
     }
@@ -135,6 +141,8 @@ void rg_batch_free(rg_batch *b)
     free(b->s);
     free(b->obf);
     free(b->large);
+    free(b->done);
+    free(b->fired);
     free(b->lanes);
     memset(b, 0, sizeof *b);
 }
@@ -274,6 +282,8 @@ static void rows_of_lane(rg_batch *b, int i)
     b->ret[i] = L->ret;
     b->max_alt[i] = L->max_alt;
     b->xprev[i] = L->x_prev;
+    b->done[i] = L->ended;
+    b->fired[i] = L->fired;
 }
 
 /* Writes the rows of a rocket p at its start into lane i: coefficients, state, pad, no crash. */
@@ -345,9 +355,9 @@ int rg_batch_check_actions(const rg_batch *b, const int32_t *actions, int n)
     return -1;
 }
 
-/* Writes lane i's wrench for action into the fm rows, spending thruster budgets; returns the
- * engines fired. */
-static inline uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
+/* Writes lane i's wrench for action into its column fm of the fm rows, spending thruster budgets;
+ * returns the engines fired. */
+static inline uint32_t prepare_lane(rg_batch *b, int i, double *fm, int32_t action)
 {
     rg_lane *L = &b->lanes[i];
     for (int k = 0; k < b->n_budget; k++) {
@@ -359,7 +369,6 @@ static inline uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
         else
             action &= ~((int32_t)1 << bit); // exhausted: the thruster no longer fires
     }
-    double *fm = b->fm + (size_t)i / RG_LANES * 6 * RG_LANES + (size_t)i % RG_LANES;
     uint32_t mask;
     if (b->bits <= RG_WTAB_BITS) {
         mask = b->mtab[action];
@@ -761,7 +770,7 @@ void rg_batch_load(rg_batch *b, int i, const rg_params *p)
 }
 
 /* Writes lane i's counters that its rows hold while it steps (steps, return, maximum altitude,
- * X before the step) into *L: the rows are the truth from rows_of_lane on, and the lane takes them
+ * X before the step, engines fired) into *L: the rows are the truth from rows_of_lane on, and the lane takes them
  * back when its episode ends or a snapshot copies it. */
 static void lane_counters(const rg_batch *b, int i, rg_lane *L)
 {
@@ -769,28 +778,51 @@ static void lane_counters(const rg_batch *b, int i, rg_lane *L)
     L->ret = b->ret[i];
     L->max_alt = b->max_alt[i];
     L->x_prev = b->xprev[i];
+    L->fired = b->fired[i];
 }
 
-/* Takes lane i's step results from the rows (aux_block scored it) and completes its observation
- * (physics wrote the elements from the rows, the reward and the flags; the budgets follow). */
-static void finish_lane(rg_batch *b, int i, uint32_t mask, float *o)
+/* Completes lane i's observation o with its budgets (physics wrote the elements from the rows). */
+static void budget_obs(const rg_batch *b, int i, float *o)
 {
-    rg_lane *L = &b->lanes[i];
-    size_t blk = (size_t)i / RG_LANES, l = (size_t)i % RG_LANES;
-    L->fired = mask;
-    L->ended = (uint8_t)b->ended[i];
-    if (L->ended == 1)
-        L->failure = (int32_t)b->fail[i];
+    const rg_lane *L = &b->lanes[i];
     for (int k = 0; k < b->n_budget; k++) {
         int e = b->engine_of_bit[b->budget_bit[k]];
         o[RG_OBF_ROWS + k] = (float)(L->budget_left[e] / L->p.budget[e]);
     }
+}
+
+/* Takes the end of lane i's episode from the rows (aux_block scored it), or its running on (in
+ * single mode, an ended lane stepped again), with its observation o. */
+static void finish_lane(rg_batch *b, int i, float *o)
+{
+    rg_lane *L = &b->lanes[i];
+    size_t blk = (size_t)i / RG_LANES, l = (size_t)i % RG_LANES;
+    L->ended = b->done[i] = (uint8_t)b->ended[i];
+    if (L->ended == 1)
+        L->failure = (int32_t)b->fail[i];
+    budget_obs(b, i, o);
     if (L->ended) { // a held lane's rows come back from the lane (rows_of_lane)
         lane_counters(b, i, L);
         rg_batch_state(b, i, L->final_state);
         for (int k = 0; k < AUX_N; k++)
             L->final_aux[k] = b->aux[(blk * AUX_N + (size_t)k) * RG_LANES + l];
         memcpy(L->final_obs, o, (size_t)b->obs_size * sizeof *o);
+    }
+}
+
+/* Writes the wrenches of lanes [c0, c1) (c0 a multiple of RG_LANES) into the fm rows and their
+ * fired masks, a block at a time; an idle lane (ended, to be reset or held) fires nothing and
+ * keeps its mask. */
+static void prepare_lanes(rg_batch *b, int c0, int c1, const int32_t *actions, int idle_ended)
+{
+    for (int k0 = c0; k0 < c1; k0 += RG_LANES) {
+        double *fm = b->fm + (size_t)k0 * 6;
+        int n = c1 - k0 < RG_LANES ? c1 - k0 : RG_LANES;
+        for (int l = 0; l < n; l++) {
+            int i = k0 + l, idle = b->done[i] && idle_ended;
+            uint32_t mask = prepare_lane(b, i, fm + l, idle ? 0 : actions[i]);
+            b->fired[i] = idle ? b->fired[i] : mask;
+        }
     }
 }
 
@@ -801,21 +833,21 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
     // What happens to an ended episode follows the mode of this call, so switching
     // rg_vec_set_autoreset between steps resets (or holds) environments that already ended.
     const int autoreset = mode == RG_BATCH_AUTORESET;
-    uint32_t masks[256];
     for (int c0 = lo; c0 < hi; c0 += 256) {
         int c1 = hi - c0 > 256 ? c0 + 256 : hi;
-        for (int i = c0; i < c1; i++) {
-            const rg_lane *L = &b->lanes[i];
-            int idle = L->ended && (autoreset || hold);
-            masks[i - c0] = prepare_lane(b, i, idle ? 0 : actions[i]);
-        }
+        prepare_lanes(b, c0, c1, actions, autoreset || hold);
         step_io io = {obs, rewards, terminated, truncated};
         physics(b, c0, c1, b->substeps, &io);
         for (int i = c0; i < c1; i++) {
-            rg_lane *L = &b->lanes[i];
             float *o = obs + (size_t)i * (size_t)b->obs_size;
+            if (!b->done[i] && b->ended[i] == 0.0) { // running on: physics wrote all but the budgets
+                if (b->n_budget)
+                    budget_obs(b, i, o);
+                continue;
+            }
+            rg_lane *L = &b->lanes[i];
             if (!L->ended || !(autoreset || hold)) { // physics wrote the reward and the flags
-                finish_lane(b, i, masks[i - c0], o);
+                finish_lane(b, i, o);
                 continue;
             }
             if (autoreset) {
@@ -856,7 +888,7 @@ void rg_batch_info(const rg_batch *b, int i, rg_info *info)
     info->ceiling = L->ceiling;
     info->horizon = L->horizon;
     info->episode_return = b->ret[i];
-    info->fired = L->fired;
+    info->fired = b->fired[i];
     info->steps = steps;
     info->failure = L->failure;
     info->episodes = L->episodes;

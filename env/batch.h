@@ -112,6 +112,9 @@ typedef struct rg_batch {
     double *ended;     // rows 1: 0 running, 1 terminated, 2 truncated after the step
     double *reward;    // rows 1: the step's reward
     uint8_t *large;    // per block: an angle was beyond the small-angle path after the last step
+    uint8_t *done;     // [stride]: the lane's ended, mirrored (rows_of_lane, finish_lane) so the lane
+                       // loops find the lanes that need them without touching the others
+    uint32_t *fired;   // [stride]: the engines the lane's last step fired (the lane's fired while it steps)
     float *obf;        // rows RG_OBF_ROWS: the step's observation elements that come from s and aux
     rg_lane *lanes;    // [n]
 } rg_batch;
