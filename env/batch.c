@@ -356,10 +356,17 @@ int rg_batch_check_actions(const rg_batch *b, const int32_t *actions, int n)
 }
 
 /* Writes lane i's wrench for action into its column fm of the fm rows, spending thruster budgets;
- * returns the engines fired. */
-static inline uint32_t prepare_lane(rg_batch *b, int i, double *fm, int32_t action)
+ * returns the engines fired. plain (a constant at each call site): the batch has plain_actions. */
+static inline __attribute__((always_inline)) uint32_t prepare_lane(rg_batch *b, int i, double *fm, int32_t action,
+                                                                   const int plain)
 {
     rg_lane *L = &b->lanes[i];
+    if (plain) { // no budgets, a table, free thrusters (plain_actions)
+        const double *w = L->wtab[action];
+        for (int k = 0; k < 6; k++)
+            fm[k * RG_LANES] = w[k];
+        return b->mtab[action];
+    }
     for (int k = 0; k < b->n_budget; k++) {
         int bit = b->budget_bit[k], e = b->engine_of_bit[bit];
         if (!((action >> bit) & 1))
@@ -810,20 +817,81 @@ static void finish_lane(rg_batch *b, int i, float *o)
     }
 }
 
+/* 1 when actions need no budgets, no thruster count, and the wrench and mask tables hold them. */
+static int plain_actions(const rg_batch *b)
+{
+    return b->n_budget == 0 && b->bits <= RG_WTAB_BITS && b->thruster_cost == 0.0;
+}
+
 /* Writes the wrenches of lanes [c0, c1) (c0 a multiple of RG_LANES) into the fm rows and their
  * fired masks, a block at a time; an idle lane (ended, to be reset or held) fires nothing and
- * keeps its mask. */
-static void prepare_lanes(rg_batch *b, int c0, int c1, const int32_t *actions, int idle_ended)
+ * keeps its mask. plain: a constant, plain_actions(b). */
+static inline __attribute__((always_inline)) void prepare_range(rg_batch *b, int c0, int c1, const int32_t *actions,
+                                                                int idle_ended, const int plain)
 {
     for (int k0 = c0; k0 < c1; k0 += RG_LANES) {
         double *fm = b->fm + (size_t)k0 * 6;
         int n = c1 - k0 < RG_LANES ? c1 - k0 : RG_LANES;
         for (int l = 0; l < n; l++) {
             int i = k0 + l, idle = b->done[i] && idle_ended;
-            uint32_t mask = prepare_lane(b, i, fm + l, idle ? 0 : actions[i]);
+            uint32_t mask = prepare_lane(b, i, fm + l, idle ? 0 : actions[i], plain);
             b->fired[i] = idle ? b->fired[i] : mask;
         }
     }
+}
+
+/* prepare_range with the plain path when the batch's actions allow it. */
+static void prepare_lanes(rg_batch *b, int c0, int c1, const int32_t *actions, int idle_ended)
+{
+    if (plain_actions(b))
+        prepare_range(b, c0, c1, actions, idle_ended, 1);
+    else
+        prepare_range(b, c0, c1, actions, idle_ended, 0);
+}
+
+/* 1 when a lane of [k0, k1) has ended, before or in this step (a branch-free test over a block:
+ * most blocks have none, and the lane loop then skips them). */
+static int block_has_ended(const rg_batch *b, int k0, int k1)
+{
+    int64_t any = 0;
+    for (int i = k0; i < k1; i++)
+        any |= (int64_t)b->done[i] | (int64_t)(b->ended[i] != 0.0);
+    return any != 0;
+}
+
+/* After physics, lane i: its budgets, the end of its episode, or its reset or hold when it had
+ * ended before the step (idle lanes, when autoreset or hold). */
+static void after_physics(rg_batch *b, int i, const step_io *io, int autoreset, int hold)
+{
+    float *o = io->obs + (size_t)i * (size_t)b->obs_size;
+    if (!b->done[i] && b->ended[i] == 0.0) { // running on: physics wrote all but the budgets
+        budget_obs(b, i, o);
+        return;
+    }
+    rg_lane *L = &b->lanes[i];
+    if (!L->ended || !(autoreset || hold)) { // physics wrote the reward and the flags
+        finish_lane(b, i, o);
+        return;
+    }
+    if (autoreset) {
+        start_episode(b, i, o);
+    } else {
+        // Held: undo what the vector loop integrated, and repeat the final observation
+        // (x_prev: the X it integrated from, as for a lane that steps).
+        L->x_prev = b->xprev[i];
+        store_state(b, i, L->final_state);
+        store_trig(b, i);
+        rows_of_lane(b, i);
+        for (int k = 0; k < AUX_N; k++)
+            AUX_(k, i) = L->final_aux[k];
+        memcpy(o, L->final_obs, (size_t)b->obs_size * sizeof *o);
+    }
+    if (io->rewards)
+        io->rewards[i] = 0.0f;
+    if (io->terminated)
+        io->terminated[i] = L->ended == 1;
+    if (io->truncated)
+        io->truncated[i] = L->ended == 2;
 }
 
 void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *obs, float *rewards,
@@ -833,42 +901,16 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
     // What happens to an ended episode follows the mode of this call, so switching
     // rg_vec_set_autoreset between steps resets (or holds) environments that already ended.
     const int autoreset = mode == RG_BATCH_AUTORESET;
+    step_io io = {obs, rewards, terminated, truncated};
     for (int c0 = lo; c0 < hi; c0 += 256) {
         int c1 = hi - c0 > 256 ? c0 + 256 : hi;
         prepare_lanes(b, c0, c1, actions, autoreset || hold);
-        step_io io = {obs, rewards, terminated, truncated};
         physics(b, c0, c1, b->substeps, &io);
-        for (int i = c0; i < c1; i++) {
-            float *o = obs + (size_t)i * (size_t)b->obs_size;
-            if (!b->done[i] && b->ended[i] == 0.0) { // running on: physics wrote all but the budgets
-                if (b->n_budget)
-                    budget_obs(b, i, o);
-                continue;
-            }
-            rg_lane *L = &b->lanes[i];
-            if (!L->ended || !(autoreset || hold)) { // physics wrote the reward and the flags
-                finish_lane(b, i, o);
-                continue;
-            }
-            if (autoreset) {
-                start_episode(b, i, o);
-            } else {
-                // Held: undo what the vector loop integrated, and repeat the final observation
-                // (x_prev: the X it integrated from, as for a lane that steps).
-                L->x_prev = b->xprev[i];
-                store_state(b, i, L->final_state);
-                store_trig(b, i);
-                rows_of_lane(b, i);
-                for (int k = 0; k < AUX_N; k++)
-                    AUX_(k, i) = L->final_aux[k];
-                memcpy(o, L->final_obs, (size_t)b->obs_size * sizeof *o);
-            }
-            if (rewards)
-                rewards[i] = 0.0f;
-            if (terminated)
-                terminated[i] = L->ended == 1;
-            if (truncated)
-                truncated[i] = L->ended == 2;
+        for (int k0 = c0; k0 < c1; k0 += RG_LANES) {
+            int k1 = c1 - k0 < RG_LANES ? c1 : k0 + RG_LANES;
+            if (b->n_budget || block_has_ended(b, k0, k1))
+                for (int i = k0; i < k1; i++)
+                    after_physics(b, i, &io, autoreset, hold);
         }
     }
 }
