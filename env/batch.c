@@ -849,10 +849,23 @@ static void prepare_lanes(rg_batch *b, int c0, int c1, const int32_t *actions, i
         prepare_range(b, c0, c1, actions, idle_ended, 0);
 }
 
-/* 1 when a lane of [k0, k1) has ended, before or in this step (a branch-free test over a block:
- * most blocks have none, and the lane loop then skips them). */
+/* 1 when a lane of [k0, k1) (a block, or the last one's lanes) has ended, before or in this step:
+ * most blocks have none, and the lane loop then skips them. A full block is tested as words of
+ * done and the sum of its ended rows (each 0, 1 or 2, so the sum is 0 only when all are). */
 static int block_has_ended(const rg_batch *b, int k0, int k1)
 {
+    _Static_assert(RG_LANES % 8 == 0, "done is read 8 bytes at a time");
+    if (k1 - k0 == RG_LANES) {
+        uint64_t any = 0, w;
+        for (int l = 0; l < RG_LANES; l += 8) {
+            memcpy(&w, b->done + k0 + l, sizeof w);
+            any |= w;
+        }
+        double sum = 0.0;
+        for (int l = 0; l < RG_LANES; l++)
+            sum += b->ended[k0 + l];
+        return any != 0 || sum != 0.0;
+    }
     int64_t any = 0;
     for (int i = k0; i < k1; i++)
         any |= (int64_t)b->done[i] | (int64_t)(b->ended[i] != 0.0);
