@@ -823,6 +823,38 @@ static int plain_actions(const rg_batch *b)
     return b->n_budget == 0 && b->bits <= RG_WTAB_BITS && b->thruster_cost == 0.0;
 }
 
+/* 1 when a lane of [k0, k1) (a block, or the last one's lanes) had ended before this step: a full
+ * block is tested a word of done at a time. */
+static inline int block_done(const rg_batch *b, int k0, int k1)
+{
+    _Static_assert(RG_LANES % 8 == 0, "done is read 8 bytes at a time");
+    uint64_t any = 0, w;
+    if (k1 - k0 == RG_LANES) {
+        for (int l = 0; l < RG_LANES; l += 8) {
+            memcpy(&w, b->done + k0 + l, sizeof w);
+            any |= w;
+        }
+        return any != 0;
+    }
+    for (int i = k0; i < k1; i++)
+        any |= b->done[i];
+    return any != 0;
+}
+
+/* 1 when a lane of [k0, k1) has ended, before or in this step: most blocks have none, and the
+ * lane loop then skips them. The ended rows are 0, 1 or 2, so their sum is 0 only when all are. */
+static int block_has_ended(const rg_batch *b, int k0, int k1)
+{
+    double sum = 0.0;
+    if (k1 - k0 == RG_LANES) // a constant count: the additions unroll
+        for (int l = 0; l < RG_LANES; l++)
+            sum += b->ended[k0 + l];
+    else
+        for (int i = k0; i < k1; i++)
+            sum += b->ended[i];
+    return sum != 0.0 || block_done(b, k0, k1);
+}
+
 /* Writes the wrenches of lanes [c0, c1) (c0 a multiple of RG_LANES) into the fm rows and their
  * fired masks, a block at a time; an idle lane (ended, to be reset or held) fires nothing and
  * keeps its mask. plain: a constant, plain_actions(b). */
@@ -832,8 +864,13 @@ static inline __attribute__((always_inline)) void prepare_range(rg_batch *b, int
     for (int k0 = c0; k0 < c1; k0 += RG_LANES) {
         double *fm = b->fm + (size_t)k0 * 6;
         int n = c1 - k0 < RG_LANES ? c1 - k0 : RG_LANES;
+        if (!idle_ended || !block_done(b, k0, k0 + n)) { // no idle lane in the block
+            for (int l = 0; l < n; l++)
+                b->fired[k0 + l] = prepare_lane(b, k0 + l, fm + l, actions[k0 + l], plain);
+            continue;
+        }
         for (int l = 0; l < n; l++) {
-            int i = k0 + l, idle = b->done[i] && idle_ended;
+            int i = k0 + l, idle = b->done[i] != 0;
             uint32_t mask = prepare_lane(b, i, fm + l, idle ? 0 : actions[i], plain);
             b->fired[i] = idle ? b->fired[i] : mask;
         }
@@ -847,29 +884,6 @@ static void prepare_lanes(rg_batch *b, int c0, int c1, const int32_t *actions, i
         prepare_range(b, c0, c1, actions, idle_ended, 1);
     else
         prepare_range(b, c0, c1, actions, idle_ended, 0);
-}
-
-/* 1 when a lane of [k0, k1) (a block, or the last one's lanes) has ended, before or in this step:
- * most blocks have none, and the lane loop then skips them. A full block is tested as words of
- * done and the sum of its ended rows (each 0, 1 or 2, so the sum is 0 only when all are). */
-static int block_has_ended(const rg_batch *b, int k0, int k1)
-{
-    _Static_assert(RG_LANES % 8 == 0, "done is read 8 bytes at a time");
-    if (k1 - k0 == RG_LANES) {
-        uint64_t any = 0, w;
-        for (int l = 0; l < RG_LANES; l += 8) {
-            memcpy(&w, b->done + k0 + l, sizeof w);
-            any |= w;
-        }
-        double sum = 0.0;
-        for (int l = 0; l < RG_LANES; l++)
-            sum += b->ended[k0 + l];
-        return any != 0 || sum != 0.0;
-    }
-    int64_t any = 0;
-    for (int i = k0; i < k1; i++)
-        any |= (int64_t)b->done[i] | (int64_t)(b->ended[i] != 0.0);
-    return any != 0;
 }
 
 /* After physics, lane i: its budgets, the end of its episode, or its reset or hold when it had
