@@ -21,7 +21,9 @@ void rg_rng_seed(rg_rng *rng, uint64_t seed)
 
 static inline uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
-uint64_t rg_rng_next(rg_rng *rng)
+/* xoshiro256** (the exported functions share it inline: they may not call each other directly,
+ * which a shared library could interpose). */
+static inline uint64_t next(rg_rng *rng)
 {
     uint64_t *s = rng->s;
     uint64_t result = rotl(s[1] * 5, 7) * 9;
@@ -35,7 +37,9 @@ uint64_t rg_rng_next(rg_rng *rng)
     return result;
 }
 
-double rg_rng_uniform(rg_rng *rng) { return (double)(rg_rng_next(rng) >> 11) * 0x1.0p-53; }
+uint64_t rg_rng_next(rg_rng *rng) { return next(rng); }
+
+double rg_rng_uniform(rg_rng *rng) { return (double)(next(rng) >> 11) * 0x1.0p-53; }
 
 double rg_rng_normal(rg_rng *rng)
 {
@@ -50,7 +54,7 @@ uint64_t rg_rng_below(rg_rng *rng, uint64_t n)
     uint64_t limit = UINT64_MAX - UINT64_MAX % n;
     uint64_t x;
     do
-        x = rg_rng_next(rng);
+        x = next(rng);
     while (x >= limit);
     return x % n;
 }
