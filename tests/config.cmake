@@ -14,6 +14,7 @@ rg_cmocka(test_config SOURCES test_config.c TESTS
   choice_samples_are_equally_frequent
   normal_samples_have_the_given_mean_and_std
   sampling_is_reproducible_and_fixed_values_stay_fixed
+  a_sample_draws_only_for_the_distributions
   distributions_over_huge_finite_ranges_give_finite_values
   normal_that_can_draw_past_the_largest_double_is_refused
   config_numbers_must_be_json_numbers

@@ -494,6 +494,33 @@ static char *paper_with_gravity(const char *value)
     return text;
 }
 
+/* A sample takes each fixed value as it is and draws only for the distributions: the base config
+ * with gravity uniform over [9, 10] draws one uniform for gravity, and every other byte of the
+ * parameters and the task is the nominal one. */
+static void a_sample_draws_only_for_the_distributions(void **state)
+{
+    (void)state;
+    char *text = paper_with_gravity("{\"uniform\": [9, 10]}");
+    rg_model *m = parse_ok(text);
+    free(text);
+    rg_params nom, smp;
+    rg_task tnom, tsmp;
+    rg_model_nominal(m, &nom, &tnom);
+    rg_rng rng, ref;
+    rg_rng_seed(&rng, 9);
+    rg_rng_seed(&ref, 9);
+    for (int i = 0; i < 50; i++) {
+        rg_model_sample(m, &rng, &smp, &tsmp);
+        double u = rg_rng_uniform(&ref);
+        assert_true(smp.gravity == 9.0 + (10.0 - 9.0) * u);
+        assert_memory_equal(&rng, &ref, sizeof rng); // one draw, no more
+        nom.gravity = smp.gravity;
+        assert_memory_equal(&nom, &smp, sizeof nom);
+        assert_memory_equal(&tnom, &tsmp, sizeof tnom);
+    }
+    rg_model_free(m);
+}
+
 /* Huge but finite ranges: the uniform's midpoint (once 0.5 * (a + b) = inf) and every sample of
  * a triangular whose width overflows (once -inf every time) are finite and within the range,
  * while ordinary ranges still sample bit-identically to the textbook expressions. */
@@ -621,6 +648,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(choice_samples_are_equally_frequent),
     cmocka_unit_test(normal_samples_have_the_given_mean_and_std),
     cmocka_unit_test(sampling_is_reproducible_and_fixed_values_stay_fixed),
+    cmocka_unit_test(a_sample_draws_only_for_the_distributions),
 };
 
 RG_TEST_MAIN(tests)
