@@ -208,12 +208,15 @@ static inline void store_state(rg_batch *b, int i, const double *st)
         S_(j, i) = st[j];
 }
 
-/* Computes environment i's trig rows from its state. */
+/* Computes environment i's trig rows from its state (rg_trig: the small-angle path when it is
+ * exact, the full one otherwise). */
 static void store_trig(rg_batch *b, int i)
 {
-    double st[RG_NSTATE], t[RG_NTRIG];
+    double st[RG_NSTATE], t[RG_NTRIG], bad = 0.0;
     rg_batch_state(b, i, st);
-    rg_trig(st, t);
+    rg_trig_sel(st, t, 1, &bad);
+    if (bad != 0.0)
+        rg_trig(st, t);
     for (int k = 0; k < RG_NTRIG; k++)
         TRIG_(k, i) = t[k];
 }
@@ -262,14 +265,17 @@ static void tabulate_wrench(const rg_batch *b, rg_lane *L)
     }
 }
 
+/* Returns the largest force magnitude (N) in lane L's table of wrenches. */
 static double largest_tabulated_force(const rg_batch *b, const rg_lane *L)
 {
+    // The largest square, then one sqrt: sqrt is correctly rounded and monotonic, so this is the
+    // largest of the magnitudes bit for bit; a NaN leaves best, and a square is never -0.
     double best = 0;
     for (int32_t a = 0; a < (1 << b->bits); a++) {
-        double f = sqrt(L->wtab[a][0] * L->wtab[a][0] + L->wtab[a][1] * L->wtab[a][1] + L->wtab[a][2] * L->wtab[a][2]);
-        best = f > best ? f : best; // fmax(best, f): a NaN f leaves best, and f is never -0
+        double f2 = L->wtab[a][0] * L->wtab[a][0] + L->wtab[a][1] * L->wtab[a][1] + L->wtab[a][2] * L->wtab[a][2];
+        best = f2 > best ? f2 : best;
     }
-    return best;
+    return sqrt(best);
 }
 
 /* Copies lane i's fields that the vector loop reads into its rows. */
