@@ -25,14 +25,20 @@ static int alloc_rows(rg_batch *b, int n, int with_lanes)
     double *all = calloc(doubles, sizeof(double));
     b->obf = calloc(row * RG_OBF_ROWS, sizeof(float));
     b->large = calloc(row / RG_LANES, 1);
+    b->done = calloc(row, 1);
+    b->fired = calloc(row, sizeof *b->fired);
     b->lanes = with_lanes ? calloc((size_t)n, sizeof *b->lanes) : NULL;
-    if (!all || !b->obf || !b->large || (with_lanes && !b->lanes)) {
+    if (!all || !b->obf || !b->large || !b->done || !b->fired || (with_lanes && !b->lanes)) {
         free(all);
         free(b->obf);
         free(b->large);
+        free(b->done);
+        free(b->fired);
         free(b->lanes);
         b->obf = NULL;
         b->large = NULL;
+        b->done = NULL;
+        b->fired = NULL;
         b->lanes = NULL;
         return RG_ENOMEM;
     }
@@ -62,6 +68,33 @@ static int alloc_rows(rg_batch *b, int n, int with_lanes)
     return RG_OK;
 }
 
+/* Returns the engines action fires, always-on ones (the mask always) included, no budgets applied. */
+static uint32_t action_mask(const rg_batch *b, uint32_t always, int32_t action)
+{
+    uint32_t mask = always;
+    for (int k = 0; k < b->bits; k++)
+        if ((action >> k) & 1)
+            mask |= 1u << b->engine_of_bit[k];
+    return mask;
+}
+
+/* Plans tabulate_wrench for a small action space (b->mtab, b->wadd). An action whose highest
+ * engine is one it chose extends the action without that engine by one addition, which is the
+ * last addition of sum_wrench's ascending order too, so the table is the same bit for bit. */
+static void plan_wrench(rg_batch *b, uint32_t always)
+{
+    if (b->bits > RG_WTAB_BITS)
+        return;
+    b->mtab[0] = action_mask(b, always, 0);
+    b->wadd[0] = -1;
+    for (int32_t a = 1; a < (1 << b->bits); a++) {
+        int top = 31 - __builtin_clz((unsigned)a);
+        int e = b->engine_of_bit[top];
+        uint32_t rest = b->mtab[a & ~(1 << top)], mask = b->mtab[a] = rest | (1u << e); // = action_mask(a)
+        b->wadd[a] = !((rest >> e) & 1u) && (mask >> e) == 1u ? e : -1;
+    }
+}
+
 int rg_batch_init(rg_batch *b, const rg_model *m, int n)
 {
     memset(b, 0, sizeof *b);
@@ -75,6 +108,10 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
         if (rg_model_engine_has_budget(m, b->engine_of_bit[k]))
             b->budget_bit[b->n_budget++] = k;
     }
+    uint32_t always = 0;
+    for (int e = 0; e < rg_model_engine_count(m); e++)
+        always |= rg_model_engine_always_on(m, e) ? 1u << e : 0u;
+    plan_wrench(b, always);
     b->dt = rg_model_dt(m);
     b->substeps = rg_model_substeps(m);
     b->h = b->dt / b->substeps;
@@ -104,6 +141,8 @@ void rg_batch_free(rg_batch *b)
     free(b->s);
     free(b->obf);
     free(b->large);
+    free(b->done);
+    free(b->fired);
     free(b->lanes);
     memset(b, 0, sizeof *b);
 }
@@ -169,12 +208,15 @@ static inline void store_state(rg_batch *b, int i, const double *st)
         S_(j, i) = st[j];
 }
 
-/* Computes environment i's trig rows from its state. */
+/* Computes environment i's trig rows from its state (rg_trig: the small-angle path when it is
+ * exact, the full one otherwise). */
 static void store_trig(rg_batch *b, int i)
 {
-    double st[RG_NSTATE], t[RG_NTRIG];
+    double st[RG_NSTATE], t[RG_NTRIG], bad = 0.0;
     rg_batch_state(b, i, st);
-    rg_trig(st, t);
+    rg_trig_sel(st, t, 1, &bad);
+    if (bad != 0.0)
+        rg_trig(st, t);
     for (int k = 0; k < RG_NTRIG; k++)
         TRIG_(k, i) = t[k];
 }
@@ -192,17 +234,7 @@ static void store_aux(rg_batch *b, int i)
         AUX_(k, i) = a[k];
 }
 
-/* Returns the engines action fires in lane i, always-on included (no budgets applied). */
-static uint32_t action_mask(const rg_batch *b, const rg_lane *L, int32_t action)
-{
-    uint32_t mask = L->p.always_on;
-    for (int k = 0; k < b->bits; k++)
-        if ((action >> k) & 1)
-            mask |= 1u << b->engine_of_bit[k];
-    return mask;
-}
-
-/* Sums the wrench of the engines of mask. */
+/* Writes the sum of lane L's engine wrenches in mask into w, in ascending engine order. */
 static void sum_wrench(const rg_lane *L, uint32_t mask, double w[6])
 {
     for (int k = 0; k < 6; k++)
@@ -220,35 +252,30 @@ static inline void add_wrench(double *restrict w, const double *restrict x, cons
         w[k] = x[k] + y[k];
 }
 
-/* Tabulates lane i's wrench per action, when the action space is small. An action whose highest
- * engine is one it chose extends the action without that engine by one addition, which is the
- * last addition of sum_wrench's ascending order too, so the table is the same bit for bit. */
+/* Tabulates lane i's wrench per action, when the action space is small, as plan_wrench planned. */
 static void tabulate_wrench(const rg_batch *b, rg_lane *L)
 {
     if (b->bits > RG_WTAB_BITS)
         return;
-    L->mtab[0] = action_mask(b, L, 0);
-    sum_wrench(L, L->mtab[0], L->wtab[0]);
-    for (int32_t a = 1; a < (1 << b->bits); a++) {
-        int top = 31 - __builtin_clz((unsigned)a);
-        int e = b->engine_of_bit[top];
-        uint32_t rest = L->mtab[a & ~(1 << top)], mask = L->mtab[a] = rest | (1u << e); // = action_mask(a)
-        if (!((rest >> e) & 1u) && (mask >> e) == 1u)
-            add_wrench(L->wtab[a], L->wtab[a & ~(1 << top)], L->fm[e]);
+    for (int32_t a = 0; a < (1 << b->bits); a++) {
+        if (b->wadd[a] >= 0)
+            add_wrench(L->wtab[a], L->wtab[a & ~(1 << (31 - __builtin_clz((unsigned)a)))], L->fm[b->wadd[a]]);
         else
-            sum_wrench(L, mask, L->wtab[a]);
+            sum_wrench(L, b->mtab[a], L->wtab[a]);
     }
 }
 
-/* The largest force magnitude over the tabulated actions (rg_altitude_ceiling's |F|max). */
+/* Returns the largest force magnitude (N) in lane L's table of wrenches. */
 static double largest_tabulated_force(const rg_batch *b, const rg_lane *L)
 {
+    // The largest square, then one sqrt: sqrt is correctly rounded and monotonic, so this is the
+    // largest of the magnitudes bit for bit; a NaN leaves best, and a square is never -0.
     double best = 0;
     for (int32_t a = 0; a < (1 << b->bits); a++) {
-        double f = sqrt(L->wtab[a][0] * L->wtab[a][0] + L->wtab[a][1] * L->wtab[a][1] + L->wtab[a][2] * L->wtab[a][2]);
-        best = f > best ? f : best; // fmax(best, f): a NaN f leaves best, and f is never -0
+        double f2 = L->wtab[a][0] * L->wtab[a][0] + L->wtab[a][1] * L->wtab[a][1] + L->wtab[a][2] * L->wtab[a][2];
+        best = f2 > best ? f2 : best;
     }
-    return best;
+    return sqrt(best);
 }
 
 /* Copies lane i's fields that the vector loop reads into its rows. */
@@ -261,6 +288,8 @@ static void rows_of_lane(rg_batch *b, int i)
     b->ret[i] = L->ret;
     b->max_alt[i] = L->max_alt;
     b->xprev[i] = L->x_prev;
+    b->done[i] = L->ended;
+    b->fired[i] = L->fired;
 }
 
 /* Writes the rows of a rocket p at its start into lane i: coefficients, state, pad, no crash. */
@@ -287,10 +316,7 @@ static void start_episode(rg_batch *b, int i, float *obs)
     rg_model_sample(b->m, &L->rng, p, &L->task);
     start_rows(b, i, p);
     for (int e = 0; e < p->n_engines; e++) {
-        double F[3], M[3];
-        rg_wrench(p, 1u << e, F, M);
-        memcpy(L->fm[e], F, sizeof F);
-        memcpy(L->fm[e] + 3, M, sizeof M);
+        rg_engine_wrench(p, e, L->fm[e]);
         L->budget_left[e] = p->budget[e];
     }
     tabulate_wrench(b, L);
@@ -335,11 +361,18 @@ int rg_batch_check_actions(const rg_batch *b, const int32_t *actions, int n)
     return -1;
 }
 
-/* Writes lane i's wrench for action into the fm rows, spending thruster budgets; returns the
- * engines fired. */
-static inline uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
+/* Writes lane i's wrench for action into its column fm of the fm rows, spending thruster budgets;
+ * returns the engines fired. plain (a constant at each call site): the batch has plain_actions. */
+static inline __attribute__((always_inline)) uint32_t prepare_lane(rg_batch *b, int i, double *fm, int32_t action,
+                                                                   const int plain)
 {
     rg_lane *L = &b->lanes[i];
+    if (plain) { // no budgets, a table, free thrusters (plain_actions)
+        const double *w = L->wtab[action];
+        for (int k = 0; k < 6; k++)
+            fm[k * RG_LANES] = w[k];
+        return b->mtab[action];
+    }
     for (int k = 0; k < b->n_budget; k++) {
         int bit = b->budget_bit[k], e = b->engine_of_bit[bit];
         if (!((action >> bit) & 1))
@@ -349,16 +382,15 @@ static inline uint32_t prepare_lane(rg_batch *b, int i, int32_t action)
         else
             action &= ~((int32_t)1 << bit); // exhausted: the thruster no longer fires
     }
-    double *fm = b->fm + (size_t)i / RG_LANES * 6 * RG_LANES + (size_t)i % RG_LANES;
     uint32_t mask;
     if (b->bits <= RG_WTAB_BITS) {
-        mask = L->mtab[action];
+        mask = b->mtab[action];
         const double *w = L->wtab[action];
         for (int k = 0; k < 6; k++)
             fm[k * RG_LANES] = w[k];
     } else {
         double w[6];
-        mask = action_mask(b, L, action);
+        mask = action_mask(b, L->p.always_on, action);
         sum_wrench(L, mask, w);
         for (int k = 0; k < 6; k++)
             fm[k * RG_LANES] = w[k];
@@ -751,30 +783,37 @@ void rg_batch_load(rg_batch *b, int i, const rg_params *p)
 }
 
 /* Writes lane i's counters that its rows hold while it steps (steps, return, maximum altitude,
- * X before the step) into *L: the rows are the truth from rows_of_lane on, and the lane takes them
- * back when its episode ends or a snapshot copies it. */
+ * X before the step, engines fired) into *L: the rows are the truth from rows_of_lane on, and the
+ * lane takes them back when its episode ends or a snapshot copies it. */
 static void lane_counters(const rg_batch *b, int i, rg_lane *L)
 {
     L->steps = (int32_t)b->steps[i];
     L->ret = b->ret[i];
     L->max_alt = b->max_alt[i];
     L->x_prev = b->xprev[i];
+    L->fired = b->fired[i];
 }
 
-/* Takes lane i's step results from the rows (aux_block scored it) and completes its observation
- * (physics wrote the elements from the rows, the reward and the flags; the budgets follow). */
-static void finish_lane(rg_batch *b, int i, uint32_t mask, float *o)
+/* Completes lane i's observation o with its budgets (physics wrote the elements from the rows). */
+static void budget_obs(const rg_batch *b, int i, float *o)
 {
-    rg_lane *L = &b->lanes[i];
-    size_t blk = (size_t)i / RG_LANES, l = (size_t)i % RG_LANES;
-    L->fired = mask;
-    L->ended = (uint8_t)b->ended[i];
-    if (L->ended == 1)
-        L->failure = (int32_t)b->fail[i];
+    const rg_lane *L = &b->lanes[i];
     for (int k = 0; k < b->n_budget; k++) {
         int e = b->engine_of_bit[b->budget_bit[k]];
         o[RG_OBF_ROWS + k] = (float)(L->budget_left[e] / L->p.budget[e]);
     }
+}
+
+/* Takes the end of lane i's episode from the rows (aux_block scored it), or its running on (in
+ * single mode, an ended lane stepped again), with its observation o. */
+static void finish_lane(rg_batch *b, int i, float *o)
+{
+    rg_lane *L = &b->lanes[i];
+    size_t blk = (size_t)i / RG_LANES, l = (size_t)i % RG_LANES;
+    L->ended = b->done[i] = (uint8_t)b->ended[i];
+    if (L->ended == 1)
+        L->failure = (int32_t)b->fail[i];
+    budget_obs(b, i, o);
     if (L->ended) { // a held lane's rows come back from the lane (rows_of_lane)
         lane_counters(b, i, L);
         rg_batch_state(b, i, L->final_state);
@@ -784,6 +823,110 @@ static void finish_lane(rg_batch *b, int i, uint32_t mask, float *o)
     }
 }
 
+/* 1 when actions need no budgets, no thruster count, and the wrench and mask tables hold them. */
+static int plain_actions(const rg_batch *b)
+{
+    return b->n_budget == 0 && b->bits <= RG_WTAB_BITS && b->thruster_cost == 0.0;
+}
+
+/* 1 when a lane of [k0, k1) (a block, or the last one's lanes) had ended before this step: a full
+ * block is tested a word of done at a time. */
+static inline int block_done(const rg_batch *b, int k0, int k1)
+{
+    _Static_assert(RG_LANES % 8 == 0, "done is read 8 bytes at a time");
+    uint64_t any = 0, w;
+    if (k1 - k0 == RG_LANES) {
+        for (int l = 0; l < RG_LANES; l += 8) {
+            memcpy(&w, b->done + k0 + l, sizeof w);
+            any |= w;
+        }
+        return any != 0;
+    }
+    for (int i = k0; i < k1; i++)
+        any |= b->done[i];
+    return any != 0;
+}
+
+/* 1 when a lane of [k0, k1) has ended, before or in this step: most blocks have none, and the
+ * lane loop then skips them. The ended rows are 0, 1 or 2, so their sum is 0 only when all are. */
+static int block_has_ended(const rg_batch *b, int k0, int k1)
+{
+    double sum = 0.0;
+    if (k1 - k0 == RG_LANES) // a constant count: the additions unroll
+        for (int l = 0; l < RG_LANES; l++)
+            sum += b->ended[k0 + l];
+    else
+        for (int i = k0; i < k1; i++)
+            sum += b->ended[i];
+    return sum != 0.0 || block_done(b, k0, k1);
+}
+
+/* Writes the wrenches of lanes [c0, c1) (c0 a multiple of RG_LANES) into the fm rows and their
+ * fired masks, a block at a time; an idle lane (ended, to be reset or held) fires nothing and
+ * keeps its mask. plain: a constant, plain_actions(b). */
+static inline __attribute__((always_inline)) void prepare_range(rg_batch *b, int c0, int c1, const int32_t *actions,
+                                                                int idle_ended, const int plain)
+{
+    for (int k0 = c0; k0 < c1; k0 += RG_LANES) {
+        double *fm = b->fm + (size_t)k0 * 6;
+        int n = c1 - k0 < RG_LANES ? c1 - k0 : RG_LANES;
+        if (!idle_ended || !block_done(b, k0, k0 + n)) { // no idle lane in the block
+            for (int l = 0; l < n; l++)
+                b->fired[k0 + l] = prepare_lane(b, k0 + l, fm + l, actions[k0 + l], plain);
+            continue;
+        }
+        for (int l = 0; l < n; l++) {
+            int i = k0 + l, idle = b->done[i] != 0;
+            uint32_t mask = prepare_lane(b, i, fm + l, idle ? 0 : actions[i], plain);
+            b->fired[i] = idle ? b->fired[i] : mask;
+        }
+    }
+}
+
+/* prepare_range with the plain path when the batch's actions allow it. */
+static void prepare_lanes(rg_batch *b, int c0, int c1, const int32_t *actions, int idle_ended)
+{
+    if (plain_actions(b))
+        prepare_range(b, c0, c1, actions, idle_ended, 1);
+    else
+        prepare_range(b, c0, c1, actions, idle_ended, 0);
+}
+
+/* After physics, lane i: its budgets, the end of its episode, or its reset or hold when it had
+ * ended before the step (idle lanes, when autoreset or hold). */
+static void after_physics(rg_batch *b, int i, const step_io *io, int autoreset, int hold)
+{
+    float *o = io->obs + (size_t)i * (size_t)b->obs_size;
+    if (!b->done[i] && b->ended[i] == 0.0) { // running on: physics wrote all but the budgets
+        budget_obs(b, i, o);
+        return;
+    }
+    rg_lane *L = &b->lanes[i];
+    if (!L->ended || !(autoreset || hold)) { // physics wrote the reward and the flags
+        finish_lane(b, i, o);
+        return;
+    }
+    if (autoreset) {
+        start_episode(b, i, o);
+    } else {
+        // Held: undo what the vector loop integrated, and repeat the final observation
+        // (x_prev: the X it integrated from, as for a lane that steps).
+        L->x_prev = b->xprev[i];
+        store_state(b, i, L->final_state);
+        store_trig(b, i);
+        rows_of_lane(b, i);
+        for (int k = 0; k < AUX_N; k++)
+            AUX_(k, i) = L->final_aux[k];
+        memcpy(o, L->final_obs, (size_t)b->obs_size * sizeof *o);
+    }
+    if (io->rewards)
+        io->rewards[i] = 0.0f;
+    if (io->terminated)
+        io->terminated[i] = L->ended == 1;
+    if (io->truncated)
+        io->truncated[i] = L->ended == 2;
+}
+
 void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *obs, float *rewards,
                    uint8_t *terminated, uint8_t *truncated, int mode)
 {
@@ -791,42 +934,16 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
     // What happens to an ended episode follows the mode of this call, so switching
     // rg_vec_set_autoreset between steps resets (or holds) environments that already ended.
     const int autoreset = mode == RG_BATCH_AUTORESET;
-    uint32_t masks[256];
+    step_io io = {obs, rewards, terminated, truncated};
     for (int c0 = lo; c0 < hi; c0 += 256) {
         int c1 = hi - c0 > 256 ? c0 + 256 : hi;
-        for (int i = c0; i < c1; i++) {
-            const rg_lane *L = &b->lanes[i];
-            int idle = L->ended && (autoreset || hold);
-            masks[i - c0] = prepare_lane(b, i, idle ? 0 : actions[i]);
-        }
-        step_io io = {obs, rewards, terminated, truncated};
+        prepare_lanes(b, c0, c1, actions, autoreset || hold);
         physics(b, c0, c1, b->substeps, &io);
-        for (int i = c0; i < c1; i++) {
-            rg_lane *L = &b->lanes[i];
-            float *o = obs + (size_t)i * (size_t)b->obs_size;
-            if (!L->ended || !(autoreset || hold)) { // physics wrote the reward and the flags
-                finish_lane(b, i, masks[i - c0], o);
-                continue;
-            }
-            if (autoreset) {
-                start_episode(b, i, o);
-            } else {
-                // Held: undo what the vector loop integrated, and repeat the final observation
-                // (x_prev: the X it integrated from, as for a lane that steps).
-                L->x_prev = b->xprev[i];
-                store_state(b, i, L->final_state);
-                store_trig(b, i);
-                rows_of_lane(b, i);
-                for (int k = 0; k < AUX_N; k++)
-                    AUX_(k, i) = L->final_aux[k];
-                memcpy(o, L->final_obs, (size_t)b->obs_size * sizeof *o);
-            }
-            if (rewards)
-                rewards[i] = 0.0f;
-            if (terminated)
-                terminated[i] = L->ended == 1;
-            if (truncated)
-                truncated[i] = L->ended == 2;
+        for (int k0 = c0; k0 < c1; k0 += RG_LANES) {
+            int k1 = c1 - k0 < RG_LANES ? c1 : k0 + RG_LANES;
+            if (b->n_budget || block_has_ended(b, k0, k1))
+                for (int i = k0; i < k1; i++)
+                    after_physics(b, i, &io, autoreset, hold);
         }
     }
 }
@@ -846,7 +963,7 @@ void rg_batch_info(const rg_batch *b, int i, rg_info *info)
     info->ceiling = L->ceiling;
     info->horizon = L->horizon;
     info->episode_return = b->ret[i];
-    info->fired = L->fired;
+    info->fired = b->fired[i];
     info->steps = steps;
     info->failure = L->failure;
     info->episodes = L->episodes;
@@ -862,7 +979,7 @@ typedef struct rg_lane_snapshot {
     double rows[SNAP_ROWS];
 } rg_lane_snapshot;
 
-static const char snapshot_magic[8] = {'R', 'G', 'S', 'N', 'A', 'P', 0, 1};
+static const char snapshot_magic[8] = {'R', 'G', 'S', 'N', 'A', 'P', 0, 2}; // 2: no mask table in the lane
 
 size_t rg_batch_snapshot_size(void) { return sizeof(rg_lane_snapshot); }
 
