@@ -22,20 +22,20 @@
 typedef struct ars {
     const rg_model *m;
     const rg_train_opts *o;
-    rg_rng *rng;        // the trainer's
-    rg_policy *pol;     // the trainer's
-    double norm_n;      // observations seen
-    double *norm_s1;    // their sums
-    double *norm_s2;    // their sums of squares
-    double *roll_stats; // per local rollout: return, max alt, bound, success, steps, sums, sums of squares, count
-    double *gathered;   // every process's roll_stats (MPI)
-    rg_slices crew;     // one slice of the rollouts per thread (made lazily, once the comm is known)
+    rg_rng *rng;         // the trainer's
+    rg_policy *pol;      // the trainer's
+    double norm_n;       // observations seen
+    double *norm_s1;     // their sums
+    double *norm_s2;     // their sums of squares
+    double *roll_stats;  // per local rollout: return, max alt, bound, success, steps, sums, sums of squares, count
+    double *gathered;    // every process's roll_stats (MPI)
+    rg_slices crew;      // one slice of the rollouts per thread (made lazily, once the comm is known)
     const rg_comm *comm; // NULL: one process
-    double *noise;      // shared Gaussian noise table
+    double *noise;       // shared Gaussian noise table
     size_t noise_n;
     int nenv;
     uint64_t *seeds;
-    double *we;         // per environment, bits x d effective weights and bits biases
+    double *we; // per environment, bits x d effective weights and bits biases
 } ars;
 
 /* Doubles of one rollout's record: return, max altitude, bound, success, steps, then the sums and

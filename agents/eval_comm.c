@@ -14,12 +14,12 @@ static const struct {
     size_t off;
     int type;
 } info_fields[] = {
-    {offsetof(rg_info, altitude), RG_F_DOUBLE},       {offsetof(rg_info, max_altitude), RG_F_DOUBLE},
-    {offsetof(rg_info, time), RG_F_DOUBLE},           {offsetof(rg_info, tilt), RG_F_DOUBLE},
-    {offsetof(rg_info, bound), RG_F_DOUBLE},          {offsetof(rg_info, ceiling), RG_F_DOUBLE},
-    {offsetof(rg_info, horizon), RG_F_DOUBLE},        {offsetof(rg_info, episode_return), RG_F_DOUBLE},
-    {offsetof(rg_info, fired), RG_F_UINT32},          {offsetof(rg_info, steps), RG_F_INT32},
-    {offsetof(rg_info, failure), RG_F_INT32},         {offsetof(rg_info, episodes), RG_F_INT32},
+    {offsetof(rg_info, altitude), RG_F_DOUBLE}, {offsetof(rg_info, max_altitude), RG_F_DOUBLE},
+    {offsetof(rg_info, time), RG_F_DOUBLE},     {offsetof(rg_info, tilt), RG_F_DOUBLE},
+    {offsetof(rg_info, bound), RG_F_DOUBLE},    {offsetof(rg_info, ceiling), RG_F_DOUBLE},
+    {offsetof(rg_info, horizon), RG_F_DOUBLE},  {offsetof(rg_info, episode_return), RG_F_DOUBLE},
+    {offsetof(rg_info, fired), RG_F_UINT32},    {offsetof(rg_info, steps), RG_F_INT32},
+    {offsetof(rg_info, failure), RG_F_INT32},   {offsetof(rg_info, episodes), RG_F_INT32},
 };
 enum { RG_NFIELDS = sizeof info_fields / sizeof info_fields[0] };
 _Static_assert(sizeof(rg_info) == 8 * sizeof(double) + 4 * sizeof(int32_t),

@@ -125,7 +125,7 @@ static int32_t pd_act(const rg_policy *p, const float *obs)
     double ey = obs[13] - 2.0 * obs[17]; // up_y - 2 r
     double ez = obs[14] + 2.0 * obs[16]; // up_z + 2 q
     int32_t a = 0;
-    int fire[4] = {ey > db, ey < -db, ez > db, ez < -db}; // +y, -y, +z, -z
+    int fire[4] = {(ey > db), (ey < -db), (ez > db), (ez < -db)}; // +y, -y, +z, -z
     for (int k = 0; k < 4; k++)
         if (fire[k] && p->pd_bit[k] >= 0)
             a |= (int32_t)1 << p->pd_bit[k];

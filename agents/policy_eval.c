@@ -47,16 +47,16 @@ void rg_eval_stats_of(const rg_info *infos, int n, rg_eval_stats *out)
     out->bound_fraction = bound > 0 ? sum / bound : 0.0;
 }
 
-static const char *const stats_names[RG_EVAL_STATS_COUNT] = {
-    "episodes", "mean_return", "std_return", "mean_max_altitude", "success_rate", "mean_bound", "mean_ceiling",
-    "bound_fraction"};
+static const char *const stats_names[RG_EVAL_STATS_COUNT] = {"episodes",          "mean_return",   "std_return",
+                                                             "mean_max_altitude", "success_rate",  "mean_bound",
+                                                             "mean_ceiling",      "bound_fraction"};
 
 const char *rg_eval_stats_name(int i) { return i >= 0 && i < RG_EVAL_STATS_COUNT ? stats_names[i] : NULL; }
 
 double rg_eval_stats_value(const rg_eval_stats *s, int i)
 {
-    const double v[RG_EVAL_STATS_COUNT] = {s->episodes,    s->mean_return,  s->std_return,   s->mean_max_altitude,
-                                           s->success_rate, s->mean_bound, s->mean_ceiling, s->bound_fraction};
+    const double v[RG_EVAL_STATS_COUNT] = {s->episodes,     s->mean_return, s->std_return,   s->mean_max_altitude,
+                                           s->success_rate, s->mean_bound,  s->mean_ceiling, s->bound_fraction};
     return i >= 0 && i < RG_EVAL_STATS_COUNT ? v[i] : 0.0;
 }
 

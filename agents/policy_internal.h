@@ -17,21 +17,21 @@ enum { RG_POL_LINEAR = 0, RG_POL_TABULAR, RG_POL_IDLE, RG_POL_RANDOM, RG_POL_PD,
 
 /* How the tabular agent sees an observation: chosen elements cut into bins over ranges. */
 typedef struct rg_discretization {
-    int dims;                       // elements used
-    int elem[RG_TAB_MAX_DIMS];      // observation indices
-    int bins[RG_TAB_MAX_DIMS];      // bins per element (values outside the range go to the end bins)
-    double lo[RG_TAB_MAX_DIMS];     // range low, in observation units
-    double hi[RG_TAB_MAX_DIMS];     // range high
-    size_t states;                  // product of bins
+    int dims;                   // elements used
+    int elem[RG_TAB_MAX_DIMS];  // observation indices
+    int bins[RG_TAB_MAX_DIMS];  // bins per element (values outside the range go to the end bins)
+    double lo[RG_TAB_MAX_DIMS]; // range low, in observation units
+    double hi[RG_TAB_MAX_DIMS]; // range high
+    size_t states;              // product of bins
 } rg_discretization;
 
 struct rg_policy {
     int kind;
     char name[24];
     const rg_model *m;
-    int d;                 // observation size
-    int bits;              // controllable engines
-    int actions;           // 2^bits
+    int d;       // observation size
+    int bits;    // controllable engines
+    int actions; // 2^bits
     // linear: score_b = sum_j w[b*d+j] (obs_j - mean_j) / std_j, fire bit b when score_b > 0
     double *w;
     double *mean;
@@ -47,7 +47,7 @@ struct rg_policy {
     int n_sched;
     rg_schedule *sched;
     uint64_t *sched_seed;
-    double *sched_alt;     // the final altitude each recorded
+    double *sched_alt; // the final altitude each recorded
 };
 
 /* Allocates an empty policy of kind for m (no weights yet). */

@@ -5,10 +5,10 @@
 #include <string.h>
 
 #include "codec.h"
+#include "io.h"
 #include "policy_io.h"
 #include "rocketgym/env.h"
 #include "rocketgym/error.h"
-#include "io.h"
 
 static cJSON *numbers(const double *v, int n)
 {
@@ -146,8 +146,8 @@ static int load_tabular(const rg_jctx *ctx, const cJSON *tab, rg_policy *p)
         }
     }
     if ((rc = rg_policy_tabular_alloc(p, &dz)))
-        return rg_jfail(ctx, rc, "tabular.bins", rc == RG_ELIMIT ? "table over the limit of %u values" : "out of memory",
-                        RG_TAB_MAX_VALUES);
+        return rg_jfail(ctx, rc, "tabular.bins",
+                        rc == RG_ELIMIT ? "table over the limit of %u values" : "out of memory", RG_TAB_MAX_VALUES);
     size_t values = p->disc.states * (size_t)p->actions;
     double v;
     if ((rc = rg_jnumber(ctx, tab, "values", "tabular", 1, 0, &v)))
@@ -170,9 +170,9 @@ static int load_tabular(const rg_jctx *ctx, const cJSON *tab, rg_policy *p)
  * RG_POL_* code. */
 static int check_header(const rg_jctx *ctx, const cJSON *root, const char **kind, int *code)
 {
-    static const char *const keys[] = {"format", "version", "kind", "obs_size", "action_count", "action_engines",
-                                       "config", "linear", "tabular", "hyperparameters", "trainer", "created_by",
-                                       NULL};
+    static const char *const keys[] = {"format",         "version",    "kind",   "obs_size", "action_count",
+                                       "action_engines", "config",     "linear", "tabular",  "hyperparameters",
+                                       "trainer",        "created_by", NULL};
     const char *fmt;
     double version;
     int rc;

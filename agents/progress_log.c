@@ -8,8 +8,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "jsonutil.h"
 #include "fixed6.h"
+#include "jsonutil.h"
 #include "progress_log.h"
 #include "rocketgym/error.h"
 

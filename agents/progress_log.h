@@ -19,12 +19,12 @@ typedef struct rg_prow {
 } rg_prow;
 
 typedef struct rg_plog {
-    int fd;        // -1: rows are not written (closed, or a process that writes no files)
+    int fd; // -1: rows are not written (closed, or a process that writes no files)
     char *path;
-    char *buf;     // rows not yet written
+    char *buf; // rows not yet written
     size_t len;
-    int64_t bytes; // size of the file with the buffered rows
-    double measure;        // the last row's measure, and its text (measure_len 0: none yet)
+    int64_t bytes;  // size of the file with the buffered rows
+    double measure; // the last row's measure, and its text (measure_len 0: none yet)
     char measure_text[32];
     size_t measure_len;
 } rg_plog;

@@ -6,12 +6,11 @@
 #include <string.h>
 
 #include "policy_io.h"
+#include "recorded_schedules.h"
 #include "rocketgym/error.h"
 #include "schedule_json.h"
-#include "recorded_schedules.h"
 
-cJSON *rg_schedules_to_json(const rg_model *m, int n, const rg_schedule *s, const uint64_t *seeds,
-                            const rg_info *infos)
+cJSON *rg_schedules_to_json(const rg_model *m, int n, const rg_schedule *s, const uint64_t *seeds, const rg_info *infos)
 {
     cJSON *doc = cJSON_CreateObject(), *config = cJSON_Parse(rg_model_source(m));
     if (!doc || !config || rg_jexact_numbers(config)) {
@@ -79,8 +78,8 @@ static int parse_seed(const rg_jctx *ctx, const cJSON *e, const char *path, uint
 int rg_policy_schedules(const char *path, const rg_model *m, rg_policy **out, char *err, size_t errlen)
 {
     static const char *const keys[] = {"format", "version", "dt", "schedules", "config", NULL};
-    static const char *const entry_keys[] = {"seed", "altitude", "return", "max_altitude", "steps", "failure",
-                                             "segments", NULL};
+    static const char *const entry_keys[] = {"seed",  "altitude", "return",   "max_altitude",
+                                             "steps", "failure",  "segments", NULL};
     rg_jctx ctx = {path, err, errlen};
     cJSON *root;
     const char *fmt;

@@ -13,9 +13,9 @@
 
 #include "jsonutil.h"
 #include "policy_io.h"
-#include "rundir.h"
 #include "rocketgym/error.h"
 #include "rocketgym/vec.h"
+#include "rundir.h"
 #include "trainer_internal.h"
 
 /* Largest exactly representable counter. */
@@ -145,8 +145,9 @@ static int read_evals(rg_trainer *t, const rg_jctx *ctx, const cJSON *st)
                 return rg_jfail(ctx, RG_ECONFIG, path, "expected numbers (null for a non-finite figure)");
         }
         if (v[0] != floor(v[0]) || !(v[0] > (double)last && v[0] <= (double)t->used))
-            return rg_jfail(ctx, RG_ECONFIG, path, "episode must be a whole number from %" PRId64 " to used (%" PRId64
-                            "), got %.17g", last + 1, t->used, v[0]);
+            return rg_jfail(ctx, RG_ECONFIG, path,
+                            "episode must be a whole number from %" PRId64 " to used (%" PRId64 "), got %.17g",
+                            last + 1, t->used, v[0]);
         last = (int64_t)v[0];
         t->evals[i] = (rg_eval_point){last, v[1], v[2]};
     }

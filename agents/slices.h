@@ -13,9 +13,9 @@
 /* The environments [lo, hi) of a round that one thread flies. */
 typedef struct rg_slice {
     int lo, hi;
-    rg_vec *vec;       // hi - lo environments, one thread, autoreset disabled
-    float *obs;        // (hi - lo) x obs_size
-    float *rew;        // hi - lo each
+    rg_vec *vec; // hi - lo environments, one thread, autoreset disabled
+    float *obs;  // (hi - lo) x obs_size
+    float *rew;  // hi - lo each
     int32_t *act;
     uint8_t *te, *tr, *was_done;
 } rg_slice;

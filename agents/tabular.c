@@ -39,14 +39,14 @@
  * starts a cache line of its own (neighbours may be flown by another thread). */
 typedef struct tab_traj {
     _Alignas(RG_TAB_LINE) size_t *s; // len + 1 table rows: the states visited
-    int32_t *a;   // len actions
-    float *r;     // len rewards
-    double *g;    // len update targets, from the table as the round found it
-    uint32_t *cell; // len cells of those updates (row * actions + action): with g, all the
-                    // updates read, written apart from what the flight writes at every step
-    int len, cap; // steps recorded, and room for
-    int terminal; // ended by a failure (no bootstrap from its last state)
-    rg_rng rng;   // its exploration draws (seeded from the trainer's each round)
+    int32_t *a;                      // len actions
+    float *r;                        // len rewards
+    double *g;                       // len update targets, from the table as the round found it
+    uint32_t *cell;                  // len cells of those updates (row * actions + action): with g, all the
+                                     // updates read, written apart from what the flight writes at every step
+    int len, cap;                    // steps recorded, and room for
+    int terminal;                    // ended by a failure (no bootstrap from its last state)
+    rg_rng rng;                      // its exploration draws (seeded from the trainer's each round)
 } tab_traj;
 
 /* The agent's state. */
@@ -57,14 +57,14 @@ typedef struct tab {
     rg_policy *pol; // the trainer's
     int nenv;
     uint64_t *seeds;
-    tab_traj *traj; // one per environment
-    rg_slices crew;  // slices of the environments, claimed by the threads
-    int *rc;         // per slice: RG_ENOMEM when a record could not grow
+    tab_traj *traj;          // one per environment
+    rg_slices crew;          // slices of the environments, claimed by the threads
+    int *rc;                 // per slice: RG_ENOMEM when a record could not grow
     _Atomic uint32_t *claim; // per slice: the last round that claimed it
-    uint32_t round;  // the round in flight (numbered from 1, wrapping)
-    double eps;     // exploration of the round in flight
-    double alpha;   // step size of the round's updates
-    rg_episode *out; // the round's outcomes, filled by the threads
+    uint32_t round;          // the round in flight (numbered from 1, wrapping)
+    double eps;              // exploration of the round in flight
+    double alpha;            // step size of the round's updates
+    rg_episode *out;         // the round's outcomes, filled by the threads
 } tab;
 
 static double progress_fraction(const rg_train_opts *o, int64_t used)
@@ -257,9 +257,9 @@ static void targets(const tab *t, tab_traj *tr)
         const float *q2 = p->q + tr->s[j + 1] * (size_t)actions;
         const int last = j == tr->len - 1;
         // Truncation at the horizon is not terminal: bootstrap from the next state.
-        double boot = last && tr->terminal                 ? 0.0
-                      : method == RG_TD_SARSA && !last     ? q2[tr->a[j + 1]]
-                                                           : row_max(q2, actions);
+        double boot = last && tr->terminal             ? 0.0
+                      : method == RG_TD_SARSA && !last ? q2[tr->a[j + 1]]
+                                                       : row_max(q2, actions);
         tr->g[j] = tr->r[j] + gamma * boot;
     }
 }
@@ -312,8 +312,9 @@ static void fly_slice(tab *t, int part)
         targets(t, &t->traj[lo + i]);
         rg_info info;
         rg_vec_info(sl->vec, i, &info);
-        t->out[lo + i] = (rg_episode){info.episode_return, info.max_altitude, info.bound,
-                                      info.failure == RG_FAILURE_NONE, info.steps, t->seeds[lo + i]};
+        t->out[lo + i] =
+            (rg_episode){info.episode_return, info.max_altitude, info.bound, info.failure == RG_FAILURE_NONE,
+                         info.steps,          t->seeds[lo + i]};
     }
 }
 
@@ -436,8 +437,10 @@ static int tab_describe(const rg_train_opts *o, cJSON *h)
     return rg_jadd_num(h, "gamma", o->gamma) ? RG_OK : RG_ENOMEM;
 }
 
-#define TAB_OPT(name, type, lo, hi, open, def, flags, help)                                                        \
-    {#name, type, offsetof(rg_train_opts, name), lo, hi, open, NULL, def, NULL, flags, help}
+#define TAB_OPT(name, type, lo, hi, open, def, flags, help)                                    \
+    {                                                                                          \
+#name, type, offsetof(rg_train_opts, name), lo, hi, open, NULL, def, NULL, flags, help \
+    }
 static const rg_option tab_options[] = {
     {"method", RG_OPT_CHOICE, offsetof(rg_train_opts, method), 0, 0, 0, NULL, RG_TD_Q, tab_methods,
      RG_OPT_SET | RG_OPT_SAVED, "learning rule"},

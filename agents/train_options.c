@@ -122,8 +122,8 @@ int rg_options_check(const rg_option *list, size_t n, const rg_train_opts *o, co
     char path[96];
     for (size_t i = 0; i < n; i++)
         for (int k = 0; k < count_of(&list[i], o); k++) {
-            int rc = check_value(&list[i], list, n, o, get(&list[i], o, k), ctx, path_of(path, sizeof path, prefix,
-                                                                                        &list[i], k));
+            int rc = check_value(&list[i], list, n, o, get(&list[i], o, k), ctx,
+                                 path_of(path, sizeof path, prefix, &list[i], k));
             if (rc)
                 return rc;
         }

@@ -25,15 +25,15 @@ typedef enum rg_opt_type {
 #define RG_OPT_SAVED 2u // recorded in the checkpoint (results depend on it)
 
 typedef struct rg_option {
-    const char *name;            // key of --set, of trainer.opts in a checkpoint, and of messages
+    const char *name; // key of --set, of trainer.opts in a checkpoint, and of messages
     rg_opt_type type;
-    size_t off;                  // offset of the field in rg_train_opts
-    double lo, hi;               // inclusive range of each value
-    int open_lo;                 // 1: lo itself is excluded (the value must be > lo)
-    const char *hi_name;         // not NULL: the value must also be at most this INT option's value
-    double def;                  // default (arrays: of every element)
-    const char *const *choices;  // RG_OPT_CHOICE: the names, NULL-terminated
-    unsigned flags;              // RG_OPT_SET, RG_OPT_SAVED
+    size_t off;                 // offset of the field in rg_train_opts
+    double lo, hi;              // inclusive range of each value
+    int open_lo;                // 1: lo itself is excluded (the value must be > lo)
+    const char *hi_name;        // not NULL: the value must also be at most this INT option's value
+    double def;                 // default (arrays: of every element)
+    const char *const *choices; // RG_OPT_CHOICE: the names, NULL-terminated
+    unsigned flags;             // RG_OPT_SET, RG_OPT_SAVED
     const char *help;
 } rg_option;
 
@@ -46,16 +46,14 @@ void rg_options_defaults(const rg_option *list, size_t n, rg_train_opts *o);
 
 /* Checks every option of list against its type and range (and hi_name); messages name
  * "prefix.name" (or "prefix.name[k]"). Returns 0 or RG_EINVAL. */
-int rg_options_check(const rg_option *list, size_t n, const rg_train_opts *o, const rg_jctx *ctx,
-                     const char *prefix);
+int rg_options_check(const rg_option *list, size_t n, const rg_train_opts *o, const rg_jctx *ctx, const char *prefix);
 
 /* Finds name in list; NULL when absent. */
 const rg_option *rg_option_find(const rg_option *list, size_t n, const char *name);
 
 /* Parses text (strictly: the whole text, no blanks, integers without a fraction) into option opt
  * of o, after checking it against the static range. Returns 0 or RG_EINVAL. */
-int rg_option_parse(const rg_option *opt, rg_train_opts *o, const char *text, const rg_jctx *ctx,
-                    const char *prefix);
+int rg_option_parse(const rg_option *opt, rg_train_opts *o, const char *text, const rg_jctx *ctx, const char *prefix);
 
 /* Adds the RG_OPT_SAVED options of list to obj. Returns 0 or RG_ENOMEM. */
 int rg_options_save(const rg_option *list, size_t n, const rg_train_opts *o, cJSON *obj);

@@ -9,12 +9,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "io.h"
 #include "policy_io.h"
+#include "recorded_schedules.h"
 #include "rocketgym/env.h"
 #include "rocketgym/error.h"
-#include "io.h"
 #include "rundir.h"
-#include "recorded_schedules.h"
 #include "trainer_internal.h"
 
 const char *const rg_baseline_names[RG_N_BASELINES] = {"idle",       "random",     "pd",        "situation1",
@@ -135,8 +135,8 @@ int rg_train_validate(const rg_train_opts *o, const rg_model *m, const char *fil
     if (o->episodes < rg_train_min_episodes(o)) {
         char msg[RG_ERRLEN];
         snprintf(msg, sizeof msg,
-                 "%s %" PRId64 " is too few: these settings need at least %" PRId64
-                 " (one %s of %" PRId64 " and a final evaluation of %d episodes for the policy and each baseline)",
+                 "%s %" PRId64 " is too few: these settings need at least %" PRId64 " (one %s of %" PRId64
+                 " and a final evaluation of %d episodes for the policy and each baseline)",
                  file ? "episodes" : "--episodes", o->episodes, rg_train_min_episodes(o), a->round_name,
                  a->round_cost(o), o->eval_episodes);
         return file ? rg_jfail(&ctx, RG_EINVAL, rg_jpath(path, sizeof path, prefix, "episodes"), "%s", msg)
@@ -568,8 +568,7 @@ static int one_round(rg_trainer *t, char *err, size_t errlen)
     return RG_OK;
 }
 
-int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err,
-                   size_t errlen)
+int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err, size_t errlen)
 {
     int rc;
     if (writer(t) && (rc = own_directory(t, dir, err, errlen)))

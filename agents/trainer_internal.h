@@ -11,7 +11,7 @@
 
 /* One periodic evaluation. */
 typedef struct rg_eval_point {
-    int64_t episode;       // episodes used when it ended
+    int64_t episode; // episodes used when it ended
     double mean_return;
     double bound_fraction;
 } rg_eval_point;
@@ -24,31 +24,31 @@ typedef struct rg_eval_point {
 extern const char *const rg_baseline_names[RG_N_BASELINES];
 
 struct rg_trainer {
-    rg_model *owned;    // model built from a checkpoint's config (resume), else NULL
+    rg_model *owned; // model built from a checkpoint's config (resume), else NULL
     const rg_model *m;
     rg_train_opts o;
     const rg_agent_ops *agent;
-    void *state;        // the agent's
-    rg_policy *pol;     // the policy the agent learns into
-    rg_rng rng;         // the agent draws from it; saved in checkpoints
-    int64_t used;       // episodes used
-    int64_t steps;      // environment steps of those episodes
-    int64_t rounds;     // rounds (iterations) done
-    int64_t next_eval;  // episodes at which the next evaluation + checkpoint is due (INT64_MAX: none)
+    void *state;       // the agent's
+    rg_policy *pol;    // the policy the agent learns into
+    rg_rng rng;        // the agent draws from it; saved in checkpoints
+    int64_t used;      // episodes used
+    int64_t steps;     // environment steps of those episodes
+    int64_t rounds;    // rounds (iterations) done
+    int64_t next_eval; // episodes at which the next evaluation + checkpoint is due (INT64_MAX: none)
     int done;
-    rg_episode *round_out; // one round's episodes
-    int64_t nrows;      // rows of progress.csv
+    rg_episode *round_out;                                           // one round's episodes
+    int64_t nrows;                                                   // rows of progress.csv
     double recent_ret[RG_RECENT_ROWS], recent_bound[RG_RECENT_ROWS]; // the last training rows, a ring
-    int64_t nrecent;    // training rows seen
-    rg_plog log;        // progress.csv
-    rg_eval_point *evals; // periodic evaluations, for summary.json
+    int64_t nrecent;                                                 // training rows seen
+    rg_plog log;                                                     // progress.csv
+    rg_eval_point *evals;                                            // periodic evaluations, for summary.json
     size_t nevals;
-    int n_baselines;    // baselines that exist for this config
+    int n_baselines;     // baselines that exist for this config
     const rg_comm *comm; // NULL: one process
-    int lock_fd;        // the run directory's lock, or -1
-    char *lock_dir;     // the directory it runs in (set by resume, or by the first run)
-    int resumed;        // made by rg_trainer_resume (its progress.csv is open)
-    int overwrite;      // a fresh run may replace a run in its directory
+    int lock_fd;         // the run directory's lock, or -1
+    char *lock_dir;      // the directory it runs in (set by resume, or by the first run)
+    int resumed;         // made by rg_trainer_resume (its progress.csv is open)
+    int overwrite;       // a fresh run may replace a run in its directory
 };
 
 /* Allocates a trainer with its fields at their empty values (lock_fd -1, log closed). */

@@ -38,8 +38,7 @@ int rg_eigenvalues(const double A[RG_NSTATE][RG_NSTATE], double re[RG_NSTATE], d
             a[i * RG_NSTATE + j] = A[i][j];
             scale = fmax(scale, fabs(A[i][j]));
         }
-    lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', RG_NSTATE, a, RG_NSTATE, wr, wi, vdummy, 1,
-                                    vdummy, 1);
+    lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', RG_NSTATE, a, RG_NSTATE, wr, wi, vdummy, 1, vdummy, 1);
     if (info != 0)
         return RG_ENUMERIC;
     eig e[RG_NSTATE];

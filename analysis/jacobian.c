@@ -26,8 +26,8 @@ static void mul33(const mat3 a, const mat3 b, const mat3 c, mat3 out)
 
 static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-static void analytic(const rg_params *p, const double s[RG_NSTATE], const double *u,
-                     double A[RG_NSTATE][RG_NSTATE], double B[RG_NSTATE][RG_MAX_ENGINES])
+static void analytic(const rg_params *p, const double s[RG_NSTATE], const double *u, double A[RG_NSTATE][RG_NSTATE],
+                     double B[RG_NSTATE][RG_MAX_ENGINES])
 {
     double F[3], M[3];
     rg_input_wrench(p, u, F, M);
@@ -110,8 +110,8 @@ static double step(double v)
     return t - v;
 }
 
-static void central(const rg_params *p, const double s[RG_NSTATE], const double *u,
-                    double A[RG_NSTATE][RG_NSTATE], double B[RG_NSTATE][RG_MAX_ENGINES])
+static void central(const rg_params *p, const double s[RG_NSTATE], const double *u, double A[RG_NSTATE][RG_NSTATE],
+                    double B[RG_NSTATE][RG_MAX_ENGINES])
 {
     double x[RG_NSTATE], fp[RG_NSTATE], fm[RG_NSTATE], uu[RG_MAX_ENGINES];
     for (int j = 0; j < RG_NSTATE; j++) {

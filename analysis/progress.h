@@ -2,16 +2,16 @@
 #ifndef RG_PROGRESS_H
 #define RG_PROGRESS_H
 
-#include <stdint.h>
 #include <pthread.h>
 #include <stdatomic.h>
+#include <stdint.h>
 
 #include "rocketgym/analysis.h"
 
 typedef struct rg_progress {
     rg_progress_fn fn; // NULL: nothing is told
     void *user;
-    const char *what;  // the unit, as the callback sees it
+    const char *what; // the unit, as the callback sees it
     int64_t total;
     atomic_long done;
     pthread_mutex_t lock; // held while fn runs

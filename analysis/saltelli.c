@@ -21,13 +21,13 @@ typedef struct design {
     int64_t j0, total;
     uint64_t seed;
     rg_draw_fn draw;
-    rg_objective_fn f;              // one point at a time, or
-    rg_objective_batch_fn fb;       // points in groups
+    rg_objective_fn f;        // one point at a time, or
+    rg_objective_batch_fn fb; // points in groups
     void *user;
     double *x, *y;
     rg_progress_fn progress;
     void *puser;
-    rg_progress told;               // samples evaluated
+    rg_progress told; // samples evaluated
 } design;
 
 /* Writes the k + 2 points of sample j (a, b, then the AB_i) into pts (k + 2) x k. */
@@ -86,18 +86,26 @@ static int evaluate(design *d, int64_t j1, int threads)
     return rc;
 }
 
-int rg_saltelli_evaluate(int k, int64_t j0, int64_t j1, uint64_t seed, int threads, rg_draw_fn draw,
-                         rg_objective_fn f, void *user, double *x, double *y)
+int rg_saltelli_evaluate(int k, int64_t j0, int64_t j1, uint64_t seed, int threads, rg_draw_fn draw, rg_objective_fn f,
+                         void *user, double *x, double *y)
 {
     design d = {.k = k, .j0 = j0, .seed = seed, .draw = draw, .f = f, .user = user, .x = x, .y = y};
     return f ? evaluate(&d, j1, threads) : RG_EINVAL;
 }
 
 int rg_saltelli_evaluate_batch(int k, int64_t j0, int64_t j1, uint64_t seed, int threads, rg_draw_fn draw,
-                               rg_objective_batch_fn f, void *user, rg_progress_fn progress, void *puser,
-                               double *x, double *y)
+                               rg_objective_batch_fn f, void *user, rg_progress_fn progress, void *puser, double *x,
+                               double *y)
 {
-    design d = {.k = k, .j0 = j0, .seed = seed, .draw = draw, .fb = f, .user = user, .x = x, .y = y,
-                .progress = progress, .puser = puser};
+    design d = {.k = k,
+                .j0 = j0,
+                .seed = seed,
+                .draw = draw,
+                .fb = f,
+                .user = user,
+                .x = x,
+                .y = y,
+                .progress = progress,
+                .puser = puser};
     return f ? evaluate(&d, j1, threads) : RG_EINVAL;
 }

@@ -3,8 +3,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sens_internal.h"
 #include "rocketgym/error.h"
+#include "sens_internal.h"
 
 static const char *const names[RG_SENS_NPARAM] = {"m", "h", "F_mld", "F_lat"};
 
@@ -148,8 +148,8 @@ static int parse_engines(const rg_jctx *ctx, const cJSON *sec, rg_sens *s)
 
 static int parse_section(const rg_jctx *ctx, const cJSON *root, rg_sens *s)
 {
-    static const char *const keys[] = {"note", "parameters", "main_engine", "lateral_engines", "bins",
-                                       "bootstrap", NULL};
+    static const char *const keys[] = {"note", "parameters", "main_engine", "lateral_engines",
+                                       "bins", "bootstrap",  NULL};
     const cJSON *sec = cJSON_GetObjectItemCaseSensitive(root, "sensitivity");
     int64_t v;
     int rc;
@@ -220,7 +220,4 @@ void rg_sens_free(rg_sens *s)
 int rg_sens_count(const rg_sens *s) { return s->k; }
 int rg_sens_id(const rg_sens *s, int i) { return i >= 0 && i < s->k ? s->ids[i] : -1; }
 
-void rg_sens_nominal(const rg_sens *s, double v[RG_SENS_NPARAM])
-{
-    memcpy(v, s->nominal, sizeof s->nominal);
-}
+void rg_sens_nominal(const rg_sens *s, double v[RG_SENS_NPARAM]) { memcpy(v, s->nominal, sizeof s->nominal); }

@@ -3,8 +3,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sens_internal.h"
 #include "rocketgym/error.h"
+#include "sens_internal.h"
 
 /* Flights per rg_simulate_batch call: their parameters stay small (about 1 kB each). */
 #define FLIGHTS 64
@@ -83,5 +83,5 @@ int rg_sens_objective_batch(void *user, int64_t n, const double *x, double *y)
         for (int j = 0; j < s->k; j++)
             v[i][s->ids[j]] = x[i * s->k + j];
     }
-    return rg_sens_max_heights(s, n, (const double (*)[RG_SENS_NPARAM])v, y);
+    return rg_sens_max_heights(s, n, (const double(*)[RG_SENS_NPARAM])v, y);
 }

@@ -2,25 +2,25 @@
 #ifndef RG_SENS_INTERNAL_H
 #define RG_SENS_INTERNAL_H
 
-#include <stdint.h>
 #include "param.h"
 #include "rocketgym/analysis.h"
+#include <stdint.h>
 
 struct rg_sens {
     const rg_model *model;
-    rg_params base;                     // nominal parameters of the model
-    rg_sim_opts opts;                   // the config's integration, its duration, its pad
-    int main_engine;                    // index of the main engine
-    uint32_t lateral;                   // lateral engines (mask)
-    double main_dir[3];                 // unit direction of the main engine's force
-    double lat_dir[RG_MAX_ENGINES][3];  // unit directions of the lateral engines' forces
-    int k;                              // varied parameters
-    int ids[RG_SENS_NPARAM];            // their ids, ascending
-    int varied[RG_SENS_NPARAM];         // 1 when parameter id is varied
-    rg_param dist[RG_SENS_NPARAM];      // by id; fixed at the nominal when not varied
-    double nominal[RG_SENS_NPARAM];     // by id
-    int bins;                           // histogram bins
-    int bootstrap;                      // bootstrap replicates
+    rg_params base;                    // nominal parameters of the model
+    rg_sim_opts opts;                  // the config's integration, its duration, its pad
+    int main_engine;                   // index of the main engine
+    uint32_t lateral;                  // lateral engines (mask)
+    double main_dir[3];                // unit direction of the main engine's force
+    double lat_dir[RG_MAX_ENGINES][3]; // unit directions of the lateral engines' forces
+    int k;                             // varied parameters
+    int ids[RG_SENS_NPARAM];           // their ids, ascending
+    int varied[RG_SENS_NPARAM];        // 1 when parameter id is varied
+    rg_param dist[RG_SENS_NPARAM];     // by id; fixed at the nominal when not varied
+    double nominal[RG_SENS_NPARAM];    // by id
+    int bins;                          // histogram bins
+    int bootstrap;                     // bootstrap replicates
 };
 
 /* Writes the rocket of parameter values v (by id): the model's nominal rocket with that mass and

@@ -1,6 +1,6 @@
 /* Parameter sets from a CSV file (e.g. the paper's table, section III.D) and their max heights. */
-#include <inttypes.h>
 #include <errno.h>
+#include <inttypes.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -10,8 +10,8 @@
 #include "bufout.h"
 #include "jsonutil.h"
 #include "parallel.h"
-#include "sens_internal.h"
 #include "rocketgym/error.h"
+#include "sens_internal.h"
 
 /* Largest rows file accepted, in bytes. */
 #define MAX_ROWS_BYTES (256u << 20)
@@ -24,7 +24,8 @@ static int failf(const char *path, char *err, size_t errlen, int code, int64_t l
 static int failf(const char *path, char *err, size_t errlen, int code, int64_t line, const char *fmt, ...)
 {
     if (err && errlen) {
-        int n = line > 0 ? snprintf(err, errlen, "%s: line %" PRId64 ": ", path, line) : snprintf(err, errlen, "%s: ", path);
+        int n = line > 0 ? snprintf(err, errlen, "%s: line %" PRId64 ": ", path, line)
+                         : snprintf(err, errlen, "%s: ", path);
         if (n >= 0 && (size_t)n < errlen) {
             va_list ap;
             va_start(ap, fmt);
@@ -174,7 +175,7 @@ typedef struct rows_job {
 static int eval_rows(void *user, int64_t i0, int64_t i1)
 {
     rows_job *j = user;
-    return rg_sens_max_heights(j->s, i1 - i0, (const double (*)[RG_SENS_NPARAM])(j->rows->v + i0), j->rows->y + i0);
+    return rg_sens_max_heights(j->s, i1 - i0, (const double(*)[RG_SENS_NPARAM])(j->rows->v + i0), j->rows->y + i0);
 }
 
 int rg_sens_rows_eval(const rg_sens *s, rg_sens_rows *rows, int threads)
@@ -195,8 +196,8 @@ int rg_sens_rows_write(const rg_sens_rows *rows, const char *path, char *err, si
         return rc;
     rg_bprintf(b, "m,h,F_mld,F_lat,max_height\n");
     for (int64_t i = 0; i < rows->n; i++)
-        rg_bprintf(b, "%.10g,%.10g,%.10g,%.10g,%.10g\n", rows->v[i][0], rows->v[i][1], rows->v[i][2],
-                   rows->v[i][3], isnan(rows->y[i]) ? fabs(rows->y[i]) : rows->y[i]); // "nan", not "-nan"
+        rg_bprintf(b, "%.10g,%.10g,%.10g,%.10g,%.10g\n", rows->v[i][0], rows->v[i][1], rows->v[i][2], rows->v[i][3],
+                   isnan(rows->y[i]) ? fabs(rows->y[i]) : rows->y[i]); // "nan", not "-nan"
     return rg_bcommit(b, err, errlen);
 }
 

@@ -5,9 +5,9 @@
 #include <string.h>
 
 #include "ranks.h"
-#include "sobol.h"
-#include "sens_internal.h"
 #include "rocketgym/error.h"
+#include "sens_internal.h"
+#include "sobol.h"
 
 static void draw(void *user, rg_rng *rng, double *x)
 {
@@ -15,7 +15,6 @@ static void draw(void *user, rg_rng *rng, double *x)
     for (int i = 0; i < s->k; i++)
         x[i] = rg_param_sample(&s->dist[s->ids[i]], rng);
 }
-
 
 static void mean_std(const double *v, int64_t n, double *mean, double *std)
 {
@@ -36,8 +35,8 @@ static int evaluate_design(const rg_sens *s, int64_t n, uint64_t seed, int threa
     int k = s->k;
     void *user = (void *)(uintptr_t)s; // the callbacks only read the study
     if (!comm || comm->size <= 1)
-        return rg_saltelli_evaluate_batch(k, 0, n, seed, threads, draw, rg_sens_objective_batch, user, progress,
-                                          puser, out->x, out->y);
+        return rg_saltelli_evaluate_batch(k, 0, n, seed, threads, draw, rg_sens_objective_batch, user, progress, puser,
+                                          out->x, out->y);
     // Each process flies samples [rank * chunk, rank * chunk + chunk) and contributes a record of
     // chunk x (k + 2) flights x (k parameters + 1 height), zero-padded past n.
     const int64_t chunk = (n + comm->size - 1) / comm->size, j0 = comm->rank * chunk;
@@ -50,8 +49,8 @@ static int evaluate_design(const rg_sens *s, int64_t n, uint64_t seed, int threa
     double *ly = malloc((size_t)chunk * (size_t)(k + 2) * sizeof *ly);
     int rc = mine && all && lx && ly ? RG_OK : RG_ENOMEM;
     if (!rc && j1 > j0)
-        rc = rg_saltelli_evaluate_batch(k, j0, j1, seed, threads, draw, rg_sens_objective_batch, user, progress,
-                                        puser, lx, ly);
+        rc = rg_saltelli_evaluate_batch(k, j0, j1, seed, threads, draw, rg_sens_objective_batch, user, progress, puser,
+                                        lx, ly);
     for (size_t f = 0; !rc && f < (size_t)(j1 > j0 ? j1 - j0 : 0) * (size_t)(k + 2); f++) {
         memcpy(mine + f * (size_t)(k + 1), lx + f * (size_t)k, (size_t)k * sizeof *lx);
         mine[f * (size_t)(k + 1) + (size_t)k] = ly[f];
@@ -74,8 +73,7 @@ int rg_sens_run(const rg_sens *s, int64_t n, uint64_t seed, int threads, rg_sens
     return rg_sens_run_comm(s, n, seed, threads, NULL, out);
 }
 
-int rg_sens_run_comm(const rg_sens *s, int64_t n, uint64_t seed, int threads, const rg_comm *comm,
-                     rg_sens_result *out)
+int rg_sens_run_comm(const rg_sens *s, int64_t n, uint64_t seed, int threads, const rg_comm *comm, rg_sens_result *out)
 {
     return rg_sens_run_progress(s, n, seed, threads, comm, NULL, NULL, out);
 }
@@ -102,8 +100,7 @@ int rg_sens_run_progress(const rg_sens *s, int64_t n, uint64_t seed, int threads
     if ((rc = evaluate_design(s, n, seed, threads, comm, progress, puser, out)))
         goto fail;
     if (n >= 2 &&
-        (rc = rg_sobol_indices_progress(k, n, out->y, s->bootstrap, 0.95, seed, threads, progress, puser,
-                                        out->index)))
+        (rc = rg_sobol_indices_progress(k, n, out->y, s->bootstrap, 0.95, seed, threads, progress, puser, out->index)))
         goto fail;
     if (n < 2)
         for (int i = 0; i < k; i++)

@@ -7,8 +7,8 @@
 #include <unistd.h>
 
 #include "bufout.h"
-#include "sens_internal.h"
 #include "rocketgym/error.h"
+#include "sens_internal.h"
 
 static const char *block_name(const rg_sens *s, int blk, char *buf, size_t len)
 {
@@ -173,8 +173,7 @@ static void histogram(rg_bufout *b, const rg_sens_result *r, const char *name, c
     }
 }
 
-static int write_histograms(const rg_sens *s, const rg_sens_result *r, const char *path, char *err,
-                            size_t errlen)
+static int write_histograms(const rg_sens *s, const rg_sens_result *r, const char *path, char *err, size_t errlen)
 {
     int64_t *count = malloc((size_t)s->bins * sizeof *count);
     if (!count) {

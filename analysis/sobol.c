@@ -6,9 +6,9 @@
 
 #include "parallel.h"
 #include "progress.h"
-#include "sobol.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
+#include "sobol.h"
 
 #define BOOT_TAG 0xB007B007B007B007ULL
 
@@ -18,8 +18,7 @@
 /* The sums of estimate: per input the S1 and ST numerators, and the shifted sums of the A and B
  * values. k is a constant where estimate calls it, so the sums stay in registers. */
 static inline __attribute__((always_inline)) void sums(const int k, int64_t n, const double *y, const int64_t *idx,
-                                                       double shift, double *s1, double *st, double *sum,
-                                                       double *sum2)
+                                                       double shift, double *s1, double *st, double *sum, double *sum2)
 {
     const size_t w = (size_t)k + 2;
     double a1[64], a2[64], s = 0, s2 = 0;

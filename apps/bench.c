@@ -7,37 +7,37 @@
 #include <time.h>
 
 #include "cli.h"
-#include "video.h"
 #include "rocketgym/rocketgym.h"
+#include "video.h"
 
 static const char *const TOOL = "bench";
 
 static void usage(FILE *f)
 {
-    fprintf(f,
-            "Usage: bench [--config FILE] [--envs N] [--threads T] [--steps S] [--seed S] [--vec-only]\n"
-            "             [--reference] [--checksum] [--json]\n"
-            "       bench --render N [--frames F] [--config FILE] [--seed S] [--json]\n"
-            "Measure environment steps per second: one environment through rg_env_step, then N\n"
-            "environments through rg_vec_step on T threads (autoreset on), under uniformly random\n"
-            "actions drawn before timing.\n\n"
-            "  --config FILE   config JSON or builtin:NAME (default builtin:takeoff)\n"
-            "  --envs N        environments in the vector (default 1024)\n"
-            "  --threads T     worker threads of the vector, the caller included (default 1)\n"
-            "  --steps S       environment steps to time, in total over the vector (default 20000000)\n"
-            "  --seed S        reset seed (default 1)\n"
-            "  --vec-only      time the vector only (for instruction counts: two runs that differ in --steps)\n"
-            "  --reference     also time a naive scalar RK4 loop of the same model (one environment at a\n"
-            "                  time through rg_integrate, new parameters drawn at each episode's end), in\n"
-            "                  the same run, and print the vector's ratio\n"
-            "  --checksum      print an FNV-1a hash of every observation, reward and flag the vector wrote\n"
-            "  --json          print {\"steps_per_second\", \"envs\", \"threads\", \"single_steps_per_second\", \"steps\"}\n"
-            "                  (and \"reference_steps_per_second\", \"ratio\", \"checksum\" when asked;\n"
-            "                  with --render: {\"frames_per_second\", \"size\", \"frames\"})\n"
-            "  --render N      instead, time the renderer: N x N frames of stepped states, one thread\n"
-            "  --frames F      frames to render with --render (default 2000)\n"
-            "  --help, --version\n"
-            "Exit status: 0 success, 1 internal failure, 2 bad input or usage.\n");
+    fprintf(f, "Usage: bench [--config FILE] [--envs N] [--threads T] [--steps S] [--seed S] [--vec-only]\n"
+               "             [--reference] [--checksum] [--json]\n"
+               "       bench --render N [--frames F] [--config FILE] [--seed S] [--json]\n"
+               "Measure environment steps per second: one environment through rg_env_step, then N\n"
+               "environments through rg_vec_step on T threads (autoreset on), under uniformly random\n"
+               "actions drawn before timing.\n\n"
+               "  --config FILE   config JSON or builtin:NAME (default builtin:takeoff)\n"
+               "  --envs N        environments in the vector (default 1024)\n"
+               "  --threads T     worker threads of the vector, the caller included (default 1)\n"
+               "  --steps S       environment steps to time, in total over the vector (default 20000000)\n"
+               "  --seed S        reset seed (default 1)\n"
+               "  --vec-only      time the vector only (for instruction counts: two runs that differ in --steps)\n"
+               "  --reference     also time a naive scalar RK4 loop of the same model (one environment at a\n"
+               "                  time through rg_integrate, new parameters drawn at each episode's end), in\n"
+               "                  the same run, and print the vector's ratio\n"
+               "  --checksum      print an FNV-1a hash of every observation, reward and flag the vector wrote\n"
+               "  --json          print {\"steps_per_second\", \"envs\", \"threads\", \"single_steps_per_second\", "
+               "\"steps\"}\n"
+               "                  (and \"reference_steps_per_second\", \"ratio\", \"checksum\" when asked;\n"
+               "                  with --render: {\"frames_per_second\", \"size\", \"frames\"})\n"
+               "  --render N      instead, time the renderer: N x N frames of stepped states, one thread\n"
+               "  --frames F      frames to render with --render (default 2000)\n"
+               "  --help, --version\n"
+               "Exit status: 0 success, 1 internal failure, 2 bad input or usage.\n");
 }
 
 static double now(void)
@@ -125,7 +125,7 @@ static double now_since(double t0) { return now() - t0; }
 
 int main(int argc, char **argv)
 {
-    static const struct option opts[] = {{"config", required_argument, 0, 'c'}, {"envs", required_argument, 0, 'n'},
+    static const struct option opts[] = {{"config", required_argument, 0, 'c'},  {"envs", required_argument, 0, 'n'},
                                          {"threads", required_argument, 0, 't'}, {"steps", required_argument, 0, 's'},
                                          {"seed", required_argument, 0, 'S'},    {"json", no_argument, 0, 'j'},
                                          {"vec-only", no_argument, 0, 'v'},      {"reference", no_argument, 0, 'r'},
@@ -243,7 +243,7 @@ int main(int argc, char **argv)
     int ground = rg_model_ground(m);
     float *robs = NULL;
     int32_t *ract = NULL; // the reference's actions, drawn as the vector's are
-    if (reference) { // the same environments, one at a time, from their first episodes
+    if (reference) {      // the same environments, one at a time, from their first episodes
         robs = malloc((size_t)n * (size_t)no * sizeof *robs);
         ract = malloc((size_t)n * sizeof *ract);
         if (!robs || !ract) {

@@ -26,7 +26,7 @@ int cli_mpi_allgather(void *ctx, const double *in, int count, double *out)
     MPI_Initialized(&running);
     if (running)
         return MPI_Allgather(in, count, MPI_DOUBLE, out, count, MPI_DOUBLE, MPI_COMM_WORLD) == MPI_SUCCESS ? RG_OK
-                                                                                                          : RG_EIO;
+                                                                                                           : RG_EIO;
 #endif
     memcpy(out, in, (size_t)count * sizeof *in);
     return RG_OK;
@@ -47,7 +47,9 @@ int cli_mpi_start(const char *tool, int *argc, char ***argv, cli_mpi *m)
 #else
     (void)argc;
     (void)argv;
-    cli_error(tool, "--mpi: this build has no MPI (configure with -DRG_MPI=ON, Debian packages libopenmpi-dev and openmpi-bin)");
+    cli_error(
+        tool,
+        "--mpi: this build has no MPI (configure with -DRG_MPI=ON, Debian packages libopenmpi-dev and openmpi-bin)");
     return -1;
 #endif
 }

@@ -8,10 +8,10 @@
 #include <sys/stat.h>
 
 #include "cli.h"
-#include "io.h"
 #include "cli_mpi.h"
-#include "video.h"
+#include "io.h"
 #include "rocketgym/rocketgym.h"
+#include "video.h"
 
 static const char *const TOOL = "evaluate";
 
@@ -38,8 +38,8 @@ static void usage(FILE *f)
             "  --json               print {\"episodes\", \"mean_return\", \"std_return\", \"mean_max_altitude\",\n"
             "                       \"success_rate\", \"mean_bound\", \"mean_ceiling\", \"bound_fraction\"} of the\n"
             "                       evaluated policy (the ceiling: what no policy's return exceeds)\n"
-            "  --trajectory-out F   write the first episode in simulate's CSV format (gzipped if F ends in .gz)\n"
-            VIDEO_USAGE
+            "  --trajectory-out F   write the first episode in simulate's CSV format (gzipped if F ends in "
+            ".gz)\n" VIDEO_USAGE
             "  --mpi                shard the episodes over the ranks of mpirun -n P (a build with -DRG_MPI=ON);\n"
             "                       the numbers equal a one-process run's; rank 0 prints and writes\n"
             "  --help, --version\n"
@@ -210,15 +210,21 @@ static int replay(const rg_policy *sched, const rg_model *m, const char *path, i
 
 int main(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"policy", required_argument, 0, 'p'},   {"schedule", required_argument, 0, 's'},
-        {"baseline", required_argument, 0, 'b'}, {"config", required_argument, 0, 'c'},
-        {"episodes", required_argument, 0, 'e'}, {"seed", required_argument, 0, 'S'},
-        {"threads", required_argument, 0, 't'},  {"json", no_argument, 0, 'j'},
-        {"trajectory-out", required_argument, 0, 'T'}, {"help", no_argument, 0, 'h'},
-        {"version", no_argument, 0, 'V'},        {"mpi", no_argument, 0, 'M'},
-        {"video", required_argument, 0, 'v'},    {"video-size", required_argument, 0, 'z'},
-        {0, 0, 0, 0}};
+    static const struct option opts[] = {{"policy", required_argument, 0, 'p'},
+                                         {"schedule", required_argument, 0, 's'},
+                                         {"baseline", required_argument, 0, 'b'},
+                                         {"config", required_argument, 0, 'c'},
+                                         {"episodes", required_argument, 0, 'e'},
+                                         {"seed", required_argument, 0, 'S'},
+                                         {"threads", required_argument, 0, 't'},
+                                         {"json", no_argument, 0, 'j'},
+                                         {"trajectory-out", required_argument, 0, 'T'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {"version", no_argument, 0, 'V'},
+                                         {"mpi", no_argument, 0, 'M'},
+                                         {"video", required_argument, 0, 'v'},
+                                         {"video-size", required_argument, 0, 'z'},
+                                         {0, 0, 0, 0}};
     const char *policy_path = NULL, *schedule_path = NULL, *baseline = NULL, *config = NULL, *traj = NULL;
     const char *video = NULL;
     long episodes = 1000, threads = 1, video_size = VIDEO_DEFAULT_SIZE;
@@ -372,7 +378,7 @@ int main(int argc, char **argv)
         traj_f = NULL; // committed or aborted there
     }
     if (video && status == RG_EXIT_OK && root) { // the episode --trajectory-out writes, or with
-        uint64_t key = rg_eval_seed(seed, 0);      // --schedule the first recorded flight itself
+        uint64_t key = rg_eval_seed(seed, 0);    // --schedule the first recorded flight itself
         double recorded;
         if (schedule_path)
             rg_policy_schedule_record(p, 0, &key, &recorded);

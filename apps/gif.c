@@ -6,8 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "rocketgym/error.h"
 #include "io.h"
+#include "rocketgym/error.h"
 #include "rocketgym/render.h"
 
 #define CUBE 6 // levels per channel of the cube

@@ -8,9 +8,9 @@
 #include <string.h>
 
 #include "cli.h"
+#include "io.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
-#include "io.h"
 #include "rocketgym/model.h"
 #include "rocketgym/sim.h"
 #include "rocketgym/version.h"
@@ -54,8 +54,8 @@ static void cell(double v)
         printf(" %10.3e", v);
 }
 
-static void print_matrix(const char *title, int rows, int cols, const double *a, int stride,
-                         const char *const *rnames, const char *const *cnames)
+static void print_matrix(const char *title, int rows, int cols, const double *a, int stride, const char *const *rnames,
+                         const char *const *cnames)
 {
     printf("%s\n%-8s", title, "");
     for (int j = 0; j < cols; j++)
@@ -100,17 +100,23 @@ static void print_text(const rg_model *m, const rg_params *p, int situation, con
         double weight = p->mass * p->gravity;
         printf("NOT an equilibrium: f(x0, u0) != 0 (largest |component| %.4g).\n", lin->residual_norm);
         printf("  Axial thrust %g N is %s the weight %g N: the rocket accelerates %s.\n", thrust,
-               thrust < weight ? "below" : thrust > weight ? "above" : "equal to", weight,
-               thrust < weight ? "downwards" : thrust > weight ? "upwards" : "not at all vertically");
+               thrust < weight   ? "below"
+               : thrust > weight ? "above"
+                                 : "equal to",
+               weight,
+               thrust < weight   ? "downwards"
+               : thrust > weight ? "upwards"
+                                 : "not at all vertically");
         if (fabs(lin->f0[RG_VY]) + fabs(lin->f0[RG_VZ]) + fabs(lin->f0[RG_DPSI]) + fabs(lin->f0[RG_DTHETA]) +
-                fabs(lin->f0[RG_DPHI]) > 0)
+                fabs(lin->f0[RG_DPHI]) >
+            0)
             printf("  The firing thrusters push it sideways and turn it.\n");
         printf("  As in the paper, the linear model keeps the residual as a constant input:\n"
                "  dx' = A dx + B du + f(x0, u0).\n\n");
     }
     print_matrix("A = df/dx", RG_NSTATE, RG_NSTATE, &lin->A[0][0], RG_NSTATE, states, states);
-    print_matrix("B = df/du (u = engine force magnitudes, N)", RG_NSTATE, lin->n_inputs, &lin->B[0][0],
-                 RG_MAX_ENGINES, states, inputs);
+    print_matrix("B = df/du (u = engine force magnitudes, N)", RG_NSTATE, lin->n_inputs, &lin->B[0][0], RG_MAX_ENGINES,
+                 states, inputs);
     print_matrix("C (outputs X, Y, Z)", RG_NOUTPUT, RG_NSTATE, &lin->C[0][0], RG_NSTATE, outputs, states);
     print_matrix("D", RG_NOUTPUT, lin->n_inputs, &lin->D[0][0], RG_MAX_ENGINES, outputs, inputs);
     printf("eig(A) =\n");
@@ -123,8 +129,7 @@ static void print_text(const rg_model *m, const rg_params *p, int situation, con
         printf("\nUnstable: an eigenvalue has a positive real part (largest %.4g > %g).\n", lin->max_real,
                RG_STABILITY_TOL);
     else if (lin->max_real < -RG_STABILITY_TOL)
-        printf("\nAsymptotically stable: every eigenvalue has a negative real part (largest %.4g).\n",
-               lin->max_real);
+        printf("\nAsymptotically stable: every eigenvalue has a negative real part (largest %.4g).\n", lin->max_real);
     else
         printf("\nNot unstable by the eigenvalue test (no real part above %g), but eigenvalues on the imaginary\n"
                "axis: at best marginally stable (repeated zero eigenvalues let the positions drift).\n",
@@ -254,12 +259,15 @@ static int compare(const rg_model *m, const rg_params *p, const rg_task *task, c
 
 int main(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"config", required_argument, 0, 'c'}, {"situation", required_argument, 0, 's'},
-        {"json", no_argument, 0, 'j'},         {"compare", no_argument, 0, 'C'},
-        {"out", required_argument, 0, 'o'},    {"input-scale", required_argument, 0, 'k'},
-        {"help", no_argument, 0, 'h'},         {"version", no_argument, 0, 'V'},
-        {0, 0, 0, 0}};
+    static const struct option opts[] = {{"config", required_argument, 0, 'c'},
+                                         {"situation", required_argument, 0, 's'},
+                                         {"json", no_argument, 0, 'j'},
+                                         {"compare", no_argument, 0, 'C'},
+                                         {"out", required_argument, 0, 'o'},
+                                         {"input-scale", required_argument, 0, 'k'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {"version", no_argument, 0, 'V'},
+                                         {0, 0, 0, 0}};
     const char *config = NULL, *out = NULL;
     long situation = 1;
     double scale = 1.0;
@@ -311,8 +319,10 @@ int main(int argc, char **argv)
     }
     int rc = rg_linearize(&p, mask, RG_JAC_ANALYTIC, &lin);
     if (rc == RG_ENUMERIC) { // the config's numbers, not a failure of ours: bad input
-        cli_error(TOOL, "%s: the linearization is not finite (inf or nan): the config's magnitudes overflow or "
-                  "underflow the equations", rg_model_label(m));
+        cli_error(TOOL,
+                  "%s: the linearization is not finite (inf or nan): the config's magnitudes overflow or "
+                  "underflow the equations",
+                  rg_model_label(m));
         goto done;
     }
     if (rc) {

@@ -1,8 +1,8 @@
 /* sensitivity: the paper's sensitivity analysis (sections II.G, III.D): m, h, F_mld, F_lat drawn
  * from the config's distributions, the max height of each flight, Sobol indices (Saltelli design)
  * with bootstrap intervals, Spearman correlations, histograms; or the max heights of given rows. */
-#include <inttypes.h>
 #include <getopt.h>
+#include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,9 +12,9 @@
 
 #include "cli.h"
 #include "cli_mpi.h"
+#include "io.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
-#include "io.h"
 #include "rocketgym/model.h"
 #include "rocketgym/sim.h"
 #include "rocketgym/version.h"
@@ -90,8 +90,8 @@ static void show(void *user, const char *what, int64_t done, int64_t total, int 
     for (int i = 0; i < width; i++)
         meter[i] = i < fill ? '#' : '.';
     meter[width] = '\0';
-    fprintf(stderr, "%s[%s] %" PRId64 "/%" PRId64 " %s  %.0f/s  ETA %d:%02d%s", b->tty ? "\r" : "", meter, done, total, what, rate,
-            (int)(eta / 60), (int)eta % 60, b->tty ? (final ? "\n" : "") : "\n");
+    fprintf(stderr, "%s[%s] %" PRId64 "/%" PRId64 " %s  %.0f/s  ETA %d:%02d%s", b->tty ? "\r" : "", meter, done, total,
+            what, rate, (int)(eta / 60), (int)eta % 60, b->tty ? (final ? "\n" : "") : "\n");
     fflush(stderr);
 }
 
@@ -179,16 +179,16 @@ static int run_study(const rg_sens *s, int64_t n, uint64_t seed, int threads, co
     }
     int k = r.k;
     double secs = t1 - t0 > 0 ? t1 - t0 : 1e-9;
-    printf("%" PRId64 " samples, %" PRId64 " flights on %d thread%s x %d process%s in %.3f s: %.0f samples/s, %.0f flights/s\n",
+    printf("%" PRId64 " samples, %" PRId64
+           " flights on %d thread%s x %d process%s in %.3f s: %.0f samples/s, %.0f flights/s\n",
            n, n * (k + 2), threads, threads == 1 ? "" : "s", mpi.comm.size, mpi.comm.size == 1 ? "" : "es", secs,
            (double)n / secs, (double)n * (k + 2) / secs);
     printf("best max height %.4f m; mean %.4f m, std %.4f m\n", r.y[r.best], r.y_mean, r.y_std);
     printf("%-6s %10s %10s %24s %10s %24s\n", "param", "spearman", "S1", "S1 95% CI", "ST", "ST 95% CI");
     for (int i = 0; i < k; i++) {
         const rg_sobol_index *x = &r.index[i];
-        printf("%-6s %10.4f %10.4f   [%9.4f, %9.4f] %10.4f   [%9.4f, %9.4f]\n",
-               rg_sens_param_name(rg_sens_id(s, i)), r.spearman[i], x->S1, x->S1_lo, x->S1_hi, x->ST, x->ST_lo,
-               x->ST_hi);
+        printf("%-6s %10.4f %10.4f   [%9.4f, %9.4f] %10.4f   [%9.4f, %9.4f]\n", rg_sens_param_name(rg_sens_id(s, i)),
+               r.spearman[i], x->S1, x->S1_lo, x->S1_hi, x->ST, x->ST_lo, x->ST_hi);
     }
     printf("wrote %s/samples.csv, %s/summary.json, %s/histograms.csv\n", dir, dir, dir);
     rg_sens_result_free(&r);
@@ -197,13 +197,17 @@ static int run_study(const rg_sens *s, int64_t n, uint64_t seed, int threads, co
 
 int main(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"config", required_argument, 0, 'c'}, {"samples", required_argument, 0, 'n'},
-        {"seed", required_argument, 0, 's'},   {"threads", required_argument, 0, 't'},
-        {"out", required_argument, 0, 'o'},    {"rows", required_argument, 0, 'r'},
-        {"help", no_argument, 0, 'h'},         {"version", no_argument, 0, 'V'},
-        {"mpi", no_argument, 0, 'M'},         {"quiet", no_argument, 0, 'q'},
-        {0, 0, 0, 0}};
+    static const struct option opts[] = {{"config", required_argument, 0, 'c'},
+                                         {"samples", required_argument, 0, 'n'},
+                                         {"seed", required_argument, 0, 's'},
+                                         {"threads", required_argument, 0, 't'},
+                                         {"out", required_argument, 0, 'o'},
+                                         {"rows", required_argument, 0, 'r'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {"version", no_argument, 0, 'V'},
+                                         {"mpi", no_argument, 0, 'M'},
+                                         {"quiet", no_argument, 0, 'q'},
+                                         {0, 0, 0, 0}};
     const char *config = NULL, *dir = "sensitivity-out", *rows = NULL;
     int64_t samples = 1000, threads = sysconf(_SC_NPROCESSORS_ONLN);
     uint64_t seed = 1;

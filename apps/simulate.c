@@ -13,27 +13,26 @@ static const char *const TOOL = "simulate";
 
 static void usage(FILE *f)
 {
-    fprintf(f,
-            "Usage: simulate [--config FILE] (--situation 1..4 | --engines NAME,NAME... | --schedule FILE)\n"
-            "                [--duration S] [--dt S] [--integrator euler|rk4] [--substeps N]\n"
-            "                [--out FILE] [--json]\n"
-            "Fly the config's nominal rocket (each distribution at its mode, mean or first choice).\n\n"
-            "  --config FILE        config JSON, or builtin:NAME (default builtin:paper)\n"
-            "  --situation N        the paper's Table I: 1 M1D+T1+T2, 2 M1D, 3 M1D+T1, 4 M1D+T2\n"
-            "  --engines LIST       fire these engines throughout (always-on engines fire anyway)\n"
-            "  --schedule FILE      {\"segments\": [{\"t\": 0.0, \"engines\": [\"M1D\", \"T1\"]}, ...]}\n"
-            "  --duration S         flight length in s (default: the config's sim.duration)\n"
-            "  --dt S               step in s, one CSV row per step (default: sim.dt)\n"
-            "  --integrator NAME    euler or rk4 (default: sim.integrator)\n"
-            "  --substeps N         integrator steps per step (default: sim.substeps)\n"
-            "  --out FILE           write the trajectory as CSV (gzipped when FILE ends in .gz)\n"
-            "  --json               print {\"steps\", \"max_altitude\", \"failure\", \"final_state\"} as JSON\n"
-            "  --help, --version\n\n"
-            "CSV columns: t,x,y,z,vx,vy,vz,psi,theta,phi,dpsi,dtheta,dphi,ax,ay,az,ddpsi,ddtheta,ddphi,engines\n"
-            "(SI units, angles in rad; a* and dd* are the derivatives at that row; engines is A+B).\n"
-            "A flight ends early at a failure: gimbal_lock (pitch at +-90 deg), crash (back on the pad),\n"
-            "nonfinite. The rows up to it are written and the failure is reported.\n"
-            "Exit status: 0 success, 1 internal failure (I/O), 2 bad input or usage.\n");
+    fprintf(f, "Usage: simulate [--config FILE] (--situation 1..4 | --engines NAME,NAME... | --schedule FILE)\n"
+               "                [--duration S] [--dt S] [--integrator euler|rk4] [--substeps N]\n"
+               "                [--out FILE] [--json]\n"
+               "Fly the config's nominal rocket (each distribution at its mode, mean or first choice).\n\n"
+               "  --config FILE        config JSON, or builtin:NAME (default builtin:paper)\n"
+               "  --situation N        the paper's Table I: 1 M1D+T1+T2, 2 M1D, 3 M1D+T1, 4 M1D+T2\n"
+               "  --engines LIST       fire these engines throughout (always-on engines fire anyway)\n"
+               "  --schedule FILE      {\"segments\": [{\"t\": 0.0, \"engines\": [\"M1D\", \"T1\"]}, ...]}\n"
+               "  --duration S         flight length in s (default: the config's sim.duration)\n"
+               "  --dt S               step in s, one CSV row per step (default: sim.dt)\n"
+               "  --integrator NAME    euler or rk4 (default: sim.integrator)\n"
+               "  --substeps N         integrator steps per step (default: sim.substeps)\n"
+               "  --out FILE           write the trajectory as CSV (gzipped when FILE ends in .gz)\n"
+               "  --json               print {\"steps\", \"max_altitude\", \"failure\", \"final_state\"} as JSON\n"
+               "  --help, --version\n\n"
+               "CSV columns: t,x,y,z,vx,vy,vz,psi,theta,phi,dpsi,dtheta,dphi,ax,ay,az,ddpsi,ddtheta,ddphi,engines\n"
+               "(SI units, angles in rad; a* and dd* are the derivatives at that row; engines is A+B).\n"
+               "A flight ends early at a failure: gimbal_lock (pitch at +-90 deg), crash (back on the pad),\n"
+               "nonfinite. The rows up to it are written and the failure is reported.\n"
+               "Exit status: 0 success, 1 internal failure (I/O), 2 bad input or usage.\n");
 }
 
 typedef struct writer {
@@ -58,14 +57,19 @@ static int write_row(void *user, double t, const double s[RG_NSTATE], const doub
 
 int main(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"config", required_argument, 0, 'c'},    {"situation", required_argument, 0, 's'},
-        {"engines", required_argument, 0, 'e'},   {"schedule", required_argument, 0, 'S'},
-        {"duration", required_argument, 0, 'd'},  {"dt", required_argument, 0, 't'},
-        {"integrator", required_argument, 0, 'i'}, {"substeps", required_argument, 0, 'n'},
-        {"out", required_argument, 0, 'o'},       {"json", no_argument, 0, 'j'},
-        {"help", no_argument, 0, 'h'},            {"version", no_argument, 0, 'V'},
-        {0, 0, 0, 0}};
+    static const struct option opts[] = {{"config", required_argument, 0, 'c'},
+                                         {"situation", required_argument, 0, 's'},
+                                         {"engines", required_argument, 0, 'e'},
+                                         {"schedule", required_argument, 0, 'S'},
+                                         {"duration", required_argument, 0, 'd'},
+                                         {"dt", required_argument, 0, 't'},
+                                         {"integrator", required_argument, 0, 'i'},
+                                         {"substeps", required_argument, 0, 'n'},
+                                         {"out", required_argument, 0, 'o'},
+                                         {"json", no_argument, 0, 'j'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {"version", no_argument, 0, 'V'},
+                                         {0, 0, 0, 0}};
     const char *config = NULL, *engines = NULL, *schedule_path = NULL, *out = NULL, *integ = NULL;
     long situation = 0, substeps = 0;
     double duration = -1, dt = -1;
@@ -181,9 +185,10 @@ int main(int argc, char **argv)
     }
     if (r.failure != RG_FAILURE_NONE)
         fprintf(stderr, "simulate: note: the flight ended at t = %g s: %s\n", r.end_time,
-                r.failure == RG_FAILURE_GIMBAL ? "gimbal_lock (pitch reached +-90 deg, where the Euler-angle equations are singular)"
+                r.failure == RG_FAILURE_GIMBAL
+                    ? "gimbal_lock (pitch reached +-90 deg, where the Euler-angle equations are singular)"
                 : r.failure == RG_FAILURE_CRASH ? "crash (fell back onto the pad)"
-                                            : "nonfinite (the state stopped being finite)");
+                                                : "nonfinite (the state stopped being finite)");
     if (json) {
         printf("{\"steps\": %" PRId64 ", \"max_altitude\": ", r.steps);
         cli_json_number(r.max_altitude);

@@ -8,8 +8,8 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "io.h"
 #include "cli_mpi.h"
+#include "io.h"
 #include "rocketgym/rocketgym.h"
 
 static const char *const TOOL = "train";
@@ -50,27 +50,26 @@ static void usage(FILE *f)
         fputs(help, f);
         free(help);
     }
-    fprintf(f,
-            "  --resume DIR        continue a killed run from its last checkpoint, with its own settings;\n"
-            "                      it ends bit-identical to an uninterrupted run\n"
-            "  --quiet             no progress on stderr\n"
-            "  --mpi               spread the work over the ranks of mpirun -n P (a build with -DRG_MPI=ON):\n"
-            "                      the evaluations' episodes and the linear agent's rollouts (the tabular\n"
-            "                      agent's rounds run whole on every rank); the policy and every file equal a\n"
-            "                      one-process run's; only rank 0 writes files and shows progress\n"
-            "  --help, --version\n\n"
-            "Writes into DIR, each file atomically (temporary file, then rename) except progress.csv:\n"
-            "  policy.json     agent kind, hyperparameters, the embedded config, weights and normalizer or the\n"
-            "                  zlib-compressed table, and the trainer state (the checkpoint --resume reads)\n"
-            "  progress.csv    episode,return,max_altitude,success,bound,MEASURE,phase, one row per episode,\n"
-            "                  appended as episodes end; MEASURE is iteration (linear) or epsilon (tabular);\n"
-            "                  --resume cuts it back to the size its checkpoint records\n"
-            "  schedules.json  the engines fired per step on each of the M held-out evaluation seeds\n"
-            "  summary.json    final evaluation of the policy beside the baselines and the bound\n"
-            "Progress (episodes, episodes/s, ETA, recent return and its fraction of the bound) goes to stderr:\n"
-            "a bar on a terminal, plain lines otherwise.\n"
-            "Exit status: 0 success, 1 internal failure (I/O), 2 bad input or usage (a damaged checkpoint,\n"
-            "a directory in use or holding another run included).\n");
+    fprintf(f, "  --resume DIR        continue a killed run from its last checkpoint, with its own settings;\n"
+               "                      it ends bit-identical to an uninterrupted run\n"
+               "  --quiet             no progress on stderr\n"
+               "  --mpi               spread the work over the ranks of mpirun -n P (a build with -DRG_MPI=ON):\n"
+               "                      the evaluations' episodes and the linear agent's rollouts (the tabular\n"
+               "                      agent's rounds run whole on every rank); the policy and every file equal a\n"
+               "                      one-process run's; only rank 0 writes files and shows progress\n"
+               "  --help, --version\n\n"
+               "Writes into DIR, each file atomically (temporary file, then rename) except progress.csv:\n"
+               "  policy.json     agent kind, hyperparameters, the embedded config, weights and normalizer or the\n"
+               "                  zlib-compressed table, and the trainer state (the checkpoint --resume reads)\n"
+               "  progress.csv    episode,return,max_altitude,success,bound,MEASURE,phase, one row per episode,\n"
+               "                  appended as episodes end; MEASURE is iteration (linear) or epsilon (tabular);\n"
+               "                  --resume cuts it back to the size its checkpoint records\n"
+               "  schedules.json  the engines fired per step on each of the M held-out evaluation seeds\n"
+               "  summary.json    final evaluation of the policy beside the baselines and the bound\n"
+               "Progress (episodes, episodes/s, ETA, recent return and its fraction of the bound) goes to stderr:\n"
+               "a bar on a terminal, plain lines otherwise.\n"
+               "Exit status: 0 success, 1 internal failure (I/O), 2 bad input or usage (a damaged checkpoint,\n"
+               "a directory in use or holding another run included).\n");
 }
 
 typedef struct bar {
@@ -101,7 +100,8 @@ static int show(void *user, const rg_train_progress *p)
     for (int i = 0; i < width; i++)
         meter[i] = i < fill ? '#' : '.';
     meter[width] = '\0';
-    fprintf(stderr, "%s[%s] %" PRId64 "/%" PRId64 " episodes  %.0f ep/s  ETA %d:%02d  recent return %.1f m (%.3f of bound)%s",
+    fprintf(stderr,
+            "%s[%s] %" PRId64 "/%" PRId64 " episodes  %.0f ep/s  ETA %d:%02d  recent return %.1f m (%.3f of bound)%s",
             b->tty ? "\r" : "", meter, p->episodes_done, p->episodes_total, rate, (int)(eta / 60), (int)eta % 60,
             p->recent_return, frac, b->tty ? (p->final ? "\n" : "") : "\n");
     fflush(stderr);
@@ -128,15 +128,22 @@ static int set_param(rg_train_opts *o, const char *kv)
 
 int main(int argc, char **argv)
 {
-    static const struct option opts[] = {
-        {"config", required_argument, 0, 'c'},      {"agent", required_argument, 0, 'a'},
-        {"episodes", required_argument, 0, 'e'},    {"seed", required_argument, 0, 's'},
-        {"threads", required_argument, 0, 't'},     {"out", required_argument, 0, 'o'},
-        {"eval-every", required_argument, 0, 'k'},  {"eval-episodes", required_argument, 0, 'm'},
-        {"resume", required_argument, 0, 'r'},      {"quiet", no_argument, 0, 'q'},
-        {"set", required_argument, 0, 'S'},         {"help", no_argument, 0, 'h'},
-        {"mpi", no_argument, 0, 'M'},             {"overwrite", no_argument, 0, 'W'},
-        {"version", no_argument, 0, 'V'},           {0, 0, 0, 0}};
+    static const struct option opts[] = {{"config", required_argument, 0, 'c'},
+                                         {"agent", required_argument, 0, 'a'},
+                                         {"episodes", required_argument, 0, 'e'},
+                                         {"seed", required_argument, 0, 's'},
+                                         {"threads", required_argument, 0, 't'},
+                                         {"out", required_argument, 0, 'o'},
+                                         {"eval-every", required_argument, 0, 'k'},
+                                         {"eval-episodes", required_argument, 0, 'm'},
+                                         {"resume", required_argument, 0, 'r'},
+                                         {"quiet", no_argument, 0, 'q'},
+                                         {"set", required_argument, 0, 'S'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {"mpi", no_argument, 0, 'M'},
+                                         {"overwrite", no_argument, 0, 'W'},
+                                         {"version", no_argument, 0, 'V'},
+                                         {0, 0, 0, 0}};
     const char *config = NULL, *agent = "linear", *out = NULL, *resume = NULL;
     const char *sets[64];
     int nsets = 0, quiet = 0, c, other = 0, use_mpi = 0, overwrite = 0;
@@ -209,7 +216,8 @@ int main(int argc, char **argv)
     }
     if (resume) {
         if (other) {
-            cli_error(TOOL, "--resume takes its settings from the run; only --threads, --quiet and --mpi may go with it");
+            cli_error(TOOL,
+                      "--resume takes its settings from the run; only --threads, --quiet and --mpi may go with it");
             return cli_mpi_exit(&mpi, cli_usage_error(TOOL));
         }
         if ((rc = rg_trainer_resume_comm(resume, (int)threads, &mpi.comm, &t, err, sizeof err))) {
@@ -225,7 +233,10 @@ int main(int argc, char **argv)
             char names[128] = "";
             for (int k = 0; rg_train_agent_name(k); k++)
                 snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s",
-                         k == 0 ? "" : rg_train_agent_name(k + 1) ? ", " : " or ", rg_train_agent_name(k));
+                         k == 0                       ? ""
+                         : rg_train_agent_name(k + 1) ? ", "
+                                                      : " or ",
+                         rg_train_agent_name(k));
             cli_error(TOOL, "--agent: '%s' is not %s", agent, names);
             return cli_mpi_exit(&mpi, cli_usage_error(TOOL));
         }
@@ -274,7 +285,8 @@ int main(int argc, char **argv)
         goto done;
     }
     if (!quiet)
-        fprintf(stderr, "train: done in %.1f s; results in %s/ (policy.json, progress.csv, schedules.json, summary.json)\n",
+        fprintf(stderr,
+                "train: done in %.1f s; results in %s/ (policy.json, progress.csv, schedules.json, summary.json)\n",
                 now() - b.start, dir);
     if (mpi.comm.rank == 0)
         printf("%s\n", dir);

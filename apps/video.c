@@ -7,8 +7,8 @@
 
 #include "cli.h"
 #include "gif.h"
-#include "rocketgym/error.h"
 #include "io.h"
+#include "rocketgym/error.h"
 #include "rocketgym/render.h"
 
 int video_check(const char *tool, const char *path)
@@ -30,8 +30,8 @@ static int add_frame(rg_env *env, uint8_t *rgb, int size, gif_writer *g, char *e
     return rc ? rc : gif_frame(g, rgb, err, errlen);
 }
 
-int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint64_t key, const char *path,
-                  int size, int *frames)
+int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint64_t key, const char *path, int size,
+                  int *frames)
 {
     char err[RG_ERRLEN];
     rg_env *env = NULL;

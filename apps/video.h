@@ -16,20 +16,20 @@
 #define VIDEO_STR(x) VIDEO_STR_(x)
 
 /* Usage lines of the options --video FILE and --video-size N, for the tools' --help. */
-#define VIDEO_USAGE                                                                                    \
-    "  --video FILE         write the first episode (with --schedule: the first recorded schedule on\n" \
-    "                       its own seed) as an animated GIF, one frame at reset and one\n"              \
-    "                       per step (steps + 1 frames, 1/dt frames per second; to convert:\n"         \
-    "                       ffmpeg -i FILE -movflags faststart -pix_fmt yuv420p FILE.mp4)\n"           \
-    "  --video-size N       frame width and height in pixels, " VIDEO_STR(RG_RENDER_MIN_SIZE) "-"           \
-    VIDEO_STR(RG_RENDER_MAX_SIZE) " (default " VIDEO_STR(VIDEO_DEFAULT_SIZE) ")\n"
+#define VIDEO_USAGE                                                                                          \
+    "  --video FILE         write the first episode (with --schedule: the first recorded schedule on\n"      \
+    "                       its own seed) as an animated GIF, one frame at reset and one\n"                  \
+    "                       per step (steps + 1 frames, 1/dt frames per second; to convert:\n"               \
+    "                       ffmpeg -i FILE -movflags faststart -pix_fmt yuv420p FILE.mp4)\n"                 \
+    "  --video-size N       frame width and height in pixels, " VIDEO_STR(RG_RENDER_MIN_SIZE) "-" VIDEO_STR( \
+        RG_RENDER_MAX_SIZE) " (default " VIDEO_STR(VIDEO_DEFAULT_SIZE) ")\n"
 
 /* Flies the episode reset with seed key under p in m (rg_policy_act(p, obs, key, step)) and writes
  * it to path as a size x size GIF. On failure prints "tool: message" and returns RG_EXIT_FAIL (or
  * RG_EXIT_USAGE when path cannot be written), leaving no file behind; else RG_EXIT_OK, with the
  * number of frames in *frames (may be NULL). */
-int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint64_t key, const char *path,
-                  int size, int *frames);
+int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint64_t key, const char *path, int size,
+                  int *frames);
 
 /* Times rg_render_frame at size x size over frames renders of 256 states of an episode flown
  * under random actions (seed), the stepping untimed; writes frames per second. Returns RG_EXIT_*,

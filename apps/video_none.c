@@ -9,8 +9,8 @@ int video_check(const char *tool, const char *path)
     return RG_EXIT_USAGE;
 }
 
-int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint64_t key, const char *path,
-                  int size, int *frames)
+int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint64_t key, const char *path, int size,
+                  int *frames)
 {
     (void)p, (void)m, (void)key, (void)size, (void)frames;
     return video_check(tool, path);

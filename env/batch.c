@@ -370,7 +370,7 @@ static inline __attribute__((always_inline)) uint32_t prepare_lane(rg_batch *b, 
     if (plain) { // no budgets, a table, free thrusters (plain_actions)
         const double *w = L->wtab[action];
         for (int k = 0; k < 6; k++)
-            fm[k * RG_LANES] = w[k];
+            fm[(size_t)k * RG_LANES] = w[k];
         return b->mtab[action];
     }
     for (int k = 0; k < b->n_budget; k++) {
@@ -387,13 +387,13 @@ static inline __attribute__((always_inline)) uint32_t prepare_lane(rg_batch *b, 
         mask = b->mtab[action];
         const double *w = L->wtab[action];
         for (int k = 0; k < 6; k++)
-            fm[k * RG_LANES] = w[k];
+            fm[(size_t)k * RG_LANES] = w[k];
     } else {
         double w[6];
         mask = action_mask(b, L->p.always_on, action);
         sum_wrench(L, mask, w);
         for (int k = 0; k < 6; k++)
-            fm[k * RG_LANES] = w[k];
+            fm[(size_t)k * RG_LANES] = w[k];
     }
     // r - 0 * 0 is r: with free thrusters the count (0 from rg_batch_init on) is not needed.
     if (b->thruster_cost != 0.0)
@@ -411,15 +411,15 @@ enum { KEEP_LIFTED = RG_NSTATE, KEEP_CRASH, KEEP_ROWS };
  * the sines and cosines skip the argument reduction (rg_trig_sel): returns 1 when an angle was too
  * large for that, and the block must then be redone from its previous rows with small = 0. */
 static inline __attribute__((always_inline)) int integrate_block(double *restrict s, double *restrict trig,
-                                                                 const double *restrict co,
-                                                                 const double *restrict fm, double *restrict lifted,
-                                                                 double *restrict crash, double h, const int rk4,
-                                                                 const int ground, const int small, const int lanes)
+                                                                 const double *restrict co, const double *restrict fm,
+                                                                 double *restrict lifted, double *restrict crash,
+                                                                 double h, const int rk4, const int ground,
+                                                                 const int small, const int lanes)
 {
     int64_t any = 0; // 64-bit flags, as rg_trig_sel's
     for (int l = 0; l < lanes; l++) {
         double st[RG_NSTATE], t[RG_NTRIG], bad = 0.0;
-        rg_coef c = {co[CO_INV_M * RG_LANES + l], co[CO_G * RG_LANES + l],     co[CO_IT * RG_LANES + l],
+        rg_coef c = {co[CO_INV_M * RG_LANES + l], co[CO_G * RG_LANES + l],      co[CO_IT * RG_LANES + l],
                      co[CO_IA * RG_LANES + l],    co[CO_INV_IT * RG_LANES + l], co[CO_INV_IA * RG_LANES + l]};
         double F[3] = {fm[0 * RG_LANES + l], fm[1 * RG_LANES + l], fm[2 * RG_LANES + l]};
         double M[3] = {fm[3 * RG_LANES + l], fm[4 * RG_LANES + l], fm[5 * RG_LANES + l]};
@@ -452,7 +452,9 @@ static inline __attribute__((always_inline)) int integrate_block(double *restric
             trig[k * RG_LANES + l] = t[k];
         if (!small) // whether the next step can take the small path
             bad = ((int64_t)(fabs(st[RG_PSI]) < RG_SINCOS_SMALL) & (int64_t)(fabs(st[RG_THETA]) < RG_SINCOS_SMALL) &
-                   (int64_t)(fabs(st[RG_PHI]) < RG_SINCOS_SMALL)) ? 0.0 : 1.0;
+                   (int64_t)(fabs(st[RG_PHI]) < RG_SINCOS_SMALL))
+                      ? 0.0
+                      : 1.0;
         any |= (int64_t)(bad != 0.0);
     }
     return any != 0;
@@ -506,12 +508,12 @@ static inline __attribute__((always_inline)) double select_bits(int keep, double
  * ends, and the observation elements as floats; what finish_lane did lane by lane, in the same
  * operations. Every load is unconditional and every choice a select, so the loop stays
  * branch-free and vectorizes. */
-static inline __attribute__((always_inline)) void score_block(
-    const double *restrict s, const double *restrict trig, const double *restrict crash, const double *restrict lim,
-    const double *restrict xprev, const double *restrict hsteps, const double *restrict nfired, double *restrict aux,
-    double *restrict fail, double *restrict steps, double *restrict ret,
-    double *restrict max_alt, double *restrict ended, double *restrict reward, float *restrict obf, double cost,
-    double penalty, double max_steps, int forfeit, const int lanes)
+static inline __attribute__((always_inline)) void
+score_block(const double *restrict s, const double *restrict trig, const double *restrict crash,
+            const double *restrict lim, const double *restrict xprev, const double *restrict hsteps,
+            const double *restrict nfired, double *restrict aux, double *restrict fail, double *restrict steps,
+            double *restrict ret, double *restrict max_alt, double *restrict ended, double *restrict reward,
+            float *restrict obf, double cost, double penalty, double max_steps, int forfeit, const int lanes)
 {
     for (int l = 0; l < lanes; l++) {
         double st[RG_NSTATE], t[RG_NTRIG], a[AUX_N];
@@ -555,39 +557,35 @@ static inline __attribute__((always_inline)) void aux_block(rg_batch *b, int k, 
 {
     size_t o1 = (size_t)k * RG_LANES;
     score_block(b->s + o1 * RG_NSTATE, b->trig + o1 * RG_NTRIG, b->crash + o1, b->lim + o1, b->xprev + o1,
-                b->hsteps + o1, b->nfired + o1, b->aux + o1 * AUX_N, b->fail + o1,
-                b->steps + o1, b->ret + o1, b->max_alt + o1, b->ended + o1, b->reward + o1,
-                b->obf + o1 * RG_OBF_ROWS, b->thruster_cost, b->penalty, (double)b->max_steps,
-                b->fail_mode == RG_ON_FAILURE_FORFEIT, lanes);
+                b->hsteps + o1, b->nfired + o1, b->aux + o1 * AUX_N, b->fail + o1, b->steps + o1, b->ret + o1,
+                b->max_alt + o1, b->ended + o1, b->reward + o1, b->obf + o1 * RG_OBF_ROWS, b->thruster_cost, b->penalty,
+                (double)b->max_steps, b->fail_mode == RG_ON_FAILURE_FORFEIT, lanes);
 }
 
 /* Eight float vectors (v8f) and the 8 x 8 transposition of their elements: out[l][j] = in[j][l]. */
 typedef float v8f __attribute__((vector_size(32)));
-typedef int32_t v8i __attribute__((vector_size(32)));
 
-/* Transposes an 8 x 8 block of floats in registers (unpack, shuffle, then swap the 128-bit halves). */
+/* Transposes an 8 x 8 block of floats in registers (unpack, shuffle, then swap the 128-bit halves).
+ * __builtin_shufflevector: GCC (12 on) and clang both have it. */
 static inline __attribute__((always_inline)) void transpose8(const v8f in[8], v8f out[8])
 {
-    const v8i lo = {0, 8, 1, 9, 4, 12, 5, 13}, hi = {2, 10, 3, 11, 6, 14, 7, 15};
-    const v8i even = {0, 1, 8, 9, 4, 5, 12, 13}, odd = {2, 3, 10, 11, 6, 7, 14, 15};
-    const v8i first = {0, 1, 2, 3, 8, 9, 10, 11}, second = {4, 5, 6, 7, 12, 13, 14, 15};
     v8f t[8], u[8];
 #pragma GCC unroll 8
     for (int k = 0; k < 8; k += 2) {
-        t[k] = __builtin_shuffle(in[k], in[k + 1], lo);
-        t[k + 1] = __builtin_shuffle(in[k], in[k + 1], hi);
+        t[k] = __builtin_shufflevector(in[k], in[k + 1], 0, 8, 1, 9, 4, 12, 5, 13);
+        t[k + 1] = __builtin_shufflevector(in[k], in[k + 1], 2, 10, 3, 11, 6, 14, 7, 15);
     }
 #pragma GCC unroll 8
     for (int k = 0; k < 8; k += 4) {
-        u[k] = __builtin_shuffle(t[k], t[k + 2], even);
-        u[k + 1] = __builtin_shuffle(t[k], t[k + 2], odd);
-        u[k + 2] = __builtin_shuffle(t[k + 1], t[k + 3], even);
-        u[k + 3] = __builtin_shuffle(t[k + 1], t[k + 3], odd);
+        u[k] = __builtin_shufflevector(t[k], t[k + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+        u[k + 1] = __builtin_shufflevector(t[k], t[k + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+        u[k + 2] = __builtin_shufflevector(t[k + 1], t[k + 3], 0, 1, 8, 9, 4, 5, 12, 13);
+        u[k + 3] = __builtin_shufflevector(t[k + 1], t[k + 3], 2, 3, 10, 11, 6, 7, 14, 15);
     }
 #pragma GCC unroll 8
     for (int k = 0; k < 4; k++) {
-        out[k] = __builtin_shuffle(u[k], u[k + 4], first);
-        out[k + 4] = __builtin_shuffle(u[k], u[k + 4], second);
+        out[k] = __builtin_shufflevector(u[k], u[k + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+        out[k + 4] = __builtin_shufflevector(u[k], u[k + 4], 4, 5, 6, 7, 12, 13, 14, 15);
     }
 }
 
@@ -624,7 +622,7 @@ static inline __attribute__((always_inline)) void write_obs_rows(const rg_batch 
         const float *of = b->obf + (size_t)(i / RG_LANES) * RG_OBF_ROWS * RG_LANES + (size_t)(i % RG_LANES);
         float *o = obs + (size_t)i * (size_t)b->obs_size;
         for (int j = 0; j < RG_OBF_ROWS; j++)
-            o[j] = of[j * RG_LANES];
+            o[j] = of[(size_t)j * RG_LANES];
         i++;
     }
 }
@@ -643,8 +641,8 @@ static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, 
         static _Thread_local double keep[KEEP_ROWS * RG_LANES];
         if (rk4 && !b->large[k]) {
             copy_rows(keep, s, RG_NSTATE);
-            copy_rows(keep + KEEP_LIFTED * RG_LANES, lifted, 1);
-            copy_rows(keep + KEEP_CRASH * RG_LANES, crash, 1);
+            copy_rows(keep + (size_t)KEEP_LIFTED * RG_LANES, lifted, 1);
+            copy_rows(keep + (size_t)KEEP_CRASH * RG_LANES, crash, 1);
             if (!integrate_block(s, trig, co, fm, lifted, crash, b->h, rk4, ground, 1, lanes))
                 continue;
             b->large[k] = 1;
@@ -735,17 +733,22 @@ static inline __attribute__((always_inline)) void physics_any(rg_batch *b, int l
         physics_lanes(b, lo, hi, substeps, io, RG_LANES);
 }
 
-/* physics on AVX-512: one 512-bit register per row of a block (GCC's default would split each
- * into two 256-bit halves). */
-__attribute__((target("avx512f,prefer-vector-width=512"))) static void physics_avx512(rg_batch *b, int lo, int hi,
-                                                                                      int substeps, const step_io *io)
+/* AVX-512 with one 512-bit register per row of a block (the compilers' default would split each
+ * into two 256-bit halves): GCC spells it in the target, clang as a minimum vector width. */
+#if defined(__clang__)
+#define RG_TARGET_AVX512 __attribute__((target("avx512f"), min_vector_width(512)))
+#else
+#define RG_TARGET_AVX512 __attribute__((target("avx512f,prefer-vector-width=512")))
+#endif
+
+/* physics on AVX-512. */
+RG_TARGET_AVX512 static void physics_avx512(rg_batch *b, int lo, int hi, int substeps, const step_io *io)
 {
     physics_any(b, lo, hi, substeps, io);
 }
 
 /* physics on AVX2 (the variant valgrind runs). */
-__attribute__((target("avx2"))) static void physics_avx2(rg_batch *b, int lo, int hi, int substeps,
-                                                         const step_io *io)
+__attribute__((target("avx2"))) static void physics_avx2(rg_batch *b, int lo, int hi, int substeps, const step_io *io)
 {
     physics_any(b, lo, hi, substeps, io);
 }
@@ -927,8 +930,8 @@ static void after_physics(rg_batch *b, int i, const step_io *io, int autoreset, 
         io->truncated[i] = L->ended == 2;
 }
 
-void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *obs, float *rewards,
-                   uint8_t *terminated, uint8_t *truncated, int mode)
+void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *obs, float *rewards, uint8_t *terminated,
+                   uint8_t *truncated, int mode)
 {
     const int hold = mode == RG_BATCH_HOLD;
     // What happens to an ended episode follows the mode of this call, so switching
@@ -972,9 +975,9 @@ void rg_batch_info(const rg_batch *b, int i, rg_info *info)
 /* A lane's snapshot: everything of environment i, whatever block it sits in. */
 #define SNAP_ROWS (RG_NSTATE + CO_N + 6 + 2 + AUX_N)
 typedef struct rg_lane_snapshot {
-    char magic[8];        // RG_SNAPSHOT_MAGIC
-    uint64_t model_hash;  // FNV-1a of the model's config text
-    uint64_t size;        // sizeof(rg_lane_snapshot)
+    char magic[8];       // RG_SNAPSHOT_MAGIC
+    uint64_t model_hash; // FNV-1a of the model's config text
+    uint64_t size;       // sizeof(rg_lane_snapshot)
     rg_lane lane;
     double rows[SNAP_ROWS];
 } rg_lane_snapshot;
@@ -1027,7 +1030,7 @@ int rg_batch_restore(rg_batch *b, int i, const void *buf, size_t len)
     if (len != sizeof s)
         return RG_EMISMATCH;
     memcpy(&s, buf, sizeof s);
-    if (memcmp(s.magic, snapshot_magic, sizeof s.magic) || s.size != sizeof s)
+    if (memcmp(s.magic, snapshot_magic, sizeof s.magic) != 0 || s.size != sizeof s)
         return RG_EPARSE;
     if (s.model_hash != model_hash(b->m))
         return RG_EMISMATCH;

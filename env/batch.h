@@ -49,37 +49,37 @@ enum { CO_INV_M = 0, CO_G, CO_IT, CO_IA, CO_INV_IT, CO_INV_IA, CO_N };
 /* Episode state of one environment (everything the vectorized loop does not touch). */
 typedef struct rg_lane {
     rg_rng rng;
-    rg_params p;                      // this episode's parameters
-    rg_task task;                     // and its task
-    double fm[RG_MAX_ENGINES][6];     // per engine: body force (N) and moment r x F (N m)
-    double wtab[1 << RG_WTAB_BITS][6]; // per action: the total wrench (when bits <= RG_WTAB_BITS)
+    rg_params p;                        // this episode's parameters
+    rg_task task;                       // and its task
+    double fm[RG_MAX_ENGINES][6];       // per engine: body force (N) and moment r x F (N m)
+    double wtab[1 << RG_WTAB_BITS][6];  // per action: the total wrench (when bits <= RG_WTAB_BITS)
     double budget_left[RG_MAX_ENGINES]; // s of firing left
-    double final_state[RG_NSTATE];    // the state an ended episode ended in
-    double final_aux[AUX_N];          // its derived values
-    float final_obs[RG_MAX_OBS];      // and its observation
-    double cos_tilt_limit;            // cos(task.tilt_limit)
-    double x_prev;                    // m, X before the step
-    double max_alt;                   // m
-    double ret;                       // episode return so far
-    double bound;                     // m
-    double ceiling;                   // m, rg_altitude_ceiling over the horizon
-    double horizon;                   // s, horizon_steps * dt
+    double final_state[RG_NSTATE];      // the state an ended episode ended in
+    double final_aux[AUX_N];            // its derived values
+    float final_obs[RG_MAX_OBS];        // and its observation
+    double cos_tilt_limit;              // cos(task.tilt_limit)
+    double x_prev;                      // m, X before the step
+    double max_alt;                     // m
+    double ret;                         // episode return so far
+    double bound;                       // m
+    double ceiling;                     // m, rg_altitude_ceiling over the horizon
+    double horizon;                     // s, horizon_steps * dt
     int32_t horizon_steps;
     int32_t steps;
-    int32_t failure;                  // RG_FAILURE_*
+    int32_t failure; // RG_FAILURE_*
     int32_t episodes;
     uint32_t fired;
-    uint8_t ended;                    // 0 running, 1 terminated, 2 truncated
+    uint8_t ended; // 0 running, 1 terminated, 2 truncated
 } rg_lane;
 
 typedef struct rg_batch {
     const rg_model *m;
-    int n;             // environments
-    int stride;        // n rounded up to a multiple of RG_LANES
+    int n;      // environments
+    int stride; // n rounded up to a multiple of RG_LANES
     int obs_size;
-    int bits;          // controllable engines
+    int bits; // controllable engines
     int engine_of_bit[RG_MAX_ENGINES];
-    int n_budget;      // controllable engines with a budget (they add observation elements)
+    int n_budget;                   // controllable engines with a budget (they add observation elements)
     int budget_bit[RG_MAX_ENGINES]; // action bit of the b-th budgeted engine
     // When bits <= RG_WTAB_BITS, per action: the engines it fires, always-on included, and the
     // engine whose wrench added to that of the action without its top bit gives the action's
@@ -87,7 +87,7 @@ typedef struct rg_batch {
     uint32_t mtab[1 << RG_WTAB_BITS];
     int32_t wadd[1 << RG_WTAB_BITS];
     double dt;
-    double h;          // dt / substeps
+    double h; // dt / substeps
     int substeps;
     int integrator;
     int ground;
@@ -96,32 +96,32 @@ typedef struct rg_batch {
     double thruster_cost;
     int32_t max_steps; // truncate episodes after this many steps (INT32_MAX: at the horizon only)
     // Blocked arrays, [stride / RG_LANES][rows][RG_LANES]:
-    double *s;         // rows RG_NSTATE: the state
-    double *co;        // rows CO_N: coefficients
-    double *fm;        // rows 6: this step's body force and moment
-    double *lifted;    // rows 1: 1 once off the pad
-    double *crash;     // rows 1: 1 when the step ended back on the pad
-    double *aux;       // rows AUX_N
+    double *s;      // rows RG_NSTATE: the state
+    double *co;     // rows CO_N: coefficients
+    double *fm;     // rows 6: this step's body force and moment
+    double *lifted; // rows 1: 1 once off the pad
+    double *crash;  // rows 1: 1 when the step ended back on the pad
+    double *aux;    // rows AUX_N
     // Derived from the rows above, never in snapshots:
-    double *trig;      // rows 6: sin and cos of psi, theta, phi of s (rg_trig order)
-    double *lim;       // rows 1: the lane's cos_tilt_limit
-    double *xprev;     // rows 1: X before the step
-    double *fail;      // rows 1: the step's RG_FAILURE_*
+    double *trig;  // rows 6: sin and cos of psi, theta, phi of s (rg_trig order)
+    double *lim;   // rows 1: the lane's cos_tilt_limit
+    double *xprev; // rows 1: X before the step
+    double *fail;  // rows 1: the step's RG_FAILURE_*
     // Copies of rg_lane fields for the vector loop (rows_of_lane writes them; the loop updates
     // them and the lane takes them back, unless the lane is held or reset):
-    double *steps;     // rows 1: steps
-    double *hsteps;    // rows 1: horizon_steps
-    double *ret;       // rows 1: ret
-    double *max_alt;   // rows 1: max_alt
-    double *nfired;    // rows 1: thrusters this step fires (0 when they cost nothing)
-    double *ended;     // rows 1: 0 running, 1 terminated, 2 truncated after the step
-    double *reward;    // rows 1: the step's reward
-    uint8_t *large;    // per block: an angle was beyond the small-angle path after the last step
-    uint8_t *done;     // [stride]: the lane's ended, mirrored (rows_of_lane, finish_lane) so the lane
-                       // loops find the lanes that need them without touching the others
-    uint32_t *fired;   // [stride]: the engines the lane's last step fired (the lane's fired while it steps)
-    float *obf;        // rows RG_OBF_ROWS: the step's observation elements that come from s and aux
-    rg_lane *lanes;    // [n]
+    double *steps;   // rows 1: steps
+    double *hsteps;  // rows 1: horizon_steps
+    double *ret;     // rows 1: ret
+    double *max_alt; // rows 1: max_alt
+    double *nfired;  // rows 1: thrusters this step fires (0 when they cost nothing)
+    double *ended;   // rows 1: 0 running, 1 terminated, 2 truncated after the step
+    double *reward;  // rows 1: the step's reward
+    uint8_t *large;  // per block: an angle was beyond the small-angle path after the last step
+    uint8_t *done;   // [stride]: the lane's ended, mirrored (rows_of_lane, finish_lane) so the lane
+                     // loops find the lanes that need them without touching the others
+    uint32_t *fired; // [stride]: the engines the lane's last step fired (the lane's fired while it steps)
+    float *obf;      // rows RG_OBF_ROWS: the step's observation elements that come from s and aux
+    rg_lane *lanes;  // [n]
 } rg_batch;
 
 /* Allocates a batch of n environments of m. Returns 0, RG_ENOMEM or RG_EINVAL. */
@@ -159,8 +159,8 @@ enum {
 
 /* Steps environments [lo, hi). actions are indexed by environment; the outputs too (obs by
  * environment x obs_size). Actions must have been validated. */
-void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *obs, float *rewards,
-                   uint8_t *terminated, uint8_t *truncated, int mode);
+void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *obs, float *rewards, uint8_t *terminated,
+                   uint8_t *truncated, int mode);
 
 /* Writes environment i's state (RG_NSTATE doubles). */
 void rg_batch_state(const rg_batch *b, int i, double *st);

@@ -11,7 +11,7 @@
 /* Tilt limit (rad) when the config has no task.tilt_limit: well short of gimbal lock at 90 deg. */
 #define RG_DEFAULT_TILT_LIMIT 1.4
 
-static const char *const state_keys[RG_NSTATE] = {"x", "y", "z", "vx", "vy", "vz",
+static const char *const state_keys[RG_NSTATE] = {"x",   "y",     "z",   "vx",   "vy",     "vz",
                                                   "psi", "theta", "phi", "dpsi", "dtheta", "dphi"};
 
 const char *rg_state_name(int index) { return index >= 0 && index < RG_NSTATE ? state_keys[index] : NULL; }
@@ -47,8 +47,8 @@ static int add_slot(builder *b, size_t offset, const rg_param *p)
 }
 
 /* Parses obj[key] as a parameter that fills the double at offset. */
-static int slot(builder *b, const cJSON *obj, const char *key, const char *path, int required, double def,
-                int positive, size_t offset)
+static int slot(builder *b, const cJSON *obj, const char *key, const char *path, int required, double def, int positive,
+                size_t offset)
 {
     rg_param p;
     int rc = rg_param_parse(&b->ctx, obj, key, path, required, def, positive, &p);
@@ -97,8 +97,8 @@ static int valid_name(const char *s)
         return 0;
     for (size_t i = 0; i < n; i++) {
         char c = s[i];
-        if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
-              c == '-' || c == '.'))
+        if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+              c == '.'))
             return 0;
     }
     return 1;
@@ -147,8 +147,7 @@ static int parse_engines(builder *b, const cJSON *root)
             m->always_on |= 1u << i;
         if (cJSON_GetObjectItemCaseSensitive(e, "budget"))
             m->has_budget |= 1u << i;
-        if ((rc = slot(b, e, "budget", path, 0, INFINITY, 1,
-                       offsetof(rg_params, budget) + (size_t)i * sizeof(double))))
+        if ((rc = slot(b, e, "budget", path, 0, INFINITY, 1, offsetof(rg_params, budget) + (size_t)i * sizeof(double))))
             return rc;
     }
     m->n_engines = n;
@@ -244,11 +243,11 @@ static int parse_task(builder *b, const cJSON *root)
 
 static int parse_root(builder *b, const cJSON *root)
 {
-    static const char *const keys[] = {"description", "rocket", "gravity", "engines", "initial_state",
-                                       "sim", "ground", "task", "sensitivity", NULL};
+    static const char *const keys[] = {"description", "rocket", "gravity", "engines",     "initial_state",
+                                       "sim",         "ground", "task",    "sensitivity", NULL};
     static const char *const rocket_keys[] = {"mass", "height", "inertia_transverse", "inertia_axial", "note", NULL};
-    static const char *const init_keys[] = {"x", "y", "z", "vx", "vy", "vz", "psi", "theta", "phi",
-                                            "dpsi", "dtheta", "dphi", "note", NULL};
+    static const char *const init_keys[] = {"x",     "y",   "z",    "vx",     "vy",   "vz",   "psi",
+                                            "theta", "phi", "dpsi", "dtheta", "dphi", "note", NULL};
     int rc;
     const char *desc;
     if ((rc = rg_jobject(&b->ctx, root, NULL)) || (rc = rg_jkeys(&b->ctx, root, "", keys)))
@@ -343,8 +342,7 @@ int rg_model_parse(const char *json, size_t len, const char *name, rg_model **ou
         return rg_jfail(&b.ctx, RG_EINVAL, NULL, "no config given");
     *out = NULL;
     if (len > RG_MAX_CONFIG_BYTES)
-        return rg_jfail(&b.ctx, RG_ELIMIT, NULL, "config is %zu bytes, over the limit of %u", len,
-                        RG_MAX_CONFIG_BYTES);
+        return rg_jfail(&b.ctx, RG_ELIMIT, NULL, "config is %zu bytes, over the limit of %u", len, RG_MAX_CONFIG_BYTES);
     if ((rc = rg_jparse(&b.ctx, json, len, &root)))
         return rc;
     b.m = calloc(1, sizeof *b.m);

@@ -4,8 +4,8 @@
 #ifndef RG_RHS_H
 #define RG_RHS_H
 
-#include <stdint.h>
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "rocketgym/physics.h"
@@ -131,8 +131,9 @@ static inline __attribute__((always_inline)) void rg_rhs_trig(const rg_coef *c, 
     double inv_cth = 1.0 / cth;
     double n = M[2] * cph + M[1] * sph + c->ia * (dph * dth - dps * dth * sth) + 2.0 * c->it * dps * dth * sth;
     double psidd = n * c->inv_it * inv_cth;
-    double thetadd = (0.5 * (c->ia - c->it) * dps * dps * (2.0 * sth * cth) - c->ia * dph * dps * cth + M[1] * cph -
-                      M[2] * sph) * c->inv_it;
+    double thetadd =
+        (0.5 * (c->ia - c->it) * dps * dps * (2.0 * sth * cth) - c->ia * dph * dps * cth + M[1] * cph - M[2] * sph) *
+        c->inv_it;
     double phidd = M[0] * c->inv_ia + dps * dth * cth + sth * psidd;
     ds[RG_PSI] = dps;
     ds[RG_THETA] = dth;
@@ -143,7 +144,8 @@ static inline __attribute__((always_inline)) void rg_rhs_trig(const rg_coef *c, 
 }
 
 /* ds = f(s) under body force F and moment M. */
-static inline __attribute__((always_inline)) void rg_rhs(const rg_coef *c, const double F[3], const double M[3], const double *s, double *ds)
+static inline __attribute__((always_inline)) void rg_rhs(const rg_coef *c, const double F[3], const double M[3],
+                                                         const double *s, double *ds)
 {
     double t[RG_NTRIG];
     rg_trig(s, t);
@@ -151,8 +153,8 @@ static inline __attribute__((always_inline)) void rg_rhs(const rg_coef *c, const
 }
 
 /* One explicit Euler step of h seconds, in place, given t = rg_trig(s). */
-static inline __attribute__((always_inline)) void rg_euler_step_trig(const rg_coef *c, const double F[3], const double M[3],
-                                                                     double h, double *s, const double *t)
+static inline __attribute__((always_inline)) void
+rg_euler_step_trig(const rg_coef *c, const double F[3], const double M[3], double h, double *s, const double *t)
 {
     double k[RG_NSTATE];
     rg_rhs_trig(c, F, M, s, t, k);
@@ -162,9 +164,9 @@ static inline __attribute__((always_inline)) void rg_euler_step_trig(const rg_co
 
 /* One classical Runge-Kutta step of h seconds, in place, given t0 = rg_trig(s); small and bad as
  * for rg_trig_sel (small = 0: bad is untouched). */
-static inline __attribute__((always_inline)) void rg_rk4_step_trig(const rg_coef *c, const double F[3], const double M[3],
-                                                                   double h, double *s, const double *t0,
-                                                                   const int small, double *bad)
+static inline __attribute__((always_inline)) void rg_rk4_step_trig(const rg_coef *c, const double F[3],
+                                                                   const double M[3], double h, double *s,
+                                                                   const double *t0, const int small, double *bad)
 {
     double k[RG_NSTATE], acc[RG_NSTATE], tmp[RG_NSTATE], t[RG_NTRIG];
     double h2 = 0.5 * h, h6 = h / 6.0;
@@ -192,7 +194,8 @@ static inline __attribute__((always_inline)) void rg_rk4_step_trig(const rg_coef
 }
 
 /* One explicit Euler step of h seconds, in place. */
-static inline __attribute__((always_inline)) void rg_euler_step(const rg_coef *c, const double F[3], const double M[3], double h, double *s)
+static inline __attribute__((always_inline)) void rg_euler_step(const rg_coef *c, const double F[3], const double M[3],
+                                                                double h, double *s)
 {
     double t[RG_NTRIG];
     rg_trig(s, t);
@@ -200,7 +203,8 @@ static inline __attribute__((always_inline)) void rg_euler_step(const rg_coef *c
 }
 
 /* One classical Runge-Kutta step of h seconds, in place. */
-static inline __attribute__((always_inline)) void rg_rk4_step(const rg_coef *c, const double F[3], const double M[3], double h, double *s)
+static inline __attribute__((always_inline)) void rg_rk4_step(const rg_coef *c, const double F[3], const double M[3],
+                                                              double h, double *s)
 {
     double t[RG_NTRIG], bad = 0;
     rg_trig(s, t);

@@ -10,8 +10,8 @@
 /* Largest schedule file accepted, in bytes. */
 #define RG_MAX_SCHEDULE_BYTES (64u << 20)
 
-int rg_schedule_parse(const char *json, size_t len, const char *name, const rg_model *m, rg_schedule *out,
-                      char *err, size_t errlen)
+int rg_schedule_parse(const char *json, size_t len, const char *name, const rg_model *m, rg_schedule *out, char *err,
+                      size_t errlen)
 {
     static const char *const keys[] = {"segments", "seed", "altitude", "dt", "config", "description", NULL};
     rg_jctx ctx = {name ? name : "<schedule>", err, errlen};

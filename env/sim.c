@@ -91,8 +91,8 @@ int rg_simulate(const rg_params *p, const rg_sim_opts *o, const rg_schedule *sch
 
 int rg_situation_mask(const rg_model *m, int n, uint32_t *mask, char *err, size_t errlen)
 {
-    static const char *const table[4][3] = {{"M1D", "T1", "T2"}, {"M1D", NULL, NULL}, {"M1D", "T1", NULL},
-                                            {"M1D", "T2", NULL}};
+    static const char *const table[4][3] = {
+        {"M1D", "T1", "T2"}, {"M1D", NULL, NULL}, {"M1D", "T1", NULL}, {"M1D", "T2", NULL}};
     if (n < 1 || n > 4) {
         if (err && errlen)
             snprintf(err, errlen, "situation %d: must be 1 to 4 (Table I)", n);

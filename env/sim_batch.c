@@ -25,15 +25,15 @@
 
 typedef struct group {
     rg_batch b;
-    const rg_params *p;      // the group's rockets
-    const rg_sim_opts *o;    // and how they fly
-    rg_sim_result *out;      // and their results
-    int m;                   // flights in the group
-    double *hit;             // the state a crash substep left, per flight (RG_NSTATE each)
-    double max[GROUP];       // m, largest X over the rows so far
-    double c0[GROUP];        // cos theta of the last row
-    double live[GROUP];      // 1 while the flight runs, else 0
-    uint8_t crashed[GROUP];  // 1 when this step's crash left its state in hit
+    const rg_params *p;     // the group's rockets
+    const rg_sim_opts *o;   // and how they fly
+    rg_sim_result *out;     // and their results
+    int m;                  // flights in the group
+    double *hit;            // the state a crash substep left, per flight (RG_NSTATE each)
+    double max[GROUP];      // m, largest X over the rows so far
+    double c0[GROUP];       // cos theta of the last row
+    double live[GROUP];     // 1 while the flight runs, else 0
+    uint8_t crashed[GROUP]; // 1 when this step's crash left its state in hit
     int nlive;
 } group;
 
@@ -67,8 +67,8 @@ static int derivative_finite(const rg_params *p, const double *s)
 static int rows_derivative_finite(const group *g, int i, const double *st)
 {
     const rg_batch *b = &g->b;
-    rg_coef c = {ROW(b->co, CO_N, CO_INV_M, i),  ROW(b->co, CO_N, CO_G, i),        ROW(b->co, CO_N, CO_IT, i),
-                 ROW(b->co, CO_N, CO_IA, i),     ROW(b->co, CO_N, CO_INV_IT, i), ROW(b->co, CO_N, CO_INV_IA, i)};
+    rg_coef c = {ROW(b->co, CO_N, CO_INV_M, i), ROW(b->co, CO_N, CO_G, i),      ROW(b->co, CO_N, CO_IT, i),
+                 ROW(b->co, CO_N, CO_IA, i),    ROW(b->co, CO_N, CO_INV_IT, i), ROW(b->co, CO_N, CO_INV_IA, i)};
     double F[3], M[3], t[RG_NTRIG], ds[RG_NSTATE];
     for (int k = 0; k < 3; k++) {
         F[k] = ROW(b->fm, 6, k, i);
@@ -147,8 +147,8 @@ static void after_step(group *g, int i, int64_t k, int64_t n, double dt)
     }
     double c1 = ROW(g->b.trig, RG_NTRIG, RG_T_CTH, i);
     int event = g->crashed[i] || g->b.crash[i] != 0.0 ? RG_FAILURE_CRASH
-                : rg_gimbal_lock(st, g->c0[i], c1) ? RG_FAILURE_GIMBAL
-                                                   : RG_FAILURE_NONE;
+                : rg_gimbal_lock(st, g->c0[i], c1)    ? RG_FAILURE_GIMBAL
+                                                      : RG_FAILURE_NONE;
     g->c0[i] = c1;
     take_row(g, i, st, !g->crashed[i], k + 1, n, event, dt);
 }
@@ -169,9 +169,8 @@ static inline double select_bits(int64_t keep, double a, double b)
  * lanes after_step must see. */
 static inline __attribute__((always_inline)) void common_rows(const double *restrict s, const double *restrict trig,
                                                               const double *restrict lifted,
-                                                              const double *restrict crash,
-                                                              const double *restrict live, double *restrict max,
-                                                              double *restrict c0,
+                                                              const double *restrict crash, const double *restrict live,
+                                                              double *restrict max, double *restrict c0,
                                                               int64_t *restrict odd, int64_t ground, int64_t last)
 {
     for (int l = 0; l < RG_LANES; l++) {

@@ -8,9 +8,8 @@
 /* Observation layout: the 12 states, the fraction of the horizon left, the inertial up vector's
  * body y and z components, the body rates, then one remaining-budget fraction per controllable
  * engine that has a budget. */
-static const char *const fixed_names[] = {"x", "y", "z", "vx", "vy", "vz", "psi", "theta", "phi",
-                                          "dpsi", "dtheta", "dphi", "time_left", "up_y", "up_z",
-                                          "p", "q", "r"};
+static const char *const fixed_names[] = {"x",    "y",      "z",    "vx",        "vy",   "vz",   "psi", "theta", "phi",
+                                          "dpsi", "dtheta", "dphi", "time_left", "up_y", "up_z", "p",   "q",     "r"};
 #define N_FIXED ((int)(sizeof fixed_names / sizeof fixed_names[0]))
 
 int rg_action_bits(const rg_model *m) { return m->n_engines - __builtin_popcount(m->always_on); }

@@ -12,7 +12,7 @@
 struct rg_vec {
     rg_batch b;
     rg_pool pool;
-    int mode;    // RG_BATCH_AUTORESET or RG_BATCH_HOLD
+    int mode; // RG_BATCH_AUTORESET or RG_BATCH_HOLD
     int started;
     // The job in flight.
     const int32_t *actions;
@@ -21,7 +21,7 @@ struct rg_vec {
     const uint64_t *seeds;
     const uint8_t *mask, *seeded;
     uint64_t seed;
-    int step_stages; // cost of one environment's step in stages
+    int step_stages;   // cost of one environment's step in stages
     rg_pool_pace pace; // whether a step runs faster on the caller alone or on the threads
 };
 
@@ -188,8 +188,7 @@ static void step_part(void *ctx, int part, int parts)
         rg_batch_step(&v->b, lo, hi, v->actions, v->obs, v->rewards, v->terminated, v->truncated, v->mode);
 }
 
-int rg_vec_step(rg_vec *v, const int32_t *actions, float *obs, float *rewards, uint8_t *terminated,
-                uint8_t *truncated)
+int rg_vec_step(rg_vec *v, const int32_t *actions, float *obs, float *rewards, uint8_t *terminated, uint8_t *truncated)
 {
     if (!v || !actions || !obs)
         return RG_EINVAL;

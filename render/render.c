@@ -30,11 +30,11 @@ typedef struct pt {
 } pt;
 
 static const uint8_t palette[RG_COLOUR_COUNT][3] = {
-    [RG_COLOUR_SKY] = {24, 34, 60},      [RG_COLOUR_GROUND] = {52, 70, 40},  [RG_COLOUR_PAD] = {120, 120, 128},
-    [RG_COLOUR_BODY] = {236, 236, 240},  [RG_COLOUR_FIN_Y] = {210, 40, 40},  [RG_COLOUR_FIN_Z] = {150, 150, 160},
-    [RG_COLOUR_FLAME] = {255, 140, 0},   [RG_COLOUR_FLAME_CORE] = {255, 236, 140},
-    [RG_COLOUR_PLUME] = {150, 220, 255}, [RG_COLOUR_TICK] = {200, 200, 120}, [RG_COLOUR_TEXT] = {255, 255, 255},
-    [RG_COLOUR_FAIL] = {255, 70, 70},    [RG_COLOUR_BAR] = {70, 200, 90},    [RG_COLOUR_INSET] = {36, 48, 80},
+    [RG_COLOUR_SKY] = {24, 34, 60},     [RG_COLOUR_GROUND] = {52, 70, 40},        [RG_COLOUR_PAD] = {120, 120, 128},
+    [RG_COLOUR_BODY] = {236, 236, 240}, [RG_COLOUR_FIN_Y] = {210, 40, 40},        [RG_COLOUR_FIN_Z] = {150, 150, 160},
+    [RG_COLOUR_FLAME] = {255, 140, 0},  [RG_COLOUR_FLAME_CORE] = {255, 236, 140}, [RG_COLOUR_PLUME] = {150, 220, 255},
+    [RG_COLOUR_TICK] = {200, 200, 120}, [RG_COLOUR_TEXT] = {255, 255, 255},       [RG_COLOUR_FAIL] = {255, 70, 70},
+    [RG_COLOUR_BAR] = {70, 200, 90},    [RG_COLOUR_INSET] = {36, 48, 80},
 };
 
 int rg_render_colour(int c, uint8_t rgb[3])
@@ -147,8 +147,11 @@ static void draw_rocket(cairo_t *cr, const view *v, const rg_frame *f, double h)
     pt t = body_point(v, R, c, tail, 0, 0), sh = body_point(v, R, c, -tail - NOSE_LENGTH * h, 0, 0);
     pt tip = body_point(v, R, c, -tail, 0, 0), n = normal(t, tip);
     double w = r * v->ppm;
-    pt q[5] = {{t.x + w * n.x, t.y + w * n.y}, {sh.x + w * n.x, sh.y + w * n.y}, tip,
-               {sh.x - w * n.x, sh.y - w * n.y}, {t.x - w * n.x, t.y - w * n.y}};
+    pt q[5] = {{t.x + w * n.x, t.y + w * n.y},
+               {sh.x + w * n.x, sh.y + w * n.y},
+               tip,
+               {sh.x - w * n.x, sh.y - w * n.y},
+               {t.x - w * n.x, t.y - w * n.y}};
     polygon(cr, q, 5, RG_COLOUR_BODY);
 }
 
@@ -190,11 +193,13 @@ static void draw_scale(cairo_t *cr, const view *v, double width, double height, 
         cairo_move_to(cr, width - tick, y);
         cairo_line_to(cr, width, y);
         snprintf(label, sizeof label, "%.0f", shown(X));
-        rg_font_path(cr, width - tick - (double)strlen(label) * RG_FONT_ADVANCE * 0.8 * gh - 0.3 * gh,
-                     y - 0.4 * gh, 0.8 * gh, label);
+        rg_font_path(cr, width - tick - (double)strlen(label) * RG_FONT_ADVANCE * 0.8 * gh - 0.3 * gh, y - 0.4 * gh,
+                     0.8 * gh, label);
     }
     cairo_stroke(cr);
-    pt q[3] = {{width - 1.4 * tick, v->oy}, {width - 0.2 * tick, v->oy - 0.5 * tick}, {width - 0.2 * tick, v->oy + 0.5 * tick}};
+    pt q[3] = {{width - 1.4 * tick, v->oy},
+               {width - 0.2 * tick, v->oy - 0.5 * tick},
+               {width - 0.2 * tick, v->oy + 0.5 * tick}};
     polygon(cr, q, 3, RG_COLOUR_TICK);
 }
 

@@ -13,17 +13,17 @@
 
 #include <cmocka.h>
 
-#define RG_TEST_MAIN(group)                                                                          \
-    int main(int argc, char **argv)                                                                  \
-    {                                                                                                \
-        size_t n = sizeof(group) / sizeof(group[0]);                                                 \
-        if (argc < 2)                                                                                \
-            return cmocka_run_group_tests(group, NULL, NULL);                                        \
-        for (size_t i = 0; i < n; i++)                                                               \
-            if (strcmp(group[i].name, argv[1]) == 0)                                                 \
-                return _cmocka_run_group_tests(argv[1], &group[i], 1, NULL, NULL);                   \
-        fprintf(stderr, "no test named '%s' in this group\n", argv[1]);                              \
-        return 1;                                                                                    \
+#define RG_TEST_MAIN(group)                                                        \
+    int main(int argc, char **argv)                                                \
+    {                                                                              \
+        size_t n = sizeof(group) / sizeof(group[0]);                               \
+        if (argc < 2)                                                              \
+            return cmocka_run_group_tests(group, NULL, NULL);                      \
+        for (size_t i = 0; i < n; i++)                                             \
+            if (strcmp(group[i].name, argv[1]) == 0)                               \
+                return _cmocka_run_group_tests(argv[1], &group[i], 1, NULL, NULL); \
+        fprintf(stderr, "no test named '%s' in this group\n", argv[1]);            \
+        return 1;                                                                  \
     }
 
 #endif

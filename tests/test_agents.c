@@ -9,11 +9,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "testutil.h"
 #include "fixed6.h"
 #include "policy_internal.h"
 #include "progress_log.h"
 #include "rocketgym/rocketgym.h"
+#include "testutil.h"
 #include "trainer_internal.h"
 
 /* ---- helpers ---- */
@@ -47,8 +47,8 @@ static float *observations(const rg_model *m, int n)
         uint8_t te = 0, tr = 0;
         rg_env_reset(env, ep, obs + (size_t)i * (size_t)d, NULL);
         for (i++; !te && !tr && i < half; i++)
-            rg_env_step(env, (int32_t)(next_u64(&s) % (uint64_t)rg_action_count(m)), obs + (size_t)i * (size_t)d,
-                        NULL, &te, &tr, NULL);
+            rg_env_step(env, (int32_t)(next_u64(&s) % (uint64_t)rg_action_count(m)), obs + (size_t)i * (size_t)d, NULL,
+                        &te, &tr, NULL);
     }
     rg_env_free(env);
     for (; i < n; i++)
@@ -168,10 +168,10 @@ static void check_round_trip(rg_policy *p, const rg_model *m)
 static void assert_stats_equal(const rg_eval_stats *a, const rg_eval_stats *b)
 {
     assert_int_equal(a->episodes, b->episodes);
-    const double x[] = {a->mean_return, a->std_return, a->mean_max_altitude, a->success_rate, a->mean_bound,
-                        a->mean_ceiling, a->bound_fraction};
-    const double y[] = {b->mean_return, b->std_return, b->mean_max_altitude, b->success_rate, b->mean_bound,
-                        b->mean_ceiling, b->bound_fraction};
+    const double x[] = {a->mean_return, a->std_return,   a->mean_max_altitude, a->success_rate,
+                        a->mean_bound,  a->mean_ceiling, a->bound_fraction};
+    const double y[] = {b->mean_return, b->std_return,   b->mean_max_altitude, b->success_rate,
+                        b->mean_bound,  b->mean_ceiling, b->bound_fraction};
     assert_memory_equal(x, y, sizeof x);
 }
 
@@ -473,8 +473,16 @@ static void fake_evaluate(const rg_policy *p, const rg_model *m, int episodes, i
     assert_int_equal(pthread_barrier_init(&g.meet, NULL, (unsigned)P), 0);
     pthread_t th[FAKE_MAX_RANKS];
     for (int k = 0; k < P; k++) {
-        ranks[k] = (fake_rank){&g, {k, P, &ranks[k], fake_allgather}, p, m, episodes, k == bad ? 0 : 1 + k % 2, 0,
-                               {0}, calloc((size_t)episodes, sizeof(rg_info)), calloc((size_t)episodes, sizeof(rg_schedule))};
+        ranks[k] = (fake_rank){&g,
+                               {k, P, &ranks[k], fake_allgather},
+                               p,
+                               m,
+                               episodes,
+                               k == bad ? 0 : 1 + k % 2,
+                               0,
+                               {0},
+                               calloc((size_t)episodes, sizeof(rg_info)),
+                               calloc((size_t)episodes, sizeof(rg_schedule))};
         assert_true(ranks[k].infos && ranks[k].fired);
     }
     for (int k = 0; k < P; k++)
@@ -578,7 +586,8 @@ static void fixed6_and_int64_text_write_what_printf_writes(void **state)
         memcpy(&x, &u, sizeof x);
         check_fixed6(x);
         check_fixed6(uniform(&s, -0.5, 0.5) * ldexp(1.0, (int)(next_u64(&s) % 90) - 50));
-        double tie = (double)((int64_t)(next_u64(&s) % 4000000001ULL) - 2000000000LL) / ldexp(1.0, (int)(next_u64(&s) % 40));
+        double tie =
+            (double)((int64_t)(next_u64(&s) % 4000000001ULL) - 2000000000LL) / ldexp(1.0, (int)(next_u64(&s) % 40));
         check_fixed6(tie);
         check_fixed6(nextafter(tie, INFINITY));
         check_fixed6(nextafter(tie, -INFINITY));
@@ -586,8 +595,24 @@ static void fixed6_and_int64_text_write_what_printf_writes(void **state)
         check_fixed6(half);
         check_fixed6(nextafter(half, 0));
     }
-    const double special[] = {0.0, -0.0, 1e12, -1e12, nextafter(1e12, 0), -nextafter(1e12, 0), 0.0000005, 0.0000015,
-                              0.0078125, -0.0078125, 5e-324, -5e-324, NAN, -NAN, INFINITY, -INFINITY, 1e300, -1e-7};
+    const double special[] = {0.0,
+                              -0.0,
+                              1e12,
+                              -1e12,
+                              nextafter(1e12, 0),
+                              -nextafter(1e12, 0),
+                              0.0000005,
+                              0.0000015,
+                              0.0078125,
+                              -0.0078125,
+                              5e-324,
+                              -5e-324,
+                              NAN,
+                              -NAN,
+                              INFINITY,
+                              -INFINITY,
+                              1e300,
+                              -1e-7};
     for (size_t i = 0; i < sizeof special / sizeof special[0]; i++)
         check_fixed6(special[i]);
     for (int i = 0; i < 100000; i++) {
@@ -691,8 +716,14 @@ static void progress_rows_are_the_documented_printf_format(void **state)
     uint64_t s = 12345;
     for (int64_t k = 1; k <= ROWS; k++) {
         // The measure repeats for runs of rows (as a round's does) and changes in between.
-        rg_prow r = {k, uniform(&s, -2000, 900), uniform(&s, 0, 1000), uniform(&s, 0, 800),
-                     k % 7 == 0 ? uniform(&s, 0, 1) : 1.0 / (double)(1 + k / 32), (int)(k % 3 != 0), (int)(k % 5 == 0)};
+        const int64_t run = k / 32; // a new measure every 32 rows
+        rg_prow r = {k,
+                     uniform(&s, -2000, 900),
+                     uniform(&s, 0, 1000),
+                     uniform(&s, 0, 800),
+                     k % 7 == 0 ? uniform(&s, 0, 1) : 1.0 / (double)(1 + run),
+                     (int)(k % 3 != 0),
+                     (int)(k % 5 == 0)};
         if (k == 17)
             r.ret = NAN;
         if (rg_plog_row(&l, &r, err, sizeof err))

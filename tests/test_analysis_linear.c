@@ -1,11 +1,11 @@
 /* Linearization about the paper's operating point (section II.F, Figures 7-10 and 35). */
 #include <math.h>
 
-#include "runner.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
 #include "rocketgym/sim.h"
+#include "runner.h"
 
 /* The paper's rocket, situation 1 (all engines), linearized analytically. */
 static void paper(rg_params *p, rg_linear *lin, int situation)
@@ -54,12 +54,25 @@ static void linearize_paper_a_matrix_entries(void **state)
     rg_linear lin;
     paper(&p, &lin, 1);
     // Figure 7's magnitudes: Fx/m = 8.7519, F_lat/m = 0.5967, F_lat (h/2) / I_t = 0.0439.
-    const struct { int r, c; double v; } e[] = {
-        {RG_VX, RG_PSI, -0.5967},    {RG_VX, RG_THETA, 0.5967},   {RG_VY, RG_PSI, 8.7519},
-        {RG_VY, RG_PHI, -0.5967},    {RG_VZ, RG_THETA, -8.7519},  {RG_VZ, RG_PHI, 0.5967},
-        {RG_DPSI, RG_PHI, -0.0439},  {RG_DTHETA, RG_PHI, -0.0439}, {RG_DPHI, RG_THETA, 0.0439},
-        {RG_X, RG_VX, 1},            {RG_Y, RG_VY, 1},            {RG_Z, RG_VZ, 1},
-        {RG_PSI, RG_DPSI, 1},        {RG_THETA, RG_DTHETA, 1},    {RG_PHI, RG_DPHI, 1},
+    const struct {
+        int r, c;
+        double v;
+    } e[] = {
+        {RG_VX, RG_PSI, -0.5967},
+        {RG_VX, RG_THETA, 0.5967},
+        {RG_VY, RG_PSI, 8.7519},
+        {RG_VY, RG_PHI, -0.5967},
+        {RG_VZ, RG_THETA, -8.7519},
+        {RG_VZ, RG_PHI, 0.5967},
+        {RG_DPSI, RG_PHI, -0.0439},
+        {RG_DTHETA, RG_PHI, -0.0439},
+        {RG_DPHI, RG_THETA, 0.0439},
+        {RG_X, RG_VX, 1},
+        {RG_Y, RG_VY, 1},
+        {RG_Z, RG_VZ, 1},
+        {RG_PSI, RG_DPSI, 1},
+        {RG_THETA, RG_DTHETA, 1},
+        {RG_PHI, RG_DPHI, 1},
     };
     int nonzero = 0;
     for (int r = 0; r < RG_NSTATE; r++)
@@ -146,8 +159,8 @@ static void jacobian_analytic_matches_central_differences(void **state)
                              rg_state_name(c), Aa[r][c], Ac[r][c]);
             for (int i = 0; i < p.n_engines; i++)
                 if (fabs(Ba[r][i] - Bc[r][i]) > 1e-9 * fmax(1e-3, fabs(Ba[r][i])))
-                    fail_msg("trial %d: B[%s][%d] analytic %.12g, central %.12g", trial, rg_state_name(r), i,
-                             Ba[r][i], Bc[r][i]);
+                    fail_msg("trial %d: B[%s][%d] analytic %.12g, central %.12g", trial, rg_state_name(r), i, Ba[r][i],
+                             Bc[r][i]);
         }
     }
 }

@@ -5,12 +5,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "runner.h"
-#include "testutil.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
+#include "runner.h"
 #include "sens_internal.h"
+#include "testutil.h"
 
 #define DATA RG_SOURCE_DIR "/tests/data/analysis/"
 
@@ -82,12 +82,13 @@ static void sensitivity_config_rejects_unknown_parameter(void **state)
     rg_sens *s = NULL;
     assert_int_equal(load_edited("\"F_lat\": {", "\"F_side\": {", &m, &s, err, sizeof err), RG_ECONFIG);
     assert_null(s);
-    assert_string_equal(err, "edited.json: sensitivity.parameters.F_side: unknown parameter (expected m, h, F_mld or F_lat)");
+    assert_string_equal(
+        err, "edited.json: sensitivity.parameters.F_side: unknown parameter (expected m, h, F_mld or F_lat)");
     rg_model_free(m);
     // A parameter must be a distribution, and masses positive over their range.
-    assert_int_equal(load_edited("\"h\": {\"triangular\": [3, 4, 5]", "\"h\": {\"uniform\": [-1, 5]", &m, &s, err,
-                                 sizeof err),
-                     RG_ECONFIG);
+    assert_int_equal(
+        load_edited("\"h\": {\"triangular\": [3, 4, 5]", "\"h\": {\"uniform\": [-1, 5]", &m, &s, err, sizeof err),
+        RG_ECONFIG);
     assert_non_null(strstr(err, "edited.json: sensitivity.parameters.h.uniform: must be positive"));
     rg_model_free(m);
     assert_int_equal(load_edited("\"lateral_engines\": [\"T1\", \"T2\"]", "\"lateral_engines\": [\"T1\", \"T9\"]", &m,
@@ -109,7 +110,7 @@ static void sensitivity_rows_reject_missing_column(void **state)
     rg_sens_rows rows;
     assert_int_equal(rg_sens_rows_load(DATA "rows_missing_column.csv", &rows, err, sizeof err), RG_EPARSE);
     assert_string_equal(err, DATA "rows_missing_column.csv: line 1: missing column 'F_lat' "
-                              "(the header must name m,h,F_mld,F_lat)");
+                                  "(the header must name m,h,F_mld,F_lat)");
     assert_null(rows.v);
 }
 
@@ -205,15 +206,25 @@ static void sensitivity_batch_flights_equal_the_scalar_flights_bit_for_bit(void 
     // Each variant reaches other endings: the builtin (on and off the pad), Euler with substeps,
     // no pad, int64_t flights that tip over and crash or lock the gimbal, overflowing flights.
     static const char *const builtin[] = {NULL};
-    static const char *const euler[] = {"\"integrator\": \"rk4\", \"substeps\": 1", "\"integrator\": \"euler\", \"substeps\": 3", NULL};
+    static const char *const euler[] = {"\"integrator\": \"rk4\", \"substeps\": 1",
+                                        "\"integrator\": \"euler\", \"substeps\": 3", NULL};
     static const char *const no_pad[] = {"\"ground\": true", "\"ground\": false", NULL};
-    static const char *const wild[] = {"\"duration\": 4,", "\"duration\": 30, \"substeps\": 2,",
-                                       "\"substeps\": 1,", "",
-                                       "\"triangular\": [1000, 1250, 1500]", "\"uniform\": [0, 200000]",
-                                       "\"triangular\": [3, 4, 5]", "\"uniform\": [0.5, 20]", NULL};
-    static const char *const overflow[] = {"\"triangular\": [400, 1400, 2400]", "\"choice\": [1e-300, 1e-30, 1000, 2]",
-                                           "\"triangular\": [19000, 20500, 22000]", "\"choice\": [1e300, 20000, 0, 1e308]",
-                                           "\"triangular\": [1000, 1250, 1500]", "\"choice\": [0, 1e300, 1500]", NULL};
+    static const char *const wild[] = {"\"duration\": 4,",
+                                       "\"duration\": 30, \"substeps\": 2,",
+                                       "\"substeps\": 1,",
+                                       "",
+                                       "\"triangular\": [1000, 1250, 1500]",
+                                       "\"uniform\": [0, 200000]",
+                                       "\"triangular\": [3, 4, 5]",
+                                       "\"uniform\": [0.5, 20]",
+                                       NULL};
+    static const char *const overflow[] = {"\"triangular\": [400, 1400, 2400]",
+                                           "\"choice\": [1e-300, 1e-30, 1000, 2]",
+                                           "\"triangular\": [19000, 20500, 22000]",
+                                           "\"choice\": [1e300, 20000, 0, 1e308]",
+                                           "\"triangular\": [1000, 1250, 1500]",
+                                           "\"choice\": [0, 1e300, 1500]",
+                                           NULL};
     const char *const *variants[] = {builtin, euler, no_pad, wild, overflow};
     for (size_t v = 0; v < sizeof variants / sizeof variants[0]; v++) {
         rg_model *m;
@@ -243,10 +254,10 @@ static void sensitivity_batch_flights_equal_the_scalar_flights_bit_for_bit(void 
 }
 
 typedef struct seen {
-    atomic_int inside;  // 1 while a call runs
-    int overlapped;     // a call began while another ran
+    atomic_int inside; // 1 while a call runs
+    int overlapped;    // a call began while another ran
     int64_t calls, last, total, finals;
-    int backwards;      // done went down
+    int backwards; // done went down
     int64_t boot_calls, boot_last, boot_finals;
 } seen;
 
@@ -285,7 +296,7 @@ static void sensitivity_progress_counts_samples_then_replicates_each_ending_once
         assert_int_equal(p.total, 1000);
         assert_int_equal(p.last, 1000);
         assert_int_equal(p.finals, 1);
-        assert_true(p.calls > 10); // along the way, not only at the end
+        assert_true(p.calls > 10);          // along the way, not only at the end
         assert_int_equal(p.boot_last, 200); // the config's bootstrap replicates
         assert_int_equal(p.boot_finals, 1);
         assert_true(p.boot_calls > 1);

@@ -2,9 +2,9 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "runner.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/rng.h"
+#include "runner.h"
 
 static const double PI = 3.14159265358979323846;
 
@@ -34,8 +34,8 @@ static void sobol_ishigami_within_confidence_intervals(void **state)
     assert_int_equal(rg_saltelli_evaluate(3, 0, n, 2024, 2, draw_ishigami, ishigami, NULL, NULL, y), 0);
     assert_int_equal(rg_sobol_indices(3, n, y, 500, 0.95, 2024, 2, idx), 0);
     for (int i = 0; i < 3; i++) {
-        print_message("x%d: S1 %.4f [%.4f, %.4f] (exact %.4f); ST %.4f [%.4f, %.4f] (exact %.4f)\n", i + 1,
-                      idx[i].S1, idx[i].S1_lo, idx[i].S1_hi, S1[i], idx[i].ST, idx[i].ST_lo, idx[i].ST_hi, ST[i]);
+        print_message("x%d: S1 %.4f [%.4f, %.4f] (exact %.4f); ST %.4f [%.4f, %.4f] (exact %.4f)\n", i + 1, idx[i].S1,
+                      idx[i].S1_lo, idx[i].S1_hi, S1[i], idx[i].ST, idx[i].ST_lo, idx[i].ST_hi, ST[i]);
         assert_true(idx[i].S1_lo <= S1[i] && S1[i] <= idx[i].S1_hi);
         assert_true(idx[i].ST_lo <= ST[i] && ST[i] <= idx[i].ST_hi);
         // Intervals of a useful width at this N, around the estimate.
@@ -83,7 +83,7 @@ static void spearman_monotone_and_tied_data(void **state)
     const double x[6] = {1, 2, 3, 4, 5, 6};
     const double up[6] = {0.1, 1, 8, 30, 31, 900}; // monotone, non-linear
     const double down[6] = {6, 5, 4, 3, 2, 1};
-    const double tied[6] = {0, 0, 0, 1, 2, 3};       // ties share their average rank (2)
+    const double tied[6] = {0, 0, 0, 1, 2, 3}; // ties share their average rank (2)
     const double flat[6] = {5, 5, 5, 5, 5, 5};
     assert_true(fabs(rg_spearman(x, up, 6) - 1.0) < 1e-15);
     assert_true(fabs(rg_spearman(x, down, 6) + 1.0) < 1e-15);

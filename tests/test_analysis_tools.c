@@ -137,7 +137,8 @@ static void sensitivity_tool_rows_writes_max_height(void **state)
     snprintf(dir, sizeof dir, "%s/out", tmp);
     char *csv = slurp(dir, "rows.csv", NULL);
     assert_non_null(csv);
-    assert_true(starts_with(csv, "m,h,F_mld,F_lat,max_height\n1976,4.1702,19123,1333.3,0\n419.5747,3.2673,21515,1381.1,330."));
+    assert_true(
+        starts_with(csv, "m,h,F_mld,F_lat,max_height\n1976,4.1702,19123,1333.3,0\n419.5747,3.2673,21515,1381.1,330."));
     free(csv);
     assert_false(exists(dir, "samples.csv"));
     cleanup();

@@ -47,10 +47,10 @@
 
 #include <cjson/cJSON.h>
 
-#include "jsonutil.h"
-#include "testutil.h"
 #include "data/config_error_cases.h"
+#include "jsonutil.h"
 #include "rocketgym/rocketgym.h"
+#include "testutil.h"
 
 typedef struct bad_case {
     const char *tool;
@@ -60,7 +60,6 @@ typedef struct bad_case {
     const char *expect;
     const char *absent;
 } bad_case;
-
 
 /* Parts of a valid base config (builtin:paper as in config_error_cases.h), for rows below. */
 #define B_MASS "\"mass\": 2513.74"
@@ -76,6 +75,8 @@ typedef struct bad_case {
 #define SENS "--samples 4 --threads 1 --out {D}/sens"
 #define LIN "--compare --out {D}/lin.csv"
 
+// One case a line, as a table (clang-format leaves it so).
+// clang-format off
 static const bad_case bad_cases[] = {
     // ---- simulate: the config ----
     {"simulate", "--config {F} " SIM, "{\"rocket\": {\"mass\" 1}}", 2, "simulate: {F}: line 1 column 20: malformed JSON near '1}}'", "{D}/out.csv"},
@@ -360,16 +361,17 @@ static const bad_case bad_cases[] = {
     {"sensitivity", "--samples 4 --threads 1 --out {D}/{N}", NULL, 2, "sensitivity: {D}/{N}: a name in the path is too long: 300 bytes", NULL},
     {"sensitivity", "--out", NULL, 2, "sensitivity: *option '--out'", NULL},
 };
+// clang-format on
 
 #define BAD_CASE_COUNT ((int)(sizeof bad_cases / sizeof bad_cases[0]))
 
 /* ---- fixtures: real train outputs, made once per process ---- */
 
-static char work[1024];      // this process's scratch directory (removed at exit)
-static char fx_dir[1100];    // fixtures
+static char work[1024];   // this process's scratch directory (removed at exit)
+static char fx_dir[1100]; // fixtures
 static char fx_policy[1300], fx_tabular[1300], fx_schedules[1300], fx_progress[1300], fx_tprogress[1300], fx_run[1300];
-static char *fx_snapshot;    // listing of the fixtures, checked after every case
-static const char *wrapper;  // RG_TEST_WRAPPER
+static char *fx_snapshot;   // listing of the fixtures, checked after every case
+static const char *wrapper; // RG_TEST_WRAPPER
 
 static void cleanup_work(void)
 {
@@ -443,10 +445,7 @@ static tu_result run_tool(char *const *argv)
     return tu_run(full[0], full + 1, capture);
 }
 
-static void tool_path(char *buf, size_t len, const char *tool)
-{
-    snprintf(buf, len, "%s/%s", RG_BIN_DIR, tool);
-}
+static void tool_path(char *buf, size_t len, const char *tool) { snprintf(buf, len, "%s/%s", RG_BIN_DIR, tool); }
 
 /* Fails the test unless tool is built (it always is with the tests: a missing one is an error). */
 static void need_tool(const char *tool)
@@ -461,8 +460,8 @@ static void train_fixture(const char *dir, const char *agent)
 {
     char bin[1200];
     tool_path(bin, sizeof bin, "train");
-    char *argv[] = {bin, "--agent", (char *)agent, "--episodes", "1200", "--eval-episodes", "10", "--quiet",
-                    "--out", (char *)dir, NULL};
+    char *argv[] = {bin,  "--agent", (char *)agent, "--episodes", "1200", "--eval-episodes",
+                    "10", "--quiet", "--out",       (char *)dir,  NULL};
     const char *saved = wrapper;
     wrapper = NULL; // fixtures are not what is under test
     tu_result r = run_tool(argv);
@@ -619,7 +618,8 @@ static int make_text(const char *spec, char **text, size_t *len)
             sb_str(&b, "{\"rocket\": {\"mass\": 1000, \"inertia_transverse\": 1000, \"inertia_axial\": 1000},\n"
                        " \"gravity\": 9.81, \"sim\": {\"dt\": 0.1, \"duration\": 1},\n \"engines\": [\n");
             for (long i = 0; i < n; i++) {
-                int k = snprintf(item, sizeof item, "%s{\"name\": \"E%ld\", \"force\": [1, 0, 0], \"position\": [0, 0, 0]}\n",
+                int k = snprintf(item, sizeof item,
+                                 "%s{\"name\": \"E%ld\", \"force\": [1, 0, 0], \"position\": [0, 0, 0]}\n",
                                  i ? "," : "", i);
                 sb_add(&b, item, (size_t)k);
             }
@@ -638,7 +638,8 @@ static int make_text(const char *spec, char **text, size_t *len)
             assert_true(*end == ':');
             sb_str(&b, "{\"segments\": [\n");
             for (long i = 0; i < n; i++) {
-                int k = snprintf(item, sizeof item, "%s{\"t\": %ld, \"engines\": [\"%s\"]}\n", i ? "," : "", i, end + 1);
+                int k =
+                    snprintf(item, sizeof item, "%s{\"t\": %ld, \"engines\": [\"%s\"]}\n", i ? "," : "", i, end + 1);
                 sb_add(&b, item, (size_t)k);
             }
             sb_str(&b, "]}\n");
@@ -924,11 +925,11 @@ static void config_error_table_fails_cleanly_in_every_tool(void **state)
             tu_result r = run_tool(argv);
             ran++;
             char *after = snapshot(dir);
-            const char *why = r.signal ? "killed by a signal"
-                              : r.status != 2 ? "exit status is not 2"
+            const char *why = r.signal                                 ? "killed by a signal"
+                              : r.status != 2                          ? "exit status is not 2"
                               : check_stderr(tools[t][0], r.err, want) ? check_stderr(tools[t][0], r.err, want)
-                              : strcmp(before, after) != 0 ? "left files behind"
-                                                           : NULL;
+                              : strcmp(before, after) != 0             ? "left files behind"
+                                                                       : NULL;
             if (why) {
                 print_message("FAIL %s config case %s: %s (status %d)\n  expected: %s\n  stderr: %s\n", tools[t][0],
                               c->name, why, r.status, want, r.err);
@@ -1134,7 +1135,8 @@ static void simulate_infinite_acceleration_prints_no_inf(void **state)
  * the motion leaves the pitch plane (planar motion is exempt): theta passes 90 deg at ~0.33 s.
  * (builtin:paper's situation 1 from rest does not reach it in 15 s.) */
 static const char gimbal_config[] =
-    "{\"rocket\": {\"mass\": 2513.74, \"height\": 10.0, \"inertia_transverse\": 171000.0, \"inertia_axial\": 451000.61},\n"
+    "{\"rocket\": {\"mass\": 2513.74, \"height\": 10.0, \"inertia_transverse\": 171000.0, \"inertia_axial\": "
+    "451000.61},\n"
     " \"gravity\": 9.81,\n"
     " \"engines\": [{\"name\": \"M1D\", \"force\": [22000, 0, 0], \"position\": [-5, 0, 0], \"always_on\": true},\n"
     "             {\"name\": \"T1\", \"force\": [0, 1500, 0], \"position\": [5, 0, 0]},\n"
@@ -1160,7 +1162,8 @@ static void simulate_gimbal_lock_is_reported_without_inf_or_nan(void **state)
     // The last row is the step where |theta| came near 90 deg.
     cJSON *j = cJSON_Parse(r.out);
     assert_non_null(j);
-    double theta = cJSON_GetNumberValue(cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(j, "final_state"), "theta"));
+    double theta = cJSON_GetNumberValue(
+        cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(j, "final_state"), "theta"));
     assert_true(isfinite(theta));
     assert_true(fabs(cos(theta)) < 0.05 || fabs(theta) > 1.5);
     cJSON_Delete(j);
@@ -1224,7 +1227,8 @@ static void json_outputs_parse_strictly_when_numbers_overflow(void **state)
     static const char big_m1d[] =
         "{\"rocket\": {\"mass\": 1e-3, \"height\": 10, \"inertia_transverse\": 1000, \"inertia_axial\": 1000},\n"
         " \"gravity\": 9.81,\n"
-        " \"engines\": [{\"name\": \"M1D\", \"force\": [1.7e308, 0, 0], \"position\": [-5, 0, 0], \"always_on\": true}],\n"
+        " \"engines\": [{\"name\": \"M1D\", \"force\": [1.7e308, 0, 0], \"position\": [-5, 0, 0], \"always_on\": "
+        "true}],\n"
         " \"sim\": {\"dt\": 0.1, \"duration\": 1}, \"ground\": false}\n";
     snprintf(path, sizeof path, "%s/big.json", dir);
     tu_write_file(path, big_m1d, strlen(big_m1d));
@@ -1255,8 +1259,8 @@ static void json_outputs_parse_strictly_when_numbers_overflow(void **state)
     assert_non_null(at);
     size_t cap = strlen(takeoff) + 64;
     char *gtext = malloc(cap);
-    int n = snprintf(gtext, cap, "%.*s\"gravity\": {\"triangular\": [-1e308, 0, 1e308]%s", (int)(at - takeoff),
-                     takeoff, at + strlen(g));
+    int n = snprintf(gtext, cap, "%.*s\"gravity\": {\"triangular\": [-1e308, 0, 1e308]%s", (int)(at - takeoff), takeoff,
+                     at + strlen(g));
     assert_true(n > 0 && (size_t)n < cap);
     free(takeoff);
     snprintf(path, sizeof path, "%s/gravity.json", dir);

@@ -3,12 +3,12 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "testutil.h"
 #include "rocketgym/agents.h"
 #include "rocketgym/env.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
 #include "rocketgym/physics.h"
+#include "testutil.h"
 
 #define EPISODES 3000
 

@@ -17,8 +17,9 @@ static void cli_u64_takes_0_to_2_64_minus_1_and_nothing_else(void **state)
     assert_true(v == UINT64_MAX);
     assert_int_equal(cli_u64("t", "--seed", "007", &v), 0);
     assert_true(v == 7);
-    static const char *const bad[] = {"", " -1", "-1", " 1", "1 ", "+1", "\t1", "0x10", "1e3", "18446744073709551616",
-                                      "99999999999999999999999", "-0", "1.0", "１"};
+    static const char *const bad[] = {
+        "",   " -1", "-1", " 1", "1 ", "+1", "\t1", "0x10", "1e3", "18446744073709551616", "99999999999999999999999",
+        "-0", "1.0", "１"};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         v = 42;
         if (cli_u64("t", "--seed", bad[i], &v) != -1)
@@ -37,8 +38,18 @@ static void cli_long_checks_its_range_and_refuses_whitespace_and_plus(void **sta
     assert_true(v == LONG_MAX);
     assert_int_equal(cli_long("t", "--n", "-9223372036854775808", LONG_MIN, LONG_MAX, &v), 0);
     assert_true(v == LONG_MIN);
-    static const char *const bad[] = {"", " 5", "5 ", "+5", "--5", "-", "0x5", "5e0", "9223372036854775808",
-                                      "-9223372036854775809", "18446744073709551621", " -1"};
+    static const char *const bad[] = {"",
+                                      " 5",
+                                      "5 ",
+                                      "+5",
+                                      "--5",
+                                      "-",
+                                      "0x5",
+                                      "5e0",
+                                      "9223372036854775808",
+                                      "-9223372036854775809",
+                                      "18446744073709551621",
+                                      " -1"};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         v = 42;
         if (cli_long("t", "--n", bad[i], LONG_MIN, LONG_MAX, &v) != -1)

@@ -4,9 +4,9 @@
 #include <stdlib.h>
 #include <sys/stat.h>
 
-#include "testutil.h"
 #include "data/config_error_cases.h"
 #include "rocketgym/rocketgym.h"
+#include "testutil.h"
 
 /* ---- helpers ---- */
 
@@ -108,7 +108,8 @@ static void config_errors_from_text_use_the_given_name(void **state)
         free(text);
         checked++;
         if (rc >= 0 || m || !message_ok(err, "inline config", c->expected)) {
-            print_error("case %s: rc %d, message\n  %s\nexpected\n  inline config: %s\n", c->name, rc, err, c->expected);
+            print_error("case %s: rc %d, message\n  %s\nexpected\n  inline config: %s\n", c->name, rc, err,
+                        c->expected);
             rg_model_free(m);
             bad++;
         }
@@ -307,13 +308,13 @@ static void nominal_values_are_mode_mean_and_first_choice(void **state)
     rg_task task;
     assert_int_equal(rg_model_is_random(m), 1);
     rg_model_nominal(m, &p, &task);
-    assert_true(p.mass == 1000.0);           // triangular: mode
-    assert_true(p.force[0][0] == 21000.0);   // triangular: mode
-    assert_true(p.height == 10.0);           // uniform: mean
+    assert_true(p.mass == 1000.0);         // triangular: mode
+    assert_true(p.force[0][0] == 21000.0); // triangular: mode
+    assert_true(p.height == 10.0);         // uniform: mean
     assert_true(fabs(p.initial[RG_PSI] - 0.1) < 1e-15);
     assert_true(task.duration == 9.5);
-    assert_true(p.gravity == 9.81);          // choice: first
-    assert_true(p.initial[RG_X] == 2.0);     // normal: mean
+    assert_true(p.gravity == 9.81);      // choice: first
+    assert_true(p.initial[RG_X] == 2.0); // normal: mean
     rg_model_free(m);
     // The take-off configs' nominal rocket, as the simulate tool flies it.
     char err[RG_ERRLEN];
@@ -541,8 +542,9 @@ static void distributions_over_huge_finite_ranges_give_finite_values(void **stat
             fail_msg("uniform [1e308, 1.7e308] sampled %.17g", p.gravity);
     }
     rg_model_free(m);
-    static const char *const wide[] = {"{\"triangular\": [-1e308, 0, 1e308]}", "{\"triangular\": [-1.7e308, 1e308, 1.7e308]}",
-                                       "{\"triangular\": [1e200, 1e300, 1.7e308]}", "{\"uniform\": [-1.7e308, 1.7e308]}"};
+    static const char *const wide[] = {
+        "{\"triangular\": [-1e308, 0, 1e308]}", "{\"triangular\": [-1.7e308, 1e308, 1.7e308]}",
+        "{\"triangular\": [1e200, 1e300, 1.7e308]}", "{\"uniform\": [-1.7e308, 1.7e308]}"};
     for (size_t k = 0; k < sizeof wide / sizeof wide[0]; k++) {
         text = paper_with_gravity(wide[k]);
         m = parse_ok(text);
@@ -603,8 +605,10 @@ static void normal_that_can_draw_past_the_largest_double_is_refused(void **state
 static void config_numbers_must_be_json_numbers(void **state)
 {
     (void)state;
-    static const char *const bad[] = {"0123", "5.", "1.e5", "-01", "00", ".5", "+1", "1e", "1e+", "-", "0x10", "1.5.2", "--1"};
-    static const char *const good[] = {"0", "-0", "9.81", "1e5", "1E+5", "1.5e-3", "-0.0", "10", "1.7976931348623157e308"};
+    static const char *const bad[] = {"0123", "5.",  "1.e5", "-01",  "00",    ".5", "+1",
+                                      "1e",   "1e+", "-",    "0x10", "1.5.2", "--1"};
+    static const char *const good[] = {
+        "0", "-0", "9.81", "1e5", "1E+5", "1.5e-3", "-0.0", "10", "1.7976931348623157e308"};
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
         char *text = paper_with_gravity(bad[k]), err[RG_ERRLEN];
         rg_model *m = NULL;

@@ -3,11 +3,11 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "testutil.h"
 #include "rocketgym/env.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
 #include "rocketgym/physics.h"
+#include "testutil.h"
 
 #define MAX_OBS 64
 
@@ -483,8 +483,9 @@ static void env_sampled_parameters_have_the_configured_moments(void **state)
     // Triangular(a, b, c): mean (a+b+c)/3, variance (a^2+b^2+c^2-ab-ac-bc)/18.
     double mm = sm / n, mf = sf / n;
     double vm = (400.0 * 400 + 1000.0 * 1000 + 2000.0 * 2000 - 400.0 * 1000 - 400.0 * 2000 - 1000.0 * 2000) / 18;
-    double vf = (19000.0 * 19000 + 21000.0 * 21000 + 23000.0 * 23000 - 19000.0 * 21000 - 19000.0 * 23000 -
-                 21000.0 * 23000) / 18;
+    double vf =
+        (19000.0 * 19000 + 21000.0 * 21000 + 23000.0 * 23000 - 19000.0 * 21000 - 19000.0 * 23000 - 21000.0 * 23000) /
+        18;
     TU_CHECK(fabs(mm - 3400.0 / 3) < 5 * sqrt(vm / n), "mass mean %g, want %g +- %g", mm, 3400.0 / 3, 5 * sqrt(vm / n));
     TU_CHECK(fabs(mf - 21000) < 5 * sqrt(vf / n), "M1D mean %g, want 21000 +- %g", mf, 5 * sqrt(vf / n));
     TU_CHECK(fabs((sm2 / n - mm * mm) / vm - 1) < 0.05, "mass variance %g, want %g", sm2 / n - mm * mm, vm);
@@ -698,8 +699,8 @@ static void env_observation_layout_names_and_bounds(void **state)
 {
     (void)state;
     rg_model *m = tu_load_model("builtin:takeoff");
-    const char *names[] = {"x",      "y",      "z",    "vx",        "vy",   "vz",   "psi", "theta", "phi",
-                           "dpsi",   "dtheta", "dphi", "time_left", "up_y", "up_z", "p",   "q",     "r"};
+    const char *names[] = {"x",    "y",      "z",    "vx",        "vy",   "vz",   "psi", "theta", "phi",
+                           "dpsi", "dtheta", "dphi", "time_left", "up_y", "up_z", "p",   "q",     "r"};
     assert_int_equal(rg_obs_size(m), 18);
     assert_int_equal(rg_action_bits(m), 4);
     assert_int_equal(rg_action_count(m), 16);

@@ -7,17 +7,17 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mount.h>
 #include <sys/stat.h>
-#include <signal.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
-#include "testutil.h"
 #include "io.h"
+#include "testutil.h"
 
 static char work[1024];
 
@@ -259,7 +259,8 @@ static void path_check_refuses_paths_over_path_max_and_names_over_name_max(void 
     assert_int_equal(rg_path_check(p, "", err, sizeof err), 0);
     p[strlen(p) - 1] = '\0';
     assert_int_equal(rg_path_check(p, "/x", err, sizeof err), RG_ELIMIT);
-    assert_non_null(strstr(err, "path too long: 4096 bytes with /x and its temporary name, over the system's limit of 4095 (PATH_MAX)"));
+    assert_non_null(strstr(
+        err, "path too long: 4096 bytes with /x and its temporary name, over the system's limit of 4095 (PATH_MAX)"));
     assert_int_equal(rg_path_check(p, NULL, err, sizeof err), 0); // a directory: no temporary name
     free(p);
     // One name: NAME_MAX bytes, the last one with ".tmp.XXXXXX".
@@ -270,10 +271,12 @@ static void path_check_refuses_paths_over_path_max_and_names_over_name_max(void 
     snprintf(path, sizeof path, "/tmp/%s", name);
     assert_int_equal(rg_path_check(path, NULL, err, sizeof err), 0);
     assert_int_equal(rg_path_check(path, "", err, sizeof err), RG_ELIMIT);
-    assert_non_null(strstr(err, ": a name in the path is too long: 266 bytes with its temporary file's suffix, over the system's limit of 255 (NAME_MAX)"));
+    assert_non_null(strstr(err, ": a name in the path is too long: 266 bytes with its temporary file's suffix, over "
+                                "the system's limit of 255 (NAME_MAX)"));
     snprintf(path, sizeof path, "/tmp/%sX/y", name);
     assert_int_equal(rg_path_check(path, NULL, err, sizeof err), RG_ELIMIT);
-    assert_non_null(strstr(err, ": a name in the path is too long: 256 bytes, over the system's limit of 255 (NAME_MAX)"));
+    assert_non_null(
+        strstr(err, ": a name in the path is too long: 256 bytes, over the system's limit of 255 (NAME_MAX)"));
     free(name);
     assert_int_equal(rg_path_check("", "", err, sizeof err), RG_EINVAL);
     assert_string_equal(err, "<output>: no output path");

@@ -6,12 +6,12 @@
 
 #include "batch.h"
 #include "rhs.h"
-#include "testutil.h"
 #include "rocketgym/env.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
 #include "rocketgym/physics.h"
 #include "rocketgym/vec.h"
+#include "testutil.h"
 
 /* takeoff.json with a roll of up to 0.9 rad: about one lane in seven starts beyond the kernel's
  * small-angle bound, so most blocks take the full path and some the small one. */
@@ -20,7 +20,8 @@ static const char mixed_roll[] =
     " \"inertia_axial\": 451000.61},"
     " \"gravity\": {\"choice\": [9.81, 3.71, 1.62]},"
     " \"engines\": ["
-    "  {\"name\": \"M1D\", \"force\": [{\"triangular\": [19000, 21000, 23000]}, 0, 0], \"position\": [-5, 0, 0], \"always_on\": true},"
+    "  {\"name\": \"M1D\", \"force\": [{\"triangular\": [19000, 21000, 23000]}, 0, 0], \"position\": [-5, 0, 0], "
+    "\"always_on\": true},"
     "  {\"name\": \"T1\", \"force\": [0, 1250, 0], \"position\": [5, 0, 0], \"budget\": 2.0},"
     "  {\"name\": \"T2\", \"force\": [0, 0, 1250], \"position\": [5, 0, 0]},"
     "  {\"name\": \"T3\", \"force\": [0, -1250, 0], \"position\": [5, 0, 0]},"
@@ -37,8 +38,7 @@ static rg_model *load(int k)
         return tu_load_model(specs[k]);
     rg_model *m = NULL;
     char err[RG_ERRLEN];
-    TU_CHECK(rg_model_parse(mixed_roll, sizeof mixed_roll - 1, "mixed_roll", &m, err, sizeof err) == RG_OK, "%s",
-             err);
+    TU_CHECK(rg_model_parse(mixed_roll, sizeof mixed_roll - 1, "mixed_roll", &m, err, sizeof err) == RG_OK, "%s", err);
     return m;
 }
 
@@ -120,8 +120,8 @@ static void kernel_matches_rg_integrate_and_the_pad_bit_for_bit_at_small_and_lar
                 double x0 = r[i].s[RG_X], st[RG_NSTATE];
                 ref_step(m, &r[i], act[i]);
                 assert_int_equal(rg_vec_state(v, i, st, NULL), RG_OK);
-                TU_CHECK(memcmp(st, r[i].s, sizeof st) == 0, "config %d env %d step %d: the state differs from rg_integrate's",
-                         c, i, t);
+                TU_CHECK(memcmp(st, r[i].s, sizeof st) == 0,
+                         "config %d env %d step %d: the state differs from rg_integrate's", c, i, t);
                 const float *o = obs + (size_t)i * (size_t)rg_obs_size(m);
                 for (int j = 0; j < RG_NSTATE; j++)
                     TU_CHECK(o[j] == (float)r[i].s[j], "config %d env %d step %d: obs[%d]", c, i, t, j);

@@ -23,8 +23,8 @@
 
 #include <cjson/cJSON.h>
 
-#include "testutil.h"
 #include "rocketgym/rocketgym.h"
+#include "testutil.h"
 
 #define TRAIN RG_BIN_DIR "/train"
 #define EPISODES "30000"
@@ -57,10 +57,7 @@ static int temp_files(const char *dir)
 }
 
 /* Where train's stdout and stderr go: LOG_DIR/train.stdout and LOG_DIR/train.stderr. */
-static void capture_of(char *buf, size_t len, const char *log_dir)
-{
-    snprintf(buf, len, "%s/train", log_dir);
-}
+static void capture_of(char *buf, size_t len, const char *log_dir) { snprintf(buf, len, "%s/train", log_dir); }
 
 /* Starts train with args (NULL-terminated), stdout and stderr to files in log_dir. */
 static pid_t spawn_train(const char *log_dir, const char *const *args)
@@ -237,9 +234,9 @@ static void train_survives_four_sigkills_and_resumes_bit_identical(void **state)
     snprintf(ref, sizeof ref, "%s/ref", tmp);
     snprintf(dir, sizeof dir, "%s/run", tmp);
     const char *fresh_ref[] = {"--episodes", EPISODES, "--eval-every", EVAL_EVERY, "--eval-episodes", EVAL_EPISODES,
-                               "--seed", SEED, "--out", ref, "--quiet", NULL};
+                               "--seed",     SEED,     "--out",        ref,        "--quiet",         NULL};
     const char *fresh[] = {"--episodes", EPISODES, "--eval-every", EVAL_EVERY, "--eval-episodes", EVAL_EPISODES,
-                           "--seed", SEED, "--out", dir, "--quiet", NULL};
+                           "--seed",     SEED,     "--out",        dir,        "--quiet",         NULL};
     const char *resume[] = {"--resume", dir, "--quiet", NULL};
 
     double t0 = now();
@@ -296,8 +293,7 @@ static void train_survives_four_sigkills_and_resumes_bit_identical(void **state)
         checkpoints += ck;
         temps_seen += temps;
         print_message("kill %d at %.2f of the run + %.1f ms: %s, %s, %d temporary file(s)\n", k, frac, 1e3 * extra,
-                      rc == -SIGKILL ? "killed" : "had already finished", ck ? "a checkpoint" : "no checkpoint",
-                      temps);
+                      rc == -SIGKILL ? "killed" : "had already finished", ck ? "a checkpoint" : "no checkpoint", temps);
     }
     // The last resume (or, with no checkpoint yet, a fresh start) finishes the run.
     int temps = 0;
@@ -332,8 +328,9 @@ static void train_resume_removes_stale_temporary_files(void **state)
         tu_tmpdir(tmp, sizeof tmp, "stale-temp");
         snprintf(ref, sizeof ref, "%s/ref", tmp);
         snprintf(dir, sizeof dir, "%s/run", tmp);
-        const char *fresh_ref[] = {"--agent", agents[a], "--episodes", "6000", "--eval-every", "500",
-                                   "--eval-episodes", "10", "--seed", "8", "--out", ref, "--quiet", NULL};
+        const char *fresh_ref[] = {"--agent",         agents[a], "--episodes", "6000", "--eval-every", "500",
+                                   "--eval-episodes", "10",      "--seed",     "8",    "--out",        ref,
+                                   "--quiet",         NULL};
         run_train_ok(tmp, fresh_ref);
 
         rg_model *m;

@@ -3,9 +3,9 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "runner.h"
 #include "rhs.h"
 #include "rocketgym/rocketgym.h"
+#include "runner.h"
 
 static const double PI = 3.14159265358979323846;
 
@@ -43,7 +43,7 @@ static rg_sim_result fly(const rg_params *p, const rg_sim_opts *o, uint32_t mask
 /* ---- 1. vertical flight against closed forms ---- */
 
 typedef struct vertical_check {
-    double a;     // net vertical acceleration
+    double a; // net vertical acceleration
     double dt;
     int integrator;
     long rows;
@@ -83,8 +83,8 @@ static void vertical_flight(int integrator, double mass)
     assert_int_equal(r.failure, RG_FAILURE_NONE);
     assert_int_equal(c.rows, 151);
     if (c.worst > 1e-9)
-        fail_msg("%s: vertical flight off its closed form by %g (relative)",
-                 integrator == RG_RK4 ? "rk4" : "euler", c.worst);
+        fail_msg("%s: vertical flight off its closed form by %g (relative)", integrator == RG_RK4 ? "rk4" : "euler",
+                 c.worst);
     rg_model_free(m);
 }
 
@@ -138,8 +138,7 @@ static void situation_plane(int n, const int *zero, const int *moving)
         assert_int_equal(c.rows, 151);
         for (const int *j = moving; *j >= 0; j++)
             if (!(fabs(r.final_state[*j]) > 1e-3))
-                fail_msg("situation %d: %s ended at %g, expected it to move", n, rg_state_name(*j),
-                         r.final_state[*j]);
+                fail_msg("situation %d: %s ended at %g, expected it to move", n, rg_state_name(*j), r.final_state[*j]);
     }
     rg_model_free(m);
 }
@@ -219,8 +218,8 @@ static void thrust_magnitude_is_preserved_for_random_orientations(void **state)
         double lhs = p.mass * sqrt(ax * ax + ay * ay + az * az);
         double rhs = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
         if (fabs(lhs - rhs) > 1e-12 * rhs)
-            fail_msg("psi %g theta %g phi %g: m |a + g e_x| = %.15g but |F| = %.15g", s[RG_PSI], s[RG_THETA],
-                     s[RG_PHI], lhs, rhs);
+            fail_msg("psi %g theta %g phi %g: m |a + g e_x| = %.15g but |F| = %.15g", s[RG_PSI], s[RG_THETA], s[RG_PHI],
+                     lhs, rhs);
         // The body axis (F along x only) points along R e_x = (c psi c theta, s psi c theta, -s theta).
         double Fx[3] = {1000.0, 0, 0};
         rg_derivative(&p, Fx, M, s, ds);
@@ -317,8 +316,8 @@ static drift torque_free_drift(const rg_params *p, double T, double h)
         rg_integrate(p, RG_RK4, F, M, h, s);
         double E = rg_rotational_energy(p, s);
         rg_angular_momentum(p, s, L);
-        double dl = sqrt((L[0] - L0[0]) * (L[0] - L0[0]) + (L[1] - L0[1]) * (L[1] - L0[1]) +
-                         (L[2] - L0[2]) * (L[2] - L0[2]));
+        double dl =
+            sqrt((L[0] - L0[0]) * (L[0] - L0[0]) + (L[1] - L0[1]) * (L[1] - L0[1]) + (L[2] - L0[2]) * (L[2] - L0[2]));
         d.energy = fmax(d.energy, fabs(E - E0) / E0);
         d.momentum = fmax(d.momentum, dl / L0n);
         d.min_cos_theta = fmin(d.min_cos_theta, fabs(cos(s[RG_THETA])));
@@ -478,7 +477,7 @@ static rg_model *pad_model(double mass, const char *integrator, double vx, rg_pa
 
 typedef struct pad_check {
     long rows;
-    long off_pad;  // rows with X != 0
+    long off_pad; // rows with X != 0
     double last_x;
 } pad_check;
 

@@ -8,8 +8,8 @@
 #include <time.h>
 
 #include "pool.h"
-#include "testutil.h"
 #include "rocketgym/error.h"
+#include "testutil.h"
 
 enum { MAX_PARTS = 64 };
 
@@ -57,8 +57,8 @@ static void run_and_check(rg_pool *p, int parts)
     j.parts = parts;
     rg_pool_run_parts(p, count_part, &j, parts);
     TU_CHECK(atomic_load(&j.wrong_parts) == 0 && atomic_load(&j.part0_elsewhere) == 0,
-             "parts %d: %d calls with a wrong part, part 0 off the caller %d times", parts,
-             atomic_load(&j.wrong_parts), atomic_load(&j.part0_elsewhere));
+             "parts %d: %d calls with a wrong part, part 0 off the caller %d times", parts, atomic_load(&j.wrong_parts),
+             atomic_load(&j.part0_elsewhere));
     int threads = 0;
     for (int k = 0; k < MAX_PARTS; k++) {
         TU_CHECK(atomic_load(&j.runs[k]) == (k < parts), "parts %d: part %d ran %d times", parts, k,
@@ -148,8 +148,7 @@ static void pool_runs_the_rest_of_a_held_up_workers_share_on_the_other_threads(v
         TU_CHECK(atomic_load(&j.worker_parts) == 1, "rep %d: the held-up worker ran %d parts", rep,
                  atomic_load(&j.worker_parts));
         for (int k = 0; k < j.parts; k++)
-            TU_CHECK(atomic_load(&j.runs[k]) == 1, "rep %d: part %d ran %d times", rep, k,
-                     atomic_load(&j.runs[k]));
+            TU_CHECK(atomic_load(&j.runs[k]) == 1, "rep %d: part %d ran %d times", rep, k, atomic_load(&j.runs[k]));
     }
     rg_pool_free(&p);
 }

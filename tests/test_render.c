@@ -5,9 +5,9 @@
 #include <pthread.h>
 #include <stdlib.h>
 
-#include "testutil.h"
 #include "rocketgym/render.h"
 #include "rocketgym/vec.h"
+#include "testutil.h"
 
 #define W 400
 #define H 400
@@ -104,8 +104,8 @@ static void render_tilt_towards_plus_y_leans_right_and_towards_plus_z_leans_righ
     f.state[RG_PSI] = 0;
     f.state[RG_THETA] = -0.3; // R e_x = (cos, 0, -sin theta): towards +Z
     double inset_z = lean(&f, 1), main_z = lean(&f, 0);
-    TU_CHECK(inset_z > 3 && fabs(main_z) < 1.0, "theta -0.3 leans %g px in the inset, %g in the main view",
-             inset_z, main_z);
+    TU_CHECK(inset_z > 3 && fabs(main_z) < 1.0, "theta -0.3 leans %g px in the inset, %g in the main view", inset_z,
+             main_z);
     rg_model_free(m);
 }
 
@@ -138,8 +138,8 @@ static void render_t1_plume_is_on_the_side_t1_pushes_from_and_nothing_burns_when
     rgb = render(&f);
     blob fl = find(rgb, RG_COLOUR_FLAME, 0);
     free(rgb);
-    TU_CHECK(fl.count > 50 && fl.min_y >= body.max_y - 2, "main flame rows %d..%d, body to row %d", fl.min_y,
-             fl.max_y, body.max_y);
+    TU_CHECK(fl.count > 50 && fl.min_y >= body.max_y - 2, "main flame rows %d..%d, body to row %d", fl.min_y, fl.max_y,
+             body.max_y);
     rg_model_free(m);
 }
 

@@ -4,8 +4,8 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "runner.h"
 #include "rocketgym/rocketgym.h"
+#include "runner.h"
 
 /* How the flights ended: the events, with the non-finite ones split by the check that fired
  * (the row's derivative: end_time = steps * dt; the step's state: one step later). */
@@ -81,8 +81,7 @@ static void draw_rocket(rg_rng *r, const rg_params *nominal, rg_params *p)
         p->always_on = 3u;
         p->initial[RG_DPHI] = 0.1;
         break;
-    default:
-        break;
+    default: break;
     }
 }
 
@@ -119,7 +118,8 @@ static void compare(const rg_params *nominal, const rg_sim_opts *o, uint64_t see
         rg_sim_result want;
         assert_int_equal(rg_simulate(&p[i], o, NULL, NULL, NULL, &want), RG_OK);
         if (!same_result(&want, &got[i]))
-            fail_msg("rocket %" PRId64 " (seed %llu, integrator %d, substeps %d, ground %d): rg_simulate steps %" PRId64 " max %.17g "
+            fail_msg("rocket %" PRId64 " (seed %llu, integrator %d, substeps %d, ground %d): rg_simulate steps %" PRId64
+                     " max %.17g "
                      "failure %d at %.17g; batch steps %" PRId64 " max %.17g failure %d at %.17g",
                      i, (unsigned long long)seed, o->integrator, o->substeps, o->ground, want.steps, want.max_altitude,
                      want.failure, want.end_time, got[i].steps, got[i].max_altitude, got[i].failure, got[i].end_time);
@@ -145,7 +145,7 @@ static void batch_flights_are_rg_simulate_bit_for_bit_for_every_ending(void **st
             for (int ground = 0; ground < 2; ground++) {
                 rg_sim_opts o = {0.1, 8.0, integrator ? RG_RK4 : RG_EULER, substeps, ground};
                 compare(&nominal, &o, seed++, 700, ends); // groups of 256 and a ragged last block
-                o.duration = 0.04; // no step at all: the first row is the last
+                o.duration = 0.04;                        // no step at all: the first row is the last
                 compare(&nominal, &o, seed++, 9, ends);
             }
     rg_sim_opts one = {0.1, 3.0, RG_RK4, 1, 1};
@@ -165,7 +165,7 @@ static void batch_flights_reject_what_rg_simulate_rejects(void **state)
     memset(&p, 0, sizeof p);
     rg_sim_result r;
     rg_sim_opts bad[] = {{0.0, 1.0, RG_RK4, 1, 0}, {0.1, -1.0, RG_RK4, 1, 0}, {0.1, INFINITY, RG_RK4, 1, 0},
-                         {0.1, 1.0, RG_RK4, 0, 0}, {0.1, 1.0, 7, 1, 0}, {NAN, 1.0, RG_RK4, 1, 0}};
+                         {0.1, 1.0, RG_RK4, 0, 0}, {0.1, 1.0, 7, 1, 0},       {NAN, 1.0, RG_RK4, 1, 0}};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         assert_int_equal(rg_simulate(&p, &bad[i], NULL, NULL, NULL, &r), RG_EINVAL);
         assert_int_equal(rg_simulate_batch(&p, 1, &bad[i], &r), RG_EINVAL);

@@ -7,9 +7,9 @@
 #include <cjson/cJSON.h>
 #include <zlib.h>
 
-#include "testutil.h"
 #include "data/config_error_cases.h"
 #include "rocketgym/rocketgym.h"
+#include "testutil.h"
 
 #define SIMULATE RG_BIN_DIR "/simulate"
 #define STATE_HEADER "t,x,y,z,vx,vy,vz,psi,theta,phi,dpsi,dtheta,dphi"
@@ -316,8 +316,8 @@ static void simulate_options_override_dt_duration_and_integrator(void **state)
     char dir[1024], out[1200];
     tu_tmpdir(dir, sizeof dir, "simulate");
     snprintf(out, sizeof out, "%s/o.csv", dir);
-    const char *args[] = {"--situation", "2", "--dt", "0.05", "--duration", "2", "--integrator", "rk4",
-                          "--out", out, NULL};
+    const char *args[] = {"--situation",  "2",   "--dt",  "0.05", "--duration", "2",
+                          "--integrator", "rk4", "--out", out,    NULL};
     tu_result r = simulate(dir, args);
     assert_int_equal(r.status, 0);
     csv c = read_csv(out);
@@ -327,7 +327,7 @@ static void simulate_options_override_dt_duration_and_integrator(void **state)
         double t = 0.05 * k;
         assert_true(fabs(c.v[k][0] - t) < 1e-12);
         assert_true(fabs(c.v[k][1] - 0.5 * a * t * t) < 1e-9); // rk4 is exact for constant acceleration
-        assert_true(fabs(c.v[k][13] - a) < 1e-9);               // ax column
+        assert_true(fabs(c.v[k][13] - a) < 1e-9);              // ax column
     }
     csv_free(&c);
     tu_result_free(&r);
@@ -420,13 +420,19 @@ typedef struct schedule_case {
 } schedule_case;
 
 static const schedule_case schedule_cases[] = {
-    {"unknown_engine", "{\"segments\": [{\"t\": 0, \"engines\": [\"M1D\"]}, {\"t\": 1, \"engines\": [\"M1D\", \"T9\"]}]}", "segments[1].engines[1]: unknown engine 'T9'"},
-    {"times_go_backwards", "{\"segments\": [{\"t\": 2, \"engines\": [\"M1D\"]}, {\"t\": 1, \"engines\": [\"T1\"]}]}", "segments[1].t: times must increase"},
-    {"times_repeat", "{\"segments\": [{\"t\": 1, \"engines\": [\"M1D\"]}, {\"t\": 1, \"engines\": [\"T1\"]}]}", "segments[1].t: times must increase"},
+    {"unknown_engine",
+     "{\"segments\": [{\"t\": 0, \"engines\": [\"M1D\"]}, {\"t\": 1, \"engines\": [\"M1D\", \"T9\"]}]}",
+     "segments[1].engines[1]: unknown engine 'T9'"},
+    {"times_go_backwards", "{\"segments\": [{\"t\": 2, \"engines\": [\"M1D\"]}, {\"t\": 1, \"engines\": [\"T1\"]}]}",
+     "segments[1].t: times must increase"},
+    {"times_repeat", "{\"segments\": [{\"t\": 1, \"engines\": [\"M1D\"]}, {\"t\": 1, \"engines\": [\"T1\"]}]}",
+     "segments[1].t: times must increase"},
     {"negative_time", "{\"segments\": [{\"t\": -1, \"engines\": [\"M1D\"]}]}", "segments[0].t: must not be negative"},
-    {"engine_not_a_string", "{\"segments\": [{\"t\": 0, \"engines\": [1]}]}", "segments[0].engines[0]: expected an engine name"},
+    {"engine_not_a_string", "{\"segments\": [{\"t\": 0, \"engines\": [1]}]}",
+     "segments[0].engines[0]: expected an engine name"},
     {"missing_engines", "{\"segments\": [{\"t\": 0}]}", "segments[0].engines: missing required key"},
-    {"unknown_segment_key", "{\"segments\": [{\"t\": 0, \"engines\": [], \"when\": 1}]}", "segments[0].when: unknown key"},
+    {"unknown_segment_key", "{\"segments\": [{\"t\": 0, \"engines\": [], \"when\": 1}]}",
+     "segments[0].when: unknown key"},
     {"no_segments", "{\"segments\": []}", "segments: needs at least one segment"},
     {"missing_segments", "{\"description\": \"x\"}", "segments: missing required key"},
     {"malformed", "{\"segments\": [", "line 1 column"},

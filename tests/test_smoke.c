@@ -1,6 +1,6 @@
 /* The library links and reports its version. */
-#include "runner.h"
 #include "rocketgym/rocketgym.h"
+#include "runner.h"
 
 static void version_matches_header(void **state)
 {

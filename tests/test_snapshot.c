@@ -5,12 +5,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "testutil.h"
 #include "rocketgym/agents.h"
 #include "rocketgym/env.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
 #include "rocketgym/vec.h"
+#include "testutil.h"
 
 #define MAX_OBS 64
 
@@ -122,10 +122,10 @@ static void snapshot_of_another_config_or_corrupt_bytes_is_refused(void **state)
     char *buf = malloc(len), *bad = malloc(len);
     assert_int_equal(rg_env_reset(a, 7, obs, NULL), RG_OK);
     assert_int_equal(rg_env_snapshot(a, buf, len), RG_OK);
-    assert_int_equal(rg_env_restore(b, buf, len), RG_EMISMATCH);   // another config
+    assert_int_equal(rg_env_restore(b, buf, len), RG_EMISMATCH);     // another config
     assert_int_equal(rg_env_restore(a, buf, len - 1), RG_EMISMATCH); // wrong size
     memcpy(bad, buf, len);
-    bad[0] ^= 1;                                                    // not a snapshot
+    bad[0] ^= 1; // not a snapshot
     assert_int_equal(rg_env_restore(a, bad, len), RG_EPARSE);
     // A snapshot whose counters are out of range: every byte after the header set to 0xff.
     memcpy(bad, buf, len);
@@ -147,7 +147,8 @@ static void vec_reset_some_resets_only_the_masked_envs(void **state)
     rg_model *m = tu_load_model("builtin:takeoff");
     int n = 6, os = rg_obs_size(m);
     rg_vec *v = make_vec(m, n);
-    float *obs = malloc((size_t)n * (size_t)os * sizeof(float)), *before = malloc((size_t)n * (size_t)os * sizeof(float));
+    float *obs = malloc((size_t)n * (size_t)os * sizeof(float)),
+          *before = malloc((size_t)n * (size_t)os * sizeof(float));
     int32_t act[6] = {1, 2, 3, 4, 5, 6};
     assert_int_equal(rg_vec_reset(v, 100, obs), RG_OK);
     for (int t = 0; t < 10; t++)
@@ -177,7 +178,8 @@ static void vec_reset_some_resets_only_the_masked_envs(void **state)
             rg_env_free(e);
         } else {
             assert_memory_equal(now, st[i], sizeof now);
-            assert_memory_equal(obs + (size_t)i * (size_t)os, before + (size_t)i * (size_t)os, (size_t)os * sizeof(float));
+            assert_memory_equal(obs + (size_t)i * (size_t)os, before + (size_t)i * (size_t)os,
+                                (size_t)os * sizeof(float));
             assert_int_equal(info.steps, 10);
         }
     }

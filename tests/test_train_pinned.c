@@ -96,19 +96,22 @@ static void check_pin(const pin *p)
     tu_tmpdir(tmp, sizeof tmp, "pinned");
     snprintf(dir, sizeof dir, "%s/run", tmp);
     snprintf(capture, sizeof capture, "%s/tool", tmp);
-    const char *args[] = {"--agent", p->agent, "--episodes", "3000", "--eval-every", "700", "--eval-episodes", "25",
-                          "--seed", "1234", "--out", dir, "--quiet", p->set, NULL};
+    const char *args[] = {"--agent",         p->agent, "--episodes", "3000", "--eval-every", "700",
+                          "--eval-episodes", "25",     "--seed",     "1234", "--out",        dir,
+                          "--quiet",         p->set,   NULL};
     tu_result r = tu_run(TRAIN, args, capture);
     if (r.status != 0)
         fail_msg("train exited %d: %s", r.status, r.err);
     tu_result_free(&r);
-    pin got = {p->agent, p->set, learned_hash(dir), file_hash(dir, "schedules.json"), file_hash(dir, "summary.json"),
-               rows_hash(dir)};
+    pin got = {
+        p->agent,      p->set, learned_hash(dir), file_hash(dir, "schedules.json"), file_hash(dir, "summary.json"),
+        rows_hash(dir)};
     if (getenv("RG_PRINT_PINS"))
-        fprintf(stderr, "{\"%s\", %s%s%s, 0x%016" PRIx64 "ULL, 0x%016" PRIx64 "ULL, 0x%016" PRIx64 "ULL, 0x%016" PRIx64
-                        "ULL},\n",
-                p->agent, p->set ? "\"" : "", p->set ? p->set : "NULL", p->set ? "\"" : "", got.learned,
-                got.schedules, got.summary, got.rows);
+        fprintf(stderr,
+                "{\"%s\", %s%s%s, 0x%016" PRIx64 "ULL, 0x%016" PRIx64 "ULL, 0x%016" PRIx64 "ULL, 0x%016" PRIx64
+                "ULL},\n",
+                p->agent, p->set ? "\"" : "", p->set ? p->set : "NULL", p->set ? "\"" : "", got.learned, got.schedules,
+                got.summary, got.rows);
     TU_CHECK(got.learned == p->learned, "%s %s: the learned weights or table changed", p->agent, p->set ? p->set : "");
     TU_CHECK(got.schedules == p->schedules, "%s %s: schedules.json changed", p->agent, p->set ? p->set : "");
     TU_CHECK(got.summary == p->summary, "%s %s: summary.json changed", p->agent, p->set ? p->set : "");

@@ -12,14 +12,13 @@
 #include <cjson/cJSON.h>
 #include <zlib.h>
 
-#include "testutil.h"
 #include "codec.h"
 #include "rocketgym/rocketgym.h"
+#include "testutil.h"
 
 #define TRAIN RG_BIN_DIR "/train"
 #define EVALUATE RG_BIN_DIR "/evaluate"
-#define FULL_HEADER                                                                                                  \
-    "t,x,y,z,vx,vy,vz,psi,theta,phi,dpsi,dtheta,dphi,ax,ay,az,ddpsi,ddtheta,ddphi,engines"
+#define FULL_HEADER "t,x,y,z,vx,vy,vz,psi,theta,phi,dpsi,dtheta,dphi,ax,ay,az,ddpsi,ddtheta,ddphi,engines"
 #define PROGRESS_HEADER "episode,return,max_altitude,success,bound,MEASURE,phase"
 #define PROGRESS_HEADER_LINEAR "episode,return,max_altitude,success,bound,iteration,phase"
 
@@ -99,9 +98,9 @@ static tu_result tool_ok(const char *path, const char *tmp, const char *const *a
 static void train(const char *tmp, const char *dir, const char *agent, const char *episodes, const char *every,
                   const char *seed, const char *threads, const char *extra1, const char *extra2)
 {
-    const char *args[] = {"--agent", agent,   "--episodes", episodes, "--eval-every", every, "--eval-episodes",
-                          "20",      "--seed", seed,         "--threads", threads,      "--out", dir,
-                          "--quiet", extra1,  extra2,       NULL};
+    const char *args[] = {"--agent",         agent, "--episodes", episodes, "--eval-every", every,
+                          "--eval-episodes", "20",  "--seed",     seed,     "--threads",    threads,
+                          "--out",           dir,   "--quiet",    extra1,   extra2,         NULL};
     tu_result r = tool_ok(TRAIN, tmp, args);
     char want[1200];
     snprintf(want, sizeof want, "%s\n", dir);
@@ -311,8 +310,9 @@ static void train_resume_after_sigkill_equals_an_uninterrupted_run(void **state)
         snprintf(ckpt, sizeof ckpt, "%s/policy.json", b);
         snprintf(summary, sizeof summary, "%s/summary.json", b);
         train(tmp, a, agents[k], "8000", "400", "3", "1", NULL, NULL);
-        const char *args[] = {"--agent", agents[k], "--episodes", "8000", "--eval-every", "400", "--eval-episodes",
-                              "20",      "--seed",  "3",          "--out", b,            "--quiet", NULL};
+        const char *args[] = {"--agent",         agents[k], "--episodes", "8000", "--eval-every", "400",
+                              "--eval-episodes", "20",      "--seed",     "3",    "--out",        b,
+                              "--quiet",         NULL};
         char capture[1200];
         snprintf(capture, sizeof capture, "%s/tool", tmp);
         pid_t pid = tu_spawn(TRAIN, args, capture);
@@ -385,13 +385,14 @@ static void train_outputs_have_the_documented_format(void **state)
     train(tmp, dir, "linear", "2000", "700", "9", "1", NULL, NULL);
     snprintf(path, sizeof path, "%s/summary.json", dir);
     cJSON *s = read_json(path);
-    static const char *const top[] = {"agent",    "config",     "seed",           "eval_episodes", "policy",
-                                      "baselines", "evaluations", "episodes_budget", "episodes_used", "iterations",
-                                      "environment_steps", NULL};
-    static const char *const stats[] = {"episodes",    "mean_return",  "std_return",     "mean_max_altitude",
-                                        "success_rate", "mean_bound", "mean_ceiling", "bound_fraction", NULL};
-    static const char *const bases[] = {"idle",       "random",     "pd",         "situation1", "situation2",
-                                        "situation3", "situation4", "bound",      NULL};
+    static const char *const top[] = {
+        "agent",           "config",        "seed",       "eval_episodes",     "policy", "baselines", "evaluations",
+        "episodes_budget", "episodes_used", "iterations", "environment_steps", NULL};
+    static const char *const stats[] = {"episodes",          "mean_return",    "std_return",
+                                        "mean_max_altitude", "success_rate",   "mean_bound",
+                                        "mean_ceiling",      "bound_fraction", NULL};
+    static const char *const bases[] = {"idle",       "random",     "pd",    "situation1", "situation2",
+                                        "situation3", "situation4", "bound", NULL};
     static const char *const bound[] = {"mean_return", "bound_fraction", NULL};
     static const char *const evkeys[] = {"episode", "mean_return", "bound_fraction", NULL};
     assert_keys(s, top, "summary.json");
@@ -429,9 +430,8 @@ static void train_outputs_have_the_documented_format(void **state)
         double ret, alt, bnd, extra;
         int succ, n = 0;
         char phase[16];
-        assert_int_equal(sscanf(line, "%ld,%lf,%lf,%d,%lf,%lf,%15[a-z]%n", &ep, &ret, &alt, &succ, &bnd, &extra,
-                                phase, &n),
-                         7);
+        assert_int_equal(
+            sscanf(line, "%ld,%lf,%lf,%d,%lf,%lf,%15[a-z]%n", &ep, &ret, &alt, &succ, &bnd, &extra, phase, &n), 7);
         assert_int_equal(line[n], '\0');
         assert_int_equal(ep, rows + 1);
         assert_true(succ == 0 || succ == 1);
@@ -460,8 +460,8 @@ static void train_outputs_have_the_documented_format(void **state)
     snprintf(path, sizeof path, "%s/schedules.json", dir);
     cJSON *sc = read_json(path);
     static const char *const sckeys[] = {"format", "version", "dt", "schedules", "config", NULL};
-    static const char *const entry[] = {"seed", "altitude", "return", "max_altitude", "steps", "failure", "segments",
-                                        NULL};
+    static const char *const entry[] = {"seed",  "altitude", "return",   "max_altitude",
+                                        "steps", "failure",  "segments", NULL};
     assert_keys(sc, sckeys, "schedules.json");
     assert_string_equal(jobj(sc, "format")->valuestring, "rocketgym-schedules");
     const cJSON *list = jobj(sc, "schedules");
@@ -483,9 +483,9 @@ static void train_outputs_have_the_documented_format(void **state)
     // policy.json: the documented top-level keys.
     snprintf(path, sizeof path, "%s/policy.json", dir);
     cJSON *p = read_json(path);
-    static const char *const pkeys[] = {"format", "version",        "kind",    "obs_size", "action_count",
-                                        "action_engines", "config", "linear", "hyperparameters", "trainer",
-                                        NULL};
+    static const char *const pkeys[] = {"format",          "version",        "kind",   "obs_size",
+                                        "action_count",    "action_engines", "config", "linear",
+                                        "hyperparameters", "trainer",        NULL};
     assert_keys(p, pkeys, "policy.json");
     assert_string_equal(jobj(p, "format")->valuestring, "rocketgym-policy");
     assert_true(jnum(p, "version") == RG_POLICY_VERSION);
@@ -597,8 +597,9 @@ static void evaluate_json_prints_the_documented_keys(void **state)
     snprintf(dir, sizeof dir, "%s/run", tmp);
     train(tmp, dir, "linear", "1000", "0", "2", "1", NULL, NULL);
     snprintf(path, sizeof path, "%s/policy.json", dir);
-    static const char *const keys[] = {"episodes",     "mean_return", "std_return",   "mean_max_altitude",
-                                       "success_rate", "mean_bound",  "mean_ceiling", "bound_fraction", NULL};
+    static const char *const keys[] = {"episodes",          "mean_return",    "std_return",
+                                       "mean_max_altitude", "success_rate",   "mean_bound",
+                                       "mean_ceiling",      "bound_fraction", NULL};
     const char *a1[] = {"--policy", path, "--episodes", "300", "--seed", "77", "--json", NULL};
     const char *a2[] = {"--policy", path, "--episodes", "300", "--seed", "77", "--json", "--threads", "2", NULL};
     tu_result r1 = tool_ok(EVALUATE, tmp, a1), r2 = tool_ok(EVALUATE, tmp, a2);
@@ -610,8 +611,8 @@ static void evaluate_json_prints_the_documented_keys(void **state)
     assert_keys(j, keys, "evaluate --json");
     assert_true(jnum(j, "episodes") == 300);
     // The numbers are rg_evaluate's, printed exactly.
-    rg_policy *p;
-    rg_model *pm;
+    rg_policy *p = NULL;
+    rg_model *pm = NULL;
     if (rg_policy_config(path, &pm, err, sizeof err) || rg_policy_load(path, pm, &p, err, sizeof err))
         fail_msg("%s", err);
     rg_eval_stats s;
@@ -646,8 +647,8 @@ static void evaluate_json_prints_the_documented_keys(void **state)
     // Without --json: a table with the baselines and the bound beside the policy.
     const char *a5[] = {"--policy", path, "--episodes", "10", NULL};
     tu_result r = tool_ok(EVALUATE, tmp, a5);
-    const char *rows[] = {"10 held-out episodes, seed 0", "linear", "idle", "random", "pd", "situation1",
-                          "situation4", "bound"};
+    const char *rows[] = {
+        "10 held-out episodes, seed 0", "linear", "idle", "random", "pd", "situation1", "situation4", "bound"};
     for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++)
         if (!strstr(r.out, rows[k]))
             fail_msg("no '%s' in:\n%s", rows[k], r.out);
@@ -793,8 +794,7 @@ static const bad_case BAD[] = {
     {"missing embedded config", LIN, DEL, "config", NULL, NULL, "config"},
     {"bad embedded config", LIN, SET, "config.warp_drive", "1", NULL, "warp_drive"},
     {"missing values", TAB, DEL, "tabular.values", NULL, NULL, "tabular.values"},
-    {"missing table", TAB, DEL, "tabular.table_float32_zlib_base64", NULL, NULL,
-     "tabular.table_float32_zlib_base64"},
+    {"missing table", TAB, DEL, "tabular.table_float32_zlib_base64", NULL, NULL, "tabular.table_float32_zlib_base64"},
     {"missing elements", TAB, DEL, "tabular.elements", NULL, NULL, "tabular.elements"},
     {"missing file", LIN, MISSING, NULL, NULL, NULL, ""},
 };
@@ -927,15 +927,16 @@ static void evaluate_bad_policy_files_exit_2_with_one_line_naming_file_and_key(v
         else
             rc = rg_policy_load(path, m, &p, err, sizeof err);
         if (rc == 0 || p || strncmp(err, path, strlen(path)) != 0 || !strstr(err, c->key) || strchr(err, '\n')) {
-            fprintf(stderr, "case '%s': rg_policy_load returned %d, policy %p, message '%s'\n", c->name, rc,
-                    (void *)p, err);
+            fprintf(stderr, "case '%s': rg_policy_load returned %d, policy %p, message '%s'\n", c->name, rc, (void *)p,
+                    err);
             failed++;
         }
         rg_policy_free(p == (rg_policy *)&failed ? NULL : p);
         rg_model_free(m);
         // The tool: exit 2, nothing on stdout, no trajectory file, one line on stderr naming both.
-        const char *args[] = {"--policy", path, "--episodes", "3", "--trajectory-out", traj,
-                              c->config ? "--config" : NULL, c->config, NULL};
+        const char *args[] = {
+            "--policy", path, "--episodes", "3", "--trajectory-out", traj, c->config ? "--config" : NULL,
+            c->config,  NULL};
         tu_result r = tool(EVALUATE, tmp, args);
         size_t el = strlen(r.err);
         int one_line = el > 0 && r.err[el - 1] == '\n' && strchr(r.err, '\n') == r.err + el - 1;
@@ -1124,8 +1125,8 @@ static void train_refuses_a_directory_in_use_by_another_process(void **state)
     snprintf(ckpt, sizeof ckpt, "%s/policy.json", dir);
     snprintf(lock, sizeof lock, "%s/.lock", dir);
     snprintf(capture, sizeof capture, "%s/first", tmp);
-    const char *first[] = {"--episodes", "100000000", "--eval-every", "200", "--eval-episodes", "5", "--out", dir,
-                           "--quiet", NULL};
+    const char *first[] = {"--episodes", "100000000", "--eval-every", "200", "--eval-episodes", "5",
+                           "--out",      dir,         "--quiet",      NULL};
     pid_t pid = tu_spawn(TRAIN, first, capture);
     struct timespec nap = {0, 1000000}; // 1 ms
     for (int i = 0; i < 20000 && !tu_exists(ckpt); i++)
@@ -1174,8 +1175,9 @@ static void train_refuses_a_directory_holding_another_run_unless_overwrite(void 
     snprintf(copy, sizeof copy, "%s/before.json", tmp);
     train(tmp, a, "linear", "1200", "400", "1", "1", NULL, NULL);
     copy_file(pa, copy);
-    const char *args[] = {"--episodes", "1200", "--eval-every", "400", "--eval-episodes", "20", "--seed", "2",
-                          "--out", a, "--quiet", NULL, NULL};
+    const char *args[] = {"--episodes", "1200", "--eval-every", "400", "--eval-episodes", "20",
+                          "--seed",     "2",    "--out",        a,     "--quiet",         NULL,
+                          NULL};
     tu_result r = tool(TRAIN, tmp, args);
     assert_int_equal(r.status, 2);
     if (!strstr(r.err, "already holds a run"))
@@ -1238,8 +1240,8 @@ static void train_too_small_budget_names_the_minimum(void **state)
         char below[32], at[32];
         snprintf(below, sizeof below, "%lld", (long long)(min - 1));
         snprintf(at, sizeof at, "%lld", (long long)min);
-        const char *args[] = {"--agent", agents[k], "--episodes", below, "--eval-episodes", "30", "--out", out,
-                              "--quiet", NULL};
+        const char *args[] = {"--agent", agents[k], "--episodes", below,     "--eval-episodes",
+                              "30",      "--out",   out,          "--quiet", NULL};
         tu_result r = tool(TRAIN, tmp, args);
         assert_int_equal(r.status, 2);
         assert_string_equal(r.out, "");
@@ -1297,14 +1299,15 @@ static void train_and_evaluate_help_lists_every_option(void **state)
     (void)state;
     char tmp[1024];
     tu_tmpdir(tmp, sizeof tmp, "train");
-    const char *train_opts[] = {"--config", "--agent", "--episodes", "--seed", "--threads", "--out", "--eval-every",
-                                "--eval-episodes", "--set", "--resume", "--quiet", "--help", "--version",
-                                "policy.json", "progress.csv", "schedules.json", "summary.json", PROGRESS_HEADER,
-                                "Exit status", "--overwrite", "linear agent:", "directions", "top", "step_size",
-                                "noise", "tabular agent:", "method", "envs", "alpha_end", "epsilon_end",
-                                "decay_fraction", "gamma", "bins", "1 to directions"};
-    const char *eval_opts[] = {"--policy", "--schedule", "--baseline", "--config", "--episodes", "--seed",
-                               "--threads", "--json", "--trajectory-out", "--help", "--version", "Exit status"};
+    const char *train_opts[] = {
+        "--config",       "--agent",         "--episodes",    "--seed",         "--threads",    "--out",
+        "--eval-every",   "--eval-episodes", "--set",         "--resume",       "--quiet",      "--help",
+        "--version",      "policy.json",     "progress.csv",  "schedules.json", "summary.json", PROGRESS_HEADER,
+        "Exit status",    "--overwrite",     "linear agent:", "directions",     "top",          "step_size",
+        "noise",          "tabular agent:",  "method",        "envs",           "alpha_end",    "epsilon_end",
+        "decay_fraction", "gamma",           "bins",          "1 to directions"};
+    const char *eval_opts[] = {"--policy",  "--schedule", "--baseline",       "--config", "--episodes", "--seed",
+                               "--threads", "--json",     "--trajectory-out", "--help",   "--version",  "Exit status"};
     const char *help[] = {"--help", NULL}, *version[] = {"--version", NULL};
     tu_result r = tool_ok(TRAIN, tmp, help);
     for (size_t k = 0; k < sizeof train_opts / sizeof train_opts[0]; k++)

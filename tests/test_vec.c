@@ -3,11 +3,11 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "testutil.h"
 #include "rocketgym/env.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
 #include "rocketgym/vec.h"
+#include "testutil.h"
 
 #define MAX_OBS 64
 
@@ -25,7 +25,8 @@ static rg_vec *make_vec(const rg_model *m, int n, int threads)
 /* The action of environment i at step t: a hash, so it does not depend on who computes it. */
 static int32_t action_of(int i, int t, int count)
 {
-    uint64_t z = (uint64_t)i * UINT64_C(0x9e3779b97f4a7c15) + (uint64_t)t * UINT64_C(0xbf58476d1ce4e5b9) + UINT64_C(0x94d049bb133111eb);
+    uint64_t z = (uint64_t)i * UINT64_C(0x9e3779b97f4a7c15) + (uint64_t)t * UINT64_C(0xbf58476d1ce4e5b9) +
+                 UINT64_C(0x94d049bb133111eb);
     z ^= z >> 31;
     z *= UINT64_C(0xd6e8feb96aa8d6eb);
     z ^= z >> 29;
@@ -41,11 +42,11 @@ static void fill_actions(int32_t *a, int n, int t, int count)
 /* ---------------------------------------------------------------------------------------- */
 
 typedef struct run {
-    float *obs;      // (T + 1) x n x os
-    float *rew;      // T x n
-    uint8_t *flags;  // T x n: terminated | truncated << 1
-    rg_info *info;   // n, at the end
-    double *state;   // n x 12, at the end
+    float *obs;     // (T + 1) x n x os
+    float *rew;     // T x n
+    uint8_t *flags; // T x n: terminated | truncated << 1
+    rg_info *info;  // n, at the end
+    double *state;  // n x 12, at the end
 } run;
 
 static void record_vec(const rg_model *m, int n, int threads, int T, uint64_t seed, run *r)
@@ -423,8 +424,8 @@ static void vec_switching_autoreset_mode_applies_to_ended_envs_at_the_next_step(
     for (int t = 0; t < 3; t++) {
         assert_int_equal(rg_vec_step(v, a, o, r, te, tr), RG_OK);
         assert_int_equal(rg_vec_info(v, ended, &info), RG_OK);
-        TU_CHECK(memcmp(fin, o + ended * os, sizeof(float) * (size_t)os) == 0 && r[ended] == 0.0f &&
-                     te[ended] == fte && tr[ended] == ftr && info.episodes == 1 && info.steps == finfo.steps,
+        TU_CHECK(memcmp(fin, o + ended * os, sizeof(float) * (size_t)os) == 0 && r[ended] == 0.0f && te[ended] == fte &&
+                     tr[ended] == ftr && info.episodes == 1 && info.steps == finfo.steps,
                  "env %d was not held after switching to RG_AUTORESET_DISABLED (episodes %d)", ended, info.episodes);
     }
     rg_env_free(ref);

@@ -4,9 +4,9 @@
 #include <gif_lib.h>
 #include <stdlib.h>
 
-#include "testutil.h"
 #include "rocketgym/agents.h"
 #include "rocketgym/render.h"
+#include "testutil.h"
 
 #define EVALUATE RG_BIN_DIR "/evaluate"
 #define SIZE 96
@@ -100,8 +100,8 @@ static void evaluate_video_gif_decodes_with_steps_plus_one_frames_of_the_rendere
         char dir[2048], path[2100];
         tu_tmpdir(dir, sizeof dir, "video");
         snprintf(path, sizeof path, "%s/flight.gif", dir);
-        const char *args[] = {"--baseline", baselines[b], "--episodes", "2", "--video", path, "--video-size",
-                              "96", NULL};
+        const char *args[] = {"--baseline", baselines[b],   "--episodes", "2", "--video",
+                              path,         "--video-size", "96",         NULL};
         tu_result r = evaluate(dir, args);
         TU_CHECK(r.status == 0, "evaluate exited %d: %s", r.status, r.err);
         tu_result_free(&r);

@@ -191,8 +191,7 @@ int tu_infos_equal(const rg_info *a, const rg_info *b)
     return memcmp(&a->altitude, &b->altitude, sizeof(double)) == 0 &&
            memcmp(&a->max_altitude, &b->max_altitude, sizeof(double)) == 0 &&
            memcmp(&a->time, &b->time, sizeof(double)) == 0 && memcmp(&a->tilt, &b->tilt, sizeof(double)) == 0 &&
-           memcmp(&a->bound, &b->bound, sizeof(double)) == 0 &&
-           memcmp(&a->ceiling, &b->ceiling, sizeof(double)) == 0 &&
+           memcmp(&a->bound, &b->bound, sizeof(double)) == 0 && memcmp(&a->ceiling, &b->ceiling, sizeof(double)) == 0 &&
            memcmp(&a->horizon, &b->horizon, sizeof(double)) == 0 &&
            memcmp(&a->episode_return, &b->episode_return, sizeof(double)) == 0 && a->fired == b->fired &&
            a->steps == b->steps && a->failure == b->failure && a->episodes == b->episodes;

@@ -8,16 +8,16 @@
 #include <stddef.h>
 #include <sys/types.h>
 
-#include "runner.h"
 #include "rocketgym/env.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
+#include "runner.h"
 
 /* Fails the test with the message unless cond holds. */
-#define TU_CHECK(cond, ...)                                                                          \
-    do {                                                                                             \
-        if (!(cond))                                                                                 \
-            fail_msg(__VA_ARGS__);                                                                   \
+#define TU_CHECK(cond, ...)        \
+    do {                           \
+        if (!(cond))               \
+            fail_msg(__VA_ARGS__); \
     } while (0)
 
 /* ---- files and directories ---- */

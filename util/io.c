@@ -13,9 +13,9 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include "io.h"
 #include "jsonutil.h"
 #include "rocketgym/error.h"
-#include "io.h"
 
 /* Length of the temporary file's suffix, ".tmp.XXXXXX". */
 #define RG_TMP_SUFFIX_LEN 11
@@ -71,8 +71,9 @@ int rg_path_check(const char *path, const char *file, char *err, size_t errlen)
     // A file is written through "NAME.tmp.XXXXXX" beside it; a directory is made as it is.
     size_t extra = file ? RG_TMP_SUFFIX_LEN : 0, plen = strlen(path), flen = file ? strlen(file) : 0;
     if (plen + flen + extra > PATH_MAX - 1)
-        return failf(err, errlen, RG_ELIMIT, path, "path too long: %zu bytes%s%s%s, over the system's limit of %d (PATH_MAX)",
-                     plen + flen + extra, file ? " with " : "", file && *file ? file : "",
+        return failf(err, errlen, RG_ELIMIT, path,
+                     "path too long: %zu bytes%s%s%s, over the system's limit of %d (PATH_MAX)", plen + flen + extra,
+                     file ? " with " : "", file && *file ? file : "",
                      file ? (*file ? " and its temporary name" : "its temporary name") : "", PATH_MAX - 1);
     for (size_t i = 0, n; i < plen + flen; i += n + 1) {
         n = 0; // the component at i of path followed by file
@@ -353,7 +354,8 @@ void rg_ofile_clean(const char *path)
     struct dirent *e;
     while (dh && (e = readdir(dh))) {
         // Exactly what rg_ofile_open's mkstemp template makes: base ".tmp." and six characters.
-        if (strncmp(e->d_name, base, n) != 0 || strncmp(e->d_name + n, ".tmp.", 5) != 0 || strlen(e->d_name + n + 5) != 6)
+        if (strncmp(e->d_name, base, n) != 0 || strncmp(e->d_name + n, ".tmp.", 5) != 0 ||
+            strlen(e->d_name + n + 5) != 6)
             continue;
         char full[4096];
         if (snprintf(full, sizeof full, "%s/%s", d, e->d_name) < (int)sizeof full)

@@ -25,7 +25,8 @@ typedef struct rg_ofile rg_ofile;
  * "path: what is wrong" in err. rg_ofile_open and rg_mkdirs call it themselves. */
 int rg_path_check(const char *path, const char *file, char *err, size_t errlen);
 
-/* Opens path for writing as described above (a temporary file beside it, or the file itself). gzip: 1 compresses with zlib, 0 does not, -1 decides by a
+/* Opens path for writing as described above (a temporary file beside it, or the file itself). gzip: 1 compresses with
+ * zlib, 0 does not, -1 decides by a
  * ".gz" suffix. On success *out must be finished with rg_ofile_commit or rg_ofile_abort. */
 int rg_ofile_open(const char *path, int gzip, rg_ofile **out, char *err, size_t errlen);
 

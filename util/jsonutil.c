@@ -48,8 +48,8 @@ int rg_read_file(const char *path, size_t limit, char **text, size_t *len, char 
     if (!S_ISREG(st.st_mode))
         return rg_jfail(&ctx, RG_EIO, NULL, "is not a regular file");
     if ((unsigned long long)st.st_size > limit)
-        return rg_jfail(&ctx, RG_ELIMIT, NULL, "file is %lld bytes, over the limit of %zu",
-                        (long long)st.st_size, limit);
+        return rg_jfail(&ctx, RG_ELIMIT, NULL, "file is %lld bytes, over the limit of %zu", (long long)st.st_size,
+                        limit);
     FILE *f = fopen(path, "rb");
     if (!f)
         return rg_jfail(&ctx, RG_EIO, NULL, "cannot open: %s", strerror(errno));
@@ -147,10 +147,7 @@ static int open_at_end(const char *text, size_t len)
     return in_string || depth > 0;
 }
 
-static int cmp_names(const void *a, const void *b)
-{
-    return strcmp(*(const char *const *)a, *(const char *const *)b);
-}
+static int cmp_names(const void *a, const void *b) { return strcmp(*(const char *const *)a, *(const char *const *)b); }
 
 /* Refuses an object with two members of one name, at any depth. */
 static int check_duplicates(const rg_jctx *ctx, const cJSON *node, const char *path)
@@ -169,8 +166,7 @@ static int check_duplicates(const rg_jctx *ctx, const cJSON *node, const char *p
         qsort(names, (size_t)count, sizeof *names, cmp_names);
         for (int i = 1; i < count; i++) {
             if (strcmp(names[i - 1], names[i]) == 0) {
-                int rc = rg_jfail(ctx, RG_EPARSE, rg_jpath(sub, sizeof sub, path, names[i]),
-                                  "duplicate key");
+                int rc = rg_jfail(ctx, RG_EPARSE, rg_jpath(sub, sizeof sub, path, names[i]), "duplicate key");
                 free(names);
                 return rc;
             }
@@ -195,13 +191,13 @@ static int check_duplicates(const rg_jctx *ctx, const cJSON *node, const char *p
 static int json_number(const char *s, size_t n)
 {
     size_t i = 0;
-#define DIGITS(min)                                                                                               \
-    do {                                                                                                          \
-        size_t start = i;                                                                                         \
-        while (i < n && s[i] >= '0' && s[i] <= '9')                                                               \
-            i++;                                                                                                  \
-        if (i - start < (min))                                                                                    \
-            return 0;                                                                                             \
+#define DIGITS(min)                                 \
+    do {                                            \
+        size_t start = i;                           \
+        while (i < n && s[i] >= '0' && s[i] <= '9') \
+            i++;                                    \
+        if (i - start < (min))                      \
+            return 0;                               \
     } while (0)
     if (i < n && s[i] == '-')
         i++;
@@ -284,8 +280,8 @@ int rg_jparse(const rg_jctx *ctx, const char *text, size_t len, cJSON **out)
         int line, col;
         line_col(text, off, &line, &col);
         if (off >= len || open_at_end(text, len))
-            return rg_jfail(ctx, RG_EPARSE, NULL, "line %d column %d: malformed JSON: unexpected end of file (truncated?)",
-                            line, col);
+            return rg_jfail(ctx, RG_EPARSE, NULL,
+                            "line %d column %d: malformed JSON: unexpected end of file (truncated?)", line, col);
         char near[24];
         size_t k = 0;
         for (; k < sizeof near - 1 && off + k < len && text[off + k] != '\n'; k++)
@@ -342,10 +338,7 @@ int rg_jobject(const rg_jctx *ctx, const cJSON *obj, const char *path)
     return RG_OK;
 }
 
-static const cJSON *member(const cJSON *obj, const char *key)
-{
-    return cJSON_GetObjectItemCaseSensitive(obj, key);
-}
+static const cJSON *member(const cJSON *obj, const char *key) { return cJSON_GetObjectItemCaseSensitive(obj, key); }
 
 const cJSON *rg_jmember(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
                         char *sub, size_t len, int *rc)
@@ -356,8 +349,8 @@ const cJSON *rg_jmember(const rg_jctx *ctx, const cJSON *obj, const char *key, c
     return v;
 }
 
-int rg_jnumber(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
-               double def, double *out)
+int rg_jnumber(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required, double def,
+               double *out)
 {
     char sub[256];
     int rc;
@@ -403,8 +396,8 @@ int rg_jnumbers_at(const rg_jctx *ctx, const cJSON *obj, const char *key, const 
     return a ? rg_jnumbers(ctx, a, sub, n, out) : rc;
 }
 
-int rg_jint(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
-            long def, long lo, long hi, long *out)
+int rg_jint(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required, long def, long lo,
+            long hi, long *out)
 {
     double d = 0;
     char sub[256];
@@ -434,8 +427,8 @@ int rg_jbool(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *
     return RG_OK;
 }
 
-int rg_jstring(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
-               const char *def, const char **out)
+int rg_jstring(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required, const char *def,
+               const char **out)
 {
     char sub[256];
     int rc;

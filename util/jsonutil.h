@@ -24,8 +24,7 @@ typedef struct rg_jctx {
 const char *rg_msg_path(char *buf, size_t len, const char *path);
 
 /* Writes "file: path: message" into ctx->err and returns code (file shown by rg_msg_path). */
-int rg_jfail(const rg_jctx *ctx, int code, const char *path, const char *fmt, ...)
-    RG_PRINTF(4, 5);
+int rg_jfail(const rg_jctx *ctx, int code, const char *path, const char *fmt, ...) RG_PRINTF(4, 5);
 
 /* Reads a whole regular file of at most limit bytes into a NUL-terminated malloc'd buffer. */
 int rg_read_file(const char *path, size_t limit, char **text, size_t *len, char *err, size_t errlen);
@@ -50,8 +49,8 @@ const cJSON *rg_jmember(const rg_jctx *ctx, const cJSON *obj, const char *key, c
 int rg_jobject(const rg_jctx *ctx, const cJSON *obj, const char *path);
 
 /* Reads a finite number; missing: required -> error, else *out = def. */
-int rg_jnumber(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
-               double def, double *out);
+int rg_jnumber(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required, double def,
+               double *out);
 
 /* Reads the array arr of exactly n finite numbers into out (path names it in messages). */
 int rg_jnumbers(const rg_jctx *ctx, const cJSON *arr, const char *path, int n, double *out);
@@ -60,15 +59,15 @@ int rg_jnumbers(const rg_jctx *ctx, const cJSON *arr, const char *path, int n, d
 int rg_jnumbers_at(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int n, double *out);
 
 /* Reads an integer in [lo, hi]; missing: required -> error, else *out = def. */
-int rg_jint(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
-            long def, long lo, long hi, long *out);
+int rg_jint(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required, long def, long lo,
+            long hi, long *out);
 
 /* Reads a boolean; missing -> def. */
 int rg_jbool(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int def, int *out);
 
 /* Reads a string (pointer into the tree); missing: required -> error, else *out = def. */
-int rg_jstring(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
-               const char *def, const char **out);
+int rg_jstring(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required, const char *def,
+               const char **out);
 
 /* Returns a JSON number that prints with 17 significant digits, so it reads back bit-exactly
  * (cJSON's own printer may round to 15). Non-finite values become null. */

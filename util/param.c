@@ -26,8 +26,9 @@ int rg_param_parse_value(const rg_jctx *ctx, const cJSON *v, const char *path, i
         return RG_OK;
     }
     if (!cJSON_IsObject(v))
-        return rg_jfail(ctx, RG_ECONFIG, path,
-                        "expected a number or a distribution {\"uniform\"|\"triangular\"|\"normal\"|\"choice\": [...]}");
+        return rg_jfail(
+            ctx, RG_ECONFIG, path,
+            "expected a number or a distribution {\"uniform\"|\"triangular\"|\"normal\"|\"choice\": [...]}");
     if ((rc = rg_jkeys(ctx, v, path, keys)))
         return rc;
     const cJSON *note = cJSON_GetObjectItemCaseSensitive(v, "note");
@@ -116,8 +117,8 @@ int rg_param_parse_value(const rg_jctx *ctx, const cJSON *v, const char *path, i
     return RG_OK;
 }
 
-int rg_param_parse(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
-                   double def, int positive, rg_param *p)
+int rg_param_parse(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required, double def,
+                   int positive, rg_param *p)
 {
     char sub[256];
     int rc;

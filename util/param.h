@@ -21,8 +21,8 @@ typedef struct rg_param {
 
 /* Parses a number or a distribution at obj[key] into p. positive: every possible value must be
  * > 0. Missing: required -> error, else p = fixed def. */
-int rg_param_parse(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required,
-                   double def, int positive, rg_param *p);
+int rg_param_parse(const rg_jctx *ctx, const cJSON *obj, const char *key, const char *path, int required, double def,
+                   int positive, rg_param *p);
 
 /* Parses a JSON value (number or distribution object) into p. */
 int rg_param_parse_value(const rg_jctx *ctx, const cJSON *v, const char *path, int positive, rg_param *p);

@@ -41,10 +41,10 @@ static inline int backoff(int k)
 
 #define TICKET_JOB(t) ((uint32_t)((t) >> 32))
 #define TICKET_THREADS(t) ((int)(((t) >> 16) & 0xffffu))
-#define TICKET_PARTS(t) ((int)((t) & 0xffffu))
+#define TICKET_PARTS(t) ((int)((t)&0xffffu))
 #define SHARE_JOB(w) ((uint32_t)((w) >> 32))
 #define SHARE_END(w) ((int)(((w) >> 16) & 0xffffu))
-#define SHARE_NEXT(w) ((int)((w) & 0xffffu))
+#define SHARE_NEXT(w) ((int)((w)&0xffffu))
 
 typedef struct worker_arg {
     rg_pool *pool;
@@ -62,8 +62,7 @@ static int claim(rg_pool *p, uint64_t t, int self)
         uint64_t w = atomic_load_explicit(s, memory_order_acquire);
         while (SHARE_JOB(w) == job && SHARE_NEXT(w) < SHARE_END(w)) {
             uint64_t take = d == 0 ? w + 1 : w - (1u << 16); // the front of its own, the back of others
-            if (atomic_compare_exchange_weak_explicit(s, &w, take, memory_order_acq_rel,
-                                                      memory_order_acquire))
+            if (atomic_compare_exchange_weak_explicit(s, &w, take, memory_order_acq_rel, memory_order_acquire))
                 return d == 0 ? SHARE_NEXT(w) : SHARE_END(w) - 1;
         }
     }
@@ -282,9 +281,7 @@ static void pace_window(rg_pool_pace *pc, int64_t t)
         int won = pc->ns[level] < pc->ns[other];
         pc->level = won ? level : other;
         int64_t hold = won ? pc->hold / 2 : pc->hold * 2;
-        pc->hold = hold < RG_POOL_HOLD_MIN   ? RG_POOL_HOLD_MIN
-                   : hold > RG_POOL_HOLD_MAX ? RG_POOL_HOLD_MAX
-                                             : hold;
+        pc->hold = hold < RG_POOL_HOLD_MIN ? RG_POOL_HOLD_MIN : hold > RG_POOL_HOLD_MAX ? RG_POOL_HOLD_MAX : hold;
         pc->next = t + pc->hold;
         pc->trial = 0;
     } else if (!pc->ns[other] || t >= pc->next || (level && pc->ns[level] > pc->ns[other])) {

@@ -27,20 +27,20 @@ typedef struct rg_pool_share {
 } rg_pool_share;
 
 typedef struct rg_pool {
-    int parts;                     // threads, the caller included
-    pthread_t *threads;            // parts - 1 workers
-    rg_pool_share *shares;         // [parts]: share k is thread k's (0: the caller's)
-    pthread_mutex_t mu;            // guards the sleeping side of the handoffs
+    int parts;             // threads, the caller included
+    pthread_t *threads;    // parts - 1 workers
+    rg_pool_share *shares; // [parts]: share k is thread k's (0: the caller's)
+    pthread_mutex_t mu;    // guards the sleeping side of the handoffs
     pthread_cond_t go;
     pthread_cond_t done;
     // The current job: its number (high 32 bits), its threads (bits 16-31) and parts (low 16
     // bits). Storing it publishes the job (fn, ctx, shares, pending).
     _Atomic uint64_t ticket;
-    _Atomic int pending;           // parts not finished yet
-    _Atomic int sleepers;          // workers asleep on go
-    _Atomic int caller_asleep;     // the caller is asleep on done
+    _Atomic int pending;       // parts not finished yet
+    _Atomic int sleepers;      // workers asleep on go
+    _Atomic int caller_asleep; // the caller is asleep on done
     _Atomic int quit;
-    rg_pool_fn fn;                 // the current job (published by ticket)
+    rg_pool_fn fn; // the current job (published by ticket)
     void *ctx;
 } rg_pool;
 
@@ -72,13 +72,13 @@ void rg_pool_slice(int n, int k, int parts, int align, int *lo, int *hi);
  * losses). The caller alone is also measured at once when the threads get slower than its last
  * figure. Zero-initialize it ({0}) for a new job; it belongs to one caller. */
 typedef struct rg_pool_pace {
-    int64_t ns[2];     // mean wall time of a job at each level in its last window (0: not yet measured)
-    int64_t sum;       // ns, the current window's jobs so far
-    int64_t next;      // ns on CLOCK_MONOTONIC: when to measure the other level again
-    int64_t hold;      // ns: the wait before the next measure of the other level
-    int jobs;          // jobs in the current window
-    int level;         // the level running now
-    int trial;         // the current window measures a level that is not the faster one
+    int64_t ns[2]; // mean wall time of a job at each level in its last window (0: not yet measured)
+    int64_t sum;   // ns, the current window's jobs so far
+    int64_t next;  // ns on CLOCK_MONOTONIC: when to measure the other level again
+    int64_t hold;  // ns: the wait before the next measure of the other level
+    int jobs;      // jobs in the current window
+    int level;     // the level running now
+    int trial;     // the current window measures a level that is not the faster one
 } rg_pool_pace;
 
 /* Runs a job split into parts as the pace says: on the caller alone as fn(ctx, 0, 1), or as

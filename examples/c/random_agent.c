@@ -9,13 +9,13 @@
 
 #include "rocketgym/rocketgym.h"
 
-#define TRY(call)                                                                                    \
-    do {                                                                                             \
-        int rc_ = (call);                                                                            \
-        if (rc_ != RG_OK) {                                                                          \
-            fprintf(stderr, "%s failed: %s\n", #call, rg_strerror(rc_));                             \
-            goto done;                                                                               \
-        }                                                                                            \
+#define TRY(call)                                                        \
+    do {                                                                 \
+        int rc_ = (call);                                                \
+        if (rc_ != RG_OK) {                                              \
+            fprintf(stderr, "%s failed: %s\n", #call, rg_strerror(rc_)); \
+            goto done;                                                   \
+        }                                                                \
     } while (0)
 
 int main(int argc, char **argv)
@@ -58,8 +58,7 @@ int main(int argc, char **argv)
             TRY(rg_env_step(env, action, obs, &reward, &terminated, &truncated, &info));
         }
         printf("episode %2d: %-9s after %3d steps, return %8.2f m, bound %8.2f m\n", ep,
-               truncated ? "truncated" : rg_failure_name(info.failure), info.steps, info.episode_return,
-               info.bound);
+               truncated ? "truncated" : rg_failure_name(info.failure), info.steps, info.episode_return, info.bound);
         sum_return += info.episode_return;
         sum_bound += info.bound;
         successes += truncated;

@@ -5,9 +5,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "rocketgym/export.h"
 #include "rocketgym/comm.h"
 #include "rocketgym/env.h"
+#include "rocketgym/export.h"
 #include "rocketgym/model.h"
 #include "rocketgym/schedule.h"
 
@@ -160,30 +160,30 @@ enum { RG_TD_Q = 0, RG_TD_SARSA = 1, RG_TD_MC = 2 };
 
 /* Training settings. rg_train_defaults fills every field. */
 typedef struct rg_train_opts {
-    int agent;                          // RG_AGENT_LINEAR or RG_AGENT_TABULAR
-    int64_t episodes;                   // budget: every environment episode, rollouts, evaluations, baselines
-    uint64_t seed;                      // training seeds and evaluation seeds derive from it
-    int threads;                        // threads stepping environments (results do not depend on it)
-    int64_t eval_every;                 // episodes between evaluation + checkpoint (0: only at the end)
-    int eval_episodes;                  // episodes of each evaluation; held-out seeds of the final one
+    int agent;          // RG_AGENT_LINEAR or RG_AGENT_TABULAR
+    int64_t episodes;   // budget: every environment episode, rollouts, evaluations, baselines
+    uint64_t seed;      // training seeds and evaluation seeds derive from it
+    int threads;        // threads stepping environments (results do not depend on it)
+    int64_t eval_every; // episodes between evaluation + checkpoint (0: only at the end)
+    int eval_episodes;  // episodes of each evaluation; held-out seeds of the final one
     // linear agent: ARS V2-t (Mania, Guy and Recht 2018)
-    int directions;                     // N random directions per iteration (2N rollouts)
-    int top;                            // b best directions used in the update
-    double step_size;                   // alpha
-    double noise;                       // nu, in normalized-observation units
+    int directions;   // N random directions per iteration (2N rollouts)
+    int top;          // b best directions used in the update
+    double step_size; // alpha
+    double noise;     // nu, in normalized-observation units
     // tabular agent
-    int method;                         // RG_TD_Q, RG_TD_SARSA or RG_TD_MC
-    int envs;                           // environments learning together (one shared table)
-    double alpha;                       // step size at the start
-    double alpha_end;                   // step size from decay_fraction of the budget on
-    double epsilon;                     // exploration at the start
-    double epsilon_end;                 // exploration from decay_fraction of the budget on
-    double decay_fraction;              // fraction of the budget over which both decay linearly
-    double gamma;                       // discount
-    int dims;                           // observation elements discretized
-    int elem[RG_TRAIN_MAX_DIMS];        // their indices in the observation
-    int bins[RG_TRAIN_MAX_DIMS];        // bins per element
-    double low[RG_TRAIN_MAX_DIMS];      // range of each element (outside values go to the end bins)
+    int method;                    // RG_TD_Q, RG_TD_SARSA or RG_TD_MC
+    int envs;                      // environments learning together (one shared table)
+    double alpha;                  // step size at the start
+    double alpha_end;              // step size from decay_fraction of the budget on
+    double epsilon;                // exploration at the start
+    double epsilon_end;            // exploration from decay_fraction of the budget on
+    double decay_fraction;         // fraction of the budget over which both decay linearly
+    double gamma;                  // discount
+    int dims;                      // observation elements discretized
+    int elem[RG_TRAIN_MAX_DIMS];   // their indices in the observation
+    int bins[RG_TRAIN_MAX_DIMS];   // bins per element
+    double low[RG_TRAIN_MAX_DIMS]; // range of each element (outside values go to the end bins)
     double high[RG_TRAIN_MAX_DIMS];
 } rg_train_opts;
 
@@ -205,13 +205,13 @@ RG_API int64_t rg_train_min_episodes(const rg_train_opts *opts);
 
 /* What a progress callback sees. */
 typedef struct rg_train_progress {
-    int64_t episodes_done;     // episodes used so far, evaluations included
-    int64_t episodes_total;    // the budget
-    double recent_return;      // mean return of the last training episodes (up to 1000)
-    double recent_bound;       // mean bound of the same episodes
-    const char *measure_name;  // the agent's progress measure (a progress.csv column): "iteration" (linear)
-    double measure;            // or "epsilon" (tabular: the exploration in force)
-    int final;                 // 1 for the last call
+    int64_t episodes_done;    // episodes used so far, evaluations included
+    int64_t episodes_total;   // the budget
+    double recent_return;     // mean return of the last training episodes (up to 1000)
+    double recent_bound;      // mean bound of the same episodes
+    const char *measure_name; // the agent's progress measure (a progress.csv column): "iteration" (linear)
+    double measure;           // or "epsilon" (tabular: the exploration in force)
+    int final;                // 1 for the last call
 } rg_train_progress;
 
 /* Called after each iteration (linear) or round (tabular); a non-zero return stops training. */
@@ -220,15 +220,15 @@ typedef int (*rg_train_progress_fn)(void *user, const rg_train_progress *p);
 typedef struct rg_trainer rg_trainer;
 
 /* Creates a trainer for m (which must outlive it). Frees with rg_trainer_free. */
-RG_API int rg_trainer_create(const rg_model *m, const rg_train_opts *opts, rg_trainer **out, char *err,
-                             size_t errlen);
+RG_API int rg_trainer_create(const rg_model *m, const rg_train_opts *opts, rg_trainer **out, char *err, size_t errlen);
 
 /* Recreates the trainer of run directory dir from its last checkpoint (dir/policy.json and
  * dir/progress.csv): settings, model (embedded config), state. The checkpoint is untrusted input:
  * every value is checked like fresh settings ("FILE: trainer.opts.KEY: what is wrong" and
  * RG_ECONFIG/RG_EINVAL/RG_EPARSE). It takes the directory's lock (when dir has its .lock file)
- * before reading, and only reads: rg_trainer_run cuts progress.csv back to the checkpoint's size. threads (results do not depend
- * on it, so it is not saved) is the number of threads to run on; <= 0 means 1. Frees with rg_trainer_free. */
+ * before reading, and only reads: rg_trainer_run cuts progress.csv back to the checkpoint's size. threads (results do
+ * not depend on it, so it is not saved) is the number of threads to run on; <= 0 means 1. Frees with rg_trainer_free.
+ */
 RG_API int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err, size_t errlen);
 
 /* rg_trainer_resume on every process of comm (NULL or one process: rg_trainer_resume itself),

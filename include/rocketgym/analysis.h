@@ -39,21 +39,21 @@ enum {
 /* A linear model dx' = A dx + B du + f0 about (x0, u0), with y = C x + D u. Inputs are the engines
  * in config order: u[i] is engine i's force magnitude along its configured direction. */
 typedef struct rg_linear {
-    int n_inputs;                          // engines (columns of B and D)
-    uint32_t mask;                         // engines firing at the operating point
-    double x0[RG_NSTATE];                  // operating state: zero except X (m, m/s, rad, rad/s)
-    double u0[RG_MAX_ENGINES];             // N, force magnitudes at the operating point (0 when off)
-    double f0[RG_NSTATE];                  // residual f(x0, u0) (m/s, m/s^2, rad/s, rad/s^2)
-    double A[RG_NSTATE][RG_NSTATE];        // df/dx (1/s, 1/s^2)
-    double B[RG_NSTATE][RG_MAX_ENGINES];   // df/du (m/s^2 per N, rad/s^2 per N)
-    double C[RG_NOUTPUT][RG_NSTATE];       // y = (X, Y, Z) (1)
-    double D[RG_NOUTPUT][RG_MAX_ENGINES];  // zero (m per N)
-    double eig_re[RG_NSTATE];              // 1/s, eigenvalues of A: zeros first, then by real part
-    double eig_im[RG_NSTATE];              // 1/s, imaginary parts (conjugates: + before -)
-    double max_real;                       // 1/s, largest real part
-    double residual_norm;                  // max |f0[j]| (mixed units)
-    int stable;                            // 1 when max_real <= RG_STABILITY_TOL
-    int equilibrium;                       // 1 when f0 is zero: (x0, u0) is a true equilibrium
+    int n_inputs;                         // engines (columns of B and D)
+    uint32_t mask;                        // engines firing at the operating point
+    double x0[RG_NSTATE];                 // operating state: zero except X (m, m/s, rad, rad/s)
+    double u0[RG_MAX_ENGINES];            // N, force magnitudes at the operating point (0 when off)
+    double f0[RG_NSTATE];                 // residual f(x0, u0) (m/s, m/s^2, rad/s, rad/s^2)
+    double A[RG_NSTATE][RG_NSTATE];       // df/dx (1/s, 1/s^2)
+    double B[RG_NSTATE][RG_MAX_ENGINES];  // df/du (m/s^2 per N, rad/s^2 per N)
+    double C[RG_NOUTPUT][RG_NSTATE];      // y = (X, Y, Z) (1)
+    double D[RG_NOUTPUT][RG_MAX_ENGINES]; // zero (m per N)
+    double eig_re[RG_NSTATE];             // 1/s, eigenvalues of A: zeros first, then by real part
+    double eig_im[RG_NSTATE];             // 1/s, imaginary parts (conjugates: + before -)
+    double max_real;                      // 1/s, largest real part
+    double residual_norm;                 // max |f0[j]| (mixed units)
+    int stable;                           // 1 when max_real <= RG_STABILITY_TOL
+    int equilibrium;                      // 1 when f0 is zero: (x0, u0) is a true equilibrium
 } rg_linear;
 
 /* Writes f(s, u) = ds/dt with engine i pushing u[i] N along the unit vector of its configured force
@@ -78,8 +78,7 @@ RG_API int rg_linearize(const rg_params *p, uint32_t mask, int method, rg_linear
 
 /* Called once per row of rg_linear_compare with the time (s) and both states. A non-zero return
  * stops the comparison and is returned. */
-typedef int (*rg_compare_fn)(void *user, double t, const double nonlinear[RG_NSTATE],
-                             const double linear[RG_NSTATE]);
+typedef int (*rg_compare_fn)(void *user, double t, const double nonlinear[RG_NSTATE], const double linear[RG_NSTATE]);
 
 /* Flies from lin->x0, for opts->duration s (opts->ground is ignored: no pad, as in the paper), the
  * nonlinear model with the engines of lin->mask pushing u[i] N, and beside it the linear model
@@ -134,12 +133,12 @@ RG_API int rg_saltelli_evaluate_batch(int k, int64_t j0, int64_t j1, uint64_t se
 
 /* Sobol indices of one input with their bootstrap percentile confidence intervals. */
 typedef struct rg_sobol_index {
-    double S1;     // first-order index, Saltelli et al. (2010) estimator
-    double S1_lo;  // lower end of the confidence interval of S1
-    double S1_hi;  // upper end
-    double ST;     // total-effect index, Jansen (1999) estimator
-    double ST_lo;  // lower end of the confidence interval of ST
-    double ST_hi;  // upper end
+    double S1;    // first-order index, Saltelli et al. (2010) estimator
+    double S1_lo; // lower end of the confidence interval of S1
+    double S1_hi; // upper end
+    double ST;    // total-effect index, Jansen (1999) estimator
+    double ST_lo; // lower end of the confidence interval of ST
+    double ST_hi; // upper end
 } rg_sobol_index;
 
 /* Estimates the k inputs' indices from the n samples y of rg_saltelli_evaluate (layout as there),
@@ -200,20 +199,20 @@ RG_API int rg_sens_max_heights(const rg_sens *s, int64_t n, const double (*v)[RG
 /* A finished study. x and y are laid out as by rg_saltelli_evaluate; statistics other than the
  * Sobol indices and the best flight are over the 2n independent draws (blocks A and B). */
 typedef struct rg_sens_result {
-    int k;                               // varied parameters
-    int64_t n;                              // base samples; n (k + 2) flights
-    uint64_t seed;                       // study seed
-    double *x;                           // n (k + 2) k parameter values (owned)
-    double *y;                           // n (k + 2) max heights, m (owned)
+    int k;                                // varied parameters
+    int64_t n;                            // base samples; n (k + 2) flights
+    uint64_t seed;                        // study seed
+    double *x;                            // n (k + 2) k parameter values (owned)
+    double *y;                            // n (k + 2) max heights, m (owned)
     rg_sobol_index index[RG_SENS_NPARAM]; // per varied parameter
-    double mean[RG_SENS_NPARAM];         // per varied parameter (its unit)
-    double std[RG_SENS_NPARAM];          // sample standard deviation (its unit)
-    double spearman[RG_SENS_NPARAM];     // rank correlation with the max height
-    double y_mean;                       // m
-    double y_std;                        // m
-    double y_min;                        // m
-    double y_max;                        // m
-    int64_t best;                           // flight index (j (k + 2) + block) of the largest height
+    double mean[RG_SENS_NPARAM];          // per varied parameter (its unit)
+    double std[RG_SENS_NPARAM];           // sample standard deviation (its unit)
+    double spearman[RG_SENS_NPARAM];      // rank correlation with the max height
+    double y_mean;                        // m
+    double y_std;                         // m
+    double y_min;                         // m
+    double y_max;                         // m
+    int64_t best;                         // flight index (j (k + 2) + block) of the largest height
 } rg_sens_result;
 
 /* Runs a study of n base samples (1..RG_MAX_SAMPLES) on threads threads. The result depends only
@@ -254,9 +253,9 @@ RG_API int rg_sens_write(const rg_sens *s, const rg_sens_result *r, const char *
 /* Parameter sets read from a CSV file (the sensitivity tool's --rows, e.g. the paper's table,
  * section III.D), and their objective. */
 typedef struct rg_sens_rows {
-    int64_t n;                        // rows
-    double (*v)[RG_SENS_NPARAM];   // m (kg), h (m), F_mld (N), F_lat (N) per row (owned)
-    double *y;                     // max heights (m), zero until evaluated (owned)
+    int64_t n;                   // rows
+    double (*v)[RG_SENS_NPARAM]; // m (kg), h (m), F_mld (N), F_lat (N) per row (owned)
+    double *y;                   // max heights (m), zero until evaluated (owned)
 } rg_sens_rows;
 
 /* Loads a CSV whose header names the columns m, h, F_mld, F_lat (any order; other columns are

@@ -75,8 +75,8 @@ RG_API int rg_env_reset_next(rg_env *env, float *obs, rg_info *info);
  * on a forfeited failure), and the flags. Any output pointer but obs may be NULL. Returns
  * RG_ESTATE before the first reset or after the episode ended, else RG_ERANGE for an action
  * outside the space (state untouched): the order rg_vec_step checks in. */
-RG_API int rg_env_step(rg_env *env, int32_t action, float *obs, float *reward, uint8_t *terminated,
-                       uint8_t *truncated, rg_info *info);
+RG_API int rg_env_step(rg_env *env, int32_t action, float *obs, float *reward, uint8_t *terminated, uint8_t *truncated,
+                       rg_info *info);
 
 /* Writes the current state (RG_NSTATE doubles) and, if params is non-NULL, this episode's parameters. */
 RG_API int rg_env_state(const rg_env *env, double state[RG_NSTATE], rg_params *params);

@@ -41,8 +41,7 @@ enum { RG_ON_FAILURE_FORFEIT = 0, RG_ON_FAILURE_PENALTY = 1 };
 RG_API int rg_model_load(const char *spec, rg_model **out, char *err, size_t errlen);
 
 /* Like rg_model_load, from JSON text of len bytes; name labels messages (may be NULL). */
-RG_API int rg_model_parse(const char *json, size_t len, const char *name, rg_model **out,
-                          char *err, size_t errlen);
+RG_API int rg_model_parse(const char *json, size_t len, const char *name, rg_model **out, char *err, size_t errlen);
 
 /* Returns the embedded config text named name ("paper", "takeoff", "takeoff-hard",
  * "sensitivity"), or NULL; static, never freed. */

@@ -12,10 +12,7 @@
 #define RG_MAX_ENGINES 16
 
 /* Indices into a state vector, as in the paper's eq. (1). */
-enum {
-    RG_X = 0, RG_Y, RG_Z, RG_VX, RG_VY, RG_VZ,
-    RG_PSI, RG_THETA, RG_PHI, RG_DPSI, RG_DTHETA, RG_DPHI
-};
+enum { RG_X = 0, RG_Y, RG_Z, RG_VX, RG_VY, RG_VZ, RG_PSI, RG_THETA, RG_PHI, RG_DPSI, RG_DTHETA, RG_DPHI };
 
 /* Integrators. */
 enum { RG_EULER = 0, RG_RK4 = 1 };
@@ -28,17 +25,17 @@ extern "C" {
  * state with every distribution resolved to a number. What the flight is for (its length, its
  * failure threshold) is its task, rg_task (rocketgym/model.h). */
 typedef struct rg_params {
-    double mass;                          // kg
-    double height;                        // m (documentation and the sensitivity study's lever arm)
-    double inertia_t;                     // kg m^2, transverse moment of inertia I_t
-    double inertia_a;                     // kg m^2, axial moment of inertia I_a
-    double gravity;                       // m/s^2, along -X
-    int n_engines;                        // engines in config order
-    uint32_t always_on;                   // bit i set: engine i always fires
-    double force[RG_MAX_ENGINES][3];      // N, body frame
-    double position[RG_MAX_ENGINES][3];   // m, from the centre of mass, body frame
-    double budget[RG_MAX_ENGINES];        // s of firing allowed; INFINITY when unlimited
-    double initial[RG_NSTATE];            // initial state (m, m/s, rad, rad/s)
+    double mass;                        // kg
+    double height;                      // m (documentation and the sensitivity study's lever arm)
+    double inertia_t;                   // kg m^2, transverse moment of inertia I_t
+    double inertia_a;                   // kg m^2, axial moment of inertia I_a
+    double gravity;                     // m/s^2, along -X
+    int n_engines;                      // engines in config order
+    uint32_t always_on;                 // bit i set: engine i always fires
+    double force[RG_MAX_ENGINES][3];    // N, body frame
+    double position[RG_MAX_ENGINES][3]; // m, from the centre of mass, body frame
+    double budget[RG_MAX_ENGINES];      // s of firing allowed; INFINITY when unlimited
+    double initial[RG_NSTATE];          // initial state (m, m/s, rad, rad/s)
 } rg_params;
 
 /* How a flight or an episode ended: one list for both. An environment's episode ends in NONE
@@ -64,12 +61,12 @@ RG_API const char *rg_state_name(int index);
 RG_API void rg_wrench(const rg_params *p, uint32_t mask, double F[3], double M[3]);
 
 /* Writes ds/dt for state s under body force F and moment M (eqs. 2a-2f, eq. 2b corrected). */
-RG_API void rg_derivative(const rg_params *p, const double F[3], const double M[3],
-                          const double s[RG_NSTATE], double ds[RG_NSTATE]);
+RG_API void rg_derivative(const rg_params *p, const double F[3], const double M[3], const double s[RG_NSTATE],
+                          double ds[RG_NSTATE]);
 
 /* Advances s in place by h seconds with a fixed wrench, with RG_EULER or RG_RK4. */
-RG_API void rg_integrate(const rg_params *p, int integrator, const double F[3], const double M[3],
-                         double h, double s[RG_NSTATE]);
+RG_API void rg_integrate(const rg_params *p, int integrator, const double F[3], const double M[3], double h,
+                         double s[RG_NSTATE]);
 
 /* Returns the tilt (rad): the angle between the body axis and the vertical. */
 RG_API double rg_tilt(const double s[RG_NSTATE]);

@@ -50,9 +50,20 @@ extern "C" {
 /* The solid colours a frame is filled with (edges blend them with their neighbours). Tools quantizing
  * frames to an indexed palette keep these exact; tests find a frame's parts by them. */
 enum {
-    RG_COLOUR_SKY, RG_COLOUR_GROUND, RG_COLOUR_PAD, RG_COLOUR_BODY, RG_COLOUR_FIN_Y, RG_COLOUR_FIN_Z,
-    RG_COLOUR_FLAME, RG_COLOUR_FLAME_CORE, RG_COLOUR_PLUME, RG_COLOUR_TICK, RG_COLOUR_TEXT, RG_COLOUR_FAIL,
-    RG_COLOUR_BAR, RG_COLOUR_INSET,
+    RG_COLOUR_SKY,
+    RG_COLOUR_GROUND,
+    RG_COLOUR_PAD,
+    RG_COLOUR_BODY,
+    RG_COLOUR_FIN_Y,
+    RG_COLOUR_FIN_Z,
+    RG_COLOUR_FLAME,
+    RG_COLOUR_FLAME_CORE,
+    RG_COLOUR_PLUME,
+    RG_COLOUR_TICK,
+    RG_COLOUR_TEXT,
+    RG_COLOUR_FAIL,
+    RG_COLOUR_BAR,
+    RG_COLOUR_INSET,
     RG_COLOUR_COUNT
 };
 
@@ -88,8 +99,7 @@ RG_API int rg_render_frame(const rg_frame *f, uint8_t *rgb, int width, int heigh
 RG_API int rg_render_env(const rg_env *env, uint8_t *rgb, int width, int height, char *err, size_t errlen);
 
 /* Draws environment i of v: rg_frame_of_vec, then rg_render_frame. */
-RG_API int rg_render_vec(const rg_vec *v, int i, uint8_t *rgb, int width, int height, char *err,
-                         size_t errlen);
+RG_API int rg_render_vec(const rg_vec *v, int i, uint8_t *rgb, int width, int height, char *err, size_t errlen);
 
 #ifdef __cplusplus
 }

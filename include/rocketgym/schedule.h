@@ -29,8 +29,8 @@ typedef struct rg_schedule {
 RG_API int rg_schedule_load(const char *path, const rg_model *m, rg_schedule *out, char *err, size_t errlen);
 
 /* Like rg_schedule_load, from JSON text; name labels messages (may be NULL). */
-RG_API int rg_schedule_parse(const char *json, size_t len, const char *name, const rg_model *m,
-                             rg_schedule *out, char *err, size_t errlen);
+RG_API int rg_schedule_parse(const char *json, size_t len, const char *name, const rg_model *m, rg_schedule *out,
+                             char *err, size_t errlen);
 
 /* Makes a one-segment schedule that fires mask from t = 0. Returns 0 or RG_ENOMEM. */
 RG_API int rg_schedule_constant(rg_schedule *out, uint32_t mask);

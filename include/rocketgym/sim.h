@@ -27,15 +27,14 @@ RG_API void rg_sim_opts_from_model(const rg_model *m, const rg_task *task, rg_si
 
 /* Called once per row: time, state, its derivative under the engines firing during the next
  * step, and their mask. A non-zero return stops the flight and is returned by rg_simulate. */
-typedef int (*rg_row_fn)(void *user, double t, const double s[RG_NSTATE], const double ds[RG_NSTATE],
-                         uint32_t mask);
+typedef int (*rg_row_fn)(void *user, double t, const double s[RG_NSTATE], const double ds[RG_NSTATE], uint32_t mask);
 
 typedef struct rg_sim_result {
-    int64_t steps;              // steps integrated
-    double max_altitude;        // m, largest X over the rows
+    int64_t steps;       // steps integrated
+    double max_altitude; // m, largest X over the rows
     double final_state[RG_NSTATE];
-    int failure;                // RG_FAILURE_NONE, _CRASH, _NONFINITE or _GIMBAL
-    double end_time;            // s, when the flight ended (at a failure, or after its duration)
+    int failure;     // RG_FAILURE_NONE, _CRASH, _NONFINITE or _GIMBAL
+    double end_time; // s, when the flight ended (at a failure, or after its duration)
 } rg_sim_result;
 
 /* Flies p from p->initial under schedule (always-on engines are added). row may be NULL.

@@ -68,8 +68,7 @@ RG_API int rg_vec_reset_seeds(rg_vec *v, const uint64_t *seeds, float *obs);
  * be NULL only when no selected environment is seeded. Writes the observations of the reset
  * environments only (obs[i x obs_size]); the others are untouched. Returns RG_ESTATE, resetting
  * nothing, if an environment that was never reset would continue its stream. */
-RG_API int rg_vec_reset_some(rg_vec *v, const uint8_t *mask, const uint64_t *seeds, const uint8_t *seeded,
-                             float *obs);
+RG_API int rg_vec_reset_some(rg_vec *v, const uint8_t *mask, const uint64_t *seeds, const uint8_t *seeded, float *obs);
 
 /* Truncates every episode after max_steps steps (as at the horizon: truncated, and the next
  * step autoresets) besides its own horizon; 0 (the default) means at the horizon only.

@@ -26,9 +26,23 @@
 static PyObject *E_base, *E_config, *E_action, *E_arg, *E_state;
 
 /* Interned info keys, in rg_info order. */
-enum { K_ALT, K_MAXALT, K_TIME, K_TILT, K_BOUND, K_CEILING, K_HORIZON, K_RETURN, K_FIRED, K_STEPS, K_FAILURE, K_EPISODES, K_N };
-static const char *const key_names[K_N] = {"altitude", "max_altitude", "time", "tilt", "bound", "ceiling", "horizon",
-                                           "episode_return", "fired", "steps", "failure", "episodes"};
+enum {
+    K_ALT,
+    K_MAXALT,
+    K_TIME,
+    K_TILT,
+    K_BOUND,
+    K_CEILING,
+    K_HORIZON,
+    K_RETURN,
+    K_FIRED,
+    K_STEPS,
+    K_FAILURE,
+    K_EPISODES,
+    K_N
+};
+static const char *const key_names[K_N] = {"altitude", "max_altitude",   "time",  "tilt",  "bound",   "ceiling",
+                                           "horizon",  "episode_return", "fired", "steps", "failure", "episodes"};
 static PyObject *keys[K_N];
 /* The vector env's end-of-episode info keys and their "_key" masks (Gymnasium's convention). */
 enum { F_RETURN, F_BOUND, F_CEILING, F_MAXALT, F_FAILURE, F_STEPS, F_N };
@@ -74,13 +88,11 @@ static PyObject *info_dict(const rg_info *in)
     PyObject *d = PyDict_New();
     if (!d)
         return NULL;
-    PyObject *v[K_N] = {PyFloat_FromDouble(in->altitude),     PyFloat_FromDouble(in->max_altitude),
-                        PyFloat_FromDouble(in->time),         PyFloat_FromDouble(in->tilt),
-                        PyFloat_FromDouble(in->bound),        PyFloat_FromDouble(in->ceiling),
-                        PyFloat_FromDouble(in->horizon),
-                        PyFloat_FromDouble(in->episode_return), PyLong_FromUnsignedLong(in->fired),
-                        PyLong_FromLong(in->steps),           PyLong_FromLong(in->failure),
-                        PyLong_FromLong(in->episodes)};
+    PyObject *v[K_N] = {
+        PyFloat_FromDouble(in->altitude), PyFloat_FromDouble(in->max_altitude),   PyFloat_FromDouble(in->time),
+        PyFloat_FromDouble(in->tilt),     PyFloat_FromDouble(in->bound),          PyFloat_FromDouble(in->ceiling),
+        PyFloat_FromDouble(in->horizon),  PyFloat_FromDouble(in->episode_return), PyLong_FromUnsignedLong(in->fired),
+        PyLong_FromLong(in->steps),       PyLong_FromLong(in->failure),           PyLong_FromLong(in->episodes)};
     int ok = 1;
     for (int k = 0; k < K_N; k++) {
         if (!v[k] || PyDict_SetItem(d, keys[k], v[k]) < 0)
@@ -97,8 +109,7 @@ static PyObject *info_dict(const rg_info *in)
 /* ---- Model ------------------------------------------------------------------------------ */
 
 typedef struct {
-    PyObject_HEAD
-    rg_model *m; // owned
+    PyObject_HEAD rg_model *m; // owned
 } ModelObject;
 
 static PyTypeObject ModelType;
@@ -182,10 +193,9 @@ static PyObject *Model_describe(ModelObject *self, PyObject *unused)
     for (int b = 0; b < bits; b++)
         PyTuple_SET_ITEM(action_engines, b, str_or_none(rg_model_engine_name(m, rg_action_engine(m, b))));
     return Py_BuildValue("{s:N,s:N,s:i,s:N,s:N,s:N,s:i,s:i,s:N,s:N,s:d,s:i}", "label", label, "source", source,
-                         "obs_size", d, "obs_names", names, "obs_low", low, "obs_high", high,
-                         "action_count", rg_action_count(m), "action_bits", bits, "engine_names", engines,
-                         "action_engines", action_engines, "dt", rg_model_dt(m), "max_steps",
-                         (int)rg_model_max_steps(m));
+                         "obs_size", d, "obs_names", names, "obs_low", low, "obs_high", high, "action_count",
+                         rg_action_count(m), "action_bits", bits, "engine_names", engines, "action_engines",
+                         action_engines, "dt", rg_model_dt(m), "max_steps", (int)rg_model_max_steps(m));
 fail:
     Py_XDECREF(names);
     Py_XDECREF(low);
@@ -222,8 +232,7 @@ static const rg_model *model_of(PyObject *o)
 /* ---- Env -------------------------------------------------------------------------------- */
 
 typedef struct {
-    PyObject_HEAD
-    rg_env *env;
+    PyObject_HEAD rg_env *env;
     PyObject *model;
     int obs_size;
     int actions;
@@ -248,8 +257,7 @@ static PyObject *Env_new(PyTypeObject *type, PyObject *args, PyObject *kw)
     if (!m)
         return NULL;
     if (rg_obs_size(m) > 64)
-        return PyErr_Format(PyExc_ValueError, "observation of %d elements: more than this build holds",
-                            rg_obs_size(m));
+        return PyErr_Format(PyExc_ValueError, "observation of %d elements: more than this build holds", rg_obs_size(m));
     EnvObject *self = (EnvObject *)type->tp_alloc(type, 0);
     if (!self)
         return NULL;
@@ -328,9 +336,10 @@ static PyObject *Env_step(EnvObject *self, PyObject *action)
     int rc = rg_env_step(self->env, (int32_t)a, self->obs, &r, &te, &tr, &info);
     if (rc == RG_ESTATE) {
         rg_info cur;
-        return PyErr_Format(E_state, rg_env_info(self->env, &cur)
-                                         ? "step() before reset(): call reset() first"
-                                         : "step() after the episode ended (terminated or truncated): call reset() first");
+        return PyErr_Format(E_state,
+                            rg_env_info(self->env, &cur)
+                                ? "step() before reset(): call reset() first"
+                                : "step() after the episode ended (terminated or truncated): call reset() first");
     }
     if (rc)
         return fail(rc, NULL, "rg_env_step", NULL);
@@ -476,8 +485,7 @@ static PyTypeObject EnvType = {
 /* ---- Vec -------------------------------------------------------------------------------- */
 
 typedef struct {
-    PyObject_HEAD
-    rg_vec *v;
+    PyObject_HEAD rg_vec *v;
     PyObject *model;
     int n, obs_size;
     // Persistent numpy buffers the library writes (owned by this object).
@@ -581,7 +589,9 @@ static PyObject *Vec_reset(VecObject *self, PyObject *args)
             goto done;
     }
     int rc = rg_vec_reset_some(self->v, mask ? PyArray_DATA(mask) : NULL, seeds ? PyArray_DATA(seeds) : NULL,
-                               seeded ? PyArray_DATA(seeded) : none ? PyArray_DATA(none) : NULL,
+                               seeded ? PyArray_DATA(seeded)
+                               : none ? PyArray_DATA(none)
+                                      : NULL,
                                PyArray_DATA(self->obs));
     if (rc == RG_ESTATE)
         PyErr_SetString(E_state, "reset: an environment that was never reset needs a seed");
@@ -656,9 +666,9 @@ static PyObject *Vec_step(VecObject *self, PyObject *unused)
     if (vec_open(self))
         return NULL;
     int rc;
-    Py_BEGIN_ALLOW_THREADS rc = rg_vec_step(self->v, PyArray_DATA(self->actions), PyArray_DATA(self->obs),
-                                            PyArray_DATA(self->rewards), PyArray_DATA(self->terminated),
-                                            PyArray_DATA(self->truncated));
+    Py_BEGIN_ALLOW_THREADS rc =
+        rg_vec_step(self->v, PyArray_DATA(self->actions), PyArray_DATA(self->obs), PyArray_DATA(self->rewards),
+                    PyArray_DATA(self->terminated), PyArray_DATA(self->truncated));
     Py_END_ALLOW_THREADS if (rc == RG_ESTATE) return PyErr_Format(E_state, "step() before reset(): call reset() first");
     if (rc)
         return fail(rc, NULL, "rg_vec_step", NULL);
@@ -675,8 +685,11 @@ static PyObject *Vec_infos(VecObject *self, PyObject *unused)
     PyArrayObject *a[K_N];
     int ok = 1;
     for (int k = 0; k < K_N; k++)
-        ok &= (a[k] = (PyArrayObject *)PyArray_ZEROS(1, d1, k < K_FIRED ? NPY_FLOAT64 : k == K_FIRED ? NPY_UINT32 : NPY_INT32,
-                                                      0)) != NULL;
+        ok &= (a[k] = (PyArrayObject *)PyArray_ZEROS(1, d1,
+                                                     k < K_FIRED    ? NPY_FLOAT64
+                                                     : k == K_FIRED ? NPY_UINT32
+                                                                    : NPY_INT32,
+                                                     0)) != NULL;
     PyObject *d = ok ? PyDict_New() : NULL;
     for (int i = 0; d && i < self->n; i++) {
         rg_info in;
@@ -686,8 +699,8 @@ static PyObject *Vec_infos(VecObject *self, PyObject *unused)
             fail(rc, NULL, "rg_vec_info", NULL);
             break;
         }
-        const double f[K_FIRED] = {in.altitude,   in.max_altitude, in.time,          in.tilt,
-                                   in.bound,      in.ceiling,      in.horizon,       in.episode_return};
+        const double f[K_FIRED] = {in.altitude, in.max_altitude, in.time,    in.tilt,
+                                   in.bound,    in.ceiling,      in.horizon, in.episode_return};
         for (int k = 0; k < K_FIRED; k++)
             ((double *)PyArray_DATA(a[k]))[i] = f[k];
         ((uint32_t *)PyArray_DATA(a[K_FIRED]))[i] = in.fired;
@@ -835,8 +848,7 @@ static PyTypeObject VecType = {
 /* ---- Policy ----------------------------------------------------------------------------- */
 
 typedef struct {
-    PyObject_HEAD
-    rg_policy *p;
+    PyObject_HEAD rg_policy *p;
     PyObject *model; // the Model the policy acts in (a policy never owns its model)
     int obs_size;
 } PolicyObject;
@@ -1098,8 +1110,8 @@ static PyMethodDef module_methods[] = {
     {"version", mod_version, METH_NOARGS, "The library's version, MAJOR.MINOR.PATCH."},
     {NULL, NULL, 0, NULL}};
 
-static struct PyModuleDef module_def = {PyModuleDef_HEAD_INIT, "_core", "rocketgym's C extension.", -1,
-                                        module_methods, NULL, NULL, NULL, NULL};
+static struct PyModuleDef module_def = {
+    PyModuleDef_HEAD_INIT, "_core", "rocketgym's C extension.", -1, module_methods, NULL, NULL, NULL, NULL};
 
 PyMODINIT_FUNC PyInit__core(void);
 PyMODINIT_FUNC PyInit__core(void)
@@ -1122,7 +1134,8 @@ PyMODINIT_FUNC PyInit__core(void)
     static const char *const fk[F_N] = {"episode_return", "bound", "ceiling", "max_altitude", "failure", "steps"};
     static const char *const fm[F_N] = {"_episode_return", "_bound", "_ceiling", "_max_altitude", "_failure", "_steps"};
     for (int k = 0; k < F_N; k++)
-        if (!(final_keys[k] = PyUnicode_InternFromString(fk[k])) || !(final_masks[k] = PyUnicode_InternFromString(fm[k])))
+        if (!(final_keys[k] = PyUnicode_InternFromString(fk[k])) ||
+            !(final_masks[k] = PyUnicode_InternFromString(fm[k])))
             return NULL;
     if (PyType_Ready(&ModelType) < 0 || PyType_Ready(&EnvType) < 0 || PyType_Ready(&VecType) < 0 ||
         PyType_Ready(&PolicyType) < 0)

@@ -20,6 +20,8 @@ typedef struct config_error_case {
 } config_error_case;
 
 /* A valid config (builtin:paper), written so that every OLD below occurs exactly once. */
+// The base config one JSON line a line and the cases one a line (clang-format leaves them so).
+// clang-format off
 static const char config_error_base[] =
     "{\n"
     "  \"description\": \"paper rocket\",\n"
@@ -125,6 +127,7 @@ static const config_error_case config_error_cases[] = {
     {"directory", "@dir", "is a directory, not a file"},
     {"missing_file", "@missing", "cannot open: No such file or directory"},
 };
+// clang-format on
 
 #define CONFIG_ERROR_CASE_COUNT ((int)(sizeof config_error_cases / sizeof config_error_cases[0]))
 

@@ -56,8 +56,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     rg_trainer_free(fresh);
     // Runs to the end when that is quick (the checkpoint's own budget may be 10^12).
-    if (o->episodes <= 3000 && o->eval_episodes <= 10 && rg_trainer_run(t, dir, NULL, NULL, err, sizeof err) &&
-        !err[0])
+    if (o->episodes <= 3000 && o->eval_episodes <= 10 && rg_trainer_run(t, dir, NULL, NULL, err, sizeof err) && !err[0])
         abort();
     rg_trainer_free(t);
     return 0;
