@@ -10,19 +10,17 @@
 
 enum { RG_POL_LINEAR = 0, RG_POL_TABULAR, RG_POL_IDLE, RG_POL_RANDOM, RG_POL_PD, RG_POL_FIXED, RG_POL_SCHEDULES };
 
-/* Most observation elements one table may discretize. */
-#define RG_TAB_MAX_DIMS RG_TRAIN_MAX_DIMS
 /* Largest table, in values (states x actions). */
 #define RG_TAB_MAX_VALUES (64u << 20)
 
 /* How the tabular agent sees an observation: chosen elements cut into bins over ranges. */
 typedef struct rg_discretization {
-    int dims;                   // elements used
-    int elem[RG_TAB_MAX_DIMS];  // observation indices
-    int bins[RG_TAB_MAX_DIMS];  // bins per element (values outside the range go to the end bins)
-    double lo[RG_TAB_MAX_DIMS]; // range low, in observation units
-    double hi[RG_TAB_MAX_DIMS]; // range high
-    size_t states;              // product of bins
+    int dims;                     // elements used
+    int elem[RG_TRAIN_MAX_DIMS];  // observation indices
+    int bins[RG_TRAIN_MAX_DIMS];  // bins per element (values outside the range go to the end bins)
+    double lo[RG_TRAIN_MAX_DIMS]; // range low, in observation units
+    double hi[RG_TRAIN_MAX_DIMS]; // range high
+    size_t states;                // product of bins
 } rg_discretization;
 
 struct rg_policy {

@@ -46,7 +46,7 @@ cJSON *rg_policy_to_json(const rg_policy *p)
         const rg_discretization *dz = &p->disc;
         cJSON *tab = cJSON_AddObjectToObject(doc, "tabular");
         cJSON *el = cJSON_AddArrayToObject(tab, "elements");
-        double bins[RG_TAB_MAX_DIMS];
+        double bins[RG_TRAIN_MAX_DIMS];
         for (int k = 0; k < dz->dims; k++) {
             cJSON_AddItemToArray(el, cJSON_CreateString(rg_obs_name(p->m, dz->elem[k])));
             bins[k] = dz->bins[k];
@@ -116,9 +116,9 @@ static int load_tabular(const rg_jctx *ctx, const cJSON *tab, rg_policy *p)
     if ((rc = rg_jobject(ctx, tab, "tabular")) || (rc = rg_jkeys(ctx, tab, "tabular", keys)))
         return rc;
     const cJSON *el = cJSON_GetObjectItemCaseSensitive(tab, "elements");
-    if (!cJSON_IsArray(el) || cJSON_GetArraySize(el) < 1 || cJSON_GetArraySize(el) > RG_TAB_MAX_DIMS)
+    if (!cJSON_IsArray(el) || cJSON_GetArraySize(el) < 1 || cJSON_GetArraySize(el) > RG_TRAIN_MAX_DIMS)
         return rg_jfail(ctx, RG_ECONFIG, "tabular.elements", "expected an array of 1 to %d observation names",
-                        RG_TAB_MAX_DIMS);
+                        RG_TRAIN_MAX_DIMS);
     dz.dims = cJSON_GetArraySize(el);
     int k = 0;
     for (const cJSON *c = el->child; c; c = c->next, k++) {
@@ -130,7 +130,7 @@ static int load_tabular(const rg_jctx *ctx, const cJSON *tab, rg_policy *p)
         if (dz.elem[k] < 0)
             return rg_jfail(ctx, RG_EMISMATCH, path, "not an observation element of this config");
     }
-    double bins[RG_TAB_MAX_DIMS];
+    double bins[RG_TRAIN_MAX_DIMS];
     if ((rc = rg_jnumbers_at(ctx, tab, "bins", "tabular", dz.dims, bins)) ||
         (rc = rg_jnumbers_at(ctx, tab, "low", "tabular", dz.dims, dz.lo)) ||
         (rc = rg_jnumbers_at(ctx, tab, "high", "tabular", dz.dims, dz.hi)))

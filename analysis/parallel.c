@@ -26,7 +26,7 @@ int rg_parallel_for(int64_t n, int threads, rg_range_fn fn, void *user)
 {
     if (n <= 0)
         return RG_OK;
-    if (threads < 1 || threads > RG_ANALYSIS_MAX_THREADS)
+    if (threads < 1 || threads > RG_MAX_THREADS)
         return RG_EINVAL;
     if ((int64_t)threads > n)
         threads = (int)n;

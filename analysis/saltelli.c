@@ -76,7 +76,7 @@ static int eval_range(void *user, int64_t i0, int64_t i1)
 static int evaluate(design *d, int64_t j1, int threads)
 {
     if (d->k < 1 || d->k > MAX_INPUTS || d->j0 < 0 || j1 < d->j0 || !d->draw || !(d->f || d->fb) || !d->y ||
-        threads < 1 || threads > RG_ANALYSIS_MAX_THREADS)
+        threads < 1 || threads > RG_MAX_THREADS)
         return RG_EINVAL;
     d->total = j1 - d->j0;
     if (rg_progress_start(&d->told, d->progress, d->puser, "samples", d->total))

@@ -81,7 +81,7 @@ int rg_sens_run_comm(const rg_sens *s, int64_t n, uint64_t seed, int threads, co
 int rg_sens_run_progress(const rg_sens *s, int64_t n, uint64_t seed, int threads, const rg_comm *comm,
                          rg_progress_fn progress, void *puser, rg_sens_result *out)
 {
-    if (!s || !out || n < 1 || n > RG_MAX_SAMPLES || threads < 1 || threads > RG_ANALYSIS_MAX_THREADS)
+    if (!s || !out || n < 1 || n > RG_MAX_SAMPLES || threads < 1 || threads > RG_MAX_THREADS)
         return RG_EINVAL;
     memset(out, 0, sizeof *out);
     int k = s->k;

@@ -132,7 +132,7 @@ int rg_sobol_indices_progress(int k, int64_t n, const double *y, int nboot, doub
                               rg_progress_fn progress, void *user, rg_sobol_index *out)
 {
     if (k < 1 || k > 64 || n < 2 || !y || !out || nboot < 0 || !(level > 0 && level < 1) || threads < 1 ||
-        threads > RG_ANALYSIS_MAX_THREADS)
+        threads > RG_MAX_THREADS)
         return RG_EINVAL;
     double s1[64], st[64];
     estimate(k, n, y, NULL, s1, st);

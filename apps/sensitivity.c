@@ -56,7 +56,7 @@ static void usage(FILE *f)
             "DIR/summary.json (best flight; per parameter mean, std, Spearman, S1, ST and 95%% intervals),\n"
             "DIR/histograms.csv (variable,bin,lo,hi,count), each atomically; nothing on bad input.\n"
             "Exit status: 0 success, 1 internal failure (I/O, threads), 2 bad input or usage.\n",
-            RG_MAX_SAMPLES, RG_ANALYSIS_MAX_THREADS, PROGRESS_AFTER, PROGRESS_PLAIN);
+            RG_MAX_SAMPLES, RG_MAX_THREADS, PROGRESS_AFTER, PROGRESS_PLAIN);
 }
 
 static double now(void)
@@ -215,8 +215,8 @@ int main(int argc, char **argv)
     char err[RG_ERRLEN];
     if (threads < 1)
         threads = 1;
-    if (threads > RG_ANALYSIS_MAX_THREADS)
-        threads = RG_ANALYSIS_MAX_THREADS;
+    if (threads > RG_MAX_THREADS)
+        threads = RG_MAX_THREADS;
     opterr = 0;
     while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
         switch (c) {
@@ -231,7 +231,7 @@ int main(int argc, char **argv)
                 return cli_usage_error(TOOL);
             break;
         case 't':
-            if (cli_long(TOOL, "--threads", optarg, 1, RG_ANALYSIS_MAX_THREADS, &threads))
+            if (cli_long(TOOL, "--threads", optarg, 1, RG_MAX_THREADS, &threads))
                 return cli_usage_error(TOOL);
             break;
         case 'o': dir = optarg; break;

@@ -20,9 +20,8 @@
 #define RG_NOUTPUT 3
 /* An eigenvalue whose real part exceeds this (1/s) makes the linear model unstable. */
 #define RG_STABILITY_TOL 1e-9
-/* Most base samples of one sensitivity study, and most worker threads. */
+/* Most base samples of one sensitivity study (worker threads: at most RG_MAX_THREADS, vec.h). */
 #define RG_MAX_SAMPLES INT64_C(10000000)
-#define RG_ANALYSIS_MAX_THREADS RG_MAX_THREADS
 
 #ifdef __cplusplus
 extern "C" {
@@ -118,7 +117,7 @@ RG_API uint64_t rg_stream_seed(uint64_t seed, uint64_t index);
  * rg_stream_seed(seed, j), draws a then b, and evaluates f at k + 2 points: block 0 = a (matrix A),
  * block 1 = b (matrix B), block 2 + i = a with input i taken from b (matrix AB_i). Writes
  * y[(j - j0) (k + 2) + block] and, when x is not NULL, the points x[((j - j0) (k + 2) + block) k + i].
- * The result depends only on (seed, j), never on threads (1..RG_ANALYSIS_MAX_THREADS), so shards
+ * The result depends only on (seed, j), never on threads (1..RG_MAX_THREADS), so shards
  * of j computed anywhere concatenate to the whole. Returns 0, RG_EINVAL or RG_ETHREAD. */
 RG_API int rg_saltelli_evaluate(int k, int64_t j0, int64_t j1, uint64_t seed, int threads, rg_draw_fn draw,
                                 rg_objective_fn f, void *user, double *x, double *y);
