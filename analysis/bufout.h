@@ -5,6 +5,7 @@
 #include <stddef.h>
 
 #include "io.h"
+#include "rocketgym/export.h"
 
 typedef struct rg_bufout {
     rg_ofile *f;
@@ -15,7 +16,7 @@ typedef struct rg_bufout {
 } rg_bufout;
 
 /* Appends formatted text; errors are kept in b->rc. */
-void rg_bprintf(rg_bufout *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+void rg_bprintf(rg_bufout *b, const char *fmt, ...) RG_PRINTF(2, 3);
 
 /* Writes what is buffered; returns b->rc. */
 int rg_bflush(rg_bufout *b);

@@ -11,6 +11,7 @@
 #include "jsonutil.h"
 #include "parallel.h"
 #include "rocketgym/error.h"
+#include "rocketgym/model.h"
 #include "sens_internal.h"
 
 /* Largest rows file accepted, in bytes. */
@@ -19,20 +20,19 @@
 #define MAX_COLUMNS 256
 
 static int failf(const char *path, char *err, size_t errlen, int code, int64_t line, const char *fmt, ...)
-    __attribute__((format(printf, 6, 7)));
+    RG_PRINTF(6, 7);
 
 static int failf(const char *path, char *err, size_t errlen, int code, int64_t line, const char *fmt, ...)
 {
-    if (err && errlen) {
-        int n = line > 0 ? snprintf(err, errlen, "%s: line %" PRId64 ": ", path, line)
-                         : snprintf(err, errlen, "%s: ", path);
-        if (n >= 0 && (size_t)n < errlen) {
-            va_list ap;
-            va_start(ap, fmt);
-            vsnprintf(err + n, errlen - (size_t)n, fmt, ap);
-            va_end(ap);
-        }
-    }
+    char prefix[RG_ERRLEN];
+    if (line > 0)
+        snprintf(prefix, sizeof prefix, "%s: line %" PRId64 ": ", path, line);
+    else
+        snprintf(prefix, sizeof prefix, "%s: ", path);
+    va_list ap;
+    va_start(ap, fmt);
+    rg_vmsgf(err, errlen, code, prefix, fmt, ap);
+    va_end(ap);
     return code;
 }
 

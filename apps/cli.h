@@ -13,7 +13,7 @@
 #define RG_EXIT_USAGE 2
 
 /* Prints "tool: message" to stderr. */
-void cli_error(const char *tool, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+void cli_error(const char *tool, const char *fmt, ...) RG_PRINTF(2, 3);
 
 /* Every integer flag of every tool goes through cli_long or cli_u64, one parser: decimal digits
  * only, with a leading '-' for signed values; no whitespace, no '+', no base prefix, and the

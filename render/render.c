@@ -312,7 +312,7 @@ static void draw(cairo_t *cr, const rg_frame *f, int width, int height)
     draw_text(cr, f, W, H, gh);
 }
 
-__attribute__((format(printf, 4, 5))) static int fail(char *err, size_t errlen, int code, const char *fmt, ...)
+RG_PRINTF(4, 5) static int fail(char *err, size_t errlen, int code, const char *fmt, ...)
 {
     if (err && errlen) {
         va_list ap;

@@ -21,7 +21,7 @@ static void make_tmp(void) { tu_tmpdir(tmp, sizeof tmp, "analysis"); }
 static void cleanup(void) { assert_int_equal(tu_remove_tree(tmp), 0); }
 
 /* Runs a shell command line; returns its exit status. */
-static int run(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+static int run(const char *fmt, ...) RG_PRINTF(1, 2);
 static int run(const char *fmt, ...)
 {
     char cmd[2048];

@@ -36,20 +36,15 @@ struct rg_ofile {
 
 /* Writes "path: " and the formatted reason into err (path shown by rg_msg_path, so the reason
  * always fits an RG_ERRLEN buffer); returns code. */
-static int failf(char *err, size_t errlen, int code, const char *path, const char *fmt, ...)
-    __attribute__((format(printf, 5, 6)));
+static int failf(char *err, size_t errlen, int code, const char *path, const char *fmt, ...) RG_PRINTF(5, 6);
 static int failf(char *err, size_t errlen, int code, const char *path, const char *fmt, ...)
 {
-    char shown[RG_MSG_PATH_MAX + 4];
-    if (!err || !errlen)
-        return code;
-    int n = snprintf(err, errlen, "%s: ", rg_msg_path(shown, sizeof shown, path));
-    if (n >= 0 && (size_t)n < errlen) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err + n, errlen - (size_t)n, fmt, ap);
-        va_end(ap);
-    }
+    char shown[RG_MSG_PATH_MAX + 4], prefix[RG_MSG_PATH_MAX + 8];
+    snprintf(prefix, sizeof prefix, "%s: ", rg_msg_path(shown, sizeof shown, path));
+    va_list ap;
+    va_start(ap, fmt);
+    rg_vmsgf(err, errlen, code, prefix, fmt, ap);
+    va_end(ap);
     return code;
 }
 

@@ -8,6 +8,7 @@
 
 #include "jsonutil.h"
 #include "rocketgym/error.h"
+#include "rocketgym/model.h"
 
 const char *rg_msg_path(char *buf, size_t len, const char *path)
 {
@@ -19,20 +20,27 @@ const char *rg_msg_path(char *buf, size_t len, const char *path)
     return buf;
 }
 
+int rg_vmsgf(char *err, size_t errlen, int code, const char *prefix, const char *fmt, va_list ap)
+{
+    if (!err || !errlen)
+        return code;
+    int n = snprintf(err, errlen, "%s", prefix);
+    if (n >= 0 && (size_t)n < errlen)
+        vsnprintf(err + n, errlen - (size_t)n, fmt, ap);
+    return code;
+}
+
 int rg_jfail(const rg_jctx *ctx, int code, const char *path, const char *fmt, ...)
 {
-    if (ctx->err && ctx->errlen) {
-        char shown[RG_MSG_PATH_MAX + 4];
-        int n = snprintf(ctx->err, ctx->errlen, "%s: %s%s",
-                         ctx->file ? rg_msg_path(shown, sizeof shown, ctx->file) : "<config>",
-                         path && *path ? path : "", path && *path ? ": " : "");
-        if (n >= 0 && (size_t)n < ctx->errlen) {
-            va_list ap;
-            va_start(ap, fmt);
-            vsnprintf(ctx->err + n, ctx->errlen - (size_t)n, fmt, ap);
-            va_end(ap);
-        }
-    }
+    if (!ctx->err || !ctx->errlen)
+        return code;
+    char shown[RG_MSG_PATH_MAX + 4], prefix[RG_ERRLEN];
+    snprintf(prefix, sizeof prefix, "%s: %s%s", ctx->file ? rg_msg_path(shown, sizeof shown, ctx->file) : "<config>",
+             path && *path ? path : "", path && *path ? ": " : "");
+    va_list ap;
+    va_start(ap, fmt);
+    rg_vmsgf(ctx->err, ctx->errlen, code, prefix, fmt, ap);
+    va_end(ap);
     return code;
 }
 

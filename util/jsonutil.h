@@ -2,6 +2,7 @@
 #ifndef RG_JSONUTIL_H
 #define RG_JSONUTIL_H
 
+#include <stdarg.h>
 #include <stddef.h>
 
 #include <cjson/cJSON.h>
@@ -22,6 +23,10 @@ typedef struct rg_jctx {
  * around "..." written into buf (len >= RG_MSG_PATH_MAX + 4), so that an RG_ERRLEN message
  * always has room for its reason after it. */
 const char *rg_msg_path(char *buf, size_t len, const char *path);
+
+/* Writes prefix and then fmt's message (as vsnprintf) into err, truncated to errlen; err may be
+ * NULL or errlen 0 (nothing written). Returns code. */
+int rg_vmsgf(char *err, size_t errlen, int code, const char *prefix, const char *fmt, va_list ap);
 
 /* Writes "file: path: message" into ctx->err and returns code (file shown by rg_msg_path). */
 int rg_jfail(const rg_jctx *ctx, int code, const char *path, const char *fmt, ...) RG_PRINTF(4, 5);
