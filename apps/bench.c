@@ -40,13 +40,6 @@ static void usage(FILE *f)
                "Exit status: 0 success, 1 internal failure, 2 bad input or usage.\n");
 }
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* FNV-1a over n bytes, continuing from h. */
 static uint64_t fnv(uint64_t h, const void *data, size_t n)
 {
@@ -121,7 +114,7 @@ static double ref_step(const rg_model *m, ref_env *e, int32_t action, double dt,
     return r;
 }
 
-static double now_since(double t0) { return now() - t0; }
+static double now_since(double t0) { return cli_now() - t0; }
 
 int main(int argc, char **argv)
 {
@@ -220,7 +213,7 @@ int main(int argc, char **argv)
         }
         long single_steps = steps / 4 > 0 ? steps / 4 : 1;
         rg_env_reset(env, seed, obs, NULL);
-        double t0 = now();
+        double t0 = cli_now();
         for (long k = 0; k < single_steps; k++) {
             uint8_t a, b;
             rg_env_step(env, table[k & (NA - 1)], obs, rew, &a, &b, NULL);
@@ -266,7 +259,7 @@ int main(int argc, char **argv)
     int rounds = reference ? ROUNDS : 1;
     for (int round = 0; round < rounds; round++) {
         long k0 = iters * round / rounds, k1 = iters * (round + 1) / rounds;
-        double t0 = now();
+        double t0 = cli_now();
         for (long k = k0; k < k1; k++) {
             act[k % n] = table[k & (NA - 1)];
             rg_vec_step(v, act, obs, rew, te, tr);
@@ -280,7 +273,7 @@ int main(int argc, char **argv)
         tvec += now_since(t0);
         if (!reference)
             continue;
-        t0 = now();
+        t0 = cli_now();
         for (long k = k0; k < k1; k++) {
             ract[k % n] = table[k & (NA - 1)];
             for (int i = 0; i < n; i++)

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <getopt.h>
 
@@ -153,4 +154,20 @@ int cli_no_operands(const char *tool, int argc, char **argv)
         return 0;
     cli_error(tool, "unexpected argument '%s'", argv[optind]);
     return cli_usage_error(tool);
+}
+
+double cli_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void cli_meter(char *buf, int64_t done, int64_t total)
+{
+    const int width = CLI_METER_SIZE - 1;
+    int fill = (int)(width * (double)done / (double)(total > 0 ? total : 1));
+    for (int i = 0; i < width; i++)
+        buf[i] = i < fill ? '#' : '.';
+    buf[width] = '\0';
 }

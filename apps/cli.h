@@ -12,6 +12,19 @@
 #define RG_EXIT_FAIL 1
 #define RG_EXIT_USAGE 2
 
+/* The progress display of long runs (train, sensitivity), on stderr: a line redrawn at most every
+ * CLI_PROGRESS_TTY s on a terminal, a plain line every CLI_PROGRESS_PLAIN s otherwise. */
+#define CLI_PROGRESS_TTY 0.2
+#define CLI_PROGRESS_PLAIN 5.0
+
+/* Seconds on the monotonic clock (for rates and the progress display's pacing). */
+double cli_now(void);
+
+/* Writes the progress meter of done out of total (24 characters, '#' done, '.' to do, and a
+ * terminator) into buf, which holds at least CLI_METER_SIZE bytes. total <= 0 reads as 1. */
+#define CLI_METER_SIZE 25
+void cli_meter(char *buf, int64_t done, int64_t total);
+
 /* Prints "tool: message" to stderr. */
 void cli_error(const char *tool, const char *fmt, ...) RG_PRINTF(2, 3);
 

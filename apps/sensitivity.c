@@ -24,8 +24,6 @@ static const char *const TOOL = "sensitivity";
 /* Progress: shown once a study has run this int64_t (s); redrawn this often on a terminal, printed
  * this often otherwise. */
 #define PROGRESS_AFTER 2.0
-#define PROGRESS_TTY 0.2
-#define PROGRESS_PLAIN 5.0
 
 static void usage(FILE *f)
 {
@@ -56,14 +54,7 @@ static void usage(FILE *f)
             "DIR/summary.json (best flight; per parameter mean, std, Spearman, S1, ST and 95%% intervals),\n"
             "DIR/histograms.csv (variable,bin,lo,hi,count), each atomically; nothing on bad input.\n"
             "Exit status: 0 success, 1 internal failure (I/O, threads), 2 bad input or usage.\n",
-            RG_MAX_SAMPLES, RG_MAX_THREADS, PROGRESS_AFTER, PROGRESS_PLAIN);
-}
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+            RG_MAX_SAMPLES, RG_MAX_THREADS, PROGRESS_AFTER, CLI_PROGRESS_PLAIN);
 }
 
 typedef struct bar {
@@ -76,20 +67,17 @@ typedef struct bar {
 static void show(void *user, const char *what, int64_t done, int64_t total, int final)
 {
     bar *b = user;
-    double t = now(), el = t - b->part;
+    double t = cli_now(), el = t - b->part;
     if (final) // the next part's clock starts now
         b->part = t;
     if (b->quiet || t - b->start < PROGRESS_AFTER ||
-        (final ? !b->shown : t - b->last < (b->tty ? PROGRESS_TTY : PROGRESS_PLAIN)))
+        (final ? !b->shown : t - b->last < (b->tty ? CLI_PROGRESS_TTY : CLI_PROGRESS_PLAIN)))
         return;
     b->last = t;
     b->shown = 1;
     double rate = el > 0 ? (double)done / el : 0, eta = rate > 0 ? (double)(total - done) / rate : 0;
-    int width = 24, fill = (int)(width * (double)done / (double)(total > 0 ? total : 1));
-    char meter[32];
-    for (int i = 0; i < width; i++)
-        meter[i] = i < fill ? '#' : '.';
-    meter[width] = '\0';
+    char meter[CLI_METER_SIZE];
+    cli_meter(meter, done, total);
     fprintf(stderr, "%s[%s] %" PRId64 "/%" PRId64 " %s  %.0f/s  ETA %d:%02d%s", b->tty ? "\r" : "", meter, done, total,
             what, rate, (int)(eta / 60), (int)eta % 60, b->tty ? (final ? "\n" : "") : "\n");
     fflush(stderr);
@@ -156,10 +144,10 @@ static int run_study(const rg_sens *s, int64_t n, uint64_t seed, int threads, co
         cli_error(TOOL, "%s", err);
         return RG_EXIT_USAGE;
     }
-    double t0 = now();
+    double t0 = cli_now();
     bar b = {quiet || !root, isatty(2), 0, t0, t0, t0};
     int rc = rg_sens_run_progress(s, n, seed, threads, mpi.comm.size > 1 ? &mpi.comm : NULL, show, &b, &r);
-    double t1 = now();
+    double t1 = cli_now();
     if (rc) {
         cli_error(TOOL, "study failed: %s", rg_strerror(rc));
         if (made)

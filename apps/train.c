@@ -78,28 +78,18 @@ typedef struct bar {
     int64_t start_episodes;
 } bar;
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static int show(void *user, const rg_train_progress *p)
 {
     bar *b = user;
-    double t = now();
-    if (b->quiet || (!p->final && t - b->last < (b->tty ? 0.2 : 5.0)))
+    double t = cli_now();
+    if (b->quiet || (!p->final && t - b->last < (b->tty ? CLI_PROGRESS_TTY : CLI_PROGRESS_PLAIN)))
         return 0;
     b->last = t;
     double el = t - b->start, done = (double)(p->episodes_done - b->start_episodes);
     double rate = el > 0 ? done / el : 0, left = (double)(p->episodes_total - p->episodes_done);
     double eta = rate > 0 ? left / rate : 0, frac = p->recent_bound > 0 ? p->recent_return / p->recent_bound : 0;
-    int width = 24, fill = (int)(width * (double)p->episodes_done / (double)p->episodes_total);
-    char meter[32];
-    for (int i = 0; i < width; i++)
-        meter[i] = i < fill ? '#' : '.';
-    meter[width] = '\0';
+    char meter[CLI_METER_SIZE];
+    cli_meter(meter, p->episodes_done, p->episodes_total);
     fprintf(stderr,
             "%s[%s] %" PRId64 "/%" PRId64 " episodes  %.0f ep/s  ETA %d:%02d  recent return %.1f m (%.3f of bound)%s",
             b->tty ? "\r" : "", meter, p->episodes_done, p->episodes_total, rate, (int)(eta / 60), (int)eta % 60,
@@ -277,7 +267,7 @@ int main(int argc, char **argv)
         cli_error(TOOL, "%s", err);
         goto done;
     }
-    bar b = {quiet, isatty(2), now(), 0, 0};
+    bar b = {quiet, isatty(2), cli_now(), 0, 0};
     b.last = b.start - 100;
     if ((rc = rg_trainer_run(t, dir, show, &b, err, sizeof err))) {
         cli_error(TOOL, "%s", err);
@@ -287,7 +277,7 @@ int main(int argc, char **argv)
     if (!quiet)
         fprintf(stderr,
                 "train: done in %.1f s; results in %s/ (policy.json, progress.csv, schedules.json, summary.json)\n",
-                now() - b.start, dir);
+                cli_now() - b.start, dir);
     if (mpi.comm.rank == 0)
         printf("%s\n", dir);
     status = RG_EXIT_OK;

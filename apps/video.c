@@ -81,13 +81,6 @@ int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint6
     return RG_EXIT_OK;
 }
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 int video_bench(const char *tool, const rg_model *m, int size, long frames, uint64_t seed, double *fps)
 {
     enum { STATES = 256 };
@@ -111,13 +104,13 @@ int video_bench(const char *tool, const rg_model *m, int size, long frames, uint
         if (te || tr)
             rg_env_reset_next(env, obs, NULL);
     }
-    double t0 = now();
+    double t0 = cli_now();
     for (long k = 0; k < frames; k++)
         if (rg_render_frame(&fr[k % STATES], rgb, size, size, err, sizeof err)) {
             cli_error(tool, "%s", err);
             goto done;
         }
-    *fps = (double)frames / (now() - t0);
+    *fps = (double)frames / (cli_now() - t0);
     status = RG_EXIT_OK;
 done:
     rg_env_free(env);
