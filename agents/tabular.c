@@ -9,7 +9,6 @@
 #include <float.h>
 #include <limits.h>
 #include <math.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,8 +26,8 @@
 #define RG_TAB_MAX_BINS 1000
 /* With several threads, a round's environments are cut into slices of at most this many (one
  * block of the vector kernel's lanes; never empty), but no more slices than this many per thread,
- * which the threads claim one at a time: a thread the system runs late leaves its share to the
- * others instead of holding the round up. */
+ * which the pool's threads share out and take from each other (rg_pool_run_parts): a thread the
+ * system runs late leaves its share to the others instead of holding the round up. */
 #define RG_TAB_SLICE_ENVS 8
 #define RG_TAB_SLICES_PER_THREAD 4
 
@@ -57,14 +56,12 @@ typedef struct tab {
     rg_policy *pol; // the trainer's
     int nenv;
     uint64_t *seeds;
-    tab_traj *traj;          // one per environment
-    rg_slices crew;          // slices of the environments, claimed by the threads
-    int *rc;                 // per slice: RG_ENOMEM when a record could not grow
-    _Atomic uint32_t *claim; // per slice: the last round that claimed it
-    uint32_t round;          // the round in flight (numbered from 1, wrapping)
-    double eps;              // exploration of the round in flight
-    double alpha;            // step size of the round's updates
-    rg_episode *out;         // the round's outcomes, filled by the threads
+    tab_traj *traj;  // one per environment
+    rg_slices crew;  // slices of the environments, shared out by the pool
+    int *rc;         // per slice: RG_ENOMEM when a record could not grow
+    double eps;      // exploration of the round in flight
+    double alpha;    // step size of the round's updates
+    rg_episode *out; // the round's outcomes, filled by the threads
 } tab;
 
 static double progress_fraction(const rg_train_opts *o, int64_t used)
@@ -101,7 +98,6 @@ static void tab_destroy(void *state)
     free(t->traj);
     free(t->seeds);
     free(t->rc);
-    free((void *)t->claim);
     free(t);
 }
 
@@ -187,11 +183,8 @@ static int tab_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg
             slices = RG_TAB_SLICES_PER_THREAD * o->threads;
     }
     t->rc = calloc((size_t)slices, sizeof *t->rc);
-    t->claim = calloc((size_t)slices, sizeof *t->claim);
-    if (!t->rc || !t->claim)
+    if (!t->rc)
         return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
-    for (int k = 0; k < slices; k++)
-        atomic_init(&t->claim[k], 0);
     if ((rc = rg_slices_make_shared(&t->crew, m, t->nenv, slices, o->threads, 1)))
         return rg_jfail(ctx, rc, NULL, "cannot make the environments: %s", rg_strerror(rc));
     if (*pol && (rc = check_table(o, *pol, ctx)))
@@ -318,26 +311,11 @@ static void fly_slice(tab *t, int part)
     }
 }
 
-/* Claims slice k for the round in flight; returns 1 when this thread got it. */
-static int claim(tab *t, int k)
+/* Flies slice k of the round: one part of the pool's job. */
+static void fly_part(void *ctx, int k, int parts)
 {
-    return atomic_load_explicit(&t->claim[k], memory_order_relaxed) != t->round &&
-           atomic_exchange_explicit(&t->claim[k], t->round, memory_order_relaxed) != t->round;
-}
-
-/* A thread's share of the round's flights: its own slices (part, part + parts, ...: the same
- * every round, so a slice's vector stays in one core's cache), then any slice still unclaimed,
- * from the last, until none is left. */
-static void fly_job(void *ctx, int part, int parts)
-{
-    tab *t = ctx;
-    const int n = t->crew.n;
-    for (int k = part; k < n; k += parts)
-        if (claim(t, k))
-            fly_slice(t, k);
-    for (int k = n - 1; k >= 0; k--)
-        if (k % parts != part && claim(t, k))
-            fly_slice(t, k);
+    (void)parts;
+    fly_slice(ctx, k);
 }
 
 /* Applies the round's updates: every episode's in environment order, each in time order (Monte
@@ -371,12 +349,7 @@ static int tab_round(void *self, int64_t used, rg_episode *out)
     t->eps = tab_measure(t->o, used, 0);
     t->alpha = step_size(t->o, used);
     t->out = out;
-    if (++t->round == 0) { // wrapped: no slice may still hold the new number
-        for (int k = 0; k < t->crew.n; k++)
-            atomic_store_explicit(&t->claim[k], 0, memory_order_relaxed);
-        t->round = 1;
-    }
-    rg_pool_run(&t->crew.pool, fly_job, t); // publishes the round's number with the job
+    rg_pool_run_parts(&t->crew.pool, fly_part, t, t->crew.n);
     for (int k = 0; k < t->crew.n; k++)
         if (t->rc[k])
             return t->rc[k];
