@@ -4,11 +4,17 @@
 #include <string.h>
 
 #include "policy_internal.h"
+#include "pool.h"
 #include "rocketgym/error.h"
 #include "rocketgym/vec.h"
 
-/* Environments stepped together while evaluating. */
+/* Environments stepped together while evaluating (on each thread). */
 #define RG_EVAL_BATCH 256
+/* On several threads, the episodes are cut into slices of whole episodes, starting at multiples
+ * of this many (one block of the vector kernel's lanes), and no more slices than this many per
+ * thread, which the threads share out and take from each other (rg_pool_run_parts). */
+#define RG_EVAL_SLICE 8
+#define RG_EVAL_SLICES_PER_THREAD 4
 
 uint64_t rg_eval_seed(uint64_t seed, int64_t j)
 {
@@ -79,18 +85,15 @@ int rg_evaluate_ex(const rg_policy *p, const rg_model *m, int episodes, uint64_t
     return rc;
 }
 
-int rg_evaluate_range(const rg_policy *p, const rg_model *m, int64_t first, int episodes, uint64_t seed, int threads,
-                      rg_info *infos, rg_schedule *fired)
+/* Evaluation episodes [lo, hi) of a range, flown on one thread (each episode's result depends on
+ * its seed and the policy alone, so not on the lanes or thread that fly it). */
+static int fly_range(const rg_policy *p, const rg_model *m, int64_t first, int lo, int hi, uint64_t seed,
+                     rg_info *infos, rg_schedule *fired)
 {
-    if (!p || !m || !infos || episodes < 1 || threads < 1 || first < 0)
-        return RG_EINVAL;
-    if (fired)
-        memset(fired, 0, (size_t)episodes * sizeof *fired);
-    if (rg_obs_size(m) != p->d || rg_action_count(m) != p->actions)
-        return RG_EMISMATCH;
-    int batch = episodes < RG_EVAL_BATCH ? episodes : RG_EVAL_BATCH, d = p->d, rc;
+    const int n = hi - lo, batch = n < RG_EVAL_BATCH ? n : RG_EVAL_BATCH, d = p->d;
+    int rc;
     rg_vec *v = NULL;
-    if ((rc = rg_vec_create(m, batch, threads, &v, NULL, 0)))
+    if ((rc = rg_vec_create(m, batch, 1, &v, NULL, 0)))
         return rc;
     rg_vec_set_autoreset(v, RG_AUTORESET_DISABLED);
     float *obs = malloc((size_t)batch * (size_t)d * sizeof *obs);
@@ -101,9 +104,9 @@ int rg_evaluate_range(const rg_policy *p, const rg_model *m, int64_t first, int 
         rc = RG_ENOMEM;
         goto done;
     }
-    for (int j0 = 0; j0 < episodes; j0 += batch) {
+    for (int j0 = lo; j0 < hi; j0 += batch) {
         // The last batch reuses the vector; surplus environments replay the batch's first seed.
-        int nb = episodes - j0 < batch ? episodes - j0 : batch;
+        int nb = hi - j0 < batch ? hi - j0 : batch;
         for (int i = 0; i < batch; i++)
             seeds[i] = rg_eval_seed(seed, first + j0 + (i < nb ? i : 0));
         rg_vec_reset_seeds(v, seeds, obs);
@@ -140,5 +143,53 @@ done:
     free(te);
     free(tr);
     rg_vec_free(v);
+    return rc;
+}
+
+/* An evaluation cut into parts of whole episodes, which the pool's threads share out. */
+typedef struct eval_job {
+    const rg_policy *p;
+    const rg_model *m;
+    int64_t first;
+    int count;
+    uint64_t seed;
+    rg_info *infos;
+    rg_schedule *fired;
+    int *rc; // per part
+} eval_job;
+
+static void fly_part(void *ctx, int k, int parts)
+{
+    const eval_job *e = ctx;
+    int lo, hi;
+    rg_pool_slice(e->count, k, parts, RG_EVAL_SLICE, &lo, &hi);
+    e->rc[k] = lo < hi ? fly_range(e->p, e->m, e->first, lo, hi, e->seed, e->infos, e->fired) : RG_OK;
+}
+
+int rg_evaluate_range(const rg_policy *p, const rg_model *m, int64_t first, int episodes, uint64_t seed, int threads,
+                      rg_info *infos, rg_schedule *fired)
+{
+    if (!p || !m || !infos || episodes < 1 || threads < 1 || first < 0)
+        return RG_EINVAL;
+    if (fired)
+        memset(fired, 0, (size_t)episodes * sizeof *fired);
+    if (rg_obs_size(m) != p->d || rg_action_count(m) != p->actions)
+        return RG_EMISMATCH;
+    int parts = (episodes + RG_EVAL_SLICE - 1) / RG_EVAL_SLICE, rc = RG_OK;
+    if (parts > RG_EVAL_SLICES_PER_THREAD * threads)
+        parts = RG_EVAL_SLICES_PER_THREAD * threads;
+    if (threads == 1 || parts == 1)
+        return fly_range(p, m, first, 0, episodes, seed, infos, fired);
+    eval_job e = {p, m, first, episodes, seed, infos, fired, calloc((size_t)parts, sizeof(int))};
+    rg_pool pool;
+    if (!e.rc)
+        return RG_ENOMEM;
+    if ((rc = rg_pool_init(&pool, threads < parts ? threads : parts)) == RG_OK) {
+        rg_pool_run_parts(&pool, fly_part, &e, parts);
+        for (int k = 0; k < parts && !rc; k++)
+            rc = e.rc[k];
+    }
+    rg_pool_free(&pool); // also after a failed start: it frees what was made
+    free(e.rc);
     return rc;
 }
