@@ -4,6 +4,8 @@
 # change of the machine's load biases neither; prints every run's ratio and the median. With a
 # second BUILD_DIR the runs of the two builds are interleaved (before/after comparisons).
 # Usage: bench/ratio.sh [BUILD_DIR] [RUNS] [OTHER_BUILD_DIR]   (defaults: build 5)
+#        CONFIG=FILE bench/ratio.sh ...   (default builtin:takeoff; single precision:
+#        bench/precision_config.sh single > FILE)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 builds=("${1:-build}")
@@ -12,7 +14,7 @@ runs=${2:-5}
 declare -A all
 for ((r = 0; r < runs; r++)); do
   for b in "${builds[@]}"; do
-    ratio=$("$b/bin/bench" --vec-only --reference --steps 8000000 --json | sed 's/.*"ratio": \([0-9.]*\).*/\1/')
+    ratio=$("$b/bin/bench" --vec-only --reference --steps 8000000 --config "${CONFIG:-builtin:takeoff}" --json | sed 's/.*"ratio": \([0-9.]*\).*/\1/')
     echo "$b run $((r + 1)): $ratio"
     all[$b]="${all[$b]:-} $ratio"
   done

@@ -116,6 +116,7 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
     b->substeps = rg_model_substeps(m);
     b->h = b->dt / b->substeps;
     b->integrator = rg_model_integrator(m);
+    b->precision = rg_model_precision(m);
     b->ground = rg_model_ground(m);
     b->fail_mode = rg_model_failure(m, &b->penalty, &b->thruster_cost);
     b->max_steps = INT32_MAX;
@@ -431,20 +432,8 @@ static inline __attribute__((always_inline)) int integrate_block(double *restric
             rg_rk4_step_trig(&c, F, M, h, st, t, small, &bad);
         else
             rg_euler_step_trig(&c, F, M, h, st, t);
-        if (ground) {
-            // rg_pad_apply, written as selects so the loop stays branch-free.
-            double up = lifted[l];
-            int64_t below = st[RG_X] <= 0.0;
-            int64_t rest = (int64_t)(up == 0.0) & below;
-            crash[l] = (up != 0.0 && below) ? 1.0 : crash[l];
-            lifted[l] = st[RG_X] > 0.0 ? 1.0 : up;
-            st[RG_X] = rest ? 0.0 : st[RG_X];
-            st[RG_Y] = rest ? s[RG_Y * RG_LANES + l] : st[RG_Y];
-            st[RG_Z] = rest ? s[RG_Z * RG_LANES + l] : st[RG_Z];
-            st[RG_VX] = rest ? (st[RG_VX] > 0.0 ? st[RG_VX] : 0.0) : st[RG_VX];
-            st[RG_VY] = rest ? 0.0 : st[RG_VY];
-            st[RG_VZ] = rest ? 0.0 : st[RG_VZ];
-        }
+        if (ground)
+            rg_pad_select(st, s[RG_Y * RG_LANES + l], s[RG_Z * RG_LANES + l], &lifted[l], &crash[l]);
         for (int j = 0; j < RG_NSTATE; j++)
             s[j * RG_LANES + l] = st[j];
         rg_trig_sel(st, t, small, &bad);
@@ -627,9 +616,130 @@ static inline __attribute__((always_inline)) void write_obs_rows(const rg_batch 
     }
 }
 
+/* Lanes of the single-precision kernel: two blocks side by side (one AVX-512 vector of floats). */
+#define RG_LANES_F (2 * RG_LANES)
+
+/* Rows [0, rows) of a block (RG_LANES doubles each; the first n lanes) into columns [c, c + n) of
+ * float rows, and back: row by row, so each row converts as one vector. */
+static inline __attribute__((always_inline)) void to_float(float (*restrict dst)[RG_LANES_F],
+                                                           const double *restrict src, const size_t rows,
+                                                           const size_t c, const size_t n)
+{
+    for (size_t j = 0; j < rows; j++)
+        for (size_t l = 0; l < n; l++)
+            dst[j][c + l] = (float)src[j * RG_LANES + l];
+}
+
+static inline __attribute__((always_inline)) void zero_lanes(float (*restrict dst)[RG_LANES_F], const size_t rows,
+                                                             const size_t c, const float v)
+{
+    for (size_t j = 0; j < rows; j++)
+        for (size_t l = 0; l < RG_LANES; l++)
+            dst[j][c + l] = v;
+}
+
+static inline __attribute__((always_inline)) void to_double(double *restrict dst,
+                                                            const float (*restrict src)[RG_LANES_F], const size_t rows,
+                                                            const size_t c, const size_t n)
+{
+    for (size_t j = 0; j < rows; j++)
+        for (size_t l = 0; l < n; l++)
+            dst[j * RG_LANES + l] = (double)src[j][c + l];
+}
+
+/* The rows the single-precision kernel integrates, as float lanes. */
+typedef struct rows_f {
+    _Alignas(64) float s[RG_NSTATE][RG_LANES_F];
+    float t[RG_NTRIG][RG_LANES_F];
+    float lifted[RG_LANES_F], crash[RG_LANES_F];
+} rows_f;
+
+/* One integrator step of width float lanes from in into out, with the pad; small as for
+ * rg_trig_sel (returns 1 when an angle was too large for it: redo with small = 0). */
+static inline __attribute__((always_inline)) int step_rows_f(const rows_f *restrict in, rows_f *restrict out,
+                                                             const float (*restrict co)[RG_LANES_F],
+                                                             const float (*restrict fm)[RG_LANES_F], float h,
+                                                             const int rk4, const int ground, const int small,
+                                                             const int width)
+{
+    int32_t any = 0; // 32-bit flags, as rg_trig_sel_f's
+    for (int l = 0; l < width; l++) {
+        float st[RG_NSTATE], tt[RG_NTRIG], bad = 0.0f, up = in->lifted[l], cr = in->crash[l];
+        rg_coef_f c = {co[CO_INV_M][l], co[CO_G][l], co[CO_IT][l], co[CO_IA][l], co[CO_INV_IT][l], co[CO_INV_IA][l]};
+        float F[3] = {fm[0][l], fm[1][l], fm[2][l]}, M[3] = {fm[3][l], fm[4][l], fm[5][l]};
+        for (int j = 0; j < RG_NSTATE; j++)
+            st[j] = in->s[j][l];
+        for (int j = 0; j < RG_NTRIG; j++)
+            tt[j] = in->t[j][l];
+        if (rk4)
+            rg_rk4_step_trig_f(&c, F, M, h, st, tt, small, &bad);
+        else
+            rg_euler_step_trig_f(&c, F, M, h, st, tt);
+        if (ground)
+            rg_pad_select_f(st, in->s[RG_Y][l], in->s[RG_Z][l], &up, &cr);
+        rg_trig_sel_f(st, tt, small, &bad);
+        for (int j = 0; j < RG_NSTATE; j++)
+            out->s[j][l] = st[j];
+        for (int j = 0; j < RG_NTRIG; j++)
+            out->t[j][l] = tt[j];
+        out->lifted[l] = up;
+        out->crash[l] = cr;
+        any |= (int32_t)(bad != 0.0f);
+    }
+    return any != 0;
+}
+
+/* One integrator step, in float, of blocks k0 and, when pair, k0 + 1, with the pad: their rows are
+ * converted to float lanes side by side (a missing second block's lanes are zeros), integrated
+ * as width lanes (RG_LANES_F; 1 for a batch of one), small angles first (redone in full when one
+ * is not small), and the state, the trig rows and the flags are written back as doubles. Each
+ * lane computes the same float operations wherever it sits, so the results do not depend on the
+ * pairing, the width or the thread split. The trig rows on entry give the first stage's sines
+ * and cosines, as in the double kernel. */
+static inline __attribute__((always_inline)) void integrate_single(rg_batch *b, int k0, int pair, const int rk4,
+                                                                   const int ground, const int width)
+{
+    rows_f in, out = {0}; // out: every lane the step writes is read back, which the compiler cannot tell
+    _Alignas(64) float co[CO_N][RG_LANES_F], fm[6][RG_LANES_F];
+    const size_t n = width == 1 ? 1 : RG_LANES, blocks = pair ? 2 : 1;
+    for (size_t q = 0; q < 2; q++) {
+        const size_t o = ((size_t)k0 + q) * RG_LANES, c = q * RG_LANES;
+        if (q < blocks) {
+            to_float(in.s, b->s + o * RG_NSTATE, RG_NSTATE, c, n);
+            to_float(in.t, b->trig + o * RG_NTRIG, RG_NTRIG, c, n);
+            to_float(co, b->co + o * CO_N, CO_N, c, n);
+            to_float(fm, b->fm + o * 6, 6, c, n);
+            to_float(&in.lifted, b->lifted + o, 1, c, n);
+            to_float(&in.crash, b->crash + o, 1, c, n);
+        } else if (width > 1) { // no second block: zeros (and unit coefficients)
+            zero_lanes(in.s, RG_NSTATE, c, 0.0f);
+            zero_lanes(in.t, RG_NTRIG, c, 0.0f);
+            zero_lanes(co, CO_N, c, 1.0f);
+            zero_lanes(fm, 6, c, 0.0f);
+            zero_lanes(&in.lifted, 1, c, 0.0f);
+            zero_lanes(&in.crash, 1, c, 0.0f);
+        }
+    }
+    const float h = (float)b->h;
+    if (!rk4 || step_rows_f(&in, &out, co, fm, h, rk4, ground, 1, width))
+        step_rows_f(&in, &out, co, fm, h, rk4, ground, 0, width);
+    for (size_t q = 0; q < blocks; q++) {
+        const size_t o = ((size_t)k0 + q) * RG_LANES, c = q * RG_LANES;
+        to_double(b->s + o * RG_NSTATE, out.s, RG_NSTATE, c, n);
+        to_double(b->trig + o * RG_NTRIG, out.t, RG_NTRIG, c, n);
+        to_double(b->lifted + o, &out.lifted, 1, c, n);
+        to_double(b->crash + o, &out.crash, 1, c, n);
+    }
+}
+
 static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, int blo, int bhi, const int rk4,
                                                                    const int ground, const int lanes)
 {
+    if (b->precision == RG_PRECISION_SINGLE) {
+        for (int k = blo; k < bhi; k += 2)
+            integrate_single(b, k, bhi - k >= 2, rk4, ground, lanes == 1 ? 1 : RG_LANES_F);
+        return;
+    }
     for (int k = blo; k < bhi; k++) {
         double *s = b->s + (size_t)k * RG_NSTATE * RG_LANES, *trig = b->trig + (size_t)k * RG_NTRIG * RG_LANES;
         double *lifted = b->lifted + (size_t)k * RG_LANES, *crash = b->crash + (size_t)k * RG_LANES;

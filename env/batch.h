@@ -90,6 +90,7 @@ typedef struct rg_batch {
     double h; // dt / substeps
     int substeps;
     int integrator;
+    int precision; // RG_PRECISION_* (flights: double)
     int ground;
     int fail_mode;
     double penalty;

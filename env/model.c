@@ -156,12 +156,12 @@ static int parse_engines(builder *b, const cJSON *root)
 
 static int parse_sim(builder *b, const cJSON *root)
 {
-    static const char *const keys[] = {"dt", "duration", "integrator", "substeps", "note", NULL};
+    static const char *const keys[] = {"dt", "duration", "integrator", "substeps", "precision", "note", NULL};
     const cJSON *sim = cJSON_GetObjectItemCaseSensitive(root, "sim");
     rg_model *m = b->m;
     int rc;
     long substeps;
-    const char *integ;
+    const char *integ, *prec;
     if (!sim)
         return rg_jfail(&b->ctx, RG_ECONFIG, "sim", "missing required key");
     if ((rc = rg_jobject(&b->ctx, sim, "sim")) || (rc = rg_jkeys(&b->ctx, sim, "sim", keys)))
@@ -204,6 +204,14 @@ static int parse_sim(builder *b, const cJSON *root)
     if ((rc = rg_jint(&b->ctx, sim, "substeps", "sim", 0, 1, 1, 1000, &substeps)))
         return rc;
     m->substeps = (int)substeps;
+    if ((rc = rg_jstring(&b->ctx, sim, "precision", "sim", 0, "double", &prec)))
+        return rc;
+    if (strcmp(prec, "double") == 0)
+        m->precision = RG_PRECISION_DOUBLE;
+    else if (strcmp(prec, "single") == 0)
+        m->precision = RG_PRECISION_SINGLE;
+    else
+        return rg_jfail(&b->ctx, RG_ECONFIG, "sim.precision", "'%s' is not \"double\" or \"single\"", prec);
     return RG_OK;
 }
 
@@ -456,6 +464,7 @@ uint32_t rg_model_always_on_mask(const rg_model *m) { return m->always_on; }
 double rg_model_dt(const rg_model *m) { return m->dt; }
 int rg_model_substeps(const rg_model *m) { return m->substeps; }
 int rg_model_integrator(const rg_model *m) { return m->integrator; }
+int rg_model_precision(const rg_model *m) { return m->precision; }
 int rg_model_ground(const rg_model *m) { return m->ground; }
 int rg_model_is_random(const rg_model *m) { return m->random; }
 int rg_model_failure(const rg_model *m, double *penalty, double *thruster_cost)

@@ -25,6 +25,7 @@ struct rg_model {
     int32_t max_steps; // the longest horizon, in steps (lround(longest duration / dt), at least 1)
     int substeps;
     int integrator;
+    int precision; // RG_PRECISION_*
     int ground;
     int fail_mode;
     double penalty;

@@ -110,38 +110,18 @@ static inline __attribute__((always_inline)) void rg_trig_sel(const double *s, d
     *bad = ok ? *bad : 1.0;
 }
 
-/* ds = f(s) under body force F and moment M, given t = rg_trig(s). One division (1/cos theta). */
-static inline __attribute__((always_inline)) void rg_rhs_trig(const rg_coef *c, const double F[3], const double M[3],
-                                                              const double *s, const double *t, double *ds)
-{
-    double sps = t[RG_T_SPS], cps = t[RG_T_CPS], sth = t[RG_T_STH], cth = t[RG_T_CTH], sph = t[RG_T_SPH],
-           cph = t[RG_T_CPH];
-    double dps = s[RG_DPSI], dth = s[RG_DTHETA], dph = s[RG_DPHI];
-    // Translational (2a-2c): R * F / m - g e_x, with R = Rz(psi) Ry(theta) Rx(phi).
-    double r00 = cps * cth, r01 = cps * sth * sph - sps * cph, r02 = cps * sth * cph + sps * sph;
-    double r10 = sps * cth, r11 = sps * sth * sph + cps * cph, r12 = sps * sth * cph - cps * sph;
-    double r20 = -sth, r21 = cth * sph, r22 = cth * cph;
-    ds[RG_X] = s[RG_VX];
-    ds[RG_Y] = s[RG_VY];
-    ds[RG_Z] = s[RG_VZ];
-    ds[RG_VX] = (r00 * F[0] + r01 * F[1] + r02 * F[2]) * c->inv_m - c->g;
-    ds[RG_VY] = (r10 * F[0] + r11 * F[1] + r12 * F[2]) * c->inv_m;
-    ds[RG_VZ] = (r20 * F[0] + r21 * F[1] + r22 * F[2]) * c->inv_m;
-    // Rotational (2d-2f), as printed.
-    double inv_cth = 1.0 / cth;
-    double n = M[2] * cph + M[1] * sph + c->ia * (dph * dth - dps * dth * sth) + 2.0 * c->it * dps * dth * sth;
-    double psidd = n * c->inv_it * inv_cth;
-    double thetadd =
-        (0.5 * (c->ia - c->it) * dps * dps * (2.0 * sth * cth) - c->ia * dph * dps * cth + M[1] * cph - M[2] * sph) *
-        c->inv_it;
-    double phidd = M[0] * c->inv_ia + dps * dth * cth + sth * psidd;
-    ds[RG_PSI] = dps;
-    ds[RG_THETA] = dth;
-    ds[RG_PHI] = dph;
-    ds[RG_DPSI] = psidd;
-    ds[RG_DTHETA] = thetadd;
-    ds[RG_DPHI] = phidd;
-}
+/* rg_rhs_trig, rg_euler_step_trig, rg_rk4_step_trig and rg_pad_select, in double (rhs_stages.h). */
+#define RG_REAL double
+#define RG_K(x) x
+#define RG_FN(name) name
+#define RG_COEF rg_coef
+#define RG_FLAG int64_t
+#include "rhs_stages.h"
+#undef RG_REAL
+#undef RG_K
+#undef RG_FN
+#undef RG_COEF
+#undef RG_FLAG
 
 /* ds = f(s) under body force F and moment M. */
 static inline __attribute__((always_inline)) void rg_rhs(const rg_coef *c, const double F[3], const double M[3],
@@ -150,47 +130,6 @@ static inline __attribute__((always_inline)) void rg_rhs(const rg_coef *c, const
     double t[RG_NTRIG];
     rg_trig(s, t);
     rg_rhs_trig(c, F, M, s, t, ds);
-}
-
-/* One explicit Euler step of h seconds, in place, given t = rg_trig(s). */
-static inline __attribute__((always_inline)) void
-rg_euler_step_trig(const rg_coef *c, const double F[3], const double M[3], double h, double *s, const double *t)
-{
-    double k[RG_NSTATE];
-    rg_rhs_trig(c, F, M, s, t, k);
-    for (int j = 0; j < RG_NSTATE; j++)
-        s[j] = s[j] + h * k[j];
-}
-
-/* One classical Runge-Kutta step of h seconds, in place, given t0 = rg_trig(s); small and bad as
- * for rg_trig_sel (small = 0: bad is untouched). */
-static inline __attribute__((always_inline)) void rg_rk4_step_trig(const rg_coef *c, const double F[3],
-                                                                   const double M[3], double h, double *s,
-                                                                   const double *t0, const int small, double *bad)
-{
-    double k[RG_NSTATE], acc[RG_NSTATE], tmp[RG_NSTATE], t[RG_NTRIG];
-    double h2 = 0.5 * h, h6 = h / 6.0;
-    rg_rhs_trig(c, F, M, s, t0, k);
-    for (int j = 0; j < RG_NSTATE; j++) {
-        acc[j] = k[j];
-        tmp[j] = s[j] + h2 * k[j];
-    }
-    rg_trig_sel(tmp, t, small, bad);
-    rg_rhs_trig(c, F, M, tmp, t, k);
-    for (int j = 0; j < RG_NSTATE; j++) {
-        acc[j] = acc[j] + 2.0 * k[j];
-        tmp[j] = s[j] + h2 * k[j];
-    }
-    rg_trig_sel(tmp, t, small, bad);
-    rg_rhs_trig(c, F, M, tmp, t, k);
-    for (int j = 0; j < RG_NSTATE; j++) {
-        acc[j] = acc[j] + 2.0 * k[j];
-        tmp[j] = s[j] + h * k[j];
-    }
-    rg_trig_sel(tmp, t, small, bad);
-    rg_rhs_trig(c, F, M, tmp, t, k);
-    for (int j = 0; j < RG_NSTATE; j++)
-        s[j] = s[j] + h6 * (acc[j] + k[j]);
 }
 
 /* One explicit Euler step of h seconds, in place. */
@@ -248,5 +187,89 @@ static inline void rg_engine_wrench(const rg_params *p, int e, double w[6])
 /* rg_altitude_ceiling for a largest force magnitude force (N) the caller already knows (the batch,
  * from its table of wrenches per action). */
 double rg_ceiling_of_force(const rg_params *p, double T, double force);
+
+/* ---- single precision (sim.precision "single"): the same equations in float ---- */
+
+/* The polynomials of rg_sincosf on the reduced argument r (|r| <= pi/4): Cephes' sinf and cosf. */
+static inline __attribute__((always_inline)) void rg_sincosf_poly(float r, float *sr, float *cr)
+{
+    float z = r * r;
+    float sp = -1.9515295891e-4f;
+    sp = 8.3321608736e-3f + z * sp;
+    sp = -1.6666654611e-1f + z * sp;
+    *sr = r + r * z * sp;
+    float cp = 2.443315711809948e-5f;
+    cp = -1.388731625493765e-3f + z * cp;
+    cp = 4.166664568298827e-2f + z * cp;
+    *cr = (1.0f - 0.5f * z) + z * z * cp;
+}
+
+/* sin and cos of x in float, within a few float ulp for |x| < 2^13 pi/2; NaN gives NaN.
+ * Branch-free, as rg_sincos: Cody-Waite reduction by pi/2 in three float parts (the first two with
+ * few enough bits that k times them is exact), then the polynomials and the quadrant by bits. */
+static inline __attribute__((always_inline)) void rg_sincosf(float x, float *s, float *c)
+{
+    const float shifter = 0x1.8p23f;
+    float t = x * 0.636619772f + shifter; // 2/pi, round to nearest integer
+    float k = t - shifter;
+    uint32_t bits;
+    memcpy(&bits, &t, sizeof bits);
+    uint32_t q = bits & 3u;
+    float r = x - k * 1.5703125f;
+    r = r - k * 4.837512969970703125e-4f;
+    r = r - k * 7.54978995489188216e-8f;
+    float sr, cr;
+    rg_sincosf_poly(r, &sr, &cr);
+    uint32_t sb, cb;
+    memcpy(&sb, &sr, sizeof sb);
+    memcpy(&cb, &cr, sizeof cb);
+    uint32_t swap = 0u - (q & 1u);
+    uint32_t s0 = ((sb & ~swap) | (cb & swap)) ^ ((q & 2u) << 30);
+    uint32_t c0 = ((cb & ~swap) | (sb & swap)) ^ (((q + 1u) & 2u) << 30);
+    memcpy(s, &s0, sizeof s0);
+    memcpy(c, &c0, sizeof c0);
+}
+
+/* rg_coef in float. */
+typedef struct rg_coef_f {
+    float inv_m, g, it, ia, inv_it, inv_ia;
+} rg_coef_f;
+
+/* rg_trig in float. */
+static inline __attribute__((always_inline)) void rg_trig_f(const float *s, float *t)
+{
+    rg_sincosf(s[RG_PSI], &t[RG_T_SPS], &t[RG_T_CPS]);
+    rg_sincosf(s[RG_THETA], &t[RG_T_STH], &t[RG_T_CTH]);
+    rg_sincosf(s[RG_PHI], &t[RG_T_SPH], &t[RG_T_CPH]);
+}
+
+/* rg_trig_sel in float (32-bit flags, which a float loop pairs with its lanes). */
+static inline __attribute__((always_inline)) void rg_trig_sel_f(const float *s, float *t, const int small, float *bad)
+{
+    if (!small) {
+        rg_trig_f(s, t);
+        return;
+    }
+    rg_sincosf_poly(s[RG_PSI], &t[RG_T_SPS], &t[RG_T_CPS]);
+    rg_sincosf_poly(s[RG_THETA], &t[RG_T_STH], &t[RG_T_CTH]);
+    rg_sincosf_poly(s[RG_PHI], &t[RG_T_SPH], &t[RG_T_CPH]);
+    const float small_angle = (float)RG_SINCOS_SMALL;
+    int32_t ok = (int32_t)(fabsf(s[RG_PSI]) < small_angle) & (int32_t)(fabsf(s[RG_THETA]) < small_angle) &
+                 (int32_t)(fabsf(s[RG_PHI]) < small_angle);
+    *bad = ok ? *bad : 1.0f;
+}
+
+/* rg_rhs_trig_f, rg_euler_step_trig_f, rg_rk4_step_trig_f and rg_pad_select_f: the same in float. */
+#define RG_REAL float
+#define RG_K(x) x##f
+#define RG_FN(name) name##_f
+#define RG_COEF rg_coef_f
+#define RG_FLAG int32_t
+#include "rhs_stages.h"
+#undef RG_REAL
+#undef RG_K
+#undef RG_FN
+#undef RG_COEF
+#undef RG_FLAG
 
 #endif

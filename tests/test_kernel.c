@@ -31,14 +31,23 @@ static const char mixed_roll[] =
     " \"sim\": {\"dt\": 0.1, \"duration\": {\"uniform\": [8, 11]}, \"integrator\": \"rk4\", \"substeps\": 2},"
     " \"ground\": true, \"task\": {\"tilt_limit\": 0.6, \"failure\": \"forfeit\"}}";
 
+/* Config k of NCONFIGS: takeoff, takeoff-hard, paper, mixed_roll, then the same four in single
+ * precision. */
+enum { NCONFIGS = 8 };
 static rg_model *load(int k)
 {
-    static const char *const specs[] = {"builtin:takeoff", "builtin:takeoff-hard", "builtin:paper"};
-    if (k < 3)
-        return tu_load_model(specs[k]);
+    static const char *const names[] = {"takeoff", "takeoff-hard", "paper"};
+    const char *text = k % 4 < 3 ? rg_builtin_config(names[k % 4]) : mixed_roll;
+    if (k >= 4)
+        return tu_model_with_precision(text, "single");
+    if (k < 3) {
+        char spec[64];
+        snprintf(spec, sizeof spec, "builtin:%s", names[k]);
+        return tu_load_model(spec);
+    }
     rg_model *m = NULL;
     char err[RG_ERRLEN];
-    TU_CHECK(rg_model_parse(mixed_roll, sizeof mixed_roll - 1, "mixed_roll", &m, err, sizeof err) == RG_OK, "%s", err);
+    TU_CHECK(rg_model_parse(text, strlen(text), "mixed_roll", &m, err, sizeof err) == RG_OK, "%s", err);
     return m;
 }
 
@@ -149,7 +158,7 @@ static void vec_is_bitwise_identical_at_1_to_4_threads_when_the_step_is_split(vo
     (void)state;
     // Enough environments that a step may use four threads (RG_VEC_GRAIN of work each).
     const int n = 4 * RG_VEC_GRAIN / 5 + 15, T = 40; // not a multiple of RG_LANES
-    for (int c = 0; c < 4; c++) {
+    for (int c = 0; c < NCONFIGS; c++) {
         rg_model *m = load(c);
         size_t os = (size_t)rg_obs_size(m);
         float *ref_obs = malloc((size_t)n * os * sizeof(float)), *obs = malloc((size_t)n * os * sizeof(float));

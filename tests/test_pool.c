@@ -1,4 +1,4 @@
-/* The thread pool (env/pool.h): every part of every job runs exactly once, part 0 on the caller,
+/* The thread pool (util/pool.h): every part of every job runs exactly once, part 0 on the caller,
  * on no more threads than the job asks for; a held-up worker's share is run by the others; and
  * rg_pool_pace runs a recurring job on whichever of the caller alone or the threads is faster. */
 #include <pthread.h>

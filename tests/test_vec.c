@@ -11,7 +11,16 @@
 
 #define MAX_OBS 64
 
-static const char *const both_specs[] = {"builtin:takeoff", "builtin:takeoff-hard"};
+/* The configs the vector is checked on: both tasks, in double and in single precision. */
+static const char *const both_specs[] = {"builtin:takeoff", "builtin:takeoff-hard", "builtin:takeoff (single)",
+                                         "builtin:takeoff-hard (single)"};
+enum { NSPECS = sizeof both_specs / sizeof both_specs[0] };
+
+static rg_model *load_spec(int c)
+{
+    static const char *const names[] = {"takeoff", "takeoff-hard"};
+    return c < 2 ? tu_load_model(both_specs[c]) : tu_model_with_precision(rg_builtin_config(names[c - 2]), "single");
+}
 
 static rg_vec *make_vec(const rg_model *m, int n, int threads)
 {
@@ -94,8 +103,8 @@ static void vec_is_bitwise_identical_at_1_2_and_4_threads_across_autoresets(void
 {
     (void)state;
     const int n = 45, T = 400;
-    for (int c = 0; c < 2; c++) {
-        rg_model *m = tu_load_model(both_specs[c]);
+    for (int c = 0; c < NSPECS; c++) {
+        rg_model *m = load_spec(c);
         size_t os = (size_t)rg_obs_size(m);
         run r1, r2, r4;
         record_vec(m, n, 1, T, 31, &r1);
@@ -133,8 +142,8 @@ static void vec_env_i_equals_a_single_env_seeded_seed_plus_i(void **state)
     (void)state;
     const int n = 13, T = 350;
     const uint64_t seed = 500;
-    for (int c = 0; c < 2; c++) {
-        rg_model *m = tu_load_model(both_specs[c]);
+    for (int c = 0; c < NSPECS; c++) {
+        rg_model *m = load_spec(c);
         int os = rg_obs_size(m);
         rg_vec *v = make_vec(m, n, 2);
         rg_env *e[13];
@@ -533,8 +542,8 @@ static void vec_observations_are_finite_and_within_bounds_over_2000_episodes(voi
 {
     (void)state;
     const int want_eps[2] = {2000, 1000};
-    for (int c = 0; c < 2; c++) {
-        rg_model *m = tu_load_model(both_specs[c]);
+    for (int c = 0; c < NSPECS; c++) {
+        rg_model *m = load_spec(c);
         const int n = 200;
         int os = rg_obs_size(m), count = rg_action_count(m);
         double lo[MAX_OBS], hi[MAX_OBS];
@@ -546,7 +555,7 @@ static void vec_observations_are_finite_and_within_bounds_over_2000_episodes(voi
         int32_t a[200];
         assert_int_equal(rg_vec_reset(v, 1234, o), RG_OK);
         int eps = 0, steps = 0;
-        for (int t = 0; eps < want_eps[c]; t++) {
+        for (int t = 0; eps < want_eps[c % 2]; t++) {
             TU_CHECK(t < 5000, "episodes do not end");
             for (int i = 0; i < n; i++)
                 a[i] = i % 4 == 0 ? count - 1 : action_of(i, t, count); // some fire everything
@@ -570,6 +579,52 @@ static void vec_observations_are_finite_and_within_bounds_over_2000_episodes(voi
     }
 }
 
+/* Single precision integrates the same episodes as double to about a millionth: over 500
+ * episodes of each task under random actions, every episode ends at the same step with the same
+ * ending, and its highest altitude and return agree to 1e-5 (relative; measured: about 1e-6). */
+static void single_precision_flies_the_double_episodes_within_1_e_5(void **state)
+{
+    (void)state;
+    for (int c = 0; c < 2; c++) {
+        rg_model *md = load_spec(c), *ms = load_spec(c + 2);
+        assert_int_equal(rg_model_precision(md), RG_PRECISION_DOUBLE);
+        assert_int_equal(rg_model_precision(ms), RG_PRECISION_SINGLE);
+        rg_env *ed = tu_make_env(md), *es = tu_make_env(ms);
+        float od[MAX_OBS], os[MAX_OBS];
+        double worst = 0;
+        int failures = 0;
+        for (int ep = 0; ep < 500; ep++) {
+            rg_info id, is;
+            assert_int_equal(rg_env_reset(ed, (uint64_t)ep, od, &id), RG_OK);
+            assert_int_equal(rg_env_reset(es, (uint64_t)ep, os, &is), RG_OK);
+            for (int t = 0;; t++) {
+                int32_t a = ep % 4 == 0 ? 0 : action_of(ep, t, rg_action_count(md));
+                float rd, rs;
+                uint8_t ted, trd, tes, trs;
+                assert_int_equal(rg_env_step(ed, a, od, &rd, &ted, &trd, &id), RG_OK);
+                assert_int_equal(rg_env_step(es, a, os, &rs, &tes, &trs, &is), RG_OK);
+                TU_CHECK(ted == tes && trd == trs, "%s episode %d step %d: double ends %d %d, single %d %d",
+                         both_specs[c], ep, t + 1, ted, trd, tes, trs);
+                if (ted || trd)
+                    break;
+            }
+            TU_CHECK(id.failure == is.failure && id.steps == is.steps, "%s episode %d: endings differ", both_specs[c],
+                     ep);
+            failures += id.failure != RG_FAILURE_NONE;
+            double da = fabs(id.max_altitude - is.max_altitude) / fmax(1.0, fabs(id.max_altitude));
+            double dr = fabs(id.episode_return - is.episode_return) / fmax(1.0, fabs(id.episode_return));
+            worst = fmax(worst, fmax(da, dr));
+        }
+        TU_CHECK(worst <= 1e-5, "%s: single and double differ by %.3g", both_specs[c], worst);
+        print_message("%s: single vs double over 500 episodes (%d failed): worst relative difference %.3g\n",
+                      both_specs[c], failures, worst);
+        rg_env_free(ed);
+        rg_env_free(es);
+        rg_model_free(md);
+        rg_model_free(ms);
+    }
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(vec_is_bitwise_identical_at_1_2_and_4_threads_across_autoresets),
     cmocka_unit_test(vec_env_i_equals_a_single_env_seeded_seed_plus_i),
@@ -580,6 +635,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(vec_invalid_action_is_erange_and_steps_nothing),
     cmocka_unit_test(vec_step_before_reset_is_estate_and_bad_arguments_are_einval),
     cmocka_unit_test(vec_observations_are_finite_and_within_bounds_over_2000_episodes),
+    cmocka_unit_test(single_precision_flies_the_double_episodes_within_1_e_5),
 };
 
 RG_TEST_MAIN(tests)

@@ -177,6 +177,21 @@ rg_model *tu_load_model(const char *spec)
     return m;
 }
 
+rg_model *tu_model_with_precision(const char *json, const char *precision)
+{
+    const char *key = "\"sim\": {", *at = strstr(json, key);
+    TU_CHECK(at != NULL, "the config has no %s", key);
+    size_t head = (size_t)(at - json) + strlen(key), n = strlen(json) + strlen(precision) + 32;
+    char *text = malloc(n), err[RG_ERRLEN];
+    TU_CHECK(text != NULL, "out of memory");
+    snprintf(text, n, "%.*s\"precision\": \"%s\", %s", (int)head, json, precision, json + head);
+    rg_model *m = NULL;
+    int rc = rg_model_parse(text, strlen(text), "precision", &m, err, sizeof err);
+    TU_CHECK(rc == RG_OK && m, "the config with precision %s: %d %s", precision, rc, err);
+    free(text);
+    return m;
+}
+
 rg_env *tu_make_env(const rg_model *m)
 {
     char err[RG_ERRLEN];

@@ -77,6 +77,10 @@ void tu_result_free(tu_result *r);
  * the model (rg_model_free). */
 rg_model *tu_load_model(const char *spec);
 
+/* The model of config text json (a builtin's, or any with a "sim": { object) with
+ * "precision": precision added to its sim section; the test fails if it does not load. */
+rg_model *tu_model_with_precision(const char *json, const char *precision);
+
 /* Creates an environment of m; fails the test when it cannot. The caller frees it (rg_env_free). */
 rg_env *tu_make_env(const rg_model *m);
 

@@ -87,6 +87,16 @@ RG_API int rg_model_substeps(const rg_model *m);
 /* Returns RG_EULER or RG_RK4. */
 RG_API int rg_model_integrator(const rg_model *m);
 
+/* The arithmetic of the environments' integration (config sim.precision). */
+enum {
+    RG_PRECISION_DOUBLE = 0, // "double" (the default): every result as documented, the paper's figures
+    RG_PRECISION_SINGLE = 1  // "single": each step integrated in float, twice the lanes per vector
+};
+
+/* Returns RG_PRECISION_DOUBLE or RG_PRECISION_SINGLE: how rg_env and rg_vec integrate (rg_simulate
+ * and the analyses always integrate in double). */
+RG_API int rg_model_precision(const rg_model *m);
+
 /* Returns 1 when the launch pad is on. */
 RG_API int rg_model_ground(const rg_model *m);
 

@@ -64,6 +64,8 @@ static const config_error_case config_error_cases[] = {
     {"engine_is_a_number", "{\"name\": \"T2\", \"force\": [0, 0, 1500], \"position\": [5, 0, 0]}=>7", "engines[2]: expected an object"},
     {"top_level_is_an_array", "[1, 2]\n", "(top level): expected an object"},
     {"integrator_unknown", "\"euler\"=>\"midpoint\"", "sim.integrator: 'midpoint' is not \"euler\" or \"rk4\""},
+    {"precision_unknown", "\"substeps\": 1}=>\"substeps\": 1, \"precision\": \"half\"}", "sim.precision: 'half' is not \"double\" or \"single\""},
+    {"precision_is_a_number", "\"substeps\": 1}=>\"substeps\": 1, \"precision\": 32}", "sim.precision: expected a string"},
     {"substeps_not_whole", "\"substeps\": 1=>\"substeps\": 1.5", "sim.substeps: expected a whole number"},
     {"dt_is_a_distribution", "\"dt\": 0.1=>\"dt\": {\"uniform\": [0.1, 0.2]}", "sim.dt: must be a plain number"},
     // missing required keys
