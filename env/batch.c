@@ -619,32 +619,43 @@ static inline __attribute__((always_inline)) void write_obs_rows(const rg_batch 
 /* Lanes of the single-precision kernel: two blocks side by side (one AVX-512 vector of floats). */
 #define RG_LANES_F (2 * RG_LANES)
 
-/* Rows [0, rows) of a block (RG_LANES doubles each; the first n lanes) into columns [c, c + n) of
- * float rows, and back: row by row, so each row converts as one vector. */
-static inline __attribute__((always_inline)) void to_float(float (*restrict dst)[RG_LANES_F],
-                                                           const double *restrict src, const size_t rows,
-                                                           const size_t c, const size_t n)
+typedef double v8d __attribute__((vector_size(64)));
+typedef float v16f __attribute__((vector_size(64)));
+
+/* Rows [0, rows) of two blocks (RG_LANES doubles each; src1 NULL: a block of fill) into float
+ * rows of RG_LANES_F lanes, src0's first, and back (dst1 NULL: the second half is dropped). Each
+ * row is converted and stored as one vector, so the loop that reads the rows loads what one store
+ * wrote (a load spanning two smaller stores would wait for both to reach the cache). */
+static inline __attribute__((always_inline)) void to_float2(float (*restrict dst)[RG_LANES_F],
+                                                            const double *restrict src0, const double *restrict src1,
+                                                            const size_t rows, const double fill)
 {
-    for (size_t j = 0; j < rows; j++)
-        for (size_t l = 0; l < n; l++)
-            dst[j][c + l] = (float)src[j * RG_LANES + l];
+    _Static_assert(RG_LANES_F == 16 && RG_LANES == 8, "two blocks of 8 doubles make a row of 16 floats");
+    const v8d other = {fill, fill, fill, fill, fill, fill, fill, fill};
+    for (size_t j = 0; j < rows; j++) {
+        v8d x = other, y = other;
+        memcpy(&x, src0 + j * RG_LANES, sizeof x);
+        if (src1)
+            memcpy(&y, src1 + j * RG_LANES, sizeof y);
+        v8f fx = __builtin_convertvector(x, v8f), fy = __builtin_convertvector(y, v8f);
+        v16f f = __builtin_shufflevector(fx, fy, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+        memcpy(dst[j], &f, sizeof f);
+    }
 }
 
-static inline __attribute__((always_inline)) void zero_lanes(float (*restrict dst)[RG_LANES_F], const size_t rows,
-                                                             const size_t c, const float v)
+static inline __attribute__((always_inline)) void to_double2(double *restrict dst0, double *restrict dst1,
+                                                             const float (*restrict src)[RG_LANES_F], const size_t rows)
 {
-    for (size_t j = 0; j < rows; j++)
-        for (size_t l = 0; l < RG_LANES; l++)
-            dst[j][c + l] = v;
-}
-
-static inline __attribute__((always_inline)) void to_double(double *restrict dst,
-                                                            const float (*restrict src)[RG_LANES_F], const size_t rows,
-                                                            const size_t c, const size_t n)
-{
-    for (size_t j = 0; j < rows; j++)
-        for (size_t l = 0; l < n; l++)
-            dst[j * RG_LANES + l] = (double)src[j][c + l];
+    for (size_t j = 0; j < rows; j++) {
+        v16f f;
+        memcpy(&f, src[j], sizeof f);
+        v8f fx = __builtin_shufflevector(f, f, 0, 1, 2, 3, 4, 5, 6, 7);
+        v8f fy = __builtin_shufflevector(f, f, 8, 9, 10, 11, 12, 13, 14, 15);
+        v8d x = __builtin_convertvector(fx, v8d), y = __builtin_convertvector(fy, v8d);
+        memcpy(dst0 + j * RG_LANES, &x, sizeof x);
+        if (dst1)
+            memcpy(dst1 + j * RG_LANES, &y, sizeof y);
+    }
 }
 
 /* The rows the single-precision kernel integrates, as float lanes. */
@@ -699,37 +710,44 @@ static inline __attribute__((always_inline)) int step_rows_f(const rows_f *restr
 static inline __attribute__((always_inline)) void integrate_single(rg_batch *b, int k0, int pair, const int rk4,
                                                                    const int ground, const int width)
 {
-    rows_f in, out = {0}; // out: every lane the step writes is read back, which the compiler cannot tell
+    rows_f in, out;
     _Alignas(64) float co[CO_N][RG_LANES_F], fm[6][RG_LANES_F];
-    const size_t n = width == 1 ? 1 : RG_LANES, blocks = pair ? 2 : 1;
-    for (size_t q = 0; q < 2; q++) {
-        const size_t o = ((size_t)k0 + q) * RG_LANES, c = q * RG_LANES;
-        if (q < blocks) {
-            to_float(in.s, b->s + o * RG_NSTATE, RG_NSTATE, c, n);
-            to_float(in.t, b->trig + o * RG_NTRIG, RG_NTRIG, c, n);
-            to_float(co, b->co + o * CO_N, CO_N, c, n);
-            to_float(fm, b->fm + o * 6, 6, c, n);
-            to_float(&in.lifted, b->lifted + o, 1, c, n);
-            to_float(&in.crash, b->crash + o, 1, c, n);
-        } else if (width > 1) { // no second block: zeros (and unit coefficients)
-            zero_lanes(in.s, RG_NSTATE, c, 0.0f);
-            zero_lanes(in.t, RG_NTRIG, c, 0.0f);
-            zero_lanes(co, CO_N, c, 1.0f);
-            zero_lanes(fm, 6, c, 0.0f);
-            zero_lanes(&in.lifted, 1, c, 0.0f);
-            zero_lanes(&in.crash, 1, c, 0.0f);
-        }
+    const size_t o0 = (size_t)k0 * RG_LANES, o1 = o0 + RG_LANES;
+    if (width == 1) { // a batch of one: its lane only
+        for (int j = 0; j < RG_NSTATE; j++)
+            in.s[j][0] = (float)b->s[(size_t)j * RG_LANES];
+        for (int j = 0; j < RG_NTRIG; j++)
+            in.t[j][0] = (float)b->trig[(size_t)j * RG_LANES];
+        for (int j = 0; j < CO_N; j++)
+            co[j][0] = (float)b->co[(size_t)j * RG_LANES];
+        for (int j = 0; j < 6; j++)
+            fm[j][0] = (float)b->fm[(size_t)j * RG_LANES];
+        in.lifted[0] = (float)b->lifted[0];
+        in.crash[0] = (float)b->crash[0];
+    } else { // a missing second block: zeros (and unit coefficients)
+        to_float2(in.s, b->s + o0 * RG_NSTATE, pair ? b->s + o1 * RG_NSTATE : NULL, RG_NSTATE, 0.0);
+        to_float2(in.t, b->trig + o0 * RG_NTRIG, pair ? b->trig + o1 * RG_NTRIG : NULL, RG_NTRIG, 0.0);
+        to_float2(co, b->co + o0 * CO_N, pair ? b->co + o1 * CO_N : NULL, CO_N, 1.0);
+        to_float2(fm, b->fm + o0 * 6, pair ? b->fm + o1 * 6 : NULL, 6, 0.0);
+        to_float2(&in.lifted, b->lifted + o0, pair ? b->lifted + o1 : NULL, 1, 0.0);
+        to_float2(&in.crash, b->crash + o0, pair ? b->crash + o1 : NULL, 1, 0.0);
     }
     const float h = (float)b->h;
     if (!rk4 || step_rows_f(&in, &out, co, fm, h, rk4, ground, 1, width))
         step_rows_f(&in, &out, co, fm, h, rk4, ground, 0, width);
-    for (size_t q = 0; q < blocks; q++) {
-        const size_t o = ((size_t)k0 + q) * RG_LANES, c = q * RG_LANES;
-        to_double(b->s + o * RG_NSTATE, out.s, RG_NSTATE, c, n);
-        to_double(b->trig + o * RG_NTRIG, out.t, RG_NTRIG, c, n);
-        to_double(b->lifted + o, &out.lifted, 1, c, n);
-        to_double(b->crash + o, &out.crash, 1, c, n);
+    if (width == 1) {
+        for (int j = 0; j < RG_NSTATE; j++)
+            b->s[(size_t)j * RG_LANES] = (double)out.s[j][0];
+        for (int j = 0; j < RG_NTRIG; j++)
+            b->trig[(size_t)j * RG_LANES] = (double)out.t[j][0];
+        b->lifted[0] = (double)out.lifted[0];
+        b->crash[0] = (double)out.crash[0];
+        return;
     }
+    to_double2(b->s + o0 * RG_NSTATE, pair ? b->s + o1 * RG_NSTATE : NULL, out.s, RG_NSTATE);
+    to_double2(b->trig + o0 * RG_NTRIG, pair ? b->trig + o1 * RG_NTRIG : NULL, out.t, RG_NTRIG);
+    to_double2(b->lifted + o0, pair ? b->lifted + o1 : NULL, &out.lifted, 1);
+    to_double2(b->crash + o0, pair ? b->crash + o1 : NULL, &out.crash, 1);
 }
 
 static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, int blo, int bhi, const int rk4,
