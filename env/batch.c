@@ -666,7 +666,8 @@ typedef struct rows_f {
 } rows_f;
 
 /* One integrator step of width float lanes from in into out, with the pad; small as for
- * rg_trig_sel (returns 1 when an angle was too large for it: redo with small = 0). */
+ * rg_trig_sel. Returns 1 when an angle was too large: with small, for the small path (redo with
+ * small = 0); without, for the next step's. */
 static inline __attribute__((always_inline)) int step_rows_f(const rows_f *restrict in, rows_f *restrict out,
                                                              const float (*restrict co)[RG_LANES_F],
                                                              const float (*restrict fm)[RG_LANES_F], float h,
@@ -695,6 +696,13 @@ static inline __attribute__((always_inline)) int step_rows_f(const rows_f *restr
             out->t[j][l] = tt[j];
         out->lifted[l] = up;
         out->crash[l] = cr;
+        if (!small) { // whether the next step can take the small path
+            const float small_angle = (float)RG_SINCOS_SMALL;
+            bad = ((int32_t)(fabsf(st[RG_PSI]) < small_angle) & (int32_t)(fabsf(st[RG_THETA]) < small_angle) &
+                   (int32_t)(fabsf(st[RG_PHI]) < small_angle))
+                      ? 0.0f
+                      : 1.0f;
+        }
         any |= (int32_t)(bad != 0.0f);
     }
     return any != 0;
@@ -733,8 +741,13 @@ static inline __attribute__((always_inline)) void integrate_single(rg_batch *b, 
         to_float2(&in.crash, b->crash + o0, pair ? b->crash + o1 : NULL, 1, 0.0);
     }
     const float h = (float)b->h;
-    if (!rk4 || step_rows_f(&in, &out, co, fm, h, rk4, ground, 1, width))
-        step_rows_f(&in, &out, co, fm, h, rk4, ground, 0, width);
+    // Small angles first, unless a block ended its last step with a large one (as in double mode).
+    int large = b->large[k0] || (pair && b->large[k0 + 1]);
+    if (!rk4 || large || step_rows_f(&in, &out, co, fm, h, rk4, ground, 1, width))
+        large = step_rows_f(&in, &out, co, fm, h, rk4, ground, 0, width);
+    b->large[k0] = (uint8_t)large;
+    if (pair)
+        b->large[k0 + 1] = (uint8_t)large;
     if (width == 1) {
         for (int j = 0; j < RG_NSTATE; j++)
             b->s[(size_t)j * RG_LANES] = (double)out.s[j][0];
