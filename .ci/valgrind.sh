@@ -78,16 +78,19 @@ vg bench bench --steps 20000 --envs 64 --threads 2 --json
 vg linearize-json linearize --json
 vg linearize-compare linearize --situation 3 --compare --out "$WORK/lin.csv"
 vg sensitivity sensitivity --samples 16 --threads 2 --out "$WORK/sens"
-# The instruction sets give the same results: valgrind runs the AVX2 variant of the kernel, this
-# machine natively its widest (AVX-512 here); both precisions, checksums of every output.
+# The instruction sets give the same results: valgrind runs the AVX2 variant of the kernel, the
+# machine natively its widest (AVX-512 where it has it: without, this compares AVX2 with AVX2);
+# both precisions, checksums of every output.
+grep -qw avx512f /proc/cpuinfo || echo "valgrind.sh: no AVX-512 here: the checksums compare AVX2 with AVX2"
+checksum() { sed -n 's/.*"checksum": "\([0-9a-f]*\)".*/\1/p' "$@"; }
 for prec in double single; do
   bench/precision_config.sh "$prec" >"$WORK/takeoff-$prec.json"
   args=(--vec-only --envs 37 --steps 20000 --config "$WORK/takeoff-$prec.json" --checksum --json)
-  native=$("$BIN/bench" "${args[@]}" | sed 's/.*"checksum": "\{0,1\}\([0-9a-fx]*\).*/\1/')
+  native=$("$BIN/bench" "${args[@]}" | checksum) || native=
   vg "bench-$prec" bench "${args[@]}"
-  under=$(sed 's/.*"checksum": "\{0,1\}\([0-9a-fx]*\).*/\1/' "$LOGS/bench-$prec.out")
+  under=$(checksum "$LOGS/bench-$prec.out")
   if [ -z "$native" ] || [ "$native" != "$under" ]; then
-    echo "FAIL bench-$prec: checksum $native natively, $under under valgrind (AVX2)"
+    echo "FAIL bench-$prec: checksum '${native}' natively, '${under}' under valgrind (AVX2)"
     fail=1
   fi
 done

@@ -209,15 +209,26 @@ static inline void store_state(rg_batch *b, int i, const double *st)
         S_(j, i) = st[j];
 }
 
-/* Computes environment i's trig rows from its state (rg_trig: the small-angle path when it is
- * exact, the full one otherwise). */
+/* Computes environment i's trig rows from its state, as the kernel of its precision leaves them
+ * after a step (rg_trig: the small-angle path when it is exact, the full one otherwise; single
+ * precision: rg_trig_f of the state rounded to float), so a lane reset, held or restored steps
+ * as one the kernel stepped. */
 static void store_trig(rg_batch *b, int i)
 {
     double st[RG_NSTATE], t[RG_NTRIG], bad = 0.0;
     rg_batch_state(b, i, st);
-    rg_trig_sel(st, t, 1, &bad);
-    if (bad != 0.0)
-        rg_trig(st, t);
+    if (b->precision == RG_PRECISION_SINGLE) {
+        float sf[RG_NSTATE], tf[RG_NTRIG];
+        for (int j = 0; j < RG_NSTATE; j++)
+            sf[j] = (float)st[j];
+        rg_trig_f(sf, tf);
+        for (int k = 0; k < RG_NTRIG; k++)
+            t[k] = (double)tf[k];
+    } else {
+        rg_trig_sel(st, t, 1, &bad);
+        if (bad != 0.0)
+            rg_trig(st, t);
+    }
     for (int k = 0; k < RG_NTRIG; k++)
         TRIG_(k, i) = t[k];
 }
@@ -622,21 +633,18 @@ static inline __attribute__((always_inline)) void write_obs_rows(const rg_batch 
 typedef double v8d __attribute__((vector_size(64)));
 typedef float v16f __attribute__((vector_size(64)));
 
-/* Rows [0, rows) of two blocks (RG_LANES doubles each; src1 NULL: a block of fill) into float
- * rows of RG_LANES_F lanes, src0's first, and back (dst1 NULL: the second half is dropped). Each
- * row is converted and stored as one vector, so the loop that reads the rows loads what one store
- * wrote (a load spanning two smaller stores would wait for both to reach the cache). */
-static inline __attribute__((always_inline)) void to_float2(float (*restrict dst)[RG_LANES_F],
-                                                            const double *restrict src0, const double *restrict src1,
-                                                            const size_t rows, const double fill)
+/* Rows [0, rows) of two blocks (RG_LANES doubles each) into float rows of RG_LANES_F lanes,
+ * src0's first, and back (dst1 NULL: the second half is dropped). Each row is converted and
+ * stored as one vector, so the loop that reads the rows loads what one store wrote (a load
+ * spanning two smaller stores would wait for both to reach the cache). */
+static inline __attribute__((always_inline)) void to_float2(float (*restrict dst)[RG_LANES_F], const double *src0,
+                                                            const double *src1, const size_t rows)
 {
     _Static_assert(RG_LANES_F == 16 && RG_LANES == 8, "two blocks of 8 doubles make a row of 16 floats");
-    const v8d other = {fill, fill, fill, fill, fill, fill, fill, fill};
     for (size_t j = 0; j < rows; j++) {
-        v8d x = other, y = other;
+        v8d x, y;
         memcpy(&x, src0 + j * RG_LANES, sizeof x);
-        if (src1)
-            memcpy(&y, src1 + j * RG_LANES, sizeof y);
+        memcpy(&y, src1 + j * RG_LANES, sizeof y);
         v8f fx = __builtin_convertvector(x, v8f), fy = __builtin_convertvector(y, v8f);
         v16f f = __builtin_shufflevector(fx, fy, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
         memcpy(dst[j], &f, sizeof f);
@@ -709,7 +717,7 @@ static inline __attribute__((always_inline)) int step_rows_f(const rows_f *restr
 }
 
 /* One integrator step, in float, of blocks k0 and, when pair, k0 + 1, with the pad: their rows are
- * converted to float lanes side by side (a missing second block's lanes are zeros), integrated
+ * converted to float lanes side by side (without a second block, the first one twice), integrated
  * as width lanes (RG_LANES_F; 1 for a batch of one), small angles first (redone in full when one
  * is not small), and the state, the trig rows and the flags are written back as doubles. Each
  * lane computes the same float operations wherever it sits, so the results do not depend on the
@@ -718,8 +726,10 @@ static inline __attribute__((always_inline)) int step_rows_f(const rows_f *restr
 static inline __attribute__((always_inline)) void integrate_single(rg_batch *b, int k0, int pair, const int rk4,
                                                                    const int ground, const int width)
 {
-    rows_f in, out;
-    _Alignas(64) float co[CO_N][RG_LANES_F], fm[6][RG_LANES_F];
+    // Per thread, not on the stack (a sanitizer's fake stack frames do not keep the vector
+    // alignment the compiler counts on; see integrate_blocks).
+    static _Thread_local rows_f in, out;
+    static _Thread_local _Alignas(64) float co[CO_N][RG_LANES_F], fm[6][RG_LANES_F];
     const size_t o0 = (size_t)k0 * RG_LANES, o1 = o0 + RG_LANES;
     if (width == 1) { // a batch of one: its lane only
         for (int j = 0; j < RG_NSTATE; j++)
@@ -732,13 +742,16 @@ static inline __attribute__((always_inline)) void integrate_single(rg_batch *b, 
             fm[j][0] = (float)b->fm[(size_t)j * RG_LANES];
         in.lifted[0] = (float)b->lifted[0];
         in.crash[0] = (float)b->crash[0];
-    } else { // a missing second block: zeros (and unit coefficients)
-        to_float2(in.s, b->s + o0 * RG_NSTATE, pair ? b->s + o1 * RG_NSTATE : NULL, RG_NSTATE, 0.0);
-        to_float2(in.t, b->trig + o0 * RG_NTRIG, pair ? b->trig + o1 * RG_NTRIG : NULL, RG_NTRIG, 0.0);
-        to_float2(co, b->co + o0 * CO_N, pair ? b->co + o1 * CO_N : NULL, CO_N, 1.0);
-        to_float2(fm, b->fm + o0 * 6, pair ? b->fm + o1 * 6 : NULL, 6, 0.0);
-        to_float2(&in.lifted, b->lifted + o0, pair ? b->lifted + o1 : NULL, 1, 0.0);
-        to_float2(&in.crash, b->crash + o0, pair ? b->crash + o1 : NULL, 1, 0.0);
+    } else {
+        // Without a second block, the first one twice: its copy's lanes compute what it does
+        // (finite, like every padding lane) and are dropped on the way back.
+        const size_t p1 = pair ? o1 : o0;
+        to_float2(in.s, b->s + o0 * RG_NSTATE, b->s + p1 * RG_NSTATE, RG_NSTATE);
+        to_float2(in.t, b->trig + o0 * RG_NTRIG, b->trig + p1 * RG_NTRIG, RG_NTRIG);
+        to_float2(co, b->co + o0 * CO_N, b->co + p1 * CO_N, CO_N);
+        to_float2(fm, b->fm + o0 * 6, b->fm + p1 * 6, 6);
+        to_float2(&in.lifted, b->lifted + o0, b->lifted + p1, 1);
+        to_float2(&in.crash, b->crash + o0, b->crash + p1, 1);
     }
     const float h = (float)b->h;
     // Small angles first, unless a block ended its last step with a large one (as in double mode).

@@ -1,6 +1,7 @@
 /* The batch kernel computes what the scalar equations compute, bit for bit, whichever of its
  * paths runs (small angles without the argument reduction, or in full); splitting a step over
  * threads changes nothing. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -10,6 +11,7 @@
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
 #include "rocketgym/physics.h"
+#include "rocketgym/rng.h"
 #include "rocketgym/vec.h"
 #include "testutil.h"
 
@@ -31,20 +33,20 @@ static const char mixed_roll[] =
     " \"sim\": {\"dt\": 0.1, \"duration\": {\"uniform\": [8, 11]}, \"integrator\": \"rk4\", \"substeps\": 2},"
     " \"ground\": true, \"task\": {\"tilt_limit\": 0.6, \"failure\": \"forfeit\"}}";
 
-/* Config k of NCONFIGS: takeoff, takeoff-hard, paper, mixed_roll, then the same four in single
- * precision. */
-enum { NCONFIGS = 8 };
+/* Config k of NCONFIGS: the NDOUBLE configs takeoff, takeoff-hard, paper and mixed_roll, then
+ * the same four in single precision. */
+enum { NDOUBLE = 4, NCONFIGS = 2 * NDOUBLE };
 static rg_model *load(int k)
 {
     static const char *const names[] = {"takeoff", "takeoff-hard", "paper"};
-    const char *text = k % 4 < 3 ? rg_builtin_config(names[k % 4]) : mixed_roll;
-    if (k >= 4)
-        return tu_model_with_precision(text, "single");
-    if (k < 3) {
+    if (k % NDOUBLE < 3 && k < NDOUBLE) {
         char spec[64];
         snprintf(spec, sizeof spec, "builtin:%s", names[k]);
         return tu_load_model(spec);
     }
+    const char *text = k % NDOUBLE < 3 ? rg_builtin_config(names[k % NDOUBLE]) : mixed_roll;
+    if (k >= NDOUBLE)
+        return tu_model_with_precision(text, "single");
     rg_model *m = NULL;
     char err[RG_ERRLEN];
     TU_CHECK(rg_model_parse(text, strlen(text), "mixed_roll", &m, err, sizeof err) == RG_OK, "%s", err);
@@ -97,7 +99,7 @@ static void kernel_matches_rg_integrate_and_the_pad_bit_for_bit_at_small_and_lar
 {
     (void)state;
     const int n = 37, T = 60;
-    for (int c = 0; c < 4; c++) {
+    for (int c = 0; c < NDOUBLE; c++) { // the double configs: rg_integrate is double
         rg_model *m = load(c);
         rg_vec *v = NULL;
         char err[RG_ERRLEN];
@@ -215,9 +217,54 @@ static void vec_is_bitwise_identical_at_1_to_4_threads_when_the_step_is_split(vo
     }
 }
 
+/* The float sines and cosines: below RG_SINCOS_SMALL the polynomials alone are rg_sincosf bit for
+ * bit (what lets the single-precision kernel skip the reduction), and up to 2^13 pi/2 rg_sincosf
+ * is within 4e-7 of the double sin and cos of the same float argument. */
+static void sincosf_small_path_is_exact_and_within_4e_7_of_double(void **state)
+{
+    (void)state;
+    rg_rng r;
+    rg_rng_seed(&r, 77);
+    for (int k = 0; k < 200000; k++) {
+        // Uniform over the small range, and over a range of magnitudes down to subnormals.
+        float x = k % 2 ? (float)((2.0 * rg_rng_uniform(&r) - 1.0) * 0.7799)
+                        : (float)(ldexp(rg_rng_uniform(&r), -(int)(k % 140)) * (k % 4 == 0 ? -0.78 : 0.78));
+        if (!(fabsf(x) < (float)RG_SINCOS_SMALL))
+            continue;
+        float s1, c1, s2, c2;
+        rg_sincosf_poly(x, &s1, &c1);
+        rg_sincosf(x, &s2, &c2);
+        TU_CHECK(memcmp(&s1, &s2, sizeof s1) == 0 && memcmp(&c1, &c2, sizeof c1) == 0,
+                 "x = %a: the polynomials give %a %a, rg_sincosf %a %a", (double)x, (double)s1, (double)c1, (double)s2,
+                 (double)c2);
+    }
+    const float zeros[2] = {0.0f, -0.0f};
+    for (int k = 0; k < 2; k++) { // both zeros through both paths: the same bits, sin 0 and cos 1
+        float s1, c1, s2, c2;
+        rg_sincosf_poly(zeros[k], &s1, &c1);
+        rg_sincosf(zeros[k], &s2, &c2);
+        assert_true(memcmp(&s1, &s2, sizeof s1) == 0 && memcmp(&c1, &c2, sizeof c1) == 0);
+        assert_true(s2 == 0.0f && c2 == 1.0f);
+    }
+    double worst = 0;
+    const double top = ldexp(1.0, 13) * 1.5707963267948966;
+    for (int k = 0; k < 400000; k++) {
+        float x = (float)((2.0 * rg_rng_uniform(&r) - 1.0) * (k % 2 ? top : 8.0));
+        float s, c;
+        rg_sincosf(x, &s, &c);
+        worst = fmax(worst, fmax(fabs((double)s - sin((double)x)), fabs((double)c - cos((double)x))));
+    }
+    TU_CHECK(worst <= 4e-7, "rg_sincosf is %.3g off sin or cos", worst);
+    float s, c;
+    rg_sincosf(NAN, &s, &c);
+    assert_true(isnan(s) && isnan(c));
+    print_message("rg_sincosf: worst absolute error %.3g up to 2^13 pi/2\n", worst);
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(kernel_matches_rg_integrate_and_the_pad_bit_for_bit_at_small_and_large_angles),
     cmocka_unit_test(vec_is_bitwise_identical_at_1_to_4_threads_when_the_step_is_split),
+    cmocka_unit_test(sincosf_small_path_is_exact_and_within_4e_7_of_double),
 };
 
 RG_TEST_MAIN(tests)

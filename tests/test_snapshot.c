@@ -52,9 +52,11 @@ static void assert_same_future(rg_env *a, rg_env *b, int T, int actions)
 static void env_snapshot_restored_into_a_new_env_steps_identically(void **state)
 {
     (void)state;
-    static const char *const specs[] = {"builtin:takeoff", "builtin:takeoff-hard"};
-    for (int k = 0; k < 2; k++) {
-        rg_model *m = tu_load_model(specs[k]);
+    static const char *const names[] = {"takeoff", "takeoff-hard"};
+    for (int k = 0; k < 4; k++) { // both tasks, in double and in single precision
+        char spec[64];
+        snprintf(spec, sizeof spec, "builtin:%s", names[k % 2]);
+        rg_model *m = k < 2 ? tu_load_model(spec) : tu_model_with_precision(rg_builtin_config(names[k % 2]), "single");
         rg_env *a = tu_make_env(m), *b = tu_make_env(m);
         float obs[MAX_OBS];
         char *buf = malloc(rg_snapshot_size());
@@ -319,7 +321,44 @@ static void policy_linear_acts_as_its_weights_and_refuses_bad_values(void **stat
     rg_model_free(m);
 }
 
+/* Restored at any step, an environment steps as the original does: at each of 400 steps of
+ * several episodes, a copy restored from a snapshot takes the next step and must give the same
+ * observation, reward and flags, bit for bit (both tasks, both precisions). */
+static void env_restored_at_every_step_takes_the_same_next_step(void **state)
+{
+    (void)state;
+    static const char *const names[] = {"takeoff", "takeoff-hard"};
+    for (int k = 0; k < 4; k++) {
+        char spec[64];
+        snprintf(spec, sizeof spec, "builtin:%s", names[k % 2]);
+        rg_model *m = k < 2 ? tu_load_model(spec) : tu_model_with_precision(rg_builtin_config(names[k % 2]), "single");
+        rg_env *a = tu_make_env(m), *b = tu_make_env(m);
+        const size_t os = (size_t)rg_obs_size(m);
+        float oa[MAX_OBS], ob[MAX_OBS], ra, rb;
+        uint8_t tea, tra, teb, trb;
+        char *buf = malloc(rg_snapshot_size());
+        assert_int_equal(rg_env_reset(a, 99, oa, NULL), RG_OK);
+        for (int t = 0; t < 400; t++) {
+            assert_int_equal(rg_env_snapshot(a, buf, rg_snapshot_size()), RG_OK);
+            assert_int_equal(rg_env_restore(b, buf, rg_snapshot_size()), RG_OK);
+            int32_t act = (int32_t)((t * 7 + 3) % rg_action_count(m));
+            assert_int_equal(rg_env_step(a, act, oa, &ra, &tea, &tra, NULL), RG_OK);
+            assert_int_equal(rg_env_step(b, act, ob, &rb, &teb, &trb, NULL), RG_OK);
+            TU_CHECK(memcmp(oa, ob, os * sizeof(float)) == 0 && memcmp(&ra, &rb, sizeof ra) == 0 && tea == teb &&
+                         tra == trb,
+                     "%s%s: step %d after a restore differs", spec, k < 2 ? "" : " (single)", t + 1);
+            if (tea || tra)
+                assert_int_equal(rg_env_reset_next(a, oa, NULL), RG_OK);
+        }
+        free(buf);
+        rg_env_free(a);
+        rg_env_free(b);
+        rg_model_free(m);
+    }
+}
+
 static const struct CMUnitTest tests[] = {
+    cmocka_unit_test(env_restored_at_every_step_takes_the_same_next_step),
     cmocka_unit_test(env_snapshot_restored_into_a_new_env_steps_identically),
     cmocka_unit_test(vec_snapshot_of_env_i_restores_into_a_single_env_and_back),
     cmocka_unit_test(snapshot_of_another_config_or_corrupt_bytes_is_refused),

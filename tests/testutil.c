@@ -187,8 +187,8 @@ rg_model *tu_model_with_precision(const char *json, const char *precision)
     snprintf(text, n, "%.*s\"precision\": \"%s\", %s", (int)head, json, precision, json + head);
     rg_model *m = NULL;
     int rc = rg_model_parse(text, strlen(text), "precision", &m, err, sizeof err);
-    TU_CHECK(rc == RG_OK && m, "the config with precision %s: %d %s", precision, rc, err);
     free(text);
+    TU_CHECK(rc == RG_OK && m, "the config with precision %s: %d %s", precision, rc, err);
     return m;
 }
 
