@@ -204,9 +204,10 @@ static inline __attribute__((always_inline)) void rg_sincosf_poly(float r, float
     *cr = (1.0f - 0.5f * z) + z * z * cp;
 }
 
-/* sin and cos of x in float, within 1e-7 of sin and cos (absolute, test_kernel) for |x| < 2^13 pi/2; NaN gives NaN.
- * Branch-free, as rg_sincos: Cody-Waite reduction by pi/2 in three float parts (the first two with
- * few enough bits that k times them is exact), then the polynomials and the quadrant by bits. */
+/* sin and cos of x in float, within 1e-7 of sin and cos (absolute; test_kernel) for
+ * |x| < 2^13 pi/2; NaN gives NaN. Branch-free, as rg_sincos: Cody-Waite reduction by pi/2 in three
+ * float parts (the first two with few enough bits that k times them is exact), then the
+ * polynomials and the quadrant by bits. */
 static inline __attribute__((always_inline)) void rg_sincosf(float x, float *s, float *c)
 {
     const float shifter = 0x1.8p23f;
