@@ -654,15 +654,14 @@ static inline __attribute__((always_inline)) void to_float2(float (*restrict dst
 static inline __attribute__((always_inline)) void to_double2(double *restrict dst0, double *restrict dst1,
                                                              const float (*restrict src)[RG_LANES_F], const size_t rows)
 {
+    // Plain loops: GCC vectorizes each as one widening conversion per 8 lanes (its lowering of a
+    // vector-extension conversion splits it into four), loading halves of what one store wrote.
     for (size_t j = 0; j < rows; j++) {
-        v16f f;
-        memcpy(&f, src[j], sizeof f);
-        v8f fx = __builtin_shufflevector(f, f, 0, 1, 2, 3, 4, 5, 6, 7);
-        v8f fy = __builtin_shufflevector(f, f, 8, 9, 10, 11, 12, 13, 14, 15);
-        v8d x = __builtin_convertvector(fx, v8d), y = __builtin_convertvector(fy, v8d);
-        memcpy(dst0 + j * RG_LANES, &x, sizeof x);
+        for (size_t l = 0; l < RG_LANES; l++)
+            dst0[j * RG_LANES + l] = (double)src[j][l];
         if (dst1)
-            memcpy(dst1 + j * RG_LANES, &y, sizeof y);
+            for (size_t l = 0; l < RG_LANES; l++)
+                dst1[j * RG_LANES + l] = (double)src[j][RG_LANES + l];
     }
 }
 
