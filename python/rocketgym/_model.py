@@ -68,6 +68,7 @@ class Model:
         self.action_engines = d["action_engines"]
         self.dt = d["dt"]
         self.max_steps = d["max_steps"]  # the longest episode the config allows, in steps
+        self.precision = d["precision"]  # "double" or "single": how the environments integrate
 
     @classmethod
     def from_source(cls, source, label):

@@ -192,10 +192,11 @@ static PyObject *Model_describe(ModelObject *self, PyObject *unused)
         PyTuple_SET_ITEM(engines, i, str_or_none(rg_model_engine_name(m, i)));
     for (int b = 0; b < bits; b++)
         PyTuple_SET_ITEM(action_engines, b, str_or_none(rg_model_engine_name(m, rg_action_engine(m, b))));
-    return Py_BuildValue("{s:N,s:N,s:i,s:N,s:N,s:N,s:i,s:i,s:N,s:N,s:d,s:i}", "label", label, "source", source,
+    return Py_BuildValue("{s:N,s:N,s:i,s:N,s:N,s:N,s:i,s:i,s:N,s:N,s:d,s:i,s:s}", "label", label, "source", source,
                          "obs_size", d, "obs_names", names, "obs_low", low, "obs_high", high, "action_count",
                          rg_action_count(m), "action_bits", bits, "engine_names", engines, "action_engines",
-                         action_engines, "dt", rg_model_dt(m), "max_steps", (int)rg_model_max_steps(m));
+                         action_engines, "dt", rg_model_dt(m), "max_steps", (int)rg_model_max_steps(m), "precision",
+                         rg_model_precision(m) == RG_PRECISION_SINGLE ? "single" : "double");
 fail:
     Py_XDECREF(names);
     Py_XDECREF(low);

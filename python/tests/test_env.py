@@ -262,6 +262,27 @@ def test_config_forms_agree(takeoff_json):
         e.close()
 
 
+def test_single_precision_flies_the_double_episode_closely(takeoff_json):
+    with open(takeoff_json) as f:
+        config = json.load(f)
+    config["sim"]["precision"] = "single"
+    single, double = rocketgym.Model(config), rocketgym.Model()
+    assert (single.precision, double.precision) == ("single", "double")
+    actions = [1, 2, 3, 4, 0, 5, 10, 15]
+    a, b = rocketgym.RocketTakeoffEnv(single), rocketgym.RocketTakeoffEnv(double)
+    for seed in range(5):
+        ra = run_episode(a, lambda o, t: actions[t % len(actions)], seed=seed)
+        rb = run_episode(b, lambda o, t: actions[t % len(actions)], seed=seed)
+        assert len(ra) == len(rb)  # the same ending at the same step
+        oa, ob = np.array([r[0] for r in ra]), np.array([r[0] for r in rb])
+        assert np.allclose(oa, ob, rtol=1e-4, atol=1e-4) and not np.array_equal(oa, ob)
+    a.close()
+    b.close()
+    config["sim"]["precision"] = "half"
+    with pytest.raises(rocketgym.ConfigError, match="sim.precision: 'half' is not"):
+        rocketgym.Model(config)
+
+
 def test_other_builtin_config():
     e = rocketgym.RocketTakeoffEnv("builtin:takeoff-hard")
     assert e.observation_space.shape == (22,)
