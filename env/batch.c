@@ -451,10 +451,7 @@ static inline __attribute__((always_inline)) int integrate_block(double *restric
         for (int k = 0; k < RG_NTRIG; k++)
             trig[k * RG_LANES + l] = t[k];
         if (!small) // whether the next step can take the small path
-            bad = ((int64_t)(fabs(st[RG_PSI]) < RG_SINCOS_SMALL) & (int64_t)(fabs(st[RG_THETA]) < RG_SINCOS_SMALL) &
-                   (int64_t)(fabs(st[RG_PHI]) < RG_SINCOS_SMALL))
-                      ? 0.0
-                      : 1.0;
+            bad = rg_angles_small(st) ? 0.0 : 1.0;
         any |= (int64_t)(bad != 0.0);
     }
     return any != 0;
@@ -703,13 +700,8 @@ static inline __attribute__((always_inline)) int step_rows_f(const rows_f *restr
             out->t[j][l] = tt[j];
         out->lifted[l] = up;
         out->crash[l] = cr;
-        if (!small) { // whether the next step can take the small path
-            const float small_angle = (float)RG_SINCOS_SMALL;
-            bad = ((int32_t)(fabsf(st[RG_PSI]) < small_angle) & (int32_t)(fabsf(st[RG_THETA]) < small_angle) &
-                   (int32_t)(fabsf(st[RG_PHI]) < small_angle))
-                      ? 0.0f
-                      : 1.0f;
-        }
+        if (!small) // whether the next step can take the small path
+            bad = rg_angles_small_f(st) ? 0.0f : 1.0f;
         any |= (int32_t)(bad != 0.0f);
     }
     return any != 0;

@@ -154,6 +154,25 @@ static int parse_engines(builder *b, const cJSON *root)
     return RG_OK;
 }
 
+/* Reads the optional string path.key of obj, one of names[0..1], as its index into *out (def when
+ * missing). */
+static int one_of(builder *b, const cJSON *obj, const char *key, const char *path, const char *const names[2], int def,
+                  int *out)
+{
+    const char *v;
+    char at[64];
+    int rc = rg_jstring(&b->ctx, obj, key, path, 0, names[def], &v);
+    if (rc)
+        return rc;
+    for (int k = 0; k < 2; k++)
+        if (strcmp(v, names[k]) == 0) {
+            *out = k;
+            return RG_OK;
+        }
+    return rg_jfail(&b->ctx, RG_ECONFIG, rg_jpath(at, sizeof at, path, key), "'%s' is not \"%s\" or \"%s\"", v,
+                    names[0], names[1]);
+}
+
 static int parse_sim(builder *b, const cJSON *root)
 {
     static const char *const keys[] = {"dt", "duration", "integrator", "substeps", "precision", "note", NULL};
@@ -161,7 +180,6 @@ static int parse_sim(builder *b, const cJSON *root)
     rg_model *m = b->m;
     int rc;
     long substeps;
-    const char *integ, *prec;
     if (!sim)
         return rg_jfail(&b->ctx, RG_ECONFIG, "sim", "missing required key");
     if ((rc = rg_jobject(&b->ctx, sim, "sim")) || (rc = rg_jkeys(&b->ctx, sim, "sim", keys)))
@@ -193,26 +211,14 @@ static int parse_sim(builder *b, const cJSON *root)
         rg_param_free(&dur);
         return rc;
     }
-    if ((rc = rg_jstring(&b->ctx, sim, "integrator", "sim", 0, "rk4", &integ)))
+    static const char *const integrators[] = {"euler", "rk4"};    // RG_EULER, RG_RK4
+    static const char *const precisions[] = {"double", "single"}; // RG_PRECISION_*
+    if ((rc = one_of(b, sim, "integrator", "sim", integrators, RG_RK4, &m->integrator)))
         return rc;
-    if (strcmp(integ, "euler") == 0)
-        m->integrator = RG_EULER;
-    else if (strcmp(integ, "rk4") == 0)
-        m->integrator = RG_RK4;
-    else
-        return rg_jfail(&b->ctx, RG_ECONFIG, "sim.integrator", "'%s' is not \"euler\" or \"rk4\"", integ);
     if ((rc = rg_jint(&b->ctx, sim, "substeps", "sim", 0, 1, 1, 1000, &substeps)))
         return rc;
     m->substeps = (int)substeps;
-    if ((rc = rg_jstring(&b->ctx, sim, "precision", "sim", 0, "double", &prec)))
-        return rc;
-    if (strcmp(prec, "double") == 0)
-        m->precision = RG_PRECISION_DOUBLE;
-    else if (strcmp(prec, "single") == 0)
-        m->precision = RG_PRECISION_SINGLE;
-    else
-        return rg_jfail(&b->ctx, RG_ECONFIG, "sim.precision", "'%s' is not \"double\" or \"single\"", prec);
-    return RG_OK;
+    return one_of(b, sim, "precision", "sim", precisions, RG_PRECISION_DOUBLE, &m->precision);
 }
 
 static int parse_task(builder *b, const cJSON *root)
@@ -221,21 +227,15 @@ static int parse_task(builder *b, const cJSON *root)
     const cJSON *task = cJSON_GetObjectItemCaseSensitive(root, "task");
     rg_model *m = b->m;
     int rc;
-    const char *mode;
     if (!task)
         return fixed(b, RG_DEFAULT_TILT_LIMIT, TASK_AT(tilt_limit));
     if ((rc = rg_jobject(&b->ctx, task, "task")) || (rc = rg_jkeys(&b->ctx, task, "task", keys)))
         return rc;
     if ((rc = slot(b, task, "tilt_limit", "task", 0, RG_DEFAULT_TILT_LIMIT, 1, TASK_AT(tilt_limit))))
         return rc;
-    if ((rc = rg_jstring(&b->ctx, task, "failure", "task", 0, "forfeit", &mode)))
+    static const char *const modes[] = {"forfeit", "penalty"}; // RG_ON_FAILURE_*
+    if ((rc = one_of(b, task, "failure", "task", modes, RG_ON_FAILURE_FORFEIT, &m->fail_mode)))
         return rc;
-    if (strcmp(mode, "forfeit") == 0)
-        m->fail_mode = RG_ON_FAILURE_FORFEIT;
-    else if (strcmp(mode, "penalty") == 0)
-        m->fail_mode = RG_ON_FAILURE_PENALTY;
-    else
-        return rg_jfail(&b->ctx, RG_ECONFIG, "task.failure", "'%s' is not \"forfeit\" or \"penalty\"", mode);
     if ((rc = rg_jnumber(&b->ctx, task, "failure_penalty", "task", 0, 0, &m->penalty)))
         return rc;
     if (m->penalty < 0)

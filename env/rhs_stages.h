@@ -1,8 +1,72 @@
-/* Internal, no include guard: the right-hand side and the integrator steps, written once for
- * both precisions. rhs.h includes it twice, with RG_REAL the floating type (double, then float),
- * RG_K(x) the constant x in that type, RG_FN(name) the function's name in it (name, then
- * name##_f), RG_COEF the coefficients' struct and RG_FLAG the signed integer as wide as RG_REAL
- * (so a vectorized loop keeps its flags in lanes of the same width); RG_FN(rg_trig_sel) must exist. */
+/* Internal, no include guard: the sines and cosines of the angles, the right-hand side and the
+ * integrator steps, written once for both precisions. rhs.h includes it twice, with RG_REAL the
+ * floating type (double, then float), RG_K(x) the constant x in that type, RG_FN(name) the
+ * function's name in it (name, then name##_f), RG_COEF the coefficients' struct, RG_FLAG the signed
+ * integer as wide as RG_REAL (so a vectorized loop keeps its flags in lanes of the same width: a
+ * 32-bit flag among doubles would make a vectorizer pair 16 lanes per 512-bit register, more than
+ * a block has), RG_ABS its fabs, RG_UINT the unsigned integer as wide, and the constants of the
+ * argument reduction (RG_SHIFTER, RG_TWO_OVER_PI, RG_PIO2_1..3), all undefined at its end;
+ * RG_FN(rg_sincos_poly) must exist. */
+
+/* sin and cos of x; NaN gives NaN. Branch-free: Cody-Waite reduction by pi/2 in three parts, the
+ * polynomials on |r| <= pi/4, and the quadrant by bit operations (swap on odd q, negate), so loops
+ * over lanes vectorize. */
+static inline __attribute__((always_inline)) void RG_FN(rg_sincos)(RG_REAL x, RG_REAL *s, RG_REAL *c)
+{
+    const RG_REAL shifter = RG_SHIFTER;
+    RG_REAL t = x * RG_TWO_OVER_PI + shifter; // round to nearest integer
+    RG_REAL k = t - shifter;
+    RG_UINT bits;
+    memcpy(&bits, &t, sizeof bits);
+    RG_UINT q = bits & 3u;
+    RG_REAL r = x - k * RG_PIO2_1;
+    r = r - k * RG_PIO2_2;
+    r = r - k * RG_PIO2_3;
+    RG_REAL sr, cr;
+    RG_FN(rg_sincos_poly)(r, &sr, &cr);
+    RG_UINT sb, cb;
+    memcpy(&sb, &sr, sizeof sb);
+    memcpy(&cb, &cr, sizeof cb);
+    const int sign = 8 * (int)sizeof(RG_UINT) - 2; // (q & 2) moved to the sign bit
+    RG_UINT swap = 0u - (q & 1u);
+    RG_UINT s0 = ((sb & ~swap) | (cb & swap)) ^ ((q & 2u) << sign);
+    RG_UINT c0 = ((cb & ~swap) | (sb & swap)) ^ (((q + 1u) & 2u) << sign);
+    memcpy(s, &s0, sizeof s0);
+    memcpy(c, &c0, sizeof c0);
+}
+
+/* Writes the sines and cosines of s's angles into t (RG_NTRIG). */
+static inline __attribute__((always_inline)) void RG_FN(rg_trig)(const RG_REAL *s, RG_REAL *t)
+{
+    RG_FN(rg_sincos)(s[RG_PSI], &t[RG_T_SPS], &t[RG_T_CPS]);
+    RG_FN(rg_sincos)(s[RG_THETA], &t[RG_T_STH], &t[RG_T_CTH]);
+    RG_FN(rg_sincos)(s[RG_PHI], &t[RG_T_SPH], &t[RG_T_CPH]);
+}
+
+/* 1 when every angle of s is below RG_SINCOS_SMALL (the sines and cosines need no reduction). */
+static inline __attribute__((always_inline)) RG_FLAG RG_FN(rg_angles_small)(const RG_REAL *s)
+{
+    const RG_REAL small = (RG_REAL)RG_SINCOS_SMALL;
+    return (RG_FLAG)(RG_ABS(s[RG_PSI]) < small) & (RG_FLAG)(RG_ABS(s[RG_THETA]) < small) &
+           (RG_FLAG)(RG_ABS(s[RG_PHI]) < small);
+}
+
+/* rg_trig(s, t) when small is 0. When small is 1 (a constant at the call site), the sines and
+ * cosines skip the reduction, which is exact while every angle is below RG_SINCOS_SMALL; *bad
+ * becomes 1 when one is not (then the caller must redo the work with small = 0). */
+static inline __attribute__((always_inline)) void RG_FN(rg_trig_sel)(const RG_REAL *s, RG_REAL *t, const int small,
+                                                                     RG_REAL *bad)
+{
+    if (!small) {
+        RG_FN(rg_trig)(s, t);
+        return;
+    }
+    RG_FN(rg_sincos_poly)(s[RG_PSI], &t[RG_T_SPS], &t[RG_T_CPS]);
+    RG_FN(rg_sincos_poly)(s[RG_THETA], &t[RG_T_STH], &t[RG_T_CTH]);
+    RG_FN(rg_sincos_poly)(s[RG_PHI], &t[RG_T_SPH], &t[RG_T_CPH]);
+    *bad = RG_FN(rg_angles_small)(s) ? *bad : RG_K(1.0);
+}
+
 /* ds = f(s) under body force F and moment M, given t = rg_trig(s). One division (1/cos theta). */
 static inline __attribute__((always_inline)) void RG_FN(rg_rhs_trig)(const RG_COEF *c, const RG_REAL F[3],
                                                                      const RG_REAL M[3], const RG_REAL *s,
@@ -97,3 +161,16 @@ static inline __attribute__((always_inline)) void RG_FN(rg_pad_select)(RG_REAL *
     st[RG_VY] = rest ? RG_K(0.0) : st[RG_VY];
     st[RG_VZ] = rest ? RG_K(0.0) : st[RG_VZ];
 }
+
+#undef RG_REAL
+#undef RG_K
+#undef RG_FN
+#undef RG_COEF
+#undef RG_FLAG
+#undef RG_ABS
+#undef RG_UINT
+#undef RG_SHIFTER
+#undef RG_TWO_OVER_PI
+#undef RG_PIO2_1
+#undef RG_PIO2_2
+#undef RG_PIO2_3

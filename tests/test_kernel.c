@@ -217,8 +217,8 @@ static void vec_is_bitwise_identical_at_1_to_4_threads_when_the_step_is_split(vo
     }
 }
 
-/* The float sines and cosines: below RG_SINCOS_SMALL the polynomials alone are rg_sincosf bit for
- * bit (what lets the single-precision kernel skip the reduction), and up to 2^13 pi/2 rg_sincosf
+/* The float sines and cosines: below RG_SINCOS_SMALL the polynomials alone are rg_sincos_f bit for
+ * bit (what lets the single-precision kernel skip the reduction), and up to 2^13 pi/2 rg_sincos_f
  * is within 4e-7 of the double sin and cos of the same float argument. */
 static void sincosf_small_path_is_exact_and_within_4e_7_of_double(void **state)
 {
@@ -232,17 +232,17 @@ static void sincosf_small_path_is_exact_and_within_4e_7_of_double(void **state)
         if (!(fabsf(x) < (float)RG_SINCOS_SMALL))
             continue;
         float s1, c1, s2, c2;
-        rg_sincosf_poly(x, &s1, &c1);
-        rg_sincosf(x, &s2, &c2);
+        rg_sincos_poly_f(x, &s1, &c1);
+        rg_sincos_f(x, &s2, &c2);
         TU_CHECK(memcmp(&s1, &s2, sizeof s1) == 0 && memcmp(&c1, &c2, sizeof c1) == 0,
-                 "x = %a: the polynomials give %a %a, rg_sincosf %a %a", (double)x, (double)s1, (double)c1, (double)s2,
+                 "x = %a: the polynomials give %a %a, rg_sincos_f %a %a", (double)x, (double)s1, (double)c1, (double)s2,
                  (double)c2);
     }
     const float zeros[2] = {0.0f, -0.0f};
     for (int k = 0; k < 2; k++) { // both zeros through both paths: the same bits, sin 0 and cos 1
         float s1, c1, s2, c2;
-        rg_sincosf_poly(zeros[k], &s1, &c1);
-        rg_sincosf(zeros[k], &s2, &c2);
+        rg_sincos_poly_f(zeros[k], &s1, &c1);
+        rg_sincos_f(zeros[k], &s2, &c2);
         assert_true(memcmp(&s1, &s2, sizeof s1) == 0 && memcmp(&c1, &c2, sizeof c1) == 0);
         assert_true(s2 == 0.0f && c2 == 1.0f);
     }
@@ -251,14 +251,14 @@ static void sincosf_small_path_is_exact_and_within_4e_7_of_double(void **state)
     for (int k = 0; k < 400000; k++) {
         float x = (float)((2.0 * rg_rng_uniform(&r) - 1.0) * (k % 2 ? top : 8.0));
         float s, c;
-        rg_sincosf(x, &s, &c);
+        rg_sincos_f(x, &s, &c);
         worst = fmax(worst, fmax(fabs((double)s - sin((double)x)), fabs((double)c - cos((double)x))));
     }
-    TU_CHECK(worst <= 4e-7, "rg_sincosf is %.3g off sin or cos", worst);
+    TU_CHECK(worst <= 4e-7, "rg_sincos_f is %.3g off sin or cos", worst);
     float s, c;
-    rg_sincosf(NAN, &s, &c);
+    rg_sincos_f(NAN, &s, &c);
     assert_true(isnan(s) && isnan(c));
-    print_message("rg_sincosf: worst absolute error %.3g up to 2^13 pi/2\n", worst);
+    print_message("rg_sincos_f: worst absolute error %.3g up to 2^13 pi/2\n", worst);
 }
 
 static const struct CMUnitTest tests[] = {
