@@ -2,7 +2,10 @@
  * the rest, in double and in single precision, for takeoff: rg_batch_substep (the integration
  * alone) and rg_batch_step (the whole step: the actions' wrenches, the integration, the scoring,
  * the observation and the episode starts, autoreset on, random actions drawn before timing),
- * each timed over REPS steps of N environments, the best of 9 alternated rounds.
+ * each timed over REPS steps of N environments, the best of 9 alternated rounds. The integration
+ * alone starts every environment's episode again (untimed) every EPISODE steps, so its angles stay
+ * those of the first seconds of a flight, as in training (long free flights drift to large angles,
+ * where the sines and cosines take the longer path).
  * Built by bench/precision_split.sh against a build's static library and internal headers.
  * Usage: precision_split N REPS SINGLE_CONFIG   prints one line of figures */
 #include <stdio.h>
@@ -13,7 +16,7 @@
 #include "rocketgym/model.h"
 #include "rocketgym/rng.h"
 
-enum { ROUNDS = 9, T = 256 };
+enum { ROUNDS = 9, T = 256, EPISODE = 50 };
 
 static double now(void)
 {
@@ -61,12 +64,19 @@ int main(int argc, char **argv)
     }
     for (int round = 0; round < ROUNDS; round++)
         for (int c = 0; c < 2; c++) {
-            double t0 = now();
-            for (int k = 0; k < reps; k++)
-                rg_batch_substep(&b[c], 0, n);
-            double t = (now() - t0) / ((double)reps * n) * 1e9;
+            double spent = 0;
+            for (int k0 = 0; k0 < reps; k0 += EPISODE) {
+                for (int i = 0; i < n; i++)
+                    rg_batch_reset(&b[c], i, (uint64_t)(i + k0), obs[c] + (size_t)i * (size_t)b[c].obs_size);
+                rg_batch_step(&b[c], 0, n, acts, obs[c], rew, te, tr, RG_BATCH_AUTORESET); // the first wrenches
+                double t0 = now();
+                for (int k = k0; k < reps && k < k0 + EPISODE; k++)
+                    rg_batch_substep(&b[c], 0, n);
+                spent += now() - t0;
+            }
+            double t = spent / ((double)reps * n) * 1e9;
             integ[c] = t < integ[c] ? t : integ[c];
-            t0 = now();
+            double t0 = now();
             for (int k = 0; k < reps; k++)
                 rg_batch_step(&b[c], 0, n, acts + (size_t)(k % T) * (size_t)n, obs[c], rew, te, tr, RG_BATCH_AUTORESET);
             t = (now() - t0) / ((double)reps * n) * 1e9;
