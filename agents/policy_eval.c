@@ -7,14 +7,10 @@
 #include "pool.h"
 #include "rocketgym/error.h"
 #include "rocketgym/vec.h"
+#include "slices.h"
 
 /* Environments stepped together while evaluating (on each thread). */
 #define RG_EVAL_BATCH 256
-/* On several threads, the episodes are cut into slices of whole episodes, starting at multiples
- * of this many (one block of the vector kernel's lanes), and no more slices than this many per
- * thread, which the threads share out and take from each other (rg_pool_run_parts). */
-#define RG_EVAL_SLICE 8
-#define RG_EVAL_SLICES_PER_THREAD 4
 
 uint64_t rg_eval_seed(uint64_t seed, int64_t j)
 {
@@ -162,7 +158,7 @@ static void fly_part(void *ctx, int k, int parts)
 {
     const eval_job *e = ctx;
     int lo, hi;
-    rg_pool_slice(e->count, k, parts, RG_EVAL_SLICE, &lo, &hi);
+    rg_pool_slice(e->count, k, parts, RG_SLICE_ENVS, &lo, &hi);
     e->rc[k] = lo < hi ? fly_range(e->p, e->m, e->first, lo, hi, e->seed, e->infos, e->fired) : RG_OK;
 }
 
@@ -175,9 +171,7 @@ int rg_evaluate_range(const rg_policy *p, const rg_model *m, int64_t first, int 
         memset(fired, 0, (size_t)episodes * sizeof *fired);
     if (rg_obs_size(m) != p->d || rg_action_count(m) != p->actions)
         return RG_EMISMATCH;
-    int parts = (episodes + RG_EVAL_SLICE - 1) / RG_EVAL_SLICE, rc = RG_OK;
-    if (parts > RG_EVAL_SLICES_PER_THREAD * threads)
-        parts = RG_EVAL_SLICES_PER_THREAD * threads;
+    int parts = rg_slice_count(episodes, threads), rc = RG_OK; // on several threads: slices.h
     if (threads == 1 || parts == 1)
         return fly_range(p, m, first, 0, episodes, seed, infos, fired);
     eval_job e = {p, m, first, episodes, seed, infos, fired, calloc((size_t)parts, sizeof(int))};

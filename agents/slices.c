@@ -15,6 +15,8 @@ static void *line_alloc(size_t n)
     return aligned_alloc(RG_SLICE_LINE, (n + RG_SLICE_LINE - 1) / RG_SLICE_LINE * RG_SLICE_LINE);
 }
 
+int rg_slice_count(int n, int threads) { return rg_pool_parts(n, RG_SLICE_ENVS, RG_SLICES_PER_THREAD, threads); }
+
 int rg_slices_make(rg_slices *ss, const rg_model *m, int n, int parts, int align)
 {
     return rg_slices_make_shared(ss, m, n, parts, parts, align);

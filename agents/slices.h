@@ -10,6 +10,17 @@
 #include "pool.h"
 #include "rocketgym/vec.h"
 
+/* On several threads, whole episodes are cut into slices of at most this many environments
+ * (one block of the vector kernel's lanes), starting at multiples of it, and no more slices than
+ * RG_SLICES_PER_THREAD a thread, which the pool's threads share out and take from each other
+ * (rg_pool_run_parts): a thread the system runs late leaves its share to the others. The tabular
+ * agent's rounds and the evaluations cut their episodes so. */
+#define RG_SLICE_ENVS 8
+#define RG_SLICES_PER_THREAD 4
+
+/* Returns how many slices n >= 1 episodes make on threads threads (see RG_SLICE_ENVS). */
+int rg_slice_count(int n, int threads);
+
 /* The environments [lo, hi) of a round that one thread flies. */
 typedef struct rg_slice {
     int lo, hi;

@@ -24,12 +24,6 @@
 #define RG_TAB_MAX_ENVS 1024
 /* Most bins per element. */
 #define RG_TAB_MAX_BINS 1000
-/* With several threads, a round's environments are cut into slices of at most this many (one
- * block of the vector kernel's lanes; never empty), but no more slices than this many per thread,
- * which the pool's threads share out and take from each other (rg_pool_run_parts): a thread the
- * system runs late leaves its share to the others instead of holding the round up. */
-#define RG_TAB_SLICE_ENVS 8
-#define RG_TAB_SLICES_PER_THREAD 4
 
 /* Bytes of a cache line: what two threads write is kept this far apart. */
 #define RG_TAB_LINE 64
@@ -178,9 +172,7 @@ static int tab_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg
             return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
     int slices = 1;
     if (o->threads > 1) {
-        slices = (t->nenv + RG_TAB_SLICE_ENVS - 1) / RG_TAB_SLICE_ENVS;
-        if (slices > RG_TAB_SLICES_PER_THREAD * o->threads)
-            slices = RG_TAB_SLICES_PER_THREAD * o->threads;
+        slices = rg_slice_count(t->nenv, o->threads); // RG_SLICE_ENVS (slices.h)
     }
     t->rc = calloc((size_t)slices, sizeof *t->rc);
     if (!t->rc)

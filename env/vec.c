@@ -202,7 +202,7 @@ int rg_vec_step(rg_vec *v, const int32_t *actions, float *obs, float *rewards, u
     v->terminated = terminated;
     v->truncated = truncated;
     int threads = threads_for(v, v->step_stages), blocks = (v->b.n + RG_LANES - 1) / RG_LANES;
-    int parts = threads * RG_VEC_SPLIT < blocks ? threads * RG_VEC_SPLIT : blocks;
+    int parts = rg_pool_parts(blocks, 1, RG_VEC_SPLIT, threads);
     rg_pool_run_paced(&v->pool, &v->pace, step_part, v, parts, threads);
     return RG_OK;
 }

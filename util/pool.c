@@ -254,6 +254,12 @@ void rg_pool_free(rg_pool *p)
     pthread_cond_destroy(&p->done);
 }
 
+int rg_pool_parts(int n, int per_part, int per_thread, int threads)
+{
+    int64_t parts = ((int64_t)n + per_part - 1) / per_part, most = (int64_t)per_thread * threads;
+    return (int)(parts < most ? parts : most);
+}
+
 void rg_pool_slice(int n, int k, int parts, int align, int *lo, int *hi)
 {
     long a = (long)n * k / parts, b = (long)n * (k + 1) / parts;

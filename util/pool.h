@@ -61,6 +61,10 @@ void rg_pool_run_parts(rg_pool *p, rg_pool_fn fn, void *ctx, int parts);
 /* Stops and joins the workers. */
 void rg_pool_free(rg_pool *p);
 
+/* Returns how many parts to cut n >= 1 items into: one per per_part items (rounded up), but no
+ * more than per_thread for each of threads threads. */
+int rg_pool_parts(int n, int per_part, int per_thread, int threads);
+
 /* Writes the k-th of parts slices of [0, n), boundaries rounded to multiples of align. */
 void rg_pool_slice(int n, int k, int parts, int align, int *lo, int *hi);
 
