@@ -4,11 +4,14 @@
  * each flies one whole episode greedy-or-exploring over the table as the round found it (threads
  * fly slices of the environments), recording its transitions and, at its end, each step's target
  * from that same table (Q-learning and SARSA bootstrap from the round's table, Monte Carlo uses
- * its returns), one handoff per round; then the updates are applied in environment order, each
- * episode's in time order (Monte Carlo: backwards). Results do not depend on the thread count. */
+ * its returns), one handoff per round. The updates are applied in environment order, each
+ * episode's in time order (Monte Carlo: backwards), into a second copy of the table while the
+ * round's later slices still fly over the first: each slice's as soon as it and every slice before
+ * it have flown, by whichever thread is free. Results do not depend on the thread count. */
 #include <float.h>
 #include <limits.h>
 #include <math.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -24,6 +27,9 @@
 #define RG_TAB_MAX_ENVS 1024
 /* Most bins per element. */
 #define RG_TAB_MAX_BINS 1000
+
+/* The round's updated table is copied whole when it has at most this many cells per update. */
+#define RG_TAB_COPY_ALL 16
 
 /* Bytes of a cache line: what two threads write is kept this far apart. */
 #define RG_TAB_LINE 64
@@ -56,6 +62,13 @@ typedef struct tab {
     double eps;      // exploration of the round in flight
     double alpha;    // step size of the round's updates
     rg_episode *out; // the round's outcomes, filled by the threads
+    // The table the round's updates go into: on several slices a copy (next), equal to pol->q
+    // between rounds, since the slices still flying read pol->q; on one, pol->q itself.
+    float *next;
+    size_t values;        // cells of the table
+    _Atomic int *flown;   // per slice: flown, its records complete (set by the thread that flew it)
+    _Atomic int applying; // a thread is applying updates (holds `applied`)
+    int applied;          // slices whose updates are applied, in slice order
 } tab;
 
 static double progress_fraction(const rg_train_opts *o, int64_t used)
@@ -92,6 +105,8 @@ static void tab_destroy(void *state)
     free(t->traj);
     free(t->seeds);
     free(t->rc);
+    free(t->flown);
+    free(t->next);
     free(t);
 }
 
@@ -175,7 +190,8 @@ static int tab_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg
         slices = rg_slice_count(t->nenv, o->threads); // RG_SLICE_ENVS (slices.h)
     }
     t->rc = calloc((size_t)slices, sizeof *t->rc);
-    if (!t->rc)
+    t->flown = calloc((size_t)slices, sizeof *t->flown);
+    if (!t->rc || !t->flown)
         return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
     if ((rc = rg_slices_make_shared(&t->crew, m, t->nenv, slices, o->threads, 1)))
         return rg_jfail(ctx, rc, NULL, "cannot make the environments: %s", rg_strerror(rc));
@@ -192,6 +208,12 @@ static int tab_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg
                             rc == RG_ELIMIT ? "the table is over the size limit" : rg_strerror(rc));
     }
     t->pol = *pol;
+    t->values = (*pol)->disc.states * (size_t)(*pol)->actions;
+    if (slices > 1) {
+        if (!(t->next = malloc(t->values * sizeof *t->next)))
+            return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
+        memcpy(t->next, t->pol->q, t->values * sizeof *t->next);
+    }
     return RG_OK;
 }
 
@@ -303,29 +325,70 @@ static void fly_slice(tab *t, int part)
     }
 }
 
-/* Flies slice k of the round: one part of the pool's job. */
-static void fly_part(void *ctx, int k, int parts)
+/* Applies slice k's updates into the round's table: its episodes in environment order, each in
+ * time order (Monte Carlo: backwards). */
+static void apply_slice(const tab *t, int k)
 {
-    (void)parts;
-    fly_slice(ctx, k);
-}
-
-/* Applies the round's updates: every episode's in environment order, each in time order (Monte
- * Carlo: backwards). (Split by table row over the threads, this loop ran slower than on one:
- * it is 2% of a run, and each thread read the other's records.) */
-static void learn(const tab *t)
-{
-    float *const table = t->pol->q;
+    float *const table = t->next ? t->next : t->pol->q;
     const int back = t->o->method == RG_TD_MC;
     const double alpha = t->alpha;
-    for (int i = 0; i < t->nenv; i++) {
+    for (int i = t->crew.s[k].lo; i < t->crew.s[k].hi; i++) {
         const tab_traj *tr = &t->traj[i];
-        for (int k = 0; k < tr->len; k++) {
-            const int j = back ? tr->len - 1 - k : k;
+        for (int n = 0; n < tr->len; n++) {
+            const int j = back ? tr->len - 1 - n : n;
             float *q = table + tr->cell[j];
             *q = (float)(*q + alpha * (tr->g[j] - *q));
         }
     }
+}
+
+/* Applies the updates of the flown slices that follow the applied ones, in slice order, if no
+ * other thread is applying; the thread that was looks again after it gives the role up, so a
+ * slice flown meanwhile is never left behind. (Sequentially consistent atomics: a thread that
+ * marks its slice flown and finds the role taken is seen by the holder's second look.) */
+static void apply_flown(tab *t)
+{
+    for (;;) {
+        if (atomic_exchange(&t->applying, 1))
+            return;
+        int k = t->applied;
+        while (k < t->crew.n && atomic_load(&t->flown[k]))
+            apply_slice(t, k++);
+        t->applied = k;
+        atomic_store(&t->applying, 0);
+        if (k == t->crew.n || !atomic_load(&t->flown[k]))
+            return;
+    }
+}
+
+/* Flies slice k of the round, then applies what updates it can: one part of the pool's job. */
+static void fly_part(void *ctx, int k, int parts)
+{
+    (void)parts;
+    tab *t = ctx;
+    fly_slice(t, k);
+    if (t->rc[k] == RG_OK) {
+        atomic_store(&t->flown[k], 1);
+        apply_flown(t);
+    }
+}
+
+/* Brings pol->q to the round's updated table: the cells the round updated, or the whole table
+ * when that is not much more (a copy of contiguous memory costs a small part of a scattered
+ * one). */
+static void publish(const tab *t)
+{
+    size_t updates = 0;
+    for (int i = 0; i < t->nenv; i++)
+        updates += (size_t)t->traj[i].len;
+    float *const q = t->pol->q;
+    if (t->values <= RG_TAB_COPY_ALL * updates) {
+        memcpy(q, t->next, t->values * sizeof *q);
+        return;
+    }
+    for (int i = 0; i < t->nenv; i++)
+        for (int j = 0; j < t->traj[i].len; j++)
+            q[t->traj[i].cell[j]] = t->next[t->traj[i].cell[j]];
 }
 
 static int tab_round(void *self, int64_t used, rg_episode *out)
@@ -341,11 +404,19 @@ static int tab_round(void *self, int64_t used, rg_episode *out)
     t->eps = tab_measure(t->o, used, 0);
     t->alpha = step_size(t->o, used);
     t->out = out;
+    for (int k = 0; k < t->crew.n; k++)
+        atomic_store(&t->flown[k], 0);
+    t->applied = 0;
     rg_pool_run_parts(&t->crew.pool, fly_part, t, t->crew.n);
     for (int k = 0; k < t->crew.n; k++)
-        if (t->rc[k])
+        if (t->rc[k]) {
+            if (t->next) // pol->q is as the round found it: so is next again
+                memcpy(t->next, t->pol->q, t->values * sizeof *t->next);
             return t->rc[k];
-    learn(t);
+        }
+    // Every slice flew, so the last to finish applied what was left.
+    if (t->next)
+        publish(t);
     return RG_OK;
 }
 

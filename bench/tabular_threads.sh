@@ -18,8 +18,9 @@ read -r idle0 total0 < <(idle_ticks)
 echo "load before: $(cat /proc/loadavg)"
 for ((i = 0; i < runs; i++)); do
   for t in 1 2; do
-    /usr/bin/time -f "$t %e %U %S" -a -o "$base/times" "$build/bin/train" --agent tabular --episodes 50000 \
-      --threads "$t" --out "$base/run$t" --quiet --overwrite "$@" >/dev/null
+    TIMEFORMAT="$t %3R %3U %3S" # bash's time: milliseconds (/usr/bin/time has hundredths)
+    { time "$build/bin/train" --agent tabular --episodes 50000 --threads "$t" --out "$base/run$t" --quiet \
+      --overwrite "$@" >/dev/null 2>&3; } 3>&2 2>>"$base/times"
   done
 done
 read -r idle1 total1 < <(idle_ticks)

@@ -192,6 +192,14 @@ static void train_is_deterministic_for_a_seed_tabular_29_envs(void **state)
     check_deterministic("tabular", "--set=envs=29");
 }
 
+/* 9 bins an element: 105,000 cells, many more than a round's updates, so on several threads the
+ * round publishes the cells it updated rather than copying the whole table (tabular.c). */
+static void train_is_deterministic_for_a_seed_tabular_large_table(void **state)
+{
+    (void)state;
+    check_deterministic("tabular", "--set=bins=9");
+}
+
 /* ---- resume ---- */
 
 typedef struct stopper {
@@ -1336,6 +1344,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(train_is_deterministic_for_a_seed_tabular),
     cmocka_unit_test(train_is_deterministic_for_a_seed_tabular_mc),
     cmocka_unit_test(train_is_deterministic_for_a_seed_tabular_29_envs),
+    cmocka_unit_test(train_is_deterministic_for_a_seed_tabular_large_table),
     cmocka_unit_test(train_resume_after_a_stop_equals_an_uninterrupted_run_linear),
     cmocka_unit_test(train_resume_after_a_stop_equals_an_uninterrupted_run_tabular),
     cmocka_unit_test(train_resume_after_a_stop_equals_an_uninterrupted_run_tabular_sarsa),
