@@ -11,6 +11,7 @@
 
 #include "jsonutil.h"
 #include "policy_internal.h"
+#include "pool.h"
 #include "rocketgym/agents.h"
 #include "rocketgym/comm.h"
 #include "rocketgym/rng.h"
@@ -57,6 +58,9 @@ typedef struct rg_agent_ops {
     /* Runs one round after `used` episodes: writes round_cost(o) episodes into out, in order.
      * Returns 0 or a negative code. */
     int (*round)(void *state, int64_t used, rg_episode *out);
+    /* The pool of several threads its rounds run on, which the trainer's evaluations borrow
+     * between rounds (its threads are awake then), or NULL (none yet, or one thread). May be NULL. */
+    rg_pool *(*pool)(void *state);
     /* Writes / reads the state a resumed run needs beyond the policy, in the checkpoint's
      * trainer object. May be NULL (no such state). */
     int (*save)(const void *state, cJSON *trainer);

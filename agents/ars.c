@@ -390,6 +390,8 @@ static const rg_option ars_options[] = {
      "exploration noise, nu (normalized-observation units)"},
 };
 
+static rg_pool *ars_pool(void *state) { return rg_slices_pool(&((ars *)state)->crew); }
+
 const rg_agent_ops rg_agent_linear = {
     .name = "linear",
     .policy_kind = "linear",
@@ -403,6 +405,7 @@ const rg_agent_ops rg_agent_linear = {
     .create = ars_create,
     .set_comm = ars_set_comm,
     .round = ars_round,
+    .pool = ars_pool,
     .save = ars_save,
     .load = ars_load,
     .destroy = ars_destroy,

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "rocketgym/agents.h"
+#include "policy_internal.h"
 #include "rocketgym/error.h"
 
 /* The fields of rg_info, each carried as one double (the integers exactly). */
@@ -103,8 +103,14 @@ static int gather_schedules(const rg_comm *c, int episodes, int chunk, const int
 int rg_evaluate_comm(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
                      const rg_comm *comm, rg_eval_stats *out, rg_info *infos, rg_schedule *fired)
 {
+    return rg_evaluator_comm(NULL, p, m, episodes, seed, threads, comm, out, infos, fired);
+}
+
+int rg_evaluator_comm(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
+                      const rg_comm *comm, rg_eval_stats *out, rg_info *infos, rg_schedule *fired)
+{
     if (!comm || comm->size == 1)
-        return rg_evaluate_ex(p, m, episodes, seed, threads, out, NULL, infos, fired);
+        return rg_evaluator_ex(ev, p, m, episodes, seed, threads, out, NULL, infos, fired);
     if (!out || episodes < 1 || comm->size < 1 || comm->rank < 0 || comm->rank >= comm->size || !comm->allgather)
         return RG_EINVAL;
     const int P = comm->size, chunk = (episodes + P - 1) / P, first = comm->rank * chunk;
@@ -123,7 +129,7 @@ int rg_evaluate_comm(const rg_policy *p, const rg_model *m, int episodes, uint64
     if (rc) // this process cannot take part: the caller brings the group down
         goto done;
     // Flown into the front of all (this process's block lands at first, below, after the gather).
-    int st = count > 0 ? rg_evaluate_range(p, m, first, count, seed, threads, all, mine) : RG_OK;
+    int st = count > 0 ? rg_evaluator_fly(ev, p, m, first, count, seed, threads, all, mine) : RG_OK;
     for (int k = 0; !st && k < count; k++) {
         pack_info(&all[k], send + (size_t)k * (size_t)F);
         if (fired)

@@ -39,6 +39,12 @@ int rg_policy_linear_alloc(rg_policy *p)
     return RG_OK;
 }
 
+float *rg_table_alloc(size_t values)
+{
+    const size_t bytes = values * sizeof(float);
+    return aligned_alloc(RG_TABLE_ALIGN, (bytes + RG_TABLE_ALIGN - 1) / RG_TABLE_ALIGN * RG_TABLE_ALIGN);
+}
+
 int rg_policy_tabular_alloc(rg_policy *p, const rg_discretization *disc)
 {
     p->disc = *disc;
@@ -51,8 +57,11 @@ int rg_policy_tabular_alloc(rg_policy *p, const rg_discretization *disc)
     p->disc.states = states;
     if (states * (size_t)p->actions > RG_TAB_MAX_VALUES)
         return RG_ELIMIT;
-    p->q = calloc(states * (size_t)p->actions, sizeof *p->q);
-    return p->q ? RG_OK : RG_ENOMEM;
+    p->q = rg_table_alloc(states * (size_t)p->actions);
+    if (!p->q)
+        return RG_ENOMEM;
+    memset(p->q, 0, states * (size_t)p->actions * sizeof *p->q);
+    return RG_OK;
 }
 
 void rg_policy_free(rg_policy *p)

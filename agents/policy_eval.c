@@ -65,12 +65,25 @@ double rg_eval_stats_value(const rg_eval_stats *s, int i)
 int rg_evaluate_ex(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads, rg_eval_stats *out,
                    double *returns, rg_info *infos, rg_schedule *fired)
 {
+    return rg_evaluator_ex(NULL, p, m, episodes, seed, threads, out, returns, infos, fired);
+}
+
+int rg_evaluator_fly(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int64_t first, int count, uint64_t seed,
+                     int threads, rg_info *infos, rg_schedule *fired)
+{
+    return ev ? rg_evaluator_run(ev, p, first, count, seed, infos, fired)
+              : rg_evaluate_range(p, m, first, count, seed, threads, infos, fired);
+}
+
+int rg_evaluator_ex(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
+                    rg_eval_stats *out, double *returns, rg_info *infos, rg_schedule *fired)
+{
     if (!out || episodes < 1)
         return RG_EINVAL;
     rg_info *all = infos ? infos : malloc((size_t)episodes * sizeof *all);
     if (!all)
         return RG_ENOMEM;
-    int rc = rg_evaluate_range(p, m, 0, episodes, seed, threads, all, fired);
+    int rc = rg_evaluator_fly(ev, p, m, 0, episodes, seed, threads, all, fired);
     if (!rc) {
         rg_eval_stats_of(all, episodes, out);
         for (int j = 0; returns && j < episodes; j++)
@@ -81,85 +94,181 @@ int rg_evaluate_ex(const rg_policy *p, const rg_model *m, int episodes, uint64_t
     return rc;
 }
 
-/* Evaluation episodes [lo, hi) of a range, flown on one thread (each episode's result depends on
- * its seed and the policy alone, so not on the lanes or thread that fly it). */
-static int fly_range(const rg_policy *p, const rg_model *m, int64_t first, int lo, int hi, uint64_t seed,
-                     rg_info *infos, rg_schedule *fired)
-{
-    const int n = hi - lo, batch = n < RG_EVAL_BATCH ? n : RG_EVAL_BATCH, d = p->d;
-    int rc;
-    rg_vec *v = NULL;
-    if ((rc = rg_vec_create(m, batch, 1, &v, NULL, 0)))
-        return rc;
-    rg_vec_set_autoreset(v, RG_AUTORESET_DISABLED);
-    float *obs = malloc((size_t)batch * (size_t)d * sizeof *obs);
-    uint64_t *seeds = malloc((size_t)batch * sizeof *seeds);
-    int32_t *act = malloc((size_t)batch * sizeof *act);
-    uint8_t *te = malloc((size_t)batch), *tr = malloc((size_t)batch);
-    if (!obs || !seeds || !act || !te || !tr) {
-        rc = RG_ENOMEM;
-        goto done;
-    }
-    for (int j0 = lo; j0 < hi; j0 += batch) {
-        // The last batch reuses the vector; surplus environments replay the batch's first seed.
-        int nb = hi - j0 < batch ? hi - j0 : batch;
-        for (int i = 0; i < batch; i++)
-            seeds[i] = rg_eval_seed(seed, first + j0 + (i < nb ? i : 0));
-        rg_vec_reset_seeds(v, seeds, obs);
-        memset(te, 0, (size_t)batch);
-        memset(tr, 0, (size_t)batch);
-        for (int32_t step = 0;; step++) {
-            int running = 0;
-            for (int i = 0; i < batch; i++) {
-                running += !te[i] && !tr[i];
-                act[i] = rg_policy_act(p, obs + (size_t)i * (size_t)d, seeds[i], step);
-            }
-            if (!running)
-                break;
-            rg_vec_step(v, act, obs, NULL, te, tr);
-            for (int i = 0; fired && i < nb; i++) {
-                rg_info info;
-                rg_schedule *s = &fired[j0 + i];
-                rg_vec_info(v, i, &info);
-                if (info.steps == step + 1 && (s->n == 0 || s->mask[s->n - 1] != info.fired) &&
-                    rg_schedule_append(s, (double)step * rg_model_dt(m), info.fired)) {
-                    rc = RG_ENOMEM;
-                    goto done;
-                }
-            }
-        }
-        for (int i = 0; i < nb; i++)
-            rg_vec_info(v, i, &infos[j0 + i]);
-    }
-    rc = RG_OK;
-done:
-    free(obs);
-    free(seeds);
-    free(act);
-    free(te);
-    free(tr);
-    rg_vec_free(v);
-    return rc;
-}
+/* What one part of an evaluation flies on: a vector of up to RG_EVAL_BATCH environments and its
+ * buffers, kept from one evaluation to the next. */
+typedef struct eval_flyer {
+    rg_vec *v;
+    int batch; // environments of v
+    float *obs;
+    uint64_t *seeds;
+    int32_t *act;
+    uint8_t *te, *tr;
+    int rc; // the part's result in the current evaluation
+} eval_flyer;
 
-/* An evaluation cut into parts of whole episodes, which the pool's threads share out. */
-typedef struct eval_job {
-    const rg_policy *p;
+struct rg_evaluator {
     const rg_model *m;
+    int episodes, threads, parts; // the most episodes an evaluation may have; flyers
+    eval_flyer *fl;               // [parts]
+    rg_pool *pool;                // runs the parts, when parts > 1: own, or lent
+    rg_pool own;                  // min(threads, parts) threads, when not lent
+    int own_ready;
+    // The evaluation in progress (rg_evaluator_run).
+    const rg_policy *p;
     int64_t first;
     int count;
     uint64_t seed;
     rg_info *infos;
     rg_schedule *fired;
-    int *rc; // per part
-} eval_job;
+};
 
+/* Makes flyer f for batch environments of m. Returns 0, RG_ENOMEM or rg_vec_create's code. */
+static int flyer_make(eval_flyer *f, const rg_model *m, int batch)
+{
+    const size_t n = (size_t)batch;
+    int rc;
+    f->batch = batch;
+    if ((rc = rg_vec_create(m, batch, 1, &f->v, NULL, 0)))
+        return rc;
+    rg_vec_set_autoreset(f->v, RG_AUTORESET_DISABLED);
+    f->obs = malloc(n * (size_t)rg_obs_size(m) * sizeof *f->obs);
+    f->seeds = malloc(n * sizeof *f->seeds);
+    f->act = malloc(n * sizeof *f->act);
+    f->te = malloc(n);
+    f->tr = malloc(n);
+    return f->obs && f->seeds && f->act && f->te && f->tr ? RG_OK : RG_ENOMEM;
+}
+
+static void flyer_free(eval_flyer *f)
+{
+    rg_vec_free(f->v);
+    free(f->obs);
+    free(f->seeds);
+    free(f->act);
+    free(f->te);
+    free(f->tr);
+}
+
+/* Parts of an evaluation of n episodes on threads threads (slices.h). */
+static int parts_of(int n, int threads) { return threads > 1 ? rg_slice_count(n, threads) : 1; }
+
+int rg_evaluator_new(const rg_model *m, int episodes, int threads, rg_pool *lend, rg_evaluator **out)
+{
+    *out = NULL;
+    if (!m || episodes < 1 || threads < 1)
+        return RG_EINVAL;
+    rg_evaluator *ev = calloc(1, sizeof *ev);
+    if (!ev)
+        return RG_ENOMEM;
+    ev->m = m;
+    ev->episodes = episodes;
+    ev->threads = threads;
+    ev->parts = parts_of(episodes, threads);
+    int rc = (ev->fl = calloc((size_t)ev->parts, sizeof *ev->fl)) ? RG_OK : RG_ENOMEM;
+    for (int k = 0; !rc && k < ev->parts; k++) {
+        int lo, hi;
+        rg_pool_slice(episodes, k, ev->parts, RG_SLICE_ENVS, &lo, &hi);
+        rc = flyer_make(&ev->fl[k], m, hi - lo < 1 ? 1 : hi - lo < RG_EVAL_BATCH ? hi - lo : RG_EVAL_BATCH);
+    }
+    if (!rc && ev->parts > 1 && lend)
+        ev->pool = lend;
+    else if (!rc && ev->parts > 1 && !(rc = rg_pool_init(&ev->own, threads < ev->parts ? threads : ev->parts))) {
+        ev->own_ready = 1;
+        ev->pool = &ev->own;
+    }
+    if (rc) {
+        rg_evaluator_free(ev);
+        return rc;
+    }
+    *out = ev;
+    return RG_OK;
+}
+
+void rg_evaluator_free(rg_evaluator *ev)
+{
+    if (!ev)
+        return;
+    if (ev->own_ready)
+        rg_pool_free(&ev->own);
+    for (int k = 0; ev->fl && k < ev->parts; k++)
+        flyer_free(&ev->fl[k]);
+    free(ev->fl);
+    free(ev);
+}
+
+/* Evaluation episodes [lo, hi) of the evaluation in progress, flown on flyer f in batches of its
+ * size (each episode's result depends on its seed and the policy alone, so not on the lanes,
+ * flyer or thread that fly it). */
+static int fly_range(const rg_evaluator *ev, eval_flyer *f, int lo, int hi)
+{
+    const rg_policy *p = ev->p;
+    const int batch = f->batch, d = p->d;
+    for (int j0 = lo; j0 < hi; j0 += batch) {
+        // The last batch reuses the vector; surplus environments replay the batch's first seed.
+        int nb = hi - j0 < batch ? hi - j0 : batch;
+        for (int i = 0; i < batch; i++)
+            f->seeds[i] = rg_eval_seed(ev->seed, ev->first + j0 + (i < nb ? i : 0));
+        rg_vec_reset_seeds(f->v, f->seeds, f->obs);
+        memset(f->te, 0, (size_t)batch);
+        memset(f->tr, 0, (size_t)batch);
+        for (int32_t step = 0;; step++) {
+            int running = 0;
+            for (int i = 0; i < batch; i++) {
+                running += !f->te[i] && !f->tr[i];
+                f->act[i] = rg_policy_act(p, f->obs + (size_t)i * (size_t)d, f->seeds[i], step);
+            }
+            if (!running)
+                break;
+            rg_vec_step(f->v, f->act, f->obs, NULL, f->te, f->tr);
+            for (int i = 0; ev->fired && i < nb; i++) {
+                rg_info info;
+                rg_schedule *s = &ev->fired[j0 + i];
+                rg_vec_info(f->v, i, &info);
+                if (info.steps == step + 1 && (s->n == 0 || s->mask[s->n - 1] != info.fired) &&
+                    rg_schedule_append(s, (double)step * rg_model_dt(ev->m), info.fired))
+                    return RG_ENOMEM;
+            }
+        }
+        for (int i = 0; i < nb; i++)
+            rg_vec_info(f->v, i, &ev->infos[j0 + i]);
+    }
+    return RG_OK;
+}
+
+/* Part k of parts of the evaluation in progress: one of the pool's parts. */
 static void fly_part(void *ctx, int k, int parts)
 {
-    const eval_job *e = ctx;
+    rg_evaluator *ev = ctx;
     int lo, hi;
-    rg_pool_slice(e->count, k, parts, RG_SLICE_ENVS, &lo, &hi);
-    e->rc[k] = lo < hi ? fly_range(e->p, e->m, e->first, lo, hi, e->seed, e->infos, e->fired) : RG_OK;
+    rg_pool_slice(ev->count, k, parts, RG_SLICE_ENVS, &lo, &hi);
+    ev->fl[k].rc = lo < hi ? fly_range(ev, &ev->fl[k], lo, hi) : RG_OK;
+}
+
+int rg_evaluator_run(rg_evaluator *ev, const rg_policy *p, int64_t first, int count, uint64_t seed, rg_info *infos,
+                     rg_schedule *fired)
+{
+    if (!ev || !p || !infos || count < 1 || count > ev->episodes || first < 0)
+        return RG_EINVAL;
+    if (fired)
+        memset(fired, 0, (size_t)count * sizeof *fired);
+    if (rg_obs_size(ev->m) != p->d || rg_action_count(ev->m) != p->actions)
+        return RG_EMISMATCH;
+    ev->p = p;
+    ev->first = first;
+    ev->count = count;
+    ev->seed = seed;
+    ev->infos = infos;
+    ev->fired = fired;
+    const int parts = parts_of(count, ev->threads); // at most ev->parts: count <= ev->episodes
+    if (parts == 1) {
+        fly_part(ev, 0, 1);
+        return ev->fl[0].rc;
+    }
+    rg_pool_run_parts(ev->pool, fly_part, ev, parts);
+    for (int k = 0; k < parts; k++)
+        if (ev->fl[k].rc)
+            return ev->fl[k].rc;
+    return RG_OK;
 }
 
 int rg_evaluate_range(const rg_policy *p, const rg_model *m, int64_t first, int episodes, uint64_t seed, int threads,
@@ -167,23 +276,12 @@ int rg_evaluate_range(const rg_policy *p, const rg_model *m, int64_t first, int 
 {
     if (!p || !m || !infos || episodes < 1 || threads < 1 || first < 0)
         return RG_EINVAL;
-    if (fired)
+    if (fired) // zeroed whatever fails next, so the caller can free it
         memset(fired, 0, (size_t)episodes * sizeof *fired);
-    if (rg_obs_size(m) != p->d || rg_action_count(m) != p->actions)
-        return RG_EMISMATCH;
-    int parts = rg_slice_count(episodes, threads), rc = RG_OK; // on several threads: slices.h
-    if (threads == 1 || parts == 1)
-        return fly_range(p, m, first, 0, episodes, seed, infos, fired);
-    eval_job e = {p, m, first, episodes, seed, infos, fired, calloc((size_t)parts, sizeof(int))};
-    rg_pool pool;
-    if (!e.rc)
-        return RG_ENOMEM;
-    if ((rc = rg_pool_init(&pool, threads < parts ? threads : parts)) == RG_OK) {
-        rg_pool_run_parts(&pool, fly_part, &e, parts);
-        for (int k = 0; k < parts && !rc; k++)
-            rc = e.rc[k];
-    }
-    rg_pool_free(&pool); // also after a failed start: it frees what was made
-    free(e.rc);
+    rg_evaluator *ev;
+    int rc = rg_evaluator_new(m, episodes, threads, NULL, &ev);
+    if (!rc)
+        rc = rg_evaluator_run(ev, p, first, episodes, seed, infos, fired);
+    rg_evaluator_free(ev);
     return rc;
 }

@@ -54,6 +54,14 @@ rg_policy *rg_policy_new(const rg_model *m, int kind, const char *name);
 /* Allocates the linear policy's arrays (w zero, mean 0, std 1). Returns 0 or RG_ENOMEM. */
 int rg_policy_linear_alloc(rg_policy *p);
 
+/* Bytes a table is aligned to: one cache line, so that a row of 16 actions (four thrusters) is
+ * one line, read by one transfer when another thread has just written it. */
+#define RG_TABLE_ALIGN 64
+
+/* Allocates room for a table of `values` floats (not zeroed), aligned to RG_TABLE_ALIGN; free
+ * with free(). Returns NULL when out of memory. */
+float *rg_table_alloc(size_t values);
+
 /* Allocates the table for disc (all zero). Returns 0, RG_ELIMIT or RG_ENOMEM. */
 int rg_policy_tabular_alloc(rg_policy *p, const rg_discretization *disc);
 
@@ -65,6 +73,35 @@ int32_t rg_argmax(const float *q, int actions);
 
 /* Linear scores to action: bit b set where score_b > 0. */
 int32_t rg_linear_act(const double *w, const double *mean, const double *std, int d, int bits, const float *obs);
+
+/* An evaluator: the vectors of evaluations of up to `episodes` episodes of m on `threads`
+ * threads, and the pool that runs them, kept from one evaluation to the next (the trainer's
+ * periodic and final evaluations make them once). The pool is `lend` when not NULL (it must
+ * outlive the evaluator and be idle while it runs; its thread count caps the threads), else its
+ * own. Returns 0, RG_EINVAL, RG_ENOMEM, RG_ETHREAD or rg_vec_create's code; *out is NULL on
+ * failure. */
+typedef struct rg_evaluator rg_evaluator;
+struct rg_pool;
+int rg_evaluator_new(const rg_model *m, int episodes, int threads, struct rg_pool *lend, rg_evaluator **out);
+
+/* rg_evaluate_range of p on ev's model and threads, with count at most ev's episodes (else
+ * RG_EINVAL): the same infos and schedules. */
+int rg_evaluator_run(rg_evaluator *ev, const rg_policy *p, int64_t first, int count, uint64_t seed, rg_info *infos,
+                     rg_schedule *fired);
+
+/* rg_evaluate_range of p in m on ev, or when ev is NULL on an evaluator made for the call. */
+int rg_evaluator_fly(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int64_t first, int count, uint64_t seed,
+                     int threads, rg_info *infos, rg_schedule *fired);
+
+/* rg_evaluate_ex and rg_evaluate_comm flown so (ev must hold the process's share of the
+ * episodes). */
+int rg_evaluator_ex(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
+                    rg_eval_stats *out, double *returns, rg_info *infos, rg_schedule *fired);
+int rg_evaluator_comm(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
+                      const rg_comm *comm, rg_eval_stats *out, rg_info *infos, rg_schedule *fired);
+
+/* Frees ev (NULL is fine). */
+void rg_evaluator_free(rg_evaluator *ev);
 
 /* Returns a 64-bit hash of (key, step): the random baseline's action source. */
 uint64_t rg_hash2(uint64_t key, uint64_t step);

@@ -53,6 +53,8 @@ int rg_slices_make_shared(rg_slices *ss, const rg_model *m, int n, int parts, in
     return RG_OK;
 }
 
+rg_pool *rg_slices_pool(rg_slices *ss) { return ss->pool_ready && ss->pool.parts > 1 ? &ss->pool : NULL; }
+
 void rg_slices_free(rg_slices *ss)
 {
     for (int k = 0; ss->s && k < ss->n; k++) {

@@ -47,6 +47,9 @@ int rg_slices_make(rg_slices *ss, const rg_model *m, int n, int parts, int align
  * (so a thread the system runs late holds nothing up: the others fly its share). */
 int rg_slices_make_shared(rg_slices *ss, const rg_model *m, int n, int parts, int threads, int align);
 
+/* The slices' pool when it has several threads, else NULL (rg_agent_ops.pool). */
+rg_pool *rg_slices_pool(rg_slices *ss);
+
 /* Frees the slices and stops the pool (ss may be zeroed or partly made). */
 void rg_slices_free(rg_slices *ss);
 

@@ -210,7 +210,7 @@ static int tab_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg
     t->pol = *pol;
     t->values = (*pol)->disc.states * (size_t)(*pol)->actions;
     if (slices > 1) {
-        if (!(t->next = malloc(t->values * sizeof *t->next)))
+        if (!(t->next = rg_table_alloc(t->values)))
             return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
         memcpy(t->next, t->pol->q, t->values * sizeof *t->next);
     }
@@ -361,7 +361,11 @@ static void apply_flown(tab *t)
     }
 }
 
-/* Flies slice k of the round, then applies what updates it can: one part of the pool's job. */
+/* Flies slice k of the round, then applies what updates it can: one part of the pool's job.
+ * (Each thread's share is consecutive slices, so the updates it applies are mostly its own
+ * records; with the shares interleaved, slice 0 of thread 0 and slice 1 of thread 1, so that the
+ * updates follow the flights closer, the thread applying read the other's records and runs were
+ * 4% slower.) */
 static void fly_part(void *ctx, int k, int parts)
 {
     (void)parts;
@@ -421,6 +425,8 @@ static int tab_round(void *self, int64_t used, rg_episode *out)
 }
 
 static int64_t tab_round_cost(const rg_train_opts *o) { return o->envs; }
+
+static rg_pool *tab_pool(void *state) { return rg_slices_pool(&((tab *)state)->crew); }
 
 static const char *const tab_methods[] = {"q", "sarsa", "mc", NULL}; // RG_TD_Q, RG_TD_SARSA, RG_TD_MC
 
@@ -512,5 +518,6 @@ const rg_agent_ops rg_agent_tabular = {
     .describe = tab_describe,
     .create = tab_create,
     .round = tab_round,
+    .pool = tab_pool,
     .destroy = tab_destroy,
 };

@@ -212,6 +212,7 @@ void rg_trainer_free(rg_trainer *t)
     rg_policy_free(t->pol);
     free(t->round_out);
     rg_plog_close(&t->log);
+    rg_evaluator_free(t->ev);
     free(t->evals);
     if (t->lock_fd >= 0)
         close(t->lock_fd);
@@ -368,6 +369,19 @@ static cJSON *stats_json(const rg_eval_stats *s)
     return o;
 }
 
+/* Evaluates policy p on the M held-out seeds (this process's share under a comm) into st, infos
+ * and fired (may be NULL), on the trainer's evaluator, made at the first call: its vectors serve
+ * every evaluation of the run, on the agent's threads when it has them (awake after a round; a
+ * pool of its own would keep more threads than --threads). */
+static int evaluate(rg_trainer *t, const rg_policy *p, rg_eval_stats *st, rg_info *infos, rg_schedule *fired)
+{
+    int rc;
+    rg_pool *lend = t->agent->pool ? t->agent->pool(t->state) : NULL;
+    if (!t->ev && (rc = rg_evaluator_new(t->m, t->o.eval_episodes, t->o.threads, lend, &t->ev)))
+        return rc;
+    return rg_evaluator_comm(t->ev, p, t->m, t->o.eval_episodes, t->o.seed, t->o.threads, t->comm, st, infos, fired);
+}
+
 /* Evaluates the current policy on the held-out seeds and records the episodes as rows. */
 static int periodic_eval(rg_trainer *t, rg_eval_stats *st, char *err, size_t errlen)
 {
@@ -375,7 +389,7 @@ static int periodic_eval(rg_trainer *t, rg_eval_stats *st, char *err, size_t err
     rg_info *infos = malloc((size_t)M * sizeof *infos);
     if (!infos)
         return fail(err, errlen, RG_ENOMEM, "out of memory");
-    int rc = rg_evaluate_comm(t->pol, t->m, M, t->o.seed, t->o.threads, t->comm, st, infos, NULL);
+    int rc = evaluate(t, t->pol, st, infos, NULL);
     rg_eval_point *e = rc ? NULL : realloc(t->evals, (t->nevals + 1) * sizeof *e);
     if (!rc && !e)
         rc = RG_ENOMEM;
@@ -413,7 +427,7 @@ static int final_outputs(rg_trainer *t, const char *dir, char *err, size_t errle
         rc = fail(err, errlen, RG_ENOMEM, "out of memory");
         goto done;
     }
-    if ((rc = rg_evaluate_comm(t->pol, t->m, M, t->o.seed, t->o.threads, t->comm, &st, infos, fired))) {
+    if ((rc = evaluate(t, t->pol, &st, infos, fired))) {
         fail(err, errlen, rc, "final evaluation failed");
         goto done;
     }
@@ -433,7 +447,7 @@ static int final_outputs(rg_trainer *t, const char *dir, char *err, size_t errle
         rg_eval_stats bs;
         if (rg_policy_baseline(t->m, rg_baseline_names[k], &b, NULL, 0) != RG_OK)
             continue;
-        rc = rg_evaluate_comm(b, t->m, M, t->o.seed, t->o.threads, t->comm, &bs, binfos, NULL);
+        rc = evaluate(t, b, &bs, binfos, NULL);
         rg_policy_free(b);
         if (rc) {
             fail(err, errlen, rc, "baseline evaluation failed");

@@ -6,6 +6,7 @@
 #include <stdint.h>
 
 #include "agent.h"
+#include "policy_internal.h"
 #include "progress_log.h"
 #include "rocketgym/agents.h"
 
@@ -49,6 +50,7 @@ struct rg_trainer {
     char *lock_dir;      // the directory it runs in (set by resume, or by the first run)
     int resumed;         // made by rg_trainer_resume (its progress.csv is open)
     int overwrite;       // a fresh run may replace a run in its directory
+    rg_evaluator *ev;    // the evaluations' pool and vectors, made at the first one (NULL before)
 };
 
 /* Allocates a trainer with its fields at their empty values (lock_fd -1, log closed). */
