@@ -11,6 +11,7 @@
 
 #include "fixed6.h"
 #include "policy_internal.h"
+#include "pool.h"
 #include "progress_log.h"
 #include "rocketgym/rocketgym.h"
 #include "testutil.h"
@@ -395,6 +396,68 @@ static void evaluate_does_not_depend_on_threads(void **state)
 }
 
 /* Each evaluation episode j is the environment reset with rg_eval_seed(seed, j). */
+/* Checks that n episodes from `first` flown on ev equal what a fresh rg_evaluate_range on one
+ * thread gives, infos and schedules byte for byte. */
+static void assert_evaluator_gives_fresh(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int64_t first, int n)
+{
+    rg_info *a = calloc((size_t)n, sizeof *a), *b = calloc((size_t)n, sizeof *b);
+    rg_schedule *fa = calloc((size_t)n, sizeof *fa), *fb = calloc((size_t)n, sizeof *fb);
+    assert_non_null(a);
+    assert_non_null(b);
+    assert_non_null(fa);
+    assert_non_null(fb);
+    assert_int_equal(rg_evaluate_range(p, m, first, n, 17, 1, a, fa), RG_OK);
+    assert_int_equal(rg_evaluator_run(ev, p, first, n, 17, b, fb), RG_OK);
+    for (int j = 0; j < n; j++) {
+        assert_memory_equal(&a[j], &b[j], sizeof a[j]);
+        assert_int_equal(fa[j].n, fb[j].n);
+        assert_memory_equal(fa[j].mask, fb[j].mask, (size_t)fa[j].n * sizeof *fa[j].mask);
+        assert_memory_equal(fa[j].t, fb[j].t, (size_t)fa[j].n * sizeof *fa[j].t);
+        rg_schedule_free(&fa[j]);
+        rg_schedule_free(&fb[j]);
+    }
+    free(a);
+    free(b);
+    free(fa);
+    free(fb);
+}
+
+/* The trainer keeps one evaluator (vectors, and a pool of its own or the agent's) for all its
+ * evaluations: one evaluation after another, of other policies and of fewer episodes, flies what
+ * a fresh evaluation flies. */
+static void evaluator_kept_between_evaluations_flies_what_a_fresh_one_flies(void **state)
+{
+    (void)state;
+    rg_model *m = tu_load_model("builtin:takeoff");
+    rg_policy *pols[3];
+    assert_int_equal(rg_policy_baseline(m, "pd", &pols[0], NULL, 0), RG_OK);
+    pols[1] = random_linear(m, 3);
+    pols[2] = random_tabular(m, 4);
+    rg_pool lent;
+    assert_int_equal(rg_pool_init(&lent, 2), RG_OK);
+    for (int threads = 1; threads <= 3; threads++)
+        for (int lend = 0; lend < 2; lend++) {
+            rg_evaluator *ev;
+            assert_int_equal(rg_evaluator_new(m, 300, threads, lend ? &lent : NULL, &ev), RG_OK);
+            for (int round = 0; round < 2; round++)
+                for (int k = 0; k < 3; k++) {
+                    assert_evaluator_gives_fresh(ev, pols[k], m, 0, 300);
+                    assert_evaluator_gives_fresh(ev, pols[k], m, 41, 37);
+                }
+            rg_info one;
+            assert_int_equal(rg_evaluator_run(ev, pols[0], 0, 301, 17, &one, NULL), RG_EINVAL); // over its size
+            assert_int_equal(rg_evaluator_run(ev, pols[0], 0, 0, 17, &one, NULL), RG_EINVAL);
+            rg_evaluator_free(ev);
+        }
+    rg_pool_free(&lent);
+    rg_evaluator *none = (rg_evaluator *)&lent;
+    assert_int_equal(rg_evaluator_new(m, 0, 1, NULL, &none), RG_EINVAL);
+    assert_null(none);
+    for (int k = 0; k < 3; k++)
+        rg_policy_free(pols[k]);
+    rg_model_free(m);
+}
+
 static void evaluate_flies_the_eval_seeds(void **state)
 {
     (void)state;
@@ -753,6 +816,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(training_seeds_have_the_top_bit_clear_linear),
     cmocka_unit_test(training_seeds_have_the_top_bit_clear_tabular),
     cmocka_unit_test(evaluate_does_not_depend_on_threads),
+    cmocka_unit_test(evaluator_kept_between_evaluations_flies_what_a_fresh_one_flies),
     cmocka_unit_test(evaluate_flies_the_eval_seeds),
     cmocka_unit_test(evaluate_comm_gives_every_process_what_one_process_computes),
     cmocka_unit_test(evaluate_comm_failure_on_one_process_is_returned_by_every_process),
