@@ -92,15 +92,34 @@ const char *rg_trainer_header(const rg_agent_ops *agent, char *buf, size_t len)
     return buf;
 }
 
+/* Training rows in the ring. */
+static int64_t recent_rows(const rg_trainer *t) { return t->nrecent < RG_RECENT_ROWS ? t->nrecent : RG_RECENT_ROWS; }
+
 void rg_trainer_note_row(rg_trainer *t, const rg_prow *r)
 {
     t->nrows++;
     if (r->phase)
         return;
     size_t k = (size_t)(t->nrecent % RG_RECENT_ROWS);
+    if (t->nrecent >= RG_RECENT_ROWS) { // the oldest row leaves the ring
+        t->recent_sum[0] -= t->recent_ret[k];
+        t->recent_sum[1] -= t->recent_bound[k];
+    }
     t->recent_ret[k] = r->ret;
     t->recent_bound[k] = r->bound;
+    t->recent_sum[0] += r->ret;
+    t->recent_sum[1] += r->bound;
     t->nrecent++;
+    // Summed afresh once a ring: the rounding of the additions and subtractions does not build up
+    // (and an infinite row that left does not stay as NaN).
+    if (t->nrecent % RG_RECENT_ROWS == 0 || !isfinite(t->recent_sum[0]) || !isfinite(t->recent_sum[1])) {
+        const int64_t n = recent_rows(t);
+        t->recent_sum[0] = t->recent_sum[1] = 0.0;
+        for (int64_t i = 0; i < n; i++) {
+            t->recent_sum[0] += t->recent_ret[i];
+            t->recent_sum[1] += t->recent_bound[i];
+        }
+    }
 }
 
 /* Appends a progress row for the episode that just ended (t->used counts it). */
@@ -501,17 +520,11 @@ done:
 
 static void fill_progress(const rg_trainer *t, rg_train_progress *p, int final)
 {
-    double sr = 0, sb = 0;
-    int64_t k = t->nrecent < RG_RECENT_ROWS ? t->nrecent : RG_RECENT_ROWS;
-    for (int64_t i = 0; i < k; i++) { // newest first
-        size_t j = (size_t)((t->nrecent - 1 - i) % RG_RECENT_ROWS);
-        sr += t->recent_ret[j];
-        sb += t->recent_bound[j];
-    }
+    const int64_t k = recent_rows(t);
     p->episodes_done = t->used;
     p->episodes_total = t->o.episodes;
-    p->recent_return = k ? sr / (double)k : 0.0;
-    p->recent_bound = k ? sb / (double)k : 0.0;
+    p->recent_return = k ? t->recent_sum[0] / (double)k : 0.0;
+    p->recent_bound = k ? t->recent_sum[1] / (double)k : 0.0;
     p->measure_name = t->agent->measure_name;
     p->measure = t->agent->measure(&t->o, t->used, t->rounds);
     p->final = final;

@@ -41,8 +41,10 @@ struct rg_trainer {
     int64_t nrows;                                                   // rows of progress.csv
     double recent_ret[RG_RECENT_ROWS], recent_bound[RG_RECENT_ROWS]; // the last training rows, a ring
     int64_t nrecent;                                                 // training rows seen
-    rg_plog log;                                                     // progress.csv
-    rg_eval_point *evals;                                            // periodic evaluations, for summary.json
+    double recent_sum[2]; // sums of the ring's returns and bounds: kept up to date row by row, and
+                          // summed afresh whenever the ring wraps or a sum is not finite
+    rg_plog log;          // progress.csv
+    rg_eval_point *evals; // periodic evaluations, for summary.json
     size_t nevals;
     int n_baselines;     // baselines that exist for this config
     const rg_comm *comm; // NULL: one process

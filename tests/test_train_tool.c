@@ -200,6 +200,88 @@ static void train_is_deterministic_for_a_seed_tabular_large_table(void **state)
     check_deterministic("tabular", "--set=bins=9");
 }
 
+/* ---- progress ---- */
+
+typedef struct progress_log {
+    int n;
+    rg_train_progress p[512];
+} progress_log;
+
+static int keep_progress(void *user, const rg_train_progress *p)
+{
+    progress_log *l = user;
+    if (l->n < 512)
+        l->p[l->n++] = *p;
+    return 0;
+}
+
+/* The progress callback's recent means are those of the last (up to) 1000 training rows of
+ * progress.csv at each call, across the ring's wraps (2,800 training rows; the rows print 6
+ * decimals, hence the tolerance). */
+static void train_progress_recent_means_are_those_of_the_last_1000_training_rows(void **state)
+{
+    (void)state;
+    char tmp[1024], dir[1200], err[RG_ERRLEN], path[1300];
+    tu_tmpdir(tmp, sizeof tmp, "train");
+    snprintf(dir, sizeof dir, "%s/run", tmp);
+    rg_model *m = tu_load_model("builtin:takeoff");
+    rg_train_opts o;
+    rg_train_defaults(&o, RG_AGENT_TABULAR, m);
+    o.episodes = 3000;
+    o.eval_every = 500;
+    o.eval_episodes = 20;
+    o.seed = 5;
+    o.threads = 1;
+    rg_trainer *t;
+    if (rg_trainer_create(m, &o, &t, err, sizeof err))
+        fail_msg("%s", err);
+    static progress_log got;
+    got.n = 0;
+    assert_int_equal(rg_trainer_run(t, dir, keep_progress, &got, err, sizeof err), RG_OK);
+    rg_trainer_free(t);
+    rg_model_free(m);
+    // The training rows, in order, with the episode count at each.
+    snprintf(path, sizeof path, "%s/progress.csv", dir);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    static double ret[4000], bound[4000];
+    static int64_t at[4000];
+    int n = 0;
+    char line[512];
+    assert_non_null(fgets(line, sizeof line, f)); // the header
+    while (fgets(line, sizeof line, f)) {
+        long long ep;
+        double r, alt, b, measure;
+        int ok;
+        char phase[16];
+        assert_int_equal(sscanf(line, "%lld,%lf,%lf,%d,%lf,%lf,%15s", &ep, &r, &alt, &ok, &b, &measure, phase), 7);
+        if (strcmp(phase, "train") == 0 && n < 4000) {
+            at[n] = ep;
+            ret[n] = r;
+            bound[n++] = b;
+        }
+    }
+    fclose(f);
+    assert_true(n > 2 * 1000);
+    assert_true(got.n > 50);
+    for (int c = 0; c < got.n; c++) {
+        int upto = 0; // training rows written by this call
+        while (upto < n && at[upto] <= got.p[c].episodes_done)
+            upto++;
+        int first = upto > 1000 ? upto - 1000 : 0;
+        double sr = 0, sb = 0;
+        for (int j = first; j < upto; j++) {
+            sr += ret[j];
+            sb += bound[j];
+        }
+        assert_true(upto > first);
+        assert_true(fabs(got.p[c].recent_return - sr / (upto - first)) < 1e-6);
+        assert_true(fabs(got.p[c].recent_bound - sb / (upto - first)) < 1e-6);
+    }
+    assert_true(got.p[got.n - 1].final);
+    tu_remove_tree(tmp);
+}
+
 /* ---- resume ---- */
 
 typedef struct stopper {
@@ -1345,6 +1427,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(train_is_deterministic_for_a_seed_tabular_mc),
     cmocka_unit_test(train_is_deterministic_for_a_seed_tabular_29_envs),
     cmocka_unit_test(train_is_deterministic_for_a_seed_tabular_large_table),
+    cmocka_unit_test(train_progress_recent_means_are_those_of_the_last_1000_training_rows),
     cmocka_unit_test(train_resume_after_a_stop_equals_an_uninterrupted_run_linear),
     cmocka_unit_test(train_resume_after_a_stop_equals_an_uninterrupted_run_tabular),
     cmocka_unit_test(train_resume_after_a_stop_equals_an_uninterrupted_run_tabular_sarsa),
