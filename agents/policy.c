@@ -3,6 +3,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "policy_internal.h"
 #include "rocketgym/env.h"
@@ -89,14 +92,52 @@ size_t rg_discretize(const rg_discretization *disc, const float *obs)
     for (int k = 0; k < disc->dims; k++) {
         double v = obs[disc->elem[k]];
         double u = (v - disc->lo[k]) / (disc->hi[k] - disc->lo[k]) * disc->bins[k];
-        int b = u >= 0 ? (int)fmin(u, disc->bins[k] - 1) : 0; // NaN compares false: bin 0
+        const double top = disc->bins[k] - 1;
+        int b = u >= 0 ? (int)(u < top ? u : top) : 0; // NaN compares false: bin 0
         idx = idx * (size_t)disc->bins[k] + (size_t)b;
     }
     return idx;
 }
 
+/* The largest of q[0..actions): a pairwise tree for 16 actions (four thrusters: four vector
+ * maxima instead of a chain of fifteen), in order otherwise. */
+float rg_row_max(const float *q, int actions)
+{
+    if (actions == 16) {
+        float m8[8], m4[4];
+        for (int j = 0; j < 8; j++)
+            m8[j] = q[j + 8] > q[j] ? q[j + 8] : q[j];
+        for (int j = 0; j < 4; j++)
+            m4[j] = m8[j + 4] > m8[j] ? m8[j + 4] : m8[j];
+        float a = m4[2] > m4[0] ? m4[2] : m4[0], b = m4[3] > m4[1] ? m4[3] : m4[1];
+        return b > a ? b : a;
+    }
+    float m = q[0];
+    for (int a = 1; a < actions; a++)
+        m = q[a] > m ? q[a] : m;
+    return m;
+}
+
 int32_t rg_argmax(const float *q, int actions)
 {
+#if defined(__SSE2__)
+    if (actions == 16) {
+        // The first action at the row's largest value, in 4-float vectors: with no NaN in the row
+        // the maxima's value is the largest, and the first action equal to it is the one the loop
+        // below returns (only a strictly larger value replaces; -0 and +0 are equal). A NaN can
+        // hide a larger value from the maxima: then the loop decides.
+        const __m128 a = _mm_loadu_ps(q), b = _mm_loadu_ps(q + 4), c = _mm_loadu_ps(q + 8), d = _mm_loadu_ps(q + 12);
+        __m128 m = _mm_max_ps(_mm_max_ps(a, b), _mm_max_ps(c, d));
+        m = _mm_max_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
+        m = _mm_max_ps(m, _mm_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1))); // the largest, in every element
+        const int at = _mm_movemask_ps(_mm_cmpeq_ps(a, m)) | _mm_movemask_ps(_mm_cmpeq_ps(b, m)) << 4 |
+                       _mm_movemask_ps(_mm_cmpeq_ps(c, m)) << 8 | _mm_movemask_ps(_mm_cmpeq_ps(d, m)) << 12;
+        const int nan = _mm_movemask_ps(_mm_or_ps(_mm_or_ps(_mm_cmpunord_ps(a, a), _mm_cmpunord_ps(b, b)),
+                                                  _mm_or_ps(_mm_cmpunord_ps(c, c), _mm_cmpunord_ps(d, d))));
+        if (!nan)
+            return (int32_t)__builtin_ctz((unsigned)at);
+    }
+#endif
     int32_t best = 0;
     for (int a = 1; a < actions; a++)
         if (q[a] > q[best])

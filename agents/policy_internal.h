@@ -68,6 +68,11 @@ int rg_policy_tabular_alloc(rg_policy *p, const rg_discretization *disc);
 /* Returns the table row (state index) of obs. */
 size_t rg_discretize(const rg_discretization *disc, const float *obs);
 
+/* Returns the largest of q[0..actions): for 16 actions (four thrusters) by a pairwise tree, four
+ * vector maxima instead of a chain of fifteen, else by the chain m = q[a] > m ? q[a] : m (with a
+ * NaN in the row, or zeros of both signs, which one comes back depends on that order). */
+float rg_row_max(const float *q, int actions);
+
 /* Returns the greedy action of row q[0..actions) (lowest index on ties). */
 int32_t rg_argmax(const float *q, int actions);
 

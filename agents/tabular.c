@@ -217,25 +217,6 @@ static int tab_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg
     return RG_OK;
 }
 
-/* The largest of q[0..actions): a pairwise tree for 16 actions (four thrusters: four vector
- * maxima instead of a chain of fifteen), in order otherwise. */
-static float row_max(const float *q, int actions)
-{
-    if (actions == 16) {
-        float m8[8], m4[4];
-        for (int j = 0; j < 8; j++)
-            m8[j] = q[j + 8] > q[j] ? q[j + 8] : q[j];
-        for (int j = 0; j < 4; j++)
-            m4[j] = m8[j + 4] > m8[j] ? m8[j + 4] : m8[j];
-        float a = m4[2] > m4[0] ? m4[2] : m4[0], b = m4[3] > m4[1] ? m4[3] : m4[1];
-        return b > a ? b : a;
-    }
-    float m = q[0];
-    for (int a = 1; a < actions; a++)
-        m = q[a] > m ? q[a] : m;
-    return m;
-}
-
 static int32_t choose(rg_rng *rng, const float *qrow, int actions, double eps)
 {
     if (rg_rng_uniform(rng) < eps)
@@ -266,7 +247,7 @@ static void targets(const tab *t, tab_traj *tr)
         // Truncation at the horizon is not terminal: bootstrap from the next state.
         double boot = last && tr->terminal             ? 0.0
                       : method == RG_TD_SARSA && !last ? q2[tr->a[j + 1]]
-                                                       : row_max(q2, actions);
+                                                       : rg_row_max(q2, actions);
         tr->g[j] = tr->r[j] + gamma * boot;
     }
 }

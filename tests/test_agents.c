@@ -458,6 +458,48 @@ static void evaluator_kept_between_evaluations_flies_what_a_fresh_one_flies(void
     rg_model_free(m);
 }
 
+/* The greedy action as the plain loop picks it: the first strictly larger value replaces. */
+static int32_t argmax_loop(const float *q, int actions)
+{
+    int32_t best = 0;
+    for (int a = 1; a < actions; a++)
+        if (q[a] > q[best])
+            best = a;
+    return best;
+}
+
+/* rg_argmax (a tree for 16 actions) returns what the loop returns on rows of ties, zeros of both
+ * signs, infinities and NaNs anywhere, for 16 actions and others. */
+static void argmax_is_the_first_largest_as_the_loop_finds_it(void **state)
+{
+    (void)state;
+    const float pick[] = {0.0f, -0.0f, 1.0f, -1.0f, 2.5f, INFINITY, -INFINITY, NAN, 1.0f, 0.0f};
+    const int npick = (int)(sizeof pick / sizeof pick[0]);
+    rg_rng rng;
+    rg_rng_seed(&rng, 99);
+    const int sizes[] = {16, 8, 4, 2, 1};
+    int nan_rows = 0, tie_rows = 0;
+    for (int trial = 0; trial < 200000; trial++) {
+        const int actions = sizes[trial % 5 == 4 ? (int)rg_rng_below(&rng, 5) : 0];
+        float q[16];
+        const int few = 1 + (int)rg_rng_below(&rng, 4); // 1-4 distinct picks: many ties
+        int nan = 0;
+        for (int a = 0; a < actions; a++) {
+            q[a] = pick[rg_rng_below(&rng, (uint64_t)(trial % 3 ? few : npick))];
+            if (trial % 7 == 0)
+                q[a] = (float)rg_rng_uniform(&rng); // and plain rows
+            nan |= q[a] != q[a];
+        }
+        nan_rows += nan;
+        tie_rows += actions == 16 && q[argmax_loop(q, actions)] == q[15] && argmax_loop(q, actions) != 15;
+        if (rg_argmax(q, actions) != argmax_loop(q, actions))
+            fail_msg("trial %d (%d actions): rg_argmax %d, the loop %d", trial, actions, rg_argmax(q, actions),
+                     argmax_loop(q, actions));
+    }
+    assert_true(nan_rows > 1000);
+    assert_true(tie_rows > 1000);
+}
+
 static void evaluate_flies_the_eval_seeds(void **state)
 {
     (void)state;
@@ -817,6 +859,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(training_seeds_have_the_top_bit_clear_tabular),
     cmocka_unit_test(evaluate_does_not_depend_on_threads),
     cmocka_unit_test(evaluator_kept_between_evaluations_flies_what_a_fresh_one_flies),
+    cmocka_unit_test(argmax_is_the_first_largest_as_the_loop_finds_it),
     cmocka_unit_test(evaluate_flies_the_eval_seeds),
     cmocka_unit_test(evaluate_comm_gives_every_process_what_one_process_computes),
     cmocka_unit_test(evaluate_comm_failure_on_one_process_is_returned_by_every_process),
