@@ -17,6 +17,14 @@
 #include "rocketgym/rng.h"
 #include "train_options.h"
 
+/* Work the trainer hands a round: fn(ctx) once, on one of the round's threads that would
+ * otherwise wait for the others (rg_pool_run_parts_side), beside the flights still in progress;
+ * it touches none of the agent's state. */
+typedef struct rg_side {
+    void (*fn)(void *ctx);
+    void *ctx;
+} rg_side;
+
 /* The outcome of one training episode, as a round reports it. */
 typedef struct rg_episode {
     double ret;     // return
@@ -56,8 +64,9 @@ typedef struct rg_agent_ops {
      * process runs every round whole (the trainer still shards the evaluations). */
     int (*set_comm)(void *state, const rg_comm *comm);
     /* Runs one round after `used` episodes: writes round_cost(o) episodes into out, in order.
-     * Returns 0 or a negative code. */
-    int (*round)(void *state, int64_t used, rg_episode *out);
+     * side (may be NULL) is work to run during the round, at most once; the trainer runs it after
+     * the round when the agent did not. Returns 0 or a negative code. */
+    int (*round)(void *state, int64_t used, rg_episode *out, const rg_side *side);
     /* The pool of several threads its rounds run on, which the trainer's evaluations borrow
      * between rounds (its threads are awake then), or NULL (none yet, or one thread). May be NULL. */
     rg_pool *(*pool)(void *state);

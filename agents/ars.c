@@ -213,7 +213,7 @@ static void fly_slice(void *ctx, int part, int parts)
     }
 }
 
-static int ars_round(void *state, int64_t used, rg_episode *out)
+static int ars_round(void *state, int64_t used, rg_episode *out, const rg_side *side)
 {
     (void)used;
     ars *t = state;
@@ -259,7 +259,8 @@ static int ars_round(void *state, int64_t used, rg_episode *out)
         t->seeds[i] = dir_seed[i < n ? k0 + i / 2 : 0];
     memset(t->roll_stats, 0, (size_t)t->nenv * R * sizeof *t->roll_stats);
     ars_job job = {t, n, per_env, B};
-    rg_pool_run(&t->crew.pool, fly_slice, &job);
+    rg_pool_run_parts_side(&t->crew.pool, fly_slice, &job, t->crew.pool.parts, side ? side->fn : NULL,
+                           side ? side->ctx : NULL);
     double *rs = t->roll_stats;
     const double *all = rs;
     if (P > 1) {

@@ -376,7 +376,7 @@ static void publish(const tab *t)
             q[t->traj[i].cell[j]] = t->next[t->traj[i].cell[j]];
 }
 
-static int tab_round(void *self, int64_t used, rg_episode *out)
+static int tab_round(void *self, int64_t used, rg_episode *out, const rg_side *side)
 {
     tab *t = self;
     const int n = t->nenv;
@@ -392,7 +392,7 @@ static int tab_round(void *self, int64_t used, rg_episode *out)
     for (int k = 0; k < t->crew.n; k++)
         atomic_store(&t->flown[k], 0);
     t->applied = 0;
-    rg_pool_run_parts(&t->crew.pool, fly_part, t, t->crew.n);
+    rg_pool_run_parts_side(&t->crew.pool, fly_part, t, t->crew.n, side ? side->fn : NULL, side ? side->ctx : NULL);
     for (int k = 0; k < t->crew.n; k++)
         if (t->rc[k]) {
             if (t->next) // pol->q is as the round found it: so is next again

@@ -122,6 +122,27 @@ void rg_trainer_note_row(rg_trainer *t, const rg_prow *r)
     }
 }
 
+/* Writes the last round's progress rows, if not written yet. Returns 0 or the error of the first
+ * that fails (its message in err). */
+static int write_pending(rg_trainer *t, char *err, size_t errlen)
+{
+    int rc = RG_OK;
+    for (int64_t g = 0; t->pend && !rc && g < t->pend_n; g++) {
+        const rg_episode *e = &t->pend[g];
+        rg_prow r = {t->pend_first + g + 1, e->ret, e->max_alt, e->bound, t->pend_measure, e->success, 0};
+        rc = rg_plog_row(&t->log, &r, err, errlen);
+    }
+    t->pend = NULL;
+    return rc;
+}
+
+/* write_pending as a round's side work. */
+static void pending_side(void *ctx)
+{
+    rg_trainer *t = ctx;
+    t->pend_rc = write_pending(t, t->pend_err, sizeof t->pend_err);
+}
+
 /* Appends a progress row for the episode that just ended (t->used counts it). */
 static int add_row(rg_trainer *t, double ret, double max_alt, double bound, int success, double measure, int phase,
                    char *err, size_t errlen)
@@ -194,7 +215,7 @@ int rg_trainer_setup(rg_trainer *t, const rg_jctx *ctx)
     int rc = t->agent->create(t->m, &t->o, &t->rng, &t->pol, &t->state, ctx);
     if (rc)
         return rc;
-    t->round_out = malloc((size_t)t->agent->round_cost(&t->o) * sizeof *t->round_out);
+    t->round_out = malloc(2 * (size_t)t->agent->round_cost(&t->o) * sizeof *t->round_out);
     return t->round_out ? RG_OK : rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
 }
 
@@ -342,9 +363,10 @@ static int join(char *path, size_t len, const char *dir, const char *name, char 
 int rg_trainer_checkpoint(rg_trainer *t, const char *dir, char *err, size_t errlen)
 {
     char path[4096];
-    if (!writer(t))
-        return RG_OK;
-    int rc = rg_plog_sync(&t->log, err, errlen); // the rows first: the checkpoint counts them
+    int rc = write_pending(t, err, errlen);
+    if (rc || !writer(t))
+        return rc;
+    rc = rg_plog_sync(&t->log, err, errlen); // the rows first: the checkpoint counts them
     if (rc || (rc = join(path, sizeof path, dir, "policy.json", err, errlen)))
         return rc;
     cJSON *doc = rg_policy_to_json(t->pol), *h = hyperparameters(t), *s = trainer_state(t);
@@ -404,11 +426,13 @@ static int evaluate(rg_trainer *t, const rg_policy *p, rg_eval_stats *st, rg_inf
 /* Evaluates the current policy on the held-out seeds and records the episodes as rows. */
 static int periodic_eval(rg_trainer *t, rg_eval_stats *st, char *err, size_t errlen)
 {
-    int M = t->o.eval_episodes;
+    int M = t->o.eval_episodes, rc = write_pending(t, err, errlen); // the training rows before these
+    if (rc)
+        return rc;
     rg_info *infos = malloc((size_t)M * sizeof *infos);
     if (!infos)
         return fail(err, errlen, RG_ENOMEM, "out of memory");
-    int rc = evaluate(t, t->pol, st, infos, NULL);
+    rc = evaluate(t, t->pol, st, infos, NULL);
     rg_eval_point *e = rc ? NULL : realloc(t->evals, (t->nevals + 1) * sizeof *e);
     if (!rc && !e)
         rc = RG_ENOMEM;
@@ -576,26 +600,51 @@ static int own_directory(rg_trainer *t, const char *dir, char *err, size_t errle
     return open_progress(t, dir, err, errlen);
 }
 
-/* Runs one round and records its episodes. */
+/* Runs one round, which writes the round before's rows meanwhile (its side work), and counts its
+ * episodes; their rows are written by the next round or before what follows them. */
 static int one_round(rg_trainer *t, char *err, size_t errlen)
 {
     const double measure = t->agent->measure(&t->o, t->used, t->rounds);
-    int rc = t->agent->round(t->state, t->used, t->round_out);
+    const int64_t n = t->agent->round_cost(&t->o);
+    rg_episode *out = t->round_out + (size_t)(t->rounds % 2) * (size_t)n; // the other half is pending
+    const rg_side side = {pending_side, t};
+    t->pend_rc = RG_OK;
+    int rc = t->agent->round(t->state, t->used, out, t->pend ? &side : NULL);
+    if (t->pend) // the agent did not run it
+        pending_side(t);
+    if (t->pend_rc) {
+        snprintf(err, errlen, "%s", t->pend_err);
+        return t->pend_rc;
+    }
     if (rc)
         return fail(err, errlen, rc, rg_strerror(rc));
-    const int64_t n = t->agent->round_cost(&t->o);
+    t->pend = out;
+    t->pend_n = n;
+    t->pend_first = t->used;
+    t->pend_measure = measure;
     for (int64_t g = 0; g < n; g++) {
-        const rg_episode *e = &t->round_out[g];
         t->used++;
-        t->steps += e->steps;
-        if ((rc = add_row(t, e->ret, e->max_alt, e->bound, e->success, measure, 0, err, errlen)))
-            return rc;
+        t->steps += out[g].steps;
+        rg_prow r = {t->used, out[g].ret, out[g].max_alt, out[g].bound, measure, out[g].success, 0};
+        rg_trainer_note_row(t, &r);
     }
     t->rounds++;
     return RG_OK;
 }
 
+static int run_rounds(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err,
+                      size_t errlen);
+
 int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err, size_t errlen)
+{
+    int rc = run_rounds(t, dir, progress, user, err, errlen);
+    // The last round's rows into the buffer, whatever stopped the run (as if written at once).
+    int wrote = write_pending(t, rc ? NULL : err, rc ? 0 : errlen);
+    return rc ? rc : wrote;
+}
+
+static int run_rounds(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err,
+                      size_t errlen)
 {
     int rc;
     if (writer(t) && (rc = own_directory(t, dir, err, errlen)))

@@ -37,7 +37,14 @@ struct rg_trainer {
     int64_t rounds;    // rounds (iterations) done
     int64_t next_eval; // episodes at which the next evaluation + checkpoint is due (INT64_MAX: none)
     int done;
-    rg_episode *round_out;                                           // one round's episodes
+    rg_episode *round_out; // two rounds' episodes: round r writes half r % 2
+    // The last round's progress rows, not written yet: the next round writes them as its side
+    // work (rg_side, on a thread that would wait), and so does anything that follows them.
+    const rg_episode *pend;     // NULL: none
+    int64_t pend_n, pend_first; // how many, and the episodes used before the first
+    double pend_measure;
+    int pend_rc;                                                     // the side work's result,
+    char pend_err[RG_ERRLEN];                                        // and its message
     int64_t nrows;                                                   // rows of progress.csv
     double recent_ret[RG_RECENT_ROWS], recent_bound[RG_RECENT_ROWS]; // the last training rows, a ring
     int64_t nrecent;                                                 // training rows seen

@@ -1,5 +1,6 @@
 /* The thread pool (util/pool.h): every part of every job runs exactly once, part 0 on the caller,
- * on no more threads than the job asks for; a held-up worker's share is run by the others; and
+ * on no more threads than the job asks for; a job's side work runs once, beside parts still in
+ * progress, before the job returns; a held-up worker's share is run by the others; and
  * rg_pool_pace runs a recurring job on whichever of the caller alone or the threads is faster. */
 #include <pthread.h>
 #include <sched.h>
@@ -93,6 +94,78 @@ static void pool_finishes_jobs_after_its_workers_went_to_sleep(void **state)
         run_and_check(&p, 3);
         run_and_check(&p, 2);
         run_and_check(&p, 17);
+    }
+    rg_pool_free(&p);
+}
+
+/* A job with side work: it counts its runs, finishing after the parts it saw done. */
+typedef struct side_job {
+    count_job parts;
+    _Atomic int side_runs;
+} side_job;
+
+static void count_side(void *ctx)
+{
+    side_job *j = ctx;
+    sched_yield(); // late, so a job that returned before its side work ended is caught below
+    atomic_fetch_add(&j->side_runs, 1);
+}
+
+/* rg_pool_run_parts_side runs the side work exactly once per job, and returns only once it is
+ * done, whatever the threads and parts (one thread: after the parts). */
+static void pool_runs_a_jobs_side_work_once_before_it_returns(void **state)
+{
+    (void)state;
+    for (int threads = 1; threads <= 4; threads += 3) {
+        rg_pool p;
+        assert_int_equal(rg_pool_init(&p, threads), RG_OK);
+        for (int rep = 0; rep < 3000; rep++) {
+            static side_job j;
+            memset(&j, 0, sizeof j);
+            j.parts.caller = pthread_self();
+            j.parts.parts = 1 + rep % 40;
+            rg_pool_run_parts_side(&p, count_part, &j.parts, j.parts.parts, count_side, &j);
+            TU_CHECK(atomic_load(&j.side_runs) == 1, "threads %d, parts %d: side work ran %d times", threads,
+                     j.parts.parts, atomic_load(&j.side_runs));
+            for (int k = 0; k < j.parts.parts; k++)
+                TU_CHECK(atomic_load(&j.parts.runs[k]) == 1, "part %d ran %d times", k, atomic_load(&j.parts.runs[k]));
+        }
+        rg_pool_free(&p);
+    }
+}
+
+/* A job whose worker's part waits for the side work: the side work runs beside a part still in
+ * progress (the first thread with nothing left takes it), so the job ends without a timeout. */
+typedef struct waiting_job {
+    _Atomic int side_ran, timeouts;
+} waiting_job;
+
+static void part_waiting_for_side(void *ctx, int part, int parts)
+{
+    (void)parts;
+    waiting_job *j = ctx;
+    if (part == 0)
+        return;
+    double t0 = now_s();
+    while (!atomic_load(&j->side_ran))
+        if (now_s() - t0 > 5.0) {
+            atomic_fetch_add(&j->timeouts, 1);
+            return;
+        }
+}
+
+static void mark_side(void *ctx) { atomic_store(&((waiting_job *)ctx)->side_ran, 1); }
+
+static void pool_runs_side_work_while_parts_are_still_in_progress(void **state)
+{
+    (void)state;
+    rg_pool p;
+    assert_int_equal(rg_pool_init(&p, 2), RG_OK);
+    for (int rep = 0; rep < 200; rep++) {
+        waiting_job j = {0, 0};
+        rg_pool_run_parts_side(&p, part_waiting_for_side, &j, 2, mark_side, &j);
+        TU_CHECK(atomic_load(&j.side_ran) == 1 && atomic_load(&j.timeouts) == 0, "rep %d: side %d, timeouts %d", rep,
+                 atomic_load(&j.side_ran), atomic_load(&j.timeouts));
     }
     rg_pool_free(&p);
 }
@@ -225,6 +298,8 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(pool_runs_every_part_once_with_part_0_on_the_caller),
     cmocka_unit_test(pool_finishes_jobs_after_its_workers_went_to_sleep),
     cmocka_unit_test(pool_runs_the_rest_of_a_held_up_workers_share_on_the_other_threads),
+    cmocka_unit_test(pool_runs_a_jobs_side_work_once_before_it_returns),
+    cmocka_unit_test(pool_runs_side_work_while_parts_are_still_in_progress),
     cmocka_unit_test(pace_runs_a_job_on_the_caller_alone_when_a_worker_holds_it_up),
     cmocka_unit_test(pace_runs_a_job_on_its_threads_when_they_are_faster),
 };

@@ -79,6 +79,13 @@ static void run_parts(rg_pool *p, uint64_t t, int self, int done)
         p->fn(p->ctx, k, TICKET_PARTS(t));
         done++;
     }
+    // Then the job's side work, if no thread has taken it (the same holds for side and side_ctx).
+    uint64_t side = RG_POOL_SIDE | TICKET_JOB(t);
+    if (atomic_load_explicit(&p->side_job, memory_order_relaxed) == side &&
+        atomic_compare_exchange_strong(&p->side_job, &side, 0)) {
+        p->side(p->side_ctx);
+        done++;
+    }
     if (done && atomic_fetch_sub(&p->pending, done) == done && self && atomic_load(&p->caller_asleep)) {
         pthread_mutex_lock(&p->mu);
         pthread_cond_signal(&p->done);
@@ -153,8 +160,11 @@ int rg_pool_init(rg_pool *p, int parts)
     atomic_init(&p->sleepers, 0);
     atomic_init(&p->caller_asleep, 0);
     atomic_init(&p->quit, 0);
+    atomic_init(&p->side_job, 0);
     p->fn = NULL;
     p->ctx = NULL;
+    p->side = NULL;
+    p->side_ctx = NULL;
     pthread_mutex_init(&p->mu, NULL);
     pthread_cond_init(&p->go, NULL);
     pthread_cond_init(&p->done, NULL);
@@ -191,19 +201,23 @@ int rg_pool_init(rg_pool *p, int parts)
     return RG_OK;
 }
 
-/* Runs fn's parts on threads threads, in [2, p->parts] and at most parts. */
-static void run_job(rg_pool *p, rg_pool_fn fn, void *ctx, int parts, int threads)
+/* Runs fn's parts, and side when not NULL, on threads threads, in [2, p->parts] and at most
+ * parts. */
+static void run_job(rg_pool *p, rg_pool_fn fn, void *ctx, int parts, int threads, void (*side)(void *), void *side_ctx)
 {
     p->fn = fn;
     p->ctx = ctx;
-    atomic_store_explicit(&p->pending, parts, memory_order_relaxed);
+    p->side = side;
+    p->side_ctx = side_ctx;
+    atomic_store_explicit(&p->pending, parts + (side != NULL), memory_order_relaxed);
     uint64_t job = (uint64_t)(TICKET_JOB(atomic_load_explicit(&p->ticket, memory_order_relaxed)) + 1u);
+    atomic_store_explicit(&p->side_job, side ? RG_POOL_SIDE | (uint32_t)job : 0, memory_order_relaxed);
     for (int k = 0; k < threads; k++) { // thread k's share: parts [lo, hi), part 0 already the caller's
         int lo = (int)((long)parts * k / threads), hi = (int)((long)parts * (k + 1) / threads);
         uint64_t w = job << 32 | (uint64_t)hi << 16 | (uint64_t)(k ? lo : 1);
         atomic_store_explicit(&p->shares[k].word, w, memory_order_relaxed);
     }
-    // Publishes fn, ctx, pending and the shares with the job.
+    // Publishes fn, ctx, side, side_ctx, pending, side_job and the shares with the job.
     uint64_t t = job << 32 | (uint64_t)threads << 16 | (uint64_t)parts;
     atomic_store(&p->ticket, t);
     if (atomic_load(&p->sleepers)) { // wakes the workers that went to sleep
@@ -227,15 +241,23 @@ static void run_job(rg_pool *p, rg_pool_fn fn, void *ctx, int parts, int threads
     pthread_mutex_unlock(&p->mu);
 }
 
-void rg_pool_run_parts(rg_pool *p, rg_pool_fn fn, void *ctx, int parts)
+void rg_pool_run_parts_side(rg_pool *p, rg_pool_fn fn, void *ctx, int parts, void (*side)(void *), void *side_ctx)
 {
     parts = parts < 1 ? 1 : parts > RG_POOL_MAX_PARTS ? RG_POOL_MAX_PARTS : parts;
     int threads = parts < p->parts ? parts : p->parts;
-    if (threads > 1)
-        run_job(p, fn, ctx, parts, threads);
-    else
-        for (int k = 0; k < parts; k++)
-            fn(ctx, k, parts);
+    if (threads > 1) {
+        run_job(p, fn, ctx, parts, threads, side, side_ctx);
+        return;
+    }
+    for (int k = 0; k < parts; k++)
+        fn(ctx, k, parts);
+    if (side)
+        side(side_ctx);
+}
+
+void rg_pool_run_parts(rg_pool *p, rg_pool_fn fn, void *ctx, int parts)
+{
+    rg_pool_run_parts_side(p, fn, ctx, parts, NULL, NULL);
 }
 
 void rg_pool_run(rg_pool *p, rg_pool_fn fn, void *ctx) { rg_pool_run_parts(p, fn, ctx, p->parts); }
@@ -314,7 +336,7 @@ void rg_pool_run_paced(rg_pool *p, rg_pool_pace *pace, rg_pool_fn fn, void *ctx,
     }
     int64_t t0 = now_ns();
     if (pace->level)
-        run_job(p, fn, ctx, parts, threads);
+        run_job(p, fn, ctx, parts, threads, NULL, NULL);
     else
         fn(ctx, 0, 1);
     int64_t t1 = now_ns();

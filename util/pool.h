@@ -42,7 +42,16 @@ typedef struct rg_pool {
     _Atomic int quit;
     rg_pool_fn fn; // the current job (published by ticket)
     void *ctx;
+    void (*side)(void *ctx); // its side work, or NULL (published by ticket)
+    void *side_ctx;
+    // RG_POOL_SIDE | the job's number while its side work is not taken yet, else 0: taken by
+    // one compare-and-swap of the job the taker saw (a worker late for a job takes nothing of
+    // the next one's).
+    _Atomic uint64_t side_job;
 } rg_pool;
+
+/* The flag of rg_pool.side_job that tells a job number from "none". */
+#define RG_POOL_SIDE (UINT64_C(1) << 32)
 
 /* Largest number of parts of one job. */
 #define RG_POOL_MAX_PARTS 0xffff
@@ -57,6 +66,12 @@ void rg_pool_run(rg_pool *p, rg_pool_fn fn, void *ctx);
 /* rg_pool_run with parts in [1, RG_POOL_MAX_PARTS] (clamped) on all the pool's threads (at most
  * parts): more parts than threads balance the threads, fewer leave some threads out. */
 void rg_pool_run_parts(rg_pool *p, rg_pool_fn fn, void *ctx, int parts);
+
+/* rg_pool_run_parts that also runs side(side_ctx) once (side may be NULL): on the first thread to
+ * find no part left to take, so in time it would spend waiting for the others' parts (on one
+ * thread: after the parts). It runs beside parts still in progress, so it must not touch what
+ * they touch. Returns when the parts and side are all done. */
+void rg_pool_run_parts_side(rg_pool *p, rg_pool_fn fn, void *ctx, int parts, void (*side)(void *), void *side_ctx);
 
 /* Stops and joins the workers. */
 void rg_pool_free(rg_pool *p);
