@@ -22,6 +22,7 @@ rg_cmocka(test_vec SOURCES test_vec.c TESTS
   vec_invalid_action_is_erange_and_steps_nothing
   vec_step_before_reset_is_estate_and_bad_arguments_are_einval
   vec_observations_are_finite_and_within_bounds_over_2000_episodes
+  single_precision_flies_the_double_episodes_within_1_e_5
 )
 
 # The C example: built against the shared library (the public API only) and run (it exits

@@ -2,6 +2,7 @@
 # from arrays: what the Python package's copies, pickles, reset_mask and max_episode_steps use.
 rg_cmocka(test_snapshot SOURCES test_snapshot.c TESTS
   env_snapshot_restored_into_a_new_env_steps_identically
+  env_restored_at_every_step_takes_the_same_next_step
   vec_snapshot_of_env_i_restores_into_a_single_env_and_back
   snapshot_of_another_config_or_corrupt_bytes_is_refused
   vec_reset_some_resets_only_the_masked_envs
