@@ -213,14 +213,9 @@ static void trained_policy_round_trip(void **state)
     for (int agent = RG_AGENT_LINEAR; agent <= RG_AGENT_TABULAR; agent++) {
         char dir[1024], path[1200], err[RG_ERRLEN];
         tu_tmpdir(dir, sizeof dir, "agents");
-        rg_train_opts o;
-        rg_train_defaults(&o, agent, m);
-        o.episodes = 1500;
-        o.eval_every = 0;
-        o.eval_episodes = 10;
-        o.seed = 5;
-        rg_trainer *t;
-        if (rg_trainer_create(m, &o, &t, err, sizeof err) || rg_trainer_run(t, dir, NULL, NULL, err, sizeof err))
+        rg_train_opts o = tu_train_opts(agent, m, 1500, 0, 10, 5);
+        rg_trainer *t = tu_trainer(m, &o);
+        if (rg_trainer_run(t, dir, NULL, NULL, err, sizeof err))
             fail_msg("%s", err);
         assert_true(rg_trainer_done(t));
         snprintf(path, sizeof path, "%s/policy.json", dir);
@@ -309,15 +304,8 @@ static void check_training_seeds(int agent)
     tu_tmpdir(dir, sizeof dir, "agents");
     const uint64_t seeds[] = {0, 1ULL << 63, UINT64_MAX};
     for (size_t k = 0; k < 3; k++) {
-        rg_train_opts o;
-        rg_train_defaults(&o, agent, m);
-        o.episodes = 1200;
-        o.eval_every = 400;
-        o.eval_episodes = 10;
-        o.seed = seeds[k];
-        rg_trainer *t;
-        if (rg_trainer_create(m, &o, &t, err, sizeof err))
-            fail_msg("%s", err);
+        rg_train_opts o = tu_train_opts(agent, m, 1200, 400, 10, seeds[k]);
+        rg_trainer *t = tu_trainer(m, &o);
         assert_int_equal(rg_trainer_set_overwrite(t, 1), 0); // the three runs share dir
         seed_watch w = {t, 0, 0};
         int rc = rg_trainer_run(t, dir, watch_seeds, &w, err, sizeof err);

@@ -336,16 +336,8 @@ static void train_resume_removes_stale_temporary_files(void **state)
         rg_model *m;
         if (rg_model_load("builtin:takeoff", &m, err, sizeof err))
             fail_msg("%s", err);
-        rg_train_opts o;
-        rg_train_defaults(&o, a ? RG_AGENT_TABULAR : RG_AGENT_LINEAR, m);
-        o.episodes = 6000;
-        o.eval_every = 500;
-        o.eval_episodes = 10;
-        o.seed = 8;
-        o.threads = 1;
-        rg_trainer *t;
-        if (rg_trainer_create(m, &o, &t, err, sizeof err))
-            fail_msg("%s", err);
+        rg_train_opts o = tu_train_opts(a ? RG_AGENT_TABULAR : RG_AGENT_LINEAR, m, 6000, 500, 10, 8);
+        rg_trainer *t = tu_trainer(m, &o);
         stopper s = {2600};
         assert_int_equal(rg_trainer_run(t, dir, stop_at, &s, err, sizeof err), 9);
         rg_trainer_free(t);

@@ -225,16 +225,8 @@ static void train_progress_recent_means_are_those_of_the_last_1000_training_rows
     tu_tmpdir(tmp, sizeof tmp, "train");
     snprintf(dir, sizeof dir, "%s/run", tmp);
     rg_model *m = tu_load_model("builtin:takeoff");
-    rg_train_opts o;
-    rg_train_defaults(&o, RG_AGENT_TABULAR, m);
-    o.episodes = 3000;
-    o.eval_every = 500;
-    o.eval_episodes = 20;
-    o.seed = 5;
-    o.threads = 1;
-    rg_trainer *t;
-    if (rg_trainer_create(m, &o, &t, err, sizeof err))
-        fail_msg("%s", err);
+    rg_train_opts o = tu_train_opts(RG_AGENT_TABULAR, m, 3000, 500, 20, 5);
+    rg_trainer *t = tu_trainer(m, &o);
     static progress_log got;
     got.n = 0;
     assert_int_equal(rg_trainer_run(t, dir, keep_progress, &got, err, sizeof err), RG_OK);
@@ -312,18 +304,10 @@ static void check_resume(int agent, const char *method)
     train(tmp, a, name, "3000", "500", "21", "1", method ? set : NULL, NULL);
 
     rg_model *m = tu_load_model("builtin:takeoff");
-    rg_train_opts o;
-    rg_train_defaults(&o, agent, m);
-    o.episodes = 3000;
-    o.eval_every = 500;
-    o.eval_episodes = 20;
-    o.seed = 21;
-    o.threads = 1;
+    rg_train_opts o = tu_train_opts(agent, m, 3000, 500, 20, 21);
     if (method)
         o.method = strcmp(method, "mc") == 0 ? RG_TD_MC : strcmp(method, "sarsa") == 0 ? RG_TD_SARSA : RG_TD_Q;
-    rg_trainer *t;
-    if (rg_trainer_create(m, &o, &t, err, sizeof err))
-        fail_msg("%s", err);
+    rg_trainer *t = tu_trainer(m, &o);
     stopper s = {1300, 0};
     assert_int_equal(rg_trainer_run(t, b, stop_at, &s, err, sizeof err), 7);
     assert_false(rg_trainer_done(t));
@@ -1162,15 +1146,8 @@ static void check_huge_values(const char *old, const char *new)
     snprintf(cfg, sizeof cfg, "--config=%s", config);
     train(tmp, a, "linear", "1500", "300", "4", "1", cfg, NULL);
     rg_model *m = tu_load_model(config);
-    rg_train_opts o;
-    rg_train_defaults(&o, RG_AGENT_LINEAR, m);
-    o.episodes = 1500;
-    o.eval_every = 300;
-    o.eval_episodes = 20;
-    o.seed = 4;
-    rg_trainer *t;
-    if (rg_trainer_create(m, &o, &t, err, sizeof err))
-        fail_msg("%s", err);
+    rg_train_opts o = tu_train_opts(RG_AGENT_LINEAR, m, 1500, 300, 20, 4);
+    rg_trainer *t = tu_trainer(m, &o);
     stopper st = {700, 0};
     assert_int_equal(rg_trainer_run(t, b, stop_at, &st, err, sizeof err), 7);
     rg_trainer_free(t);

@@ -177,6 +177,28 @@ rg_model *tu_load_model(const char *spec)
     return m;
 }
 
+rg_train_opts tu_train_opts(int agent, const rg_model *m, int64_t episodes, int64_t eval_every, int eval_episodes,
+                            uint64_t seed)
+{
+    rg_train_opts o;
+    rg_train_defaults(&o, agent, m);
+    o.episodes = episodes;
+    o.eval_every = eval_every;
+    o.eval_episodes = eval_episodes;
+    o.seed = seed;
+    o.threads = 1;
+    return o;
+}
+
+rg_trainer *tu_trainer(const rg_model *m, const rg_train_opts *o)
+{
+    char err[RG_ERRLEN];
+    rg_trainer *t = NULL;
+    if (rg_trainer_create(m, o, &t, err, sizeof err))
+        fail_msg("rg_trainer_create: %s", err);
+    return t;
+}
+
 rg_model *tu_model_with_precision(const char *json, const char *precision)
 {
     const char *key = "\"sim\": {", *at = strstr(json, key);

@@ -8,6 +8,7 @@
 #include <stddef.h>
 #include <sys/types.h>
 
+#include "rocketgym/agents.h"
 #include "rocketgym/env.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
@@ -76,6 +77,15 @@ void tu_result_free(tu_result *r);
 /* Loads config spec (a path or "builtin:NAME"); fails the test when it cannot. The caller frees
  * the model (rg_model_free). */
 rg_model *tu_load_model(const char *spec);
+
+/* The agent's default settings for m, with the budget, the evaluations and the seed given, on
+ * one thread. */
+rg_train_opts tu_train_opts(int agent, const rg_model *m, int64_t episodes, int64_t eval_every, int eval_episodes,
+                            uint64_t seed);
+
+/* A trainer of o on m (rg_trainer_create; fails the test with its message). Frees with
+ * rg_trainer_free. */
+rg_trainer *tu_trainer(const rg_model *m, const rg_train_opts *o);
 
 /* The model of config text json (a builtin's, or any with a "sim": { object) with
  * "precision": precision added to its sim section; the test fails if it does not load. */
