@@ -332,15 +332,22 @@ static void training_seeds_have_the_top_bit_clear_tabular(void **state)
     check_training_seeds(RG_AGENT_TABULAR);
 }
 
+/* Four policies of m that act apart: the random and pd baselines, a random linear policy and a
+ * random table. */
+static void four_policies(const rg_model *m, rg_policy *pols[4])
+{
+    assert_int_equal(rg_policy_baseline(m, "random", &pols[0], NULL, 0), RG_OK);
+    assert_int_equal(rg_policy_baseline(m, "pd", &pols[1], NULL, 0), RG_OK);
+    pols[2] = random_linear(m, 3);
+    pols[3] = random_tabular(m, 4);
+}
+
 static void evaluate_does_not_depend_on_threads(void **state)
 {
     (void)state;
     rg_model *m = tu_load_model("builtin:takeoff");
     rg_policy *pols[4];
-    assert_int_equal(rg_policy_baseline(m, "random", &pols[0], NULL, 0), RG_OK);
-    assert_int_equal(rg_policy_baseline(m, "pd", &pols[1], NULL, 0), RG_OK);
-    pols[2] = random_linear(m, 3);
-    pols[3] = random_tabular(m, 4);
+    four_policies(m, pols);
     const int n = 300; // more than one batch of 256
     for (int k = 0; k < 4; k++) {
         double r1[300], r[300];
@@ -417,10 +424,8 @@ static void evaluator_kept_between_evaluations_flies_what_a_fresh_one_flies(void
 {
     (void)state;
     rg_model *m = tu_load_model("builtin:takeoff");
-    rg_policy *pols[3];
-    assert_int_equal(rg_policy_baseline(m, "pd", &pols[0], NULL, 0), RG_OK);
-    pols[1] = random_linear(m, 3);
-    pols[2] = random_tabular(m, 4);
+    rg_policy *pols[4];
+    four_policies(m, pols);
     rg_pool lent;
     assert_int_equal(rg_pool_init(&lent, 2), RG_OK);
     for (int threads = 1; threads <= 3; threads++)
@@ -428,7 +433,7 @@ static void evaluator_kept_between_evaluations_flies_what_a_fresh_one_flies(void
             rg_evaluator *ev;
             assert_int_equal(rg_evaluator_new(m, 300, threads, lend ? &lent : NULL, &ev), RG_OK);
             for (int round = 0; round < 2; round++)
-                for (int k = 0; k < 3; k++) {
+                for (int k = 0; k < 4; k++) {
                     assert_evaluator_gives_fresh(ev, pols[k], m, 0, 300);
                     assert_evaluator_gives_fresh(ev, pols[k], m, 41, 37);
                 }
@@ -441,7 +446,7 @@ static void evaluator_kept_between_evaluations_flies_what_a_fresh_one_flies(void
     rg_evaluator *none = (rg_evaluator *)&lent;
     assert_int_equal(rg_evaluator_new(m, 0, 1, NULL, &none), RG_EINVAL);
     assert_null(none);
-    for (int k = 0; k < 3; k++)
+    for (int k = 0; k < 4; k++)
         rg_policy_free(pols[k]);
     rg_model_free(m);
 }
