@@ -100,6 +100,11 @@ static int gather_schedules(const rg_comm *c, int episodes, int chunk, const int
     return rc;
 }
 
+int rg_eval_share(int episodes, const rg_comm *comm)
+{
+    return comm && comm->size > 1 ? (episodes + comm->size - 1) / comm->size : episodes;
+}
+
 int rg_evaluate_comm(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
                      const rg_comm *comm, rg_eval_stats *out, rg_info *infos, rg_schedule *fired)
 {
@@ -113,7 +118,7 @@ int rg_evaluator_comm(rg_evaluator *ev, const rg_policy *p, const rg_model *m, i
         return rg_evaluator_ex(ev, p, m, episodes, seed, threads, out, NULL, infos, fired);
     if (!out || episodes < 1 || comm->size < 1 || comm->rank < 0 || comm->rank >= comm->size || !comm->allgather)
         return RG_EINVAL;
-    const int P = comm->size, chunk = (episodes + P - 1) / P, first = comm->rank * chunk;
+    const int P = comm->size, chunk = rg_eval_share(episodes, comm), first = comm->rank * chunk;
     const int count = episodes - first < chunk ? (episodes - first > 0 ? episodes - first : 0) : chunk;
     const int F = RG_NFIELDS + (fired != NULL); // the fields, then the segment count
     if ((int64_t)chunk * F + 1 > INT_MAX / P)

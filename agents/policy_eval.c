@@ -172,9 +172,13 @@ int rg_evaluator_new(const rg_model *m, int episodes, int threads, rg_pool *lend
     }
     if (!rc && ev->parts > 1 && lend)
         ev->pool = lend;
-    else if (!rc && ev->parts > 1 && !(rc = rg_pool_init(&ev->own, threads < ev->parts ? threads : ev->parts))) {
-        ev->own_ready = 1;
-        ev->pool = &ev->own;
+    else if (!rc && ev->parts > 1) {
+        if ((rc = rg_pool_init(&ev->own, threads < ev->parts ? threads : ev->parts)))
+            rg_pool_free(&ev->own); // also after a failed start: it frees what was made
+        else {
+            ev->own_ready = 1;
+            ev->pool = &ev->own;
+        }
     }
     if (rc) {
         rg_evaluator_free(ev);

@@ -94,6 +94,10 @@ int rg_evaluator_new(const rg_model *m, int episodes, int threads, struct rg_poo
 int rg_evaluator_run(rg_evaluator *ev, const rg_policy *p, int64_t first, int count, uint64_t seed, rg_info *infos,
                      rg_schedule *fired);
 
+/* The most episodes of an evaluation of `episodes` that one process of comm flies (comm NULL or
+ * of one process: all of them): what its evaluator must hold. */
+int rg_eval_share(int episodes, const rg_comm *comm);
+
 /* rg_evaluate_range of p in m on ev, or when ev is NULL on an evaluator made for the call. */
 int rg_evaluator_fly(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int64_t first, int count, uint64_t seed,
                      int threads, rg_info *infos, rg_schedule *fired);

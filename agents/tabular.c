@@ -346,7 +346,7 @@ static void apply_flown(tab *t)
  * (Each thread's share is consecutive slices, so the updates it applies are mostly its own
  * records; with the shares interleaved, slice 0 of thread 0 and slice 1 of thread 1, so that the
  * updates follow the flights closer, the thread applying read the other's records and runs were
- * 4% slower.) */
+ * 5% slower.) */
 static void fly_part(void *ctx, int k, int parts)
 {
     (void)parts;

@@ -92,6 +92,10 @@ const char *rg_trainer_header(const rg_agent_ops *agent, char *buf, size_t len)
     return buf;
 }
 
+/* A row leaving the ring's sums makes them summed afresh when it was more than this many times
+ * what is left (the additions of smaller rows beside it lost their digits). */
+#define RG_RECENT_CANCEL 0x1p20
+
 /* Training rows in the ring. */
 static int64_t recent_rows(const rg_trainer *t) { return t->nrecent < RG_RECENT_ROWS ? t->nrecent : RG_RECENT_ROWS; }
 
@@ -101,18 +105,21 @@ void rg_trainer_note_row(rg_trainer *t, const rg_prow *r)
     if (r->phase)
         return;
     size_t k = (size_t)(t->nrecent % RG_RECENT_ROWS);
-    if (t->nrecent >= RG_RECENT_ROWS) { // the oldest row leaves the ring
-        t->recent_sum[0] -= t->recent_ret[k];
-        t->recent_sum[1] -= t->recent_bound[k];
+    int afresh = 0;
+    double *const ring[2] = {t->recent_ret, t->recent_bound};
+    const double row[2] = {r->ret, r->bound};
+    for (int c = 0; c < 2; c++) {
+        double left = t->nrecent >= RG_RECENT_ROWS ? ring[c][k] : 0.0; // the oldest row leaves
+        t->recent_sum[c] = t->recent_sum[c] - left + row[c];
+        ring[c][k] = row[c];
+        // A row much larger than what is left (a failure penalty of 1e140, say) took the smaller
+        // rows' digits with it when it left: sum again.
+        afresh |= fabs(left) > RG_RECENT_CANCEL * fabs(t->recent_sum[c]) || !isfinite(t->recent_sum[c]);
     }
-    t->recent_ret[k] = r->ret;
-    t->recent_bound[k] = r->bound;
-    t->recent_sum[0] += r->ret;
-    t->recent_sum[1] += r->bound;
     t->nrecent++;
-    // Summed afresh once a ring: the rounding of the additions and subtractions does not build up
-    // (and an infinite row that left does not stay as NaN).
-    if (t->nrecent % RG_RECENT_ROWS == 0 || !isfinite(t->recent_sum[0]) || !isfinite(t->recent_sum[1])) {
+    // Summed afresh once a ring too: the rounding of the additions and subtractions does not
+    // build up.
+    if (afresh || t->nrecent % RG_RECENT_ROWS == 0) {
         const int64_t n = recent_rows(t);
         t->recent_sum[0] = t->recent_sum[1] = 0.0;
         for (int64_t i = 0; i < n; i++) {
@@ -247,12 +254,12 @@ void rg_trainer_free(rg_trainer *t)
 {
     if (!t)
         return;
+    rg_evaluator_free(t->ev); // first: it may hold the agent's pool
     if (t->agent && t->state)
         t->agent->destroy(t->state);
     rg_policy_free(t->pol);
     free(t->round_out);
     rg_plog_close(&t->log);
-    rg_evaluator_free(t->ev);
     free(t->evals);
     if (t->lock_fd >= 0)
         close(t->lock_fd);
@@ -412,13 +419,15 @@ static cJSON *stats_json(const rg_eval_stats *s)
 
 /* Evaluates policy p on the M held-out seeds (this process's share under a comm) into st, infos
  * and fired (may be NULL), on the trainer's evaluator, made at the first call: its vectors serve
- * every evaluation of the run, on the agent's threads when it has them (awake after a round; a
- * pool of its own would keep more threads than --threads). */
+ * every evaluation of the run, on the agent's threads when it has as many as the settings ask
+ * (awake after a round), else on a pool of its own. */
 static int evaluate(rg_trainer *t, const rg_policy *p, rg_eval_stats *st, rg_info *infos, rg_schedule *fired)
 {
     int rc;
     rg_pool *lend = t->agent->pool ? t->agent->pool(t->state) : NULL;
-    if (!t->ev && (rc = rg_evaluator_new(t->m, t->o.eval_episodes, t->o.threads, lend, &t->ev)))
+    if (lend && lend->parts < t->o.threads) // a round of few slices has fewer threads than asked
+        lend = NULL;
+    if (!t->ev && (rc = rg_evaluator_new(t->m, rg_eval_share(t->o.eval_episodes, t->comm), t->o.threads, lend, &t->ev)))
         return rc;
     return rg_evaluator_comm(t->ev, p, t->m, t->o.eval_episodes, t->o.seed, t->o.threads, t->comm, st, infos, fired);
 }

@@ -390,7 +390,6 @@ static void evaluate_does_not_depend_on_threads(void **state)
     rg_model_free(m);
 }
 
-/* Each evaluation episode j is the environment reset with rg_eval_seed(seed, j). */
 /* Checks that n episodes from `first` flown on ev equal what a fresh rg_evaluate_range on one
  * thread gives, infos and schedules byte for byte. */
 static void assert_evaluator_gives_fresh(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int64_t first, int n)
@@ -451,6 +450,34 @@ static void evaluator_kept_between_evaluations_flies_what_a_fresh_one_flies(void
     rg_model_free(m);
 }
 
+/* The progress callback's recent means (running sums over the last 1000 training rows) stay
+ * those of the rows when a row far larger than the rest enters the ring and leaves it again (a
+ * failure penalty of -1e140, a bound of 1e300): the smaller rows' digits it absorbed come back. */
+static void progress_recent_sums_survive_a_huge_row_leaving_the_ring(void **state)
+{
+    (void)state;
+    rg_trainer *t = rg_trainer_alloc();
+    assert_non_null(t);
+    static double ret[2500], bound[2500];
+    for (int i = 0; i < 2500; i++) {
+        ret[i] = i == 700 ? -1e140 : 100.0 + i % 7;
+        bound[i] = i == 1500 ? 1e300 : 50.0 + i % 3;
+        rg_prow r = {i + 1, ret[i], 0.0, bound[i], 0.0, 1, 0};
+        rg_trainer_note_row(t, &r);
+        const int n = i + 1 < RG_RECENT_ROWS ? i + 1 : RG_RECENT_ROWS;
+        double sr = 0, sb = 0;
+        for (int j = i + 1 - n; j <= i; j++) {
+            sr += ret[j];
+            sb += bound[j];
+        }
+        TU_CHECK(fabs(t->recent_sum[0] / n - sr / n) <= 1e-9 * fabs(sr / n), "row %d: recent return %.17g, rows %.17g",
+                 i, t->recent_sum[0] / n, sr / n);
+        TU_CHECK(fabs(t->recent_sum[1] / n - sb / n) <= 1e-9 * fabs(sb / n), "row %d: recent bound %.17g, rows %.17g",
+                 i, t->recent_sum[1] / n, sb / n);
+    }
+    rg_trainer_free(t);
+}
+
 /* The greedy action as the plain loop picks it: the first strictly larger value replaces. */
 static int32_t argmax_loop(const float *q, int actions)
 {
@@ -461,8 +488,8 @@ static int32_t argmax_loop(const float *q, int actions)
     return best;
 }
 
-/* rg_argmax (a tree for 16 actions) returns what the loop returns on rows of ties, zeros of both
- * signs, infinities and NaNs anywhere, for 16 actions and others. */
+/* rg_argmax (SSE maxima, then the first equal, for 16 actions) returns what the loop returns on rows of ties, zeros of
+ * both signs, infinities and NaNs anywhere, for 16 actions and others. */
 static void argmax_is_the_first_largest_as_the_loop_finds_it(void **state)
 {
     (void)state;
@@ -493,6 +520,7 @@ static void argmax_is_the_first_largest_as_the_loop_finds_it(void **state)
     assert_true(tie_rows > 1000);
 }
 
+/* Each evaluation episode j is the environment reset with rg_eval_seed(seed, j). */
 static void evaluate_flies_the_eval_seeds(void **state)
 {
     (void)state;
@@ -853,6 +881,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(evaluate_does_not_depend_on_threads),
     cmocka_unit_test(evaluator_kept_between_evaluations_flies_what_a_fresh_one_flies),
     cmocka_unit_test(argmax_is_the_first_largest_as_the_loop_finds_it),
+    cmocka_unit_test(progress_recent_sums_survive_a_huge_row_leaving_the_ring),
     cmocka_unit_test(evaluate_flies_the_eval_seeds),
     cmocka_unit_test(evaluate_comm_gives_every_process_what_one_process_computes),
     cmocka_unit_test(evaluate_comm_failure_on_one_process_is_returned_by_every_process),

@@ -217,15 +217,16 @@ static int keep_progress(void *user, const rg_train_progress *p)
 
 /* The progress callback's recent means are those of the last (up to) 1000 training rows of
  * progress.csv at each call, across the ring's wraps (2,800 training rows; the rows print 6
- * decimals, hence the tolerance). */
-static void train_progress_recent_means_are_those_of_the_last_1000_training_rows(void **state)
+ * decimals, hence the tolerance), on one thread and on two (where the rows are written during the
+ * next round). */
+static void check_progress_means(int threads)
 {
-    (void)state;
     char tmp[1024], dir[1200], err[RG_ERRLEN], path[1300];
     tu_tmpdir(tmp, sizeof tmp, "train");
     snprintf(dir, sizeof dir, "%s/run", tmp);
     rg_model *m = tu_load_model("builtin:takeoff");
     rg_train_opts o = tu_train_opts(RG_AGENT_TABULAR, m, 3000, 500, 20, 5);
+    o.threads = threads;
     rg_trainer *t = tu_trainer(m, &o);
     static progress_log got;
     got.n = 0;
@@ -274,6 +275,13 @@ static void train_progress_recent_means_are_those_of_the_last_1000_training_rows
     tu_remove_tree(tmp);
 }
 
+static void train_progress_recent_means_are_those_of_the_last_1000_training_rows(void **state)
+{
+    (void)state;
+    check_progress_means(1);
+    check_progress_means(2);
+}
+
 /* ---- resume ---- */
 
 typedef struct stopper {
@@ -291,7 +299,7 @@ static int stop_at(void *user, const rg_train_progress *p)
 /* Runs A uninterrupted with the tool; runs B through the API, stopping it from the progress
  * callback after `stop` episodes (as if killed after its last checkpoint), then resumes B with the
  * tool (on 2 threads) and requires the four files to equal A's. */
-static void check_resume(int agent, const char *method)
+static void check_resume(int agent, const char *method, int threads)
 {
     char tmp[1024], a[1200], b[1200], err[RG_ERRLEN], path[1300];
     const char *name = agent == RG_AGENT_LINEAR ? "linear" : "tabular";
@@ -305,6 +313,7 @@ static void check_resume(int agent, const char *method)
 
     rg_model *m = tu_load_model("builtin:takeoff");
     rg_train_opts o = tu_train_opts(agent, m, 3000, 500, 20, 21);
+    o.threads = threads;
     if (method)
         o.method = strcmp(method, "mc") == 0 ? RG_TD_MC : strcmp(method, "sarsa") == 0 ? RG_TD_SARSA : RG_TD_Q;
     rg_trainer *t = tu_trainer(m, &o);
@@ -355,19 +364,26 @@ static void check_resume(int agent, const char *method)
 static void train_resume_after_a_stop_equals_an_uninterrupted_run_linear(void **state)
 {
     (void)state;
-    check_resume(RG_AGENT_LINEAR, NULL);
+    check_resume(RG_AGENT_LINEAR, NULL, 1);
 }
 
 static void train_resume_after_a_stop_equals_an_uninterrupted_run_tabular(void **state)
 {
     (void)state;
-    check_resume(RG_AGENT_TABULAR, NULL);
+    check_resume(RG_AGENT_TABULAR, NULL, 1);
+}
+
+/* Stopped on 2 threads, where each round writes the round before's rows as it flies. */
+static void train_resume_after_a_stop_on_2_threads_equals_an_uninterrupted_run_tabular(void **state)
+{
+    (void)state;
+    check_resume(RG_AGENT_TABULAR, NULL, 2);
 }
 
 static void train_resume_after_a_stop_equals_an_uninterrupted_run_tabular_sarsa(void **state)
 {
     (void)state;
-    check_resume(RG_AGENT_TABULAR, "sarsa");
+    check_resume(RG_AGENT_TABULAR, "sarsa", 1);
 }
 
 /* Starts train, SIGKILLs it as soon as its first checkpoint exists, resumes, and compares with
@@ -1407,6 +1423,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(train_progress_recent_means_are_those_of_the_last_1000_training_rows),
     cmocka_unit_test(train_resume_after_a_stop_equals_an_uninterrupted_run_linear),
     cmocka_unit_test(train_resume_after_a_stop_equals_an_uninterrupted_run_tabular),
+    cmocka_unit_test(train_resume_after_a_stop_on_2_threads_equals_an_uninterrupted_run_tabular),
     cmocka_unit_test(train_resume_after_a_stop_equals_an_uninterrupted_run_tabular_sarsa),
     cmocka_unit_test(train_resume_after_sigkill_equals_an_uninterrupted_run),
     cmocka_unit_test(train_small_budget_beats_random_linear),

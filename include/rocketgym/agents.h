@@ -246,7 +246,9 @@ RG_API int rg_trainer_resume_comm(const char *dir, int threads, const rg_comm *c
  * trainer holds gives RG_EINVAL ("DIR is in use by process N"); so does, for a fresh trainer, a
  * directory holding another run (see rg_trainer_set_overwrite). A resumed trainer runs in the
  * directory it was resumed from. progress may be NULL. Returns 0, a negative code with a message
- * in err, or the callback's non-zero return. */
+ * in err, or the callback's non-zero return. After a callback's stop a new call carries on; after
+ * a negative code the trainer is half-way through a round: free it (its directory resumes from
+ * the last checkpoint, rg_trainer_resume). */
 RG_API int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err,
                           size_t errlen);
 
