@@ -4,7 +4,6 @@
 #include <string.h>
 
 #include "policy_internal.h"
-#include "pool.h"
 #include "rocketgym/error.h"
 #include "rocketgym/vec.h"
 #include "slices.h"
@@ -94,25 +93,15 @@ int rg_evaluator_ex(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int
     return rc;
 }
 
-/* What one part of an evaluation flies on: a vector of up to RG_EVAL_BATCH environments and its
- * buffers, kept from one evaluation to the next. */
-typedef struct eval_flyer {
-    rg_vec *v;
-    int batch; // environments of v
-    float *obs;
-    uint64_t *seeds;
-    int32_t *act;
-    uint8_t *te, *tr;
-    int rc; // the part's result in the current evaluation
-} eval_flyer;
-
 struct rg_evaluator {
     const rg_model *m;
-    int episodes, threads, parts; // the most episodes an evaluation may have; flyers
-    eval_flyer *fl;               // [parts]
-    rg_pool *pool;                // runs the parts, when parts > 1: own, or lent
-    rg_pool own;                  // min(threads, parts) threads, when not lent
-    int own_ready;
+    int episodes, threads; // the most episodes an evaluation may have, on so many threads
+    // One slice per part (slices.h), its vector of at most RG_EVAL_BATCH environments; the
+    // slices' pool when not lent (then a pool of one).
+    rg_slices ss;
+    rg_pool *pool;   // runs the parts: the slices' or a lent one
+    uint64_t *seeds; // the slices' environments' reset seeds, indexed as the slices' environments
+    int *rc;         // per part: its result in the current evaluation
     // The evaluation in progress (rg_evaluator_run).
     const rg_policy *p;
     int64_t first;
@@ -121,36 +110,6 @@ struct rg_evaluator {
     rg_info *infos;
     rg_schedule *fired;
 };
-
-/* Makes flyer f for batch environments of m. Returns 0, RG_ENOMEM or rg_vec_create's code. */
-static int flyer_make(eval_flyer *f, const rg_model *m, int batch)
-{
-    const size_t n = (size_t)batch;
-    int rc;
-    f->batch = batch;
-    if ((rc = rg_vec_create(m, batch, 1, &f->v, NULL, 0)))
-        return rc;
-    rg_vec_set_autoreset(f->v, RG_AUTORESET_DISABLED);
-    f->obs = malloc(n * (size_t)rg_obs_size(m) * sizeof *f->obs);
-    f->seeds = malloc(n * sizeof *f->seeds);
-    f->act = malloc(n * sizeof *f->act);
-    f->te = malloc(n);
-    f->tr = malloc(n);
-    return f->obs && f->seeds && f->act && f->te && f->tr ? RG_OK : RG_ENOMEM;
-}
-
-static void flyer_free(eval_flyer *f)
-{
-    rg_vec_free(f->v);
-    free(f->obs);
-    free(f->seeds);
-    free(f->act);
-    free(f->te);
-    free(f->tr);
-}
-
-/* Parts of an evaluation of n episodes on threads threads (slices.h). */
-static int parts_of(int n, int threads) { return threads > 1 ? rg_slice_count(n, threads) : 1; }
 
 int rg_evaluator_new(const rg_model *m, int episodes, int threads, rg_pool *lend, rg_evaluator **out)
 {
@@ -163,23 +122,15 @@ int rg_evaluator_new(const rg_model *m, int episodes, int threads, rg_pool *lend
     ev->m = m;
     ev->episodes = episodes;
     ev->threads = threads;
-    ev->parts = parts_of(episodes, threads);
-    int rc = (ev->fl = calloc((size_t)ev->parts, sizeof *ev->fl)) ? RG_OK : RG_ENOMEM;
-    for (int k = 0; !rc && k < ev->parts; k++) {
-        int lo, hi;
-        rg_pool_slice(episodes, k, ev->parts, RG_SLICE_ENVS, &lo, &hi);
-        rc = flyer_make(&ev->fl[k], m, hi - lo < 1 ? 1 : hi - lo < RG_EVAL_BATCH ? hi - lo : RG_EVAL_BATCH);
-    }
-    if (!rc && ev->parts > 1 && lend)
-        ev->pool = lend;
-    else if (!rc && ev->parts > 1) {
-        if ((rc = rg_pool_init(&ev->own, threads < ev->parts ? threads : ev->parts)))
-            rg_pool_free(&ev->own); // also after a failed start: it frees what was made
-        else {
-            ev->own_ready = 1;
-            ev->pool = &ev->own;
-        }
-    }
+    // As many slices as an evaluation of `episodes` has parts, none over RG_EVAL_BATCH.
+    const int parts = rg_slice_count(episodes, threads);
+    const int n = episodes < parts * RG_EVAL_BATCH ? episodes : parts * RG_EVAL_BATCH;
+    int rc = rg_slices_make_shared(&ev->ss, m, n, parts, lend ? 1 : threads, RG_SLICE_ENVS);
+    ev->pool = lend ? lend : &ev->ss.pool;
+    ev->seeds = malloc((size_t)n * sizeof *ev->seeds);
+    ev->rc = calloc((size_t)parts, sizeof *ev->rc);
+    if (!rc && (!ev->seeds || !ev->rc))
+        rc = RG_ENOMEM;
     if (rc) {
         rg_evaluator_free(ev);
         return rc;
@@ -192,60 +143,59 @@ void rg_evaluator_free(rg_evaluator *ev)
 {
     if (!ev)
         return;
-    if (ev->own_ready)
-        rg_pool_free(&ev->own);
-    for (int k = 0; ev->fl && k < ev->parts; k++)
-        flyer_free(&ev->fl[k]);
-    free(ev->fl);
+    rg_slices_free(&ev->ss);
+    free(ev->seeds);
+    free(ev->rc);
     free(ev);
 }
 
-/* Evaluation episodes [lo, hi) of the evaluation in progress, flown on flyer f in batches of its
+/* Evaluation episodes [lo, hi) of the evaluation in progress, flown on slice sl in batches of its
  * size (each episode's result depends on its seed and the policy alone, so not on the lanes,
- * flyer or thread that fly it). */
-static int fly_range(const rg_evaluator *ev, eval_flyer *f, int lo, int hi)
+ * slice or thread that fly it). */
+static int fly_range(const rg_evaluator *ev, const rg_slice *sl, int lo, int hi)
 {
     const rg_policy *p = ev->p;
-    const int batch = f->batch, d = p->d;
+    const int batch = sl->hi - sl->lo, d = p->d;
+    uint64_t *const seeds = ev->seeds + sl->lo;
     for (int j0 = lo; j0 < hi; j0 += batch) {
         // The last batch reuses the vector; surplus environments replay the batch's first seed.
         int nb = hi - j0 < batch ? hi - j0 : batch;
         for (int i = 0; i < batch; i++)
-            f->seeds[i] = rg_eval_seed(ev->seed, ev->first + j0 + (i < nb ? i : 0));
-        rg_vec_reset_seeds(f->v, f->seeds, f->obs);
-        memset(f->te, 0, (size_t)batch);
-        memset(f->tr, 0, (size_t)batch);
+            seeds[i] = rg_eval_seed(ev->seed, ev->first + j0 + (i < nb ? i : 0));
+        rg_vec_reset_seeds(sl->vec, seeds, sl->obs);
+        memset(sl->te, 0, (size_t)batch);
+        memset(sl->tr, 0, (size_t)batch);
         for (int32_t step = 0;; step++) {
             int running = 0;
             for (int i = 0; i < batch; i++) {
-                running += !f->te[i] && !f->tr[i];
-                f->act[i] = rg_policy_act(p, f->obs + (size_t)i * (size_t)d, f->seeds[i], step);
+                running += !sl->te[i] && !sl->tr[i];
+                sl->act[i] = rg_policy_act(p, sl->obs + (size_t)i * (size_t)d, seeds[i], step);
             }
             if (!running)
                 break;
-            rg_vec_step(f->v, f->act, f->obs, NULL, f->te, f->tr);
+            rg_vec_step(sl->vec, sl->act, sl->obs, NULL, sl->te, sl->tr);
             for (int i = 0; ev->fired && i < nb; i++) {
                 rg_info info;
                 rg_schedule *s = &ev->fired[j0 + i];
-                rg_vec_info(f->v, i, &info);
+                rg_vec_info(sl->vec, i, &info);
                 if (info.steps == step + 1 && (s->n == 0 || s->mask[s->n - 1] != info.fired) &&
                     rg_schedule_append(s, (double)step * rg_model_dt(ev->m), info.fired))
                     return RG_ENOMEM;
             }
         }
         for (int i = 0; i < nb; i++)
-            rg_vec_info(f->v, i, &ev->infos[j0 + i]);
+            rg_vec_info(sl->vec, i, &ev->infos[j0 + i]);
     }
     return RG_OK;
 }
 
-/* Part k of parts of the evaluation in progress: one of the pool's parts. */
+/* Part k of parts of the evaluation in progress, on slice k: one of the pool's parts. */
 static void fly_part(void *ctx, int k, int parts)
 {
     rg_evaluator *ev = ctx;
     int lo, hi;
     rg_pool_slice(ev->count, k, parts, RG_SLICE_ENVS, &lo, &hi);
-    ev->fl[k].rc = lo < hi ? fly_range(ev, &ev->fl[k], lo, hi) : RG_OK;
+    ev->rc[k] = lo < hi ? fly_range(ev, &ev->ss.s[k], lo, hi) : RG_OK;
 }
 
 int rg_evaluator_run(rg_evaluator *ev, const rg_policy *p, int64_t first, int count, uint64_t seed, rg_info *infos,
@@ -263,15 +213,11 @@ int rg_evaluator_run(rg_evaluator *ev, const rg_policy *p, int64_t first, int co
     ev->seed = seed;
     ev->infos = infos;
     ev->fired = fired;
-    const int parts = parts_of(count, ev->threads); // at most ev->parts: count <= ev->episodes
-    if (parts == 1) {
-        fly_part(ev, 0, 1);
-        return ev->fl[0].rc;
-    }
+    const int parts = rg_slice_count(count, ev->threads); // at most ev->ss.n: count <= ev->episodes
     rg_pool_run_parts(ev->pool, fly_part, ev, parts);
     for (int k = 0; k < parts; k++)
-        if (ev->fl[k].rc)
-            return ev->fl[k].rc;
+        if (ev->rc[k])
+            return ev->rc[k];
     return RG_OK;
 }
 

@@ -15,7 +15,10 @@ static void *line_alloc(size_t n)
     return aligned_alloc(RG_SLICE_LINE, (n + RG_SLICE_LINE - 1) / RG_SLICE_LINE * RG_SLICE_LINE);
 }
 
-int rg_slice_count(int n, int threads) { return rg_pool_parts(n, RG_SLICE_ENVS, RG_SLICES_PER_THREAD, threads); }
+int rg_slice_count(int n, int threads)
+{
+    return threads > 1 ? rg_pool_parts(n, RG_SLICE_ENVS, RG_SLICES_PER_THREAD, threads) : 1;
+}
 
 int rg_slices_make(rg_slices *ss, const rg_model *m, int n, int parts, int align)
 {
@@ -47,8 +50,10 @@ int rg_slices_make_shared(rg_slices *ss, const rg_model *m, int n, int parts, in
             return rc;
         rg_vec_set_autoreset(sl->vec, RG_AUTORESET_DISABLED);
     }
-    if ((rc = rg_pool_init(&ss->pool, threads < parts ? threads : parts)))
+    if ((rc = rg_pool_init(&ss->pool, threads < parts ? threads : parts))) {
+        rg_pool_free(&ss->pool); // also after a failed start: it frees what was made
         return rc;
+    }
     ss->pool_ready = 1;
     return RG_OK;
 }

@@ -18,7 +18,8 @@
 #define RG_SLICE_ENVS 8
 #define RG_SLICES_PER_THREAD 4
 
-/* Returns how many slices n >= 1 episodes make on threads threads (see RG_SLICE_ENVS). */
+/* Returns how many slices n >= 1 episodes make on threads threads (see RG_SLICE_ENVS): one on
+ * one thread. */
 int rg_slice_count(int n, int threads);
 
 /* The environments [lo, hi) of a round that one thread flies. */

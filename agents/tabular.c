@@ -185,10 +185,7 @@ static int tab_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg
     for (int i = 0; i < t->nenv; i++)
         if (traj_reserve(&t->traj[i], RG_TRAJ_START))
             return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
-    int slices = 1;
-    if (o->threads > 1) {
-        slices = rg_slice_count(t->nenv, o->threads); // RG_SLICE_ENVS (slices.h)
-    }
+    const int slices = rg_slice_count(t->nenv, o->threads); // RG_SLICE_ENVS (slices.h)
     t->rc = calloc((size_t)slices, sizeof *t->rc);
     t->flown = calloc((size_t)slices, sizeof *t->flown);
     if (!t->rc || !t->flown)

@@ -129,14 +129,20 @@ void rg_trainer_note_row(rg_trainer *t, const rg_prow *r)
     }
 }
 
+/* The progress row of training episode e, the episode-th used, under measure. */
+static rg_prow training_row(const rg_episode *e, int64_t episode, double measure)
+{
+    return (rg_prow){episode, e->ret, e->max_alt, e->bound, measure, e->success, 0};
+}
+
 /* Writes the last round's progress rows, if not written yet. Returns 0 or the error of the first
  * that fails (its message in err). */
 static int write_pending(rg_trainer *t, char *err, size_t errlen)
 {
     int rc = RG_OK;
-    for (int64_t g = 0; t->pend && !rc && g < t->pend_n; g++) {
-        const rg_episode *e = &t->pend[g];
-        rg_prow r = {t->pend_first + g + 1, e->ret, e->max_alt, e->bound, t->pend_measure, e->success, 0};
+    const int64_t n = t->pend ? t->agent->round_cost(&t->o) : 0;
+    for (int64_t g = 0; !rc && g < n; g++) {
+        rg_prow r = training_row(&t->pend[g], t->pend_first + g + 1, t->pend_measure);
         rc = rg_plog_row(&t->log, &r, err, errlen);
     }
     t->pend = NULL;
@@ -423,12 +429,14 @@ static cJSON *stats_json(const rg_eval_stats *s)
  * (awake after a round), else on a pool of its own. */
 static int evaluate(rg_trainer *t, const rg_policy *p, rg_eval_stats *st, rg_info *infos, rg_schedule *fired)
 {
-    int rc;
-    rg_pool *lend = t->agent->pool ? t->agent->pool(t->state) : NULL;
-    if (lend && lend->parts < t->o.threads) // a round of few slices has fewer threads than asked
-        lend = NULL;
-    if (!t->ev && (rc = rg_evaluator_new(t->m, rg_eval_share(t->o.eval_episodes, t->comm), t->o.threads, lend, &t->ev)))
-        return rc;
+    if (!t->ev) {
+        rg_pool *lend = t->agent->pool ? t->agent->pool(t->state) : NULL;
+        if (lend && lend->parts < t->o.threads) // a round of few slices has fewer threads than asked
+            lend = NULL;
+        int rc = rg_evaluator_new(t->m, rg_eval_share(t->o.eval_episodes, t->comm), t->o.threads, lend, &t->ev);
+        if (rc)
+            return rc;
+    }
     return rg_evaluator_comm(t->ev, p, t->m, t->o.eval_episodes, t->o.seed, t->o.threads, t->comm, st, infos, fired);
 }
 
@@ -628,28 +636,15 @@ static int one_round(rg_trainer *t, char *err, size_t errlen)
     if (rc)
         return fail(err, errlen, rc, rg_strerror(rc));
     t->pend = out;
-    t->pend_n = n;
     t->pend_first = t->used;
     t->pend_measure = measure;
     for (int64_t g = 0; g < n; g++) {
-        t->used++;
         t->steps += out[g].steps;
-        rg_prow r = {t->used, out[g].ret, out[g].max_alt, out[g].bound, measure, out[g].success, 0};
+        rg_prow r = training_row(&out[g], ++t->used, measure);
         rg_trainer_note_row(t, &r);
     }
     t->rounds++;
     return RG_OK;
-}
-
-static int run_rounds(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err,
-                      size_t errlen);
-
-int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err, size_t errlen)
-{
-    int rc = run_rounds(t, dir, progress, user, err, errlen);
-    // The last round's rows into the buffer, whatever stopped the run (as if written at once).
-    int wrote = write_pending(t, rc ? NULL : err, rc ? 0 : errlen);
-    return rc ? rc : wrote;
 }
 
 static int run_rounds(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err,
@@ -689,4 +684,12 @@ static int run_rounds(rg_trainer *t, const char *dir, rg_train_progress_fn progr
         progress(user, &pr);
     }
     return RG_OK;
+}
+
+int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err, size_t errlen)
+{
+    int rc = run_rounds(t, dir, progress, user, err, errlen);
+    // The last round's rows into the buffer, whatever stopped the run (as if written at once).
+    int wrote = write_pending(t, rc ? NULL : err, rc ? 0 : errlen);
+    return rc ? rc : wrote;
 }

@@ -40,8 +40,8 @@ struct rg_trainer {
     rg_episode *round_out; // two rounds' episodes: round r writes half r % 2
     // The last round's progress rows, not written yet: the next round writes them as its side
     // work (rg_side, on a thread that would wait), and so does anything that follows them.
-    const rg_episode *pend;     // NULL: none
-    int64_t pend_n, pend_first; // how many, and the episodes used before the first
+    const rg_episode *pend; // NULL: none
+    int64_t pend_first;     // the episodes used before the first (a round's worth: round_cost)
     double pend_measure;
     int pend_rc;                                                     // the side work's result,
     char pend_err[RG_ERRLEN];                                        // and its message
@@ -49,7 +49,7 @@ struct rg_trainer {
     double recent_ret[RG_RECENT_ROWS], recent_bound[RG_RECENT_ROWS]; // the last training rows, a ring
     int64_t nrecent;                                                 // training rows seen
     double recent_sum[2]; // sums of the ring's returns and bounds: kept up to date row by row, and
-                          // summed afresh whenever the ring wraps or a sum is not finite
+                          // summed afresh when the ring wraps or a row leaving cancels them
     rg_plog log;          // progress.csv
     rg_eval_point *evals; // periodic evaluations, for summary.json
     size_t nevals;
