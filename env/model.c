@@ -173,6 +173,14 @@ static int one_of(builder *b, const cJSON *obj, const char *key, const char *pat
                     names[0], names[1]);
 }
 
+static const char *const precision_names[] = {"double", "single"}; // RG_PRECISION_*
+
+const char *rg_precision_name(int precision)
+{
+    const int n = (int)(sizeof precision_names / sizeof precision_names[0]);
+    return precision >= 0 && precision < n ? precision_names[precision] : "unknown";
+}
+
 static int parse_sim(builder *b, const cJSON *root)
 {
     static const char *const keys[] = {"dt", "duration", "integrator", "substeps", "precision", "note", NULL};
@@ -211,14 +219,13 @@ static int parse_sim(builder *b, const cJSON *root)
         rg_param_free(&dur);
         return rc;
     }
-    static const char *const integrators[] = {"euler", "rk4"};    // RG_EULER, RG_RK4
-    static const char *const precisions[] = {"double", "single"}; // RG_PRECISION_*
+    static const char *const integrators[] = {"euler", "rk4"}; // RG_EULER, RG_RK4
     if ((rc = one_of(b, sim, "integrator", "sim", integrators, RG_RK4, &m->integrator)))
         return rc;
     if ((rc = rg_jint(&b->ctx, sim, "substeps", "sim", 0, 1, 1, 1000, &substeps)))
         return rc;
     m->substeps = (int)substeps;
-    return one_of(b, sim, "precision", "sim", precisions, RG_PRECISION_DOUBLE, &m->precision);
+    return one_of(b, sim, "precision", "sim", precision_names, RG_PRECISION_DOUBLE, &m->precision);
 }
 
 static int parse_task(builder *b, const cJSON *root)

@@ -97,6 +97,10 @@ enum {
  * and the analyses always integrate in double). */
 RG_API int rg_model_precision(const rg_model *m);
 
+/* Returns a static name for a precision, as sim.precision spells it ("double", "single";
+ * "unknown" for any other value). */
+RG_API const char *rg_precision_name(int precision);
+
 /* Returns 1 when the launch pad is on. */
 RG_API int rg_model_ground(const rg_model *m);
 

@@ -196,7 +196,7 @@ static PyObject *Model_describe(ModelObject *self, PyObject *unused)
                          "obs_size", d, "obs_names", names, "obs_low", low, "obs_high", high, "action_count",
                          rg_action_count(m), "action_bits", bits, "engine_names", engines, "action_engines",
                          action_engines, "dt", rg_model_dt(m), "max_steps", (int)rg_model_max_steps(m), "precision",
-                         rg_model_precision(m) == RG_PRECISION_SINGLE ? "single" : "double");
+                         rg_precision_name(rg_model_precision(m)));
 fail:
     Py_XDECREF(names);
     Py_XDECREF(low);
