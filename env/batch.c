@@ -14,6 +14,17 @@
 #define AUX_(k, i) AT(b->aux, AUX_N, k, i)
 #define TRIG_(k, i) AT(b->trig, RG_NTRIG, k, i)
 
+/* Returns n zeroed doubles on a cache line of their own (a row of a block is one line, so no
+ * vector load or store of a row spans two), or NULL. */
+static double *alloc_block_rows(size_t n)
+{
+    _Static_assert(RG_LANES * sizeof(double) == 64, "a row of a block is one 64-byte line");
+    double *p = aligned_alloc(64, n * sizeof(double)); // n is a multiple of RG_LANES
+    if (p)
+        memset(p, 0, n * sizeof(double));
+    return p;
+}
+
 /* Allocates the blocked rows of n environments (b->n, b->stride) and, when with_lanes, their
  * episode records; padding lanes hold a harmless rocket at rest. Returns 0 or RG_ENOMEM. */
 static int alloc_rows(rg_batch *b, int n, int with_lanes)
@@ -22,19 +33,21 @@ static int alloc_rows(rg_batch *b, int n, int with_lanes)
     b->stride = (n + RG_LANES - 1) / RG_LANES * RG_LANES;
     size_t row = (size_t)b->stride;
     size_t doubles = row * (RG_NSTATE + CO_N + 6 + 2 + AUX_N + RG_NTRIG + 10);
-    double *all = calloc(doubles, sizeof(double));
-    b->obf = calloc(row * RG_OBF_ROWS, sizeof(float));
+    double *all = alloc_block_rows(doubles);
+    b->obd = alloc_block_rows(row * RG_OBF_ROWS);
+    b->obf = (float *)b->obd; // the same rows as floats (the 256-bit variants)
     b->large = calloc(row / RG_LANES, 1);
     b->done = calloc(row, 1);
     b->fired = calloc(row, sizeof *b->fired);
     b->lanes = with_lanes ? calloc((size_t)n, sizeof *b->lanes) : NULL;
-    if (!all || !b->obf || !b->large || !b->done || !b->fired || (with_lanes && !b->lanes)) {
+    if (!all || !b->obd || !b->large || !b->done || !b->fired || (with_lanes && !b->lanes)) {
         free(all);
-        free(b->obf);
+        free(b->obd);
         free(b->large);
         free(b->done);
         free(b->fired);
         free(b->lanes);
+        b->obd = NULL;
         b->obf = NULL;
         b->large = NULL;
         b->done = NULL;
@@ -140,7 +153,7 @@ int rg_batch_init_flights(rg_batch *b, int n, double dt, int substeps, int integ
 void rg_batch_free(rg_batch *b)
 {
     free(b->s);
-    free(b->obf);
+    free(b->obd);
     free(b->large);
     free(b->done);
     free(b->fired);
@@ -174,13 +187,19 @@ static inline __attribute__((always_inline)) double keep_or_zero(double v, int k
     return v;
 }
 
-/* v as a float, 0 when v is not finite or beyond FLT_MAX (a NaN fails the comparison). */
+/* v, or +0 when v is not finite or beyond FLT_MAX (a NaN fails the comparison): a double that
+ * converts to a float without overflow. */
+static inline __attribute__((always_inline)) double float_range_or_zero(double v)
+{
+    return keep_or_zero(v, fabs(v) <= 3.4028234663852886e38);
+}
+
+/* v as a float, 0 when v is not finite or beyond FLT_MAX. */
 static inline __attribute__((always_inline)) float finite_or_zero(double v)
 {
     // Masks the bits, then converts: branch-free, so vector loops need no if-conversion (which a
     // conversion that could raise an overflow flag would block).
-    v = keep_or_zero(v, fabs(v) <= 3.4028234663852886e38);
-    return (float)v;
+    return (float)float_range_or_zero(v);
 }
 
 static void write_obs(const rg_batch *b, int i, float *o)
@@ -502,15 +521,18 @@ static inline __attribute__((always_inline)) double select_bits(int keep, double
 }
 
 /* Scores block k's step in its rows: aux, failures, rewards, returns, step counts,
- * ends, and the observation elements as floats; what finish_lane did lane by lane, in the same
- * operations. Every load is unconditional and every choice a select, so the loop stays
- * branch-free and vectorizes. */
+ * ends, and the observation elements (obd as doubles when wide, else obf as floats; the same
+ * floats in the end); what finish_lane did lane by lane, in the same operations. Every load is
+ * unconditional and every choice a select, so the loop stays branch-free and vectorizes: over
+ * the block's 8 lanes at once, as the floats set it (two 256-bit vectors a double row), or with
+ * wide (doubles only) one 512-bit vector a row. */
 static inline __attribute__((always_inline)) void
 score_block(const double *restrict s, const double *restrict trig, const double *restrict crash,
             const double *restrict lim, const double *restrict xprev, const double *restrict hsteps,
             const double *restrict nfired, double *restrict aux, double *restrict fail, double *restrict steps,
             double *restrict ret, double *restrict max_alt, double *restrict ended, double *restrict reward,
-            float *restrict obf, double cost, double penalty, double max_steps, int forfeit, const int lanes)
+            double *restrict obd, float *restrict obf, double cost, double penalty, double max_steps, int forfeit,
+            const int lanes, const int wide)
 {
     for (int l = 0; l < lanes; l++) {
         double st[RG_NSTATE], t[RG_NTRIG], a[AUX_N];
@@ -542,25 +564,34 @@ score_block(const double *restrict s, const double *restrict trig, const double 
         reward[l] = r;
         steps[l] = n;
         fail[l] = f;
-        for (int j = 0; j < RG_NSTATE; j++)
-            obf[j * RG_LANES + l] = finite_or_zero(st[j]);
-        obf[RG_NSTATE * RG_LANES + l] = (float)(1.0 - n / h);
-        for (int q = 1; q < AUX_N; q++)
-            obf[(RG_NSTATE + q) * RG_LANES + l] = finite_or_zero(a[q]);
+        if (wide) {
+            for (int j = 0; j < RG_NSTATE; j++)
+                obd[j * RG_LANES + l] = float_range_or_zero(st[j]);
+            obd[RG_NSTATE * RG_LANES + l] = 1.0 - n / h;
+            for (int q = 1; q < AUX_N; q++)
+                obd[(RG_NSTATE + q) * RG_LANES + l] = float_range_or_zero(a[q]);
+        } else {
+            for (int j = 0; j < RG_NSTATE; j++)
+                obf[j * RG_LANES + l] = finite_or_zero(st[j]);
+            obf[RG_NSTATE * RG_LANES + l] = (float)(1.0 - n / h);
+            for (int q = 1; q < AUX_N; q++)
+                obf[(RG_NSTATE + q) * RG_LANES + l] = finite_or_zero(a[q]);
+        }
     }
 }
 
-static inline __attribute__((always_inline)) void aux_block(rg_batch *b, int k, const int lanes)
+static inline __attribute__((always_inline)) void aux_block(rg_batch *b, int k, const int lanes, const int wide)
 {
     size_t o1 = (size_t)k * RG_LANES;
     score_block(b->s + o1 * RG_NSTATE, b->trig + o1 * RG_NTRIG, b->crash + o1, b->lim + o1, b->xprev + o1,
                 b->hsteps + o1, b->nfired + o1, b->aux + o1 * AUX_N, b->fail + o1, b->steps + o1, b->ret + o1,
-                b->max_alt + o1, b->ended + o1, b->reward + o1, b->obf + o1 * RG_OBF_ROWS, b->thruster_cost, b->penalty,
-                (double)b->max_steps, b->fail_mode == RG_ON_FAILURE_FORFEIT, lanes);
+                b->max_alt + o1, b->ended + o1, b->reward + o1, b->obd + o1 * RG_OBF_ROWS, b->obf + o1 * RG_OBF_ROWS,
+                b->thruster_cost, b->penalty, (double)b->max_steps, b->fail_mode == RG_ON_FAILURE_FORFEIT, lanes, wide);
 }
 
 /* Eight float vectors (v8f) and the 8 x 8 transposition of their elements: out[l][j] = in[j][l]. */
 typedef float v8f __attribute__((vector_size(32)));
+typedef double v8d __attribute__((vector_size(64)));
 
 /* Transposes an 8 x 8 block of floats in registers (unpack, shuffle, then swap the 128-bit halves).
  * __builtin_shufflevector: GCC (12 on) and clang both have it. */
@@ -586,15 +617,24 @@ static inline __attribute__((always_inline)) void transpose8(const v8f in[8], v8
     }
 }
 
-/* Writes observation elements [j0, j0 + 8) of block k's eight environments from its obf rows. */
-static inline __attribute__((always_inline)) void obs_columns(const rg_batch *b, int k, int j0, float *obs)
+/* Writes observation elements [j0, j0 + 8) of block k's eight environments from its obd (wide)
+ * or obf rows. */
+static inline __attribute__((always_inline)) void obs_columns(const rg_batch *b, int k, int j0, float *obs,
+                                                              const int wide)
 {
-    const float *of = b->obf + (size_t)k * RG_OBF_ROWS * RG_LANES;
+    const size_t row0 = ((size_t)k * RG_OBF_ROWS + (size_t)j0) * RG_LANES;
     const size_t size = (size_t)b->obs_size; // read once: the stores could alias b
     v8f in[8], out[8];
 #pragma GCC unroll 8
-    for (int j = 0; j < 8; j++)
-        memcpy(&in[j], of + (size_t)(j0 + j) * RG_LANES, sizeof in[j]);
+    for (int j = 0; j < 8; j++) {
+        if (wide) { // one conversion of a 512-bit row
+            v8d x;
+            memcpy(&x, b->obd + row0 + (size_t)j * RG_LANES, sizeof x);
+            in[j] = __builtin_convertvector(x, v8f);
+        } else {
+            memcpy(&in[j], b->obf + row0 + (size_t)j * RG_LANES, sizeof in[j]);
+        }
+    }
     transpose8(in, out);
 #pragma GCC unroll 8
     for (int l = 0; l < 8; l++)
@@ -605,21 +645,22 @@ static inline __attribute__((always_inline)) void obs_columns(const rg_batch *b,
  * environments [lo, hi): a full block by transposing its rows in registers (the last columns
  * [RG_OBF_ROWS - 8, RG_OBF_ROWS) overlap the ones before, with the same values), another lane by
  * lane. */
-static inline __attribute__((always_inline)) void write_obs_rows(const rg_batch *b, int lo, int hi, float *obs)
+static inline __attribute__((always_inline)) void write_obs_rows(const rg_batch *b, int lo, int hi, float *obs,
+                                                                 const int wide)
 {
     _Static_assert(RG_LANES == 8 && RG_OBF_ROWS >= 16 && RG_OBF_ROWS <= 24, "three 8-column transpositions");
     for (int i = lo; i < hi;) {
         if (i % RG_LANES == 0 && hi - i >= RG_LANES) {
-            obs_columns(b, i / RG_LANES, 0, obs);
-            obs_columns(b, i / RG_LANES, 8, obs);
-            obs_columns(b, i / RG_LANES, RG_OBF_ROWS - 8, obs);
+            obs_columns(b, i / RG_LANES, 0, obs, wide);
+            obs_columns(b, i / RG_LANES, 8, obs, wide);
+            obs_columns(b, i / RG_LANES, RG_OBF_ROWS - 8, obs, wide);
             i += RG_LANES;
             continue;
         }
-        const float *of = b->obf + (size_t)(i / RG_LANES) * RG_OBF_ROWS * RG_LANES + (size_t)(i % RG_LANES);
+        size_t at = (size_t)(i / RG_LANES) * RG_OBF_ROWS * RG_LANES + (size_t)(i % RG_LANES);
         float *o = obs + (size_t)i * (size_t)b->obs_size;
         for (int j = 0; j < RG_OBF_ROWS; j++)
-            o[j] = of[(size_t)j * RG_LANES];
+            o[j] = wide ? (float)b->obd[at + (size_t)j * RG_LANES] : b->obf[at + (size_t)j * RG_LANES];
         i++;
     }
 }
@@ -627,7 +668,6 @@ static inline __attribute__((always_inline)) void write_obs_rows(const rg_batch 
 /* Lanes of the single-precision kernel: two blocks side by side (one AVX-512 vector of floats). */
 #define RG_LANES_F (2 * RG_LANES)
 
-typedef double v8d __attribute__((vector_size(64)));
 typedef float v16f __attribute__((vector_size(64)));
 
 /* Rows [0, rows) of two blocks (RG_LANES doubles each) into float rows of RG_LANES_F lanes,
@@ -850,32 +890,42 @@ static inline __attribute__((always_inline)) void substep_blocks(rg_batch *b, in
  * step: the xprev rows first, then the substeps, the scoring and the outputs of io; without
  * (flights, rg_batch_substep), the integration alone. */
 static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int lo, int hi, int substeps,
-                                                                const step_io *io, const int lanes)
+                                                                const step_io *io, const int lanes, const int wide)
 {
     int blo = lo / RG_LANES, bhi = (hi + RG_LANES - 1) / RG_LANES;
-    for (int k = blo; io && k < bhi; k++)
-        xprev_row(b, k, lanes);
-    for (int k = 0; k < substeps; k++)
-        substep_blocks(b, blo, bhi, lanes);
-    if (!io)
+    if (!io) {
+        for (int k = 0; k < substeps; k++)
+            substep_blocks(b, blo, bhi, lanes);
         return;
+    }
     for (int k = blo; k < bhi; k++)
-        aux_block(b, k, lanes);
-    write_obs_rows(b, lo, hi, io->obs);
+        xprev_row(b, k, lanes);
+    // RG_STEP_BLOCKS blocks at a time through the integration, the scoring and the observation,
+    // so the rows that one pass writes and the next reads stay in the first-level cache.
+    for (int k0 = blo; k0 < bhi; k0 += RG_STEP_BLOCKS) {
+        int k1 = bhi - k0 > RG_STEP_BLOCKS ? k0 + RG_STEP_BLOCKS : bhi;
+        int i1 = hi - k0 * RG_LANES > RG_STEP_BLOCKS * RG_LANES ? k1 * RG_LANES : hi;
+        for (int k = 0; k < substeps; k++)
+            substep_blocks(b, k0, k1, lanes);
+        for (int k = k0; k < k1; k++)
+            aux_block(b, k, lanes, wide);
+        write_obs_rows(b, k0 * RG_LANES, i1, io->obs, wide);
+    }
     write_outputs(b, lo, hi, io);
 }
 
 /* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by substeps integrator steps and,
  * with io, scores the step and writes their observation rows, rewards and flags into io. Every
  * lane computes the same IEEE operations whichever variant runs, so results never depend on the
- * width, the instruction set or the thread split. A batch of one skips the padding lanes. */
+ * width, the instruction set or the thread split. A batch of one skips the padding lanes. wide (a
+ * constant per variant): 512-bit vectors, which score in doubles alone (score_block). */
 static inline __attribute__((always_inline)) void physics_any(rg_batch *b, int lo, int hi, int substeps,
-                                                              const step_io *io)
+                                                              const step_io *io, const int wide)
 {
     if (b->n == 1)
-        physics_lanes(b, lo, hi, substeps, io, 1);
+        physics_lanes(b, lo, hi, substeps, io, 1, wide);
     else
-        physics_lanes(b, lo, hi, substeps, io, RG_LANES);
+        physics_lanes(b, lo, hi, substeps, io, RG_LANES, wide);
 }
 
 /* AVX-512 with one 512-bit register per row of a block (the compilers' default would split each
@@ -889,19 +939,19 @@ static inline __attribute__((always_inline)) void physics_any(rg_batch *b, int l
 /* physics on AVX-512. */
 RG_TARGET_AVX512 static void physics_avx512(rg_batch *b, int lo, int hi, int substeps, const step_io *io)
 {
-    physics_any(b, lo, hi, substeps, io);
+    physics_any(b, lo, hi, substeps, io, 1);
 }
 
 /* physics on AVX2 (the variant valgrind runs). */
 __attribute__((target("avx2"))) static void physics_avx2(rg_batch *b, int lo, int hi, int substeps, const step_io *io)
 {
-    physics_any(b, lo, hi, substeps, io);
+    physics_any(b, lo, hi, substeps, io, 0);
 }
 
 /* physics on the baseline instruction set. */
 static void physics_base(rg_batch *b, int lo, int hi, int substeps, const step_io *io)
 {
-    physics_any(b, lo, hi, substeps, io);
+    physics_any(b, lo, hi, substeps, io, 0);
 }
 
 /* Runs the physics variant for the widest vectors the processor has. */

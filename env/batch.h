@@ -16,6 +16,11 @@
 #define RG_AT(arr, rows, k, i) \
     ((arr)[((size_t)((i) / RG_LANES) * (rows) + (size_t)(k)) * RG_LANES + (size_t)((i) % RG_LANES)])
 
+/* A step's passes over the rows (the integration, the scoring, the observation) take this many
+ * blocks at a time, so that the rows one pass writes and the next reads stay in the first-level
+ * cache: two blocks, a pair of the single-precision kernel (BENCHMARKS.md has what it saves). */
+#define RG_STEP_BLOCKS 2
+
 /* Work per thread below which another thread costs more than it saves (rg_vec lets a step use
  * one thread per RG_VEC_GRAIN of it), in environment-stages: one right-hand side of one
  * environment, about 12 ns on one core, while waking a worker and handing it a slice costs a few
@@ -121,7 +126,9 @@ typedef struct rg_batch {
     uint8_t *done;   // [stride]: the lane's ended, mirrored (rows_of_lane, finish_lane) so the lane
                      // loops find the lanes that need them without touching the others
     uint32_t *fired; // [stride]: the engines the lane's last step fired (the lane's fired while it steps)
-    float *obf;      // rows RG_OBF_ROWS: the step's observation elements that come from s and aux
+    double *obd;     // rows RG_OBF_ROWS: the step's observation elements that come from s and aux,
+                     // as doubles that convert to floats without overflow (the AVX-512 variant)
+    float *obf;      // or as those floats (the other variants): the same memory as obd
     rg_lane *lanes;  // [n]
 } rg_batch;
 
