@@ -838,147 +838,15 @@ static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, 
     }
 }
 
-/* What one call of physics writes beside the batch, indexed by environment. */
+/* What one environment step of physics reads and writes beside the batch, indexed by
+ * environment, and what it does with ended episodes. */
 typedef struct step_io {
+    const int32_t *actions;
     float *obs, *rewards;
     uint8_t *terminated, *truncated;
+    int autoreset, hold; // the mode of rg_batch_step
+    int plain;           // plain_actions
 } step_io;
-
-/* Writes block k's X before the step into its xprev row. */
-static inline __attribute__((always_inline)) void xprev_row(rg_batch *b, int k, const int lanes)
-{
-    double *restrict xprev = b->xprev + (size_t)k * RG_LANES;
-    const double *restrict x = b->s + ((size_t)k * RG_NSTATE + RG_X) * RG_LANES;
-    for (int l = 0; l < lanes; l++)
-        xprev[l] = x[l];
-}
-
-/* Writes the rewards (as floats) and the ended flags of environments [lo, hi) from the rows. */
-static inline __attribute__((always_inline)) void write_outputs(const rg_batch *b, int lo, int hi, const step_io *io)
-{
-    const double *restrict reward = b->reward, *restrict ended = b->ended;
-    float *restrict rewards = io->rewards;
-    uint8_t *restrict terminated = io->terminated, *restrict truncated = io->truncated;
-    if (rewards)
-        for (int i = lo; i < hi; i++)
-            rewards[i] = finite_or_zero(reward[i]);
-    if (terminated)
-        for (int i = lo; i < hi; i++)
-            terminated[i] = ended[i] == 1.0;
-    if (truncated)
-        for (int i = lo; i < hi; i++)
-            truncated[i] = ended[i] == 2.0;
-}
-
-/* One integrator step of h seconds of blocks [blo, bhi). */
-static inline __attribute__((always_inline)) void substep_blocks(rg_batch *b, int blo, int bhi, const int lanes)
-{
-    if (b->integrator == RG_RK4) {
-        if (b->ground)
-            integrate_blocks(b, blo, bhi, 1, 1, lanes);
-        else
-            integrate_blocks(b, blo, bhi, 1, 0, lanes);
-    } else {
-        if (b->ground)
-            integrate_blocks(b, blo, bhi, 0, 1, lanes);
-        else
-            integrate_blocks(b, blo, bhi, 0, 0, lanes);
-    }
-}
-
-/* substeps integrator steps of environments [lo, hi), lanes per block. With io, one environment
- * step: the xprev rows first, then the substeps, the scoring and the outputs of io; without
- * (flights, rg_batch_substep), the integration alone. */
-static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int lo, int hi, int substeps,
-                                                                const step_io *io, const int lanes, const int wide)
-{
-    int blo = lo / RG_LANES, bhi = (hi + RG_LANES - 1) / RG_LANES;
-    if (!io) {
-        for (int k = 0; k < substeps; k++)
-            substep_blocks(b, blo, bhi, lanes);
-        return;
-    }
-    for (int k = blo; k < bhi; k++)
-        xprev_row(b, k, lanes);
-    // RG_STEP_BLOCKS blocks at a time through the integration, the scoring and the observation,
-    // so the rows that one pass writes and the next reads stay in the first-level cache.
-    for (int k0 = blo; k0 < bhi; k0 += RG_STEP_BLOCKS) {
-        int k1 = bhi - k0 > RG_STEP_BLOCKS ? k0 + RG_STEP_BLOCKS : bhi;
-        int i1 = hi - k0 * RG_LANES > RG_STEP_BLOCKS * RG_LANES ? k1 * RG_LANES : hi;
-        for (int k = 0; k < substeps; k++)
-            substep_blocks(b, k0, k1, lanes);
-        for (int k = k0; k < k1; k++)
-            aux_block(b, k, lanes, wide);
-        write_obs_rows(b, k0 * RG_LANES, i1, io->obs, wide);
-    }
-    write_outputs(b, lo, hi, io);
-}
-
-/* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by substeps integrator steps and,
- * with io, scores the step and writes their observation rows, rewards and flags into io. Every
- * lane computes the same IEEE operations whichever variant runs, so results never depend on the
- * width, the instruction set or the thread split. A batch of one skips the padding lanes. wide (a
- * constant per variant): 512-bit vectors, which score in doubles alone (score_block). */
-static inline __attribute__((always_inline)) void physics_any(rg_batch *b, int lo, int hi, int substeps,
-                                                              const step_io *io, const int wide)
-{
-    if (b->n == 1)
-        physics_lanes(b, lo, hi, substeps, io, 1, wide);
-    else
-        physics_lanes(b, lo, hi, substeps, io, RG_LANES, wide);
-}
-
-/* AVX-512 with one 512-bit register per row of a block (the compilers' default would split each
- * into two 256-bit halves): GCC spells it in the target, clang as a minimum vector width. */
-#if defined(__clang__)
-#define RG_TARGET_AVX512 __attribute__((target("avx512f"), min_vector_width(512)))
-#else
-#define RG_TARGET_AVX512 __attribute__((target("avx512f,prefer-vector-width=512")))
-#endif
-
-/* physics on AVX-512. */
-RG_TARGET_AVX512 static void physics_avx512(rg_batch *b, int lo, int hi, int substeps, const step_io *io)
-{
-    physics_any(b, lo, hi, substeps, io, 1);
-}
-
-/* physics on AVX2 (the variant valgrind runs). */
-__attribute__((target("avx2"))) static void physics_avx2(rg_batch *b, int lo, int hi, int substeps, const step_io *io)
-{
-    physics_any(b, lo, hi, substeps, io, 0);
-}
-
-/* physics on the baseline instruction set. */
-static void physics_base(rg_batch *b, int lo, int hi, int substeps, const step_io *io)
-{
-    physics_any(b, lo, hi, substeps, io, 0);
-}
-
-/* Runs the physics variant for the widest vectors the processor has. */
-static void physics(rg_batch *b, int lo, int hi, int substeps, const step_io *io)
-{
-    if (__builtin_cpu_supports("avx512f"))
-        physics_avx512(b, lo, hi, substeps, io);
-    else if (__builtin_cpu_supports("avx2"))
-        physics_avx2(b, lo, hi, substeps, io);
-    else
-        physics_base(b, lo, hi, substeps, io);
-}
-
-void rg_batch_substep(rg_batch *b, int lo, int hi) { physics(b, lo, hi, 1, NULL); }
-
-void rg_batch_load(rg_batch *b, int i, const rg_params *p)
-{
-    double F[3], M[3];
-    start_rows(b, i, p);
-    rg_wrench(p, p->always_on, F, M);
-    for (int k = 0; k < 3; k++) {
-        FM_(k, i) = F[k];
-        FM_(3 + k, i) = M[k];
-    }
-    store_trig(b, i);
-    b->large[i / RG_LANES] = 0;
-}
 
 /* Writes lane i's counters that its rows hold while it steps (steps, return, maximum altitude,
  * X before the step, engines fired) into *L: the rows are the truth from rows_of_lane on, and the
@@ -1081,15 +949,6 @@ static inline __attribute__((always_inline)) void prepare_range(rg_batch *b, int
     }
 }
 
-/* prepare_range with the plain path when the batch's actions allow it. */
-static void prepare_lanes(rg_batch *b, int c0, int c1, const int32_t *actions, int idle_ended)
-{
-    if (plain_actions(b))
-        prepare_range(b, c0, c1, actions, idle_ended, 1);
-    else
-        prepare_range(b, c0, c1, actions, idle_ended, 0);
-}
-
 /* After physics, lane i: its budgets, the end of its episode, or its reset or hold when it had
  * ended before the step (idle lanes, when autoreset or hold). */
 static void after_physics(rg_batch *b, int i, const step_io *io, int autoreset, int hold)
@@ -1125,6 +984,161 @@ static void after_physics(rg_batch *b, int i, const step_io *io, int autoreset, 
         io->truncated[i] = L->ended == 2;
 }
 
+/* Writes block k's X before the step into its xprev row. */
+static inline __attribute__((always_inline)) void xprev_row(rg_batch *b, int k, const int lanes)
+{
+    double *restrict xprev = b->xprev + (size_t)k * RG_LANES;
+    const double *restrict x = b->s + ((size_t)k * RG_NSTATE + RG_X) * RG_LANES;
+    for (int l = 0; l < lanes; l++)
+        xprev[l] = x[l];
+}
+
+/* Writes the rewards (as floats) and the ended flags of environments [lo, hi) from the rows. */
+static inline __attribute__((always_inline)) void write_outputs(const rg_batch *b, int lo, int hi, const step_io *io)
+{
+    const double *restrict reward = b->reward, *restrict ended = b->ended;
+    float *restrict rewards = io->rewards;
+    uint8_t *restrict terminated = io->terminated, *restrict truncated = io->truncated;
+    if (rewards)
+        for (int i = lo; i < hi; i++)
+            rewards[i] = finite_or_zero(reward[i]);
+    if (terminated)
+        for (int i = lo; i < hi; i++)
+            terminated[i] = ended[i] == 1.0;
+    if (truncated)
+        for (int i = lo; i < hi; i++)
+            truncated[i] = ended[i] == 2.0;
+}
+
+/* One integrator step of h seconds of blocks [blo, bhi). */
+static inline __attribute__((always_inline)) void substep_blocks(rg_batch *b, int blo, int bhi, const int lanes)
+{
+    if (b->integrator == RG_RK4) {
+        if (b->ground)
+            integrate_blocks(b, blo, bhi, 1, 1, lanes);
+        else
+            integrate_blocks(b, blo, bhi, 1, 0, lanes);
+    } else {
+        if (b->ground)
+            integrate_blocks(b, blo, bhi, 0, 1, lanes);
+        else
+            integrate_blocks(b, blo, bhi, 0, 0, lanes);
+    }
+}
+
+/* After physics, the lanes of [i0, i1) (i0 a multiple of RG_LANES) that need it, a block at a
+ * time: budgets, ends of episodes, resets and holds (after_physics). */
+static void lanes_after(rg_batch *b, int i0, int i1, const step_io *io)
+{
+    for (int k0 = i0; k0 < i1; k0 += RG_LANES) {
+        int k1 = i1 - k0 < RG_LANES ? i1 : k0 + RG_LANES;
+        if (b->n_budget || block_has_ended(b, k0, k1))
+            for (int i = k0; i < k1; i++)
+                after_physics(b, i, io, io->autoreset, io->hold);
+    }
+}
+
+/* substeps integrator steps of environments [lo, hi), lanes per block. With io, one environment
+ * step of rg_batch_step: RG_STEP_BLOCKS blocks at a time through the actions' wrenches, the xprev
+ * rows, the substeps, the scoring and the observation rows (so the rows that one pass writes and
+ * the next reads stay in the first-level cache), then the rewards and flags of io, and the lanes
+ * that need more (budgets, ends, resets, holds); without (flights, rg_batch_substep), the
+ * integration alone. */
+static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int lo, int hi, int substeps,
+                                                                const step_io *io, const int lanes, const int wide)
+{
+    int blo = lo / RG_LANES, bhi = (hi + RG_LANES - 1) / RG_LANES;
+    if (!io) {
+        for (int k = 0; k < substeps; k++)
+            substep_blocks(b, blo, bhi, lanes);
+        return;
+    }
+    const int idle_ended = io->autoreset || io->hold;
+    for (int k0 = blo; k0 < bhi; k0 += RG_STEP_BLOCKS) {
+        int k1 = bhi - k0 > RG_STEP_BLOCKS ? k0 + RG_STEP_BLOCKS : bhi;
+        int i0 = k0 * RG_LANES, i1 = hi - i0 > RG_STEP_BLOCKS * RG_LANES ? k1 * RG_LANES : hi;
+        if (io->plain)
+            prepare_range(b, i0, i1, io->actions, idle_ended, 1);
+        else
+            prepare_range(b, i0, i1, io->actions, idle_ended, 0);
+        for (int k = k0; k < k1; k++)
+            xprev_row(b, k, lanes);
+        for (int k = 0; k < substeps; k++)
+            substep_blocks(b, k0, k1, lanes);
+        for (int k = k0; k < k1; k++)
+            aux_block(b, k, lanes, wide);
+        write_obs_rows(b, i0, i1, io->obs, wide);
+    }
+    write_outputs(b, lo, hi, io);
+    lanes_after(b, lo, hi, io);
+}
+
+/* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by substeps integrator steps and,
+ * with io, takes them through a whole environment step (physics_lanes). Every
+ * lane computes the same IEEE operations whichever variant runs, so results never depend on the
+ * width, the instruction set or the thread split. A batch of one skips the padding lanes. wide (a
+ * constant per variant): 512-bit vectors, which score in doubles alone (score_block). */
+static inline __attribute__((always_inline)) void physics_any(rg_batch *b, int lo, int hi, int substeps,
+                                                              const step_io *io, const int wide)
+{
+    if (b->n == 1)
+        physics_lanes(b, lo, hi, substeps, io, 1, wide);
+    else
+        physics_lanes(b, lo, hi, substeps, io, RG_LANES, wide);
+}
+
+/* AVX-512 with one 512-bit register per row of a block (the compilers' default would split each
+ * into two 256-bit halves): GCC spells it in the target, clang as a minimum vector width. */
+#if defined(__clang__)
+#define RG_TARGET_AVX512 __attribute__((target("avx512f"), min_vector_width(512)))
+#else
+#define RG_TARGET_AVX512 __attribute__((target("avx512f,prefer-vector-width=512")))
+#endif
+
+/* physics on AVX-512. */
+RG_TARGET_AVX512 static void physics_avx512(rg_batch *b, int lo, int hi, int substeps, const step_io *io)
+{
+    physics_any(b, lo, hi, substeps, io, 1);
+}
+
+/* physics on AVX2 (the variant valgrind runs). */
+__attribute__((target("avx2"))) static void physics_avx2(rg_batch *b, int lo, int hi, int substeps, const step_io *io)
+{
+    physics_any(b, lo, hi, substeps, io, 0);
+}
+
+/* physics on the baseline instruction set. */
+static void physics_base(rg_batch *b, int lo, int hi, int substeps, const step_io *io)
+{
+    physics_any(b, lo, hi, substeps, io, 0);
+}
+
+/* Runs the physics variant for the widest vectors the processor has. */
+static void physics(rg_batch *b, int lo, int hi, int substeps, const step_io *io)
+{
+    if (__builtin_cpu_supports("avx512f"))
+        physics_avx512(b, lo, hi, substeps, io);
+    else if (__builtin_cpu_supports("avx2"))
+        physics_avx2(b, lo, hi, substeps, io);
+    else
+        physics_base(b, lo, hi, substeps, io);
+}
+
+void rg_batch_substep(rg_batch *b, int lo, int hi) { physics(b, lo, hi, 1, NULL); }
+
+void rg_batch_load(rg_batch *b, int i, const rg_params *p)
+{
+    double F[3], M[3];
+    start_rows(b, i, p);
+    rg_wrench(p, p->always_on, F, M);
+    for (int k = 0; k < 3; k++) {
+        FM_(k, i) = F[k];
+        FM_(3 + k, i) = M[k];
+    }
+    store_trig(b, i);
+    b->large[i / RG_LANES] = 0;
+}
+
 void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *obs, float *rewards, uint8_t *terminated,
                    uint8_t *truncated, int mode)
 {
@@ -1132,18 +1146,8 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
     // What happens to an ended episode follows the mode of this call, so switching
     // rg_vec_set_autoreset between steps resets (or holds) environments that already ended.
     const int autoreset = mode == RG_BATCH_AUTORESET;
-    step_io io = {obs, rewards, terminated, truncated};
-    for (int c0 = lo; c0 < hi; c0 += 256) {
-        int c1 = hi - c0 > 256 ? c0 + 256 : hi;
-        prepare_lanes(b, c0, c1, actions, autoreset || hold);
-        physics(b, c0, c1, b->substeps, &io);
-        for (int k0 = c0; k0 < c1; k0 += RG_LANES) {
-            int k1 = c1 - k0 < RG_LANES ? c1 : k0 + RG_LANES;
-            if (b->n_budget || block_has_ended(b, k0, k1))
-                for (int i = k0; i < k1; i++)
-                    after_physics(b, i, &io, autoreset, hold);
-        }
-    }
+    step_io io = {actions, obs, rewards, terminated, truncated, autoreset, hold, plain_actions(b)};
+    physics(b, lo, hi, b->substeps, &io);
 }
 
 void rg_batch_info(const rg_batch *b, int i, rg_info *info)

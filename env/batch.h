@@ -16,9 +16,9 @@
 #define RG_AT(arr, rows, k, i) \
     ((arr)[((size_t)((i) / RG_LANES) * (rows) + (size_t)(k)) * RG_LANES + (size_t)((i) % RG_LANES)])
 
-/* A step's passes over the rows (the integration, the scoring, the observation) take this many
- * blocks at a time, so that the rows one pass writes and the next reads stay in the first-level
- * cache: two blocks, a pair of the single-precision kernel (BENCHMARKS.md has what it saves). */
+/* A step's passes over the rows (the actions' wrenches, the integration, the scoring, the
+ * observation) take this many blocks at a time, so that the rows one pass writes and the next reads stay in the
+ * first-level cache: two blocks, a pair of the single-precision kernel (BENCHMARKS.md has what it saves). */
 #define RG_STEP_BLOCKS 2
 
 /* Work per thread below which another thread costs more than it saves (rg_vec lets a step use
