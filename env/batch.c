@@ -958,11 +958,13 @@ static void after_physics(rg_batch *b, int i, const step_io *io, int autoreset, 
         budget_obs(b, i, o);
         return;
     }
-    rg_lane *L = &b->lanes[i];
-    if (!L->ended || !(autoreset || hold)) { // physics wrote the reward and the flags
+    // done mirrors the lane's ended: testing it spares a load from the lane (cold since the
+    // lane's last step) in front of the branch.
+    if (!b->done[i] || !(autoreset || hold)) { // physics wrote the reward and the flags
         finish_lane(b, i, o);
         return;
     }
+    rg_lane *L = &b->lanes[i];
     if (autoreset) {
         start_episode(b, i, o);
     } else {
