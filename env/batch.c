@@ -234,20 +234,22 @@ static inline void store_state(rg_batch *b, int i, const double *st)
  * as one the kernel stepped. */
 static void store_trig(rg_batch *b, int i)
 {
-    double st[RG_NSTATE], t[RG_NTRIG], bad = 0.0;
-    rg_batch_state(b, i, st);
     if (b->precision == RG_PRECISION_SINGLE) {
+        // Element by element between the rows and the float arrays (a vector load of what
+        // scalar stores have just written waits for them to reach the cache).
         float sf[RG_NSTATE], tf[RG_NTRIG];
         for (int j = 0; j < RG_NSTATE; j++)
-            sf[j] = (float)st[j];
+            sf[j] = (float)S_(j, i);
         rg_trig_f(sf, tf);
         for (int k = 0; k < RG_NTRIG; k++)
-            t[k] = (double)tf[k];
-    } else {
-        rg_trig_sel(st, t, 1, &bad);
-        if (bad != 0.0)
-            rg_trig(st, t);
+            TRIG_(k, i) = (double)tf[k];
+        return;
     }
+    double st[RG_NSTATE], t[RG_NTRIG], bad = 0.0;
+    rg_batch_state(b, i, st);
+    rg_trig_sel(st, t, 1, &bad);
+    if (bad != 0.0)
+        rg_trig(st, t);
     for (int k = 0; k < RG_NTRIG; k++)
         TRIG_(k, i) = t[k];
 }
@@ -350,14 +352,11 @@ static void start_episode(rg_batch *b, int i, float *obs)
         rg_engine_wrench(p, e, L->fm[e]);
         L->budget_left[e] = p->budget[e];
     }
-    tabulate_wrench(b, L);
     L->cos_tilt_limit = cos(L->task.tilt_limit);
     long hs = lround(L->task.duration / b->dt);
     L->horizon_steps = (int32_t)(hs < 1 ? 1 : hs);
     L->horizon = (double)L->horizon_steps * b->dt;
     L->bound = rg_vertical_bound(p, L->horizon);
-    L->ceiling = b->bits <= RG_WTAB_BITS ? rg_ceiling_of_force(p, L->horizon, largest_tabulated_force(b, L))
-                                         : rg_altitude_ceiling(p, L->horizon);
     L->x_prev = p->initial[RG_X];
     L->max_alt = p->initial[RG_X];
     L->ret = 0;
@@ -370,6 +369,11 @@ static void start_episode(rg_batch *b, int i, float *obs)
     store_aux(b, i);
     if (obs)
         write_obs(b, i, obs);
+    // The wrench table last: its vector loads of the engines' wrenches, stored a scalar at a
+    // time above, would otherwise wait for those stores to reach the cache.
+    tabulate_wrench(b, L);
+    L->ceiling = b->bits <= RG_WTAB_BITS ? rg_ceiling_of_force(p, L->horizon, largest_tabulated_force(b, L))
+                                         : rg_altitude_ceiling(p, L->horizon);
 }
 
 void rg_batch_reset(rg_batch *b, int i, uint64_t seed, float *obs)
