@@ -953,6 +953,13 @@ static inline __attribute__((always_inline)) void prepare_range(rg_batch *b, int
     }
 }
 
+/* prepare_range for actions that are not plain (plain_actions): budgets, counts or no table,
+ * compiled once rather than into every physics variant. */
+static void prepare_lanes(rg_batch *b, int c0, int c1, const int32_t *actions, int idle_ended)
+{
+    prepare_range(b, c0, c1, actions, idle_ended, 0);
+}
+
 /* After physics, lane i: its budgets, the end of its episode, or its reset or hold when it had
  * ended before the step (idle lanes, when autoreset or hold). */
 static void after_physics(rg_batch *b, int i, const step_io *io, int autoreset, int hold)
@@ -1063,10 +1070,10 @@ static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int
     for (int k0 = blo; k0 < bhi; k0 += RG_STEP_BLOCKS) {
         int k1 = bhi - k0 > RG_STEP_BLOCKS ? k0 + RG_STEP_BLOCKS : bhi;
         int i0 = k0 * RG_LANES, i1 = hi - i0 > RG_STEP_BLOCKS * RG_LANES ? k1 * RG_LANES : hi;
-        if (io->plain)
+        if (io->plain) // the table's copies, in the variant; the rest once, outside
             prepare_range(b, i0, i1, io->actions, idle_ended, 1);
         else
-            prepare_range(b, i0, i1, io->actions, idle_ended, 0);
+            prepare_lanes(b, i0, i1, io->actions, idle_ended);
         for (int k = k0; k < k1; k++)
             xprev_row(b, k, lanes);
         for (int k = 0; k < substeps; k++)
@@ -1080,10 +1087,10 @@ static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int
 }
 
 /* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by substeps integrator steps and,
- * with io, takes them through a whole environment step (physics_lanes). Every
- * lane computes the same IEEE operations whichever variant runs, so results never depend on the
- * width, the instruction set or the thread split. A batch of one skips the padding lanes. wide (a
- * constant per variant): 512-bit vectors, which score in doubles alone (score_block). */
+ * with io, takes them through a whole environment step (physics_lanes). Every lane computes the
+ * same IEEE operations whichever variant runs, so results never depend on the width, the
+ * instruction set or the thread split. A batch of one skips the padding lanes. wide (a constant
+ * per variant): 512-bit vectors, which score in doubles alone (score_block). */
 static inline __attribute__((always_inline)) void physics_any(rg_batch *b, int lo, int hi, int substeps,
                                                               const step_io *io, const int wide)
 {
