@@ -528,8 +528,8 @@ static inline __attribute__((always_inline)) double select_bits(int keep, double
  * ends, and the observation elements (obd as doubles when wide, else obf as floats; the same
  * floats in the end); what finish_lane did lane by lane, in the same operations. Every load is
  * unconditional and every choice a select, so the loop stays branch-free and vectorizes: over
- * the block's 8 lanes at once, as the floats set it (two 256-bit vectors a double row), or with
- * wide (doubles only) one 512-bit vector a row. */
+ * the block's 8 lanes at once, as the floats set it (a double row in two 256-bit vectors on AVX2, four 128-bit on the
+ * baseline), or with wide (doubles only) one 512-bit vector a row. */
 static inline __attribute__((always_inline)) void
 score_block(const double *restrict s, const double *restrict trig, const double *restrict crash,
             const double *restrict lim, const double *restrict xprev, const double *restrict hsteps,

@@ -20,6 +20,7 @@
  * observation) take this many blocks at a time, so that the rows one pass writes and the next reads stay in the
  * first-level cache: two blocks, a pair of the single-precision kernel (BENCHMARKS.md has what it saves). */
 #define RG_STEP_BLOCKS 2
+_Static_assert(RG_STEP_BLOCKS % 2 == 0, "the single-precision kernel integrates whole pairs of blocks");
 
 /* Work per thread below which another thread costs more than it saves (rg_vec lets a step use
  * one thread per RG_VEC_GRAIN of it), in environment-stages: one right-hand side of one
@@ -165,8 +166,9 @@ enum {
     RG_BATCH_HOLD = 2       // an ended environment is held unchanged
 };
 
-/* Steps environments [lo, hi). actions are indexed by environment; the outputs too (obs by
- * environment x obs_size). Actions must have been validated. */
+/* Steps environments [lo, hi), lo a multiple of RG_LANES (a step's passes write whole blocks).
+ * actions are indexed by environment; the outputs too (obs by environment x obs_size). Actions
+ * must have been validated. */
 void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *obs, float *rewards, uint8_t *terminated,
                    uint8_t *truncated, int mode);
 
