@@ -574,7 +574,7 @@ score_block(const double *restrict s, const double *restrict trig, const double 
             obd[RG_NSTATE * RG_LANES + l] = 1.0 - n / h;
             for (int q = 1; q < AUX_N; q++)
                 obd[(RG_NSTATE + q) * RG_LANES + l] = float_range_or_zero(a[q]);
-        } else {
+        } else { // the same values, converted here (GCC vectorizes only this spelling well)
             for (int j = 0; j < RG_NSTATE; j++)
                 obf[j * RG_LANES + l] = finite_or_zero(st[j]);
             obf[RG_NSTATE * RG_LANES + l] = (float)(1.0 - n / h);
@@ -962,7 +962,7 @@ static void prepare_lanes(rg_batch *b, int c0, int c1, const int32_t *actions, i
 
 /* After physics, lane i: its budgets, the end of its episode, or its reset or hold when it had
  * ended before the step (idle lanes, when autoreset or hold). */
-static void after_physics(rg_batch *b, int i, const step_io *io, int autoreset, int hold)
+static void after_physics(rg_batch *b, int i, const step_io *io)
 {
     float *o = io->obs + (size_t)i * (size_t)b->obs_size;
     if (!b->done[i] && b->ended[i] == 0.0) { // running on: physics wrote all but the budgets
@@ -971,12 +971,12 @@ static void after_physics(rg_batch *b, int i, const step_io *io, int autoreset, 
     }
     // done mirrors the lane's ended: testing it spares a load from the lane (cold since the
     // lane's last step) in front of the branch.
-    if (!b->done[i] || !(autoreset || hold)) { // physics wrote the reward and the flags
+    if (!b->done[i] || !(io->autoreset || io->hold)) { // physics wrote the reward and the flags
         finish_lane(b, i, o);
         return;
     }
     rg_lane *L = &b->lanes[i];
-    if (autoreset) {
+    if (io->autoreset) {
         start_episode(b, i, o);
     } else {
         // Held: undo what the vector loop integrated, and repeat the final observation
@@ -1047,7 +1047,7 @@ static void lanes_after(rg_batch *b, int i0, int i1, const step_io *io)
         int k1 = i1 - k0 < RG_LANES ? i1 : k0 + RG_LANES;
         if (b->n_budget || block_has_ended(b, k0, k1))
             for (int i = k0; i < k1; i++)
-                after_physics(b, i, io, io->autoreset, io->hold);
+                after_physics(b, i, io);
     }
 }
 
