@@ -64,6 +64,8 @@ static void build_lut(gif_writer *g, const GifColorType *map, int count)
         g->lut[key(map[c].Red, map[c].Green, map[c].Blue)] = (uint8_t)c;
 }
 
+const char *gif_temp(const gif_writer *g) { return rg_ofile_temp(g->file); }
+
 static int gif_fail(char *err, size_t errlen, const char *what, int code)
 {
     if (err && errlen)

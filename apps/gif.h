@@ -13,6 +13,9 @@ typedef struct gif_writer gif_writer;
  * second. Returns 0, or a negative code with a message in err (the target is untouched). */
 int gif_open(const char *path, int width, int height, int delay_cs, gif_writer **out, char *err, size_t errlen);
 
+/* The temporary file g writes until its commit (rg_ofile_temp), or NULL. */
+const char *gif_temp(const gif_writer *g);
+
 /* Appends one frame: width * height * 3 bytes of RGB, row-major (rg_render_frame's layout). */
 int gif_frame(gif_writer *g, const uint8_t *rgb, char *err, size_t errlen);
 

@@ -170,6 +170,8 @@ int rg_ofile_open(const char *path, int gzip, rg_ofile **out, char *err, size_t 
     return RG_OK;
 }
 
+const char *rg_ofile_temp(const rg_ofile *f) { return f->tmp; }
+
 void rg_ofile_fail(rg_ofile *f, int e)
 {
     if (f && !f->failed)

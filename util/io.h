@@ -30,6 +30,11 @@ int rg_path_check(const char *path, const char *file, char *err, size_t errlen);
  * ".gz" suffix. On success *out must be finished with rg_ofile_commit or rg_ofile_abort. */
 int rg_ofile_open(const char *path, int gzip, rg_ofile **out, char *err, size_t errlen);
 
+/* The temporary file f writes until its commit ("NAME.tmp.XXXXXX"), or NULL when f writes its
+ * target directly: what a caller must remove should it end before the commit or abort (a tool's
+ * signal handler). */
+const char *rg_ofile_temp(const rg_ofile *f);
+
 /* Writes len bytes. Returns 0 or RG_EIO (the error is reported again by commit). */
 int rg_ofile_write(rg_ofile *f, const void *data, size_t len);
 
