@@ -103,6 +103,7 @@ static int read_counters(rg_trainer *t, const rg_jctx *ctx, const cJSON *st)
                         o->eval_every, next_eval);
     t->next_eval = next_eval < 0 ? INT64_MAX : next_eval;
     t->log.bytes = bytes;
+    t->saved = t->used; // the checkpoint read
     const cJSON *rng = cJSON_GetObjectItemCaseSensitive(st, "rng");
     if (!cJSON_IsArray(rng) || cJSON_GetArraySize(rng) != 4)
         return rg_jfail(ctx, RG_ECONFIG, "trainer.rng", "expected 4 state words");

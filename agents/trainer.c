@@ -377,6 +377,8 @@ int rg_trainer_checkpoint(rg_trainer *t, const char *dir, char *err, size_t errl
 {
     char path[4096];
     int rc = write_pending(t, err, errlen);
+    if (!rc && !writer(t))
+        t->saved = t->used; // rank 0 writes it
     if (rc || !writer(t))
         return rc;
     rc = rg_plog_sync(&t->log, err, errlen); // the rows first: the checkpoint counts them
@@ -393,6 +395,8 @@ int rg_trainer_checkpoint(rg_trainer *t, const char *dir, char *err, size_t errl
     cJSON_AddItemToObject(doc, "trainer", s);
     rc = rg_json_write_atomic(doc, path, err, errlen);
     cJSON_Delete(doc);
+    if (!rc)
+        t->saved = t->used;
     return rc;
 }
 
@@ -569,6 +573,7 @@ static void fill_progress(const rg_trainer *t, rg_train_progress *p, int final)
     p->measure_name = t->agent->measure_name;
     p->measure = t->agent->measure(&t->o, t->used, t->rounds);
     p->final = final;
+    p->checkpoint_episodes = t->saved;
 }
 
 /* Opens progress.csv: a resumed run appends after its checkpoint's bytes; a fresh run refuses a

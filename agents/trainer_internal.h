@@ -60,6 +60,7 @@ struct rg_trainer {
     int resumed;         // made by rg_trainer_resume (its progress.csv is open)
     int overwrite;       // a fresh run may replace a run in its directory
     rg_evaluator *ev;    // the evaluations' pool and vectors, made at the first one (NULL before)
+    int64_t saved;       // used at the last checkpoint written or resumed from (0: none)
 };
 
 /* Allocates a trainer with its fields at their empty values (lock_fd -1, log closed). */
