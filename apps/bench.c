@@ -1,44 +1,52 @@
 /* bench: steps per second of one environment and of the vector API. */
-#include <getopt.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
 #include "cli.h"
+#include "cli_opts.h"
 #include "rocketgym/rocketgym.h"
 #include "video.h"
 
 static const char *const TOOL = "bench";
 
-static void usage(FILE *f)
-{
-    fprintf(f, "Usage: bench [--config FILE] [--envs N] [--threads T] [--steps S] [--seed S] [--vec-only]\n"
-               "             [--reference] [--checksum] [--json]\n"
-               "       bench --render N [--frames F] [--config FILE] [--seed S] [--json]\n"
-               "Measure environment steps per second: one environment through rg_env_step, then N\n"
-               "environments through rg_vec_step on T threads (autoreset on), under uniformly random\n"
-               "actions drawn before timing.\n\n"
-               "  --config FILE   config JSON or builtin:NAME (default builtin:takeoff)\n"
-               "  --envs N        environments in the vector (default 1024)\n"
-               "  --threads T     worker threads of the vector, the caller included (default 1)\n"
-               "  --steps S       environment steps to time, in total over the vector (default 20000000)\n"
-               "  --seed S        reset seed (default 1)\n"
-               "  --vec-only      time the vector only (for instruction counts: two runs that differ in --steps)\n"
-               "  --reference     also time a naive scalar RK4 loop of the same model (one environment at a\n"
-               "                  time through rg_integrate, new parameters drawn at each episode's end), in\n"
-               "                  the same run, and print the vector's ratio\n"
-               "  --checksum      print an FNV-1a hash of every observation, reward and flag the vector wrote\n"
-               "  --json          print {\"steps_per_second\", \"envs\", \"threads\", \"single_steps_per_second\", "
-               "\"steps\"}\n"
-               "                  (and \"reference_steps_per_second\", \"ratio\", \"checksum\" when asked;\n"
-               "                  with --render: {\"frames_per_second\", \"size\", \"frames\"})\n"
-               "  --render N      instead, time the renderer: N x N frames of stepped states, one thread\n"
-               "  --frames F      frames to render with --render (default 2000)\n"
-               "  --help, --version\n"
-               "Exit status: 0 success, 1 internal failure, 2 bad input or usage.\n");
-}
+/* The settings, as the options leave them. */
+typedef struct settings {
+    const char *config;
+    long envs, threads, steps, render, frames;
+    uint64_t seed;
+    int vec_only, reference, checksum, json;
+} settings;
+
+#define OFF(f) offsetof(settings, f)
+static const cli_option options[] = {
+    {"config", "FILE", CLI_TEXT, OFF(config), 0, 0, "builtin:takeoff", "config JSON or builtin:NAME", 0, NULL},
+    {"envs", "N", CLI_LONG, OFF(envs), 1, RG_MAX_VEC_ENVS, NULL, "environments in the vector", 0, NULL},
+    {"threads", "T", CLI_LONG, OFF(threads), 1, RG_MAX_THREADS, NULL,
+     "worker threads of the vector, the caller included", 0, NULL},
+    {"steps", "S", CLI_LONG, OFF(steps), 1, 100000000000.0, NULL,
+     "environment steps to time, in total over the vector", 0, NULL},
+    {"seed", "S", CLI_U64, OFF(seed), 0, 0, NULL, "reset seed", 0, NULL},
+    {"vec-only", NULL, CLI_FLAG, OFF(vec_only), 0, 0, NULL,
+     "time the vector only (for instruction counts: two runs that differ in --steps)", 0, NULL},
+    {"reference", NULL, CLI_FLAG, OFF(reference), 0, 0, NULL,
+     "also time a naive scalar RK4 loop of the same model (one environment at a time through rg_integrate, new "
+     "parameters drawn at each episode's end), in the same run, and print the vector's ratio",
+     0, NULL},
+    {"checksum", NULL, CLI_FLAG, OFF(checksum), 0, 0, NULL,
+     "print an FNV-1a hash of every observation, reward and flag the vector wrote", 0, NULL},
+    {"json", NULL, CLI_FLAG, OFF(json), 0, 0, NULL,
+     "print {\"steps_per_second\", \"envs\", \"threads\", \"single_steps_per_second\", \"steps\"} (and "
+     "\"reference_steps_per_second\", \"ratio\", \"checksum\" when asked; with --render: {\"frames_per_second\", "
+     "\"size\", \"frames\"})",
+     0, NULL},
+    {"render", "N", CLI_LONG, OFF(render), RG_RENDER_MIN_SIZE, RG_RENDER_MAX_SIZE, "",
+     "instead, time the renderer: N x N frames of stepped states, one thread", 0, NULL},
+    {"frames", "F", CLI_LONG, OFF(frames), 1, 100000000, NULL, "frames to render with --render", 0, NULL},
+};
 
 /* FNV-1a over n bytes, continuing from h. */
 static uint64_t fnv(uint64_t h, const void *data, size_t n)
@@ -116,59 +124,15 @@ static double ref_step(const rg_model *m, ref_env *e, int32_t action, double dt,
 
 static double now_since(double t0) { return cli_now() - t0; }
 
-int main(int argc, char **argv)
+static int run(void *settings_, const cli_run *cr)
 {
-    static const struct option opts[] = {{"config", required_argument, 0, 'c'},  {"envs", required_argument, 0, 'n'},
-                                         {"threads", required_argument, 0, 't'}, {"steps", required_argument, 0, 's'},
-                                         {"seed", required_argument, 0, 'S'},    {"json", no_argument, 0, 'j'},
-                                         {"vec-only", no_argument, 0, 'v'},      {"reference", no_argument, 0, 'r'},
-                                         {"checksum", no_argument, 0, 'k'},      {"help", no_argument, 0, 'h'},
-                                         {"version", no_argument, 0, 'V'},       {"render", required_argument, 0, 'R'},
-                                         {"frames", required_argument, 0, 'f'},  {0, 0, 0, 0}};
-    const char *config = NULL;
-    long envs = 1024, threads = 1, steps = 20000000, render = 0, frames = 2000;
-    uint64_t seed = 1;
-    int json = 0, vec_only = 0, reference = 0, checksum = 0, c;
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-        switch (c) {
-        case 'c': config = optarg; break;
-        case 'n':
-            if (cli_long(TOOL, "--envs", optarg, 1, RG_MAX_VEC_ENVS, &envs))
-                return cli_usage_error(TOOL);
-            break;
-        case 't':
-            if (cli_long(TOOL, "--threads", optarg, 1, RG_MAX_THREADS, &threads))
-                return cli_usage_error(TOOL);
-            break;
-        case 's':
-            if (cli_long(TOOL, "--steps", optarg, 1, 100000000000L, &steps))
-                return cli_usage_error(TOOL);
-            break;
-        case 'S':
-            if (cli_u64(TOOL, "--seed", optarg, &seed))
-                return cli_usage_error(TOOL);
-            break;
-        case 'j': json = 1; break;
-        case 'v': vec_only = 1; break;
-        case 'r': reference = 1; break;
-        case 'k': checksum = 1; break;
-        case 'R':
-            if (cli_long(TOOL, "--render", optarg, RG_RENDER_MIN_SIZE, RG_RENDER_MAX_SIZE, &render))
-                return cli_usage_error(TOOL);
-            break;
-        case 'f':
-            if (cli_long(TOOL, "--frames", optarg, 1, 100000000L, &frames))
-                return cli_usage_error(TOOL);
-            break;
-        case 'h': usage(stdout); return RG_EXIT_OK;
-        case 'V': printf("bench (rocketgym) %s\n", rg_version()); return RG_EXIT_OK;
-        default: return cli_bad_option(TOOL, argv);
-        }
-    }
-    if (cli_no_operands(TOOL, argc, argv))
-        return RG_EXIT_USAGE;
-    rg_model *m = cli_model(TOOL, config, "takeoff");
+    (void)cr;
+    const settings *set = settings_;
+    const long envs = set->envs, threads = set->threads, steps = set->steps, render = set->render,
+               frames = set->frames;
+    const uint64_t seed = set->seed;
+    const int json = set->json, vec_only = set->vec_only, reference = set->reference, checksum = set->checksum;
+    rg_model *m = cli_model(TOOL, set->config, "takeoff");
     if (!m)
         return RG_EXIT_USAGE;
     if (render) {
@@ -321,3 +285,25 @@ done:
     rg_model_free(m);
     return status;
 }
+
+static const settings defaults = {.envs = 1024, .threads = 1, .steps = 20000000, .frames = 2000, .seed = 1};
+
+static const cli_tool tool = {
+    TOOL,
+    "Usage: bench [--config FILE] [--envs N] [--threads T] [--steps S] [--seed S] [--vec-only]\n"
+    "             [--reference] [--checksum] [--json]\n"
+    "       bench --render N [--frames F] [--config FILE] [--seed S] [--json]\n"
+    "Measure environment steps per second: one environment through rg_env_step, then N\n"
+    "environments through rg_vec_step on T threads (autoreset on), under uniformly random\n"
+    "actions drawn before timing.\n",
+    options,
+    sizeof options / sizeof options[0],
+    NULL,
+    "internal failure",
+    NULL,
+    &defaults,
+    sizeof defaults,
+    run,
+};
+
+int main(int argc, char **argv) { return cli_main(&tool, argc, argv); }

@@ -1,13 +1,15 @@
 /* evaluate: score a trained policy, recorded schedules or a baseline on held-out episodes. */
-#include <getopt.h>
 #include <inttypes.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 
 #include "cli.h"
+#include "cli_opts.h"
+#include "cli_signal.h"
 #include "cli_mpi.h"
 #include "io.h"
 #include "rocketgym/rocketgym.h"
@@ -15,36 +17,50 @@
 
 static const char *const TOOL = "evaluate";
 
-static void usage(FILE *f)
-{
-    fprintf(f,
-            "Usage: evaluate (--policy FILE | --schedule FILE | --baseline NAME) [--config FILE]\n"
-            "                [--episodes N] [--seed S] [--threads T] [--json] [--trajectory-out FILE]\n"
-            "                [--video FILE] [--video-size N]\n"
-            "Score a policy on held-out episodes: mean +- std return, mean max altitude, success rate,\n"
-            "and the fraction of the bound (mean return / mean bound, bound = 1/2 (F/m - g) T^2).\n\n"
-            "  --policy FILE        a train run's policy.json; the baselines are shown beside it on the same seeds\n"
-            "  --schedule FILE      a train run's schedules.json: replays each recorded schedule on its own seed\n"
-            "                       (must reproduce the recorded altitude exactly, else exit 1), then compares\n"
-            "                       open-loop replay (episode seed mod count picks the schedule) against the\n"
-            "                       closed loop (policy.json beside FILE, or the pd baseline) on fresh seeds\n"
-            "  --baseline NAME      idle, random, pd, situation1..situation4, alone\n"
-            "  --config FILE        task config JSON or builtin:NAME (default: the policy's or schedules'\n"
-            "                       embedded config; builtin:takeoff for a baseline); a policy must fit it\n"
-            "  --episodes N         evaluation episodes, 1-10000000 (default 1000)\n"
-            "  --seed S             evaluation seed (default 0): episode j resets with rg_eval_seed(S, j), whose\n"
-            "                       top bit is set, while training seeds always have it clear: they never overlap\n"
-            "  --threads T          threads stepping environments (default 1); results do not depend on it\n"
-            "  --json               print {\"episodes\", \"mean_return\", \"std_return\", \"mean_max_altitude\",\n"
-            "                       \"success_rate\", \"mean_bound\", \"mean_ceiling\", \"bound_fraction\"} of the\n"
-            "                       evaluated policy (the ceiling: what no policy's return exceeds)\n"
-            "  --trajectory-out F   write the first episode in simulate's CSV format (gzipped if F ends in "
-            ".gz)\n" VIDEO_USAGE
-            "  --mpi                shard the episodes over the ranks of mpirun -n P (a build with -DRG_MPI=ON);\n"
-            "                       the numbers equal a one-process run's; rank 0 prints and writes\n"
-            "  --help, --version\n"
-            "Exit status: 0 success, 1 internal failure or a replay that does not reproduce, 2 bad input or usage.\n");
-}
+/* The settings, as the options leave them. */
+typedef struct settings {
+    const char *policy, *schedule, *baseline, *config, *traj, *video;
+    long episodes, threads, video_size;
+    uint64_t seed;
+    int json, mpi;
+} settings;
+
+#define OFF(f) offsetof(settings, f)
+static const cli_option options[] = {
+    {"policy", "FILE", CLI_TEXT, OFF(policy), 0, 0, NULL,
+     "a train run's policy.json; the baselines are shown beside it on the same seeds", CLI_ONE_OF, NULL},
+    {"schedule", "FILE", CLI_TEXT, OFF(schedule), 0, 0, NULL,
+     "a train run's schedules.json: replays each recorded schedule on its own seed (must reproduce the recorded "
+     "altitude exactly, else exit 1), then compares open-loop replay (episode seed mod count picks the schedule) "
+     "against the closed loop (policy.json beside FILE, or the pd baseline) on fresh seeds",
+     CLI_ONE_OF, NULL},
+    {"baseline", "NAME", CLI_TEXT, OFF(baseline), 0, 0, NULL, "idle, random, pd, situation1..situation4, alone",
+     CLI_ONE_OF, NULL},
+    {"config", "FILE", CLI_TEXT, OFF(config), 0, 0,
+     "the policy's or schedules' embedded config; builtin:takeoff for a baseline",
+     "task config JSON or builtin:NAME; a policy must fit it", 0, NULL},
+    {"episodes", "N", CLI_LONG, OFF(episodes), 1, 10000000, NULL, "evaluation episodes", 0, NULL},
+    {"seed", "S", CLI_U64, OFF(seed), 0, 0, NULL,
+     "evaluation seed: episode j resets with rg_eval_seed(S, j), whose top bit is set, while training seeds "
+     "always have it clear: they never overlap",
+     0, NULL},
+    {"threads", "T", CLI_LONG, OFF(threads), 1, RG_MAX_THREADS, NULL,
+     "threads stepping environments; results do not depend on it", 0, NULL},
+    {"json", NULL, CLI_FLAG, OFF(json), 0, 0, NULL,
+     "print {\"episodes\", \"mean_return\", \"std_return\", \"mean_max_altitude\", \"success_rate\", "
+     "\"mean_bound\", \"mean_ceiling\", \"bound_fraction\"} of the evaluated policy (the ceiling: what no "
+     "policy's return exceeds)",
+     0, NULL},
+    {"trajectory-out", "F", CLI_TEXT, OFF(traj), 0, 0, NULL,
+     "write the first episode in simulate's CSV format (gzipped if F ends in .gz)", 0, NULL},
+    {"video", "FILE", CLI_TEXT, OFF(video), 0, 0, NULL, VIDEO_HELP, 0, NULL},
+    {"video-size", "N", CLI_LONG, OFF(video_size), RG_RENDER_MIN_SIZE, RG_RENDER_MAX_SIZE, NULL,
+     "frame width and height of --video in pixels", 0, NULL},
+    {"mpi", NULL, CLI_FLAG, OFF(mpi), 0, 0, NULL,
+     "shard the episodes over the ranks of mpirun -n P (a build with -DRG_MPI=ON); the numbers equal a "
+     "one-process run's; rank 0 prints and writes",
+     0, NULL},
+};
 
 /* The process group of --mpi (one process without it). */
 static cli_mpi mpi;
@@ -208,72 +224,22 @@ static int replay(const rg_policy *sched, const rg_model *m, const char *path, i
     return ok;
 }
 
-int main(int argc, char **argv)
+static int run(void *settings_, const cli_run *r)
 {
-    static const struct option opts[] = {{"policy", required_argument, 0, 'p'},
-                                         {"schedule", required_argument, 0, 's'},
-                                         {"baseline", required_argument, 0, 'b'},
-                                         {"config", required_argument, 0, 'c'},
-                                         {"episodes", required_argument, 0, 'e'},
-                                         {"seed", required_argument, 0, 'S'},
-                                         {"threads", required_argument, 0, 't'},
-                                         {"json", no_argument, 0, 'j'},
-                                         {"trajectory-out", required_argument, 0, 'T'},
-                                         {"help", no_argument, 0, 'h'},
-                                         {"version", no_argument, 0, 'V'},
-                                         {"mpi", no_argument, 0, 'M'},
-                                         {"video", required_argument, 0, 'v'},
-                                         {"video-size", required_argument, 0, 'z'},
-                                         {0, 0, 0, 0}};
-    const char *policy_path = NULL, *schedule_path = NULL, *baseline = NULL, *config = NULL, *traj = NULL;
-    const char *video = NULL;
-    long episodes = 1000, threads = 1, video_size = VIDEO_DEFAULT_SIZE;
-    uint64_t seed = 0;
-    int json = 0, c, sources = 0, use_mpi = 0;
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-        switch (c) {
-        case 'p': policy_path = optarg, sources++; break;
-        case 's': schedule_path = optarg, sources++; break;
-        case 'b': baseline = optarg, sources++; break;
-        case 'c': config = optarg; break;
-        case 'e':
-            if (cli_long(TOOL, "--episodes", optarg, 1, 10000000, &episodes))
-                return cli_usage_error(TOOL);
-            break;
-        case 'S':
-            if (cli_u64(TOOL, "--seed", optarg, &seed))
-                return cli_usage_error(TOOL);
-            break;
-        case 't':
-            if (cli_long(TOOL, "--threads", optarg, 1, RG_MAX_THREADS, &threads))
-                return cli_usage_error(TOOL);
-            break;
-        case 'j': json = 1; break;
-        case 'M': use_mpi = 1; break;
-        case 'T': traj = optarg; break;
-        case 'v': video = optarg; break;
-        case 'z':
-            if (cli_long(TOOL, "--video-size", optarg, RG_RENDER_MIN_SIZE, RG_RENDER_MAX_SIZE, &video_size))
-                return cli_usage_error(TOOL);
-            break;
-        case 'h': usage(stdout); return RG_EXIT_OK;
-        case 'V': printf("evaluate (rocketgym) %s\n", rg_version()); return RG_EXIT_OK;
-        default: return cli_bad_option(TOOL, argv);
-        }
-    }
-    if (cli_no_operands(TOOL, argc, argv))
-        return RG_EXIT_USAGE;
-    if (sources != 1) {
-        cli_error(TOOL, "give exactly one of --policy, --schedule, --baseline");
-        return cli_usage_error(TOOL);
-    }
+    const settings *a = settings_;
+    const char *policy_path = a->policy, *schedule_path = a->schedule, *baseline = a->baseline, *config = a->config,
+               *traj = a->traj, *video = a->video;
+    const long episodes = a->episodes, threads = a->threads, video_size = a->video_size;
+    const uint64_t seed = a->seed;
+    const int json = a->json;
+    int argc = r->argc;
+    char **argv = r->argv;
     char err[RG_ERRLEN];
     rg_model *m = NULL;
     rg_policy *p = NULL, *closed = NULL;
     int status = RG_EXIT_USAGE, rc;
     cli_mpi_none(&mpi);
-    if (use_mpi && cli_mpi_start(TOOL, &argc, &argv, &mpi))
+    if (a->mpi && cli_mpi_start(TOOL, &argc, &argv, &mpi))
         return RG_EXIT_USAGE;
     const int root = mpi.comm.rank == 0;
     if (video && root && video_check(TOOL, video)) // an unwritable --video is refused before any work
@@ -281,7 +247,8 @@ int main(int argc, char **argv)
     // An unwritable --trajectory-out is refused before any work; the file opened here is the one
     // written at the end (opened once: a FIFO's reader sees one stream).
     rg_ofile *traj_f = NULL;
-    if (traj && root && rg_ofile_open(traj, -1, &traj_f, err, sizeof err)) {
+    int traj_slot = -1;
+    if (traj && root && cli_ofile_open(traj, -1, &traj_f, &traj_slot, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
         return cli_mpi_exit(&mpi, RG_EXIT_USAGE);
     }
@@ -375,6 +342,7 @@ int main(int argc, char **argv)
     }
     if (traj_f && status == RG_EXIT_OK) {
         status = write_trajectory(p, mm, seed, traj_f, traj);
+        cli_temp_drop(traj_slot);
         traj_f = NULL; // committed or aborted there
     }
     if (video && status == RG_EXIT_OK && root) { // the episode --trajectory-out writes, or with
@@ -391,3 +359,24 @@ done:
     rg_model_free(m);
     return cli_mpi_exit(&mpi, status);
 }
+
+static const settings defaults = {.episodes = 1000, .threads = 1, .video_size = VIDEO_DEFAULT_SIZE};
+
+static const cli_tool tool = {
+    TOOL,
+    "Usage: evaluate (--policy FILE | --schedule FILE | --baseline NAME) [--config FILE]\n"
+    "                [--episodes N] [--seed S] [--threads T] [--json] [--trajectory-out FILE]\n"
+    "                [--video FILE] [--video-size N] [--mpi]\n"
+    "Score a policy on held-out episodes: mean +- std return, mean max altitude, success rate,\n"
+    "and the fraction of the bound (mean return / mean bound, bound = 1/2 (F/m - g) T^2).\n",
+    options,
+    sizeof options / sizeof options[0],
+    NULL,
+    "internal failure or a replay that does not reproduce",
+    NULL,
+    &defaults,
+    sizeof defaults,
+    run,
+};
+
+int main(int argc, char **argv) { return cli_main(&tool, argc, argv); }

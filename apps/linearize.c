@@ -1,13 +1,15 @@
 /* linearize: the paper's linear model about its operating point (section II.F): A, B, C, D, the
  * residual, the eigenvalues and stability (section III.C); --compare flies it against the
  * nonlinear model (section III.B). */
-#include <getopt.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
+#include "cli_opts.h"
+#include "cli_signal.h"
 #include "io.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
@@ -17,29 +19,44 @@
 
 static const char *const TOOL = "linearize";
 
-static void usage(FILE *f)
+static const struct cli_tool tool;
+
+/* The settings, as the options leave them. */
+typedef struct settings {
+    const char *config, *out;
+    long situation;
+    double scale;
+    int json, compare;
+} settings;
+
+#define OFF(f) offsetof(settings, f)
+static const cli_option options[] = {
+    {"config", "FILE", CLI_TEXT, OFF(config), 0, 0, "builtin:paper", "config JSON, or builtin:NAME", 0, NULL},
+    {"situation", "N", CLI_LONG, OFF(situation), 1, 4, NULL,
+     "the paper's Table I: 1 M1D+T1+T2, 2 M1D, 3 M1D+T1, 4 M1D+T2", 0, NULL},
+    {"json", NULL, CLI_FLAG, OFF(json), 0, 0, NULL,
+     "print states, inputs, A, B, C, D, eigenvalues, stable, operating_point, residual, equilibrium as one JSON "
+     "object",
+     0, NULL},
+    {"compare", NULL, CLI_FLAG, OFF(compare), 0, 0, NULL,
+     "also fly the nonlinear and the linear model side by side (no launch pad) over the config's sim.duration, "
+     "sim.dt, sim.integrator; needs --out",
+     0, NULL},
+    {"out", "FILE", CLI_TEXT, OFF(out), 0, 0, NULL,
+     "with --compare: CSV t,x_nonlinear,x_linear,y_nonlinear,y_linear,z_nonlinear,z_linear (gzipped when FILE "
+     "ends in .gz; written atomically)",
+     0, NULL},
+    {"input-scale", "K", CLI_REAL, OFF(scale), 0, 1e6, NULL,
+     "with --compare: multiply the main engine's (M1D's) force by K in both models (the paper's Lambda > Lambda0)",
+     0, NULL},
+};
+
+static void epilog(FILE *f)
 {
     fprintf(f,
-            "Usage: linearize [--config FILE] [--situation 1..4] [--json]\n"
-            "                 [--compare --out FILE [--input-scale K]]\n"
-            "Linearize the config's nominal rocket about the paper's operating point: every state zero\n"
-            "except X, the situation's engines firing at their configured force magnitudes.\n"
-            "dx' = A dx + B du + f(x0, u0), y = C x + D u, with u = each engine's force magnitude (N).\n\n"
-            "  --config FILE      config JSON, or builtin:NAME (default builtin:paper)\n"
-            "  --situation N      the paper's Table I: 1 M1D+T1+T2 (default), 2 M1D, 3 M1D+T1, 4 M1D+T2\n"
-            "  --json             print states, inputs, A, B, C, D, eigenvalues, stable, operating_point,\n"
-            "                     residual, equilibrium as one JSON object\n"
-            "  --compare          also fly the nonlinear and the linear model side by side (no launch pad)\n"
-            "                     over the config's sim.duration, sim.dt, sim.integrator; needs --out\n"
-            "  --out FILE         CSV t,x_nonlinear,x_linear,y_nonlinear,y_linear,z_nonlinear,z_linear\n"
-            "                     (gzipped when FILE ends in .gz; written atomically)\n"
-            "  --input-scale K    multiply the main engine's (M1D's) force by K in both models (the paper's\n"
-            "                     Lambda > Lambda0); default 1\n"
-            "  --help, --version\n\n"
             "A and B are analytic (the differentiated equations of motion; tests check them against\n"
             "central differences). Eigenvalues come from LAPACK dgeev; the model is unstable when a real\n"
-            "part exceeds %g.\n"
-            "Exit status: 0 success, 1 internal failure (I/O, numerics), 2 bad input or usage.\n",
+            "part exceeds %g.\n",
             RG_STABILITY_TOL);
 }
 
@@ -238,7 +255,8 @@ static int compare(const rg_model *m, const rg_params *p, const rg_task *task, c
         return RG_EXIT_USAGE;
     }
     writer w = {NULL};
-    if (rg_ofile_open(out, -1, &w.f, err, sizeof err)) {
+    int slot;
+    if (cli_ofile_open(out, -1, &w.f, &slot, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
         return RG_EXIT_USAGE;
     }
@@ -247,7 +265,7 @@ static int compare(const rg_model *m, const rg_params *p, const rg_task *task, c
     int rc = rg_linear_compare(p, lin, u, &o, write_row, &w, &r);
     if (rc)
         return cli_write_failed(TOOL, w.f, rc, "comparison");
-    if (rg_ofile_commit(w.f, err, sizeof err)) {
+    if (cli_ofile_commit(w.f, slot, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
         return RG_EXIT_FAIL;
     }
@@ -257,53 +275,18 @@ static int compare(const rg_model *m, const rg_params *p, const rg_task *task, c
     return RG_EXIT_OK;
 }
 
-int main(int argc, char **argv)
+static int run(void *settings_, const cli_run *r)
 {
-    static const struct option opts[] = {{"config", required_argument, 0, 'c'},
-                                         {"situation", required_argument, 0, 's'},
-                                         {"json", no_argument, 0, 'j'},
-                                         {"compare", no_argument, 0, 'C'},
-                                         {"out", required_argument, 0, 'o'},
-                                         {"input-scale", required_argument, 0, 'k'},
-                                         {"help", no_argument, 0, 'h'},
-                                         {"version", no_argument, 0, 'V'},
-                                         {0, 0, 0, 0}};
-    const char *config = NULL, *out = NULL;
-    long situation = 1;
-    double scale = 1.0;
-    int json = 0, do_compare = 0, have_scale = 0, c;
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-        switch (c) {
-        case 'c': config = optarg; break;
-        case 's':
-            if (cli_long(TOOL, "--situation", optarg, 1, 4, &situation))
-                return cli_usage_error(TOOL);
-            break;
-        case 'j': json = 1; break;
-        case 'C': do_compare = 1; break;
-        case 'o': out = optarg; break;
-        case 'k':
-            if (cli_double(TOOL, "--input-scale", optarg, 0, 1e6, &scale))
-                return cli_usage_error(TOOL);
-            have_scale = 1;
-            break;
-        case 'h': usage(stdout); return RG_EXIT_OK;
-        case 'V': printf("linearize (rocketgym) %s\n", rg_version()); return RG_EXIT_OK;
-        default: return cli_bad_option(TOOL, argv);
-        }
-    }
-    if (cli_no_operands(TOOL, argc, argv))
-        return RG_EXIT_USAGE;
-    if (do_compare && !out) {
+    const settings *a = settings_;
+    if (a->compare && !a->out) {
         cli_error(TOOL, "--compare needs --out FILE");
         return cli_usage_error(TOOL);
     }
-    if (!do_compare && (out || have_scale)) {
-        cli_error(TOOL, "%s only goes with --compare", out ? "--out" : "--input-scale");
+    if (!a->compare && (a->out || cli_given(&tool, r, "input-scale"))) {
+        cli_error(TOOL, "%s only goes with --compare", a->out ? "--out" : "--input-scale");
         return cli_usage_error(TOOL);
     }
-    rg_model *m = cli_model(TOOL, config, "paper");
+    rg_model *m = cli_model(TOOL, a->config, "paper");
     if (!m)
         return RG_EXIT_USAGE;
     int status = RG_EXIT_USAGE;
@@ -313,7 +296,7 @@ int main(int argc, char **argv)
     rg_task task;
     rg_linear lin;
     rg_model_nominal(m, &p, &task);
-    if (rg_situation_mask(m, (int)situation, &mask, err, sizeof err)) {
+    if (rg_situation_mask(m, (int)a->situation, &mask, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
         goto done;
     }
@@ -330,14 +313,35 @@ int main(int argc, char **argv)
         status = RG_EXIT_FAIL;
         goto done;
     }
-    if (do_compare && (status = compare(m, &p, &task, &lin, scale, out)) != RG_EXIT_OK)
+    if (a->compare && (status = compare(m, &p, &task, &lin, a->scale, a->out)) != RG_EXIT_OK)
         goto done;
-    if (json)
-        print_json(m, (int)situation, &lin);
+    if (a->json)
+        print_json(m, (int)a->situation, &lin);
     else
-        print_text(m, &p, (int)situation, &lin);
-    status = fflush(stdout) == 0 ? RG_EXIT_OK : RG_EXIT_FAIL;
+        print_text(m, &p, (int)a->situation, &lin);
+    status = RG_EXIT_OK; // cli_main checks that stdout was written
 done:
     rg_model_free(m);
     return status;
 }
+
+static const settings defaults = {.situation = 1, .scale = 1.0};
+
+static const cli_tool tool = {
+    TOOL,
+    "Usage: linearize [--config FILE] [--situation 1..4] [--json]\n"
+    "                 [--compare --out FILE [--input-scale K]]\n"
+    "Linearize the config's nominal rocket about the paper's operating point: every state zero\n"
+    "except X, the situation's engines firing at their configured force magnitudes.\n"
+    "dx' = A dx + B du + f(x0, u0), y = C x + D u, with u = each engine's force magnitude (N).\n",
+    options,
+    sizeof options / sizeof options[0],
+    epilog,
+    "internal failure (I/O, numerics)",
+    NULL,
+    &defaults,
+    sizeof defaults,
+    run,
+};
+
+int main(int argc, char **argv) { return cli_main(&tool, argc, argv); }

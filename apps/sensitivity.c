@@ -1,8 +1,8 @@
 /* sensitivity: the paper's sensitivity analysis (sections II.G, III.D): m, h, F_mld, F_lat drawn
  * from the config's distributions, the max height of each flight, Sobol indices (Saltelli design)
  * with bootstrap intervals, Spearman correlations, histograms; or the max heights of given rows. */
-#include <getopt.h>
 #include <inttypes.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,6 +11,8 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "cli_opts.h"
+#include "cli_signal.h"
 #include "cli_mpi.h"
 #include "io.h"
 #include "rocketgym/analysis.h"
@@ -21,40 +23,51 @@
 
 static const char *const TOOL = "sensitivity";
 
+static const struct cli_tool tool;
+
 /* Progress: shown once a study has run this int64_t (s); redrawn this often on a terminal, printed
  * this often otherwise. */
 #define PROGRESS_AFTER 2.0
 
-static void usage(FILE *f)
+/* The settings, as the options leave them. */
+typedef struct settings {
+    const char *config, *dir, *rows;
+    long samples, threads;
+    uint64_t seed;
+    int mpi, quiet;
+} settings;
+
+#define OFF(f) offsetof(settings, f)
+static const cli_option options[] = {
+    {"config", "FILE", CLI_TEXT, OFF(config), 0, 0, "builtin:sensitivity",
+     "config JSON with a \"sensitivity\" section, or builtin:NAME", 0, NULL},
+    {"samples", "N", CLI_LONG, OFF(samples), 1, RG_MAX_SAMPLES, NULL,
+     "base samples of the Saltelli design; the study flies N (k + 2) rockets for k varied parameters", 0, NULL},
+    {"seed", "S", CLI_U64, OFF(seed), 0, 0, NULL, "seed; sample j draws from seed ^ splitmix64(j)", 0, NULL},
+    {"threads", "T", CLI_LONG, OFF(threads), 1, RG_MAX_THREADS, "the online CPUs",
+     "worker threads; results do not depend on it", 0, NULL},
+    {"out", "DIR", CLI_TEXT, OFF(dir), 0, 0, NULL, "output directory, created if missing", 0, NULL},
+    {"rows", "FILE", CLI_TEXT, OFF(rows), 0, 0, NULL,
+     "instead of sampling, fly each row of a CSV whose header names m,h,F_mld,F_lat (any order, other columns "
+     "ignored) and write DIR/rows.csv with max_height",
+     0, NULL},
+    {"mpi", NULL, CLI_FLAG, OFF(mpi), 0, 0, NULL,
+     "shard the samples over the ranks of mpirun -n P (a build with -DRG_MPI=ON): sample j's stream is (seed, j), "
+     "and rank 0 writes files byte-identical to a one-process run's; with --rows, rank 0 flies the rows alone",
+     0, NULL},
+    {"quiet", NULL, CLI_FLAG, OFF(quiet), 0, 0, NULL, "no progress on stderr", 0, NULL},
+};
+
+static void epilog(FILE *f)
 {
     fprintf(f,
-            "Usage: sensitivity [--config FILE] [--samples N] [--seed S] [--threads T] [--out DIR]\n"
-            "                   [--rows FILE] [--mpi] [--quiet]\n"
-            "Global sensitivity of the max height (the largest altitude over a flight of sim.duration s,\n"
-            "main engine and lateral thrusters firing) to the config's \"sensitivity\" parameters m (kg),\n"
-            "h (m; lateral thrusters at x = h/2), F_mld (N) and F_lat (N).\n\n"
-            "  --config FILE   config JSON with a \"sensitivity\" section, or builtin:NAME\n"
-            "                  (default builtin:sensitivity)\n"
-            "  --samples N     base samples of the Saltelli design, 1..%" PRId64 " (default 1000); the study flies\n"
-            "                  N (k + 2) rockets for k varied parameters\n"
-            "  --seed S        seed, 0..2^64-1 (default 1); sample j draws from seed ^ splitmix64(j)\n"
-            "  --threads T     worker threads, 1..%d (default: the online CPUs); results do not depend on it\n"
-            "  --out DIR       output directory, created if missing (default sensitivity-out)\n"
-            "  --rows FILE     instead of sampling, fly each row of a CSV whose header names m,h,F_mld,F_lat\n"
-            "                  (any order, other columns ignored) and write DIR/rows.csv with max_height\n"
-            "  --mpi           shard the samples over the ranks of mpirun -n P (a build with -DRG_MPI=ON):\n"
-            "                  sample j's stream is (seed, j), and rank 0 writes files byte-identical to a\n"
-            "                  one-process run's; with --rows, rank 0 flies the rows alone\n"
-            "  --quiet         no progress on stderr\n"
-            "  --help, --version\n\n"
             "A study still running after %.0f s shows its progress on stderr (samples flown, then bootstrap\n"
             "replicates, with rate and ETA; under --mpi rank 0's share): a bar on a terminal, a plain line\n"
             "every %.0f s otherwise.\n"
             "Writes DIR/samples.csv (sample,matrix,<parameters>,max_height: one row per flight),\n"
             "DIR/summary.json (best flight; per parameter mean, std, Spearman, S1, ST and 95%% intervals),\n"
-            "DIR/histograms.csv (variable,bin,lo,hi,count), each atomically; nothing on bad input.\n"
-            "Exit status: 0 success, 1 internal failure (I/O, threads), 2 bad input or usage.\n",
-            RG_MAX_SAMPLES, RG_MAX_THREADS, PROGRESS_AFTER, CLI_PROGRESS_PLAIN);
+            "DIR/histograms.csv (variable,bin,lo,hi,count), each atomically; nothing on bad input.\n",
+            PROGRESS_AFTER, CLI_PROGRESS_PLAIN);
 }
 
 typedef struct bar {
@@ -87,7 +100,7 @@ static int join(char *buf, size_t len, const char *dir, const char *name)
 {
     int n = snprintf(buf, len, "%s/%s", dir, name);
     if (n < 0 || (size_t)n >= len) {
-        cli_error(TOOL, "%s: path too int64_t", dir);
+        cli_error(TOOL, "%s: path too long", dir);
         return -1;
     }
     return 0;
@@ -116,13 +129,19 @@ static int run_rows(const rg_sens *s, const char *rows_path, const char *dir, in
         cli_error(TOOL, "%s", err);
         goto done;
     }
-    if (rg_sens_rows_write(&rows, path, err, sizeof err)) {
+    int slot = made ? cli_temp_add(dir, 1) : -1;
+    cli_hold(); // the library's temporary file: a signal waits for the write to end
+    rc = rg_sens_rows_write(&rows, path, err, sizeof err);
+    if (rc) {
         cli_error(TOOL, "%s", err);
         if (made)
             rmdir(dir);
         status = RG_EXIT_FAIL;
-        goto done;
     }
+    cli_temp_drop(slot);
+    cli_release();
+    if (rc)
+        goto done;
     printf("%" PRId64 " rows flown, max heights in %s\n", rows.n, path);
     status = RG_EXIT_OK;
 done:
@@ -144,6 +163,7 @@ static int run_study(const rg_sens *s, int64_t n, uint64_t seed, int threads, co
         cli_error(TOOL, "%s", err);
         return RG_EXIT_USAGE;
     }
+    const int slot = made ? cli_temp_add(dir, 1) : -1; // removed (when still empty) on a signal
     double t0 = cli_now();
     bar b = {quiet || !root, isatty(2), 0, t0, t0, t0};
     int rc = rg_sens_run_progress(s, n, seed, threads, mpi.comm.size > 1 ? &mpi.comm : NULL, show, &b, &r);
@@ -158,13 +178,18 @@ static int run_study(const rg_sens *s, int64_t n, uint64_t seed, int threads, co
         rg_sens_result_free(&r);
         return RG_EXIT_OK;
     }
-    if (rg_sens_write(s, &r, dir, err, sizeof err)) {
+    cli_hold(); // the library's temporary files: a signal waits for the write to end
+    rc = rg_sens_write(s, &r, dir, err, sizeof err);
+    if (rc) {
         cli_error(TOOL, "%s", err);
         if (made)
             rmdir(dir); // empty again: rg_sens_write writes all three files or none
         rg_sens_result_free(&r);
-        return RG_EXIT_FAIL;
     }
+    cli_temp_drop(slot);
+    cli_release();
+    if (rc)
+        return RG_EXIT_FAIL;
     int k = r.k;
     double secs = t1 - t0 > 0 ? t1 - t0 : 1e-9;
     printf("%" PRId64 " samples, %" PRId64
@@ -183,84 +208,66 @@ static int run_study(const rg_sens *s, int64_t n, uint64_t seed, int threads, co
     return RG_EXIT_OK;
 }
 
-int main(int argc, char **argv)
+static int run(void *settings_, const cli_run *r)
 {
-    static const struct option opts[] = {{"config", required_argument, 0, 'c'},
-                                         {"samples", required_argument, 0, 'n'},
-                                         {"seed", required_argument, 0, 's'},
-                                         {"threads", required_argument, 0, 't'},
-                                         {"out", required_argument, 0, 'o'},
-                                         {"rows", required_argument, 0, 'r'},
-                                         {"help", no_argument, 0, 'h'},
-                                         {"version", no_argument, 0, 'V'},
-                                         {"mpi", no_argument, 0, 'M'},
-                                         {"quiet", no_argument, 0, 'q'},
-                                         {0, 0, 0, 0}};
-    const char *config = NULL, *dir = "sensitivity-out", *rows = NULL;
-    int64_t samples = 1000, threads = sysconf(_SC_NPROCESSORS_ONLN);
-    uint64_t seed = 1;
-    int c, have_samples = 0, use_mpi = 0, quiet = 0;
+    settings *a = settings_;
+    const char *dir = a->dir;
     char err[RG_ERRLEN];
-    if (threads < 1)
-        threads = 1;
-    if (threads > RG_MAX_THREADS)
-        threads = RG_MAX_THREADS;
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-        switch (c) {
-        case 'c': config = optarg; break;
-        case 'n':
-            if (cli_long(TOOL, "--samples", optarg, 1, RG_MAX_SAMPLES, &samples))
-                return cli_usage_error(TOOL);
-            have_samples = 1;
-            break;
-        case 's':
-            if (cli_u64(TOOL, "--seed", optarg, &seed))
-                return cli_usage_error(TOOL);
-            break;
-        case 't':
-            if (cli_long(TOOL, "--threads", optarg, 1, RG_MAX_THREADS, &threads))
-                return cli_usage_error(TOOL);
-            break;
-        case 'o': dir = optarg; break;
-        case 'r': rows = optarg; break;
-        case 'M': use_mpi = 1; break;
-        case 'q': quiet = 1; break;
-        case 'h': usage(stdout); return RG_EXIT_OK;
-        case 'V': printf("sensitivity (rocketgym) %s\n", rg_version()); return RG_EXIT_OK;
-        default: return cli_bad_option(TOOL, argv);
-        }
+    int argc = r->argc;
+    char **argv = r->argv;
+    if (!cli_given(&tool, r, "threads")) {
+        long online = sysconf(_SC_NPROCESSORS_ONLN);
+        a->threads = online < 1 ? 1 : online > RG_MAX_THREADS ? RG_MAX_THREADS : online;
     }
-    if (cli_no_operands(TOOL, argc, argv))
-        return RG_EXIT_USAGE;
     if (!*dir) {
         cli_error(TOOL, "--out: empty directory name");
         return cli_usage_error(TOOL);
     }
     // Paths over the system's limits are refused before anything is created or computed.
-    if (rows ? rg_path_check(dir, "/rows.csv", err, sizeof err) : rg_sens_check_out(dir, err, sizeof err)) {
+    if (a->rows ? rg_path_check(dir, "/rows.csv", err, sizeof err) : rg_sens_check_out(dir, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
         return RG_EXIT_USAGE;
     }
-    if (rows && have_samples) {
+    if (a->rows && cli_given(&tool, r, "samples")) {
         cli_error(TOOL, "--rows flies the given rows; it does not take --samples");
         return cli_usage_error(TOOL);
     }
     cli_mpi_none(&mpi);
-    if (use_mpi && cli_mpi_start(TOOL, &argc, &argv, &mpi))
+    if (a->mpi && cli_mpi_start(TOOL, &argc, &argv, &mpi))
         return RG_EXIT_USAGE;
-    rg_model *m = cli_model(TOOL, config, "sensitivity");
+    rg_model *m = cli_model(TOOL, a->config, "sensitivity");
     if (!m)
         return cli_mpi_exit(&mpi, RG_EXIT_USAGE);
     rg_sens *s = NULL;
     int status = RG_EXIT_USAGE;
     if (rg_sens_create(m, &s, err, sizeof err))
         cli_error(TOOL, "%s", err);
-    else if (rows)
-        status = mpi.comm.rank == 0 ? run_rows(s, rows, dir, (int)threads) : RG_EXIT_OK;
+    else if (a->rows)
+        status = mpi.comm.rank == 0 ? run_rows(s, a->rows, dir, (int)a->threads) : RG_EXIT_OK;
     else
-        status = run_study(s, samples, seed, (int)threads, dir, quiet);
+        status = run_study(s, a->samples, a->seed, (int)a->threads, dir, a->quiet);
     rg_sens_free(s);
     rg_model_free(m);
     return cli_mpi_exit(&mpi, status);
 }
+
+static const settings defaults = {.dir = "sensitivity-out", .samples = 1000, .seed = 1};
+
+static const cli_tool tool = {
+    TOOL,
+    "Usage: sensitivity [--config FILE] [--samples N] [--seed S] [--threads T] [--out DIR]\n"
+    "                   [--rows FILE] [--mpi] [--quiet]\n"
+    "Global sensitivity of the max height (the largest altitude over a flight of sim.duration s,\n"
+    "main engine and lateral thrusters firing) to the config's \"sensitivity\" parameters m (kg),\n"
+    "h (m; lateral thrusters at x = h/2), F_mld (N) and F_lat (N).\n",
+    options,
+    sizeof options / sizeof options[0],
+    epilog,
+    "internal failure (I/O, threads)",
+    NULL,
+    &defaults,
+    sizeof defaults,
+    run,
+};
+
+int main(int argc, char **argv) { return cli_main(&tool, argc, argv); }

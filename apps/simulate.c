@@ -1,39 +1,17 @@
 /* simulate: fly the model's nominal rocket under a firing schedule; CSV and JSON out. */
-#include <getopt.h>
 #include <inttypes.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
+#include "cli_opts.h"
+#include "cli_signal.h"
 #include "io.h"
 #include "rocketgym/rocketgym.h"
 
 static const char *const TOOL = "simulate";
-
-static void usage(FILE *f)
-{
-    fprintf(f, "Usage: simulate [--config FILE] (--situation 1..4 | --engines NAME,NAME... | --schedule FILE)\n"
-               "                [--duration S] [--dt S] [--integrator euler|rk4] [--substeps N]\n"
-               "                [--out FILE] [--json]\n"
-               "Fly the config's nominal rocket (each distribution at its mode, mean or first choice).\n\n"
-               "  --config FILE        config JSON, or builtin:NAME (default builtin:paper)\n"
-               "  --situation N        the paper's Table I: 1 M1D+T1+T2, 2 M1D, 3 M1D+T1, 4 M1D+T2\n"
-               "  --engines LIST       fire these engines throughout (always-on engines fire anyway)\n"
-               "  --schedule FILE      {\"segments\": [{\"t\": 0.0, \"engines\": [\"M1D\", \"T1\"]}, ...]}\n"
-               "  --duration S         flight length in s (default: the config's sim.duration)\n"
-               "  --dt S               step in s, one CSV row per step (default: sim.dt)\n"
-               "  --integrator NAME    euler or rk4 (default: sim.integrator)\n"
-               "  --substeps N         integrator steps per step (default: sim.substeps)\n"
-               "  --out FILE           write the trajectory as CSV (gzipped when FILE ends in .gz)\n"
-               "  --json               print {\"steps\", \"max_altitude\", \"failure\", \"final_state\"} as JSON\n"
-               "  --help, --version\n\n"
-               "CSV columns: t,x,y,z,vx,vy,vz,psi,theta,phi,dpsi,dtheta,dphi,ax,ay,az,ddpsi,ddtheta,ddphi,engines\n"
-               "(SI units, angles in rad; a* and dd* are the derivatives at that row; engines is A+B).\n"
-               "A flight ends early at a failure: gimbal_lock (pitch at +-90 deg), crash (back on the pad),\n"
-               "nonfinite. The rows up to it are written and the failure is reported.\n"
-               "Exit status: 0 success, 1 internal failure (I/O), 2 bad input or usage.\n");
-}
 
 typedef struct writer {
     rg_ofile *f;
@@ -55,63 +33,47 @@ static int write_row(void *user, double t, const double s[RG_NSTATE], const doub
     return rg_ofile_printf(w->f, ",%s\n", names) ? RG_EIO : 0;
 }
 
-int main(int argc, char **argv)
+/* The settings, as the options leave them. */
+typedef struct settings {
+    const char *config, *engines, *schedule, *out, *integrator;
+    long situation, substeps;
+    double duration, dt;
+    int json;
+} settings;
+
+#define OFF(f) offsetof(settings, f)
+static const cli_option options[] = {
+    {"config", "FILE", CLI_TEXT, OFF(config), 0, 0, "builtin:paper", "config JSON, or builtin:NAME", 0, NULL},
+    {"situation", "N", CLI_LONG, OFF(situation), 1, 4, "",
+     "fire the engines of the paper's Table I: 1 M1D+T1+T2, 2 M1D, 3 M1D+T1, 4 M1D+T2", CLI_ONE_OF, NULL},
+    {"engines", "LIST", CLI_TEXT, OFF(engines), 0, 0, NULL,
+     "fire these engines throughout (NAME,NAME...; always-on engines fire anyway)", CLI_ONE_OF, NULL},
+    {"schedule", "FILE", CLI_TEXT, OFF(schedule), 0, 0, NULL,
+     "fire what the schedule says: {\"segments\": [{\"t\": 0.0, \"engines\": [\"M1D\", \"T1\"]}, ...]}", CLI_ONE_OF,
+     NULL},
+    {"duration", "S", CLI_REAL, OFF(duration), 0, 1e6, "the config's sim.duration", "flight length in s", 0, NULL},
+    {"dt", "S", CLI_REAL, OFF(dt), 1e-9, 1e3, "sim.dt", "step in s, one CSV row per step", 0, NULL},
+    {"integrator", "NAME", CLI_TEXT, OFF(integrator), 0, 0, "sim.integrator", "euler or rk4", 0, NULL},
+    {"substeps", "N", CLI_LONG, OFF(substeps), 1, 1000, "sim.substeps", "integrator steps per step", 0, NULL},
+    {"out", "FILE", CLI_TEXT, OFF(out), 0, 0, NULL, "write the trajectory as CSV (gzipped when FILE ends in .gz)", 0,
+     NULL},
+    {"json", NULL, CLI_FLAG, OFF(json), 0, 0, NULL,
+     "print {\"steps\", \"max_altitude\", \"failure\", \"end_time\", \"final_state\"} as JSON", 0, NULL},
+};
+
+static void epilog(FILE *f)
 {
-    static const struct option opts[] = {{"config", required_argument, 0, 'c'},
-                                         {"situation", required_argument, 0, 's'},
-                                         {"engines", required_argument, 0, 'e'},
-                                         {"schedule", required_argument, 0, 'S'},
-                                         {"duration", required_argument, 0, 'd'},
-                                         {"dt", required_argument, 0, 't'},
-                                         {"integrator", required_argument, 0, 'i'},
-                                         {"substeps", required_argument, 0, 'n'},
-                                         {"out", required_argument, 0, 'o'},
-                                         {"json", no_argument, 0, 'j'},
-                                         {"help", no_argument, 0, 'h'},
-                                         {"version", no_argument, 0, 'V'},
-                                         {0, 0, 0, 0}};
-    const char *config = NULL, *engines = NULL, *schedule_path = NULL, *out = NULL, *integ = NULL;
-    long situation = 0, substeps = 0;
-    double duration = -1, dt = -1;
-    int json = 0, sources = 0, c;
-    opterr = 0;
-    while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-        switch (c) {
-        case 'c': config = optarg; break;
-        case 's':
-            if (cli_long(TOOL, "--situation", optarg, 1, 4, &situation))
-                return cli_usage_error(TOOL);
-            sources++;
-            break;
-        case 'e': engines = optarg, sources++; break;
-        case 'S': schedule_path = optarg, sources++; break;
-        case 'd':
-            if (cli_double(TOOL, "--duration", optarg, 0, 1e6, &duration))
-                return cli_usage_error(TOOL);
-            break;
-        case 't':
-            if (cli_double(TOOL, "--dt", optarg, 1e-9, 1e3, &dt))
-                return cli_usage_error(TOOL);
-            break;
-        case 'i': integ = optarg; break;
-        case 'n':
-            if (cli_long(TOOL, "--substeps", optarg, 1, 1000, &substeps))
-                return cli_usage_error(TOOL);
-            break;
-        case 'o': out = optarg; break;
-        case 'j': json = 1; break;
-        case 'h': usage(stdout); return RG_EXIT_OK;
-        case 'V': printf("simulate (rocketgym) %s\n", rg_version()); return RG_EXIT_OK;
-        default: return cli_bad_option(TOOL, argv);
-        }
-    }
-    if (cli_no_operands(TOOL, argc, argv))
-        return RG_EXIT_USAGE;
-    if (sources != 1) {
-        cli_error(TOOL, "give exactly one of --situation, --engines, --schedule");
-        return cli_usage_error(TOOL);
-    }
-    rg_model *m = cli_model(TOOL, config, "paper");
+    fprintf(f, "CSV columns: t,x,y,z,vx,vy,vz,psi,theta,phi,dpsi,dtheta,dphi,ax,ay,az,ddpsi,ddtheta,ddphi,engines\n"
+               "(SI units, angles in rad; a* and dd* are the derivatives at that row; engines is A+B).\n"
+               "A flight ends early at a failure: gimbal_lock (pitch at +-90 deg), crash (back on the pad),\n"
+               "nonfinite. The rows up to it are written and the failure is reported.\n");
+}
+
+static int run(void *settings_, const cli_run *cr)
+{
+    (void)cr;
+    const settings *a = settings_;
+    rg_model *m = cli_model(TOOL, a->config, "paper");
     if (!m)
         return RG_EXIT_USAGE;
     int status = RG_EXIT_USAGE;
@@ -122,19 +84,19 @@ int main(int argc, char **argv)
     rg_task task;
     rg_model_nominal(m, &p, &task);
     rg_sim_opts_from_model(m, &task, &o);
-    if (duration >= 0)
-        o.duration = duration;
-    if (dt > 0)
-        o.dt = dt;
-    if (substeps > 0)
-        o.substeps = (int)substeps;
-    if (integ) {
-        if (strcmp(integ, "euler") == 0)
+    if (a->duration >= 0)
+        o.duration = a->duration;
+    if (a->dt > 0)
+        o.dt = a->dt;
+    if (a->substeps > 0)
+        o.substeps = (int)a->substeps;
+    if (a->integrator) {
+        if (strcmp(a->integrator, "euler") == 0)
             o.integrator = RG_EULER;
-        else if (strcmp(integ, "rk4") == 0)
+        else if (strcmp(a->integrator, "rk4") == 0)
             o.integrator = RG_RK4;
         else {
-            cli_error(TOOL, "--integrator: '%s' is not euler or rk4", integ);
+            cli_error(TOOL, "--integrator: '%s' is not euler or rk4", a->integrator);
             goto done;
         }
     }
@@ -143,14 +105,14 @@ int main(int argc, char **argv)
         goto done;
     }
     uint32_t mask;
-    if (schedule_path) {
-        if (rg_schedule_load(schedule_path, m, &sched, err, sizeof err)) {
+    if (a->schedule) {
+        if (rg_schedule_load(a->schedule, m, &sched, err, sizeof err)) {
             cli_error(TOOL, "%s", err);
             goto done;
         }
     } else {
-        int rc = situation ? rg_situation_mask(m, (int)situation, &mask, err, sizeof err)
-                           : rg_engine_list_mask(m, engines, &mask, err, sizeof err);
+        int rc = a->situation ? rg_situation_mask(m, (int)a->situation, &mask, err, sizeof err)
+                              : rg_engine_list_mask(m, a->engines, &mask, err, sizeof err);
         if (rc) {
             cli_error(TOOL, "%s", err);
             goto done;
@@ -162,8 +124,9 @@ int main(int argc, char **argv)
         }
     }
     writer w = {NULL, m};
-    if (out) {
-        if (rg_ofile_open(out, -1, &w.f, err, sizeof err)) {
+    int slot = -1;
+    if (a->out) {
+        if (cli_ofile_open(a->out, -1, &w.f, &slot, err, sizeof err)) {
             cli_error(TOOL, "%s", err);
             goto done;
         }
@@ -178,7 +141,7 @@ int main(int argc, char **argv)
         status = cli_write_failed(TOOL, w.f, rc, "simulation");
         goto done;
     }
-    if (w.f && rg_ofile_commit(w.f, err, sizeof err)) {
+    if (w.f && cli_ofile_commit(w.f, slot, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
         status = RG_EXIT_FAIL;
         goto done;
@@ -189,7 +152,7 @@ int main(int argc, char **argv)
                     ? "gimbal_lock (pitch reached +-90 deg, where the Euler-angle equations are singular)"
                 : r.failure == RG_FAILURE_CRASH ? "crash (fell back onto the pad)"
                                                 : "nonfinite (the state stopped being finite)");
-    if (json) {
+    if (a->json) {
         printf("{\"steps\": %" PRId64 ", \"max_altitude\": ", r.steps);
         cli_json_number(r.max_altitude);
         printf(", \"failure\": \"%s\", \"end_time\": ", rg_failure_name(r.failure));
@@ -200,7 +163,7 @@ int main(int argc, char **argv)
             cli_json_number(r.final_state[j]);
         }
         printf("}}\n");
-    } else if (!out) {
+    } else if (!a->out) {
         printf("steps %" PRId64 ", max altitude %.6g m, ended (%s) at t = %g s\n", r.steps, r.max_altitude,
                rg_failure_name(r.failure), r.end_time);
         for (int j = 0; j < RG_NSTATE; j++)
@@ -212,3 +175,23 @@ done:
     rg_model_free(m);
     return status;
 }
+
+static const settings defaults = {.duration = -1, .dt = -1};
+
+static const cli_tool tool = {
+    TOOL,
+    "Usage: simulate [--config FILE] (--situation 1..4 | --engines NAME,NAME... | --schedule FILE)\n"
+    "                [--duration S] [--dt S] [--integrator euler|rk4] [--substeps N]\n"
+    "                [--out FILE] [--json]\n"
+    "Fly the config's nominal rocket (each distribution at its mode, mean or first choice).\n",
+    options,
+    sizeof options / sizeof options[0],
+    epilog,
+    "internal failure (I/O)",
+    NULL,
+    &defaults,
+    sizeof defaults,
+    run,
+};
+
+int main(int argc, char **argv) { return cli_main(&tool, argc, argv); }

@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include "cli.h"
+#include "cli_signal.h"
 #include "gif.h"
 #include "io.h"
 #include "rocketgym/error.h"
@@ -15,11 +16,12 @@ int video_check(const char *tool, const char *path)
 {
     char err[RG_ERRLEN];
     rg_ofile *probe;
-    if (rg_ofile_open(path, 0, &probe, err, sizeof err)) {
+    int slot;
+    if (cli_ofile_open(path, 0, &probe, &slot, err, sizeof err)) {
         cli_error(tool, "%s", err);
         return RG_EXIT_USAGE;
     }
-    rg_ofile_abort(probe);
+    cli_ofile_abort(probe, slot);
     return RG_EXIT_OK;
 }
 
@@ -38,7 +40,7 @@ int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint6
     gif_writer *g = NULL;
     float *obs = malloc((size_t)rg_obs_size(m) * sizeof *obs);
     uint8_t *rgb = malloc((size_t)size * (size_t)size * 3);
-    int delay = (int)lround(fmin(100.0 * rg_model_dt(m), 65535.0)), n = 0, rc;
+    int delay = (int)lround(fmin(100.0 * rg_model_dt(m), 65535.0)), n = 0, rc, slot = -1;
     err[0] = '\0';
     if (!rgb || !obs) {
         free(obs);
@@ -46,8 +48,12 @@ int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint6
         cli_error(tool, "%s: out of memory", path);
         return RG_EXIT_FAIL;
     }
-    if ((rc = rg_env_create(m, &env, err, sizeof err)) ||
-        (rc = gif_open(path, size, size, delay < 1 ? 1 : delay, &g, err, sizeof err))) {
+    cli_hold(); // the GIF's temporary file is registered before a signal can end the tool
+    if (!(rc = rg_env_create(m, &env, err, sizeof err)) &&
+        !(rc = gif_open(path, size, size, delay < 1 ? 1 : delay, &g, err, sizeof err)))
+        slot = cli_temp_add(gif_temp(g), 0);
+    cli_release();
+    if (rc) {
         cli_error(tool, "%s", err);
         rg_env_free(env);
         free(obs);
@@ -69,10 +75,13 @@ int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint6
     free(rgb);
     if (rc) {
         gif_abort(g);
+        cli_temp_drop(slot);
         cli_error(tool, "%s: %s", path, err[0] ? err : rg_strerror(rc));
         return RG_EXIT_FAIL;
     }
-    if (gif_commit(g, err, sizeof err)) {
+    rc = gif_commit(g, err, sizeof err);
+    cli_temp_drop(slot);
+    if (rc) {
         cli_error(tool, "%s", err);
         return RG_EXIT_FAIL;
     }

@@ -12,17 +12,11 @@
 /* Default frame side (pixels) of --video. */
 #define VIDEO_DEFAULT_SIZE 400
 
-#define VIDEO_STR_(x) #x
-#define VIDEO_STR(x) VIDEO_STR_(x)
-
-/* Usage lines of the options --video FILE and --video-size N, for the tools' --help. */
-#define VIDEO_USAGE                                                                                          \
-    "  --video FILE         write the first episode (with --schedule: the first recorded schedule on\n"      \
-    "                       its own seed) as an animated GIF, one frame at reset and one\n"                  \
-    "                       per step (steps + 1 frames, 1/dt frames per second; to convert:\n"               \
-    "                       ffmpeg -i FILE -movflags faststart -pix_fmt yuv420p FILE.mp4)\n"                 \
-    "  --video-size N       frame width and height in pixels, " VIDEO_STR(RG_RENDER_MIN_SIZE) "-" VIDEO_STR( \
-        RG_RENDER_MAX_SIZE) " (default " VIDEO_STR(VIDEO_DEFAULT_SIZE) ")\n"
+/* The help of --video FILE, for the tools' --help. */
+#define VIDEO_HELP                                                                                               \
+    "write the first episode (with --schedule: the first recorded schedule on its own seed) as an animated GIF, " \
+    "one frame at reset and one per step (steps + 1 frames, 1/dt frames per second; to convert: ffmpeg -i FILE "  \
+    "-movflags faststart -pix_fmt yuv420p FILE.mp4)"
 
 /* Flies the episode reset with seed key under p in m (rg_policy_act(p, obs, key, step)) and writes
  * it to path as a size x size GIF. On failure prints "tool: message" and returns RG_EXIT_FAIL (or
