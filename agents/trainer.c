@@ -573,7 +573,7 @@ static void fill_progress(const rg_trainer *t, rg_train_progress *p, int final)
     p->measure_name = t->agent->measure_name;
     p->measure = t->agent->measure(&t->o, t->used, t->rounds);
     p->final = final;
-    p->checkpoint_episodes = t->saved;
+    p->checkpoint = t->saved;
 }
 
 /* Opens progress.csv: a resumed run appends after its checkpoint's bytes; a fresh run refuses a

@@ -27,8 +27,8 @@ static const cli_option options[] = {
     {"envs", "N", CLI_LONG, OFF(envs), 1, RG_MAX_VEC_ENVS, NULL, "environments in the vector", 0, NULL},
     {"threads", "T", CLI_LONG, OFF(threads), 1, RG_MAX_THREADS, NULL,
      "worker threads of the vector, the caller included", 0, NULL},
-    {"steps", "S", CLI_LONG, OFF(steps), 1, 100000000000.0, NULL,
-     "environment steps to time, in total over the vector", 0, NULL},
+    {"steps", "S", CLI_LONG, OFF(steps), 1, 100000000000.0, NULL, "environment steps to time, in total over the vector",
+     0, NULL},
     {"seed", "S", CLI_U64, OFF(seed), 0, 0, NULL, "reset seed", 0, NULL},
     {"vec-only", NULL, CLI_FLAG, OFF(vec_only), 0, 0, NULL,
      "time the vector only (for instruction counts: two runs that differ in --steps)", 0, NULL},
@@ -128,8 +128,7 @@ static int run(void *settings_, const cli_run *cr)
 {
     (void)cr;
     const settings *set = settings_;
-    const long envs = set->envs, threads = set->threads, steps = set->steps, render = set->render,
-               frames = set->frames;
+    const long envs = set->envs, threads = set->threads, steps = set->steps, render = set->render, frames = set->frames;
     const uint64_t seed = set->seed;
     const int json = set->json, vec_only = set->vec_only, reference = set->reference, checksum = set->checksum;
     rg_model *m = cli_model(TOOL, set->config, "takeoff");

@@ -8,8 +8,6 @@
 #include <string.h>
 #include <time.h>
 
-#include <getopt.h>
-
 #include "cli.h"
 #include "rocketgym/error.h"
 
@@ -137,23 +135,6 @@ int cli_usage_error(const char *tool)
 {
     fprintf(stderr, "Try '%s --help' for more information.\n", tool);
     return RG_EXIT_USAGE;
-}
-
-int cli_bad_option(const char *tool, char **argv)
-{
-    if (optopt)
-        cli_error(tool, "missing value for option '%s'", argv[optind - 1]);
-    else
-        cli_error(tool, "unknown option '%s'", argv[optind - 1]);
-    return cli_usage_error(tool);
-}
-
-int cli_no_operands(const char *tool, int argc, char **argv)
-{
-    if (optind >= argc)
-        return 0;
-    cli_error(tool, "unexpected argument '%s'", argv[optind]);
-    return cli_usage_error(tool);
 }
 
 double cli_now(void)

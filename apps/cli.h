@@ -1,5 +1,6 @@
-/* Shared helpers of the command-line tools: strict number parsing, config loading, messages.
- * Exit codes: 0 success, 1 internal failure, 2 bad input or usage. */
+/* Shared helpers of the command-line tools: strict number parsing, config loading, messages
+ * (the options themselves: cli_opts.h). Exit codes: 0 success, 1 internal failure, 2 bad input
+ * or usage. */
 #ifndef RG_CLI_H
 #define RG_CLI_H
 
@@ -54,13 +55,6 @@ int cli_write_failed(const char *tool, rg_ofile *f, int rc, const char *what);
 
 /* Loads spec (a path or builtin:NAME; NULL means builtin:def). Prints the error and returns NULL. */
 rg_model *cli_model(const char *tool, const char *spec, const char *def);
-
-/* Reports getopt_long's '?' (an unknown option, or one missing its value) and returns
- * RG_EXIT_USAGE. Call with opterr = 0. */
-int cli_bad_option(const char *tool, char **argv);
-
-/* Returns 0 when getopt_long left no operands, else reports the first and returns RG_EXIT_USAGE. */
-int cli_no_operands(const char *tool, int argc, char **argv);
 
 /* Prints "try 'tool --help'" after a usage error and returns RG_EXIT_USAGE. */
 int cli_usage_error(const char *tool);

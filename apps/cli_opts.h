@@ -50,14 +50,14 @@ typedef struct cli_run {
 
 typedef struct cli_tool {
     const char *name;
-    const char *synopsis;       // the "Usage:" lines and the description, before the options
-    const cli_option *opts;     // the table (--help and --version are added to it)
-    size_t n_opts;              // at most CLI_MAX_OPTS
-    void (*epilog)(FILE *f);    // printed after the options (NULL: nothing)
-    const char *status1;        // what exit status 1 means ("internal failure (I/O)")
-    const char *status2;        // what status 2 covers beyond bad input or usage (NULL: nothing)
-    const void *defaults;       // the settings before any option (copied into the tool's settings)
-    size_t size;                // of the settings
+    const char *synopsis;    // the "Usage:" lines and the description, before the options
+    const cli_option *opts;  // the table (--help and --version are added to it)
+    size_t n_opts;           // at most CLI_MAX_OPTS
+    void (*epilog)(FILE *f); // printed after the options (NULL: nothing)
+    const char *status1;     // what exit status 1 means ("internal failure (I/O)")
+    const char *status2;     // what status 2 covers beyond bad input or usage (NULL: nothing)
+    const void *defaults;    // the settings before any option (copied into the tool's settings)
+    size_t size;             // of the settings
     int (*run)(void *settings, const cli_run *r);
 } cli_tool;
 

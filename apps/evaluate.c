@@ -8,9 +8,9 @@
 #include <sys/stat.h>
 
 #include "cli.h"
+#include "cli_mpi.h"
 #include "cli_opts.h"
 #include "cli_signal.h"
-#include "cli_mpi.h"
 #include "io.h"
 #include "rocketgym/rocketgym.h"
 #include "video.h"

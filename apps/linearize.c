@@ -47,8 +47,8 @@ static const cli_option options[] = {
      "ends in .gz; written atomically)",
      0, NULL},
     {"input-scale", "K", CLI_REAL, OFF(scale), 0, 1e6, NULL,
-     "with --compare: multiply the main engine's (M1D's) force by K in both models (the paper's Lambda > Lambda0)",
-     0, NULL},
+     "with --compare: multiply the main engine's (M1D's) force by K in both models (the paper's Lambda > Lambda0)", 0,
+     NULL},
 };
 
 static void epilog(FILE *f)

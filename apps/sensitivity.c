@@ -11,9 +11,9 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "cli_mpi.h"
 #include "cli_opts.h"
 #include "cli_signal.h"
-#include "cli_mpi.h"
 #include "io.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"

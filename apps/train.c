@@ -9,9 +9,9 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "cli_mpi.h"
 #include "cli_opts.h"
 #include "cli_signal.h"
-#include "cli_mpi.h"
 #include "io.h"
 #include "rocketgym/rocketgym.h"
 
@@ -44,8 +44,8 @@ static void set_help(FILE *f)
 static const cli_option options[] = {
     {"config", "FILE", CLI_TEXT, OFF(config), 0, 0, "builtin:takeoff", "task config JSON or builtin:NAME", CLI_RUN,
      NULL},
-    {"agent", "NAME", CLI_TEXT, OFF(agent), 0, 0, NULL, "linear (ARS V2-t) or tabular (Q-learning by default)",
-     CLI_RUN, NULL},
+    {"agent", "NAME", CLI_TEXT, OFF(agent), 0, 0, NULL, "linear (ARS V2-t) or tabular (Q-learning by default)", CLI_RUN,
+     NULL},
     {"episodes", "N", CLI_LONG, OFF(episodes), 1, (double)RG_TRAIN_MAX_EPISODES, "",
      "the budget, required: environment episodes of every kind count, training rollouts, periodic evaluations, and "
      "the final evaluation of the policy and each baseline (M episodes each); training stops when the next "
@@ -137,16 +137,17 @@ static int show(void *user, const rg_train_progress *p)
  * the episodes since it, which are lost. */
 static void stopped(int sig, const char *dir, const rg_train_progress *p)
 {
-    const int64_t lost = p->episodes_done - p->checkpoint_episodes;
+    const int64_t lost = p->episodes_done - p->checkpoint;
     const char *name = sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP";
-    if (p->checkpoint_episodes > 0)
+    if (p->checkpoint > 0)
         fprintf(stderr,
                 "train: stopped by %s after %" PRId64 " episodes; 'train --resume %s' continues from the checkpoint "
                 "at episode %" PRId64 ": the %" PRId64 " episode%s since it are lost\n",
-                name, p->episodes_done, dir, p->checkpoint_episodes, lost, lost == 1 ? "" : "s");
+                name, p->episodes_done, dir, p->checkpoint, lost, lost == 1 ? "" : "s");
     else
         fprintf(stderr,
-                "train: stopped by %s after %" PRId64 " episodes, before the first checkpoint (--eval-every): all %" PRId64
+                "train: stopped by %s after %" PRId64
+                " episodes, before the first checkpoint (--eval-every): all %" PRId64
                 " are lost, and %s cannot be resumed\n",
                 name, p->episodes_done, lost, dir);
 }
@@ -186,7 +187,10 @@ static int resume_alone(const cli_run *r)
         if (!(options[i].flags & CLI_RUN) && strcmp(options[i].name, "resume") != 0) {
             size_t at = strlen(allowed);
             k++;
-            snprintf(allowed + at, sizeof allowed - at, "%s--%s", k == 1 ? "" : k == n ? " and " : ", ",
+            snprintf(allowed + at, sizeof allowed - at, "%s--%s",
+                     k == 1   ? ""
+                     : k == n ? " and "
+                              : ", ",
                      options[i].name);
         }
     cli_error(TOOL, "--resume takes its settings from the run; only %s may go with it", allowed);

@@ -13,7 +13,7 @@
 #define VIDEO_DEFAULT_SIZE 400
 
 /* The help of --video FILE, for the tools' --help. */
-#define VIDEO_HELP                                                                                               \
+#define VIDEO_HELP                                                                                                \
     "write the first episode (with --schedule: the first recorded schedule on its own seed) as an animated GIF, " \
     "one frame at reset and one per step (steps + 1 frames, 1/dt frames per second; to convert: ffmpeg -i FILE "  \
     "-movflags faststart -pix_fmt yuv420p FILE.mp4)"

@@ -146,10 +146,10 @@ static void every_tool_exits_1_naming_standard_output_when_it_is_full(void **sta
     const struct {
         const char *tool;
         const char *const *args;
-    } cases[] = {{"simulate", help},    {"simulate", version}, {"simulate", sim},     {"simulate", sim_text},
+    } cases[] = {{"simulate", help},    {"simulate", version}, {"simulate", sim},       {"simulate", sim_text},
                  {"linearize", help},   {"linearize", lin},    {"linearize", lin_text}, {"evaluate", help},
-                 {"evaluate", ev},      {"evaluate", ev_text}, {"bench", help},       {"bench", bench},
-                 {"sensitivity", help}, {"sensitivity", sen},  {"train", help},       {"train", tr}};
+                 {"evaluate", ev},      {"evaluate", ev_text}, {"bench", help},         {"bench", bench},
+                 {"sensitivity", help}, {"sensitivity", sen},  {"train", help},         {"train", tr}};
     int failed = 0;
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         tu_result r = run_on_full(dir, cases[i].tool, cases[i].args);
@@ -257,8 +257,7 @@ static void sensitivity_killed_leaves_neither_temporary_files_nor_its_directory(
 
 /* Runs train with args until run/name holds more than min bytes, then SIGINT; returns its stderr
  * (the caller frees it) after checking it ended killed by SIGINT with no temporary file in run. */
-static char *interrupt_train(const char *tmp, const char *run, const char *const *args, const char *name,
-                             long long min)
+static char *interrupt_train(const char *tmp, const char *run, const char *const *args, const char *name, long long min)
 {
     char capture[1200], path[1200];
     snprintf(capture, sizeof capture, "%s/cap", tmp);
@@ -302,8 +301,8 @@ static void train_stopped_by_sigint_says_what_a_resume_continues_from_and_loses(
     char tmp[1024], run[1100], want[2400];
     tu_tmpdir(tmp, sizeof tmp, "train-signal");
     snprintf(run, sizeof run, "%s/run", tmp);
-    const char *args[] = {"--episodes", "300000", "--eval-every", "3000", "--eval-episodes", "10",
-                          "--quiet",    "--out",  run,          NULL};
+    const char *args[] = {"--episodes", "300000",  "--eval-every", "3000", "--eval-episodes",
+                          "10",         "--quiet", "--out",        run,    NULL};
     char *err = interrupt_train(tmp, run, args, "policy.json", 0);
     // The checkpoint's episodes; those since it are at least the rows past it (one per episode).
     char path[1200];
@@ -338,8 +337,8 @@ static void train_stopped_before_any_checkpoint_says_every_episode_is_lost(void 
     char tmp[1024], run[1100], want[2400];
     tu_tmpdir(tmp, sizeof tmp, "train-signal");
     snprintf(run, sizeof run, "%s/run", tmp);
-    const char *args[] = {"--episodes", "300000", "--eval-every", "0", "--eval-episodes", "10",
-                          "--quiet",    "--out",  run,          NULL};
+    const char *args[] = {"--episodes", "300000",  "--eval-every", "0", "--eval-episodes",
+                          "10",         "--quiet", "--out",        run, NULL};
     char *err = interrupt_train(tmp, run, args, "progress.csv", 20000);
     // The episodes it names: at least the rows on disk (the last rows may be unwritten).
     const char *at = strstr(err, "train: stopped by SIGINT after ");

@@ -212,8 +212,8 @@ typedef struct rg_train_progress {
     const char *measure_name; // the agent's progress measure (a progress.csv column): "iteration" (linear)
     double measure;           // or "epsilon" (tabular: the exploration in force)
     int final;                // 1 for the last call
-    int64_t checkpoint_episodes; // episodes_done at the last checkpoint written or resumed from (0: none
-                                 // yet): what a resume starts from, the episodes since are trained again
+    int64_t checkpoint;       // episodes_done at the last checkpoint written or resumed from (0: none
+                              // yet): where a resume starts; the episodes since are trained again
 } rg_train_progress;
 
 /* Called after each iteration (linear) or round (tabular); a non-zero return stops training. */
