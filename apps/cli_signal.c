@@ -14,7 +14,8 @@ static char temp_path[TEMPS][PATH_LEN];
 static volatile sig_atomic_t temp_live[TEMPS]; // 0 free, 1 a file, 2 a directory
 static volatile sig_atomic_t hold_depth, held_signal, stop_mode, stop_signal;
 
-static const int signals[] = {SIGINT, SIGTERM, SIGHUP};
+/* SIGPIPE (a closed pipe on stdout) too: it ends the tool as ever, without leaving files. */
+static const int signals[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
 
 void cli_die(int sig)
 {
@@ -37,7 +38,7 @@ void cli_die(int sig)
 
 static void on_signal(int sig)
 {
-    if (stop_mode && !stop_signal) {
+    if (stop_mode && !stop_signal && sig != SIGPIPE) {
         stop_signal = sig;
         return;
     }
@@ -53,6 +54,7 @@ void cli_signals_install(void)
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
+    sa.sa_flags = SA_RESTART; // a handler that returns (a held or stop signal) fails no system call
     sigemptyset(&sa.sa_mask);
     for (size_t i = 0; i < sizeof signals / sizeof signals[0]; i++)
         sigaddset(&sa.sa_mask, signals[i]); // one handler at a time

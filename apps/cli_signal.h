@@ -13,7 +13,7 @@
 
 #include "io.h"
 
-/* Installs the handler for SIGINT, SIGTERM and SIGHUP (cli_main does). */
+/* Installs the handler for SIGINT, SIGTERM and SIGHUP, and SIGPIPE (cli_main does). */
 void cli_signals_install(void);
 
 /* Registers path, removed on a signal (dir: with rmdir, when empty, after every file). Returns a
