@@ -124,13 +124,16 @@ static int run_rows(const rg_sens *s, const char *rows_path, const char *dir, in
         goto done;
     }
     struct stat st;
+    cli_hold(); // the directory, registered as it is made, and the library's temporary file: a
+                // signal waits for the write to end
     const int made = stat(dir, &st) != 0;
+    int slot = made ? cli_temp_add(dir, 1) : -1;
     if (rg_mkdirs(dir, err, sizeof err)) {
+        cli_temp_drop(slot);
+        cli_release();
         cli_error(TOOL, "%s", err);
         goto done;
     }
-    int slot = made ? cli_temp_add(dir, 1) : -1;
-    cli_hold(); // the library's temporary file: a signal waits for the write to end
     rc = rg_sens_rows_write(&rows, path, err, sizeof err);
     if (rc) {
         cli_error(TOOL, "%s", err);
@@ -158,12 +161,16 @@ static int run_study(const rg_sens *s, int64_t n, uint64_t seed, int threads, co
     rg_sens_result r;
     const int root = mpi.comm.rank == 0;
     struct stat st;
+    cli_hold(); // the directory is registered (removed, when still empty, on a signal) as it is made
     const int made = root && stat(dir, &st) != 0; // ours to remove again if nothing lands in it
+    const int slot = made ? cli_temp_add(dir, 1) : -1;
     if (root && rg_mkdirs(dir, err, sizeof err)) {
+        cli_temp_drop(slot);
+        cli_release();
         cli_error(TOOL, "%s", err);
         return RG_EXIT_USAGE;
     }
-    const int slot = made ? cli_temp_add(dir, 1) : -1; // removed (when still empty) on a signal
+    cli_release();
     double t0 = cli_now();
     bar b = {quiet || !root, isatty(2), 0, t0, t0, t0};
     int rc = rg_sens_run_progress(s, n, seed, threads, mpi.comm.size > 1 ? &mpi.comm : NULL, show, &b, &r);
