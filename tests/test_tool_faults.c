@@ -281,6 +281,13 @@ static char *interrupt_train(const char *tmp, const char *run, const char *const
     return r.err;
 }
 
+/* The episodes train's stop message names (-1: no message). */
+static long long named_episodes(const char *err)
+{
+    const char *lead = "train: stopped by SIGINT after ", *at = strstr(err, lead);
+    return at ? atoll(at + strlen(lead)) : -1;
+}
+
 /* Rows of progress.csv in run, the header not counted. */
 static long long progress_rows(const char *run)
 {
@@ -315,8 +322,7 @@ static void train_stopped_by_sigint_says_what_a_resume_continues_from_and_loses(
         cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(j, "trainer"), "used"));
     cJSON_Delete(j);
     free(pol);
-    const char *at = strstr(err, "train: stopped by SIGINT after ");
-    long long n = at ? atoll(at + strlen("train: stopped by SIGINT after ")) : -1;
+    long long n = named_episodes(err);
     snprintf(want, sizeof want,
              "train: stopped by SIGINT after %lld episodes; 'train --resume %s' continues from the checkpoint at "
              "episode %lld: the %lld episodes since it are lost",
@@ -341,8 +347,7 @@ static void train_stopped_before_any_checkpoint_says_every_episode_is_lost(void 
                           "10",         "--quiet", "--out",        run, NULL};
     char *err = interrupt_train(tmp, run, args, "progress.csv", 20000);
     // The episodes it names: at least the rows on disk (the last rows may be unwritten).
-    const char *at = strstr(err, "train: stopped by SIGINT after ");
-    long long n = at ? atoll(at + strlen("train: stopped by SIGINT after ")) : -1;
+    long long n = named_episodes(err);
     snprintf(want, sizeof want,
              "train: stopped by SIGINT after %lld episodes, before the first checkpoint (--eval-every): all %lld are "
              "lost, and %s cannot be resumed",
