@@ -69,7 +69,7 @@ static int check_sources(const cli_tool *tool, const unsigned char *given)
 static int parse(const cli_tool *tool, int argc, char **argv, void *settings, unsigned char *given)
 {
     struct option longs[CLI_MAX_OPTS + 3];
-    size_t n = tool->n_opts < CLI_MAX_OPTS ? tool->n_opts : CLI_MAX_OPTS;
+    size_t n = tool->n_opts;
     for (size_t i = 0; i < n; i++)
         longs[i] = (struct option){tool->opts[i].name, tool->opts[i].arg ? required_argument : no_argument, NULL,
                                    VAL_FIRST + (int)i};
@@ -88,7 +88,7 @@ static int parse(const cli_tool *tool, int argc, char **argv, void *settings, un
             return RG_EXIT_OK;
         }
         if (c < VAL_FIRST || c >= VAL_FIRST + (int)n) {
-            if (optopt)
+            if (optopt >= VAL_FIRST && optopt < VAL_FIRST + (int)n) // an option of the table, without its value
                 cli_error(tool->name, "missing value for option '%s'", argv[optind - 1]);
             else
                 cli_error(tool->name, "unknown option '%s'", argv[optind - 1]);
@@ -218,6 +218,10 @@ static int finish(const char *tool, int status)
 int cli_main(const cli_tool *tool, int argc, char **argv)
 {
     unsigned char given[CLI_MAX_OPTS] = {0};
+    if (tool->n_opts > CLI_MAX_OPTS) { // a table this parser cannot hold (every tool's --help test finds it)
+        cli_error(tool->name, "%zu options, over CLI_MAX_OPTS (%d)", tool->n_opts, CLI_MAX_OPTS);
+        return RG_EXIT_FAIL;
+    }
     void *settings = malloc(tool->size);
     if (!settings) {
         cli_error(tool->name, "out of memory");
