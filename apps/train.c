@@ -55,7 +55,7 @@ static const cli_option options[] = {
      "training seed; evaluation seeds derive from it, and never overlap training seeds (their top bit is set; "
      "training seeds' is clear)",
      CLI_RUN, NULL},
-    {"threads", "T", CLI_LONG, OFF(threads), 1, RG_MAX_THREADS, "1",
+    {"threads", "T", CLI_LONG, OFF(threads), 1, RG_MAX_THREADS, NULL,
      "threads stepping environments; results do not depend on it; each thread flies whole episodes of its share "
      "of a round's rollouts",
      0, NULL},
@@ -256,7 +256,7 @@ static int run(void *settings_, const cli_run *r)
         rg_train_defaults(&o, kind, m);
         o.episodes = episodes;
         o.seed = seed;
-        o.threads = threads > 0 ? (int)threads : 1;
+        o.threads = (int)threads;
         if (eval_every >= 0)
             o.eval_every = eval_every;
         if (eval_episodes > 0)
@@ -313,7 +313,8 @@ done:
     return cli_mpi_exit(&mpi, status);
 }
 
-static const settings defaults = {.agent = "linear", .episodes = -1, .eval_every = -1, .eval_episodes = -1};
+static const settings defaults = {
+    .agent = "linear", .episodes = -1, .threads = 1, .eval_every = -1, .eval_episodes = -1};
 
 static const cli_tool tool = {
     TOOL,
