@@ -43,22 +43,22 @@ typedef struct rg_agent_ops {
     const rg_option *options; // its options (after the shared rg_common_options)
     size_t noptions;
     /* Fills what the option list cannot (per-model defaults such as arrays). May be NULL. */
-    void (*defaults)(rg_train_opts *o, const rg_model *m);
+    void (*defaults)(rg_train_conf *o, const rg_model *m);
     /* Rules between options or with the model, beyond each option's range (messages name
      * "prefix.key"). Returns 0 or RG_EINVAL. May be NULL. */
-    int (*check)(const rg_train_opts *o, const rg_model *m, const rg_jctx *ctx, const char *prefix);
+    int (*check)(const rg_train_conf *o, const rg_model *m, const rg_jctx *ctx, const char *prefix);
     /* Episodes one round uses. */
-    int64_t (*round_cost)(const rg_train_opts *o);
+    int64_t (*round_cost)(const rg_train_conf *o);
     /* The progress measure after `rounds` rounds, with `used` episodes of the budget used. */
-    double (*measure)(const rg_train_opts *o, int64_t used, int64_t rounds);
+    double (*measure)(const rg_train_conf *o, int64_t used, int64_t rounds);
     /* Adds the agent's own entries ("algorithm", its hyperparameters) to policy.json's
      * hyperparameters. Returns 0 or RG_ENOMEM. */
-    int (*describe)(const rg_train_opts *o, cJSON *h);
+    int (*describe)(const rg_train_conf *o, cJSON *h);
     /* Creates the agent's state for m and o (validated; both outlive it), drawing from rng (the
      * trainer's). *pol is NULL for a fresh run (the agent makes the policy, which the trainer
      * then owns) or the checkpoint's policy (the agent checks that it fits o; messages through
      * ctx). */
-    int (*create)(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg_policy **pol, void **state,
+    int (*create)(const rg_model *m, const rg_train_conf *o, rg_rng *rng, rg_policy **pol, void **state,
                   const rg_jctx *ctx);
     /* Spreads rounds over the processes of comm (size > 1). NULL (the member or the comm): every
      * process runs every round whole (the trainer still shards the evaluations). */
@@ -77,7 +77,7 @@ typedef struct rg_agent_ops {
     void (*destroy)(void *state);
 } rg_agent_ops;
 
-/* The registered agents, indexed by rg_train_opts.agent. */
+/* The registered agents, indexed by rg_train_conf.agent. */
 extern const rg_agent_ops *const rg_agents[];
 extern const int rg_n_agents;
 

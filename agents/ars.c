@@ -21,7 +21,7 @@
 /* The agent's state. */
 typedef struct ars {
     const rg_model *m;
-    const rg_train_opts *o;
+    const rg_train_conf *o;
     rg_rng *rng;         // the trainer's
     rg_policy *pol;      // the trainer's
     double norm_n;       // observations seen
@@ -87,7 +87,7 @@ static void ars_destroy(void *state)
     free(t);
 }
 
-static int ars_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg_policy **pol, void **state,
+static int ars_create(const rg_model *m, const rg_train_conf *o, rg_rng *rng, rg_policy **pol, void **state,
                       const rg_jctx *ctx)
 {
     size_t d = (size_t)rg_obs_size(m);
@@ -360,17 +360,17 @@ static int ars_load(void *state, const cJSON *trainer, const rg_jctx *ctx)
     return RG_OK;
 }
 
-static int64_t ars_round_cost(const rg_train_opts *o) { return 2 * (int64_t)o->directions; }
+static int64_t ars_round_cost(const rg_train_conf *o) { return 2 * (int64_t)o->directions; }
 
 /* The iterations done. */
-static double ars_measure(const rg_train_opts *o, int64_t used, int64_t rounds)
+static double ars_measure(const rg_train_conf *o, int64_t used, int64_t rounds)
 {
     (void)o;
     (void)used;
     return (double)rounds;
 }
 
-static int ars_describe(const rg_train_opts *o, cJSON *h)
+static int ars_describe(const rg_train_conf *o, cJSON *h)
 {
     cJSON_AddStringToObject(h, "algorithm", "ARS V2-t");
     rg_jadd_num(h, "directions", o->directions);
@@ -381,13 +381,13 @@ static int ars_describe(const rg_train_opts *o, cJSON *h)
 }
 
 static const rg_option ars_options[] = {
-    {"directions", RG_OPT_INT, offsetof(rg_train_opts, directions), 1, RG_ARS_MAX_DIRECTIONS, 0, NULL, 16, NULL,
+    {"directions", RG_OPT_INT, offsetof(rg_train_conf, directions), 1, RG_ARS_MAX_DIRECTIONS, 0, NULL, 16, NULL,
      RG_OPT_SET | RG_OPT_SAVED, "random directions per iteration, N (2N rollouts)"},
-    {"top", RG_OPT_INT, offsetof(rg_train_opts, top), 1, RG_ARS_MAX_DIRECTIONS, 0, "directions", 8, NULL,
+    {"top", RG_OPT_INT, offsetof(rg_train_conf, top), 1, RG_ARS_MAX_DIRECTIONS, 0, "directions", 8, NULL,
      RG_OPT_SET | RG_OPT_SAVED, "best directions used in the update, b"},
-    {"step_size", RG_OPT_REAL, offsetof(rg_train_opts, step_size), 0, 1e6, 1, NULL, 0.02, NULL,
+    {"step_size", RG_OPT_REAL, offsetof(rg_train_conf, step_size), 0, 1e6, 1, NULL, 0.02, NULL,
      RG_OPT_SET | RG_OPT_SAVED, "step size, alpha"},
-    {"noise", RG_OPT_REAL, offsetof(rg_train_opts, noise), 0, 1e6, 1, NULL, 0.03, NULL, RG_OPT_SET | RG_OPT_SAVED,
+    {"noise", RG_OPT_REAL, offsetof(rg_train_conf, noise), 0, 1e6, 1, NULL, 0.03, NULL, RG_OPT_SET | RG_OPT_SAVED,
      "exploration noise, nu (normalized-observation units)"},
 };
 

@@ -13,6 +13,9 @@ enum { RG_POL_LINEAR = 0, RG_POL_TABULAR, RG_POL_IDLE, RG_POL_RANDOM, RG_POL_PD,
 /* Largest table, in values (states x actions). */
 #define RG_TAB_MAX_VALUES (64u << 20)
 
+/* Most observation elements the tabular agent may discretize. */
+#define RG_TRAIN_MAX_DIMS 8
+
 /* How the tabular agent sees an observation: chosen elements cut into bins over ranges. */
 typedef struct rg_discretization {
     int dims;                     // elements used

@@ -51,7 +51,7 @@ static int counter(const rg_jctx *ctx, const cJSON *st, const char *key, double 
     return RG_OK;
 }
 
-static int read_opts(const rg_jctx *ctx, const cJSON *st, const rg_model *m, int threads, rg_train_opts *o)
+static int read_opts(const rg_jctx *ctx, const cJSON *st, const rg_model *m, int threads, rg_train_conf *o)
 {
     const char *name;
     int rc = rg_jstring(ctx, st, "agent", "trainer", 1, NULL, &name);
@@ -64,7 +64,7 @@ static int read_opts(const rg_jctx *ctx, const cJSON *st, const rg_model *m, int
     const cJSON *obj = cJSON_GetObjectItemCaseSensitive(st, "opts");
     if ((rc = rg_jobject(ctx, obj, "trainer.opts")))
         return rc;
-    rg_train_defaults(o, id, m);
+    rg_train_conf_defaults(o, id, m);
     if ((rc = rg_options_load(rg_common_options, rg_n_common_options, o, obj, ctx, "trainer.opts")) ||
         (rc = rg_options_load(a->options, a->noptions, o, obj, ctx, "trainer.opts")) ||
         (rc = u64_field(ctx, cJSON_GetObjectItemCaseSensitive(obj, "seed"), "trainer.opts.seed", &o->seed)))
@@ -77,7 +77,7 @@ static int read_opts(const rg_jctx *ctx, const cJSON *st, const rg_model *m, int
 /* The counters, and the rules between them and the settings. */
 static int read_counters(rg_trainer *t, const rg_jctx *ctx, const cJSON *st)
 {
-    const rg_train_opts *o = &t->o;
+    const rg_train_conf *o = &t->o;
     int64_t next_eval = -1, bytes = 0;
     int rc;
     if ((rc = rg_jbool(ctx, st, "done", "trainer", 0, &t->done)) ||
@@ -189,7 +189,7 @@ static int resume(const char *dir, int threads, int lock_it, rg_trainer **out, c
     rg_jctx ctx = {path, err, errlen};
     // The directory's owner first: nothing is read, or cut back, while another process runs there.
     // Every run train makes has its lock file from the start; a directory without one (copied, or
-    // made by hand) gets it when the run starts (rg_trainer_run), and none is made here, so a
+    // made by hand) gets it when the run starts (rg_train_run), and none is made here, so a
     // refused resume leaves the directory as it was.
     char lock_path[4096];
     struct stat sb;
@@ -251,13 +251,8 @@ fail:
     if (lock >= 0)
         close(lock);
     cJSON_Delete(root);
-    rg_trainer_free(t);
+    rg_train_free(t);
     return rc;
-}
-
-int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err, size_t errlen)
-{
-    return resume(dir, threads, 1, out, err, errlen);
 }
 
 /* Gathers every process's code; returns the first failure (naming its process in err when this
@@ -278,11 +273,10 @@ static int first_failure(const rg_comm *comm, const char *dir, int rc, char *err
     return rc ? rc : grc;
 }
 
-int rg_trainer_resume_comm(const char *dir, int threads, const rg_comm *comm, rg_trainer **out, char *err,
-                           size_t errlen)
+int rg_train_resume(const char *dir, int threads, const rg_comm *comm, rg_trainer **out, char *err, size_t errlen)
 {
     if (!comm || comm->size <= 1)
-        return rg_trainer_resume(dir, threads, out, err, errlen);
+        return resume(dir, threads, 1, out, err, errlen);
     *out = NULL;
     if (comm->rank < 0 || comm->rank >= comm->size || !comm->allgather)
         return RG_EINVAL;
@@ -292,7 +286,7 @@ int rg_trainer_resume_comm(const char *dir, int threads, const rg_comm *comm, rg
         rc = resume(dir, threads, 0, out, err, errlen);
     // Every process has read the checkpoint before process 0 runs (and cuts progress.csv back).
     if ((rc = first_failure(comm, dir, rc, err, errlen))) {
-        rg_trainer_free(*out);
+        rg_train_free(*out);
         *out = NULL;
     }
     return rc;

@@ -16,6 +16,7 @@ list(APPEND RG_AGENTS_SOURCES
   agents/fixed6.c
   agents/progress_log.c
   agents/rundir.c
+  agents/train_settings.c
   agents/trainer.c
   agents/resume.c
 )

@@ -51,7 +51,7 @@ typedef struct tab_traj {
 /* The agent's state. */
 typedef struct tab {
     const rg_model *m;
-    const rg_train_opts *o;
+    const rg_train_conf *o;
     rg_rng *rng;    // the trainer's
     rg_policy *pol; // the trainer's
     int nenv;
@@ -71,20 +71,20 @@ typedef struct tab {
     int applied;          // slices whose updates are applied, in slice order
 } tab;
 
-static double progress_fraction(const rg_train_opts *o, int64_t used)
+static double progress_fraction(const rg_train_conf *o, int64_t used)
 {
     double span = o->decay_fraction * (double)o->episodes;
     return span > 0 ? fmin(1.0, (double)used / span) : 1.0;
 }
 
 /* The epsilon in force. */
-static double tab_measure(const rg_train_opts *o, int64_t used, int64_t rounds)
+static double tab_measure(const rg_train_conf *o, int64_t used, int64_t rounds)
 {
     (void)rounds;
     return o->epsilon + (o->epsilon_end - o->epsilon) * progress_fraction(o, used);
 }
 
-static double step_size(const rg_train_opts *o, int64_t used)
+static double step_size(const rg_train_conf *o, int64_t used)
 {
     return o->alpha + (o->alpha_end - o->alpha) * progress_fraction(o, used);
 }
@@ -111,7 +111,7 @@ static void tab_destroy(void *state)
 }
 
 /* The discretization o asks for. */
-static void discretization_of(const rg_train_opts *o, rg_discretization *dz)
+static void discretization_of(const rg_train_conf *o, rg_discretization *dz)
 {
     memset(dz, 0, sizeof *dz);
     dz->dims = o->dims;
@@ -124,7 +124,7 @@ static void discretization_of(const rg_train_opts *o, rg_discretization *dz)
 }
 
 /* Checks that the checkpoint's table is the one o describes. */
-static int check_table(const rg_train_opts *o, const rg_policy *p, const rg_jctx *ctx)
+static int check_table(const rg_train_conf *o, const rg_policy *p, const rg_jctx *ctx)
 {
     const rg_discretization *d = &p->disc;
     if (d->dims != o->dims)
@@ -164,7 +164,7 @@ static int traj_reserve(tab_traj *tr, int cap)
     return RG_OK;
 }
 
-static int tab_create(const rg_model *m, const rg_train_opts *o, rg_rng *rng, rg_policy **pol, void **state,
+static int tab_create(const rg_model *m, const rg_train_conf *o, rg_rng *rng, rg_policy **pol, void **state,
                       const rg_jctx *ctx)
 {
     tab *t = calloc(1, sizeof *t);
@@ -402,14 +402,14 @@ static int tab_round(void *self, int64_t used, rg_episode *out, const rg_side *s
     return RG_OK;
 }
 
-static int64_t tab_round_cost(const rg_train_opts *o) { return o->envs; }
+static int64_t tab_round_cost(const rg_train_conf *o) { return o->envs; }
 
 static rg_pool *tab_pool(void *state) { return rg_slices_pool(&((tab *)state)->crew); }
 
 static const char *const tab_methods[] = {"q", "sarsa", "mc", NULL}; // RG_TD_Q, RG_TD_SARSA, RG_TD_MC
 
 /* The attitude as the thrusters see it: inertial up in body y and z, and the body rates. */
-static void tab_defaults(rg_train_opts *o, const rg_model *m)
+static void tab_defaults(rg_train_conf *o, const rg_model *m)
 {
     static const char *const elems[] = {"up_y", "r", "up_z", "q"};
     static const double range[] = {0.2, 0.15, 0.2, 0.15};
@@ -428,7 +428,7 @@ static void tab_defaults(rg_train_opts *o, const rg_model *m)
     }
 }
 
-static int tab_check(const rg_train_opts *o, const rg_model *m, const rg_jctx *ctx, const char *prefix)
+static int tab_check(const rg_train_conf *o, const rg_model *m, const rg_jctx *ctx, const char *prefix)
 {
     char path[96];
     for (int k = 0; k < o->dims; k++) {
@@ -445,7 +445,7 @@ static int tab_check(const rg_train_opts *o, const rg_model *m, const rg_jctx *c
     return RG_OK;
 }
 
-static int tab_describe(const rg_train_opts *o, cJSON *h)
+static int tab_describe(const rg_train_conf *o, cJSON *h)
 {
     cJSON_AddStringToObject(h, "algorithm", tab_methods[o->method]);
     rg_jadd_num(h, "envs", o->envs);
@@ -459,10 +459,10 @@ static int tab_describe(const rg_train_opts *o, cJSON *h)
 
 #define TAB_OPT(name, type, lo, hi, open, def, flags, help)                                    \
     {                                                                                          \
-#name, type, offsetof(rg_train_opts, name), lo, hi, open, NULL, def, NULL, flags, help \
+#name, type, offsetof(rg_train_conf, name), lo, hi, open, NULL, def, NULL, flags, help \
     }
 static const rg_option tab_options[] = {
-    {"method", RG_OPT_CHOICE, offsetof(rg_train_opts, method), 0, 0, 0, NULL, RG_TD_Q, tab_methods,
+    {"method", RG_OPT_CHOICE, offsetof(rg_train_conf, method), 0, 0, 0, NULL, RG_TD_Q, tab_methods,
      RG_OPT_SET | RG_OPT_SAVED, "learning rule"},
     TAB_OPT(envs, RG_OPT_INT, 1, RG_TAB_MAX_ENVS, 0, 32, RG_OPT_SET | RG_OPT_SAVED,
             "environments learning together into one table"),

@@ -13,13 +13,13 @@
 #include "train_options.h"
 
 const rg_option rg_common_options[] = {
-    {"episodes", RG_OPT_I64, offsetof(rg_train_opts, episodes), 1, (double)RG_TRAIN_MAX_EPISODES, 0, NULL, 50000, NULL,
+    {"episodes", RG_OPT_I64, offsetof(rg_train_conf, episodes), 1, (double)RG_TRAIN_MAX_EPISODES, 0, NULL, 50000, NULL,
      RG_OPT_SAVED, "the budget: episodes of every kind"},
-    {"eval_every", RG_OPT_I64, offsetof(rg_train_opts, eval_every), 0, (double)RG_TRAIN_MAX_EPISODES, 0, NULL, 5000,
+    {"eval_every", RG_OPT_I64, offsetof(rg_train_conf, eval_every), 0, (double)RG_TRAIN_MAX_EPISODES, 0, NULL, 5000,
      NULL, RG_OPT_SAVED, "episodes between evaluation + checkpoint (0: only at the end)"},
-    {"eval_episodes", RG_OPT_INT, offsetof(rg_train_opts, eval_episodes), 1, RG_TRAIN_MAX_EVAL_EPISODES, 0, NULL, 100,
+    {"eval_episodes", RG_OPT_INT, offsetof(rg_train_conf, eval_episodes), 1, RG_TRAIN_MAX_EVAL_EPISODES, 0, NULL, 100,
      NULL, RG_OPT_SAVED, "episodes of each evaluation"},
-    {"threads", RG_OPT_INT, offsetof(rg_train_opts, threads), 1, RG_MAX_THREADS, 0, NULL, 1, NULL, 0,
+    {"threads", RG_OPT_INT, offsetof(rg_train_conf, threads), 1, RG_MAX_THREADS, 0, NULL, 1, NULL, 0,
      "threads (results do not depend on it)"},
 };
 const size_t rg_n_common_options = sizeof rg_common_options / sizeof rg_common_options[0];
@@ -29,9 +29,9 @@ static int is_array(const rg_option *opt) { return opt->type == RG_OPT_INTS || o
 static int is_integer(const rg_option *opt) { return opt->type != RG_OPT_REAL && opt->type != RG_OPT_REALS; }
 
 /* Values the option holds: dims for arrays, else 1. */
-static int count_of(const rg_option *opt, const rg_train_opts *o) { return is_array(opt) ? o->dims : 1; }
+static int count_of(const rg_option *opt, const rg_train_conf *o) { return is_array(opt) ? o->dims : 1; }
 
-static double get(const rg_option *opt, const rg_train_opts *o, int k)
+static double get(const rg_option *opt, const rg_train_conf *o, int k)
 {
     const char *p = (const char *)o + opt->off;
     switch (opt->type) {
@@ -44,7 +44,7 @@ static double get(const rg_option *opt, const rg_train_opts *o, int k)
 }
 
 /* Stores v, which check_value has accepted (so the conversion is exact). */
-static void put(const rg_option *opt, rg_train_opts *o, int k, double v)
+static void put(const rg_option *opt, rg_train_conf *o, int k, double v)
 {
     char *p = (char *)o + opt->off;
     switch (opt->type) {
@@ -80,7 +80,7 @@ static int choice_count(const rg_option *opt)
 
 /* Checks value v of opt: integral for integer types, at most the hi_name option of list (when o
  * is not NULL), and within [lo, hi]. */
-static int check_value(const rg_option *opt, const rg_option *list, size_t n, const rg_train_opts *o, double v,
+static int check_value(const rg_option *opt, const rg_option *list, size_t n, const rg_train_conf *o, double v,
                        const rg_jctx *ctx, const char *path)
 {
     double lo = opt->lo, hi = opt->type == RG_OPT_CHOICE ? choice_count(opt) - 1 : opt->hi;
@@ -110,14 +110,14 @@ static int representable(const rg_option *opt, double v)
     }
 }
 
-void rg_options_defaults(const rg_option *list, size_t n, rg_train_opts *o)
+void rg_options_defaults(const rg_option *list, size_t n, rg_train_conf *o)
 {
     for (size_t i = 0; i < n; i++)
         for (int k = 0; k < (is_array(&list[i]) ? RG_TRAIN_MAX_DIMS : 1); k++)
             put(&list[i], o, k, list[i].def);
 }
 
-int rg_options_check(const rg_option *list, size_t n, const rg_train_opts *o, const rg_jctx *ctx, const char *prefix)
+int rg_options_check(const rg_option *list, size_t n, const rg_train_conf *o, const rg_jctx *ctx, const char *prefix)
 {
     char path[96];
     for (size_t i = 0; i < n; i++)
@@ -175,7 +175,7 @@ static int parse_number(const rg_option *opt, const char *text, const rg_jctx *c
     return RG_OK;
 }
 
-int rg_option_parse(const rg_option *opt, rg_train_opts *o, const char *text, const rg_jctx *ctx, const char *prefix)
+int rg_option_parse(const rg_option *opt, rg_train_conf *o, const char *text, const rg_jctx *ctx, const char *prefix)
 {
     char path[96];
     snprintf(path, sizeof path, "%s%s%s", prefix && *prefix ? prefix : "", prefix && *prefix ? "." : "", opt->name);
@@ -188,7 +188,7 @@ int rg_option_parse(const rg_option *opt, rg_train_opts *o, const char *text, co
     return rc;
 }
 
-int rg_options_save(const rg_option *list, size_t n, const rg_train_opts *o, cJSON *obj)
+int rg_options_save(const rg_option *list, size_t n, const rg_train_conf *o, cJSON *obj)
 {
     for (size_t i = 0; i < n; i++) {
         const rg_option *opt = &list[i];
@@ -231,7 +231,7 @@ static int load_value(const rg_option *opt, const cJSON *v, const rg_jctx *ctx, 
     return RG_ECONFIG;
 }
 
-int rg_options_load(const rg_option *list, size_t n, rg_train_opts *o, const cJSON *obj, const rg_jctx *ctx,
+int rg_options_load(const rg_option *list, size_t n, rg_train_conf *o, const cJSON *obj, const rg_jctx *ctx,
                     const char *prefix)
 {
     char path[96];

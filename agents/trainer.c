@@ -20,55 +20,6 @@
 const char *const rg_baseline_names[RG_N_BASELINES] = {"idle",       "random",     "pd",        "situation1",
                                                        "situation2", "situation3", "situation4"};
 
-void rg_train_defaults(rg_train_opts *o, int agent, const rg_model *m)
-{
-    const rg_agent_ops *a = rg_agent_of(agent);
-    memset(o, 0, sizeof *o);
-    o->agent = agent;
-    rg_options_defaults(rg_common_options, rg_n_common_options, o);
-    if (!a)
-        return;
-    rg_options_defaults(a->options, a->noptions, o);
-    if (a->defaults)
-        a->defaults(o, m);
-}
-
-int64_t rg_train_min_episodes(const rg_train_opts *o)
-{
-    const rg_agent_ops *a = rg_agent_of(o->agent);
-    return a ? a->round_cost(o) + (int64_t)(1 + RG_N_BASELINES) * o->eval_episodes : INT64_MAX;
-}
-
-int rg_train_set(rg_train_opts *o, const char *key, const char *text, char *err, size_t errlen)
-{
-    const rg_agent_ops *a = rg_agent_of(o->agent);
-    rg_jctx ctx = {"--set", err, errlen};
-    const rg_option *opt = a ? rg_option_find(a->options, a->noptions, key) : NULL;
-    if (!opt || !(opt->flags & RG_OPT_SET)) {
-        char names[256] = "";
-        for (size_t k = 0; a && k < a->noptions; k++)
-            if (a->options[k].flags & RG_OPT_SET)
-                snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s", *names ? ", " : "",
-                         a->options[k].name);
-        return rg_jfail(&ctx, RG_EINVAL, NULL, "unknown hyperparameter '%s' (the %s agent has %s)", key,
-                        a ? a->name : "unknown", names);
-    }
-    return rg_option_parse(opt, o, text, &ctx, NULL);
-}
-
-size_t rg_train_help(char *buf, size_t len)
-{
-    size_t at = 0;
-    if (len)
-        buf[0] = '\0';
-    for (int k = 0; k < rg_n_agents; k++) {
-        int n = snprintf(at < len ? buf + at : NULL, at < len ? len - at : 0, "    %s agent:\n", rg_agents[k]->name);
-        at += n > 0 ? (size_t)n : 0;
-        rg_options_help(rg_agents[k]->options, rg_agents[k]->noptions, buf, len, &at);
-    }
-    return at;
-}
-
 int rg_count_baselines(const rg_model *m)
 {
     int n = 0;
@@ -172,7 +123,7 @@ static int fail(char *err, size_t errlen, int code, const char *msg)
     return code;
 }
 
-int rg_train_validate(const rg_train_opts *o, const rg_model *m, const char *file, const char *prefix, char *err,
+int rg_train_validate(const rg_train_conf *o, const rg_model *m, const char *file, const char *prefix, char *err,
                       size_t errlen)
 {
     const rg_agent_ops *a = rg_agent_of(o->agent);
@@ -185,12 +136,12 @@ int rg_train_validate(const rg_train_opts *o, const rg_model *m, const char *fil
         (rc = rg_options_check(a->options, a->noptions, o, &ctx, prefix)) ||
         (a->check && (rc = a->check(o, m, &ctx, prefix))))
         return rc;
-    if (o->episodes < rg_train_min_episodes(o)) {
+    if (o->episodes < rg_train_conf_min_episodes(o)) {
         char msg[RG_ERRLEN];
         snprintf(msg, sizeof msg,
                  "%s %" PRId64 " is too few: these settings need at least %" PRId64 " (one %s of %" PRId64
                  " and a final evaluation of %d episodes for the policy and each baseline)",
-                 file ? "episodes" : "--episodes", o->episodes, rg_train_min_episodes(o), a->round_name,
+                 file ? "episodes" : "--episodes", o->episodes, rg_train_conf_min_episodes(o), a->round_name,
                  a->round_cost(o), o->eval_episodes);
         return file ? rg_jfail(&ctx, RG_EINVAL, rg_jpath(path, sizeof path, prefix, "episodes"), "%s", msg)
                     : fail(err, errlen, RG_EINVAL, msg);
@@ -232,7 +183,7 @@ int rg_trainer_setup(rg_trainer *t, const rg_jctx *ctx)
     return t->round_out ? RG_OK : rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
 }
 
-int rg_trainer_create(const rg_model *m, const rg_train_opts *opts, rg_trainer **out, char *err, size_t errlen)
+int rg_train_create_conf(const rg_model *m, const rg_train_conf *opts, rg_trainer **out, char *err, size_t errlen)
 {
     *out = NULL;
     int rc = rg_train_validate(opts, m, NULL, NULL, err, errlen);
@@ -249,14 +200,14 @@ int rg_trainer_create(const rg_model *m, const rg_train_opts *opts, rg_trainer *
     t->n_baselines = rg_count_baselines(m);
     rg_jctx ctx = {"options", err, errlen};
     if ((rc = rg_trainer_setup(t, &ctx))) {
-        rg_trainer_free(t);
+        rg_train_free(t);
         return rc;
     }
     *out = t;
     return RG_OK;
 }
 
-void rg_trainer_free(rg_trainer *t)
+void rg_train_free(rg_trainer *t)
 {
     if (!t)
         return;
@@ -274,7 +225,7 @@ void rg_trainer_free(rg_trainer *t)
     free(t);
 }
 
-int rg_trainer_set_comm(rg_trainer *t, const rg_comm *comm)
+int rg_train_set_comm(rg_trainer *t, const rg_comm *comm)
 {
     // (An agent whose rounds are spread refuses a new comm once it has flown a round.)
     if (!t || (comm && (comm->size < 1 || comm->rank < 0 || comm->rank >= comm->size || !comm->allgather)))
@@ -288,7 +239,7 @@ int rg_trainer_set_comm(rg_trainer *t, const rg_comm *comm)
     return rc;
 }
 
-int rg_trainer_set_overwrite(rg_trainer *t, int overwrite)
+int rg_train_set_overwrite(rg_trainer *t, int overwrite)
 {
     if (!t || t->resumed)
         return RG_EINVAL;
@@ -296,9 +247,9 @@ int rg_trainer_set_overwrite(rg_trainer *t, int overwrite)
     return RG_OK;
 }
 
-const rg_train_opts *rg_trainer_opts(const rg_trainer *t) { return &t->o; }
-const rg_model *rg_trainer_model(const rg_trainer *t) { return t->m; }
-int rg_trainer_done(const rg_trainer *t) { return t->done; }
+const rg_train_conf *rg_train_conf_of(const rg_trainer *t) { return &t->o; }
+const rg_model *rg_train_model(const rg_trainer *t) { return t->m; }
+int rg_train_done(const rg_trainer *t) { return t->done; }
 
 /* ---- checkpoints: the trainer's state inside policy.json ---- */
 
@@ -311,7 +262,7 @@ static cJSON *u64_string(uint64_t v)
 
 static cJSON *hyperparameters(const rg_trainer *t)
 {
-    const rg_train_opts *o = &t->o;
+    const rg_train_conf *o = &t->o;
     cJSON *h = cJSON_CreateObject();
     if (!h || t->agent->describe(o, h)) {
         cJSON_Delete(h);
@@ -686,7 +637,7 @@ static int run_rounds(rg_trainer *t, const char *dir, rg_train_progress_fn progr
     return RG_OK;
 }
 
-int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err, size_t errlen)
+int rg_train_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err, size_t errlen)
 {
     int rc = run_rounds(t, dir, progress, user, err, errlen);
     // The last round's rows into the buffer, whatever stopped the run (as if written at once).

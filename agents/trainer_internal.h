@@ -27,7 +27,7 @@ extern const char *const rg_baseline_names[RG_N_BASELINES];
 struct rg_trainer {
     rg_model *owned; // model built from a checkpoint's config (resume), else NULL
     const rg_model *m;
-    rg_train_opts o;
+    rg_train_conf o;
     const rg_agent_ops *agent;
     void *state;       // the agent's
     rg_policy *pol;    // the policy the agent learns into
@@ -57,7 +57,7 @@ struct rg_trainer {
     const rg_comm *comm; // NULL: one process
     int lock_fd;         // the run directory's lock, or -1
     char *lock_dir;      // the directory it runs in (set by resume, or by the first run)
-    int resumed;         // made by rg_trainer_resume (its progress.csv is open)
+    int resumed;         // made by rg_train_resume (its progress.csv is open)
     int overwrite;       // a fresh run may replace a run in its directory
     rg_evaluator *ev;    // the evaluations' pool and vectors, made at the first one (NULL before)
 };
@@ -67,7 +67,7 @@ rg_trainer *rg_trainer_alloc(void);
 
 /* Validates o for m (every option's range, the agent's rules, the budget); messages name
  * "file: prefix.key" (file NULL: "settings"). Returns 0 or RG_EINVAL. */
-int rg_train_validate(const rg_train_opts *o, const rg_model *m, const char *file, const char *prefix, char *err,
+int rg_train_validate(const rg_train_conf *o, const rg_model *m, const char *file, const char *prefix, char *err,
                       size_t errlen);
 
 /* Creates the agent's state (t->m, t->o set; t->pol NULL or the checkpoint's policy) and the

@@ -98,24 +98,6 @@ static int show(void *user, const rg_train_progress *p)
     return 0;
 }
 
-/* Applies one --set KEY=VALUE. Returns 0, or -1 after printing the error. */
-static int set_param(rg_train_opts *o, const char *kv)
-{
-    const char *eq = strchr(kv, '=');
-    char key[32], err[RG_ERRLEN];
-    if (!eq || eq == kv || (size_t)(eq - kv) >= sizeof key) {
-        cli_error(TOOL, "--set: '%s' is not KEY=VALUE", kv);
-        return -1;
-    }
-    memcpy(key, kv, (size_t)(eq - kv));
-    key[eq - kv] = '\0';
-    if (rg_train_set(o, key, eq + 1, err, sizeof err)) {
-        cli_error(TOOL, "%s", err);
-        return -1;
-    }
-    return 0;
-}
-
 int main(int argc, char **argv)
 {
     static const struct option opts[] = {{"config", required_argument, 0, 'c'},
@@ -210,12 +192,12 @@ int main(int argc, char **argv)
                       "--resume takes its settings from the run; only --threads, --quiet and --mpi may go with it");
             return cli_mpi_exit(&mpi, cli_usage_error(TOOL));
         }
-        if ((rc = rg_trainer_resume_comm(resume, (int)threads, &mpi.comm, &t, err, sizeof err))) {
+        if ((rc = rg_train_resume(resume, (int)threads, &mpi.comm, &t, err, sizeof err))) {
             cli_error(TOOL, "%s", err);
             return cli_mpi_exit(&mpi, rc == RG_ENOMEM ? RG_EXIT_FAIL : RG_EXIT_USAGE);
         }
         snprintf(dir, sizeof dir, "%s", resume);
-        if (rg_trainer_done(t) && !quiet)
+        if (rg_train_done(t) && !quiet)
             fprintf(stderr, "train: %s is already complete\n", resume);
     } else {
         int kind = rg_train_agent(agent);
@@ -237,7 +219,7 @@ int main(int argc, char **argv)
         if (!(m = cli_model(TOOL, config, "takeoff")))
             return cli_mpi_exit(&mpi, RG_EXIT_USAGE);
         rg_train_opts o;
-        rg_train_defaults(&o, kind, m);
+        rg_train_defaults(&o, kind);
         o.episodes = episodes;
         o.seed = seed;
         o.threads = threads > 0 ? (int)threads : 1;
@@ -245,21 +227,20 @@ int main(int argc, char **argv)
             o.eval_every = eval_every;
         if (eval_episodes > 0)
             o.eval_episodes = (int)eval_episodes;
-        for (int k = 0; k < nsets; k++)
-            if (set_param(&o, sets[k]))
-                goto done;
-        if ((rc = rg_trainer_create(m, &o, &t, err, sizeof err))) {
+        o.set = sets;
+        o.nset = nsets;
+        if ((rc = rg_train_create(m, &o, &t, err, sizeof err))) {
             cli_error(TOOL, "%s", err);
             status = rc == RG_ENOMEM || rc == RG_ETHREAD ? RG_EXIT_FAIL : RG_EXIT_USAGE;
             goto done;
         }
-        rg_trainer_set_overwrite(t, overwrite);
+        rg_train_set_overwrite(t, overwrite);
         if (out)
             snprintf(dir, sizeof dir, "%s", out);
         else
             snprintf(dir, sizeof dir, "runs/%s-%" PRIu64, agent, seed);
     }
-    if (mpi.comm.size > 1 && rg_trainer_set_comm(t, &mpi.comm)) {
+    if (mpi.comm.size > 1 && rg_train_set_comm(t, &mpi.comm)) {
         cli_error(TOOL, "--mpi: the trainer cannot take the ranks");
         goto done;
     }
@@ -269,7 +250,7 @@ int main(int argc, char **argv)
     }
     bar b = {quiet, isatty(2), cli_now(), 0, 0};
     b.last = b.start - 100;
-    if ((rc = rg_trainer_run(t, dir, show, &b, err, sizeof err))) {
+    if ((rc = rg_train_run(t, dir, show, &b, err, sizeof err))) {
         cli_error(TOOL, "%s", err);
         status = rc == RG_EINVAL ? RG_EXIT_USAGE : RG_EXIT_FAIL;
         goto done;
@@ -282,7 +263,7 @@ int main(int argc, char **argv)
         printf("%s\n", dir);
     status = RG_EXIT_OK;
 done:
-    rg_trainer_free(t);
+    rg_train_free(t);
     rg_model_free(m);
     return cli_mpi_exit(&mpi, status);
 }

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The work of each rank of `train --mpi`, counted by callgrind (noise-free, whatever the machine's
-# load): instructions inside rg_trainer_run less those inside the gathers (cli_mpi_allgather,
+# load): instructions inside rg_train_run less those inside the gathers (cli_mpi_allgather,
 # where a rank that waits spins), and of those, the evaluations' (rg_evaluate_range or _ex). The
 # slowest rank's work bounds the job's speed; 1 rank's work over it is the speed-up without
 # start-up and communication.
@@ -31,7 +31,7 @@ inclusive() { # inclusive FILE FUNCTION: its inclusive instruction count (0 if n
 most=0
 for ((r = 0; r < P; r++)); do
   f=$tmp/cg.$r
-  run=$(inclusive "$f" rg_trainer_run)
+  run=$(inclusive "$f" rg_train_run)
   gather=$(inclusive "$f" cli_mpi_allgather)
   # rg_evaluate_ex (one process) calls rg_evaluate_range, which a sharded evaluation calls
   # directly; either may be inlined into its caller.

@@ -16,6 +16,7 @@ rg_cmocka(test_agents SOURCES test_agents.c TESTS
   fixed6_and_int64_text_write_what_printf_writes
   baselines_exist_and_act_deterministically
   train_min_episodes_matches_the_trainer
+  train_create_takes_hyperparameters_by_name_and_checks_the_struct_size
   progress_rows_are_the_documented_printf_format
 )
 rg_sees(test_agents PRIVATE agents)

@@ -77,8 +77,8 @@ static rg_policy *random_linear(const rg_model *m, uint64_t seed)
 /* A tabular policy over the default discretization with a random table. */
 static rg_policy *random_tabular(const rg_model *m, uint64_t seed)
 {
-    rg_train_opts o;
-    rg_train_defaults(&o, RG_AGENT_TABULAR, m);
+    rg_train_conf o;
+    rg_train_conf_defaults(&o, RG_AGENT_TABULAR, m);
     rg_discretization dz;
     memset(&dz, 0, sizeof dz);
     dz.dims = o.dims;
@@ -213,11 +213,11 @@ static void trained_policy_round_trip(void **state)
     for (int agent = RG_AGENT_LINEAR; agent <= RG_AGENT_TABULAR; agent++) {
         char dir[1024], path[1200], err[RG_ERRLEN];
         tu_tmpdir(dir, sizeof dir, "agents");
-        rg_train_opts o = tu_train_opts(agent, m, 1500, 0, 10, 5);
+        rg_train_opts o = tu_train_opts(agent, 1500, 0, 10, 5);
         rg_trainer *t = tu_trainer(m, &o);
-        if (rg_trainer_run(t, dir, NULL, NULL, err, sizeof err))
+        if (rg_train_run(t, dir, NULL, NULL, err, sizeof err))
             fail_msg("%s", err);
-        assert_true(rg_trainer_done(t));
+        assert_true(rg_train_done(t));
         snprintf(path, sizeof path, "%s/policy.json", dir);
         rg_policy *p;
         if (rg_policy_load(path, m, &p, err, sizeof err))
@@ -230,7 +230,7 @@ static void trained_policy_round_trip(void **state)
         free(obs);
         check_round_trip(p, m);
         rg_policy_free(p);
-        rg_trainer_free(t);
+        rg_train_free(t);
         tu_remove_tree(dir);
     }
     rg_model_free(m);
@@ -304,17 +304,17 @@ static void check_training_seeds(int agent)
     tu_tmpdir(dir, sizeof dir, "agents");
     const uint64_t seeds[] = {0, 1ULL << 63, UINT64_MAX};
     for (size_t k = 0; k < 3; k++) {
-        rg_train_opts o = tu_train_opts(agent, m, 1200, 400, 10, seeds[k]);
+        rg_train_opts o = tu_train_opts(agent, 1200, 400, 10, seeds[k]);
         rg_trainer *t = tu_trainer(m, &o);
-        assert_int_equal(rg_trainer_set_overwrite(t, 1), 0); // the three runs share dir
+        assert_int_equal(rg_train_set_overwrite(t, 1), 0); // the three runs share dir
         seed_watch w = {t, 0, 0};
-        int rc = rg_trainer_run(t, dir, watch_seeds, &w, err, sizeof err);
+        int rc = rg_train_run(t, dir, watch_seeds, &w, err, sizeof err);
         assert_int_equal(rc, 0);
         assert_true(w.calls > 10);
         // every training episode's seed was checked
         assert_int_equal(w.checked, t->nrecent); // the training rows
         assert_true(t->nrecent > 0);
-        rg_trainer_free(t);
+        rg_train_free(t);
     }
     tu_remove_tree(dir);
     rg_model_free(m);
@@ -475,7 +475,7 @@ static void progress_recent_sums_survive_a_huge_row_leaving_the_ring(void **stat
         TU_CHECK(fabs(t->recent_sum[1] / n - sb / n) <= 1e-9 * fabs(sb / n), "row %d: recent bound %.17g, rows %.17g",
                  i, t->recent_sum[1] / n, sb / n);
     }
-    rg_trainer_free(t);
+    rg_train_free(t);
 }
 
 /* The greedy action as the plain loop picks it: the first strictly larger value replaces. */
@@ -803,25 +803,75 @@ static void train_min_episodes_matches_the_trainer(void **state)
     (void)state;
     rg_model *m = tu_load_model("builtin:takeoff");
     for (int agent = RG_AGENT_LINEAR; agent <= RG_AGENT_TABULAR; agent++) {
-        rg_train_opts o;
-        rg_train_defaults(&o, agent, m);
+        rg_train_conf o;
+        rg_train_conf_defaults(&o, agent, m);
         o.eval_episodes = 10;
-        int64_t min = rg_train_min_episodes(&o);
+        int64_t min = rg_train_conf_min_episodes(&o);
         assert_int_equal(min, (agent == RG_AGENT_LINEAR ? 2 * o.directions : o.envs) + 8 * 10);
         char err[RG_ERRLEN] = "";
         rg_trainer *t = NULL;
         o.episodes = min - 1;
-        assert_int_equal(rg_trainer_create(m, &o, &t, err, sizeof err), RG_EINVAL);
+        assert_int_equal(rg_train_create_conf(m, &o, &t, err, sizeof err), RG_EINVAL);
         assert_null(t);
         assert_non_null(strstr(err, "too few"));
         o.episodes = min;
-        if (rg_trainer_create(m, &o, &t, err, sizeof err))
+        if (rg_train_create_conf(m, &o, &t, err, sizeof err))
             fail_msg("%s", err);
-        assert_ptr_equal(rg_trainer_model(t), m);
-        assert_int_equal(rg_trainer_opts(t)->episodes, min);
-        assert_false(rg_trainer_done(t));
-        rg_trainer_free(t);
+        assert_ptr_equal(rg_train_model(t), m);
+        assert_int_equal(rg_train_conf_of(t)->episodes, min);
+        assert_false(rg_train_done(t));
+        rg_train_free(t);
     }
+    rg_model_free(m);
+}
+
+/* The public settings carry no hyperparameter: they come by name, "KEY=VALUE" as train --set
+ * gives them, each checked; a struct of another size is refused. */
+static void train_create_takes_hyperparameters_by_name_and_checks_the_struct_size(void **state)
+{
+    (void)state;
+    rg_model *m = tu_load_model("builtin:takeoff");
+    char err[RG_ERRLEN] = "";
+    rg_trainer *t = NULL;
+    rg_train_opts o;
+    rg_train_defaults(&o, RG_AGENT_LINEAR);
+    assert_int_equal(o.size, sizeof o);
+    assert_int_equal(o.threads, 1);
+    assert_int_equal(o.nset, 0);
+    const char *set[] = {"directions=4", "top=3", "step_size=0.25"};
+    o.set = set;
+    o.nset = 3;
+    if (rg_train_create(m, &o, &t, err, sizeof err))
+        fail_msg("%s", err);
+    assert_int_equal(rg_train_conf_of(t)->directions, 4);
+    assert_int_equal(rg_train_conf_of(t)->top, 3);
+    assert_true(rg_train_conf_of(t)->step_size == 0.25);
+    assert_int_equal(rg_train_conf_of(t)->episodes, o.episodes);
+    rg_train_free(t);
+    const struct {
+        const char *kv, *want;
+    } bad[] = {{"directions", "--set: 'directions' is not KEY=VALUE"},
+               {"=4", "--set: '=4' is not KEY=VALUE"},
+               {"alpha=0.1", "unknown hyperparameter 'alpha' (the linear agent has"},
+               {"top=17", "must be 1 to directions (16)"},
+               {"directions=1.5", "whole number"}};
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        o.set = &bad[k].kv;
+        o.nset = 1;
+        t = NULL;
+        assert_int_equal(rg_train_create(m, &o, &t, err, sizeof err), RG_EINVAL);
+        assert_null(t);
+        if (!strstr(err, bad[k].want))
+            fail_msg("%s: expected '%s' in '%s'", bad[k].kv, bad[k].want, err);
+    }
+    o.set = NULL;
+    assert_int_equal(rg_train_create(m, &o, &t, err, sizeof err), RG_EINVAL);
+    assert_non_null(strstr(err, "nset"));
+    o.nset = 0;
+    o.size = sizeof o - sizeof(void *);
+    assert_int_equal(rg_train_create(m, &o, &t, err, sizeof err), RG_EINVAL);
+    assert_null(t);
+    assert_non_null(strstr(err, "rg_train_opts.size"));
     rg_model_free(m);
 }
 
@@ -888,6 +938,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(fixed6_and_int64_text_write_what_printf_writes),
     cmocka_unit_test(baselines_exist_and_act_deterministically),
     cmocka_unit_test(train_min_episodes_matches_the_trainer),
+    cmocka_unit_test(train_create_takes_hyperparameters_by_name_and_checks_the_struct_size),
     cmocka_unit_test(progress_rows_are_the_documented_printf_format),
 };
 

@@ -336,11 +336,11 @@ static void train_resume_removes_stale_temporary_files(void **state)
         rg_model *m;
         if (rg_model_load("builtin:takeoff", &m, err, sizeof err))
             fail_msg("%s", err);
-        rg_train_opts o = tu_train_opts(a ? RG_AGENT_TABULAR : RG_AGENT_LINEAR, m, 6000, 500, 10, 8);
+        rg_train_opts o = tu_train_opts(a ? RG_AGENT_TABULAR : RG_AGENT_LINEAR, 6000, 500, 10, 8);
         rg_trainer *t = tu_trainer(m, &o);
         stopper s = {2600};
-        assert_int_equal(rg_trainer_run(t, dir, stop_at, &s, err, sizeof err), 9);
-        rg_trainer_free(t);
+        assert_int_equal(rg_train_run(t, dir, stop_at, &s, err, sizeof err), 9);
+        rg_train_free(t);
         rg_model_free(m);
         // What a SIGKILL during a write leaves: mkstemp's "NAME.tmp.XXXXXX", partly written.
         for (size_t k = 0; k < sizeof run_files / sizeof run_files[0]; k++) {

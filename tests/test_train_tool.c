@@ -13,6 +13,7 @@
 #include <zlib.h>
 
 #include "codec.h"
+#include "train_options.h"
 #include "rocketgym/rocketgym.h"
 #include "testutil.h"
 
@@ -225,13 +226,13 @@ static void check_progress_means(int threads)
     tu_tmpdir(tmp, sizeof tmp, "train");
     snprintf(dir, sizeof dir, "%s/run", tmp);
     rg_model *m = tu_load_model("builtin:takeoff");
-    rg_train_opts o = tu_train_opts(RG_AGENT_TABULAR, m, 3000, 500, 20, 5);
+    rg_train_opts o = tu_train_opts(RG_AGENT_TABULAR, 3000, 500, 20, 5);
     o.threads = threads;
     rg_trainer *t = tu_trainer(m, &o);
     static progress_log got;
     got.n = 0;
-    assert_int_equal(rg_trainer_run(t, dir, keep_progress, &got, err, sizeof err), RG_OK);
-    rg_trainer_free(t);
+    assert_int_equal(rg_train_run(t, dir, keep_progress, &got, err, sizeof err), RG_OK);
+    rg_train_free(t);
     rg_model_free(m);
     // The training rows, in order, with the episode count at each.
     snprintf(path, sizeof path, "%s/progress.csv", dir);
@@ -312,15 +313,16 @@ static void check_resume(int agent, const char *method, int threads)
     train(tmp, a, name, "3000", "500", "21", "1", method ? set : NULL, NULL);
 
     rg_model *m = tu_load_model("builtin:takeoff");
-    rg_train_opts o = tu_train_opts(agent, m, 3000, 500, 20, 21);
+    rg_train_opts o = tu_train_opts(agent, 3000, 500, 20, 21);
     o.threads = threads;
-    if (method)
-        o.method = strcmp(method, "mc") == 0 ? RG_TD_MC : strcmp(method, "sarsa") == 0 ? RG_TD_SARSA : RG_TD_Q;
+    const char *kv[1] = {set + strlen("--set=")};
+    o.set = kv;
+    o.nset = method ? 1 : 0;
     rg_trainer *t = tu_trainer(m, &o);
     stopper s = {1300, 0};
-    assert_int_equal(rg_trainer_run(t, b, stop_at, &s, err, sizeof err), 7);
-    assert_false(rg_trainer_done(t));
-    rg_trainer_free(t);
+    assert_int_equal(rg_train_run(t, b, stop_at, &s, err, sizeof err), 7);
+    assert_false(rg_train_done(t));
+    rg_train_free(t);
     rg_model_free(m);
     // Killed between checkpoints: a checkpoint, and no final outputs.
     snprintf(path, sizeof path, "%s/policy.json", b);
@@ -1127,7 +1129,7 @@ static void train_usage_errors_exit_2_without_output(void **state)
     tu_remove_tree(tmp);
 }
 
-/* A budget below the minimum names the minimum, rg_train_min_episodes. */
+/* A budget below the minimum names the minimum, rg_train_conf_min_episodes. */
 /* ---- extreme values, and who owns a run directory ---- */
 
 /* Writes configs/takeoff.json with its first `old` replaced by `new` into path. */
@@ -1162,11 +1164,11 @@ static void check_huge_values(const char *old, const char *new)
     snprintf(cfg, sizeof cfg, "--config=%s", config);
     train(tmp, a, "linear", "1500", "300", "4", "1", cfg, NULL);
     rg_model *m = tu_load_model(config);
-    rg_train_opts o = tu_train_opts(RG_AGENT_LINEAR, m, 1500, 300, 20, 4);
+    rg_train_opts o = tu_train_opts(RG_AGENT_LINEAR, 1500, 300, 20, 4);
     rg_trainer *t = tu_trainer(m, &o);
     stopper st = {700, 0};
-    assert_int_equal(rg_trainer_run(t, b, stop_at, &st, err, sizeof err), 7);
-    rg_trainer_free(t);
+    assert_int_equal(rg_train_run(t, b, stop_at, &st, err, sizeof err), 7);
+    rg_train_free(t);
     rg_model_free(m);
     const char *resume[] = {"--resume", b, "--quiet", NULL};
     tu_result r = tool_ok(TRAIN, tmp, resume);
@@ -1316,10 +1318,10 @@ static void train_too_small_budget_names_the_minimum(void **state)
     rg_model *m = tu_load_model("builtin:takeoff");
     const char *agents[] = {"linear", "tabular"};
     for (int k = 0; k < 2; k++) {
-        rg_train_opts o;
-        rg_train_defaults(&o, k, m);
+        rg_train_conf o;
+        rg_train_conf_defaults(&o, k, m);
         o.eval_episodes = 30;
-        int64_t min = rg_train_min_episodes(&o);
+        int64_t min = rg_train_conf_min_episodes(&o);
         char below[32], at[32];
         snprintf(below, sizeof below, "%lld", (long long)(min - 1));
         snprintf(at, sizeof at, "%lld", (long long)min);

@@ -177,11 +177,10 @@ rg_model *tu_load_model(const char *spec)
     return m;
 }
 
-rg_train_opts tu_train_opts(int agent, const rg_model *m, int64_t episodes, int64_t eval_every, int eval_episodes,
-                            uint64_t seed)
+rg_train_opts tu_train_opts(int agent, int64_t episodes, int64_t eval_every, int eval_episodes, uint64_t seed)
 {
     rg_train_opts o;
-    rg_train_defaults(&o, agent, m);
+    rg_train_defaults(&o, agent);
     o.episodes = episodes;
     o.eval_every = eval_every;
     o.eval_episodes = eval_episodes;
@@ -194,8 +193,8 @@ rg_trainer *tu_trainer(const rg_model *m, const rg_train_opts *o)
 {
     char err[RG_ERRLEN];
     rg_trainer *t = NULL;
-    if (rg_trainer_create(m, o, &t, err, sizeof err))
-        fail_msg("rg_trainer_create: %s", err);
+    if (rg_train_create(m, o, &t, err, sizeof err))
+        fail_msg("rg_train_create: %s", err);
     return t;
 }
 

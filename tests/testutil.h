@@ -78,13 +78,12 @@ void tu_result_free(tu_result *r);
  * the model (rg_model_free). */
 rg_model *tu_load_model(const char *spec);
 
-/* The agent's default settings for m, with the budget, the evaluations and the seed given, on
- * one thread. */
-rg_train_opts tu_train_opts(int agent, const rg_model *m, int64_t episodes, int64_t eval_every, int eval_episodes,
-                            uint64_t seed);
+/* The agent's default settings, with the budget, the evaluations and the seed given, on one
+ * thread. */
+rg_train_opts tu_train_opts(int agent, int64_t episodes, int64_t eval_every, int eval_episodes, uint64_t seed);
 
-/* A trainer of o on m (rg_trainer_create; fails the test with its message). Frees with
- * rg_trainer_free. */
+/* A trainer of o on m (rg_train_create; fails the test with its message). Frees with
+ * rg_train_free. */
 rg_trainer *tu_trainer(const rg_model *m, const rg_train_opts *o);
 
 /* The model of config text json (a builtin's, or any with a "sim": { object) with

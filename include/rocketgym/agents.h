@@ -152,56 +152,29 @@ RG_API const char *rg_train_agent_name(int agent);
  * builtin:takeoff); train refuses to write a larger one (RG_ELIMIT). */
 #define RG_TRAIN_MAX_EVAL_EPISODES 100000
 
-/* Tabular learning rules. */
-enum { RG_TD_Q = 0, RG_TD_SARSA = 1, RG_TD_MC = 2 };
-
-/* Most observation elements the tabular agent may discretize. */
-#define RG_TRAIN_MAX_DIMS 8
-
-/* Training settings. rg_train_defaults fills every field. */
+/* Settings every agent shares. The agent's own hyperparameters are not fields: they are given by
+ * name, as train --set gives them (`train --help` and rg_train_help list them), so an agent can
+ * gain one without changing this struct. Fill it with rg_train_defaults, then change what you
+ * need. */
 typedef struct rg_train_opts {
+    size_t size;        // sizeof(rg_train_opts) the caller was compiled with (rg_train_defaults sets it)
     int agent;          // RG_AGENT_LINEAR or RG_AGENT_TABULAR
     int64_t episodes;   // budget: every environment episode, rollouts, evaluations, baselines
     uint64_t seed;      // training seeds and evaluation seeds derive from it
     int threads;        // threads stepping environments (results do not depend on it)
     int64_t eval_every; // episodes between evaluation + checkpoint (0: only at the end)
     int eval_episodes;  // episodes of each evaluation; held-out seeds of the final one
-    // linear agent: ARS V2-t (Mania, Guy and Recht 2018)
-    int directions;   // N random directions per iteration (2N rollouts)
-    int top;          // b best directions used in the update
-    double step_size; // alpha
-    double noise;     // nu, in normalized-observation units
-    // tabular agent
-    int method;                    // RG_TD_Q, RG_TD_SARSA or RG_TD_MC
-    int envs;                      // environments learning together (one shared table)
-    double alpha;                  // step size at the start
-    double alpha_end;              // step size from decay_fraction of the budget on
-    double epsilon;                // exploration at the start
-    double epsilon_end;            // exploration from decay_fraction of the budget on
-    double decay_fraction;         // fraction of the budget over which both decay linearly
-    double gamma;                  // discount
-    int dims;                      // observation elements discretized
-    int elem[RG_TRAIN_MAX_DIMS];   // their indices in the observation
-    int bins[RG_TRAIN_MAX_DIMS];   // bins per element
-    double low[RG_TRAIN_MAX_DIMS]; // range of each element (outside values go to the end bins)
-    double high[RG_TRAIN_MAX_DIMS];
+    int nset;           // entries of set
+    const char *const *set; // "KEY=VALUE" hyperparameters of the agent (train --set), applied in order
 } rg_train_opts;
 
-/* Fills opts with the defaults of agent (RG_AGENT_LINEAR or RG_AGENT_TABULAR) for model m. */
-RG_API void rg_train_defaults(rg_train_opts *opts, int agent, const rg_model *m);
-
-/* Sets hyperparameter key of opts' agent from text (train --set KEY=VALUE): the whole text must
- * be the value, within the option's range. Returns 0, or RG_EINVAL with "--set: KEY: what is
- * wrong" in err. */
-RG_API int rg_train_set(rg_train_opts *opts, const char *key, const char *text, char *err, size_t errlen);
+/* Fills every field of opts: size, agent, the shared defaults (episodes 50000, seed 0, threads 1,
+ * eval_every 5000, eval_episodes 100), no hyperparameters (each at its default). */
+RG_API void rg_train_defaults(rg_train_opts *opts, int agent);
 
 /* Writes the help of every agent's hyperparameters (one line each: key, meaning, range,
  * default) into buf, snprintf-style: returns the length the whole text needs. */
 RG_API size_t rg_train_help(char *buf, size_t len);
-
-/* Returns the episodes a budget must have at least for these settings (one iteration or round,
- * and the final evaluation with its baselines). */
-RG_API int64_t rg_train_min_episodes(const rg_train_opts *opts);
 
 /* What a progress callback sees. */
 typedef struct rg_train_progress {
@@ -219,61 +192,60 @@ typedef int (*rg_train_progress_fn)(void *user, const rg_train_progress *p);
 
 typedef struct rg_trainer rg_trainer;
 
-/* Creates a trainer for m (which must outlive it). Frees with rg_trainer_free. */
-RG_API int rg_trainer_create(const rg_model *m, const rg_train_opts *opts, rg_trainer **out, char *err, size_t errlen);
+/* Creates a trainer for m (which must outlive it) with the agent's defaults for m, then opts'
+ * hyperparameters applied in order. Every setting is checked: RG_EINVAL with "--set: 'TEXT' is not
+ * KEY=VALUE", "--set: KEY: what is wrong", an unknown agent or hyperparameter, a budget below
+ * what the settings need ("--episodes N is too few: ... at least M ...") or an opts->size this
+ * library does not know; RG_ELIMIT for an evaluation whose schedules.json evaluate could not
+ * read back. Frees with rg_train_free. */
+RG_API int rg_train_create(const rg_model *m, const rg_train_opts *opts, rg_trainer **out, char *err, size_t errlen);
 
 /* Recreates the trainer of run directory dir from its last checkpoint (dir/policy.json and
  * dir/progress.csv): settings, model (embedded config), state. The checkpoint is untrusted input:
  * every value is checked like fresh settings ("FILE: trainer.opts.KEY: what is wrong" and
- * RG_ECONFIG/RG_EINVAL/RG_EPARSE). It takes the directory's lock (when dir has its .lock file)
- * before reading, and only reads: rg_trainer_run cuts progress.csv back to the checkpoint's size. threads (results do
- * not depend on it, so it is not saved) is the number of threads to run on; <= 0 means 1. Frees with rg_trainer_free.
- */
-RG_API int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err, size_t errlen);
-
-/* rg_trainer_resume on every process of comm (NULL or one process: rg_trainer_resume itself),
- * which all call it with the same dir: process 0 takes the directory's lock and reads it first,
- * the others read it without the lock, and none returns before all have read it. A failure on
- * any process is returned by every process (the others' err names the process). Then give the
- * trainer the group with rg_trainer_set_comm, as for a fresh run. */
-RG_API int rg_trainer_resume_comm(const char *dir, int threads, const rg_comm *comm, rg_trainer **out, char *err,
-                                  size_t errlen);
+ * RG_ECONFIG/RG_EINVAL/RG_EPARSE). threads (results do not depend on it, so it is not saved) is
+ * the number of threads to run on; <= 0 means 1. It only reads: rg_train_run cuts progress.csv
+ * back to the checkpoint's size. With comm NULL or of one process, it takes the directory's lock
+ * (when dir has its .lock file) before reading. Otherwise every process of comm calls it with
+ * the same dir: process 0 takes the lock and reads first, the others read without it, and none
+ * returns before all have read; a failure on any process is returned by every process (the
+ * others' err names the process). Then give the trainer the group with rg_train_set_comm, as for
+ * a fresh run. Frees with rg_train_free. */
+RG_API int rg_train_resume(const char *dir, int threads, const rg_comm *comm, rg_trainer **out, char *err,
+                           size_t errlen);
 
 /* Trains until the budget is spent, writing a checkpoint into dir every eval_every episodes and
  * the final outputs at the end: policy.json, schedules.json, summary.json, each atomically, and
  * progress.csv, appended as rows come (a checkpoint records how many of its bytes are valid).
- * Holds dir's lock (the file .lock) from the start until rg_trainer_free: a directory another
+ * Holds dir's lock (the file .lock) from the start until rg_train_free: a directory another
  * trainer holds gives RG_EINVAL ("DIR is in use by process N"); so does, for a fresh trainer, a
- * directory holding another run (see rg_trainer_set_overwrite). A resumed trainer runs in the
+ * directory holding another run (see rg_train_set_overwrite). A resumed trainer runs in the
  * directory it was resumed from. progress may be NULL. Returns 0, a negative code with a message
  * in err, or the callback's non-zero return. After a callback's stop a new call carries on; after
  * a negative code the trainer is half-way through a round: free it (its directory resumes from
- * the last checkpoint, rg_trainer_resume). */
-RG_API int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err,
+ * the last checkpoint, rg_train_resume). */
+RG_API int rg_train_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err,
                           size_t errlen);
 
 /* Spreads the run over the processes of comm (which must outlive the trainer): the periodic and
  * final evaluations' episodes (rg_evaluate_comm), and the rounds of an agent that shards them
  * (the linear agent's rollouts; the tabular agent flies its rounds whole on every process).
  * Every process then holds the same policy, and only rank 0 writes files. Call before
- * rg_trainer_run. Results are identical whatever comm->size is. Returns 0 or RG_EINVAL. */
-RG_API int rg_trainer_set_comm(rg_trainer *t, const rg_comm *comm);
+ * rg_train_run. Results are identical whatever comm->size is. Returns 0 or RG_EINVAL. */
+RG_API int rg_train_set_comm(rg_trainer *t, const rg_comm *comm);
 
-/* A fresh run (rg_trainer_create) refuses a directory that already holds a run's checkpoint
+/* A fresh run (rg_train_create) refuses a directory that already holds a run's checkpoint
  * unless overwrite is set; then it replaces that run. Returns 0 or RG_EINVAL. */
-RG_API int rg_trainer_set_overwrite(rg_trainer *t, int overwrite);
-
-/* Returns the trainer's settings. */
-RG_API const rg_train_opts *rg_trainer_opts(const rg_trainer *t);
+RG_API int rg_train_set_overwrite(rg_trainer *t, int overwrite);
 
 /* Returns the trainer's model. */
-RG_API const rg_model *rg_trainer_model(const rg_trainer *t);
+RG_API const rg_model *rg_train_model(const rg_trainer *t);
 
 /* Returns 1 when the run is complete (the final outputs were written). */
-RG_API int rg_trainer_done(const rg_trainer *t);
+RG_API int rg_train_done(const rg_trainer *t);
 
 /* Frees a trainer; NULL is allowed. */
-RG_API void rg_trainer_free(rg_trainer *t);
+RG_API void rg_train_free(rg_trainer *t);
 
 #ifdef __cplusplus
 }

@@ -4,8 +4,8 @@
 #   fuzz_schedule   rg_schedule_parse against builtin:takeoff and builtin:paper
 #   fuzz_policy     rg_jparse + rg_policy_from_json (embedded config, and against builtin:takeoff)
 #   fuzz_schedules  rg_schedules_config + rg_policy_schedules (a schedules.json, via a temp file)
-#   fuzz_resume     rg_trainer_resume on a run directory (policy.json NUL progress.csv), then
-#                   rg_trainer_create on the settings it accepted, and a short run
+#   fuzz_resume     rg_train_resume on a run directory (policy.json NUL progress.csv), then
+#                   rg_train_create_conf on the settings it accepted, and a short run
 # The library is compiled once more here with coverage instrumentation
 # (-fsanitize=fuzzer-no-link,address,undefined), so the normal targets stay uninstrumented.
 # Seed corpora: tests/fuzz/corpus/<target>/. Runs: .ci/fuzz-smoke.sh, TESTING.md.

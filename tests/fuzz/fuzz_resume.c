@@ -1,12 +1,13 @@
-/* Fuzzes train --resume: rg_trainer_resume on a run directory holding a mutated checkpoint. The
+/* Fuzzes train --resume: rg_train_resume on a run directory holding a mutated checkpoint. The
  * input is policy.json, a NUL byte, then progress.csv (no NUL: progress.csv is empty). Seeds are
  * real checkpoints of both agents (tests/fuzz/corpus/resume/). A resume that fails names a file
- * of the directory; one that succeeds holds settings rg_trainer_create accepts too (the checkpoint
+ * of the directory; one that succeeds holds settings rg_train_create_conf accepts too (the checkpoint
  * went through the same checks), and, when little of its budget is left, runs to the end. */
 #include <unistd.h>
 
 #include "fuzz_common.h"
 #include "rocketgym/rocketgym.h"
+#include "train_options.h"
 
 static char dir[64];
 
@@ -38,7 +39,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     put("progress.csv", nul ? nul + 1 : data, nul ? size - n1 - 1 : 0);
     char err[RG_ERRLEN] = "";
     rg_trainer *t = NULL;
-    if (rg_trainer_resume(dir, 1, &t, err, sizeof err)) {
+    if (rg_train_resume(dir, 1, NULL, &t, err, sizeof err)) {
         if (t)
             abort();
         // "DIR/policy.json: ...", "DIR/progress.csv: ..." or "DIR: ..."
@@ -48,16 +49,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         return 0;
     }
-    const rg_train_opts *o = rg_trainer_opts(t);
+    const rg_train_conf *o = rg_train_conf_of(t);
     rg_trainer *fresh = NULL;
-    if (rg_trainer_create(rg_trainer_model(t), o, &fresh, err, sizeof err)) {
+    if (rg_train_create_conf(rg_train_model(t), o, &fresh, err, sizeof err)) {
         fprintf(stderr, "resume accepted settings that create refuses: %s\n", err);
         abort();
     }
-    rg_trainer_free(fresh);
+    rg_train_free(fresh);
     // Runs to the end when that is quick (the checkpoint's own budget may be 10^12).
-    if (o->episodes <= 3000 && o->eval_episodes <= 10 && rg_trainer_run(t, dir, NULL, NULL, err, sizeof err) && !err[0])
+    if (o->episodes <= 3000 && o->eval_episodes <= 10 && rg_train_run(t, dir, NULL, NULL, err, sizeof err) && !err[0])
         abort();
-    rg_trainer_free(t);
+    rg_train_free(t);
     return 0;
 }
