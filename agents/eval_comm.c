@@ -105,19 +105,16 @@ int rg_eval_share(int episodes, const rg_comm *comm)
     return comm && comm->size > 1 ? (episodes + comm->size - 1) / comm->size : episodes;
 }
 
-int rg_evaluate_comm(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
-                     const rg_comm *comm, rg_eval_stats *out, rg_info *infos, rg_schedule *fired)
+int rg_evaluator_eval(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int episodes, uint64_t seed,
+                      const rg_eval_opts *o, rg_eval_stats *out)
 {
-    return rg_evaluator_comm(NULL, p, m, episodes, seed, threads, comm, out, infos, fired);
-}
-
-int rg_evaluator_comm(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
-                      const rg_comm *comm, rg_eval_stats *out, rg_info *infos, rg_schedule *fired)
-{
+    const rg_comm *comm = o->comm;
     if (!comm || comm->size == 1)
-        return rg_evaluator_ex(ev, p, m, episodes, seed, threads, out, NULL, infos, fired);
-    if (!out || episodes < 1 || comm->size < 1 || comm->rank < 0 || comm->rank >= comm->size || !comm->allgather)
+        return rg_evaluator_local(ev, p, m, episodes, seed, o, out);
+    if (episodes < 1 || comm->size < 1 || comm->rank < 0 || comm->rank >= comm->size || !comm->allgather)
         return RG_EINVAL;
+    rg_info *infos = o->infos;
+    rg_schedule *fired = o->fired;
     const int P = comm->size, chunk = rg_eval_share(episodes, comm), first = comm->rank * chunk;
     const int count = episodes - first < chunk ? (episodes - first > 0 ? episodes - first : 0) : chunk;
     const int F = RG_NFIELDS + (fired != NULL); // the fields, then the segment count
@@ -134,7 +131,7 @@ int rg_evaluator_comm(rg_evaluator *ev, const rg_policy *p, const rg_model *m, i
     if (rc) // this process cannot take part: the caller brings the group down
         goto done;
     // Flown into the front of all (this process's block lands at first, below, after the gather).
-    int st = count > 0 ? rg_evaluator_fly(ev, p, m, first, count, seed, threads, all, mine) : RG_OK;
+    int st = count > 0 ? rg_evaluator_fly(ev, p, m, o->first + first, count, seed, o->threads, all, mine) : RG_OK;
     for (int k = 0; !st && k < count; k++) {
         pack_info(&all[k], send + (size_t)k * (size_t)F);
         if (fired)
@@ -154,8 +151,10 @@ int rg_evaluator_comm(rg_evaluator *ev, const rg_policy *p, const rg_model *m, i
     }
     if (!rc && fired)
         rc = gather_schedules(comm, episodes, chunk, counts, mine, fired);
-    if (!rc)
+    if (!rc && out)
         rg_eval_stats_of(all, episodes, out);
+    for (int j = 0; !rc && o->returns && j < episodes; j++)
+        o->returns[j] = all[j].episode_return;
 done:
     for (int k = 0; mine && k < chunk; k++)
         rg_schedule_free(&mine[k]);

@@ -18,12 +18,6 @@ uint64_t rg_eval_seed(uint64_t seed, int64_t j)
     return (base + (uint64_t)j * 0x9E3779B97F4A7C15ULL) | (1ULL << 63);
 }
 
-int rg_evaluate(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads, rg_eval_stats *out,
-                double *returns)
-{
-    return rg_evaluate_ex(p, m, episodes, seed, threads, out, returns, NULL, NULL);
-}
-
 void rg_eval_stats_of(const rg_info *infos, int n, rg_eval_stats *out)
 {
     double sum = 0, alt = 0, bound = 0, ceiling = 0, var = 0;
@@ -61,34 +55,41 @@ double rg_eval_stats_value(const rg_eval_stats *s, int i)
     return i >= 0 && i < RG_EVAL_STATS_COUNT ? v[i] : 0.0;
 }
 
-int rg_evaluate_ex(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads, rg_eval_stats *out,
-                   double *returns, rg_info *infos, rg_schedule *fired)
+int rg_evaluate(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, const rg_eval_opts *opts,
+                rg_eval_stats *out)
 {
-    return rg_evaluator_ex(NULL, p, m, episodes, seed, threads, out, returns, infos, fired);
+    const rg_eval_opts defaults = RG_EVAL_OPTS_INIT;
+    if (opts && opts->size != sizeof *opts)
+        return RG_EINVAL;
+    return rg_evaluator_eval(NULL, p, m, episodes, seed, opts ? opts : &defaults, out);
 }
+
+static int fly_fresh(const rg_policy *p, const rg_model *m, int64_t first, int episodes, uint64_t seed, int threads,
+                     rg_info *infos, rg_schedule *fired);
 
 int rg_evaluator_fly(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int64_t first, int count, uint64_t seed,
                      int threads, rg_info *infos, rg_schedule *fired)
 {
     return ev ? rg_evaluator_run(ev, p, first, count, seed, infos, fired)
-              : rg_evaluate_range(p, m, first, count, seed, threads, infos, fired);
+              : fly_fresh(p, m, first, count, seed, threads, infos, fired);
 }
 
-int rg_evaluator_ex(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
-                    rg_eval_stats *out, double *returns, rg_info *infos, rg_schedule *fired)
+int rg_evaluator_local(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int episodes, uint64_t seed,
+                       const rg_eval_opts *o, rg_eval_stats *out)
 {
-    if (!out || episodes < 1)
+    if (episodes < 1)
         return RG_EINVAL;
-    rg_info *all = infos ? infos : malloc((size_t)episodes * sizeof *all);
+    rg_info *all = o->infos ? o->infos : malloc((size_t)episodes * sizeof *all);
     if (!all)
         return RG_ENOMEM;
-    int rc = rg_evaluator_fly(ev, p, m, 0, episodes, seed, threads, all, fired);
+    int rc = rg_evaluator_fly(ev, p, m, o->first, episodes, seed, o->threads, all, o->fired);
     if (!rc) {
-        rg_eval_stats_of(all, episodes, out);
-        for (int j = 0; returns && j < episodes; j++)
-            returns[j] = all[j].episode_return;
+        if (out)
+            rg_eval_stats_of(all, episodes, out);
+        for (int j = 0; o->returns && j < episodes; j++)
+            o->returns[j] = all[j].episode_return;
     }
-    if (all != infos)
+    if (all != o->infos)
         free(all);
     return rc;
 }
@@ -221,8 +222,8 @@ int rg_evaluator_run(rg_evaluator *ev, const rg_policy *p, int64_t first, int co
     return RG_OK;
 }
 
-int rg_evaluate_range(const rg_policy *p, const rg_model *m, int64_t first, int episodes, uint64_t seed, int threads,
-                      rg_info *infos, rg_schedule *fired)
+static int fly_fresh(const rg_policy *p, const rg_model *m, int64_t first, int episodes, uint64_t seed, int threads,
+                     rg_info *infos, rg_schedule *fired)
 {
     if (!p || !m || !infos || episodes < 1 || threads < 1 || first < 0)
         return RG_EINVAL;

@@ -92,8 +92,8 @@ typedef struct rg_evaluator rg_evaluator;
 struct rg_pool;
 int rg_evaluator_new(const rg_model *m, int episodes, int threads, struct rg_pool *lend, rg_evaluator **out);
 
-/* rg_evaluate_range of p on ev's model and threads, with count at most ev's episodes (else
- * RG_EINVAL): the same infos and schedules. */
+/* Flies episodes first .. first + count - 1 of p on ev's model and threads, with count at most
+ * ev's episodes (else RG_EINVAL): rg_evaluate's infos and schedules. */
 int rg_evaluator_run(rg_evaluator *ev, const rg_policy *p, int64_t first, int count, uint64_t seed, rg_info *infos,
                      rg_schedule *fired);
 
@@ -101,16 +101,17 @@ int rg_evaluator_run(rg_evaluator *ev, const rg_policy *p, int64_t first, int co
  * of one process: all of them): what its evaluator must hold. */
 int rg_eval_share(int episodes, const rg_comm *comm);
 
-/* rg_evaluate_range of p in m on ev, or when ev is NULL on an evaluator made for the call. */
+/* rg_evaluator_run of p in m on ev, or when ev is NULL on an evaluator made for the call (of
+ * threads threads). */
 int rg_evaluator_fly(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int64_t first, int count, uint64_t seed,
                      int threads, rg_info *infos, rg_schedule *fired);
 
-/* rg_evaluate_ex and rg_evaluate_comm flown so (ev must hold the process's share of the
- * episodes). */
-int rg_evaluator_ex(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
-                    rg_eval_stats *out, double *returns, rg_info *infos, rg_schedule *fired);
-int rg_evaluator_comm(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
-                      const rg_comm *comm, rg_eval_stats *out, rg_info *infos, rg_schedule *fired);
+/* rg_evaluate flown so (ev must hold the process's share of the episodes; o is whole): over
+ * o->comm, and on this process alone (o->comm ignored). */
+int rg_evaluator_eval(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int episodes, uint64_t seed,
+                      const rg_eval_opts *o, rg_eval_stats *out);
+int rg_evaluator_local(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int episodes, uint64_t seed,
+                       const rg_eval_opts *o, rg_eval_stats *out);
 
 /* Frees ev (NULL is fine). */
 void rg_evaluator_free(rg_evaluator *ev);

@@ -388,7 +388,12 @@ static int evaluate(rg_trainer *t, const rg_policy *p, rg_eval_stats *st, rg_inf
         if (rc)
             return rc;
     }
-    return rg_evaluator_comm(t->ev, p, t->m, t->o.eval_episodes, t->o.seed, t->o.threads, t->comm, st, infos, fired);
+    rg_eval_opts o = RG_EVAL_OPTS_INIT;
+    o.threads = t->o.threads;
+    o.comm = t->comm;
+    o.infos = infos;
+    o.fired = fired;
+    return rg_evaluator_eval(t->ev, p, t->m, t->o.eval_episodes, t->o.seed, &o, st);
 }
 
 /* Evaluates the current policy on the held-out seeds and records the episodes as rows. */

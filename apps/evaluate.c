@@ -49,12 +49,15 @@ static void usage(FILE *f)
 /* The process group of --mpi (one process without it). */
 static cli_mpi mpi;
 
-/* rg_evaluate, with the episodes sharded over the ranks under --mpi (rg_evaluate_comm): the
- * numbers equal a one-process run's. */
+/* rg_evaluate, with the episodes sharded over the ranks under --mpi: the numbers equal a
+ * one-process run's. */
 static int eval_stats(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
                       rg_eval_stats *st)
 {
-    return rg_evaluate_comm(p, m, episodes, seed, threads, &mpi.comm, st, NULL, NULL);
+    rg_eval_opts o = RG_EVAL_OPTS_INIT;
+    o.threads = threads;
+    o.comm = &mpi.comm;
+    return rg_evaluate(p, m, episodes, seed, &o, st);
 }
 
 static void print_row(const char *name, const rg_eval_stats *s)

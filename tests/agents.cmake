@@ -7,6 +7,7 @@ rg_cmocka(test_agents SOURCES test_agents.c TESTS
   training_seeds_have_the_top_bit_clear_linear
   training_seeds_have_the_top_bit_clear_tabular
   evaluate_does_not_depend_on_threads
+  evaluate_takes_null_options_and_refuses_bad_ones
   evaluator_kept_between_evaluations_flies_what_a_fresh_one_flies
   argmax_is_the_first_largest_as_the_loop_finds_it
   progress_recent_sums_survive_a_huge_row_leaving_the_ring

@@ -354,10 +354,10 @@ static void evaluate_does_not_depend_on_threads(void **state)
         rg_info i1[300], ii[300];
         rg_schedule f1[300], ff[300];
         rg_eval_stats s1, s;
-        assert_int_equal(rg_evaluate_ex(pols[k], m, n, 17, 1, &s1, r1, i1, f1), RG_OK);
+        assert_int_equal(tu_evaluate(pols[k], m, n, 17, 1, &s1, r1, i1, f1), RG_OK);
         assert_int_equal(s1.episodes, n);
         for (int threads = 2; threads <= 3; threads++) {
-            assert_int_equal(rg_evaluate_ex(pols[k], m, n, 17, threads, &s, r, ii, ff), RG_OK);
+            assert_int_equal(tu_evaluate(pols[k], m, n, 17, threads, &s, r, ii, ff), RG_OK);
             assert_stats_equal(&s, &s1);
             assert_memory_equal(r, r1, sizeof r);
             for (int j = 0; j < n; j++) {
@@ -367,7 +367,7 @@ static void evaluate_does_not_depend_on_threads(void **state)
                 assert_memory_equal(ff[j].t, f1[j].t, (size_t)ff[j].n * sizeof *ff[j].t);
                 rg_schedule_free(&ff[j]);
             }
-            assert_int_equal(rg_evaluate(pols[k], m, n, 17, threads, &s, r), RG_OK);
+            assert_int_equal(tu_evaluate(pols[k], m, n, 17, threads, &s, r, NULL, NULL), RG_OK);
             assert_stats_equal(&s, &s1);
             assert_memory_equal(r, r1, sizeof r);
         }
@@ -380,18 +380,46 @@ static void evaluate_does_not_depend_on_threads(void **state)
         }
         assert_true(fabs(s1.mean_return - sum / n) <= 1e-9 * fabs(sum / n) + 1e-12);
         double rp[20];
-        assert_int_equal(rg_evaluate(pols[k], m, 20, 17, 2, &s, rp), RG_OK);
+        assert_int_equal(tu_evaluate(pols[k], m, 20, 17, 2, &s, rp, NULL, NULL), RG_OK);
         assert_memory_equal(rp, r1, sizeof rp);
         // Another seed gives other episodes.
-        assert_int_equal(rg_evaluate(pols[k], m, 20, 18, 1, &s, rp), RG_OK);
+        assert_int_equal(tu_evaluate(pols[k], m, 20, 18, 1, &s, rp, NULL, NULL), RG_OK);
         assert_memory_not_equal(rp, r1, sizeof rp);
         rg_policy_free(pols[k]);
     }
     rg_model_free(m);
 }
 
-/* Checks that n episodes from `first` flown on ev equal what a fresh rg_evaluate_range on one
- * thread gives, infos and schedules byte for byte. */
+/* NULL options are the defaults; options of a size this library does not know, a negative first
+ * episode and no threads are refused. */
+static void evaluate_takes_null_options_and_refuses_bad_ones(void **state)
+{
+    (void)state;
+    rg_model *m = tu_load_model("builtin:takeoff");
+    rg_policy *p;
+    assert_int_equal(rg_policy_baseline(m, "pd", &p, NULL, 0), RG_OK);
+    rg_eval_stats a, b;
+    assert_int_equal(rg_evaluate(p, m, 10, 3, NULL, &a), RG_OK);
+    assert_int_equal(tu_evaluate(p, m, 10, 3, 1, &b, NULL, NULL, NULL), RG_OK);
+    assert_stats_equal(&a, &b);
+    const size_t sizes[] = {0, sizeof(rg_eval_opts) - sizeof(void *), sizeof(rg_eval_opts) + sizeof(void *)};
+    for (int k = 0; k < 3; k++) {
+        rg_eval_opts o = RG_EVAL_OPTS_INIT;
+        o.size = sizes[k];
+        assert_int_equal(rg_evaluate(p, m, 10, 3, &o, &a), RG_EINVAL);
+    }
+    rg_eval_opts o = RG_EVAL_OPTS_INIT;
+    o.first = -1;
+    assert_int_equal(rg_evaluate(p, m, 10, 3, &o, &a), RG_EINVAL);
+    o.first = 0;
+    o.threads = 0;
+    assert_int_equal(rg_evaluate(p, m, 10, 3, &o, &a), RG_EINVAL);
+    rg_policy_free(p);
+    rg_model_free(m);
+}
+
+/* Checks that n episodes from `first` flown on ev equal what a fresh rg_evaluate on one thread
+ * gives, infos and schedules byte for byte. */
 static void assert_evaluator_gives_fresh(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int64_t first, int n)
 {
     rg_info *a = calloc((size_t)n, sizeof *a), *b = calloc((size_t)n, sizeof *b);
@@ -400,7 +428,11 @@ static void assert_evaluator_gives_fresh(rg_evaluator *ev, const rg_policy *p, c
     assert_non_null(b);
     assert_non_null(fa);
     assert_non_null(fb);
-    assert_int_equal(rg_evaluate_range(p, m, first, n, 17, 1, a, fa), RG_OK);
+    rg_eval_opts o = RG_EVAL_OPTS_INIT;
+    o.first = first;
+    o.infos = a;
+    o.fired = fa;
+    assert_int_equal(rg_evaluate(p, m, n, 17, &o, NULL), RG_OK);
     assert_int_equal(rg_evaluator_run(ev, p, first, n, 17, b, fb), RG_OK);
     for (int j = 0; j < n; j++) {
         assert_memory_equal(&a[j], &b[j], sizeof a[j]);
@@ -529,7 +561,7 @@ static void evaluate_flies_the_eval_seeds(void **state)
     assert_int_equal(rg_policy_baseline(m, "pd", &p, NULL, 0), RG_OK);
     double r[8];
     rg_eval_stats s;
-    assert_int_equal(rg_evaluate(p, m, 8, 123, 1, &s, r), RG_OK);
+    assert_int_equal(tu_evaluate(p, m, 8, 123, 1, &s, r, NULL, NULL), RG_OK);
     rg_env *env;
     char err[RG_ERRLEN];
     float obs[64];
@@ -548,7 +580,7 @@ static void evaluate_flies_the_eval_seeds(void **state)
     rg_model_free(m);
 }
 
-/* ---- evaluation sharded over processes (rg_evaluate_comm), the processes being threads ---- */
+/* ---- evaluation sharded over processes (rg_evaluate over a comm), the processes being threads ---- */
 
 #define FAKE_MAX_RANKS 4
 #define FAKE_ROOM (1 << 20) // doubles of the shared gather buffer
@@ -569,6 +601,7 @@ typedef struct fake_rank {
     rg_eval_stats st;
     rg_info *infos;
     rg_schedule *fired;
+    int64_t first;
 } fake_rank;
 
 static int fake_allgather(void *ctx, const double *in, int count, double *out)
@@ -586,13 +619,20 @@ static int fake_allgather(void *ctx, const double *in, int count, double *out)
 static void *fake_run(void *arg)
 {
     fake_rank *r = arg;
-    r->rc = rg_evaluate_comm(r->p, r->m, r->episodes, 17, r->threads, &r->comm, &r->st, r->infos, r->fired);
+    rg_eval_opts o = RG_EVAL_OPTS_INIT;
+    o.threads = r->threads;
+    o.first = r->first;
+    o.comm = &r->comm;
+    o.infos = r->infos;
+    o.fired = r->fired;
+    r->rc = rg_evaluate(r->p, r->m, r->episodes, 17, &o, &r->st);
     return NULL;
 }
 
-/* Runs rg_evaluate_comm on P threads acting as processes; rank bad (if 0..P-1) asks for 0
- * threads, which its evaluation refuses. Fills ranks[P]. */
-static void fake_evaluate(const rg_policy *p, const rg_model *m, int episodes, int P, int bad, fake_rank *ranks)
+/* Runs rg_evaluate of episodes first.. over P threads acting as processes; rank bad (if
+ * 0..P-1) asks for 0 threads, which its evaluation refuses. Fills ranks[P]. */
+static void fake_evaluate(const rg_policy *p, const rg_model *m, int64_t first, int episodes, int P, int bad,
+                          fake_rank *ranks)
 {
     fake_group g = {.room = malloc(FAKE_ROOM * sizeof(double)), .size = P};
     assert_non_null(g.room);
@@ -608,7 +648,8 @@ static void fake_evaluate(const rg_policy *p, const rg_model *m, int episodes, i
                                0,
                                {0},
                                calloc((size_t)episodes, sizeof(rg_info)),
-                               calloc((size_t)episodes, sizeof(rg_schedule))};
+                               calloc((size_t)episodes, sizeof(rg_schedule)),
+                               first};
         assert_true(ranks[k].infos && ranks[k].fired);
     }
     for (int k = 0; k < P; k++)
@@ -645,10 +686,16 @@ static void evaluate_comm_gives_every_process_what_one_process_computes(void **s
             rg_info i1[300];
             rg_schedule f1[300];
             rg_eval_stats s1;
-            assert_int_equal(rg_evaluate_ex(pols[k], m, n, 17, 1, &s1, NULL, i1, f1), RG_OK);
+            // Episodes from 0, and from 5 (those of a longer evaluation, sharded the same way).
+            const int64_t first = e % 2 ? 5 : 0;
+            rg_eval_opts o = RG_EVAL_OPTS_INIT;
+            o.first = first;
+            o.infos = i1;
+            o.fired = f1;
+            assert_int_equal(rg_evaluate(pols[k], m, n, 17, &o, &s1), RG_OK);
             for (int P = 1; P <= FAKE_MAX_RANKS; P++) {
                 fake_rank ranks[FAKE_MAX_RANKS];
-                fake_evaluate(pols[k], m, n, P, -1, ranks);
+                fake_evaluate(pols[k], m, first, n, P, -1, ranks);
                 for (int r = 0; r < P; r++) {
                     assert_int_equal(ranks[r].rc, RG_OK);
                     assert_stats_equal(&ranks[r].st, &s1);
@@ -677,7 +724,7 @@ static void evaluate_comm_failure_on_one_process_is_returned_by_every_process(vo
     assert_int_equal(rg_policy_baseline(m, "pd", &p, NULL, 0), RG_OK);
     for (int bad = 0; bad < 3; bad++) {
         fake_rank ranks[3];
-        fake_evaluate(p, m, 10, 3, bad, ranks);
+        fake_evaluate(p, m, 0, 10, 3, bad, ranks);
         for (int r = 0; r < 3; r++) {
             assert_int_equal(ranks[r].rc, RG_EINVAL);
             for (int j = 0; j < 10; j++)
@@ -929,6 +976,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(training_seeds_have_the_top_bit_clear_linear),
     cmocka_unit_test(training_seeds_have_the_top_bit_clear_tabular),
     cmocka_unit_test(evaluate_does_not_depend_on_threads),
+    cmocka_unit_test(evaluate_takes_null_options_and_refuses_bad_ones),
     cmocka_unit_test(evaluator_kept_between_evaluations_flies_what_a_fresh_one_flies),
     cmocka_unit_test(argmax_is_the_first_largest_as_the_loop_finds_it),
     cmocka_unit_test(progress_recent_sums_survive_a_huge_row_leaving_the_ring),

@@ -29,7 +29,7 @@ static void no_policy_gains_more_than_the_ceiling_over_thousands_of_episodes(voi
             if (rg_policy_baseline(m, baselines[b], &p, err, sizeof err))
                 continue; // a situation this task's engines cannot fly
             rg_eval_stats st;
-            assert_int_equal(rg_evaluate_ex(p, m, EPISODES, 11, 2, &st, returns, infos, NULL), RG_OK);
+            assert_int_equal(tu_evaluate(p, m, EPISODES, 11, 2, &st, returns, infos, NULL), RG_OK);
             for (int j = 0; j < EPISODES; j++) {
                 const rg_info *in = &infos[j];
                 TU_CHECK(returns[j] <= in->ceiling && in->max_altitude <= in->ceiling + 1e-9,

@@ -615,7 +615,7 @@ static void evaluate_schedule_replay_reproduces_recorded_altitudes(void **state)
         fail_msg("%s", err);
     rg_info infos[20];
     rg_eval_stats st;
-    assert_int_equal(rg_evaluate_ex(pol, m, 20, 4, 1, &st, NULL, infos, NULL), RG_OK);
+    assert_int_equal(tu_evaluate(pol, m, 20, 4, 1, &st, NULL, infos, NULL), RG_OK);
     rg_env *env;
     assert_int_equal(rg_env_create(m, &env, err, sizeof err), RG_OK);
     float obs[64];
@@ -708,7 +708,7 @@ static void evaluate_json_prints_the_documented_keys(void **state)
     if (rg_policy_config(path, &pm, err, sizeof err) || rg_policy_load(path, pm, &p, err, sizeof err))
         fail_msg("%s", err);
     rg_eval_stats s;
-    assert_int_equal(rg_evaluate(p, rg_policy_model(p), 300, 77, 1, &s, NULL), RG_OK);
+    assert_int_equal(tu_evaluate(p, rg_policy_model(p), 300, 77, 1, &s, NULL, NULL, NULL), RG_OK);
     assert_true(jnum(j, "mean_return") == s.mean_return);
     assert_true(jnum(j, "std_return") == s.std_return);
     assert_true(jnum(j, "success_rate") == s.success_rate);
@@ -801,7 +801,7 @@ static void evaluate_trajectory_out_writes_simulates_csv_gzipped(void **state)
         fail_msg("%s", err);
     rg_info info;
     rg_eval_stats st;
-    assert_int_equal(rg_evaluate_ex(p, m, 1, 0, 1, &st, NULL, &info, NULL), RG_OK);
+    assert_int_equal(tu_evaluate(p, m, 1, 0, 1, &st, NULL, &info, NULL), RG_OK);
     assert_int_equal(rows, info.steps + 1);
     rg_policy_free(p);
     rg_model_free(m);

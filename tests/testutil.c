@@ -232,3 +232,14 @@ int tu_infos_equal(const rg_info *a, const rg_info *b)
            memcmp(&a->episode_return, &b->episode_return, sizeof(double)) == 0 && a->fired == b->fired &&
            a->steps == b->steps && a->failure == b->failure && a->episodes == b->episodes;
 }
+
+int tu_evaluate(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads, rg_eval_stats *out,
+                double *returns, rg_info *infos, rg_schedule *fired)
+{
+    rg_eval_opts o = RG_EVAL_OPTS_INIT;
+    o.threads = threads;
+    o.returns = returns;
+    o.infos = infos;
+    o.fired = fired;
+    return rg_evaluate(p, m, episodes, seed, &o, out);
+}

@@ -86,6 +86,11 @@ rg_train_opts tu_train_opts(int agent, int64_t episodes, int64_t eval_every, int
  * rg_train_free. */
 rg_trainer *tu_trainer(const rg_model *m, const rg_train_opts *o);
 
+/* rg_evaluate of episodes 0 .. episodes - 1 on threads threads, writing each of out, returns,
+ * infos and fired that is not NULL. */
+int tu_evaluate(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads, rg_eval_stats *out,
+                double *returns, rg_info *infos, rg_schedule *fired);
+
 /* The model of config text json (a builtin's, or any with a "sim": { object) with
  * "precision": precision added to its sim section; the test fails if it does not load. */
 rg_model *tu_model_with_precision(const char *json, const char *precision);

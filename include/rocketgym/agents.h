@@ -103,34 +103,35 @@ RG_API double rg_eval_stats_value(const rg_eval_stats *s, int i);
  * training seeds never do, so the two sets never overlap. */
 RG_API uint64_t rg_eval_seed(uint64_t seed, int64_t j);
 
-/* Runs `episodes` evaluation episodes of p in m (rg_eval_seed(seed, j)) on `threads` threads and
- * writes their statistics. returns, if non-NULL, receives each episode's return. Results do not
- * depend on threads. */
-RG_API int rg_evaluate(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
-                       rg_eval_stats *out, double *returns);
+/* What rg_evaluate does beyond flying the episodes: where they start, on how many threads and
+ * processes, and what it writes besides the statistics. Start from RG_EVAL_OPTS_INIT. */
+typedef struct rg_eval_opts {
+    size_t size;         // sizeof(rg_eval_opts) the caller was compiled with (RG_EVAL_OPTS_INIT sets it)
+    int threads;         // threads flying the episodes (default 1); results do not depend on it
+    int64_t first;       // index of the first episode (default 0): episodes first .. first + episodes - 1
+    const rg_comm *comm; // processes to shard the episodes over (NULL, the default: this one alone)
+    double *returns;     // NULL, or [episodes]: each episode's return
+    rg_info *infos;      // NULL, or [episodes]: each episode's final info
+    rg_schedule *fired;  // NULL, or [episodes]: the engines each episode fired (rg_schedule_free each)
+} rg_eval_opts;
 
-/* Like rg_evaluate, and also writes each episode's final info into infos[episodes] and, when
- * fired is non-NULL, the schedule of engines it fired (fired[j], freed by the caller with
- * rg_schedule_free). Any of returns, infos, fired may be NULL. */
-RG_API int rg_evaluate_ex(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
-                          rg_eval_stats *out, double *returns, rg_info *infos, rg_schedule *fired);
+/* The defaults of every field of rg_eval_opts, its size included. */
+#define RG_EVAL_OPTS_INIT {sizeof(rg_eval_opts), 1, 0, NULL, NULL, NULL, NULL}
 
-/* Runs evaluation episodes [first, first + count) of seed (episode j resets with
- * rg_eval_seed(seed, j)) and writes each one's final info into infos[count]; fired (may be NULL)
- * receives each one's schedule, freed by the caller with rg_schedule_free. */
-RG_API int rg_evaluate_range(const rg_policy *p, const rg_model *m, int64_t first, int count, uint64_t seed,
-                             int threads, rg_info *infos, rg_schedule *fired);
-
-/* Like rg_evaluate_ex, with the episodes sharded over the processes of comm (NULL or one process:
- * rg_evaluate_ex itself). Every process of comm calls it with the same arguments; each flies a
- * contiguous block of the episodes (process r episodes r * ceil(episodes / size) on), and every
- * one receives all episodes' statistics, infos (may be NULL) and, when fired is non-NULL, their
- * schedules (freed by the caller with rg_schedule_free), in episode order: the same values, bit
- * for bit, as one process. Returns 0 or a negative code: a failed evaluation on any process is
- * returned by every process (the first failing rank's code); RG_ENOMEM before the gather is
- * returned by that process alone, and the caller must bring the group down (MPI_Abort). */
-RG_API int rg_evaluate_comm(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
-                            const rg_comm *comm, rg_eval_stats *out, rg_info *infos, rg_schedule *fired);
+/* Flies evaluation episodes first .. first + episodes - 1 of p in m (episode j resets with
+ * rg_eval_seed(seed, j)) and writes their statistics into out (may be NULL) and, per opts (NULL:
+ * RG_EVAL_OPTS_INIT), each one's return, final info and schedule. Results do not depend on
+ * threads or on the processes of comm. With comm of several processes, every process calls it
+ * with the same arguments, each flies a contiguous block of the episodes (process r episodes
+ * first + r * ceil(episodes / size) on), and every one receives all episodes' statistics,
+ * returns, infos and schedules in episode order: the same values, bit for bit, as one process.
+ * A failed evaluation on any process is then returned by every process (the first failing
+ * rank's code); RG_ENOMEM before the gather is returned by that process alone, and the caller
+ * must bring the group down (MPI_Abort). Returns 0, RG_EINVAL (a NULL policy or model, episodes
+ * < 1, threads < 1, first < 0, an opts->size this library does not know, a bad comm),
+ * RG_EMISMATCH (p does not fit m), RG_ELIMIT, RG_ENOMEM or RG_ETHREAD. */
+RG_API int rg_evaluate(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, const rg_eval_opts *opts,
+                       rg_eval_stats *out);
 
 /* Computes the statistics of n episodes from their final infos, summing in index order (so
  * sharded evaluations give the same numbers as one process). */
@@ -228,7 +229,7 @@ RG_API int rg_train_run(rg_trainer *t, const char *dir, rg_train_progress_fn pro
                           size_t errlen);
 
 /* Spreads the run over the processes of comm (which must outlive the trainer): the periodic and
- * final evaluations' episodes (rg_evaluate_comm), and the rounds of an agent that shards them
+ * final evaluations' episodes (rg_evaluate over comm), and the rounds of an agent that shards them
  * (the linear agent's rollouts; the tabular agent flies its rounds whole on every process).
  * Every process then holds the same policy, and only rank 0 writes files. Call before
  * rg_train_run. Results are identical whatever comm->size is. Returns 0 or RG_EINVAL. */

@@ -1047,8 +1047,11 @@ static PyObject *mod_evaluate(PyObject *mod, PyObject *args)
         rets = PyArray_DATA((PyArrayObject *)ro);
     }
     rg_eval_stats st;
+    rg_eval_opts eo = RG_EVAL_OPTS_INIT;
+    eo.threads = threads;
+    eo.returns = rets;
     int rc;
-    Py_BEGIN_ALLOW_THREADS rc = rg_evaluate(p->p, m, episodes, seed, threads, &st, rets);
+    Py_BEGIN_ALLOW_THREADS rc = rg_evaluate(p->p, m, episodes, seed, &eo, &st);
     Py_END_ALLOW_THREADS if (rc) return fail(rc, NULL, "rg_evaluate", rc == RG_EMISMATCH ? E_arg : NULL);
     PyObject *d = PyDict_New();
     for (int i = 0; d && i < RG_EVAL_STATS_COUNT; i++) {
