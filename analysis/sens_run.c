@@ -68,19 +68,16 @@ static int evaluate_design(const rg_sens *s, int64_t n, uint64_t seed, int threa
     return rc;
 }
 
-int rg_sens_run(const rg_sens *s, int64_t n, uint64_t seed, int threads, rg_sens_result *out)
+int rg_sens_run(const rg_sens *s, int64_t n, uint64_t seed, const rg_sens_opts *opts, rg_sens_result *out)
 {
-    return rg_sens_run_comm(s, n, seed, threads, NULL, out);
-}
-
-int rg_sens_run_comm(const rg_sens *s, int64_t n, uint64_t seed, int threads, const rg_comm *comm, rg_sens_result *out)
-{
-    return rg_sens_run_progress(s, n, seed, threads, comm, NULL, NULL, out);
-}
-
-int rg_sens_run_progress(const rg_sens *s, int64_t n, uint64_t seed, int threads, const rg_comm *comm,
-                         rg_progress_fn progress, void *puser, rg_sens_result *out)
-{
+    const rg_sens_opts defaults = RG_SENS_OPTS_INIT;
+    const rg_sens_opts *o = opts ? opts : &defaults;
+    if (o->size != sizeof *o)
+        return RG_EINVAL;
+    const int threads = o->threads;
+    const rg_comm *comm = o->comm;
+    rg_progress_fn progress = o->progress;
+    void *puser = o->user;
     if (!s || !out || n < 1 || n > RG_MAX_SAMPLES || threads < 1 || threads > RG_MAX_THREADS)
         return RG_EINVAL;
     memset(out, 0, sizeof *out);

@@ -146,7 +146,12 @@ static int run_study(const rg_sens *s, int64_t n, uint64_t seed, int threads, co
     }
     double t0 = cli_now();
     bar b = {quiet || !root, isatty(2), 0, t0, t0, t0};
-    int rc = rg_sens_run_progress(s, n, seed, threads, mpi.comm.size > 1 ? &mpi.comm : NULL, show, &b, &r);
+    rg_sens_opts o = RG_SENS_OPTS_INIT;
+    o.threads = threads;
+    o.comm = mpi.comm.size > 1 ? &mpi.comm : NULL;
+    o.progress = show;
+    o.user = &b;
+    int rc = rg_sens_run(s, n, seed, &o, &r);
     double t1 = cli_now();
     if (rc) {
         cli_error(TOOL, "study failed: %s", rg_strerror(rc));

@@ -50,7 +50,7 @@ int main(int argc, char **argv)
 #endif
         double t1 = cpu();
         rg_sens_result res;
-        rc = rc ? rc : rg_sens_run(s, n, 1, 1, &res);
+        rc = rc ? rc : rg_sens_run(s, n, 1, NULL, &res);
         double t2 = cpu();
         if (rc) {
             fprintf(stderr, "sens_flights: %s\n", rg_strerror(rc));

@@ -4,7 +4,8 @@
 #  - callgrind instructions per flight (noise-free; callgrind runs the AVX2 clone): the difference
 #    between --samples 500 and 1500 (start-up cancels), of the whole process, of the design's
 #    flights (the calls of rg_saltelli_evaluate or rg_saltelli_evaluate_batch) and of the study
-#    (rg_sens_run_comm or rg_sens_run_progress: the flights and the statistics);
+#    (rg_sens_run, or rg_sens_run_progress in builds before it took options: the flights and the
+#    statistics);
 #  - CPU seconds per flight on one thread, median of R interleaved rounds (the inverse is flights/s
 #    per thread): of the design's flights alone and of the whole study (bench/sens_flights.c,
 #    CLOCK_PROCESS_CPUTIME_ID around the calls, N2 samples), and of the whole tool (user + sys time,
@@ -30,7 +31,7 @@ instr() { # instr BIN N [FUNCTION]
 }
 for b in "${builds[@]}"; do
   [ "${CALLGRIND:-1}" = 0 ] && break # CALLGRIND=0: CPU times only
-  for f in "" "rg_saltelli_evaluate*" "rg_sens_run_*"; do
+  for f in "" "rg_saltelli_evaluate*" "rg_sens_run*"; do
     i1=$(instr "$b" 500 "$f"); i2=$(instr "$b" 1500 "$f")
     echo "$b: $(( (i2 - i1) / 6000 )) instructions per flight (${f:-whole process})"
   done

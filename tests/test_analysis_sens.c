@@ -126,6 +126,14 @@ static void sensitivity_rows_reject_non_number(void **state)
     assert_non_null(strstr(err, "no_such_file.csv: cannot open"));
 }
 
+/* rg_sens_run on threads threads. */
+static int run_on(const rg_sens *s, int64_t n, uint64_t seed, int threads, rg_sens_result *out)
+{
+    rg_sens_opts o = RG_SENS_OPTS_INIT;
+    o.threads = threads;
+    return rg_sens_run(s, n, seed, &o, out);
+}
+
 static void sensitivity_run_same_for_any_thread_count(void **state)
 {
     (void)state;
@@ -133,8 +141,8 @@ static void sensitivity_run_same_for_any_thread_count(void **state)
     rg_sens *s = study(&m);
     rg_sens_result a, b;
     assert_int_equal(rg_sens_count(s), 4);
-    assert_int_equal(rg_sens_run(s, 200, 99, 1, &a), 0);
-    assert_int_equal(rg_sens_run(s, 200, 99, 2, &b), 0);
+    assert_int_equal(rg_sens_run(s, 200, 99, NULL, &a), 0); // the defaults: one thread
+    assert_int_equal(run_on(s, 200, 99, 2, &b), 0);
     assert_memory_equal(a.y, b.y, 200 * 6 * sizeof(double));
     assert_memory_equal(a.x, b.x, 200 * 6 * 4 * sizeof(double));
     assert_memory_equal(a.index, b.index, sizeof a.index);
@@ -144,6 +152,10 @@ static void sensitivity_run_same_for_any_thread_count(void **state)
     assert_true(a.y[a.best] >= a.y_max);
     rg_sens_result_free(&a);
     rg_sens_result_free(&b);
+    // Options of a size this library does not know are refused.
+    rg_sens_opts o = RG_SENS_OPTS_INIT;
+    o.size = sizeof o - sizeof(void *);
+    assert_int_equal(rg_sens_run(s, 10, 99, &o, &a), RG_EINVAL);
     rg_sens_free(s);
     rg_model_free(m);
 }
@@ -237,7 +249,7 @@ static void sensitivity_batch_flights_equal_the_scalar_flights_bit_for_bit(void 
         assert_non_null(y);
         assert_int_equal(rg_saltelli_evaluate(k, 0, n, 5 + v, 1, draw_scalar, objective_scalar, s, x, y), 0);
         rg_sens_result r;
-        assert_int_equal(rg_sens_run(s, n, 5 + v, 2, &r), 0);
+        assert_int_equal(run_on(s, n, 5 + v, 2, &r), 0);
         assert_memory_equal(r.x, x, flights * (size_t)k * sizeof *x);
         assert_memory_equal(r.y, y, flights * sizeof *y);
         int nan = 0;
@@ -288,8 +300,12 @@ static void sensitivity_progress_counts_samples_then_replicates_each_ending_once
     for (int threads = 1; threads <= 3; threads++) {
         seen p = {0};
         rg_sens_result r, plain;
-        assert_int_equal(rg_sens_run_progress(s, 1000, 3, threads, NULL, count_progress, &p, &r), 0);
-        assert_int_equal(rg_sens_run(s, 1000, 3, threads, &plain), 0);
+        rg_sens_opts o = RG_SENS_OPTS_INIT;
+        o.threads = threads;
+        o.progress = count_progress;
+        o.user = &p;
+        assert_int_equal(rg_sens_run(s, 1000, 3, &o, &r), 0);
+        assert_int_equal(run_on(s, 1000, 3, threads, &plain), 0);
         assert_memory_equal(r.y, plain.y, 1000 * 6 * sizeof(double)); // progress changes nothing
         assert_false(p.overlapped);
         assert_false(p.backwards);

@@ -214,22 +214,27 @@ typedef struct rg_sens_result {
     int64_t best;                         // flight index (j (k + 2) + block) of the largest height
 } rg_sens_result;
 
-/* Runs a study of n base samples (1..RG_MAX_SAMPLES) on threads threads. The result depends only
- * on (config, n, seed). On success the caller frees *out with rg_sens_result_free. Returns 0,
- * RG_EINVAL, RG_ENOMEM or RG_ETHREAD. */
-RG_API int rg_sens_run(const rg_sens *s, int64_t n, uint64_t seed, int threads, rg_sens_result *out);
+/* How rg_sens_run runs a study: threads, processes, progress. Start from RG_SENS_OPTS_INIT. */
+typedef struct rg_sens_opts {
+    size_t size;             // sizeof(rg_sens_opts) the caller was compiled with (RG_SENS_OPTS_INIT sets it)
+    int threads;             // threads flying the design, 1..RG_MAX_THREADS (default 1)
+    const rg_comm *comm;     // processes to shard the samples over (NULL, the default: this one alone)
+    rg_progress_fn progress; // NULL (the default), or told the samples this process flies (its shard of
+                             // n under comm), then the bootstrap replicates of the intervals (none
+                             // when n < 2 or the config's bootstrap is 0)
+    void *user;              // progress's first argument
+} rg_sens_opts;
 
-/* rg_sens_run with the samples sharded over the processes of comm (NULL: one process): each
- * flies a contiguous block of sample indices, and every process gathers the whole design, so the
- * result is identical to one process's whatever comm->size is. */
-RG_API int rg_sens_run_comm(const rg_sens *s, int64_t n, uint64_t seed, int threads, const rg_comm *comm,
-                            rg_sens_result *out);
+/* The defaults of every field of rg_sens_opts, its size included. */
+#define RG_SENS_OPTS_INIT {sizeof(rg_sens_opts), 1, NULL, NULL, NULL}
 
-/* rg_sens_run_comm with progress (may be NULL) told the samples this process flies (its shard of
- * n under comm), then the bootstrap replicates of the intervals (none when n < 2 or the config's
- * bootstrap is 0). */
-RG_API int rg_sens_run_progress(const rg_sens *s, int64_t n, uint64_t seed, int threads, const rg_comm *comm,
-                                rg_progress_fn progress, void *user, rg_sens_result *out);
+/* Runs a study of n base samples (1..RG_MAX_SAMPLES) as opts says (NULL: RG_SENS_OPTS_INIT). The
+ * result depends only on (config, n, seed), never on the threads or processes. Under a comm of
+ * several processes each flies a contiguous block of sample indices and every process gathers
+ * the whole design, so the result is identical to one process's whatever comm->size is. On
+ * success the caller frees *out with rg_sens_result_free. Returns 0, RG_EINVAL (an opts->size
+ * this library does not know among them), RG_ENOMEM or RG_ETHREAD. */
+RG_API int rg_sens_run(const rg_sens *s, int64_t n, uint64_t seed, const rg_sens_opts *opts, rg_sens_result *out);
 
 /* Frees what a result owns and zeroes it; NULL is allowed. */
 RG_API void rg_sens_result_free(rg_sens_result *r);
