@@ -1,5 +1,6 @@
-/* Evaluation sharded over the processes of an rg_comm: each flies a contiguous block of the
- * episodes, and every one gathers all episodes' infos (and schedules) in episode order. */
+/* rg_evaluate, and its evaluation sharded over the processes of an rg_comm: each flies a
+ * contiguous block of the episodes, and every one gathers all episodes' infos (and schedules) in
+ * episode order. */
 #include <limits.h>
 #include <stddef.h>
 #include <stdlib.h>
@@ -103,6 +104,15 @@ static int gather_schedules(const rg_comm *c, int episodes, int chunk, const int
 int rg_eval_share(int episodes, const rg_comm *comm)
 {
     return comm && comm->size > 1 ? (episodes + comm->size - 1) / comm->size : episodes;
+}
+
+int rg_evaluate(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, const rg_eval_opts *opts,
+                rg_eval_stats *out)
+{
+    const rg_eval_opts defaults = RG_EVAL_OPTS_INIT;
+    if (opts && opts->size != sizeof *opts)
+        return RG_EINVAL;
+    return rg_evaluator_eval(NULL, p, m, episodes, seed, opts ? opts : &defaults, out);
 }
 
 int rg_evaluator_eval(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int episodes, uint64_t seed,

@@ -55,15 +55,6 @@ double rg_eval_stats_value(const rg_eval_stats *s, int i)
     return i >= 0 && i < RG_EVAL_STATS_COUNT ? v[i] : 0.0;
 }
 
-int rg_evaluate(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, const rg_eval_opts *opts,
-                rg_eval_stats *out)
-{
-    const rg_eval_opts defaults = RG_EVAL_OPTS_INIT;
-    if (opts && opts->size != sizeof *opts)
-        return RG_EINVAL;
-    return rg_evaluator_eval(NULL, p, m, episodes, seed, opts ? opts : &defaults, out);
-}
-
 static int fly_fresh(const rg_policy *p, const rg_model *m, int64_t first, int episodes, uint64_t seed, int threads,
                      rg_info *infos, rg_schedule *fired);
 

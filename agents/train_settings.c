@@ -33,12 +33,6 @@ void rg_train_defaults(rg_train_opts *opts, int agent)
     opts->eval_episodes = c.eval_episodes;
 }
 
-int64_t rg_train_conf_min_episodes(const rg_train_conf *o)
-{
-    const rg_agent_ops *a = rg_agent_of(o->agent);
-    return a ? a->round_cost(o) + (int64_t)(1 + RG_N_BASELINES) * o->eval_episodes : INT64_MAX;
-}
-
 int rg_train_conf_set(rg_train_conf *o, const char *key, const char *text, char *err, size_t errlen)
 {
     const rg_agent_ops *a = rg_agent_of(o->agent);

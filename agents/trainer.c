@@ -20,6 +20,12 @@
 const char *const rg_baseline_names[RG_N_BASELINES] = {"idle",       "random",     "pd",        "situation1",
                                                        "situation2", "situation3", "situation4"};
 
+int64_t rg_train_conf_min_episodes(const rg_train_conf *o)
+{
+    const rg_agent_ops *a = rg_agent_of(o->agent);
+    return a ? a->round_cost(o) + (int64_t)(1 + RG_N_BASELINES) * o->eval_episodes : INT64_MAX;
+}
+
 int rg_count_baselines(const rg_model *m)
 {
     int n = 0;
