@@ -12,6 +12,7 @@
 #include "rocketgym/error.h"
 #include "rocketgym/rng.h"
 #include "rocketgym/sim.h"
+#include "situation.h"
 
 rg_policy *rg_policy_new(const rg_model *m, int kind, const char *name)
 {

@@ -199,7 +199,7 @@ static int write_histograms(const rg_sens *s, const rg_sens_result *r, const cha
 static const char *const sens_files[] = {"/samples.csv", "/histograms.csv", "/summary.json"};
 #define SENS_FILES ((int)(sizeof sens_files / sizeof sens_files[0]))
 
-int rg_sens_check_out(const char *dir, char *err, size_t errlen)
+static int check_out(const char *dir, char *err, size_t errlen)
 {
     int rc = rg_path_check(dir, NULL, err, errlen);
     for (int i = 0; i < SENS_FILES && !rc; i++)
@@ -235,15 +235,17 @@ int rg_sens_write(const rg_sens *s, const rg_sens_result *r, const char *dir, ch
 {
     char path[4096];
     int rc;
+    if (dir && *dir && !r)
+        return check_out(dir, err, errlen);
     if (!s || !r || !dir || !*dir || r->k != s->k || !r->x || !r->y) {
         if (err && errlen)
             snprintf(err, errlen, "%s: nothing to write", dir ? dir : "<output>");
         return RG_EINVAL;
     }
-    if ((rc = rg_sens_check_out(dir, err, errlen)) || (rc = rg_mkdirs(dir, err, errlen)))
+    if ((rc = check_out(dir, err, errlen)) || (rc = rg_mkdirs(dir, err, errlen)))
         return rc;
     for (int i = 0; i < SENS_FILES; i++) {
-        snprintf(path, sizeof path, "%s%s", dir, sens_files[i]); // fits: rg_sens_check_out
+        snprintf(path, sizeof path, "%s%s", dir, sens_files[i]); // fits: check_out
         if ((rc = write_one(s, r, i, path, err, errlen))) {
             // All three or none: the files this call already wrote go too.
             for (int j = 0; j < i; j++) {

@@ -1,8 +1,6 @@
 # The analysis library (librocketgym_analysis): linearization, Sobol sensitivity (LAPACKE).
 list(APPEND RG_ANALYSIS_SOURCES
-  analysis/parallel.c
   analysis/progress.c
-  analysis/bufout.c
   analysis/linrhs.c
   analysis/jacobian.c
   analysis/eigen.c
@@ -15,5 +13,4 @@ list(APPEND RG_ANALYSIS_SOURCES
   analysis/sens_fly.c
   analysis/sens_run.c
   analysis/sens_write.c
-  analysis/sens_rows.c
 )

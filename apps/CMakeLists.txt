@@ -18,6 +18,16 @@ foreach(tool IN LISTS RG_TOOLS)
 endforeach()
 set(RG_TOOLS ${RG_TOOLS} PARENT_SCOPE)
 
+# The tools' own formats, outside the libraries' API: engine lists and names (simulate,
+# linearize, evaluate), the sensitivity tool's --rows files.
+add_library(rg_formats STATIC masks.c sens_rows.c)
+rg_target_defaults(rg_formats)
+rg_sees(rg_formats PUBLIC ${RG_SEES_apps})
+target_link_libraries(rg_formats PUBLIC rocketgym_analysis_static)
+foreach(tool simulate linearize sensitivity evaluate)
+  target_link_libraries(${tool} PRIVATE rg_formats)
+endforeach()
+
 # Videos for evaluate --video (GIF, giflib) and bench --render, with the renderer; without it
 # video_none.c refuses --video.
 if(TARGET rocketgym_render_static)

@@ -10,6 +10,7 @@
 #include "cli.h"
 #include "cli_mpi.h"
 #include "io.h"
+#include "masks.h"
 #include "rocketgym/rocketgym.h"
 #include "video.h"
 

@@ -9,11 +9,13 @@
 
 #include "cli.h"
 #include "io.h"
+#include "masks.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
 #include "rocketgym/sim.h"
 #include "rocketgym/version.h"
+#include "situation.h"
 
 static const char *const TOOL = "linearize";
 

@@ -18,6 +18,7 @@
 #include "rocketgym/model.h"
 #include "rocketgym/sim.h"
 #include "rocketgym/version.h"
+#include "sens_rows.h"
 
 static const char *const TOOL = "sensitivity";
 
@@ -243,7 +244,7 @@ int main(int argc, char **argv)
         return cli_usage_error(TOOL);
     }
     // Paths over the system's limits are refused before anything is created or computed.
-    if (rows ? rg_path_check(dir, "/rows.csv", err, sizeof err) : rg_sens_check_out(dir, err, sizeof err)) {
+    if (rows ? rg_path_check(dir, "/rows.csv", err, sizeof err) : rg_sens_write(NULL, NULL, dir, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
         return RG_EXIT_USAGE;
     }

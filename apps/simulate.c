@@ -7,7 +7,9 @@
 
 #include "cli.h"
 #include "io.h"
+#include "masks.h"
 #include "rocketgym/rocketgym.h"
+#include "situation.h"
 
 static const char *const TOOL = "simulate";
 

@@ -22,7 +22,8 @@ rg_cmocka(test_analysis_sens SOURCES test_analysis_sens.c TESTS
   sensitivity_batch_flights_equal_the_scalar_flights_bit_for_bit
   sensitivity_progress_counts_samples_then_replicates_each_ending_once
 )
-rg_sees(test_analysis_sens PRIVATE analysis) # the study's internals (analysis/sens_internal.h)
+rg_sees(test_analysis_sens PRIVATE analysis apps) # the study's internals (analysis/sens_internal.h), the tool's rows
+target_link_libraries(test_analysis_sens PRIVATE rg_formats)
 rg_cmocka(test_analysis_tools SOURCES test_analysis_tools.c TESTS
   sensitivity_tool_threads_byte_identical
   sensitivity_tool_unknown_parameter_exit_2_no_output

@@ -8,7 +8,7 @@ foreach(layer IN LISTS RG_LAYERS)
 endforeach()
 add_test(NAME includes_follow_the_layering_rule_without_cycles_or_repeated_file_names
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/check.sh includes ${PROJECT_SOURCE_DIR} ${_rg_rules})
-set(_rg_objs rg_util rg_env_objects rg_agents_objects rg_analysis_objects rg_cli rg_video)
+set(_rg_objs rg_util rg_env_objects rg_agents_objects rg_analysis_objects rg_cli rg_formats rg_video)
 if(TARGET rg_render_objects)
   list(APPEND _rg_objs rg_render_objects)
 endif()

@@ -6,6 +6,7 @@
 #include "rocketgym/model.h"
 #include "rocketgym/sim.h"
 #include "runner.h"
+#include "situation.h"
 
 /* The paper's rocket, situation 1 (all engines), linearized analytically. */
 static void paper(rg_params *p, rg_linear *lin, int situation)

@@ -10,6 +10,7 @@
 #include "rocketgym/model.h"
 #include "runner.h"
 #include "sens_internal.h"
+#include "sens_rows.h"
 #include "testutil.h"
 
 #define DATA RG_SOURCE_DIR "/tests/data/analysis/"

@@ -6,6 +6,7 @@
 #include "rhs.h"
 #include "rocketgym/rocketgym.h"
 #include "runner.h"
+#include "situation.h"
 
 static const double PI = 3.14159265358979323846;
 

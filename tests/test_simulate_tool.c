@@ -9,6 +9,7 @@
 
 #include "data/config_error_cases.h"
 #include "rocketgym/rocketgym.h"
+#include "situation.h"
 #include "testutil.h"
 
 #define SIMULATE RG_BIN_DIR "/simulate"

@@ -30,10 +30,13 @@ int main(int argc, char **argv)
         }
         rg_params nominal;
         rg_linear lin;
-        uint32_t mask = 0;
-        if (rc == RG_OK)
-            rc = rg_situation_mask(model, 2, &mask, err, sizeof err);
+        const int main_engine = rg_model_engine_index(model, "M1D"); // situation 2: the main engine alone
+        if (rc == RG_OK && main_engine < 0) {
+            rc = RG_EINVAL;
+            std::snprintf(err, sizeof err, "no engine named M1D");
+        }
         if (rc == RG_OK) {
+            const uint32_t mask = 1u << main_engine;
             rg_model_nominal(model, &nominal, NULL);
             rc = rg_linearize(&nominal, mask, RG_JAC_ANALYTIC, &lin);
         }

@@ -240,43 +240,12 @@ RG_API int rg_sens_run(const rg_sens *s, int64_t n, uint64_t seed, const rg_sens
 RG_API void rg_sens_result_free(rg_sens_result *r);
 
 /* Writes dir/samples.csv, dir/histograms.csv and dir/summary.json, each atomically, creating dir.
- * All three or none: on a failure the ones this call wrote are removed. Returns 0, RG_ELIMIT (a
- * path over the system's limits), RG_EIO or RG_ENOMEM with a message naming the file and the
- * reason in err. */
-/* Checks, before a study runs, that dir and every file rg_sens_write makes in it fit the
- * system's path limits (rg_path_check). Returns 0 or RG_ELIMIT/RG_EINVAL with the message. */
-RG_API int rg_sens_check_out(const char *dir, char *err, size_t errlen);
-
+ * All three or none: on a failure the ones this call wrote are removed. With r NULL (s may be
+ * NULL then) it writes nothing: it checks, before a study runs, that dir and every file it would
+ * make there fit the system's path limits. Returns 0, RG_EINVAL (nothing to write, a bad dir),
+ * RG_ELIMIT (a path over the system's limits), RG_EIO or RG_ENOMEM with a message naming the file
+ * and the reason in err. */
 RG_API int rg_sens_write(const rg_sens *s, const rg_sens_result *r, const char *dir, char *err, size_t errlen);
-
-/* ------------------------------------------------------------- parameter sets from a file */
-
-/* Most rows of a rg_sens_rows_load file. */
-#define RG_MAX_ROWS INT64_C(10000000)
-
-/* Parameter sets read from a CSV file (the sensitivity tool's --rows, e.g. the paper's table,
- * section III.D), and their objective. */
-typedef struct rg_sens_rows {
-    int64_t n;                   // rows
-    double (*v)[RG_SENS_NPARAM]; // m (kg), h (m), F_mld (N), F_lat (N) per row (owned)
-    double *y;                   // max heights (m), zero until evaluated (owned)
-} rg_sens_rows;
-
-/* Loads a CSV whose header names the columns m, h, F_mld, F_lat (any order; other columns are
- * ignored). Errors name the file, line and column. On success free *out with rg_sens_rows_free;
- * on failure *out owns nothing. Returns 0, RG_EIO, RG_EPARSE, RG_ECONFIG, RG_ELIMIT or RG_ENOMEM. */
-RG_API int rg_sens_rows_load(const char *path, rg_sens_rows *out, char *err, size_t errlen);
-
-/* Evaluates rg_sens_max_height of s for every row of a loaded rows into rows->y, on threads
- * threads. Returns 0, RG_EINVAL (NULL s, or rows not loaded), RG_ENOMEM or RG_ETHREAD. */
-RG_API int rg_sens_rows_eval(const rg_sens *s, rg_sens_rows *rows, int threads);
-
-/* Writes the rows as CSV m,h,F_mld,F_lat,max_height to path atomically. Returns 0, RG_EINVAL
- * (rows not loaded), or RG_ELIMIT, RG_EIO or RG_ENOMEM with a message naming path in err. */
-RG_API int rg_sens_rows_write(const rg_sens_rows *rows, const char *path, char *err, size_t errlen);
-
-/* Frees what rows owns and zeroes it; NULL is allowed. */
-RG_API void rg_sens_rows_free(rg_sens_rows *rows);
 
 #ifdef __cplusplus
 }

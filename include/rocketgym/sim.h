@@ -50,17 +50,6 @@ RG_API int rg_simulate(const rg_params *p, const rg_sim_opts *opts, const rg_sch
  * RG_ENOMEM. */
 RG_API int rg_simulate_batch(const rg_params *p, int64_t n, const rg_sim_opts *opts, rg_sim_result *out);
 
-/* Writes the engine mask of the paper's situation n (Table I: 1 = M1D+T1+T2, 2 = M1D, 3 = M1D+T1,
- * 4 = M1D+T2), found by engine name in m. Returns 0, or RG_EINVAL with a message in err. */
-RG_API int rg_situation_mask(const rg_model *m, int n, uint32_t *mask, char *err, size_t errlen);
-
-/* Parses a comma-separated list of engine names into a mask. Returns 0, or RG_EINVAL naming the
- * unknown engine in err. */
-RG_API int rg_engine_list_mask(const rg_model *m, const char *list, uint32_t *mask, char *err, size_t errlen);
-
-/* Writes the firing engines of mask as "M1D+T1" into buf ("none" when empty). */
-RG_API void rg_mask_names(const rg_model *m, uint32_t mask, char *buf, size_t len);
-
 #ifdef __cplusplus
 }
 #endif
