@@ -18,6 +18,7 @@ rg_cmocka(test_analysis_sens SOURCES test_analysis_sens.c TESTS
   sensitivity_rows_reject_missing_column
   sensitivity_rows_reject_non_number
   sensitivity_run_same_for_any_thread_count
+  sensitivity_write_without_a_result_checks_the_paths_only
   sensitivity_nonfinite_flight_is_not_a_height
   sensitivity_batch_flights_equal_the_scalar_flights_bit_for_bit
   sensitivity_progress_counts_samples_then_replicates_each_ending_once

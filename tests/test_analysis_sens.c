@@ -1,10 +1,12 @@
 /* The sensitivity study (sections II.G, III.D): its config section, the paper's table, rows files. */
 #include <inttypes.h>
+#include <limits.h>
 #include <math.h>
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "io.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
@@ -159,6 +161,31 @@ static void sensitivity_run_same_for_any_thread_count(void **state)
     assert_int_equal(rg_sens_run(s, 10, 99, &o, &a), RG_EINVAL);
     rg_sens_free(s);
     rg_model_free(m);
+}
+
+/* Without a result, rg_sens_write only checks the paths it would write: it creates nothing, and
+ * refuses a directory whose own path fits but whose files' would not. */
+static void sensitivity_write_without_a_result_checks_the_paths_only(void **state)
+{
+    (void)state;
+    char tmp[1024], dir[PATH_MAX + 64], err[RG_ERRLEN];
+    tu_tmpdir(tmp, sizeof tmp, "sens");
+    snprintf(dir, sizeof dir, "%s/out", tmp);
+    assert_int_equal(rg_sens_write(NULL, NULL, dir, err, sizeof err), RG_OK);
+    assert_false(tu_exists(dir));
+    size_t len = strlen(tmp);
+    memcpy(dir, tmp, len);
+    while (len < PATH_MAX - 12) { // components of 200 bytes, up to 11 bytes short of the limit
+        size_t n = PATH_MAX - 12 - len - 1 < 200 ? PATH_MAX - 12 - len - 1 : 200;
+        dir[len++] = '/';
+        memset(dir + len, 'd', n);
+        len += n;
+    }
+    dir[len] = '\0';
+    assert_int_equal(rg_path_check(dir, NULL, err, sizeof err), RG_OK); // the directory alone fits
+    assert_int_equal(rg_sens_write(NULL, NULL, dir, err, sizeof err), RG_ELIMIT);
+    assert_non_null(strstr(err, "path too long"));
+    assert_int_equal(rg_sens_write(NULL, NULL, "", err, sizeof err), RG_EINVAL);
 }
 
 /* A sensitivity flight whose state stops being finite has no height: NaN, not 0. */
@@ -331,6 +358,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(sensitivity_rows_reject_missing_column),
     cmocka_unit_test(sensitivity_rows_reject_non_number),
     cmocka_unit_test(sensitivity_run_same_for_any_thread_count),
+    cmocka_unit_test(sensitivity_write_without_a_result_checks_the_paths_only),
     cmocka_unit_test(sensitivity_batch_flights_equal_the_scalar_flights_bit_for_bit),
     cmocka_unit_test(sensitivity_progress_counts_samples_then_replicates_each_ending_once),
 };
