@@ -88,9 +88,9 @@ int rg_env_step(rg_env *env, int32_t action, float *obs, float *reward, uint8_t 
     return RG_OK;
 }
 
-int rg_env_state(const rg_env *env, double state[RG_NSTATE], rg_params *params)
+int rg_env_state_(const rg_env *env, double state[RG_NSTATE], rg_params *params, size_t params_size)
 {
-    if (!env || !state)
+    if (!env || !state || params_size != sizeof *params)
         return RG_EINVAL;
     if (!env->started)
         return RG_ESTATE;
@@ -100,9 +100,9 @@ int rg_env_state(const rg_env *env, double state[RG_NSTATE], rg_params *params)
     return RG_OK;
 }
 
-int rg_env_task(const rg_env *env, rg_task *task)
+int rg_env_task_(const rg_env *env, rg_task *task, size_t task_size)
 {
-    if (!env || !task)
+    if (!env || !task || task_size != sizeof *task)
         return RG_EINVAL;
     if (!env->started)
         return RG_ESTATE;

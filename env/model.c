@@ -418,8 +418,10 @@ void rg_model_free(rg_model *m)
 }
 
 /* Fills out and task (NULL: not written) slot by slot with the nominal values. */
-void rg_model_nominal(const rg_model *m, rg_params *out, rg_task *task)
+int rg_model_nominal_(const rg_model *m, rg_params *out, rg_task *task, size_t params_size, size_t task_size)
 {
+    if (params_size != sizeof *out || task_size != sizeof *task)
+        return RG_EINVAL;
     rg_task scratch;
     char *base[2] = {(char *)out, (char *)(task ? task : &scratch)};
     base_params(m, out);
@@ -427,16 +429,18 @@ void rg_model_nominal(const rg_model *m, rg_params *out, rg_task *task)
         const rg_slot *s = &m->slots[i];
         *(double *)(base[s->task] + s->offset) = rg_param_nominal(&s->p);
     }
+    return RG_OK;
 }
 
 /* The fixed slots from the template, then the others sampled in config order (plan_draws); a
  * NULL rng gives the nominal values, as it always has. */
-void rg_model_sample(const rg_model *m, rg_rng *rng, rg_params *out, rg_task *task)
+int rg_model_sample_(const rg_model *m, rg_rng *rng, rg_params *out, rg_task *task, size_t params_size,
+                     size_t task_size)
 {
-    if (!rng) {
-        rg_model_nominal(m, out, task);
-        return;
-    }
+    if (params_size != sizeof *out || task_size != sizeof *task)
+        return RG_EINVAL;
+    if (!rng)
+        return rg_model_nominal(m, out, task);
     rg_task scratch;
     char *base[2] = {(char *)out, (char *)(task ? task : &scratch)};
     memcpy(out, &m->fixed_p, sizeof *out);
@@ -445,6 +449,7 @@ void rg_model_sample(const rg_model *m, rg_rng *rng, rg_params *out, rg_task *ta
         const rg_slot *s = &m->slots[m->drawn[i]];
         *(double *)(base[s->task] + s->offset) = rg_param_sample(&s->p, rng);
     }
+    return RG_OK;
 }
 
 const char *rg_model_label(const rg_model *m) { return m->label; }

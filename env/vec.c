@@ -217,9 +217,9 @@ int rg_vec_info(const rg_vec *v, int i, rg_info *info)
     return RG_OK;
 }
 
-int rg_vec_state(const rg_vec *v, int i, double state[RG_NSTATE], rg_params *params)
+int rg_vec_state_(const rg_vec *v, int i, double state[RG_NSTATE], rg_params *params, size_t params_size)
 {
-    if (!v || !state || i < 0 || i >= v->b.n)
+    if (!v || !state || i < 0 || i >= v->b.n || params_size != sizeof *params)
         return RG_EINVAL;
     if (!v->started)
         return RG_ESTATE;
@@ -229,9 +229,9 @@ int rg_vec_state(const rg_vec *v, int i, double state[RG_NSTATE], rg_params *par
     return RG_OK;
 }
 
-int rg_vec_task(const rg_vec *v, int i, rg_task *task)
+int rg_vec_task_(const rg_vec *v, int i, rg_task *task, size_t task_size)
 {
-    if (!v || !task || i < 0 || i >= v->b.n)
+    if (!v || !task || i < 0 || i >= v->b.n || task_size != sizeof *task)
         return RG_EINVAL;
     if (!v->started)
         return RG_ESTATE;

@@ -11,6 +11,7 @@ rg_cmocka(test_env SOURCES test_env.c TESTS
   env_hard_budgets_are_observed_deplete_and_stop_the_thruster
   env_info_tilt_fired_and_time_match_the_state
   env_observation_layout_names_and_bounds
+  params_and_task_writers_refuse_a_struct_of_another_size
 )
 rg_cmocka(test_vec SOURCES test_vec.c TESTS
   vec_is_bitwise_identical_at_1_2_and_4_threads_across_autoresets

@@ -2,11 +2,13 @@
  * sampled parameters, a PD law against the bound, budgets and info fields. */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "rocketgym/env.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
 #include "rocketgym/physics.h"
+#include "rocketgym/vec.h"
 #include "testutil.h"
 
 #define MAX_OBS 64
@@ -746,6 +748,58 @@ static void env_observation_layout_names_and_bounds(void **state)
     rg_model_free(m);
 }
 
+/* The functions that fill an rg_params or rg_task for the caller take the caller's sizeof (the
+ * macros pass it): another size is refused and nothing is written. */
+static void params_and_task_writers_refuse_a_struct_of_another_size(void **state)
+{
+    (void)state;
+    rg_model *m = tu_load_model("builtin:takeoff");
+    rg_env *e;
+    rg_vec *v;
+    float obs[64];
+    double st[RG_NSTATE];
+    assert_int_equal(rg_env_create(m, &e, NULL, 0), RG_OK);
+    assert_int_equal(rg_vec_create(m, 2, 1, &v, NULL, 0), RG_OK);
+    assert_int_equal(rg_env_reset(e, 3, obs, NULL), RG_OK);
+    float *vobs = malloc(2 * (size_t)rg_obs_size(m) * sizeof *vobs);
+    assert_non_null(vobs);
+    assert_int_equal(rg_vec_reset(v, 3, vobs), RG_OK);
+    rg_params p, untouched;
+    rg_task t, tuntouched;
+    memset(&p, 0x5a, sizeof p);
+    memset(&t, 0x5a, sizeof t);
+    untouched = p;
+    tuntouched = t;
+    rg_rng g;
+    rg_rng_seed(&g, 1);
+    const size_t ps = sizeof p, ts = sizeof t;
+    for (int k = 0; k < 2; k++) {
+        const size_t bad = k ? ps + 8 : ps - 8, tbad = k ? ts + 8 : ts - 8;
+        assert_int_equal(rg_model_nominal_(m, &p, &t, bad, ts), RG_EINVAL);
+        assert_int_equal(rg_model_nominal_(m, &p, &t, ps, tbad), RG_EINVAL);
+        assert_int_equal(rg_model_sample_(m, &g, &p, &t, bad, ts), RG_EINVAL);
+        assert_int_equal(rg_model_sample_(m, &g, &p, &t, ps, tbad), RG_EINVAL);
+        assert_int_equal(rg_env_state_(e, st, &p, bad), RG_EINVAL);
+        assert_int_equal(rg_env_task_(e, &t, tbad), RG_EINVAL);
+        assert_int_equal(rg_vec_state_(v, 1, st, &p, bad), RG_EINVAL);
+        assert_int_equal(rg_vec_task_(v, 1, &t, tbad), RG_EINVAL);
+        assert_memory_equal(&p, &untouched, sizeof p);
+        assert_memory_equal(&t, &tuntouched, sizeof t);
+    }
+    // The macros pass the right sizes.
+    assert_int_equal(rg_model_nominal(m, &p, &t), RG_OK);
+    assert_true(p.mass > 0 && t.duration > 0);
+    assert_int_equal(rg_model_sample(m, &g, &p, &t), RG_OK);
+    assert_int_equal(rg_env_state(e, st, &p), RG_OK);
+    assert_int_equal(rg_env_task(e, &t), RG_OK);
+    assert_int_equal(rg_vec_state(v, 1, st, &p), RG_OK);
+    assert_int_equal(rg_vec_task(v, 1, &t), RG_OK);
+    free(vobs);
+    rg_vec_free(v);
+    rg_env_free(e);
+    rg_model_free(m);
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(env_same_seed_gives_bitwise_identical_trajectories),
     cmocka_unit_test(env_invalid_action_is_erange_and_leaves_the_state_untouched),
@@ -758,6 +812,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(env_hard_budgets_are_observed_deplete_and_stop_the_thruster),
     cmocka_unit_test(env_info_tilt_fired_and_time_match_the_state),
     cmocka_unit_test(env_observation_layout_names_and_bounds),
+    cmocka_unit_test(params_and_task_writers_refuse_a_struct_of_another_size),
 };
 
 RG_TEST_MAIN(tests)

@@ -78,12 +78,16 @@ RG_API int rg_env_reset_next(rg_env *env, float *obs, rg_info *info);
 RG_API int rg_env_step(rg_env *env, int32_t action, float *obs, float *reward, uint8_t *terminated, uint8_t *truncated,
                        rg_info *info);
 
-/* Writes the current state (RG_NSTATE doubles) and, if params is non-NULL, this episode's parameters. */
-RG_API int rg_env_state(const rg_env *env, double state[RG_NSTATE], rg_params *params);
+/* Writes the current state (RG_NSTATE doubles) and, if params is non-NULL, this episode's
+ * parameters. Returns 0, RG_EINVAL (NULL argument, a struct of another size: see rg_params) or
+ * RG_ESTATE before the first reset. */
+RG_API int rg_env_state_(const rg_env *env, double state[RG_NSTATE], rg_params *params, size_t params_size);
+#define rg_env_state(env, state, params) rg_env_state_((env), (state), (params), sizeof(rg_params))
 
 /* Writes this episode's task (its sampled duration and tilt limit). Returns 0, RG_EINVAL (NULL
- * argument) or RG_ESTATE before the first reset. */
-RG_API int rg_env_task(const rg_env *env, rg_task *task);
+ * argument, a struct of another size) or RG_ESTATE before the first reset. */
+RG_API int rg_env_task_(const rg_env *env, rg_task *task, size_t task_size);
+#define rg_env_task(env, task) rg_env_task_((env), (task), sizeof(rg_task))
 
 /* Writes the info of the last step or reset. */
 RG_API int rg_env_info(const rg_env *env, rg_info *info);

@@ -26,7 +26,7 @@ extern "C" {
 typedef struct rg_model rg_model;
 
 /* The task of one flight, with every distribution resolved to a number: what an episode asks of
- * the rocket, apart from its physics (rg_params). */
+ * the rocket, apart from its physics (rg_params). A sized struct, as rg_params is. */
 typedef struct rg_task {
     double duration;   // s, flight length (config sim.duration; the environment's horizon)
     double tilt_limit; // rad, tilt beyond which the environment fails an episode (task.tilt_limit)
@@ -114,12 +114,18 @@ RG_API int rg_model_failure(const rg_model *m, double *penalty, double *thruster
 RG_API int rg_model_is_random(const rg_model *m);
 
 /* Writes the nominal parameters and task: each distribution's mode (triangular), mean (uniform,
- * normal) or first choice. task may be NULL (not written). */
-RG_API void rg_model_nominal(const rg_model *m, rg_params *out, rg_task *task);
+ * normal) or first choice. task may be NULL (not written). Returns 0, or RG_EINVAL for a struct of
+ * another size (see rg_params; nothing is written). */
+RG_API int rg_model_nominal_(const rg_model *m, rg_params *out, rg_task *task, size_t params_size, size_t task_size);
+#define rg_model_nominal(m, out, task) rg_model_nominal_((m), (out), (task), sizeof(rg_params), sizeof(rg_task))
 
 /* Writes parameters and task with every distribution sampled from rng, in config order. task may
- * be NULL: its values are drawn all the same (not written), so rng advances as it would with it. */
-RG_API void rg_model_sample(const rg_model *m, rg_rng *rng, rg_params *out, rg_task *task);
+ * be NULL: its values are drawn all the same (not written), so rng advances as it would with it.
+ * Returns 0, or RG_EINVAL for a struct of another size (nothing is written, nothing drawn). */
+RG_API int rg_model_sample_(const rg_model *m, rg_rng *rng, rg_params *out, rg_task *task, size_t params_size,
+                            size_t task_size);
+#define rg_model_sample(m, rng, out, task) \
+    rg_model_sample_((m), (rng), (out), (task), sizeof(rg_params), sizeof(rg_task))
 
 #ifdef __cplusplus
 }

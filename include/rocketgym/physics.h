@@ -23,7 +23,15 @@ extern "C" {
 
 /* The concrete physical parameters of one flight: a config's rocket, engines, gravity and initial
  * state with every distribution resolved to a number. What the flight is for (its length, its
- * failure threshold) is its task, rg_task (rocketgym/model.h). */
+ * failure threshold) is its task, rg_task (rocketgym/model.h).
+ * A sized struct: the functions that fill one for the caller (rg_model_nominal, rg_model_sample,
+ * rg_env_state, rg_vec_state; for rg_task also rg_env_task, rg_vec_task) are macros that pass the
+ * sizeof the caller was compiled with to the exported function of the same name and a trailing
+ * underscore, as zlib's deflateInit passes sizeof(z_stream) to deflateInit_. A size other than the
+ * library's is refused (RG_EINVAL, nothing written), so a program built against other headers
+ * gets an error rather than a struct written past its end, and a later library that appends
+ * fields can still fill an older program's. The functions that read one trust its layout: give
+ * them structs those functions filled (or built field by field against the same headers). */
 typedef struct rg_params {
     double mass;                        // kg
     double height;                      // m (documentation and the sensitivity study's lever arm)

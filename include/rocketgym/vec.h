@@ -91,11 +91,14 @@ RG_API int rg_vec_step(rg_vec *v, const int32_t *actions, float *obs, float *rew
 /* Writes environment i's info as of the last step (for an ended one: its final step). */
 RG_API int rg_vec_info(const rg_vec *v, int i, rg_info *info);
 
-/* Writes environment i's state (RG_NSTATE doubles) and, if non-NULL, its episode parameters. */
-RG_API int rg_vec_state(const rg_vec *v, int i, double state[RG_NSTATE], rg_params *params);
+/* Writes environment i's state (RG_NSTATE doubles) and, if non-NULL, its episode parameters, as
+ * rg_env_state; RG_EINVAL for i out of range. */
+RG_API int rg_vec_state_(const rg_vec *v, int i, double state[RG_NSTATE], rg_params *params, size_t params_size);
+#define rg_vec_state(v, i, state, params) rg_vec_state_((v), (i), (state), (params), sizeof(rg_params))
 
 /* Writes environment i's episode task, as rg_env_task; RG_EINVAL for i out of range. */
-RG_API int rg_vec_task(const rg_vec *v, int i, rg_task *task);
+RG_API int rg_vec_task_(const rg_vec *v, int i, rg_task *task, size_t task_size);
+#define rg_vec_task(v, i, task) rg_vec_task_((v), (i), (task), sizeof(rg_task))
 
 /* Writes environment i's seconds of firing left per engine, as rg_env_budget_left. */
 RG_API int rg_vec_budget_left(const rg_vec *v, int i, double *left);
