@@ -1,6 +1,7 @@
 cmake_minimum_required(VERSION 3.18)
 
-# The version lives in include/rocketgym/version.h; read it from there.
+# The version lives in include/rocketgym/version.h; read it from there (again whenever it changes).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/rocketgym/version.h)
 file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/rocketgym/version.h _rg_ver
      REGEX "#define RG_VERSION_(MAJOR|MINOR|PATCH) ")
 string(REGEX MATCH "MAJOR ([0-9]+)" _m "${_rg_ver}")

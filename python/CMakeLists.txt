@@ -1,7 +1,7 @@
 # The Python package's extension module rocketgym._core (python/src/core.c), linked against the
 # shared libraries through their public API. Built when RG_PYTHON is ON (pip install sets it through
-# pyproject.toml); `pip install .` then installs the module, librocketgym.so.0 and
-# librocketgym_agents.so.0 into the package directory (install component "python"), found
+# pyproject.toml); `pip install .` then installs the module, librocketgym.so.1 and
+# librocketgym_agents.so.1 into the package directory (install component "python"), found
 # through RPATH $ORIGIN.
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
 

@@ -4,7 +4,7 @@
 cmake_minimum_required(VERSION 3.18)
 project(rocketgym_examples LANGUAGES C CXX)
 
-find_package(rocketgym 0.1 CONFIG REQUIRED COMPONENTS agents analysis)
+find_package(rocketgym 1.0 CONFIG REQUIRED COMPONENTS agents analysis)
 message(STATUS "Found rocketgym ${rocketgym_VERSION}")
 
 # The environment alone (C).

@@ -5,10 +5,10 @@
 
 #include "rocketgym/export.h"
 
-#define RG_VERSION_MAJOR 0
-#define RG_VERSION_MINOR 1
+#define RG_VERSION_MAJOR 1
+#define RG_VERSION_MINOR 0
 #define RG_VERSION_PATCH 0
-#define RG_VERSION_STRING "0.1.0"
+#define RG_VERSION_STRING "1.0.0"
 
 #ifdef __cplusplus
 extern "C" {

@@ -7,7 +7,7 @@
 
     envs = gymnasium.make_vec("RocketTakeoff-v0", num_envs=1024)   # rocketgym.VectorEnv, in C
 
-The C library ships inside the package (rocketgym._core and librocketgym.so.0); the environment
+The C library ships inside the package (rocketgym._core and librocketgym.so.1); the environment
 variable ROCKETGYM_LIBRARY may point at another build of librocketgym.so (see rocketgym._lib).
 """
 

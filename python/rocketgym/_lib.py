@@ -1,6 +1,6 @@
 """Loads the extension module rocketgym._core, and through it the shared library.
 
-The package ships ``_core`` (the CPython extension) and ``librocketgym.so.0`` side by side; the
+The package ships ``_core`` (the CPython extension) and ``librocketgym.so.1`` side by side; the
 extension finds the library through its RPATH. Setting the environment variable
 ``ROCKETGYM_LIBRARY`` to the path of another ``librocketgym.so`` (a debug or sanitizer build, say)
 loads that one first, and the extension then uses it (the dynamic loader matches it by its

@@ -30,12 +30,13 @@ relocatable)
            share/doc/rocketgym/LICENSE; do
     [ -e "$P/$f" ] || fail "not installed: $f"
   done
+  major=$(sed -n 's/^#define RG_VERSION_MAJOR //p' "$src/include/rocketgym/version.h")
   for l in rocketgym rocketgym_agents rocketgym_analysis; do
-    for f in "lib$l.so" "lib$l.so.0" "lib$l.a" "pkgconfig/${l//_/-}.pc"; do
+    for f in "lib$l.so" "lib$l.so.$major" "lib$l.a" "pkgconfig/${l//_/-}.pc"; do
       [ -e "$libdir/$f" ] || fail "not installed: $libdir/$f"
     done
     soname=$(readelf -d "$libdir/lib$l.so" | sed -n 's/.*(SONAME).*\[\(.*\)\]/\1/p')
-    [ "$soname" = "lib$l.so.0" ] || fail "lib$l.so has SONAME '$soname', want lib$l.so.0"
+    [ "$soname" = "lib$l.so.$major" ] || fail "lib$l.so has SONAME '$soname', want lib$l.so.$major"
   done
   [ -z "$(find "$P/include" -name io.h -o -name '*internal*')" ] || fail "an internal header was installed"
   for f in $(find "$P" -type f \( -perm -u+x -o -name '*.so*' \)); do
