@@ -113,4 +113,3 @@ int rg_train_create(const rg_model *m, const rg_train_opts *opts, rg_trainer **o
     }
     return rg_train_create_conf(m, &c, out, err, errlen);
 }
-

@@ -13,9 +13,9 @@
 #include <zlib.h>
 
 #include "codec.h"
-#include "train_options.h"
 #include "rocketgym/rocketgym.h"
 #include "testutil.h"
+#include "train_options.h"
 
 #define TRAIN RG_BIN_DIR "/train"
 #define EVALUATE RG_BIN_DIR "/evaluate"

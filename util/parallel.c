@@ -3,8 +3,8 @@
 
 #include "parallel.h"
 #include "pool.h"
-#include "rocketgym/vec.h"
 #include "rocketgym/error.h"
+#include "rocketgym/vec.h"
 
 typedef struct loop {
     rg_range_fn fn;

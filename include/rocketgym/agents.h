@@ -116,7 +116,10 @@ typedef struct rg_eval_opts {
 } rg_eval_opts;
 
 /* The defaults of every field of rg_eval_opts, its size included. */
-#define RG_EVAL_OPTS_INIT {sizeof(rg_eval_opts), 1, 0, NULL, NULL, NULL, NULL}
+#define RG_EVAL_OPTS_INIT                                  \
+    {                                                      \
+        sizeof(rg_eval_opts), 1, 0, NULL, NULL, NULL, NULL \
+    }
 
 /* Flies evaluation episodes first .. first + episodes - 1 of p in m (episode j resets with
  * rg_eval_seed(seed, j)) and writes their statistics into out (may be NULL) and, per opts (NULL:
@@ -158,14 +161,14 @@ RG_API const char *rg_train_agent_name(int agent);
  * gain one without changing this struct. Fill it with rg_train_defaults, then change what you
  * need. */
 typedef struct rg_train_opts {
-    size_t size;        // sizeof(rg_train_opts) the caller was compiled with (rg_train_defaults sets it)
-    int agent;          // RG_AGENT_LINEAR or RG_AGENT_TABULAR
-    int64_t episodes;   // budget: every environment episode, rollouts, evaluations, baselines
-    uint64_t seed;      // training seeds and evaluation seeds derive from it
-    int threads;        // threads stepping environments (results do not depend on it)
-    int64_t eval_every; // episodes between evaluation + checkpoint (0: only at the end)
-    int eval_episodes;  // episodes of each evaluation; held-out seeds of the final one
-    int nset;           // entries of set
+    size_t size;            // sizeof(rg_train_opts) the caller was compiled with (rg_train_defaults sets it)
+    int agent;              // RG_AGENT_LINEAR or RG_AGENT_TABULAR
+    int64_t episodes;       // budget: every environment episode, rollouts, evaluations, baselines
+    uint64_t seed;          // training seeds and evaluation seeds derive from it
+    int threads;            // threads stepping environments (results do not depend on it)
+    int64_t eval_every;     // episodes between evaluation + checkpoint (0: only at the end)
+    int eval_episodes;      // episodes of each evaluation; held-out seeds of the final one
+    int nset;               // entries of set
     const char *const *set; // "KEY=VALUE" hyperparameters of the agent (train --set), applied in order
 } rg_train_opts;
 
@@ -226,7 +229,7 @@ RG_API int rg_train_resume(const char *dir, int threads, const rg_comm *comm, rg
  * a negative code the trainer is half-way through a round: free it (its directory resumes from
  * the last checkpoint, rg_train_resume). */
 RG_API int rg_train_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, void *user, char *err,
-                          size_t errlen);
+                        size_t errlen);
 
 /* Spreads the run over the processes of comm (which must outlive the trainer): the periodic and
  * final evaluations' episodes (rg_evaluate over comm), and the rounds of an agent that shards them

@@ -226,7 +226,10 @@ typedef struct rg_sens_opts {
 } rg_sens_opts;
 
 /* The defaults of every field of rg_sens_opts, its size included. */
-#define RG_SENS_OPTS_INIT {sizeof(rg_sens_opts), 1, NULL, NULL, NULL}
+#define RG_SENS_OPTS_INIT                         \
+    {                                             \
+        sizeof(rg_sens_opts), 1, NULL, NULL, NULL \
+    }
 
 /* Runs a study of n base samples (1..RG_MAX_SAMPLES) as opts says (NULL: RG_SENS_OPTS_INIT). The
  * result depends only on (config, n, seed), never on the threads or processes. Under a comm of
