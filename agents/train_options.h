@@ -19,12 +19,13 @@ enum { RG_TD_Q = 0, RG_TD_SARSA = 1, RG_TD_MC = 2 };
 /* Every training setting: the shared ones of the public rg_train_opts and each agent's
  * hyperparameters, which the option lists below name. */
 typedef struct rg_train_conf {
-    int agent;          // RG_AGENT_LINEAR or RG_AGENT_TABULAR
-    int64_t episodes;   // budget: every environment episode, rollouts, evaluations, baselines
-    uint64_t seed;      // training seeds and evaluation seeds derive from it
-    int threads;        // threads stepping environments (results do not depend on it)
-    int64_t eval_every; // episodes between evaluation + checkpoint (0: only at the end)
-    int eval_episodes;  // episodes of each evaluation; held-out seeds of the final one
+    // the shared settings, as rg_train_opts documents them
+    int agent;
+    int64_t episodes;
+    uint64_t seed;
+    int threads;
+    int64_t eval_every;
+    int eval_episodes;
     // linear agent: ARS V2-t (Mania, Guy and Recht 2018)
     int directions;   // N random directions per iteration (2N rollouts)
     int top;          // b best directions used in the update
