@@ -172,8 +172,9 @@ typedef struct rg_train_opts {
     const char *const *set; // "KEY=VALUE" hyperparameters of the agent (train --set), applied in order
 } rg_train_opts;
 
-/* Fills every field of opts: size, agent, the shared defaults (episodes 50000, seed 0, threads 1,
- * eval_every 5000, eval_episodes 100), no hyperparameters (each at its default). */
+/* Fills every field of opts: size, agent, the shared settings at train's defaults (seed 0, one
+ * thread; the others from the option table, agents/train_options.c), and no hyperparameters (the
+ * agent's defaults). */
 RG_API void rg_train_defaults(rg_train_opts *opts, int agent);
 
 /* Writes the help of every agent's hyperparameters (one line each: key, meaning, range,
