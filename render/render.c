@@ -367,9 +367,9 @@ static int frame_done(int rc, const rg_model *m, rg_frame *f)
     return rc;
 }
 
-int rg_frame_of_env(const rg_env *env, rg_frame *f)
+int rg_frame_of_env_(const rg_env *env, rg_frame *f, size_t frame_size)
 {
-    if (!env || !f)
+    if (!env || !f || frame_size != sizeof *f)
         return RG_EINVAL;
     memset(f, 0, sizeof *f);
     int rc = rg_env_state(env, f->state, &f->params);
@@ -380,9 +380,9 @@ int rg_frame_of_env(const rg_env *env, rg_frame *f)
     return frame_done(rc, rg_env_model(env), f);
 }
 
-int rg_frame_of_vec(const rg_vec *v, int i, rg_frame *f)
+int rg_frame_of_vec_(const rg_vec *v, int i, rg_frame *f, size_t frame_size)
 {
-    if (!v || !f)
+    if (!v || !f || frame_size != sizeof *f)
         return RG_EINVAL;
     memset(f, 0, sizeof *f);
     int rc = rg_vec_state(v, i, f->state, &f->params);

@@ -272,7 +272,20 @@ static void render_rejects_bad_sizes_and_states_with_a_message_and_survives_non_
     rg_env *env = tu_make_env(m);
     assert_int_equal(rg_render_env(env, rgb, W, H, err, sizeof err), RG_ESTATE);
     TU_CHECK(strstr(err, "rg_render: environment") == err, "message '%s'", err);
+    // A frame of another size than the library's (a program built against other headers).
+    float obs[MAX_OBS];
+    assert_int_equal(rg_env_reset(env, 7, obs, NULL), RG_OK);
+    rg_frame g = f;
+    assert_int_equal(rg_frame_of_env_(env, &g, sizeof g - 8), RG_EINVAL);
+    assert_memory_equal(&g, &f, sizeof g);
     rg_env_free(env);
+    rg_vec *v;
+    assert_int_equal(rg_vec_create(m, 1, 1, &v, NULL, 0), RG_OK);
+    assert_int_equal(rg_vec_reset(v, 7, obs), RG_OK);
+    assert_int_equal(rg_frame_of_vec_(v, 0, &g, sizeof g + 8), RG_EINVAL);
+    assert_memory_equal(&g, &f, sizeof g);
+    assert_int_equal(rg_frame_of_vec(v, 0, &g), RG_OK);
+    rg_vec_free(v);
     const double bad[4] = {NAN, INFINITY, 1e300, -1e300};
     for (int k = 0; k < 4; k++) {
         for (int i = 0; i < RG_NSTATE; i++)

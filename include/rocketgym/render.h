@@ -72,7 +72,8 @@ enum {
 RG_API int rg_render_colour(int c, uint8_t rgb[3]);
 
 /* Everything a frame shows: one environment's state, its episode's parameters (engine forces,
- * positions, budgets, rocket height), its last info and its budgets left. */
+ * positions, budgets, rocket height), its last info and its budgets left. It holds an rg_params,
+ * so it is a sized struct as rg_params is: its fillers are macros passing sizeof(rg_frame). */
 typedef struct rg_frame {
     const rg_model *model;              // names the engines; may be NULL ("E0", "E1", ...)
     double state[RG_NSTATE];            // as rg_env_state
@@ -81,13 +82,15 @@ typedef struct rg_frame {
     double budget_left[RG_MAX_ENGINES]; // as rg_env_budget_left
 } rg_frame;
 
-/* Fills f from environment env. Returns RG_EINVAL for NULL arguments, RG_ESTATE before the first
- * reset. */
-RG_API int rg_frame_of_env(const rg_env *env, rg_frame *f);
+/* Fills f from environment env. Returns RG_EINVAL for NULL arguments or a frame of another size
+ * (nothing written), RG_ESTATE before the first reset. */
+RG_API int rg_frame_of_env_(const rg_env *env, rg_frame *f, size_t frame_size);
+#define rg_frame_of_env(env, f) rg_frame_of_env_((env), (f), sizeof(rg_frame))
 
-/* Fills f from environment i of v. Returns RG_EINVAL for NULL arguments or i outside [0, n),
- * RG_ESTATE before the first reset. */
-RG_API int rg_frame_of_vec(const rg_vec *v, int i, rg_frame *f);
+/* Fills f from environment i of v. Returns RG_EINVAL for NULL arguments, i outside [0, n) or a
+ * frame of another size (nothing written), RG_ESTATE before the first reset. */
+RG_API int rg_frame_of_vec_(const rg_vec *v, int i, rg_frame *f, size_t frame_size);
+#define rg_frame_of_vec(v, i, f) rg_frame_of_vec_((v), (i), (f), sizeof(rg_frame))
 
 /* Draws f into rgb (width * height * 3 bytes, see above). A non-finite state is drawn without the
  * rocket. Returns 0; RG_EINVAL (with a message in err, which may be NULL) for a NULL f or rgb, or a
