@@ -11,11 +11,13 @@
 #include "cli_opts.h"
 #include "cli_signal.h"
 #include "io.h"
+#include "masks.h"
 #include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
 #include "rocketgym/sim.h"
 #include "rocketgym/version.h"
+#include "situation.h"
 
 static const char *const TOOL = "linearize";
 

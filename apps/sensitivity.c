@@ -20,6 +20,7 @@
 #include "rocketgym/model.h"
 #include "rocketgym/sim.h"
 #include "rocketgym/version.h"
+#include "sens_rows.h"
 
 static const char *const TOOL = "sensitivity";
 
@@ -173,7 +174,12 @@ static int run_study(const rg_sens *s, int64_t n, uint64_t seed, int threads, co
     cli_release();
     double t0 = cli_now();
     bar b = {quiet || !root, isatty(2), 0, t0, t0, t0};
-    int rc = rg_sens_run_progress(s, n, seed, threads, mpi.comm.size > 1 ? &mpi.comm : NULL, show, &b, &r);
+    rg_sens_opts o = RG_SENS_OPTS_INIT;
+    o.threads = threads;
+    o.comm = mpi.comm.size > 1 ? &mpi.comm : NULL;
+    o.progress = show;
+    o.user = &b;
+    int rc = rg_sens_run(s, n, seed, &o, &r);
     double t1 = cli_now();
     if (rc) {
         cli_error(TOOL, "study failed: %s", rg_strerror(rc));
@@ -231,7 +237,7 @@ static int run(void *settings_, const cli_run *r)
         return cli_usage_error(TOOL);
     }
     // Paths over the system's limits are refused before anything is created or computed.
-    if (a->rows ? rg_path_check(dir, "/rows.csv", err, sizeof err) : rg_sens_check_out(dir, err, sizeof err)) {
+    if (a->rows ? rg_path_check(dir, "/rows.csv", err, sizeof err) : rg_sens_write(NULL, NULL, dir, err, sizeof err)) {
         cli_error(TOOL, "%s", err);
         return RG_EXIT_USAGE;
     }

@@ -9,7 +9,9 @@
 #include "cli_opts.h"
 #include "cli_signal.h"
 #include "io.h"
+#include "masks.h"
 #include "rocketgym/rocketgym.h"
+#include "situation.h"
 
 static const char *const TOOL = "simulate";
 

@@ -152,24 +152,6 @@ static void stopped(int sig, const char *dir, const rg_train_progress *p)
                 name, p->episodes_done, lost, dir);
 }
 
-/* Applies one --set KEY=VALUE. Returns 0, or -1 after printing the error. */
-static int set_param(rg_train_opts *o, const char *kv)
-{
-    const char *eq = strchr(kv, '=');
-    char key[32], err[RG_ERRLEN];
-    if (!eq || eq == kv || (size_t)(eq - kv) >= sizeof key) {
-        cli_error(TOOL, "--set: '%s' is not KEY=VALUE", kv);
-        return -1;
-    }
-    memcpy(key, kv, (size_t)(eq - kv));
-    key[eq - kv] = '\0';
-    if (rg_train_set(o, key, eq + 1, err, sizeof err)) {
-        cli_error(TOOL, "%s", err);
-        return -1;
-    }
-    return 0;
-}
-
 /* Refuses --resume beside a setting of a fresh run (CLI_RUN), naming the options that may go
  * with it. Returns 0 or RG_EXIT_USAGE. */
 static int resume_alone(const cli_run *r)
@@ -226,12 +208,12 @@ static int run(void *settings_, const cli_run *r)
     if (resume) {
         if (resume_alone(r))
             return cli_mpi_exit(&mpi, cli_usage_error(TOOL));
-        if ((rc = rg_trainer_resume_comm(resume, (int)threads, &mpi.comm, &t, err, sizeof err))) {
+        if ((rc = rg_train_resume(resume, (int)threads, &mpi.comm, &t, err, sizeof err))) {
             cli_error(TOOL, "%s", err);
             return cli_mpi_exit(&mpi, rc == RG_ENOMEM ? RG_EXIT_FAIL : RG_EXIT_USAGE);
         }
         snprintf(dir, sizeof dir, "%s", resume);
-        if (rg_trainer_done(t) && !quiet)
+        if (rg_train_done(t) && !quiet)
             fprintf(stderr, "train: %s is already complete\n", resume);
     } else {
         int kind = rg_train_agent(agent);
@@ -253,7 +235,7 @@ static int run(void *settings_, const cli_run *r)
         if (!(m = cli_model(TOOL, a->config, "takeoff")))
             return cli_mpi_exit(&mpi, RG_EXIT_USAGE);
         rg_train_opts o;
-        rg_train_defaults(&o, kind, m);
+        rg_train_defaults(&o, kind);
         o.episodes = episodes;
         o.seed = seed;
         o.threads = (int)threads;
@@ -261,21 +243,20 @@ static int run(void *settings_, const cli_run *r)
             o.eval_every = eval_every;
         if (eval_episodes > 0)
             o.eval_episodes = (int)eval_episodes;
-        for (int k = 0; k < a->sets.n; k++)
-            if (set_param(&o, a->sets.v[k]))
-                goto done;
-        if ((rc = rg_trainer_create(m, &o, &t, err, sizeof err))) {
+        o.set = a->sets.v;
+        o.nset = a->sets.n;
+        if ((rc = rg_train_create(m, &o, &t, err, sizeof err))) {
             cli_error(TOOL, "%s", err);
             status = rc == RG_ENOMEM || rc == RG_ETHREAD ? RG_EXIT_FAIL : RG_EXIT_USAGE;
             goto done;
         }
-        rg_trainer_set_overwrite(t, a->overwrite);
+        rg_train_set_overwrite(t, a->overwrite);
         if (a->out)
             snprintf(dir, sizeof dir, "%s", a->out);
         else
             snprintf(dir, sizeof dir, "runs/%s-%" PRIu64, agent, seed);
     }
-    if (mpi.comm.size > 1 && rg_trainer_set_comm(t, &mpi.comm)) {
+    if (mpi.comm.size > 1 && rg_train_set_comm(t, &mpi.comm)) {
         cli_error(TOOL, "--mpi: the trainer cannot take the ranks");
         goto done;
     }
@@ -286,11 +267,11 @@ static int run(void *settings_, const cli_run *r)
     bar b = {quiet, isatty(2), cli_now(), 0, 0, {0}};
     b.last = b.start - 100;
     cli_stop_on_signal(); // a signal stops the run after its round, so no file is left half-written
-    if ((rc = rg_trainer_run(t, dir, show, &b, err, sizeof err)) == STOPPED) {
+    if ((rc = rg_train_run(t, dir, show, &b, err, sizeof err)) == STOPPED) {
         if (!quiet && b.tty) // end the bar's line
             fputc('\n', stderr);
         stopped(cli_stop_requested(), dir, &b.now);
-        rg_trainer_free(t);
+        rg_train_free(t);
         rg_model_free(m);
         cli_mpi_stop(&mpi);
         cli_die(cli_stop_requested());
@@ -308,7 +289,7 @@ static int run(void *settings_, const cli_run *r)
         printf("%s\n", dir);
     status = RG_EXIT_OK;
 done:
-    rg_trainer_free(t);
+    rg_train_free(t);
     rg_model_free(m);
     return cli_mpi_exit(&mpi, status);
 }

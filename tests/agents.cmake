@@ -7,6 +7,7 @@ rg_cmocka(test_agents SOURCES test_agents.c TESTS
   training_seeds_have_the_top_bit_clear_linear
   training_seeds_have_the_top_bit_clear_tabular
   evaluate_does_not_depend_on_threads
+  evaluate_takes_null_options_and_refuses_bad_ones
   evaluator_kept_between_evaluations_flies_what_a_fresh_one_flies
   argmax_is_the_first_largest_as_the_loop_finds_it
   progress_recent_sums_survive_a_huge_row_leaving_the_ring
@@ -16,6 +17,7 @@ rg_cmocka(test_agents SOURCES test_agents.c TESTS
   fixed6_and_int64_text_write_what_printf_writes
   baselines_exist_and_act_deterministically
   train_min_episodes_matches_the_trainer
+  train_create_takes_hyperparameters_by_name_and_checks_the_struct_size
   progress_rows_are_the_documented_printf_format
 )
 rg_sees(test_agents PRIVATE agents)

@@ -77,8 +77,8 @@ static rg_policy *random_linear(const rg_model *m, uint64_t seed)
 /* A tabular policy over the default discretization with a random table. */
 static rg_policy *random_tabular(const rg_model *m, uint64_t seed)
 {
-    rg_train_opts o;
-    rg_train_defaults(&o, RG_AGENT_TABULAR, m);
+    rg_train_conf o;
+    rg_train_conf_defaults(&o, RG_AGENT_TABULAR, m);
     rg_discretization dz;
     memset(&dz, 0, sizeof dz);
     dz.dims = o.dims;
@@ -213,11 +213,11 @@ static void trained_policy_round_trip(void **state)
     for (int agent = RG_AGENT_LINEAR; agent <= RG_AGENT_TABULAR; agent++) {
         char dir[1024], path[1200], err[RG_ERRLEN];
         tu_tmpdir(dir, sizeof dir, "agents");
-        rg_train_opts o = tu_train_opts(agent, m, 1500, 0, 10, 5);
+        rg_train_opts o = tu_train_opts(agent, 1500, 0, 10, 5);
         rg_trainer *t = tu_trainer(m, &o);
-        if (rg_trainer_run(t, dir, NULL, NULL, err, sizeof err))
+        if (rg_train_run(t, dir, NULL, NULL, err, sizeof err))
             fail_msg("%s", err);
-        assert_true(rg_trainer_done(t));
+        assert_true(rg_train_done(t));
         snprintf(path, sizeof path, "%s/policy.json", dir);
         rg_policy *p;
         if (rg_policy_load(path, m, &p, err, sizeof err))
@@ -230,7 +230,7 @@ static void trained_policy_round_trip(void **state)
         free(obs);
         check_round_trip(p, m);
         rg_policy_free(p);
-        rg_trainer_free(t);
+        rg_train_free(t);
         tu_remove_tree(dir);
     }
     rg_model_free(m);
@@ -304,17 +304,17 @@ static void check_training_seeds(int agent)
     tu_tmpdir(dir, sizeof dir, "agents");
     const uint64_t seeds[] = {0, 1ULL << 63, UINT64_MAX};
     for (size_t k = 0; k < 3; k++) {
-        rg_train_opts o = tu_train_opts(agent, m, 1200, 400, 10, seeds[k]);
+        rg_train_opts o = tu_train_opts(agent, 1200, 400, 10, seeds[k]);
         rg_trainer *t = tu_trainer(m, &o);
-        assert_int_equal(rg_trainer_set_overwrite(t, 1), 0); // the three runs share dir
+        assert_int_equal(rg_train_set_overwrite(t, 1), 0); // the three runs share dir
         seed_watch w = {t, 0, 0};
-        int rc = rg_trainer_run(t, dir, watch_seeds, &w, err, sizeof err);
+        int rc = rg_train_run(t, dir, watch_seeds, &w, err, sizeof err);
         assert_int_equal(rc, 0);
         assert_true(w.calls > 10);
         // every training episode's seed was checked
         assert_int_equal(w.checked, t->nrecent); // the training rows
         assert_true(t->nrecent > 0);
-        rg_trainer_free(t);
+        rg_train_free(t);
     }
     tu_remove_tree(dir);
     rg_model_free(m);
@@ -354,10 +354,10 @@ static void evaluate_does_not_depend_on_threads(void **state)
         rg_info i1[300], ii[300];
         rg_schedule f1[300], ff[300];
         rg_eval_stats s1, s;
-        assert_int_equal(rg_evaluate_ex(pols[k], m, n, 17, 1, &s1, r1, i1, f1), RG_OK);
+        assert_int_equal(tu_evaluate(pols[k], m, n, 17, 1, &s1, r1, i1, f1), RG_OK);
         assert_int_equal(s1.episodes, n);
         for (int threads = 2; threads <= 3; threads++) {
-            assert_int_equal(rg_evaluate_ex(pols[k], m, n, 17, threads, &s, r, ii, ff), RG_OK);
+            assert_int_equal(tu_evaluate(pols[k], m, n, 17, threads, &s, r, ii, ff), RG_OK);
             assert_stats_equal(&s, &s1);
             assert_memory_equal(r, r1, sizeof r);
             for (int j = 0; j < n; j++) {
@@ -367,7 +367,7 @@ static void evaluate_does_not_depend_on_threads(void **state)
                 assert_memory_equal(ff[j].t, f1[j].t, (size_t)ff[j].n * sizeof *ff[j].t);
                 rg_schedule_free(&ff[j]);
             }
-            assert_int_equal(rg_evaluate(pols[k], m, n, 17, threads, &s, r), RG_OK);
+            assert_int_equal(tu_evaluate(pols[k], m, n, 17, threads, &s, r, NULL, NULL), RG_OK);
             assert_stats_equal(&s, &s1);
             assert_memory_equal(r, r1, sizeof r);
         }
@@ -380,18 +380,46 @@ static void evaluate_does_not_depend_on_threads(void **state)
         }
         assert_true(fabs(s1.mean_return - sum / n) <= 1e-9 * fabs(sum / n) + 1e-12);
         double rp[20];
-        assert_int_equal(rg_evaluate(pols[k], m, 20, 17, 2, &s, rp), RG_OK);
+        assert_int_equal(tu_evaluate(pols[k], m, 20, 17, 2, &s, rp, NULL, NULL), RG_OK);
         assert_memory_equal(rp, r1, sizeof rp);
         // Another seed gives other episodes.
-        assert_int_equal(rg_evaluate(pols[k], m, 20, 18, 1, &s, rp), RG_OK);
+        assert_int_equal(tu_evaluate(pols[k], m, 20, 18, 1, &s, rp, NULL, NULL), RG_OK);
         assert_memory_not_equal(rp, r1, sizeof rp);
         rg_policy_free(pols[k]);
     }
     rg_model_free(m);
 }
 
-/* Checks that n episodes from `first` flown on ev equal what a fresh rg_evaluate_range on one
- * thread gives, infos and schedules byte for byte. */
+/* NULL options are the defaults; options of a size this library does not know, a negative first
+ * episode and no threads are refused. */
+static void evaluate_takes_null_options_and_refuses_bad_ones(void **state)
+{
+    (void)state;
+    rg_model *m = tu_load_model("builtin:takeoff");
+    rg_policy *p;
+    assert_int_equal(rg_policy_baseline(m, "pd", &p, NULL, 0), RG_OK);
+    rg_eval_stats a, b;
+    assert_int_equal(rg_evaluate(p, m, 10, 3, NULL, &a), RG_OK);
+    assert_int_equal(tu_evaluate(p, m, 10, 3, 1, &b, NULL, NULL, NULL), RG_OK);
+    assert_stats_equal(&a, &b);
+    const size_t sizes[] = {0, sizeof(rg_eval_opts) - sizeof(void *), sizeof(rg_eval_opts) + sizeof(void *)};
+    for (int k = 0; k < 3; k++) {
+        rg_eval_opts o = RG_EVAL_OPTS_INIT;
+        o.size = sizes[k];
+        assert_int_equal(rg_evaluate(p, m, 10, 3, &o, &a), RG_EINVAL);
+    }
+    rg_eval_opts o = RG_EVAL_OPTS_INIT;
+    o.first = -1;
+    assert_int_equal(rg_evaluate(p, m, 10, 3, &o, &a), RG_EINVAL);
+    o.first = 0;
+    o.threads = 0;
+    assert_int_equal(rg_evaluate(p, m, 10, 3, &o, &a), RG_EINVAL);
+    rg_policy_free(p);
+    rg_model_free(m);
+}
+
+/* Checks that n episodes from `first` flown on ev equal what a fresh rg_evaluate on one thread
+ * gives, infos and schedules byte for byte. */
 static void assert_evaluator_gives_fresh(rg_evaluator *ev, const rg_policy *p, const rg_model *m, int64_t first, int n)
 {
     rg_info *a = calloc((size_t)n, sizeof *a), *b = calloc((size_t)n, sizeof *b);
@@ -400,7 +428,11 @@ static void assert_evaluator_gives_fresh(rg_evaluator *ev, const rg_policy *p, c
     assert_non_null(b);
     assert_non_null(fa);
     assert_non_null(fb);
-    assert_int_equal(rg_evaluate_range(p, m, first, n, 17, 1, a, fa), RG_OK);
+    rg_eval_opts o = RG_EVAL_OPTS_INIT;
+    o.first = first;
+    o.infos = a;
+    o.fired = fa;
+    assert_int_equal(rg_evaluate(p, m, n, 17, &o, NULL), RG_OK);
     assert_int_equal(rg_evaluator_run(ev, p, first, n, 17, b, fb), RG_OK);
     for (int j = 0; j < n; j++) {
         assert_memory_equal(&a[j], &b[j], sizeof a[j]);
@@ -475,7 +507,7 @@ static void progress_recent_sums_survive_a_huge_row_leaving_the_ring(void **stat
         TU_CHECK(fabs(t->recent_sum[1] / n - sb / n) <= 1e-9 * fabs(sb / n), "row %d: recent bound %.17g, rows %.17g",
                  i, t->recent_sum[1] / n, sb / n);
     }
-    rg_trainer_free(t);
+    rg_train_free(t);
 }
 
 /* The greedy action as the plain loop picks it: the first strictly larger value replaces. */
@@ -529,7 +561,7 @@ static void evaluate_flies_the_eval_seeds(void **state)
     assert_int_equal(rg_policy_baseline(m, "pd", &p, NULL, 0), RG_OK);
     double r[8];
     rg_eval_stats s;
-    assert_int_equal(rg_evaluate(p, m, 8, 123, 1, &s, r), RG_OK);
+    assert_int_equal(tu_evaluate(p, m, 8, 123, 1, &s, r, NULL, NULL), RG_OK);
     rg_env *env;
     char err[RG_ERRLEN];
     float obs[64];
@@ -548,7 +580,7 @@ static void evaluate_flies_the_eval_seeds(void **state)
     rg_model_free(m);
 }
 
-/* ---- evaluation sharded over processes (rg_evaluate_comm), the processes being threads ---- */
+/* ---- evaluation sharded over processes (rg_evaluate over a comm), the processes being threads ---- */
 
 #define FAKE_MAX_RANKS 4
 #define FAKE_ROOM (1 << 20) // doubles of the shared gather buffer
@@ -569,6 +601,7 @@ typedef struct fake_rank {
     rg_eval_stats st;
     rg_info *infos;
     rg_schedule *fired;
+    int64_t first;
 } fake_rank;
 
 static int fake_allgather(void *ctx, const double *in, int count, double *out)
@@ -586,13 +619,20 @@ static int fake_allgather(void *ctx, const double *in, int count, double *out)
 static void *fake_run(void *arg)
 {
     fake_rank *r = arg;
-    r->rc = rg_evaluate_comm(r->p, r->m, r->episodes, 17, r->threads, &r->comm, &r->st, r->infos, r->fired);
+    rg_eval_opts o = RG_EVAL_OPTS_INIT;
+    o.threads = r->threads;
+    o.first = r->first;
+    o.comm = &r->comm;
+    o.infos = r->infos;
+    o.fired = r->fired;
+    r->rc = rg_evaluate(r->p, r->m, r->episodes, 17, &o, &r->st);
     return NULL;
 }
 
-/* Runs rg_evaluate_comm on P threads acting as processes; rank bad (if 0..P-1) asks for 0
- * threads, which its evaluation refuses. Fills ranks[P]. */
-static void fake_evaluate(const rg_policy *p, const rg_model *m, int episodes, int P, int bad, fake_rank *ranks)
+/* Runs rg_evaluate of episodes first.. over P threads acting as processes; rank bad (if
+ * 0..P-1) asks for 0 threads, which its evaluation refuses. Fills ranks[P]. */
+static void fake_evaluate(const rg_policy *p, const rg_model *m, int64_t first, int episodes, int P, int bad,
+                          fake_rank *ranks)
 {
     fake_group g = {.room = malloc(FAKE_ROOM * sizeof(double)), .size = P};
     assert_non_null(g.room);
@@ -608,7 +648,8 @@ static void fake_evaluate(const rg_policy *p, const rg_model *m, int episodes, i
                                0,
                                {0},
                                calloc((size_t)episodes, sizeof(rg_info)),
-                               calloc((size_t)episodes, sizeof(rg_schedule))};
+                               calloc((size_t)episodes, sizeof(rg_schedule)),
+                               first};
         assert_true(ranks[k].infos && ranks[k].fired);
     }
     for (int k = 0; k < P; k++)
@@ -645,10 +686,16 @@ static void evaluate_comm_gives_every_process_what_one_process_computes(void **s
             rg_info i1[300];
             rg_schedule f1[300];
             rg_eval_stats s1;
-            assert_int_equal(rg_evaluate_ex(pols[k], m, n, 17, 1, &s1, NULL, i1, f1), RG_OK);
+            // Episodes from 0, and from 5 (those of a longer evaluation, sharded the same way).
+            const int64_t first = e % 2 ? 5 : 0;
+            rg_eval_opts o = RG_EVAL_OPTS_INIT;
+            o.first = first;
+            o.infos = i1;
+            o.fired = f1;
+            assert_int_equal(rg_evaluate(pols[k], m, n, 17, &o, &s1), RG_OK);
             for (int P = 1; P <= FAKE_MAX_RANKS; P++) {
                 fake_rank ranks[FAKE_MAX_RANKS];
-                fake_evaluate(pols[k], m, n, P, -1, ranks);
+                fake_evaluate(pols[k], m, first, n, P, -1, ranks);
                 for (int r = 0; r < P; r++) {
                     assert_int_equal(ranks[r].rc, RG_OK);
                     assert_stats_equal(&ranks[r].st, &s1);
@@ -677,7 +724,7 @@ static void evaluate_comm_failure_on_one_process_is_returned_by_every_process(vo
     assert_int_equal(rg_policy_baseline(m, "pd", &p, NULL, 0), RG_OK);
     for (int bad = 0; bad < 3; bad++) {
         fake_rank ranks[3];
-        fake_evaluate(p, m, 10, 3, bad, ranks);
+        fake_evaluate(p, m, 0, 10, 3, bad, ranks);
         for (int r = 0; r < 3; r++) {
             assert_int_equal(ranks[r].rc, RG_EINVAL);
             for (int j = 0; j < 10; j++)
@@ -803,25 +850,75 @@ static void train_min_episodes_matches_the_trainer(void **state)
     (void)state;
     rg_model *m = tu_load_model("builtin:takeoff");
     for (int agent = RG_AGENT_LINEAR; agent <= RG_AGENT_TABULAR; agent++) {
-        rg_train_opts o;
-        rg_train_defaults(&o, agent, m);
+        rg_train_conf o;
+        rg_train_conf_defaults(&o, agent, m);
         o.eval_episodes = 10;
-        int64_t min = rg_train_min_episodes(&o);
+        int64_t min = rg_train_conf_min_episodes(&o);
         assert_int_equal(min, (agent == RG_AGENT_LINEAR ? 2 * o.directions : o.envs) + 8 * 10);
         char err[RG_ERRLEN] = "";
         rg_trainer *t = NULL;
         o.episodes = min - 1;
-        assert_int_equal(rg_trainer_create(m, &o, &t, err, sizeof err), RG_EINVAL);
+        assert_int_equal(rg_train_create_conf(m, &o, &t, err, sizeof err), RG_EINVAL);
         assert_null(t);
         assert_non_null(strstr(err, "too few"));
         o.episodes = min;
-        if (rg_trainer_create(m, &o, &t, err, sizeof err))
+        if (rg_train_create_conf(m, &o, &t, err, sizeof err))
             fail_msg("%s", err);
-        assert_ptr_equal(rg_trainer_model(t), m);
-        assert_int_equal(rg_trainer_opts(t)->episodes, min);
-        assert_false(rg_trainer_done(t));
-        rg_trainer_free(t);
+        assert_ptr_equal(rg_train_model(t), m);
+        assert_int_equal(rg_train_conf_of(t)->episodes, min);
+        assert_false(rg_train_done(t));
+        rg_train_free(t);
     }
+    rg_model_free(m);
+}
+
+/* The public settings carry no hyperparameter: they come by name, "KEY=VALUE" as train --set
+ * gives them, each checked; a struct of another size is refused. */
+static void train_create_takes_hyperparameters_by_name_and_checks_the_struct_size(void **state)
+{
+    (void)state;
+    rg_model *m = tu_load_model("builtin:takeoff");
+    char err[RG_ERRLEN] = "";
+    rg_trainer *t = NULL;
+    rg_train_opts o;
+    rg_train_defaults(&o, RG_AGENT_LINEAR);
+    assert_int_equal(o.size, sizeof o);
+    assert_int_equal(o.threads, 1);
+    assert_int_equal(o.nset, 0);
+    const char *set[] = {"directions=4", "top=3", "step_size=0.25"};
+    o.set = set;
+    o.nset = 3;
+    if (rg_train_create(m, &o, &t, err, sizeof err))
+        fail_msg("%s", err);
+    assert_int_equal(rg_train_conf_of(t)->directions, 4);
+    assert_int_equal(rg_train_conf_of(t)->top, 3);
+    assert_true(rg_train_conf_of(t)->step_size == 0.25);
+    assert_int_equal(rg_train_conf_of(t)->episodes, o.episodes);
+    rg_train_free(t);
+    const struct {
+        const char *kv, *want;
+    } bad[] = {{"directions", "--set: 'directions' is not KEY=VALUE"},
+               {"=4", "--set: '=4' is not KEY=VALUE"},
+               {"alpha=0.1", "unknown hyperparameter 'alpha' (the linear agent has"},
+               {"top=17", "must be 1 to directions (16)"},
+               {"directions=1.5", "whole number"}};
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        o.set = &bad[k].kv;
+        o.nset = 1;
+        t = NULL;
+        assert_int_equal(rg_train_create(m, &o, &t, err, sizeof err), RG_EINVAL);
+        assert_null(t);
+        if (!strstr(err, bad[k].want))
+            fail_msg("%s: expected '%s' in '%s'", bad[k].kv, bad[k].want, err);
+    }
+    o.set = NULL;
+    assert_int_equal(rg_train_create(m, &o, &t, err, sizeof err), RG_EINVAL);
+    assert_non_null(strstr(err, "nset"));
+    o.nset = 0;
+    o.size = sizeof o - sizeof(void *);
+    assert_int_equal(rg_train_create(m, &o, &t, err, sizeof err), RG_EINVAL);
+    assert_null(t);
+    assert_non_null(strstr(err, "rg_train_opts.size"));
     rg_model_free(m);
 }
 
@@ -879,6 +976,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(training_seeds_have_the_top_bit_clear_linear),
     cmocka_unit_test(training_seeds_have_the_top_bit_clear_tabular),
     cmocka_unit_test(evaluate_does_not_depend_on_threads),
+    cmocka_unit_test(evaluate_takes_null_options_and_refuses_bad_ones),
     cmocka_unit_test(evaluator_kept_between_evaluations_flies_what_a_fresh_one_flies),
     cmocka_unit_test(argmax_is_the_first_largest_as_the_loop_finds_it),
     cmocka_unit_test(progress_recent_sums_survive_a_huge_row_leaving_the_ring),
@@ -888,6 +986,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(fixed6_and_int64_text_write_what_printf_writes),
     cmocka_unit_test(baselines_exist_and_act_deterministically),
     cmocka_unit_test(train_min_episodes_matches_the_trainer),
+    cmocka_unit_test(train_create_takes_hyperparameters_by_name_and_checks_the_struct_size),
     cmocka_unit_test(progress_rows_are_the_documented_printf_format),
 };
 

@@ -177,11 +177,10 @@ rg_model *tu_load_model(const char *spec)
     return m;
 }
 
-rg_train_opts tu_train_opts(int agent, const rg_model *m, int64_t episodes, int64_t eval_every, int eval_episodes,
-                            uint64_t seed)
+rg_train_opts tu_train_opts(int agent, int64_t episodes, int64_t eval_every, int eval_episodes, uint64_t seed)
 {
     rg_train_opts o;
-    rg_train_defaults(&o, agent, m);
+    rg_train_defaults(&o, agent);
     o.episodes = episodes;
     o.eval_every = eval_every;
     o.eval_episodes = eval_episodes;
@@ -194,8 +193,8 @@ rg_trainer *tu_trainer(const rg_model *m, const rg_train_opts *o)
 {
     char err[RG_ERRLEN];
     rg_trainer *t = NULL;
-    if (rg_trainer_create(m, o, &t, err, sizeof err))
-        fail_msg("rg_trainer_create: %s", err);
+    if (rg_train_create(m, o, &t, err, sizeof err))
+        fail_msg("rg_train_create: %s", err);
     return t;
 }
 
@@ -232,4 +231,15 @@ int tu_infos_equal(const rg_info *a, const rg_info *b)
            memcmp(&a->horizon, &b->horizon, sizeof(double)) == 0 &&
            memcmp(&a->episode_return, &b->episode_return, sizeof(double)) == 0 && a->fired == b->fired &&
            a->steps == b->steps && a->failure == b->failure && a->episodes == b->episodes;
+}
+
+int tu_evaluate(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads, rg_eval_stats *out,
+                double *returns, rg_info *infos, rg_schedule *fired)
+{
+    rg_eval_opts o = RG_EVAL_OPTS_INIT;
+    o.threads = threads;
+    o.returns = returns;
+    o.infos = infos;
+    o.fired = fired;
+    return rg_evaluate(p, m, episodes, seed, &o, out);
 }

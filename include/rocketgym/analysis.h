@@ -214,64 +214,41 @@ typedef struct rg_sens_result {
     int64_t best;                         // flight index (j (k + 2) + block) of the largest height
 } rg_sens_result;
 
-/* Runs a study of n base samples (1..RG_MAX_SAMPLES) on threads threads. The result depends only
- * on (config, n, seed). On success the caller frees *out with rg_sens_result_free. Returns 0,
- * RG_EINVAL, RG_ENOMEM or RG_ETHREAD. */
-RG_API int rg_sens_run(const rg_sens *s, int64_t n, uint64_t seed, int threads, rg_sens_result *out);
+/* How rg_sens_run runs a study: threads, processes, progress. Start from RG_SENS_OPTS_INIT. */
+typedef struct rg_sens_opts {
+    size_t size;             // sizeof(rg_sens_opts) the caller was compiled with (RG_SENS_OPTS_INIT sets it)
+    int threads;             // threads flying the design, 1..RG_MAX_THREADS (default 1)
+    const rg_comm *comm;     // processes to shard the samples over (NULL, the default: this one alone)
+    rg_progress_fn progress; // NULL (the default), or told the samples this process flies (its shard of
+                             // n under comm), then the bootstrap replicates of the intervals (none
+                             // when n < 2 or the config's bootstrap is 0)
+    void *user;              // progress's first argument
+} rg_sens_opts;
 
-/* rg_sens_run with the samples sharded over the processes of comm (NULL: one process): each
- * flies a contiguous block of sample indices, and every process gathers the whole design, so the
- * result is identical to one process's whatever comm->size is. */
-RG_API int rg_sens_run_comm(const rg_sens *s, int64_t n, uint64_t seed, int threads, const rg_comm *comm,
-                            rg_sens_result *out);
+/* The defaults of every field of rg_sens_opts, its size included. */
+#define RG_SENS_OPTS_INIT                         \
+    {                                             \
+        sizeof(rg_sens_opts), 1, NULL, NULL, NULL \
+    }
 
-/* rg_sens_run_comm with progress (may be NULL) told the samples this process flies (its shard of
- * n under comm), then the bootstrap replicates of the intervals (none when n < 2 or the config's
- * bootstrap is 0). */
-RG_API int rg_sens_run_progress(const rg_sens *s, int64_t n, uint64_t seed, int threads, const rg_comm *comm,
-                                rg_progress_fn progress, void *user, rg_sens_result *out);
+/* Runs a study of n base samples (1..RG_MAX_SAMPLES) as opts says (NULL: RG_SENS_OPTS_INIT). The
+ * result depends only on (config, n, seed), never on the threads or processes. Under a comm of
+ * several processes each flies a contiguous block of sample indices and every process gathers
+ * the whole design, so the result is identical to one process's whatever comm->size is. On
+ * success the caller frees *out with rg_sens_result_free. Returns 0, RG_EINVAL (an opts->size
+ * this library does not know among them), RG_ENOMEM or RG_ETHREAD. */
+RG_API int rg_sens_run(const rg_sens *s, int64_t n, uint64_t seed, const rg_sens_opts *opts, rg_sens_result *out);
 
 /* Frees what a result owns and zeroes it; NULL is allowed. */
 RG_API void rg_sens_result_free(rg_sens_result *r);
 
 /* Writes dir/samples.csv, dir/histograms.csv and dir/summary.json, each atomically, creating dir.
- * All three or none: on a failure the ones this call wrote are removed. Returns 0, RG_ELIMIT (a
- * path over the system's limits), RG_EIO or RG_ENOMEM with a message naming the file and the
- * reason in err. */
-/* Checks, before a study runs, that dir and every file rg_sens_write makes in it fit the
- * system's path limits (rg_path_check). Returns 0 or RG_ELIMIT/RG_EINVAL with the message. */
-RG_API int rg_sens_check_out(const char *dir, char *err, size_t errlen);
-
+ * All three or none: on a failure the ones this call wrote are removed. With r NULL (s may be
+ * NULL then) it writes nothing: it checks, before a study runs, that dir and every file it would
+ * make there fit the system's path limits. Returns 0, RG_EINVAL (nothing to write, a bad dir),
+ * RG_ELIMIT (a path over the system's limits), RG_EIO or RG_ENOMEM with a message naming the file
+ * and the reason in err. */
 RG_API int rg_sens_write(const rg_sens *s, const rg_sens_result *r, const char *dir, char *err, size_t errlen);
-
-/* ------------------------------------------------------------- parameter sets from a file */
-
-/* Most rows of a rg_sens_rows_load file. */
-#define RG_MAX_ROWS INT64_C(10000000)
-
-/* Parameter sets read from a CSV file (the sensitivity tool's --rows, e.g. the paper's table,
- * section III.D), and their objective. */
-typedef struct rg_sens_rows {
-    int64_t n;                   // rows
-    double (*v)[RG_SENS_NPARAM]; // m (kg), h (m), F_mld (N), F_lat (N) per row (owned)
-    double *y;                   // max heights (m), zero until evaluated (owned)
-} rg_sens_rows;
-
-/* Loads a CSV whose header names the columns m, h, F_mld, F_lat (any order; other columns are
- * ignored). Errors name the file, line and column. On success free *out with rg_sens_rows_free;
- * on failure *out owns nothing. Returns 0, RG_EIO, RG_EPARSE, RG_ECONFIG, RG_ELIMIT or RG_ENOMEM. */
-RG_API int rg_sens_rows_load(const char *path, rg_sens_rows *out, char *err, size_t errlen);
-
-/* Evaluates rg_sens_max_height of s for every row of a loaded rows into rows->y, on threads
- * threads. Returns 0, RG_EINVAL (NULL s, or rows not loaded), RG_ENOMEM or RG_ETHREAD. */
-RG_API int rg_sens_rows_eval(const rg_sens *s, rg_sens_rows *rows, int threads);
-
-/* Writes the rows as CSV m,h,F_mld,F_lat,max_height to path atomically. Returns 0, RG_EINVAL
- * (rows not loaded), or RG_ELIMIT, RG_EIO or RG_ENOMEM with a message naming path in err. */
-RG_API int rg_sens_rows_write(const rg_sens_rows *rows, const char *path, char *err, size_t errlen);
-
-/* Frees what rows owns and zeroes it; NULL is allowed. */
-RG_API void rg_sens_rows_free(rg_sens_rows *rows);
 
 #ifdef __cplusplus
 }

@@ -10,9 +10,10 @@
 #include "bufout.h"
 #include "jsonutil.h"
 #include "parallel.h"
+#include "rocketgym/analysis.h"
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
-#include "sens_internal.h"
+#include "sens_rows.h"
 
 /* Largest rows file accepted, in bytes. */
 #define MAX_ROWS_BYTES (256u << 20)
