@@ -1,8 +1,9 @@
 # The Python package's extension module rocketgym._core (python/src/core.c), linked against the
 # shared libraries through their public API. Built when RG_PYTHON is ON (pip install sets it through
 # pyproject.toml); `pip install .` then installs the module, librocketgym.so.0 and
-# librocketgym_agents.so.0 into the package directory (install component "python"), found
-# through RPATH $ORIGIN.
+# librocketgym_agents.so.0 (and librocketgym_render.so.0) into the package directory (install
+# component "python"), found through RPATH $ORIGIN, and the tools, when they are built, into
+# rocketgym/bin (the `rocketgym TOOL` command runs them: python/rocketgym/_tools.py).
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
 
 Python3_add_library(rg_python_core MODULE WITH_SOABI src/core.c)
@@ -24,4 +25,19 @@ if(TARGET rocketgym_render)
 endif()
 
 install(TARGETS rg_python_core LIBRARY DESTINATION rocketgym COMPONENT python)
-install(TARGETS ${_rg_python_libs} LIBRARY DESTINATION rocketgym COMPONENT python NAMELINK_SKIP)
+# Each library once, under its SONAME (what the extension and the loader ask for): a wheel holds
+# no symbolic links, so installing the versioned file and its SONAME link would ship two copies.
+# Copied as built, so built with their install RPATH ($ORIGIN: they sit side by side in both
+# places).
+set_target_properties(${_rg_python_libs} PROPERTIES BUILD_WITH_INSTALL_RPATH ON)
+foreach(lib IN LISTS _rg_python_libs)
+  get_target_property(_sover ${lib} SOVERSION)
+  install(PROGRAMS $<TARGET_FILE:${lib}> DESTINATION rocketgym COMPONENT python
+          RENAME ${CMAKE_SHARED_LIBRARY_PREFIX}${lib}${CMAKE_SHARED_LIBRARY_SUFFIX}.${_sover})
+endforeach()
+
+# The tools (the same executables as a CMake build's bin/), when they are built (pyproject.toml
+# turns RG_BUILD_TOOLS on for a wheel): static over the libraries, so they need no RPATH of ours.
+if(RG_BUILD_TOOLS)
+  install(TARGETS ${RG_TOOLS} RUNTIME DESTINATION rocketgym/bin COMPONENT python)
+endif()

@@ -61,8 +61,9 @@ def _register():
         id=ENV_ID,
         entry_point="rocketgym.env:RocketTakeoffEnv",
         vector_entry_point="rocketgym.vector:VectorEnv",
-        # The longest episode of the default task: its horizon truncates every episode first.
-        max_episode_steps=Model().max_steps,
+        # No step limit: each config's episodes truncate themselves at their own horizon (110 steps
+        # at most for builtin:takeoff, 150 for builtin:paper); a limit here would hold for one only.
+        max_episode_steps=None,
     )
 
 

@@ -47,7 +47,11 @@ class Model:
         if isinstance(config, dict):
             core = _core.model_parse(_dumps(config), b"<dict>")
         elif isinstance(config, (str, bytes, os.PathLike)):
-            core = _core.model_load(_path_bytes(config))
+            spec = _path_bytes(config)
+            if spec.startswith(b"builtin:") and spec[8:].decode("utf-8", "replace") not in _core.BUILTINS:
+                raise ConfigError(f"{os.fsdecode(spec)}: no such embedded config (the embedded ones: "
+                                  f"{', '.join('builtin:' + b for b in _core.BUILTINS)})")
+            core = _core.model_load(spec)
         else:
             raise TypeError(f"config must be None, a path, 'builtin:NAME' or a dict, not {type(config).__name__}")
         self._init(core)

@@ -50,7 +50,8 @@ class RocketTakeoffEnv(gymnasium.Env):
     def _setup(self, render_mode):
         m = self.model
         self.render_mode = render_mode
-        self.metadata = dict(type(self).metadata, render_fps=1.0 / m.dt)
+        self.metadata = dict(type(self).metadata, render_modes=list(type(self).metadata["render_modes"]),
+                             render_fps=1.0 / m.dt)
         self.observation_space = spaces.Box(m.obs_low, m.obs_high, shape=(m.obs_size,), dtype=np.float32)
         self.action_space = spaces.Discrete(m.action_count)
         self.obs_names = m.obs_names

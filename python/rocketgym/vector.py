@@ -1,6 +1,7 @@
 """VectorEnv: num_envs environments stepped together by the C vector API, a gymnasium VectorEnv."""
 
 import copy as _copy
+import threading
 
 import gymnasium
 import numpy as np
@@ -15,23 +16,29 @@ from ._model import as_model
 
 __all__ = ["VectorEnv"]
 
-_AUTORESET_MODES = {AutoresetMode.NEXT_STEP: 0}
+# Gymnasium's autoreset modes and the C library's mode each runs on (rg_vec_set_autoreset):
+# SAME_STEP holds ended environments in C (RG_AUTORESET_DISABLED) and resets them after the step.
+_AUTORESET_MODES = {AutoresetMode.NEXT_STEP: 0, AutoresetMode.SAME_STEP: 1, AutoresetMode.DISABLED: 1}
 
 
 class VectorEnv(gymnasium.vector.VectorEnv):
     """``num_envs`` take-off environments stepped together in C, on ``num_threads`` threads.
 
-    Gymnasium VectorEnv semantics with next-step autoreset (``metadata["autoreset_mode"]``): the
-    step after the one that returned terminated or truncated for environment i ignores action i,
-    resets environment i (its random stream continues) and returns its first observation with
-    reward 0 and both flags False.
+    Gymnasium VectorEnv semantics under ``autoreset_mode`` (``metadata["autoreset_mode"]``), each
+    as Gymnasium's SyncVectorEnv runs it: NEXT_STEP (the default) makes the step after the one
+    that returned terminated or truncated for environment i ignore action i, reset environment i
+    (its random stream continues) and return its first observation with reward 0 and both flags
+    False; SAME_STEP resets it within the step that ended its episode, returning the new
+    episode's first observation with that step's reward and flags, the final observation in
+    ``infos["final_obs"]`` and the final info in ``infos["final_info"]``; DISABLED never resets:
+    ``reset(options={"reset_mask": mask})`` does (until then an ended environment is held: steps
+    return its final observation, reward 0 and the flags it ended with).
 
     ``reset(seed=s)`` seeds environment i with s + i, so it matches
     ``RocketTakeoffEnv().reset(seed=s + i)`` step for step; ``reset(seed=[s0, None, ...])`` seeds
     each (None: environment i continues its stream, or draws from entropy on its first reset);
-    ``reset()`` seeds environment i with s' + i for s' drawn from ``self.np_random`` (itself seeded
-    by the last integer seed, or from entropy). ``reset(options={"reset_mask": mask})`` resets
-    only the environments mask selects (a bool array of num_envs) and returns every
+    ``reset()`` is ``reset(seed=[None] * num_envs)``. ``reset(options={"reset_mask": mask})``
+    resets only the environments mask selects (a bool array of num_envs) and returns every
     environment's current observation.
 
     ``max_episode_steps`` truncates every episode after that many steps (in C, as the horizon
@@ -48,9 +55,14 @@ class VectorEnv(gymnasium.vector.VectorEnv):
 
     ``copy.copy``, ``copy.deepcopy`` and ``pickle`` give independent vector environments in the
     same state, with the same random streams.
+
+    One vector environment may be shared by threads: its calls are serialized (a call waits for
+    the one in progress; ``close()`` waits for an in-flight step). Steps release the GIL, so
+    threads stepping different vector environments run in parallel.
     """
 
-    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": ["rgb_array"] if _core.HAVE_RENDER else []}
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": ["rgb_array"] if _core.HAVE_RENDER else [],
+                "render_fps": 10}
 
     def __init__(self, num_envs=1, config=None, num_threads=1, copy=True, max_episode_steps=None,
                  render_mode=None, autoreset_mode=AutoresetMode.NEXT_STEP, width=400, height=400):
@@ -60,13 +72,17 @@ class VectorEnv(gymnasium.vector.VectorEnv):
             max_episode_steps = _checks.integer(max_episode_steps, "max_episode_steps", 1, 2**31 - 1)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, not {render_mode!r}")
-        if AutoresetMode(autoreset_mode) not in _AUTORESET_MODES:
-            raise ValueError(f"autoreset_mode must be AutoresetMode.NEXT_STEP, not {autoreset_mode!r}")
+        try:
+            autoreset_mode = AutoresetMode(autoreset_mode)
+        except ValueError:
+            raise ValueError(f"autoreset_mode must be one of {[m.value for m in AutoresetMode]} or an AutoresetMode, "
+                             f"not {autoreset_mode!r}") from None
         width = _checks.integer(width, "width", 32, 4096)
         height = _checks.integer(height, "height", 32, 4096)
         self.model = as_model(config)
         self._settings = dict(num_envs=num_envs, num_threads=num_threads, copy=bool(copy),
-                              max_episode_steps=max_episode_steps, render_mode=render_mode, width=width, height=height)
+                              max_episode_steps=max_episode_steps, render_mode=render_mode, width=width, height=height,
+                              autoreset_mode=autoreset_mode)
         self._setup()
         self._np_random = None
         self._np_random_seed = None
@@ -74,7 +90,10 @@ class VectorEnv(gymnasium.vector.VectorEnv):
     def _setup(self):
         s, m = self._settings, self.model
         self._vec = _core.Vec(m._core, s["num_envs"], s["num_threads"])
-        self._vec.set(0, s["max_episode_steps"] or 0)
+        self.autoreset_mode = s.get("autoreset_mode", AutoresetMode.NEXT_STEP)
+        self._vec.set(_AUTORESET_MODES[self.autoreset_mode], s["max_episode_steps"] or 0)
+        self._same_step = self.autoreset_mode is AutoresetMode.SAME_STEP
+        self._lock = threading.Lock()  # one call at a time: the buffers are shared by every call
         self._actions, self._obs, self._rewards, self._terminated, self._truncated = self._vec.buffers()
         self.num_envs = s["num_envs"]
         self.num_threads = self._vec.threads()
@@ -82,7 +101,8 @@ class VectorEnv(gymnasium.vector.VectorEnv):
         self.max_episode_steps = s["max_episode_steps"]
         self.render_mode = s["render_mode"]
         self.width, self.height = s["width"], s["height"]
-        self.metadata = dict(type(self).metadata)
+        self.metadata = dict(type(self).metadata, render_modes=list(type(self).metadata["render_modes"]),
+                             render_fps=1.0 / m.dt, autoreset_mode=self.autoreset_mode)
         self.closed = False
         self.single_observation_space = spaces.Box(m.obs_low, m.obs_high, shape=(m.obs_size,), dtype=np.float32)
         self.single_action_space = spaces.Discrete(m.action_count)
@@ -96,6 +116,10 @@ class VectorEnv(gymnasium.vector.VectorEnv):
     def reset(self, *, seed=None, options=None):
         """Resets the environments (all, or those of ``options["reset_mask"]``); returns
         ``(observations, {})``."""
+        with self._lock:
+            return self._reset(seed, options)
+
+    def _reset(self, seed, options):
         n = self.num_envs
         mask = None
         if options:
@@ -106,12 +130,11 @@ class VectorEnv(gymnasium.vector.VectorEnv):
             if mask.dtype != np.bool_ or mask.shape != (n,):
                 raise InvalidArgumentError(f"reset_mask must be a bool array of shape ({n},), got {mask.dtype} {mask.shape}")
         seeded = None
-        if seed is None or isinstance(seed, (int, np.integer)) and not isinstance(seed, (bool, np.bool_)):
-            if seed is not None:
-                base = _checks.seed(seed)
-                self._np_random, self._np_random_seed = gymnasium.utils.seeding.np_random(base)
-            else:
-                base = int(self.np_random.integers(0, 2**63, dtype=np.int64))
+        if seed is None:
+            seed = [None] * n
+        if isinstance(seed, (int, np.integer)) and not isinstance(seed, (bool, np.bool_)):
+            base = _checks.seed(seed)
+            self._np_random, self._np_random_seed = gymnasium.utils.seeding.np_random(base)
             if base + n > _checks.U64:
                 raise InvalidArgumentError(f"seed + num_envs must not exceed 2**64 (seed {base})")
             seeds = np.arange(n, dtype=np.uint64) + np.uint64(base)
@@ -143,6 +166,10 @@ class VectorEnv(gymnasium.vector.VectorEnv):
 
     def step(self, actions):
         """Steps every environment: ``(observations, rewards, terminations, truncations, infos)``."""
+        with self._lock:
+            return self._step(actions)
+
+    def _step(self, actions):
         a = actions
         if a.__class__ is not np.ndarray or a.dtype.kind not in "iu" or a.shape != self._actions.shape:
             a = self._convert(actions)
@@ -154,12 +181,31 @@ class VectorEnv(gymnasium.vector.VectorEnv):
         except InvalidActionError:  # int32 actions went straight to C: name the first bad one
             self._bad_action(self._actions)
             raise
+        if self._same_step:
+            self._reset_ended(infos)
         if self.copy:
             return (self._obs.copy(), self._rewards.copy(), self._terminated.copy(), self._truncated.copy(), infos)
         return self._obs, self._rewards, self._terminated, self._truncated, infos
 
+    def _reset_ended(self, infos):
+        """SAME_STEP: moves each ended environment's final observation and info into infos
+        (Gymnasium's ``final_obs`` and ``final_info``) and starts its next episode."""
+        ended = self._terminated | self._truncated
+        if not ended.any():
+            return
+        final_obs = np.full(self.num_envs, None, dtype=object)
+        for i in np.flatnonzero(ended):
+            final_obs[i] = self._obs[i].copy()
+        final_info = {}
+        for k, a in self._vec.infos().items():
+            final_info[k] = np.where(ended, a, np.zeros((), dtype=a.dtype))
+            final_info["_" + k] = ended.copy()
+        infos.update(final_obs=final_obs, _final_obs=ended, final_info=final_info, _final_info=ended.copy())
+        self._vec.reset(None, np.zeros(self.num_envs, dtype=np.bool_), ended)
+
     def close_extras(self, **kwargs):
-        self._vec.close()
+        with self._lock:
+            self._vec.close()
 
     def render(self):
         """With render_mode "rgb_array": a tuple of every environment's frame (uint8, (height,
@@ -167,21 +213,26 @@ class VectorEnv(gymnasium.vector.VectorEnv):
         draws one."""
         if self.render_mode is None:
             return None
-        return tuple(self._vec.render(i, self.width, self.height) for i in range(self.num_envs))
+        with self._lock:
+            return tuple(self._vec.render(i, self.width, self.height) for i in range(self.num_envs))
 
     def render_index(self, i):
         """The frame of environment i (uint8, (height, width, 3)), whatever render_mode."""
         if not _core.HAVE_RENDER:
             raise RocketGymError("render_index: this build of rocketgym has no renderer (cairo)")
-        return self._vec.render(_checks.integer(i, "i", 0, self.num_envs - 1), self.width, self.height)
+        i = _checks.integer(i, "i", 0, self.num_envs - 1)
+        with self._lock:
+            return self._vec.render(i, self.width, self.height)
 
     def infos_all(self):
         """Every environment's info fields as of the last step: a dict of arrays of num_envs."""
-        return self._vec.infos()
+        with self._lock:
+            return self._vec.infos()
 
     def states(self):
         """Every environment's current 12-element state, (num_envs, 12) float64."""
-        return self._vec.states()
+        with self._lock:
+            return self._vec.states()
 
     def __repr__(self):
         return f"VectorEnv({self.model.label!r}, num_envs={self.num_envs}, num_threads={self.num_threads})"
@@ -189,8 +240,9 @@ class VectorEnv(gymnasium.vector.VectorEnv):
     # -- copies and pickling -------------------------------------------------------------------
 
     def __reduce__(self):
-        snapshots = self._vec.snapshot() if self._ever_reset.any() else None  # None: never reset
-        buffers = (self._obs.copy(), self._rewards.copy(), self._terminated.copy(), self._truncated.copy())
+        with self._lock:
+            snapshots = self._vec.snapshot() if self._ever_reset.any() else None  # None: never reset
+            buffers = (self._obs.copy(), self._rewards.copy(), self._terminated.copy(), self._truncated.copy())
         return (_rebuild, (self.model, dict(self._settings), snapshots, buffers, self._ever_reset.copy(),
                            self._np_random, self._np_random_seed))
 

@@ -436,6 +436,8 @@ static PyArrayObject *frame_array(int width, int height)
 /* Draws frame f (filled with rc == 0 by rg_frame_of_env or rg_frame_of_vec) into a new array. */
 static PyObject *render_frame(int rc, const rg_frame *f, int width, int height)
 {
+    if (rc == RG_ESTATE)
+        return PyErr_Format(E_state, "render() before reset(): call reset() first");
     if (rc)
         return fail(rc, NULL, "render", NULL);
     PyArrayObject *a = frame_array(width, height);
@@ -491,10 +493,27 @@ typedef struct {
     int n, obs_size;
     // Persistent numpy buffers the library writes (owned by this object).
     PyArrayObject *actions, *obs, *rewards, *terminated, *truncated;
+    /* Held by every method that touches v or the buffers: steps release the GIL, so without it
+     * two threads could step one vector at once, or one free it under another's step. */
+    PyThread_type_lock lock;
 } VecObject;
+
+/* Takes self->lock, waiting for another thread's call on this vector to end. The wait releases
+ * the GIL: the thread holding the lock may need the GIL to finish its call. */
+static void vec_lock(VecObject *self)
+{
+    if (PyThread_acquire_lock(self->lock, NOWAIT_LOCK))
+        return;
+    Py_BEGIN_ALLOW_THREADS PyThread_acquire_lock(self->lock, WAIT_LOCK);
+    Py_END_ALLOW_THREADS
+}
+
+static void vec_unlock(VecObject *self) { PyThread_release_lock(self->lock); }
 
 static void Vec_dealloc(VecObject *self)
 {
+    if (self->lock) // no call can be in progress: each holds a reference
+        PyThread_free_lock(self->lock);
     rg_vec_free(self->v);
     Py_XDECREF(self->model);
     Py_XDECREF(self->actions);
@@ -518,6 +537,10 @@ static PyObject *Vec_new(PyTypeObject *type, PyObject *args, PyObject *kw)
     VecObject *self = (VecObject *)type->tp_alloc(type, 0);
     if (!self)
         return NULL;
+    if (!(self->lock = PyThread_allocate_lock())) {
+        Py_DECREF(self);
+        return PyErr_NoMemory();
+    }
     char err[RG_ERRLEN] = "";
     int rc = rg_vec_create(m, n, threads, &self->v, err, sizeof err);
     if (rc) {
@@ -571,7 +594,7 @@ static PyArrayObject *as_array(PyObject *o, int type, npy_intp n, const char *wh
 
 /* reset(seeds uint64[n] or None, seeded bool[n] or None, mask bool[n] or None): rg_vec_reset_some;
  * with seeds None and seeded None: every selected environment continues its stream. */
-static PyObject *Vec_reset(VecObject *self, PyObject *args)
+static PyObject *vec_reset(VecObject *self, PyObject *args)
 {
     PyObject *seeds_o, *seeded_o, *mask_o;
     if (!PyArg_ParseTuple(args, "OOO", &seeds_o, &seeded_o, &mask_o) || vec_open(self))
@@ -661,7 +684,7 @@ static PyObject *final_infos(VecObject *self)
 }
 
 /* step() steps with the actions in the actions buffer; returns the infos dict. */
-static PyObject *Vec_step(VecObject *self, PyObject *unused)
+static PyObject *vec_step(VecObject *self, PyObject *unused)
 {
     (void)unused;
     if (vec_open(self))
@@ -677,7 +700,7 @@ static PyObject *Vec_step(VecObject *self, PyObject *unused)
 }
 
 /* infos() -> dict of every environment's info fields, each an array of n. */
-static PyObject *Vec_infos(VecObject *self, PyObject *unused)
+static PyObject *vec_infos(VecObject *self, PyObject *unused)
 {
     (void)unused;
     if (vec_open(self))
@@ -717,7 +740,7 @@ static PyObject *Vec_infos(VecObject *self, PyObject *unused)
     return d;
 }
 
-static PyObject *Vec_states(VecObject *self, PyObject *unused)
+static PyObject *vec_states(VecObject *self, PyObject *unused)
 {
     (void)unused;
     if (vec_open(self))
@@ -734,7 +757,7 @@ static PyObject *Vec_states(VecObject *self, PyObject *unused)
     return (PyObject *)a;
 }
 
-static PyObject *Vec_set(VecObject *self, PyObject *args)
+static PyObject *vec_set(VecObject *self, PyObject *args)
 {
     int autoreset, max_steps;
     if (!PyArg_ParseTuple(args, "ii", &autoreset, &max_steps) || vec_open(self))
@@ -747,7 +770,7 @@ static PyObject *Vec_set(VecObject *self, PyObject *args)
     Py_RETURN_NONE;
 }
 
-static PyObject *Vec_threads(VecObject *self, PyObject *unused)
+static PyObject *vec_threads(VecObject *self, PyObject *unused)
 {
     (void)unused;
     return vec_open(self) ? NULL : PyLong_FromLong(rg_vec_threads(self->v));
@@ -755,7 +778,7 @@ static PyObject *Vec_threads(VecObject *self, PyObject *unused)
 
 /* snapshot() -> a list of n bytes (rg_vec_snapshot of each environment), None for an environment
  * never reset (restore() leaves that one as it is). */
-static PyObject *Vec_snapshot(VecObject *self, PyObject *unused)
+static PyObject *vec_snapshot(VecObject *self, PyObject *unused)
 {
     (void)unused;
     if (vec_open(self))
@@ -778,7 +801,7 @@ static PyObject *Vec_snapshot(VecObject *self, PyObject *unused)
     return list;
 }
 
-static PyObject *Vec_restore(VecObject *self, PyObject *list)
+static PyObject *vec_restore(VecObject *self, PyObject *list)
 {
     if (vec_open(self))
         return NULL;
@@ -797,7 +820,7 @@ static PyObject *Vec_restore(VecObject *self, PyObject *list)
     Py_RETURN_NONE;
 }
 
-static PyObject *Vec_close(VecObject *self, PyObject *unused)
+static PyObject *vec_close(VecObject *self, PyObject *unused)
 {
     (void)unused;
     rg_vec *v = self->v;
@@ -808,7 +831,7 @@ static PyObject *Vec_close(VecObject *self, PyObject *unused)
 
 #ifdef RG_HAVE_RENDER
 /* render(i, width, height) -> (height, width, 3) uint8 frame of environment i. */
-static PyObject *Vec_render(VecObject *self, PyObject *args)
+static PyObject *vec_render(VecObject *self, PyObject *args)
 {
     int i, width, height;
     if (!PyArg_ParseTuple(args, "iii", &i, &width, &height) || vec_open(self))
@@ -818,6 +841,28 @@ static PyObject *Vec_render(VecObject *self, PyObject *args)
     rg_frame f;
     return render_frame(rg_frame_of_vec(self->v, i, &f), &f, width, height);
 }
+#endif
+
+/* Vec_NAME: vec_NAME under the vector's lock (a call on a vector waits for the one in progress). */
+#define VEC_LOCKED(name)                                        \
+    static PyObject *Vec_##name(VecObject *self, PyObject *arg) \
+    {                                                           \
+        vec_lock(self);                                         \
+        PyObject *result = vec_##name(self, arg);               \
+        vec_unlock(self);                                       \
+        return result;                                          \
+    }
+VEC_LOCKED(reset)
+VEC_LOCKED(step)
+VEC_LOCKED(infos)
+VEC_LOCKED(states)
+VEC_LOCKED(set)
+VEC_LOCKED(threads)
+VEC_LOCKED(snapshot)
+VEC_LOCKED(restore)
+VEC_LOCKED(close)
+#ifdef RG_HAVE_RENDER
+VEC_LOCKED(render)
 #endif
 
 static PyMethodDef Vec_methods[] = {
@@ -1144,6 +1189,20 @@ PyMODINIT_FUNC PyInit__core(void)
     PyObject *m = PyModule_Create(&module_def);
     if (!m)
         return NULL;
+    PyObject *builtins = PyList_New(0); // BUILTINS: the embedded configs' names, in the library's order
+    for (int i = 0; builtins && rg_builtin_name(i); i++) {
+        PyObject *name = PyUnicode_FromString(rg_builtin_name(i));
+        if (!name || PyList_Append(builtins, name) < 0)
+            Py_CLEAR(builtins);
+        Py_XDECREF(name);
+    }
+    PyObject *names = builtins ? PyList_AsTuple(builtins) : NULL;
+    Py_XDECREF(builtins);
+    if (!names || PyModule_AddObject(m, "BUILTINS", names) < 0) {
+        Py_XDECREF(names);
+        Py_DECREF(m);
+        return NULL;
+    }
     if (PyModule_AddObjectRef(m, "Model", (PyObject *)&ModelType) < 0 ||
         PyModule_AddObjectRef(m, "Env", (PyObject *)&EnvType) < 0 ||
         PyModule_AddObjectRef(m, "Vec", (PyObject *)&VecType) < 0 ||

@@ -235,18 +235,21 @@ def test_a_vector_env_copy_keeps_its_settings_and_its_own_buffers(how):
 
 
 @pytest.mark.parametrize("how", COPIERS)
-def test_a_vector_env_copy_has_an_equal_but_independent_np_random(how):
+def test_a_vector_env_copy_has_an_equal_but_independent_np_random_and_streams(how):
     v = rocketgym.VectorEnv(2)
     v.reset(seed=6)
     dup = COPIERS[how](v)
     assert dup.np_random is not v.np_random
-    a, _ = v.reset()  # unseeded resets draw from np_random: the same draws in both
+    a, _ = v.reset()  # unseeded resets continue each environment's stream: the same in both
     b, _ = dup.reset()
     np.testing.assert_array_equal(a, b)
+    x = dup.np_random.random(5)
+    np.testing.assert_array_equal(v.np_random.random(5), x)  # equal generators, each its own state
     dup.np_random.random(5)
+    assert v.np_random.random() != dup.np_random.random()
     c, _ = dup.reset()
     d, _ = v.reset()
-    assert not np.array_equal(c, d)  # the copy's extra draws did not move the original's stream
+    np.testing.assert_array_equal(c, d)  # np_random's draws do not touch the streams
     v.close()
     dup.close()
 

@@ -43,23 +43,62 @@ def test_gymnasium_env_checker_passes_every_builtin_task_and_render_mode(config,
     env.close()
 
 
-def test_registration_points_at_the_package_and_limits_episodes_to_the_longest_one():
+def test_registration_points_at_the_package_and_leaves_the_step_limit_to_each_configs_horizon():
     spec = gymnasium.spec(ID)
     assert spec.entry_point == "rocketgym.env:RocketTakeoffEnv"
     assert spec.vector_entry_point == "rocketgym.vector:VectorEnv"
-    model = rocketgym.Model()
-    # The default task: dt 0.1 s and horizons uniform in 8-11 s, so at most 110 steps.
-    assert model.dt == 0.1 and model.max_steps == 110
-    assert spec.max_episode_steps == model.max_steps
-    # No episode of the default task outlasts it, and the longest horizons reach it: the limit
-    # never truncates an episode early.
-    env = rocketgym.RocketTakeoffEnv()
-    longest = 0
-    for seed in range(300):
-        _, info = env.reset(seed=seed)
-        longest = max(longest, round(info["horizon"] / model.dt))
-    assert longest <= model.max_steps and longest >= model.max_steps - 3
+    assert spec.max_episode_steps is None  # one number could not hold for every config
+
+
+def _longest_steps(model, seeds=300):
+    env = rocketgym.RocketTakeoffEnv(model)
+    longest = max(round(env.reset(seed=s)[1]["horizon"] / model.dt) for s in range(seeds))
     env.close()
+    return longest
+
+
+@pytest.mark.parametrize("config", BUILTINS)
+def test_make_truncates_each_builtin_at_its_own_horizon_not_at_another_configs_limit(config):
+    model = rocketgym.Model(config)
+    env = gymnasium.make(ID, config=config)
+    assert env.spec.max_episode_steps is None
+    obs, info = env.reset(seed=0)
+    horizon = round(info["horizon"] / model.dt)
+    assert horizon <= model.max_steps and _longest_steps(model) >= model.max_steps - 3
+    # With the main engine alone and a still start nothing but the horizon ends the episode.
+    cfg = json.loads(model.source)
+    cfg["initial_state"] = {}
+    still = gymnasium.make(ID, config=cfg)
+    _, info = still.reset(seed=0)
+    horizon = round(info["horizon"] / model.dt)
+    for t in range(1, horizon + 1):
+        _, _, te, tr, info = still.step(0)
+        if te or tr:
+            break
+    assert (t, te, tr, info["steps"]) == (horizon, False, True, horizon), config
+    env.close()
+    still.close()
+
+
+def test_make_and_make_vec_run_builtin_paper_to_its_15_s_horizon():
+    # builtin:paper's horizon is 15 s (150 steps): longer than builtin:takeoff's longest (110).
+    assert rocketgym.Model("builtin:paper").max_steps == 150 > rocketgym.Model().max_steps
+    env = gymnasium.make(ID, config="builtin:paper")
+    env.reset(seed=0)
+    steps = 0
+    while True:
+        _, _, te, tr, info = env.step(0)
+        steps += 1
+        if te or tr:
+            break
+    assert (steps, te, tr) == (150, False, True)
+    env.close()
+    for mode in MODES:
+        envs = gymnasium.make_vec(ID, num_envs=2, vectorization_mode=mode, config="builtin:paper")
+        envs.reset(seed=0)
+        ends = [t for t in range(1, 152) if envs.step(np.zeros(2, dtype=np.int64))[3].any()]
+        assert ends == [150], (mode, ends)
+        envs.close()
 
 
 def test_make_with_max_episode_steps_truncates_at_exactly_that_step():
@@ -97,10 +136,10 @@ def test_make_vec_truncates_at_max_episode_steps_in_every_mode(mode):
         envs.close()
 
 
-def test_make_vec_default_is_the_registrations_limit_and_episodes_end_by_their_horizon():
+def test_make_vec_default_has_no_step_limit_and_episodes_end_by_their_horizon():
     envs = gymnasium.make_vec(ID, num_envs=4, vectorization_mode="vector_entry_point")
     assert isinstance(envs, rocketgym.VectorEnv)
-    assert envs.max_episode_steps == gymnasium.spec(ID).max_episode_steps
+    assert envs.max_episode_steps is None
     assert envs.copy is True  # safe by default
     envs.close()
 

@@ -225,12 +225,11 @@ def test_reset_mask_resets_only_the_masked_envs():
     np.testing.assert_array_equal(obs[~mask], before_obs[~mask])
     assert not np.any(np.all(after[mask] == before_states[mask], axis=1))
     assert np.all(obs[mask, 12] == 1.0) and np.all(obs[~mask, 12] < 1.0)  # time_left: fresh episodes
-    # An unseeded reset seeds environment i with s' + i, s' drawn from np_random (seeded by 30).
-    rng, _ = gymnasium.utils.seeding.np_random(30)
-    base = int(rng.integers(0, 2**63, dtype=np.int64))
+    # An unseeded reset continues environment i's stream (seeded 30 + i), as a single one's reset().
     e = rocketgym.RocketTakeoffEnv()
     for i in np.flatnonzero(mask):
-        np.testing.assert_array_equal(obs[i], e.reset(seed=base + int(i))[0])
+        e.reset(seed=30 + int(i))
+        np.testing.assert_array_equal(obs[i], e.reset()[0])
     e.close()
     # The unmasked keep stepping their episode: step counts continue.
     v.step(np.zeros(n, dtype=np.int32))
