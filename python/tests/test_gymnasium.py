@@ -8,6 +8,7 @@ import gymnasium
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
+from gymnasium.vector import AutoresetMode
 
 import rocketgym
 from rg_testutil import BUILTINS
@@ -154,21 +155,92 @@ def test_make_vec_accepts_the_keywords_it_passes(mode):
     envs.close()
 
 
-def test_make_vec_entry_point_agrees_with_sync_vector_env():
-    n, limit = 4, 40
-    fast = gymnasium.make_vec(ID, num_envs=n, vectorization_mode="vector_entry_point", max_episode_steps=limit)
-    sync = gymnasium.make_vec(ID, num_envs=n, vectorization_mode="sync", max_episode_steps=limit)
-    a, _ = fast.reset(seed=3)
-    b, _ = sync.reset(seed=3)
-    np.testing.assert_array_equal(a, b)
+def _assert_same(x, y, what):
+    np.testing.assert_array_equal(x, np.asarray(y, dtype=x.dtype), err_msg=what)
+
+
+@pytest.mark.parametrize("limit", [None, 40])
+@pytest.mark.parametrize("mode", list(AutoresetMode))
+def test_make_vec_entry_point_agrees_with_sync_vector_env_in_every_autoreset_mode(mode, limit):
+    n = 4
+    kw = {} if limit is None else {"max_episode_steps": limit}
+    fast = gymnasium.make_vec(ID, num_envs=n, vectorization_mode="vector_entry_point", autoreset_mode=mode, **kw)
+    sync = gymnasium.make_vec(ID, num_envs=n, vectorization_mode="sync", vector_kwargs={"autoreset_mode": mode},
+                              **kw)
+    assert isinstance(fast, rocketgym.VectorEnv)
+    assert fast.metadata["autoreset_mode"] is sync.metadata["autoreset_mode"] is mode
+    _assert_same(fast.reset(seed=3)[0], sync.reset(seed=3)[0], "reset")
     rng = np.random.default_rng(0)
-    for t in range(120):
+    ends = finals = 0
+    for t in range(300):
+        if t in (90, 91, 200):  # unseeded resets continue each environment's stream, as Sync's do
+            _assert_same(fast.reset()[0], sync.reset()[0], f"reset() at step {t}")
         acts = rng.integers(0, 16, size=n)
         fa, sa = fast.step(acts), sync.step(acts)
         for x, y in zip(fa[:4], sa[:4]):
-            np.testing.assert_array_equal(x, np.asarray(y, dtype=x.dtype), err_msg=f"step {t}")
+            _assert_same(x, y, f"step {t}")
+        ended = fa[2] | fa[3]
+        ends += int(ended.sum())
+        if mode is AutoresetMode.SAME_STEP:
+            fi, si = fa[4], sa[4]
+            assert ("final_obs" in fi) == ("final_obs" in si) == bool(ended.any()), t
+            if ended.any():
+                for key in ("_final_obs", "_final_info"):
+                    _assert_same(fi[key], si[key], f"step {t} {key}")
+                for i in np.flatnonzero(ended):
+                    _assert_same(fi["final_obs"][i], si["final_obs"][i], f"step {t} final_obs[{i}]")
+                assert fi["final_obs"][~ended].tolist() == [None] * int((~ended).sum())
+                assert set(fi["final_info"]) == set(si["final_info"]), t
+                for key, value in si["final_info"].items():
+                    _assert_same(fi["final_info"][key], value, f"step {t} final_info[{key}]")
+                    finals += 1
+        if mode is AutoresetMode.DISABLED and ended.any():  # the caller resets what ended
+            mask = ended.copy()
+            _assert_same(fast.reset(options={"reset_mask": mask})[0],
+                         sync.reset(options={"reset_mask": mask.copy()})[0], f"masked reset at step {t}")
+    assert ends >= 2 * n, ends  # episodes ended (and restarted) in every mode
+    assert mode is not AutoresetMode.SAME_STEP or finals > 0
     fast.close()
     sync.close()
+
+
+def test_disabled_autoreset_holds_an_ended_environment_until_a_masked_reset():
+    v = rocketgym.VectorEnv(2, config=still_config(), max_episode_steps=3, autoreset_mode="Disabled")
+    v.reset(seed=0)
+    for _ in range(3):
+        obs, rew, te, tr, infos = v.step(np.zeros(2, dtype=np.int32))
+    assert tr.all() and set(infos) >= {"episode_return", "_episode_return"}
+    held = obs.copy()
+    obs, rew, te, tr, _ = v.step(np.ones(2, dtype=np.int32))
+    np.testing.assert_array_equal(obs, held)
+    assert tr.all() and not te.any() and not rew.any()
+    obs, _ = v.reset(options={"reset_mask": np.array([True, False])})
+    assert obs[0, 12] == 1.0 and obs[1, 12] < 1.0
+    _, _, _, tr, _ = v.step(np.zeros(2, dtype=np.int32))
+    assert tr.tolist() == [False, True]
+    v.close()
+
+
+def test_an_unknown_autoreset_mode_is_refused_naming_the_three():
+    with pytest.raises(ValueError, match="autoreset_mode must be one of .*NextStep.*SameStep.*Disabled"):
+        rocketgym.VectorEnv(2, autoreset_mode="later")
+
+
+@pytest.mark.skipif(not rocketgym._core.HAVE_RENDER, reason="a build without the renderer")
+def test_the_vector_has_the_single_envs_render_fps_for_record_video_and_human_rendering(tmp_path):
+    for config in BUILTINS:
+        v = gymnasium.make_vec(ID, num_envs=2, config=config, render_mode="rgb_array")
+        e = gymnasium.make(ID, config=config)
+        assert v.metadata["render_fps"] == e.metadata["render_fps"] == 1 / rocketgym.Model(config).dt
+        rec = gymnasium.wrappers.vector.RecordVideo(v, str(tmp_path / config.replace(":", "-")))
+        assert rec.frames_per_sec == v.metadata["render_fps"]
+        human = gymnasium.wrappers.vector.HumanRendering(v)  # refuses a vector without render_fps
+        assert human.metadata["render_fps"] == v.metadata["render_fps"]
+        # The wrapper adds "human" to its own copy of the metadata, not to the vector's or the class's.
+        assert "human" not in v.metadata["render_modes"]
+        assert "human" not in rocketgym.VectorEnv.metadata["render_modes"]
+        v.close()
+        e.close()
 
 
 def test_vector_env_refuses_render_modes_it_does_not_have():
