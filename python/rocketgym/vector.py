@@ -204,7 +204,10 @@ class VectorEnv(gymnasium.vector.VectorEnv):
         self._vec.reset(None, np.zeros(self.num_envs, dtype=np.bool_), ended)
 
     def close_extras(self, **kwargs):
-        with self._lock:
+        lock = getattr(self, "_lock", None)
+        if lock is None:  # __init__ failed before making the vector: nothing to close
+            return
+        with lock:
             self._vec.close()
 
     def render(self):

@@ -117,8 +117,13 @@ def test_a_bad_config_file_raises_config_error_naming_the_file(tmp_path):
     (tmp_path / "dt.json").write_text(json.dumps(d))
     with pytest.raises(rocketgym.ConfigError, match=r"dt\.json: sim\.dt: "):
         rocketgym.Model(tmp_path / "dt.json")
-    with pytest.raises(rocketgym.ConfigError, match="no such embedded config"):
+    with pytest.raises(rocketgym.ConfigError) as e:
         rocketgym.VectorEnv(2, "builtin:nope")
+    # Every embedded config, named as a config argument takes it.
+    assert str(e.value) == ("builtin:nope: no such embedded config (the embedded ones: builtin:paper, "
+                            "builtin:takeoff, builtin:takeoff-hard, builtin:sensitivity)")
+    for name in rocketgym._core.BUILTINS:
+        assert rocketgym.Model(f"builtin:{name}").label == f"builtin:{name}"
     with pytest.raises(rocketgym.ConfigError, match="empty path"):
         rocketgym.Model("")
 
@@ -235,3 +240,28 @@ def test_the_override_library_is_the_one_loaded():
     r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
     assert r.stdout.split() == [lib, "1.0"]
+
+
+def test_the_package_is_typed_and_the_extensions_stub_names_exactly_what_it_defines():
+    import ast
+
+    pkg = os.path.dirname(rocketgym.__file__)
+    assert os.path.isfile(os.path.join(pkg, "py.typed"))
+    tree = ast.parse(open(os.path.join(pkg, "_core.pyi"), encoding="utf-8").read())
+    stub = {}
+    for node in tree.body:
+        if isinstance(node, ast.ClassDef):
+            stub[node.name] = {n.name for n in node.body if isinstance(n, ast.FunctionDef) and n.name != "__new__"}
+        elif isinstance(node, ast.FunctionDef):
+            stub[node.name] = None
+        elif isinstance(node, ast.AnnAssign):
+            stub[node.target.id] = None
+    core = rocketgym._core
+    public = {n for n in dir(core) if not n.startswith("_")}
+    assert set(stub) == public
+    for name, methods in stub.items():
+        if methods is not None:
+            have = {m for m in dir(getattr(core, name)) if not m.startswith("_")}
+            if not core.HAVE_RENDER:
+                methods = methods - {"render"}
+            assert methods == have, name

@@ -1,5 +1,6 @@
-"""The real Gymnasium (>= 1.0): its env checker, gymnasium.make and gymnasium.make_vec in every
-vectorization mode, the registration's step limit."""
+"""The real Gymnasium (CI: the newest, and the oldest pyproject.toml allows): its env checker,
+gymnasium.make and gymnasium.make_vec in every vectorization and autoreset mode against
+SyncVectorEnv, each config's own step limit, the vector's render metadata."""
 
 import json
 import warnings
@@ -232,8 +233,9 @@ def test_the_vector_has_the_single_envs_render_fps_for_record_video_and_human_re
         v = gymnasium.make_vec(ID, num_envs=2, config=config, render_mode="rgb_array")
         e = gymnasium.make(ID, config=config)
         assert v.metadata["render_fps"] == e.metadata["render_fps"] == 1 / rocketgym.Model(config).dt
-        rec = gymnasium.wrappers.vector.RecordVideo(v, str(tmp_path / config.replace(":", "-")))
-        assert rec.frames_per_sec == v.metadata["render_fps"]
+        if hasattr(gymnasium.wrappers.vector, "RecordVideo"):  # not in the oldest Gymnasium supported
+            rec = gymnasium.wrappers.vector.RecordVideo(v, str(tmp_path / config.replace(":", "-")))
+            assert rec.frames_per_sec == v.metadata["render_fps"]
         human = gymnasium.wrappers.vector.HumanRendering(v)  # refuses a vector without render_fps
         assert human.metadata["render_fps"] == v.metadata["render_fps"]
         # The wrapper adds "human" to its own copy of the metadata, not to the vector's or the class's.

@@ -40,8 +40,14 @@ def test_frame_is_uint8_height_width_3_and_the_same_state_gives_the_same_bytes()
 
 def test_render_before_reset_and_bad_sizes_are_clear_errors():
     env = rocketgym.RocketTakeoffEnv(render_mode="rgb_array")
-    with pytest.raises(rocketgym.StateError):
+    with pytest.raises(rocketgym.StateError, match=r"^render\(\) before reset\(\): call reset\(\) first$"):
         env.render()
+    envs = rocketgym.VectorEnv(2, render_mode="rgb_array")
+    with pytest.raises(rocketgym.StateError, match=r"^render\(\) before reset\(\): call reset\(\) first$"):
+        envs.render()
+    with pytest.raises(rocketgym.StateError, match=r"^render\(\) before reset\(\)"):
+        envs.render_index(1)
+    envs.close()
     for bad in (0, 31, 4097, 2**40):
         with pytest.raises(ValueError):
             rocketgym.RocketTakeoffEnv(render_mode="rgb_array", width=bad)

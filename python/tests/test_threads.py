@@ -89,3 +89,32 @@ def test_close_while_other_threads_step_waits_for_their_step_and_then_they_get_s
         assert outcomes == ["the vector environment is closed"] * 2, outcomes
         assert v.closed
         v.close()  # and again: nothing to do
+
+
+def test_the_extensions_vector_alone_serializes_its_calls_and_close_waits_for_a_step():
+    # rocketgym._core.Vec, under VectorEnv's own lock: its calls take the C object's lock, so
+    # stepping it from threads while another frees it neither crashes nor corrupts it.
+    for attempt in range(5):
+        m = rocketgym.Model()
+        vec = rocketgym._core.Vec(m._core, 4096, 2)
+        vec.reset(np.arange(4096, dtype=np.uint64), None, None)
+        started = threading.Barrier(4)
+        outcomes = []
+
+        def stepper():
+            started.wait()
+            try:
+                while True:
+                    vec.step()
+                    vec.infos()
+            except rocketgym.StateError as e:
+                outcomes.append(str(e))
+
+        def closer():
+            started.wait()
+            for _ in range(attempt + 1):
+                vec.states()
+            vec.close()
+
+        assert _run_threads([stepper, stepper, stepper, closer]) == []
+        assert outcomes == ["the vector environment is closed"] * 3, outcomes
