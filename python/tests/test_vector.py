@@ -363,3 +363,30 @@ def test_states_are_the_observations_first_twelve_elements():
     assert s.shape == (3, 12) and s.dtype == np.float64
     assert np.array_equal(s.astype(np.float32), obs[:, :12])
     v.close()
+
+
+@pytest.mark.parametrize("mode", list(AutoresetMode))
+def test_copies_and_pickles_keep_the_autoreset_mode_and_step_alike(mode):
+    import copy
+    import pickle
+
+    v = rocketgym.VectorEnv(3, autoreset_mode=mode.value)  # the mode's string is accepted too
+    assert v.autoreset_mode is v.metadata["autoreset_mode"] is mode
+    v.reset(seed=2)
+    for dup in (copy.deepcopy(v), pickle.loads(pickle.dumps(v))):
+        assert dup.metadata["autoreset_mode"] is mode
+        rng = np.random.default_rng(1)
+        w = copy.deepcopy(v)
+        for _ in range(150):
+            acts = rng.integers(0, 16, size=3)
+            a, b = w.step(acts), dup.step(acts)
+            for x, y in zip(a[:4], b[:4]):
+                np.testing.assert_array_equal(x, y)
+            assert a[4].keys() == b[4].keys()
+            if mode is AutoresetMode.DISABLED and (a[2] | a[3]).any():
+                mask = a[2] | a[3]
+                np.testing.assert_array_equal(w.reset(options={"reset_mask": mask})[0],
+                                              dup.reset(options={"reset_mask": mask})[0])
+        dup.close()
+        w.close()
+    v.close()
