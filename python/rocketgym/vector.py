@@ -166,26 +166,24 @@ class VectorEnv(gymnasium.vector.VectorEnv):
 
     def step(self, actions):
         """Steps every environment: ``(observations, rewards, terminations, truncations, infos)``."""
-        with self._lock:
-            return self._step(actions)
-
-    def _step(self, actions):
         a = actions
         if a.__class__ is not np.ndarray or a.dtype.kind not in "iu" or a.shape != self._actions.shape:
             a = self._convert(actions)
-        np.copyto(self._actions, a, casting="unsafe")
-        if a.dtype != np.int32 and not np.array_equal(self._actions, a):
-            self._bad_action(np.asarray(a))
-        try:
-            infos = self._vec.step()
-        except InvalidActionError:  # int32 actions went straight to C: name the first bad one
-            self._bad_action(self._actions)
-            raise
-        if self._same_step:
-            self._reset_ended(infos)
-        if self.copy:
-            return (self._obs.copy(), self._rewards.copy(), self._terminated.copy(), self._truncated.copy(), infos)
-        return self._obs, self._rewards, self._terminated, self._truncated, infos
+        with self._lock:  # from the actions buffer to the copies of the results: one thread's step
+            np.copyto(self._actions, a, casting="unsafe")
+            if a.dtype != np.int32 and not np.array_equal(self._actions, a):
+                self._bad_action(np.asarray(a))
+            try:
+                infos = self._vec.step()
+            except InvalidActionError:  # int32 actions went straight to C: name the first bad one
+                self._bad_action(self._actions)
+                raise
+            if self._same_step:
+                self._reset_ended(infos)
+            if self.copy:
+                return (self._obs.copy(), self._rewards.copy(), self._terminated.copy(), self._truncated.copy(),
+                        infos)
+            return self._obs, self._rewards, self._terminated, self._truncated, infos
 
     def _reset_ended(self, infos):
         """SAME_STEP: moves each ended environment's final observation and info into infos
