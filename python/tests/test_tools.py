@@ -86,3 +86,13 @@ def test_no_compiler_is_needed_on_the_path():
         assert shutil.which("cc") is None and shutil.which("cmake") is None, os.environ.get("PATH")
     else:
         pytest.skip("not the wheel test (ROCKETGYM_WHEEL_TEST unset)")
+
+
+def test_the_package_holds_each_shared_library_once_under_its_soname():
+    pkg = os.path.dirname(os.path.realpath(rocketgym.__file__))
+    libs = sorted(f for f in os.listdir(pkg) if f.startswith("librocketgym"))
+    expected = ["librocketgym.so.0", "librocketgym_agents.so.0"]
+    if rocketgym._core.HAVE_RENDER:
+        expected.insert(2, "librocketgym_render.so.0")
+    assert libs == expected  # no librocketgym.so.0.1.0 beside librocketgym.so.0
+    assert rocketgym.library_path() == os.path.join(pkg, "librocketgym.so.0") or os.environ.get("ROCKETGYM_LIBRARY")
