@@ -211,10 +211,12 @@ def test_disabled_autoreset_holds_an_ended_environment_until_a_masked_reset():
     for _ in range(3):
         obs, rew, te, tr, infos = v.step(np.zeros(2, dtype=np.int32))
     assert tr.all() and set(infos) >= {"episode_return", "_episode_return"}
-    held = obs.copy()
-    obs, rew, te, tr, _ = v.step(np.ones(2, dtype=np.int32))
+    held, ended_infos = obs.copy(), infos
+    obs, rew, te, tr, infos = v.step(np.ones(2, dtype=np.int32))
     np.testing.assert_array_equal(obs, held)
     assert tr.all() and not te.any() and not rew.any()
+    for k, value in ended_infos.items():  # a held environment reports its end again
+        np.testing.assert_array_equal(infos[k], value, err_msg=k)
     obs, _ = v.reset(options={"reset_mask": np.array([True, False])})
     assert obs[0, 12] == 1.0 and obs[1, 12] < 1.0
     _, _, _, tr, _ = v.step(np.zeros(2, dtype=np.int32))
