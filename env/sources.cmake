@@ -11,6 +11,13 @@ list(APPEND RG_ENV_SOURCES
 list(APPEND RG_ENV_SOURCES
   env/spaces.c
   env/batch.c
+  env/actions.c
+  env/episode.c
+  env/kernel_base.c
+  env/kernel_avx2.c
+  env/kernel_avx512.c
+  env/dispatch.c
+  env/snapshot.c
   env/sim_batch.c
   env/env.c
   env/vec.c

@@ -1,0 +1,31 @@
+/* The CPU dispatch: the physics variant for the widest vectors the processor has, and the entry
+ * points that run it (rg_batch_step, rg_batch_substep). */
+#include <stdint.h>
+
+#include "actions.h"
+#include "batch.h"
+#include "kernel.h"
+
+/* The physics variant for the widest vectors the processor has (each compiles the same passes,
+ * so which one runs changes the speed, never a result). */
+static rg_physics_fn *variant(void)
+{
+    if (__builtin_cpu_supports("avx512f"))
+        return rg_physics_avx512;
+    if (__builtin_cpu_supports("avx2"))
+        return rg_physics_avx2;
+    return rg_physics_base;
+}
+
+void rg_batch_substep(rg_batch *b, int lo, int hi) { variant()(b, lo, hi, 1, NULL); }
+
+void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *obs, float *rewards, uint8_t *terminated,
+                   uint8_t *truncated, int mode)
+{
+    const int hold = mode == RG_BATCH_HOLD;
+    // What happens to an ended episode follows the mode of this call, so switching
+    // rg_vec_set_autoreset between steps resets (or holds) environments that already ended.
+    const int autoreset = mode == RG_BATCH_AUTORESET;
+    step_io io = {actions, obs, rewards, terminated, truncated, autoreset, hold, rg_batch_plain_actions(b)};
+    variant()(b, lo, hi, b->substeps, &io);
+}

@@ -1,0 +1,90 @@
+/* Internal: the step kernel's passes, shared by its files.
+ *
+ * rg_batch_step takes environments [lo, hi) through a pipeline of passes over the blocked rows
+ * (batch.h), RG_STEP_BLOCKS blocks at a time so that the rows one pass writes and the next reads
+ * stay in the first-level cache:
+ *   1. actions (actions.h): each lane's wrench for its action into the fm rows, budgets spent;
+ *   2. xprev: X before the step;
+ *   3. integration (integrate.h): substeps integrator steps with the pad, in double or single
+ *      precision (pairs of blocks as one row of 16 floats: RG_STEP_BLOCKS is even);
+ *   4. scoring (score.h): derived values, failures, rewards, returns, ends, observation elements;
+ *   5. observation (observe.h): those elements transposed into each environment's observation;
+ * then, over [lo, hi) at once, the rewards and flags, and the lanes that need scalar work
+ * (episode.c: budgets, ends, resets, holds). The passes are written once (pipeline.h) and
+ * compiled by each physics variant (kernel_*.c: AVX-512, AVX2, the baseline), which dispatch.c
+ * picks by the processor.
+ *
+ * Invariants:
+ * - a row of a block is RG_LANES doubles, one 64-byte line (batch.c allocates them aligned);
+ *   lo is a multiple of RG_LANES, so every pass works on whole blocks, and padding lanes hold a
+ *   harmless rocket at rest;
+ * - every lane computes the same IEEE operations (no contraction, no libm in the loops, every
+ *   choice a select) whichever variant, width or pairing runs it: results are bit-identical
+ *   across instruction sets, thread splits, batch sizes, and to the scalar API (a batch of one);
+ * - the trig rows hold rg_trig of the state between steps, and a lane's rows are the truth
+ *   while it steps (its record takes them back at its end or in a snapshot). */
+#ifndef RG_KERNEL_H
+#define RG_KERNEL_H
+
+#include <stdint.h>
+#include <string.h>
+
+#include "batch.h"
+
+#define S_(k, i) RG_AT(b->s, RG_NSTATE, k, i)
+#define CO_(k, i) RG_AT(b->co, CO_N, k, i)
+#define FM_(k, i) RG_AT(b->fm, 6, k, i)
+#define AUX_(k, i) RG_AT(b->aux, AUX_N, k, i)
+#define TRIG_(k, i) RG_AT(b->trig, RG_NTRIG, k, i)
+
+typedef double v4d __attribute__((vector_size(32)));
+typedef float v8f __attribute__((vector_size(32)));
+typedef double v8d __attribute__((vector_size(64)));
+typedef float v16f __attribute__((vector_size(64)));
+
+/* What one environment step of physics reads and writes beside the batch, indexed by
+ * environment, and what it does with ended episodes. */
+typedef struct step_io {
+    const int32_t *actions;
+    float *obs, *rewards;
+    uint8_t *terminated, *truncated;
+    int autoreset, hold; // the mode of rg_batch_step
+    int plain;           // plain_actions
+} step_io;
+
+/* 1 when a lane of [k0, k1) (a block, or the last one's lanes) had ended before this step: a full
+ * block is tested a word of done at a time. */
+static inline int block_done(const rg_batch *b, int k0, int k1)
+{
+    _Static_assert(RG_LANES % 8 == 0, "done is read 8 bytes at a time");
+    uint64_t any = 0, w;
+    if (k1 - k0 == RG_LANES) {
+        for (int l = 0; l < RG_LANES; l += 8) {
+            memcpy(&w, b->done + k0 + l, sizeof w);
+            any |= w;
+        }
+        return any != 0;
+    }
+    for (int i = k0; i < k1; i++)
+        any |= b->done[i];
+    return any != 0;
+}
+
+/* Physics of environments [lo, hi): substeps integrator steps and, with io, a whole step. */
+typedef void rg_physics_fn(rg_batch *b, int lo, int hi, int substeps, const step_io *io);
+
+/* The variants, one per instruction set (kernel_avx512.c, kernel_avx2.c, kernel_base.c). */
+rg_physics_fn rg_physics_avx512, rg_physics_avx2, rg_physics_base;
+
+/* Row copies of lane i (batch.c): its state in, its trig rows from it, its record's fields that
+ * the vector loop reads in (rows_of_lane), the counters its rows hold back out. */
+void rg_batch_store_state(rg_batch *b, int i, const double *st);
+void rg_batch_store_trig(rg_batch *b, int i);
+void rg_batch_rows_of_lane(rg_batch *b, int i);
+void rg_batch_start_rows(rg_batch *b, int i, const rg_params *p);
+void rg_batch_lane_counters(const rg_batch *b, int i, rg_lane *L);
+
+/* After physics, the lanes of [i0, i1) that need scalar work (episode.c). */
+void rg_batch_lanes_after(rg_batch *b, int i0, int i1, const step_io *io);
+
+#endif

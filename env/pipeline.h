@@ -1,0 +1,106 @@
+/* Internal: the pass pipeline of a step (kernel.h), written once and compiled by each physics
+ * variant (kernel_*.c) for its instruction set. */
+#ifndef RG_PIPELINE_H
+#define RG_PIPELINE_H
+
+#include <stdint.h>
+
+#include "actions.h"
+#include "batch.h"
+#include "integrate.h"
+#include "kernel.h"
+#include "observe.h"
+#include "score.h"
+
+/* Writes block k's X before the step into its xprev row. */
+static inline __attribute__((always_inline)) void xprev_row(rg_batch *b, int k, const int lanes)
+{
+    double *restrict xprev = b->xprev + (size_t)k * RG_LANES;
+    const double *restrict x = b->s + ((size_t)k * RG_NSTATE + RG_X) * RG_LANES;
+    for (int l = 0; l < lanes; l++)
+        xprev[l] = x[l];
+}
+
+/* Writes the rewards (as floats) and the ended flags of environments [lo, hi) from the rows. */
+static inline __attribute__((always_inline)) void write_outputs(const rg_batch *b, int lo, int hi, const step_io *io)
+{
+    const double *restrict reward = b->reward, *restrict ended = b->ended;
+    float *restrict rewards = io->rewards;
+    uint8_t *restrict terminated = io->terminated, *restrict truncated = io->truncated;
+    if (rewards)
+        for (int i = lo; i < hi; i++)
+            rewards[i] = finite_or_zero(reward[i]);
+    if (terminated)
+        for (int i = lo; i < hi; i++)
+            terminated[i] = ended[i] == 1.0;
+    if (truncated)
+        for (int i = lo; i < hi; i++)
+            truncated[i] = ended[i] == 2.0;
+}
+
+/* One integrator step of h seconds of blocks [blo, bhi). */
+static inline __attribute__((always_inline)) void substep_blocks(rg_batch *b, int blo, int bhi, const int lanes)
+{
+    if (b->integrator == RG_RK4) {
+        if (b->ground)
+            integrate_blocks(b, blo, bhi, 1, 1, lanes);
+        else
+            integrate_blocks(b, blo, bhi, 1, 0, lanes);
+    } else {
+        if (b->ground)
+            integrate_blocks(b, blo, bhi, 0, 1, lanes);
+        else
+            integrate_blocks(b, blo, bhi, 0, 0, lanes);
+    }
+}
+
+/* substeps integrator steps of environments [lo, hi), lanes per block. With io, one environment
+ * step of rg_batch_step: RG_STEP_BLOCKS blocks at a time through the actions' wrenches, the xprev
+ * rows, the substeps, the scoring and the observation rows (so the rows that one pass writes and
+ * the next reads stay in the first-level cache), then the rewards and flags of io, and the lanes
+ * that need more (budgets, ends, resets, holds); without (flights, rg_batch_substep), the
+ * integration alone. */
+static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int lo, int hi, int substeps,
+                                                                const step_io *io, const int lanes, const int wide)
+{
+    int blo = lo / RG_LANES, bhi = (hi + RG_LANES - 1) / RG_LANES;
+    if (!io) {
+        for (int k = 0; k < substeps; k++)
+            substep_blocks(b, blo, bhi, lanes);
+        return;
+    }
+    const int idle_ended = io->autoreset || io->hold;
+    for (int k0 = blo; k0 < bhi; k0 += RG_STEP_BLOCKS) {
+        int k1 = bhi - k0 > RG_STEP_BLOCKS ? k0 + RG_STEP_BLOCKS : bhi;
+        int i0 = k0 * RG_LANES, i1 = hi - i0 > RG_STEP_BLOCKS * RG_LANES ? k1 * RG_LANES : hi;
+        if (io->plain) // the table's copies, in the variant; the rest once, outside
+            prepare_range(b, i0, i1, io->actions, idle_ended, 1);
+        else
+            rg_batch_prepare_lanes(b, i0, i1, io->actions, idle_ended);
+        for (int k = k0; k < k1; k++)
+            xprev_row(b, k, lanes);
+        for (int k = 0; k < substeps; k++)
+            substep_blocks(b, k0, k1, lanes);
+        for (int k = k0; k < k1; k++)
+            aux_block(b, k, lanes, wide);
+        write_obs_rows(b, i0, i1, io->obs, wide);
+    }
+    write_outputs(b, lo, hi, io);
+    rg_batch_lanes_after(b, lo, hi, io);
+}
+
+/* Integrates environments [lo, hi) (lo a multiple of RG_LANES) by substeps integrator steps and,
+ * with io, takes them through a whole environment step (physics_lanes). Every lane computes the
+ * same IEEE operations whichever variant runs, so results never depend on the width, the
+ * instruction set or the thread split. A batch of one skips the padding lanes. wide (a constant
+ * per variant): 512-bit vectors, which score in doubles alone (score_block). */
+static inline __attribute__((always_inline)) void physics_any(rg_batch *b, int lo, int hi, int substeps,
+                                                              const step_io *io, const int wide)
+{
+    if (b->n == 1)
+        physics_lanes(b, lo, hi, substeps, io, 1, wide);
+    else
+        physics_lanes(b, lo, hi, substeps, io, RG_LANES, wide);
+}
+
+#endif

@@ -1,0 +1,82 @@
+/* Snapshots: one environment's whole state (episode, PRNG, counters, rows) as bytes, and back. */
+#include <stdint.h>
+#include <string.h>
+
+#include "batch.h"
+#include "kernel.h"
+#include "rocketgym/error.h"
+
+/* A lane's snapshot: everything of environment i, whatever block it sits in. */
+#define SNAP_ROWS (RG_NSTATE + CO_N + 6 + 2 + AUX_N)
+typedef struct rg_lane_snapshot {
+    char magic[8];       // RG_SNAPSHOT_MAGIC
+    uint64_t model_hash; // FNV-1a of the model's config text
+    uint64_t size;       // sizeof(rg_lane_snapshot)
+    rg_lane lane;
+    double rows[SNAP_ROWS];
+} rg_lane_snapshot;
+
+static const char snapshot_magic[8] = {'R', 'G', 'S', 'N', 'A', 'P', 0, 2}; // 2: no mask table in the lane
+
+size_t rg_batch_snapshot_size(void) { return sizeof(rg_lane_snapshot); }
+
+static uint64_t model_hash(const rg_model *m)
+{
+    uint64_t h = 1469598103934665603u;
+    for (const unsigned char *c = (const unsigned char *)rg_model_source(m); *c; c++)
+        h = (h ^ *c) * 1099511628211u;
+    return h;
+}
+
+/* The lane's rows in the blocked arrays, in snapshot order. */
+static double *snap_row(rg_batch *b, int k, int i)
+{
+    if (k < RG_NSTATE)
+        return &S_(k, i);
+    if ((k -= RG_NSTATE) < CO_N)
+        return &CO_(k, i);
+    if ((k -= CO_N) < 6)
+        return &FM_(k, i);
+    if ((k -= 6) == 0)
+        return &b->lifted[i];
+    if (k == 1)
+        return &b->crash[i];
+    return &AUX_(k - 2, i);
+}
+
+void rg_batch_snapshot(const rg_batch *b, int i, void *buf)
+{
+    rg_lane_snapshot s;
+    memset(&s, 0, sizeof s);
+    memcpy(s.magic, snapshot_magic, sizeof s.magic);
+    s.model_hash = model_hash(b->m);
+    s.size = sizeof s;
+    s.lane = b->lanes[i];
+    rg_batch_lane_counters(b, i, &s.lane);
+    for (int k = 0; k < SNAP_ROWS; k++)
+        s.rows[k] = *snap_row((rg_batch *)b, k, i);
+    memcpy(buf, &s, sizeof s);
+}
+
+int rg_batch_restore(rg_batch *b, int i, const void *buf, size_t len)
+{
+    rg_lane_snapshot s;
+    if (len != sizeof s)
+        return RG_EMISMATCH;
+    memcpy(&s, buf, sizeof s);
+    if (memcmp(s.magic, snapshot_magic, sizeof s.magic) != 0 || s.size != sizeof s)
+        return RG_EPARSE;
+    if (s.model_hash != model_hash(b->m))
+        return RG_EMISMATCH;
+    const rg_lane *L = &s.lane;
+    // The integers that index or bound anything must be in range; the rest is data.
+    if (L->p.n_engines != rg_model_engine_count(b->m) || L->horizon_steps < 1 || L->steps < 0 ||
+        L->failure < RG_FAILURE_NONE || L->failure > RG_FAILURE_NONFINITE || L->ended > 2 || L->episodes < 0)
+        return RG_EPARSE;
+    b->lanes[i] = s.lane;
+    for (int k = 0; k < SNAP_ROWS; k++)
+        *snap_row(b, k, i) = s.rows[k];
+    rg_batch_store_trig(b, i);
+    rg_batch_rows_of_lane(b, i);
+    return RG_OK;
+}
