@@ -6,18 +6,22 @@
 #include "batch.h"
 #include "kernel.h"
 
-/* The physics variant for the widest vectors the processor has (each compiles the same passes,
- * so which one runs changes the speed, never a result). */
-static rg_physics_fn *variant(void)
+/* The physics variant of b's precision for the widest vectors the processor has (each compiles
+ * the same passes, so which one runs changes the speed, never a result). */
+static rg_physics_fn *variant(const rg_batch *b)
 {
+    static rg_physics_fn *const avx512[2] = {rg_physics_avx512_double, rg_physics_avx512_single};
+    static rg_physics_fn *const avx2[2] = {rg_physics_avx2_double, rg_physics_avx2_single};
+    static rg_physics_fn *const base[2] = {rg_physics_base_double, rg_physics_base_single};
+    const int single = b->precision == RG_PRECISION_SINGLE;
     if (__builtin_cpu_supports("avx512f"))
-        return rg_physics_avx512;
+        return avx512[single];
     if (__builtin_cpu_supports("avx2"))
-        return rg_physics_avx2;
-    return rg_physics_base;
+        return avx2[single];
+    return base[single];
 }
 
-void rg_batch_substep(rg_batch *b, int lo, int hi) { variant()(b, lo, hi, 1, NULL); }
+void rg_batch_substep(rg_batch *b, int lo, int hi) { variant(b)(b, lo, hi, 1, NULL); }
 
 void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *obs, float *rewards, uint8_t *terminated,
                    uint8_t *truncated, int mode)
@@ -27,5 +31,5 @@ void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *o
     // rg_vec_set_autoreset between steps resets (or holds) environments that already ended.
     const int autoreset = mode == RG_BATCH_AUTORESET;
     step_io io = {actions, obs, rewards, terminated, truncated, autoreset, hold, rg_batch_plain_actions(b)};
-    variant()(b, lo, hi, b->substeps, &io);
+    variant(b)(b, lo, hi, b->substeps, &io);
 }

@@ -226,9 +226,9 @@ static inline __attribute__((always_inline)) void integrate_single(rg_batch *b, 
 }
 
 static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, int blo, int bhi, const int rk4,
-                                                                   const int ground, const int lanes)
+                                                                   const int ground, const int lanes, const int single)
 {
-    if (b->precision == RG_PRECISION_SINGLE) {
+    if (single) {
         for (int k = blo; k < bhi; k += 2)
             integrate_single(b, k, bhi - k >= 2, rk4, ground, lanes == 1 ? 1 : RG_LANES_F);
         return;

@@ -73,8 +73,17 @@ static inline int block_done(const rg_batch *b, int k0, int k1)
 /* Physics of environments [lo, hi): substeps integrator steps and, with io, a whole step. */
 typedef void rg_physics_fn(rg_batch *b, int lo, int hi, int substeps, const step_io *io);
 
-/* The variants, one per instruction set (kernel_avx512.c, kernel_avx2.c, kernel_base.c). */
-rg_physics_fn rg_physics_avx512, rg_physics_avx2, rg_physics_base;
+/* The physics variants, one per instruction set and precision (kernel_<isa>_<precision>.c). */
+rg_physics_fn rg_physics_avx512_double, rg_physics_avx512_single, rg_physics_avx2_double, rg_physics_avx2_single,
+    rg_physics_base_double, rg_physics_base_single;
+
+/* AVX-512 with one 512-bit register per row of a block (the compilers' default would split each
+ * into two 256-bit halves): GCC spells it in the target, clang as a minimum vector width. */
+#if defined(__clang__)
+#define RG_TARGET_AVX512 __attribute__((target("avx512f"), min_vector_width(512)))
+#else
+#define RG_TARGET_AVX512 __attribute__((target("avx512f,prefer-vector-width=512")))
+#endif
 
 /* Row copies of lane i (batch.c): its state in, its trig rows from it, its record's fields that
  * the vector loop reads in (rows_of_lane), the counters its rows hold back out. */

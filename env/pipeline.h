@@ -1,7 +1,11 @@
-/* Internal: the pass pipeline of a step (kernel.h), written once and compiled by each physics
- * variant (kernel_*.c) for its instruction set. */
-#ifndef RG_PIPELINE_H
-#define RG_PIPELINE_H
+/* Internal, no include guard: the pass pipeline of a step (kernel.h), written once and compiled
+ * by each physics variant (kernel_<isa>_<precision>.c), which defines before including it RG_ISA
+ * (the target attribute of its instruction set, or nothing), RG_WIDE (1: 512-bit vectors, which
+ * score in doubles alone), RG_SINGLE (1: the single-precision integration) and RG_PHYSICS (the
+ * name of its rg_physics_fn). */
+#if !defined(RG_ISA) || !defined(RG_WIDE) || !defined(RG_SINGLE) || !defined(RG_PHYSICS)
+#error "a physics variant defines RG_ISA, RG_WIDE, RG_SINGLE and RG_PHYSICS before including pipeline.h"
+#endif
 
 #include <stdint.h>
 
@@ -38,20 +42,34 @@ static inline __attribute__((always_inline)) void write_outputs(const rg_batch *
             truncated[i] = ended[i] == 2.0;
 }
 
+/* The integration pass for each integrator, pad and lane count, each a function of its own:
+ * inlined into one function, the eight of them made clang's sanitizer build take minutes (its
+ * time grows faster than the function). One call per RG_STEP_BLOCKS blocks and substep. */
+typedef void integrate_fn(rg_batch *b, int blo, int bhi);
+#define RG_INTEGRATE(name, rk4, ground, lanes)                                       \
+    static RG_ISA __attribute__((noinline)) void name(rg_batch *b, int blo, int bhi) \
+    {                                                                                \
+        integrate_blocks(b, blo, bhi, rk4, ground, lanes, RG_SINGLE);                \
+    }
+RG_INTEGRATE(integrate_euler_1, 0, 0, 1)
+RG_INTEGRATE(integrate_euler_pad_1, 0, 1, 1)
+RG_INTEGRATE(integrate_rk4_1, 1, 0, 1)
+RG_INTEGRATE(integrate_rk4_pad_1, 1, 1, 1)
+RG_INTEGRATE(integrate_euler_block, 0, 0, RG_LANES)
+RG_INTEGRATE(integrate_euler_pad_block, 0, 1, RG_LANES)
+RG_INTEGRATE(integrate_rk4_block, 1, 0, RG_LANES)
+RG_INTEGRATE(integrate_rk4_pad_block, 1, 1, RG_LANES)
+#undef RG_INTEGRATE
+
 /* One integrator step of h seconds of blocks [blo, bhi). */
 static inline __attribute__((always_inline)) void substep_blocks(rg_batch *b, int blo, int bhi, const int lanes)
 {
-    if (b->integrator == RG_RK4) {
-        if (b->ground)
-            integrate_blocks(b, blo, bhi, 1, 1, lanes);
-        else
-            integrate_blocks(b, blo, bhi, 1, 0, lanes);
-    } else {
-        if (b->ground)
-            integrate_blocks(b, blo, bhi, 0, 1, lanes);
-        else
-            integrate_blocks(b, blo, bhi, 0, 0, lanes);
-    }
+    // [rk4][ground]
+    static integrate_fn *const one[2][2] = {{integrate_euler_1, integrate_euler_pad_1},
+                                            {integrate_rk4_1, integrate_rk4_pad_1}};
+    static integrate_fn *const block[2][2] = {{integrate_euler_block, integrate_euler_pad_block},
+                                              {integrate_rk4_block, integrate_rk4_pad_block}};
+    (lanes == 1 ? one : block)[b->integrator == RG_RK4][b->ground != 0](b, blo, bhi);
 }
 
 /* substeps integrator steps of environments [lo, hi), lanes per block. With io, one environment
@@ -103,4 +121,7 @@ static inline __attribute__((always_inline)) void physics_any(rg_batch *b, int l
         physics_lanes(b, lo, hi, substeps, io, RG_LANES, wide);
 }
 
-#endif
+RG_ISA void RG_PHYSICS(rg_batch *b, int lo, int hi, int substeps, const step_io *io)
+{
+    physics_any(b, lo, hi, substeps, io, RG_WIDE);
+}

@@ -13,9 +13,12 @@ list(APPEND RG_ENV_SOURCES
   env/batch.c
   env/actions.c
   env/episode.c
-  env/kernel_base.c
-  env/kernel_avx2.c
-  env/kernel_avx512.c
+  env/kernel_base_double.c
+  env/kernel_base_single.c
+  env/kernel_avx2_double.c
+  env/kernel_avx2_single.c
+  env/kernel_avx512_double.c
+  env/kernel_avx512_single.c
   env/dispatch.c
   env/snapshot.c
   env/sim_batch.c

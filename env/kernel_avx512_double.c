@@ -1,0 +1,8 @@
+/* The physics variant on AVX-512, in double precision (pipeline.h). */
+#include "kernel.h"
+
+#define RG_ISA RG_TARGET_AVX512
+#define RG_WIDE 1
+#define RG_SINGLE 0
+#define RG_PHYSICS rg_physics_avx512_double
+#include "pipeline.h"

@@ -1,0 +1,8 @@
+/* The physics variant on the baseline instruction set, in single precision (pipeline.h). */
+#include "kernel.h"
+
+#define RG_ISA
+#define RG_WIDE 0
+#define RG_SINGLE 1
+#define RG_PHYSICS rg_physics_base_single
+#include "pipeline.h"
