@@ -29,7 +29,10 @@ static int alloc_rows(rg_batch *b, int n, int with_lanes)
     b->n = n;
     b->stride = (n + RG_LANES - 1) / RG_LANES * RG_LANES;
     size_t row = (size_t)b->stride;
-    size_t doubles = row * (RG_NSTATE + CO_N + 6 + 2 + AUX_N + RG_NTRIG + 10);
+    size_t doubles = 0;
+#define RG_ROW_SIZE(name, rows, snap) doubles += (size_t)(rows)*row;
+    RG_BATCH_ROWS(RG_ROW_SIZE)
+#undef RG_ROW_SIZE
     double *all = alloc_block_rows(doubles);
     b->obd = alloc_block_rows(row * RG_OBF_ROWS);
     b->obf = (float *)b->obd; // the same rows as floats (the 256-bit variants)
@@ -52,23 +55,12 @@ static int alloc_rows(rg_batch *b, int n, int with_lanes)
         b->lanes = NULL;
         return RG_ENOMEM;
     }
-    b->s = all;
-    b->co = b->s + RG_NSTATE * row;
-    b->fm = b->co + CO_N * row;
-    b->lifted = b->fm + 6 * row;
-    b->crash = b->lifted + row;
-    b->aux = b->crash + row;
-    b->trig = b->aux + AUX_N * row;
-    b->lim = b->trig + RG_NTRIG * row;
-    b->xprev = b->lim + row;
-    b->fail = b->xprev + row;
-    b->steps = b->fail + row;
-    b->hsteps = b->steps + row;
-    b->ret = b->hsteps + row;
-    b->max_alt = b->ret + row;
-    b->nfired = b->max_alt + row;
-    b->ended = b->nfired + row;
-    b->reward = b->ended + row;
+    b->rows = all;
+#define RG_ROW_PLACE(name, rows, snap) \
+    b->name = all;                     \
+    all += (size_t)(rows)*row;
+    RG_BATCH_ROWS(RG_ROW_PLACE)
+#undef RG_ROW_PLACE
     // Padding lanes hold a harmless rocket at rest (angles 0) so the vector loops never see 0/0.
     for (int i = 0; i < b->stride; i++) {
         for (int k = 0; k < CO_N; k++)
@@ -122,7 +114,7 @@ int rg_batch_init_flights(rg_batch *b, int n, double dt, int substeps, int integ
 
 void rg_batch_free(rg_batch *b)
 {
-    free(b->s);
+    free(b->rows);
     free(b->obd);
     free(b->large);
     free(b->done);
@@ -188,12 +180,7 @@ void rg_batch_start_rows(rg_batch *b, int i, const rg_params *p)
 {
     rg_coef c;
     rg_coef_init(&c, p);
-    CO_(CO_INV_M, i) = c.inv_m;
-    CO_(CO_G, i) = c.g;
-    CO_(CO_IT, i) = c.it;
-    CO_(CO_IA, i) = c.ia;
-    CO_(CO_INV_IT, i) = c.inv_it;
-    CO_(CO_INV_IA, i) = c.inv_ia;
+    rg_coef_store(&c, &CO_(0, i), RG_LANES);
     rg_batch_store_state(b, i, p->initial);
     b->lifted[i] = (!b->ground || p->initial[RG_X] > 0) ? 1.0 : 0.0;
     b->crash[i] = 0.0;

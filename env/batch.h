@@ -5,6 +5,7 @@
 
 #include <stdint.h>
 
+#include "rhs.h" // the rows count coefficients (coef.h) and sines (RG_NTRIG)
 #include "rocketgym/env.h"
 #include "rocketgym/model.h"
 #include "rocketgym/rng.h"
@@ -49,9 +50,6 @@ enum { AUX_COS_TILT = 0, AUX_UP_Y, AUX_UP_Z, AUX_P, AUX_Q, AUX_R, AUX_N };
  * aux from AUX_UP_Y on (the budgets follow, per lane). */
 #define RG_OBF_ROWS (RG_NSTATE + AUX_N)
 
-/* Coefficients of one environment, structure of arrays. */
-enum { CO_INV_M = 0, CO_G, CO_IT, CO_IA, CO_INV_IT, CO_INV_IA, CO_N };
-
 /* Episode state of one environment (everything the vectorized loop does not touch). */
 typedef struct rg_lane {
     rg_rng rng;
@@ -78,6 +76,33 @@ typedef struct rg_lane {
     uint8_t ended; // 0 running, 1 terminated, 2 truncated
 } rg_lane;
 
+/* The blocked rows of doubles of a batch, [stride / RG_LANES][rows][RG_LANES] each, in layout
+ * order, one line each: X(name, rows, snap). The rows marked snap are the truth of a lane beside
+ * its record (rg_lane), in its snapshot in this order; the others are derived from them or copies
+ * of its record's fields for the vector loop (rg_batch_rows_of_lane writes them, the loop updates
+ * them, the lane takes them back unless held or reset). The batch's fields, their allocation and
+ * the snapshots come from this table. */
+#define RG_BATCH_ROWS(X)                                                            \
+    X(s, RG_NSTATE, 1)   /* the state */                                            \
+    X(co, CO_N, 1)       /* the coefficients (RG_COEFS) */                          \
+    X(fm, 6, 1)          /* this step's body force and moment */                    \
+    X(lifted, 1, 1)      /* 1 once off the pad */                                   \
+    X(crash, 1, 1)       /* 1 when the step ended back on the pad */                \
+    X(aux, AUX_N, 1)     /* the derived values (AUX_*) */                           \
+    X(trig, RG_NTRIG, 0) /* sin and cos of psi, theta, phi of s (rg_trig order) */  \
+    X(lim, 1, 0)         /* the lane's cos_tilt_limit */                            \
+    X(xprev, 1, 0)       /* X before the step */                                    \
+    X(fail, 1, 0)        /* the step's RG_FAILURE_* */                              \
+    X(steps, 1, 0)       /* the record's steps */                                   \
+    X(hsteps, 1, 0)      /* its horizon_steps */                                    \
+    X(ret, 1, 0)         /* its ret */                                              \
+    X(max_alt, 1, 0)     /* its max_alt */                                          \
+    X(nfired, 1, 0)      /* thrusters this step fires (0 when they cost nothing) */ \
+    X(ended, 1, 0)       /* 0 running, 1 terminated, 2 truncated after the step */  \
+    X(reward, 1, 0)      /* the step's reward */
+
+#define RG_ROW_FIELD(name, rows, snap) double *name;
+
 typedef struct rg_batch {
     const rg_model *m;
     int n;      // environments
@@ -101,36 +126,17 @@ typedef struct rg_batch {
     int fail_mode;
     double penalty;
     double thruster_cost;
-    int32_t max_steps; // truncate episodes after this many steps (INT32_MAX: at the horizon only)
-    // Blocked arrays, [stride / RG_LANES][rows][RG_LANES]:
-    double *s;      // rows RG_NSTATE: the state
-    double *co;     // rows CO_N: coefficients
-    double *fm;     // rows 6: this step's body force and moment
-    double *lifted; // rows 1: 1 once off the pad
-    double *crash;  // rows 1: 1 when the step ended back on the pad
-    double *aux;    // rows AUX_N
-    // Derived from the rows above, never in snapshots:
-    double *trig;  // rows 6: sin and cos of psi, theta, phi of s (rg_trig order)
-    double *lim;   // rows 1: the lane's cos_tilt_limit
-    double *xprev; // rows 1: X before the step
-    double *fail;  // rows 1: the step's RG_FAILURE_*
-    // Copies of rg_lane fields for the vector loop (rows_of_lane writes them; the loop updates
-    // them and the lane takes them back, unless the lane is held or reset):
-    double *steps;   // rows 1: steps
-    double *hsteps;  // rows 1: horizon_steps
-    double *ret;     // rows 1: ret
-    double *max_alt; // rows 1: max_alt
-    double *nfired;  // rows 1: thrusters this step fires (0 when they cost nothing)
-    double *ended;   // rows 1: 0 running, 1 terminated, 2 truncated after the step
-    double *reward;  // rows 1: the step's reward
-    uint8_t *large;  // per block: an angle was beyond the small-angle path after the last step
-    uint8_t *done;   // [stride]: the lane's ended, mirrored (rows_of_lane, finish_lane) so the lane
-                     // loops find the lanes that need them without touching the others
-    uint32_t *fired; // [stride]: the engines the lane's last step fired (the lane's fired while it steps)
-    double *obd;     // rows RG_OBF_ROWS: the step's observation elements that come from s and aux,
-                     // as doubles that convert to floats without overflow (the AVX-512 variant)
-    float *obf;      // or as those floats (the other variants): the same memory as obd
-    rg_lane *lanes;  // [n]
+    int32_t max_steps;          // truncate episodes after this many steps (INT32_MAX: at the horizon only)
+    RG_BATCH_ROWS(RG_ROW_FIELD) // the rows of doubles (RG_BATCH_ROWS)
+    double *rows;               // the allocation that holds them
+    uint8_t *large;             // per block: an angle was beyond the small-angle path after the last step
+    uint8_t *done;              // [stride]: the lane's ended, mirrored (rows_of_lane, finish_lane) so the lane
+                                // loops find the lanes that need them without touching the others
+    uint32_t *fired;            // [stride]: the engines the lane's last step fired (the lane's fired while it steps)
+    double *obd;                // rows RG_OBF_ROWS: the step's observation elements that come from s and aux,
+                                // as doubles that convert to floats without overflow (the AVX-512 variant)
+    float *obf;                 // or as those floats (the other variants): the same memory as obd
+    rg_lane *lanes;             // [n]
 } rg_batch;
 
 /* Allocates a batch of n environments of m. Returns 0, RG_ENOMEM or RG_EINVAL. */

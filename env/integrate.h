@@ -28,8 +28,7 @@ static inline __attribute__((always_inline)) int integrate_block(double *restric
     int64_t any = 0; // 64-bit flags, as rg_trig_sel's
     for (int l = 0; l < lanes; l++) {
         double st[RG_NSTATE], t[RG_NTRIG], bad = 0.0;
-        rg_coef c = {co[CO_INV_M * RG_LANES + l], co[CO_G * RG_LANES + l],      co[CO_IT * RG_LANES + l],
-                     co[CO_IA * RG_LANES + l],    co[CO_INV_IT * RG_LANES + l], co[CO_INV_IA * RG_LANES + l]};
+        rg_coef c = rg_coef_load(co + l, RG_LANES);
         double F[3] = {fm[0 * RG_LANES + l], fm[1 * RG_LANES + l], fm[2 * RG_LANES + l]};
         double M[3] = {fm[3 * RG_LANES + l], fm[4 * RG_LANES + l], fm[5 * RG_LANES + l]};
         for (int j = 0; j < RG_NSTATE; j++)
@@ -139,7 +138,7 @@ static inline __attribute__((always_inline)) int step_rows_f(const rows_f *restr
     int32_t any = 0; // 32-bit flags, as rg_trig_sel_f's
     for (int l = 0; l < width; l++) {
         float st[RG_NSTATE], tt[RG_NTRIG], bad = 0.0f, up = in->lifted[l], cr = in->crash[l];
-        rg_coef_f c = {co[CO_INV_M][l], co[CO_G][l], co[CO_IT][l], co[CO_IA][l], co[CO_INV_IT][l], co[CO_INV_IA][l]};
+        rg_coef_f c = rg_coef_load_f(co[0] + l, RG_LANES_F);
         float F[3] = {fm[0][l], fm[1][l], fm[2][l]}, M[3] = {fm[3][l], fm[4][l], fm[5][l]};
         for (int j = 0; j < RG_NSTATE; j++)
             st[j] = in->s[j][l];

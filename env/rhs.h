@@ -8,6 +8,7 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "coef.h"
 #include "rocketgym/physics.h"
 
 /* The polynomials of rg_sincos on the reduced argument r (|r| <= pi/4). */
@@ -34,26 +35,6 @@ static inline __attribute__((always_inline)) void rg_sincos_poly(double r, doubl
  * r = x exactly (x - (+0) is x, -0 included) and its quadrant q is 0: rg_sincos_poly(x) is then
  * rg_sincos(x) bit for bit. NaN is never below it. */
 #define RG_SINCOS_SMALL 0.78
-/* Per-flight constants of the right-hand side. */
-typedef struct rg_coef {
-    double inv_m;  // 1/kg
-    double g;      // m/s^2
-    double it;     // kg m^2
-    double ia;     // kg m^2
-    double inv_it; // 1/(kg m^2)
-    double inv_ia; // 1/(kg m^2)
-} rg_coef;
-
-static inline void rg_coef_init(rg_coef *c, const rg_params *p)
-{
-    c->inv_m = 1.0 / p->mass;
-    c->g = p->gravity;
-    c->it = p->inertia_t;
-    c->ia = p->inertia_a;
-    c->inv_it = 1.0 / p->inertia_t;
-    c->inv_ia = 1.0 / p->inertia_a;
-}
-
 /* The sines and cosines of a state's three angles, in this order (rg_trig). */
 enum { RG_T_SPS = 0, RG_T_CPS, RG_T_STH, RG_T_CTH, RG_T_SPH, RG_T_CPH, RG_NTRIG };
 
@@ -153,11 +134,6 @@ static inline __attribute__((always_inline)) void rg_sincos_poly_f(float r, floa
     cp = 4.166664568298827e-2f + z * cp;
     *cr = (1.0f - 0.5f * z) + z * z * cp;
 }
-
-/* rg_coef in float. */
-typedef struct rg_coef_f {
-    float inv_m, g, it, ia, inv_it, inv_ia;
-} rg_coef_f;
 
 /* The same in float: rg_sincos_f (within 1e-7 of sin and cos, absolute, for |x| < 2^13 pi/2;
  * test_kernel), rg_trig_f, rg_trig_sel_f, ... rg_pad_select_f. */

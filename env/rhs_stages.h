@@ -35,6 +35,17 @@ static inline __attribute__((always_inline)) void RG_FN(rg_sincos)(RG_REAL x, RG
     memcpy(c, &c0, sizeof c0);
 }
 
+/* The coefficients in rows stride elements apart (co[CO_<name> * stride]), as rg_coef_store
+ * writes them. */
+static inline __attribute__((always_inline)) RG_COEF RG_FN(rg_coef_load)(const RG_REAL *co, size_t stride)
+{
+    RG_COEF c;
+#define RG_COEF_LOAD(name, value) c.name = co[(size_t)CO_##name * stride];
+    RG_COEFS(RG_COEF_LOAD)
+#undef RG_COEF_LOAD
+    return c;
+}
+
 /* Writes the sines and cosines of s's angles into t (RG_NTRIG). */
 static inline __attribute__((always_inline)) void RG_FN(rg_trig)(const RG_REAL *s, RG_REAL *t)
 {

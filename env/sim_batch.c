@@ -67,8 +67,7 @@ static int derivative_finite(const rg_params *p, const double *s)
 static int rows_derivative_finite(const group *g, int i, const double *st)
 {
     const rg_batch *b = &g->b;
-    rg_coef c = {ROW(b->co, CO_N, CO_INV_M, i), ROW(b->co, CO_N, CO_G, i),      ROW(b->co, CO_N, CO_IT, i),
-                 ROW(b->co, CO_N, CO_IA, i),    ROW(b->co, CO_N, CO_INV_IT, i), ROW(b->co, CO_N, CO_INV_IA, i)};
+    rg_coef c = rg_coef_load(&ROW(b->co, CO_N, 0, i), RG_LANES);
     double F[3], M[3], t[RG_NTRIG], ds[RG_NSTATE];
     for (int k = 0; k < 3; k++) {
         F[k] = ROW(b->fm, 6, k, i);

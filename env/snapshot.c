@@ -7,7 +7,9 @@
 #include "rocketgym/error.h"
 
 /* A lane's snapshot: everything of environment i, whatever block it sits in. */
-#define SNAP_ROWS (RG_NSTATE + CO_N + 6 + 2 + AUX_N)
+#define RG_ROW_SNAP_SIZE(name, rows, snap) +(snap) * (rows)
+enum { SNAP_ROWS = 0 RG_BATCH_ROWS(RG_ROW_SNAP_SIZE) };
+#undef RG_ROW_SNAP_SIZE
 typedef struct rg_lane_snapshot {
     char magic[8];       // RG_SNAPSHOT_MAGIC
     uint64_t model_hash; // FNV-1a of the model's config text
@@ -28,20 +30,16 @@ static uint64_t model_hash(const rg_model *m)
     return h;
 }
 
-/* The lane's rows in the blocked arrays, in snapshot order. */
+/* The lane's rows in the blocked arrays, in snapshot order: row k of those RG_BATCH_ROWS marks. */
 static double *snap_row(rg_batch *b, int k, int i)
 {
-    if (k < RG_NSTATE)
-        return &S_(k, i);
-    if ((k -= RG_NSTATE) < CO_N)
-        return &CO_(k, i);
-    if ((k -= CO_N) < 6)
-        return &FM_(k, i);
-    if ((k -= 6) == 0)
-        return &b->lifted[i];
-    if (k == 1)
-        return &b->crash[i];
-    return &AUX_(k - 2, i);
+#define RG_ROW_SNAP(name, rows, snap)       \
+    if ((snap) && k < (rows))               \
+        return &RG_AT(b->name, rows, k, i); \
+    k -= (snap) * (rows);
+    RG_BATCH_ROWS(RG_ROW_SNAP)
+#undef RG_ROW_SNAP
+    return NULL;
 }
 
 void rg_batch_snapshot(const rg_batch *b, int i, void *buf)
