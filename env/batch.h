@@ -139,6 +139,27 @@ typedef struct rg_batch {
     rg_lane *lanes;             // [n]
 } rg_batch;
 
+/* The rows of one block (rg_block_of): each row of the table, and the observation elements (obd,
+ * obf), apart (restrict: a pass that takes them by value vectorizes without alias checks). */
+#define RG_ROW_FIELD_R(name, rows, snap) double *restrict name;
+typedef struct rg_block {
+    RG_BATCH_ROWS(RG_ROW_FIELD_R)
+    double *restrict obd;
+    float *restrict obf;
+} rg_block;
+
+static inline rg_block rg_block_of(const rg_batch *b, int k)
+{
+    rg_block r;
+    const size_t o = (size_t)k * RG_LANES;
+#define RG_ROW_AT(name, rows, snap) r.name = b->name + o * (size_t)(rows);
+    RG_BATCH_ROWS(RG_ROW_AT)
+#undef RG_ROW_AT
+    r.obd = b->obd + o * RG_OBF_ROWS;
+    r.obf = b->obf + o * RG_OBF_ROWS;
+    return r;
+}
+
 /* Allocates a batch of n environments of m. Returns 0, RG_ENOMEM or RG_EINVAL. */
 int rg_batch_init(rg_batch *b, const rg_model *m, int n);
 

@@ -62,20 +62,34 @@ static inline __attribute__((always_inline)) double select_bits(int keep, double
     return a;
 }
 
+/* The terms of a batch's scoring, the same for every block. */
+typedef struct score_terms {
+    double cost;      // per thruster fired
+    double penalty;   // of a failure
+    double max_steps; // the step limit
+    int forfeit;      // a failure forfeits the return (RG_ON_FAILURE_FORFEIT)
+} score_terms;
+
 /* Scores block k's step in its rows: aux, failures, rewards, returns, step counts,
  * ends, and the observation elements (obd as doubles when wide, else obf as floats; the same
  * floats in the end); what finish_lane did lane by lane, in the same operations. Every load is
  * unconditional and every choice a select, so the loop stays branch-free and vectorizes: over
  * the block's 8 lanes at once, as the floats set it (a double row in two 256-bit vectors on AVX2, four 128-bit on the
  * baseline), or with wide (doubles only) one 512-bit vector a row. */
-static inline __attribute__((always_inline)) void
-score_block(const double *restrict s, const double *restrict trig, const double *restrict crash,
-            const double *restrict lim, const double *restrict xprev, const double *restrict hsteps,
-            const double *restrict nfired, double *restrict aux, double *restrict fail, double *restrict steps,
-            double *restrict ret, double *restrict max_alt, double *restrict ended, double *restrict reward,
-            double *restrict obd, float *restrict obf, double cost, double penalty, double max_steps, int forfeit,
-            const int lanes, const int wide)
+static inline __attribute__((always_inline)) void score_block(const rg_block rows, const score_terms k, const int lanes,
+                                                              const int wide)
 {
+    // The loop vectorizes only when the compiler knows that no store to one row changes another:
+    // the rows come by value, whose restrict fields GCC keeps (it drops those of a pointer's).
+    const double *restrict s = rows.s, *restrict trig = rows.trig, *restrict crash = rows.crash,
+                           *restrict lim = rows.lim;
+    const double *restrict xprev = rows.xprev, *restrict hsteps = rows.hsteps, *restrict nfired = rows.nfired;
+    double *restrict aux = rows.aux, *restrict fail = rows.fail, *restrict steps = rows.steps, *restrict ret = rows.ret;
+    double *restrict max_alt = rows.max_alt, *restrict ended = rows.ended, *restrict reward = rows.reward;
+    double *restrict obd = rows.obd;
+    float *restrict obf = rows.obf;
+    const double cost = k.cost, penalty = k.penalty, max_steps = k.max_steps;
+    const int forfeit = k.forfeit;
     for (int l = 0; l < lanes; l++) {
         double st[RG_NSTATE], t[RG_NTRIG], a[AUX_N];
         for (int j = 0; j < RG_NSTATE; j++)
@@ -124,11 +138,9 @@ score_block(const double *restrict s, const double *restrict trig, const double 
 
 static inline __attribute__((always_inline)) void aux_block(rg_batch *b, int k, const int lanes, const int wide)
 {
-    size_t o1 = (size_t)k * RG_LANES;
-    score_block(b->s + o1 * RG_NSTATE, b->trig + o1 * RG_NTRIG, b->crash + o1, b->lim + o1, b->xprev + o1,
-                b->hsteps + o1, b->nfired + o1, b->aux + o1 * AUX_N, b->fail + o1, b->steps + o1, b->ret + o1,
-                b->max_alt + o1, b->ended + o1, b->reward + o1, b->obd + o1 * RG_OBF_ROWS, b->obf + o1 * RG_OBF_ROWS,
-                b->thruster_cost, b->penalty, (double)b->max_steps, b->fail_mode == RG_ON_FAILURE_FORFEIT, lanes, wide);
+    const score_terms terms = {b->thruster_cost, b->penalty, (double)b->max_steps,
+                               b->fail_mode == RG_ON_FAILURE_FORFEIT};
+    score_block(rg_block_of(b, k), terms, lanes, wide);
 }
 
 #endif
