@@ -10,48 +10,27 @@
 #include "kernel.h"
 #include "rhs.h"
 
+/* Lanes of the single-precision kernel: two blocks side by side (one AVX-512 vector of floats). */
+#define RG_LANES_F (2 * RG_LANES)
+
 /* Rows of a block kept before its small-angle pass: the state, lifted, crash. */
 enum { KEEP_LIFTED = RG_NSTATE, KEEP_CRASH, KEEP_ROWS };
 
-/* One integrator step of the RG_LANES environments of a block, with the pad; the trig rows hold
- * rg_trig of the state on entry and on exit (so the first stage reuses the sines and cosines of the
- * step before). rk4, ground and small are constants at each call site, so each combination
- * compiles to a branch-free loop that the compiler vectorizes across the block's lanes. With small,
- * the sines and cosines skip the argument reduction (rg_trig_sel): returns 1 when an angle was too
- * large for that, and the block must then be redone from its previous rows with small = 0. */
-static inline __attribute__((always_inline)) int integrate_block(double *restrict s, double *restrict trig,
-                                                                 const double *restrict co, const double *restrict fm,
-                                                                 double *restrict lifted, double *restrict crash,
-                                                                 double h, const int rk4, const int ground,
-                                                                 const int small, const int lanes)
-{
-    int64_t any = 0; // 64-bit flags, as rg_trig_sel's
-    for (int l = 0; l < lanes; l++) {
-        double st[RG_NSTATE], t[RG_NTRIG], bad = 0.0;
-        rg_coef c = rg_coef_load(co + l, RG_LANES);
-        double F[3] = {fm[0 * RG_LANES + l], fm[1 * RG_LANES + l], fm[2 * RG_LANES + l]};
-        double M[3] = {fm[3 * RG_LANES + l], fm[4 * RG_LANES + l], fm[5 * RG_LANES + l]};
-        for (int j = 0; j < RG_NSTATE; j++)
-            st[j] = s[j * RG_LANES + l];
-        for (int k = 0; k < RG_NTRIG; k++)
-            t[k] = trig[k * RG_LANES + l];
-        if (rk4)
-            rg_rk4_step_trig(&c, F, M, h, st, t, small, &bad);
-        else
-            rg_euler_step_trig(&c, F, M, h, st, t);
-        if (ground)
-            rg_pad_select(st, s[RG_Y * RG_LANES + l], s[RG_Z * RG_LANES + l], &lifted[l], &crash[l]);
-        for (int j = 0; j < RG_NSTATE; j++)
-            s[j * RG_LANES + l] = st[j];
-        rg_trig_sel(st, t, small, &bad);
-        for (int k = 0; k < RG_NTRIG; k++)
-            trig[k * RG_LANES + l] = t[k];
-        if (!small) // whether the next step can take the small path
-            bad = rg_angles_small(st) ? 0.0 : 1.0;
-        any |= (int64_t)(bad != 0.0);
-    }
-    return any != 0;
-}
+/* step_lanes (double, RG_LANES lanes a row) and step_lanes_f (float, RG_LANES_F). */
+#define RG_REAL double
+#define RG_K(x) x
+#define RG_FN(name) name
+#define RG_COEF rg_coef
+#define RG_FLAG int64_t
+#define RG_W RG_LANES
+#include "integrate_lanes.h" // which undefines them
+#define RG_REAL float
+#define RG_K(x) x##f
+#define RG_FN(name) name##_f
+#define RG_COEF rg_coef_f
+#define RG_FLAG int32_t
+#define RG_W RG_LANES_F
+#include "integrate_lanes.h"
 
 /* Copies n rows of a block, 32 bytes at a time (memcpy would become a rep movs of 8 bytes at a
  * time, or a call). */
@@ -83,9 +62,6 @@ static inline __attribute__((always_inline)) void restore_block(double *restrict
             trig[q * RG_LANES + l] = t[q];
     }
 }
-
-/* Lanes of the single-precision kernel: two blocks side by side (one AVX-512 vector of floats). */
-#define RG_LANES_F (2 * RG_LANES)
 
 /* Rows [0, rows) of two blocks (RG_LANES doubles each) into float rows of RG_LANES_F lanes,
  * src0's first, and back (dst1 NULL: the second half is dropped). Each row is converted and
@@ -124,50 +100,50 @@ typedef struct rows_f {
     _Alignas(64) float s[RG_NSTATE][RG_LANES_F];
     float t[RG_NTRIG][RG_LANES_F];
     float lifted[RG_LANES_F], crash[RG_LANES_F];
+    float co[CO_N][RG_LANES_F], fm[6][RG_LANES_F];
 } rows_f;
 
-/* One integrator step of width float lanes from in into out, with the pad; small as for
- * rg_trig_sel. Returns 1 when an angle was too large: with small, for the small path (redo with
- * small = 0); without, for the next step's. */
-static inline __attribute__((always_inline)) int step_rows_f(const rows_f *restrict in, rows_f *restrict out,
-                                                             const float (*restrict co)[RG_LANES_F],
-                                                             const float (*restrict fm)[RG_LANES_F], float h,
-                                                             const int rk4, const int ground, const int small,
-                                                             const int width)
+/* Blocks k0 and, when pair, k0 + 1 into float lanes side by side, width of them (RG_LANES_F; 1
+ * for a batch of one). */
+static inline __attribute__((always_inline)) void rows_to_float(const rg_batch *b, int k0, int pair, rows_f *f,
+                                                                const int width)
 {
-    int32_t any = 0; // 32-bit flags, as rg_trig_sel_f's
-    for (int l = 0; l < width; l++) {
-        float st[RG_NSTATE], tt[RG_NTRIG], bad = 0.0f, up = in->lifted[l], cr = in->crash[l];
-        rg_coef_f c = rg_coef_load_f(co[0] + l, RG_LANES_F);
-        float F[3] = {fm[0][l], fm[1][l], fm[2][l]}, M[3] = {fm[3][l], fm[4][l], fm[5][l]};
+    if (width == 1) { // a batch of one: its lane only
         for (int j = 0; j < RG_NSTATE; j++)
-            st[j] = in->s[j][l];
+            f->s[j][0] = (float)b->s[(size_t)j * RG_LANES];
         for (int j = 0; j < RG_NTRIG; j++)
-            tt[j] = in->t[j][l];
-        if (rk4)
-            rg_rk4_step_trig_f(&c, F, M, h, st, tt, small, &bad);
-        else
-            rg_euler_step_trig_f(&c, F, M, h, st, tt);
-        if (ground)
-            rg_pad_select_f(st, in->s[RG_Y][l], in->s[RG_Z][l], &up, &cr);
-        rg_trig_sel_f(st, tt, small, &bad);
-        for (int j = 0; j < RG_NSTATE; j++)
-            out->s[j][l] = st[j];
-        for (int j = 0; j < RG_NTRIG; j++)
-            out->t[j][l] = tt[j];
-        out->lifted[l] = up;
-        out->crash[l] = cr;
-        if (!small) // whether the next step can take the small path
-            bad = rg_angles_small_f(st) ? 0.0f : 1.0f;
-        any |= (int32_t)(bad != 0.0f);
+            f->t[j][0] = (float)b->trig[(size_t)j * RG_LANES];
+        for (int j = 0; j < CO_N; j++)
+            f->co[j][0] = (float)b->co[(size_t)j * RG_LANES];
+        for (int j = 0; j < 6; j++)
+            f->fm[j][0] = (float)b->fm[(size_t)j * RG_LANES];
+        f->lifted[0] = (float)b->lifted[0];
+        f->crash[0] = (float)b->crash[0];
+        return;
     }
-    return any != 0;
+    // Without a second block, the first one twice: its copy's lanes compute what it does
+    // (finite, like every padding lane) and are dropped on the way back.
+    const size_t o0 = (size_t)k0 * RG_LANES, p1 = pair ? o0 + RG_LANES : o0;
+    to_float2(f->s, b->s + o0 * RG_NSTATE, b->s + p1 * RG_NSTATE, RG_NSTATE);
+    to_float2(f->t, b->trig + o0 * RG_NTRIG, b->trig + p1 * RG_NTRIG, RG_NTRIG);
+    to_float2(f->co, b->co + o0 * CO_N, b->co + p1 * CO_N, CO_N);
+    to_float2(f->fm, b->fm + o0 * 6, b->fm + p1 * 6, 6);
+    to_float2(&f->lifted, b->lifted + o0, b->lifted + p1, 1);
+    to_float2(&f->crash, b->crash + o0, b->crash + p1, 1);
+}
+
+/* f's rows for step_lanes_f (as block_step_rows). */
+static inline __attribute__((always_inline)) step_rows_f float_step_rows(rows_f *f)
+{
+    const step_rows_f r = {f->s[0], f->t[0], f->lifted, f->crash, f->co[0], f->fm[0]};
+    return r;
 }
 
 /* One integrator step, in float, of blocks k0 and, when pair, k0 + 1, with the pad: their rows are
  * converted to float lanes side by side (without a second block, the first one twice), integrated
  * as width lanes (RG_LANES_F; 1 for a batch of one), small angles first (redone in full when one
- * is not small), and the state, the trig rows and the flags are written back as doubles. Each
+ * is not small: from the rows again), and the state, the trig rows and the flags are written back
+ * as doubles. Each
  * lane computes the same float operations wherever it sits, so the results do not depend on the
  * pairing, the width or the thread split. The trig rows on entry give the first stage's sines
  * and cosines, as in the double kernel. */
@@ -176,52 +152,43 @@ static inline __attribute__((always_inline)) void integrate_single(rg_batch *b, 
 {
     // Per thread, not on the stack (a sanitizer's fake stack frames do not keep the vector
     // alignment the compiler counts on; see integrate_blocks).
-    static _Thread_local rows_f in, out;
-    static _Thread_local _Alignas(64) float co[CO_N][RG_LANES_F], fm[6][RG_LANES_F];
-    const size_t o0 = (size_t)k0 * RG_LANES, o1 = o0 + RG_LANES;
-    if (width == 1) { // a batch of one: its lane only
-        for (int j = 0; j < RG_NSTATE; j++)
-            in.s[j][0] = (float)b->s[(size_t)j * RG_LANES];
-        for (int j = 0; j < RG_NTRIG; j++)
-            in.t[j][0] = (float)b->trig[(size_t)j * RG_LANES];
-        for (int j = 0; j < CO_N; j++)
-            co[j][0] = (float)b->co[(size_t)j * RG_LANES];
-        for (int j = 0; j < 6; j++)
-            fm[j][0] = (float)b->fm[(size_t)j * RG_LANES];
-        in.lifted[0] = (float)b->lifted[0];
-        in.crash[0] = (float)b->crash[0];
-    } else {
-        // Without a second block, the first one twice: its copy's lanes compute what it does
-        // (finite, like every padding lane) and are dropped on the way back.
-        const size_t p1 = pair ? o1 : o0;
-        to_float2(in.s, b->s + o0 * RG_NSTATE, b->s + p1 * RG_NSTATE, RG_NSTATE);
-        to_float2(in.t, b->trig + o0 * RG_NTRIG, b->trig + p1 * RG_NTRIG, RG_NTRIG);
-        to_float2(co, b->co + o0 * CO_N, b->co + p1 * CO_N, CO_N);
-        to_float2(fm, b->fm + o0 * 6, b->fm + p1 * 6, 6);
-        to_float2(&in.lifted, b->lifted + o0, b->lifted + p1, 1);
-        to_float2(&in.crash, b->crash + o0, b->crash + p1, 1);
-    }
+    static _Thread_local rows_f f;
+    rows_to_float(b, k0, pair, &f, width);
     const float h = (float)b->h;
     // Small angles first, unless a block ended its last step with a large one (as in double mode).
     int large = b->large[k0] || (pair && b->large[k0 + 1]);
-    if (!rk4 || large || step_rows_f(&in, &out, co, fm, h, rk4, ground, 1, width))
-        large = step_rows_f(&in, &out, co, fm, h, rk4, ground, 0, width);
+    if (!rk4 || large || step_lanes_f(float_step_rows(&f), h, rk4, ground, 1, width)) {
+        if (rk4 && !large) // the small path failed: again from the rows, which it left unchanged
+            rows_to_float(b, k0, pair, &f, width);
+        large = step_lanes_f(float_step_rows(&f), h, rk4, ground, 0, width);
+    }
     b->large[k0] = (uint8_t)large;
     if (pair)
         b->large[k0 + 1] = (uint8_t)large;
     if (width == 1) {
         for (int j = 0; j < RG_NSTATE; j++)
-            b->s[(size_t)j * RG_LANES] = (double)out.s[j][0];
+            b->s[(size_t)j * RG_LANES] = (double)f.s[j][0];
         for (int j = 0; j < RG_NTRIG; j++)
-            b->trig[(size_t)j * RG_LANES] = (double)out.t[j][0];
-        b->lifted[0] = (double)out.lifted[0];
-        b->crash[0] = (double)out.crash[0];
+            b->trig[(size_t)j * RG_LANES] = (double)f.t[j][0];
+        b->lifted[0] = (double)f.lifted[0];
+        b->crash[0] = (double)f.crash[0];
         return;
     }
-    to_double2(b->s + o0 * RG_NSTATE, pair ? b->s + o1 * RG_NSTATE : NULL, out.s, RG_NSTATE);
-    to_double2(b->trig + o0 * RG_NTRIG, pair ? b->trig + o1 * RG_NTRIG : NULL, out.t, RG_NTRIG);
-    to_double2(b->lifted + o0, pair ? b->lifted + o1 : NULL, &out.lifted, 1);
-    to_double2(b->crash + o0, pair ? b->crash + o1 : NULL, &out.crash, 1);
+    const size_t o0 = (size_t)k0 * RG_LANES, o1 = o0 + RG_LANES;
+    to_double2(b->s + o0 * RG_NSTATE, pair ? b->s + o1 * RG_NSTATE : NULL, f.s, RG_NSTATE);
+    to_double2(b->trig + o0 * RG_NTRIG, pair ? b->trig + o1 * RG_NTRIG : NULL, f.t, RG_NTRIG);
+    to_double2(b->lifted + o0, pair ? b->lifted + o1 : NULL, &f.lifted, 1);
+    to_double2(b->crash + o0, pair ? b->crash + o1 : NULL, &f.crash, 1);
+}
+
+/* Block k's rows for step_lanes (a value made at each call: restrict holds within step_lanes,
+ * while the rows are reached by other pointers around it). */
+static inline __attribute__((always_inline)) step_rows block_step_rows(const rg_batch *b, int k)
+{
+    const size_t o = (size_t)k * RG_LANES;
+    const step_rows r = {b->s + o * RG_NSTATE, b->trig + o * RG_NTRIG, b->lifted + o,
+                         b->crash + o,         b->co + o * CO_N,       b->fm + o * 6};
+    return r;
 }
 
 static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, int blo, int bhi, const int rk4,
@@ -235,7 +202,6 @@ static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, 
     for (int k = blo; k < bhi; k++) {
         double *s = b->s + (size_t)k * RG_NSTATE * RG_LANES, *trig = b->trig + (size_t)k * RG_NTRIG * RG_LANES;
         double *lifted = b->lifted + (size_t)k * RG_LANES, *crash = b->crash + (size_t)k * RG_LANES;
-        const double *co = b->co + (size_t)k * CO_N * RG_LANES, *fm = b->fm + (size_t)k * 6 * RG_LANES;
         // Small angles first (the common case), redone in full when one is not small; a block
         // that ended its last step with a large angle goes the full way at once.
         // The block as it was, to redo in full: per thread, not on the stack (a sanitizer's fake
@@ -245,12 +211,12 @@ static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, 
             copy_rows(keep, s, RG_NSTATE);
             copy_rows(keep + (size_t)KEEP_LIFTED * RG_LANES, lifted, 1);
             copy_rows(keep + (size_t)KEEP_CRASH * RG_LANES, crash, 1);
-            if (!integrate_block(s, trig, co, fm, lifted, crash, b->h, rk4, ground, 1, lanes))
+            if (!step_lanes(block_step_rows(b, k), b->h, rk4, ground, 1, lanes))
                 continue;
             b->large[k] = 1;
             restore_block(s, trig, lifted, crash, keep, lanes);
         }
-        int large = integrate_block(s, trig, co, fm, lifted, crash, b->h, rk4, ground, 0, lanes);
+        int large = step_lanes(block_step_rows(b, k), b->h, rk4, ground, 0, lanes);
         b->large[k] = (uint8_t)large;
     }
 }
