@@ -1,6 +1,5 @@
 /* bench: steps per second of one environment and of the vector API. */
 #include <getopt.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -26,9 +25,8 @@ static void usage(FILE *f)
                "  --steps S       environment steps to time, in total over the vector (default 20000000)\n"
                "  --seed S        reset seed (default 1)\n"
                "  --vec-only      time the vector only (for instruction counts: two runs that differ in --steps)\n"
-               "  --reference     also time a naive scalar RK4 loop of the same model (one environment at a\n"
-               "                  time through rg_integrate, new parameters drawn at each episode's end), in\n"
-               "                  the same run, and print the vector's ratio\n"
+               "  --reference     also time the same environments one at a time through rg_env_step (the\n"
+               "                  library's scalar path), in the same run, and print the vector's ratio\n"
                "  --checksum      print an FNV-1a hash of every observation, reward and flag the vector wrote\n"
                "  --json          print {\"steps_per_second\", \"envs\", \"threads\", \"single_steps_per_second\", "
                "\"steps\"}\n"
@@ -49,69 +47,22 @@ static uint64_t fnv(uint64_t h, const void *data, size_t n)
     return h;
 }
 
-/* The naive reference: one environment at a time, rg_integrate's scalar RK4 with the wrench
- * recomputed from the engines every step, the pad, the reward, the tilt and crash checks and the
- * observation, as a straightforward simulator would write them. An ended episode starts the next
- * with a new draw of the model's parameters (rg_model_sample), as the vector's autoreset does. */
-typedef struct ref_env {
-    rg_rng rng;
-    rg_params p;
-    rg_task task;
-    double s[RG_NSTATE];
-    double cos_limit;
-    int lifted, steps, horizon;
-} ref_env;
-
-static void ref_start(ref_env *e, int ground, double dt)
+/* The reference: the same environments as the vector's, one at a time through rg_env_step (the
+ * library's scalar path: a batch of one each), seeded as the vector seeds them and started again
+ * at each episode's end; returns the sum of their rewards. */
+static double reference_step(rg_env **ref, int n, const int32_t *actions, float *obs, int no)
 {
-    memcpy(e->s, e->p.initial, sizeof e->s);
-    e->lifted = !ground || e->s[RG_X] > 0;
-    e->steps = 0;
-    long hs = lround(e->task.duration / dt);
-    e->horizon = (int)(hs < 1 ? 1 : hs);
-    e->cos_limit = cos(e->task.tilt_limit);
-}
-
-static double ref_step(const rg_model *m, ref_env *e, int32_t action, double dt, int ground, float *o)
-{
-    uint32_t mask = e->p.always_on;
-    for (int k = 0; k < rg_action_bits(m); k++)
-        if ((action >> k) & 1)
-            mask |= 1u << rg_action_engine(m, k);
-    double F[3], M[3], prev[RG_NSTATE];
-    rg_wrench(&e->p, mask, F, M);
-    memcpy(prev, e->s, sizeof prev);
-    rg_integrate(&e->p, RG_RK4, F, M, dt, e->s);
-    int crash = 0;
-    if (ground) {
-        if (e->lifted)
-            crash = e->s[RG_X] <= 0.0;
-        else if (e->s[RG_X] > 0.0)
-            e->lifted = 1;
-        else {
-            e->s[RG_X] = 0.0;
-            e->s[RG_Y] = prev[RG_Y];
-            e->s[RG_Z] = prev[RG_Z];
-            e->s[RG_VX] = e->s[RG_VX] > 0.0 ? e->s[RG_VX] : 0.0;
-            e->s[RG_VY] = e->s[RG_VZ] = 0.0;
-        }
+    double sum = 0;
+    for (int i = 0; i < n; i++) {
+        float r;
+        uint8_t te, tr;
+        float *o = obs + (size_t)i * (size_t)no;
+        rg_env_step(ref[i], actions[i], o, &r, &te, &tr, NULL);
+        if (te || tr)
+            rg_env_reset_next(ref[i], o, NULL);
+        sum += r;
     }
-    double R[3][3], pqr[3];
-    rg_rotation(e->s[RG_PSI], e->s[RG_THETA], e->s[RG_PHI], R);
-    rg_body_rates(e->s, pqr);
-    for (int j = 0; j < RG_NSTATE; j++)
-        o[j] = (float)e->s[j];
-    o[12] = (float)(1.0 - (double)++e->steps / e->horizon);
-    o[13] = (float)R[0][1];
-    o[14] = (float)R[0][2];
-    for (int k = 0; k < 3; k++)
-        o[15 + k] = (float)pqr[k];
-    double r = e->s[RG_X] - prev[RG_X];
-    if (crash || R[0][0] < e->cos_limit || e->steps >= e->horizon) {
-        rg_model_sample(m, &e->rng, &e->p, &e->task);
-        ref_start(e, ground, dt);
-    }
-    return r;
+    return sum;
 }
 
 static double now_since(double t0) { return cli_now() - t0; }
@@ -181,11 +132,6 @@ int main(int argc, char **argv)
         rg_model_free(m);
         return rc;
     }
-    if (reference && (rg_model_integrator(m) != RG_RK4 || rg_model_substeps(m) != 1 || rg_obs_size(m) != 18)) {
-        cli_error(TOOL, "--reference needs a config with rk4, one substep and no thruster budgets");
-        rg_model_free(m);
-        return RG_EXIT_USAGE;
-    }
     int status = RG_EXIT_FAIL, n = (int)envs, no = rg_obs_size(m);
     char err[RG_ERRLEN];
     rg_env *env = NULL;
@@ -196,7 +142,7 @@ int main(int argc, char **argv)
     float *rew = malloc((size_t)n * sizeof *rew);
     uint8_t *te = malloc((size_t)n), *tr = malloc((size_t)n);
     int32_t *act = malloc((size_t)n * sizeof *act);
-    ref_env *ref = reference ? malloc((size_t)n * sizeof *ref) : NULL;
+    rg_env **ref = reference ? calloc((size_t)n, sizeof *ref) : NULL;
     if (!table || !obs || !rew || !te || !tr || !act || (reference && !ref)) {
         cli_error(TOOL, "out of memory");
         goto done;
@@ -232,8 +178,7 @@ int main(int argc, char **argv)
     for (int i = 0; i < n; i++)
         act[i] = table[i & (NA - 1)];
     uint64_t hash = 1469598103934665603u;
-    double dt = rg_model_dt(m), sink = 0, tvec = 0, tref = 0;
-    int ground = rg_model_ground(m);
+    double sink = 0, tvec = 0, tref = 0;
     float *robs = NULL;
     int32_t *ract = NULL; // the reference's actions, drawn as the vector's are
     if (reference) {      // the same environments, one at a time, from their first episodes
@@ -246,10 +191,13 @@ int main(int argc, char **argv)
             goto done;
         }
         for (int i = 0; i < n; i++) {
-            double st[RG_NSTATE];
-            rg_vec_state(v, i, st, &ref[i].p);
-            rg_rng_seed(&ref[i].rng, seed + (uint64_t)i + 0x9e37u);
-            ref_start(&ref[i], ground, dt);
+            if (rg_env_create(m, &ref[i], err, sizeof err)) {
+                free(robs);
+                free(ract);
+                cli_error(TOOL, "%s", err);
+                goto done;
+            }
+            rg_env_reset(ref[i], seed + (uint64_t)i, robs + (size_t)i * (size_t)no, NULL);
             ract[i] = table[i & (NA - 1)];
         }
     }
@@ -276,8 +224,7 @@ int main(int argc, char **argv)
         t0 = cli_now();
         for (long k = k0; k < k1; k++) {
             ract[k % n] = table[k & (NA - 1)];
-            for (int i = 0; i < n; i++)
-                sink += ref_step(m, &ref[i], ract[i], dt, ground, robs + (size_t)i * (size_t)no);
+            sink += reference_step(ref, n, ract, robs, no);
         }
         tref += now_since(t0);
     }
@@ -302,7 +249,7 @@ int main(int argc, char **argv)
         printf("vector, %d envs, %d threads: %.3g steps/s (%.3g per thread)\n", n, rg_vec_threads(v), vec,
                vec / rg_vec_threads(v));
         if (reference)
-            printf("naive scalar rk4 reference, one thread: %.3g steps/s (vector per thread / reference: %.2f)\n", refs,
+            printf("reference, one environment at a time: %.3g steps/s (vector per thread / reference: %.2f)\n", refs,
                    vec / rg_vec_threads(v) / refs);
         if (checksum)
             printf("checksum: %016llx\n", (unsigned long long)hash);
@@ -317,6 +264,8 @@ done:
     free(te);
     free(tr);
     free(act);
+    for (int i = 0; ref && i < n; i++)
+        rg_env_free(ref[i]);
     free(ref);
     rg_model_free(m);
     return status;

@@ -33,7 +33,7 @@ for cfg in builtin:takeoff builtin:takeoff-hard; do
   done
 done
 echo
-echo "### kernel: instructions per step (callgrind) and the in-run ratio against the naive RK4"
+echo "### kernel: instructions per step (callgrind) and the in-run ratio against one environment at a time"
 echo
 if command -v valgrind >/dev/null; then
   for cfg in builtin:takeoff builtin:takeoff-hard builtin:paper; do bench/instructions.sh "$build" $cfg 1024; done
