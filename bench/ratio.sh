@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# The in-run ratio of the vector API (one thread) to bench's reference (the same environments one at
-# a time through rg_env_step), over RUNS runs of `bench --vec-only --reference`: each run alternates
-# the two loops in 16 rounds, so a
-# change of the machine's load biases neither; prints every run's ratio and the median. With a
-# second BUILD_DIR the runs of the two builds are interleaved (before/after comparisons).
+# The in-run ratio of the vector API (one thread) to bench's reference (the same environments one
+# at a time through rg_env_step), over RUNS runs of `bench --vec-only --reference`: each run
+# alternates the two loops in 16 rounds, so a change of the machine's load biases neither; prints
+# every run's ratio and the median. With a second BUILD_DIR the runs of the two builds are
+# interleaved (before/after comparisons).
 # Usage: bench/ratio.sh [BUILD_DIR] [RUNS] [OTHER_BUILD_DIR]   (defaults: build 5)
 #        CONFIG=FILE bench/ratio.sh ...   (default builtin:takeoff; single precision:
 #        bench/precision_config.sh single > FILE)
