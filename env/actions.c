@@ -18,7 +18,7 @@ uint32_t rg_batch_action_mask(const rg_batch *b, uint32_t always, int32_t action
     return mask;
 }
 
-/* Plans tabulate_wrench for a small action space (b->mtab, b->wadd). An action whose highest
+/* Plans rg_batch_tabulate_wrench for a small action space (b->mtab, b->wadd). An action whose highest
  * engine is one it chose extends the action without that engine by one addition, which is the
  * last addition of sum_wrench's ascending order too, so the table is the same bit for bit. */
 void rg_batch_plan_wrench(rg_batch *b, uint32_t always)
@@ -53,7 +53,7 @@ static inline void add_wrench(double *restrict w, const double *restrict x, cons
         w[k] = x[k] + y[k];
 }
 
-/* Tabulates lane i's wrench per action, when the action space is small, as plan_wrench planned. */
+/* Tabulates lane i's wrench per action, when the action space is small, as rg_batch_plan_wrench planned. */
 void rg_batch_tabulate_wrench(const rg_batch *b, rg_lane *L)
 {
     if (b->bits > RG_WTAB_BITS)
@@ -96,7 +96,7 @@ int rg_batch_plain_actions(const rg_batch *b)
     return b->n_budget == 0 && b->bits <= RG_WTAB_BITS && b->thruster_cost == 0.0;
 }
 
-/* prepare_range for actions that are not plain (plain_actions): budgets, counts or no table,
+/* prepare_range for actions that are not plain (rg_batch_plain_actions): budgets, counts or no table,
  * compiled once rather than into every physics variant. */
 void rg_batch_prepare_lanes(rg_batch *b, int c0, int c1, const int32_t *actions, int idle_ended)
 {

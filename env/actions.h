@@ -1,5 +1,5 @@
 /* Internal: the actions pass, the first of a step (kernel.h): each lane's wrench for its action
- * into the fm rows, budgets spent, engines fired. The plain form (plain_actions) is inlined into
+ * into the fm rows, budgets spent, engines fired. The plain form (rg_batch_plain_actions) is inlined into
  * every physics variant; the rest runs once, outside (rg_batch_prepare_lanes). */
 #ifndef RG_ACTIONS_H
 #define RG_ACTIONS_H
@@ -31,12 +31,12 @@ int rg_batch_plain_actions(const rg_batch *b);
 void rg_batch_prepare_lanes(rg_batch *b, int c0, int c1, const int32_t *actions, int idle_ended);
 
 /* Writes lane i's wrench for action into its column fm of the fm rows, spending thruster budgets;
- * returns the engines fired. plain (a constant at each call site): the batch has plain_actions. */
+ * returns the engines fired. plain (a constant at each call site): the batch has rg_batch_plain_actions. */
 static inline __attribute__((always_inline)) uint32_t prepare_lane(rg_batch *b, int i, double *fm, int32_t action,
                                                                    const int plain)
 {
     rg_lane *L = &b->lanes[i];
-    if (plain) { // no budgets, a table, free thrusters (plain_actions)
+    if (plain) { // no budgets, a table, free thrusters (rg_batch_plain_actions)
         const double *w = L->wtab[action];
         for (int k = 0; k < 6; k++)
             fm[(size_t)k * RG_LANES] = w[k];

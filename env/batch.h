@@ -1,5 +1,6 @@
-/* Internal: a batch of environments in structure-of-arrays layout, stepped by one kernel.
- * A single environment is a batch of one, so both APIs compute bit-identical episodes. */
+/* Internal: a batch of environments in structure-of-arrays layout, stepped by one kernel (its
+ * passes, files and invariants: kernel.h). A single environment is a batch of one, so both APIs
+ * compute bit-identical episodes. */
 #ifndef RG_BATCH_H
 #define RG_BATCH_H
 
@@ -30,7 +31,7 @@ _Static_assert(RG_STEP_BLOCKS % 2 == 0, "the single-precision kernel integrates 
 #define RG_VEC_GRAIN 1024
 
 /* rg_vec cuts each thread's share of a step into this many parts (whole blocks), so that a
- * thread that finishes early takes over the end of another's share (env/pool.h), at a cost of
+ * thread that finishes early takes over the end of another's share (util/pool.h), at a cost of
  * one claim per part (about 0.6% more instructions than one part at 1024 environments). */
 #define RG_VEC_SPLIT 8
 
@@ -114,7 +115,7 @@ typedef struct rg_batch {
     int budget_bit[RG_MAX_ENGINES]; // action bit of the b-th budgeted engine
     // When bits <= RG_WTAB_BITS, per action: the engines it fires, always-on included, and the
     // engine whose wrench added to that of the action without its top bit gives the action's
-    // (-1: the action's wrench is summed engine by engine). The same for every lane (plan_wrench).
+    // (-1: the action's wrench is summed engine by engine). The same for every lane (rg_batch_plan_wrench).
     uint32_t mtab[1 << RG_WTAB_BITS];
     int32_t wadd[1 << RG_WTAB_BITS];
     double dt;
@@ -130,7 +131,7 @@ typedef struct rg_batch {
     RG_BATCH_ROWS(RG_ROW_FIELD) // the rows of doubles (RG_BATCH_ROWS)
     double *rows;               // the allocation that holds them
     uint8_t *large;             // per block: an angle was beyond the small-angle path after the last step
-    uint8_t *done;              // [stride]: the lane's ended, mirrored (rows_of_lane, finish_lane) so the lane
+    uint8_t *done;              // [stride]: the lane's ended, mirrored (rg_batch_rows_of_lane, finish_lane) so the lane
                                 // loops find the lanes that need them without touching the others
     uint32_t *fired;            // [stride]: the engines the lane's last step fired (the lane's fired while it steps)
     double *obd;                // rows RG_OBF_ROWS: the step's observation elements that come from s and aux,

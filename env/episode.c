@@ -101,7 +101,7 @@ static void finish_lane(rg_batch *b, int i, float *o)
     if (L->ended == 1)
         L->failure = (int32_t)b->fail[i];
     budget_obs(b, i, o);
-    if (L->ended) { // a held lane's rows come back from the lane (rows_of_lane)
+    if (L->ended) { // a held lane's rows come back from the lane (rg_batch_rows_of_lane)
         rg_batch_lane_counters(b, i, L);
         rg_batch_state(b, i, L->final_state);
         for (int k = 0; k < AUX_N; k++)
@@ -179,7 +179,7 @@ void rg_batch_info(const rg_batch *b, int i, rg_info *info)
     double st[RG_NSTATE];
     rg_batch_state(b, i, st);
     info->altitude = isfinite(st[RG_X]) ? st[RG_X] : 0.0;
-    int32_t steps = (int32_t)b->steps[i]; // the rows hold the counters (lane_counters)
+    int32_t steps = (int32_t)b->steps[i]; // the rows hold the counters (rg_batch_lane_counters)
     info->max_altitude = b->max_alt[i];
     info->time = (double)steps * b->dt;
     double ct = AUX_(AUX_COS_TILT, i);

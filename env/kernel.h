@@ -1,28 +1,39 @@
-/* Internal: the step kernel's passes, shared by its files.
+/* Internal: the step kernel, where it starts; what its files share.
  *
- * rg_batch_step takes environments [lo, hi) through a pipeline of passes over the blocked rows
- * (batch.h), RG_STEP_BLOCKS blocks at a time so that the rows one pass writes and the next reads
- * stay in the first-level cache:
- *   1. actions (actions.h): each lane's wrench for its action into the fm rows, budgets spent;
+ * A batch (batch.h) keeps each per-lane quantity as a row of RG_LANES doubles per block of
+ * RG_LANES environments (RG_BATCH_ROWS, allocated in batch.c), beside each lane's episode record
+ * (rg_lane). rg_batch_step (dispatch.c) takes environments [lo, hi) through a pipeline of passes
+ * (pipeline.h), RG_STEP_BLOCKS blocks at a time, so that the rows one pass writes and the next
+ * reads stay in the first-level cache:
+ *   1. actions (actions.h): each lane's wrench for its action into the fm rows, budgets spent,
+ *      engines fired (plain actions copy a tabulated wrench, inlined; the rest once, outside);
  *   2. xprev: X before the step;
- *   3. integration (integrate.h): substeps integrator steps with the pad, in double or single
- *      precision (pairs of blocks as one row of 16 floats: RG_STEP_BLOCKS is even);
- *   4. scoring (score.h): derived values, failures, rewards, returns, ends, observation elements;
+ *   3. integration (integrate.h, integrate_lanes.h): the substeps, with the pad, small angles
+ *      first (redone in full when one is not small), in double, or in single precision with two
+ *      blocks side by side as rows of 16 floats (so RG_STEP_BLOCKS is even);
+ *   4. scoring (score.h): derived values, failures, rewards, returns, ends and the observation
+ *      elements, branch-free;
  *   5. observation (observe.h): those elements transposed into each environment's observation;
- * then, over [lo, hi) at once, the rewards and flags, and the lanes that need scalar work
- * (episode.c: budgets, ends, resets, holds). The passes are written once (pipeline.h) and
- * compiled by each physics variant (kernel_*.c: AVX-512, AVX2, the baseline), which dispatch.c
- * picks by the processor.
+ * then, over [lo, hi), the rewards and flags, and lane by lane only the lanes that need it
+ * (episode.c: budgets, ends, resets, holds). The pipeline is compiled once per instruction set
+ * and precision (kernel_<isa>_<precision>.c: AVX-512, AVX2, the baseline), each integration pass
+ * a function of its own, and dispatch.c picks the variant. snapshot.c copies a lane's record and
+ * rows out and back.
  *
  * Invariants:
- * - a row of a block is RG_LANES doubles, one 64-byte line (batch.c allocates them aligned);
- *   lo is a multiple of RG_LANES, so every pass works on whole blocks, and padding lanes hold a
- *   harmless rocket at rest;
- * - every lane computes the same IEEE operations (no contraction, no libm in the loops, every
- *   choice a select) whichever variant, width or pairing runs it: results are bit-identical
- *   across instruction sets, thread splits, batch sizes, and to the scalar API (a batch of one);
- * - the trig rows hold rg_trig of the state between steps, and a lane's rows are the truth
- *   while it steps (its record takes them back at its end or in a snapshot). */
+ * - a row of a block is one 64-byte line (RG_LANES doubles, allocated aligned), so no vector load
+ *   or store of a row spans two; lo is a multiple of RG_LANES, so every pass works on whole
+ *   blocks; padding lanes hold a harmless rocket at rest (finite, no 0/0);
+ * - every lane computes the same IEEE operations whichever variant, vector width, pairing of
+ *   blocks or thread split runs it (no contraction, no libm in the loops, every choice a select,
+ *   the small-angle path only where it is exact): results are bit-identical across instruction
+ *   sets, thread counts and batch sizes, and to a batch of one (rg_env); in double precision,
+ *   also to the scalar equations (rg_integrate and the pad);
+ * - between steps, the trig rows hold rg_trig of the state as the kernel of the batch's
+ *   precision computes it, and the large flags say which blocks must take the full path;
+ * - while a lane steps, its rows are the truth of its counters (steps, return, maximum altitude,
+ *   X before the step); its record takes them back when its episode ends or a snapshot copies
+ *   it (rg_batch_lane_counters). */
 #ifndef RG_KERNEL_H
 #define RG_KERNEL_H
 
@@ -49,7 +60,7 @@ typedef struct step_io {
     float *obs, *rewards;
     uint8_t *terminated, *truncated;
     int autoreset, hold; // the mode of rg_batch_step
-    int plain;           // plain_actions
+    int plain;           // rg_batch_plain_actions
 } step_io;
 
 /* 1 when a lane of [k0, k1) (a block, or the last one's lanes) had ended before this step: a full
@@ -86,7 +97,7 @@ rg_physics_fn rg_physics_avx512_double, rg_physics_avx512_single, rg_physics_avx
 #endif
 
 /* Row copies of lane i (batch.c): its state in, its trig rows from it, its record's fields that
- * the vector loop reads in (rows_of_lane), the counters its rows hold back out. */
+ * the vector loop reads in (rg_batch_rows_of_lane), the counters its rows hold back out. */
 void rg_batch_store_state(rg_batch *b, int i, const double *st);
 void rg_batch_store_trig(rg_batch *b, int i);
 void rg_batch_rows_of_lane(rg_batch *b, int i);

@@ -1,5 +1,5 @@
 /* rg_simulate_batch: rg_simulate for many rockets at once, flown side by side in the blocks of
- * the batch kernel (batch.c) and ended one by one as rg_simulate ends each, with its numbers.
+ * the batch kernel (kernel.h) and ended one by one as rg_simulate ends each, with its numbers.
  *
  * A flight in which anything stops being finite is flown again by rg_simulate itself, whose
  * result it takes; the batch only has to notice every such flight. rg_simulate checks each row's
