@@ -142,7 +142,7 @@ int main(int argc, char **argv)
     float *rew = malloc((size_t)n * sizeof *rew);
     uint8_t *te = malloc((size_t)n), *tr = malloc((size_t)n);
     int32_t *act = malloc((size_t)n * sizeof *act);
-    rg_env **ref = reference ? calloc((size_t)n, sizeof *ref) : NULL;
+    rg_env **ref = reference ? calloc((size_t)n, sizeof(rg_env *)) : NULL;
     if (!table || !obs || !rew || !te || !tr || !act || (reference && !ref)) {
         cli_error(TOOL, "out of memory");
         goto done;

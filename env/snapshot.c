@@ -7,7 +7,7 @@
 #include "rocketgym/error.h"
 
 /* A lane's snapshot: everything of environment i, whatever block it sits in. */
-#define RG_ROW_SNAP_SIZE(name, rows, snap) +(snap) * (rows)
+#define RG_ROW_SNAP_SIZE(name, rows, snap) +((snap) * (rows)) // NOLINT(bugprone-macro-parentheses): a term
 enum { SNAP_ROWS = 0 RG_BATCH_ROWS(RG_ROW_SNAP_SIZE) };
 #undef RG_ROW_SNAP_SIZE
 typedef struct rg_lane_snapshot {
