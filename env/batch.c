@@ -187,8 +187,8 @@ void rg_batch_start_rows(rg_batch *b, int i, const rg_params *p)
 }
 
 /* Writes lane i's counters that its rows hold while it steps (steps, return, maximum altitude,
- * X before the step, engines fired) into *L: the rows are the truth from rg_batch_rows_of_lane on, and the
- * lane takes them back when its episode ends or a snapshot copies it. */
+ * X before the step, engines fired) into *L: the rows are the truth from rg_batch_rows_of_lane
+ * on, and the lane takes them back when its episode ends or a snapshot copies it. */
 void rg_batch_lane_counters(const rg_batch *b, int i, rg_lane *L)
 {
     L->steps = (int32_t)b->steps[i];

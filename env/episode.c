@@ -10,6 +10,7 @@
 #include "rhs.h"
 #include "score.h"
 
+/* Writes lane i's observation from its rows and its record, lane by lane (an episode's start). */
 static void write_obs(const rg_batch *b, int i, float *o)
 {
     const rg_lane *L = &b->lanes[i];
