@@ -1,10 +1,12 @@
-/* Internal: a batch of environments in structure-of-arrays layout, stepped by one kernel.
- * A single environment is a batch of one, so both APIs compute bit-identical episodes. */
+/* Internal: a batch of environments in structure-of-arrays layout, stepped by one kernel (its
+ * passes, files and invariants: kernel.h). A single environment is a batch of one, so both APIs
+ * compute bit-identical episodes. */
 #ifndef RG_BATCH_H
 #define RG_BATCH_H
 
 #include <stdint.h>
 
+#include "rhs.h" // the rows count coefficients (coef.h) and sines (RG_NTRIG)
 #include "rocketgym/env.h"
 #include "rocketgym/model.h"
 #include "rocketgym/rng.h"
@@ -29,7 +31,7 @@ _Static_assert(RG_STEP_BLOCKS % 2 == 0, "the single-precision kernel integrates 
 #define RG_VEC_GRAIN 1024
 
 /* rg_vec cuts each thread's share of a step into this many parts (whole blocks), so that a
- * thread that finishes early takes over the end of another's share (env/pool.h), at a cost of
+ * thread that finishes early takes over the end of another's share (util/pool.h), at a cost of
  * one claim per part (about 0.6% more instructions than one part at 1024 environments). */
 #define RG_VEC_SPLIT 8
 
@@ -48,9 +50,6 @@ enum { AUX_COS_TILT = 0, AUX_UP_Y, AUX_UP_Z, AUX_P, AUX_Q, AUX_R, AUX_N };
 /* Observation elements the kernel converts, in observation order: the state, the time left, then
  * aux from AUX_UP_Y on (the budgets follow, per lane). */
 #define RG_OBF_ROWS (RG_NSTATE + AUX_N)
-
-/* Coefficients of one environment, structure of arrays. */
-enum { CO_INV_M = 0, CO_G, CO_IT, CO_IA, CO_INV_IT, CO_INV_IA, CO_N };
 
 /* Episode state of one environment (everything the vectorized loop does not touch). */
 typedef struct rg_lane {
@@ -78,6 +77,33 @@ typedef struct rg_lane {
     uint8_t ended; // 0 running, 1 terminated, 2 truncated
 } rg_lane;
 
+/* The blocked rows of doubles of a batch, [stride / RG_LANES][rows][RG_LANES] each, in layout
+ * order, one line each: X(name, rows, snap). The rows marked snap are the truth of a lane beside
+ * its record (rg_lane), in its snapshot in this order; the others are derived from them or copies
+ * of its record's fields for the vector loop (rg_batch_rows_of_lane writes them, the loop updates
+ * them, the lane takes them back unless held or reset). The batch's fields, their allocation and
+ * the snapshots come from this table. */
+#define RG_BATCH_ROWS(X)                                                            \
+    X(s, RG_NSTATE, 1)   /* the state */                                            \
+    X(co, CO_N, 1)       /* the coefficients (RG_COEFS) */                          \
+    X(fm, 6, 1)          /* this step's body force and moment */                    \
+    X(lifted, 1, 1)      /* 1 once off the pad */                                   \
+    X(crash, 1, 1)       /* 1 when the step ended back on the pad */                \
+    X(aux, AUX_N, 1)     /* the derived values (AUX_*) */                           \
+    X(trig, RG_NTRIG, 0) /* sin and cos of psi, theta, phi of s (rg_trig order) */  \
+    X(lim, 1, 0)         /* the lane's cos_tilt_limit */                            \
+    X(xprev, 1, 0)       /* X before the step */                                    \
+    X(fail, 1, 0)        /* the step's RG_FAILURE_* */                              \
+    X(steps, 1, 0)       /* the record's steps */                                   \
+    X(hsteps, 1, 0)      /* its horizon_steps */                                    \
+    X(ret, 1, 0)         /* its ret */                                              \
+    X(max_alt, 1, 0)     /* its max_alt */                                          \
+    X(nfired, 1, 0)      /* thrusters this step fires (0 when they cost nothing) */ \
+    X(ended, 1, 0)       /* 0 running, 1 terminated, 2 truncated after the step */  \
+    X(reward, 1, 0)      /* the step's reward */
+
+#define RG_ROW_FIELD(name, rows, snap) double *name;
+
 typedef struct rg_batch {
     const rg_model *m;
     int n;      // environments
@@ -89,7 +115,7 @@ typedef struct rg_batch {
     int budget_bit[RG_MAX_ENGINES]; // action bit of the b-th budgeted engine
     // When bits <= RG_WTAB_BITS, per action: the engines it fires, always-on included, and the
     // engine whose wrench added to that of the action without its top bit gives the action's
-    // (-1: the action's wrench is summed engine by engine). The same for every lane (plan_wrench).
+    // (-1: the action's wrench is summed engine by engine). The same for every lane (rg_batch_plan_wrench).
     uint32_t mtab[1 << RG_WTAB_BITS];
     int32_t wadd[1 << RG_WTAB_BITS];
     double dt;
@@ -101,37 +127,39 @@ typedef struct rg_batch {
     int fail_mode;
     double penalty;
     double thruster_cost;
-    int32_t max_steps; // truncate episodes after this many steps (INT32_MAX: at the horizon only)
-    // Blocked arrays, [stride / RG_LANES][rows][RG_LANES]:
-    double *s;      // rows RG_NSTATE: the state
-    double *co;     // rows CO_N: coefficients
-    double *fm;     // rows 6: this step's body force and moment
-    double *lifted; // rows 1: 1 once off the pad
-    double *crash;  // rows 1: 1 when the step ended back on the pad
-    double *aux;    // rows AUX_N
-    // Derived from the rows above, never in snapshots:
-    double *trig;  // rows 6: sin and cos of psi, theta, phi of s (rg_trig order)
-    double *lim;   // rows 1: the lane's cos_tilt_limit
-    double *xprev; // rows 1: X before the step
-    double *fail;  // rows 1: the step's RG_FAILURE_*
-    // Copies of rg_lane fields for the vector loop (rows_of_lane writes them; the loop updates
-    // them and the lane takes them back, unless the lane is held or reset):
-    double *steps;   // rows 1: steps
-    double *hsteps;  // rows 1: horizon_steps
-    double *ret;     // rows 1: ret
-    double *max_alt; // rows 1: max_alt
-    double *nfired;  // rows 1: thrusters this step fires (0 when they cost nothing)
-    double *ended;   // rows 1: 0 running, 1 terminated, 2 truncated after the step
-    double *reward;  // rows 1: the step's reward
-    uint8_t *large;  // per block: an angle was beyond the small-angle path after the last step
-    uint8_t *done;   // [stride]: the lane's ended, mirrored (rows_of_lane, finish_lane) so the lane
-                     // loops find the lanes that need them without touching the others
-    uint32_t *fired; // [stride]: the engines the lane's last step fired (the lane's fired while it steps)
-    double *obd;     // rows RG_OBF_ROWS: the step's observation elements that come from s and aux,
-                     // as doubles that convert to floats without overflow (the AVX-512 variant)
-    float *obf;      // or as those floats (the other variants): the same memory as obd
-    rg_lane *lanes;  // [n]
+    int32_t max_steps;          // truncate episodes after this many steps (INT32_MAX: at the horizon only)
+    RG_BATCH_ROWS(RG_ROW_FIELD) // the rows of doubles (RG_BATCH_ROWS)
+    double *rows;               // the allocation that holds them
+    uint8_t *large;             // per block: an angle was beyond the small-angle path after the last step
+    uint8_t *done;              // [stride]: the lane's ended, mirrored (rg_batch_rows_of_lane, finish_lane) so the lane
+                                // loops find the lanes that need them without touching the others
+    uint32_t *fired;            // [stride]: the engines the lane's last step fired (the lane's fired while it steps)
+    double *obd;                // rows RG_OBF_ROWS: the step's observation elements that come from s and aux,
+                                // as doubles that convert to floats without overflow (the AVX-512 variant)
+    float *obf;                 // or as those floats (the other variants): the same memory as obd
+    rg_lane *lanes;             // [n]
 } rg_batch;
+
+/* The rows of one block (rg_block_of): each row of the table, and the observation elements (obd,
+ * obf), apart (restrict: a pass that takes them by value vectorizes without alias checks). */
+#define RG_ROW_FIELD_R(name, rows, snap) double *restrict name;
+typedef struct rg_block {
+    RG_BATCH_ROWS(RG_ROW_FIELD_R)
+    double *restrict obd;
+    float *restrict obf;
+} rg_block;
+
+static inline rg_block rg_block_of(const rg_batch *b, int k)
+{
+    rg_block r;
+    const size_t o = (size_t)k * RG_LANES;
+#define RG_ROW_AT(name, rows, snap) r.name = b->name + o * (size_t)(rows);
+    RG_BATCH_ROWS(RG_ROW_AT)
+#undef RG_ROW_AT
+    r.obd = b->obd + o * RG_OBF_ROWS;
+    r.obf = b->obf + o * RG_OBF_ROWS;
+    return r;
+}
 
 /* Allocates a batch of n environments of m. Returns 0, RG_ENOMEM or RG_EINVAL. */
 int rg_batch_init(rg_batch *b, const rg_model *m, int n);

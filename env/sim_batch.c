@@ -1,5 +1,5 @@
 /* rg_simulate_batch: rg_simulate for many rockets at once, flown side by side in the blocks of
- * the batch kernel (batch.c) and ended one by one as rg_simulate ends each, with its numbers.
+ * the batch kernel (kernel.h) and ended one by one as rg_simulate ends each, with its numbers.
  *
  * A flight in which anything stops being finite is flown again by rg_simulate itself, whose
  * result it takes; the batch only has to notice every such flight. rg_simulate checks each row's
@@ -67,8 +67,7 @@ static int derivative_finite(const rg_params *p, const double *s)
 static int rows_derivative_finite(const group *g, int i, const double *st)
 {
     const rg_batch *b = &g->b;
-    rg_coef c = {ROW(b->co, CO_N, CO_INV_M, i), ROW(b->co, CO_N, CO_G, i),      ROW(b->co, CO_N, CO_IT, i),
-                 ROW(b->co, CO_N, CO_IA, i),    ROW(b->co, CO_N, CO_INV_IT, i), ROW(b->co, CO_N, CO_INV_IA, i)};
+    rg_coef c = rg_coef_load(&ROW(b->co, CO_N, 0, i), RG_LANES);
     double F[3], M[3], t[RG_NTRIG], ds[RG_NSTATE];
     for (int k = 0; k < 3; k++) {
         F[k] = ROW(b->fm, 6, k, i);

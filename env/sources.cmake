@@ -11,6 +11,16 @@ list(APPEND RG_ENV_SOURCES
 list(APPEND RG_ENV_SOURCES
   env/spaces.c
   env/batch.c
+  env/actions.c
+  env/episode.c
+  env/kernel_base_double.c
+  env/kernel_base_single.c
+  env/kernel_avx2_double.c
+  env/kernel_avx2_single.c
+  env/kernel_avx512_double.c
+  env/kernel_avx512_single.c
+  env/dispatch.c
+  env/snapshot.c
   env/sim_batch.c
   env/env.c
   env/vec.c
