@@ -166,6 +166,37 @@ static int load_tabular(const rg_jctx *ctx, const cJSON *tab, rg_policy *p)
     return RG_OK;
 }
 
+/* action_engines must name the model's engine of each action bit, in bit order: the weights and
+ * the table are indexed by bit, so a policy made for other engines, or the same in another order,
+ * would fire the wrong ones. */
+static int check_engines(const rg_jctx *ctx, const cJSON *root, const rg_model *m, int bits)
+{
+    char path[64], names[RG_MAX_ENGINES * (RG_MAX_NAME + 2) + 1] = "";
+    for (int b = 0; b < bits; b++)
+        snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s", b ? ", " : "",
+                 rg_model_engine_name(m, rg_action_engine(m, b)));
+    const cJSON *a = cJSON_GetObjectItemCaseSensitive(root, "action_engines");
+    if (!a)
+        return rg_jfail(ctx, RG_ECONFIG, "action_engines", "missing required key");
+    if (!cJSON_IsArray(a) || cJSON_GetArraySize(a) != bits)
+        return rg_jfail(ctx, RG_EMISMATCH, "action_engines",
+                        "expected an array of the %d engine names of config %s's action bits (%s)", bits,
+                        rg_model_label(m), names);
+    int b = 0;
+    for (const cJSON *c = a->child; c; c = c->next, b++) {
+        const char *want = rg_model_engine_name(m, rg_action_engine(m, b));
+        if (!cJSON_IsString(c) || strcmp(c->valuestring, want) != 0) {
+            snprintf(path, sizeof path, "action_engines[%d]", b);
+            if (!cJSON_IsString(c))
+                return rg_jfail(ctx, RG_ECONFIG, path, "expected an engine name");
+            return rg_jfail(ctx, RG_EMISMATCH, path,
+                            "'%.40s' is not %s, the engine of action bit %d in config %s (its action bits: %s)",
+                            c->valuestring, want, b, rg_model_label(m), names);
+        }
+    }
+    return RG_OK;
+}
+
 /* Checks a policy document's format, keys, version and kind: writes the kind's name and its
  * RG_POL_* code. */
 static int check_header(const rg_jctx *ctx, const cJSON *root, const char **kind, int *code)
@@ -211,6 +242,8 @@ int rg_policy_from_json(const rg_jctx *ctx, const cJSON *root, const rg_model *m
                         "the policy has %g observations and %g actions; config %s has %d and %d", d, actions,
                         rg_model_label(m), rg_obs_size(m), rg_action_count(m));
     }
+    if ((rc = check_engines(ctx, root, m, rg_action_bits(m))))
+        return rc;
     rg_policy *p = rg_policy_new(m, k, kind);
     if (!p)
         return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory");
