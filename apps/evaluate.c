@@ -317,6 +317,8 @@ int main(int argc, char **argv)
         }
     }
     const rg_model *mm = rg_policy_model(p);
+    if (video && root && (status = video_fits(TOOL, mm, (int)video_size))) // before any work
+        goto done;
     rg_eval_stats st;
     if (schedule_path) {
         int total = 0, ok = root ? replay(p, mm, schedule_path, (int)threads, &total) : 0;

@@ -15,6 +15,7 @@
 struct gif_writer {
     GifFileType *gif;
     rg_ofile *file;
+    char *path; // for messages
     int width, height, delay_cs;
     uint8_t lut[1 << 15]; // palette index of each 5-5-5 colour
     GifByteType *line;
@@ -64,10 +65,16 @@ static void build_lut(gif_writer *g, const GifColorType *map, int count)
         g->lut[key(map[c].Red, map[c].Green, map[c].Blue)] = (uint8_t)c;
 }
 
-static int gif_fail(char *err, size_t errlen, const char *what, int code)
+/* "PATH: write failed: REASON" when the file's write failed (giflib only guesses "disk full?"),
+ * else "PATH: gif: WHAT: giflib's message". */
+static int gif_fail(const gif_writer *g, const rg_ofile *f, char *err, size_t errlen, const char *what, int code)
 {
-    if (err && errlen)
-        snprintf(err, errlen, "gif: %s: %s", what, GifErrorString(code) ? GifErrorString(code) : "error");
+    int e = f ? rg_ofile_errno(f) : 0;
+    if (err && errlen && e)
+        snprintf(err, errlen, "%s: write failed: %s", g->path, strerror(e));
+    else if (err && errlen)
+        snprintf(err, errlen, "%s: gif: %s: %s", g->path, what,
+                 GifErrorString(code) ? GifErrorString(code) : "error");
     return RG_EIO;
 }
 
@@ -76,19 +83,23 @@ int gif_open(const char *path, int width, int height, int delay_cs, gif_writer *
     *out = NULL;
     gif_writer *g = calloc(1, sizeof *g);
     GifByteType *line = malloc((size_t)width);
-    if (!g || !line) {
+    char *name = strdup(path);
+    if (!g || !line || !name) {
         free(g);
         free(line);
+        free(name);
         snprintf(err, errlen, "gif: out of memory");
         return RG_ENOMEM;
     }
     g->line = line;
+    g->path = name;
     g->width = width;
     g->height = height;
     g->delay_cs = delay_cs;
     int rc = rg_ofile_open(path, 0, &g->file, err, errlen), code = 0;
     if (rc) {
         free(line);
+        free(name);
         free(g);
         return rc;
     }
@@ -100,8 +111,9 @@ int gif_open(const char *path, int width, int height, int delay_cs, gif_writer *
     g->gif = map ? EGifOpen(g, write_out, &code) : NULL;
     if (!g->gif) {
         GifFreeMapObject(map);
+        gif_fail(g, g->file, err, errlen, "cannot start the encoder", code);
         gif_abort(g);
-        return gif_fail(err, errlen, "cannot start the encoder", code);
+        return RG_EIO;
     }
     EGifSetGifVersion(g->gif, true);
     static const GifByteType loop[3] = {1, 0, 0}; // NETSCAPE2.0: repeat forever
@@ -111,9 +123,9 @@ int gif_open(const char *path, int width, int height, int delay_cs, gif_writer *
              EGifPutExtensionBlock(g->gif, 3, loop) == GIF_OK && EGifPutExtensionTrailer(g->gif) == GIF_OK;
     GifFreeMapObject(map);
     if (!ok) {
-        code = g->gif->Error;
+        gif_fail(g, g->file, err, errlen, "cannot start", g->gif->Error);
         gif_abort(g);
-        return gif_fail(err, errlen, path, code);
+        return RG_EIO;
     }
     *out = g;
     return RG_OK;
@@ -126,30 +138,33 @@ int gif_frame(gif_writer *g, const uint8_t *rgb, char *err, size_t errlen)
     EGifGCBToExtension(&gcb, ext);
     if (EGifPutExtension(g->gif, GRAPHICS_EXT_FUNC_CODE, 4, ext) != GIF_OK ||
         EGifPutImageDesc(g->gif, 0, 0, g->width, g->height, false, NULL) != GIF_OK)
-        return gif_fail(err, errlen, "frame", g->gif->Error);
+        return gif_fail(g, g->file, err, errlen, "frame", g->gif->Error);
     for (int y = 0; y < g->height; y++) {
         const uint8_t *p = rgb + (size_t)y * (size_t)g->width * 3;
         for (int x = 0; x < g->width; x++, p += 3)
             g->line[x] = g->lut[key(p[0], p[1], p[2])];
         if (EGifPutLine(g->gif, g->line, g->width) != GIF_OK)
-            return gif_fail(err, errlen, "frame", g->gif->Error);
+            return gif_fail(g, g->file, err, errlen, "frame", g->gif->Error);
     }
     return RG_OK;
 }
 
 int gif_commit(gif_writer *g, char *err, size_t errlen)
 {
-    int code = 0;
+    int code = 0, rc = RG_OK;
     int ok = EGifCloseFile(g->gif, &code) == GIF_OK;
     g->gif = NULL;
     rg_ofile *f = g->file;
-    free(g->line);
-    free(g);
     if (!ok) {
+        rc = gif_fail(g, f, err, errlen, "cannot finish", code);
         rg_ofile_abort(f);
-        return gif_fail(err, errlen, "cannot finish", code);
+    } else {
+        rc = rg_ofile_commit(f, err, errlen);
     }
-    return rg_ofile_commit(f, err, errlen);
+    free(g->line);
+    free(g->path);
+    free(g);
+    return rc;
 }
 
 void gif_abort(gif_writer *g)
@@ -160,5 +175,6 @@ void gif_abort(gif_writer *g)
         EGifCloseFile(g->gif, NULL);
     rg_ofile_abort(g->file);
     free(g->line);
+    free(g->path);
     free(g);
 }

@@ -2,6 +2,7 @@
 #include "video.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 
@@ -23,11 +24,29 @@ int video_check(const char *tool, const char *path)
     return RG_EXIT_OK;
 }
 
-/* Renders env's current state and appends it. */
-static int add_frame(rg_env *env, uint8_t *rgb, int size, gif_writer *g, char *err, size_t errlen)
+int video_fits(const char *tool, const rg_model *m, int size)
 {
-    int rc = rg_render_env(env, rgb, size, size, err, errlen);
-    return rc ? rc : gif_frame(g, rgb, err, errlen);
+    const double frames = (double)rg_model_max_steps(m) + 1, pixels = frames * size * size;
+    if (frames <= VIDEO_MAX_FRAMES && pixels <= (double)VIDEO_MAX_PIXELS)
+        return RG_EXIT_OK;
+    cli_error(tool,
+              "--video: an episode of %s can last %.0f steps, %.0f frames of %dx%d pixels: over the limit of %d "
+              "frames and %llu pixels a video may have (a shorter sim.duration or a smaller --video-size)",
+              rg_model_label(m), frames - 1, frames, size, size, VIDEO_MAX_FRAMES, VIDEO_MAX_PIXELS);
+    return RG_EXIT_USAGE;
+}
+
+/* Renders env's current state and appends it. A message of the renderer's is prefixed with path
+ * (the writer's name it already). */
+static int add_frame(rg_env *env, uint8_t *rgb, int size, gif_writer *g, const char *path, char *err, size_t errlen)
+{
+    char why[RG_ERRLEN] = "";
+    int rc = rg_render_env(env, rgb, size, size, why, sizeof why);
+    if (rc) {
+        snprintf(err, errlen, "%s: %s", path, why[0] ? why : rg_strerror(rc));
+        return rc;
+    }
+    return gif_frame(g, rgb, err, errlen);
 }
 
 int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint64_t key, const char *path, int size,
@@ -57,7 +76,7 @@ int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint6
     uint8_t te = 0, tr = 0;
     rc = rg_env_reset(env, key, obs, NULL);
     for (int32_t k = 0; !rc; k++) {
-        if ((rc = add_frame(env, rgb, size, g, err, sizeof err)))
+        if ((rc = add_frame(env, rgb, size, g, path, err, sizeof err)))
             break;
         n++;
         if (te || tr)
@@ -69,7 +88,10 @@ int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint6
     free(rgb);
     if (rc) {
         gif_abort(g);
-        cli_error(tool, "%s: %s", path, err[0] ? err : rg_strerror(rc));
+        if (err[0])
+            cli_error(tool, "%s", err);
+        else
+            cli_error(tool, "%s: %s", path, rg_strerror(rc));
         return RG_EXIT_FAIL;
     }
     if (gif_commit(g, err, sizeof err)) {

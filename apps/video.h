@@ -22,7 +22,18 @@
     "                       per step (steps + 1 frames, 1/dt frames per second; to convert:\n"               \
     "                       ffmpeg -i FILE -movflags faststart -pix_fmt yuv420p FILE.mp4)\n"                 \
     "  --video-size N       frame width and height in pixels, " VIDEO_STR(RG_RENDER_MIN_SIZE) "-" VIDEO_STR( \
-        RG_RENDER_MAX_SIZE) " (default " VIDEO_STR(VIDEO_DEFAULT_SIZE) ")\n"
+        RG_RENDER_MAX_SIZE) " (default " VIDEO_STR(VIDEO_DEFAULT_SIZE) "); a config whose episodes can\n"    \
+    "                       pass " VIDEO_STR(VIDEO_MAX_FRAMES) " frames, or 2^34 pixels in all, is refused\n"
+
+/* A video's limits: frames, and frames x width x height pixels (at 400 x 400, 107374 frames;
+ * at 4096 x 4096, 1024). evaluate refuses before any work a --video whose config's longest
+ * episode would pass them (video_fits). */
+#define VIDEO_MAX_FRAMES 100000
+#define VIDEO_MAX_PIXELS (1ull << 34)
+
+/* Returns 0 when the longest episode of m (rg_model_max_steps + 1 frames) fits the limits at
+ * size x size pixels, else prints why and returns RG_EXIT_USAGE. */
+int video_fits(const char *tool, const rg_model *m, int size);
 
 /* Flies the episode reset with seed key under p in m (rg_policy_act(p, obs, key, step)) and writes
  * it to path as a size x size GIF. On failure prints "tool: message" and returns RG_EXIT_FAIL (or

@@ -9,6 +9,12 @@ int video_check(const char *tool, const char *path)
     return RG_EXIT_USAGE;
 }
 
+int video_fits(const char *tool, const rg_model *m, int size)
+{
+    (void)tool, (void)m, (void)size; // video_check has refused --video already
+    return RG_EXIT_OK;
+}
+
 int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint64_t key, const char *path, int size,
                   int *frames)
 {

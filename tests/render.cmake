@@ -18,6 +18,8 @@ if(TARGET rocketgym_render_static)
     evaluate_video_gif_decodes_with_steps_plus_one_frames_of_the_rendered_states
     evaluate_video_of_schedules_is_the_first_recorded_flight_on_its_own_seed
     evaluate_video_bad_size_or_unwritable_path_exits_2_without_output
+    evaluate_video_write_failure_names_the_path_and_the_system_reason
+    evaluate_video_over_the_frame_or_pixel_limit_is_refused_before_any_work
     bench_render_json_reports_frames_per_second_size_and_frames
   )
   target_link_libraries(test_video PRIVATE rocketgym_render_static GIF::GIF)

@@ -3,6 +3,9 @@
  * exit 2 without output. And bench --render's report. */
 #include <gif_lib.h>
 #include <stdlib.h>
+#include <sys/mount.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "rocketgym/agents.h"
 #include "rocketgym/render.h"
@@ -174,6 +177,92 @@ static void evaluate_video_bad_size_or_unwritable_path_exits_2_without_output(vo
     tu_remove_tree(dir);
 }
 
+/* A GIF that cannot be written names its path and the system's reason (giflib's own message only
+ * guesses "disk full?"), exit 1, and leaves nothing: /dev/full through a link, and (as root) a
+ * regular file on a full 64 KiB tmpfs. 400 x 400 frames pass the output's buffer mid-episode. */
+static void evaluate_video_write_failure_names_the_path_and_the_system_reason(void **state)
+{
+    (void)state;
+    char dir[2048], link[2100], mnt[2100], path[2200], want[2300];
+    tu_tmpdir(dir, sizeof dir, "video-full");
+    snprintf(link, sizeof link, "%s/full.gif", dir);
+    snprintf(mnt, sizeof mnt, "%s/mnt", dir);
+    assert_int_equal(symlink("/dev/full", link), 0);
+    assert_int_equal(mkdir(mnt, 0777), 0);
+    int tmpfs = geteuid() == 0 && mount("tmpfs", mnt, "tmpfs", 0, "size=64k") == 0;
+    snprintf(path, sizeof path, "%s/flight.gif", mnt);
+    const char *targets[2] = {link, path};
+    for (int k = 0; k < 1 + tmpfs; k++) {
+        const char *args[] = {"--baseline", "pd", "--episodes", "1", "--video", targets[k], NULL};
+        tu_result r = evaluate(dir, args);
+        snprintf(want, sizeof want, "evaluate: %s: write failed: No space left on device\n", targets[k]);
+        int ok = r.status == 1 && strcmp(r.err, want) == 0;
+        char got[4096];
+        snprintf(got, sizeof got, "exit %d, err '%s'", r.status, r.err);
+        tu_result_free(&r);
+        if (!ok) {
+            if (tmpfs)
+                umount(mnt);
+            fail_msg("--video %s: %s, expected '%s'", targets[k], got, want);
+        }
+    }
+    if (tmpfs) {
+        int left = tu_dir_entries(mnt);
+        umount(mnt);
+        TU_CHECK(left == 0, "%d files left on the full file system", left);
+    } else {
+        print_message("no small tmpfs here (needs root): only /dev/full\n");
+    }
+    tu_remove_tree(dir);
+}
+
+/* A rocket that never lifts (builtin:paper without its main engine's force) flies to the end of
+ * sim.duration: a video of an episode that could pass VIDEO_MAX_FRAMES frames, or
+ * VIDEO_MAX_PIXELS pixels at its size, is refused before any work, exit 2, and nothing is written. */
+static void evaluate_video_over_the_frame_or_pixel_limit_is_refused_before_any_work(void **state)
+{
+    (void)state;
+    char dir[2048], config[2100], path[2100], text[1024];
+    tu_tmpdir(dir, sizeof dir, "video-limit");
+    snprintf(config, sizeof config, "%s/still.json", dir);
+    snprintf(path, sizeof path, "%s/flight.gif", dir);
+    // {duration s, size px, refused}: 10^7 steps; 2001 frames of 4096^2 (2^35 pixels); both under.
+    const struct {
+        const char *duration, *size;
+        int refused;
+        const char *why;
+    } cases[] = {{"1000000", "32", 1, "10000001 frames of 32x32 pixels: over the limit of 100000 frames"},
+                 {"200", "4096", 1, "2001 frames of 4096x4096 pixels: over the limit"},
+                 {"20", "32", 0, ""}};
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        int n = snprintf(text, sizeof text,
+                         "{\"rocket\": {\"mass\": 2513.74, \"height\": 10.0, \"inertia_transverse\": 171000.0,"
+                         " \"inertia_axial\": 451000.61}, \"gravity\": 9.81, \"engines\": ["
+                         "{\"name\": \"M1D\", \"force\": [0, 0, 0], \"position\": [-5, 0, 0], \"always_on\": true},"
+                         "{\"name\": \"T1\", \"force\": [0, 1500, 0], \"position\": [5, 0, 0]}],"
+                         " \"sim\": {\"dt\": 0.1, \"duration\": %s}, \"ground\": true}",
+                         cases[k].duration);
+        tu_write_file(config, text, (size_t)n);
+        const char *args[] = {"--config", config, "--baseline", "idle",          "--episodes",
+                              "1",        "--video", path,      "--video-size", cases[k].size, NULL};
+        tu_result r = evaluate(dir, args);
+        if (cases[k].refused) {
+            TU_CHECK(r.status == 2 && strstr(r.err, "evaluate: --video: ") == r.err && strstr(r.err, cases[k].why) &&
+                         r.out[0] == '\0' && !tu_exists(path),
+                     "duration %s at %s px: exit %d, out '%s', err '%s'", cases[k].duration, cases[k].size, r.status,
+                     r.out, r.err);
+        } else {
+            TU_CHECK(r.status == 0 && tu_exists(path), "duration %s: exit %d, err '%s'", cases[k].duration, r.status,
+                     r.err);
+            unlink(path);
+        }
+        tu_result_free(&r);
+    }
+    unlink(config);
+    TU_CHECK(tu_dir_entries(dir) == 0, "evaluate left files in %s", dir);
+    tu_remove_tree(dir);
+}
+
 static void bench_render_json_reports_frames_per_second_size_and_frames(void **state)
 {
     (void)state;
@@ -199,6 +288,8 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(evaluate_video_gif_decodes_with_steps_plus_one_frames_of_the_rendered_states),
     cmocka_unit_test(evaluate_video_of_schedules_is_the_first_recorded_flight_on_its_own_seed),
     cmocka_unit_test(evaluate_video_bad_size_or_unwritable_path_exits_2_without_output),
+    cmocka_unit_test(evaluate_video_write_failure_names_the_path_and_the_system_reason),
+    cmocka_unit_test(evaluate_video_over_the_frame_or_pixel_limit_is_refused_before_any_work),
     cmocka_unit_test(bench_render_json_reports_frames_per_second_size_and_frames),
 };
 

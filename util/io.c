@@ -260,6 +260,8 @@ int rg_ofile_printf(rg_ofile *f, const char *fmt, ...)
     return rc;
 }
 
+int rg_ofile_errno(const rg_ofile *f) { return f->failed; }
+
 static void free_file(rg_ofile *f)
 {
     free(f->tmp);

@@ -46,6 +46,9 @@ int rg_ofile_commit(rg_ofile *f, char *err, size_t errlen);
  * fails with "path: write failed: strerror(e)". For writers that fail before reaching f. */
 void rg_ofile_fail(rg_ofile *f, int e);
 
+/* Returns the errno value that failed f's writes (a full disk: ENOSPC), or 0 while none has. */
+int rg_ofile_errno(const rg_ofile *f);
+
 /* Removes the temporary file and frees f; NULL is allowed. Written directly, what was written
  * stays written. */
 void rg_ofile_abort(rg_ofile *f);
