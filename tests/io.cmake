@@ -10,6 +10,7 @@ rg_cmocka(test_io SOURCES test_io.c TESTS
   path_check_refuses_paths_over_path_max_and_names_over_name_max
   mkdirs_refuses_an_overlong_path_before_creating_anything
   long_path_messages_keep_their_reason
+  ofile_reports_a_failed_directory_sync
   full_filesystem_keeps_the_old_file_and_names_enospc
   evaluate_trajectory_to_a_fifo_is_one_stream
 )

@@ -3,6 +3,7 @@
  * temporary file beside it, the node stays), a directory or a dangling link is refused; every
  * failure names the path and the system's reason; path limits are checked before anything is
  * created, and messages about long paths keep their reason. */
+#define _DEFAULT_SOURCE // syscall(): the real fsync beside this file's own
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -12,6 +13,7 @@
 #include <string.h>
 #include <sys/mount.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -20,6 +22,21 @@
 #include "testutil.h"
 
 static char work[1024];
+
+/* The errno an fsync of a directory fails with (0: fsync as usual). This test program's fsync
+ * stands in for the C library's, the library's calls included (static linking), so a failing
+ * disk can be played without one. */
+static int dir_fsync_errno;
+
+int fsync(int fd)
+{
+    struct stat st;
+    if (dir_fsync_errno && fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
+        errno = dir_fsync_errno;
+        return -1;
+    }
+    return (int)syscall(SYS_fsync, fd);
+}
 
 static void setup_work(const char *tag) { tu_tmpdir(work, sizeof work, tag); }
 
@@ -325,6 +342,30 @@ static void long_path_messages_keep_their_reason(void **state)
     assert_true(RG_ERRLEN > 2 * PATH_MAX + 256);
 }
 
+/* The directory is synced after the rename: a failed sync (EIO) is reported with the file's path
+ * and the reason (the new file is in place); a file system that cannot sync directories (EINVAL)
+ * is not an error. */
+static void ofile_reports_a_failed_directory_sync(void **state)
+{
+    (void)state;
+    setup_work("io-dirsync");
+    char path[1200], err[RG_ERRLEN], want[1400];
+    snprintf(path, sizeof path, "%s/out.csv", work);
+    dir_fsync_errno = EIO;
+    int rc = write_text(path, 0, "new\n", err, sizeof err);
+    dir_fsync_errno = EINVAL;
+    int rc_einval = write_text(path, 0, "newer\n", err + 2048, sizeof err - 2048);
+    dir_fsync_errno = 0;
+    char *text = tu_read_file(path, NULL);
+    int in_place = text && strcmp(text, "newer\n") == 0, entries = tu_dir_entries(work);
+    free(text);
+    teardown_work();
+    snprintf(want, sizeof want, "%s: written, but its directory could not be synced: Input/output error", path);
+    TU_CHECK(rc == RG_EIO && strcmp(err, want) == 0, "rc %d, '%s', expected '%s'", rc, err, want);
+    TU_CHECK(rc_einval == RG_OK, "EINVAL from a directory's fsync failed the write: %s", err + 2048);
+    TU_CHECK(in_place && entries == 1, "the file is not in place alone (%d entries)", entries);
+}
+
 /* A regular file on a full file system: ENOSPC named, the old contents kept, no temporary
  * left. Needs a small tmpfs (root); skipped otherwise, /dev/full covers the message. */
 static void full_filesystem_keeps_the_old_file_and_names_enospc(void **state)
@@ -430,6 +471,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(path_check_refuses_paths_over_path_max_and_names_over_name_max),
     cmocka_unit_test(mkdirs_refuses_an_overlong_path_before_creating_anything),
     cmocka_unit_test(long_path_messages_keep_their_reason),
+    cmocka_unit_test(ofile_reports_a_failed_directory_sync),
     cmocka_unit_test(full_filesystem_keeps_the_old_file_and_names_enospc),
     cmocka_unit_test(evaluate_trajectory_to_a_fifo_is_one_stream),
 };

@@ -283,24 +283,28 @@ void rg_ofile_abort(rg_ofile *f)
     free_file(f);
 }
 
-/* Syncs the directory holding path, so the rename itself is durable. */
-static void sync_dir(const char *path)
+/* Syncs the directory holding path, so the rename itself is durable. Returns 0 or the errno of
+ * a failed sync; a directory that cannot be opened for it (no read permission), or a file system
+ * that cannot sync directories (EINVAL, ENOTSUP), is not a failure. */
+static int sync_dir(const char *path)
 {
     char *dir = strdup(path);
     if (!dir)
-        return;
+        return ENOMEM;
     char *slash = strrchr(dir, '/');
     const char *d = ".";
     if (slash) {
         *slash = '\0';
         d = *dir ? dir : "/";
     }
-    int fd = open(d, O_RDONLY | O_DIRECTORY);
+    int fd = open(d, O_RDONLY | O_DIRECTORY), e = 0;
     if (fd >= 0) {
-        fsync(fd);
+        if (fsync(fd) != 0 && errno != EINVAL && errno != ENOTSUP)
+            e = errno;
         close(fd);
     }
     free(dir);
+    return e;
 }
 
 int rg_ofile_commit(rg_ofile *f, char *err, size_t errlen)
@@ -329,10 +333,11 @@ int rg_ofile_commit(rg_ofile *f, char *err, size_t errlen)
         free_file(f);
         return rc;
     }
-    if (f->tmp)
-        sync_dir(f->path);
+    int rc = RG_OK;
+    if (f->tmp && (e = sync_dir(f->path)) != 0) // the file is in place, but may not outlive a crash
+        rc = fail(err, errlen, RG_EIO, f->name, "written, but its directory could not be synced", e);
     free_file(f);
-    return RG_OK;
+    return rc;
 }
 
 void rg_ofile_clean(const char *path)

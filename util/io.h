@@ -38,8 +38,10 @@ int rg_ofile_printf(rg_ofile *f, const char *fmt, ...) RG_PRINTF(2, 3);
 
 /* Flushes, syncs and renames the file into place, then frees f. On failure the temporary file is
  * removed, the target is untouched, and "path: write failed: reason" goes into err (ENOSPC is
- * "No space left on device"). Written directly: flushes and closes (a device that cannot sync is
- * not an error). */
+ * "No space left on device"). Then the directory is synced, so the rename lasts a crash: a
+ * failed sync is RG_EIO, "path: written, but its directory could not be synced: reason" (the new
+ * file is in place). Written directly: flushes and closes (a device that cannot sync is not an
+ * error). */
 int rg_ofile_commit(rg_ofile *f, char *err, size_t errlen);
 
 /* Marks f failed with the errno value e (0: EIO) unless it already failed; its commit then
