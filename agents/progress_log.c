@@ -163,6 +163,14 @@ int rg_plog_sync(rg_plog *l, char *err, size_t errlen)
         return rc;
     if (fsync(l->fd) != 0)
         return io_fail(l, RG_EIO, "sync failed", err, errlen);
+    // Rows written to a file that was removed or replaced under the run are lost, and the
+    // checkpoint about to count them would not resume: stop here, saying so.
+    struct stat now, named;
+    if (fstat(l->fd, &now) != 0)
+        return io_fail(l, RG_EIO, "cannot check", err, errlen);
+    if (now.st_nlink == 0 || lstat(l->path, &named) != 0 || named.st_dev != now.st_dev || named.st_ino != now.st_ino)
+        return rg_jfail(&(rg_jctx){l->path, err, errlen}, RG_EIO, NULL,
+                        "was removed or replaced during the run: its rows are lost, and the run cannot go on");
     return RG_OK;
 }
 

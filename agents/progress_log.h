@@ -42,7 +42,8 @@ int rg_plog_reopen(rg_plog *l, const char *path, int64_t bytes, char *err, size_
 /* Appends one row (formatting cannot overflow: any finite or non-finite double fits). */
 int rg_plog_row(rg_plog *l, const rg_prow *r, char *err, size_t errlen);
 
-/* Writes the buffered rows and syncs the file: l->bytes are then on disk. */
+/* Writes the buffered rows and syncs the file: l->bytes are then on disk. A file no longer at its
+ * path (removed or replaced under the writer) is RG_EIO, "FILE: was removed or replaced ...". */
 int rg_plog_sync(rg_plog *l, char *err, size_t errlen);
 
 /* Closes the file (without syncing) and frees the buffers. */

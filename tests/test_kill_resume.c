@@ -20,6 +20,7 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <cjson/cJSON.h>
 
@@ -363,9 +364,61 @@ static void train_resume_removes_stale_temporary_files(void **state)
     assert_int_equal(stale, 0);
 }
 
+typedef struct remover {
+    const char *dir;
+    int replace, done;
+} remover;
+
+/* At the first progress report, removes DIR/progress.csv, or replaces it by a copy. */
+static int remove_progress(void *user, const rg_train_progress *p)
+{
+    remover *r = user;
+    (void)p;
+    if (r->done++)
+        return 0;
+    char path[1300], copy[1400];
+    snprintf(path, sizeof path, "%s/progress.csv", r->dir);
+    snprintf(copy, sizeof copy, "%s/copy.csv", r->dir);
+    if (r->replace) {
+        size_t n;
+        char *text = tu_read_file(path, &n);
+        assert_non_null(text);
+        tu_write_file(copy, text, n);
+        free(text);
+        assert_int_equal(rename(copy, path), 0);
+    } else {
+        assert_int_equal(unlink(path), 0);
+    }
+    return 0;
+}
+
+/* progress.csv removed (or replaced) under a running train: the next checkpoint stops the run
+ * with RG_EIO naming the file, instead of counting rows no file holds. */
+static void train_stops_when_progress_csv_is_removed_or_replaced_under_it(void **state)
+{
+    (void)state;
+    for (int replace = 0; replace < 2; replace++) {
+        char tmp[1024], dir[1100], err[RG_ERRLEN], want[1300];
+        tu_tmpdir(tmp, sizeof tmp, "progress-gone");
+        snprintf(dir, sizeof dir, "%s/run", tmp);
+        rg_model *m = tu_load_model("builtin:takeoff");
+        rg_train_opts o = tu_train_opts(RG_AGENT_LINEAR, m, 6000, 500, 10, 8);
+        rg_trainer *t = tu_trainer(m, &o);
+        remover r = {dir, replace, 0};
+        int rc = rg_trainer_run(t, dir, remove_progress, &r, err, sizeof err);
+        rg_trainer_free(t);
+        rg_model_free(m);
+        tu_remove_tree(tmp);
+        snprintf(want, sizeof want, "%s/progress.csv: was removed or replaced during the run", dir);
+        TU_CHECK(rc == RG_EIO && strstr(err, want) == err, "%s: rc %d, '%s'", replace ? "replaced" : "removed", rc,
+                 rc ? err : "");
+    }
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(train_survives_four_sigkills_and_resumes_bit_identical),
     cmocka_unit_test(train_resume_removes_stale_temporary_files),
+    cmocka_unit_test(train_stops_when_progress_csv_is_removed_or_replaced_under_it),
 };
 
 RG_TEST_MAIN(tests)
