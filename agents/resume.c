@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include "jsonutil.h"
@@ -193,10 +194,16 @@ static int resume(const char *dir, int threads, int lock_it, rg_trainer **out, c
     // refused resume leaves the directory as it was.
     char lock_path[4096];
     struct stat sb;
-    int lock = -1;
+    struct statvfs vfs;
+    int lock = -1, readonly = 0;
     if (lock_it && snprintf(lock_path, sizeof lock_path, "%s/" RG_RUNDIR_LOCK, dir) < (int)sizeof lock_path &&
-        lstat(lock_path, &sb) == 0 && (lock = rg_rundir_lock(dir, err, errlen)) < 0)
-        return lock;
+        lstat(lock_path, &sb) == 0 && (lock = rg_rundir_lock(dir, err, errlen)) < 0) {
+        // On a read-only file system no process writes the run: it is read without the lock, to
+        // say whether it is complete (nothing is left to write then).
+        if (statvfs(dir, &vfs) != 0 || !(vfs.f_flag & ST_RDONLY))
+            return lock;
+        readonly = 1;
+    }
     if ((rc = rg_policy_read_json(path, &root, err, errlen)))
         goto fail;
     const cJSON *st = cJSON_GetObjectItemCaseSensitive(root, "trainer");
@@ -239,6 +246,13 @@ static int resume(const char *dir, int threads, int lock_it, rg_trainer **out, c
     if ((rc = rg_plog_scan(rows_path, rg_trainer_header(t->agent, header, sizeof header), rows, t->log.bytes, note_row,
                            t, err, errlen)))
         goto fail;
+    if (readonly && !t->done) {
+        rc = rg_jfail(&(rg_jctx){dir, err, errlen}, RG_EINVAL, NULL,
+                      "is on a read-only file system, and its run is not complete (%" PRId64 " of %" PRId64
+                      " episodes): it cannot go on there",
+                      t->used, t->o.episodes);
+        goto fail;
+    }
     t->resumed = 1;
     if (!(t->lock_dir = strdup(dir))) { // it runs there, and only there
         rc = rg_jfail(&ctx, RG_ENOMEM, NULL, "out of memory");

@@ -651,10 +651,10 @@ static int run_rounds(rg_trainer *t, const char *dir, rg_train_progress_fn progr
                       size_t errlen)
 {
     int rc;
+    if (t->done) // a complete run writes nothing (its directory may be read-only)
+        return RG_OK;
     if (writer(t) && (rc = own_directory(t, dir, err, errlen)))
         return rc;
-    if (t->done)
-        return RG_OK;
     const int64_t round = t->agent->round_cost(&t->o), reserve = rg_trainer_final_cost(t), M = t->o.eval_episodes;
     rg_train_progress pr;
     while (t->used + round + reserve <= t->o.episodes) {

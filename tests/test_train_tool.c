@@ -5,6 +5,7 @@
 #include <math.h>
 #include <signal.h>
 #include <stdlib.h>
+#include <sys/mount.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
@@ -359,6 +360,53 @@ static void check_resume(int agent, const char *method, int threads)
     tu_result_free(&r);
     assert_same_run(a, b);
     tu_remove_tree(tmp);
+}
+
+/* A run directory on a read-only file system (a tmpfs remounted read-only; needs root, skipped
+ * otherwise): --resume of a complete run says so and exits 0, of a run that is not complete
+ * exits 2 saying why, and neither changes a byte. */
+static void train_resume_on_a_read_only_file_system_says_whether_the_run_is_complete(void **state)
+{
+    (void)state;
+    char tmp[1024], mnt[1100], done[1200], part[1200], err[RG_ERRLEN];
+    tu_tmpdir(tmp, sizeof tmp, "train-ro");
+    snprintf(mnt, sizeof mnt, "%s/mnt", tmp);
+    assert_int_equal(mkdir(mnt, 0777), 0);
+    if (geteuid() != 0 || mount("tmpfs", mnt, "tmpfs", 0, "size=8m") != 0) {
+        tu_remove_tree(tmp);
+        print_message("no tmpfs here (needs root): skipped\n");
+        skip();
+    }
+    snprintf(done, sizeof done, "%s/done", mnt);
+    snprintf(part, sizeof part, "%s/part", mnt);
+    train(tmp, done, "linear", "1200", "400", "10", "1", NULL, NULL);
+    rg_model *m = tu_load_model("builtin:takeoff");
+    rg_train_opts o = tu_train_opts(RG_AGENT_LINEAR, m, 3000, 500, 20, 21);
+    rg_trainer *t = tu_trainer(m, &o);
+    stopper s = {1300, 0};
+    assert_int_equal(rg_trainer_run(t, part, stop_at, &s, err, sizeof err), 7);
+    rg_trainer_free(t);
+    rg_model_free(m);
+    int ro = mount(NULL, mnt, NULL, MS_REMOUNT | MS_RDONLY, NULL) == 0;
+    char why[2][4096] = {"", ""};
+    int status[2] = {-1, -1};
+    const char *dirs[2] = {done, part};
+    for (int k = 0; ro && k < 2; k++) {
+        const char *resume[] = {"--resume", dirs[k], NULL};
+        tu_result r = tool(TRAIN, tmp, resume);
+        status[k] = r.status;
+        snprintf(why[k], sizeof why[k], "%s", r.err);
+        tu_result_free(&r);
+    }
+    umount(mnt);
+    tu_remove_tree(tmp);
+    TU_CHECK(ro, "cannot remount the tmpfs read-only");
+    char want[1400];
+    snprintf(want, sizeof want, "train: %s is already complete\n", done);
+    TU_CHECK(status[0] == 0 && strstr(why[0], want) == why[0], "complete run: exit %d, '%s'", status[0], why[0]);
+    snprintf(want, sizeof want,
+             "train: %s: is on a read-only file system, and its run is not complete (", part);
+    TU_CHECK(status[1] == 2 && strstr(why[1], want) == why[1], "run not complete: exit %d, '%s'", status[1], why[1]);
 }
 
 static void train_resume_after_a_stop_equals_an_uninterrupted_run_linear(void **state)
@@ -1421,6 +1469,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(train_is_deterministic_for_a_seed_tabular_29_envs),
     cmocka_unit_test(train_is_deterministic_for_a_seed_tabular_large_table),
     cmocka_unit_test(train_progress_recent_means_are_those_of_the_last_1000_training_rows),
+    cmocka_unit_test(train_resume_on_a_read_only_file_system_says_whether_the_run_is_complete),
     cmocka_unit_test(train_resume_after_a_stop_equals_an_uninterrupted_run_linear),
     cmocka_unit_test(train_resume_after_a_stop_equals_an_uninterrupted_run_tabular),
     cmocka_unit_test(train_resume_after_a_stop_on_2_threads_equals_an_uninterrupted_run_tabular),
