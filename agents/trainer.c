@@ -393,6 +393,7 @@ int rg_trainer_checkpoint(rg_trainer *t, const char *dir, char *err, size_t errl
     cJSON_AddItemToObject(doc, "trainer", s);
     rc = rg_json_write_atomic(doc, path, err, errlen);
     cJSON_Delete(doc);
+    t->saved |= rc == RG_OK;
     return rc;
 }
 
@@ -406,11 +407,32 @@ int rg_trainer_lock(rg_trainer *t, const char *dir, char *err, size_t errlen)
         return RG_OK;
     if (!t->lock_dir && !(t->lock_dir = strdup(dir)))
         return fail(err, errlen, RG_ENOMEM, "out of memory");
-    int fd = rg_rundir_lock(dir, err, errlen);
+    char path[4096];
+    struct stat st;
+    int rc = join(path, sizeof path, dir, RG_RUNDIR_LOCK, err, errlen);
+    if (rc)
+        return rc;
+    int existed = lstat(path, &st) == 0, fd = rg_rundir_lock(dir, err, errlen);
     if (fd < 0)
         return fd;
     t->lock_fd = fd;
+    t->made_lock = !existed;
     return RG_OK;
+}
+
+/* After a failure of a fresh run that wrote no checkpoint: nothing there can be resumed, so the
+ * files this trainer made (progress.csv, the lock file) go, and the directory is as it found it. */
+static void drop_unsaved(rg_trainer *t)
+{
+    char path[4096];
+    if (t->resumed || t->saved || !t->lock_dir || t->lock_fd < 0)
+        return;
+    if (t->log.fd >= 0 && snprintf(path, sizeof path, "%s", t->log.path) < (int)sizeof path) {
+        rg_plog_close(&t->log);
+        unlink(path);
+    }
+    if (t->made_lock && snprintf(path, sizeof path, "%s/%s", t->lock_dir, RG_RUNDIR_LOCK) < (int)sizeof path)
+        unlink(path); // still held until the trainer is freed
 }
 
 /* ---- the run ---- */
@@ -691,5 +713,7 @@ int rg_trainer_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress
     int rc = run_rounds(t, dir, progress, user, err, errlen);
     // The last round's rows into the buffer, whatever stopped the run (as if written at once).
     int wrote = write_pending(t, rc ? NULL : err, rc ? 0 : errlen);
+    if (rc < 0 || (!rc && wrote))
+        drop_unsaved(t);
     return rc ? rc : wrote;
 }

@@ -58,6 +58,8 @@ struct rg_trainer {
     int lock_fd;         // the run directory's lock, or -1
     char *lock_dir;      // the directory it runs in (set by resume, or by the first run)
     int resumed;         // made by rg_trainer_resume (its progress.csv is open)
+    int made_lock;       // this trainer created the lock file
+    int saved;           // this trainer wrote a checkpoint
     int overwrite;       // a fresh run may replace a run in its directory
     rg_evaluator *ev;    // the evaluations' pool and vectors, made at the first one (NULL before)
 };

@@ -409,6 +409,36 @@ static void train_resume_on_a_read_only_file_system_says_whether_the_run_is_comp
     TU_CHECK(status[1] == 2 && strstr(why[1], want) == why[1], "run not complete: exit %d, '%s'", status[1], why[1]);
 }
 
+/* A fresh run that fails before its first checkpoint (progress.csv on a full 64 KiB tmpfs; needs
+ * root, skipped otherwise) exits 1 naming the reason, and leaves neither its lock file nor its
+ * progress.csv: nothing there could be resumed. */
+static void train_failing_before_its_first_checkpoint_leaves_no_lock_or_progress_csv(void **state)
+{
+    (void)state;
+    char tmp[1024], mnt[1100], dir[1200];
+    tu_tmpdir(tmp, sizeof tmp, "train-full");
+    snprintf(mnt, sizeof mnt, "%s/mnt", tmp);
+    snprintf(dir, sizeof dir, "%s/run", mnt);
+    assert_int_equal(mkdir(mnt, 0777), 0);
+    if (geteuid() != 0 || mount("tmpfs", mnt, "tmpfs", 0, "size=64k") != 0) {
+        tu_remove_tree(tmp);
+        print_message("no small tmpfs here (needs root): skipped\n");
+        skip();
+    }
+    const char *args[] = {"--episodes", "30000", "--eval-every", "0", "--eval-episodes", "10",
+                          "--out",      dir,     "--quiet",      NULL};
+    tu_result r = tool(TRAIN, tmp, args);
+    int status = r.status, left = tu_exists(dir) ? tu_dir_entries(dir) : 0;
+    char why[4096];
+    snprintf(why, sizeof why, "%s", r.err);
+    tu_result_free(&r);
+    umount(mnt);
+    tu_remove_tree(tmp);
+    TU_CHECK(status == 1 && strstr(why, "progress.csv: write failed: No space left on device"), "exit %d, '%s'",
+             status, why);
+    TU_CHECK(left == 0, "%d files left in the run directory", left);
+}
+
 static void train_resume_after_a_stop_equals_an_uninterrupted_run_linear(void **state)
 {
     (void)state;
@@ -1469,6 +1499,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(train_is_deterministic_for_a_seed_tabular_29_envs),
     cmocka_unit_test(train_is_deterministic_for_a_seed_tabular_large_table),
     cmocka_unit_test(train_progress_recent_means_are_those_of_the_last_1000_training_rows),
+    cmocka_unit_test(train_failing_before_its_first_checkpoint_leaves_no_lock_or_progress_csv),
     cmocka_unit_test(train_resume_on_a_read_only_file_system_says_whether_the_run_is_complete),
     cmocka_unit_test(train_resume_after_a_stop_equals_an_uninterrupted_run_linear),
     cmocka_unit_test(train_resume_after_a_stop_equals_an_uninterrupted_run_tabular),
