@@ -1,6 +1,6 @@
 # One small main per tool, each over the static libraries and the shared CLI helpers. The tools
 # see the public headers, the internal utilities (util/io.h: durable output) and apps/ itself.
-add_library(rg_cli STATIC cli.c cli_mpi.c)
+add_library(rg_cli STATIC cli.c cli_agree.c cli_mpi.c)
 rg_target_defaults(rg_cli)
 rg_sees(rg_cli PUBLIC ${RG_SEES_apps})
 target_link_libraries(rg_cli PUBLIC rocketgym_agents_static rocketgym_analysis_static)

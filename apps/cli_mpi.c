@@ -2,6 +2,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "cli_agree.h"
 #include "cli_mpi.h"
 #include "rocketgym/error.h"
 
@@ -42,7 +43,17 @@ int cli_mpi_start(const char *tool, int *argc, char ***argv, cli_mpi *m)
     }
     MPI_Comm_rank(MPI_COMM_WORLD, &m->comm.rank);
     MPI_Comm_size(MPI_COMM_WORLD, &m->comm.size);
+    // A failed collective returns (cli_mpi_allgather: RG_EIO) instead of killing the process, so
+    // the tool stops cleanly and says why.
+    MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
     m->active = 1;
+    int agree = cli_agree(tool, &m->comm, *argc, *argv);
+    if (agree < 0)
+        cli_mpi_exit(m, RG_EXIT_FAIL);
+    if (agree > 0) { // every rank knows: all stop alike, with no MPI_Abort
+        cli_mpi_stop(m);
+        return -1;
+    }
     return 0;
 #else
     (void)argc;

@@ -13,7 +13,9 @@ typedef struct cli_mpi {
 /* Fills m for one process (no MPI). */
 void cli_mpi_none(cli_mpi *m);
 
-/* Initializes MPI and fills m. Returns 0, or -1 after printing why (built without MPI). */
+/* Initializes MPI and fills m, then has the ranks compare their arguments and input files
+ * (cli_agree.h). Returns 0, or -1 after printing why (built without MPI; or the ranks differ:
+ * then MPI is finalized on every rank, and each exits RG_EXIT_USAGE). */
 int cli_mpi_start(const char *tool, int *argc, char ***argv, cli_mpi *m);
 
 /* Finalizes MPI when it was started. */
