@@ -15,6 +15,8 @@ rg_cmocka(test_bad_input SOURCES test_bad_input.c TESTS
   simulate_gimbal_lock_is_reported_without_inf_or_nan
   json_outputs_parse_strictly_when_numbers_overflow
   sensitivity_write_failure_names_the_reason_and_leaves_no_file
+  json_reading_memory_is_a_bounded_multiple_of_the_file_size
+  json_allocation_failure_is_out_of_memory_not_malformed_json
 )
 # The tests run the tools themselves (linearize and sensitivity when they are built).
 foreach(_rg_tool simulate train evaluate bench linearize sensitivity)

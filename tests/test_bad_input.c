@@ -37,12 +37,15 @@
  *
  * RG_TEST_WRAPPER (e.g. "valgrind --log-file=...") runs every tool under that command; rows
  * whose generated input is over 1 MiB are then skipped (.ci/valgrind.sh). */
+#define _DEFAULT_SOURCE // wait4: a child's peak memory
 #include <dirent.h>
 #include <fcntl.h>
 #include <math.h>
 #include <stdlib.h>
 #include <strings.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cjson/cJSON.h>
@@ -1326,6 +1329,142 @@ static void sensitivity_write_failure_names_the_reason_and_leaves_no_file(void *
     tu_result_free(&r);
 }
 
+/* Runs argv (argv[0] a path) to its end, stdout to /dev/null, stderr into err; returns its peak
+ * resident memory in KiB (wait4's ru_maxrss), its exit status in *status (-1: a signal). */
+static long peak_kib(char *const *argv, int *status, char *err, size_t errlen)
+{
+    char path[1200];
+    snprintf(path, sizeof path, "%s/peak.stderr", work);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0644), null = open("/dev/null", O_RDWR);
+        if (fd < 0 || null < 0 || dup2(null, 0) < 0 || dup2(null, 1) < 0 || dup2(fd, 2) < 0)
+            _exit(127);
+        execv(argv[0], argv);
+        _exit(127);
+    }
+    int st;
+    struct rusage ru;
+    assert_int_equal(wait4(pid, &st, 0, &ru), pid);
+    *status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    char *text = tu_read_file(path, NULL);
+    snprintf(err, errlen, "%s", text ? text : "");
+    free(text);
+    unlink(path);
+    return ru.ru_maxrss;
+}
+
+/* Writes text (len bytes) to work/NAME into path. */
+static void work_file(char *path, size_t size, const char *name, const char *text, size_t len)
+{
+    snprintf(path, size, "%s/%s", work, name);
+    tu_write_file(path, text, len);
+}
+
+/* Reading JSON takes memory in proportion to the file: a valid 20 MB policy whose bytes are 10^7
+ * small values (an array of zeros under created_by) is refused before it is parsed, costing
+ * little more than its text; a schedule of 10^6 compact segments (33 MB, 13 times its size in
+ * cJSON's tree) is read within RG_MAX_JSON_TREE_RATIO + 1 times its size and
+ * RG_MAX_JSON_TREE_EXTRA, the text included. Each against the same tool on a small input. (The
+ * memory is not checked in a sanitized build, whose allocator pads every block.) */
+static void json_reading_memory_is_a_bounded_multiple_of_the_file_size(void **state)
+{
+    (void)state;
+    setup_once();
+    if (wrapper && *wrapper)
+        skip(); // memory under valgrind is valgrind's
+    char eval[1200], sim[1200], dense[1300], segs[1300], one[1300], err[RG_ERRLEN];
+    tool_path(eval, sizeof eval, "evaluate");
+    tool_path(sim, sizeof sim, "simulate");
+    size_t plen;
+    char *policy = tu_read_file(fx_policy, &plen);
+    assert_non_null(policy);
+    const size_t zeros = 10000000;
+    sbuf b = {0};
+    sb_str(&b, "{\"created_by\": [0");
+    for (size_t i = 1; i < zeros; i++)
+        sb_add(&b, ",0", 2);
+    sb_str(&b, "],");
+    sb_add(&b, policy + 1, plen - 1);
+    free(policy);
+    work_file(dense, sizeof dense, "dense.json", b.p, b.n);
+    const double dense_size = (double)b.n;
+    free(b.p);
+    b = (sbuf){0};
+    sb_str(&b, "{\"segments\": [");
+    for (int i = 0; i < 1000000; i++) {
+        char item[64];
+        int k = snprintf(item, sizeof item, "%s{\"t\": %d, \"engines\": [\"T1\"]}", i ? "," : "", i);
+        sb_add(&b, item, (size_t)k);
+    }
+    sb_str(&b, "]}");
+    work_file(segs, sizeof segs, "segments.json", b.p, b.n);
+    const double segs_size = (double)b.n;
+    free(b.p);
+    const char *small = "{\"segments\": [{\"t\": 0, \"engines\": [\"T1\"]}]}";
+    work_file(one, sizeof one, "one.json", small, strlen(small));
+
+    int status;
+    char *base_eval_argv[] = {eval, "--policy", fx_policy, "--episodes", "2", NULL};
+    char *dense_argv[] = {eval, "--policy", dense, "--episodes", "2", NULL};
+    char *base_sim_argv[] = {sim, "--config", "builtin:takeoff", "--schedule", one, "--json", NULL};
+    char *segs_argv[] = {sim, "--config", "builtin:takeoff", "--schedule", segs, "--json", NULL};
+    long base = peak_kib(base_eval_argv, &status, err, sizeof err);
+    assert_int_equal(status, 0);
+    long got = peak_kib(dense_argv, &status, err, sizeof err);
+    TU_CHECK(status == 2 && strstr(err, "too many small values"), "the dense policy: exit %d, '%s'", status, err);
+    double dense_ratio = (double)(got - base) * 1024 / dense_size;
+    base = peak_kib(base_sim_argv, &status, err, sizeof err);
+    assert_int_equal(status, 0);
+    got = peak_kib(segs_argv, &status, err, sizeof err);
+    TU_CHECK(status == 0, "10^6 segments: exit %d, '%s'", status, err);
+    double segs_ratio = (double)(got - base) * 1024 / segs_size;
+    print_message("peak memory over the tool's own: %.2f times the dense policy (%.0f bytes, refused), %.2f times "
+                  "the schedule of 10^6 segments (%.0f bytes)\n",
+                  dense_ratio, dense_size, segs_ratio, segs_size);
+    unlink(dense);
+    unlink(segs);
+    unlink(one);
+#if !defined(__SANITIZE_ADDRESS__)
+    TU_CHECK(dense_ratio < 2, "refusing the dense policy took %.2f times its size", dense_ratio);
+    TU_CHECK(segs_ratio * segs_size < (RG_MAX_JSON_TREE_RATIO + 1) * segs_size + RG_MAX_JSON_TREE_EXTRA,
+             "the schedule took %.2f times its size", segs_ratio);
+#endif
+}
+
+/* cJSON's allocations failing one by one (a failing allocator through cJSON_InitHooks, here in
+ * the test only): every failure is "FILE: out of memory ...", RG_ENOMEM, never a syntax error. */
+static int allocations_left;
+
+static void *failing_malloc(size_t n) { return allocations_left-- > 0 ? malloc(n) : NULL; }
+
+static void json_allocation_failure_is_out_of_memory_not_malformed_json(void **state)
+{
+    (void)state;
+    const char *text = "{\"a\": [1, 2.5, {\"b\": \"c\\u00e9\\ud83d\\ude00\"}], \"d\": true, \"e\": null}";
+    int failed = 0, parsed = 0;
+    for (int k = 0; k < 40; k++) {
+        char err[RG_ERRLEN] = "";
+        rg_jctx ctx = {"in.json", err, sizeof err};
+        cJSON *root = NULL;
+        cJSON_Hooks hooks = {failing_malloc, free};
+        allocations_left = k;
+        cJSON_InitHooks(&hooks);
+        int rc = rg_jparse(&ctx, text, strlen(text), &root);
+        cJSON_InitHooks(NULL);
+        cJSON_Delete(root);
+        if (rc == RG_OK) {
+            parsed++;
+            continue;
+        }
+        failed++;
+        TU_CHECK(rc == RG_ENOMEM && strstr(err, "in.json: out of memory") == err,
+                 "allocation %d failing: rc %d, '%s'", k, rc, err);
+    }
+    TU_CHECK(failed >= 10 && parsed > 0, "%d allocations failed, %d parses succeeded", failed, parsed);
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(bad_input_simulate),
     cmocka_unit_test(bad_input_train),
@@ -1341,6 +1480,8 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(simulate_gimbal_lock_is_reported_without_inf_or_nan),
     cmocka_unit_test(json_outputs_parse_strictly_when_numbers_overflow),
     cmocka_unit_test(sensitivity_write_failure_names_the_reason_and_leaves_no_file),
+    cmocka_unit_test(json_reading_memory_is_a_bounded_multiple_of_the_file_size),
+    cmocka_unit_test(json_allocation_failure_is_out_of_memory_not_malformed_json),
 };
 
 RG_TEST_MAIN(tests)

@@ -255,6 +255,185 @@ static int strict_numbers(const rg_jctx *ctx, const char *text, size_t len)
     return RG_OK;
 }
 
+static int is_ws(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+
+/* ---- what cJSON will allocate, counted before it does ---- */
+
+/* A cJSON node (64 bytes) with malloc's overhead; a string's copy, rounded as malloc does. */
+#define TREE_NODE 80.0
+static double chunk(size_t n) { return n + 8 <= 32 ? 32.0 : (double)((n + 8 + 15) & ~(size_t)15); }
+
+/* The bytes the tree of text would take (an upper bound for text cJSON accepts: every value a
+ * node, every string and key its copy). Allocates nothing. */
+static double tree_bytes(const char *text, size_t len)
+{
+    double bytes = 0;
+    for (size_t i = 0; i < len; i++) {
+        char c = text[i];
+        if (c == '"') {
+            size_t start = ++i;
+            for (; i < len && text[i] != '"'; i++)
+                if (text[i] == '\\')
+                    i++;
+            size_t next = i + 1;
+            while (next < len && is_ws(text[next]))
+                next++;
+            int key = next < len && text[next] == ':';
+            bytes += chunk(i - start + 1) + (key ? 0 : TREE_NODE);
+        } else if (c == '{' || c == '[') {
+            bytes += TREE_NODE;
+        } else if (c == '-' || (c >= '0' && c <= '9') || (c >= 'a' && c <= 'z')) { // a number or a literal
+            bytes += TREE_NODE;
+            while (i + 1 < len && (strchr("+-.", text[i + 1]) || (text[i + 1] >= '0' && text[i + 1] <= '9') ||
+                                   (text[i + 1] >= 'a' && text[i + 1] <= 'z') || (text[i + 1] >= 'A' && text[i + 1] <= 'Z')))
+                i++;
+        }
+    }
+    return bytes;
+}
+
+/* ---- strict JSON, to tell cJSON's failure to allocate from bad text ---- */
+
+/* Accepts only what cJSON accepts too (RFC 8259 with cJSON's limits: nesting under 1000 levels,
+ * numbers under 64 characters), so that text it accepts and cJSON refuses was refused for want of
+ * memory. */
+typedef struct strict {
+    const char *s;
+    size_t n, i;
+    int depth;
+} strict;
+
+static void strict_ws(strict *v)
+{
+    while (v->i < v->n && is_ws(v->s[v->i]))
+        v->i++;
+}
+
+static int hex4(const strict *v, size_t at, unsigned *out)
+{
+    *out = 0;
+    for (size_t k = 0; k < 4; k++) {
+        char c = at + k < v->n ? v->s[at + k] : '\0';
+        int d = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+        if (d < 0)
+            return 0;
+        *out = *out << 4 | (unsigned)d;
+    }
+    return 1;
+}
+
+static int strict_string(strict *v)
+{
+    for (v->i++; v->i < v->n; v->i++) {
+        unsigned char c = (unsigned char)v->s[v->i];
+        unsigned hi, lo;
+        if (c == '"') {
+            v->i++;
+            return 1;
+        }
+        if (c < 0x20)
+            return 0;
+        if (c != '\\')
+            continue;
+        if (++v->i >= v->n)
+            return 0;
+        c = (unsigned char)v->s[v->i];
+        if (c && strchr("\"\\/bfnrt", c))
+            continue;
+        if (c != 'u' || !hex4(v, v->i + 1, &hi) || (hi >= 0xDC00 && hi <= 0xDFFF))
+            return 0;
+        v->i += 4;
+        if (hi >= 0xD800 && hi <= 0xDBFF) { // a surrogate pair, or cJSON refuses it
+            if (v->i + 6 >= v->n || v->s[v->i + 1] != '\\' || v->s[v->i + 2] != 'u' || !hex4(v, v->i + 3, &lo) ||
+                lo < 0xDC00 || lo > 0xDFFF)
+                return 0;
+            v->i += 6;
+        }
+    }
+    return 0;
+}
+
+static int strict_value(strict *v);
+
+/* An array or object, at its bracket. */
+static int strict_container(strict *v, char close)
+{
+    if (v->depth >= 999)
+        return 0;
+    v->depth++;
+    v->i++;
+    strict_ws(v);
+    if (v->i < v->n && v->s[v->i] == close) {
+        v->i++;
+        v->depth--;
+        return 1;
+    }
+    for (;;) {
+        strict_ws(v);
+        if (close == '}') {
+            if (v->i >= v->n || v->s[v->i] != '"' || !strict_string(v))
+                return 0;
+            strict_ws(v);
+            if (v->i >= v->n || v->s[v->i] != ':')
+                return 0;
+            v->i++;
+            strict_ws(v);
+        }
+        if (!strict_value(v))
+            return 0;
+        strict_ws(v);
+        if (v->i < v->n && v->s[v->i] == ',') {
+            v->i++;
+            continue;
+        }
+        if (v->i < v->n && v->s[v->i] == close) {
+            v->i++;
+            v->depth--;
+            return 1;
+        }
+        return 0;
+    }
+}
+
+static int strict_value(strict *v)
+{
+    if (v->i >= v->n)
+        return 0;
+    char c = v->s[v->i];
+    if (c == '"')
+        return strict_string(v);
+    if (c == '{')
+        return strict_container(v, '}');
+    if (c == '[')
+        return strict_container(v, ']');
+    static const char *const literals[] = {"true", "false", "null"};
+    for (int k = 0; k < 3; k++) {
+        size_t n = strlen(literals[k]);
+        if (v->n - v->i >= n && memcmp(v->s + v->i, literals[k], n) == 0) {
+            v->i += n;
+            return 1;
+        }
+    }
+    size_t n = 0;
+    while (v->i + n < v->n && v->s[v->i + n] && strchr("0123456789+-.eE", v->s[v->i + n]))
+        n++;
+    if (n == 0 || n >= 64 || !json_number(v->s + v->i, n))
+        return 0;
+    v->i += n;
+    return 1;
+}
+
+/* Returns 1 when text is one JSON value that cJSON can parse, given memory. */
+static int strict_json(const char *text, size_t len)
+{
+    strict v = {text, len, 0, 0};
+    strict_ws(&v);
+    if (!strict_value(&v))
+        return 0;
+    strict_ws(&v);
+    return v.i == len;
+}
+
 int rg_jparse(const rg_jctx *ctx, const char *text, size_t len, cJSON **out)
 {
     *out = NULL;
@@ -271,8 +450,16 @@ int rg_jparse(const rg_jctx *ctx, const char *text, size_t len, cJSON **out)
         ws++;
     if (ws == len)
         return rg_jfail(ctx, RG_EPARSE, NULL, "empty file, expected a JSON object");
+    double tree = tree_bytes(text, len), most = (double)RG_MAX_JSON_TREE_RATIO * (double)len + RG_MAX_JSON_TREE_EXTRA;
+    if (tree > most)
+        return rg_jfail(ctx, RG_ELIMIT, NULL,
+                        "%zu bytes of JSON whose values would take %.0f bytes of memory, over the limit of %d times "
+                        "the file's size and %u bytes (too many small values)",
+                        len, tree, RG_MAX_JSON_TREE_RATIO, RG_MAX_JSON_TREE_EXTRA);
     const char *end = NULL;
     cJSON *root = cJSON_ParseWithLengthOpts(text, len, &end, 0);
+    if (!root && strict_json(text, len)) // valid text: an allocation failed
+        return rg_jfail(ctx, RG_ENOMEM, NULL, "out of memory (parsing %zu bytes of JSON)", len);
     if (root) { // only white space may follow the value
         size_t off = (size_t)(end - text);
         while (off < len && (text[off] == ' ' || text[off] == '\t' || text[off] == '\n' || text[off] == '\r'))

@@ -34,8 +34,17 @@ int rg_jfail(const rg_jctx *ctx, int code, const char *path, const char *fmt, ..
 /* Reads a whole regular file of at most limit bytes into a NUL-terminated malloc'd buffer. */
 int rg_read_file(const char *path, size_t limit, char **text, size_t *len, char *err, size_t errlen);
 
-/* Parses JSON text: checks UTF-8, reports the line and column of a syntax error, and refuses
- * duplicate keys. On success *out is a tree the caller frees with cJSON_Delete. */
+/* The memory a parsed document may take: cJSON spends about 80 bytes on each value (a number of
+ * 2 bytes, "0,", costs 40 times its text), so text whose tree would take more than
+ * RG_MAX_JSON_TREE_RATIO times its size plus RG_MAX_JSON_TREE_EXTRA bytes is refused before it
+ * is parsed. Every file the tools write takes under 8 times its size. */
+#define RG_MAX_JSON_TREE_RATIO 16
+#define RG_MAX_JSON_TREE_EXTRA (16u << 20)
+
+/* Parses JSON text: checks UTF-8, refuses text whose tree would pass the limit above (RG_ELIMIT),
+ * reports the line and column of a syntax error, and refuses duplicate keys. An allocation that
+ * fails while parsing is RG_ENOMEM, "FILE: out of memory ...". On success *out is a tree the
+ * caller frees with cJSON_Delete. */
 int rg_jparse(const rg_jctx *ctx, const char *text, size_t len, cJSON **out);
 
 /* Fails with an "unknown key" error for any member of obj not in allowed (NULL-terminated). */
