@@ -150,8 +150,7 @@ static void fill(double *slot, const option_arg *e)
     if (e->value)
         v = fnv1a(fnv1a(v, "=", 1), e->value, vlen);
     put_digest(slot + 2 * TEXT_SLOTS, v);
-    put_digest(slot + 2 * TEXT_SLOTS + 2,
-               e->value && listed(file_options, e->name) ? file_digest(e->value) : 0);
+    put_digest(slot + 2 * TEXT_SLOTS + 2, e->value && listed(file_options, e->name) ? file_digest(e->value) : 0);
 }
 
 /* Writes why entries a (rank 0's) and b (rank r's) differ. */
@@ -173,8 +172,10 @@ static void explain(const char *tool, const double *a, const double *b, int r)
     else
         snprintf(why, sizeof why, "rank %d was given %s, rank 0 was not", r, nb);
     // One write per rank, so that the ranks' lines do not interleave.
-    fprintf(stderr, "%s: --mpi: %s: every rank must be given the same options and input files (--threads and --quiet "
-                    "may differ)\n", tool, why);
+    fprintf(stderr,
+            "%s: --mpi: %s: every rank must be given the same options and input files (--threads and --quiet "
+            "may differ)\n",
+            tool, why);
 }
 
 int cli_agree(const char *tool, const rg_comm *comm, int argc, char **argv)

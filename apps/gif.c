@@ -73,8 +73,7 @@ static int gif_fail(const gif_writer *g, const rg_ofile *f, char *err, size_t er
     if (err && errlen && e)
         snprintf(err, errlen, "%s: write failed: %s", g->path, strerror(e));
     else if (err && errlen)
-        snprintf(err, errlen, "%s: gif: %s: %s", g->path, what,
-                 GifErrorString(code) ? GifErrorString(code) : "error");
+        snprintf(err, errlen, "%s: gif: %s: %s", g->path, what, GifErrorString(code) ? GifErrorString(code) : "error");
     return RG_EIO;
 }
 

@@ -263,7 +263,8 @@ int main(int argc, char **argv)
         cli_error(TOOL, "--mpi: the trainer cannot take the ranks");
         goto done;
     }
-    if (mpi.comm.rank == 0 && !rg_trainer_done(t) && rg_mkdirs(dir, err, sizeof err)) { // an output directory that cannot be made is bad input
+    if (mpi.comm.rank == 0 && !rg_trainer_done(t) &&
+        rg_mkdirs(dir, err, sizeof err)) { // an output directory that cannot be made is bad input
         cli_error(TOOL, "%s", err);
         goto done;
     }

@@ -16,14 +16,17 @@
 #define VIDEO_STR(x) VIDEO_STR_(x)
 
 /* Usage lines of the options --video FILE and --video-size N, for the tools' --help. */
-#define VIDEO_USAGE                                                                                          \
-    "  --video FILE         write the first episode (with --schedule: the first recorded schedule on\n"      \
-    "                       its own seed) as an animated GIF, one frame at reset and one\n"                  \
-    "                       per step (steps + 1 frames, 1/dt frames per second; to convert:\n"               \
-    "                       ffmpeg -i FILE -movflags faststart -pix_fmt yuv420p FILE.mp4)\n"                 \
-    "  --video-size N       frame width and height in pixels, " VIDEO_STR(RG_RENDER_MIN_SIZE) "-" VIDEO_STR( \
-        RG_RENDER_MAX_SIZE) " (default " VIDEO_STR(VIDEO_DEFAULT_SIZE) "); a config whose episodes can\n"    \
-    "                       pass " VIDEO_STR(VIDEO_MAX_FRAMES) " frames, or 2^34 pixels in all, is refused\n"
+#define VIDEO_USAGE                                                                                               \
+    "  --video FILE         write the first episode (with --schedule: the first recorded schedule on\n"           \
+    "                       its own seed) as an animated GIF, one frame at reset and one\n"                       \
+    "                       per step (steps + 1 frames, 1/dt frames per second; to convert:\n"                    \
+    "                       ffmpeg -i FILE -movflags faststart -pix_fmt yuv420p FILE.mp4)\n"                      \
+    "  --video-size N       frame width and height in pixels, " VIDEO_STR(RG_RENDER_MIN_SIZE) "-" VIDEO_STR(      \
+        RG_RENDER_MAX_SIZE) " (default " VIDEO_STR(VIDEO_DEFAULT_SIZE) "); a config whose episodes can\n"         \
+                                                                       "                       pass " VIDEO_STR(  \
+                                                                           VIDEO_MAX_FRAMES) " frames, or 2^34 "  \
+                                                                                             "pixels in all, is " \
+                                                                                             "refused\n"
 
 /* A video's limits: frames, and frames x width x height pixels (at 400 x 400, 107374 frames;
  * at 4096 x 4096, 1024). evaluate refuses before any work a --video whose config's longest

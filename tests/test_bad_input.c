@@ -1459,8 +1459,8 @@ static void json_allocation_failure_is_out_of_memory_not_malformed_json(void **s
             continue;
         }
         failed++;
-        TU_CHECK(rc == RG_ENOMEM && strstr(err, "in.json: out of memory") == err,
-                 "allocation %d failing: rc %d, '%s'", k, rc, err);
+        TU_CHECK(rc == RG_ENOMEM && strstr(err, "in.json: out of memory") == err, "allocation %d failing: rc %d, '%s'",
+                 k, rc, err);
     }
     TU_CHECK(failed >= 10 && parsed > 0, "%d allocations failed, %d parses succeeded", failed, parsed);
 }

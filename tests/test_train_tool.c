@@ -404,8 +404,7 @@ static void train_resume_on_a_read_only_file_system_says_whether_the_run_is_comp
     char want[1400];
     snprintf(want, sizeof want, "train: %s is already complete\n", done);
     TU_CHECK(status[0] == 0 && strstr(why[0], want) == why[0], "complete run: exit %d, '%s'", status[0], why[0]);
-    snprintf(want, sizeof want,
-             "train: %s: is on a read-only file system, and its run is not complete (", part);
+    snprintf(want, sizeof want, "train: %s: is on a read-only file system, and its run is not complete (", part);
     TU_CHECK(status[1] == 2 && strstr(why[1], want) == why[1], "run not complete: exit %d, '%s'", status[1], why[1]);
 }
 
@@ -434,8 +433,8 @@ static void train_failing_before_its_first_checkpoint_leaves_no_lock_or_progress
     tu_result_free(&r);
     umount(mnt);
     tu_remove_tree(tmp);
-    TU_CHECK(status == 1 && strstr(why, "progress.csv: write failed: No space left on device"), "exit %d, '%s'",
-             status, why);
+    TU_CHECK(status == 1 && strstr(why, "progress.csv: write failed: No space left on device"), "exit %d, '%s'", status,
+             why);
     TU_CHECK(left == 0, "%d files left in the run directory", left);
 }
 

@@ -243,8 +243,8 @@ static void evaluate_video_over_the_frame_or_pixel_limit_is_refused_before_any_w
                          " \"sim\": {\"dt\": 0.1, \"duration\": %s}, \"ground\": true}",
                          cases[k].duration);
         tu_write_file(config, text, (size_t)n);
-        const char *args[] = {"--config", config, "--baseline", "idle",          "--episodes",
-                              "1",        "--video", path,      "--video-size", cases[k].size, NULL};
+        const char *args[] = {"--config", config, "--baseline",   "idle",        "--episodes", "1",
+                              "--video",  path,   "--video-size", cases[k].size, NULL};
         tu_result r = evaluate(dir, args);
         if (cases[k].refused) {
             TU_CHECK(r.status == 2 && strstr(r.err, "evaluate: --video: ") == r.err && strstr(r.err, cases[k].why) &&

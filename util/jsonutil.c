@@ -284,8 +284,9 @@ static double tree_bytes(const char *text, size_t len)
             bytes += TREE_NODE;
         } else if (c == '-' || (c >= '0' && c <= '9') || (c >= 'a' && c <= 'z')) { // a number or a literal
             bytes += TREE_NODE;
-            while (i + 1 < len && (strchr("+-.", text[i + 1]) || (text[i + 1] >= '0' && text[i + 1] <= '9') ||
-                                   (text[i + 1] >= 'a' && text[i + 1] <= 'z') || (text[i + 1] >= 'A' && text[i + 1] <= 'Z')))
+            while (i + 1 < len &&
+                   (strchr("+-.", text[i + 1]) || (text[i + 1] >= '0' && text[i + 1] <= '9') ||
+                    (text[i + 1] >= 'a' && text[i + 1] <= 'z') || (text[i + 1] >= 'A' && text[i + 1] <= 'Z')))
                 i++;
         }
     }
@@ -314,7 +315,10 @@ static int hex4(const strict *v, size_t at, unsigned *out)
     *out = 0;
     for (size_t k = 0; k < 4; k++) {
         char c = at + k < v->n ? v->s[at + k] : '\0';
-        int d = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+        int d = c >= '0' && c <= '9'   ? c - '0'
+                : c >= 'a' && c <= 'f' ? c - 'a' + 10
+                : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                       : -1;
         if (d < 0)
             return 0;
         *out = *out << 4 | (unsigned)d;

@@ -225,9 +225,10 @@ RG_API int rg_trainer_create(const rg_model *m, const rg_train_opts *opts, rg_tr
 /* Recreates the trainer of run directory dir from its last checkpoint (dir/policy.json and
  * dir/progress.csv): settings, model (embedded config), state. The checkpoint is untrusted input:
  * every value is checked like fresh settings ("FILE: trainer.opts.KEY: what is wrong" and
- * RG_ECONFIG/RG_EINVAL/RG_EPARSE). It takes the directory's lock (when dir has its .lock file)
- * before reading (on a read-only file system it reads without it, and refuses a run that is not
- * complete with RG_EINVAL: "DIR: is on a read-only file system, ..."), and only reads: rg_trainer_run cuts progress.csv back to the checkpoint's size. threads (results do
+ * RG_ECONFIG/RG_EINVAL/RG_EPARSE). On a read-only file system it reads without the lock and refuses
+ * a run that is not complete (RG_EINVAL, "DIR: is on a read-only file system, ..."). Elsewhere
+ * it takes the directory's lock (when dir has its .lock file)
+ * before reading, and only reads: rg_trainer_run cuts progress.csv back to the checkpoint's size. threads (results do
  * not depend on it, so it is not saved) is the number of threads to run on; <= 0 means 1. Frees with rg_trainer_free.
  */
 RG_API int rg_trainer_resume(const char *dir, int threads, rg_trainer **out, char *err, size_t errlen);
@@ -242,9 +243,11 @@ RG_API int rg_trainer_resume_comm(const char *dir, int threads, const rg_comm *c
 
 /* Trains until the budget is spent, writing a checkpoint into dir every eval_every episodes and
  * the final outputs at the end: policy.json, schedules.json, summary.json, each atomically, and
- * progress.csv, appended as rows come (a checkpoint records how many of its bytes are valid);
- * a complete trainer (rg_trainer_done) returns 0 at once, touching nothing. A progress.csv
- * removed or replaced under the run stops it at the next checkpoint (RG_EIO). Holds dir's lock (the file .lock) from the start until rg_trainer_free: a directory another
+ * progress.csv, appended as rows come (a checkpoint records how many of its bytes are valid;
+ * a progress.csv removed or replaced under the run stops it there, RG_EIO). A complete trainer
+ * (rg_trainer_done) returns 0 at once, touching nothing. A fresh run that fails before its first
+ * checkpoint removes the progress.csv and lock file it made.
+ * Holds dir's lock (the file .lock) from the start until rg_trainer_free: a directory another
  * trainer holds gives RG_EINVAL ("DIR is in use by process N"); so does, for a fresh trainer, a
  * directory holding another run (see rg_trainer_set_overwrite). A resumed trainer runs in the
  * directory it was resumed from. progress may be NULL. Returns 0, a negative code with a message
