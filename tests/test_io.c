@@ -374,8 +374,7 @@ static void full_filesystem_keeps_the_old_file_and_names_enospc(void **state)
     setup_work("io-full");
     char mnt[1200], path[1300], err[RG_ERRLEN];
     snprintf(mnt, sizeof mnt, "%s/mnt", work);
-    assert_int_equal(mkdir(mnt, 0777), 0);
-    if (geteuid() != 0 || mount("tmpfs", mnt, "tmpfs", 0, "size=64k") != 0) {
+    if (!tu_mount_tmpfs(mnt, "64k")) {
         teardown_work();
         print_message("no small tmpfs here (needs root): skipped\n");
         skip();

@@ -371,8 +371,7 @@ static void train_resume_on_a_read_only_file_system_says_whether_the_run_is_comp
     char tmp[1024], mnt[1100], done[1200], part[1200], err[RG_ERRLEN];
     tu_tmpdir(tmp, sizeof tmp, "train-ro");
     snprintf(mnt, sizeof mnt, "%s/mnt", tmp);
-    assert_int_equal(mkdir(mnt, 0777), 0);
-    if (geteuid() != 0 || mount("tmpfs", mnt, "tmpfs", 0, "size=8m") != 0) {
+    if (!tu_mount_tmpfs(mnt, "8m")) {
         tu_remove_tree(tmp);
         print_message("no tmpfs here (needs root): skipped\n");
         skip();
@@ -418,8 +417,7 @@ static void train_failing_before_its_first_checkpoint_leaves_no_lock_or_progress
     tu_tmpdir(tmp, sizeof tmp, "train-full");
     snprintf(mnt, sizeof mnt, "%s/mnt", tmp);
     snprintf(dir, sizeof dir, "%s/run", mnt);
-    assert_int_equal(mkdir(mnt, 0777), 0);
-    if (geteuid() != 0 || mount("tmpfs", mnt, "tmpfs", 0, "size=64k") != 0) {
+    if (!tu_mount_tmpfs(mnt, "64k")) {
         tu_remove_tree(tmp);
         print_message("no small tmpfs here (needs root): skipped\n");
         skip();

@@ -4,7 +4,6 @@
 #include <gif_lib.h>
 #include <stdlib.h>
 #include <sys/mount.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include "rocketgym/agents.h"
@@ -188,8 +187,7 @@ static void evaluate_video_write_failure_names_the_path_and_the_system_reason(vo
     snprintf(link, sizeof link, "%s/full.gif", dir);
     snprintf(mnt, sizeof mnt, "%s/mnt", dir);
     assert_int_equal(symlink("/dev/full", link), 0);
-    assert_int_equal(mkdir(mnt, 0777), 0);
-    int tmpfs = geteuid() == 0 && mount("tmpfs", mnt, "tmpfs", 0, "size=64k") == 0;
+    int tmpfs = tu_mount_tmpfs(mnt, "64k");
     snprintf(path, sizeof path, "%s/flight.gif", mnt);
     const char *targets[2] = {link, path};
     for (int k = 0; k < 1 + tmpfs; k++) {

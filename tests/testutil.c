@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <stdlib.h>
+#include <sys/mount.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -79,6 +80,14 @@ int tu_exists(const char *path)
 {
     struct stat st;
     return stat(path, &st) == 0;
+}
+
+int tu_mount_tmpfs(const char *path, const char *size)
+{
+    char opts[64];
+    snprintf(opts, sizeof opts, "size=%s", size);
+    assert_int_equal(mkdir(path, 0777), 0);
+    return geteuid() == 0 && mount("tmpfs", path, "tmpfs", 0, opts) == 0;
 }
 
 int tu_dir_entries(const char *dir)

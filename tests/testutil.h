@@ -45,6 +45,11 @@ int tu_exists(const char *path);
  * cannot be opened. */
 int tu_dir_entries(const char *dir);
 
+/* Makes directory path and mounts a tmpfs of size bytes (mount's size= option, "64k") on it;
+ * returns 1, or 0 when that cannot be done (not root, no tmpfs): the caller then skips. Unmount
+ * it with umount (sys/mount.h). */
+int tu_mount_tmpfs(const char *path, const char *size);
+
 /* ---- running a tool ---- */
 
 /* A finished tool run. */
