@@ -1426,7 +1426,12 @@ static void json_reading_memory_is_a_bounded_multiple_of_the_file_size(void **st
     unlink(dense);
     unlink(segs);
     unlink(one);
-#if !defined(__SANITIZE_ADDRESS__)
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define RG_TEST_ASAN 1
+#endif
+#endif
+#if !defined(__SANITIZE_ADDRESS__) && !defined(RG_TEST_ASAN)
     TU_CHECK(dense_ratio < 2, "refusing the dense policy took %.2f times its size", dense_ratio);
     TU_CHECK(segs_ratio * segs_size < (RG_MAX_JSON_TREE_RATIO + 1) * segs_size + RG_MAX_JSON_TREE_EXTRA,
              "the schedule took %.2f times its size", segs_ratio);

@@ -458,7 +458,7 @@ int rg_jparse(const rg_jctx *ctx, const char *text, size_t len, cJSON **out)
     if (tree > most)
         return rg_jfail(ctx, RG_ELIMIT, NULL,
                         "%zu bytes of JSON whose values would take %.0f bytes of memory, over the limit of %d times "
-                        "the file's size and %u bytes (too many small values)",
+                        "the file's size plus %u bytes (too many small values)",
                         len, tree, RG_MAX_JSON_TREE_RATIO, RG_MAX_JSON_TREE_EXTRA);
     const char *end = NULL;
     cJSON *root = cJSON_ParseWithLengthOpts(text, len, &end, 0);

@@ -37,7 +37,7 @@ int rg_read_file(const char *path, size_t limit, char **text, size_t *len, char 
 /* The memory a parsed document may take: cJSON spends about 80 bytes on each value (a number of
  * 2 bytes, "0,", costs 40 times its text), so text whose tree would take more than
  * RG_MAX_JSON_TREE_RATIO times its size plus RG_MAX_JSON_TREE_EXTRA bytes is refused before it
- * is parsed. Every file the tools write takes under 8 times its size. */
+ * is parsed. The files the tools write take at most about 8 times their size. */
 #define RG_MAX_JSON_TREE_RATIO 16
 #define RG_MAX_JSON_TREE_EXTRA (16u << 20)
 
