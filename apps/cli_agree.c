@@ -20,11 +20,12 @@
 static const char *const local_options[] = {"--threads", "--quiet", NULL};
 static const char *const file_options[] = {"--config", "--policy", "--schedule", "--rows", NULL};
 
-/* Text travels 6 bytes to a double (exact below 2^53): a name or a value's head of 47 bytes. */
-#define TEXT_SLOTS 8
-#define TEXT_BYTES (6 * TEXT_SLOTS)
-/* An entry: name, value's head, the value's digest and the file's (two 32-bit halves each). */
-#define ENTRY (2 * TEXT_SLOTS + 4)
+/* Text travels 6 bytes to a double (exact below 2^53): a name or a value's head of 47 bytes. An
+ * entry: the name, the value's head, the value's digest and the file's (two 32-bit halves each). */
+enum { TEXT_SLOTS = 8, TEXT_BYTES = 48, VALUE_AT = 8, VALUE_DIGEST_AT = 16, FILE_DIGEST_AT = 18, ENTRY = 20 };
+_Static_assert(TEXT_BYTES == 6 * TEXT_SLOTS && VALUE_AT == TEXT_SLOTS && VALUE_DIGEST_AT == 2 * TEXT_SLOTS &&
+                   FILE_DIGEST_AT == VALUE_DIGEST_AT + 2 && ENTRY == FILE_DIGEST_AT + 2,
+               "the entry's layout");
 
 typedef struct option_arg {
     char name[TEXT_BYTES]; // its head, for messages and the sort
@@ -145,12 +146,12 @@ static void fill(double *slot, const option_arg *e)
     else
         snprintf(head, sizeof head, "%.*s...", TEXT_BYTES - 4, e->value);
     pack(slot, e->name, strlen(e->name));
-    pack(slot + TEXT_SLOTS, head, strlen(head));
+    pack(slot + VALUE_AT, head, strlen(head));
     uint64_t v = fnv1a(FNV_START, e->arg, e->name_len);
     if (e->value)
         v = fnv1a(fnv1a(v, "=", 1), e->value, vlen);
-    put_digest(slot + 2 * TEXT_SLOTS, v);
-    put_digest(slot + 2 * TEXT_SLOTS + 2, e->value && listed(file_options, e->name) ? file_digest(e->value) : 0);
+    put_digest(slot + VALUE_DIGEST_AT, v);
+    put_digest(slot + FILE_DIGEST_AT, e->value && listed(file_options, e->name) ? file_digest(e->value) : 0);
 }
 
 /* Writes why entries a (rank 0's) and b (rank r's) differ. */
@@ -159,10 +160,10 @@ static void explain(const char *tool, const double *a, const double *b, int r)
     char na[TEXT_BYTES], nb[TEXT_BYTES], va[TEXT_BYTES], vb[TEXT_BYTES];
     unpack(a, na);
     unpack(b, nb);
-    unpack(a + TEXT_SLOTS, va);
-    unpack(b + TEXT_SLOTS, vb);
+    unpack(a + VALUE_AT, va);
+    unpack(b + VALUE_AT, vb);
     char why[4 * TEXT_BYTES + 128];
-    if (strcmp(na, nb) == 0 && memcmp(a + 2 * TEXT_SLOTS, b + 2 * TEXT_SLOTS, 2 * sizeof *a) != 0)
+    if (strcmp(na, nb) == 0 && memcmp(a + VALUE_DIGEST_AT, b + VALUE_DIGEST_AT, 2 * sizeof *a) != 0)
         snprintf(why, sizeof why, "ranks 0 and %d were given different %s ('%s' and '%s')", r, na, va, vb);
     else if (strcmp(na, nb) == 0)
         snprintf(why, sizeof why, "ranks 0 and %d read different files for %s %s (the same name, other bytes)", r, na,
@@ -204,7 +205,8 @@ int cli_agree(const char *tool, const rg_comm *comm, int argc, char **argv)
     int at = -1, who = -1;
     for (int r = 1; r < comm->size; r++)
         for (int i = 0; i < most && (at < 0 || i < at); i++)
-            if (memcmp(all + (size_t)r * width + (size_t)i * ENTRY, all + (size_t)i * ENTRY, ENTRY * sizeof *all)) {
+            if (memcmp(all + (size_t)r * width + (size_t)i * ENTRY, all + (size_t)i * ENTRY, ENTRY * sizeof *all) !=
+                0) {
                 at = i, who = r;
                 break;
             }
