@@ -509,6 +509,9 @@ static int final_outputs(rg_trainer *t, const char *dir, char *err, size_t errle
         rc = fail(err, errlen, RG_ENOMEM, "out of memory");
         goto done;
     }
+    // A progress.csv gone from under the run is noticed before the final files are written.
+    if ((rc = rg_plog_sync(&t->log, err, errlen)))
+        goto done;
     if ((rc = evaluate(t, t->pol, &st, infos, fired))) {
         fail(err, errlen, rc, "final evaluation failed");
         goto done;

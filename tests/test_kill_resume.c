@@ -393,25 +393,28 @@ static int remove_progress(void *user, const rg_train_progress *p)
 }
 
 /* progress.csv removed (or replaced) under a running train: the next checkpoint stops the run
- * with RG_EIO naming the file, instead of counting rows no file holds. */
+ * with RG_EIO naming the file, instead of counting rows no file holds; with --eval-every 0, before
+ * the final files are written. */
 static void train_stops_when_progress_csv_is_removed_or_replaced_under_it(void **state)
 {
     (void)state;
-    for (int replace = 0; replace < 2; replace++) {
-        char tmp[1024], dir[1100], err[RG_ERRLEN], want[1300];
+    for (int k = 0; k < 3; k++) {
+        const int replace = k == 1, every = k == 2 ? 0 : 500;
+        char tmp[1024], dir[1100], err[RG_ERRLEN], want[1300], summary[1200];
         tu_tmpdir(tmp, sizeof tmp, "progress-gone");
         snprintf(dir, sizeof dir, "%s/run", tmp);
+        snprintf(summary, sizeof summary, "%s/summary.json", dir);
         rg_model *m = tu_load_model("builtin:takeoff");
-        rg_train_opts o = tu_train_opts(RG_AGENT_LINEAR, m, 6000, 500, 10, 8);
+        rg_train_opts o = tu_train_opts(RG_AGENT_LINEAR, m, 6000, every, 10, 8);
         rg_trainer *t = tu_trainer(m, &o);
         remover r = {dir, replace, 0};
-        int rc = rg_trainer_run(t, dir, remove_progress, &r, err, sizeof err);
+        int rc = rg_trainer_run(t, dir, remove_progress, &r, err, sizeof err), finals = tu_exists(summary);
         rg_trainer_free(t);
         rg_model_free(m);
         tu_remove_tree(tmp);
         snprintf(want, sizeof want, "%s/progress.csv: was removed or replaced during the run", dir);
-        TU_CHECK(rc == RG_EIO && strstr(err, want) == err, "%s: rc %d, '%s'", replace ? "replaced" : "removed", rc,
-                 rc ? err : "");
+        TU_CHECK(rc == RG_EIO && strstr(err, want) == err && !finals, "%s, --eval-every %d: rc %d, '%s'%s",
+                 replace ? "replaced" : "removed", every, rc, rc ? err : "", finals ? ", summary.json written" : "");
     }
 }
 
