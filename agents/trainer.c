@@ -367,11 +367,32 @@ int rg_trainer_lock(rg_trainer *t, const char *dir, char *err, size_t errlen)
         return RG_OK;
     if (!t->lock_dir && !(t->lock_dir = strdup(dir)))
         return fail(err, errlen, RG_ENOMEM, "out of memory");
-    int fd = rg_rundir_lock(dir, err, errlen);
+    char path[4096];
+    struct stat st;
+    int rc = join(path, sizeof path, dir, RG_RUNDIR_LOCK, err, errlen);
+    if (rc)
+        return rc;
+    int existed = lstat(path, &st) == 0, fd = rg_rundir_lock(dir, err, errlen);
     if (fd < 0)
         return fd;
     t->lock_fd = fd;
+    t->made_lock = !existed;
     return RG_OK;
+}
+
+/* After a failure of a fresh run that wrote no checkpoint: nothing there can be resumed, so the
+ * files this trainer made (progress.csv, the lock file) go, and the directory is as it found it. */
+static void drop_unsaved(rg_trainer *t)
+{
+    char path[4096];
+    if (t->resumed || t->saved || !t->lock_dir || t->lock_fd < 0)
+        return;
+    if (t->log.fd >= 0 && snprintf(path, sizeof path, "%s", t->log.path) < (int)sizeof path) {
+        rg_plog_close(&t->log);
+        unlink(path);
+    }
+    if (t->made_lock && snprintf(path, sizeof path, "%s/%s", t->lock_dir, RG_RUNDIR_LOCK) < (int)sizeof path)
+        unlink(path); // still held until the trainer is freed
 }
 
 /* ---- the run ---- */
@@ -453,6 +474,9 @@ static int final_outputs(rg_trainer *t, const char *dir, char *err, size_t errle
         rc = fail(err, errlen, RG_ENOMEM, "out of memory");
         goto done;
     }
+    // A progress.csv gone from under the run is noticed before the final files are written.
+    if ((rc = rg_plog_sync(&t->log, err, errlen)))
+        goto done;
     if ((rc = evaluate(t, t->pol, &st, infos, fired))) {
         fail(err, errlen, rc, "final evaluation failed");
         goto done;
@@ -618,10 +642,10 @@ static int run_rounds(rg_trainer *t, const char *dir, rg_train_progress_fn progr
                       size_t errlen)
 {
     int rc;
+    if (t->done) // a complete run writes nothing (its directory may be read-only)
+        return RG_OK;
     if (writer(t) && (rc = own_directory(t, dir, err, errlen)))
         return rc;
-    if (t->done)
-        return RG_OK;
     const int64_t round = t->agent->round_cost(&t->o), reserve = rg_trainer_final_cost(t), M = t->o.eval_episodes;
     rg_train_progress pr;
     while (t->used + round + reserve <= t->o.episodes) {
@@ -658,5 +682,7 @@ int rg_train_run(rg_trainer *t, const char *dir, rg_train_progress_fn progress, 
     int rc = run_rounds(t, dir, progress, user, err, errlen);
     // The last round's rows into the buffer, whatever stopped the run (as if written at once).
     int wrote = write_pending(t, rc ? NULL : err, rc ? 0 : errlen);
+    if (rc < 0 || (!rc && wrote))
+        drop_unsaved(t);
     return rc ? rc : wrote;
 }

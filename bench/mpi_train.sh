@@ -33,10 +33,8 @@ for ((r = 0; r < P; r++)); do
   f=$tmp/cg.$r
   run=$(inclusive "$f" rg_train_run)
   gather=$(inclusive "$f" cli_mpi_allgather)
-  # rg_evaluate_ex (one process) calls rg_evaluate_range, which a sharded evaluation calls
-  # directly; either may be inlined into its caller.
-  eval=$(inclusive "$f" rg_evaluate_range) ex=$(inclusive "$f" rg_evaluate_ex)
-  eval=$((ex > eval ? ex : eval))
+  # the trainer's evaluations, on its kept evaluator, sharded over the ranks
+  eval=$(inclusive "$f" rg_evaluator_eval)
   work=$((run - gather))
   most=$((work > most ? work : most))
   awk -v r="$r" -v w="$work" -v e="$eval" \

@@ -212,18 +212,22 @@ RG_API int rg_train_create(const rg_model *m, const rg_train_opts *opts, rg_trai
  * every value is checked like fresh settings ("FILE: trainer.opts.KEY: what is wrong" and
  * RG_ECONFIG/RG_EINVAL/RG_EPARSE). threads (results do not depend on it, so it is not saved) is
  * the number of threads to run on; <= 0 means 1. It only reads: rg_train_run cuts progress.csv
- * back to the checkpoint's size. With comm NULL or of one process, it takes the directory's lock
- * (when dir has its .lock file) before reading. Otherwise every process of comm calls it with
- * the same dir: process 0 takes the lock and reads first, the others read without it, and none
- * returns before all have read; a failure on any process is returned by every process (the
- * others' err names the process). Then give the trainer the group with rg_train_set_comm, as for
- * a fresh run. Frees with rg_train_free. */
+ * back to the checkpoint's size. On a read-only file system it reads without the lock and refuses
+ * a run that is not complete (RG_EINVAL, "DIR: is on a read-only file system, ..."). Elsewhere,
+ * with comm NULL or of one process, it takes the directory's lock (when dir has its .lock file)
+ * before reading. Otherwise every process of comm calls it with the same dir: process 0 takes
+ * the lock and reads first, the others read without it, and none returns before all have read; a
+ * failure on any process is returned by every process (the others' err names the process). Then
+ * give the trainer the group with rg_train_set_comm, as for a fresh run. Frees with rg_train_free. */
 RG_API int rg_train_resume(const char *dir, int threads, const rg_comm *comm, rg_trainer **out, char *err,
                            size_t errlen);
 
 /* Trains until the budget is spent, writing a checkpoint into dir every eval_every episodes and
  * the final outputs at the end: policy.json, schedules.json, summary.json, each atomically, and
- * progress.csv, appended as rows come (a checkpoint records how many of its bytes are valid).
+ * progress.csv, appended as rows come (a checkpoint records how many of its bytes are valid;
+ * a progress.csv removed or replaced under the run stops it there, RG_EIO). A complete trainer
+ * (rg_train_done) returns 0 at once, touching nothing. A fresh run that fails before its first
+ * checkpoint removes the progress.csv and lock file it made.
  * Holds dir's lock (the file .lock) from the start until rg_train_free: a directory another
  * trainer holds gives RG_EINVAL ("DIR is in use by process N"); so does, for a fresh trainer, a
  * directory holding another run (see rg_train_set_overwrite). A resumed trainer runs in the
