@@ -405,7 +405,7 @@ static void train_stops_when_progress_csv_is_removed_or_replaced_under_it(void *
         snprintf(dir, sizeof dir, "%s/run", tmp);
         snprintf(summary, sizeof summary, "%s/summary.json", dir);
         rg_model *m = tu_load_model("builtin:takeoff");
-        rg_train_opts o = tu_train_opts(RG_AGENT_LINEAR, m, 6000, every, 10, 8);
+        rg_train_opts o = tu_train_opts(RG_AGENT_LINEAR, 6000, every, 10, 8);
         rg_trainer *t = tu_trainer(m, &o);
         remover r = {dir, replace, 0};
         int rc = rg_train_run(t, dir, remove_progress, &r, err, sizeof err), finals = tu_exists(summary);

@@ -382,7 +382,7 @@ static void train_resume_on_a_read_only_file_system_says_whether_the_run_is_comp
     snprintf(part, sizeof part, "%s/part", mnt);
     train(tmp, done, "linear", "1200", "400", "10", "1", NULL, NULL);
     rg_model *m = tu_load_model("builtin:takeoff");
-    rg_train_opts o = tu_train_opts(RG_AGENT_LINEAR, m, 3000, 500, 20, 21);
+    rg_train_opts o = tu_train_opts(RG_AGENT_LINEAR, 3000, 500, 20, 21);
     rg_trainer *t = tu_trainer(m, &o);
     stopper s = {1300, 0};
     assert_int_equal(rg_train_run(t, part, stop_at, &s, err, sizeof err), 7);
