@@ -3,6 +3,7 @@ list(APPEND RG_ENV_SOURCES
   env/version.c
   env/rng.c
   env/model.c
+  env/ladder.c
   env/dynamics.c
   env/schedule.c
   env/schedule_file.c

@@ -50,6 +50,17 @@ RG_API const char *rg_builtin_config(const char *name);
 /* Returns the name of the index-th embedded config, or NULL past the end; static. */
 RG_API const char *rg_builtin_name(int index);
 
+/* A rung of the task ladder, the benchmark's tasks from easiest to hardest. */
+typedef struct rg_rung {
+    const char *name;    // "takeoff", also the name of its embedded config
+    const char *config;  // "builtin:takeoff", the spec rg_model_load takes
+    const char *gym_id;  // "RocketTakeoff-v0", the Gymnasium id the Python package registers
+    const char *summary; // one line: what the task asks
+} rg_rung;
+
+/* Returns the index-th rung of the ladder, easiest first, or NULL past the end; static. */
+RG_API const rg_rung *rg_ladder_rung(int index);
+
 /* Frees a model; NULL is allowed. */
 RG_API void rg_model_free(rg_model *m);
 
