@@ -102,6 +102,21 @@ void cli_json_number(double v)
         fputs("null", stdout);
 }
 
+void cli_json_string(const char *s)
+{
+    putchar('"');
+    for (; *s; s++) {
+        const unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\')
+            printf("\\%c", c);
+        else if (c < 0x20)
+            printf("\\u%04x", c);
+        else
+            putchar(c);
+    }
+    putchar('"');
+}
+
 int cli_write_failed(const char *tool, rg_ofile *f, int rc, const char *what)
 {
     char err[RG_ERRLEN];

@@ -48,6 +48,9 @@ int cli_double(const char *tool, const char *opt, const char *arg, double lo, do
  * overflowed, for example). */
 void cli_json_number(double v);
 
+/* Prints s to stdout as a JSON string (quotes, backslashes and control characters escaped). */
+void cli_json_string(const char *s);
+
 /* Ends f (NULL allowed) after a run whose row writer returned rc != 0: RG_EIO, the writer's
  * failure, is reported as "path: write failed: reason" (ENOSPC named); anything else as "what
  * failed: rg_strerror(rc)". The temporary file is removed. Returns RG_EXIT_FAIL. */

@@ -19,10 +19,10 @@ static const char *const TOOL = "evaluate";
 
 /* The settings, as the options leave them. */
 typedef struct settings {
-    const char *policy, *schedule, *baseline, *config, *traj, *video;
+    const char *policy, *schedule, *baseline, *config, *tasks, *traj, *video;
     long episodes, threads, video_size;
     uint64_t seed;
-    int json, mpi;
+    int list_tasks, json, mpi;
 } settings;
 
 #define OFF(f) offsetof(settings, f)
@@ -36,6 +36,15 @@ static const cli_option options[] = {
      CLI_ONE_OF, NULL},
     {"baseline", "NAME", CLI_TEXT, OFF(baseline), 0, 0, NULL, "idle, random, pd, situation1..situation4, alone",
      CLI_ONE_OF, NULL},
+    {"list-tasks", NULL, CLI_FLAG, OFF(list_tasks), 0, 0, NULL,
+     "print the ladder's rungs, easiest first: name, config, Gymnasium id and summary (with --json, an array of "
+     "{\"name\", \"config\", \"id\", \"summary\"})",
+     CLI_ONE_OF, NULL},
+    {"tasks", "LIST", CLI_TEXT, OFF(tasks), 0, 0, NULL,
+     "score the policy or baseline on each rung of LIST (all, or names joined by commas; see --list-tasks), one "
+     "table per rung (with --json, one object keyed by rung); not with --config, --schedule, --trajectory-out or "
+     "--video",
+     0, NULL},
     {"config", "FILE", CLI_TEXT, OFF(config), 0, 0,
      "the policy's or schedules' embedded config; builtin:takeoff for a baseline",
      "task config JSON or builtin:NAME; a policy must fit it", 0, NULL},
@@ -49,7 +58,7 @@ static const cli_option options[] = {
     {"json", NULL, CLI_FLAG, OFF(json), 0, 0, NULL,
      "print {\"episodes\", \"mean_return\", \"std_return\", \"mean_max_altitude\", \"success_rate\", "
      "\"mean_bound\", \"mean_ceiling\", \"bound_fraction\"} of the evaluated policy (the ceiling: what no "
-     "policy's return exceeds)",
+     "policy's return exceeds); the table's bound and ceiling rows show their mean and spread over the episodes",
      0, NULL},
     {"trajectory-out", "F", CLI_TEXT, OFF(traj), 0, 0, NULL,
      "write the first episode in simulate's CSV format (gzipped if F ends in .gz)", 0, NULL},
@@ -68,9 +77,9 @@ static cli_mpi mpi;
 /* rg_evaluate, with the episodes sharded over the ranks under --mpi (rg_evaluate_comm): the
  * numbers equal a one-process run's. */
 static int eval_stats(const rg_policy *p, const rg_model *m, int episodes, uint64_t seed, int threads,
-                      rg_eval_stats *st)
+                      rg_eval_stats *st, rg_info *infos)
 {
-    return rg_evaluate_comm(p, m, episodes, seed, threads, &mpi.comm, st, NULL, NULL);
+    return rg_evaluate_comm(p, m, episodes, seed, threads, &mpi.comm, st, infos, NULL);
 }
 
 static void print_row(const char *name, const rg_eval_stats *s)
@@ -79,20 +88,46 @@ static void print_row(const char *name, const rg_eval_stats *s)
            s->success_rate, s->bound_fraction);
 }
 
-static void print_header(int episodes, uint64_t seed)
+/* The table's title; rung (may be NULL) names the ladder's rung it is of. */
+static void print_header(const rg_rung *rung, int episodes, uint64_t seed)
 {
+    if (rung)
+        printf("%s (%s, %s): ", rung->name, rung->config, rung->gym_id);
     printf("%d held-out episodes, seed %" PRIu64 "\n", episodes, seed);
     printf("%-12s %23s %12s %9s %9s\n", "policy", "return (m)", "max alt (m)", "success", "of bound");
 }
 
-static void print_json(const rg_eval_stats *s)
+/* Prints s as a JSON object, then end. */
+static void print_json(const rg_eval_stats *s, const char *end)
 {
     printf("{\"episodes\": %d", s->episodes);
     for (int i = 1; i < RG_EVAL_STATS_COUNT; i++) { // 0 is the episodes, an integer
         printf(", \"%s\": ", rg_eval_stats_name(i));
         cli_json_number(rg_eval_stats_value(s, i));
     }
-    printf("}\n");
+    printf("}%s", end);
+}
+
+/* The rows of the bound and the ceiling: the mean and the spread over the n episodes of infos
+ * (both vary with the episode's rocket and horizon, whatever the policy). */
+static void print_references(const rg_info *infos, int n)
+{
+    double b = 0, c = 0, vb = 0, vc = 0;
+    for (int j = 0; j < n; j++) {
+        b += infos[j].bound;
+        c += infos[j].ceiling;
+    }
+    const double mb = n > 0 ? b / n : 0, mc = n > 0 ? c / n : 0;
+    for (int j = 0; j < n; j++) {
+        vb += (infos[j].bound - mb) * (infos[j].bound - mb);
+        vc += (infos[j].ceiling - mc) * (infos[j].ceiling - mc);
+    }
+    rg_eval_stats row = {n, mb, n > 0 ? sqrt(vb / n) : 0, mb, 1, mb, mc, 1};
+    print_row("bound", &row);
+    row.mean_return = row.mean_max_altitude = mc;
+    row.std_return = n > 0 ? sqrt(vc / n) : 0;
+    row.bound_fraction = b > 0 ? c / b : 0;
+    print_row("ceiling", &row);
 }
 
 /* Flies episode 0 of the evaluation seeds with p and writes it as simulate's CSV into f, opened
@@ -165,12 +200,12 @@ static int write_trajectory(const rg_policy *p, const rg_model *m, uint64_t seed
 static int baselines(const rg_model *m, int episodes, uint64_t seed, int threads)
 {
     static const char *const names[] = {"idle", "random", "pd", "situation1", "situation2", "situation3", "situation4"};
-    rg_eval_stats s, bound_row = {0};
+    rg_eval_stats s;
     for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
         rg_policy *b;
         if (rg_policy_baseline(m, names[k], &b, NULL, 0))
             continue;
-        int rc = eval_stats(b, m, episodes, seed, threads, &s);
+        int rc = eval_stats(b, m, episodes, seed, threads, &s, NULL);
         rg_policy_free(b);
         if (rc) {
             cli_error(TOOL, "evaluating %s: %s", names[k], rg_strerror(rc));
@@ -178,15 +213,7 @@ static int baselines(const rg_model *m, int episodes, uint64_t seed, int threads
         }
         if (mpi.comm.rank == 0)
             print_row(names[k], &s);
-        bound_row = s;
     }
-    bound_row.mean_return = bound_row.mean_bound;
-    bound_row.std_return = 0;
-    bound_row.mean_max_altitude = bound_row.mean_bound;
-    bound_row.success_rate = 1;
-    bound_row.bound_fraction = 1;
-    if (mpi.comm.rank == 0)
-        print_row("bound", &bound_row);
     return RG_EXIT_OK;
 }
 
@@ -224,11 +251,161 @@ static int replay(const rg_policy *sched, const rg_model *m, const char *path, i
     return ok;
 }
 
+/* Loads the policy of --policy or --baseline into *p, in *m (NULL: the policy's embedded config,
+ * or builtin:takeoff for a baseline; loaded here then). Returns 0 or the exit status. */
+static int open_policy(const settings *a, rg_model **m, rg_policy **p)
+{
+    char err[RG_ERRLEN];
+    int rc;
+    if (a->policy) {
+        if ((!*m && (rc = rg_policy_config(a->policy, m, err, sizeof err))) || // the policy's embedded config
+            (rc = rg_policy_load(a->policy, *m, p, err, sizeof err))) {
+            cli_error(TOOL, "%s", err);
+            return rc == RG_ENOMEM ? RG_EXIT_FAIL : RG_EXIT_USAGE;
+        }
+        return RG_EXIT_OK;
+    }
+    if (!*m && !(*m = cli_model(TOOL, NULL, "takeoff")))
+        return RG_EXIT_USAGE;
+    if (rg_policy_baseline(*m, a->baseline, p, err, sizeof err)) {
+        cli_error(TOOL, "%s", err);
+        return RG_EXIT_USAGE;
+    }
+    return RG_EXIT_OK;
+}
+
+/* Evaluates p and prints its JSON object then json_end, or its table (of rung, may be NULL): the
+ * policy, the baselines beside a --policy, the bound and the ceiling. Returns the exit status. */
+static int score(const settings *a, const rg_policy *p, const rg_rung *rung, const char *json_end)
+{
+    const rg_model *mm = rg_policy_model(p);
+    const int root = mpi.comm.rank == 0, episodes = (int)a->episodes, threads = (int)a->threads;
+    rg_info *infos = a->json ? NULL : malloc((size_t)episodes * sizeof *infos); // the bound's and ceiling's
+    if (!a->json && !infos) {
+        cli_error(TOOL, "%s", rg_strerror(RG_ENOMEM));
+        return RG_EXIT_FAIL;
+    }
+    rg_eval_stats st;
+    int rc = eval_stats(p, mm, episodes, a->seed, threads, &st, infos), status = RG_EXIT_OK;
+    if (rc) {
+        cli_error(TOOL, "evaluation failed: %s", rg_strerror(rc));
+        status = rc == RG_EMISMATCH ? RG_EXIT_USAGE : RG_EXIT_FAIL;
+    } else if (a->json) {
+        if (root)
+            print_json(&st, json_end);
+    } else {
+        if (root) {
+            print_header(rung, episodes, a->seed);
+            print_row(rg_policy_kind(p), &st);
+        }
+        if (a->policy)
+            status = baselines(mm, episodes, a->seed, threads);
+        if (root && status == RG_EXIT_OK)
+            print_references(infos, episodes);
+    }
+    free(infos);
+    return status;
+}
+
+/* --list-tasks: the ladder as a table, or with --json as an array. */
+static void list_tasks(int json)
+{
+    const rg_rung *r;
+    if (!json)
+        printf("%-16s %-24s %-28s %s\n", "task", "config", "Gymnasium id", "summary");
+    for (int i = 0; (r = rg_ladder_rung(i)); i++) {
+        if (!json) {
+            printf("%-16s %-24s %-28s %s\n", r->name, r->config, r->gym_id, r->summary);
+            continue;
+        }
+        printf("%s{\"name\": ", i ? ", " : "[");
+        cli_json_string(r->name);
+        printf(", \"config\": ");
+        cli_json_string(r->config);
+        printf(", \"id\": ");
+        cli_json_string(r->gym_id);
+        printf(", \"summary\": ");
+        cli_json_string(r->summary);
+        printf("}");
+    }
+    if (json)
+        printf("%s]\n", rg_ladder_rung(0) ? "" : "[");
+}
+
+/* The most rungs --tasks names. */
+#define MAX_TASKS 64
+
+/* Writes into rungs[MAX_TASKS] the rungs list names ("all", or names joined by commas), in its
+ * order; returns their count, or -1 after saying what is wrong. */
+static int parse_tasks(const char *list, const rg_rung **rungs)
+{
+    int n = 0;
+    if (strcmp(list, "all") == 0) {
+        while (n < MAX_TASKS && (rungs[n] = rg_ladder_rung(n)))
+            n++;
+        return n;
+    }
+    for (const char *s = list;; s++) {
+        const size_t len = strcspn(s, ",");
+        const rg_rung *r = NULL;
+        for (int i = 0; (r = rg_ladder_rung(i)); i++)
+            if (strlen(r->name) == len && strncmp(r->name, s, len) == 0)
+                break;
+        for (int k = 0; r && k < n; k++)
+            if (rungs[k] == r) {
+                cli_error(TOOL, "--tasks: %s is named twice", r->name);
+                return -1;
+            }
+        if (!r) {
+            cli_error(TOOL, "--tasks: no task '%.*s' (evaluate --list-tasks lists them, or all)", (int)len, s);
+            return -1;
+        }
+        if (n == MAX_TASKS) {
+            cli_error(TOOL, "--tasks: more than %d tasks", MAX_TASKS);
+            return -1;
+        }
+        rungs[n++] = r;
+        s += len;
+        if (!*s)
+            return n;
+    }
+}
+
+/* --tasks: scores --policy or --baseline on each rung of the list. Returns the exit status. */
+static int score_tasks(const settings *a)
+{
+    static const char *const alone[] = {"config", "schedule", "trajectory-out", "video"};
+    const char *const given[] = {a->config, a->schedule, a->traj, a->video};
+    for (size_t k = 0; k < sizeof alone / sizeof alone[0]; k++)
+        if (given[k]) {
+            cli_error(TOOL, "--tasks takes each task's config from the ladder: not with --%s", alone[k]);
+            return RG_EXIT_USAGE;
+        }
+    const rg_rung *rungs[MAX_TASKS];
+    const int n = parse_tasks(a->tasks, rungs), root = mpi.comm.rank == 0;
+    int status = n < 0 ? RG_EXIT_USAGE : RG_EXIT_OK;
+    for (int i = 0; i < n && status == RG_EXIT_OK; i++) {
+        rg_model *m = cli_model(TOOL, rungs[i]->config, NULL);
+        rg_policy *p = NULL;
+        status = m ? open_policy(a, &m, &p) : RG_EXIT_USAGE;
+        if (status == RG_EXIT_OK && root && a->json) {
+            printf("%s", i ? ", " : "{");
+            cli_json_string(rungs[i]->name);
+            printf(": ");
+        } else if (status == RG_EXIT_OK && root && i)
+            printf("\n");
+        if (status == RG_EXIT_OK)
+            status = score(a, p, rungs[i], i + 1 < n ? "" : "}\n");
+        rg_policy_free(p);
+        rg_model_free(m);
+    }
+    return status;
+}
+
 static int run(void *settings_, const cli_run *r)
 {
     const settings *a = settings_;
-    const char *policy_path = a->policy, *schedule_path = a->schedule, *baseline = a->baseline, *config = a->config,
-               *traj = a->traj, *video = a->video;
+    const char *schedule_path = a->schedule, *config = a->config, *traj = a->traj, *video = a->video;
     const long episodes = a->episodes, threads = a->threads, video_size = a->video_size;
     const uint64_t seed = a->seed;
     const int json = a->json;
@@ -242,6 +419,13 @@ static int run(void *settings_, const cli_run *r)
     if (a->mpi && cli_mpi_start(TOOL, &argc, &argv, &mpi))
         return RG_EXIT_USAGE;
     const int root = mpi.comm.rank == 0;
+    if (a->list_tasks) {
+        if (root)
+            list_tasks(json);
+        return cli_mpi_exit(&mpi, RG_EXIT_OK);
+    }
+    if (a->tasks)
+        return cli_mpi_exit(&mpi, score_tasks(a));
     if (video && root && video_check(TOOL, video)) // an unwritable --video is refused before any work
         return cli_mpi_exit(&mpi, RG_EXIT_USAGE);
     // An unwritable --trajectory-out is refused before any work; the file opened here is the one
@@ -256,14 +440,7 @@ static int run(void *settings_, const cli_run *r)
         rg_ofile_abort(traj_f);
         return cli_mpi_exit(&mpi, RG_EXIT_USAGE);
     }
-    if (policy_path) {
-        if ((!m && (rc = rg_policy_config(policy_path, &m, err, sizeof err))) || // the policy's embedded config
-            (rc = rg_policy_load(policy_path, m, &p, err, sizeof err))) {
-            cli_error(TOOL, "%s", err);
-            status = rc == RG_ENOMEM ? RG_EXIT_FAIL : RG_EXIT_USAGE;
-            goto done;
-        }
-    } else if (schedule_path) {
+    if (schedule_path) {
         if (!m) { // the schedules' embedded config
             if ((rc = rg_schedules_config(schedule_path, &m, err, sizeof err))) {
                 cli_error(TOOL, "%s", err);
@@ -275,13 +452,8 @@ static int run(void *settings_, const cli_run *r)
             status = rc == RG_ENOMEM ? RG_EXIT_FAIL : RG_EXIT_USAGE;
             goto done;
         }
-    } else {
-        if (!m && !(m = cli_model(TOOL, NULL, "takeoff")))
-            goto done;
-        if ((rc = rg_policy_baseline(m, baseline, &p, err, sizeof err))) {
-            cli_error(TOOL, "%s", err);
-            goto done;
-        }
+    } else if ((status = open_policy(a, &m, &p))) {
+        goto done;
     }
     const rg_model *mm = rg_policy_model(p);
     rg_eval_stats st;
@@ -302,43 +474,27 @@ static int run(void *settings_, const cli_run *r)
         if (blen < 0 || (size_t)blen >= sizeof beside || stat(beside, &sb) != 0 ||
             rg_policy_load(beside, mm, &closed, err, sizeof err))
             rg_policy_baseline(mm, "pd", &closed, NULL, 0);
-        if ((rc = eval_stats(p, mm, (int)episodes, seed, (int)threads, &st))) {
+        if ((rc = eval_stats(p, mm, (int)episodes, seed, (int)threads, &st, NULL))) {
             cli_error(TOOL, "evaluation failed: %s", rg_strerror(rc));
             status = RG_EXIT_FAIL;
             goto done;
         }
         rg_eval_stats cs;
-        if ((rc = eval_stats(closed, mm, (int)episodes, seed, (int)threads, &cs))) {
+        if ((rc = eval_stats(closed, mm, (int)episodes, seed, (int)threads, &cs, NULL))) {
             cli_error(TOOL, "evaluation failed: %s", rg_strerror(rc));
             status = RG_EXIT_FAIL;
             goto done;
         }
         if (json && root) {
-            print_json(&st);
+            print_json(&st, "\n");
         } else if (root) {
-            print_header((int)episodes, seed);
+            print_header(NULL, (int)episodes, seed);
             print_row("open-loop", &st);
             print_row(rg_policy_kind(closed), &cs);
         }
         status = ok == total ? RG_EXIT_OK : RG_EXIT_FAIL;
-    } else {
-        if ((rc = eval_stats(p, mm, (int)episodes, seed, (int)threads, &st))) {
-            cli_error(TOOL, "evaluation failed: %s", rg_strerror(rc));
-            status = rc == RG_EMISMATCH ? RG_EXIT_USAGE : RG_EXIT_FAIL;
-            goto done;
-        }
-        if (json) {
-            if (root)
-                print_json(&st);
-        } else {
-            if (root) {
-                print_header((int)episodes, seed);
-                print_row(rg_policy_kind(p), &st);
-            }
-            if (policy_path && (status = baselines(mm, (int)episodes, seed, (int)threads)))
-                goto done;
-        }
-        status = RG_EXIT_OK;
+    } else if ((status = score(a, p, NULL, "\n"))) {
+        goto done;
     }
     if (traj_f && status == RG_EXIT_OK) {
         status = write_trajectory(p, mm, seed, traj_f, traj);
@@ -367,6 +523,9 @@ static const cli_tool tool = {
     "Usage: evaluate (--policy FILE | --schedule FILE | --baseline NAME) [--config FILE]\n"
     "                [--episodes N] [--seed S] [--threads T] [--json] [--trajectory-out FILE]\n"
     "                [--video FILE] [--video-size N] [--mpi]\n"
+    "       evaluate (--policy FILE | --baseline NAME) --tasks all|NAME,... [--episodes N] [--seed S]\n"
+    "                [--threads T] [--json] [--mpi]\n"
+    "       evaluate --list-tasks [--json]\n"
     "Score a policy on held-out episodes: mean +- std return, mean max altitude, success rate,\n"
     "and the fraction of the bound (mean return / mean bound, bound = 1/2 (F/m - g) T^2).\n",
     options,

@@ -6,10 +6,14 @@
 
 #include "rocketgym/model.h"
 
-#define RUNG(name, id, summary) {name, "builtin:" name, id, summary}
+#define RUNG(name, id, summary)            \
+    {                                      \
+        name, "builtin:" name, id, summary \
+    }
 
 static const rg_rung ladder[] = {
-    RUNG("takeoff", "RocketTakeoff-v0", "Earth, Mars or Moon gravity, a randomized rocket; keep within 0.3 rad of vertical"),
+    RUNG("takeoff", "RocketTakeoff-v0",
+         "Earth, Mars or Moon gravity, a randomized rocket; keep within 0.3 rad of vertical"),
     RUNG("takeoff-hard", "RocketTakeoffHard-v0",
          "as takeoff, with a random roll, wider attitude perturbations and 3 s of gas per thruster"),
 };

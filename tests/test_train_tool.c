@@ -737,11 +737,108 @@ static void evaluate_json_prints_the_documented_keys(void **state)
     // Without --json: a table with the baselines and the bound beside the policy.
     const char *a5[] = {"--policy", path, "--episodes", "10", NULL};
     tu_result r = tool_ok(EVALUATE, tmp, a5);
-    const char *rows[] = {
-        "10 held-out episodes, seed 0", "linear", "idle", "random", "pd", "situation1", "situation4", "bound"};
+    const char *rows[] = {"10 held-out episodes, seed 0",
+                          "linear",
+                          "idle",
+                          "random",
+                          "pd",
+                          "situation1",
+                          "situation4",
+                          "bound",
+                          "ceiling"};
     for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++)
         if (!strstr(r.out, rows[k]))
             fail_msg("no '%s' in:\n%s", rows[k], r.out);
+    tu_result_free(&r);
+    tu_remove_tree(tmp);
+}
+
+/* Reads the row "name MEAN +- STD ..." of an evaluate table. */
+static void table_row(const char *out, const char *name, double *mean, double *std)
+{
+    char want[64];
+    snprintf(want, sizeof want, "\n%s ", name);
+    const char *row = strstr(out, want);
+    if (!row || sscanf(row + strlen(want), "%lf +- %lf", mean, std) != 2)
+        fail_msg("no row %s in:\n%s", name, out);
+}
+
+static void evaluate_bound_and_ceiling_rows_show_their_mean_and_spread_over_the_episodes(void **state)
+{
+    (void)state;
+    char tmp[1024];
+    tu_tmpdir(tmp, sizeof tmp, "train");
+    const char *args[] = {"--baseline", "pd", "--config", "builtin:takeoff-hard", "--episodes", "60",
+                          "--seed",     "5",  NULL};
+    tu_result r = tool_ok(EVALUATE, tmp, args);
+    rg_model *m = tu_load_model("builtin:takeoff-hard");
+    rg_policy *p = NULL;
+    assert_int_equal(rg_policy_baseline(m, "pd", &p, NULL, 0), RG_OK);
+    rg_info infos[60];
+    rg_eval_stats st;
+    assert_int_equal(rg_evaluate_ex(p, m, 60, 5, 1, &st, NULL, infos, NULL), RG_OK);
+    for (int k = 0; k < 2; k++) { // the bound, then the ceiling
+        double sum = 0, var = 0, mean, std;
+        for (int j = 0; j < 60; j++)
+            sum += k ? infos[j].ceiling : infos[j].bound;
+        for (int j = 0; j < 60; j++)
+            var += pow((k ? infos[j].ceiling : infos[j].bound) - sum / 60, 2);
+        table_row(r.out, k ? "ceiling" : "bound", &mean, &std);
+        assert_true(fabs(mean - sum / 60) <= 0.005 && fabs(std - sqrt(var / 60)) <= 0.005);
+        assert_true(std > 1); // the episodes' rockets and horizons differ
+    }
+    rg_policy_free(p);
+    rg_model_free(m);
+    tu_result_free(&r);
+    tu_remove_tree(tmp);
+}
+
+static void evaluate_tasks_scores_every_rung_as_its_own_config_would(void **state)
+{
+    (void)state;
+    char tmp[1024];
+    tu_tmpdir(tmp, sizeof tmp, "train");
+    const char *list[] = {"--list-tasks", "--json", NULL};
+    tu_result r = tool_ok(EVALUATE, tmp, list);
+    cJSON *rungs = cJSON_Parse(r.out);
+    assert_true(cJSON_IsArray(rungs));
+    int n = 0;
+    for (const rg_rung *g; (g = rg_ladder_rung(n)); n++) {
+        const cJSON *o = cJSON_GetArrayItem(rungs, n);
+        static const char *const keys[] = {"name", "config", "id", "summary", NULL};
+        assert_keys(o, keys, "evaluate --list-tasks --json");
+        const char *want[] = {g->name, g->config, g->gym_id, g->summary};
+        for (int k = 0; k < 4; k++)
+            assert_string_equal(cJSON_GetObjectItemCaseSensitive(o, keys[k])->valuestring, want[k]);
+    }
+    assert_int_equal(cJSON_GetArraySize(rungs), n);
+    cJSON_Delete(rungs);
+    tu_result_free(&r);
+    // --tasks all: one object keyed by rung, each what --config gives alone.
+    const char *all[] = {"--baseline", "random", "--tasks", "all", "--episodes", "30", "--seed", "9", "--json", NULL};
+    r = tool_ok(EVALUATE, tmp, all);
+    cJSON *j = cJSON_Parse(r.out);
+    assert_non_null(j);
+    assert_int_equal(cJSON_GetArraySize(j), n);
+    for (int i = 0; i < n; i++) {
+        const char *one[] = {"--baseline", "random", "--config", rg_ladder_rung(i)->config,
+                             "--episodes", "30",     "--seed",   "9",
+                             "--json",     NULL};
+        tu_result o = tool_ok(EVALUATE, tmp, one);
+        cJSON *alone = cJSON_Parse(o.out);
+        assert_true(cJSON_Compare(jobj(j, rg_ladder_rung(i)->name), alone, 1));
+        cJSON_Delete(alone);
+        tu_result_free(&o);
+    }
+    cJSON_Delete(j);
+    tu_result_free(&r);
+    // A list in its order, one table each.
+    const char *two[] = {"--baseline", "pd", "--tasks", "takeoff-hard,takeoff", "--episodes", "5", NULL};
+    r = tool_ok(EVALUATE, tmp, two);
+    const char *hard = strstr(r.out, "takeoff-hard (builtin:takeoff-hard, RocketTakeoffHard-v0): 5 held-out"),
+               *easy = strstr(r.out, "\ntakeoff (builtin:takeoff, RocketTakeoff-v0): 5 held-out");
+    if (!hard || !easy || easy < hard)
+        fail_msg("not two tables, takeoff-hard first:\n%s", r.out);
     tu_result_free(&r);
     tu_remove_tree(tmp);
 }
@@ -1363,6 +1460,14 @@ static void evaluate_usage_errors_exit_2_without_output(void **state)
         {{"--baseline", "pd", "extra"}, "extra"},
         {{"--baseline", "situation1", "--config", RG_SOURCE_DIR "/configs/missing.json"}, "missing.json"},
         {{"--schedule", "/nonexistent/schedules.json"}, "/nonexistent/schedules.json"},
+        {{"--list-tasks", "--baseline", "pd"}, "exactly one"},
+        {{"--baseline", "pd", "--tasks", "takeoff,nope"}, "'nope'"},
+        {{"--baseline", "pd", "--tasks", "takeoff,"}, "no task ''"},
+        {{"--baseline", "pd", "--tasks", "takeoff,takeoff"}, "twice"},
+        {{"--baseline", "pd", "--tasks", "all", "--config", "builtin:takeoff"}, "not with --config"},
+        {{"--schedule", "s.json", "--tasks", "all"}, "not with --schedule"},
+        {{"--baseline", "pd", "--tasks", "all", "--video", "v.gif"}, "not with --video"},
+        {{"--baseline", "pd", "--tasks", "all", "--trajectory-out", "t.csv"}, "not with --trajectory-out"},
     };
     int failed = 0;
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
@@ -1389,8 +1494,9 @@ static void train_and_evaluate_help_lists_every_option(void **state)
         "Exit status",    "--overwrite",     "linear agent:", "directions",     "top",          "step_size",
         "noise",          "tabular agent:",  "method",        "envs",           "alpha_end",    "epsilon_end",
         "decay_fraction", "gamma",           "bins",          "1 to directions"};
-    const char *eval_opts[] = {"--policy",  "--schedule", "--baseline",       "--config", "--episodes", "--seed",
-                               "--threads", "--json",     "--trajectory-out", "--help",   "--version",  "Exit status"};
+    const char *eval_opts[] = {"--policy",  "--schedule",  "--baseline", "--config",         "--episodes",
+                               "--seed",    "--threads",   "--json",     "--trajectory-out", "--help",
+                               "--version", "Exit status", "--tasks",    "--list-tasks"};
     const char *help[] = {"--help", NULL}, *version[] = {"--version", NULL};
     tu_result r = tool_ok(TRAIN, tmp, help);
     for (size_t k = 0; k < sizeof train_opts / sizeof train_opts[0]; k++)
@@ -1431,6 +1537,8 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(train_outputs_have_the_documented_format),
     cmocka_unit_test(evaluate_schedule_replay_reproduces_recorded_altitudes),
     cmocka_unit_test(evaluate_json_prints_the_documented_keys),
+    cmocka_unit_test(evaluate_bound_and_ceiling_rows_show_their_mean_and_spread_over_the_episodes),
+    cmocka_unit_test(evaluate_tasks_scores_every_rung_as_its_own_config_would),
     cmocka_unit_test(evaluate_trajectory_out_writes_simulates_csv_gzipped),
     cmocka_unit_test(evaluate_bad_policy_files_exit_2_with_one_line_naming_file_and_key),
     cmocka_unit_test(train_usage_errors_exit_2_without_output),
