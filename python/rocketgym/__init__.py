@@ -11,6 +11,8 @@ The C library ships inside the package (rocketgym._core and librocketgym.so.0); 
 variable ROCKETGYM_LIBRARY may point at another build of librocketgym.so (see rocketgym._lib).
 """
 
+from collections import namedtuple
+
 import gymnasium
 
 from ._errors import (
@@ -51,19 +53,33 @@ __all__ = [
     "StateError",
     "LibraryError",
     "ENV_ID",
+    "Task",
+    "tasks",
 ]
+
+Task = namedtuple("Task", "name config id summary")
+Task.__doc__ = "A rung of the task ladder: its name, config spec, Gymnasium id and a one-line summary."
+
+
+def tasks():
+    """The task ladder, easiest first, as Task(name, config, id, summary): the library's one table
+    (rg_ladder_rung), which ``evaluate --list-tasks`` prints too. Each id is registered with Gymnasium,
+    making RocketTakeoffEnv(config=config)."""
+    return [Task(*t) for t in _core.ladder()]
 
 
 def _register():
-    if ENV_ID in gymnasium.registry:
-        return
-    gymnasium.register(
-        id=ENV_ID,
-        entry_point="rocketgym.env:RocketTakeoffEnv",
-        vector_entry_point="rocketgym.vector:VectorEnv",
-        # The longest episode of the default task: its horizon truncates every episode first.
-        max_episode_steps=Model().max_steps,
-    )
+    for task in tasks():
+        if task.id in gymnasium.registry:
+            continue
+        gymnasium.register(
+            id=task.id,
+            entry_point="rocketgym.env:RocketTakeoffEnv",
+            vector_entry_point="rocketgym.vector:VectorEnv",
+            # The longest episode of the task: its horizon truncates every episode first.
+            max_episode_steps=Model(task.config).max_steps,
+            kwargs={"config": task.config},
+        )
 
 
 _register()

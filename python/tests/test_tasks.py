@@ -1,0 +1,44 @@
+"""The task ladder: rocketgym.tasks() is the library's table, and each rung's id makes its task."""
+
+import json
+import os
+import subprocess
+
+import gymnasium
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import rocketgym
+
+
+def test_tasks_are_distinct_rungs_the_default_task_first():
+    tasks = rocketgym.tasks()
+    assert len(tasks) >= 2
+    assert tasks[0].id == rocketgym.ENV_ID and tasks[0].config == "builtin:takeoff"
+    assert len({t.name for t in tasks}) == len({t.id for t in tasks}) == len(tasks)
+    for t in tasks:
+        assert t.config == f"builtin:{t.name}" and t.summary
+
+
+@pytest.mark.parametrize("task", rocketgym.tasks(), ids=lambda t: t.id)
+def test_every_task_id_makes_its_config_and_passes_check_env(task):
+    env = gymnasium.make(task.id)
+    assert env.unwrapped.model.label == task.config
+    assert env.spec.max_episode_steps == rocketgym.Model(task.config).max_steps
+    check_env(env.unwrapped, skip_render_check=True)
+    obs, info = env.reset(seed=1)
+    obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+    assert env.observation_space.contains(obs)
+    env.close()
+    envs = gymnasium.make_vec(task.id, num_envs=3)
+    assert envs.unwrapped.model.label == task.config
+    envs.reset(seed=2)
+    envs.step(envs.action_space.sample())
+    envs.close()
+
+
+@pytest.mark.skipif(not os.environ.get("ROCKETGYM_BIN_DIR"), reason="needs the tools (ROCKETGYM_BIN_DIR)")
+def test_tasks_are_those_evaluate_lists():
+    out = subprocess.run([os.path.join(os.environ["ROCKETGYM_BIN_DIR"], "evaluate"), "--list-tasks", "--json"],
+                         check=True, capture_output=True, text=True).stdout
+    assert [rocketgym.Task(**t) for t in json.loads(out)] == rocketgym.tasks()
