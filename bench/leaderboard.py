@@ -1,0 +1,309 @@
+"""The leaderboard: every agent on every rung of the task ladder, summarized with rliable.
+
+Run through bench/leaderboard.sh, which provides rliable. For each rung (evaluate --list-tasks)
+and each run k < --runs:
+  - the C agents: train --config RUNG --agent A --episodes N --seed k, then evaluate its policy;
+  - the baselines idle, random and pd: evaluate --baseline B --config RUNG;
+each evaluation on --eval-episodes held-out episodes of evaluate --seed EVAL_BASE + k (evaluation
+seeds have their top bit set, training seeds never: the two cannot overlap). Each run's result is
+RESULTS/RUNG/AGENT/run-k.json, written atomically; a run whose result exists is skipped, so an
+interrupted leaderboard continues where it stopped. Then, per rung and agent, the interquartile mean
+(IQM) over the runs of the bound fraction and of the failure rate (1 - success rate), with 95%
+stratified-bootstrap intervals (rliable), go into the Markdown file and the figure.
+"""
+
+import argparse
+import json
+import os
+import shlex
+import subprocess
+import sys
+import time
+import warnings
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+C_AGENTS = ("linear", "tabular")
+BASELINES = ("idle", "random", "pd")
+# Run k evaluates on evaluate --seed EVAL_BASE + k.
+EVAL_BASE = 1000
+METRICS = (("bound_fraction", "bound fraction"), ("failure_rate", "failure rate"))
+
+
+def options(argv):
+    ap = argparse.ArgumentParser(prog="bench/leaderboard.sh", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--bin", default=os.path.join(ROOT, "build", "bin"), help="the tools' directory (default build/bin)")
+    ap.add_argument("--results", default=os.path.join(ROOT, "out", "leaderboard"),
+                    help="per-run results; kept between runs (default out/leaderboard)")
+    ap.add_argument("--doc", default=os.path.join(ROOT, "docs", "leaderboard.md"), help="the Markdown written")
+    ap.add_argument("--figure", default=os.path.join(ROOT, "docs", "figures", "leaderboard.png"),
+                    help="the PNG written (linked from --doc by its path relative to it)")
+    ap.add_argument("--tasks", default="all", help="rungs, as evaluate --tasks takes them (default all)")
+    ap.add_argument("--episodes", type=int, help="train --episodes of the C agents (default 50000)")
+    ap.add_argument("--runs", type=int,
+                    help="training seeds of each C agent, and evaluation seeds of each agent (default 5)")
+    ap.add_argument("--eval-episodes", type=int, help="evaluate --episodes (default 1000)")
+    ap.add_argument("--reps", type=int, help="bootstrap replications (default 10000)")
+    ap.add_argument("--threads", type=int, default=1, help="train/evaluate --threads; results do not depend on it")
+    ap.add_argument("--quick", action="store_true",
+                    help="a short check: the defaults become --episodes 2000 --runs 3 --eval-episodes 100 --reps 1000")
+    ap.add_argument("--deep", dest="skip_deep", action="store_false",
+                    help="also the deep-RL rows (Stable-Baselines3 PPO and SAC): not implemented yet, refused")
+    a = ap.parse_args(argv)
+    for name, full, quick in (("episodes", 50000, 2000), ("runs", 5, 3), ("eval_episodes", 1000, 100),
+                              ("reps", 10000, 1000)):
+        if getattr(a, name) is None:
+            setattr(a, name, quick if a.quick else full)
+    for name in ("episodes", "runs", "eval_episodes", "reps", "threads"):
+        if getattr(a, name) < 1:
+            ap.error(f"--{name.replace('_', '-')} must be at least 1")
+    if a.runs < 2:
+        ap.error("--runs must be at least 2 for an interval")
+    return a
+
+
+def tool(a, name):
+    return os.path.join(a.bin, name)
+
+
+def run_json(cmd):
+    """Runs cmd and returns its stdout parsed as JSON; exits naming the command on failure."""
+    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if p.returncode != 0:
+        sys.exit(f"leaderboard: {shlex.join(cmd)} exited {p.returncode}: {p.stderr.strip()}")
+    return json.loads(p.stdout)
+
+
+def write_atomic(path, text):
+    tmp = f"{path}.tmp{os.getpid()}"
+    with open(tmp, "w") as f:
+        f.write(text)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def shown(cmd, a):
+    """A command as the leaderboard prints it: the tools by name, paths relative to the results,
+    and the shell loop's seed expressions ($s) left for the shell."""
+    out = []
+    for w in cmd:
+        if w.startswith(a.bin + os.sep):
+            w = os.path.basename(w)
+        elif w.startswith(a.results + os.sep):
+            w = os.path.relpath(w, a.results)
+        out.append(w if "$" in w else shlex.quote(w))
+    return " ".join(out)
+
+
+def commands(a, rung, agent, train_seed, eval_seed, run_name):
+    """The commands of a run of agent on rung (a baseline: evaluate; a C agent: train into
+    RESULTS/RUNG/AGENT/run_name, then evaluate its policy), and that training directory."""
+    ev = ["--episodes", str(a.eval_episodes), "--seed", eval_seed, "--threads", str(a.threads), "--json"]
+    if agent in BASELINES:
+        return [[tool(a, "evaluate"), "--baseline", agent, "--config", rung["config"]] + ev], None
+    run_dir = os.path.join(a.results, rung["name"], agent, run_name)
+    train = [tool(a, "train"), "--config", rung["config"], "--agent", agent, "--episodes", str(a.episodes),
+             "--seed", train_seed, "--threads", str(a.threads), "--out", run_dir, "--overwrite", "--quiet"]
+    return [train, [tool(a, "evaluate"), "--policy", os.path.join(run_dir, "policy.json")] + ev], run_dir
+
+
+def run_commands(a, rung, agent, k):
+    """The commands of run k."""
+    return commands(a, rung, agent, str(k), str(EVAL_BASE + k), f"train-{k}")
+
+
+def run_ok(cmd):
+    p = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    if p.returncode != 0:
+        sys.exit(f"leaderboard: {shlex.join(cmd)} exited {p.returncode}: {p.stderr.strip()}")
+
+
+def deep_rows(a, rungs):
+    """The hook of the deep-RL rows (Stable-Baselines3 PPO on every rung, SAC on the continuous ones):
+    it will write RESULTS/RUNG/ppo/run-k.json and .../sac/run-k.json in the C runs' format, which
+    summarize() then reads like any other agent's. Not implemented yet: --deep is refused."""
+    sys.exit("leaderboard: the deep-RL rows (--deep) are not implemented yet")
+
+
+def check_settings(a):
+    """The results directory holds runs of one set of budgets: another set is refused, not mixed."""
+    mine = {"episodes": a.episodes, "eval_episodes": a.eval_episodes, "eval_base": EVAL_BASE}
+    path = os.path.join(a.results, "settings.json")
+    os.makedirs(a.results, exist_ok=True)
+    if os.path.exists(path):
+        with open(path) as f:
+            theirs = json.load(f)
+        if theirs != mine:
+            sys.exit(f"leaderboard: {a.results} holds runs of {theirs}, not {mine}: give another --results")
+    else:
+        write_atomic(path, json.dumps(mine) + "\n")
+
+
+def fly(a, rungs):
+    """Makes every missing run result."""
+    check_settings(a)
+    for rung in rungs:
+        for agent in BASELINES + C_AGENTS:
+            os.makedirs(os.path.join(a.results, rung["name"], agent), exist_ok=True)
+            for k in range(a.runs):
+                out = os.path.join(a.results, rung["name"], agent, f"run-{k}.json")
+                if os.path.exists(out):
+                    continue
+                cmds, run_dir = run_commands(a, rung, agent, k)
+                t = time.monotonic()
+                for c in cmds[:-1]:
+                    run_ok(c)
+                stats = run_json(cmds[-1])
+                result = {"task": rung["name"], "agent": agent, "run": k,
+                          "train_seed": k if run_dir else None, "eval_seed": EVAL_BASE + k,
+                          "commands": [shown(c, a) for c in cmds], "seconds": round(time.monotonic() - t, 3),
+                          "bound_fraction": stats["bound_fraction"], "failure_rate": 1 - stats["success_rate"],
+                          "evaluate": stats}
+                write_atomic(out, json.dumps(result, indent=1) + "\n")
+                print(f"leaderboard: {rung['name']} {agent} run {k}: bound fraction "
+                      f"{result['bound_fraction']:.4f}, failure rate {result['failure_rate']:.3f}", file=sys.stderr)
+
+
+def load_runs(a, rung, agent):
+    runs = []
+    for k in range(a.runs):
+        with open(os.path.join(a.results, rung["name"], agent, f"run-{k}.json")) as f:
+            runs.append(json.load(f))
+    return runs
+
+
+def summarize(a, rungs):
+    """{rung: {agent: {metric: (iqm, lo, hi), "seconds": of its runs}}} with rliable's stratified
+    bootstrap."""
+    import numpy as np
+    from rliable import library as rly
+    from rliable import metrics
+
+    # One (runs, rungs x metrics) matrix per agent: the stratified bootstrap resamples the runs of
+    # each column on its own, so column c's interval is that of its rung and metric alone.
+    cols = [(rung["name"], key) for rung in rungs for key, _ in METRICS]
+    runs = {agent: {rung["name"]: load_runs(a, rung, agent) for rung in rungs} for agent in BASELINES + C_AGENTS}
+    scores = {agent: np.array([[by[t][k][key] for t, key in cols] for k in range(a.runs)]) for agent, by in runs.items()}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FutureWarning)  # arch on rliable's random_state
+        point, interval = rly.get_interval_estimates(
+            scores, lambda x: np.array([metrics.aggregate_iqm(x[:, c]) for c in range(len(cols))]), reps=a.reps,
+            random_state=np.random.RandomState(0))
+    table = {rung["name"]: {} for rung in rungs}
+    for agent, by in runs.items():
+        for rung in rungs:
+            rs = by[rung["name"]]
+            table[rung["name"]][agent] = {"seconds": sum(r["seconds"] for r in rs),
+                                          "ceiling": sum(r["evaluate"]["mean_ceiling"] for r in rs) /
+                                          sum(r["evaluate"]["mean_bound"] for r in rs)}
+        for c, (t, key) in enumerate(cols):
+            table[t][agent][key] = (float(point[agent][c]), float(interval[agent][0][c]), float(interval[agent][1][c]))
+    return table
+
+
+def loop_command(a, rung, agent):
+    """The shell loop that reproduces a row's runs (tools on PATH, run directories in the cwd)."""
+    cmds, _ = commands(a, rung, agent, "$s", f"$(({EVAL_BASE} + s))", "train-$s")
+    return f"for s in $(seq 0 {a.runs - 1}); do " + " && ".join(shown(c, a) for c in cmds) + "; done"
+
+
+def figure(a, rungs, table):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7.2, 4.0), dpi=100)
+    x = list(range(len(rungs)))
+    agents = BASELINES + C_AGENTS
+    for i, agent in enumerate(agents):
+        dx = (i - (len(agents) - 1) / 2) * 0.06
+        p = [table[r["name"]][agent]["bound_fraction"] for r in rungs]
+        ax.errorbar([v + dx for v in x], [v[0] for v in p],
+                    yerr=[[v[0] - v[1] for v in p], [v[2] - v[0] for v in p]], marker="o", capsize=3, label=agent)
+    ax.set_xticks(x, [r["name"] for r in rungs])
+    ax.set_xlabel("rung of the task ladder")
+    ax.set_ylabel("bound fraction (IQM, 95% CI)")
+    ax.set_ylim(-0.05, 1.1)
+    ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize="small")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(os.path.abspath(a.figure)), exist_ok=True)
+    tmp = f"{a.figure}.tmp{os.getpid()}.png"
+    fig.savefig(tmp, metadata={"Software": None})
+    os.replace(tmp, a.figure)
+
+
+def markdown(a, rungs, table):
+    from importlib.metadata import version
+
+    def cell(v):
+        return f"{v[0]:.4f} [{v[1]:.4f}, {v[2]:.4f}]"
+
+    out = [
+        "# Leaderboard",
+        "",
+        "Every agent on every rung of the [task ladder](agents.md#the-task-ladder), made by",
+        f"`bench/leaderboard.sh --tasks {a.tasks} --episodes {a.episodes} --runs {a.runs} --eval-episodes "
+        f"{a.eval_episodes} --reps {a.reps}` (`bench/leaderboard.py`, whose defaults these are"
+        f"{' with --quick' if a.quick else ''}). Each agent has "
+        f"{a.runs} runs: a C agent's run k trains with `train --seed k` "
+        f"({a.episodes} episodes, every kind counted: `train --help`) and evaluates its policy; a "
+        "baseline's run k evaluates the baseline. Run k evaluates on "
+        f"{a.eval_episodes} held-out episodes of `evaluate --seed {EVAL_BASE} + k`: evaluation seeds have their top "
+        "bit set and training seeds never, so no evaluation episode was trained on.",
+        "",
+        "Each cell is the interquartile mean (IQM) over the runs with its 95% stratified-bootstrap "
+        f"interval ({a.reps} replications, rliable {version('rliable')}, `random_state` 0): the bound "
+        "fraction (mean return / mean bound; slightly above 1 is possible, never above the ceiling, "
+        "given under each rung's title) and the failure rate (1 - success rate: episodes ended by a tilt or a fall). "
+        "The command of each row runs its runs with the tools on PATH.",
+        "",
+        f"The runs took {sum(row['seconds'] for t in table.values() for row in t.values()):.0f} s on "
+        f"{os.cpu_count()} cores (`--threads {a.threads}`; the column `s` gives each row's); each run's result is "
+        "`RESULTS/RUNG/AGENT/run-k.json` (`--results`).",
+        "",
+        "Deep RL (Stable-Baselines3 PPO and SAC) is not on the board yet: `bench/leaderboard.py` has its hook "
+        "(`deep_rows`, `--deep`), which refuses for now.",
+        "",
+        f"![each agent's bound fraction across the rungs]({os.path.relpath(a.figure, os.path.dirname(os.path.abspath(a.doc)))})",
+        "",
+    ]
+    for rung in rungs:
+        out += [f"## {rung['name']}", "",
+                f"`{rung['config']}`, Gymnasium `{rung['id']}`: {rung['summary']}. The ceiling is "
+                f"{table[rung['name']]['pd']['ceiling']:.4f} of the bound on these episodes.", "",
+                "| agent | runs | bound fraction | failure rate | s | command |", "| --- | --- | --- | --- | --- | --- |"]
+        for agent in BASELINES + C_AGENTS:
+            r = table[rung["name"]][agent]
+            out.append(f"| {agent} | {a.runs} | {cell(r['bound_fraction'])} | {cell(r['failure_rate'])} "
+                       f"| {r['seconds']:.1f} | `{loop_command(a, rung, agent)}` |")
+        out.append("")
+    os.makedirs(os.path.dirname(os.path.abspath(a.doc)), exist_ok=True)
+    write_atomic(a.doc, "\n".join(out))
+
+
+def main(argv):
+    a = options(argv)
+    a.bin, a.results = os.path.abspath(a.bin), os.path.abspath(a.results)
+    for t in ("train", "evaluate"):
+        if not os.access(tool(a, t), os.X_OK):
+            sys.exit(f"leaderboard: no {tool(a, t)}: build the tools, or give --bin")
+    every = {r["name"]: r for r in run_json([tool(a, "evaluate"), "--list-tasks", "--json"])}
+    names = list(every) if a.tasks == "all" else a.tasks.split(",")
+    for n in names:
+        if n not in every:
+            sys.exit(f"leaderboard: --tasks: no task '{n}' (evaluate --list-tasks lists them)")
+    rungs = [every[n] for n in names]
+    if not a.skip_deep:
+        deep_rows(a, rungs)
+    t0 = time.monotonic()
+    fly(a, rungs)
+    table = summarize(a, rungs)
+    figure(a, rungs, table)
+    markdown(a, rungs, table)
+    print(f"leaderboard: wrote {a.doc} and {a.figure} in {time.monotonic() - t0:.0f} s", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

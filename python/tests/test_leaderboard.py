@@ -1,0 +1,53 @@
+"""bench/leaderboard.sh --quick: the leaderboard script runs, resumes, and writes every rung's table."""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+import rocketgym
+from rg_testutil import ROOT
+
+pytestmark = pytest.mark.skipif(not os.environ.get("ROCKETGYM_BIN_DIR"), reason="needs the tools (ROCKETGYM_BIN_DIR)")
+
+
+def leaderboard(tmp_path, *more):
+    cmd = [os.path.join(ROOT, "bench", "leaderboard.sh"), "--python", sys.executable, "--bin",
+           os.environ["ROCKETGYM_BIN_DIR"], "--quick", "--results", str(tmp_path / "results"), "--doc",
+           str(tmp_path / "leaderboard.md"), "--figure", str(tmp_path / "figures" / "leaderboard.png"), *more]
+    return subprocess.run(cmd, capture_output=True, text=True)
+
+
+def test_leaderboard_quick_writes_a_table_per_rung_and_resumes(tmp_path):
+    r = leaderboard(tmp_path)
+    assert r.returncode == 0, r.stderr
+    doc = (tmp_path / "leaderboard.md").read_text()
+    assert (tmp_path / "figures" / "leaderboard.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "](figures/leaderboard.png)" in doc
+    for task in rocketgym.tasks():
+        table = doc.split(f"## {task.name}\n")[1].split("\n## ")[0]
+        for agent in ("idle", "random", "pd", "linear", "tabular"):
+            assert f"\n| {agent} | 3 | " in table, agent
+        assert f"train --config {task.config} --agent linear --episodes 2000 --seed $s" in table
+        run = json.loads((tmp_path / "results" / task.name / "linear" / "run-2.json").read_text())
+        assert run["train_seed"] == 2 and run["eval_seed"] == 1002
+        assert run["failure_rate"] == 1 - run["evaluate"]["success_rate"]
+    # A second run makes no run again; a removed result is made again, the same.
+    path = tmp_path / "results" / "takeoff" / "tabular" / "run-1.json"
+    before = json.loads(path.read_text())
+    path.unlink()
+    r = leaderboard(tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert r.stderr.count(" run ") == 1 and "takeoff tabular run 1:" in r.stderr
+    after = json.loads(path.read_text())
+    assert after["evaluate"] == before["evaluate"]
+
+
+def test_leaderboard_refuses_results_of_other_budgets_and_the_deep_rows(tmp_path):
+    assert leaderboard(tmp_path, "--tasks", "takeoff", "--episodes", "1500").returncode == 0
+    r = leaderboard(tmp_path, "--tasks", "takeoff")
+    assert r.returncode != 0 and "give another --results" in r.stderr
+    r = leaderboard(tmp_path, "--deep")
+    assert r.returncode != 0 and "not implemented" in r.stderr
