@@ -332,16 +332,21 @@ static void list_tasks(int json)
         printf("%s]\n", rg_ladder_rung(0) ? "" : "[");
 }
 
-/* The most rungs --tasks names. */
-#define MAX_TASKS 64
+/* A rung --tasks scores, its model and the policy in it. */
+typedef struct task {
+    const rg_rung *rung;
+    rg_model *m;
+    rg_policy *p;
+} task;
 
-/* Writes into rungs[MAX_TASKS] the rungs list names ("all", or names joined by commas), in its
- * order; returns their count, or -1 after saying what is wrong. */
-static int parse_tasks(const char *list, const rg_rung **rungs)
+/* Sets the rungs of t (room for every rung of the ladder) to those list names ("all", or names
+ * joined by commas, each once), in its order; returns their count, or -1 after saying what is
+ * wrong. */
+static int parse_tasks(const char *list, task *t)
 {
     int n = 0;
     if (strcmp(list, "all") == 0) {
-        while (n < MAX_TASKS && (rungs[n] = rg_ladder_rung(n)))
+        while ((t[n].rung = rg_ladder_rung(n)))
             n++;
         return n;
     }
@@ -351,27 +356,24 @@ static int parse_tasks(const char *list, const rg_rung **rungs)
         for (int i = 0; (r = rg_ladder_rung(i)); i++)
             if (strlen(r->name) == len && strncmp(r->name, s, len) == 0)
                 break;
-        for (int k = 0; r && k < n; k++)
-            if (rungs[k] == r) {
-                cli_error(TOOL, "--tasks: %s is named twice", r->name);
-                return -1;
-            }
         if (!r) {
             cli_error(TOOL, "--tasks: no task '%.*s' (evaluate --list-tasks lists them, or all)", (int)len, s);
             return -1;
         }
-        if (n == MAX_TASKS) {
-            cli_error(TOOL, "--tasks: more than %d tasks", MAX_TASKS);
-            return -1;
-        }
-        rungs[n++] = r;
+        for (int k = 0; k < n; k++)
+            if (t[k].rung == r) {
+                cli_error(TOOL, "--tasks: %s is named twice", r->name);
+                return -1;
+            }
+        t[n++].rung = r;
         s += len;
         if (!*s)
             return n;
     }
 }
 
-/* --tasks: scores --policy or --baseline on each rung of the list. Returns the exit status. */
+/* --tasks: scores --policy or --baseline on each rung of the list, every rung's policy loaded
+ * before any output (a policy that does not fit one rung prints nothing). Returns the exit status. */
 static int score_tasks(const settings *a)
 {
     static const char *const alone[] = {"config", "schedule", "trajectory-out", "video"};
@@ -381,24 +383,33 @@ static int score_tasks(const settings *a)
             cli_error(TOOL, "--tasks takes each task's config from the ladder: not with --%s", alone[k]);
             return RG_EXIT_USAGE;
         }
-    const rg_rung *rungs[MAX_TASKS];
-    const int n = parse_tasks(a->tasks, rungs), root = mpi.comm.rank == 0;
-    int status = n < 0 ? RG_EXIT_USAGE : RG_EXIT_OK;
-    for (int i = 0; i < n && status == RG_EXIT_OK; i++) {
-        rg_model *m = cli_model(TOOL, rungs[i]->config, NULL);
-        rg_policy *p = NULL;
-        status = m ? open_policy(a, &m, &p) : RG_EXIT_USAGE;
-        if (status == RG_EXIT_OK && root && a->json) {
-            printf("%s", i ? ", " : "{");
-            cli_json_string(rungs[i]->name);
-            printf(": ");
-        } else if (status == RG_EXIT_OK && root && i)
-            printf("\n");
-        if (status == RG_EXIT_OK)
-            status = score(a, p, rungs[i], i + 1 < n ? "" : "}\n");
-        rg_policy_free(p);
-        rg_model_free(m);
+    int count = 0;
+    while (rg_ladder_rung(count))
+        count++;
+    task *t = calloc((size_t)count + 1, sizeof *t);
+    if (!t) {
+        cli_error(TOOL, "%s", rg_strerror(RG_ENOMEM));
+        return RG_EXIT_FAIL;
     }
+    const int n = parse_tasks(a->tasks, t), root = mpi.comm.rank == 0;
+    int status = n < 0 ? RG_EXIT_USAGE : RG_EXIT_OK;
+    for (int i = 0; i < n && status == RG_EXIT_OK; i++)
+        status = (t[i].m = cli_model(TOOL, t[i].rung->config, NULL)) ? open_policy(a, &t[i].m, &t[i].p) : RG_EXIT_USAGE;
+    for (int i = 0; i < n && status == RG_EXIT_OK; i++) {
+        if (root && a->json) {
+            printf("%s", i ? ", " : "{");
+            cli_json_string(t[i].rung->name);
+            printf(": ");
+        } else if (root && i) {
+            printf("\n");
+        }
+        status = score(a, t[i].p, t[i].rung, i + 1 < n ? "" : "}\n");
+    }
+    for (int i = 0; i < count; i++) {
+        rg_policy_free(t[i].p);
+        rg_model_free(t[i].m);
+    }
+    free(t);
     return status;
 }
 

@@ -30,13 +30,17 @@ METRICS = (("bound_fraction", "bound fraction"), ("failure_rate", "failure rate"
 
 
 def options(argv):
-    ap = argparse.ArgumentParser(prog="bench/leaderboard.sh", description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(
+        prog="bench/leaderboard.sh", description=__doc__.split("\n\n")[0],
+        epilog="bench/leaderboard.sh also takes --python PY, first: an interpreter that has rliable (without it, "
+               "the script makes a virtual environment, out/leaderboard-venv or $RG_LEADERBOARD_VENV, from "
+               "bench/requirements-leaderboard.txt).")
     ap.add_argument("--bin", default=os.path.join(ROOT, "build", "bin"), help="the tools' directory (default build/bin)")
     ap.add_argument("--results", default=os.path.join(ROOT, "out", "leaderboard"),
                     help="per-run results; kept between runs (default out/leaderboard)")
-    ap.add_argument("--doc", default=os.path.join(ROOT, "docs", "leaderboard.md"), help="the Markdown written")
+    ap.add_argument("--doc", default=os.path.join(ROOT, "docs", "leaderboard.md"), help="the Markdown written (default docs/leaderboard.md)")
     ap.add_argument("--figure", default=os.path.join(ROOT, "docs", "figures", "leaderboard.png"),
-                    help="the PNG written (linked from --doc by its path relative to it)")
+                    help="the PNG written, linked from --doc (default docs/figures/leaderboard.png)")
     ap.add_argument("--tasks", default="all", help="rungs, as evaluate --tasks takes them (default all)")
     ap.add_argument("--episodes", type=int, help="train --episodes of the C agents (default 50000)")
     ap.add_argument("--runs", type=int,

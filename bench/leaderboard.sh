@@ -8,6 +8,9 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 py=
+for arg in "$@"; do # --help needs no rliable (leaderboard.py imports it when it summarizes)
+  case $arg in -h | --help) exec python3 "$here/leaderboard.py" --help ;; esac
+done
 if [ "${1:-}" = --python ]; then
   py=${2:?--python needs an interpreter}
   shift 2

@@ -840,6 +840,21 @@ static void evaluate_tasks_scores_every_rung_as_its_own_config_would(void **stat
     if (!hard || !easy || easy < hard)
         fail_msg("not two tables, takeoff-hard first:\n%s", r.out);
     tu_result_free(&r);
+    // A policy of takeoff fits takeoff alone: on every rung it is refused before any output.
+    char dir[1200], path[1300];
+    snprintf(dir, sizeof dir, "%s/run", tmp);
+    train(tmp, dir, "linear", "1000", "0", "2", "1", NULL, NULL);
+    snprintf(path, sizeof path, "%s/policy.json", dir);
+    const char *fits[] = {"--policy", path, "--tasks", "takeoff", "--episodes", "5", NULL};
+    r = tool_ok(EVALUATE, tmp, fits);
+    assert_non_null(strstr(r.out, "\nlinear "));
+    assert_non_null(strstr(r.out, "\nceiling "));
+    tu_result_free(&r);
+    const char *misfit[] = {"--policy", path, "--tasks", "all", "--episodes", "5", "--json", NULL};
+    r = tool(EVALUATE, tmp, misfit);
+    if (r.status != 2 || r.out[0] || !strstr(r.err, "takeoff-hard"))
+        fail_msg("exit %d, stdout '%s', stderr '%s'", r.status, r.out, r.err);
+    tu_result_free(&r);
     tu_remove_tree(tmp);
 }
 
