@@ -46,8 +46,9 @@ def test_leaderboard_quick_writes_a_table_per_rung_and_resumes(tmp_path):
 
 
 def test_leaderboard_refuses_results_of_other_budgets_and_the_deep_rows(tmp_path):
-    assert leaderboard(tmp_path, "--tasks", "takeoff", "--episodes", "1500").returncode == 0
-    r = leaderboard(tmp_path, "--tasks", "takeoff")
+    more = ("--tasks", "takeoff", "--runs", "2", "--eval-episodes", "20")
+    assert leaderboard(tmp_path, *more, "--episodes", "1500").returncode == 0
+    r = leaderboard(tmp_path, *more)
     assert r.returncode != 0 and "give another --results" in r.stderr
     r = leaderboard(tmp_path, "--deep")
     assert r.returncode != 0 and "not implemented" in r.stderr
