@@ -11,6 +11,8 @@ The C library ships inside the package (rocketgym._core and librocketgym.so.1); 
 variable ROCKETGYM_LIBRARY may point at another build of librocketgym.so (see rocketgym._lib).
 """
 
+from collections import namedtuple
+
 import gymnasium
 
 from ._errors import (
@@ -51,20 +53,35 @@ __all__ = [
     "StateError",
     "LibraryError",
     "ENV_ID",
+    "Task",
+    "tasks",
 ]
+
+Task = namedtuple("Task", "name config id summary")
+Task.__doc__ = "A rung of the task ladder: its name, config spec, Gymnasium id and a one-line summary."
+
+
+def tasks():
+    """The task ladder, easiest first, as Task(name, config, id, summary): the library's one table
+    (rg_ladder_rung), which ``evaluate --list-tasks`` prints too. Each id is registered with Gymnasium,
+    making RocketTakeoffEnv(config=config)."""
+    return [Task(*t) for t in _core.ladder()]
 
 
 def _register():
-    if ENV_ID in gymnasium.registry:
-        return
-    gymnasium.register(
-        id=ENV_ID,
-        entry_point="rocketgym.env:RocketTakeoffEnv",
-        vector_entry_point="rocketgym.vector:VectorEnv",
-        # No step limit: each config's episodes truncate themselves at their own horizon (110 steps
-        # at most for builtin:takeoff, 150 for builtin:paper); a limit here would hold for one only.
-        max_episode_steps=None,
-    )
+    for task in tasks():
+        if task.id in gymnasium.registry:
+            continue
+        gymnasium.register(
+            id=task.id,
+            entry_point="rocketgym.env:RocketTakeoffEnv",
+            vector_entry_point="rocketgym.vector:VectorEnv",
+            # No step limit: each config's episodes truncate themselves at their own horizon (110 steps
+            # at most for builtin:takeoff, 150 for builtin:paper); a limit here would hold for one only,
+            # and would cut a make(id, config=...) of another config short.
+            max_episode_steps=None,
+            kwargs={"config": task.config},
+        )
 
 
 _register()
