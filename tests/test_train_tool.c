@@ -853,7 +853,9 @@ static void evaluate_bound_and_ceiling_rows_show_their_mean_and_spread_over_the_
     assert_int_equal(rg_policy_baseline(m, "pd", &p, NULL, 0), RG_OK);
     rg_info infos[60];
     rg_eval_stats st;
-    assert_int_equal(rg_evaluate_ex(p, m, 60, 5, 1, &st, NULL, infos, NULL), RG_OK);
+    rg_eval_opts o = RG_EVAL_OPTS_INIT;
+    o.infos = infos;
+    assert_int_equal(rg_evaluate(p, m, 60, 5, &o, &st), RG_OK);
     for (int k = 0; k < 2; k++) { // the bound, then the ceiling
         double sum = 0, var = 0, mean, std;
         for (int j = 0; j < 60; j++)
