@@ -20,7 +20,7 @@
 
 /* A step's passes over the rows (the actions' wrenches, the integration, the scoring, the
  * observation) take this many blocks at a time, so that the rows one pass writes and the next reads stay in the
- * first-level cache: two blocks, a pair of the single-precision kernel (BENCHMARKS.md has what it saves). */
+ * first-level cache: two blocks, a pair of the single-precision kernel (CHANGELOG.md has what it saved). */
 #define RG_STEP_BLOCKS 2
 _Static_assert(RG_STEP_BLOCKS % 2 == 0, "the single-precision kernel integrates whole pairs of blocks");
 
