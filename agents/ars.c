@@ -62,7 +62,9 @@ static int alloc_stepping(ars *t)
         S = 1;
     t->nenv = nenv;
     t->seeds = malloc(n * sizeof *t->seeds);
-    size_t B = rg_action_bits(t->m) < 4 ? 4 : (size_t)rg_action_bits(t->m);
+    rg_action_space space;
+    rg_model_action_space(t->m, &space);
+    size_t B = space.dims < 4 ? 4 : (size_t)space.dims;
     t->we = malloc(n * B * (d + 1) * sizeof *t->we);
     t->roll_stats = calloc(n * record_size((int)d), sizeof *t->roll_stats);
     t->gathered = malloc((size_t)P * n * record_size((int)d) * sizeof *t->gathered);

@@ -23,8 +23,9 @@ rg_policy *rg_policy_new(const rg_model *m, int kind, const char *name)
     snprintf(p->name, sizeof p->name, "%s", name);
     p->m = m;
     p->d = rg_obs_size(m);
-    p->bits = rg_action_bits(m);
-    p->actions = rg_action_count(m);
+    rg_model_action_space(m, &p->space);
+    p->bits = p->space.dims;
+    p->actions = p->space.count;
     for (int k = 0; k < 4; k++)
         p->pd_bit[k] = -1;
     return p;
@@ -196,12 +197,13 @@ static int32_t schedule_act(const rg_policy *p, uint64_t key, int32_t step)
     uint32_t mask = rg_schedule_mask_at(&p->sched[i], step, rg_model_dt(p->m));
     int32_t a = 0;
     for (int b = 0; b < p->bits; b++)
-        if ((mask >> rg_action_engine(p->m, b)) & 1u)
+        if ((mask >> p->space.engine[b]) & 1u)
             a |= (int32_t)1 << b;
     return a;
 }
 
-int32_t rg_policy_act(const rg_policy *p, const float *obs, uint64_t episode_key, int32_t step)
+/* The discrete action of p (every kind of policy acts in a discrete space) for rg_policy_act. */
+static int32_t discrete_act(const rg_policy *p, const float *obs, uint64_t episode_key, int32_t step)
 {
     switch (p->kind) {
     case RG_POL_LINEAR: return rg_linear_act(p->w, p->mean, p->std, p->d, p->bits, obs);
@@ -214,6 +216,15 @@ int32_t rg_policy_act(const rg_policy *p, const float *obs, uint64_t episode_key
     }
 }
 
+int rg_policy_act(const rg_policy *p, const float *obs, uint64_t episode_key, int32_t step, void *action)
+{
+    if (!p || !obs || !action)
+        return RG_EINVAL;
+    int32_t a = discrete_act(p, obs, episode_key, step);
+    memcpy(action, &a, sizeof a);
+    return RG_OK;
+}
+
 /* Finds the action bits of the thrusters pushing +y, -y, +z, -z (largest component). */
 static void find_pd_bits(rg_policy *p)
 {
@@ -221,7 +232,7 @@ static void find_pd_bits(rg_policy *p)
     rg_model_nominal(p->m, &nominal, NULL);
     double best[4] = {0, 0, 0, 0};
     for (int b = 0; b < p->bits; b++) {
-        const double *f = nominal.force[rg_action_engine(p->m, b)];
+        const double *f = nominal.force[p->space.engine[b]];
         double v[4] = {f[1], -f[1], f[2], -f[2]};
         for (int k = 0; k < 4; k++)
             if (v[k] > best[k]) {
@@ -261,7 +272,7 @@ int rg_policy_baseline(const rg_model *m, const char *name, rg_policy **out, cha
             return rc;
         }
         for (int b = 0; b < p->bits; b++)
-            if ((mask >> rg_action_engine(m, b)) & 1u)
+            if ((mask >> p->space.engine[b]) & 1u)
                 p->fixed |= (int32_t)1 << b;
     }
     *out = p;
@@ -277,7 +288,9 @@ int rg_policy_linear(const rg_model *m, const double *w, const double *mean, con
         return RG_EINVAL;
     }
     *out = NULL;
-    int d = rg_obs_size(m), bits = rg_action_bits(m);
+    rg_action_space space;
+    rg_model_action_space(m, &space);
+    int d = rg_obs_size(m), bits = space.dims;
     for (int k = 0; k < bits * d; k++)
         if (!isfinite(w[k])) {
             if (err && errlen)

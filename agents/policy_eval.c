@@ -161,7 +161,7 @@ static int fly_range(const rg_evaluator *ev, const rg_slice *sl, int lo, int hi)
             int running = 0;
             for (int i = 0; i < batch; i++) {
                 running += !sl->te[i] && !sl->tr[i];
-                sl->act[i] = rg_policy_act(p, sl->obs + (size_t)i * (size_t)d, seeds[i], step);
+                rg_policy_act(p, sl->obs + (size_t)i * (size_t)d, seeds[i], step, &sl->act[i]);
             }
             if (!running)
                 break;
@@ -197,7 +197,9 @@ int rg_evaluator_run(rg_evaluator *ev, const rg_policy *p, int64_t first, int co
         return RG_EINVAL;
     if (fired)
         memset(fired, 0, (size_t)count * sizeof *fired);
-    if (rg_obs_size(ev->m) != p->d || rg_action_count(ev->m) != p->actions)
+    rg_action_space space;
+    rg_model_action_space(ev->m, &space);
+    if (rg_obs_size(ev->m) != p->d || space.kind != p->space.kind || space.count != p->actions)
         return RG_EMISMATCH;
     ev->p = p;
     ev->first = first;

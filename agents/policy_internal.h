@@ -6,6 +6,7 @@
 #include <stdint.h>
 
 #include "rocketgym/agents.h"
+#include "rocketgym/env.h"
 #include "rocketgym/schedule.h"
 
 enum { RG_POL_LINEAR = 0, RG_POL_TABULAR, RG_POL_IDLE, RG_POL_RANDOM, RG_POL_PD, RG_POL_FIXED, RG_POL_SCHEDULES };
@@ -30,9 +31,10 @@ struct rg_policy {
     int kind;
     char name[24];
     const rg_model *m;
-    int d;       // observation size
-    int bits;    // controllable engines
-    int actions; // 2^bits
+    int d;                 // observation size
+    rg_action_space space; // m's (every policy acts in a discrete space)
+    int bits;              // controllable engines: space.dims
+    int actions;           // 2^bits: space.count
     // linear: score_b = sum_j w[b*d+j] (obs_j - mean_j) / std_j, fire bit b when score_b > 0
     double *w;
     double *mean;

@@ -33,7 +33,7 @@ cJSON *rg_policy_to_json(const rg_policy *p)
     rg_jadd_num(doc, "action_count", p->actions);
     cJSON *names = cJSON_AddArrayToObject(doc, "action_engines");
     for (int b = 0; b < p->bits; b++)
-        cJSON_AddItemToArray(names, cJSON_CreateString(rg_model_engine_name(p->m, rg_action_engine(p->m, b))));
+        cJSON_AddItemToArray(names, cJSON_CreateString(p->space.name[b]));
     cJSON_AddItemToObject(doc, "config", config);
     if (p->kind == RG_POL_LINEAR) {
         cJSON *lin = cJSON_AddObjectToObject(doc, "linear");
@@ -206,10 +206,12 @@ int rg_policy_from_json(const rg_jctx *ctx, const cJSON *root, const rg_model *m
     if ((rc = rg_jnumber(ctx, root, "obs_size", "", 1, 0, &d)) ||
         (rc = rg_jnumber(ctx, root, "action_count", "", 1, 0, &actions)))
         return rc;
-    if (d != rg_obs_size(m) || actions != rg_action_count(m)) {
+    rg_action_space space;
+    rg_model_action_space(m, &space);
+    if (d != rg_obs_size(m) || actions != space.count) {
         return rg_jfail(ctx, RG_EMISMATCH, d != rg_obs_size(m) ? "obs_size" : "action_count",
                         "the policy has %g observations and %g actions; config %s has %d and %d", d, actions,
-                        rg_model_label(m), rg_obs_size(m), rg_action_count(m));
+                        rg_model_label(m), rg_obs_size(m), space.count);
     }
     rg_policy *p = rg_policy_new(m, k, kind);
     if (!p)

@@ -66,7 +66,7 @@ static double reference_step(rg_env **ref, int n, const int32_t *actions, float 
         float r;
         uint8_t te, tr;
         float *o = obs + (size_t)i * (size_t)no;
-        rg_env_step(ref[i], actions[i], o, &r, &te, &tr, NULL);
+        rg_env_step(ref[i], &actions[i], o, &r, &te, &tr, NULL);
         if (te || tr)
             rg_env_reset_next(ref[i], o, NULL);
         sum += r;
@@ -113,8 +113,10 @@ static int run(void *settings_, const cli_run *cr)
     }
     rg_rng rng;
     rg_rng_seed(&rng, seed ^ 0xbe5c);
+    rg_action_space space; // discrete: uniformly random actions of [0, count)
+    rg_model_action_space(m, &space);
     for (int k = 0; k < NA; k++)
-        table[k] = (int32_t)rg_rng_below(&rng, (uint64_t)rg_action_count(m));
+        table[k] = (int32_t)rg_rng_below(&rng, (uint64_t)space.count);
     double single = 0;
     if (!vec_only) { // One environment.
         if (rg_env_create(m, &env, err, sizeof err)) {
@@ -126,7 +128,7 @@ static int run(void *settings_, const cli_run *cr)
         double t0 = cli_now();
         for (long k = 0; k < single_steps; k++) {
             uint8_t a, b;
-            rg_env_step(env, table[k & (NA - 1)], obs, rew, &a, &b, NULL);
+            rg_env_step(env, &table[k & (NA - 1)], obs, rew, &a, &b, NULL);
             if (a || b)
                 rg_env_reset_next(env, obs, NULL);
         }

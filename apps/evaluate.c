@@ -130,7 +130,9 @@ static int write_trajectory(const rg_policy *p, const rg_model *m, uint64_t seed
         if (stepped) {
             double before[RG_NSTATE];
             memcpy(before, s, sizeof s);
-            rg_env_step(env, rg_policy_act(p, obs, key, k), obs, NULL, &te, &tr, &info);
+            int32_t action; // the policy's (a discrete space)
+            rg_policy_act(p, obs, key, k, &action);
+            rg_env_step(env, &action, obs, NULL, &te, &tr, &info);
             mask = info.fired;
             memcpy(s, before, sizeof s);
         }
@@ -214,8 +216,10 @@ static int replay(const rg_policy *sched, const rg_model *m, const char *path, i
         rg_info info;
         uint8_t te = 0, tr = 0;
         rg_env_reset(env, seed, obs, &info);
-        for (int32_t k = 0; !te && !tr; k++)
-            rg_env_step(env, rg_policy_act(sched, obs, seed, k), obs, NULL, &te, &tr, &info);
+        for (int32_t k = 0, action; !te && !tr; k++) {
+            rg_policy_act(sched, obs, seed, k, &action);
+            rg_env_step(env, &action, obs, NULL, &te, &tr, &info);
+        }
         n++;
         if (info.altitude == altitude)
             ok++;

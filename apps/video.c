@@ -68,7 +68,9 @@ int video_episode(const char *tool, const rg_policy *p, const rg_model *m, uint6
         n++;
         if (te || tr)
             break;
-        rc = rg_env_step(env, rg_policy_act(p, obs, key, k), obs, NULL, &te, &tr, NULL);
+        int32_t action; // the policy's (a discrete space)
+        if (!(rc = rg_policy_act(p, obs, key, k, &action)))
+            rc = rg_env_step(env, &action, obs, NULL, &te, &tr, NULL);
     }
     rg_env_free(env);
     free(obs);
@@ -106,9 +108,12 @@ int video_bench(const char *tool, const rg_model *m, int size, long frames, uint
     rg_rng rng;
     rg_rng_seed(&rng, seed);
     rg_env_reset(env, seed, obs, NULL);
+    rg_action_space space; // discrete: uniformly random actions of [0, count)
+    rg_model_action_space(m, &space);
     for (int k = 0; k < STATES; k++) {
         uint8_t te, tr;
-        rg_env_step(env, (int32_t)rg_rng_below(&rng, (uint64_t)rg_action_count(m)), obs, NULL, &te, &tr, NULL);
+        int32_t action = (int32_t)rg_rng_below(&rng, (uint64_t)space.count);
+        rg_env_step(env, &action, obs, NULL, &te, &tr, NULL);
         rg_frame_of_env(env, &fr[k]);
         if (te || tr)
             rg_env_reset_next(env, obs, NULL);

@@ -59,8 +59,10 @@ int main(int argc, char **argv)
             return 1;
         for (int i = 0; i < n; i++)
             rg_batch_reset(&b[c], i, (uint64_t)i, obs[c] + (size_t)i * (size_t)rg_obs_size(m));
+        rg_action_space space; // discrete: uniformly random actions of [0, count)
+        rg_model_action_space(m, &space);
         for (int k = 0; k < n * T; k++)
-            acts[k] = (int32_t)rg_rng_below(&g, (uint64_t)rg_action_count(m));
+            acts[k] = (int32_t)rg_rng_below(&g, (uint64_t)space.count);
     }
     for (int round = 0; round < ROUNDS; round++)
         for (int c = 0; c < 2; c++) {

@@ -1,5 +1,6 @@
 /* The actions' wrenches: the tables of wrenches per action (planned per batch, tabulated per
- * episode), the check of actions, and the actions pass for actions that are not plain. */
+ * episode), and the actions pass per kind of space (its check, and its form for actions that are
+ * not plain). */
 #include <math.h>
 #include <stdint.h>
 
@@ -7,6 +8,7 @@
 #include "batch.h"
 #include "kernel.h"
 #include "rhs.h"
+#include "rocketgym/env.h"
 
 /* Returns the engines action fires, always-on ones (the mask always) included, no budgets applied. */
 uint32_t rg_batch_action_mask(const rg_batch *b, uint32_t always, int32_t action)
@@ -79,8 +81,10 @@ double rg_batch_largest_force(const rg_batch *b, const rg_lane *L)
     return sqrt(best);
 }
 
-int rg_batch_check_actions(const rg_batch *b, const int32_t *actions, int n)
+/* A discrete action is an int32_t mask over the controllable engines. */
+static int discrete_check(const rg_batch *b, const void *buf, int n)
 {
+    const int32_t *actions = buf;
     uint32_t limit = 1u << b->bits, bad = 0;
     for (int i = 0; i < n; i++) // branch-free first (it vectorizes), then find the first
         bad |= (uint32_t)actions[i] >= limit;
@@ -90,15 +94,26 @@ int rg_batch_check_actions(const rg_batch *b, const int32_t *actions, int n)
     return -1;
 }
 
-/* 1 when actions need no budgets, no thruster count, and the wrench and mask tables hold them. */
-int rg_batch_plain_actions(const rg_batch *b)
-{
-    return b->n_budget == 0 && b->bits <= RG_WTAB_BITS && b->thruster_cost == 0.0;
-}
+int rg_batch_check_actions(const rg_batch *b, const void *actions, int n) { return b->act->check(b, actions, n); }
 
-/* prepare_range for actions that are not plain (rg_batch_plain_actions): budgets, counts or no table,
- * compiled once rather than into every physics variant. */
-void rg_batch_prepare_lanes(rg_batch *b, int c0, int c1, const int32_t *actions, int idle_ended)
+/* prepare_range for discrete actions that are not plain (rg_batch_plain_actions): budgets, counts or
+ * no table, compiled once rather than into every physics variant. */
+static void discrete_prepare(rg_batch *b, int c0, int c1, const void *actions, int idle_ended)
 {
     prepare_range(b, c0, c1, actions, idle_ended, 0);
+}
+
+/* The actions pass per kind of space. A box's check and pass (its floats into a wrench and the
+ * engines fired) go in its slot; until a config can declare a box, there are none. */
+static const rg_action_ops discrete = {discrete_check, discrete_prepare};
+static const rg_action_ops *const kinds[] = {[RG_ACTION_DISCRETE] = &discrete, [RG_ACTION_BOX] = NULL};
+
+const rg_action_ops *rg_action_kind(int32_t kind)
+{
+    return kind >= 0 && kind < (int32_t)(sizeof kinds / sizeof kinds[0]) ? kinds[kind] : NULL;
+}
+
+int rg_batch_plain_actions(const rg_batch *b)
+{
+    return b->act == &discrete && b->n_budget == 0 && b->bits <= RG_WTAB_BITS && b->thruster_cost == 0.0;
 }

@@ -1,6 +1,8 @@
 /* Internal: the actions pass, the first of a step (kernel.h): each lane's wrench for its action
- * into the fm rows, budgets spent, engines fired. The plain form (rg_batch_plain_actions) is inlined into
- * every physics variant; the rest runs once, outside (rg_batch_prepare_lanes). */
+ * into the fm rows, budgets spent, engines fired. The one place an action of a space's kind
+ * (RG_ACTION_*) becomes a wrench: a table of functions per kind (rg_action_kind), chosen once by
+ * rg_batch_init. The plain form of a discrete action (rg_batch_plain_actions) is inlined into every
+ * physics variant; the rest runs once, outside, through the kind's functions. */
 #ifndef RG_ACTIONS_H
 #define RG_ACTIONS_H
 
@@ -8,6 +10,20 @@
 
 #include "batch.h"
 #include "kernel.h"
+
+/* The actions pass of one kind of action space: what a step does with the actions it is given. */
+typedef struct rg_action_ops {
+    // The index of the first of the n actions at actions outside the space, or -1.
+    int (*check)(const rg_batch *b, const void *actions, int n);
+    // The actions pass of lanes [c0, c1) (c0 a multiple of RG_LANES) for actions the physics
+    // variants do not inline: each lane's wrench into the fm rows and its fired mask, an idle lane
+    // (ended, when idle_ended) firing nothing and keeping its mask, as prepare_range.
+    void (*prepare)(rg_batch *b, int c0, int c1, const void *actions, int idle_ended);
+} rg_action_ops;
+
+/* The actions pass of kind (RG_ACTION_*), or NULL for a kind it has none for (a box: no config
+ * declares one yet). */
+const rg_action_ops *rg_action_kind(int32_t kind);
 
 /* The engines action fires, always-on ones (always) included, no budgets applied. */
 uint32_t rg_batch_action_mask(const rg_batch *b, uint32_t always, int32_t action);
@@ -24,11 +40,9 @@ void rg_batch_tabulate_wrench(const rg_batch *b, rg_lane *L);
 /* The largest force magnitude (N) in lane L's table of wrenches. */
 double rg_batch_largest_force(const rg_batch *b, const rg_lane *L);
 
-/* 1 when actions need no budgets, no thruster count, and the wrench and mask tables hold them. */
+/* 1 when actions are discrete and need no budgets, no thruster count, and the wrench and mask
+ * tables hold them: the variants then run prepare_range inlined, the rest b->act->prepare. */
 int rg_batch_plain_actions(const rg_batch *b);
-
-/* The actions pass of lanes [c0, c1) for actions that are not plain (prepare_range). */
-void rg_batch_prepare_lanes(rg_batch *b, int c0, int c1, const int32_t *actions, int idle_ended);
 
 /* Writes lane i's wrench for action into its column fm of the fm rows, spending thruster budgets;
  * returns the engines fired. plain (a constant at each call site): the batch has rg_batch_plain_actions. */

@@ -77,9 +77,13 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
         return RG_EINVAL;
     b->m = m;
     b->obs_size = rg_obs_size(m);
-    b->bits = rg_action_bits(m);
+    rg_action_space space;
+    rg_model_action_space(m, &space);
+    if (!(b->act = rg_action_kind(space.kind)))
+        return RG_EINVAL;
+    b->bits = space.dims;
     for (int k = 0; k < b->bits; k++) {
-        b->engine_of_bit[k] = rg_action_engine(m, k);
+        b->engine_of_bit[k] = space.engine[k];
         if (rg_model_engine_has_budget(m, b->engine_of_bit[k]))
             b->budget_bit[b->n_budget++] = k;
     }

@@ -109,7 +109,8 @@ typedef struct rg_batch {
     int n;      // environments
     int stride; // n rounded up to a multiple of RG_LANES
     int obs_size;
-    int bits; // controllable engines
+    const struct rg_action_ops *act; // the actions pass of the model's kind of space (actions.h)
+    int bits;                        // controllable engines (a discrete action's bits)
     int engine_of_bit[RG_MAX_ENGINES];
     int n_budget;                   // controllable engines with a budget (they add observation elements)
     int budget_bit[RG_MAX_ENGINES]; // action bit of the b-th budgeted engine
@@ -195,9 +196,9 @@ enum {
 };
 
 /* Steps environments [lo, hi), lo a multiple of RG_LANES (a step's passes write whole blocks).
- * actions are indexed by environment; the outputs too (obs by environment x obs_size). Actions
- * must have been validated. */
-void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *obs, float *rewards, uint8_t *terminated,
+ * actions (of the model's kind of space, b->act) are indexed by environment; the outputs too (obs
+ * by environment x obs_size). Actions must have been validated (rg_batch_check_actions). */
+void rg_batch_step(rg_batch *b, int lo, int hi, const void *actions, float *obs, float *rewards, uint8_t *terminated,
                    uint8_t *truncated, int mode);
 
 /* Writes environment i's state (RG_NSTATE doubles). */
@@ -219,7 +220,7 @@ void rg_batch_snapshot(const rg_batch *b, int i, void *buf);
  * RG_EMISMATCH (wrong size or another model) or RG_EPARSE (not a snapshot, or out of range). */
 int rg_batch_restore(rg_batch *b, int i, const void *buf, size_t len);
 
-/* Returns the index of the first action outside [0, 2^bits) in actions[0..n), or -1. */
-int rg_batch_check_actions(const rg_batch *b, const int32_t *actions, int n);
+/* Returns the index of the first of the n actions at actions outside the model's space, or -1. */
+int rg_batch_check_actions(const rg_batch *b, const void *actions, int n);
 
 #endif

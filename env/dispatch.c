@@ -23,7 +23,7 @@ static rg_physics_fn *variant(const rg_batch *b)
 
 void rg_batch_substep(rg_batch *b, int lo, int hi) { variant(b)(b, lo, hi, 1, NULL); }
 
-void rg_batch_step(rg_batch *b, int lo, int hi, const int32_t *actions, float *obs, float *rewards, uint8_t *terminated,
+void rg_batch_step(rg_batch *b, int lo, int hi, const void *actions, float *obs, float *rewards, uint8_t *terminated,
                    uint8_t *truncated, int mode)
 {
     const int hold = mode == RG_BATCH_HOLD;

@@ -65,18 +65,18 @@ int rg_env_reset_next(rg_env *env, float *obs, rg_info *info)
     return RG_OK;
 }
 
-int rg_env_step(rg_env *env, int32_t action, float *obs, float *reward, uint8_t *terminated, uint8_t *truncated,
+int rg_env_step(rg_env *env, const void *action, float *obs, float *reward, uint8_t *terminated, uint8_t *truncated,
                 rg_info *info)
 {
-    if (!env || !obs)
+    if (!env || !action || !obs)
         return RG_EINVAL;
     if (!env->started || env->b.lanes[0].ended)
         return RG_ESTATE;
-    if (rg_batch_check_actions(&env->b, &action, 1) >= 0)
+    if (rg_batch_check_actions(&env->b, action, 1) >= 0)
         return RG_ERANGE;
     float r;
     uint8_t te, tr;
-    rg_batch_step(&env->b, 0, 1, &action, obs, &r, &te, &tr, RG_BATCH_SINGLE);
+    rg_batch_step(&env->b, 0, 1, action, obs, &r, &te, &tr, RG_BATCH_SINGLE);
     if (reward)
         *reward = r;
     if (terminated)

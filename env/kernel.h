@@ -6,7 +6,9 @@
  * (pipeline.h), RG_STEP_BLOCKS blocks at a time, so that the rows one pass writes and the next
  * reads stay in the first-level cache:
  *   1. actions (actions.h): each lane's wrench for its action into the fm rows, budgets spent,
- *      engines fired (plain actions copy a tabulated wrench, inlined; the rest once, outside);
+ *      engines fired; the one place an action of its kind of space (discrete today) becomes a
+ *      wrench (plain discrete actions copy a tabulated wrench, inlined; the rest once, outside,
+ *      through the kind's functions);
  *   2. xprev: X before the step;
  *   3. integration (integrate.h, integrate_lanes.h): the substeps, with the pad, small angles
  *      first (redone in full when one is not small), in double, or in single precision with two
@@ -56,7 +58,7 @@ typedef float v16f __attribute__((vector_size(64)));
 /* What one environment step of physics reads and writes beside the batch, indexed by
  * environment, and what it does with ended episodes. */
 typedef struct step_io {
-    const int32_t *actions;
+    const void *actions; // of the batch's kind of space (b->act)
     float *obs, *rewards;
     uint8_t *terminated, *truncated;
     int autoreset, hold; // the mode of rg_batch_step

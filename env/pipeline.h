@@ -92,9 +92,9 @@ static inline __attribute__((always_inline)) void physics_lanes(rg_batch *b, int
         int k1 = bhi - k0 > RG_STEP_BLOCKS ? k0 + RG_STEP_BLOCKS : bhi;
         int i0 = k0 * RG_LANES, i1 = hi - i0 > RG_STEP_BLOCKS * RG_LANES ? k1 * RG_LANES : hi;
         if (io->plain) // the table's copies, in the variant; the rest once, outside
-            prepare_range(b, i0, i1, io->actions, idle_ended, 1);
+            prepare_range(b, i0, i1, (const int32_t *)io->actions, idle_ended, 1);
         else
-            rg_batch_prepare_lanes(b, i0, i1, io->actions, idle_ended);
+            b->act->prepare(b, i0, i1, io->actions, idle_ended);
         for (int k = k0; k < k1; k++)
             xprev_row(b, k, lanes);
         for (int k = 0; k < substeps; k++)

@@ -1,8 +1,10 @@
 /* The observation and action spaces of a model's environments. */
 #include <math.h>
+#include <string.h>
 
 #include "batch.h"
 #include "model_internal.h"
+#include "rocketgym/env.h"
 #include "rocketgym/error.h"
 
 /* Observation layout: the 12 states, the fraction of the horizon left, the inertial up vector's
@@ -12,11 +14,11 @@ static const char *const fixed_names[] = {"x",    "y",      "z",    "vx",       
                                           "dpsi", "dtheta", "dphi", "time_left", "up_y", "up_z", "p",   "q",     "r"};
 #define N_FIXED ((int)(sizeof fixed_names / sizeof fixed_names[0]))
 
-int rg_action_bits(const rg_model *m) { return m->n_engines - __builtin_popcount(m->always_on); }
+/* The controllable (not always-on) engines: the bits of a discrete action. */
+static int action_bits(const rg_model *m) { return m->n_engines - __builtin_popcount(m->always_on); }
 
-int rg_action_count(const rg_model *m) { return 1 << rg_action_bits(m); }
-
-int rg_action_engine(const rg_model *m, int bit)
+/* The engine (config order) that action bit `bit` fires, or -1. */
+static int action_engine(const rg_model *m, int bit)
 {
     for (int e = 0, k = 0; e < m->n_engines; e++) {
         if ((m->always_on >> e) & 1u)
@@ -27,11 +29,32 @@ int rg_action_engine(const rg_model *m, int bit)
     return -1;
 }
 
+_Static_assert(RG_MAX_ENGINES <= RG_MAX_ACTION_DIMS, "a discrete space has a dimension per engine");
+
+int rg_model_action_space_(const rg_model *m, rg_action_space *space, size_t space_size)
+{
+    if (!m || !space || space_size != sizeof *space)
+        return RG_EINVAL;
+    // Every model is discrete: a box space (RG_ACTION_BOX) is described here, from its config,
+    // once a config can declare one.
+    memset(space, 0, sizeof *space);
+    space->kind = RG_ACTION_DISCRETE;
+    space->dims = action_bits(m);
+    space->count = 1 << space->dims;
+    for (int d = 0; d < RG_MAX_ACTION_DIMS; d++)
+        space->engine[d] = d < space->dims ? action_engine(m, d) : -1;
+    for (int d = 0; d < space->dims; d++) {
+        space->high[d] = 1.0f;
+        space->name[d] = m->names[space->engine[d]];
+    }
+    return RG_OK;
+}
+
 /* Returns the engine of the b-th budgeted controllable engine, or -1. */
 static int budget_engine(const rg_model *m, int b)
 {
-    for (int k = 0, n = 0; k < rg_action_bits(m); k++) {
-        int e = rg_action_engine(m, k);
+    for (int k = 0, n = 0; k < action_bits(m); k++) {
+        int e = action_engine(m, k);
         if (((m->has_budget >> e) & 1u) && n++ == b)
             return e;
     }
@@ -41,8 +64,8 @@ static int budget_engine(const rg_model *m, int b)
 int rg_obs_size(const rg_model *m)
 {
     int n = 0;
-    for (int k = 0; k < rg_action_bits(m); k++)
-        n += (int)((m->has_budget >> rg_action_engine(m, k)) & 1u);
+    for (int k = 0; k < action_bits(m); k++)
+        n += (int)((m->has_budget >> action_engine(m, k)) & 1u);
     return N_FIXED + n;
 }
 

@@ -15,7 +15,7 @@ struct rg_vec {
     int mode; // RG_BATCH_AUTORESET or RG_BATCH_HOLD
     int started;
     // The job in flight.
-    const int32_t *actions;
+    const void *actions;
     float *obs, *rewards;
     uint8_t *terminated, *truncated;
     const uint64_t *seeds;
@@ -188,7 +188,7 @@ static void step_part(void *ctx, int part, int parts)
         rg_batch_step(&v->b, lo, hi, v->actions, v->obs, v->rewards, v->terminated, v->truncated, v->mode);
 }
 
-int rg_vec_step(rg_vec *v, const int32_t *actions, float *obs, float *rewards, uint8_t *terminated, uint8_t *truncated)
+int rg_vec_step(rg_vec *v, const void *actions, float *obs, float *rewards, uint8_t *terminated, uint8_t *truncated)
 {
     if (!v || !actions || !obs)
         return RG_EINVAL;

@@ -12,6 +12,8 @@ rg_cmocka(test_env SOURCES test_env.c TESTS
   env_info_tilt_fired_and_time_match_the_state
   env_observation_layout_names_and_bounds
   params_and_task_writers_refuse_a_struct_of_another_size
+  action_space_of_each_builtin_is_a_mask_over_its_controllable_engines
+  a_missing_action_is_einval_for_one_environment_and_a_vector
 )
 rg_cmocka(test_vec SOURCES test_vec.c TESTS
   vec_is_bitwise_identical_at_1_2_and_4_threads_across_autoresets

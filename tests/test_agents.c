@@ -48,7 +48,7 @@ static float *observations(const rg_model *m, int n)
         uint8_t te = 0, tr = 0;
         rg_env_reset(env, ep, obs + (size_t)i * (size_t)d, NULL);
         for (i++; !te && !tr && i < half; i++)
-            rg_env_step(env, (int32_t)(next_u64(&s) % (uint64_t)rg_action_count(m)), obs + (size_t)i * (size_t)d, NULL,
+            tu_step(env, (int32_t)(next_u64(&s) % (uint64_t)tu_action_count(m)), obs + (size_t)i * (size_t)d, NULL,
                         &te, &tr, NULL);
     }
     rg_env_free(env);
@@ -120,7 +120,7 @@ static void check_round_trip(rg_policy *p, const rg_model *m)
     assert_ptr_equal(rg_policy_model(fit), m);
     assert_ptr_equal(rg_policy_model(own), embedded);
     assert_int_equal(rg_obs_size(rg_policy_model(own)), rg_obs_size(m));
-    assert_int_equal(rg_action_count(rg_policy_model(own)), rg_action_count(m));
+    assert_int_equal(tu_action_count(rg_policy_model(own)), tu_action_count(m));
     if (p->kind == RG_POL_LINEAR) { // every number bit-exact
         assert_memory_equal(own->w, p->w, (size_t)p->bits * (size_t)p->d * sizeof *p->w);
         assert_memory_equal(own->mean, p->mean, (size_t)p->d * sizeof *p->mean);
@@ -132,13 +132,13 @@ static void check_round_trip(rg_policy *p, const rg_model *m)
     const int n = 20000, d = rg_obs_size(m);
     float *obs = observations(m, n);
     int distinct = 0;
-    int32_t first = rg_policy_act(p, obs, 0, 0);
+    int32_t first = tu_act(p, obs, 0, 0);
     for (int i = 0; i < n; i++) {
         const float *o = obs + (size_t)i * (size_t)d;
-        int32_t want = rg_policy_act(p, o, (uint64_t)i, i);
-        assert_true(want >= 0 && want < rg_action_count(m));
+        int32_t want = tu_act(p, o, (uint64_t)i, i);
+        assert_true(want >= 0 && want < tu_action_count(m));
         distinct += want != first;
-        if (rg_policy_act(own, o, (uint64_t)i, i) != want || rg_policy_act(fit, o, (uint64_t)i, i) != want)
+        if (tu_act(own, o, (uint64_t)i, i) != want || tu_act(fit, o, (uint64_t)i, i) != want)
             fail_msg("observation %d: the loaded policy acts differently", i);
     }
     if (distinct <= n / 20)
@@ -225,8 +225,8 @@ static void trained_policy_round_trip(void **state)
         const int n = 5000, d = rg_obs_size(m);
         float *obs = observations(m, n);
         for (int i = 0; i < n; i++)
-            assert_int_equal(rg_policy_act(p, obs + (size_t)i * (size_t)d, 0, i),
-                             rg_policy_act(t->pol, obs + (size_t)i * (size_t)d, 0, i));
+            assert_int_equal(tu_act(p, obs + (size_t)i * (size_t)d, 0, i),
+                             tu_act(t->pol, obs + (size_t)i * (size_t)d, 0, i));
         free(obs);
         check_round_trip(p, m);
         rg_policy_free(p);
@@ -572,7 +572,7 @@ static void evaluate_flies_the_eval_seeds(void **state)
         uint8_t te = 0, tr = 0;
         rg_env_reset(env, key, obs, &info);
         for (int32_t k = 0; !te && !tr; k++)
-            rg_env_step(env, rg_policy_act(p, obs, key, k), obs, NULL, &te, &tr, &info);
+            tu_step(env, tu_act(p, obs, key, k), obs, NULL, &te, &tr, &info);
         assert_memory_equal(&info.episode_return, &r[j], sizeof r[j]);
     }
     rg_env_free(env);
@@ -823,10 +823,10 @@ static void baselines_exist_and_act_deterministically(void **state)
         int distinct = 0;
         for (int i = 0; i < 2000; i++) {
             const float *o = obs + (size_t)i * (size_t)d;
-            int32_t a = rg_policy_act(p, o, (uint64_t)i * 7919, i);
-            assert_true(a >= 0 && a < rg_action_count(m));
-            assert_int_equal(a, rg_policy_act(p, o, (uint64_t)i * 7919, i));
-            distinct += a != rg_policy_act(p, obs, 0, 0);
+            int32_t a = tu_act(p, o, (uint64_t)i * 7919, i);
+            assert_true(a >= 0 && a < tu_action_count(m));
+            assert_int_equal(a, tu_act(p, o, (uint64_t)i * 7919, i));
+            distinct += a != tu_act(p, obs, 0, 0);
         }
         if (strcmp(names[k], "idle") == 0)
             assert_int_equal(distinct, 0);

@@ -976,7 +976,7 @@ static void env_nonfinite_state_ends_the_episode_with_failure_nonfinite(void **s
     int n = rg_obs_size(m), steps = 0;
     assert_int_equal(rg_env_reset(env, 7, obs, &info), 0);
     while (!te && !tr && steps < 100) {
-        assert_int_equal(rg_env_step(env, 1, obs, &reward, &te, &tr, &info), 0);
+        assert_int_equal(tu_step(env, 1, obs, &reward, &te, &tr, &info), 0);
         steps++;
         for (int i = 0; i < n; i++)
             assert_true(isfinite(obs[i]));
@@ -991,7 +991,7 @@ static void env_nonfinite_state_ends_the_episode_with_failure_nonfinite(void **s
     // Penalty mode: the failing step pays the penalty, never a non-finite reward.
     assert_true(reward == -5.0f);
     // The episode is over: another step is refused, not integrated.
-    assert_int_equal(rg_env_step(env, 0, obs, &reward, &te, &tr, &info), RG_ESTATE);
+    assert_int_equal(tu_step(env, 0, obs, &reward, &te, &tr, &info), RG_ESTATE);
     rg_env_free(env);
     rg_model_free(m);
 }
@@ -1030,7 +1030,7 @@ static void env_huge_finite_state_gives_finite_observations_and_rewards(void **s
     rg_info info;
     double s[RG_NSTATE];
     assert_int_equal(rg_env_reset(env, 3, obs, &info), 0);
-    assert_int_equal(rg_env_step(env, 0, obs, &reward, &te, &tr, &info), 0);
+    assert_int_equal(tu_step(env, 0, obs, &reward, &te, &tr, &info), 0);
     rg_env_state(env, s, NULL);
     assert_true(isfinite(s[RG_X]) && s[RG_X] > 1e300); // finite, far beyond FLT_MAX
     assert_false(te);
@@ -1039,7 +1039,7 @@ static void env_huge_finite_state_gives_finite_observations_and_rewards(void **s
     assert_true(isfinite(reward));
     // Onwards it overflows: the episode ends as nonfinite, every float still finite.
     for (int k = 0; k < 200 && !te && !tr; k++) {
-        assert_int_equal(rg_env_step(env, 0, obs, &reward, &te, &tr, &info), 0);
+        assert_int_equal(tu_step(env, 0, obs, &reward, &te, &tr, &info), 0);
         for (int i = 0; i < rg_obs_size(m); i++)
             assert_true(isfinite(obs[i]));
         assert_true(isfinite(reward));

@@ -78,8 +78,8 @@ static int32_t policy(int pol, const rg_model *m, const float *o, uint64_t *s)
 {
     switch (pol) {
     case POL_PD: return pd_action(m, o);
-    case POL_RANDOM: return next_action(s, rg_action_count(m));
-    case POL_ALL: return rg_action_count(m) - 1;
+    case POL_RANDOM: return next_action(s, tu_action_count(m));
+    case POL_ALL: return tu_action_count(m) - 1;
     default: return 0;
     }
 }
@@ -95,7 +95,7 @@ static int run_episode(rg_env *env, int pol, uint64_t *s, float *o, double *rewa
     *te = *tr = 0;
     while (!*te && !*tr) {
         float r;
-        int rc = rg_env_step(env, policy(pol, m, o, s), o, &r, te, tr, info);
+        int rc = tu_step(env, policy(pol, m, o, s), o, &r, te, tr, info);
         TU_CHECK(rc == RG_OK, "rg_env_step: %d", rc);
         fsum += r;
         n++;
@@ -120,7 +120,7 @@ static void record(const rg_model *m, uint64_t seed, int n, float *obs, float *r
     memcpy(obs, o, sizeof(float) * (size_t)os);
     for (int t = 0; t < n; t++) {
         uint8_t te, tr;
-        assert_int_equal(rg_env_step(env, next_action(&s, rg_action_count(m)), o, &rew[t], &te, &tr, NULL), RG_OK);
+        assert_int_equal(tu_step(env, next_action(&s, tu_action_count(m)), o, &rew[t], &te, &tr, NULL), RG_OK);
         memcpy(obs + (size_t)(t + 1) * (size_t)os, o, sizeof(float) * (size_t)os);
         flags[t] = (uint8_t)(te | tr << 1);
         if (te || tr)
@@ -165,15 +165,15 @@ static void env_invalid_action_is_erange_and_leaves_the_state_untouched(void **s
     (void)state;
     rg_model *m = tu_load_model("builtin:takeoff-hard");
     rg_env *env = tu_make_env(m), *ref = tu_make_env(m);
-    int os = rg_obs_size(m), count = rg_action_count(m);
+    int os = rg_obs_size(m), count = tu_action_count(m);
     assert_int_equal(count, 16);
     float o[MAX_OBS], oref[MAX_OBS];
     assert_int_equal(rg_env_reset(env, 7, o, NULL), RG_OK);
     assert_int_equal(rg_env_reset(ref, 7, oref, NULL), RG_OK);
     for (int t = 0; t < 5; t++) {
         int32_t a = (int32_t)(t * 5 % count);
-        assert_int_equal(rg_env_step(env, a, o, NULL, NULL, NULL, NULL), RG_OK);
-        assert_int_equal(rg_env_step(ref, a, oref, NULL, NULL, NULL, NULL), RG_OK);
+        assert_int_equal(tu_step(env, a, o, NULL, NULL, NULL, NULL), RG_OK);
+        assert_int_equal(tu_step(ref, a, oref, NULL, NULL, NULL, NULL), RG_OK);
     }
     double s0[12], s1[12];
     rg_params p0, p1;
@@ -187,7 +187,7 @@ static void env_invalid_action_is_erange_and_leaves_the_state_untouched(void **s
             junk[j] = -777.0f;
         float r = -5.0f;
         uint8_t te = 9, tr = 9;
-        int rc = rg_env_step(env, bad[k], junk, &r, &te, &tr, NULL);
+        int rc = tu_step(env, bad[k], junk, &r, &te, &tr, NULL);
         TU_CHECK(rc == RG_ERANGE, "action %d: got %d, want RG_ERANGE", (int)bad[k], rc);
         for (int j = 0; j < os; j++)
             TU_CHECK(junk[j] == -777.0f, "action %d wrote obs[%d]", (int)bad[k], j);
@@ -207,8 +207,8 @@ static void env_invalid_action_is_erange_and_leaves_the_state_untouched(void **s
             assert_int_equal(rg_env_reset_next(env, o, NULL), RG_OK);
             assert_int_equal(rg_env_reset_next(ref, oref, NULL), RG_OK);
         }
-        assert_int_equal(rg_env_step(env, a, o, &r, &te, &tr, NULL), RG_OK);
-        assert_int_equal(rg_env_step(ref, a, oref, &rr, &rte, &rtr, NULL), RG_OK);
+        assert_int_equal(tu_step(env, a, o, &r, &te, &tr, NULL), RG_OK);
+        assert_int_equal(tu_step(ref, a, oref, &rr, &rte, &rtr, NULL), RG_OK);
         assert_memory_equal(o, oref, sizeof(float) * (size_t)os);
         assert_memory_equal(&r, &rr, sizeof r);
         assert_int_equal(te, rte);
@@ -227,7 +227,7 @@ static void env_step_before_reset_and_after_the_end_is_estate(void **state)
     float o[MAX_OBS];
     double st[12];
     rg_info info;
-    assert_int_equal(rg_env_step(env, 0, o, NULL, NULL, NULL, NULL), RG_ESTATE);
+    assert_int_equal(tu_step(env, 0, o, NULL, NULL, NULL, NULL), RG_ESTATE);
     assert_int_equal(rg_env_reset_next(env, o, NULL), RG_ESTATE);
     assert_int_equal(rg_env_state(env, st, NULL), RG_ESTATE);
     rg_task task;
@@ -235,7 +235,7 @@ static void env_step_before_reset_and_after_the_end_is_estate(void **state)
     assert_int_equal(rg_env_task(env, NULL), RG_EINVAL);
     assert_int_equal(rg_env_task(NULL, &task), RG_EINVAL);
     assert_int_equal(rg_env_info(env, &info), RG_ESTATE);
-    assert_int_equal(rg_env_step(NULL, 0, o, NULL, NULL, NULL, NULL), RG_EINVAL);
+    assert_int_equal(tu_step(NULL, 0, o, NULL, NULL, NULL, NULL), RG_EINVAL);
     assert_int_equal(rg_env_reset(env, 1, NULL, NULL), RG_EINVAL);
     rg_env *bad = NULL;
     char err[RG_ERRLEN] = "";
@@ -258,7 +258,7 @@ static void env_step_before_reset_and_after_the_end_is_estate(void **state)
             assert_int_equal(rg_env_info(env, &before), RG_OK);
             assert_int_equal(rg_env_state(env, s0, NULL), RG_OK);
             float r = 3.0f;
-            int rc = rg_env_step(env, 0, o, &r, &te, &tr, NULL);
+            int rc = tu_step(env, 0, o, &r, &te, &tr, NULL);
             TU_CHECK(rc == RG_ESTATE, "step after the episode %s: got %d", which ? "truncated" : "terminated", rc);
             assert_int_equal(rg_env_info(env, &after), RG_OK);
             assert_int_equal(rg_env_state(env, s1, NULL), RG_OK);
@@ -266,7 +266,7 @@ static void env_step_before_reset_and_after_the_end_is_estate(void **state)
             assert_memory_equal(s0, s1, sizeof s0);
             // reset_next starts again.
             assert_int_equal(rg_env_reset_next(env, o, &info), RG_OK);
-            assert_int_equal(rg_env_step(env, 0, o, NULL, NULL, NULL, NULL), RG_OK);
+            assert_int_equal(tu_step(env, 0, o, NULL, NULL, NULL, NULL), RG_OK);
         }
     TU_CHECK(ended[0] && ended[1], "no terminated and truncated episodes seen (%d %d)", ended[0], ended[1]);
     rg_env_free(env);
@@ -333,11 +333,11 @@ static void env_penalty_mode_charges_the_penalty_and_thruster_cost(void **state)
         uint8_t te = 0, tr = 0, bte, btr;
         double ret = 0, alt_prev = 0;
         while (!te && !tr) {
-            int32_t act = next_action(&s, rg_action_count(base));
+            int32_t act = next_action(&s, tu_action_count(base));
             float ra, rb;
             rg_info ia, ib;
-            assert_int_equal(rg_env_step(a, act, oa, &ra, &te, &tr, &ia), RG_OK);
-            assert_int_equal(rg_env_step(b, act, ob, &rb, &bte, &btr, &ib), RG_OK);
+            assert_int_equal(tu_step(a, act, oa, &ra, &te, &tr, &ia), RG_OK);
+            assert_int_equal(tu_step(b, act, ob, &rb, &bte, &btr, &ib), RG_OK);
             // Costs and penalties change rewards only, never the physics.
             assert_memory_equal(oa, ob, sizeof(float) * (size_t)rg_obs_size(base));
             assert_int_equal(te, bte);
@@ -544,7 +544,7 @@ static void env_hard_budgets_are_observed_deplete_and_stop_the_thruster(void **s
     rg_model *m = tu_load_model("builtin:takeoff-hard");
     int os = rg_obs_size(m);
     assert_int_equal(os, 22);
-    assert_int_equal(rg_action_bits(m), 4);
+    assert_int_equal(tu_discrete_space(m).dims, 4);
     for (int k = 0; k < 4; k++) {
         double lo, hi;
         assert_int_equal(rg_obs_bounds(m, 18 + k, &lo, &hi), RG_OK);
@@ -577,8 +577,8 @@ static void env_hard_budgets_are_observed_deplete_and_stop_the_thruster(void **s
             memcpy(prev, o, sizeof prev);
             float r, rc;
             uint8_t cte, ctr;
-            assert_int_equal(rg_env_step(env, a, o, &r, &te, &tr, &info), RG_OK);
-            assert_int_equal(rg_env_step(ec, a, oc, &rc, &cte, &ctr, NULL), RG_OK);
+            assert_int_equal(tu_step(env, a, o, &r, &te, &tr, &info), RG_OK);
+            assert_int_equal(tu_step(ec, a, oc, &rc, &cte, &ctr, NULL), RG_OK);
             // The cost is charged per thruster that fired, not per bit requested.
             int nfired = __builtin_popcount(info.fired & ~rg_model_always_on_mask(m));
             if (!te)
@@ -587,7 +587,7 @@ static void env_hard_budgets_are_observed_deplete_and_stop_the_thruster(void **s
                          (double)rc, (double)r, nfired);
             uint32_t want = rg_model_always_on_mask(m);
             for (int k = 0; k < 4; k++) {
-                int e = rg_action_engine(m, k);
+                int e = tu_discrete_space(m).engine[k];
                 int fire = ((a >> k) & 1) && fires[k] < 30;
                 if (fire) {
                     fires[k]++;
@@ -645,9 +645,9 @@ static void env_info_tilt_fired_and_time_match_the_state(void **state)
             double bound = info.bound, horizon = info.horizon, maxalt = 0, ret = 0;
             uint8_t te = 0, tr = 0;
             while (!te && !tr) {
-                int32_t a = ep % 2 ? pd_action(m, o) : next_action(&s, rg_action_count(m));
+                int32_t a = ep % 2 ? pd_action(m, o) : next_action(&s, tu_action_count(m));
                 float r;
-                assert_int_equal(rg_env_step(env, a, o, &r, &te, &tr, &info), RG_OK);
+                assert_int_equal(tu_step(env, a, o, &r, &te, &tr, &info), RG_OK);
                 rg_info again;
                 assert_int_equal(rg_env_info(env, &again), RG_OK);
                 TU_CHECK(tu_infos_equal(&info, &again), "rg_env_info differs from the step's info");
@@ -661,9 +661,9 @@ static void env_info_tilt_fired_and_time_match_the_state(void **state)
                 TU_CHECK(fabs(info.tilt - rg_tilt(st)) <= 1e-7, "tilt %.17g, rg_tilt %.17g", info.tilt, rg_tilt(st));
                 tilted += info.tilt > 0.05;
                 uint32_t want = on;
-                for (int k = 0; k < rg_action_bits(m); k++)
+                for (int k = 0; k < tu_discrete_space(m).dims; k++)
                     if ((a >> k) & 1)
-                        want |= 1u << rg_action_engine(m, k);
+                        want |= 1u << tu_discrete_space(m).engine[k];
                 if (c == 0) // unlimited budgets: every requested thruster fires
                     TU_CHECK(info.fired == want, "fired 0x%x, want 0x%x", info.fired, want);
                 else
@@ -704,11 +704,6 @@ static void env_observation_layout_names_and_bounds(void **state)
     const char *names[] = {"x",    "y",      "z",    "vx",        "vy",   "vz",   "psi", "theta", "phi",
                            "dpsi", "dtheta", "dphi", "time_left", "up_y", "up_z", "p",   "q",     "r"};
     assert_int_equal(rg_obs_size(m), 18);
-    assert_int_equal(rg_action_bits(m), 4);
-    assert_int_equal(rg_action_count(m), 16);
-    for (int k = 0; k < 4; k++)
-        assert_int_equal(rg_action_engine(m, k), k + 1);
-    assert_int_equal(rg_action_engine(m, 4), -1);
     for (int i = 0; i < 18; i++) {
         assert_string_equal(rg_obs_name(m, i), names[i]);
         double lo, hi;
@@ -730,7 +725,7 @@ static void env_observation_layout_names_and_bounds(void **state)
     uint64_t s = 3;
     for (int t = 0; t < 40; t++) {
         uint8_t te, tr;
-        assert_int_equal(rg_env_step(env, next_action(&s, 16), o, NULL, &te, &tr, NULL), RG_OK);
+        assert_int_equal(tu_step(env, next_action(&s, 16), o, NULL, &te, &tr, NULL), RG_OK);
         double st[12], R[3][3], pqr[3];
         assert_int_equal(rg_env_state(env, st, NULL), RG_OK);
         for (int j = 0; j < 12; j++)
@@ -800,6 +795,64 @@ static void params_and_task_writers_refuse_a_struct_of_another_size(void **state
     rg_model_free(m);
 }
 
+static void action_space_of_each_builtin_is_a_mask_over_its_controllable_engines(void **state)
+{
+    (void)state;
+    int builtins = 0;
+    for (int b = 0; rg_builtin_name(b); b++, builtins++) {
+        char label[64];
+        snprintf(label, sizeof label, "builtin:%s", rg_builtin_name(b));
+        rg_model *m = tu_load_model(label);
+        rg_action_space sp;
+        memset(&sp, 0x5a, sizeof sp);
+        assert_int_equal(rg_model_action_space(m, &sp), RG_OK);
+        TU_CHECK(sp.kind == RG_ACTION_DISCRETE, "%s: kind %d", label, (int)sp.kind);
+        int n = rg_model_engine_count(m), d = 0;
+        for (int e = 0; e < n; e++) {
+            if (rg_model_engine_always_on(m, e))
+                continue;
+            TU_CHECK(sp.engine[d] == e, "%s: dimension %d drives engine %d, want %d", label, d, (int)sp.engine[d], e);
+            assert_string_equal(sp.name[d], rg_model_engine_name(m, e));
+            TU_CHECK(sp.low[d] == 0.0f && sp.high[d] == 1.0f, "%s: dimension %d is not a bit", label, d);
+            d++;
+        }
+        TU_CHECK(sp.dims == d && sp.count == 1 << d, "%s: %d dims, %d actions; want %d, %d", label, (int)sp.dims,
+                 (int)sp.count, d, 1 << d);
+        for (int k = d; k < RG_MAX_ACTION_DIMS; k++)
+            TU_CHECK(sp.engine[k] == -1 && !sp.name[k] && sp.low[k] == 0.0f && sp.high[k] == 0.0f,
+                     "%s: dimension %d past the last is not cleared", label, k);
+        assert_int_equal(rg_model_action_space_(m, &sp, sizeof sp - 1), RG_EINVAL);
+        assert_int_equal(rg_model_action_space(m, NULL), RG_EINVAL);
+        assert_int_equal(rg_model_action_space(NULL, &sp), RG_EINVAL);
+        rg_model_free(m);
+    }
+    assert_true(builtins >= 3);
+}
+
+static void a_missing_action_is_einval_for_one_environment_and_a_vector(void **state)
+{
+    (void)state;
+    rg_model *m = tu_load_model("builtin:takeoff");
+    rg_env *env = tu_make_env(m);
+    rg_vec *v = NULL;
+    assert_int_equal(rg_vec_create(m, 2, 1, &v, NULL, 0), RG_OK);
+    float o[2 * MAX_OBS];
+    assert_int_equal(rg_env_reset(env, 1, o, NULL), RG_OK);
+    assert_int_equal(rg_vec_reset(v, 1, o), RG_OK);
+    assert_int_equal(rg_env_step(env, NULL, o, NULL, NULL, NULL, NULL), RG_EINVAL);
+    assert_int_equal(rg_vec_step(v, NULL, o, NULL, NULL, NULL), RG_EINVAL);
+    rg_info info;
+    assert_int_equal(rg_env_info(env, &info), RG_OK);
+    assert_int_equal(info.steps, 0);
+    const int32_t a[2] = {3, 3};
+    assert_int_equal(rg_env_step(env, &a[0], o, NULL, NULL, NULL, &info), RG_OK);
+    assert_int_equal(info.steps, 1);
+    assert_int_equal(rg_vec_step(v, a, o, NULL, NULL, NULL), RG_OK);
+    rg_vec_free(v);
+    rg_env_free(env);
+    rg_model_free(m);
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(env_same_seed_gives_bitwise_identical_trajectories),
     cmocka_unit_test(env_invalid_action_is_erange_and_leaves_the_state_untouched),
@@ -813,6 +866,8 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(env_info_tilt_fired_and_time_match_the_state),
     cmocka_unit_test(env_observation_layout_names_and_bounds),
     cmocka_unit_test(params_and_task_writers_refuse_a_struct_of_another_size),
+    cmocka_unit_test(action_space_of_each_builtin_is_a_mask_over_its_controllable_engines),
+    cmocka_unit_test(a_missing_action_is_einval_for_one_environment_and_a_vector),
 };
 
 RG_TEST_MAIN(tests)

@@ -73,8 +73,8 @@ static void ref_step(const rg_model *m, ref *e, int32_t action)
 {
     double dt = rg_model_dt(m), h = dt / rg_model_substeps(m);
     uint32_t mask = e->p.always_on;
-    for (int k = 0; k < rg_action_bits(m); k++) {
-        int eng = rg_action_engine(m, k);
+    for (int k = 0; k < tu_discrete_space(m).dims; k++) {
+        int eng = tu_discrete_space(m).engine[k];
         if (!((action >> k) & 1))
             continue;
         if (rg_model_engine_has_budget(m, eng)) {
@@ -123,7 +123,7 @@ static void kernel_matches_rg_integrate_and_the_pad_bit_for_bit_at_small_and_lar
         }
         for (int t = 0; t < T; t++) {
             for (int i = 0; i < n; i++)
-                act[i] = action_of(i, t, rg_action_count(m));
+                act[i] = action_of(i, t, tu_action_count(m));
             assert_int_equal(rg_vec_step(v, act, obs, rew, te, tr), RG_OK);
             for (int i = 0; i < n; i++) {
                 if (done[i])
@@ -175,7 +175,7 @@ static void vec_is_bitwise_identical_at_1_to_4_threads_when_the_step_is_split(vo
             assert_int_equal(rg_vec_reset(v, 5, obs), RG_OK);
             for (int t = 0; t < T; t++) {
                 for (int i = 0; i < n; i++)
-                    act[i] = action_of(i, t, rg_action_count(m));
+                    act[i] = action_of(i, t, tu_action_count(m));
                 assert_int_equal(rg_vec_step(v, act, obs, rew, te, tr), RG_OK);
                 for (int i = 0; i < n; i++)
                     te[i] = (uint8_t)(te[i] | tr[i] << 1);

@@ -34,8 +34,8 @@ static void assert_same_future(rg_env *a, rg_env *b, int T, int actions)
         uint8_t tea, tra, teb, trb;
         rg_info ia, ib;
         int32_t act = (int32_t)((t * 7 + 3) % actions);
-        assert_int_equal(rg_env_step(a, act, oa, &ra, &tea, &tra, &ia), RG_OK);
-        assert_int_equal(rg_env_step(b, act, ob, &rb, &teb, &trb, &ib), RG_OK);
+        assert_int_equal(tu_step(a, act, oa, &ra, &tea, &tra, &ia), RG_OK);
+        assert_int_equal(tu_step(b, act, ob, &rb, &teb, &trb, &ib), RG_OK);
         assert_memory_equal(oa, ob, os * sizeof(float));
         assert_memory_equal(&ra, &rb, sizeof ra);
         assert_int_equal(tea, teb);
@@ -63,7 +63,7 @@ static void env_snapshot_restored_into_a_new_env_steps_identically(void **state)
         assert_int_equal(rg_env_snapshot(a, buf, rg_snapshot_size()), RG_ESTATE); // before any reset
         assert_int_equal(rg_env_reset(a, 1234, obs, NULL), RG_OK);
         for (int t = 0; t < 37; t++)
-            assert_int_equal(rg_env_step(a, (int32_t)(t % rg_action_count(m)), obs, NULL, NULL, NULL, NULL), RG_OK);
+            assert_int_equal(tu_step(a, (int32_t)(t % tu_action_count(m)), obs, NULL, NULL, NULL, NULL), RG_OK);
         assert_int_equal(rg_env_snapshot(a, buf, rg_snapshot_size() - 1), RG_EINVAL);
         assert_int_equal(rg_env_snapshot(a, buf, rg_snapshot_size()), RG_OK);
         assert_int_equal(rg_env_restore(b, buf, rg_snapshot_size()), RG_OK);
@@ -72,7 +72,7 @@ static void env_snapshot_restored_into_a_new_env_steps_identically(void **state)
         assert_int_equal(rg_env_info(b, &ib), RG_OK);
         assert_true(tu_infos_equal(&ia, &ib));
         // Across several episode ends: the PRNG streams were copied too.
-        assert_same_future(a, b, 600, rg_action_count(m));
+        assert_same_future(a, b, 600, tu_action_count(m));
         free(buf);
         rg_env_free(a);
         rg_env_free(b);
@@ -91,7 +91,7 @@ static void vec_snapshot_of_env_i_restores_into_a_single_env_and_back(void **sta
     assert_int_equal(rg_vec_reset(v, 50, obs), RG_OK);
     for (int t = 0; t < 25; t++) {
         for (int i = 0; i < n; i++)
-            act[i] = (int32_t)((i + t) % rg_action_count(m));
+            act[i] = (int32_t)((i + t) % tu_action_count(m));
         assert_int_equal(rg_vec_step(v, act, obs, NULL, NULL, NULL), RG_OK);
     }
     char *buf = malloc(rg_snapshot_size());
@@ -134,7 +134,7 @@ static void snapshot_of_another_config_or_corrupt_bytes_is_refused(void **state)
     memset(bad + 24, 0xff, len - 24);
     assert_int_equal(rg_env_restore(a, bad, len), RG_EPARSE);
     // b is untouched and still unstarted.
-    assert_int_equal(rg_env_step(b, 0, obs, NULL, NULL, NULL, NULL), RG_ESTATE);
+    assert_int_equal(tu_step(b, 0, obs, NULL, NULL, NULL, NULL), RG_ESTATE);
     free(buf);
     free(bad);
     rg_env_free(a);
@@ -289,7 +289,7 @@ static void policy_linear_acts_as_its_weights_and_refuses_bad_values(void **stat
 {
     (void)state;
     rg_model *m = tu_load_model("builtin:takeoff");
-    int d = rg_obs_size(m), bits = rg_action_bits(m);
+    int d = rg_obs_size(m), bits = tu_discrete_space(m).dims;
     double *w = calloc((size_t)bits * (size_t)d, sizeof *w), *mean = calloc((size_t)d, sizeof *mean);
     double *std = malloc((size_t)d * sizeof *std);
     for (int j = 0; j < d; j++)
@@ -301,9 +301,9 @@ static void policy_linear_acts_as_its_weights_and_refuses_bad_values(void **stat
     assert_int_equal(rg_policy_linear(m, w, mean, std, &p, err, sizeof err), RG_OK);
     float obs[MAX_OBS] = {0};
     obs[0] = 2.0f;
-    assert_int_equal(rg_policy_act(p, obs, 0, 0), 1);
+    assert_int_equal(tu_act(p, obs, 0, 0), 1);
     obs[0] = -2.0f;
-    assert_int_equal(rg_policy_act(p, obs, 0, 0), 4);
+    assert_int_equal(tu_act(p, obs, 0, 0), 4);
     assert_string_equal(rg_policy_kind(p), "linear");
     rg_policy_free(p);
     std[3] = 0.0;
@@ -341,9 +341,9 @@ static void env_restored_at_every_step_takes_the_same_next_step(void **state)
         for (int t = 0; t < 400; t++) {
             assert_int_equal(rg_env_snapshot(a, buf, rg_snapshot_size()), RG_OK);
             assert_int_equal(rg_env_restore(b, buf, rg_snapshot_size()), RG_OK);
-            int32_t act = (int32_t)((t * 7 + 3) % rg_action_count(m));
-            assert_int_equal(rg_env_step(a, act, oa, &ra, &tea, &tra, NULL), RG_OK);
-            assert_int_equal(rg_env_step(b, act, ob, &rb, &teb, &trb, NULL), RG_OK);
+            int32_t act = (int32_t)((t * 7 + 3) % tu_action_count(m));
+            assert_int_equal(tu_step(a, act, oa, &ra, &tea, &tra, NULL), RG_OK);
+            assert_int_equal(tu_step(b, act, ob, &rb, &teb, &trb, NULL), RG_OK);
             TU_CHECK(memcmp(oa, ob, os * sizeof(float)) == 0 && memcmp(&ra, &rb, sizeof ra) == 0 && tea == teb &&
                          tra == trb,
                      "%s%s: step %d after a restore differs", spec, k < 2 ? "" : " (single)", t + 1);

@@ -630,7 +630,7 @@ static void evaluate_schedule_replay_reproduces_recorded_altitudes(void **state)
         uint8_t te = 0, tr = 0;
         rg_env_reset(env, seed, obs, &info);
         for (int32_t k = 0; !te && !tr; k++)
-            rg_env_step(env, rg_policy_act(p, obs, seed, k), obs, NULL, &te, &tr, &info);
+            tu_step(env, tu_act(p, obs, seed, k), obs, NULL, &te, &tr, &info);
         if (memcmp(&info.altitude, &alt, sizeof alt) != 0)
             fail_msg("schedule %d: replayed altitude %.17g, recorded %.17g", j, info.altitude, alt);
         assert_memory_equal(&infos[j].altitude, &alt, sizeof alt);

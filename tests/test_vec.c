@@ -74,7 +74,7 @@ static void record_vec(const rg_model *m, int n, int threads, int T, uint64_t se
     uint8_t *te = malloc((size_t)n), *tr = malloc((size_t)n);
     assert_int_equal(rg_vec_reset(v, seed, r->obs), RG_OK);
     for (int t = 0; t < T; t++) {
-        fill_actions(a, n, t, rg_action_count(m));
+        fill_actions(a, n, t, tu_action_count(m));
         assert_int_equal(rg_vec_step(v, a, r->obs + (size_t)(t + 1) * step, r->rew + (size_t)t * (size_t)n, te, tr),
                          RG_OK);
         for (int i = 0; i < n; i++)
@@ -161,7 +161,7 @@ static void vec_env_i_equals_a_single_env_seeded_seed_plus_i(void **state)
             TU_CHECK(tu_infos_equal(&si, &vi), "env %d: reset info differs", i);
         }
         for (int t = 0; t < T; t++) {
-            fill_actions(a, n, t, rg_action_count(m));
+            fill_actions(a, n, t, tu_action_count(m));
             assert_int_equal(rg_vec_step(v, a, vo, vr, vte, vtr), RG_OK);
             for (int i = 0; i < n; i++) {
                 float sr = 0.0f;
@@ -172,7 +172,7 @@ static void vec_env_i_equals_a_single_env_seeded_seed_plus_i(void **state)
                     pending[i] = 0;
                     resets++;
                 } else {
-                    assert_int_equal(rg_env_step(e[i], a[i], so, &sr, &ste, &str, NULL), RG_OK);
+                    assert_int_equal(tu_step(e[i], a[i], so, &sr, &ste, &str, NULL), RG_OK);
                     pending[i] = ste || str;
                 }
                 TU_CHECK(memcmp(so, vo + i * os, sizeof(float) * (size_t)os) == 0, "%s: env %d step %d: obs differ",
@@ -238,7 +238,7 @@ static void vec_next_step_autoreset_ignores_the_action_and_returns_the_reset_obs
     (void)state;
     rg_model *m = tu_load_model("builtin:takeoff-hard");
     const int n = 6;
-    int os = rg_obs_size(m), count = rg_action_count(m);
+    int os = rg_obs_size(m), count = tu_action_count(m);
     rg_vec *va = make_vec(m, n, 2), *vb = make_vec(m, n, 1);
     rg_env *ref = tu_make_env(m);
     float oa[6 * MAX_OBS], ob[6 * MAX_OBS], ra[6], rb[6], so[MAX_OBS];
@@ -447,7 +447,7 @@ static void vec_invalid_action_is_erange_and_steps_nothing(void **state)
     (void)state;
     rg_model *m = tu_load_model("builtin:takeoff-hard");
     const int n = 10;
-    int os = rg_obs_size(m), count = rg_action_count(m);
+    int os = rg_obs_size(m), count = tu_action_count(m);
     rg_vec *va = make_vec(m, n, 2), *vb = make_vec(m, n, 2);
     float oa[10 * MAX_OBS], ob[10 * MAX_OBS], junk[10 * MAX_OBS], ra[10], rb[10], rj[10];
     uint8_t tea[10], tra[10], teb[10], trb[10], tj[10];
@@ -545,7 +545,7 @@ static void vec_observations_are_finite_and_within_bounds_over_2000_episodes(voi
     for (int c = 0; c < NSPECS; c++) {
         rg_model *m = load_spec(c);
         const int n = 200;
-        int os = rg_obs_size(m), count = rg_action_count(m);
+        int os = rg_obs_size(m), count = tu_action_count(m);
         double lo[MAX_OBS], hi[MAX_OBS];
         for (int k = 0; k < os; k++)
             assert_int_equal(rg_obs_bounds(m, k, &lo[k], &hi[k]), RG_OK);
@@ -598,11 +598,11 @@ static void single_precision_flies_the_double_episodes_within_1_e_5(void **state
             assert_int_equal(rg_env_reset(ed, (uint64_t)ep, od, &id), RG_OK);
             assert_int_equal(rg_env_reset(es, (uint64_t)ep, os, &is), RG_OK);
             for (int t = 0;; t++) {
-                int32_t a = ep % 4 == 0 ? 0 : action_of(ep, t, rg_action_count(md));
+                int32_t a = ep % 4 == 0 ? 0 : action_of(ep, t, tu_action_count(md));
                 float rd, rs;
                 uint8_t ted, trd, tes, trs;
-                assert_int_equal(rg_env_step(ed, a, od, &rd, &ted, &trd, &id), RG_OK);
-                assert_int_equal(rg_env_step(es, a, os, &rs, &tes, &trs, &is), RG_OK);
+                assert_int_equal(tu_step(ed, a, od, &rd, &ted, &trd, &id), RG_OK);
+                assert_int_equal(tu_step(es, a, os, &rs, &tes, &trs, &is), RG_OK);
                 TU_CHECK(ted == tes && trd == trs, "%s episode %d step %d: double ends %d %d, single %d %d",
                          both_specs[c], ep, t + 1, ted, trd, tes, trs);
                 if (ted || trd)

@@ -30,7 +30,7 @@ static int fly_policy(const rg_model *m, const rg_policy *p, uint64_t key, uint8
     assert_int_equal(rg_render_env(env, first, SIZE, SIZE, err, sizeof err), RG_OK);
     int k = 0;
     for (; !te && !tr; k++)
-        assert_int_equal(rg_env_step(env, rg_policy_act(p, obs, key, k), obs, NULL, &te, &tr, NULL), RG_OK);
+        assert_int_equal(tu_step(env, tu_act(p, obs, key, k), obs, NULL, &te, &tr, NULL), RG_OK);
     assert_int_equal(rg_render_env(env, last, SIZE, SIZE, err, sizeof err), RG_OK);
     rg_env_free(env);
     return k;

@@ -243,3 +243,26 @@ int tu_evaluate(const rg_policy *p, const rg_model *m, int episodes, uint64_t se
     o.fired = fired;
     return rg_evaluate(p, m, episodes, seed, &o, out);
 }
+
+rg_action_space tu_discrete_space(const rg_model *m)
+{
+    rg_action_space space;
+    assert_int_equal(rg_model_action_space(m, &space), RG_OK);
+    assert_int_equal(space.kind, RG_ACTION_DISCRETE);
+    return space;
+}
+
+int tu_action_count(const rg_model *m) { return tu_discrete_space(m).count; }
+
+int tu_step(rg_env *env, int32_t a, float *obs, float *reward, uint8_t *terminated, uint8_t *truncated,
+            rg_info *info)
+{
+    return rg_env_step(env, &a, obs, reward, terminated, truncated, info);
+}
+
+int32_t tu_act(const rg_policy *p, const float *obs, uint64_t episode_key, int32_t step)
+{
+    int32_t a = -1;
+    assert_int_equal(rg_policy_act(p, obs, episode_key, step, &a), RG_OK);
+    return a;
+}

@@ -101,4 +101,18 @@ rg_env *tu_make_env(const rg_model *m);
 /* Returns 1 when the infos are equal, their doubles bit for bit, 0 otherwise. */
 int tu_infos_equal(const rg_info *a, const rg_info *b);
 
+/* m's action space (rg_model_action_space), failing the test unless it is discrete, as every test
+ * model's is. */
+rg_action_space tu_discrete_space(const rg_model *m);
+
+/* The action count of m's discrete space. */
+int tu_action_count(const rg_model *m);
+
+/* rg_env_step with the discrete action a. */
+int tu_step(rg_env *env, int32_t a, float *obs, float *reward, uint8_t *terminated, uint8_t *truncated,
+            rg_info *info);
+
+/* p's discrete action (rg_policy_act), failing the test if it refuses. */
+int32_t tu_act(const rg_policy *p, const float *obs, uint64_t episode_key, int32_t step);
+
 #endif

@@ -14,9 +14,13 @@ int main(void)
     if (rg_env_create(m, &e, NULL, 0) || rg_env_reset(e, 1, obs, NULL))
         return 1;
     rg_rng_seed(&g, 7);
-    while (!te && !tr)
-        if (rg_env_step(e, (int32_t)rg_rng_below(&g, (uint64_t)rg_action_count(m)), obs, &r, &te, &tr, &info))
+    rg_action_space space; // builtin:takeoff's is discrete: an action is an int32_t in [0, count)
+    rg_model_action_space(m, &space);
+    while (!te && !tr) {
+        int32_t action = (int32_t)rg_rng_below(&g, (uint64_t)space.count);
+        if (rg_env_step(e, &action, obs, &r, &te, &tr, &info))
             return 1;
+    }
     printf("%d steps, %s, return %.2f m\n", info.steps, tr ? "truncated" : rg_failure_name(info.failure),
            info.episode_return);
     rg_env_free(e);

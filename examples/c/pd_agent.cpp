@@ -25,8 +25,10 @@ int main(int argc, char **argv)
         uint8_t terminated = 0, truncated = 0;
         int rc = rg_env_reset(env, seed, obs.data(), &info);
         while (rc == RG_OK && !terminated && !truncated) {
-            const int32_t action = rg_policy_act(pd, obs.data(), seed, info.steps);
-            rc = rg_env_step(env, action, obs.data(), nullptr, &terminated, &truncated, &info);
+            int32_t action = 0; // the pd baseline acts in a discrete space
+            rc = rg_policy_act(pd, obs.data(), seed, info.steps, &action);
+            if (rc == RG_OK)
+                rc = rg_env_step(env, &action, obs.data(), nullptr, &terminated, &truncated, &info);
         }
         rg_params nominal;
         rg_linear lin;

@@ -42,6 +42,8 @@ int main(int argc, char **argv)
     obs = malloc(sizeof(float) * (size_t)rg_obs_size(model));
     if (!obs)
         goto done;
+    rg_action_space space; // builtin:takeoff's is discrete: an action is an int32_t in [0, count)
+    TRY(rg_model_action_space(model, &space));
     rg_rng rng; // the agent's own PRNG, separate from the environment's
     rg_rng_seed(&rng, seed ^ 0x5eedu);
     double sum_return = 0, sum_bound = 0;
@@ -53,9 +55,9 @@ int main(int argc, char **argv)
         uint8_t terminated = 0, truncated = 0;
         rg_info info;
         while (!terminated && !truncated) {
-            int32_t action = (int32_t)rg_rng_below(&rng, (uint64_t)rg_action_count(model));
+            int32_t action = (int32_t)rg_rng_below(&rng, (uint64_t)space.count); // a discrete space
             float reward;
-            TRY(rg_env_step(env, action, obs, &reward, &terminated, &truncated, &info));
+            TRY(rg_env_step(env, &action, obs, &reward, &terminated, &truncated, &info));
         }
         printf("episode %2d: %-9s after %3d steps, return %8.2f m, bound %8.2f m\n", ep,
                truncated ? "truncated" : rg_failure_name(info.failure), info.steps, info.episode_return, info.bound);

@@ -55,10 +55,11 @@ RG_API int rg_policy_schedule_record(const rg_policy *p, int j, uint64_t *seed, 
 RG_API int rg_schedules_config(const char *path, rg_model **out, char *err, size_t errlen);
 
 /* Creates a linear policy for m (which must outlive it): action bit b fires when
- * sum_j w[b * d + j] (obs_j - mean_j) / std_j > 0, with d = rg_obs_size(m) and b < rg_action_bits(m).
- * w holds bits x d finite doubles; mean and std hold d (NULL: 0 and 1), std > 0. The arrays are
- * copied. Save it with rg_policy_save; free it with rg_policy_free. Returns RG_EINVAL with a message
- * for a non-finite value or a std <= 0, or RG_ENOMEM. */
+ * sum_j w[b * d + j] (obs_j - mean_j) / std_j > 0, with d = rg_obs_size(m) and b < bits, the
+ * dims of m's discrete space (rg_action_space). w holds bits x d finite doubles; mean and std
+ * hold d (NULL: 0 and 1), std > 0. The arrays are copied. Save it with rg_policy_save; free it
+ * with rg_policy_free. Returns RG_EINVAL with a message for a non-finite value or a std <= 0, or
+ * RG_ENOMEM. */
 RG_API int rg_policy_linear(const rg_model *m, const double *w, const double *mean, const double *std, rg_policy **out,
                             char *err, size_t errlen);
 
@@ -71,10 +72,12 @@ RG_API const char *rg_policy_kind(const rg_policy *p);
 /* Returns the model the policy acts in (its embedded config's, or the one given to load). */
 RG_API const rg_model *rg_policy_model(const rg_policy *p);
 
-/* Chooses the action for obs at step `step` of the episode identified by `episode_key` (the
- * episode's reset seed). Deterministic: the same arguments give the same action (the random
- * baseline hashes key and step). */
-RG_API int32_t rg_policy_act(const rg_policy *p, const float *obs, uint64_t episode_key, int32_t step);
+/* Writes into action the action for obs at step `step` of the episode identified by `episode_key`
+ * (the episode's reset seed): one action of the policy model's space (rg_action_space; every
+ * policy today acts in a discrete space, so an int32_t), ready for rg_env_step. Deterministic: the
+ * same arguments give the same action (the random baseline hashes key and step). Returns 0, or
+ * RG_EINVAL for a NULL argument. */
+RG_API int rg_policy_act(const rg_policy *p, const float *obs, uint64_t episode_key, int32_t step, void *action);
 
 /* Evaluation statistics over a set of episodes. */
 typedef struct rg_eval_stats {

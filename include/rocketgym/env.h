@@ -42,14 +42,32 @@ RG_API const char *rg_obs_name(const rg_model *m, int i);
 /* Writes the bounds that observation element i always lies within (+-INFINITY when unbounded). */
 RG_API int rg_obs_bounds(const rg_model *m, int i, double *lo, double *hi);
 
-/* Returns k, the number of controllable (not always-on) engines. */
-RG_API int rg_action_bits(const rg_model *m);
+/* The kinds of action space. A step takes one action of its model's space (a buffer of N of them
+ * for N environments): for RG_ACTION_DISCRETE one int32_t, a mask whose bit d fires engine[d];
+ * for RG_ACTION_BOX dims floats, dimension d within [low[d], high[d]]. Every builtin and every
+ * config today is discrete; no config declares a box yet. */
+enum { RG_ACTION_DISCRETE = 0, RG_ACTION_BOX = 1 };
 
-/* Returns 2^k, the size of the Discrete action space. */
-RG_API int rg_action_count(const rg_model *m);
+/* Most dimensions of an action space. */
+#define RG_MAX_ACTION_DIMS 32
 
-/* Returns the engine index (config order) that action bit b fires, or -1. */
-RG_API int rg_action_engine(const rg_model *m, int bit);
+/* A model's action space. A sized struct, as rg_params: rg_model_action_space passes its size, so
+ * it may grow. */
+typedef struct rg_action_space {
+    int32_t kind;                         // RG_ACTION_*
+    int32_t count;                        // discrete: the actions, 2^dims (0..count-1); box: 0
+    int32_t dims;                         // discrete: the mask's bits, the controllable (not always-on)
+                                          // engines; box: the floats of one action
+    int32_t engine[RG_MAX_ACTION_DIMS];   // the engine (config order) dimension d drives, or -1
+    float low[RG_MAX_ACTION_DIMS];        // dimension d's bounds (discrete: 0 and 1, a bit)
+    float high[RG_MAX_ACTION_DIMS];       //
+    const char *name[RG_MAX_ACTION_DIMS]; // dimension d's name (the model's static text): its engine's
+} rg_action_space;
+
+/* Writes m's action space into space (dimensions from dims on zeroed). Returns 0 or RG_EINVAL (a
+ * NULL argument, a struct of another size). */
+RG_API int rg_model_action_space_(const rg_model *m, rg_action_space *space, size_t space_size);
+#define rg_model_action_space(m, space) rg_model_action_space_((m), (space), sizeof(rg_action_space))
 
 typedef struct rg_env rg_env;
 
@@ -70,13 +88,14 @@ RG_API int rg_env_reset(rg_env *env, uint64_t seed, float *obs, rg_info *info);
 /* Samples a new episode from the PRNG's current stream (no reseed). info may be NULL. */
 RG_API int rg_env_reset_next(rg_env *env, float *obs, rg_info *info);
 
-/* Advances one step under action (a bitmask over the controllable engines, 0..2^k-1).
- * Writes the observation, the reward (m of altitude gained, less costs; minus the return so far
- * on a forfeited failure), and the flags. Any output pointer but obs may be NULL. Returns
- * RG_ESTATE before the first reset or after the episode ended, else RG_ERANGE for an action
- * outside the space (state untouched): the order rg_vec_step checks in. */
-RG_API int rg_env_step(rg_env *env, int32_t action, float *obs, float *reward, uint8_t *terminated, uint8_t *truncated,
-                       rg_info *info);
+/* Advances one step under the action at action, one of the model's space (rg_action_space: an
+ * int32_t for a discrete space). Writes the observation, the reward (m of altitude gained, less
+ * costs; minus the return so far on a forfeited failure), and the flags. Any output pointer but
+ * obs may be NULL. Returns RG_EINVAL for a NULL env, action or obs; RG_ESTATE before the first
+ * reset or after the episode ended; else RG_ERANGE for an action outside the space (state
+ * untouched): the order rg_vec_step checks in. */
+RG_API int rg_env_step(rg_env *env, const void *action, float *obs, float *reward, uint8_t *terminated,
+                       uint8_t *truncated, rg_info *info);
 
 /* Writes the current state (RG_NSTATE doubles) and, if params is non-NULL, this episode's
  * parameters. Returns 0, RG_EINVAL (NULL argument, a struct of another size: see rg_params) or

@@ -82,10 +82,12 @@ RG_API int rg_vec_snapshot(const rg_vec *v, int i, void *buf, size_t len);
 /* Restores environment i from a snapshot (see rg_env_restore). */
 RG_API int rg_vec_restore(rg_vec *v, int i, const void *buf, size_t len);
 
-/* Steps all n environments: actions[n] in, obs[n x obs_size], rewards[n], terminated[n],
- * truncated[n] out (rewards, terminated, truncated may be NULL). Returns RG_ERANGE, stepping
- * nothing, if any action is outside the space; RG_ESTATE before the first reset. */
-RG_API int rg_vec_step(rg_vec *v, const int32_t *actions, float *obs, float *rewards, uint8_t *terminated,
+/* Steps all n environments: actions in (n actions of the model's space one after another, as
+ * rg_env_step takes one: n int32_t for a discrete space), obs[n x obs_size], rewards[n],
+ * terminated[n], truncated[n] out (rewards, terminated, truncated may be NULL). Returns RG_EINVAL
+ * for a NULL v, actions or obs; RG_ESTATE before the first reset; RG_ERANGE, stepping nothing, if
+ * any action is outside the space. */
+RG_API int rg_vec_step(rg_vec *v, const void *actions, float *obs, float *rewards, uint8_t *terminated,
                        uint8_t *truncated);
 
 /* Writes environment i's info as of the last step (for an ended one: its final step). */

@@ -19,7 +19,10 @@ static void use_model(const rg_model *m, size_t size)
     for (int i = 0; i < rg_model_engine_count(m); i++)
         if (!rg_model_engine_name(m, i) || rg_model_engine_index(m, rg_model_engine_name(m, i)) != i)
             abort();
-    int n = rg_obs_size(m), actions = rg_action_count(m);
+    rg_action_space space;
+    if (rg_model_action_space(m, &space) != 0 || space.kind != RG_ACTION_DISCRETE)
+        abort();
+    int n = rg_obs_size(m), actions = space.count;
     if (n < 1 || n > 64 || actions < 1)
         abort();
     for (int i = 0; i < n; i++) {
@@ -35,7 +38,8 @@ static void use_model(const rg_model *m, size_t size)
         for (int k = 0; k < 8; k++) {
             float r;
             uint8_t te = 0, tr = 0;
-            if (rg_env_step(env, k % actions, obs, &r, &te, &tr, &info) != 0)
+            int32_t a = k % actions;
+            if (rg_env_step(env, &a, obs, &r, &te, &tr, &info) != 0)
                 break;
             // Observations and rewards stay finite whatever the state does.
             for (int i = 0; i < n; i++)

@@ -23,15 +23,18 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
 static void use_policy(const rg_policy *p)
 {
     const rg_model *m = rg_policy_model(p);
-    int n = rg_obs_size(m), actions = rg_action_count(m);
+    rg_action_space space;
+    if (rg_model_action_space(m, &space) != 0 || space.kind != RG_ACTION_DISCRETE)
+        abort();
+    int n = rg_obs_size(m), actions = space.count;
     float obs[64] = {0};
     if (!rg_policy_kind(p) || n > 64)
         abort();
     for (int32_t k = 0; k < 16; k++) {
         for (int i = 0; i < n; i++)
             obs[i] = (float)((k * 7 + i * 3) % 11 - 5) * 0.5f;
-        int32_t a = rg_policy_act(p, obs, 12345, k);
-        if (a < 0 || a >= actions)
+        int32_t a = -1;
+        if (rg_policy_act(p, obs, 12345, k, &a) || a < 0 || a >= actions)
             abort();
     }
 }

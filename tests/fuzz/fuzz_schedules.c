@@ -36,7 +36,10 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
 static void use_schedules(const rg_policy *p)
 {
     const rg_model *m = rg_policy_model(p);
-    int n = rg_obs_size(m), actions = rg_action_count(m);
+    rg_action_space space;
+    if (rg_model_action_space(m, &space) != 0 || space.kind != RG_ACTION_DISCRETE)
+        abort();
+    int n = rg_obs_size(m), actions = space.count;
     float obs[64] = {0};
     uint64_t seed;
     double alt;
@@ -46,8 +49,8 @@ static void use_schedules(const rg_policy *p)
     if (j < 1 || n > 64)
         abort();
     for (int32_t k = 0; k < 32; k++) {
-        int32_t a = rg_policy_act(p, obs, (uint64_t)k, k);
-        if (a < 0 || a >= actions)
+        int32_t a = -1;
+        if (rg_policy_act(p, obs, (uint64_t)k, k, &a) || a < 0 || a >= actions)
             abort();
     }
 }
