@@ -96,8 +96,8 @@ static void taper(cairo_t *cr, pt a, pt b, double wa, double wb, int c)
     polygon(cr, q, 4, c);
 }
 
-/* Flames and plumes of the engines that fired: each leaves the engine's position (moved out by
- * the body radius) opposite to its force. Axial engines burn (a flame narrowing to a tip),
+/* Flames and plumes of the engines that fired, in proportion to their intensity: each leaves the
+ * engine's position (moved out by the body radius) opposite to its force. Axial engines burn (a flame narrowing to a tip),
  * lateral ones vent cold gas (a plume widening away from the body). */
 static void draw_plumes(cairo_t *cr, const view *v, const rg_frame *f, const double R[3][3], const double c[3],
                         double h)
@@ -112,9 +112,10 @@ static void draw_plumes(cairo_t *cr, const view *v, const rg_frame *f, const dou
         for (int i = 0; i < 3; i++)
             pos[i] = isfinite(p->position[e][i]) ? fmax(-lim, fmin(lim, p->position[e][i])) : 0.0;
         double fn = hypot(hypot(F[0], F[1]), F[2]);
-        if (!(f->info.fired >> e & 1u) || !(fn > 0) || !isfinite(fn))
+        double on = fmin(f->intensity[e], 1.0); // 1 gives the full length bit for bit
+        if (!(on > 0) || !(fn > 0) || !isfinite(fn))
             continue;
-        double d[3] = {-F[0] / fn, -F[1] / fn, -F[2] / fn}, len = h * (0.2 + 0.6 * sqrt(fn / fbig));
+        double d[3] = {-F[0] / fn, -F[1] / fn, -F[2] / fn}, len = on * (h * (0.2 + 0.6 * sqrt(fn / fbig)));
         pt a = body_point(v, R, c, pos[0] + r * d[0], pos[1] + r * d[1], pos[2] + r * d[2]);
         pt b = body_point(v, R, c, pos[0] + (r + len) * d[0], pos[1] + (r + len) * d[1], pos[2] + (r + len) * d[2]);
         if (fabs(F[0]) >= hypot(F[1], F[2])) {
@@ -359,11 +360,15 @@ int rg_render_frame(const rg_frame *f, uint8_t *rgb, int width, int height, char
     return RG_OK;
 }
 
-/* Completes a frame whose state, parameters, info and budgets were written. */
+/* Completes a frame whose state, parameters, info and budgets were written: the intensities of
+ * the engines that fired (all or nothing: every action space today is discrete). */
 static int frame_done(int rc, const rg_model *m, rg_frame *f)
 {
-    if (rc == RG_OK)
-        f->model = m;
+    if (rc != RG_OK)
+        return rc;
+    f->model = m;
+    for (int e = 0; e < RG_MAX_ENGINES; e++)
+        f->intensity[e] = (f->info.fired >> e & 1u) ? 1.0f : 0.0f;
     return rc;
 }
 

@@ -13,6 +13,14 @@
 #define H 400
 #define MAX_OBS 64
 
+/* Sets the engines in mask as fired throughout the last step (intensity 1), the others not. */
+static void fire(rg_frame *f, uint32_t mask)
+{
+    f->info.fired = mask;
+    for (int e = 0; e < RG_MAX_ENGINES; e++)
+        f->intensity[e] = (mask >> e & 1u) ? 1.0f : 0.0f;
+}
+
 /* A frame of the first state of config spec's episode seeded 7, upright at rest, nothing fired. */
 static rg_frame upright_frame(rg_model *m)
 {
@@ -25,7 +33,7 @@ static rg_frame upright_frame(rg_model *m)
     for (int i = RG_PSI; i < RG_NSTATE; i++)
         f.state[i] = 0;
     f.state[RG_Y] = f.state[RG_Z] = 0;
-    f.info.fired = 0;
+    fire(&f, 0);
     return f;
 }
 
@@ -124,7 +132,7 @@ static void render_t1_plume_is_on_the_side_t1_pushes_from_and_nothing_burns_when
     int t1 = rg_model_engine_index(m, "T1"), main = rg_model_engine_index(m, "M1D");
     assert_true(t1 >= 0 && main >= 0);
     TU_CHECK(f.params.force[t1][1] > 0, "T1 should push towards +Y");
-    f.info.fired = 1u << t1; // pushes towards +Y, so it vents from the -Y side: left of the body
+    fire(&f, 1u << t1); // pushes towards +Y, so it vents from the -Y side: left of the body
     rgb = render(&f);
     blob plume = find(rgb, RG_COLOUR_PLUME, 0);
     int flame = find(rgb, RG_COLOUR_FLAME, 0).count;
@@ -134,7 +142,7 @@ static void render_t1_plume_is_on_the_side_t1_pushes_from_and_nothing_burns_when
              plume.max_x, body.min_x, flame);
     TU_CHECK(plume.max_y < body.min_y + (body.max_y - body.min_y) / 2, "T1 sits at the top: plume rows %d..%d",
              plume.min_y, plume.max_y);
-    f.info.fired = 1u << main; // the main engine burns below the tail
+    fire(&f, 1u << main); // the main engine burns below the tail
     rgb = render(&f);
     blob fl = find(rgb, RG_COLOUR_FLAME, 0);
     free(rgb);
@@ -191,7 +199,7 @@ static void render_same_state_gives_the_same_bytes_and_different_states_differ(v
     rg_frame f = upright_frame(m);
     f.state[RG_X] = 12.5;
     f.state[RG_PHI] = 0.7;
-    f.info.fired = 3;
+    fire(&f, 3);
     uint8_t *a = render(&f), *b = render(&f);
     assert_memory_equal(a, b, W * H * 3);
     free(b);
@@ -217,7 +225,7 @@ static void render_vec_env_i_draws_like_a_single_env_seeded_seed_plus_i(void **s
     assert_int_equal(rg_env_reset(env, 42, o1, NULL), RG_OK);
     for (int k = 0; k < 12; k++) {
         assert_int_equal(rg_vec_step(v, act, obs, NULL, NULL, NULL), RG_OK);
-        assert_int_equal(rg_env_step(env, act[2], o1, NULL, NULL, NULL, NULL), RG_OK);
+        assert_int_equal(tu_step(env, act[2], o1, NULL, NULL, NULL, NULL), RG_OK);
     }
     uint8_t *a = malloc(W * H * 3), *b = malloc(W * H * 3);
     assert_int_equal(rg_render_vec(v, 2, a, W, H, err, sizeof err), RG_OK);
@@ -291,7 +299,7 @@ static void render_rejects_bad_sizes_and_states_with_a_message_and_survives_non_
         for (int i = 0; i < RG_NSTATE; i++)
             f.state[i] = bad[k];
         f.info.altitude = f.info.tilt = f.info.episode_return = bad[k];
-        f.info.fired = ~0u;
+        fire(&f, ~0u);
         assert_int_equal(rg_render_frame(&f, rgb, W, H, err, sizeof err), RG_OK);
         int body = find(rgb, RG_COLOUR_BODY, 0).count;
         TU_CHECK(k < 2 ? body == 0 : body > 100, "state %g: %d body pixels", bad[k], body);
@@ -300,7 +308,7 @@ static void render_rejects_bad_sizes_and_states_with_a_message_and_survives_non_
     for (int e = 0; e < f.params.n_engines; e++)
         for (int i = 0; i < 3; i++)
             f.params.position[e][i] = f.params.force[e][i] = (e + i) % 2 ? 1e300 : -1e300;
-    f.info.fired = ~0u;
+    fire(&f, ~0u);
     assert_int_equal(rg_render_frame(&f, rgb, W, H, err, sizeof err), RG_OK);
     free(rgb);
     rg_model_free(m);
@@ -331,7 +339,7 @@ static void render_two_threads_at_once_give_the_bytes_of_one(void **state)
     rg_frame f = upright_frame(m);
     f.state[RG_PSI] = 0.1;
     f.state[RG_THETA] = -0.05;
-    f.info.fired = 0x1f;
+    fire(&f, 0x1f);
     uint8_t *reference = render(&f);
     job jobs[2] = {{&f, reference, 0}, {&f, reference, 0}};
     pthread_t t[2];
@@ -344,6 +352,37 @@ static void render_two_threads_at_once_give_the_bytes_of_one(void **state)
     rg_model_free(m);
 }
 
+static void render_a_plume_is_drawn_in_proportion_to_its_engines_intensity(void **state)
+{
+    (void)state;
+    rg_model *m = tu_load_model("builtin:takeoff");
+    rg_frame f = upright_frame(m);
+    int t1 = rg_model_engine_index(m, "T1");
+    assert_true(t1 >= 0);
+    const float on[] = {0.0f, 0.25f, 0.5f, 1.0f, 2.0f};
+    int count[5];
+    for (int k = 0; k < 5; k++) {
+        f.intensity[t1] = on[k];
+        uint8_t *rgb = render(&f);
+        count[k] = find(rgb, RG_COLOUR_PLUME, 0).count;
+        free(rgb);
+    }
+    TU_CHECK(count[0] == 0 && count[1] > 0 && count[1] < count[2] && count[2] < count[3],
+             "plume pixels at intensity 0, 1/4, 1/2, 1: %d %d %d %d", count[0], count[1], count[2], count[3]);
+    TU_CHECK(count[4] == count[3], "intensity 2 draws %d plume pixels, 1 draws %d: not clamped", count[4], count[3]);
+    // A frame of an environment draws each engine in info.fired at intensity 1, the rest at 0.
+    rg_env *env = tu_make_env(m);
+    float obs[MAX_OBS];
+    assert_int_equal(rg_env_reset(env, 7, obs, NULL), RG_OK);
+    assert_int_equal(tu_step(env, 15, obs, NULL, NULL, NULL, NULL), RG_OK);
+    assert_int_equal(rg_frame_of_env(env, &f), RG_OK);
+    for (int e = 0; e < RG_MAX_ENGINES; e++)
+        TU_CHECK(f.intensity[e] == ((f.info.fired >> e & 1u) ? 1.0f : 0.0f), "engine %d: intensity %g, fired 0x%x", e,
+                 (double)f.intensity[e], f.info.fired);
+    rg_env_free(env);
+    rg_model_free(m);
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(render_tilt_towards_plus_y_leans_right_and_towards_plus_z_leans_right_in_the_inset),
     cmocka_unit_test(render_t1_plume_is_on_the_side_t1_pushes_from_and_nothing_burns_when_nothing_fires),
@@ -353,6 +392,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(render_budgets_left_show_on_the_hard_task_only),
     cmocka_unit_test(render_two_threads_at_once_give_the_bytes_of_one),
     cmocka_unit_test(render_rejects_bad_sizes_and_states_with_a_message_and_survives_non_finite_states),
+    cmocka_unit_test(render_a_plume_is_drawn_in_proportion_to_its_engines_intensity),
 };
 
 RG_TEST_MAIN(tests)

@@ -15,8 +15,8 @@
  * - the rocket as a body in its 3D attitude, projected orthographically: a cylinder with a nose
  *   cone and four fins (the fins on body +y, -y are red, those on +z, -z grey, so roll shows);
  * - a flame at the main engine and a plume at each thruster that fired during the last step
- *   (rg_info.fired), leaving the engine's position opposite to its force, with a length that
- *   grows with the force;
+ *   (rg_frame.intensity), leaving the engine's position opposite to its force, with a length that
+ *   grows with the force and is in proportion to the intensity;
  * - an inset, the top-right square of side min(width, height) / 3: the same rocket seen in the
  *   X-Z plane (X up, Z to the right), so tilt and plumes in both planes are visible;
  * - an altitude scale at the right edge that follows the rocket: a tick every RG_RENDER_TICK_M
@@ -72,14 +72,18 @@ enum {
 RG_API int rg_render_colour(int c, uint8_t rgb[3]);
 
 /* Everything a frame shows: one environment's state, its episode's parameters (engine forces,
- * positions, budgets, rocket height), its last info and its budgets left. It holds an rg_params,
- * so it is a sized struct as rg_params is: its fillers are macros passing sizeof(rg_frame). */
+ * positions, budgets, rocket height), its last info, its budgets left and how hard each engine
+ * fired. It holds an rg_params, so it is a sized struct as rg_params is: its fillers are macros
+ * passing sizeof(rg_frame). */
 typedef struct rg_frame {
     const rg_model *model;              // names the engines; may be NULL ("E0", "E1", ...)
     double state[RG_NSTATE];            // as rg_env_state
     rg_params params;                   // as rg_env_state
-    rg_info info;                       // as rg_env_info
+    rg_info info;                       // as rg_env_info (the drawing reads intensity, not info.fired)
     double budget_left[RG_MAX_ENGINES]; // as rg_env_budget_left
+    float intensity[RG_MAX_ENGINES];    // per engine (config order), the fraction of the last step it
+                                        // fired, 0..1 (values outside are clamped): the fillers write 1
+                                        // for an engine in info.fired, else 0
 } rg_frame;
 
 /* Fills f from environment env. Returns RG_EINVAL for NULL arguments or a frame of another size
