@@ -97,8 +97,8 @@ static void taper(cairo_t *cr, pt a, pt b, double wa, double wb, int c)
 }
 
 /* Flames and plumes of the engines that fired, in proportion to their intensity: each leaves the
- * engine's position (moved out by the body radius) opposite to its force. Axial engines burn (a flame narrowing to a tip),
- * lateral ones vent cold gas (a plume widening away from the body). */
+ * engine's position (moved out by the body radius) opposite to its force. Axial engines burn (a
+ * flame narrowing to a tip), lateral ones vent cold gas (a plume widening away from the body). */
 static void draw_plumes(cairo_t *cr, const view *v, const rg_frame *f, const double R[3][3], const double c[3],
                         double h)
 {

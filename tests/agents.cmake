@@ -19,6 +19,7 @@ rg_cmocka(test_agents SOURCES test_agents.c TESTS
   train_min_episodes_matches_the_trainer
   train_create_takes_hyperparameters_by_name_and_checks_the_struct_size
   progress_rows_are_the_documented_printf_format
+  policy_act_writes_an_action_of_the_space_that_steps_and_refuses_a_missing_argument
 )
 rg_sees(test_agents PRIVATE agents)
 target_link_libraries(test_agents PRIVATE Threads::Threads)

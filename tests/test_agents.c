@@ -48,8 +48,8 @@ static float *observations(const rg_model *m, int n)
         uint8_t te = 0, tr = 0;
         rg_env_reset(env, ep, obs + (size_t)i * (size_t)d, NULL);
         for (i++; !te && !tr && i < half; i++)
-            tu_step(env, (int32_t)(next_u64(&s) % (uint64_t)tu_action_count(m)), obs + (size_t)i * (size_t)d, NULL,
-                        &te, &tr, NULL);
+            tu_step(env, (int32_t)(next_u64(&s) % (uint64_t)tu_action_count(m)), obs + (size_t)i * (size_t)d, NULL, &te,
+                    &tr, NULL);
     }
     rg_env_free(env);
     for (; i < n; i++)
@@ -968,6 +968,37 @@ static void progress_rows_are_the_documented_printf_format(void **state)
     tu_remove_tree(dir);
 }
 
+static void policy_act_writes_an_action_of_the_space_that_steps_and_refuses_a_missing_argument(void **state)
+{
+    (void)state;
+    rg_model *m = tu_load_model("builtin:takeoff");
+    rg_env *env = tu_make_env(m);
+    rg_policy *p = NULL;
+    assert_int_equal(rg_policy_baseline(m, "pd", &p, NULL, 0), RG_OK);
+    float obs[64];
+    assert_int_equal(rg_env_reset(env, 11, obs, NULL), RG_OK);
+    int32_t a = -1, count = tu_action_count(m);
+    int fired = 0;
+    for (int32_t k = 0; k < 40; k++) {
+        assert_int_equal(rg_policy_act(p, obs, 11, k, &a), RG_OK);
+        TU_CHECK(a >= 0 && a < count, "step %d: action %d outside [0, %d)", k, (int)a, (int)count);
+        fired |= a;
+        uint8_t te = 0, tr = 0;
+        assert_int_equal(rg_env_step(env, &a, obs, NULL, &te, &tr, NULL), RG_OK);
+        if (te || tr)
+            break;
+    }
+    TU_CHECK(fired != 0, "the pd law fired no thruster in 40 steps");
+    a = 77;
+    assert_int_equal(rg_policy_act(p, obs, 11, 0, NULL), RG_EINVAL);
+    assert_int_equal(rg_policy_act(p, NULL, 11, 0, &a), RG_EINVAL);
+    assert_int_equal(rg_policy_act(NULL, obs, 11, 0, &a), RG_EINVAL);
+    assert_int_equal(a, 77);
+    rg_policy_free(p);
+    rg_env_free(env);
+    rg_model_free(m);
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(policy_file_round_trip_linear),
     cmocka_unit_test(policy_file_round_trip_tabular),
@@ -988,6 +1019,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(train_min_episodes_matches_the_trainer),
     cmocka_unit_test(train_create_takes_hyperparameters_by_name_and_checks_the_struct_size),
     cmocka_unit_test(progress_rows_are_the_documented_printf_format),
+    cmocka_unit_test(policy_act_writes_an_action_of_the_space_that_steps_and_refuses_a_missing_argument),
 };
 
 RG_TEST_MAIN(tests)

@@ -254,8 +254,7 @@ rg_action_space tu_discrete_space(const rg_model *m)
 
 int tu_action_count(const rg_model *m) { return tu_discrete_space(m).count; }
 
-int tu_step(rg_env *env, int32_t a, float *obs, float *reward, uint8_t *terminated, uint8_t *truncated,
-            rg_info *info)
+int tu_step(rg_env *env, int32_t a, float *obs, float *reward, uint8_t *terminated, uint8_t *truncated, rg_info *info)
 {
     return rg_env_step(env, &a, obs, reward, terminated, truncated, info);
 }

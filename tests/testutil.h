@@ -109,8 +109,7 @@ rg_action_space tu_discrete_space(const rg_model *m);
 int tu_action_count(const rg_model *m);
 
 /* rg_env_step with the discrete action a. */
-int tu_step(rg_env *env, int32_t a, float *obs, float *reward, uint8_t *terminated, uint8_t *truncated,
-            rg_info *info);
+int tu_step(rg_env *env, int32_t a, float *obs, float *reward, uint8_t *terminated, uint8_t *truncated, rg_info *info);
 
 /* p's discrete action (rg_policy_act), failing the test if it refuses. */
 int32_t tu_act(const rg_policy *p, const float *obs, uint64_t episode_key, int32_t step);

@@ -1,4 +1,7 @@
-/* Firing schedules: which engines fire from which time on. */
+/* Firing schedules: which engines fire from which time on. A schedule holds engine masks (what
+ * fired: every engine in config order, always-on ones included, as rg_info.fired), not actions of
+ * a model's space (rg_action_space): replaying one as a policy (rg_policy_schedules) turns each
+ * mask into the space's action. */
 #ifndef RG_SCHEDULE_H
 #define RG_SCHEDULE_H
 
@@ -20,7 +23,7 @@ extern "C" {
 typedef struct rg_schedule {
     int n;          // segments
     double *t;      // s, strictly increasing, >= 0 (owned)
-    uint32_t *mask; // engine bits in config order (owned)
+    uint32_t *mask; // engine masks: bit e fires engine e, config order (owned)
 } rg_schedule;
 
 /* Loads {"segments": [{"t": 0.0, "engines": ["M1D", "T1"]}, ...]} from path, checking engine
@@ -38,7 +41,7 @@ RG_API int rg_schedule_constant(rg_schedule *out, uint32_t mask);
 /* Appends a segment; t must exceed the last one. Returns 0, RG_EINVAL or RG_ENOMEM. */
 RG_API int rg_schedule_append(rg_schedule *s, double t, uint32_t mask);
 
-/* Returns the mask in force at step k of length dt (segment boundaries are matched to steps). */
+/* Returns the engine mask in force at step k of length dt (segment boundaries are matched to steps). */
 RG_API uint32_t rg_schedule_mask_at(const rg_schedule *s, int64_t k, double dt);
 
 /* Frees what the schedule owns and zeroes it; NULL is allowed. */

@@ -65,11 +65,15 @@ class Model:
         self.obs_names = d["obs_names"]
         self.obs_low = np.array(d["obs_low"], dtype=np.float32)
         self.obs_high = np.array(d["obs_high"], dtype=np.float32)
-        self.action_count = d["action_count"]
-        self.action_bits = d["action_bits"]
         self.engine_names = d["engine_names"]
-        # The engine each action bit fires: action a fires bit b's engine when (a >> b) & 1.
-        self.action_engines = d["action_engines"]
+        # The library's description of the action space (rg_action_space): kind ("discrete"; a
+        # "box" later), count, dims, and per dimension its names, engines, low and high.
+        self.action_space = d["action_space"]
+        s = self.action_space
+        # Of a discrete space: 2**bits actions, action a firing bit b's engine when (a >> b) & 1.
+        self.action_count = s["count"]
+        self.action_bits = s["dims"]
+        self.action_engines = s["names"]
         self.dt = d["dt"]
         self.max_steps = d["max_steps"]  # the longest episode the config allows, in steps
         self.precision = d["precision"]  # "double" or "single": how the environments integrate

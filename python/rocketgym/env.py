@@ -12,6 +12,17 @@ from ._errors import InvalidActionError, StateError
 from ._lib import _core
 from ._model import Model, as_model
 
+# The Gymnasium space of each kind of the library's action space description (Model.action_space).
+_ACTION_SPACES = {"discrete": lambda s: spaces.Discrete(s["count"])}
+
+
+def gym_action_space(model):
+    """The Gymnasium space of one action of ``model``, from the library's description."""
+    kind = model.action_space["kind"]
+    if kind not in _ACTION_SPACES:
+        raise NotImplementedError(f"{model.label}: a {kind} action space is not supported here yet")
+    return _ACTION_SPACES[kind](model.action_space)
+
 __all__ = ["RocketTakeoffEnv"]
 
 
@@ -23,8 +34,9 @@ class RocketTakeoffEnv(gymnasium.Env):
     text) or ``"rgb_array"`` (``render()`` returns the C renderer's frame of the current state, a
     uint8 array of shape (height, width, 3); ``width`` and ``height`` default to 400).
 
-    Observations are float32 vectors (``observation_space``, bounds from the library); actions are
-    ``Discrete(2**k)`` bitmasks over the k controllable engines (bit b fires
+    Observations are float32 vectors (``observation_space``, bounds from the library); ``action_space``
+    derives from the library's description of the model's (``model.action_space``): for every
+    task today ``Discrete(2**k)``, bitmasks over the k controllable engines (bit b fires
     ``action_engines[b]``). ``step`` returns ``(obs, reward, terminated, truncated, info)``, each
     observation a new array; the episode truncates itself at its sampled horizon (at most
     ``model.max_steps`` steps). ``info`` holds the library's info fields (altitude, max_altitude,
@@ -53,7 +65,7 @@ class RocketTakeoffEnv(gymnasium.Env):
         self.metadata = dict(type(self).metadata, render_modes=list(type(self).metadata["render_modes"]),
                              render_fps=1.0 / m.dt)
         self.observation_space = spaces.Box(m.obs_low, m.obs_high, shape=(m.obs_size,), dtype=np.float32)
-        self.action_space = spaces.Discrete(m.action_count)
+        self.action_space = gym_action_space(m)
         self.obs_names = m.obs_names
         self.action_engines = m.action_engines
         self._n = m.action_count

@@ -13,6 +13,7 @@ from . import _checks
 from ._errors import InvalidActionError, InvalidArgumentError, RocketGymError
 from ._lib import _core
 from ._model import as_model
+from .env import gym_action_space
 
 __all__ = ["VectorEnv"]
 
@@ -105,7 +106,7 @@ class VectorEnv(gymnasium.vector.VectorEnv):
                              render_fps=1.0 / m.dt, autoreset_mode=self.autoreset_mode)
         self.closed = False
         self.single_observation_space = spaces.Box(m.obs_low, m.obs_high, shape=(m.obs_size,), dtype=np.float32)
-        self.single_action_space = spaces.Discrete(m.action_count)
+        self.single_action_space = gym_action_space(m)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.obs_names = m.obs_names

@@ -171,15 +171,45 @@ static PyObject *text_of(const char *s)
     return s ? PyUnicode_DecodeUTF8(s, (Py_ssize_t)strlen(s), "surrogateescape") : Py_NewRef(Py_None);
 }
 
+/* The names of the kinds of action space (RG_ACTION_*), as describe() reports them. */
+static const char *const action_kinds[] = {[RG_ACTION_DISCRETE] = "discrete", [RG_ACTION_BOX] = "box"};
+
+/* m's action space (rg_action_space) as a dict: kind, count, dims, and per dimension its name,
+ * engine, low and high. */
+static PyObject *action_space_dict(const rg_model *m)
+{
+    rg_action_space sp;
+    if (rg_model_action_space(m, &sp) || sp.kind < 0 || sp.kind >= (int)(sizeof action_kinds / sizeof *action_kinds))
+        return PyErr_Format(E_base, "the model's action space cannot be described");
+    PyObject *names = PyTuple_New(sp.dims), *engines = PyTuple_New(sp.dims);
+    PyObject *low = PyTuple_New(sp.dims), *high = PyTuple_New(sp.dims);
+    if (!names || !engines || !low || !high)
+        goto fail;
+    for (int k = 0; k < sp.dims; k++) {
+        PyTuple_SET_ITEM(names, k, str_or_none(sp.name[k]));
+        PyTuple_SET_ITEM(engines, k, PyLong_FromLong(sp.engine[k]));
+        PyTuple_SET_ITEM(low, k, PyFloat_FromDouble((double)sp.low[k]));
+        PyTuple_SET_ITEM(high, k, PyFloat_FromDouble((double)sp.high[k]));
+    }
+    return Py_BuildValue("{s:s,s:i,s:i,s:N,s:N,s:N,s:N}", "kind", action_kinds[sp.kind], "count", (int)sp.count, "dims",
+                         (int)sp.dims, "names", names, "engines", engines, "low", low, "high", high);
+fail:
+    Py_XDECREF(names);
+    Py_XDECREF(engines);
+    Py_XDECREF(low);
+    Py_XDECREF(high);
+    return NULL;
+}
+
 static PyObject *Model_describe(ModelObject *self, PyObject *unused)
 {
     (void)unused;
     const rg_model *m = self->m;
-    int d = rg_obs_size(m), ne = rg_model_engine_count(m), bits = rg_action_bits(m);
+    int d = rg_obs_size(m), ne = rg_model_engine_count(m);
     PyObject *names = PyTuple_New(d), *low = PyTuple_New(d), *high = PyTuple_New(d);
-    PyObject *engines = PyTuple_New(ne), *action_engines = PyTuple_New(bits);
+    PyObject *engines = PyTuple_New(ne), *action_space = action_space_dict(m);
     PyObject *label = text_of(rg_model_label(m)), *source = text_of(rg_model_source(m));
-    if (!names || !low || !high || !engines || !action_engines || !label || !source)
+    if (!names || !low || !high || !engines || !action_space || !label || !source)
         goto fail;
     for (int i = 0; i < d; i++) {
         double lo, hi;
@@ -190,19 +220,16 @@ static PyObject *Model_describe(ModelObject *self, PyObject *unused)
     }
     for (int i = 0; i < ne; i++)
         PyTuple_SET_ITEM(engines, i, str_or_none(rg_model_engine_name(m, i)));
-    for (int b = 0; b < bits; b++)
-        PyTuple_SET_ITEM(action_engines, b, str_or_none(rg_model_engine_name(m, rg_action_engine(m, b))));
-    return Py_BuildValue("{s:N,s:N,s:i,s:N,s:N,s:N,s:i,s:i,s:N,s:N,s:d,s:i,s:s}", "label", label, "source", source,
-                         "obs_size", d, "obs_names", names, "obs_low", low, "obs_high", high, "action_count",
-                         rg_action_count(m), "action_bits", bits, "engine_names", engines, "action_engines",
-                         action_engines, "dt", rg_model_dt(m), "max_steps", (int)rg_model_max_steps(m), "precision",
-                         rg_precision_name(rg_model_precision(m)));
+    return Py_BuildValue("{s:N,s:N,s:i,s:N,s:N,s:N,s:N,s:N,s:d,s:i,s:s}", "label", label, "source", source, "obs_size",
+                         d, "obs_names", names, "obs_low", low, "obs_high", high, "engine_names", engines,
+                         "action_space", action_space, "dt", rg_model_dt(m), "max_steps", (int)rg_model_max_steps(m),
+                         "precision", rg_precision_name(rg_model_precision(m)));
 fail:
     Py_XDECREF(names);
     Py_XDECREF(low);
     Py_XDECREF(high);
     Py_XDECREF(engines);
-    Py_XDECREF(action_engines);
+    Py_XDECREF(action_space);
     Py_XDECREF(label);
     Py_XDECREF(source);
     return NULL;
@@ -270,7 +297,9 @@ static PyObject *Env_new(PyTypeObject *type, PyObject *args, PyObject *kw)
     }
     self->model = Py_NewRef(model);
     self->obs_size = rg_obs_size(m);
-    self->actions = rg_action_count(m);
+    rg_action_space space; // discrete (every model's): step() takes an int of [0, count)
+    rg_model_action_space(m, &space);
+    self->actions = space.count;
     self->dims[0] = self->obs_size;
     return (PyObject *)self;
 }
@@ -334,7 +363,8 @@ static PyObject *Env_step(EnvObject *self, PyObject *action)
     float r;
     uint8_t te, tr;
     rg_info info;
-    int rc = rg_env_step(self->env, (int32_t)a, self->obs, &r, &te, &tr, &info);
+    int32_t a32 = (int32_t)a;
+    int rc = rg_env_step(self->env, &a32, self->obs, &r, &te, &tr, &info);
     if (rc == RG_ESTATE) {
         rg_info cur;
         return PyErr_Format(E_state,
@@ -978,7 +1008,9 @@ static PyObject *mod_policy_linear(PyObject *mod, PyObject *args)
     const rg_model *m = model_of(model);
     if (!m)
         return NULL;
-    int d = rg_obs_size(m), bits = rg_action_bits(m);
+    rg_action_space space;
+    rg_model_action_space(m, &space);
+    int d = rg_obs_size(m), bits = space.dims;
     PyArrayObject *w = (PyArrayObject *)PyArray_FROMANY(wo, NPY_FLOAT64, 0, 0, NPY_ARRAY_IN_ARRAY);
     PyArrayObject *mean = w ? as_array(mo, NPY_FLOAT64, d, "obs_mean") : NULL;
     PyArrayObject *std = mean ? as_array(so, NPY_FLOAT64, d, "obs_std") : NULL;
@@ -1019,7 +1051,7 @@ static PyObject *Policy_act(PolicyObject *self, PyObject *args)
         const int32_t *ss = PyArray_DATA(s);
         int32_t *a = PyArray_DATA(out);
         for (npy_intp i = 0; i < n; i++)
-            a[i] = rg_policy_act(self->p, o + i * self->obs_size, kk[i], ss[i]);
+            rg_policy_act(self->p, o + i * self->obs_size, kk[i], ss[i], &a[i]);
     }
     Py_DECREF(obs);
     Py_XDECREF(k);

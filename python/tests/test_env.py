@@ -3,6 +3,7 @@
 import json
 import os
 
+import gymnasium
 import numpy as np
 import pytest
 
@@ -30,6 +31,26 @@ def test_the_installed_package_is_under_test_and_its_versions_agree():
     override = os.environ.get("ROCKETGYM_LIBRARY")
     expect = os.path.dirname(os.path.realpath(override or rocketgym.__file__))
     assert os.path.dirname(os.path.realpath(rocketgym.library_path())) == expect
+
+
+@pytest.mark.parametrize("name", rocketgym._core.BUILTINS)
+def test_the_action_space_of_each_builtin_derives_from_the_librarys_description(name):
+    model = rocketgym.Model(f"builtin:{name}")
+    s = model.action_space
+    assert s["kind"] == "discrete" and s["count"] == 2 ** s["dims"]
+    assert s["names"] == model.action_engines
+    assert all(model.engine_names[e] == n for e, n in zip(s["engines"], s["names"]))
+    assert s["low"] == (0.0,) * s["dims"] and s["high"] == (1.0,) * s["dims"]
+    env = rocketgym.RocketTakeoffEnv(model)
+    assert env.action_space == gymnasium.spaces.Discrete(s["count"])
+    env.close()
+
+
+def test_an_action_space_of_a_kind_without_a_gymnasium_form_is_refused():
+    model = rocketgym.Model()
+    model.action_space = dict(model.action_space, kind="unknown")
+    with pytest.raises(NotImplementedError, match="unknown action space"):
+        rocketgym.RocketTakeoffEnv(model)
 
 
 def test_spaces(env):
