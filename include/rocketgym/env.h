@@ -52,20 +52,21 @@ enum { RG_ACTION_DISCRETE = 0, RG_ACTION_BOX = 1 };
 #define RG_MAX_ACTION_DIMS 32
 
 /* A model's action space. A sized struct, as rg_params: rg_model_action_space passes its size, so
- * it may grow. */
+ * it may grow. Dimension d (d < dims) drives engine[d]; the entries from dims on are -1, 0 and
+ * NULL. */
 typedef struct rg_action_space {
     int32_t kind;                         // RG_ACTION_*
     int32_t count;                        // discrete: the actions, 2^dims (0..count-1); box: 0
-    int32_t dims;                         // discrete: the mask's bits, the controllable (not always-on)
-                                          // engines; box: the floats of one action
+    int32_t dims;                         // discrete: the mask's bits, one per controllable (not
+                                          // always-on) engine; box: the floats of one action
     int32_t engine[RG_MAX_ACTION_DIMS];   // the engine (config order) dimension d drives, or -1
-    float low[RG_MAX_ACTION_DIMS];        // dimension d's bounds (discrete: 0 and 1, a bit)
-    float high[RG_MAX_ACTION_DIMS];       //
-    const char *name[RG_MAX_ACTION_DIMS]; // dimension d's name (the model's static text): its engine's
+    float low[RG_MAX_ACTION_DIMS];        // dimension d's lower bound (discrete: 0, a bit)
+    float high[RG_MAX_ACTION_DIMS];       // and upper bound (discrete: 1)
+    const char *name[RG_MAX_ACTION_DIMS]; // dimension d's name, the model's text: its engine's name
 } rg_action_space;
 
-/* Writes m's action space into space (dimensions from dims on zeroed). Returns 0 or RG_EINVAL (a
- * NULL argument, a struct of another size). */
+/* Writes m's action space into space. Returns 0 or RG_EINVAL (a NULL argument, a struct of
+ * another size: nothing written). */
 RG_API int rg_model_action_space_(const rg_model *m, rg_action_space *space, size_t space_size);
 #define rg_model_action_space(m, space) rg_model_action_space_((m), (space), sizeof(rg_action_space))
 
