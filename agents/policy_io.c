@@ -169,12 +169,13 @@ static int load_tabular(const rg_jctx *ctx, const cJSON *tab, rg_policy *p)
 /* action_engines must name the model's engine of each action bit, in bit order: the weights and
  * the table are indexed by bit, so a policy made for other engines, or the same in another order,
  * would fire the wrong ones. */
-static int check_engines(const rg_jctx *ctx, const cJSON *root, const rg_model *m, int bits)
+static int check_engines(const rg_jctx *ctx, const cJSON *root, const rg_model *m, const rg_action_space *space)
 {
+    const int bits = space->dims;
     char path[64], names[RG_MAX_ENGINES * (RG_MAX_NAME + 2) + 1] = "";
     for (int b = 0; b < bits; b++)
         snprintf(names + strlen(names), sizeof names - strlen(names), "%s%s", b ? ", " : "",
-                 rg_model_engine_name(m, rg_action_engine(m, b)));
+                 rg_model_engine_name(m, space->engine[b]));
     const cJSON *a = cJSON_GetObjectItemCaseSensitive(root, "action_engines");
     if (!a)
         return rg_jfail(ctx, RG_ECONFIG, "action_engines", "missing required key");
@@ -184,7 +185,7 @@ static int check_engines(const rg_jctx *ctx, const cJSON *root, const rg_model *
                         rg_model_label(m), names);
     int b = 0;
     for (const cJSON *c = a->child; c; c = c->next, b++) {
-        const char *want = rg_model_engine_name(m, rg_action_engine(m, b));
+        const char *want = rg_model_engine_name(m, space->engine[b]);
         if (!cJSON_IsString(c) || strcmp(c->valuestring, want) != 0) {
             snprintf(path, sizeof path, "action_engines[%d]", b);
             if (!cJSON_IsString(c))
@@ -244,7 +245,7 @@ int rg_policy_from_json(const rg_jctx *ctx, const cJSON *root, const rg_model *m
                         "the policy has %g observations and %g actions; config %s has %d and %d", d, actions,
                         rg_model_label(m), rg_obs_size(m), space.count);
     }
-    if ((rc = check_engines(ctx, root, m, rg_action_bits(m))))
+    if ((rc = check_engines(ctx, root, m, &space)))
         return rc;
     rg_policy *p = rg_policy_new(m, k, kind);
     if (!p)
