@@ -90,10 +90,10 @@ int rg_batch_check_actions(const rg_batch *b, const int32_t *actions, int n)
     return -1;
 }
 
-/* 1 when actions need no budgets, no thruster count, and the wrench and mask tables hold them. */
+/* 1 when actions need no budgets, no thruster count, no propellant, and the wrench and mask tables hold them. */
 int rg_batch_plain_actions(const rg_batch *b)
 {
-    return b->n_budget == 0 && b->bits <= RG_WTAB_BITS && b->thruster_cost == 0.0;
+    return b->n_budget == 0 && b->bits <= RG_WTAB_BITS && b->thruster_cost == 0.0 && !b->tanks;
 }
 
 /* prepare_range for actions that are not plain (rg_batch_plain_actions): budgets, counts or no table,

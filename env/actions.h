@@ -8,6 +8,7 @@
 
 #include "batch.h"
 #include "kernel.h"
+#include "propellant.h"
 
 /* The engines action fires, always-on ones (always) included, no budgets applied. */
 uint32_t rg_batch_action_mask(const rg_batch *b, uint32_t always, int32_t action);
@@ -64,6 +65,8 @@ static inline __attribute__((always_inline)) uint32_t prepare_lane(rg_batch *b, 
         for (int k = 0; k < 6; k++)
             fm[(size_t)k * RG_LANES] = w[k];
     }
+    if (b->tanks) // burnout, the tanks' flow, the step's mass
+        mask = rg_propellant_step(b, i, mask, fm);
     // r - 0 * 0 is r: with free thrusters the count (0 from rg_batch_init on) is not needed.
     if (b->thruster_cost != 0.0)
         b->nfired[i] = (double)__builtin_popcount(mask & ~L->p.always_on);

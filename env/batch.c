@@ -8,6 +8,7 @@
 #include "actions.h"
 #include "batch.h"
 #include "kernel.h"
+#include "propellant.h"
 #include "rhs.h"
 #include "rocketgym/error.h"
 
@@ -76,6 +77,7 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
     if (!m || n < 1)
         return RG_EINVAL;
     b->m = m;
+    b->tanks = rg_model_tanks(m);
     b->obs_size = rg_obs_size(m);
     b->bits = rg_action_bits(m);
     for (int k = 0; k < b->bits; k++) {

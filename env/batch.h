@@ -69,6 +69,10 @@ typedef struct rg_lane {
     double bound;                       // m
     double ceiling;                     // m, rg_altitude_ceiling over the horizon
     double horizon;                     // s, horizon_steps * dt
+    // propellant (propellant.h; unused when the model has none)
+    double mdot[RG_MAX_ENGINES];      // kg/s each engine burns while it fires
+    double prop_left[RG_MAX_ENGINES]; // kg left in each tank
+    double mass_now;                  // kg, the mass after the last step
     int32_t horizon_steps;
     int32_t steps;
     int32_t failure; // RG_FAILURE_*
@@ -104,8 +108,11 @@ typedef struct rg_lane {
 
 #define RG_ROW_FIELD(name, rows, snap) double *name;
 
+struct rg_tanks;
+
 typedef struct rg_batch {
     const rg_model *m;
+    const struct rg_tanks *tanks; // the model's propellant tanks, NULL when it has none
     int n;      // environments
     int stride; // n rounded up to a multiple of RG_LANES
     int obs_size;

@@ -7,6 +7,7 @@
 #include "actions.h"
 #include "batch.h"
 #include "kernel.h"
+#include "propellant.h"
 #include "rhs.h"
 #include "score.h"
 
@@ -53,7 +54,9 @@ static void start_episode(rg_batch *b, int i, float *obs)
     long hs = lround(L->task.duration / b->dt);
     L->horizon_steps = (int32_t)(hs < 1 ? 1 : hs);
     L->horizon = (double)L->horizon_steps * b->dt;
-    L->bound = rg_vertical_bound(p, L->horizon);
+    if (b->tanks)
+        rg_propellant_start(b->tanks, L);
+    L->bound = b->tanks ? rg_propellant_bound(b->tanks, L, L->horizon) : rg_vertical_bound(p, L->horizon);
     L->x_prev = p->initial[RG_X];
     L->max_alt = p->initial[RG_X];
     L->ret = 0;
@@ -69,8 +72,16 @@ static void start_episode(rg_batch *b, int i, float *obs)
     // The wrench table last: its vector loads of the engines' wrenches, stored a scalar at a
     // time above, would otherwise wait for those stores to reach the cache.
     rg_batch_tabulate_wrench(b, L);
-    L->ceiling = b->bits <= RG_WTAB_BITS ? rg_ceiling_of_force(p, L->horizon, rg_batch_largest_force(b, L))
-                                         : rg_altitude_ceiling(p, L->horizon);
+    // With propellant, no acceleration exceeds the largest force over the dry mass.
+    rg_params dry;
+    const rg_params *pc = p;
+    if (b->tanks) {
+        dry = *p;
+        dry.mass = rg_propellant_dry_mass(b->tanks, L);
+        pc = &dry;
+    }
+    L->ceiling = b->bits <= RG_WTAB_BITS ? rg_ceiling_of_force(pc, L->horizon, rg_batch_largest_force(b, L))
+                                         : rg_altitude_ceiling(pc, L->horizon);
 }
 
 void rg_batch_reset(rg_batch *b, int i, uint64_t seed, float *obs)

@@ -256,10 +256,25 @@ static int parse_task(builder *b, const cJSON *root)
     return RG_OK;
 }
 
+/* The smallest rocket.mass the model can sample (kg): the lowest value of its distribution. */
+static double smallest_mass(const rg_model *m)
+{
+    double least = INFINITY;
+    for (int i = 0; i < m->n_slots; i++) {
+        const rg_slot *s = &m->slots[i];
+        if (s->task || s->offset != offsetof(rg_params, mass))
+            continue;
+        least = s->p.a; // fixed, uniform [a, b], triangular (a, b, c), normal (positive: std 0)
+        for (int k = 0; s->p.kind == RG_PCHOICE && k < s->p.n; k++)
+            least = k == 0 || s->p.choices[k] < least ? s->p.choices[k] : least;
+    }
+    return least;
+}
+
 static int parse_root(builder *b, const cJSON *root)
 {
     static const char *const keys[] = {"description", "rocket", "gravity", "engines",     "initial_state",
-                                       "sim",         "ground", "task",    "sensitivity", NULL};
+                                       "sim",         "ground", "task",    "sensitivity", "propellant", NULL};
     static const char *const rocket_keys[] = {"mass", "height", "inertia_transverse", "inertia_axial", "note", NULL};
     static const char *const init_keys[] = {"x",     "y",   "z",    "vx",     "vy",   "vz",   "psi",
                                             "theta", "phi", "dpsi", "dtheta", "dphi", "note", NULL};
@@ -282,6 +297,8 @@ static int parse_root(builder *b, const cJSON *root)
     if ((rc = slot(b, root, "gravity", "", 1, 0, 0, offsetof(rg_params, gravity))))
         return rc;
     if ((rc = parse_engines(b, root)))
+        return rc;
+    if ((rc = rg_tanks_parse(&b->ctx, root, b->m->n_engines, b->m->names, smallest_mass(b->m), &b->m->prop)))
         return rc;
     const cJSON *init = cJSON_GetObjectItemCaseSensitive(root, "initial_state");
     if (init) {

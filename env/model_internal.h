@@ -5,6 +5,7 @@
 #include <stddef.h>
 
 #include "param.h"
+#include "propellant.h"
 #include "rocketgym/model.h"
 
 /* One parameter and the double it fills: of rg_params, or of rg_task when task is 1. */
@@ -31,6 +32,7 @@ struct rg_model {
     double penalty;
     double thruster_cost;
     int random;
+    rg_tanks prop; // the propellant section (propellant.h), prop.n 0 when absent
     char budget_names[RG_MAX_ENGINES][RG_MAX_NAME + 8]; // "budget_NAME" observation names
     int n_slots;
     rg_slot *slots;
