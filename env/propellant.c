@@ -181,22 +181,28 @@ uint32_t rg_propellant_step(rg_batch *b, int i, uint32_t mask, double *fm)
     if (b->done[i])
         return mask;
     uint32_t fire = mask;
-    double used = 0;
-    for (int e = 0; e < L->p.n_engines; e++) { // an engine fires only if its tank feeds the whole step
+    double used = 0, share[RG_MAX_ENGINES];
+    int partial = 0;
+    for (int e = 0; e < L->p.n_engines; e++) { // in engine order, each from what its tank has left
         int k = t->tank_of[e];
+        share[e] = 1.0;
         if (!((mask >> e) & 1u) || k < 0)
             continue;
-        double need = L->mdot[e] * b->dt;
-        if (L->prop_left[k] >= need) {
-            L->prop_left[k] -= need;
-            used += need;
-        } else {
-            fire &= ~(1u << e);
+        double need = L->mdot[e] * b->dt, got = L->prop_left[k] < need ? L->prop_left[k] : need;
+        if (got < need) { // burnout within the step: the mean thrust of the part it fires
+            share[e] = got / need;
+            partial = 1;
+            fire &= got > 0 ? ~0u : ~(1u << e);
         }
+        L->prop_left[k] -= got;
+        used += got;
     }
-    if (fire != mask) {
-        double w[6];
-        rg_batch_sum_wrench(L, fire, w);
+    if (partial) {
+        double w[6] = {0, 0, 0, 0, 0, 0};
+        for (int e = 0; e < L->p.n_engines; e++)
+            if ((fire >> e) & 1u)
+                for (int k = 0; k < 6; k++)
+                    w[k] += share[e] * L->fm[e][k];
         for (int k = 0; k < 6; k++)
             fm[(size_t)k * RG_LANES] = w[k];
     }

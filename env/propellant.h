@@ -1,6 +1,6 @@
 /* Internal: the propellant section of a config (docs/configs.md "propellant"): tanks that feed
  * engines, mass flow |F| / (Isp g0) while an engine fires, the mass and inertia that fall with it,
- * burnout when a tank cannot feed a whole step, and the bound that follows the changing mass. */
+ * burnout when a tank empties, and the bound that follows the changing mass. */
 #ifndef RG_PROPELLANT_H
 #define RG_PROPELLANT_H
 
@@ -41,9 +41,10 @@ double rg_propellant_dry_mass(const rg_tanks *t, const rg_lane *L);
  * in closed form phase by phase (the rocket equation with gravity); 0 if below. */
 double rg_propellant_bound(const rg_tanks *t, const rg_lane *L, double T);
 
-/* The step of lane i firing mask (its wrench already in the column fm of the fm rows): the engines
- * whose tank cannot feed the whole step (dt seconds) no longer fire (their wrench leaves fm), the
- * tanks give the rest's propellant, and the co rows take the step's midpoint mass and inertia.
+/* The step of lane i firing mask (its wrench already in the column fm of the fm rows): each
+ * engine takes a step's flow (dt seconds) from its tank; one whose tank holds less fires for the
+ * part of the step it can feed, at that share of its thrust over the step (the same impulse), and
+ * an empty tank's engines no longer fire. The co rows take the step's midpoint mass and inertia.
  * An idle lane (done) burns nothing. Returns the engines that fire. */
 uint32_t rg_propellant_step(rg_batch *b, int i, uint32_t mask, double *fm);
 

@@ -1,0 +1,10 @@
+rg_cmocka(test_propellant SOURCES test_propellant.c TESTS
+  rk4_depletion_matches_the_rocket_equation_with_gravity_to_1e_6
+  rk4_depletion_at_dt_0_1_stays_within_its_stated_error
+  single_precision_depletion_matches_the_rocket_equation_to_float_accuracy
+  an_empty_tank_stops_its_engine
+  an_empty_thruster_tank_stops_the_thruster
+  the_inertia_falls_with_the_mass
+  the_bound_follows_the_rocket_equation_and_the_ceiling_stays_above
+  a_snapshot_carries_the_tanks
+)
