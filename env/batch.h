@@ -112,7 +112,6 @@ struct rg_tanks;
 
 typedef struct rg_batch {
     const rg_model *m;
-    const struct rg_tanks *tanks; // the model's propellant tanks, NULL when it has none
     int n;      // environments
     int stride; // n rounded up to a multiple of RG_LANES
     int obs_size;
@@ -134,6 +133,8 @@ typedef struct rg_batch {
     int fail_mode;
     double penalty;
     double thruster_cost;
+    const struct rg_tanks *tanks; // propellant.h: the model's tanks, NULL when it has none
+
     int32_t max_steps;          // truncate episodes after this many steps (INT32_MAX: at the horizon only)
     RG_BATCH_ROWS(RG_ROW_FIELD) // the rows of doubles (RG_BATCH_ROWS)
     double *rows;               // the allocation that holds them

@@ -273,8 +273,9 @@ static double smallest_mass(const rg_model *m)
 
 static int parse_root(builder *b, const cJSON *root)
 {
-    static const char *const keys[] = {"description", "rocket", "gravity", "engines",     "initial_state",
-                                       "sim",         "ground", "task",    "sensitivity", "propellant", NULL};
+    static const char *const keys[] = {"description",   "rocket",     "gravity", "engines",
+                                       "initial_state", "sim",        "ground",  "task",
+                                       "sensitivity",   "propellant", NULL};
     static const char *const rocket_keys[] = {"mass", "height", "inertia_transverse", "inertia_axial", "note", NULL};
     static const char *const init_keys[] = {"x",     "y",   "z",    "vx",     "vy",   "vz",   "psi",
                                             "theta", "phi", "dpsi", "dtheta", "dphi", "note", NULL};

@@ -32,7 +32,7 @@ struct rg_model {
     double penalty;
     double thruster_cost;
     int random;
-    rg_tanks prop; // the propellant section (propellant.h), prop.n 0 when absent
+    rg_tanks prop;                                      // the propellant section (propellant.h), prop.n 0 when absent
     char budget_names[RG_MAX_ENGINES][RG_MAX_NAME + 8]; // "budget_NAME" observation names
     int n_slots;
     rg_slot *slots;

@@ -75,8 +75,8 @@ int rg_tanks_parse(const rg_jctx *ctx, const cJSON *root, int n, const char name
     if (!cJSON_IsArray(arr) || cJSON_GetArraySize(arr) == 0)
         return rg_jfail(ctx, RG_ECONFIG, "propellant.tanks", "expected a non-empty array of tanks");
     if (cJSON_GetArraySize(arr) > RG_MAX_ENGINES)
-        return rg_jfail(ctx, RG_ELIMIT, "propellant.tanks", "%d tanks, over the limit of %d",
-                        cJSON_GetArraySize(arr), RG_MAX_ENGINES);
+        return rg_jfail(ctx, RG_ELIMIT, "propellant.tanks", "%d tanks, over the limit of %d", cJSON_GetArraySize(arr),
+                        RG_MAX_ENGINES);
     double total = 0;
     int k = 0;
     for (const cJSON *c = arr->child; c; c = c->next, k++) {

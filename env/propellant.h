@@ -16,10 +16,10 @@
 
 /* The tanks of a model (rg_model.prop): none when the config has no propellant section. */
 typedef struct rg_tanks {
-    int n;                        // tanks, 0: propellant off (the mass is constant)
-    double mass[RG_MAX_ENGINES];  // kg of propellant each holds at the start
-    double isp[RG_MAX_ENGINES];   // s, the specific impulse of the engines it feeds
-    int tank_of[RG_MAX_ENGINES];  // per engine: the tank that feeds it, -1 none (no mass flow)
+    int n;                       // tanks, 0: propellant off (the mass is constant)
+    double mass[RG_MAX_ENGINES]; // kg of propellant each holds at the start
+    double isp[RG_MAX_ENGINES];  // s, the specific impulse of the engines it feeds
+    int tank_of[RG_MAX_ENGINES]; // per engine: the tank that feeds it, -1 none (no mass flow)
 } rg_tanks;
 
 /* Parses root's optional "propellant" section into *t for a model of n engines called names, whose

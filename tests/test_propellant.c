@@ -19,14 +19,15 @@ static rg_model *rocket(double m0, double F, double prop, double isp, double tpr
     char json[2048], tank[256] = "", err[RG_ERRLEN];
     if (tprop > 0)
         snprintf(tank, sizeof tank, ", {\"mass\": %.17g, \"isp\": 65, \"engines\": [\"T2\"]}", tprop);
-    snprintf(json, sizeof json,
-             "{\"rocket\": {\"mass\": %.17g, \"inertia_transverse\": 171000.0, \"inertia_axial\": 451000.61},"
-             " \"gravity\": 9.81,"
-             " \"engines\": [{\"name\": \"M1D\", \"force\": [%.17g, 0, 0], \"position\": [-5, 0, 0], \"always_on\": true},"
-             "  {\"name\": \"T2\", \"force\": [0, 0, 1500], \"position\": [5, 0, 0]}],"
-             " \"sim\": {\"dt\": %.17g, \"duration\": %.17g, \"integrator\": \"%s\", \"precision\": \"%s\"},"
-             " \"propellant\": {\"tanks\": [{\"mass\": %.17g, \"isp\": %.17g, \"engines\": [\"M1D\"]}%s]}}",
-             m0, F, dt, duration, integrator, precision, prop, isp, tank);
+    snprintf(
+        json, sizeof json,
+        "{\"rocket\": {\"mass\": %.17g, \"inertia_transverse\": 171000.0, \"inertia_axial\": 451000.61},"
+        " \"gravity\": 9.81,"
+        " \"engines\": [{\"name\": \"M1D\", \"force\": [%.17g, 0, 0], \"position\": [-5, 0, 0], \"always_on\": true},"
+        "  {\"name\": \"T2\", \"force\": [0, 0, 1500], \"position\": [5, 0, 0]}],"
+        " \"sim\": {\"dt\": %.17g, \"duration\": %.17g, \"integrator\": \"%s\", \"precision\": \"%s\"},"
+        " \"propellant\": {\"tanks\": [{\"mass\": %.17g, \"isp\": %.17g, \"engines\": [\"M1D\"]}%s]}}",
+        m0, F, dt, duration, integrator, precision, prop, isp, tank);
     rg_model *m = NULL;
     if (rg_model_parse(json, strlen(json), "propellant", &m, err, sizeof err))
         fail_msg("%s", err);
