@@ -7,6 +7,7 @@
 #include "actions.h"
 #include "batch.h"
 #include "kernel.h"
+#include "misalign.h"
 #include "propellant.h"
 #include "rhs.h"
 #include "score.h"
@@ -50,6 +51,9 @@ static void start_episode(rg_batch *b, int i, float *obs)
         rg_engine_wrench(p, e, L->fm[e]);
         L->budget_left[e] = p->budget[e];
     }
+    const rg_misalign *mis = rg_model_misalign(b->m);
+    if (mis) // after the draws of the config's distributions
+        rg_misalign_draw(mis, L);
     L->cos_tilt_limit = cos(L->task.tilt_limit);
     long hs = lround(L->task.duration / b->dt);
     L->horizon_steps = (int32_t)(hs < 1 ? 1 : hs);

@@ -4,6 +4,7 @@
 
 #include <stddef.h>
 
+#include "misalign.h"
 #include "param.h"
 #include "propellant.h"
 #include "rocketgym/model.h"
@@ -33,6 +34,7 @@ struct rg_model {
     double thruster_cost;
     int random;
     rg_tanks prop;                                      // the propellant section (propellant.h), prop.n 0 when absent
+    rg_misalign mis;                                    // the misalignment section (misalign.h), mis.on 0 when absent
     char budget_names[RG_MAX_ENGINES][RG_MAX_NAME + 8]; // "budget_NAME" observation names
     int n_slots;
     rg_slot *slots;

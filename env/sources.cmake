@@ -14,6 +14,7 @@ list(APPEND RG_ENV_SOURCES
   env/actions.c
   env/episode.c
   env/propellant.c
+  env/misalign.c
   env/kernel_base_double.c
   env/kernel_base_single.c
   env/kernel_avx2_double.c

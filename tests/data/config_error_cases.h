@@ -129,6 +129,16 @@ static const config_error_case config_error_cases[] = {
     {"propellant_engine_in_two_tanks", "\"ground\": false=>\"ground\": false, \"propellant\": {\"tanks\": [{\"mass\": 100, \"isp\": 282, \"engines\": [\"M1D\"]}, {\"mass\": 10, \"isp\": 65, \"engines\": [\"T1\", \"M1D\"]}]}", "propellant.tanks[1].engines[1]: engine 'M1D' is already fed by propellant.tanks[0]"},
     {"propellant_tank_larger_than_the_rocket", "\"ground\": false=>\"ground\": false, \"propellant\": {\"tanks\": [{\"mass\": 3000, \"isp\": 282, \"engines\": [\"M1D\"]}]}", "propellant.tanks[0].mass: the tanks hold 3000 kg, not less than the rocket's smallest mass 2513.74 kg"},
     {"propellant_tanks_together_heavier_than_the_rocket", "\"ground\": false=>\"ground\": false, \"propellant\": {\"tanks\": [{\"mass\": 2000, \"isp\": 282, \"engines\": [\"M1D\"]}, {\"mass\": 600, \"isp\": 65, \"engines\": [\"T1\"]}]}", "propellant.tanks[1].mass: the tanks hold 2600 kg, not less than the rocket's smallest mass 2513.74 kg"},
+    // misalignment
+    {"misalignment_is_a_list", "\"ground\": false=>\"ground\": false, \"misalignment\": [0.25]", "misalignment: expected an object"},
+    {"misalignment_unknown_key", "\"ground\": false=>\"ground\": false, \"misalignment\": {\"angel\": 0.25}", "misalignment.angel: unknown key"},
+    {"misalignment_angle_negative", "\"ground\": false=>\"ground\": false, \"misalignment\": {\"angle\": -0.25}", "misalignment.angle: must be in [0, 90) degrees, got -0.25"},
+    {"misalignment_angle_right", "\"ground\": false=>\"ground\": false, \"misalignment\": {\"angle\": 90}", "misalignment.angle: must be in [0, 90) degrees, got 90"},
+    {"misalignment_angle_is_a_string", "\"ground\": false=>\"ground\": false, \"misalignment\": {\"angle\": \"0.25\"}", "misalignment.angle: expected a number"},
+    {"misalignment_com_offset_negative", "\"ground\": false=>\"ground\": false, \"misalignment\": {\"com_offset\": -0.05}", "misalignment.com_offset: must be a distance >= 0 in m, got -0.05"},
+    {"misalignment_engines_empty", "\"ground\": false=>\"ground\": false, \"misalignment\": {\"angle\": 0.25, \"engines\": []}", "misalignment.engines: expected a non-empty array of engine names"},
+    {"misalignment_engine_unknown", "\"ground\": false=>\"ground\": false, \"misalignment\": {\"angle\": 0.25, \"engines\": [\"M2D\"]}", "misalignment.engines[0]: no engine is called 'M2D'"},
+    {"misalignment_engine_twice", "\"ground\": false=>\"ground\": false, \"misalignment\": {\"angle\": 0.25, \"engines\": [\"M1D\", \"M1D\"]}", "misalignment.engines[1]: engine 'M1D' is listed twice"},
     // JSON syntax
     {"duplicate_key_in_rocket", "\"mass\": 2513.74=>\"mass\": 2513.74, \"mass\": 1000", "rocket.mass: duplicate key"},
     {"duplicate_top_level_key", "\"gravity\": 9.81,=>\"gravity\": 9.81, \"gravity\": 3.71,", "gravity: duplicate key"},

@@ -1,3 +1,4 @@
+# The physics sections beyond the paper: propellant, misalignment.
 rg_cmocka(test_propellant SOURCES test_propellant.c TESTS
   rk4_depletion_matches_the_rocket_equation_with_gravity_to_1e_6
   rk4_depletion_at_dt_0_1_stays_within_its_stated_error
@@ -7,4 +8,9 @@ rg_cmocka(test_propellant SOURCES test_propellant.c TESTS
   the_inertia_falls_with_the_mass
   the_bound_follows_the_rocket_equation_and_the_ceiling_stays_above
   a_snapshot_carries_the_tanks
+)
+rg_cmocka(test_misalign SOURCES test_misalign.c TESTS
+  the_wrench_is_the_closed_form_of_a_turned_thrust_about_an_offset_centre
+  misalignment_is_drawn_per_episode_from_the_seed
+  zero_misalignment_leaves_the_wrench_exact
 )
