@@ -11,6 +11,7 @@
 #include "propellant.h"
 #include "rhs.h"
 #include "rocketgym/error.h"
+#include "sensors.h"
 
 /* Returns n zeroed doubles on a cache line of their own (a row of a block is one line, so no
  * vector load or store of a row spans two), or NULL. */
@@ -78,6 +79,7 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
         return RG_EINVAL;
     b->m = m;
     b->tanks = rg_model_tanks(m);
+    b->sensors = rg_model_sensors(m);
     b->obs_size = rg_obs_size(m);
     b->bits = rg_action_bits(m);
     for (int k = 0; k < b->bits; k++) {

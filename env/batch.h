@@ -41,6 +41,9 @@ _Static_assert(RG_STEP_BLOCKS % 2 == 0, "the single-precision kernel integrates 
 /* Up to this many controllable engines, each environment tabulates its wrench per action. */
 #define RG_WTAB_BITS 5
 
+/* Most steps of sensor latency (sensors.h). */
+#define RG_MAX_LATENCY 4
+
 /* Longest observation: 18 fixed elements and one budget per engine. */
 #define RG_MAX_OBS (18 + RG_MAX_ENGINES)
 
@@ -73,6 +76,10 @@ typedef struct rg_lane {
     double mdot[RG_MAX_ENGINES];      // kg/s each engine burns while it fires
     double prop_left[RG_MAX_ENGINES]; // kg left in each tank
     double mass_now;                  // kg, the mass after the last step
+    // sensors (sensors.h; unused when the model has none)
+    double gyro_bias[3];                          // rad/s on p, q, r this episode
+    float sensed[RG_MAX_LATENCY + 1][RG_MAX_OBS]; // the last observations the sensors reported, a ring
+    int32_t sensed_head;                          // the newest of them
     int32_t horizon_steps;
     int32_t steps;
     int32_t failure; // RG_FAILURE_*
@@ -109,6 +116,7 @@ typedef struct rg_lane {
 #define RG_ROW_FIELD(name, rows, snap) double *name;
 
 struct rg_tanks;
+struct rg_sensors;
 
 typedef struct rg_batch {
     const rg_model *m;
@@ -133,7 +141,8 @@ typedef struct rg_batch {
     int fail_mode;
     double penalty;
     double thruster_cost;
-    const struct rg_tanks *tanks; // propellant.h: the model's tanks, NULL when it has none
+    const struct rg_tanks *tanks;     // propellant.h: the model's tanks, NULL when it has none
+    const struct rg_sensors *sensors; // sensors.h: the model's sensors, NULL when it has none
 
     int32_t max_steps;          // truncate episodes after this many steps (INT32_MAX: at the horizon only)
     RG_BATCH_ROWS(RG_ROW_FIELD) // the rows of doubles (RG_BATCH_ROWS)

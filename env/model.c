@@ -273,8 +273,9 @@ static double smallest_mass(const rg_model *m)
 
 static int parse_root(builder *b, const cJSON *root)
 {
-    static const char *const keys[] = {"description", "rocket", "gravity",     "engines",    "initial_state", "sim",
-                                       "ground",      "task",   "sensitivity", "propellant", "misalignment",  NULL};
+    static const char *const keys[] = {"description",  "rocket",  "gravity", "engines",     "initial_state",
+                                       "sim",          "ground",  "task",    "sensitivity", "propellant",
+                                       "misalignment", "sensors", NULL};
     static const char *const rocket_keys[] = {"mass", "height", "inertia_transverse", "inertia_axial", "note", NULL};
     static const char *const init_keys[] = {"x",     "y",   "z",    "vx",     "vy",   "vz",   "psi",
                                             "theta", "phi", "dpsi", "dtheta", "dphi", "note", NULL};
@@ -301,6 +302,8 @@ static int parse_root(builder *b, const cJSON *root)
     if ((rc = rg_tanks_parse(&b->ctx, root, b->m->n_engines, b->m->names, smallest_mass(b->m), &b->m->prop)))
         return rc;
     if ((rc = rg_misalign_parse(&b->ctx, root, b->m->n_engines, b->m->names, &b->m->mis)))
+        return rc;
+    if ((rc = rg_sensors_parse(&b->ctx, root, b->m, &b->m->sens)))
         return rc;
     const cJSON *init = cJSON_GetObjectItemCaseSensitive(root, "initial_state");
     if (init) {

@@ -8,6 +8,7 @@
 #include "param.h"
 #include "propellant.h"
 #include "rocketgym/model.h"
+#include "sensors.h"
 
 /* One parameter and the double it fills: of rg_params, or of rg_task when task is 1. */
 typedef struct rg_slot {
@@ -35,6 +36,7 @@ struct rg_model {
     int random;
     rg_tanks prop;                                      // the propellant section (propellant.h), prop.n 0 when absent
     rg_misalign mis;                                    // the misalignment section (misalign.h), mis.on 0 when absent
+    rg_sensors sens;                                    // the sensors section (sensors.h), sens.on 0 when absent
     char budget_names[RG_MAX_ENGINES][RG_MAX_NAME + 8]; // "budget_NAME" observation names
     int n_slots;
     rg_slot *slots;

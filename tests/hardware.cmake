@@ -1,4 +1,4 @@
-# The physics sections beyond the paper: propellant, misalignment.
+# The physics sections beyond the paper: propellant, misalignment, sensors.
 rg_cmocka(test_propellant SOURCES test_propellant.c TESTS
   rk4_depletion_matches_the_rocket_equation_with_gravity_to_1e_6
   rk4_depletion_at_dt_0_1_stays_within_its_stated_error
@@ -13,4 +13,10 @@ rg_cmocka(test_misalign SOURCES test_misalign.c TESTS
   the_wrench_is_the_closed_form_of_a_turned_thrust_about_an_offset_centre
   misalignment_is_drawn_per_episode_from_the_seed
   zero_misalignment_leaves_the_wrench_exact
+)
+rg_cmocka(test_sensors SOURCES test_sensors.c TESTS
+  noise_has_the_configured_mean_and_variance
+  gyro_bias_is_constant_over_an_episode
+  latency_shifts_the_observation_by_exactly_its_steps
+  sensors_are_deterministic_per_seed_and_the_info_is_the_truth
 )

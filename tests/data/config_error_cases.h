@@ -139,6 +139,18 @@ static const config_error_case config_error_cases[] = {
     {"misalignment_engines_empty", "\"ground\": false=>\"ground\": false, \"misalignment\": {\"angle\": 0.25, \"engines\": []}", "misalignment.engines: expected a non-empty array of engine names"},
     {"misalignment_engine_unknown", "\"ground\": false=>\"ground\": false, \"misalignment\": {\"angle\": 0.25, \"engines\": [\"M2D\"]}", "misalignment.engines[0]: no engine is called 'M2D'"},
     {"misalignment_engine_twice", "\"ground\": false=>\"ground\": false, \"misalignment\": {\"angle\": 0.25, \"engines\": [\"M1D\", \"M1D\"]}", "misalignment.engines[1]: engine 'M1D' is listed twice"},
+    // sensors
+    {"sensors_is_a_number", "\"ground\": false=>\"ground\": false, \"sensors\": 1", "sensors: expected an object"},
+    {"sensors_unknown_key", "\"ground\": false=>\"ground\": false, \"sensors\": {\"delay\": 1}", "sensors.delay: unknown key"},
+    {"sensors_latency_negative", "\"ground\": false=>\"ground\": false, \"sensors\": {\"latency\": -1}", "sensors.latency:"},
+    {"sensors_latency_over_the_limit", "\"ground\": false=>\"ground\": false, \"sensors\": {\"latency\": 5}", "sensors.latency:"},
+    {"sensors_latency_not_whole", "\"ground\": false=>\"ground\": false, \"sensors\": {\"latency\": 1.5}", "sensors.latency: expected a whole number"},
+    {"sensors_gyro_bias_negative", "\"ground\": false=>\"ground\": false, \"sensors\": {\"gyro_bias\": -0.01}", "sensors.gyro_bias: must be a standard deviation >= 0 in rad/s, got -0.01"},
+    {"sensors_noise_is_a_list", "\"ground\": false=>\"ground\": false, \"sensors\": {\"noise\": [0.1]}", "sensors.noise: expected an object"},
+    {"sensors_noise_unknown_element", "\"ground\": false=>\"ground\": false, \"sensors\": {\"noise\": {\"altitude\": 0.1}}", "sensors.noise.altitude: not a sensed observation element"},
+    {"sensors_noise_on_time_left", "\"ground\": false=>\"ground\": false, \"sensors\": {\"noise\": {\"time_left\": 0.1}}", "sensors.noise.time_left: not a sensed observation element"},
+    {"sensors_noise_negative", "\"ground\": false=>\"ground\": false, \"sensors\": {\"noise\": {\"x\": -0.1}}", "sensors.noise.x: must be a standard deviation >= 0, got -0.1"},
+    {"sensors_noise_is_a_string", "\"ground\": false=>\"ground\": false, \"sensors\": {\"noise\": {\"x\": \"0.1\"}}", "sensors.noise.x: expected a number"},
     // JSON syntax
     {"duplicate_key_in_rocket", "\"mass\": 2513.74=>\"mass\": 2513.74, \"mass\": 1000", "rocket.mass: duplicate key"},
     {"duplicate_top_level_key", "\"gravity\": 9.81,=>\"gravity\": 9.81, \"gravity\": 3.71,", "gravity: duplicate key"},
