@@ -4,14 +4,14 @@
 
 #include "misalign.h"
 #include "model_internal.h"
+#include "rhs.h"
 #include "rocketgym/error.h"
 
 #define RG_PI 3.14159265358979323846
 
 const rg_misalign *rg_model_misalign(const rg_model *m) { return m->mis.on ? &m->mis : NULL; }
 
-int rg_misalign_parse(const rg_jctx *ctx, const cJSON *root, int n, const char names[][RG_MAX_NAME + 1],
-                      rg_misalign *mis)
+int rg_misalign_parse(const rg_jctx *ctx, const cJSON *root, const rg_model *m, rg_misalign *mis)
 {
     static const char *const keys[] = {"angle", "engines", "com_offset", "note", NULL};
     char el[256];
@@ -34,6 +34,7 @@ int rg_misalign_parse(const rg_jctx *ctx, const cJSON *root, int n, const char n
                         mis->offset);
     mis->angle = deg * (RG_PI / 180.0);
     const cJSON *eng = cJSON_GetObjectItemCaseSensitive(sec, "engines");
+    int n = rg_model_engine_count(m);
     mis->engines = n >= 32 ? 0xffffffffu : (1u << n) - 1u; // every engine unless listed
     if (eng) {
         if (!cJSON_IsArray(eng) || cJSON_GetArraySize(eng) == 0)
@@ -44,13 +45,11 @@ int rg_misalign_parse(const rg_jctx *ctx, const cJSON *root, int n, const char n
             rg_jpath_index(el, sizeof el, "misalignment.engines", j);
             if (!cJSON_IsString(c))
                 return rg_jfail(ctx, RG_ECONFIG, el, "expected an engine name");
-            int e = 0;
-            while (e < n && strcmp(names[e], c->valuestring) != 0)
-                e++;
-            if (e == n)
+            int e = rg_model_engine_index(m, c->valuestring);
+            if (e < 0)
                 return rg_jfail(ctx, RG_ECONFIG, el, "no engine is called '%s'", c->valuestring);
             if ((mis->engines >> e) & 1u)
-                return rg_jfail(ctx, RG_ECONFIG, el, "engine '%s' is listed twice", names[e]);
+                return rg_jfail(ctx, RG_ECONFIG, el, "engine '%s' is listed twice", c->valuestring);
             mis->engines |= 1u << e;
         }
     }
@@ -94,12 +93,6 @@ void rg_misalign_draw(const rg_misalign *mis, rg_lane *L)
         }
         for (int i = 0; i < 3; i++)
             r[i] = p->position[e][i] - c[i];
-        double *w = L->fm[e];
-        w[0] = 0.0 + f[0];
-        w[1] = 0.0 + f[1];
-        w[2] = 0.0 + f[2];
-        w[3] = 0.0 + (r[1] * f[2] - r[2] * f[1]);
-        w[4] = 0.0 + (r[2] * f[0] - r[0] * f[2]);
-        w[5] = 0.0 + (r[0] * f[1] - r[1] * f[0]);
+        rg_force_wrench(f, r, L->fm[e]);
     }
 }

@@ -17,9 +17,8 @@ typedef struct rg_misalign {
     double offset;    // m, the largest centre-of-mass offset: its distance is uniform in [0, offset]
 } rg_misalign;
 
-/* Parses root's optional "misalignment" section into *mis for a model of n engines called names. */
-int rg_misalign_parse(const rg_jctx *ctx, const cJSON *root, int n, const char names[][RG_MAX_NAME + 1],
-                      rg_misalign *mis);
+/* Parses root's optional "misalignment" section into *mis for model m (its engines parsed). */
+int rg_misalign_parse(const rg_jctx *ctx, const cJSON *root, const rg_model *m, rg_misalign *mis);
 
 /* The misalignments of m, or NULL when it has no misalignment section. */
 const rg_misalign *rg_model_misalign(const rg_model *m);

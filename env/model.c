@@ -299,9 +299,9 @@ static int parse_root(builder *b, const cJSON *root)
         return rc;
     if ((rc = parse_engines(b, root)))
         return rc;
-    if ((rc = rg_tanks_parse(&b->ctx, root, b->m->n_engines, b->m->names, smallest_mass(b->m), &b->m->prop)))
+    if ((rc = rg_tanks_parse(&b->ctx, root, b->m, smallest_mass(b->m), &b->m->prop)))
         return rc;
-    if ((rc = rg_misalign_parse(&b->ctx, root, b->m->n_engines, b->m->names, &b->m->mis)))
+    if ((rc = rg_misalign_parse(&b->ctx, root, b->m, &b->m->mis)))
         return rc;
     if ((rc = rg_sensors_parse(&b->ctx, root, b->m, &b->m->sens)))
         return rc;

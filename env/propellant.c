@@ -13,8 +13,7 @@
 const rg_tanks *rg_model_tanks(const rg_model *m) { return m->prop.n ? &m->prop : NULL; }
 
 /* Parses tank k at obj (path) into t. */
-static int parse_tank(const rg_jctx *ctx, const cJSON *obj, const char *path, int k, int n,
-                      const char names[][RG_MAX_NAME + 1], rg_tanks *t)
+static int parse_tank(const rg_jctx *ctx, const cJSON *obj, const char *path, int k, const rg_model *m, rg_tanks *t)
 {
     static const char *const keys[] = {"mass", "isp", "engines", "note", NULL};
     char sub[256], el[256];
@@ -42,21 +41,18 @@ static int parse_tank(const rg_jctx *ctx, const cJSON *obj, const char *path, in
         rg_jpath_index(el, sizeof el, sub, j);
         if (!cJSON_IsString(c))
             return rg_jfail(ctx, RG_ECONFIG, el, "expected an engine name");
-        int e = 0;
-        while (e < n && strcmp(names[e], c->valuestring) != 0)
-            e++;
-        if (e == n)
+        int e = rg_model_engine_index(m, c->valuestring);
+        if (e < 0)
             return rg_jfail(ctx, RG_ECONFIG, el, "no engine is called '%s'", c->valuestring);
         if (t->tank_of[e] >= 0)
-            return rg_jfail(ctx, RG_ECONFIG, el, "engine '%s' is already fed by propellant.tanks[%d]", names[e],
+            return rg_jfail(ctx, RG_ECONFIG, el, "engine '%s' is already fed by propellant.tanks[%d]", c->valuestring,
                             t->tank_of[e]);
         t->tank_of[e] = k;
     }
     return RG_OK;
 }
 
-int rg_tanks_parse(const rg_jctx *ctx, const cJSON *root, int n, const char names[][RG_MAX_NAME + 1], double min_mass,
-                   rg_tanks *t)
+int rg_tanks_parse(const rg_jctx *ctx, const cJSON *root, const rg_model *m, double min_mass, rg_tanks *t)
 {
     static const char *const keys[] = {"tanks", "note", NULL};
     char path[256], at[256];
@@ -80,7 +76,7 @@ int rg_tanks_parse(const rg_jctx *ctx, const cJSON *root, int n, const char name
     double total = 0;
     int k = 0;
     for (const cJSON *c = arr->child; c; c = c->next, k++) {
-        if ((rc = parse_tank(ctx, c, rg_jpath_index(path, sizeof path, "propellant.tanks", k), k, n, names, t)))
+        if ((rc = parse_tank(ctx, c, rg_jpath_index(path, sizeof path, "propellant.tanks", k), k, m, t)))
             return rc;
         total += t->mass[k];
         if (!(total < min_mass))

@@ -22,10 +22,9 @@ typedef struct rg_tanks {
     int tank_of[RG_MAX_ENGINES]; // per engine: the tank that feeds it, -1 none (no mass flow)
 } rg_tanks;
 
-/* Parses root's optional "propellant" section into *t for a model of n engines called names, whose
+/* Parses root's optional "propellant" section into *t for model m (its engines parsed), whose
  * rocket.mass can be as small as min_mass (kg). */
-int rg_tanks_parse(const rg_jctx *ctx, const cJSON *root, int n, const char names[][RG_MAX_NAME + 1], double min_mass,
-                   rg_tanks *t);
+int rg_tanks_parse(const rg_jctx *ctx, const cJSON *root, const rg_model *m, double min_mass, rg_tanks *t);
 
 /* The tanks of m, or NULL when it has no propellant section. */
 const rg_tanks *rg_model_tanks(const rg_model *m);

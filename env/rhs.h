@@ -102,17 +102,23 @@ static inline int rg_pad_apply(double *s, const double *prev, int *lifted)
     return 0;
 }
 
-/* Writes engine e's body force (N) and moment r x F (N m) into w[0..6), as rg_wrench gives them
- * for that engine alone (0 + each term: a -0 term becomes +0). rg_wrench sums these. */
-static inline void rg_engine_wrench(const rg_params *p, int e, double w[6])
+/* Writes the body force f (N) applied at r (m from the centre of mass) and its moment r x f (N m)
+ * into w[0..6), each 0 + the term (a -0 term becomes +0). */
+static inline void rg_force_wrench(const double f[3], const double r[3], double w[6])
 {
-    const double *f = p->force[e], *r = p->position[e];
     w[0] = 0.0 + f[0];
     w[1] = 0.0 + f[1];
     w[2] = 0.0 + f[2];
     w[3] = 0.0 + (r[1] * f[2] - r[2] * f[1]);
     w[4] = 0.0 + (r[2] * f[0] - r[0] * f[2]);
     w[5] = 0.0 + (r[0] * f[1] - r[1] * f[0]);
+}
+
+/* Writes engine e's body force (N) and moment r x F (N m) into w[0..6), as rg_wrench gives them
+ * for that engine alone (0 + each term: a -0 term becomes +0). rg_wrench sums these. */
+static inline void rg_engine_wrench(const rg_params *p, int e, double w[6])
+{
+    rg_force_wrench(p->force[e], p->position[e], w);
 }
 
 /* rg_altitude_ceiling for a largest force magnitude force (N) the caller already knows (the batch,
