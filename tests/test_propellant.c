@@ -34,6 +34,15 @@ static rg_model *rocket(double m0, double F, double prop, double isp, double tpr
     return m;
 }
 
+/* An environment of m reset with seed 1: its first observation and info. */
+static rg_env *started(const rg_model *m, float *obs, rg_info *info)
+{
+    rg_env *env;
+    assert_int_equal(rg_env_create(m, &env, NULL, 0), 0);
+    assert_int_equal(rg_env_reset(env, 1, obs, info), 0);
+    return env;
+}
+
 /* The rocket equation with gravity from rest: altitude and speed at t of thrust F burning mdot. */
 static void closed_form(double m0, double F, double mdot, double g, double t, double *h, double *v)
 {
@@ -48,12 +57,10 @@ static double depletion_error(double dt, const char *integrator, const char *pre
 {
     const double m0 = 2000, F = 30000, isp = 282, mdot = F / (isp * G0);
     rg_model *m = rocket(m0, F, 500, isp, 0, dt, 10, integrator, precision);
-    rg_env *env;
-    assert_int_equal(rg_env_create(m, &env, NULL, 0), 0);
     rg_info info;
     float obs[32], r;
     uint8_t term, trunc;
-    assert_int_equal(rg_env_reset(env, 1, obs, &info), 0);
+    rg_env *env = started(m, obs, &info);
     double worst = 0;
     for (int k = 1; k <= (int)lround(10 / dt); k++) {
         assert_int_equal(rg_env_step(env, 0, obs, &r, &term, &trunc, &info), 0);
@@ -99,12 +106,10 @@ static void an_empty_tank_stops_its_engine(void **state)
     (void)state;
     const double dt = 0.01, F = 30000, mdot = F / (282 * G0), prop = 50;
     rg_model *m = rocket(2000, F, prop, 282, 0, dt, 20, "rk4", "double");
-    rg_env *env;
-    assert_int_equal(rg_env_create(m, &env, NULL, 0), 0);
     rg_info info;
     float obs[32], r;
     uint8_t term, trunc;
-    assert_int_equal(rg_env_reset(env, 1, obs, &info), 0);
+    rg_env *env = started(m, obs, &info);
     int last_fired = 0, steps = (int)(prop / (mdot * dt)); // whole steps the tank feeds
     double vprev = 0, s[RG_NSTATE];
     for (int k = 1; k <= steps + 20; k++) {
@@ -128,12 +133,10 @@ static void an_empty_thruster_tank_stops_the_thruster(void **state)
     (void)state;
     const double dt = 0.1, tprop = 1.0, tmdot = 1500 / (65 * G0);
     rg_model *m = rocket(2000, 30000, 500, 282, tprop, dt, 10, "rk4", "double");
-    rg_env *env;
-    assert_int_equal(rg_env_create(m, &env, NULL, 0), 0);
     rg_info info;
     float obs[32], r;
     uint8_t term, trunc;
-    assert_int_equal(rg_env_reset(env, 1, obs, &info), 0);
+    rg_env *env = started(m, obs, &info);
     int fired = 0, steps = (int)(tprop / (tmdot * dt));
     for (int k = 0; k < steps + 5; k++) {
         assert_int_equal(rg_env_step(env, 1, obs, &r, &term, &trunc, &info), 0);
@@ -151,12 +154,10 @@ static void the_inertia_falls_with_the_mass(void **state)
     (void)state;
     const double dt = 0.01, m0 = 2000, F = 30000, mdot = F / (282 * G0), tmdot = 1500 / (65 * G0);
     rg_model *m = rocket(m0, F, 500, 282, 10, dt, 10, "euler", "double");
-    rg_env *env;
-    assert_int_equal(rg_env_create(m, &env, NULL, 0), 0);
     rg_info info;
     float obs[32], r;
     uint8_t term, trunc;
-    assert_int_equal(rg_env_reset(env, 1, obs, &info), 0);
+    rg_env *env = started(m, obs, &info);
     const int k = 300;
     for (int j = 0; j < k; j++)
         assert_int_equal(rg_env_step(env, 0, obs, &r, &term, &trunc, &info), 0);
@@ -177,12 +178,10 @@ static void the_bound_follows_the_rocket_equation_and_the_ceiling_stays_above(vo
     (void)state;
     const double m0 = 2000, F = 30000, prop = 300, mdot = F / (282 * G0), T = 40, tb = prop / mdot;
     rg_model *m = rocket(m0, F, prop, 282, 0, 0.1, T, "rk4", "double");
-    rg_env *env;
-    assert_int_equal(rg_env_create(m, &env, NULL, 0), 0);
     rg_info info;
     float obs[32], r;
     uint8_t term = 0, trunc = 0;
-    assert_int_equal(rg_env_reset(env, 1, obs, &info), 0);
+    rg_env *env = started(m, obs, &info);
     double hb, vb;
     closed_form(m0, F, mdot, 9.81, tb, &hb, &vb);
     double want = hb + vb * (T - tb) - 0.5 * 9.81 * (T - tb) * (T - tb);
