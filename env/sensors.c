@@ -1,7 +1,9 @@
 /* The sensors section: its parsing and validation, and each episode's and step's observation. */
+#include <math.h>
 #include <string.h>
 
 #include "model_internal.h"
+#include "rhs.h"
 #include "rocketgym/env.h"
 #include "rocketgym/error.h"
 #include "sensors.h"
@@ -51,15 +53,28 @@ int rg_sensors_parse(const rg_jctx *ctx, const cJSON *root, const rg_model *m, r
     return RG_OK;
 }
 
-/* o's sensed elements with their noise drawn and the bias added (up_y, up_z kept in [-1, 1]). */
+/* o's sensed elements with their noise drawn and the bias added (up_y, up_z kept in [-1, 1]).
+ * The normals come in Box-Muller pairs, r (cos t, sin t) with rg_sincos (a log and a sine per two
+ * draws, the sine without libm): the noisy elements take them in element order. */
 static void measure(const rg_sensors *s, rg_lane *L, float *o)
 {
+    double pair[2] = {0.0, 0.0};
+    int left = 0;
     for (int j = 0; j < 18; j++) {
         if (!RG_SENSED(j))
             continue;
         double v = (double)o[j];
-        if (s->sigma[j] > 0)
-            v += s->sigma[j] * rg_rng_normal(&L->rng);
+        if (s->sigma[j] > 0) {
+            if (!left) {
+                double u1 = 1.0 - rg_rng_uniform(&L->rng), u2 = rg_rng_uniform(&L->rng); // u1 in (0, 1]
+                double r = sqrt(-2.0 * log(u1)), sn, cs;
+                rg_sincos(6.283185307179586 * u2, &sn, &cs);
+                pair[0] = r * cs;
+                pair[1] = r * sn;
+                left = 2;
+            }
+            v += s->sigma[j] * pair[2 - left--];
+        }
         if (j >= 15)
             v += L->gyro_bias[j - 15];
         if (j == 13 || j == 14)

@@ -25,20 +25,21 @@ static rg_model *rocket(const char *sensors, double gravity)
     return m;
 }
 
-enum { X = 0, VX = 3, TIME_LEFT = 12, P = 15, R = 17, NOBS = 18 };
+enum { X = 0, Y = 1, VX = 3, TIME_LEFT = 12, P = 15, R = 17, NOBS = 18 };
 
-/* The noise of x over 10000 steps of flights (the truth read from the state): zero mean and the
- * configured variance, within 4 standard errors; vx, without noise, is the truth. */
+/* The noise of x and y (the two halves of each Box-Muller pair) over 10000 steps of flights (the
+ * truth read from the state): zero mean, the configured variance and no correlation, within 4
+ * standard errors; vx, without noise, is the truth. */
 static void noise_has_the_configured_mean_and_variance(void **state)
 {
     (void)state;
     const double sx = 0.5;
-    rg_model *m = rocket("{\"noise\": {\"x\": 0.5}}", 9.81);
+    rg_model *m = rocket("{\"noise\": {\"x\": 0.5, \"y\": 0.5}}", 9.81);
     rg_env *env;
     assert_int_equal(rg_env_create(m, &env, NULL, 0), 0);
     float obs[NOBS], r;
     uint8_t term = 0, trunc = 0;
-    double sum = 0, sum2 = 0;
+    double sum[2] = {0, 0}, sum2[2] = {0, 0}, cross = 0;
     long n = 0;
     assert_int_equal(rg_env_reset(env, 3, obs, NULL), 0);
     while (n < 10000) {
@@ -47,16 +48,22 @@ static void noise_has_the_configured_mean_and_variance(void **state)
         assert_int_equal(rg_env_step(env, (int32_t)(n % 4), obs, &r, &term, &trunc, NULL), 0);
         double s[RG_NSTATE];
         assert_int_equal(rg_env_state(env, s, NULL), 0);
-        double ex = (double)obs[X] - s[RG_X];
+        double ex[2] = {(double)obs[X] - s[RG_X], (double)obs[Y] - s[RG_Y]};
         assert_true(obs[VX] == (float)s[RG_VX]); // no noise configured: the truth
-        sum += ex;
-        sum2 += ex * ex;
+        for (int k = 0; k < 2; k++) {
+            sum[k] += ex[k];
+            sum2[k] += ex[k] * ex[k];
+        }
+        cross += ex[0] * ex[1];
         n++;
     }
-    double mean = sum / (double)n, var = sum2 / (double)n - mean * mean;
-    print_message("x noise: mean %.4g, std %.4g (configured %g)\n", mean, sqrt(var), sx);
-    assert_true(fabs(mean) < 4 * sx / sqrt((double)n));
-    assert_true(fabs(var - sx * sx) < 4 * sx * sx * sqrt(2.0 / (double)n));
+    for (int k = 0; k < 2; k++) {
+        double mean = sum[k] / (double)n, var = sum2[k] / (double)n - mean * mean;
+        print_message("%s noise: mean %.4g, std %.4g (configured %g)\n", k ? "y" : "x", mean, sqrt(var), sx);
+        assert_true(fabs(mean) < 4 * sx / sqrt((double)n));
+        assert_true(fabs(var - sx * sx) < 4 * sx * sx * sqrt(2.0 / (double)n));
+    }
+    assert_true(fabs(cross / (double)n) < 4 * sx * sx / sqrt((double)n));
     rg_env_free(env);
     rg_model_free(m);
 }
