@@ -12,7 +12,7 @@
 
 #define EPISODES 3000
 
-static const char *const tasks[] = {"builtin:takeoff", "builtin:takeoff-hard"};
+static const char *const tasks[] = {"builtin:takeoff", "builtin:takeoff-hard", "builtin:takeoff-hardware"};
 static const char *const baselines[] = {"idle", "random", "pd", "situation1", "situation2", "situation3", "situation4"};
 
 static void no_policy_gains_more_than_the_ceiling_over_thousands_of_episodes(void **state)
@@ -20,7 +20,7 @@ static void no_policy_gains_more_than_the_ceiling_over_thousands_of_episodes(voi
     (void)state;
     rg_info *infos = malloc(EPISODES * sizeof *infos);
     double *returns = malloc(EPISODES * sizeof *returns);
-    for (int k = 0; k < 2; k++) {
+    for (size_t k = 0; k < sizeof tasks / sizeof tasks[0]; k++) {
         rg_model *m = tu_load_model(tasks[k]);
         int flown = 0, beat_bound = 0;
         for (size_t b = 0; b < sizeof baselines / sizeof baselines[0]; b++) {
