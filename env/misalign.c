@@ -34,7 +34,7 @@ int rg_misalign_parse(const rg_jctx *ctx, const cJSON *root, const rg_model *m, 
                         mis->offset);
     mis->angle = deg * (RG_PI / 180.0);
     const cJSON *eng = cJSON_GetObjectItemCaseSensitive(sec, "engines");
-    int n = rg_model_engine_count(m);
+    int n = m->n_engines;
     mis->engines = n >= 32 ? 0xffffffffu : (1u << n) - 1u; // every engine unless listed
     if (eng) {
         if (!cJSON_IsArray(eng) || cJSON_GetArraySize(eng) == 0)
@@ -45,7 +45,7 @@ int rg_misalign_parse(const rg_jctx *ctx, const cJSON *root, const rg_model *m, 
             rg_jpath_index(el, sizeof el, "misalignment.engines", j);
             if (!cJSON_IsString(c))
                 return rg_jfail(ctx, RG_ECONFIG, el, "expected an engine name");
-            int e = rg_model_engine_index(m, c->valuestring);
+            int e = rg_engine_named(m, c->valuestring);
             if (e < 0)
                 return rg_jfail(ctx, RG_ECONFIG, el, "no engine is called '%s'", c->valuestring);
             if ((mis->engines >> e) & 1u)

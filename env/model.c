@@ -487,13 +487,7 @@ int rg_model_engine_has_budget(const rg_model *m, int i)
 {
     return i >= 0 && i < m->n_engines ? (int)((m->has_budget >> i) & 1u) : 0;
 }
-int rg_model_engine_index(const rg_model *m, const char *name)
-{
-    for (int i = 0; name && i < m->n_engines; i++)
-        if (strcmp(m->names[i], name) == 0)
-            return i;
-    return -1;
-}
+int rg_model_engine_index(const rg_model *m, const char *name) { return name ? rg_engine_named(m, name) : -1; }
 uint32_t rg_model_always_on_mask(const rg_model *m) { return m->always_on; }
 double rg_model_dt(const rg_model *m) { return m->dt; }
 int rg_model_substeps(const rg_model *m) { return m->substeps; }

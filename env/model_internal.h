@@ -3,6 +3,7 @@
 #define RG_MODEL_INTERNAL_H
 
 #include <stddef.h>
+#include <string.h>
 
 #include "misalign.h"
 #include "param.h"
@@ -47,5 +48,15 @@ struct rg_model {
     int n_drawn;
     int *drawn;
 };
+
+/* The index of the engine called name among m's, or -1 (inline: the sections' parsers, which
+ * model.c calls, use it without calling back into model.c). */
+static inline int rg_engine_named(const rg_model *m, const char *name)
+{
+    for (int i = 0; i < m->n_engines; i++)
+        if (strcmp(m->names[i], name) == 0)
+            return i;
+    return -1;
+}
 
 #endif

@@ -41,7 +41,7 @@ static int parse_tank(const rg_jctx *ctx, const cJSON *obj, const char *path, in
         rg_jpath_index(el, sizeof el, sub, j);
         if (!cJSON_IsString(c))
             return rg_jfail(ctx, RG_ECONFIG, el, "expected an engine name");
-        int e = rg_model_engine_index(m, c->valuestring);
+        int e = rg_engine_named(m, c->valuestring);
         if (e < 0)
             return rg_jfail(ctx, RG_ECONFIG, el, "no engine is called '%s'", c->valuestring);
         if (t->tank_of[e] >= 0)

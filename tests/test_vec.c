@@ -543,7 +543,7 @@ static void vec_step_before_reset_is_estate_and_bad_arguments_are_einval(void **
 static void vec_observations_are_finite_and_within_bounds_over_2000_episodes(void **state)
 {
     (void)state;
-    const int want_eps[2] = {2000, 1000};
+    const int want_eps[NTASKS] = {2000, 1000, 1000};
     for (int c = 0; c < NSPECS; c++) {
         rg_model *m = load_spec(c);
         const int n = 200;
@@ -557,7 +557,7 @@ static void vec_observations_are_finite_and_within_bounds_over_2000_episodes(voi
         int32_t a[200];
         assert_int_equal(rg_vec_reset(v, 1234, o), RG_OK);
         int eps = 0, steps = 0;
-        for (int t = 0; eps < want_eps[c % 2]; t++) {
+        for (int t = 0; eps < want_eps[c % NTASKS]; t++) {
             TU_CHECK(t < 5000, "episodes do not end");
             for (int i = 0; i < n; i++)
                 a[i] = i % 4 == 0 ? count - 1 : action_of(i, t, count); // some fire everything
@@ -587,8 +587,8 @@ static void vec_observations_are_finite_and_within_bounds_over_2000_episodes(voi
 static void single_precision_flies_the_double_episodes_within_1_e_5(void **state)
 {
     (void)state;
-    for (int c = 0; c < 2; c++) {
-        rg_model *md = load_spec(c), *ms = load_spec(c + 2);
+    for (int c = 0; c < NTASKS; c++) {
+        rg_model *md = load_spec(c), *ms = load_spec(c + NTASKS);
         assert_int_equal(rg_model_precision(md), RG_PRECISION_DOUBLE);
         assert_int_equal(rg_model_precision(ms), RG_PRECISION_SINGLE);
         rg_env *ed = tu_make_env(md), *es = tu_make_env(ms);
