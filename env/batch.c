@@ -8,8 +8,10 @@
 #include "actions.h"
 #include "batch.h"
 #include "kernel.h"
+#include "propellant.h"
 #include "rhs.h"
 #include "rocketgym/error.h"
+#include "sensors.h"
 
 /* Returns n zeroed doubles on a cache line of their own (a row of a block is one line, so no
  * vector load or store of a row spans two), or NULL. */
@@ -76,6 +78,8 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
     if (!m || n < 1)
         return RG_EINVAL;
     b->m = m;
+    b->tanks = rg_model_tanks(m);
+    b->sensors = rg_model_sensors(m);
     b->obs_size = rg_obs_size(m);
     rg_action_space space;
     rg_model_action_space(m, &space);

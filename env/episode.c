@@ -7,8 +7,11 @@
 #include "actions.h"
 #include "batch.h"
 #include "kernel.h"
+#include "misalign.h"
+#include "propellant.h"
 #include "rhs.h"
 #include "score.h"
+#include "sensors.h"
 
 /* Writes lane i's observation from its rows and its record, lane by lane (an episode's start). */
 static void write_obs(const rg_batch *b, int i, float *o)
@@ -49,11 +52,16 @@ static void start_episode(rg_batch *b, int i, float *obs)
         rg_engine_wrench(p, e, L->fm[e]);
         L->budget_left[e] = p->budget[e];
     }
+    const rg_misalign *mis = rg_model_misalign(b->m);
+    if (mis) // after the draws of the config's distributions
+        rg_misalign_draw(mis, L);
     L->cos_tilt_limit = cos(L->task.tilt_limit);
     long hs = lround(L->task.duration / b->dt);
     L->horizon_steps = (int32_t)(hs < 1 ? 1 : hs);
     L->horizon = (double)L->horizon_steps * b->dt;
-    L->bound = rg_vertical_bound(p, L->horizon);
+    if (b->tanks)
+        rg_propellant_start(b->tanks, L);
+    L->bound = b->tanks ? rg_propellant_bound(b->tanks, L, L->horizon) : rg_vertical_bound(p, L->horizon);
     L->x_prev = p->initial[RG_X];
     L->max_alt = p->initial[RG_X];
     L->ret = 0;
@@ -64,13 +72,28 @@ static void start_episode(rg_batch *b, int i, float *obs)
     L->episodes++;
     rg_batch_rows_of_lane(b, i);
     store_aux(b, i);
-    if (obs)
+    if (b->sensors) { // the sensors' draws whether or not the observation is wanted
+        float o[RG_MAX_OBS];
+        write_obs(b, i, o);
+        rg_sensors_start(b->sensors, L, o, b->obs_size);
+        if (obs)
+            memcpy(obs, o, (size_t)b->obs_size * sizeof *o);
+    } else if (obs) {
         write_obs(b, i, obs);
+    }
     // The wrench table last: its vector loads of the engines' wrenches, stored a scalar at a
     // time above, would otherwise wait for those stores to reach the cache.
     rg_batch_tabulate_wrench(b, L);
-    L->ceiling = b->bits <= RG_WTAB_BITS ? rg_ceiling_of_force(p, L->horizon, rg_batch_largest_force(b, L))
-                                         : rg_altitude_ceiling(p, L->horizon);
+    // With propellant, no acceleration exceeds the largest force over the dry mass.
+    rg_params dry;
+    const rg_params *pc = p;
+    if (b->tanks) {
+        dry = *p;
+        dry.mass = rg_propellant_dry_mass(b->tanks, L);
+        pc = &dry;
+    }
+    L->ceiling = b->bits <= RG_WTAB_BITS ? rg_ceiling_of_force(pc, L->horizon, rg_batch_largest_force(b, L))
+                                         : rg_altitude_ceiling(pc, L->horizon);
 }
 
 void rg_batch_reset(rg_batch *b, int i, uint64_t seed, float *obs)
@@ -92,6 +115,14 @@ static void budget_obs(const rg_batch *b, int i, float *o)
     }
 }
 
+/* Completes lane i's observation o with its budgets, and makes it what the sensors report. */
+static void reported_obs(const rg_batch *b, int i, float *o)
+{
+    budget_obs(b, i, o);
+    if (b->sensors)
+        rg_sensors_step(b->sensors, &b->lanes[i], o, b->obs_size);
+}
+
 /* Takes the end of lane i's episode from the rows (aux_block scored it), or its running on (in
  * single mode, an ended lane stepped again), with its observation o. */
 static void finish_lane(rg_batch *b, int i, float *o)
@@ -101,7 +132,7 @@ static void finish_lane(rg_batch *b, int i, float *o)
     L->ended = b->done[i] = (uint8_t)b->ended[i];
     if (L->ended == 1)
         L->failure = (int32_t)b->fail[i];
-    budget_obs(b, i, o);
+    reported_obs(b, i, o);
     if (L->ended) { // a held lane's rows come back from the lane (rg_batch_rows_of_lane)
         rg_batch_lane_counters(b, i, L);
         rg_batch_state(b, i, L->final_state);
@@ -131,7 +162,7 @@ static void after_physics(rg_batch *b, int i, const step_io *io)
 {
     float *o = io->obs + (size_t)i * (size_t)b->obs_size;
     if (!b->done[i] && b->ended[i] == 0.0) { // running on: physics wrote all but the budgets
-        budget_obs(b, i, o);
+        reported_obs(b, i, o);
         return;
     }
     // done mirrors the lane's ended: testing it spares a load from the lane (cold since the
@@ -168,7 +199,7 @@ void rg_batch_lanes_after(rg_batch *b, int i0, int i1, const step_io *io)
 {
     for (int k0 = i0; k0 < i1; k0 += RG_LANES) {
         int k1 = i1 - k0 < RG_LANES ? i1 : k0 + RG_LANES;
-        if (b->n_budget || block_has_ended(b, k0, k1))
+        if (b->n_budget || b->sensors || block_has_ended(b, k0, k1))
             for (int i = k0; i < k1; i++)
                 after_physics(b, i, io);
     }

@@ -256,10 +256,26 @@ static int parse_task(builder *b, const cJSON *root)
     return RG_OK;
 }
 
+/* The smallest rocket.mass the model can sample (kg): the lowest value of its distribution. */
+static double smallest_mass(const rg_model *m)
+{
+    double least = INFINITY;
+    for (int i = 0; i < m->n_slots; i++) {
+        const rg_slot *s = &m->slots[i];
+        if (s->task || s->offset != offsetof(rg_params, mass))
+            continue;
+        least = s->p.a; // fixed, uniform [a, b], triangular (a, b, c), normal (positive: std 0)
+        for (int k = 0; s->p.kind == RG_PCHOICE && k < s->p.n; k++)
+            least = k == 0 || s->p.choices[k] < least ? s->p.choices[k] : least;
+    }
+    return least;
+}
+
 static int parse_root(builder *b, const cJSON *root)
 {
-    static const char *const keys[] = {"description", "rocket", "gravity", "engines",     "initial_state",
-                                       "sim",         "ground", "task",    "sensitivity", NULL};
+    static const char *const keys[] = {"description",  "rocket",  "gravity", "engines",     "initial_state",
+                                       "sim",          "ground",  "task",    "sensitivity", "propellant",
+                                       "misalignment", "sensors", NULL};
     static const char *const rocket_keys[] = {"mass", "height", "inertia_transverse", "inertia_axial", "note", NULL};
     static const char *const init_keys[] = {"x",     "y",   "z",    "vx",     "vy",   "vz",   "psi",
                                             "theta", "phi", "dpsi", "dtheta", "dphi", "note", NULL};
@@ -282,6 +298,12 @@ static int parse_root(builder *b, const cJSON *root)
     if ((rc = slot(b, root, "gravity", "", 1, 0, 0, offsetof(rg_params, gravity))))
         return rc;
     if ((rc = parse_engines(b, root)))
+        return rc;
+    if ((rc = rg_tanks_parse(&b->ctx, root, b->m, smallest_mass(b->m), &b->m->prop)))
+        return rc;
+    if ((rc = rg_misalign_parse(&b->ctx, root, b->m, &b->m->mis)))
+        return rc;
+    if ((rc = rg_sensors_parse(&b->ctx, root, b->m, &b->m->sens)))
         return rc;
     const cJSON *init = cJSON_GetObjectItemCaseSensitive(root, "initial_state");
     if (init) {
@@ -465,13 +487,7 @@ int rg_model_engine_has_budget(const rg_model *m, int i)
 {
     return i >= 0 && i < m->n_engines ? (int)((m->has_budget >> i) & 1u) : 0;
 }
-int rg_model_engine_index(const rg_model *m, const char *name)
-{
-    for (int i = 0; name && i < m->n_engines; i++)
-        if (strcmp(m->names[i], name) == 0)
-            return i;
-    return -1;
-}
+int rg_model_engine_index(const rg_model *m, const char *name) { return name ? rg_engine_named(m, name) : -1; }
 uint32_t rg_model_always_on_mask(const rg_model *m) { return m->always_on; }
 double rg_model_dt(const rg_model *m) { return m->dt; }
 int rg_model_substeps(const rg_model *m) { return m->substeps; }

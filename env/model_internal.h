@@ -3,9 +3,13 @@
 #define RG_MODEL_INTERNAL_H
 
 #include <stddef.h>
+#include <string.h>
 
+#include "misalign.h"
 #include "param.h"
+#include "propellant.h"
 #include "rocketgym/model.h"
+#include "sensors.h"
 
 /* One parameter and the double it fills: of rg_params, or of rg_task when task is 1. */
 typedef struct rg_slot {
@@ -31,6 +35,9 @@ struct rg_model {
     double penalty;
     double thruster_cost;
     int random;
+    rg_tanks prop;                                      // the propellant section (propellant.h), prop.n 0 when absent
+    rg_misalign mis;                                    // the misalignment section (misalign.h), mis.on 0 when absent
+    rg_sensors sens;                                    // the sensors section (sensors.h), sens.on 0 when absent
     char budget_names[RG_MAX_ENGINES][RG_MAX_NAME + 8]; // "budget_NAME" observation names
     int n_slots;
     rg_slot *slots;
@@ -41,5 +48,15 @@ struct rg_model {
     int n_drawn;
     int *drawn;
 };
+
+/* The index of the engine called name among m's, or -1 (inline: the sections' parsers, which
+ * model.c calls, use it without calling back into model.c). */
+static inline int rg_engine_named(const rg_model *m, const char *name)
+{
+    for (int i = 0; i < m->n_engines; i++)
+        if (strcmp(m->names[i], name) == 0)
+            return i;
+    return -1;
+}
 
 #endif

@@ -11,15 +11,17 @@
 
 #define MAX_OBS 64
 
-/* The configs the vector is checked on: both tasks, in double and in single precision. */
-static const char *const both_specs[] = {"builtin:takeoff", "builtin:takeoff-hard", "builtin:takeoff (single)",
-                                         "builtin:takeoff-hard (single)"};
-enum { NSPECS = sizeof both_specs / sizeof both_specs[0] };
+/* The configs the vector is checked on: the tasks, in double and in single precision. */
+static const char *const both_specs[] = {
+    "builtin:takeoff",          "builtin:takeoff-hard",          "builtin:takeoff-hardware",
+    "builtin:takeoff (single)", "builtin:takeoff-hard (single)", "builtin:takeoff-hardware (single)"};
+enum { NSPECS = sizeof both_specs / sizeof both_specs[0], NTASKS = NSPECS / 2 };
 
 static rg_model *load_spec(int c)
 {
-    static const char *const names[] = {"takeoff", "takeoff-hard"};
-    return c < 2 ? tu_load_model(both_specs[c]) : tu_model_with_precision(rg_builtin_config(names[c - 2]), "single");
+    static const char *const names[NTASKS] = {"takeoff", "takeoff-hard", "takeoff-hardware"};
+    return c < NTASKS ? tu_load_model(both_specs[c])
+                      : tu_model_with_precision(rg_builtin_config(names[c - NTASKS]), "single");
 }
 
 static rg_vec *make_vec(const rg_model *m, int n, int threads)
@@ -541,7 +543,7 @@ static void vec_step_before_reset_is_estate_and_bad_arguments_are_einval(void **
 static void vec_observations_are_finite_and_within_bounds_over_2000_episodes(void **state)
 {
     (void)state;
-    const int want_eps[2] = {2000, 1000};
+    const int want_eps[NTASKS] = {2000, 1000, 1000};
     for (int c = 0; c < NSPECS; c++) {
         rg_model *m = load_spec(c);
         const int n = 200;
@@ -555,7 +557,7 @@ static void vec_observations_are_finite_and_within_bounds_over_2000_episodes(voi
         int32_t a[200];
         assert_int_equal(rg_vec_reset(v, 1234, o), RG_OK);
         int eps = 0, steps = 0;
-        for (int t = 0; eps < want_eps[c % 2]; t++) {
+        for (int t = 0; eps < want_eps[c % NTASKS]; t++) {
             TU_CHECK(t < 5000, "episodes do not end");
             for (int i = 0; i < n; i++)
                 a[i] = i % 4 == 0 ? count - 1 : action_of(i, t, count); // some fire everything
@@ -585,8 +587,8 @@ static void vec_observations_are_finite_and_within_bounds_over_2000_episodes(voi
 static void single_precision_flies_the_double_episodes_within_1_e_5(void **state)
 {
     (void)state;
-    for (int c = 0; c < 2; c++) {
-        rg_model *md = load_spec(c), *ms = load_spec(c + 2);
+    for (int c = 0; c < NTASKS; c++) {
+        rg_model *md = load_spec(c), *ms = load_spec(c + NTASKS);
         assert_int_equal(rg_model_precision(md), RG_PRECISION_DOUBLE);
         assert_int_equal(rg_model_precision(ms), RG_PRECISION_SINGLE);
         rg_env *ed = tu_make_env(md), *es = tu_make_env(ms);
