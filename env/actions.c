@@ -115,6 +115,5 @@ const rg_action_ops *rg_action_kind(int32_t kind)
 
 int rg_batch_plain_actions(const rg_batch *b)
 {
-    return b->act == &discrete && b->n_budget == 0 && b->bits <= RG_WTAB_BITS && b->thruster_cost == 0.0 &&
-           !b->tanks;
+    return b->act == &discrete && b->n_budget == 0 && b->bits <= RG_WTAB_BITS && b->thruster_cost == 0.0 && !b->tanks;
 }

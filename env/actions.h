@@ -41,7 +41,7 @@ void rg_batch_tabulate_wrench(const rg_batch *b, rg_lane *L);
 /* The largest force magnitude (N) in lane L's table of wrenches. */
 double rg_batch_largest_force(const rg_batch *b, const rg_lane *L);
 
-/* 1 when actions are discrete and need no budgets, no thruster count, and the wrench and mask
+/* 1 when actions are discrete and need no budgets, no thruster count, no propellant, and the wrench and mask
  * tables hold them: the variants then run prepare_range inlined, the rest b->act->prepare. */
 int rg_batch_plain_actions(const rg_batch *b);
 

@@ -7,6 +7,7 @@
 
 #include "rocketgym/rocketgym.h"
 #include "runner.h"
+#include "testutil.h"
 
 static const double PI = 3.14159265358979323846;
 static const double MASS = 2000, IT = 171000.0, IA = 451000.61, F = 30000, DT = 0.01;
@@ -38,7 +39,7 @@ static void episode_wrench(rg_env *env, int next, double f[3], double mom[3])
     uint8_t term, trunc;
     double s[RG_NSTATE];
     assert_int_equal(next ? rg_env_reset_next(env, obs, NULL) : rg_env_reset(env, 7, obs, NULL), 0);
-    assert_int_equal(rg_env_step(env, 0, obs, &r, &term, &trunc, NULL), 0);
+    assert_int_equal(tu_step(env, 0, obs, &r, &term, &trunc, NULL), 0);
     assert_int_equal(rg_env_state(env, s, NULL), 0);
     for (int i = 0; i < 3; i++)
         f[i] = MASS * s[RG_VX + i] / DT;

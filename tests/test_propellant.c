@@ -7,6 +7,7 @@
 
 #include "rocketgym/rocketgym.h"
 #include "runner.h"
+#include "testutil.h"
 
 #define G0 9.80665 // standard gravity: mass flow = thrust / (Isp g0)
 
@@ -63,7 +64,7 @@ static double depletion_error(double dt, const char *integrator, const char *pre
     rg_env *env = started(m, obs, &info);
     double worst = 0;
     for (int k = 1; k <= (int)lround(10 / dt); k++) {
-        assert_int_equal(rg_env_step(env, 0, obs, &r, &term, &trunc, &info), 0);
+        assert_int_equal(tu_step(env, 0, obs, &r, &term, &trunc, &info), 0);
         double s[RG_NSTATE], h, v, t = k * dt;
         assert_int_equal(rg_env_state(env, s, NULL), 0);
         closed_form(m0, F, mdot, 9.81, t, &h, &v);
@@ -113,7 +114,7 @@ static void an_empty_tank_stops_its_engine(void **state)
     int last_fired = 0, steps = (int)(prop / (mdot * dt)); // whole steps the tank feeds
     double vprev = 0, s[RG_NSTATE];
     for (int k = 1; k <= steps + 20; k++) {
-        assert_int_equal(rg_env_step(env, 0, obs, &r, &term, &trunc, &info), 0);
+        assert_int_equal(tu_step(env, 0, obs, &r, &term, &trunc, &info), 0);
         assert_int_equal(rg_env_state(env, s, NULL), 0);
         if (info.fired & 1u)
             last_fired = k;
@@ -139,7 +140,7 @@ static void an_empty_thruster_tank_stops_the_thruster(void **state)
     rg_env *env = started(m, obs, &info);
     int fired = 0, steps = (int)(tprop / (tmdot * dt));
     for (int k = 0; k < steps + 5; k++) {
-        assert_int_equal(rg_env_step(env, 1, obs, &r, &term, &trunc, &info), 0);
+        assert_int_equal(tu_step(env, 1, obs, &r, &term, &trunc, &info), 0);
         fired += (int)((info.fired >> 1) & 1u);
     }
     assert_true(fired == steps || fired == steps + 1);
@@ -160,8 +161,8 @@ static void the_inertia_falls_with_the_mass(void **state)
     rg_env *env = started(m, obs, &info);
     const int k = 300;
     for (int j = 0; j < k; j++)
-        assert_int_equal(rg_env_step(env, 0, obs, &r, &term, &trunc, &info), 0);
-    assert_int_equal(rg_env_step(env, 1, obs, &r, &term, &trunc, &info), 0);
+        assert_int_equal(tu_step(env, 0, obs, &r, &term, &trunc, &info), 0);
+    assert_int_equal(tu_step(env, 1, obs, &r, &term, &trunc, &info), 0);
     double s[RG_NSTATE];
     assert_int_equal(rg_env_state(env, s, NULL), 0);
     double mid = m0 - k * mdot * dt - 0.5 * (mdot + tmdot) * dt;
@@ -191,7 +192,7 @@ static void the_bound_follows_the_rocket_equation_and_the_ceiling_stays_above(vo
     assert_true(info.ceiling >= info.bound);
     double top = 0;
     while (!term && !trunc) {
-        assert_int_equal(rg_env_step(env, 0, obs, &r, &term, &trunc, &info), 0);
+        assert_int_equal(tu_step(env, 0, obs, &r, &term, &trunc, &info), 0);
         top = fmax(top, info.altitude);
     }
     assert_true(top <= info.ceiling);
@@ -214,15 +215,15 @@ static void a_snapshot_carries_the_tanks(void **state)
     assert_int_equal(rg_env_reset(a, 1, obs, NULL), 0);
     assert_int_equal(rg_env_reset(b, 2, obs, NULL), 0);
     for (int k = 0; k < 20; k++)
-        assert_int_equal(rg_env_step(a, k % 2, obs, &r, &term, &trunc, NULL), 0);
+        assert_int_equal(tu_step(a, k % 2, obs, &r, &term, &trunc, NULL), 0);
     size_t n = rg_snapshot_size();
     void *buf = malloc(n);
     assert_int_equal(rg_env_snapshot(a, buf, n), 0);
     assert_int_equal(rg_env_restore(b, buf, n), 0);
     for (int k = 0; k < 40; k++) {
         double sa[RG_NSTATE], sb[RG_NSTATE];
-        assert_int_equal(rg_env_step(a, 1, obs, &r, &term, &trunc, NULL), 0);
-        assert_int_equal(rg_env_step(b, 1, obs, &r, &term, &trunc, NULL), 0);
+        assert_int_equal(tu_step(a, 1, obs, &r, &term, &trunc, NULL), 0);
+        assert_int_equal(tu_step(b, 1, obs, &r, &term, &trunc, NULL), 0);
         assert_int_equal(rg_env_state(a, sa, NULL), 0);
         assert_int_equal(rg_env_state(b, sb, NULL), 0);
         assert_memory_equal(sa, sb, sizeof sa);

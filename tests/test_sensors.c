@@ -6,6 +6,7 @@
 
 #include "rocketgym/rocketgym.h"
 #include "runner.h"
+#include "testutil.h"
 
 /* The paper's rocket off the pad with the given sensors section (its JSON text, or "" for none). */
 static rg_model *rocket(const char *sensors, double gravity)
@@ -45,7 +46,7 @@ static void noise_has_the_configured_mean_and_variance(void **state)
     while (n < 10000) {
         if (term || trunc)
             assert_int_equal(rg_env_reset_next(env, obs, NULL), 0);
-        assert_int_equal(rg_env_step(env, (int32_t)(n % 4), obs, &r, &term, &trunc, NULL), 0);
+        assert_int_equal(tu_step(env, (int32_t)(n % 4), obs, &r, &term, &trunc, NULL), 0);
         double s[RG_NSTATE];
         assert_int_equal(rg_env_state(env, s, NULL), 0);
         double ex[2] = {(double)obs[X] - s[RG_X], (double)obs[Y] - s[RG_Y]};
@@ -84,7 +85,7 @@ static void gyro_bias_is_constant_over_an_episode(void **state)
     for (int e = 0; e < episodes; e++) {
         assert_int_equal(e ? rg_env_reset_next(env, first, NULL) : rg_env_reset(env, 5, first, NULL), 0);
         for (int k = 0; k < 5; k++) {
-            assert_int_equal(rg_env_step(env, 0, obs, &r, &term, &trunc, NULL), 0);
+            assert_int_equal(tu_step(env, 0, obs, &r, &term, &trunc, NULL), 0);
             for (int j = P; j <= R; j++)
                 assert_true(obs[j] == first[j]); // at rest, no torque: the bias alone
         }
@@ -118,8 +119,8 @@ static void latency_shifts_the_observation_by_exactly_its_steps(void **state)
         assert_memory_equal(hist[0], obs, sizeof obs);
         for (int n = 1; n < 40; n++) {
             int32_t act = (int32_t)((n / 3) % 4);
-            assert_int_equal(rg_env_step(a, act, hist[n], &r, &term, &trunc, &ia), 0);
-            assert_int_equal(rg_env_step(b, act, obs, &r, &term, &trunc, &ib), 0);
+            assert_int_equal(tu_step(a, act, hist[n], &r, &term, &trunc, &ia), 0);
+            assert_int_equal(tu_step(b, act, obs, &r, &term, &trunc, &ib), 0);
             const float *want = hist[n - k >= 0 ? n - k : 0];
             for (int j = 0; j < NOBS; j++)
                 assert_true(obs[j] == (j == TIME_LEFT ? hist[n][j] : want[j]));
@@ -151,8 +152,8 @@ static void sensors_are_deterministic_per_seed_and_the_info_is_the_truth(void **
     assert_int_equal(rg_env_reset(b, 11, ob, NULL), 0);
     int differs = 0;
     for (int n = 0; n < 30; n++) {
-        assert_int_equal(rg_env_step(a, 1, oa, &r, &term, &trunc, &info), 0);
-        assert_int_equal(rg_env_step(b, 1, ob, &r, &term, &trunc, NULL), 0);
+        assert_int_equal(tu_step(a, 1, oa, &r, &term, &trunc, &info), 0);
+        assert_int_equal(tu_step(b, 1, ob, &r, &term, &trunc, NULL), 0);
         assert_memory_equal(oa, ob, sizeof oa);
         double s[RG_NSTATE];
         assert_int_equal(rg_env_state(a, s, NULL), 0);
