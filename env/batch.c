@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "actions.h"
+#include "air.h"
 #include "batch.h"
 #include "kernel.h"
 #include "rhs.h"
@@ -93,6 +94,7 @@ int rg_batch_init(rg_batch *b, const rg_model *m, int n)
     b->integrator = rg_model_integrator(m);
     b->precision = rg_model_precision(m);
     b->ground = rg_model_ground(m);
+    b->air_on = rg_model_air(m);
     b->fail_mode = rg_model_failure(m, &b->penalty, &b->thruster_cost);
     b->max_steps = INT32_MAX;
     return alloc_rows(b, n, 1);
@@ -182,6 +184,12 @@ void rg_batch_start_rows(rg_batch *b, int i, const rg_params *p)
     rg_coef_init(&c, p);
     rg_coef_store(&c, &CO_(0, i), RG_LANES);
     rg_batch_store_state(b, i, p->initial);
+    if (b->air_on) {
+        double a[AIR_N];
+        rg_air_rows(p, a);
+        for (int k = 0; k < AIR_N; k++)
+            RG_AT(b->air, AIR_N, k, i) = a[k];
+    }
     b->lifted[i] = (!b->ground || p->initial[RG_X] > 0) ? 1.0 : 0.0;
     b->crash[i] = 0.0;
 }

@@ -100,7 +100,8 @@ typedef struct rg_lane {
     X(max_alt, 1, 0)     /* its max_alt */                                          \
     X(nfired, 1, 0)      /* thrusters this step fires (0 when they cost nothing) */ \
     X(ended, 1, 0)       /* 0 running, 1 terminated, 2 truncated after the step */  \
-    X(reward, 1, 0)      /* the step's reward */
+    X(reward, 1, 0)      /* the step's reward */                                    \
+    X(air, AIR_N, 1)     /* the air's constants (AIR_*), with rg_batch.air_on only */
 
 #define RG_ROW_FIELD(name, rows, snap) double *name;
 
@@ -124,6 +125,7 @@ typedef struct rg_batch {
     int integrator;
     int precision; // RG_PRECISION_* (flights: double)
     int ground;
+    int air_on; // 1: the flights have an atmosphere (the air rows are written and read)
     int fail_mode;
     double penalty;
     double thruster_cost;

@@ -101,12 +101,13 @@ typedef struct rows_f {
     float t[RG_NTRIG][RG_LANES_F];
     float lifted[RG_LANES_F], crash[RG_LANES_F];
     float co[CO_N][RG_LANES_F], fm[6][RG_LANES_F];
+    float air[AIR_N][RG_LANES_F];
 } rows_f;
 
 /* Blocks k0 and, when pair, k0 + 1 into float lanes side by side, width of them (RG_LANES_F; 1
  * for a batch of one). */
 static inline __attribute__((always_inline)) void rows_to_float(const rg_batch *b, int k0, int pair, rows_f *f,
-                                                                const int width)
+                                                                const int width, const int air)
 {
     if (width == 1) { // a batch of one: its lane only
         for (int j = 0; j < RG_NSTATE; j++)
@@ -117,6 +118,8 @@ static inline __attribute__((always_inline)) void rows_to_float(const rg_batch *
             f->co[j][0] = (float)b->co[(size_t)j * RG_LANES];
         for (int j = 0; j < 6; j++)
             f->fm[j][0] = (float)b->fm[(size_t)j * RG_LANES];
+        for (int j = 0; air && j < AIR_N; j++)
+            f->air[j][0] = (float)b->air[(size_t)j * RG_LANES];
         f->lifted[0] = (float)b->lifted[0];
         f->crash[0] = (float)b->crash[0];
         return;
@@ -128,6 +131,8 @@ static inline __attribute__((always_inline)) void rows_to_float(const rg_batch *
     to_float2(f->t, b->trig + o0 * RG_NTRIG, b->trig + p1 * RG_NTRIG, RG_NTRIG);
     to_float2(f->co, b->co + o0 * CO_N, b->co + p1 * CO_N, CO_N);
     to_float2(f->fm, b->fm + o0 * 6, b->fm + p1 * 6, 6);
+    if (air)
+        to_float2(f->air, b->air + o0 * AIR_N, b->air + p1 * AIR_N, AIR_N);
     to_float2(&f->lifted, b->lifted + o0, b->lifted + p1, 1);
     to_float2(&f->crash, b->crash + o0, b->crash + p1, 1);
 }
@@ -135,7 +140,7 @@ static inline __attribute__((always_inline)) void rows_to_float(const rg_batch *
 /* f's rows for step_lanes_f (as block_step_rows). */
 static inline __attribute__((always_inline)) step_rows_f float_step_rows(rows_f *f)
 {
-    const step_rows_f r = {f->s[0], f->t[0], f->lifted, f->crash, f->co[0], f->fm[0]};
+    const step_rows_f r = {f->s[0], f->t[0], f->lifted, f->crash, f->co[0], f->fm[0], f->air[0]};
     return r;
 }
 
@@ -148,19 +153,19 @@ static inline __attribute__((always_inline)) step_rows_f float_step_rows(rows_f 
  * pairing, the width or the thread split. The trig rows on entry give the first stage's sines
  * and cosines, as in the double kernel. */
 static inline __attribute__((always_inline)) void integrate_single(rg_batch *b, int k0, int pair, const int rk4,
-                                                                   const int ground, const int width)
+                                                                   const int ground, const int width, const int air)
 {
     // Per thread, not on the stack (a sanitizer's fake stack frames do not keep the vector
     // alignment the compiler counts on; see integrate_blocks).
     static _Thread_local rows_f f;
-    rows_to_float(b, k0, pair, &f, width);
+    rows_to_float(b, k0, pair, &f, width, air);
     const float h = (float)b->h;
     // Small angles first, unless a block ended its last step with a large one (as in double mode).
     int large = b->large[k0] || (pair && b->large[k0 + 1]);
-    if (!rk4 || large || step_lanes_f(float_step_rows(&f), h, rk4, ground, 1, width)) {
+    if (!rk4 || large || step_lanes_f(float_step_rows(&f), h, rk4, ground, 1, width, air)) {
         if (rk4 && !large) // the small path failed: again from the rows, which it left unchanged
-            rows_to_float(b, k0, pair, &f, width);
-        large = step_lanes_f(float_step_rows(&f), h, rk4, ground, 0, width);
+            rows_to_float(b, k0, pair, &f, width, air);
+        large = step_lanes_f(float_step_rows(&f), h, rk4, ground, 0, width, air);
     }
     b->large[k0] = (uint8_t)large;
     if (pair)
@@ -186,17 +191,18 @@ static inline __attribute__((always_inline)) void integrate_single(rg_batch *b, 
 static inline __attribute__((always_inline)) step_rows block_step_rows(const rg_batch *b, int k)
 {
     const size_t o = (size_t)k * RG_LANES;
-    const step_rows r = {b->s + o * RG_NSTATE, b->trig + o * RG_NTRIG, b->lifted + o,
-                         b->crash + o,         b->co + o * CO_N,       b->fm + o * 6};
+    const step_rows r = {b->s + o * RG_NSTATE, b->trig + o * RG_NTRIG, b->lifted + o, b->crash + o,
+                         b->co + o * CO_N,     b->fm + o * 6,          b->air + o * AIR_N};
     return r;
 }
 
 static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, int blo, int bhi, const int rk4,
-                                                                   const int ground, const int lanes, const int single)
+                                                                   const int ground, const int lanes, const int single,
+                                                                   const int air)
 {
     if (single) {
         for (int k = blo; k < bhi; k += 2)
-            integrate_single(b, k, bhi - k >= 2, rk4, ground, lanes == 1 ? 1 : RG_LANES_F);
+            integrate_single(b, k, bhi - k >= 2, rk4, ground, lanes == 1 ? 1 : RG_LANES_F, air);
         return;
     }
     for (int k = blo; k < bhi; k++) {
@@ -211,12 +217,12 @@ static inline __attribute__((always_inline)) void integrate_blocks(rg_batch *b, 
             copy_rows(keep, s, RG_NSTATE);
             copy_rows(keep + (size_t)KEEP_LIFTED * RG_LANES, lifted, 1);
             copy_rows(keep + (size_t)KEEP_CRASH * RG_LANES, crash, 1);
-            if (!step_lanes(block_step_rows(b, k), b->h, rk4, ground, 1, lanes))
+            if (!step_lanes(block_step_rows(b, k), b->h, rk4, ground, 1, lanes, air))
                 continue;
             b->large[k] = 1;
             restore_block(s, trig, lifted, crash, keep, lanes);
         }
-        int large = step_lanes(block_step_rows(b, k), b->h, rk4, ground, 0, lanes);
+        int large = step_lanes(block_step_rows(b, k), b->h, rk4, ground, 0, lanes, air);
         b->large[k] = (uint8_t)large;
     }
 }

@@ -11,6 +11,7 @@ typedef struct RG_FN(step_rows) {
     RG_REAL *restrict crash;    // row 1: 1 when a step ended back on the pad
     const RG_REAL *restrict co; // rows CO_N: the coefficients
     const RG_REAL *restrict fm; // rows 6: the body force and moment
+    const RG_REAL *restrict air; // rows AIR_N: the air's constants (read with air only)
 } RG_FN(step_rows);
 
 /* One integrator step of h seconds of lanes [0, lanes) of r, in place, with the pad; the trig
@@ -19,12 +20,14 @@ typedef struct RG_FN(step_rows) {
  * that the compiler vectorizes across the lanes (r comes by value: GCC keeps the restrict of its
  * fields). With small, the sines and cosines skip the argument reduction (rg_trig_sel): returns 1
  * when an angle was too large for that, and the step must be redone from the rows before it with
- * small = 0; without, 1 when the next step cannot take the small path. */
+ * small = 0; without, 1 when the next step cannot take the small path. With air (a constant too),
+ * the aerodynamic wrench of the air rows joins the fm rows' at every stage. */
 static inline __attribute__((always_inline)) int RG_FN(step_lanes)(const RG_FN(step_rows) r, RG_REAL h, const int rk4,
-                                                                   const int ground, const int small, const int lanes)
+                                                                   const int ground, const int small, const int lanes,
+                                                                   const int air)
 {
     RG_REAL *restrict s = r.s, *restrict trig = r.trig, *restrict lifted = r.lifted, *restrict crash = r.crash;
-    const RG_REAL *restrict co = r.co, *restrict fm = r.fm;
+    const RG_REAL *restrict co = r.co, *restrict fm = r.fm, *restrict ar = r.air;
     RG_FLAG any = 0; // flags as wide as RG_REAL, as rg_trig_sel's
     for (int l = 0; l < lanes; l++) {
         RG_REAL st[RG_NSTATE], t[RG_NTRIG], bad = RG_K(0.0);
@@ -35,10 +38,13 @@ static inline __attribute__((always_inline)) int RG_FN(step_lanes)(const RG_FN(s
             st[j] = s[j * RG_W + l];
         for (int k = 0; k < RG_NTRIG; k++)
             t[k] = trig[k * RG_W + l];
+        RG_REAL a[AIR_N];
+        for (int k = 0; air && k < AIR_N; k++)
+            a[k] = ar[k * RG_W + l];
         if (rk4)
-            RG_FN(rg_rk4_step_trig)(&c, F, M, h, st, t, small, &bad);
+            RG_FN(rg_rk4_step_trig)(&c, F, M, h, st, t, small, &bad, a, air);
         else
-            RG_FN(rg_euler_step_trig)(&c, F, M, h, st, t);
+            RG_FN(rg_euler_step_trig)(&c, F, M, h, st, t, a, air);
         if (ground)
             RG_FN(rg_pad_select)(st, s[RG_Y * RG_W + l], s[RG_Z * RG_W + l], &lifted[l], &crash[l]);
         for (int j = 0; j < RG_NSTATE; j++)

@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "air.h"
 #include "model_internal.h"
 #include "rocketgym/error.h"
 
@@ -256,10 +257,197 @@ static int parse_task(builder *b, const cJSON *root)
     return RG_OK;
 }
 
+static const char *const atm_names[RG_ATMOSPHERE_N] = {"none", "us1976", "mars", "constant"}; // RG_ATMOSPHERE_*
+
+/* The slot that fills rg_params' double at offset (NULL: none). */
+static const rg_param *param_at(const rg_model *m, size_t offset)
+{
+    for (int i = 0; i < m->n_slots; i++)
+        if (!m->slots[i].task && m->slots[i].offset == offset)
+            return &m->slots[i].p;
+    return NULL;
+}
+
+static int atm_kind(builder *b, const cJSON *obj, const char *path, int *kind)
+{
+    const char *v;
+    char at[96];
+    int rc = rg_jstring(&b->ctx, obj, "model", path, 1, NULL, &v);
+    if (rc)
+        return rc;
+    for (int k = 0; k < RG_ATMOSPHERE_N; k++)
+        if (strcmp(v, atm_names[k]) == 0) {
+            *kind = k;
+            return RG_OK;
+        }
+    return rg_jfail(&b->ctx, RG_ECONFIG, rg_jpath(at, sizeof at, path, "model"),
+                    "'%s' is not \"none\", \"us1976\", \"mars\" or \"constant\"", v);
+}
+
+/* Whether gravity g is one the config's gravity can take (fixed or a choice). */
+static int gravity_takes(const rg_param *g, double v)
+{
+    if (g->kind == RG_PFIXED)
+        return g->a == v;
+    for (int i = 0; i < g->n; i++)
+        if (g->choices[i] == v)
+            return 1;
+    return 0;
+}
+
+/* atmosphere: {"model": NAME[, "density": kg/m^3]} for every flight, or {"by_gravity": [{"gravity":
+ * g, "model": NAME}, ...]} covering every value gravity takes. */
+static int parse_atmosphere(builder *b, const cJSON *root)
+{
+    static const char *const keys[] = {"model", "density", "by_gravity", "note", NULL};
+    static const char *const entry_keys[] = {"gravity", "model", "note", NULL};
+    const cJSON *atm = cJSON_GetObjectItemCaseSensitive(root, "atmosphere");
+    rg_model *m = b->m;
+    char path[96], sub[128];
+    int rc;
+    if (!atm)
+        return RG_OK;
+    if ((rc = rg_jobject(&b->ctx, atm, "atmosphere")) || (rc = rg_jkeys(&b->ctx, atm, "atmosphere", keys)))
+        return rc;
+    m->air = 1;
+    const cJSON *by = cJSON_GetObjectItemCaseSensitive(atm, "by_gravity");
+    const int has_model = cJSON_GetObjectItemCaseSensitive(atm, "model") != NULL;
+    if (by && has_model)
+        return rg_jfail(&b->ctx, RG_ECONFIG, "atmosphere.by_gravity", "give either \"model\" or \"by_gravity\"");
+    double density = 0;
+    if (!by) {
+        if ((rc = atm_kind(b, atm, "atmosphere", &m->atm_kind[0])))
+            return rc;
+        const int constant = m->atm_kind[0] == RG_ATMOSPHERE_CONSTANT;
+        if ((rc = rg_jnumber(&b->ctx, atm, "density", "atmosphere", constant, 0, &density)))
+            return rc;
+        if (!constant && cJSON_GetObjectItemCaseSensitive(atm, "density"))
+            return rg_jfail(&b->ctx, RG_ECONFIG, "atmosphere.density", "needs \"model\": \"constant\"");
+        if (constant && !(density > 0 && density <= 100))
+            return rg_jfail(&b->ctx, RG_ECONFIG, "atmosphere.density", "must be in (0, 100] kg/m^3, got %g", density);
+        return fixed(b, density, offsetof(rg_params, density));
+    }
+    if (cJSON_GetObjectItemCaseSensitive(atm, "density"))
+        return rg_jfail(&b->ctx, RG_ECONFIG, "atmosphere.density", "needs \"model\": \"constant\"");
+    const rg_param *g = param_at(m, offsetof(rg_params, gravity));
+    if (!g || (g->kind != RG_PFIXED && g->kind != RG_PCHOICE))
+        return rg_jfail(&b->ctx, RG_ECONFIG, "atmosphere.by_gravity", "needs a gravity that is a number or a choice");
+    if (!cJSON_IsArray(by) || cJSON_GetArraySize(by) < 1 || cJSON_GetArraySize(by) > RG_MAX_ENGINES)
+        return rg_jfail(&b->ctx, RG_ECONFIG, "atmosphere.by_gravity", "expected an array of 1 to %d entries",
+                        RG_MAX_ENGINES);
+    int i = 0;
+    for (const cJSON *e = by->child; e; e = e->next, i++) {
+        rg_jpath_index(path, sizeof path, "atmosphere.by_gravity", i);
+        if ((rc = rg_jobject(&b->ctx, e, path)) || (rc = rg_jkeys(&b->ctx, e, path, entry_keys)) ||
+            (rc = rg_jnumber(&b->ctx, e, "gravity", path, 1, 0, &m->atm_gravity[i])) ||
+            (rc = atm_kind(b, e, path, &m->atm_kind[i])))
+            return rc;
+        rg_jpath(sub, sizeof sub, path, "gravity");
+        if (m->atm_kind[i] == RG_ATMOSPHERE_CONSTANT)
+            return rg_jfail(&b->ctx, RG_ECONFIG, rg_jpath(sub, sizeof sub, path, "model"),
+                            "\"constant\" needs the single \"model\" form");
+        if (!gravity_takes(g, m->atm_gravity[i]))
+            return rg_jfail(&b->ctx, RG_ECONFIG, sub, "%g is not a value gravity takes", m->atm_gravity[i]);
+        for (int j = 0; j < i; j++)
+            if (m->atm_gravity[j] == m->atm_gravity[i])
+                return rg_jfail(&b->ctx, RG_ECONFIG, sub, "gravity %g already has an atmosphere", m->atm_gravity[i]);
+    }
+    m->n_atm = i;
+    const int n = g->kind == RG_PFIXED ? 1 : g->n;
+    for (int k = 0; k < n; k++) {
+        const double v = g->kind == RG_PFIXED ? g->a : g->choices[k];
+        int found = 0;
+        for (int j = 0; j < m->n_atm; j++)
+            found |= m->atm_gravity[j] == v;
+        if (!found)
+            return rg_jfail(&b->ctx, RG_ECONFIG, "atmosphere.by_gravity", "gravity %g has no atmosphere", v);
+    }
+    return RG_OK;
+}
+
+/* The smallest height the rocket can have (m), for the centre of pressure's check. */
+static double least_height(const rg_model *m)
+{
+    const rg_param *h = param_at(m, offsetof(rg_params, height));
+    double v = h ? h->a : 10.0;
+    if (h && h->kind == RG_PCHOICE)
+        for (int i = 0; i < h->n; i++)
+            v = fmin(v, h->choices[i]);
+    return h && h->kind == RG_PNORMAL ? rg_param_nominal(h) : v;
+}
+
+/* A plain number obj[key] in [lo, hi] into rg_params' double at offset (def when missing). */
+static int ranged(builder *b, const cJSON *obj, const char *key, const char *path, int required, double def,
+                  double lo, double hi, const char *unit, size_t offset)
+{
+    char at[128];
+    double v;
+    int rc = rg_jnumber(&b->ctx, obj, key, path, required, def, &v);
+    if (rc)
+        return rc;
+    if (!(v >= lo && v <= hi))
+        return rg_jfail(&b->ctx, RG_ECONFIG, rg_jpath(at, sizeof at, path, key), "must be in [%g, %g]%s%s, got %g", lo,
+                        hi, *unit ? " " : "", unit, v);
+    return fixed(b, v, offset);
+}
+
+/* aerodynamics (needs an atmosphere) and wind (needs aerodynamics). */
+static int parse_aero(builder *b, const cJSON *root)
+{
+    static const char *const keys[] = {"drag_coefficient", "reference_area", "normal_slope", "centre_of_pressure",
+                                       "note", NULL};
+    static const char *const wind_keys[] = {"speed_20ft", "roughness", "direction", "note", NULL};
+    const cJSON *aero = cJSON_GetObjectItemCaseSensitive(root, "aerodynamics");
+    const cJSON *wind = cJSON_GetObjectItemCaseSensitive(root, "wind");
+    int rc;
+    if (aero && !b->m->air)
+        return rg_jfail(&b->ctx, RG_ECONFIG, "aerodynamics", "needs an atmosphere section");
+    if (wind && !aero)
+        return rg_jfail(&b->ctx, RG_ECONFIG, "wind", "needs an aerodynamics section (the wind acts through it)");
+    if (aero) {
+        const double half = 0.5 * least_height(b->m);
+        if ((rc = rg_jobject(&b->ctx, aero, "aerodynamics")) ||
+            (rc = rg_jkeys(&b->ctx, aero, "aerodynamics", keys)) ||
+            (rc = ranged(b, aero, "drag_coefficient", "aerodynamics", 1, 0, 0, 10, "",
+                         offsetof(rg_params, drag_coefficient))) ||
+            (rc = ranged(b, aero, "reference_area", "aerodynamics", 1, 0, 1e-6, 1e4, "m^2",
+                         offsetof(rg_params, reference_area))) ||
+            (rc = ranged(b, aero, "normal_slope", "aerodynamics", 0, 0, 0, 100, "per rad",
+                         offsetof(rg_params, normal_slope))) ||
+            (rc = ranged(b, aero, "centre_of_pressure", "aerodynamics", 0, 0, -half, half,
+                         "m (within the body: +-rocket.height / 2)", offsetof(rg_params, centre_of_pressure))))
+            return rc;
+    }
+    if (wind) {
+        if ((rc = rg_jobject(&b->ctx, wind, "wind")) || (rc = rg_jkeys(&b->ctx, wind, "wind", wind_keys)) ||
+            (rc = ranged(b, wind, "speed_20ft", "wind", 1, 0, 0, 100, "m/s", offsetof(rg_params, wind_speed))) ||
+            (rc = ranged(b, wind, "roughness", "wind", 0, 0.6096, 1e-6, 0.5 * RG_WIND_LOW,
+                         "m (below half the profile's lowest height, 3 ft)", offsetof(rg_params, wind_roughness))))
+            return rc;
+        if (cJSON_GetObjectItemCaseSensitive(wind, "direction"))
+            return slot(b, wind, "direction", "wind", 1, 0, 0, offsetof(rg_params, wind_direction));
+        rg_param dir = {RG_PUNIFORM, 0, 6.283185307179586, 0, 0, NULL};
+        return add_slot(b, offsetof(rg_params, wind_direction), &dir);
+    }
+    return RG_OK;
+}
+
+int rg_model_air(const rg_model *m) { return m->air; }
+
+/* The atmosphere of a flight of gravity g. */
+static int atm_of(const rg_model *m, double g)
+{
+    for (int j = 0; j < m->n_atm; j++)
+        if (m->atm_gravity[j] == g)
+            return m->atm_kind[j];
+    return m->atm_kind[0];
+}
+
 static int parse_root(builder *b, const cJSON *root)
 {
-    static const char *const keys[] = {"description", "rocket", "gravity", "engines",     "initial_state",
-                                       "sim",         "ground", "task",    "sensitivity", NULL};
+    static const char *const keys[] = {"description", "rocket", "gravity",    "engines",      "initial_state",
+                                       "sim",         "ground", "task",       "sensitivity",  "atmosphere",
+                                       "aerodynamics", "wind",  NULL};
     static const char *const rocket_keys[] = {"mass", "height", "inertia_transverse", "inertia_axial", "note", NULL};
     static const char *const init_keys[] = {"x",     "y",   "z",    "vx",     "vy",   "vz",   "psi",
                                             "theta", "phi", "dpsi", "dtheta", "dphi", "note", NULL};
@@ -296,6 +484,8 @@ static int parse_root(builder *b, const cJSON *root)
     }
     if ((rc = parse_sim(b, root)) || (rc = rg_jbool(&b->ctx, root, "ground", "", 0, &b->m->ground)) ||
         (rc = parse_task(b, root)))
+        return rc;
+    if ((rc = parse_atmosphere(b, root)) || (rc = parse_aero(b, root)))
         return rc;
     const cJSON *sens = cJSON_GetObjectItemCaseSensitive(root, "sensitivity");
     if (sens && (rc = rg_jobject(&b->ctx, sens, "sensitivity")))
@@ -429,6 +619,8 @@ int rg_model_nominal_(const rg_model *m, rg_params *out, rg_task *task, size_t p
         const rg_slot *s = &m->slots[i];
         *(double *)(base[s->task] + s->offset) = rg_param_nominal(&s->p);
     }
+    if (m->air)
+        out->atmosphere = atm_of(m, out->gravity);
     return RG_OK;
 }
 
@@ -449,6 +641,8 @@ int rg_model_sample_(const rg_model *m, rg_rng *rng, rg_params *out, rg_task *ta
         const rg_slot *s = &m->slots[m->drawn[i]];
         *(double *)(base[s->task] + s->offset) = rg_param_sample(&s->p, rng);
     }
+    if (m->air)
+        out->atmosphere = atm_of(m, out->gravity);
     return RG_OK;
 }
 

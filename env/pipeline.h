@@ -46,30 +46,41 @@ static inline __attribute__((always_inline)) void write_outputs(const rg_batch *
  * inlined into one function, the eight of them made clang's sanitizer build take minutes (its
  * time grows faster than the function). One call per RG_STEP_BLOCKS blocks and substep. */
 typedef void integrate_fn(rg_batch *b, int blo, int bhi);
-#define RG_INTEGRATE(name, rk4, ground, lanes)                                       \
+#define RG_INTEGRATE(name, rk4, ground, lanes, air)                                  \
     static RG_ISA __attribute__((noinline)) void name(rg_batch *b, int blo, int bhi) \
     {                                                                                \
-        integrate_blocks(b, blo, bhi, rk4, ground, lanes, RG_SINGLE);                \
+        integrate_blocks(b, blo, bhi, rk4, ground, lanes, RG_SINGLE, air);           \
     }
-RG_INTEGRATE(integrate_euler_1, 0, 0, 1)
-RG_INTEGRATE(integrate_euler_pad_1, 0, 1, 1)
-RG_INTEGRATE(integrate_rk4_1, 1, 0, 1)
-RG_INTEGRATE(integrate_rk4_pad_1, 1, 1, 1)
-RG_INTEGRATE(integrate_euler_block, 0, 0, RG_LANES)
-RG_INTEGRATE(integrate_euler_pad_block, 0, 1, RG_LANES)
-RG_INTEGRATE(integrate_rk4_block, 1, 0, RG_LANES)
-RG_INTEGRATE(integrate_rk4_pad_block, 1, 1, RG_LANES)
+RG_INTEGRATE(integrate_euler_1, 0, 0, 1, 0)
+RG_INTEGRATE(integrate_euler_pad_1, 0, 1, 1, 0)
+RG_INTEGRATE(integrate_rk4_1, 1, 0, 1, 0)
+RG_INTEGRATE(integrate_rk4_pad_1, 1, 1, 1, 0)
+RG_INTEGRATE(integrate_euler_block, 0, 0, RG_LANES, 0)
+RG_INTEGRATE(integrate_euler_pad_block, 0, 1, RG_LANES, 0)
+RG_INTEGRATE(integrate_rk4_block, 1, 0, RG_LANES, 0)
+RG_INTEGRATE(integrate_rk4_pad_block, 1, 1, RG_LANES, 0)
+RG_INTEGRATE(integrate_euler_1_air, 0, 0, 1, 1)
+RG_INTEGRATE(integrate_euler_pad_1_air, 0, 1, 1, 1)
+RG_INTEGRATE(integrate_rk4_1_air, 1, 0, 1, 1)
+RG_INTEGRATE(integrate_rk4_pad_1_air, 1, 1, 1, 1)
+RG_INTEGRATE(integrate_euler_block_air, 0, 0, RG_LANES, 1)
+RG_INTEGRATE(integrate_euler_pad_block_air, 0, 1, RG_LANES, 1)
+RG_INTEGRATE(integrate_rk4_block_air, 1, 0, RG_LANES, 1)
+RG_INTEGRATE(integrate_rk4_pad_block_air, 1, 1, RG_LANES, 1)
 #undef RG_INTEGRATE
 
 /* One integrator step of h seconds of blocks [blo, bhi). */
 static inline __attribute__((always_inline)) void substep_blocks(rg_batch *b, int blo, int bhi, const int lanes)
 {
-    // [rk4][ground]
-    static integrate_fn *const one[2][2] = {{integrate_euler_1, integrate_euler_pad_1},
-                                            {integrate_rk4_1, integrate_rk4_pad_1}};
-    static integrate_fn *const block[2][2] = {{integrate_euler_block, integrate_euler_pad_block},
-                                              {integrate_rk4_block, integrate_rk4_pad_block}};
-    (lanes == 1 ? one : block)[b->integrator == RG_RK4][b->ground != 0](b, blo, bhi);
+    // [air][rk4][ground]
+    static integrate_fn *const one[2][2][2] = {
+        {{integrate_euler_1, integrate_euler_pad_1}, {integrate_rk4_1, integrate_rk4_pad_1}},
+        {{integrate_euler_1_air, integrate_euler_pad_1_air}, {integrate_rk4_1_air, integrate_rk4_pad_1_air}}};
+    static integrate_fn *const block[2][2][2] = {
+        {{integrate_euler_block, integrate_euler_pad_block}, {integrate_rk4_block, integrate_rk4_pad_block}},
+        {{integrate_euler_block_air, integrate_euler_pad_block_air},
+         {integrate_rk4_block_air, integrate_rk4_pad_block_air}}};
+    (lanes == 1 ? one : block)[b->air_on != 0][b->integrator == RG_RK4][b->ground != 0](b, blo, bhi);
 }
 
 /* substeps integrator steps of environments [lo, hi), lanes per block. With io, one environment

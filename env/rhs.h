@@ -8,6 +8,7 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "air.h"
 #include "coef.h"
 #include "rocketgym/physics.h"
 
@@ -31,6 +32,23 @@ static inline __attribute__((always_inline)) void rg_sincos_poly(double r, doubl
     *cr = (1.0 - 0.5 * z) + z * z * cp;
 }
 
+/* fdlibm's polynomials of exp (on |r| <= ln2/2: r - r^2 P(r^2)) and log (on s = f / (2 + f),
+ * sqrt(1/2) <= 1 + f < sqrt(2): z P(z), z = s^2), for rg_exp and rg_log. */
+static inline __attribute__((always_inline)) double rg_exp_poly(double t)
+{
+    return t * (1.66666666666666019037e-01 +
+                t * (-2.77777777770155933842e-03 +
+                     t * (6.61375632143793436117e-05 + t * (-1.65339022054652515390e-06 + t * 4.13813679705723846039e-08))));
+}
+static inline __attribute__((always_inline)) double rg_log_poly(double z)
+{
+    return z * (6.666666666666735130e-01 +
+                z * (3.999999999940941908e-01 +
+                     z * (2.857142874366239149e-01 +
+                          z * (2.222219843214978396e-01 +
+                               z * (1.818357216161805012e-01 + z * (1.531383769920937332e-01 + z * 1.479819860511658591e-01))))));
+}
+
 /* Below this |x|, rg_sincos rounds x * 2/pi to k = +0 (|x| 2/pi < 1/2), so its reduction leaves
  * r = x exactly (x - (+0) is x, -0 included) and its quadrant q is 0: rg_sincos_poly(x) is then
  * rg_sincos(x) bit for bit. NaN is never below it. */
@@ -52,6 +70,12 @@ enum { RG_T_SPS = 0, RG_T_CPS, RG_T_STH, RG_T_CTH, RG_T_SPH, RG_T_CPH, RG_NTRIG 
 #define RG_PIO2_1 1.57079632673412561417e+00 // pi/2 in three parts (fdlibm's pio2_1, pio2_2, pio2_3)
 #define RG_PIO2_2 6.07710050630396597660e-11
 #define RG_PIO2_3 2.02226624871116645580e-21
+#define RG_MANT 52 // significand bits
+#define RG_SQRT __builtin_sqrt // correctly rounded: one instruction
+#define RG_BIAS 1023
+#define RG_LN2_HI 6.93147180369123816490e-01 // ln 2 in two parts (fdlibm's)
+#define RG_LN2_LO 1.90821492927058770002e-10
+#define RG_INV_LN2 1.44269504088896338700e+00
 #include "rhs_stages.h" // which undefines them
 
 /* ds = f(s) under body force F and moment M. */
@@ -60,7 +84,7 @@ static inline __attribute__((always_inline)) void rg_rhs(const rg_coef *c, const
 {
     double t[RG_NTRIG];
     rg_trig(s, t);
-    rg_rhs_trig(c, F, M, s, t, ds);
+    rg_rhs_trig(c, F, M, s, t, ds, NULL, 0);
 }
 
 /* One explicit Euler step of h seconds, in place. */
@@ -69,7 +93,7 @@ static inline __attribute__((always_inline)) void rg_euler_step(const rg_coef *c
 {
     double t[RG_NTRIG];
     rg_trig(s, t);
-    rg_euler_step_trig(c, F, M, h, s, t);
+    rg_euler_step_trig(c, F, M, h, s, t, NULL, 0);
 }
 
 /* One classical Runge-Kutta step of h seconds, in place. */
@@ -78,7 +102,7 @@ static inline __attribute__((always_inline)) void rg_rk4_step(const rg_coef *c, 
 {
     double t[RG_NTRIG], bad = 0;
     rg_trig(s, t);
-    rg_rk4_step_trig(c, F, M, h, s, t, 0, &bad);
+    rg_rk4_step_trig(c, F, M, h, s, t, 0, &bad, NULL, 0);
 }
 
 /* Applies the launch pad after an integration step from prev to s. Before lift-off the pad holds
@@ -135,6 +159,16 @@ static inline __attribute__((always_inline)) void rg_sincos_poly_f(float r, floa
     *cr = (1.0f - 0.5f * z) + z * z * cp;
 }
 
+/* The polynomials of rg_exp_f and rg_log_f: FreeBSD's expf and logf. */
+static inline __attribute__((always_inline)) float rg_exp_poly_f(float t)
+{
+    return t * (1.6666625440e-1f + t * -2.7667332906e-3f);
+}
+static inline __attribute__((always_inline)) float rg_log_poly_f(float z)
+{
+    return z * (0xaaaaaa.0p-24f + z * (0xccce13.0p-25f + z * (0x91e9ee.0p-25f + z * 0xf89e26.0p-26f)));
+}
+
 /* The same in float: rg_sincos_f (within 1e-7 of sin and cos, absolute, for |x| < 2^13 pi/2;
  * test_kernel), rg_trig_f, rg_trig_sel_f, ... rg_pad_select_f. */
 #define RG_REAL float
@@ -149,6 +183,12 @@ static inline __attribute__((always_inline)) void rg_sincos_poly_f(float r, floa
 #define RG_PIO2_1 1.5703125f               // 8 significant bits: k times it is exact for |k| < 2^16
 #define RG_PIO2_2 4.837512969970703125e-4f // 11 bits: exact for |k| <= 2^13
 #define RG_PIO2_3 7.54978995489188216e-8f
+#define RG_MANT 23
+#define RG_SQRT __builtin_sqrtf
+#define RG_BIAS 127
+#define RG_LN2_HI 6.9313812256e-01f // logf's, for both (k ln2_hi is exact for |k| < 2^8)
+#define RG_LN2_LO 9.0580006145e-06f
+#define RG_INV_LN2 1.4426950216e+00f
 #include "rhs_stages.h" // which undefines them
 
 #endif

@@ -35,6 +35,89 @@ static inline __attribute__((always_inline)) void RG_FN(rg_sincos)(RG_REAL x, RG
     memcpy(c, &c0, sizeof c0);
 }
 
+/* e^x for |x| below 700 (double) or 80 (float); fdlibm's reduction x = k ln2 + r, |r| <= ln2/2,
+ * its polynomial, and 2^k from k's bits (rounded by the shifter, as rg_sincos's quadrant). */
+static inline __attribute__((always_inline)) RG_REAL RG_FN(rg_exp)(RG_REAL x)
+{
+    const RG_REAL shifter = RG_SHIFTER;
+    RG_REAL t = x * RG_INV_LN2 + shifter;
+    RG_REAL k = t - shifter;
+    RG_UINT tb, sb;
+    memcpy(&tb, &t, sizeof tb);
+    memcpy(&sb, &shifter, sizeof sb);
+    RG_UINT pb = (tb - sb + (RG_UINT)RG_BIAS) << RG_MANT; // 2^k
+    RG_REAL p2;
+    memcpy(&p2, &pb, sizeof p2);
+    RG_REAL hi = x - k * RG_LN2_HI, lo = k * RG_LN2_LO;
+    RG_REAL r = hi - lo;
+    RG_REAL c = r - RG_FN(rg_exp_poly)(r * r);
+    RG_REAL y = RG_K(1.0) - ((lo - (r * c) / (RG_K(2.0) - c)) - hi);
+    return y * p2;
+}
+
+/* ln x for a positive normal x: fdlibm's, x = 2^e m with sqrt(1/2) <= m < sqrt(2) from the bits. */
+static inline __attribute__((always_inline)) RG_REAL RG_FN(rg_log)(RG_REAL x)
+{
+    const RG_UINT one = (RG_UINT)1;
+    RG_UINT xb;
+    memcpy(&xb, &x, sizeof xb);
+    // The biased exponent as the low bits of 2^RG_MANT's significand, then less 2^RG_MANT + bias.
+    RG_UINT eb = (xb >> RG_MANT) | ((RG_UINT)(RG_BIAS + RG_MANT) << RG_MANT);
+    RG_UINT kb = ((RG_UINT)(RG_BIAS + RG_MANT) << RG_MANT) | (RG_UINT)RG_BIAS;
+    RG_UINT mb = (xb & ((one << RG_MANT) - one)) | ((RG_UINT)RG_BIAS << RG_MANT);
+    RG_REAL e, kc, m;
+    memcpy(&e, &eb, sizeof e);
+    memcpy(&kc, &kb, sizeof kc);
+    memcpy(&m, &mb, sizeof m);
+    e = e - kc;
+    RG_FLAG big = m > RG_K(1.41421356237309504880);
+    m = big ? RG_K(0.5) * m : m;
+    e = big ? e + RG_K(1.0) : e;
+    RG_REAL f = m - RG_K(1.0);
+    RG_REAL sf = f / (RG_K(2.0) + f), hfsq = RG_K(0.5) * f * f;
+    RG_REAL R = RG_FN(rg_log_poly)(sf * sf);
+    return e * RG_LN2_HI - ((hfsq - (sf * (hfsq + R) + e * RG_LN2_LO)) - f);
+}
+
+/* The air's density (kg/m^3) at z m above the ground, from a flight's air rows a (AIR_*). */
+static inline __attribute__((always_inline)) RG_REAL RG_FN(rg_air_density)(const RG_REAL *a, RG_REAL z)
+{
+    z = z > RG_K(0.0) ? z : RG_K(0.0);
+    RG_REAL H = z / (RG_K(1.0) + z * a[AIR_INV_R]);
+    H = H < a[AIR_TOP] ? H : a[AIR_TOP];
+    RG_FLAG l1 = H >= a[AIR_H1], l2 = H >= a[AIR_H2];
+    RG_REAL r0 = l2 ? a[AIR_R0 + 2] : l1 ? a[AIR_R0 + 1] : a[AIR_R0];
+    RG_REAL bl = l2 ? a[AIR_B + 2] : l1 ? a[AIR_B + 1] : a[AIR_B];
+    RG_REAL cl = l2 ? a[AIR_C + 2] : l1 ? a[AIR_C + 1] : a[AIR_C];
+    RG_REAL dl = l2 ? a[AIR_D + 2] : l1 ? a[AIR_D + 1] : a[AIR_D];
+    return r0 * RG_FN(rg_exp)(bl * H + cl * RG_FN(rg_log)(RG_K(1.0) + dl * H));
+}
+
+/* The aerodynamic body force Fa and moment Ma of state s, R its rotation (row-major), from the air
+ * rows a: axial -C_D A/2 rho |v_r| u, normal -C_N_alpha A/2 rho |v_r| (v, w) (C_N_alpha sin alpha of
+ * the relative wind), at the centre of pressure. (u, v, w) is the velocity relative to the air,
+ * v_r, in the body frame. */
+static inline __attribute__((always_inline)) void RG_FN(rg_air_wrench)(const RG_REAL *a, const RG_REAL *s,
+                                                                       const RG_REAL R[9], RG_REAL Fa[3],
+                                                                       RG_REAL Ma[3])
+{
+    RG_REAL z = s[RG_X] + a[AIR_HCG];
+    RG_REAL zw = z > (RG_REAL)RG_WIND_LOW ? z : (RG_REAL)RG_WIND_LOW;
+    zw = zw < (RG_REAL)RG_WIND_HIGH ? zw : (RG_REAL)RG_WIND_HIGH;
+    RG_REAL lw = RG_FN(rg_log)(zw) - a[AIR_LNZ0];
+    RG_REAL vx = s[RG_VX], vy = s[RG_VY] - a[AIR_WY] * lw, vz = s[RG_VZ] - a[AIR_WZ] * lw;
+    RG_REAL u = R[0] * vx + R[3] * vy + R[6] * vz;
+    RG_REAL v = R[1] * vx + R[4] * vy + R[7] * vz;
+    RG_REAL w = R[2] * vx + R[5] * vy + R[8] * vz;
+    RG_REAL q = RG_FN(rg_air_density)(a, z) * RG_SQRT(vx * vx + vy * vy + vz * vz);
+    Fa[0] = -(a[AIR_KA] * q) * u;
+    Fa[1] = -(a[AIR_KN] * q) * v;
+    Fa[2] = -(a[AIR_KN] * q) * w;
+    Ma[0] = RG_K(0.0);
+    Ma[1] = -a[AIR_XCP] * Fa[2];
+    Ma[2] = a[AIR_XCP] * Fa[1];
+}
+
 /* The coefficients in rows stride elements apart (co[CO_<name> * stride]), as rg_coef_store
  * writes them. */
 static inline __attribute__((always_inline)) RG_COEF RG_FN(rg_coef_load)(const RG_REAL *co, size_t stride)
@@ -78,10 +161,13 @@ static inline __attribute__((always_inline)) void RG_FN(rg_trig_sel)(const RG_RE
     *bad = RG_FN(rg_angles_small)(s) ? *bad : RG_K(1.0);
 }
 
-/* ds = f(s) under body force F and moment M, given t = rg_trig(s). One division (1/cos theta). */
-static inline __attribute__((always_inline)) void RG_FN(rg_rhs_trig)(const RG_COEF *c, const RG_REAL F[3],
-                                                                     const RG_REAL M[3], const RG_REAL *s,
-                                                                     const RG_REAL *t, RG_REAL *ds)
+/* ds = f(s) under body force F and moment M, given t = rg_trig(s). One division (1/cos theta).
+ * With air (a constant at the call site), the aerodynamic wrench of the air rows a is added
+ * (rg_air_wrench); without, a is not read. */
+static inline __attribute__((always_inline)) void RG_FN(rg_rhs_trig)(const RG_COEF *c, const RG_REAL F0[3],
+                                                                     const RG_REAL M0[3], const RG_REAL *s,
+                                                                     const RG_REAL *t, RG_REAL *ds, const RG_REAL *a,
+                                                                     const int air)
 {
     RG_REAL sps = t[RG_T_SPS], cps = t[RG_T_CPS], sth = t[RG_T_STH], cth = t[RG_T_CTH], sph = t[RG_T_SPH],
             cph = t[RG_T_CPH];
@@ -90,6 +176,16 @@ static inline __attribute__((always_inline)) void RG_FN(rg_rhs_trig)(const RG_CO
     RG_REAL r00 = cps * cth, r01 = cps * sth * sph - sps * cph, r02 = cps * sth * cph + sps * sph;
     RG_REAL r10 = sps * cth, r11 = sps * sth * sph + cps * cph, r12 = sps * sth * cph - cps * sph;
     RG_REAL r20 = -sth, r21 = cth * sph, r22 = cth * cph;
+    RG_REAL F[3] = {F0[0], F0[1], F0[2]}, M[3] = {M0[0], M0[1], M0[2]};
+    if (air) {
+        const RG_REAL R[9] = {r00, r01, r02, r10, r11, r12, r20, r21, r22};
+        RG_REAL Fa[3], Ma[3];
+        RG_FN(rg_air_wrench)(a, s, R, Fa, Ma);
+        for (int j = 0; j < 3; j++) {
+            F[j] = F[j] + Fa[j];
+            M[j] = M[j] + Ma[j];
+        }
+    }
     ds[RG_X] = s[RG_VX];
     ds[RG_Y] = s[RG_VY];
     ds[RG_Z] = s[RG_VZ];
@@ -112,45 +208,48 @@ static inline __attribute__((always_inline)) void RG_FN(rg_rhs_trig)(const RG_CO
     ds[RG_DPHI] = phidd;
 }
 
-/* One explicit Euler step of h seconds, in place, given t = rg_trig(s). */
+/* One explicit Euler step of h seconds, in place, given t = rg_trig(s); a and air as for
+ * rg_rhs_trig. */
 static inline __attribute__((always_inline)) void RG_FN(rg_euler_step_trig)(const RG_COEF *c, const RG_REAL F[3],
                                                                             const RG_REAL M[3], RG_REAL h, RG_REAL *s,
-                                                                            const RG_REAL *t)
+                                                                            const RG_REAL *t, const RG_REAL *a,
+                                                                            const int air)
 {
     RG_REAL k[RG_NSTATE];
-    RG_FN(rg_rhs_trig)(c, F, M, s, t, k);
+    RG_FN(rg_rhs_trig)(c, F, M, s, t, k, a, air);
     for (int j = 0; j < RG_NSTATE; j++)
         s[j] = s[j] + h * k[j];
 }
 
 /* One classical Runge-Kutta step of h seconds, in place, given t0 = rg_trig(s); small and bad as
- * for rg_trig_sel (small = 0: bad is untouched). */
+ * for rg_trig_sel (small = 0: bad is untouched); a and air as for rg_rhs_trig. */
 static inline __attribute__((always_inline)) void RG_FN(rg_rk4_step_trig)(const RG_COEF *c, const RG_REAL F[3],
                                                                           const RG_REAL M[3], RG_REAL h, RG_REAL *s,
                                                                           const RG_REAL *t0, const int small,
-                                                                          RG_REAL *bad)
+                                                                          RG_REAL *bad, const RG_REAL *a,
+                                                                          const int air)
 {
     RG_REAL k[RG_NSTATE], acc[RG_NSTATE], tmp[RG_NSTATE], t[RG_NTRIG];
     RG_REAL h2 = RG_K(0.5) * h, h6 = h / RG_K(6.0);
-    RG_FN(rg_rhs_trig)(c, F, M, s, t0, k);
+    RG_FN(rg_rhs_trig)(c, F, M, s, t0, k, a, air);
     for (int j = 0; j < RG_NSTATE; j++) {
         acc[j] = k[j];
         tmp[j] = s[j] + h2 * k[j];
     }
     RG_FN(rg_trig_sel)(tmp, t, small, bad);
-    RG_FN(rg_rhs_trig)(c, F, M, tmp, t, k);
+    RG_FN(rg_rhs_trig)(c, F, M, tmp, t, k, a, air);
     for (int j = 0; j < RG_NSTATE; j++) {
         acc[j] = acc[j] + RG_K(2.0) * k[j];
         tmp[j] = s[j] + h2 * k[j];
     }
     RG_FN(rg_trig_sel)(tmp, t, small, bad);
-    RG_FN(rg_rhs_trig)(c, F, M, tmp, t, k);
+    RG_FN(rg_rhs_trig)(c, F, M, tmp, t, k, a, air);
     for (int j = 0; j < RG_NSTATE; j++) {
         acc[j] = acc[j] + RG_K(2.0) * k[j];
         tmp[j] = s[j] + h * k[j];
     }
     RG_FN(rg_trig_sel)(tmp, t, small, bad);
-    RG_FN(rg_rhs_trig)(c, F, M, tmp, t, k);
+    RG_FN(rg_rhs_trig)(c, F, M, tmp, t, k, a, air);
     for (int j = 0; j < RG_NSTATE; j++)
         s[j] = s[j] + h6 * (acc[j] + k[j]);
 }
@@ -185,3 +284,9 @@ static inline __attribute__((always_inline)) void RG_FN(rg_pad_select)(RG_REAL *
 #undef RG_PIO2_1
 #undef RG_PIO2_2
 #undef RG_PIO2_3
+#undef RG_MANT
+#undef RG_SQRT
+#undef RG_BIAS
+#undef RG_LN2_HI
+#undef RG_LN2_LO
+#undef RG_INV_LN2

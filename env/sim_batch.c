@@ -75,7 +75,7 @@ static int rows_derivative_finite(const group *g, int i, const double *st)
     }
     for (int k = 0; k < RG_NTRIG; k++)
         t[k] = ROW(b->trig, RG_NTRIG, k, i);
-    rg_rhs_trig(&c, F, M, st, t, ds);
+    rg_rhs_trig(&c, F, M, st, t, ds, NULL, 0);
     return all_finite(ds);
 }
 

@@ -4,6 +4,7 @@ list(APPEND RG_ENV_SOURCES
   env/rng.c
   env/model.c
   env/dynamics.c
+  env/air.c
   env/schedule.c
   env/schedule_file.c
   env/sim.c

@@ -44,7 +44,28 @@ typedef struct rg_params {
     double position[RG_MAX_ENGINES][3]; // m, from the centre of mass, body frame
     double budget[RG_MAX_ENGINES];      // s of firing allowed; INFINITY when unlimited
     double initial[RG_NSTATE];          // initial state (m, m/s, rad, rad/s)
+    // Air (docs/model.md, "Atmosphere, aerodynamics and wind"): all zero (a vacuum) unless the
+    // config has an atmosphere section; rg_env and rg_vec fly it, rg_derivative and rg_integrate
+    // do not (they are the paper's vacuum equations).
+    int atmosphere;            // RG_ATMOSPHERE_*: this flight's, chosen by its gravity
+    double density;            // kg/m^3, of RG_ATMOSPHERE_CONSTANT
+    double drag_coefficient;   // C_D, axial, on reference_area
+    double normal_slope;       // C_N_alpha per rad, on reference_area
+    double reference_area;     // m^2
+    double centre_of_pressure; // m along body x from the centre of mass (> 0: towards the nose)
+    double wind_speed;         // m/s, mean wind at 20 ft (6.096 m) above the ground (W20)
+    double wind_roughness;     // m, surface roughness length z0 of the logarithmic profile
+    double wind_direction;     // rad, where the wind blows to: from +Y (0) towards +Z (pi/2)
 } rg_params;
+
+/* Atmospheres (rg_params.atmosphere). */
+enum {
+    RG_ATMOSPHERE_NONE = 0,     // vacuum (the paper; the Moon)
+    RG_ATMOSPHERE_US1976 = 1,   // Earth: US Standard Atmosphere 1976, 0-32 km geopotential
+    RG_ATMOSPHERE_MARS = 2,     // Mars: NASA Glenn's exponential model
+    RG_ATMOSPHERE_CONSTANT = 3, // rg_params.density at every altitude
+    RG_ATMOSPHERE_N
+};
 
 /* How a flight or an episode ended: one list for both. An environment's episode ends in NONE
  * (running, or truncated at the horizon), TILT, CRASH or NONFINITE (rg_info.failure); a flight of

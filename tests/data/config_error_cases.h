@@ -128,6 +128,16 @@ static const config_error_case config_error_cases[] = {
     // files
     {"directory", "@dir", "is a directory, not a file"},
     {"missing_file", "@missing", "cannot open: No such file or directory"},
+    // air (atmosphere, aerodynamics, wind)
+    {"atmosphere_model_unknown", "\"ground\": false=>\"ground\": false, \"atmosphere\": {\"model\": \"venus\"}", "atmosphere.model: 'venus' is not \"none\", \"us1976\", \"mars\" or \"constant\""},
+    {"atmosphere_density_without_constant", "\"ground\": false=>\"ground\": false, \"atmosphere\": {\"model\": \"us1976\", \"density\": 1}", "atmosphere.density: needs \"model\": \"constant\""},
+    {"atmosphere_density_negative", "\"ground\": false=>\"ground\": false, \"atmosphere\": {\"model\": \"constant\", \"density\": -1}", "atmosphere.density: must be in (0, 100] kg/m^3, got -1"},
+    {"atmosphere_gravity_not_taken", "\"ground\": false=>\"ground\": false, \"atmosphere\": {\"by_gravity\": [{\"gravity\": 3.71, \"model\": \"mars\"}]}", "atmosphere.by_gravity[0].gravity: 3.71 is not a value gravity takes"},
+    {"aerodynamics_without_atmosphere", "\"ground\": false=>\"ground\": false, \"aerodynamics\": {\"drag_coefficient\": 0.4, \"reference_area\": 1}", "aerodynamics: needs an atmosphere section"},
+    {"centre_of_pressure_outside_the_body", "\"ground\": false=>\"ground\": false, \"atmosphere\": {\"model\": \"us1976\"}, \"aerodynamics\": {\"drag_coefficient\": 0.4, \"reference_area\": 1, \"centre_of_pressure\": 6}", "aerodynamics.centre_of_pressure: must be in [-5, 5] m (within the body: +-rocket.height / 2), got 6"},
+    {"drag_coefficient_negative", "\"ground\": false=>\"ground\": false, \"atmosphere\": {\"model\": \"us1976\"}, \"aerodynamics\": {\"drag_coefficient\": -0.4, \"reference_area\": 1}", "aerodynamics.drag_coefficient: must be in [0, 10], got -0.4"},
+    {"wind_without_aerodynamics", "\"ground\": false=>\"ground\": false, \"atmosphere\": {\"model\": \"us1976\"}, \"wind\": {\"speed_20ft\": 7.7}", "wind: needs an aerodynamics section (the wind acts through it)"},
+    {"wind_roughness_too_large", "\"ground\": false=>\"ground\": false, \"atmosphere\": {\"model\": \"us1976\"}, \"aerodynamics\": {\"drag_coefficient\": 0.4, \"reference_area\": 1}, \"wind\": {\"speed_20ft\": 7.7, \"roughness\": 2}", "wind.roughness: must be in [1e-06, 0.4572] m (below half the profile's lowest height, 3 ft), got 2"},
 };
 // clang-format on
 
