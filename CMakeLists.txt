@@ -78,6 +78,7 @@ endif()
 set(RG_BUILTINS paper=${PROJECT_SOURCE_DIR}/configs/paper.json
                 takeoff=${PROJECT_SOURCE_DIR}/configs/takeoff.json
                 takeoff-hard=${PROJECT_SOURCE_DIR}/configs/takeoff-hard.json
+                takeoff-air=${PROJECT_SOURCE_DIR}/configs/takeoff-air.json
                 sensitivity=${PROJECT_SOURCE_DIR}/configs/sensitivity.json)
 set(_rg_cfg_files "")
 foreach(pair IN LISTS RG_BUILTINS)

@@ -421,8 +421,8 @@ static int parse_aero(builder *b, const cJSON *root)
     if (wind) {
         if ((rc = rg_jobject(&b->ctx, wind, "wind")) || (rc = rg_jkeys(&b->ctx, wind, "wind", wind_keys)) ||
             (rc = ranged(b, wind, "speed_20ft", "wind", 1, 0, 0, 100, "m/s", offsetof(rg_params, wind_speed))) ||
-            (rc = ranged(b, wind, "roughness", "wind", 0, 0.6096, 1e-6, 0.5 * RG_WIND_LOW,
-                         "m (below half the profile's lowest height, 3 ft)", offsetof(rg_params, wind_roughness))))
+            (rc = ranged(b, wind, "roughness", "wind", 0, 0.6096, 1e-6, 0.9,
+                         "m (below the profile's lowest height, 3 ft)", offsetof(rg_params, wind_roughness))))
             return rc;
         if (cJSON_GetObjectItemCaseSensitive(wind, "direction"))
             return slot(b, wind, "direction", "wind", 1, 0, 0, offsetof(rg_params, wind_direction));

@@ -11,6 +11,7 @@
 #include "rocketgym/error.h"
 #include "rocketgym/model.h"
 #include "rocketgym/rng.h"
+#include "rocketgym/vec.h"
 #include "testutil.h"
 
 static void exp_and_log_match_libm_within_2_ulp_in_double_and_2e_7_relative_in_float(void **state)
@@ -118,11 +119,91 @@ static void vertical_flight_with_drag_matches_the_tanh_closed_form_to_1e_6_under
     TU_CHECK(coarse <= 1e-4, "%.3g at dt 0.1", coarse);
 }
 
+/* Yaw after 2 s of a rocket that starts upright sliding at 10 m/s towards +Y, its centre of
+ * pressure cp m ahead of the centre of mass. */
+static double yaw_after_slide(double cp)
+{
+    char cfg[2048];
+    snprintf(cfg, sizeof cfg,
+             "{\"rocket\": {\"mass\": 1000, \"height\": 10, \"inertia_transverse\": 10000, \"inertia_axial\": 1000},"
+             " \"gravity\": 9.81, \"engines\": [{\"name\": \"M\", \"force\": [15000, 0, 0], \"position\": [-5, 0, 0],"
+             " \"always_on\": true}, {\"name\": \"T\", \"force\": [0, 1, 0], \"position\": [5, 0, 0]}],"
+             " \"initial_state\": {\"vx\": 30, \"vy\": 10}, \"sim\": {\"dt\": 0.01, \"duration\": 3}, \"ground\": false,"
+             " \"atmosphere\": {\"model\": \"constant\", \"density\": 1.225},"
+             " \"aerodynamics\": {\"drag_coefficient\": 0.4, \"reference_area\": 1, \"normal_slope\": 2,"
+             " \"centre_of_pressure\": %g}}",
+             cp);
+    rg_model *mod = NULL;
+    char err[256];
+    TU_CHECK(rg_model_parse(cfg, strlen(cfg), "slide", &mod, err, sizeof err) == RG_OK, "%s", err);
+    rg_env *env = tu_make_env(mod);
+    float obs[64], rew;
+    uint8_t term, trunc;
+    assert_int_equal(rg_env_reset(env, 1, obs, NULL), RG_OK);
+    for (int i = 0; i < 200; i++)
+        assert_int_equal(rg_env_step(env, 0, obs, &rew, &term, &trunc, NULL), RG_OK);
+    double st[RG_NSTATE];
+    assert_int_equal(rg_env_state(env, st, NULL), RG_OK);
+    rg_env_free(env);
+    rg_model_free(mod);
+    return st[RG_PSI];
+}
+
+static void a_centre_of_pressure_ahead_turns_the_nose_away_from_the_relative_wind_and_behind_into_it(void **state)
+{
+    (void)state;
+    const double ahead = yaw_after_slide(2.0), behind = yaw_after_slide(-2.0), at = yaw_after_slide(0.0);
+    print_message("yaw after 2 s sliding towards +Y: %.4f rad (cp 2 m ahead), %.4f (behind), %.4f (at the centre)\n",
+                  ahead, behind, at);
+    TU_CHECK(ahead < -0.01 && behind > 0.01 && at == 0.0, "ahead %g, behind %g, at %g", ahead, behind, at);
+}
+
+/* Steps builtin:takeoff-air in precision: n environments on threads, writes the observations of
+ * steps steps into obs (n * obs_size * steps floats). */
+static void run_air(const char *precision, int n, int threads, int steps, float *obs, int *obs_size)
+{
+    rg_model *m = tu_model_with_precision(rg_builtin_config("takeoff-air"), precision);
+    rg_vec *v = NULL;
+    char err[256];
+    TU_CHECK(rg_vec_create(m, n, threads, &v, err, sizeof err) == RG_OK, "%s", err);
+    *obs_size = rg_obs_size(m);
+    const size_t per = (size_t)n * (size_t)*obs_size;
+    int32_t act[16];
+    assert_int_equal(rg_vec_reset(v, 7, obs), RG_OK);
+    for (int k = 1; k < steps; k++) {
+        for (int i = 0; i < n; i++)
+            act[i] = (k * 7 + i * 3) % 16;
+        assert_int_equal(rg_vec_step(v, act, obs + (size_t)k * per, NULL, NULL, NULL), RG_OK);
+    }
+    rg_vec_free(v);
+    rg_model_free(m);
+}
+
+static void takeoff_air_is_bit_identical_at_1_and_2_threads_in_both_precisions_and_finite(void **state)
+{
+    (void)state;
+    enum { N = 13, STEPS = 120, MAXOBS = 32 };
+    static float a[N * MAXOBS * STEPS], b[N * MAXOBS * STEPS];
+    static const char *const precisions[] = {"double", "single"};
+    for (int p = 0; p < 2; p++) {
+        int size;
+        run_air(precisions[p], N, 1, STEPS, a, &size);
+        run_air(precisions[p], N, 2, STEPS, b, &size);
+        const size_t len = (size_t)N * (size_t)size * STEPS;
+        assert_true(size <= MAXOBS);
+        assert_memory_equal(a, b, len * sizeof *a);
+        for (size_t i = 0; i < len; i++)
+            TU_CHECK(isfinite(a[i]), "%s: element %zu is %g", precisions[p], i, (double)a[i]);
+    }
+}
+
 static const struct CMUnitTest tests[] = {
     cmocka_unit_test(exp_and_log_match_libm_within_2_ulp_in_double_and_2e_7_relative_in_float),
     cmocka_unit_test(us1976_density_matches_the_standards_table_at_0_1_2_5_11_and_20_km),
     cmocka_unit_test(mars_has_about_0_015_kg_m3_at_the_surface_and_none_and_constant_are_flat),
     cmocka_unit_test(vertical_flight_with_drag_matches_the_tanh_closed_form_to_1e_6_under_rk4),
+    cmocka_unit_test(a_centre_of_pressure_ahead_turns_the_nose_away_from_the_relative_wind_and_behind_into_it),
+    cmocka_unit_test(takeoff_air_is_bit_identical_at_1_and_2_threads_in_both_precisions_and_finite),
 };
 
 RG_TEST_MAIN(tests)

@@ -137,7 +137,7 @@ static const config_error_case config_error_cases[] = {
     {"centre_of_pressure_outside_the_body", "\"ground\": false=>\"ground\": false, \"atmosphere\": {\"model\": \"us1976\"}, \"aerodynamics\": {\"drag_coefficient\": 0.4, \"reference_area\": 1, \"centre_of_pressure\": 6}", "aerodynamics.centre_of_pressure: must be in [-5, 5] m (within the body: +-rocket.height / 2), got 6"},
     {"drag_coefficient_negative", "\"ground\": false=>\"ground\": false, \"atmosphere\": {\"model\": \"us1976\"}, \"aerodynamics\": {\"drag_coefficient\": -0.4, \"reference_area\": 1}", "aerodynamics.drag_coefficient: must be in [0, 10], got -0.4"},
     {"wind_without_aerodynamics", "\"ground\": false=>\"ground\": false, \"atmosphere\": {\"model\": \"us1976\"}, \"wind\": {\"speed_20ft\": 7.7}", "wind: needs an aerodynamics section (the wind acts through it)"},
-    {"wind_roughness_too_large", "\"ground\": false=>\"ground\": false, \"atmosphere\": {\"model\": \"us1976\"}, \"aerodynamics\": {\"drag_coefficient\": 0.4, \"reference_area\": 1}, \"wind\": {\"speed_20ft\": 7.7, \"roughness\": 2}", "wind.roughness: must be in [1e-06, 0.4572] m (below half the profile's lowest height, 3 ft), got 2"},
+    {"wind_roughness_too_large", "\"ground\": false=>\"ground\": false, \"atmosphere\": {\"model\": \"us1976\"}, \"aerodynamics\": {\"drag_coefficient\": 0.4, \"reference_area\": 1}, \"wind\": {\"speed_20ft\": 7.7, \"roughness\": 2}", "wind.roughness: must be in [1e-06, 0.9] m (below the profile's lowest height, 3 ft), got 2"},
 };
 // clang-format on
 
