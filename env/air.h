@@ -41,6 +41,9 @@ enum {
 /* 1 when m's flights have an atmosphere (its config has an atmosphere section). */
 int rg_model_air(const rg_model *m);
 
+/* 1 when flight p has an atmosphere: rg_simulate and rg_simulate_batch fly it in air. */
+static inline int rg_params_air(const rg_params *p) { return p->atmosphere != RG_ATMOSPHERE_NONE; }
+
 /* Writes flight p's air rows into a[AIR_N]: zero forces and density in a vacuum. */
 void rg_air_rows(const rg_params *p, double a[AIR_N]);
 

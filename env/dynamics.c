@@ -36,7 +36,7 @@ void rg_derivative(const rg_params *p, const double F[3], const double M[3], con
 {
     rg_coef c;
     rg_coef_init(&c, p);
-    rg_rhs(&c, F, M, s, ds);
+    rg_rhs(&c, F, M, s, ds, NULL);
 }
 
 void rg_integrate(const rg_params *p, int integrator, const double F[3], const double M[3], double h,
@@ -45,9 +45,9 @@ void rg_integrate(const rg_params *p, int integrator, const double F[3], const d
     rg_coef c;
     rg_coef_init(&c, p);
     if (integrator == RG_EULER)
-        rg_euler_step(&c, F, M, h, s);
+        rg_euler_step(&c, F, M, h, s, NULL);
     else
-        rg_rk4_step(&c, F, M, h, s);
+        rg_rk4_step(&c, F, M, h, s, NULL);
 }
 
 void rg_rotation(double psi, double theta, double phi, double R[3][3])

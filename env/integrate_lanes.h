@@ -39,6 +39,7 @@ static inline __attribute__((always_inline)) int RG_FN(step_lanes)(const RG_FN(s
         for (int k = 0; k < RG_NTRIG; k++)
             t[k] = trig[k * RG_W + l];
         RG_REAL a[AIR_N];
+#pragma GCC unroll 32 // unrolled whole, so the lane loop stays free of control flow and vectorizes
         for (int k = 0; air && k < AIR_N; k++)
             a[k] = ar[k * RG_W + l];
         if (rk4)

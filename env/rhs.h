@@ -71,6 +71,7 @@ enum { RG_T_SPS = 0, RG_T_CPS, RG_T_STH, RG_T_CTH, RG_T_SPH, RG_T_CPH, RG_NTRIG 
 #define RG_PIO2_2 6.07710050630396597660e-11
 #define RG_PIO2_3 2.02226624871116645580e-21
 #define RG_MANT 52 // significand bits
+#define RG_SQRTH_BITS 0x3fe6a09e667f3bcdu // sqrt(1/2)
 #define RG_SQRT __builtin_sqrt // correctly rounded: one instruction
 #define RG_BIAS 1023
 #define RG_LN2_HI 6.93147180369123816490e-01 // ln 2 in two parts (fdlibm's)
@@ -78,31 +79,31 @@ enum { RG_T_SPS = 0, RG_T_CPS, RG_T_STH, RG_T_CTH, RG_T_SPH, RG_T_CPH, RG_NTRIG 
 #define RG_INV_LN2 1.44269504088896338700e+00
 #include "rhs_stages.h" // which undefines them
 
-/* ds = f(s) under body force F and moment M. */
+/* ds = f(s) under body force F and moment M, with the air of rows a (AIR_*; NULL: a vacuum). */
 static inline __attribute__((always_inline)) void rg_rhs(const rg_coef *c, const double F[3], const double M[3],
-                                                         const double *s, double *ds)
+                                                         const double *s, double *ds, const double *a)
 {
     double t[RG_NTRIG];
     rg_trig(s, t);
-    rg_rhs_trig(c, F, M, s, t, ds, NULL, 0);
+    rg_rhs_trig(c, F, M, s, t, ds, a, a != NULL);
 }
 
-/* One explicit Euler step of h seconds, in place. */
+/* One explicit Euler step of h seconds, in place; a as for rg_rhs. */
 static inline __attribute__((always_inline)) void rg_euler_step(const rg_coef *c, const double F[3], const double M[3],
-                                                                double h, double *s)
+                                                                double h, double *s, const double *a)
 {
     double t[RG_NTRIG];
     rg_trig(s, t);
-    rg_euler_step_trig(c, F, M, h, s, t, NULL, 0);
+    rg_euler_step_trig(c, F, M, h, s, t, a, a != NULL);
 }
 
-/* One classical Runge-Kutta step of h seconds, in place. */
+/* One classical Runge-Kutta step of h seconds, in place; a as for rg_rhs. */
 static inline __attribute__((always_inline)) void rg_rk4_step(const rg_coef *c, const double F[3], const double M[3],
-                                                              double h, double *s)
+                                                              double h, double *s, const double *a)
 {
     double t[RG_NTRIG], bad = 0;
     rg_trig(s, t);
-    rg_rk4_step_trig(c, F, M, h, s, t, 0, &bad, NULL, 0);
+    rg_rk4_step_trig(c, F, M, h, s, t, 0, &bad, a, a != NULL);
 }
 
 /* Applies the launch pad after an integration step from prev to s. Before lift-off the pad holds
@@ -184,6 +185,7 @@ static inline __attribute__((always_inline)) float rg_log_poly_f(float z)
 #define RG_PIO2_2 4.837512969970703125e-4f // 11 bits: exact for |k| <= 2^13
 #define RG_PIO2_3 7.54978995489188216e-8f
 #define RG_MANT 23
+#define RG_SQRTH_BITS 0x3f3504f3u
 #define RG_SQRT __builtin_sqrtf
 #define RG_BIAS 127
 #define RG_LN2_HI 6.9313812256e-01f // logf's, for both (k ln2_hi is exact for |k| < 2^8)

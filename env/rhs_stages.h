@@ -55,27 +55,36 @@ static inline __attribute__((always_inline)) RG_REAL RG_FN(rg_exp)(RG_REAL x)
     return y * p2;
 }
 
-/* ln x for a positive normal x: fdlibm's, x = 2^e m with sqrt(1/2) <= m < sqrt(2) from the bits. */
+/* a when c, else b, by bit operations (no select for the compiler to turn into a branch). */
+static inline __attribute__((always_inline)) RG_REAL RG_FN(rg_pick)(int c, RG_REAL a, RG_REAL b)
+{
+    RG_UINT ab, bb, m = (RG_UINT)0 - (RG_UINT)(c != 0);
+    memcpy(&ab, &a, sizeof ab);
+    memcpy(&bb, &b, sizeof bb);
+    RG_UINT rb = (ab & m) | (bb & ~m);
+    RG_REAL r;
+    memcpy(&r, &rb, sizeof r);
+    return r;
+}
+
+/* ln x for a positive normal x: fdlibm's, x = 2^k m with sqrt(1/2) <= m < sqrt(2), k and m from
+ * the bits by integer arithmetic alone (no select: GCC then vectorizes it on every instruction set). */
 static inline __attribute__((always_inline)) RG_REAL RG_FN(rg_log)(RG_REAL x)
 {
-    const RG_UINT one = (RG_UINT)1;
+    const RG_UINT bias = (RG_UINT)RG_BIAS << RG_MANT, big = (RG_UINT)(RG_BIAS + RG_MANT) << RG_MANT;
     RG_UINT xb;
     memcpy(&xb, &x, sizeof xb);
-    // The biased exponent as the low bits of 2^RG_MANT's significand, then less 2^RG_MANT + bias.
-    RG_UINT eb = (xb >> RG_MANT) | ((RG_UINT)(RG_BIAS + RG_MANT) << RG_MANT);
-    RG_UINT kb = ((RG_UINT)(RG_BIAS + RG_MANT) << RG_MANT) | (RG_UINT)RG_BIAS;
-    RG_UINT mb = (xb & ((one << RG_MANT) - one)) | ((RG_UINT)RG_BIAS << RG_MANT);
-    RG_REAL e, kc, m;
-    memcpy(&e, &eb, sizeof e);
-    memcpy(&kc, &kb, sizeof kc);
+    RG_UINT kb = (xb - RG_SQRTH_BITS + bias) >> RG_MANT; // k + RG_BIAS
+    RG_UINT mb = xb - ((kb - (RG_UINT)RG_BIAS) << RG_MANT);
+    RG_UINT eb = kb | big, ob = big | (RG_UINT)RG_BIAS; // 2^RG_MANT + k + bias, 2^RG_MANT + bias
+    RG_REAL m, e1, e0;
     memcpy(&m, &mb, sizeof m);
-    e = e - kc;
-    RG_FLAG big = m > RG_K(1.41421356237309504880);
-    m = big ? RG_K(0.5) * m : m;
-    e = big ? e + RG_K(1.0) : e;
-    RG_REAL f = m - RG_K(1.0);
-    RG_REAL sf = f / (RG_K(2.0) + f), hfsq = RG_K(0.5) * f * f;
-    RG_REAL R = RG_FN(rg_log_poly)(sf * sf);
+    memcpy(&e1, &eb, sizeof e1);
+    memcpy(&e0, &ob, sizeof e0);
+    const RG_REAL e = e1 - e0;
+    const RG_REAL f = m - RG_K(1.0);
+    const RG_REAL sf = f / (RG_K(2.0) + f), hfsq = RG_K(0.5) * f * f;
+    const RG_REAL R = RG_FN(rg_log_poly)(sf * sf);
     return e * RG_LN2_HI - ((hfsq - (sf * (hfsq + R) + e * RG_LN2_LO)) - f);
 }
 
@@ -102,8 +111,11 @@ static inline __attribute__((always_inline)) void RG_FN(rg_air_wrench)(const RG_
                                                                        RG_REAL Ma[3])
 {
     RG_REAL z = s[RG_X] + a[AIR_HCG];
-    RG_REAL zw = z > (RG_REAL)RG_WIND_LOW ? z : (RG_REAL)RG_WIND_LOW;
-    zw = zw < (RG_REAL)RG_WIND_HIGH ? zw : (RG_REAL)RG_WIND_HIGH;
+    // z held within [low, high] by bit operations: a select of z and a constant would let GCC split
+    // the log into a folded branch and a computed one, which it vectorizes on AVX-512 alone.
+    const RG_REAL lo = (RG_REAL)RG_WIND_LOW, hi = (RG_REAL)RG_WIND_HIGH;
+    RG_REAL zw = RG_FN(rg_pick)(z > lo, z, lo);
+    zw = RG_FN(rg_pick)(zw < hi, zw, hi);
     RG_REAL lw = RG_FN(rg_log)(zw) - a[AIR_LNZ0];
     RG_REAL vx = s[RG_VX], vy = s[RG_VY] - a[AIR_WY] * lw, vz = s[RG_VZ] - a[AIR_WZ] * lw;
     RG_REAL u = R[0] * vx + R[3] * vy + R[6] * vz;
@@ -285,6 +297,7 @@ static inline __attribute__((always_inline)) void RG_FN(rg_pad_select)(RG_REAL *
 #undef RG_PIO2_2
 #undef RG_PIO2_3
 #undef RG_MANT
+#undef RG_SQRTH_BITS
 #undef RG_SQRT
 #undef RG_BIAS
 #undef RG_LN2_HI

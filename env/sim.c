@@ -31,6 +31,10 @@ int rg_simulate(const rg_params *p, const rg_sim_opts *o, const rg_schedule *sch
         return RG_EINVAL;
     rg_coef c;
     rg_coef_init(&c, p);
+    double air[AIR_N];
+    const double *a = rg_params_air(p) ? air : NULL;
+    if (a)
+        rg_air_rows(p, air);
     int64_t n = (int64_t)lround(o->duration / o->dt);
     double s[RG_NSTATE], prev[RG_NSTATE], ds[RG_NSTATE], F[3], M[3];
     double h = o->dt / o->substeps;
@@ -43,7 +47,7 @@ int rg_simulate(const rg_params *p, const rg_sim_opts *o, const rg_schedule *sch
     for (int64_t k = 0;; k++) {
         uint32_t mask = (schedule ? rg_schedule_mask_at(schedule, k, o->dt) : 0) | p->always_on;
         rg_wrench(p, mask, F, M);
-        rg_rhs(&c, F, M, s, ds);
+        rg_rhs(&c, F, M, s, ds, a);
         if (!all_finite(ds)) { // a finite state whose derivative overflows: stop before writing it
             out->failure = RG_FAILURE_NONFINITE;
             out->end_time = (double)k * o->dt;
@@ -66,9 +70,9 @@ int rg_simulate(const rg_params *p, const rg_sim_opts *o, const rg_schedule *sch
             double before[RG_NSTATE];
             memcpy(before, s, sizeof s);
             if (o->integrator == RG_EULER)
-                rg_euler_step(&c, F, M, h, s);
+                rg_euler_step(&c, F, M, h, s, a);
             else
-                rg_rk4_step(&c, F, M, h, s);
+                rg_rk4_step(&c, F, M, h, s, a);
             if (o->ground && rg_pad_apply(s, before, &lifted))
                 out->failure = RG_FAILURE_CRASH;
         }

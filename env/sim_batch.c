@@ -58,7 +58,11 @@ static int derivative_finite(const rg_params *p, const double *s)
     double F[3], M[3], ds[RG_NSTATE];
     rg_coef_init(&c, p);
     rg_wrench(p, p->always_on, F, M);
-    rg_rhs(&c, F, M, s, ds);
+    double air[AIR_N];
+    const double *a = rg_params_air(p) ? air : NULL;
+    if (a)
+        rg_air_rows(p, air);
+    rg_rhs(&c, F, M, s, ds, a);
     return all_finite(ds);
 }
 
@@ -75,7 +79,10 @@ static int rows_derivative_finite(const group *g, int i, const double *st)
     }
     for (int k = 0; k < RG_NTRIG; k++)
         t[k] = ROW(b->trig, RG_NTRIG, k, i);
-    rg_rhs_trig(&c, F, M, st, t, ds, NULL, 0);
+    double a[AIR_N];
+    for (int k = 0; b->air_on && k < AIR_N; k++)
+        a[k] = ROW(b->air, AIR_N, k, i);
+    rg_rhs_trig(&c, F, M, st, t, ds, a, b->air_on);
     return all_finite(ds);
 }
 
@@ -273,12 +280,23 @@ int rg_simulate_batch(const rg_params *p, int64_t n, const rg_sim_opts *o, rg_si
         return RG_EINVAL;
     if (n == 0)
         return RG_OK;
+    // The batch flies all in air or all in a vacuum: a mixed array flies one by one.
+    for (int64_t i = 1; i < n; i++)
+        if (rg_params_air(&p[i]) != rg_params_air(&p[0])) {
+            for (int64_t j = 0; j < n; j++) {
+                int rc = rg_simulate(&p[j], o, NULL, NULL, NULL, &out[j]);
+                if (rc)
+                    return rc;
+            }
+            return RG_OK;
+        }
     group *g = malloc(sizeof *g); // fly_group sets the per-flight rows
     if (!g)
         return RG_ENOMEM;
     memset(g->crashed, 0, sizeof g->crashed);
     int width = n < GROUP ? (int)n : GROUP;
     int rc = rg_batch_init_flights(&g->b, width, o->dt, o->substeps, o->integrator, o->ground);
+    g->b.air_on = rg_params_air(&p[0]);
     g->hit = rc ? NULL : malloc((size_t)g->b.stride * RG_NSTATE * sizeof *g->hit);
     if (!rc && !g->hit)
         rc = RG_ENOMEM;
