@@ -14,21 +14,21 @@
  * Forces from the velocity relative to the air, with the mean wind (wy, wz) (ln(z_w) - ln_z0),
  * z_w the altitude held within [3 ft, 1000 ft]. */
 enum {
-    AIR_HCG = 0,                        // m, the centre of mass above the ground at X = 0 (height / 2)
-    AIR_INV_R,                          // 1/m, 1 / the body's radius (geopotential altitude), 0 for geometric
-    AIR_TOP,                            // m, the table's top (held above it)
-    AIR_H1,                             // m, the second layer's base
-    AIR_H2,                             // m, the third's
-    AIR_R0,                             // kg/m^3, r0 of each layer
-    AIR_B = AIR_R0 + RG_AIR_LAYERS,     // 1/m
-    AIR_C = AIR_B + RG_AIR_LAYERS,      // 1
-    AIR_D = AIR_C + RG_AIR_LAYERS,      // 1/m
-    AIR_KA = AIR_D + RG_AIR_LAYERS,     // m^2, C_D A / 2
-    AIR_KN,                             // m^2, C_N_alpha A / 2
-    AIR_XCP,                            // m, the centre of pressure along body x
-    AIR_WY,                             // m/s, W20 cos(direction) / ln(20 ft / z0)
-    AIR_WZ,                             // m/s, W20 sin(direction) / ln(20 ft / z0)
-    AIR_LNZ0,                           // ln(z0 / 1 m)
+    AIR_HCG = 0,                    // m, the centre of mass above the ground at X = 0 (height / 2)
+    AIR_INV_R,                      // 1/m, 1 / the body's radius (geopotential altitude), 0 for geometric
+    AIR_TOP,                        // m, the table's top (held above it)
+    AIR_H1,                         // m, the second layer's base
+    AIR_H2,                         // m, the third's
+    AIR_R0,                         // kg/m^3, r0 of each layer
+    AIR_B = AIR_R0 + RG_AIR_LAYERS, // 1/m
+    AIR_C = AIR_B + RG_AIR_LAYERS,  // 1
+    AIR_D = AIR_C + RG_AIR_LAYERS,  // 1/m
+    AIR_KA = AIR_D + RG_AIR_LAYERS, // m^2, C_D A / 2
+    AIR_KN,                         // m^2, C_N_alpha A / 2
+    AIR_XCP,                        // m, the centre of pressure along body x
+    AIR_WY,                         // m/s, W20 cos(direction) / ln(20 ft / z0)
+    AIR_WZ,                         // m/s, W20 sin(direction) / ln(20 ft / z0)
+    AIR_LNZ0,                       // ln(z0 / 1 m)
     AIR_N
 };
 

@@ -191,7 +191,7 @@ static inline __attribute__((always_inline)) void integrate_single(rg_batch *b, 
 static inline __attribute__((always_inline)) step_rows block_step_rows(const rg_batch *b, int k)
 {
     const size_t o = (size_t)k * RG_LANES;
-    const step_rows r = {b->s + o * RG_NSTATE, b->trig + o * RG_NTRIG, b->lifted + o, b->crash + o,
+    const step_rows r = {b->s + o * RG_NSTATE, b->trig + o * RG_NTRIG, b->lifted + o,     b->crash + o,
                          b->co + o * CO_N,     b->fm + o * 6,          b->air + o * AIR_N};
     return r;
 }

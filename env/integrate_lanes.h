@@ -5,12 +5,12 @@
 
 /* The rows of one integration step, in place, RG_W lanes a row. */
 typedef struct RG_FN(step_rows) {
-    RG_REAL *restrict s;        // rows RG_NSTATE: the state
-    RG_REAL *restrict trig;     // rows RG_NTRIG: rg_trig of s, on entry and on exit
-    RG_REAL *restrict lifted;   // row 1: 1 once off the pad
-    RG_REAL *restrict crash;    // row 1: 1 when a step ended back on the pad
-    const RG_REAL *restrict co; // rows CO_N: the coefficients
-    const RG_REAL *restrict fm; // rows 6: the body force and moment
+    RG_REAL *restrict s;         // rows RG_NSTATE: the state
+    RG_REAL *restrict trig;      // rows RG_NTRIG: rg_trig of s, on entry and on exit
+    RG_REAL *restrict lifted;    // row 1: 1 once off the pad
+    RG_REAL *restrict crash;     // row 1: 1 when a step ended back on the pad
+    const RG_REAL *restrict co;  // rows CO_N: the coefficients
+    const RG_REAL *restrict fm;  // rows 6: the body force and moment
     const RG_REAL *restrict air; // rows AIR_N: the air's constants (read with air only)
 } RG_FN(step_rows);
 

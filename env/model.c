@@ -377,8 +377,8 @@ static double least_height(const rg_model *m)
 }
 
 /* A plain number obj[key] in [lo, hi] into rg_params' double at offset (def when missing). */
-static int ranged(builder *b, const cJSON *obj, const char *key, const char *path, int required, double def,
-                  double lo, double hi, const char *unit, size_t offset)
+static int ranged(builder *b, const cJSON *obj, const char *key, const char *path, int required, double def, double lo,
+                  double hi, const char *unit, size_t offset)
 {
     char at[128];
     double v;
@@ -394,8 +394,8 @@ static int ranged(builder *b, const cJSON *obj, const char *key, const char *pat
 /* aerodynamics (needs an atmosphere) and wind (needs aerodynamics). */
 static int parse_aero(builder *b, const cJSON *root)
 {
-    static const char *const keys[] = {"drag_coefficient", "reference_area", "normal_slope", "centre_of_pressure",
-                                       "note", NULL};
+    static const char *const keys[] = {"drag_coefficient",   "reference_area", "normal_slope",
+                                       "centre_of_pressure", "note",           NULL};
     static const char *const wind_keys[] = {"speed_20ft", "roughness", "direction", "note", NULL};
     const cJSON *aero = cJSON_GetObjectItemCaseSensitive(root, "aerodynamics");
     const cJSON *wind = cJSON_GetObjectItemCaseSensitive(root, "wind");
@@ -406,8 +406,7 @@ static int parse_aero(builder *b, const cJSON *root)
         return rg_jfail(&b->ctx, RG_ECONFIG, "wind", "needs an aerodynamics section (the wind acts through it)");
     if (aero) {
         const double half = 0.5 * least_height(b->m);
-        if ((rc = rg_jobject(&b->ctx, aero, "aerodynamics")) ||
-            (rc = rg_jkeys(&b->ctx, aero, "aerodynamics", keys)) ||
+        if ((rc = rg_jobject(&b->ctx, aero, "aerodynamics")) || (rc = rg_jkeys(&b->ctx, aero, "aerodynamics", keys)) ||
             (rc = ranged(b, aero, "drag_coefficient", "aerodynamics", 1, 0, 0, 10, "",
                          offsetof(rg_params, drag_coefficient))) ||
             (rc = ranged(b, aero, "reference_area", "aerodynamics", 1, 0, 1e-6, 1e4, "m^2",
@@ -445,9 +444,9 @@ static int atm_of(const rg_model *m, double g)
 
 static int parse_root(builder *b, const cJSON *root)
 {
-    static const char *const keys[] = {"description", "rocket", "gravity",    "engines",      "initial_state",
-                                       "sim",         "ground", "task",       "sensitivity",  "atmosphere",
-                                       "aerodynamics", "wind",  NULL};
+    static const char *const keys[] = {"description",  "rocket", "gravity", "engines",     "initial_state",
+                                       "sim",          "ground", "task",    "sensitivity", "atmosphere",
+                                       "aerodynamics", "wind",   NULL};
     static const char *const rocket_keys[] = {"mass", "height", "inertia_transverse", "inertia_axial", "note", NULL};
     static const char *const init_keys[] = {"x",     "y",   "z",    "vx",     "vy",   "vz",   "psi",
                                             "theta", "phi", "dpsi", "dtheta", "dphi", "note", NULL};

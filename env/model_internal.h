@@ -31,10 +31,10 @@ struct rg_model {
     double penalty;
     double thruster_cost;
     int random;
-    int air;                                 // an atmosphere section (the rest of rg_params' air follows)
-    int n_atm;                               // atmospheres by gravity: 0 means atm_kind[0] for any gravity
-    double atm_gravity[RG_MAX_ENGINES];      // m/s^2
-    int atm_kind[RG_MAX_ENGINES];            // RG_ATMOSPHERE_*
+    int air;                                            // an atmosphere section (the rest of rg_params' air follows)
+    int n_atm;                                          // atmospheres by gravity: 0 means atm_kind[0] for any gravity
+    double atm_gravity[RG_MAX_ENGINES];                 // m/s^2
+    int atm_kind[RG_MAX_ENGINES];                       // RG_ATMOSPHERE_*
     char budget_names[RG_MAX_ENGINES][RG_MAX_NAME + 8]; // "budget_NAME" observation names
     int n_slots;
     rg_slot *slots;

@@ -38,7 +38,8 @@ static inline __attribute__((always_inline)) double rg_exp_poly(double t)
 {
     return t * (1.66666666666666019037e-01 +
                 t * (-2.77777777770155933842e-03 +
-                     t * (6.61375632143793436117e-05 + t * (-1.65339022054652515390e-06 + t * 4.13813679705723846039e-08))));
+                     t * (6.61375632143793436117e-05 +
+                          t * (-1.65339022054652515390e-06 + t * 4.13813679705723846039e-08))));
 }
 static inline __attribute__((always_inline)) double rg_log_poly(double z)
 {
@@ -46,7 +47,8 @@ static inline __attribute__((always_inline)) double rg_log_poly(double z)
                 z * (3.999999999940941908e-01 +
                      z * (2.857142874366239149e-01 +
                           z * (2.222219843214978396e-01 +
-                               z * (1.818357216161805012e-01 + z * (1.531383769920937332e-01 + z * 1.479819860511658591e-01))))));
+                               z * (1.818357216161805012e-01 +
+                                    z * (1.531383769920937332e-01 + z * 1.479819860511658591e-01))))));
 }
 
 /* Below this |x|, rg_sincos rounds x * 2/pi to k = +0 (|x| 2/pi < 1/2), so its reduction leaves
@@ -70,9 +72,9 @@ enum { RG_T_SPS = 0, RG_T_CPS, RG_T_STH, RG_T_CTH, RG_T_SPH, RG_T_CPH, RG_NTRIG 
 #define RG_PIO2_1 1.57079632673412561417e+00 // pi/2 in three parts (fdlibm's pio2_1, pio2_2, pio2_3)
 #define RG_PIO2_2 6.07710050630396597660e-11
 #define RG_PIO2_3 2.02226624871116645580e-21
-#define RG_MANT 52 // significand bits
+#define RG_MANT 52                        // significand bits
 #define RG_SQRTH_BITS 0x3fe6a09e667f3bcdu // sqrt(1/2)
-#define RG_SQRT __builtin_sqrt // correctly rounded: one instruction
+#define RG_SQRT __builtin_sqrt            // correctly rounded: one instruction
 #define RG_BIAS 1023
 #define RG_LN2_HI 6.93147180369123816490e-01 // ln 2 in two parts (fdlibm's)
 #define RG_LN2_LO 1.90821492927058770002e-10

@@ -107,8 +107,7 @@ static inline __attribute__((always_inline)) RG_REAL RG_FN(rg_air_density)(const
  * the relative wind), at the centre of pressure. (u, v, w) is the velocity relative to the air,
  * v_r, in the body frame. */
 static inline __attribute__((always_inline)) void RG_FN(rg_air_wrench)(const RG_REAL *a, const RG_REAL *s,
-                                                                       const RG_REAL R[9], RG_REAL Fa[3],
-                                                                       RG_REAL Ma[3])
+                                                                       const RG_REAL R[9], RG_REAL Fa[3], RG_REAL Ma[3])
 {
     RG_REAL z = s[RG_X] + a[AIR_HCG];
     // z held within [low, high] by bit operations: a select of z and a constant would let GCC split
@@ -238,8 +237,7 @@ static inline __attribute__((always_inline)) void RG_FN(rg_euler_step_trig)(cons
 static inline __attribute__((always_inline)) void RG_FN(rg_rk4_step_trig)(const RG_COEF *c, const RG_REAL F[3],
                                                                           const RG_REAL M[3], RG_REAL h, RG_REAL *s,
                                                                           const RG_REAL *t0, const int small,
-                                                                          RG_REAL *bad, const RG_REAL *a,
-                                                                          const int air)
+                                                                          RG_REAL *bad, const RG_REAL *a, const int air)
 {
     RG_REAL k[RG_NSTATE], acc[RG_NSTATE], tmp[RG_NSTATE], t[RG_NTRIG];
     RG_REAL h2 = RG_K(0.5) * h, h6 = h / RG_K(6.0);

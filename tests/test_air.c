@@ -124,15 +124,16 @@ static void vertical_flight_with_drag_matches_the_tanh_closed_form_to_1e_6_under
 static double yaw_after_slide(double cp)
 {
     char cfg[2048];
-    snprintf(cfg, sizeof cfg,
-             "{\"rocket\": {\"mass\": 1000, \"height\": 10, \"inertia_transverse\": 10000, \"inertia_axial\": 1000},"
-             " \"gravity\": 9.81, \"engines\": [{\"name\": \"M\", \"force\": [15000, 0, 0], \"position\": [-5, 0, 0],"
-             " \"always_on\": true}, {\"name\": \"T\", \"force\": [0, 1, 0], \"position\": [5, 0, 0]}],"
-             " \"initial_state\": {\"vx\": 30, \"vy\": 10}, \"sim\": {\"dt\": 0.01, \"duration\": 3}, \"ground\": false,"
-             " \"atmosphere\": {\"model\": \"constant\", \"density\": 1.225},"
-             " \"aerodynamics\": {\"drag_coefficient\": 0.4, \"reference_area\": 1, \"normal_slope\": 2,"
-             " \"centre_of_pressure\": %g}}",
-             cp);
+    snprintf(
+        cfg, sizeof cfg,
+        "{\"rocket\": {\"mass\": 1000, \"height\": 10, \"inertia_transverse\": 10000, \"inertia_axial\": 1000},"
+        " \"gravity\": 9.81, \"engines\": [{\"name\": \"M\", \"force\": [15000, 0, 0], \"position\": [-5, 0, 0],"
+        " \"always_on\": true}, {\"name\": \"T\", \"force\": [0, 1, 0], \"position\": [5, 0, 0]}],"
+        " \"initial_state\": {\"vx\": 30, \"vy\": 10}, \"sim\": {\"dt\": 0.01, \"duration\": 3}, \"ground\": false,"
+        " \"atmosphere\": {\"model\": \"constant\", \"density\": 1.225},"
+        " \"aerodynamics\": {\"drag_coefficient\": 0.4, \"reference_area\": 1, \"normal_slope\": 2,"
+        " \"centre_of_pressure\": %g}}",
+        cp);
     rg_model *mod = NULL;
     char err[256];
     TU_CHECK(rg_model_parse(cfg, strlen(cfg), "slide", &mod, err, sizeof err) == RG_OK, "%s", err);
