@@ -51,22 +51,19 @@ typedef void integrate_fn(rg_batch *b, int blo, int bhi);
     {                                                                                \
         integrate_blocks(b, blo, bhi, rk4, ground, lanes, RG_SINGLE, air);           \
     }
-RG_INTEGRATE(integrate_euler_1, 0, 0, 1, 0)
-RG_INTEGRATE(integrate_euler_pad_1, 0, 1, 1, 0)
-RG_INTEGRATE(integrate_rk4_1, 1, 0, 1, 0)
-RG_INTEGRATE(integrate_rk4_pad_1, 1, 1, 1, 0)
-RG_INTEGRATE(integrate_euler_block, 0, 0, RG_LANES, 0)
-RG_INTEGRATE(integrate_euler_pad_block, 0, 1, RG_LANES, 0)
-RG_INTEGRATE(integrate_rk4_block, 1, 0, RG_LANES, 0)
-RG_INTEGRATE(integrate_rk4_pad_block, 1, 1, RG_LANES, 0)
-RG_INTEGRATE(integrate_euler_1_air, 0, 0, 1, 1)
-RG_INTEGRATE(integrate_euler_pad_1_air, 0, 1, 1, 1)
-RG_INTEGRATE(integrate_rk4_1_air, 1, 0, 1, 1)
-RG_INTEGRATE(integrate_rk4_pad_1_air, 1, 1, 1, 1)
-RG_INTEGRATE(integrate_euler_block_air, 0, 0, RG_LANES, 1)
-RG_INTEGRATE(integrate_euler_pad_block_air, 0, 1, RG_LANES, 1)
-RG_INTEGRATE(integrate_rk4_block_air, 1, 0, RG_LANES, 1)
-RG_INTEGRATE(integrate_rk4_pad_block_air, 1, 1, RG_LANES, 1)
+// The eight of a vacuum (suffix _vac) and of air (_air).
+#define RG_INTEGRATE_ALL(sfx, air)                                    \
+    RG_INTEGRATE(integrate_euler_1##sfx, 0, 0, 1, air)                \
+    RG_INTEGRATE(integrate_euler_pad_1##sfx, 0, 1, 1, air)            \
+    RG_INTEGRATE(integrate_rk4_1##sfx, 1, 0, 1, air)                  \
+    RG_INTEGRATE(integrate_rk4_pad_1##sfx, 1, 1, 1, air)              \
+    RG_INTEGRATE(integrate_euler_block##sfx, 0, 0, RG_LANES, air)     \
+    RG_INTEGRATE(integrate_euler_pad_block##sfx, 0, 1, RG_LANES, air) \
+    RG_INTEGRATE(integrate_rk4_block##sfx, 1, 0, RG_LANES, air)       \
+    RG_INTEGRATE(integrate_rk4_pad_block##sfx, 1, 1, RG_LANES, air)
+RG_INTEGRATE_ALL(_vac, 0)
+RG_INTEGRATE_ALL(_air, 1)
+#undef RG_INTEGRATE_ALL
 #undef RG_INTEGRATE
 
 /* One integrator step of h seconds of blocks [blo, bhi). */
@@ -74,12 +71,12 @@ static inline __attribute__((always_inline)) void substep_blocks(rg_batch *b, in
 {
     // [air][rk4][ground]
     static integrate_fn *const one[2][2][2] = {
-        {{integrate_euler_1, integrate_euler_pad_1}, {integrate_rk4_1, integrate_rk4_pad_1}},
+        {{integrate_euler_1_vac, integrate_euler_pad_1_vac}, {integrate_rk4_1_vac, integrate_rk4_pad_1_vac}},
         {{integrate_euler_1_air, integrate_euler_pad_1_air}, {integrate_rk4_1_air, integrate_rk4_pad_1_air}}};
-    static integrate_fn *const block[2][2][2] = {
-        {{integrate_euler_block, integrate_euler_pad_block}, {integrate_rk4_block, integrate_rk4_pad_block}},
-        {{integrate_euler_block_air, integrate_euler_pad_block_air},
-         {integrate_rk4_block_air, integrate_rk4_pad_block_air}}};
+    static integrate_fn *const block[2][2][2] = {{{integrate_euler_block_vac, integrate_euler_pad_block_vac},
+                                                  {integrate_rk4_block_vac, integrate_rk4_pad_block_vac}},
+                                                 {{integrate_euler_block_air, integrate_euler_pad_block_air},
+                                                  {integrate_rk4_block_air, integrate_rk4_pad_block_air}}};
     (lanes == 1 ? one : block)[b->air_on != 0][b->integrator == RG_RK4][b->ground != 0](b, blo, bhi);
 }
 
