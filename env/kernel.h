@@ -10,7 +10,8 @@
  *   2. xprev: X before the step;
  *   3. integration (integrate.h, integrate_lanes.h): the substeps, with the pad, small angles
  *      first (redone in full when one is not small), in double, or in single precision with two
- *      blocks side by side as rows of 16 floats (so RG_STEP_BLOCKS is even);
+ *      blocks side by side as rows of 16 floats (so RG_STEP_BLOCKS is even); with an atmosphere
+ *      (rg_batch.air_on), the aerodynamic wrench of the air rows (air.h) at every stage;
  *   4. scoring (score.h): derived values, failures, rewards, returns, ends and the observation
  *      elements, branch-free;
  *   5. observation (observe.h): those elements transposed into each environment's observation;
