@@ -24,7 +24,8 @@ typedef struct rg_info {
     double bound;          // m, 1/2 (F/m - g) T^2 for this episode's rocket and horizon (0 if F/m <= g):
                            // the return of a vertical flight on the always-on engines, which a
                            // policy can beat (tilted, the thrusters add lift)
-    double ceiling;        // m, rg_altitude_ceiling: no policy's return or altitude gain exceeds it
+    double ceiling;        // m, rg_altitude_ceiling: no policy's return or altitude gain exceeds it in a
+                           // vacuum (with aerodynamics it is the vacuum bound: docs/model.md)
     double horizon;        // s, this episode's truncation time T
     double episode_return; // sum of this episode's rewards so far (double precision)
     uint32_t fired;        // engines that fired during the step, always-on included (config bits)

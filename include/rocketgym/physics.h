@@ -122,7 +122,8 @@ RG_API double rg_vertical_bound(const rg_params *p, double T);
  * combination of engines gives (exact for up to 8 controllable engines, else the sum of their
  * magnitudes). Budgets are ignored, so it holds whatever they are. Unlike rg_vertical_bound (the
  * return of the always-on engines' vertical flight, which tilted thrusters can beat), no
- * episode's return or altitude gain exceeds it. */
+ * episode's return or altitude gain exceeds it. The engines' force alone: with aerodynamics, whose
+ * force can have an upward component, it is not a proven bound (docs/model.md). */
 RG_API double rg_altitude_ceiling(const rg_params *p, double T);
 
 #ifdef __cplusplus
