@@ -38,6 +38,10 @@ struct rg_model {
     rg_tanks prop;                                      // the propellant section (propellant.h), prop.n 0 when absent
     rg_misalign mis;                                    // the misalignment section (misalign.h), mis.on 0 when absent
     rg_sensors sens;                                    // the sensors section (sensors.h), sens.on 0 when absent
+    int air;                                            // an atmosphere section (the rest of rg_params' air follows)
+    int n_atm;                                          // atmospheres by gravity: 0 means atm_kind[0] for any gravity
+    double atm_gravity[RG_MAX_ENGINES];                 // m/s^2
+    int atm_kind[RG_MAX_ENGINES];                       // RG_ATMOSPHERE_*
     char budget_names[RG_MAX_ENGINES][RG_MAX_NAME + 8]; // "budget_NAME" observation names
     int n_slots;
     rg_slot *slots;

@@ -26,7 +26,8 @@ typedef struct rg_info {
                            // policy can beat (tilted, the thrusters add lift); with propellant,
                            // that flight with depletion (docs/model.md "Propellant")
     double ceiling;        // m, rg_altitude_ceiling (with propellant, of the dry mass): no policy's
-                           // return or altitude gain exceeds it
+                           // return or altitude gain exceeds it in a vacuum (with aerodynamics it
+                           // is the vacuum bound: docs/model.md)
     double horizon;        // s, this episode's truncation time T
     double episode_return; // sum of this episode's rewards so far (double precision)
     uint32_t fired;        // engines that fired during the step, always-on included (config bits)
