@@ -270,6 +270,8 @@ static double smallest_mass(const rg_model *m)
             least = k == 0 || s->p.choices[k] < least ? s->p.choices[k] : least;
     }
     return least;
+}
+
 static const char *const atm_names[RG_ATMOSPHERE_N] = {"none", "us1976", "mars", "constant"}; // RG_ATMOSPHERE_*
 
 /* The slot that fills rg_params' double at offset (NULL: none). */
@@ -457,10 +459,9 @@ static int atm_of(const rg_model *m, double g)
 
 static int parse_root(builder *b, const cJSON *root)
 {
-    static const char *const keys[] = {"description",  "rocket",       "gravity",    "engines",
-                                       "initial_state", "sim",         "ground",     "task",
-                                       "sensitivity",  "atmosphere",   "aerodynamics", "wind",
-                                       "propellant",   "misalignment", "sensors",    NULL};
+    static const char *const keys[] = {
+        "description", "rocket",     "gravity",      "engines", "initial_state", "sim",          "ground",  "task",
+        "sensitivity", "atmosphere", "aerodynamics", "wind",    "propellant",    "misalignment", "sensors", NULL};
     static const char *const rocket_keys[] = {"mass", "height", "inertia_transverse", "inertia_axial", "note", NULL};
     static const char *const init_keys[] = {"x",     "y",   "z",    "vx",     "vy",   "vz",   "psi",
                                             "theta", "phi", "dpsi", "dtheta", "dphi", "note", NULL};

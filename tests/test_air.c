@@ -98,7 +98,7 @@ static double drag_error(double dt, int steps)
     uint8_t term, trunc;
     assert_int_equal(rg_env_reset(env, 1, obs, NULL), RG_OK);
     for (int i = 0; i < steps; i++)
-        assert_int_equal(rg_env_step(env, 0, obs, &rew, &term, &trunc, NULL), RG_OK);
+        assert_int_equal(tu_step(env, 0, obs, &rew, &term, &trunc, NULL), RG_OK);
     double st[RG_NSTATE];
     rg_params p;
     assert_int_equal(rg_env_state(env, st, &p), RG_OK);
@@ -142,7 +142,7 @@ static double yaw_after_slide(double cp)
     uint8_t term, trunc;
     assert_int_equal(rg_env_reset(env, 1, obs, NULL), RG_OK);
     for (int i = 0; i < 200; i++)
-        assert_int_equal(rg_env_step(env, 0, obs, &rew, &term, &trunc, NULL), RG_OK);
+        assert_int_equal(tu_step(env, 0, obs, &rew, &term, &trunc, NULL), RG_OK);
     double st[RG_NSTATE];
     assert_int_equal(rg_env_state(env, st, NULL), RG_OK);
     rg_env_free(env);
