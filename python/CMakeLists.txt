@@ -1,12 +1,14 @@
-# The Python package's extension module rocketgym._core (python/src/core.c), linked against the
-# shared libraries through their public API. Built when RG_PYTHON is ON (pip install sets it through
+# The Python package's extension module rocketgym._core (python/src/: core.c, the module and its
+# shared conversions, and a file per type), linked against the shared libraries through their
+# public API. Built when RG_PYTHON is ON (pip install sets it through
 # pyproject.toml); `pip install .` then installs the module, librocketgym.so.1 and
 # librocketgym_agents.so.1 (and librocketgym_render.so.1) into the package directory (install
 # component "python"), found through RPATH $ORIGIN, and the tools, when they are built, into
 # rocketgym/bin (the `rocketgym TOOL` command runs them: python/rocketgym/_tools.py).
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
 
-Python3_add_library(rg_python_core MODULE WITH_SOABI src/core.c)
+Python3_add_library(rg_python_core MODULE WITH_SOABI src/core.c src/py_model.c src/py_env.c src/py_vec.c
+                    src/py_policy.c)
 rg_target_defaults(rg_python_core)
 set_target_properties(rg_python_core PROPERTIES OUTPUT_NAME _core INSTALL_RPATH "$ORIGIN"
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/rocketgym)

@@ -1,4 +1,4 @@
-# Types of the extension module rocketgym._core (python/src/core.c): the private layer under
+# Types of the extension module rocketgym._core (python/src/): the private layer under
 # rocketgym.env, rocketgym.vector, rocketgym.agents and rocketgym._model.
 from typing import Any, Final
 
