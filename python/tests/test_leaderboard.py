@@ -17,7 +17,9 @@ def leaderboard(tmp_path, *more):
     cmd = [os.path.join(ROOT, "bench", "leaderboard.sh"), "--python", sys.executable, "--bin",
            os.environ["ROCKETGYM_BIN_DIR"], "--quick", "--results", str(tmp_path / "results"), "--doc",
            str(tmp_path / "leaderboard.md"), "--figure", str(tmp_path / "figures" / "leaderboard.png"), *more]
-    return subprocess.run(cmd, capture_output=True, text=True)
+    # The wheel's test run puts only the venv on PATH; the script is a shell script over coreutils.
+    env = dict(os.environ, PATH=os.environ.get("PATH", "") + os.pathsep + "/usr/bin:/bin")
+    return subprocess.run(cmd, capture_output=True, text=True, env=env)
 
 
 def test_leaderboard_quick_writes_a_table_per_rung_and_resumes(tmp_path):
