@@ -389,13 +389,15 @@ static void box_plain_prepare(rg_batch *b, int c0, int c1, const void *actions, 
 }
 
 /* discrete_shares_prepare when no budget and no thruster count shape a step (the ladder's rungs in
- * air): each lane's shares as discrete_shares_lane's (the always-on engines and the thrusters its
- * action fires from the mask table, the throttle's share for its engine), its wrench the same
- * products and sums in engine order as shares_lane's over the engines that fire, two doubles at a
- * time, then the propellant's step as shares_lane's: bit for bit discrete_shares_prepare. */
-static void throttled_plain_prepare(rg_batch *b, int c0, int c1, const void *actions, int idle_ended)
+ * air), over lanes [c0, c1), valves (a constant at the call) when the thrusters have a delay: each
+ * lane's shares as discrete_shares_lane's (the always-on engines and the thrusters its action fires
+ * from the mask table, the throttle's share for its engine, then what the valves deliver), its
+ * wrench the same products and sums in engine order as shares_lane's over the engines that fire,
+ * two doubles at a time, then the propellant's step as shares_lane's: bit for bit
+ * discrete_shares_prepare. */
+static inline __attribute__((always_inline)) void shares_plain_lanes(rg_batch *b, int c0, int c1, const int32_t *act,
+                                                                     int idle_ended, const int valves)
 {
-    const int32_t *act = actions;
     const rg_action_config *ac = b->acfg;
     const int te = ac->throttle_engine, bits = b->bits;
     const uint32_t thrusters = (1u << bits) - 1u;
@@ -404,18 +406,31 @@ static void throttled_plain_prepare(rg_batch *b, int c0, int c1, const void *act
         const int idle = idle_ended && b->done[i], n = L->p.n_engines;
         const int32_t a = idle ? 0 : act[i];
         const uint32_t on = b->mtab[(uint32_t)a & thrusters]; // always-on engines and the thrusters it fires
-        const double share = throttle_share(ac, L, idle ? L->throttle : ac->levels[a >> bits], !idle);
         double c[RG_MAX_ENGINES];
         for (int e = 0; e < n; e++) {
             c[e] = (double)((on >> e) & 1u);
-            L->duty[e] = idle ? L->duty[e] : (float)c[e];
+            if (!valves)
+                L->duty[e] = idle ? L->duty[e] : (float)c[e];
         }
-        c[te] = share;
-        L->duty[te] = idle ? L->duty[te] : (float)share;
+        if (te >= 0) {
+            c[te] = throttle_share(ac, L, idle ? L->throttle : ac->levels[a >> bits], !idle);
+            if (!valves)
+                L->duty[te] = idle ? L->duty[te] : (float)c[te];
+        }
+        uint32_t mask = on; // then the engines of share > 0
+        if (valves) {       // the thrusters' shares delivered (an idle lane's are 0)
+            if (!idle)
+                rg_valve_shares(b, L, c);
+            mask = 0;
+            for (int e = 0; e < n; e++) {
+                mask |= c[e] > 0 ? 1u << e : 0u;
+                L->duty[e] = idle ? L->duty[e] : (float)c[e];
+            }
+        }
         // An engine of share 0 adds +-0 to a sum that starts at +0 and is never -0: it changes
         // nothing, so the sum runs over the engines that fire alone, in engine order.
         v2d wa = {0.0, 0.0}, wb = {0.0, 0.0}, wc = {0.0, 0.0};
-        for (uint32_t m = on | 1u << te; m; m &= m - 1u) {
+        for (uint32_t m = valves || te < 0 ? mask : on | 1u << te; m; m &= m - 1u) {
             const int e = __builtin_ctz(m);
             const v2d x = {c[e], c[e]};
             const v2du *f = (const v2du *)L->fm[e];
@@ -425,11 +440,20 @@ static void throttled_plain_prepare(rg_batch *b, int c0, int c1, const void *act
         }
         double *fm = fm_column(b, i);
         store_wrench(fm, wa, wb, wc);
-        uint32_t mask = (on & ~(1u << te)) | (share > 0 ? 1u << te : 0u);
+        if (!valves && te >= 0)
+            mask = (on & ~(1u << te)) | (c[te] > 0 ? 1u << te : 0u);
         if (b->tanks) // burnout, the tanks' flow at each share, the step's mass
             mask = rg_propellant_step(b, i, mask, c, fm);
         b->fired[i] = idle ? b->fired[i] : mask;
     }
+}
+
+static void shares_plain_prepare(rg_batch *b, int c0, int c1, const void *actions, int idle_ended)
+{
+    if (b->acfg->valve_delay > 0)
+        shares_plain_lanes(b, c0, c1, actions, idle_ended, 1);
+    else
+        shares_plain_lanes(b, c0, c1, actions, idle_ended, 0);
 }
 
 /* A discrete step fires an engine for the whole step or not at all. */
@@ -452,10 +476,11 @@ void rg_batch_intensity(const rg_batch *b, int i, float *intensity) { b->act->in
 /* The actions passes: per kind of space, and its forms (rg_batch_actions chooses). */
 static const rg_action_ops discrete = {discrete_check, discrete_prepare, discrete_intensity};
 static const rg_action_ops throttled = {throttled_check, discrete_shares_prepare, box_intensity};
-static const rg_action_ops throttled_plain = {throttled_check, throttled_plain_prepare, box_intensity};
+static const rg_action_ops throttled_plain = {throttled_check, shares_plain_prepare, box_intensity};
 static const rg_action_ops box = {box_check, box_prepare, box_intensity};
 static const rg_action_ops box_plain = {box_check, box_plain_prepare, box_intensity};
 static const rg_action_ops valved = {discrete_check, discrete_shares_prepare, box_intensity};
+static const rg_action_ops valved_plain = {discrete_check, shares_plain_prepare, box_intensity};
 static const rg_action_ops box_gimbal = {box_check, box_gimbal_prepare, box_intensity};
 static const rg_action_ops *const kinds[] = {[RG_ACTION_DISCRETE] = &discrete, [RG_ACTION_BOX] = &box};
 
@@ -469,12 +494,15 @@ const rg_action_ops *rg_batch_actions(const rg_batch *b, uint32_t always)
     const rg_action_config *ac = b->acfg;
     if (ac->gimbal_engine >= 0) // a box's (action_config.c refuses a discrete one)
         return &box_gimbal;
+    // A discrete space's plain shares: the mask table holds its thrusters' masks (bits <= RG_WTAB_BITS)
+    const int plain_shares = b->n_budget == 0 && b->bits <= RG_WTAB_BITS && b->thruster_cost == 0.0;
     if (ac->valve_delay > 0 && ac->kind == RG_ACTION_DISCRETE) // the valves' shares (rg_valve_shares)
-        return ac->throttle_engine >= 0 ? &throttled : &valved;
+        return ac->throttle_engine >= 0 ? (plain_shares ? &throttled_plain : &throttled)
+                                        : (plain_shares ? &valved_plain : &valved);
     if (ac->throttle_engine >= 0 && ac->kind == RG_ACTION_BOX)
         return &box;
-    if (ac->throttle_engine >= 0) // the mask table holds its thrusters' masks (bits <= RG_WTAB_BITS)
-        return b->n_budget == 0 && b->bits <= RG_WTAB_BITS && b->thruster_cost == 0.0 ? &throttled_plain : &throttled;
+    if (ac->throttle_engine >= 0)
+        return plain_shares ? &throttled_plain : &throttled;
     const int simple = b->n_budget == 0 && b->bits <= RG_WTAB_BITS && b->thruster_cost == 0.0 && !b->tanks;
     const int always_first = (always & (always + 1)) == 0 && ac->min_duty == 0.0f && ac->valve_delay == 0; // 0..01..1
     return ac->kind == RG_ACTION_BOX && simple && always_first ? &box_plain : kinds[ac->kind];
