@@ -222,7 +222,7 @@ static uint32_t box_lane(rg_batch *b, int i, double *fm, const float *duty)
 /* The column of lane i in the fm rows. */
 static inline double *fm_column(rg_batch *b, int i)
 {
-    return b->fm + ((size_t)(i / RG_LANES) * 6 * RG_LANES + (size_t)(i % RG_LANES));
+    return b->fm + ((size_t)i / RG_LANES * 6 * RG_LANES + (size_t)i % RG_LANES); // i >= 0: a shift and a mask
 }
 
 /* The box's pass over lanes [c0, c1): prepare_range's, an idle lane at duty 0 keeping its mask. */

@@ -14,9 +14,10 @@
 /* Environments per block of the structure-of-arrays layout (one AVX-512 vector of doubles). */
 #define RG_LANES 8
 
-/* Blocked arrays are [block][rows][RG_LANES]: element (row k, environment i) of arr. */
+/* Blocked arrays are [block][rows][RG_LANES]: element (row k, environment i >= 0) of arr (i unsigned:
+ * its block and lane a shift and a mask). */
 #define RG_AT(arr, rows, k, i) \
-    ((arr)[((size_t)((i) / RG_LANES) * (size_t)(rows) + (size_t)(k)) * RG_LANES + (size_t)((i) % RG_LANES)])
+    ((arr)[((size_t)(i) / RG_LANES * (size_t)(rows) + (size_t)(k)) * RG_LANES + (size_t)(i) % RG_LANES])
 
 /* A step's passes over the rows (the actions' wrenches, the integration, the scoring, the
  * observation) take this many blocks at a time, so that the rows one pass writes and the next reads stay in the

@@ -72,7 +72,7 @@ static inline __attribute__((always_inline)) void write_obs_rows(const rg_batch 
             i += RG_LANES;
             continue;
         }
-        size_t at = (size_t)(i / RG_LANES) * RG_OBF_ROWS * RG_LANES + (size_t)(i % RG_LANES);
+        size_t at = (size_t)i / RG_LANES * RG_OBF_ROWS * RG_LANES + (size_t)i % RG_LANES;
         float *o = obs + (size_t)i * (size_t)b->obs_size;
         for (int j = 0; j < RG_OBF_ROWS; j++)
             o[j] = wide ? (float)b->obd[at + (size_t)j * RG_LANES] : b->obf[at + (size_t)j * RG_LANES];

@@ -66,8 +66,8 @@ int rg_sensors_parse(const rg_jctx *ctx, const cJSON *root, const rg_model *m, r
 void rg_sensors_start(const rg_sensors *s, rg_batch *b, int i, float *o)
 {
     rg_lane *L = &b->lanes[i];
-    const size_t blk = (size_t)(i / RG_LANES);
-    const int l = i % RG_LANES;
+    const size_t blk = (size_t)i / RG_LANES;
+    const int l = (int)((size_t)i % RG_LANES);
     double *bias = b->bias + blk * 3 * RG_LANES, *ring = b->ring + blk * RG_SENSED_N * RG_MAX_LATENCY * RG_LANES;
     for (int k = 0; k < 3; k++)
         bias[k * RG_LANES + l] = s->gyro_bias > 0 ? s->gyro_bias * rg_rng_normal(&L->rng) : 0.0;
