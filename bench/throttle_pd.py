@@ -47,7 +47,7 @@ EVAL_SEED = 1000  # the leaderboard's first run's evaluation seed (bench/leaderb
 EPISODES = 1000
 CONFIG = "builtin:takeoff-gusts"
 TILTS = (0.15, 0.2)  # rad: the reactive rules' thresholds by default
-# s: the default windows at the floor, ending at or before the longest horizon of the rungs (11 s).
+# s: the default windows (to each lower level), ending at or before the rungs' longest horizon, 11 s.
 WINDOWS = ((5, 8), (6, 9), (7, 10), (8, 11), (9, 11), (6, 11), (4, 11))
 MAX_EPISODES = 100000  # one vector of them at once
 
@@ -127,7 +127,8 @@ def make_rule(spec, throttle, tilt, dt):
             raise ValueError(f"rule '{spec}': T1 must exceed T0")
         lv = level_index(args[2], throttle, f"rule '{spec}': LEVEL")
         return (f"{v[lv]:g} from {t0:g} s to {t1:g} s, else {v[throttle.full]:g}",
-                lambda obs, step: np.full(obs.shape[0], lv if t0 <= step * dt < t1 else throttle.full, dtype=np.int32))
+                lambda obs, step: np.full(obs.shape[0], lv if t0 <= round(step * dt, 9) < t1 else throttle.full,
+                                          dtype=np.int32))
     raise ValueError(f"no rule '{spec}' (full, levelL, reactive:TILT:LEVEL, window:T0:T1:LEVEL)")
 
 
