@@ -62,6 +62,13 @@ def test_throttle_pd_full_rule_gives_the_evaluate_tools_figures_and_a_lower_leve
     (["--config", "no-such-config.json"], "no-such-config.json: cannot open"),
     (["--episodes", "0"], "--episodes must be 1 to"),
 ])
-def test_throttle_pd_refuses_bad_rules_and_configs_naming_what_is_wrong(args, message):
-    r = throttle_pd(*args, "--no-check")
-    assert r.returncode == 2 and message in r.stderr, r.stderr
+def test_throttle_pd_refuses_bad_rules_and_configs_naming_what_is_wrong(args, message, capsys):
+    sys.path.insert(0, os.path.dirname(SCRIPT))
+    try:
+        import throttle_pd as script
+    finally:
+        sys.path.pop(0)
+    with pytest.raises(SystemExit) as e:
+        script.main([*args, "--no-check"])
+    err = capsys.readouterr().err
+    assert e.value.code == 2 and message in err, err
