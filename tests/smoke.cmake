@@ -2,4 +2,5 @@ rg_cmocka(test_smoke SOURCES test_smoke.c TESTS
   version_matches_header
   every_builtin_config_loads
   every_ladder_rung_is_a_distinct_builtin_config_that_loads
+  every_rungs_continuous_form_is_a_box_on_the_same_rocket_with_its_own_id
 )

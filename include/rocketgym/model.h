@@ -51,12 +51,17 @@ RG_API const char *rg_builtin_config(const char *name);
 /* Returns the name of the index-th embedded config, or NULL past the end; static. */
 RG_API const char *rg_builtin_name(int index);
 
-/* A rung of the task ladder, the benchmark's tasks from easiest to hardest. */
+/* A rung of the task ladder, the benchmark's tasks from easiest to hardest. Read it through
+ * rg_ladder_rung's pointer only: fields are added at the end. */
 typedef struct rg_rung {
     const char *name;    // "takeoff", also the name of its embedded config
     const char *config;  // "builtin:takeoff", the spec rg_model_load takes
     const char *gym_id;  // "RocketTakeoff-v0", the Gymnasium id the Python package registers
     const char *summary; // one line: what the task asks
+    // The rung's continuous form, the same rocket and task with a box action space (a duty cycle per
+    // thruster, and the throttle's command where the rung has one), or both NULL when it has none:
+    const char *continuous;    // "builtin:takeoff-continuous", the spec rg_model_load takes
+    const char *continuous_id; // "RocketTakeoffContinuous-v0", its Gymnasium id
 } rg_rung;
 
 /* Returns the index-th rung of the ladder, easiest first, or NULL past the end; static. */
