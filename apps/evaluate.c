@@ -38,8 +38,9 @@ static const cli_option options[] = {
     {"baseline", "NAME", CLI_TEXT, OFF(baseline), 0, 0, NULL, "idle, random, pd, situation1..situation4, alone",
      CLI_ONE_OF, NULL},
     {"list-tasks", NULL, CLI_FLAG, OFF(list_tasks), 0, 0, NULL,
-     "print the ladder's rungs, easiest first: name, config, Gymnasium id and summary (with --json, an array of "
-     "{\"name\", \"config\", \"id\", \"summary\"})",
+     "print the ladder's rungs, easiest first: name, config, Gymnasium id, its continuous form's config and id "
+     "(a box action space; - where a rung has none) and summary (with --json, an array of {\"name\", \"config\", "
+     "\"id\", \"continuous\", \"continuous_id\", \"summary\"}, null for none)",
      CLI_ONE_OF, NULL},
     {"tasks", "LIST", CLI_TEXT, OFF(tasks), 0, 0, NULL,
      "score the policy or baseline on each rung of LIST (all, or names joined by commas; see --list-tasks), one "
@@ -360,26 +361,64 @@ static int score(const settings *a, const rg_policy *p, const rg_rung *rung, con
     return status;
 }
 
-/* --list-tasks: the ladder as a table, or with --json as an array. */
+/* The columns of --list-tasks, in order: the table's header, the JSON key, the rung's field. */
+static const struct {
+    const char *header, *key;
+    size_t field;
+} task_columns[] = {
+    {"task", "name", offsetof(rg_rung, name)},
+    {"config", "config", offsetof(rg_rung, config)},
+    {"Gymnasium id", "id", offsetof(rg_rung, gym_id)},
+    {"continuous", "continuous", offsetof(rg_rung, continuous)},
+    {"continuous id", "continuous_id", offsetof(rg_rung, continuous_id)},
+    {"summary", "summary", offsetof(rg_rung, summary)},
+};
+enum { TASK_COLUMNS = sizeof task_columns / sizeof task_columns[0] };
+
+/* Column c of rung r, or NULL where the rung has none (a rung without a continuous form). */
+static const char *task_cell(const rg_rung *r, int c)
+{
+    return *(const char *const *)(const void *)((const char *)r + task_columns[c].field);
+}
+
+/* A cell of --list-tasks' table: padded to width, the last one of its line ending it. */
+static void print_cell(const char *v, int width, int last)
+{
+    if (last)
+        printf("%s\n", v);
+    else
+        printf("%-*s ", width, v);
+}
+
+/* --list-tasks: the ladder as a table (columns as wide as their widest cell, "-" for none), or
+ * with --json as an array of objects (null for none). */
 static void list_tasks(int json)
 {
     const rg_rung *r;
-    if (!json)
-        printf("%-16s %-24s %-28s %s\n", "task", "config", "Gymnasium id", "summary");
+    int width[TASK_COLUMNS];
+    for (int c = 0; c < TASK_COLUMNS; c++) {
+        width[c] = (int)strlen(task_columns[c].header);
+        for (int i = 0; (r = rg_ladder_rung(i)); i++)
+            if (task_cell(r, c) && (int)strlen(task_cell(r, c)) > width[c])
+                width[c] = (int)strlen(task_cell(r, c));
+    }
+    for (int c = 0; !json && c < TASK_COLUMNS; c++)
+        print_cell(task_columns[c].header, width[c], c + 1 == TASK_COLUMNS);
     for (int i = 0; (r = rg_ladder_rung(i)); i++) {
-        if (!json) {
-            printf("%-16s %-24s %-28s %s\n", r->name, r->config, r->gym_id, r->summary);
-            continue;
+        for (int c = 0; c < TASK_COLUMNS; c++) {
+            const char *v = task_cell(r, c);
+            if (!json) {
+                print_cell(v ? v : "-", width[c], c + 1 == TASK_COLUMNS);
+                continue;
+            }
+            printf("%s\"%s\": ", c ? ", " : i ? ", {" : "[{", task_columns[c].key);
+            if (v)
+                cli_json_string(v);
+            else
+                printf("null");
         }
-        printf("%s{\"name\": ", i ? ", " : "[");
-        cli_json_string(r->name);
-        printf(", \"config\": ");
-        cli_json_string(r->config);
-        printf(", \"id\": ");
-        cli_json_string(r->gym_id);
-        printf(", \"summary\": ");
-        cli_json_string(r->summary);
-        printf("}");
+        if (json)
+            printf("}");
     }
     if (json)
         printf("%s]\n", rg_ladder_rung(0) ? "" : "[");

@@ -884,14 +884,41 @@ static void evaluate_tasks_scores_every_rung_as_its_own_config_would(void **stat
     int n = 0;
     for (const rg_rung *g; (g = rg_ladder_rung(n)); n++) {
         const cJSON *o = cJSON_GetArrayItem(rungs, n);
-        static const char *const keys[] = {"name", "config", "id", "summary", NULL};
+        static const char *const keys[] = {"name", "config", "id", "continuous", "continuous_id", "summary", NULL};
         assert_keys(o, keys, "evaluate --list-tasks --json");
-        const char *want[] = {g->name, g->config, g->gym_id, g->summary};
-        for (int k = 0; k < 4; k++)
-            assert_string_equal(cJSON_GetObjectItemCaseSensitive(o, keys[k])->valuestring, want[k]);
+        const char *want[] = {g->name, g->config, g->gym_id, g->continuous, g->continuous_id, g->summary};
+        for (int k = 0; keys[k]; k++) {
+            const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, keys[k]);
+            if (want[k])
+                assert_string_equal(v->valuestring, want[k]);
+            else
+                assert_true(cJSON_IsNull(v)); // a rung without a continuous form
+        }
     }
     assert_int_equal(cJSON_GetArraySize(rungs), n);
     cJSON_Delete(rungs);
+    tu_result_free(&r);
+    // The table: a line per rung, its fields in the JSON's order, "-" for none.
+    const char *table[] = {"--list-tasks", NULL};
+    r = tool_ok(EVALUATE, tmp, table);
+    const char *line = strchr(r.out, '\n');
+    for (int i = 0; i < n && line; i++) {
+        const rg_rung *g = rg_ladder_rung(i);
+        const char *cells[] = {g->name,
+                               g->config,
+                               g->gym_id,
+                               g->continuous ? g->continuous : "-",
+                               g->continuous_id ? g->continuous_id : "-",
+                               g->summary};
+        const char *at = line + 1;
+        for (size_t k = 0; k < sizeof cells / sizeof cells[0]; k++) {
+            at = strstr(at, cells[k]);
+            assert_non_null(at);
+            at += strlen(cells[k]);
+        }
+        assert_true(*at == '\n');
+        line = at;
+    }
     tu_result_free(&r);
     // --tasks all: one object keyed by rung, each what --config gives alone.
     const char *all[] = {"--baseline", "random", "--tasks", "all", "--episodes", "30", "--seed", "9", "--json", NULL};
