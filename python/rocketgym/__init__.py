@@ -63,27 +63,18 @@ Task = namedtuple("Task", "name config id summary")
 Task.__doc__ = "A rung of the task ladder: its name, config spec, Gymnasium id and a one-line summary."
 
 
-CONTINUOUS = "-continuous"  # the suffix of a builtin's continuous form: builtin:NAME-continuous
-
-
 def tasks(continuous=False):
     """The task ladder, easiest first, as Task(name, config, id, summary): the library's one table
     (rg_ladder_rung), which ``evaluate --list-tasks`` prints too. With ``continuous=True``, the
-    continuous form of each rung that has one (an embedded config ``NAME-continuous`` beside
-    ``builtin:NAME``, with a box action space): Task("NAME-continuous", "builtin:NAME-continuous",
-    the rung's id with "Continuous" before its version, e.g. RocketTakeoffContinuous-v0, the
-    rung's summary). Each id of both lists is registered with Gymnasium, making
-    RocketTakeoffEnv(config=config)."""
-    rungs = [Task(*t) for t in _core.ladder()]
+    continuous form of each rung that has one (the same rocket and task with a box action space),
+    from the same table: Task("NAME-continuous", "builtin:NAME-continuous", its id, e.g.
+    RocketTakeoffContinuous-v0, the rung's summary). Each id of both lists is registered with
+    Gymnasium, making RocketTakeoffEnv(config=config)."""
+    rows = _core.ladder()
     if not continuous:
-        return rungs
-    forms = []
-    for t in rungs:
-        name = t.config.removeprefix("builtin:") + CONTINUOUS
-        if t.config.startswith("builtin:") and name in _core.BUILTINS:
-            base, _, version = t.id.rpartition("-v")
-            forms.append(Task(name, "builtin:" + name, f"{base}Continuous-v{version}", t.summary))
-    return forms
+        return [Task(name, config, id_, summary) for name, config, id_, summary, _, _ in rows]
+    return [Task(form.removeprefix("builtin:"), form, form_id, summary)
+            for _, _, _, summary, form, form_id in rows if form is not None]
 
 
 def _register():

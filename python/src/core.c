@@ -141,7 +141,8 @@ static PyObject *mod_failure_name(PyObject *mod, PyObject *arg)
     return PyUnicode_FromString(rg_failure_name((int)f));
 }
 
-/* ladder() -> [(name, config, gym_id, summary)]: the task ladder (rg_ladder_rung), easiest first. */
+/* ladder() -> [(name, config, gym_id, summary, continuous, continuous_id)]: the task ladder
+ * (rg_ladder_rung), easiest first; the continuous form's two None where a rung has none. */
 static PyObject *mod_ladder(PyObject *mod, PyObject *noargs)
 {
     (void)mod;
@@ -149,7 +150,7 @@ static PyObject *mod_ladder(PyObject *mod, PyObject *noargs)
     PyObject *list = PyList_New(0);
     const rg_rung *r;
     for (int i = 0; list && (r = rg_ladder_rung(i)); i++) {
-        PyObject *t = Py_BuildValue("(ssss)", r->name, r->config, r->gym_id, r->summary);
+        PyObject *t = Py_BuildValue("(sssszz)", r->name, r->config, r->gym_id, r->summary, r->continuous, r->continuous_id);
         if (!t || PyList_Append(list, t) < 0)
             Py_CLEAR(list);
         Py_XDECREF(t);
@@ -182,7 +183,7 @@ static PyMethodDef module_methods[] = {
     {"evaluate", mod_evaluate, METH_VARARGS, "evaluate(policy, model, episodes, seed, threads, returns) -> dict"},
     {"eval_seed", mod_eval_seed, METH_VARARGS, "eval_seed(seed, j) -> int"},
     {"failure_name", mod_failure_name, METH_O, "The name of a failure code."},
-    {"ladder", mod_ladder, METH_NOARGS, "ladder() -> [(name, config, gym_id, summary)], easiest first"},
+    {"ladder", mod_ladder, METH_NOARGS, "ladder() -> [(name, config, gym_id, summary, continuous, continuous_id)], easiest first"},
     {"strerror", mod_strerror, METH_O, "The text of an error code."},
     {"version", mod_version, METH_NOARGS, "The library's version, MAJOR.MINOR.PATCH."},
     {NULL, NULL, 0, NULL}};

@@ -41,7 +41,7 @@ def test_the_continuous_id_makes_a_float32_box_of_each_thrusters_duty():
     env.close()
 
 
-def test_continuous_tasks_derive_from_the_ladder_where_a_continuous_builtin_exists():
+def test_continuous_tasks_are_named_after_their_rungs_and_registered():
     forms = rocketgym.tasks(continuous=True)
     rungs = {t.config: t for t in rocketgym.tasks()}
     assert forms and forms[0].id == ID and forms[0].config == CONFIG

@@ -37,8 +37,22 @@ def test_every_task_id_makes_its_config_and_passes_check_env(task):
     envs.close()
 
 
+def test_continuous_tasks_are_the_core_ladders_continuous_forms():
+    rows = rocketgym._core.ladder()
+    forms = rocketgym.tasks(continuous=True)
+    assert [(t.config, t.id) for t in forms] == [(r[4], r[5]) for r in rows if r[4] is not None]
+    assert len(forms) == len(rows)  # every rung has a continuous form today
+    for t, rung in zip(forms, rocketgym.tasks()):
+        assert t.name == t.config.removeprefix("builtin:") == rung.name + "-continuous"
+        assert t.summary == rung.summary
+    assert len({t.id for t in forms + rocketgym.tasks()}) == 2 * len(rows)
+
+
 @pytest.mark.skipif(not os.environ.get("ROCKETGYM_BIN_DIR"), reason="needs the tools (ROCKETGYM_BIN_DIR)")
 def test_tasks_are_those_evaluate_lists():
     out = subprocess.run([os.path.join(os.environ["ROCKETGYM_BIN_DIR"], "evaluate"), "--list-tasks", "--json"],
                          check=True, capture_output=True, text=True).stdout
-    assert [rocketgym.Task(**t) for t in json.loads(out)] == rocketgym.tasks()
+    rungs = json.loads(out)
+    assert [rocketgym.Task(t["name"], t["config"], t["id"], t["summary"]) for t in rungs] == rocketgym.tasks()
+    assert [(t["continuous"], t["continuous_id"]) for t in rungs if t["continuous"]] == [
+        (t.config, t.id) for t in rocketgym.tasks(continuous=True)]
