@@ -1,15 +1,20 @@
 """The leaderboard: every agent on every rung of the task ladder, summarized with rliable.
 
-Run through bench/leaderboard.sh, which provides rliable. For each rung (evaluate --list-tasks)
-and each run k < --runs:
+Run through bench/leaderboard.sh, which provides rliable. For each rung (evaluate --list-tasks
+--json: its config and its continuous form's) and each run k < --runs:
   - the C agents: train --config RUNG --agent A --episodes N --seed k, then evaluate its policy;
   - the baselines idle, random and pd: evaluate --baseline B --config RUNG;
+  - on the rung's continuous form (a box action space), the rows random-continuous,
+    pd-continuous and linear-continuous: the same commands with --config its continuous config
+    (idle is left out: duty 0 steps as the idle action, bit for bit, so its row would be the
+    discrete one's; the tabular agent learns only a discrete space);
 each evaluation on --eval-episodes held-out episodes of evaluate --seed EVAL_BASE + k (evaluation
 seeds have their top bit set, training seeds never: the two cannot overlap). Each run's result is
-RESULTS/RUNG/AGENT/run-k.json, written atomically; a run whose result exists is skipped, so an
-interrupted leaderboard continues where it stopped. Then, per rung and agent, the interquartile mean
-(IQM) over the runs of the bound fraction and of the failure rate (1 - success rate), with 95%
-stratified-bootstrap intervals (rliable), go into the Markdown file and the figure.
+RESULTS/RUNG/AGENT/run-k.json (AGENT the row's name, e.g. pd-continuous), written atomically; a
+run whose result exists is skipped, so an interrupted leaderboard continues where it stopped.
+Then, per rung and agent, the interquartile mean (IQM) over the runs of the bound fraction and of
+the failure rate (1 - success rate), with 95% stratified-bootstrap intervals (rliable), go into
+the Markdown file and the figure (the rows on continuous forms dashed).
 
 With --deep, also Stable-Baselines3's agents (bench/leaderboard_deep.py: PPO on every form of
 every rung, SAC on the continuous ones), --deep-runs runs each of its algorithm's --deep-timesteps
@@ -18,6 +23,7 @@ stable-baselines3 (bench/requirements-deeprl.txt), which bench/leaderboard.sh --
 """
 
 import argparse
+import collections
 import importlib.util
 import json
 import os
@@ -30,6 +36,13 @@ import warnings
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 C_AGENTS = ("linear", "tabular")
 BASELINES = ("idle", "random", "pd")
+# The baselines and C agents that also fly each rung's continuous form (see the docstring).
+CONTINUOUS = ("random", "pd", "linear")
+# A C row of the board: its name, the baseline or C agent it runs, and the key of the config it
+# flies in an evaluate --list-tasks --json rung ("config", or "continuous": its continuous form).
+CRow = collections.namedtuple("CRow", "name agent form")
+C_ROWS = tuple(CRow(x, x, "config") for x in BASELINES + C_AGENTS) + tuple(
+    CRow(f"{x}-continuous", x, "continuous") for x in CONTINUOUS)
 # Run k evaluates on evaluate --seed EVAL_BASE + k.
 EVAL_BASE = 1000
 METRICS = (("bound_fraction", "bound fraction"), ("failure_rate", "failure rate"))
@@ -159,21 +172,27 @@ def shown(cmd, a):
     return " ".join(out)
 
 
-def commands(a, rung, agent, train_seed, eval_seed, run_name):
-    """The commands of a run of agent on rung (a baseline: evaluate; a C agent: train into
-    RESULTS/RUNG/AGENT/run_name, then evaluate its policy), and that training directory."""
+def commands(a, rung, row, train_seed, eval_seed, run_name):
+    """The commands of a run of row (a CRow) on rung (a baseline: evaluate; a C agent: train into
+    RESULTS/RUNG/ROW/run_name, then evaluate its policy), and that training directory."""
     ev = ["--episodes", str(a.eval_episodes), "--seed", eval_seed, "--threads", str(a.threads), "--json"]
-    if agent in BASELINES:
-        return [[tool(a, "evaluate"), "--baseline", agent, "--config", rung["config"]] + ev], None
-    run_dir = os.path.join(a.results, rung["name"], agent, run_name)
-    train = [tool(a, "train"), "--config", rung["config"], "--agent", agent, "--episodes", str(a.episodes),
+    config = rung[row.form]
+    if row.agent in BASELINES:
+        return [[tool(a, "evaluate"), "--baseline", row.agent, "--config", config] + ev], None
+    run_dir = os.path.join(a.results, rung["name"], row.name, run_name)
+    train = [tool(a, "train"), "--config", config, "--agent", row.agent, "--episodes", str(a.episodes),
              "--seed", train_seed, "--threads", str(a.threads), "--out", run_dir, "--overwrite", "--quiet"]
     return [train, [tool(a, "evaluate"), "--policy", os.path.join(run_dir, "policy.json")] + ev], run_dir
 
 
-def run_commands(a, rung, agent, k):
+def run_commands(a, rung, row, k):
     """The commands of run k."""
-    return commands(a, rung, agent, str(k), str(EVAL_BASE + k), f"train-{k}")
+    return commands(a, rung, row, str(k), str(EVAL_BASE + k), f"train-{k}")
+
+
+def flies(row, rung):
+    """Whether row has a run on rung: the rung has the form it flies (a continuous form, or none)."""
+    return rung.get(row.form) is not None
 
 
 def run_ok(cmd):
@@ -201,13 +220,16 @@ def fly(a, rungs):
     """Makes every missing run result."""
     check_settings(a)
     for rung in rungs:
-        for agent in BASELINES + C_AGENTS:
+        for row in C_ROWS:
+            if not flies(row, rung):
+                continue
+            agent = row.name
             os.makedirs(os.path.join(a.results, rung["name"], agent), exist_ok=True)
             for k in range(a.runs):
                 out = os.path.join(a.results, rung["name"], agent, f"run-{k}.json")
                 if os.path.exists(out):
                     continue
-                cmds, run_dir = run_commands(a, rung, agent, k)
+                cmds, run_dir = run_commands(a, rung, row, k)
                 t = time.monotonic()
                 for c in cmds[:-1]:
                     run_ok(c)
@@ -231,16 +253,23 @@ def load_runs(a, task, agent, n):
 
 
 def board(a, rungs):
-    """The agents of the board, in order: [{"agent", "runs", "on": {rung name: the shell loop of
-    its runs there}}]: the baselines and C agents on every rung, then the deep agents (--deep)."""
-    out = [{"agent": agent, "runs": a.runs, "on": {r["name"]: loop_command(a, r, agent) for r in rungs}}
-           for agent in BASELINES + C_AGENTS]
-    deep = {}
+    """The agents of the board, in order: [{"agent", "runs", "continuous", "on": {rung name: the
+    shell loop of its runs there}}]: the C rows (C_ROWS) on every rung that has their form, then
+    the deep agents (--deep); "continuous" is whether the row flies the rungs' continuous forms."""
+    out = []
+    for row in C_ROWS:
+        on = {r["name"]: loop_command(a, r, row) for r in rungs if flies(row, r)}
+        if on:
+            out.append({"agent": row.name, "runs": a.runs, "continuous": row.form == "continuous", "on": on})
+    deep, continuous = {}, {}
     if a.deep_jobs:
         import leaderboard_deep
+    by_name = {r["name"]: r for r in rungs}
     for job in a.deep_jobs:
         deep.setdefault(job["agent"], {})[job["rung"]] = leaderboard_deep.loop_command(a, job)
-    return out + [{"agent": agent, "runs": a.deep_runs, "on": on} for agent, on in deep.items()]
+        continuous[job["agent"]] = job["env"] == by_name[job["rung"]].get("continuous_id")
+    return out + [{"agent": agent, "runs": a.deep_runs, "continuous": continuous[agent], "on": on}
+                  for agent, on in deep.items()]
 
 
 def summarize(a, agents):
@@ -248,7 +277,7 @@ def summarize(a, agents):
     bootstrap."""
     import numpy as np
     from rliable import library as rly
-    from rliable import metrics
+    from scipy import stats
 
     # One (runs, rungs x metrics) matrix per agent: the stratified bootstrap resamples the runs of
     # each column on its own, so column c's interval is that of its rung and metric alone.
@@ -258,12 +287,16 @@ def summarize(a, agents):
                                       for k in range(row["runs"])]) for row in agents}
     # rliable's StratifiedBootstrap draws its resamples from numpy's global generator, whatever
     # its random_state: seeded here, or the intervals would differ from one summary to the next.
+    # The agents draw in turn, the C rows on continuous forms (added to the board after the others)
+    # last, so the others' intervals are those of a board without them.
+    late = {r.name for r in C_ROWS if r.form == "continuous"}
+    scores = dict(sorted(scores.items(), key=lambda kv: kv[0] in late))
     np.random.seed(0)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FutureWarning)  # arch on rliable's random_state
+        # rliable's aggregate_iqm (scipy's 25% trimmed mean) of each column, all in one call.
         point, interval = rly.get_interval_estimates(
-            scores, lambda x: np.array([metrics.aggregate_iqm(x[:, c]) for c in range(x.shape[1])]), reps=a.reps,
-            random_state=np.random.RandomState(0))
+            scores, lambda x: stats.trim_mean(x, 0.25, axis=0), reps=a.reps, random_state=np.random.RandomState(0))
     table = {}
     for agent, by in runs.items():
         for t, rs in by.items():
@@ -275,9 +308,9 @@ def summarize(a, agents):
     return table
 
 
-def loop_command(a, rung, agent):
-    """The shell loop that reproduces a row's runs (tools on PATH, run directories in the cwd)."""
-    cmds, _ = commands(a, rung, agent, "$s", f"$(({EVAL_BASE} + s))", "train-$s")
+def loop_command(a, rung, row):
+    """The shell loop that reproduces a C row's runs (tools on PATH, run directories in the cwd)."""
+    cmds, _ = commands(a, rung, row, "$s", f"$(({EVAL_BASE} + s))", "train-$s")
     return f"for s in $(seq 0 {a.runs - 1}); do " + " && ".join(shown(c, a) for c in cmds) + "; done"
 
 
@@ -294,7 +327,7 @@ def figure(a, rungs, agents, table):
         p = [table[t][row["agent"]]["bound_fraction"] for t in row["on"]]
         ax.errorbar([x[t] + dx for t in row["on"]], [v[0] for v in p],
                     yerr=[[v[0] - v[1] for v in p], [v[2] - v[0] for v in p]], marker="o", capsize=3,
-                    label=row["agent"])
+                    linestyle="--" if row["continuous"] else "-", label=row["agent"])
     ax.set_xticks(list(x.values()), list(x))
     ax.set_xlabel("rung of the task ladder")
     ax.set_ylabel("bound fraction (IQM, 95% CI)")
@@ -340,6 +373,13 @@ def markdown(a, rungs, agents, table):
         "given under each rung's title) and the failure rate (1 - success rate: episodes ended by a tilt or a fall). "
         "The command of each row runs its runs with the tools on PATH.",
         "",
+        "The rows `random-continuous`, `pd-continuous` and `linear-continuous` (dashed in the figure) fly "
+        "each rung's continuous form (`evaluate --list-tasks`: the same rocket, task and episodes with a box "
+        "action space, a duty cycle per thruster and, where the rung has one, the throttle's command): the same "
+        "commands as `random`, `pd` and `linear` with `--config` that form's config. `idle` would score there "
+        "exactly as on the discrete form (duty 0 steps as the idle action, bit for bit), and the tabular "
+        "agent learns only a discrete space.",
+        "",
         f"The runs took {sum(row['seconds'] for t in table.values() for row in t.values()):.0f} s on "
         f"{os.cpu_count()} cores (`--threads {a.threads}`; the column `s` gives each row's); each run's result is "
         "`RESULTS/RUNG/AGENT/run-k.json` (`--results`).",
@@ -352,7 +392,10 @@ def markdown(a, rungs, agents, table):
     ]
     for rung in rungs:
         out += [f"## {rung['name']}", "",
-                f"`{rung['config']}`, Gymnasium `{rung['id']}`: {rung['summary']}. The ceiling is "
+                f"`{rung['config']}`, Gymnasium `{rung['id']}`: {rung['summary']}. "
+                + (f"Its continuous form: `{rung['continuous']}`, Gymnasium `{rung['continuous_id']}`. "
+                   if rung.get("continuous") is not None else "")
+                + "The ceiling is "
                 f"{table[rung['name']]['pd']['ceiling']:.4f} of the bound on these episodes.", "",
                 "| agent | runs | bound fraction | failure rate | s | command |", "| --- | --- | --- | --- | --- | --- |"]
         for row in agents:
@@ -377,8 +420,11 @@ def deep_jobs(a, rungs, every):
 
     import rocketgym
 
-    theirs = [(t.name, t.config, t.id) for t in rocketgym.tasks()]
-    if theirs != [(r["name"], r["config"], r["id"]) for r in every]:
+    theirs = [(t.name, t.config, t.id) for t in rocketgym.tasks()] + [
+        (t.config, t.id) for t in rocketgym.tasks(continuous=True)]
+    mine = [(r["name"], r["config"], r["id"]) for r in every] + [
+        (r["continuous"], r["continuous_id"]) for r in every if r.get("continuous") is not None]
+    if theirs != mine:
         sys.exit(f"leaderboard: the rocketgym package ({rocketgym.__file__}) lists other rungs than "
                  f"{tool(a, 'evaluate')} --list-tasks: install the package of the tools' tree")
     return [j for j in leaderboard_deep.plan(rungs, every, gymnasium.registry) if j["algo"] in a.deep_algos]

@@ -1,4 +1,5 @@
-"""bench/leaderboard.sh --quick: the leaderboard script runs, resumes, and writes every rung's table."""
+"""bench/leaderboard.sh --quick: the leaderboard script runs, resumes, and writes every rung's table,
+with the C rows on each rung's continuous form."""
 
 import importlib.util
 import json
@@ -30,14 +31,27 @@ def test_leaderboard_quick_writes_a_table_per_rung_and_resumes(tmp_path):
     doc = (tmp_path / "leaderboard.md").read_text()
     assert (tmp_path / "figures" / "leaderboard.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "](figures/leaderboard.png)" in doc
-    for task in rocketgym.tasks():
+    for task, form in zip(rocketgym.tasks(), rocketgym.tasks(continuous=True)):
         table = doc.split(f"## {task.name}\n")[1].split("\n## ")[0]
-        for agent in ("idle", "random", "pd", "linear", "tabular"):
+        for agent in ("idle", "random", "pd", "linear", "tabular", "random-continuous", "pd-continuous",
+                      "linear-continuous"):
             assert f"\n| {agent} | 3 | " in table, agent
+        assert "\n| idle-continuous |" not in table and "\n| tabular-continuous |" not in table
         assert f"train --config {task.config} --agent linear --episodes 2000 --seed $s" in table
-        run = json.loads((tmp_path / "results" / task.name / "linear" / "run-2.json").read_text())
-        assert run["train_seed"] == 2 and run["eval_seed"] == 1002
-        assert run["failure_rate"] == 1 - run["evaluate"]["success_rate"]
+        assert f"train --config {form.config} --agent linear --episodes 2000 --seed $s --threads 1 --out " \
+               f"{task.name}/linear-continuous/train-$s " in table
+        assert f"evaluate --baseline pd --config {form.config} --episodes 100" in table
+        assert f"`{form.config}`, Gymnasium `{form.id}`" in table
+        for agent in ("linear", "linear-continuous"):
+            run = json.loads((tmp_path / "results" / task.name / agent / "run-2.json").read_text())
+            assert run["train_seed"] == 2 and run["eval_seed"] == 1002
+            assert run["failure_rate"] == 1 - run["evaluate"]["success_rate"]
+    # A continuous row's run is its command's: the PD law on the continuous config.
+    run = json.loads((tmp_path / "results" / "takeoff-gusts" / "pd-continuous" / "run-1.json").read_text())
+    out = subprocess.run([os.path.join(os.environ["ROCKETGYM_BIN_DIR"], "evaluate"), "--baseline", "pd", "--config",
+                          "builtin:takeoff-gusts-continuous", "--episodes", "100", "--seed", "1001", "--json"],
+                         check=True, capture_output=True, text=True).stdout
+    assert run["evaluate"] == json.loads(out)
     # A second run makes no run again; a removed result is made again, the same.
     path = tmp_path / "results" / "takeoff" / "tabular" / "run-1.json"
     before = json.loads(path.read_text())
@@ -90,3 +104,41 @@ def test_leaderboard_summary_of_the_same_runs_gives_the_same_intervals(tmp_path)
     assert leaderboard.summarize(a, agents) == first
     lo, hi = first["takeoff"]["pd"]["bound_fraction"][1:]
     assert lo < hi
+
+
+def test_leaderboard_rows_on_continuous_forms_are_only_where_a_rung_has_one_and_move_no_other_interval(tmp_path):
+    sys.path.insert(0, os.path.join(ROOT, "bench"))
+    import leaderboard
+
+    a = leaderboard.options(["--results", str(tmp_path), "--runs", "4", "--reps", "200"])
+    a.results, a.deep_jobs = str(tmp_path), []
+    rungs = [{"name": "takeoff", "config": "builtin:takeoff", "id": "", "summary": "",
+              "continuous": "builtin:takeoff-continuous", "continuous_id": ""},
+             {"name": "takeoff-hard", "config": "builtin:takeoff-hard", "id": "", "summary": "", "continuous": None,
+              "continuous_id": None}]
+    rows = leaderboard.board(a, rungs)
+    names = [row["agent"] for row in rows]
+    assert names == ["idle", "random", "pd", "linear", "tabular", "random-continuous", "pd-continuous",
+                     "linear-continuous"]
+    for row in rows:
+        assert list(row["on"]) == (["takeoff"] if row["continuous"] else ["takeoff", "takeoff-hard"]), row["agent"]
+    assert "--agent linear --episodes 50000 --seed $s --threads 1 --out takeoff/linear-continuous/train-$s" in \
+        rows[names.index("linear-continuous")]["on"]["takeoff"]
+    assert "--config builtin:takeoff-continuous" in rows[names.index("pd-continuous")]["on"]["takeoff"]
+    # A deep row after them (as --deep adds): its interval is the one of a board without them.
+    rows.append({"agent": "ppo", "runs": 4, "continuous": False, "on": dict.fromkeys(["takeoff", "takeoff-hard"])})
+    for i, row in enumerate(rows):
+        for rung in row["on"]:
+            (tmp_path / rung / row["agent"]).mkdir(parents=True)
+            for k in range(4):
+                x = 0.3 + 0.05 * i + 0.02 * k * k
+                run = {"seconds": 1.0, "bound_fraction": x, "failure_rate": 1 - x,
+                       "evaluate": {"mean_ceiling": 101.0, "mean_bound": 100.0}}
+                (tmp_path / rung / row["agent"] / f"run-{k}.json").write_text(json.dumps(run))
+    every = leaderboard.summarize(a, rows)
+    assert every["takeoff"]["linear-continuous"]["bound_fraction"][1] < every["takeoff"]["linear-continuous"][
+        "bound_fraction"][2]
+    without = leaderboard.summarize(a, [row for row in rows if not row["continuous"]])
+    for rung, by in without.items():
+        for agent, cell in by.items():
+            assert every[rung][agent] == cell, (rung, agent)
