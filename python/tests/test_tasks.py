@@ -9,6 +9,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import rocketgym
+from rg_testutil import ROOT
 
 
 def test_tasks_are_distinct_rungs_the_default_task_first():
@@ -56,3 +57,12 @@ def test_tasks_are_those_evaluate_lists():
     assert [rocketgym.Task(t["name"], t["config"], t["id"], t["summary"]) for t in rungs] == rocketgym.tasks()
     assert [(t["continuous"], t["continuous_id"]) for t in rungs if t["continuous"]] == [
         (t.config, t.id) for t in rocketgym.tasks(continuous=True)]
+
+
+def test_the_agents_docs_ladder_table_is_the_librarys():
+    with open(os.path.join(ROOT, "docs", "agents.md")) as f:
+        doc = f.read().split("### The task ladder\n")[1].split("\n#")[0]
+    rows = [line.split(" | ") for line in doc.splitlines() if line.startswith("| `")]
+    want = [[t.name, t.config, t.id, form.config, form.id]
+            for t, form in zip(rocketgym.tasks(), rocketgym.tasks(continuous=True))]
+    assert [[c.strip("|` ") for c in row] for row in rows] == want
