@@ -1,9 +1,9 @@
 """The leaderboard's deep-RL rows (bench/leaderboard.sh --deep): Stable-Baselines3's agents on
 every form of every rung, run by bench/deeprl.py, one run at a time, resumable.
 
-A rung's forms are its Gymnasium id and each other id the rocketgym package registers whose name
-begins with that id's name (RocketTakeoffHardContinuous-v0 is a form of RocketTakeoffHard-v0),
-unless it is another rung's own id. On each form, each algorithm of deeprl.ALGOS that learns on
+A rung's forms are its Gymnasium id and its continuous form's where the rocketgym package
+registers it (evaluate --list-tasks --json: "id" and "continuous_id", RocketTakeoffHard-v0 and
+RocketTakeoffHardContinuous-v0). On each form, each algorithm of deeprl.ALGOS that learns on
 its action space (PPO on every form, SAC on the Box ones): the agent named after the algorithm
 and the form's suffix (ppo; ppo-continuous and sac-continuous on a form ...Continuous-v0).
 
@@ -35,18 +35,14 @@ def stem(env_id):
 
 def forms(every, registry):
     """{rung name: its Gymnasium ids, its own first} for every rung of the ladder (every: the
-    rungs, each a dict with "name" and "id"), from registry (id -> spec) of which the ids the
-    rocketgym package registers count."""
-    own = {r["id"] for r in every}
-    out = {r["name"]: [r["id"]] for r in every}
-    for env_id, spec in registry.items():
-        if env_id in own or not str(spec.entry_point).startswith("rocketgym."):
-            continue
-        # The rung of the longest name it begins with (RocketTakeoffHard..., not RocketTakeoff...).
-        heads = [r for r in every if stem(env_id).startswith(stem(r["id"]))]
-        if heads:
-            out[max(heads, key=lambda r: len(stem(r["id"])))["name"]].append(env_id)
-    return out
+    rungs of evaluate --list-tasks --json, each a dict with "name", "id" and "continuous_id"): the
+    rung's own, and its continuous form's where the rocketgym package registers it in registry
+    (id -> spec)."""
+    def registered(env_id):
+        return env_id in registry and str(registry[env_id].entry_point).startswith("rocketgym.")
+
+    return {r["name"]: [r["id"]] + ([r["continuous_id"]] if registered(r.get("continuous_id")) else [])
+            for r in every}
 
 
 def agent_name(algo, rung_id, env_id):

@@ -24,7 +24,9 @@ HAVE_TORCH = importlib.util.find_spec("torch") is not None and importlib.util.fi
 
 
 def ladder():
-    return [{"name": t.name, "config": t.config, "id": t.id, "summary": t.summary} for t in rocketgym.tasks()]
+    """The rungs as evaluate --list-tasks --json gives them."""
+    return [{"name": t.name, "config": t.config, "id": t.id, "continuous": form.config, "continuous_id": form.id,
+             "summary": t.summary} for t, form in zip(rocketgym.tasks(), rocketgym.tasks(continuous=True))]
 
 
 def options(results, **more):
@@ -50,16 +52,23 @@ def test_every_registered_rung_gets_ppo_and_a_box_form_gets_sac_too():
         (t.name, "ppo", t.id) for t in rocketgym.tasks()]
     for j in jobs:
         assert j["algo"] in deeprl.algos_for(gymnasium.make(j["env"]).action_space)
-    # A continuous form belongs to the rung of the longest name it begins with; SAC learns on it.
+    assert {j["env"] for j in jobs if j["algo"] == "sac"} == {t.id for t in rocketgym.tasks(continuous=True)}
+    # A rung's continuous form is the ladder's (not any id its name begins), where the package
+    # registers it; SAC learns on it.
     spec = gymnasium.spec(every[0]["id"])
-    rungs = [{"name": "takeoff", "id": "RocketTakeoff-v0"}, {"name": "takeoff-hard", "id": "RocketTakeoffHard-v0"}]
+    rungs = [{"name": "takeoff", "id": "RocketTakeoff-v0", "continuous_id": "RocketTakeoffContinuous-v0"},
+             {"name": "takeoff-hard", "id": "RocketTakeoffHard-v0", "continuous_id": "RocketTakeoffHardContinuous-v0"},
+             {"name": "takeoff-air", "id": "RocketTakeoffAir-v0", "continuous_id": None}]
     registry = {t["id"]: spec for t in rungs}
     registry.update({"RocketTakeoffHardContinuous-v0": spec, "RocketTakeoffContinuous-v0": spec,
-                     "CartPole-v1": gymnasium.spec("CartPole-v1")})
+                     "RocketTakeoffHardOther-v0": spec, "CartPole-v1": gymnasium.spec("CartPole-v1")})
+    assert leaderboard_deep.forms(rungs, registry) == {
+        "takeoff": ["RocketTakeoff-v0", "RocketTakeoffContinuous-v0"],
+        "takeoff-hard": ["RocketTakeoffHard-v0", "RocketTakeoffHardContinuous-v0"], "takeoff-air": ["RocketTakeoffAir-v0"]}
     box = gymnasium.spaces.Box(0, 1, (4,), dtype=np.float32)
     space = {"RocketTakeoff-v0": gymnasium.spaces.Discrete(16), "RocketTakeoffHard-v0": gymnasium.spaces.Discrete(16),
              "RocketTakeoffContinuous-v0": box, "RocketTakeoffHardContinuous-v0": box}
-    jobs = leaderboard_deep.plan(rungs[1:], rungs, registry, space.__getitem__)
+    jobs = leaderboard_deep.plan(rungs[1:2], rungs, registry, space.__getitem__)
     assert [(j["rung"], j["agent"], j["algo"], j["env"]) for j in jobs] == [
         ("takeoff-hard", "ppo", "ppo", "RocketTakeoffHard-v0"),
         ("takeoff-hard", "ppo-continuous", "ppo", "RocketTakeoffHardContinuous-v0"),
