@@ -150,7 +150,8 @@ static PyObject *mod_ladder(PyObject *mod, PyObject *noargs)
     PyObject *list = PyList_New(0);
     const rg_rung *r;
     for (int i = 0; list && (r = rg_ladder_rung(i)); i++) {
-        PyObject *t = Py_BuildValue("(sssszz)", r->name, r->config, r->gym_id, r->summary, r->continuous, r->continuous_id);
+        PyObject *t =
+            Py_BuildValue("(sssszz)", r->name, r->config, r->gym_id, r->summary, r->continuous, r->continuous_id);
         if (!t || PyList_Append(list, t) < 0)
             Py_CLEAR(list);
         Py_XDECREF(t);
@@ -183,7 +184,8 @@ static PyMethodDef module_methods[] = {
     {"evaluate", mod_evaluate, METH_VARARGS, "evaluate(policy, model, episodes, seed, threads, returns) -> dict"},
     {"eval_seed", mod_eval_seed, METH_VARARGS, "eval_seed(seed, j) -> int"},
     {"failure_name", mod_failure_name, METH_O, "The name of a failure code."},
-    {"ladder", mod_ladder, METH_NOARGS, "ladder() -> [(name, config, gym_id, summary, continuous, continuous_id)], easiest first"},
+    {"ladder", mod_ladder, METH_NOARGS,
+     "ladder() -> [(name, config, gym_id, summary, continuous, continuous_id)], easiest first"},
     {"strerror", mod_strerror, METH_O, "The text of an error code."},
     {"version", mod_version, METH_NOARGS, "The library's version, MAJOR.MINOR.PATCH."},
     {NULL, NULL, 0, NULL}};
