@@ -320,7 +320,7 @@ def figure(a, rungs, agents, table):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(7.2, 4.0), dpi=100)
+    fig, ax = plt.subplots(figsize=(8.0, 4.0), dpi=100)
     x = {r["name"]: i for i, r in enumerate(rungs)}
     for i, row in enumerate(agents):
         dx = (i - (len(agents) - 1) / 2) * 0.06
@@ -328,7 +328,7 @@ def figure(a, rungs, agents, table):
         ax.errorbar([x[t] + dx for t in row["on"]], [v[0] for v in p],
                     yerr=[[v[0] - v[1] for v in p], [v[2] - v[0] for v in p]], marker="o", capsize=3,
                     linestyle="--" if row["continuous"] else "-", label=row["agent"])
-    ax.set_xticks(list(x.values()), list(x))
+    ax.set_xticks(list(x.values()), list(x), fontsize="small")  # the rungs' names side by side, not overlapping
     ax.set_xlabel("rung of the task ladder")
     ax.set_ylabel("bound fraction (IQM, 95% CI)")
     ax.set_ylim(-0.05, 1.1)
