@@ -353,6 +353,10 @@ def markdown(a, rungs, agents, table):
     def cell(v):
         return f"{v[0]:.4f} [{v[1]:.4f}, {v[2]:.4f}]"
 
+    def names(xs):
+        xs = [f"`{x}`" for x in xs]
+        return " and ".join(filter(None, [", ".join(xs[:-1]), xs[-1]]))
+
     out = [
         "# Leaderboard",
         "",
@@ -373,10 +377,10 @@ def markdown(a, rungs, agents, table):
         "given under each rung's title) and the failure rate (1 - success rate: episodes ended by a tilt or a fall). "
         "The command of each row runs its runs with the tools on PATH.",
         "",
-        "The rows `random-continuous`, `pd-continuous` and `linear-continuous` (dashed in the figure) fly "
+        f"The rows {names(r.name for r in C_ROWS if r.form == 'continuous')} (dashed in the figure) fly "
         "each rung's continuous form (`evaluate --list-tasks`: the same rocket, task and episodes with a box "
         "action space, a duty cycle per thruster and, where the rung has one, the throttle's command): the same "
-        "commands as `random`, `pd` and `linear` with `--config` that form's config. `idle` would score there "
+        f"commands as {names(CONTINUOUS)} with `--config` that form's config. `idle` would score there "
         "exactly as on the discrete form (duty 0 steps as the idle action, bit for bit), and the tabular "
         "agent learns only a discrete space.",
         "",
