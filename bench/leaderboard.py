@@ -322,11 +322,16 @@ def figure(a, rungs, agents, table):
 
     fig, ax = plt.subplots(figsize=(8.0, 4.0), dpi=100)
     x = {r["name"]: i for i, r in enumerate(rungs)}
+    # One colour per agent, its two forms alike (solid discrete, dashed continuous): more rows than
+    # the colour cycle has would otherwise repeat colours across agents.
+    kinds = list(dict.fromkeys(row["agent"].removesuffix("-continuous") for row in agents))
+    colours = plt.get_cmap("tab10" if len(kinds) <= 10 else "tab20")
     for i, row in enumerate(agents):
         dx = (i - (len(agents) - 1) / 2) * 0.06
         p = [table[t][row["agent"]]["bound_fraction"] for t in row["on"]]
         ax.errorbar([x[t] + dx for t in row["on"]], [v[0] for v in p],
                     yerr=[[v[0] - v[1] for v in p], [v[2] - v[0] for v in p]], marker="o", capsize=3,
+                    color=colours(kinds.index(row["agent"].removesuffix("-continuous"))),
                     linestyle="--" if row["continuous"] else "-", label=row["agent"])
     ax.set_xticks(list(x.values()), list(x), fontsize="small")  # the rungs' names side by side, not overlapping
     ax.set_xlabel("rung of the task ladder")
@@ -345,6 +350,33 @@ def deep_markdown(a):
     import leaderboard_deep
 
     return leaderboard_deep.markdown(a, a.deep_jobs)
+
+
+def order_breaks(rungs, agents, table):
+    """Where an agent scores better on a rung than on the one below it (the rungs easiest first):
+    its IQM bound fraction there above the upper end of its interval on the lower rung. Returns
+    [(agent, lower rung, higher rung, lower (iqm, lo, hi), higher (iqm, lo, hi))]."""
+    out = []
+    names = [r["name"] for r in rungs]
+    for row in agents:
+        on = [t for t in names if t in row["on"]]
+        for lower, higher in zip(on, on[1:]):
+            lo, hi = table[lower][row["agent"]]["bound_fraction"], table[higher][row["agent"]]["bound_fraction"]
+            if hi[0] > lo[2]:
+                out.append((row["agent"], lower, higher, lo, hi))
+    return out
+
+
+def order_markdown(rungs, agents, table):
+    """The board's paragraph on the ladder's order (order_breaks)."""
+    breaks = order_breaks(rungs, agents, table)
+    head = ("Up the ladder: an agent scores better on a rung than on the one below when its IQM bound fraction "
+            "there is above its interval's upper end on the lower rung. ")
+    if not breaks:
+        return [head + "No agent does.", ""]
+    return [head + "These do: " + "; ".join(
+        f"`{agent}` on {higher} ({h[0]:.4f}) over {lower} ({l[0]:.4f} [{l[1]:.4f}, {l[2]:.4f}])"
+        for agent, lower, higher, l, h in breaks) + ".", ""]
 
 
 def markdown(a, rungs, agents, table):
@@ -393,7 +425,7 @@ def markdown(a, rungs, agents, table):
         "(`bench/leaderboard_deep.py`), given time: they are not on this board.", ""]) + [
         f"![each agent's bound fraction across the rungs]({os.path.relpath(a.figure, os.path.dirname(os.path.abspath(a.doc)))})",
         "",
-    ]
+    ] + order_markdown(rungs, agents, table)
     for rung in rungs:
         out += [f"## {rung['name']}", "",
                 f"`{rung['config']}`, Gymnasium `{rung['id']}`: {rung['summary']}. "

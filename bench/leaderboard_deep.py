@@ -149,7 +149,8 @@ def markdown(a, jobs):
         "with `bench/deeprl.py --seed k` for "
         + " and ".join(f"{a.deep_timesteps[x]} environment steps ({x.upper()})" for x in algos) + " with SB3's default "
         "hyperparameters (`\"MlpPolicy\"`; "
-        + "; ".join(f"{x.upper()} from {deeprl.ALGOS[x]['n_envs']} environments of SB3's `make_vec_env`" for x in algos)
+        + "; ".join(f"{x.upper()} from {deeprl.ALGOS[x]['n_envs']} environment{'s' if deeprl.ALGOS[x]['n_envs'] != 1 else ''} "
+                     "of SB3's `make_vec_env`" for x in algos)
         + "; observations and rewards normalized by SB3's `VecNormalize`, as `examples/python/sb3_ppo.py` does; "
         "torch on the CPU, one thread), then flies its deterministic policy on the C runs' episodes of the same k "
         f"(`evaluate --seed {a.eval_base} + k --episodes {a.eval_episodes}`). "

@@ -142,3 +142,27 @@ def test_leaderboard_rows_on_continuous_forms_are_only_where_a_rung_has_one_and_
     for rung, by in without.items():
         for agent, cell in by.items():
             assert every[rung][agent] == cell, (rung, agent)
+
+
+def test_leaderboard_order_breaks_name_an_agent_above_its_interval_on_the_rung_below():
+    sys.path.insert(0, os.path.join(ROOT, "bench"))
+    import leaderboard
+
+    rungs = [{"name": n} for n in ("takeoff", "takeoff-hard", "takeoff-air")]
+    agents = [{"agent": "pd", "on": dict.fromkeys(["takeoff", "takeoff-hard", "takeoff-air"])},
+              {"agent": "sac", "on": dict.fromkeys(["takeoff", "takeoff-air"])}]
+    bf = {("takeoff", "pd"): (0.99, 0.98, 0.995), ("takeoff-hard", "pd"): (0.994, 0.99, 0.996),
+          ("takeoff-air", "pd"): (0.9, 0.8, 0.95), ("takeoff", "sac"): (0.4, 0.3, 0.5),
+          ("takeoff-air", "sac"): (0.51, 0.45, 0.6)}
+    table = {}
+    for (t, agent), v in bf.items():
+        table.setdefault(t, {})[agent] = {"bound_fraction": v}
+    # pd's 0.994 on takeoff-hard is within takeoff's interval; sac's 0.51 on takeoff-air (the rung
+    # above takeoff among its rungs) is above it.
+    assert leaderboard.order_breaks(rungs, agents, table) == [("sac", "takeoff", "takeoff-air", (0.4, 0.3, 0.5),
+                                                               (0.51, 0.45, 0.6))]
+    text = leaderboard.order_markdown(rungs, agents, table)[0]
+    assert "`sac` on takeoff-air (0.5100) over takeoff (0.4000 [0.3000, 0.5000])" in text
+    table["takeoff-air"]["sac"]["bound_fraction"] = (0.5, 0.45, 0.6)
+    assert leaderboard.order_breaks(rungs, agents, table) == []
+    assert leaderboard.order_markdown(rungs, agents, table)[0].endswith("No agent does.")
