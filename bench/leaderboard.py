@@ -32,6 +32,7 @@ import subprocess
 import sys
 import time
 import warnings
+import zlib
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 C_AGENTS = ("linear", "tabular")
@@ -286,17 +287,19 @@ def summarize(a, agents):
     scores = {row["agent"]: np.array([[runs[row["agent"]][t][k][key] for t, key in cols[row["agent"]]]
                                       for k in range(row["runs"])]) for row in agents}
     # rliable's StratifiedBootstrap draws its resamples from numpy's global generator, whatever
-    # its random_state: seeded here, or the intervals would differ from one summary to the next.
-    # The agents draw in turn, the C rows on continuous forms (added to the board after the others)
-    # last, so the others' intervals are those of a board without them.
-    late = {r.name for r in C_ROWS if r.form == "continuous"}
-    scores = dict(sorted(scores.items(), key=lambda kv: kv[0] in late))
-    np.random.seed(0)
+    # its random_state: seeded here, or the intervals would differ from one summary to the next,
+    # and seeded per row (by the CRC-32 of its name), so that a row's interval depends on its runs
+    # alone, not on which other rows the board has (a board of the C rows alone, as a clean clone
+    # makes in minutes, gives them the intervals of the board with the deep rows).
+    point, interval = {}, {}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FutureWarning)  # arch on rliable's random_state
-        # rliable's aggregate_iqm (scipy's 25% trimmed mean) of each column, all in one call.
-        point, interval = rly.get_interval_estimates(
-            scores, lambda x: stats.trim_mean(x, 0.25, axis=0), reps=a.reps, random_state=np.random.RandomState(0))
+        for agent, x in scores.items():
+            np.random.seed(zlib.crc32(agent.encode()))
+            # rliable's aggregate_iqm (scipy's 25% trimmed mean) of each column, all in one call.
+            p, i = rly.get_interval_estimates({agent: x}, lambda y: stats.trim_mean(y, 0.25, axis=0), reps=a.reps,
+                                              random_state=np.random.RandomState(0))
+            point[agent], interval[agent] = p[agent], i[agent]
     table = {}
     for agent, by in runs.items():
         for t, rs in by.items():
@@ -404,7 +407,7 @@ def markdown(a, rungs, agents, table):
         "bit set and training seeds never, so no evaluation episode was trained on.",
         "",
         "Each cell is the interquartile mean (IQM) over the runs with its 95% stratified-bootstrap "
-        f"interval ({a.reps} replications, rliable {version('rliable')}, numpy's global seed 0): the bound "
+        f"interval ({a.reps} replications, rliable {version('rliable')}, numpy's global generator seeded per row by the CRC-32 of its name, so a row's interval depends on its runs alone): the bound "
         "fraction (mean return / mean bound; slightly above 1 is possible, never above the ceiling, "
         "given under each rung's title) and the failure rate (1 - success rate: episodes ended by a tilt or a fall). "
         "The command of each row runs its runs with the tools on PATH.",

@@ -142,6 +142,11 @@ def test_leaderboard_rows_on_continuous_forms_are_only_where_a_rung_has_one_and_
     for rung, by in without.items():
         for agent, cell in by.items():
             assert every[rung][agent] == cell, (rung, agent)
+    # And the C rows' intervals are those of a board without the deep row (a clean clone's C rows).
+    c_only = leaderboard.summarize(a, rows[:-1])
+    for rung, by in c_only.items():
+        for agent, cell in by.items():
+            assert every[rung][agent] == cell, (rung, agent)
 
 
 def test_leaderboard_order_breaks_name_an_agent_above_its_interval_on_the_rung_below():
