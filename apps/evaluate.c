@@ -43,9 +43,10 @@ static const cli_option options[] = {
      "\"id\", \"continuous\", \"continuous_id\", \"summary\"}, null for none)",
      CLI_ONE_OF, NULL},
     {"tasks", "LIST", CLI_TEXT, OFF(tasks), 0, 0, NULL,
-     "score the policy or baseline on each rung of LIST (all, or names joined by commas; see --list-tasks), one "
-     "table per rung (with --json, one object keyed by rung); not with --config, --schedule, --trajectory-out or "
-     "--video",
+     "score the policy or baseline on each task of LIST (all: every rung; continuous: every rung's continuous "
+     "form; or names joined by commas, each a rung's or its continuous form's, e.g. takeoff-air-continuous; see "
+     "--list-tasks), one table per task (with --json, one object keyed by task); not with --config, --schedule, "
+     "--trajectory-out or --video",
      0, NULL},
     {"config", "FILE", CLI_TEXT, OFF(config), 0, 0,
      "the policy's or schedules' embedded config; builtin:takeoff for a baseline",
@@ -94,11 +95,17 @@ static void print_row(const char *name, const rg_eval_stats *s)
            s->success_rate, s->bound_fraction);
 }
 
-/* The table's title; rung (may be NULL) names the ladder's rung it is of. */
-static void print_header(const rg_rung *rung, int episodes, uint64_t seed)
+/* A task of --tasks: a rung of the ladder or its continuous form, by its name, config and
+ * Gymnasium id. */
+typedef struct task_form {
+    const char *name, *config, *id;
+} task_form;
+
+/* The table's title; form (may be NULL) names the task it is of. */
+static void print_header(const task_form *form, int episodes, uint64_t seed)
 {
-    if (rung)
-        printf("%s (%s, %s): ", rung->name, rung->config, rung->gym_id);
+    if (form)
+        printf("%s (%s, %s): ", form->name, form->config, form->id);
     printf("%d held-out episodes, seed %" PRIu64 "\n", episodes, seed);
     printf("%-12s %23s %12s %9s %9s\n", "policy", "return (m)", "max alt (m)", "success", "of bound");
 }
@@ -328,9 +335,9 @@ static int open_policy(const settings *a, rg_model **m, rg_policy **p)
     return RG_EXIT_OK;
 }
 
-/* Evaluates p and prints its JSON object then json_end, or its table (of rung, may be NULL): the
+/* Evaluates p and prints its JSON object then json_end, or its table (of form, may be NULL): the
  * policy, the baselines beside a --policy, the bound and the ceiling. Returns the exit status. */
-static int score(const settings *a, const rg_policy *p, const rg_rung *rung, const char *json_end)
+static int score(const settings *a, const rg_policy *p, const task_form *form, const char *json_end)
 {
     const rg_model *mm = rg_policy_model(p);
     const int root = mpi.comm.rank == 0, episodes = (int)a->episodes, threads = (int)a->threads;
@@ -349,7 +356,7 @@ static int score(const settings *a, const rg_policy *p, const rg_rung *rung, con
             print_json(&st, json_end);
     } else {
         if (root) {
-            print_header(rung, episodes, a->seed);
+            print_header(form, episodes, a->seed);
             print_row(rg_policy_kind(p), &st);
         }
         if (a->policy)
@@ -424,48 +431,71 @@ static void list_tasks(int json)
         printf("%s]\n", rg_ladder_rung(0) ? "" : "[");
 }
 
-/* A rung --tasks scores, its model and the policy in it. */
+/* A task --tasks scores, its model and the policy in it. */
 typedef struct task {
-    const rg_rung *rung;
+    task_form form;
     rg_model *m;
     rg_policy *p;
 } task;
 
-/* Sets the rungs of t (room for every rung of the ladder) to those list names ("all", or names
- * joined by commas, each once), in its order; returns their count, or -1 after saying what is
- * wrong. */
+/* The ladder's continuous forms are builtins: their name is their config's without the prefix. */
+static const char builtin_prefix[] = "builtin:";
+
+/* Sets *f to rung r's task (continuous: its continuous form's); returns 0 when it has none. */
+static int task_of(const rg_rung *r, int continuous, task_form *f)
+{
+    if (!continuous) {
+        *f = (task_form){r->name, r->config, r->gym_id};
+        return 1;
+    }
+    if (!r->continuous || strncmp(r->continuous, builtin_prefix, sizeof builtin_prefix - 1) != 0)
+        return 0;
+    *f = (task_form){r->continuous + sizeof builtin_prefix - 1, r->continuous, r->continuous_id};
+    return 1;
+}
+
+/* Sets the tasks of t (room for every rung of the ladder and its continuous form) to those list
+ * names ("all": every rung; "continuous": every rung's continuous form; or names joined by commas,
+ * each a rung's or a continuous form's, each once), in its order; returns their count, or -1 after
+ * saying what is wrong. */
 static int parse_tasks(const char *list, task *t)
 {
     int n = 0;
-    if (strcmp(list, "all") == 0) {
-        while ((t[n].rung = rg_ladder_rung(n)))
-            n++;
+    const rg_rung *r;
+    const int every_form = strcmp(list, "continuous") == 0;
+    if (every_form || strcmp(list, "all") == 0) {
+        for (int i = 0; (r = rg_ladder_rung(i)); i++)
+            n += task_of(r, every_form, &t[n].form);
         return n;
     }
     for (const char *s = list;; s++) {
         const size_t len = strcspn(s, ",");
-        const rg_rung *r = NULL;
-        for (int i = 0; (r = rg_ladder_rung(i)); i++)
-            if (strlen(r->name) == len && strncmp(r->name, s, len) == 0)
-                break;
-        if (!r) {
-            cli_error(TOOL, "--tasks: no task '%.*s' (evaluate --list-tasks lists them, or all)", (int)len, s);
+        task_form f = {NULL, NULL, NULL};
+        for (int i = 0; !f.name && (r = rg_ladder_rung(i)); i++)
+            for (int continuous = 0; continuous < 2; continuous++) {
+                task_form g;
+                if (task_of(r, continuous, &g) && strlen(g.name) == len && strncmp(g.name, s, len) == 0)
+                    f = g;
+            }
+        if (!f.name) {
+            cli_error(TOOL, "--tasks: no task '%.*s' (evaluate --list-tasks lists them, or all, or continuous)",
+                      (int)len, s);
             return -1;
         }
         for (int k = 0; k < n; k++)
-            if (t[k].rung == r) {
-                cli_error(TOOL, "--tasks: %s is named twice", r->name);
+            if (strcmp(t[k].form.name, f.name) == 0) {
+                cli_error(TOOL, "--tasks: %s is named twice", f.name);
                 return -1;
             }
-        t[n++].rung = r;
+        t[n++].form = f;
         s += len;
         if (!*s)
             return n;
     }
 }
 
-/* --tasks: scores --policy or --baseline on each rung of the list, every rung's policy loaded
- * before any output (a policy that does not fit one rung prints nothing). Returns the exit status. */
+/* --tasks: scores --policy or --baseline on each task of the list, every task's policy loaded
+ * before any output (a policy that does not fit one task prints nothing). Returns the exit status. */
 static int score_tasks(const settings *a)
 {
     static const char *const alone[] = {"config", "schedule", "trajectory-out", "video"};
@@ -478,6 +508,7 @@ static int score_tasks(const settings *a)
     int count = 0;
     while (rg_ladder_rung(count))
         count++;
+    count *= 2; // each rung and its continuous form
     task *t = calloc((size_t)count + 1, sizeof *t);
     if (!t) {
         cli_error(TOOL, "%s", rg_strerror(RG_ENOMEM));
@@ -486,16 +517,16 @@ static int score_tasks(const settings *a)
     const int n = parse_tasks(a->tasks, t), root = mpi.comm.rank == 0;
     int status = n < 0 ? RG_EXIT_USAGE : RG_EXIT_OK;
     for (int i = 0; i < n && status == RG_EXIT_OK; i++)
-        status = (t[i].m = cli_model(TOOL, t[i].rung->config, NULL)) ? open_policy(a, &t[i].m, &t[i].p) : RG_EXIT_USAGE;
+        status = (t[i].m = cli_model(TOOL, t[i].form.config, NULL)) ? open_policy(a, &t[i].m, &t[i].p) : RG_EXIT_USAGE;
     for (int i = 0; i < n && status == RG_EXIT_OK; i++) {
         if (root && a->json) {
             printf("%s", i ? ", " : "{");
-            cli_json_string(t[i].rung->name);
+            cli_json_string(t[i].form.name);
             printf(": ");
         } else if (root && i) {
             printf("\n");
         }
-        status = score(a, t[i].p, t[i].rung, i + 1 < n ? "" : "}\n");
+        status = score(a, t[i].p, &t[i].form, i + 1 < n ? "" : "}\n");
     }
     for (int i = 0; i < count; i++) {
         rg_policy_free(t[i].p);
@@ -628,7 +659,7 @@ static const cli_tool tool = {
     "Usage: evaluate (--policy FILE | --schedule FILE | --baseline NAME) [--config FILE]\n"
     "                [--episodes N] [--seed S] [--threads T] [--json] [--trajectory-out FILE]\n"
     "                [--video FILE] [--video-size N] [--mpi]\n"
-    "       evaluate (--policy FILE | --baseline NAME) --tasks all|NAME,... [--episodes N] [--seed S]\n"
+    "       evaluate (--policy FILE | --baseline NAME) --tasks all|continuous|NAME,... [--episodes N] [--seed S]\n"
     "                [--threads T] [--json] [--mpi]\n"
     "       evaluate --list-tasks [--json]\n"
     "Score a policy on held-out episodes: mean +- std return, mean max altitude, success rate,\n"

@@ -872,6 +872,55 @@ static void evaluate_bound_and_ceiling_rows_show_their_mean_and_spread_over_the_
     tu_remove_tree(tmp);
 }
 
+static void evaluate_tasks_continuous_scores_each_rungs_continuous_form_as_its_config_would(void **state)
+{
+    (void)state;
+    char tmp[1024];
+    tu_tmpdir(tmp, sizeof tmp, "train");
+    // --tasks continuous: one object keyed by each rung's continuous form, each what --config gives.
+    const char *all[] = {"--baseline", "pd",     "--tasks", "continuous", "--episodes",
+                         "20",         "--seed", "9",       "--json",     NULL};
+    tu_result r = tool_ok(EVALUATE, tmp, all);
+    cJSON *j = cJSON_Parse(r.out);
+    assert_non_null(j);
+    int forms = 0;
+    for (const rg_rung *g; (g = rg_ladder_rung(forms)); forms++) {
+        assert_non_null(g->continuous); // every rung has one today
+        const char *name = g->continuous + strlen("builtin:");
+        const char *one[] = {"--baseline", "pd",     "--config", g->continuous, "--episodes",
+                             "20",         "--seed", "9",        "--json",      NULL};
+        tu_result o = tool_ok(EVALUATE, tmp, one);
+        cJSON *alone = cJSON_Parse(o.out);
+        assert_true(cJSON_Compare(jobj(j, name), alone, 1));
+        cJSON_Delete(alone);
+        tu_result_free(&o);
+    }
+    assert_int_equal(cJSON_GetArraySize(j), forms);
+    cJSON_Delete(j);
+    tu_result_free(&r);
+    // A form named beside a rung, in the list's order, one table each with the form's config and id.
+    const char *two[] = {"--baseline", "pd", "--tasks", "takeoff-air-continuous,takeoff", "--episodes", "5", NULL};
+    r = tool_ok(EVALUATE, tmp, two);
+    const char *air = strstr(r.out, "takeoff-air-continuous (builtin:takeoff-air-continuous, "
+                                    "RocketTakeoffAirContinuous-v0): 5 held-out"),
+               *easy = strstr(r.out, "\ntakeoff (builtin:takeoff, RocketTakeoff-v0): 5 held-out");
+    if (!air || !easy || easy < air)
+        fail_msg("not two tables, takeoff-air-continuous first:\n%s", r.out);
+    tu_result_free(&r);
+    // Named twice, or unknown: exit 2, one line, nothing on stdout.
+    const char *twice[] = {"--baseline", "pd", "--tasks", "takeoff-continuous,takeoff-continuous", NULL};
+    const char *unknown[] = {"--baseline", "pd", "--tasks", "takeoff-hard-continuous-v0", NULL};
+    const char *const *bad[] = {twice, unknown};
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        r = tool(EVALUATE, tmp, bad[k]);
+        assert_int_equal(r.status, 2);
+        assert_string_equal(r.out, "");
+        assert_non_null(strstr(r.err, "--tasks: "));
+        tu_result_free(&r);
+    }
+    tu_remove_tree(tmp);
+}
+
 static void evaluate_tasks_scores_every_rung_as_its_own_config_would(void **state)
 {
     (void)state;
@@ -1662,6 +1711,7 @@ static const struct CMUnitTest tests[] = {
     cmocka_unit_test(evaluate_json_prints_the_documented_keys),
     cmocka_unit_test(evaluate_bound_and_ceiling_rows_show_their_mean_and_spread_over_the_episodes),
     cmocka_unit_test(evaluate_tasks_scores_every_rung_as_its_own_config_would),
+    cmocka_unit_test(evaluate_tasks_continuous_scores_each_rungs_continuous_form_as_its_config_would),
     cmocka_unit_test(evaluate_trajectory_out_writes_simulates_csv_gzipped),
     cmocka_unit_test(evaluate_bad_policy_files_exit_2_with_one_line_naming_file_and_key),
     cmocka_unit_test(train_usage_errors_exit_2_without_output),
