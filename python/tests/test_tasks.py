@@ -66,3 +66,17 @@ def test_the_agents_docs_ladder_table_is_the_librarys():
     want = [[t.name, t.config, t.id, form.config, form.id]
             for t, form in zip(rocketgym.tasks(), rocketgym.tasks(continuous=True))]
     assert [[c.strip("|` ") for c in row] for row in rows] == want
+
+
+@pytest.mark.skipif(not os.environ.get("ROCKETGYM_BIN_DIR"), reason="needs the tools (ROCKETGYM_BIN_DIR)")
+@pytest.mark.parametrize("which", ["all", "continuous"])
+def test_evaluate_on_every_task_equals_the_evaluate_tools_tasks(which):
+    out = subprocess.run([os.path.join(os.environ["ROCKETGYM_BIN_DIR"], "evaluate"), "--baseline", "pd", "--tasks",
+                          which, "--episodes", "50", "--seed", "7", "--json"],
+                         check=True, capture_output=True, text=True).stdout
+    tool = json.loads(out)
+    mine = {t.name: rocketgym.evaluate(rocketgym.baseline_policy("pd", t.config), episodes=50, seed=7)
+            for t in rocketgym.tasks(continuous=which == "continuous")}
+    assert list(mine) == list(tool)
+    for name, r in mine.items():
+        assert r == pytest.approx(tool[name], rel=1e-15), name
