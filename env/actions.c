@@ -489,26 +489,23 @@ const rg_action_ops *rg_action_kind(int32_t kind)
     return kind >= 0 && kind < (int32_t)(sizeof kinds / sizeof kinds[0]) ? kinds[kind] : NULL;
 }
 
+/* Whether b's steps need neither budgets nor a thruster count and its mask table holds every
+ * action (bits <= RG_WTAB_BITS): the plain passes' condition. */
+static int plain_counts(const rg_batch *b)
+{
+    return b->n_budget == 0 && b->bits <= RG_WTAB_BITS && b->thruster_cost == 0.0;
+}
+
 const rg_action_ops *rg_batch_actions(const rg_batch *b, uint32_t always)
 {
     const rg_action_config *ac = b->acfg;
     if (ac->gimbal_engine >= 0) // a box's (action_config.c refuses a discrete one)
         return &box_gimbal;
-    // A discrete space's plain shares: the mask table holds its thrusters' masks (bits <= RG_WTAB_BITS)
-    const int plain_shares = b->n_budget == 0 && b->bits <= RG_WTAB_BITS && b->thruster_cost == 0.0;
-    if (ac->valve_delay > 0 && ac->kind == RG_ACTION_DISCRETE) // the valves' shares (rg_valve_shares)
-        return ac->throttle_engine >= 0 ? (plain_shares ? &throttled_plain : &throttled)
-                                        : (plain_shares ? &valved_plain : &valved);
-    if (ac->throttle_engine >= 0 && ac->kind == RG_ACTION_BOX)
-        return &box;
-    if (ac->throttle_engine >= 0)
-        return plain_shares ? &throttled_plain : &throttled;
-    const int simple = b->n_budget == 0 && b->bits <= RG_WTAB_BITS && b->thruster_cost == 0.0 && !b->tanks;
+    const int plain = plain_counts(b), te = ac->throttle_engine;
+    if (ac->kind == RG_ACTION_DISCRETE && (te >= 0 || ac->valve_delay > 0)) // shares, not the mask's 0 and 1
+        return te >= 0 ? (plain ? &throttled_plain : &throttled) : (plain ? &valved_plain : &valved);
     const int always_first = (always & (always + 1)) == 0 && ac->min_duty == 0.0f && ac->valve_delay == 0; // 0..01..1
-    return ac->kind == RG_ACTION_BOX && simple && always_first ? &box_plain : kinds[ac->kind];
+    return ac->kind == RG_ACTION_BOX && plain && !b->tanks && te < 0 && always_first ? &box_plain : kinds[ac->kind];
 }
 
-int rg_batch_plain_actions(const rg_batch *b)
-{
-    return b->act == &discrete && b->n_budget == 0 && b->bits <= RG_WTAB_BITS && b->thruster_cost == 0.0 && !b->tanks;
-}
+int rg_batch_plain_actions(const rg_batch *b) { return b->act == &discrete && plain_counts(b) && !b->tanks; }

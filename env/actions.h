@@ -29,10 +29,9 @@ const rg_action_ops *rg_action_kind(int32_t kind);
 
 /* The form of b's kind of space that its model's action section and its fields need (rg_batch_init
  * sets b->act to it once the rest is set), always the always-on engines' mask, in this order: a
- * gimballed box's; a discrete space's through valves of a delay (throttled or not); a throttled
- * box's; a throttled discrete space's (from the mask table when no budget and no thruster count
- * shape a step); a box's without the table's checks when nothing but the duties shapes the
- * wrench; else the kind's own. */
+ * gimballed box's; a discrete space's of shares, throttled or through valves of a delay (from the
+ * mask table when no budget and no thruster count shape a step); a box's without the table's
+ * checks when nothing but the duties shapes the wrench; else the kind's own. */
 const rg_action_ops *rg_batch_actions(const rg_batch *b, uint32_t always);
 
 /* The engines action fires, always-on ones (always) included, no budgets applied. */
