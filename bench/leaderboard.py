@@ -54,6 +54,13 @@ DEEP_NEEDS = ("rocketgym", "stable_baselines3", "torch")
 DEEP_TIMESTEPS = {"ppo": 1000000, "sac": 100000}
 
 
+def known_algo(algo):
+    """algo, one of DEEP_TIMESTEPS's, or the options' error naming them."""
+    if algo not in DEEP_TIMESTEPS:
+        raise argparse.ArgumentTypeError(f"no algorithm '{algo}' (there are {', '.join(DEEP_TIMESTEPS)})")
+    return algo
+
+
 def budgets(text):
     """--deep-timesteps: N (every algorithm) or ALGO=N[,ALGO=N] (the others keep DEEP_TIMESTEPS')."""
     if "=" not in text:
@@ -62,19 +69,13 @@ def budgets(text):
     out = dict(DEEP_TIMESTEPS)
     for item in text.split(","):
         algo, _, n = item.partition("=")
-        if algo not in DEEP_TIMESTEPS:
-            raise argparse.ArgumentTypeError(f"no algorithm '{algo}' (there are {', '.join(DEEP_TIMESTEPS)})")
-        out[algo] = int(n)
+        out[known_algo(algo)] = int(n)
     return out
 
 
 def algos(text):
     """--deep-algos: ALGO[,ALGO] of DEEP_TIMESTEPS."""
-    out = text.split(",")
-    for algo in out:
-        if algo not in DEEP_TIMESTEPS:
-            raise argparse.ArgumentTypeError(f"no algorithm '{algo}' (there are {', '.join(DEEP_TIMESTEPS)})")
-    return out
+    return [known_algo(algo) for algo in text.split(",")]
 
 
 def deep_options_text(a):

@@ -214,8 +214,8 @@ def options(argv):
         ap.error(f"--episodes must be 1 to {MAX_EPISODES}")
     if not 0 <= a.seed < 2**64:
         ap.error("--seed must be 0 to 2**64 - 1")
-    if not 1 <= a.threads <= 64:
-        ap.error("--threads must be 1 to 64")
+    if not 1 <= a.threads <= rocketgym._core.MAX_THREADS:
+        ap.error(f"--threads must be 1 to {rocketgym._core.MAX_THREADS}")
     if a.no_check and a.evaluate:
         ap.error("--evaluate and --no-check exclude each other")
     return ap, a
