@@ -118,6 +118,8 @@ def options(argv):
                     help=f"the deep algorithms to run and show (default {','.join(DEEP_TIMESTEPS)}): "
                          "a board in pieces, e.g. PPO on every rung before SAC")
     ap.add_argument("--deep-runs", type=int, help="training seeds of each deep agent (default 3)")
+    ap.add_argument("--deep-parallel", type=int, default=1, metavar="N",
+                    help="deep runs at a time (default 1; each takes one core); results do not depend on it")
     ap.add_argument("--deep-timesteps", type=budgets, metavar="N|ALGO=N,...",
                     help="environment steps of each deep run's training, for every algorithm or per algorithm "
                          f"(default {budgets_text(DEEP_TIMESTEPS)})")
@@ -126,7 +128,7 @@ def options(argv):
                               ("reps", 10000, 1000), ("deep_runs", 3, 2), ("deep_timesteps", DEEP_TIMESTEPS, budgets("2048"))):
         if getattr(a, name) is None:
             setattr(a, name, quick if a.quick else full)
-    for name in ("episodes", "runs", "eval_episodes", "reps", "threads"):
+    for name in ("episodes", "runs", "eval_episodes", "reps", "threads", "deep_parallel"):
         if getattr(a, name) < 1:
             ap.error(f"--{name.replace('_', '-')} must be at least 1")
     if min(a.deep_timesteps.values()) < 1:

@@ -1,5 +1,5 @@
 """The leaderboard's deep-RL rows (bench/leaderboard.sh --deep): Stable-Baselines3's agents on
-every form of every rung, run by bench/deeprl.py, one run at a time, resumable.
+every form of every rung, run by bench/deeprl.py, --deep-parallel runs at a time, resumable.
 
 A rung's forms are its Gymnasium id and its continuous form's where the rocketgym package
 registers it (evaluate --list-tasks --json: "id" and "continuous_id", RocketTakeoffHard-v0 and
@@ -14,6 +14,7 @@ the C runs' format, is written atomically once the run has finished: a run whose
 is skipped, and a run killed halfway leaves no result, so it is made again from the start.
 """
 
+import concurrent.futures
 import json
 import os
 import shlex
@@ -107,26 +108,44 @@ def pending(a, jobs):
     return [(job, k) for job in jobs for k in range(a.deep_runs) if not os.path.exists(result_path(a, job, k))]
 
 
+def fly_one(a, job, k, write_atomic):
+    """Makes run k of job's result; returns None, or what went wrong."""
+    cmd, run_dir = command(a, job, str(k), str(a.eval_base + k), f"train-{k}")
+    os.makedirs(os.path.dirname(run_dir), exist_ok=True)
+    print(f"leaderboard: {job['rung']} {job['agent']} run {k}: {shown(cmd, a)}", file=sys.stderr, flush=True)
+    t = time.monotonic()
+    with open(f"{run_dir}.log", "w") as log:
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=log, text=True)
+    if p.returncode != 0:
+        return f"leaderboard: {shlex.join(cmd)} exited {p.returncode}: see {run_dir}.log"
+    stats = json.loads(p.stdout.strip().splitlines()[-1])
+    train = stats.pop("train")
+    result = {"task": job["rung"], "agent": job["agent"], "run": k, "train_seed": k, "eval_seed": a.eval_base + k,
+              "commands": [shown(cmd, a)], "seconds": round(time.monotonic() - t, 3),
+              "bound_fraction": stats["bound_fraction"], "failure_rate": 1 - stats["success_rate"],
+              "evaluate": stats, "train": train}
+    write_atomic(result_path(a, job, k), json.dumps(result, indent=1) + "\n")
+    print(f"leaderboard: {job['rung']} {job['agent']} run {k}: bound fraction {result['bound_fraction']:.4f}, "
+          f"failure rate {result['failure_rate']:.3f}, {result['seconds']:.0f} s", file=sys.stderr, flush=True)
+    return None
+
+
 def fly(a, jobs, write_atomic):
-    """Makes every missing deep run's result."""
-    for job, k in pending(a, jobs):
-        cmd, run_dir = command(a, job, str(k), str(a.eval_base + k), f"train-{k}")
-        os.makedirs(os.path.dirname(run_dir), exist_ok=True)
-        print(f"leaderboard: {job['rung']} {job['agent']} run {k}: {shown(cmd, a)}", file=sys.stderr, flush=True)
-        t = time.monotonic()
-        with open(f"{run_dir}.log", "w") as log:
-            p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=log, text=True)
-        if p.returncode != 0:
-            sys.exit(f"leaderboard: {shlex.join(cmd)} exited {p.returncode}: see {run_dir}.log")
-        stats = json.loads(p.stdout.strip().splitlines()[-1])
-        train = stats.pop("train")
-        result = {"task": job["rung"], "agent": job["agent"], "run": k, "train_seed": k, "eval_seed": a.eval_base + k,
-                  "commands": [shown(cmd, a)], "seconds": round(time.monotonic() - t, 3),
-                  "bound_fraction": stats["bound_fraction"], "failure_rate": 1 - stats["success_rate"],
-                  "evaluate": stats, "train": train}
-        write_atomic(result_path(a, job, k), json.dumps(result, indent=1) + "\n")
-        print(f"leaderboard: {job['rung']} {job['agent']} run {k}: bound fraction {result['bound_fraction']:.4f}, "
-              f"failure rate {result['failure_rate']:.3f}, {result['seconds']:.0f} s", file=sys.stderr, flush=True)
+    """Makes every missing deep run's result, a.deep_parallel at a time, in order. After a failed
+    run no other starts; those running finish and keep their results; then it exits naming the
+    first failure."""
+    todo, running, failed = pending(a, jobs), set(), None
+    with concurrent.futures.ThreadPoolExecutor(max_workers=a.deep_parallel) as pool:
+        while todo or running:
+            while todo and failed is None and len(running) < a.deep_parallel:
+                running.add(pool.submit(fly_one, a, *todo.pop(0), write_atomic))
+            if not running:
+                break
+            finished, running = concurrent.futures.wait(running, return_when=concurrent.futures.FIRST_COMPLETED)
+            for f in finished:
+                failed = failed or f.result()
+    if failed:
+        sys.exit(failed)
 
 
 def markdown(a, jobs):

@@ -31,7 +31,7 @@ def ladder():
 
 def options(results, **more):
     """The leaderboard's options the deep rows read, as leaderboard.py sets them."""
-    a = {"results": str(results), "deep_runs": 3, "deep_timesteps": {"ppo": 300000, "sac": 20000}, "deep_algos": ["ppo", "sac"], "eval_episodes": 1000, "eval_base": 1000}
+    a = {"results": str(results), "deep_runs": 3, "deep_timesteps": {"ppo": 300000, "sac": 20000}, "deep_algos": ["ppo", "sac"], "eval_episodes": 1000, "eval_base": 1000, "deep_parallel": 1}
     a.update(more)
     return type("Options", (), a)
 
@@ -100,6 +100,56 @@ def test_a_deep_run_counts_as_done_by_its_result_alone_and_a_rerun_makes_only_th
     with pytest.raises(SystemExit, match="holds deep runs of .*'timesteps': {'ppo': 300000, 'sac': 20000}.*give another --results"):
         other = options(tmp_path, deep_runs=2, deep_timesteps={"ppo": 300000, "sac": 1000})
         leaderboard.check_settings(other, "deep-settings.json", leaderboard_deep.settings(other), "deep runs")
+
+
+# A stand-in for bench/deeprl.py where the tests need no training: it marks its start, waits up to
+# WAIT s for another run's start (seeing one if they run at once), exits 3 if its seed is FAIL, and
+# prints the runner's last line, its success rate 1 if it saw another run.
+FAKE_RUNNER = """
+import json, os, sys, time
+seed, out, fail, wait = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4])
+here = os.path.dirname(out)
+open(os.path.join(here, "started-" + seed), "w").close()
+end = time.monotonic() + wait
+while time.monotonic() < end and not any(f.startswith("started-") and f != "started-" + seed for f in os.listdir(here)):
+    time.sleep(0.01)
+seen = any(f.startswith("started-") and f != "started-" + seed for f in os.listdir(here))
+if seed == fail:
+    print("failed on purpose", file=sys.stderr)
+    sys.exit(3)
+print(json.dumps({"bound_fraction": 0.5, "success_rate": 1.0 if seen else 0.0, "train": {}}))
+"""
+
+
+def fake_runs(monkeypatch, fail="none", wait=0):
+    def command(a, job, train_seed, eval_seed, run_name):
+        run_dir = os.path.join(a.results, job["rung"], job["agent"], run_name)
+        return [sys.executable, "-c", FAKE_RUNNER, train_seed, run_dir, fail, str(wait)], run_dir
+    monkeypatch.setattr(leaderboard_deep, "command", command)
+
+
+def test_deep_runs_in_parallel_all_finish_and_a_failure_stops_the_ones_not_started(tmp_path, monkeypatch):
+    jobs = [{"agent": "ppo", "algo": "ppo", "env": "RocketTakeoff-v0", "rung": "takeoff"}]
+    fake_runs(monkeypatch, wait=10)
+    a = options(tmp_path / "two", deep_runs=3, deep_parallel=2)
+    leaderboard_deep.fly(a, jobs, leaderboard.write_atomic)
+    got = [json.loads((tmp_path / "two" / "takeoff" / "ppo" / f"run-{k}.json").read_text()) for k in range(3)]
+    assert [r["run"] for r in got] == [0, 1, 2]
+    assert got[0]["failure_rate"] == 0.0 and got[1]["failure_rate"] == 0.0  # runs 0 and 1 ran at once
+    # One at a time, a failed run exits naming its log; the run before it keeps its result and
+    # the one after it does not start.
+    fake_runs(monkeypatch, fail="1")
+    a = options(tmp_path / "one", deep_runs=3, deep_parallel=1)
+    with pytest.raises(SystemExit, match=r"exited 3: see .*takeoff/ppo/train-1\.log"):
+        leaderboard_deep.fly(a, jobs, leaderboard.write_atomic)
+    here = tmp_path / "one" / "takeoff" / "ppo"
+    assert "failed on purpose" in (here / "train-1.log").read_text()
+    assert sorted(p.name for p in here.glob("run-*.json")) == ["run-0.json"]
+    assert not (here / "started-2").exists()
+    assert leaderboard_deep.pending(a, jobs) == [(jobs[0], 1), (jobs[0], 2)]
+    with pytest.raises(SystemExit):
+        leaderboard.options(["--deep-parallel", "0"])
+    assert leaderboard.options(["--deep", "--deep-parallel", "2"]).deep_parallel == 2
 
 
 def test_a_deep_rows_command_is_the_runners_with_the_c_rows_evaluation_seeds(tmp_path):
