@@ -102,7 +102,7 @@ def options(argv):
     ap.add_argument("--doc", default=os.path.join(ROOT, "docs", "leaderboard.md"), help="the Markdown written (default docs/leaderboard.md)")
     ap.add_argument("--figure", default=os.path.join(ROOT, "docs", "figures", "leaderboard.png"),
                     help="the PNG written, linked from --doc (default docs/figures/leaderboard.png)")
-    ap.add_argument("--tasks", default="all", help="rungs, as evaluate --tasks takes them (default all)")
+    ap.add_argument("--tasks", default="all", help="rungs, as evaluate --tasks takes them (default all), shown and checked in the ladder's order")
     ap.add_argument("--episodes", type=int, help="train --episodes of the C agents (default 50000)")
     ap.add_argument("--runs", type=int,
                     help="training seeds of each C agent, and evaluation seeds of each agent (default 5)")
@@ -472,6 +472,16 @@ def deep_jobs(a, rungs, every):
     return [j for j in leaderboard_deep.plan(rungs, every, gymnasium.registry) if j["algo"] in a.deep_algos]
 
 
+def chosen(every, tasks):
+    """The rungs --tasks names (every: the ladder's, easiest first, by name), in the ladder's order
+    whatever the order named (the board checks each rung against the one below it), each once."""
+    names = list(every) if tasks == "all" else tasks.split(",")
+    for n in names:
+        if n not in every:
+            sys.exit(f"leaderboard: --tasks: no task '{n}' (evaluate --list-tasks lists them)")
+    return [r for n, r in every.items() if n in names]
+
+
 def main(argv):
     a = options(argv)
     a.bin, a.results = os.path.abspath(a.bin), os.path.abspath(a.results)
@@ -479,11 +489,7 @@ def main(argv):
         if not os.access(tool(a, t), os.X_OK):
             sys.exit(f"leaderboard: no {tool(a, t)}: build the tools, or give --bin")
     every = {r["name"]: r for r in run_json([tool(a, "evaluate"), "--list-tasks", "--json"])}
-    names = list(every) if a.tasks == "all" else a.tasks.split(",")
-    for n in names:
-        if n not in every:
-            sys.exit(f"leaderboard: --tasks: no task '{n}' (evaluate --list-tasks lists them)")
-    rungs = [every[n] for n in names]
+    rungs = chosen(every, a.tasks)
     a.deep_jobs = deep_jobs(a, rungs, list(every.values())) if a.deep else []
     t0 = time.monotonic()
     fly(a, rungs)

@@ -171,3 +171,18 @@ def test_leaderboard_order_breaks_name_an_agent_above_its_interval_on_the_rung_b
     table["takeoff-air"]["sac"]["bound_fraction"] = (0.5, 0.45, 0.6)
     assert leaderboard.order_breaks(rungs, agents, table) == []
     assert leaderboard.order_markdown(rungs, agents, table)[0].endswith("No agent does.")
+
+
+def test_leaderboard_tasks_are_taken_in_the_ladders_order_each_once_and_an_unknown_one_is_refused():
+    sys.path.insert(0, os.path.join(ROOT, "bench"))
+    import leaderboard
+
+    every = {t.name: {"name": t.name} for t in rocketgym.tasks()}
+    ladder = [t.name for t in rocketgym.tasks()]
+    assert [r["name"] for r in leaderboard.chosen(every, "all")] == ladder
+    # Named from the top down and twice, they still go easiest first: the order check compares
+    # each rung with the one below it.
+    named = ",".join([ladder[-1], ladder[0], ladder[-1]])
+    assert [r["name"] for r in leaderboard.chosen(every, named)] == [ladder[0], ladder[-1]]
+    with pytest.raises(SystemExit, match="--tasks: no task 'takeoff-moon'"):
+        leaderboard.chosen(every, "takeoff,takeoff-moon")
