@@ -20,6 +20,7 @@ import os
 import shlex
 import subprocess
 import sys
+import threading
 import time
 
 import deeprl
@@ -133,19 +134,21 @@ def fly_one(a, job, k, write_atomic):
 def fly(a, jobs, write_atomic):
     """Makes every missing deep run's result, a.deep_parallel at a time, in order. After a failed
     run no other starts; those running finish and keep their results; then it exits naming the
-    first failure."""
-    todo, running, failed = pending(a, jobs), set(), None
+    first failed run."""
+    stop = threading.Event()
+
+    def one(job_k):
+        if stop.is_set():
+            return None
+        failed = fly_one(a, *job_k, write_atomic)
+        if failed:
+            stop.set()
+        return failed
+
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.deep_parallel) as pool:
-        while todo or running:
-            while todo and failed is None and len(running) < a.deep_parallel:
-                running.add(pool.submit(fly_one, a, *todo.pop(0), write_atomic))
-            if not running:
-                break
-            finished, running = concurrent.futures.wait(running, return_when=concurrent.futures.FIRST_COMPLETED)
-            for f in finished:
-                failed = failed or f.result()
+        failed = [f for f in pool.map(one, pending(a, jobs)) if f]
     if failed:
-        sys.exit(failed)
+        sys.exit(failed[0])
 
 
 def markdown(a, jobs):
