@@ -205,17 +205,17 @@ def run_ok(cmd):
         sys.exit(f"leaderboard: {shlex.join(cmd)} exited {p.returncode}: {p.stderr.strip()}")
 
 
-def check_settings(a, name="settings.json", mine=None, what="runs"):
-    """The results directory holds runs of one set of budgets (RESULTS/name: the C runs' by
-    default): another set is refused, not mixed."""
-    mine = mine or {"episodes": a.episodes, "eval_episodes": a.eval_episodes, "eval_base": EVAL_BASE}
-    path = os.path.join(a.results, name)
+def check_settings(a):
+    """The results directory holds C runs of one set of budgets (RESULTS/settings.json): another
+    set is refused, not mixed. (Each deep agent keeps its own: leaderboard_deep.check.)"""
+    mine = {"episodes": a.episodes, "eval_episodes": a.eval_episodes, "eval_base": EVAL_BASE}
+    path = os.path.join(a.results, "settings.json")
     os.makedirs(a.results, exist_ok=True)
     if os.path.exists(path):
         with open(path) as f:
             theirs = json.load(f)
         if theirs != mine:
-            sys.exit(f"leaderboard: {a.results} holds {what} of {theirs}, not {mine}: give another --results")
+            sys.exit(f"leaderboard: {a.results} holds runs of {theirs}, not {mine}: give another --results")
     else:
         write_atomic(path, json.dumps(mine) + "\n")
 
@@ -496,7 +496,7 @@ def main(argv):
     if a.deep:
         import leaderboard_deep
 
-        check_settings(a, "deep-settings.json", leaderboard_deep.settings(a), "deep runs")
+        leaderboard_deep.check(a, a.deep_jobs, write_atomic)
         leaderboard_deep.fly(a, a.deep_jobs, write_atomic)
     agents = board(a, rungs)
     table = summarize(a, agents)

@@ -11,7 +11,9 @@ Run k trains with seed k and evaluates on the C runs' episodes, `evaluate --seed
 --episodes EVAL_EPISODES`, into RESULTS/RUNG/AGENT/train-k (the model, its normalization, SB3's
 log; deeprl.py's messages beside it in train-k.log). Its result RESULTS/RUNG/AGENT/run-k.json, in
 the C runs' format, is written atomically once the run has finished: a run whose result exists
-is skipped, and a run killed halfway leaves no result, so it is made again from the start.
+is skipped, and a run killed halfway leaves no result, so it is made again from the start. The
+agent's runs share RESULTS/RUNG/AGENT/deep-settings.json (budget, set-up, evaluation), written
+before its first run and checked before every later one.
 """
 
 import concurrent.futures
@@ -65,12 +67,39 @@ def plan(rungs, every, registry, space_of=deeprl.action_space):
     return out
 
 
-def settings(a):
-    """What the deep runs in a results directory share (RESULTS/deep-settings.json, checked by the
-    leaderboard like the C runs' settings): their budgets and the algorithms' set-up."""
-    return {"timesteps": a.deep_timesteps, "eval_episodes": a.eval_episodes, "eval_base": a.eval_base,
-            "gamma": deeprl.GAMMA,
-            "algos": {k: {"class": v["class"], "n_envs": v["n_envs"]} for k, v in deeprl.ALGOS.items()}}
+# Beside each deep agent's runs on a rung, RESULTS/RUNG/AGENT/SETTINGS: what they share.
+SETTINGS = "deep-settings.json"
+
+
+def settings(a, job):
+    """What job's runs share (its SETTINGS): its form, algorithm and set-up, budget and evaluation."""
+    algo = deeprl.ALGOS[job["algo"]]
+    return {"env": job["env"], "algo": job["algo"], "class": algo["class"], "n_envs": algo["n_envs"],
+            "timesteps": a.deep_timesteps[job["algo"]], "eval_episodes": a.eval_episodes, "eval_base": a.eval_base,
+            "gamma": deeprl.GAMMA}
+
+
+def check(a, jobs, write_atomic):
+    """Each deep agent's runs on a rung are of one set of settings, kept beside them: another set
+    is refused, not mixed, and so are runs without one. An agent's settings are its own, so one
+    algorithm's budget changes by moving its agents' directories aside; the others' runs stay."""
+    whole = os.path.join(a.results, SETTINGS)
+    if os.path.exists(whole):
+        sys.exit(f"leaderboard: {whole} holds every deep agent's settings in one file, as the leaderboard kept them "
+                 f"before each agent's directory kept its own (RUNG/AGENT/{SETTINGS}): give another --results")
+    for job in jobs:
+        here = os.path.join(a.results, job["rung"], job["agent"])
+        path, mine = os.path.join(here, SETTINGS), settings(a, job)
+        if os.path.exists(path):
+            with open(path) as f:
+                theirs = json.load(f)
+            if theirs != mine:
+                sys.exit(f"leaderboard: {here} holds runs of {theirs}, not {mine}: move it aside, or give another --results")
+        elif os.path.isdir(here) and any(n.startswith("run-") for n in os.listdir(here)):
+            sys.exit(f"leaderboard: {here} holds runs without their {SETTINGS}: move it aside, or give another --results")
+        else:
+            os.makedirs(here, exist_ok=True)
+            write_atomic(path, json.dumps(mine) + "\n")
 
 
 def command(a, job, train_seed, eval_seed, run_name):
@@ -109,11 +138,17 @@ def pending(a, jobs):
     return [(job, k) for job in jobs for k in range(a.deep_runs) if not os.path.exists(result_path(a, job, k))]
 
 
+def say(line):
+    """line on stderr in one write, whole beside the other runs' (print writes its end apart)."""
+    sys.stderr.write(line + "\n")
+    sys.stderr.flush()
+
+
 def fly_one(a, job, k, write_atomic):
     """Makes run k of job's result; returns None, or what went wrong."""
     cmd, run_dir = command(a, job, str(k), str(a.eval_base + k), f"train-{k}")
     os.makedirs(os.path.dirname(run_dir), exist_ok=True)
-    print(f"leaderboard: {job['rung']} {job['agent']} run {k}: {shown(cmd, a)}", file=sys.stderr, flush=True)
+    say(f"leaderboard: {job['rung']} {job['agent']} run {k}: {shown(cmd, a)}")
     t = time.monotonic()
     with open(f"{run_dir}.log", "w") as log:
         p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=log, text=True)
@@ -126,8 +161,8 @@ def fly_one(a, job, k, write_atomic):
               "bound_fraction": stats["bound_fraction"], "failure_rate": 1 - stats["success_rate"],
               "evaluate": stats, "train": train}
     write_atomic(result_path(a, job, k), json.dumps(result, indent=1) + "\n")
-    print(f"leaderboard: {job['rung']} {job['agent']} run {k}: bound fraction {result['bound_fraction']:.4f}, "
-          f"failure rate {result['failure_rate']:.3f}, {result['seconds']:.0f} s", file=sys.stderr, flush=True)
+    say(f"leaderboard: {job['rung']} {job['agent']} run {k}: bound fraction {result['bound_fraction']:.4f}, "
+        f"failure rate {result['failure_rate']:.3f}, {result['seconds']:.0f} s")
     return None
 
 

@@ -94,12 +94,37 @@ def test_a_deep_run_counts_as_done_by_its_result_alone_and_a_rerun_makes_only_th
     writes = []
     leaderboard_deep.fly(a, jobs, lambda path, text: writes.append(path))
     assert writes == []
-    # The results of one budget are not mixed with another's.
-    leaderboard.check_settings(a, "deep-settings.json", leaderboard_deep.settings(a), "deep runs")
-    leaderboard.check_settings(a, "deep-settings.json", leaderboard_deep.settings(a), "deep runs")
-    with pytest.raises(SystemExit, match="holds deep runs of .*'timesteps': {'ppo': 300000, 'sac': 20000}.*give another --results"):
-        other = options(tmp_path, deep_runs=2, deep_timesteps={"ppo": 300000, "sac": 1000})
-        leaderboard.check_settings(other, "deep-settings.json", leaderboard_deep.settings(other), "deep runs")
+
+
+def test_each_deep_agent_keeps_its_settings_so_one_algorithms_budget_changes_alone(tmp_path):
+    ppo = {"agent": "ppo-continuous", "algo": "ppo", "env": "RocketTakeoffContinuous-v0", "rung": "takeoff"}
+    sac = {"agent": "sac-continuous", "algo": "sac", "env": "RocketTakeoffContinuous-v0", "rung": "takeoff"}
+    a = options(tmp_path)
+    leaderboard_deep.check(a, [ppo, sac], leaderboard.write_atomic)
+    here = {j["agent"]: tmp_path / "takeoff" / j["agent"] for j in (ppo, sac)}
+    got = json.loads((here["sac-continuous"] / "deep-settings.json").read_text())
+    assert got == {"env": "RocketTakeoffContinuous-v0", "algo": "sac", "class": "SAC", "n_envs": 1, "timesteps": 20000,
+                   "eval_episodes": 1000, "eval_base": 1000, "gamma": deeprl.GAMMA}
+    for j in (ppo, sac):
+        (here[j["agent"]] / "run-0.json").write_text("{}")
+    leaderboard_deep.check(a, [ppo, sac], leaderboard.write_atomic)  # the same again: accepted
+    # SAC's budget differs: its runs are refused, not mixed, ...
+    more = options(tmp_path, deep_timesteps={"ppo": 300000, "sac": 100000})
+    with pytest.raises(SystemExit, match=r"takeoff/sac-continuous holds runs of .*'timesteps': 20000.*not .*"
+                                         r"'timesteps': 100000.*move it aside, or give another --results"):
+        leaderboard_deep.check(more, [ppo, sac], leaderboard.write_atomic)
+    # ... but PPO's runs are its own: with SAC's moved aside, both are accepted.
+    here["sac-continuous"].rename(tmp_path / "takeoff" / "sac-20000")
+    leaderboard_deep.check(more, [ppo, sac], leaderboard.write_atomic)
+    assert json.loads((here["sac-continuous"] / "deep-settings.json").read_text())["timesteps"] == 100000
+    assert json.loads((here["ppo-continuous"] / "deep-settings.json").read_text())["timesteps"] == 300000
+    # Runs without their settings, and a results directory of the one file for every agent, are refused.
+    (here["ppo-continuous"] / "deep-settings.json").unlink()
+    with pytest.raises(SystemExit, match=r"takeoff/ppo-continuous holds runs without their deep-settings.json"):
+        leaderboard_deep.check(more, [ppo], leaderboard.write_atomic)
+    (tmp_path / "deep-settings.json").write_text("{}")
+    with pytest.raises(SystemExit, match=r"deep-settings.json holds every deep agent's settings in one file"):
+        leaderboard_deep.check(more, [sac], leaderboard.write_atomic)
 
 
 # A stand-in for bench/deeprl.py where the tests need no training: it marks its start, waits up to
