@@ -205,19 +205,28 @@ def run_ok(cmd):
         sys.exit(f"leaderboard: {shlex.join(cmd)} exited {p.returncode}: {p.stderr.strip()}")
 
 
+def pinned(path, mine):
+    """The settings other runs pinned in path, or None when they are mine, written there if path
+    is missing. A file that is not JSON stops the leaderboard, named, not with a traceback."""
+    if not os.path.exists(path):
+        write_atomic(path, json.dumps(mine) + "\n")
+        return None
+    try:
+        with open(path, encoding="utf-8") as f:
+            theirs = json.load(f)
+    except (OSError, ValueError) as e:
+        sys.exit(f"leaderboard: {path}: not a settings file ({e}): move it aside, or give another --results")
+    return None if theirs == mine else theirs
+
+
 def check_settings(a):
     """The results directory holds C runs of one set of budgets (RESULTS/settings.json): another
     set is refused, not mixed. (Each deep agent keeps its own: leaderboard_deep.check.)"""
     mine = {"episodes": a.episodes, "eval_episodes": a.eval_episodes, "eval_base": EVAL_BASE}
-    path = os.path.join(a.results, "settings.json")
     os.makedirs(a.results, exist_ok=True)
-    if os.path.exists(path):
-        with open(path) as f:
-            theirs = json.load(f)
-        if theirs != mine:
-            sys.exit(f"leaderboard: {a.results} holds runs of {theirs}, not {mine}: give another --results")
-    else:
-        write_atomic(path, json.dumps(mine) + "\n")
+    theirs = pinned(os.path.join(a.results, "settings.json"), mine)
+    if theirs is not None:
+        sys.exit(f"leaderboard: {a.results} holds runs of {theirs}, not {mine}: give another --results")
 
 
 def fly(a, rungs):
@@ -496,7 +505,7 @@ def main(argv):
     if a.deep:
         import leaderboard_deep
 
-        leaderboard_deep.check(a, a.deep_jobs, write_atomic)
+        leaderboard_deep.check(a, a.deep_jobs)
         leaderboard_deep.fly(a, a.deep_jobs, write_atomic)
     agents = board(a, rungs)
     table = summarize(a, agents)

@@ -79,7 +79,7 @@ def settings(a, job):
             "gamma": deeprl.GAMMA}
 
 
-def check(a, jobs, write_atomic):
+def check(a, jobs):
     """Each deep agent's runs on a rung are of one set of settings, kept beside them: another set
     is refused, not mixed, and so are runs without one. An agent's settings are its own, so one
     algorithm's budget changes by moving its agents' directories aside; the others' runs stay."""
@@ -90,16 +90,12 @@ def check(a, jobs, write_atomic):
     for job in jobs:
         here = os.path.join(a.results, job["rung"], job["agent"])
         path, mine = os.path.join(here, SETTINGS), settings(a, job)
-        if os.path.exists(path):
-            with open(path) as f:
-                theirs = json.load(f)
-            if theirs != mine:
-                sys.exit(f"leaderboard: {here} holds runs of {theirs}, not {mine}: move it aside, or give another --results")
-        elif os.path.isdir(here) and any(n.startswith("run-") for n in os.listdir(here)):
+        if not os.path.exists(path) and os.path.isdir(here) and any(n.startswith("run-") for n in os.listdir(here)):
             sys.exit(f"leaderboard: {here} holds runs without their {SETTINGS}: move it aside, or give another --results")
-        else:
-            os.makedirs(here, exist_ok=True)
-            write_atomic(path, json.dumps(mine) + "\n")
+        os.makedirs(here, exist_ok=True)
+        theirs = leaderboard.pinned(path, mine)
+        if theirs is not None:
+            sys.exit(f"leaderboard: {here} holds runs of {theirs}, not {mine}: move it aside, or give another --results")
 
 
 def command(a, job, train_seed, eval_seed, run_name):

@@ -100,32 +100,47 @@ def test_each_deep_agent_keeps_its_settings_so_one_algorithms_budget_changes_alo
     ppo = {"agent": "ppo-continuous", "algo": "ppo", "env": "RocketTakeoffContinuous-v0", "rung": "takeoff"}
     sac = {"agent": "sac-continuous", "algo": "sac", "env": "RocketTakeoffContinuous-v0", "rung": "takeoff"}
     a = options(tmp_path)
-    leaderboard_deep.check(a, [ppo, sac], leaderboard.write_atomic)
+    leaderboard_deep.check(a, [ppo, sac])
     here = {j["agent"]: tmp_path / "takeoff" / j["agent"] for j in (ppo, sac)}
     got = json.loads((here["sac-continuous"] / "deep-settings.json").read_text())
     assert got == {"env": "RocketTakeoffContinuous-v0", "algo": "sac", "class": "SAC", "n_envs": 1, "timesteps": 20000,
                    "eval_episodes": 1000, "eval_base": 1000, "gamma": deeprl.GAMMA}
     for j in (ppo, sac):
         (here[j["agent"]] / "run-0.json").write_text("{}")
-    leaderboard_deep.check(a, [ppo, sac], leaderboard.write_atomic)  # the same again: accepted
+    leaderboard_deep.check(a, [ppo, sac])  # the same again: accepted
     # SAC's budget differs: its runs are refused, not mixed, ...
     more = options(tmp_path, deep_timesteps={"ppo": 300000, "sac": 100000})
     with pytest.raises(SystemExit, match=r"takeoff/sac-continuous holds runs of .*'timesteps': 20000.*not .*"
                                          r"'timesteps': 100000.*move it aside, or give another --results"):
-        leaderboard_deep.check(more, [ppo, sac], leaderboard.write_atomic)
+        leaderboard_deep.check(more, [ppo, sac])
     # ... but PPO's runs are its own: with SAC's moved aside, both are accepted.
     here["sac-continuous"].rename(tmp_path / "takeoff" / "sac-20000")
-    leaderboard_deep.check(more, [ppo, sac], leaderboard.write_atomic)
+    leaderboard_deep.check(more, [ppo, sac])
     assert json.loads((here["sac-continuous"] / "deep-settings.json").read_text())["timesteps"] == 100000
     assert json.loads((here["ppo-continuous"] / "deep-settings.json").read_text())["timesteps"] == 300000
     # Runs without their settings, and a results directory of the one file for every agent, are refused.
     (here["ppo-continuous"] / "deep-settings.json").unlink()
     with pytest.raises(SystemExit, match=r"takeoff/ppo-continuous holds runs without their deep-settings.json"):
-        leaderboard_deep.check(more, [ppo], leaderboard.write_atomic)
+        leaderboard_deep.check(more, [ppo])
     (tmp_path / "deep-settings.json").write_text("{}")
     with pytest.raises(SystemExit, match=r"deep-settings.json holds every deep agent's settings in one file"):
-        leaderboard_deep.check(more, [sac], leaderboard.write_atomic)
+        leaderboard_deep.check(more, [sac])
 
+
+
+@pytest.mark.parametrize("text", ["{\"episodes\": 50", "\xff\xfe", ""])
+def test_a_settings_file_that_is_not_json_is_named_not_a_traceback(tmp_path, text):
+    sac = {"agent": "sac-continuous", "algo": "sac", "env": "RocketTakeoffContinuous-v0", "rung": "takeoff"}
+    c_file, deep_file = tmp_path / "settings.json", tmp_path / "takeoff" / "sac-continuous" / "deep-settings.json"
+    deep_file.parent.mkdir(parents=True)
+    for path in (c_file, deep_file):
+        path.write_bytes(text.encode("latin-1"))
+    a = options(tmp_path, episodes=50000)
+    with pytest.raises(SystemExit, match=rf"^leaderboard: {c_file}: not a settings file \(.*\): move it aside"):
+        leaderboard.check_settings(a)
+    with pytest.raises(SystemExit, match=rf"^leaderboard: {deep_file}: not a settings file \(.*\): move it aside"):
+        leaderboard_deep.check(a, [sac])
+    assert c_file.read_bytes() == deep_file.read_bytes() == text.encode("latin-1")  # left as found
 
 # A stand-in for bench/deeprl.py where the tests need no training: it marks its start, waits up to
 # WAIT s for another run's start (seeing one if they run at once), exits 3 if its seed is FAIL, and
