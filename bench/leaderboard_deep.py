@@ -83,10 +83,6 @@ def check(a, jobs):
     """Each deep agent's runs on a rung are of one set of settings, kept beside them: another set
     is refused, not mixed, and so are runs without one. An agent's settings are its own, so one
     algorithm's budget changes by moving its agents' directories aside; the others' runs stay."""
-    whole = os.path.join(a.results, SETTINGS)
-    if os.path.exists(whole):
-        sys.exit(f"leaderboard: {whole} holds every deep agent's settings in one file, as the leaderboard kept them "
-                 f"before each agent's directory kept its own (RUNG/AGENT/{SETTINGS}): give another --results")
     for job in jobs:
         here = os.path.join(a.results, job["rung"], job["agent"])
         path, mine = os.path.join(here, SETTINGS), settings(a, job)

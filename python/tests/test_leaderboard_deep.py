@@ -118,13 +118,12 @@ def test_each_deep_agent_keeps_its_settings_so_one_algorithms_budget_changes_alo
     leaderboard_deep.check(more, [ppo, sac])
     assert json.loads((here["sac-continuous"] / "deep-settings.json").read_text())["timesteps"] == 100000
     assert json.loads((here["ppo-continuous"] / "deep-settings.json").read_text())["timesteps"] == 300000
-    # Runs without their settings, and a results directory of the one file for every agent, are refused.
+    # Runs without their settings are refused (as are those of a results directory from before
+    # each agent kept its own, with one RESULTS/deep-settings.json for every agent).
     (here["ppo-continuous"] / "deep-settings.json").unlink()
+    (tmp_path / "deep-settings.json").write_text("{}")
     with pytest.raises(SystemExit, match=r"takeoff/ppo-continuous holds runs without their deep-settings.json"):
         leaderboard_deep.check(more, [ppo])
-    (tmp_path / "deep-settings.json").write_text("{}")
-    with pytest.raises(SystemExit, match=r"deep-settings.json holds every deep agent's settings in one file"):
-        leaderboard_deep.check(more, [sac])
 
 
 
