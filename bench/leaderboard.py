@@ -205,28 +205,27 @@ def run_ok(cmd):
         sys.exit(f"leaderboard: {shlex.join(cmd)} exited {p.returncode}: {p.stderr.strip()}")
 
 
-def pinned(path, mine):
-    """The settings other runs pinned in path, or None when they are mine, written there if path
-    is missing. A file that is not JSON stops the leaderboard, named, not with a traceback."""
+def pin(path, mine, advice):
+    """The runs beside path (a JSON file of their settings) are of mine: path is written if it is
+    missing; other settings, or a file that is not JSON, stop the leaderboard with advice."""
     if not os.path.exists(path):
         write_atomic(path, json.dumps(mine) + "\n")
-        return None
+        return
     try:
         with open(path, encoding="utf-8") as f:
             theirs = json.load(f)
     except (OSError, ValueError) as e:
         sys.exit(f"leaderboard: {path}: not a settings file ({e}): move it aside, or give another --results")
-    return None if theirs == mine else theirs
+    if theirs != mine:
+        sys.exit(f"leaderboard: {os.path.dirname(path)} holds runs of {theirs}, not {mine}: {advice}")
 
 
 def check_settings(a):
     """The results directory holds C runs of one set of budgets (RESULTS/settings.json): another
     set is refused, not mixed. (Each deep agent keeps its own: leaderboard_deep.check.)"""
-    mine = {"episodes": a.episodes, "eval_episodes": a.eval_episodes, "eval_base": EVAL_BASE}
     os.makedirs(a.results, exist_ok=True)
-    theirs = pinned(os.path.join(a.results, "settings.json"), mine)
-    if theirs is not None:
-        sys.exit(f"leaderboard: {a.results} holds runs of {theirs}, not {mine}: give another --results")
+    pin(os.path.join(a.results, "settings.json"), {"episodes": a.episodes, "eval_episodes": a.eval_episodes,
+                                                   "eval_base": EVAL_BASE}, "give another --results")
 
 
 def fly(a, rungs):

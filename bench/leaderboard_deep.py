@@ -85,13 +85,11 @@ def check(a, jobs):
     algorithm's budget changes by moving its agents' directories aside; the others' runs stay."""
     for job in jobs:
         here = os.path.join(a.results, job["rung"], job["agent"])
-        path, mine = os.path.join(here, SETTINGS), settings(a, job)
+        path = os.path.join(here, SETTINGS)
         if not os.path.exists(path) and os.path.isdir(here) and any(n.startswith("run-") for n in os.listdir(here)):
             sys.exit(f"leaderboard: {here} holds runs without their {SETTINGS}: move it aside, or give another --results")
         os.makedirs(here, exist_ok=True)
-        theirs = leaderboard.pinned(path, mine)
-        if theirs is not None:
-            sys.exit(f"leaderboard: {here} holds runs of {theirs}, not {mine}: move it aside, or give another --results")
+        leaderboard.pin(path, settings(a, job), "move it aside, or give another --results")
 
 
 def command(a, job, train_seed, eval_seed, run_name):

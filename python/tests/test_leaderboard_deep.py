@@ -126,7 +126,6 @@ def test_each_deep_agent_keeps_its_settings_so_one_algorithms_budget_changes_alo
         leaderboard_deep.check(more, [ppo])
 
 
-
 @pytest.mark.parametrize("text", ["{\"episodes\": 50", "\xff\xfe", ""])
 def test_a_settings_file_that_is_not_json_is_named_not_a_traceback(tmp_path, text):
     sac = {"agent": "sac-continuous", "algo": "sac", "env": "RocketTakeoffContinuous-v0", "rung": "takeoff"}
@@ -140,6 +139,7 @@ def test_a_settings_file_that_is_not_json_is_named_not_a_traceback(tmp_path, tex
     with pytest.raises(SystemExit, match=rf"^leaderboard: {deep_file}: not a settings file \(.*\): move it aside"):
         leaderboard_deep.check(a, [sac])
     assert c_file.read_bytes() == deep_file.read_bytes() == text.encode("latin-1")  # left as found
+
 
 # A stand-in for bench/deeprl.py where the tests need no training: it marks its start, waits up to
 # WAIT s for another run's start (seeing one if they run at once), exits 3 if its seed is FAIL, and
